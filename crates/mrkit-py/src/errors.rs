@@ -1,0 +1,19 @@
+//! The one place where core errors become Python exceptions.
+
+use mrkit::MrError;
+use pyo3::PyErr;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+
+/// Map a core error to a Python exception: invalid input is `ValueError`, a computation that
+/// cannot proceed (a diverged simulation, a singular system) is `RuntimeError`.
+pub fn to_py(e: MrError) -> PyErr {
+    match e {
+        MrError::Numerical { .. } => PyRuntimeError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// `?`-friendly conversion: `core_call().map_err(to_py)?` or `py_result(core_call())?`.
+pub fn py_result<T>(r: mrkit::Result<T>) -> pyo3::PyResult<T> {
+    r.map_err(to_py)
+}

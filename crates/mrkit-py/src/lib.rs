@@ -1,0 +1,16 @@
+//! `mrkit._core`: the compiled module behind the `mrkit` Python package. Glue only: argument
+//! conversion, shape checks and error mapping; all mathematics lives in the `mrkit` crate.
+//!
+//! Each domain file registers its functions in [`_core`]; add a line there for a new domain.
+use pyo3::prelude::*;
+
+mod convert;
+mod errors;
+mod lie;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    lie::register(m)?;
+    Ok(())
+}
