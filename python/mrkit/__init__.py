@@ -8,12 +8,37 @@ Modules
 -------
 so3, se3
     Rotations and rigid-body transforms (chapter 3): exp, log, hat, vee, adjoint, ...
+spatial
+    Twists, wrenches, screw axes and their changes of frame (chapter 3).
+inertia
+    Spatial inertias: construction, standard solids, combination, validity (chapter 8).
+chain
+    ``OpenChain``: forward and inverse kinematics, Jacobians, dynamics (chapters 4 to 8).
+trajectory
+    Time scalings, paths and time-optimal time scaling (chapter 9).
+control
+    Error dynamics, controllers and closed-loop simulation (chapter 11).
+robots
+    The robots of the book and of its exercises.
+symbolic (imported on demand)
+    Lagrangian dynamics with SymPy.
 
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, se3, so3
+from . import _core, control, inertia, robots, se3, so3, spatial, trajectory
+from .chain import OpenChain
 
 __version__: str = _core.__version__
 
-__all__ = ["se3", "so3", "__version__"]
+__all__ = [
+    "OpenChain",
+    "control",
+    "inertia",
+    "robots",
+    "se3",
+    "so3",
+    "spatial",
+    "trajectory",
+    "__version__",
+]

@@ -70,9 +70,10 @@ impl<'py> ArrayArg<'py> {
     /// The data in row-major order, borrowed when C-contiguous and copied otherwise; checked
     /// finite.
     pub fn data(&self) -> PyResult<Cow<'_, [f64]>> {
+        // `as_slice` also accepts Fortran-ordered arrays, so test C order first.
         let data: Cow<[f64]> = match self.arr.as_slice() {
-            Ok(s) => Cow::Borrowed(s),
-            Err(_) => Cow::Owned(self.arr.as_array().iter().copied().collect()),
+            Ok(s) if self.arr.is_c_contiguous() => Cow::Borrowed(s),
+            _ => Cow::Owned(self.arr.as_array().iter().copied().collect()),
         };
         if data.iter().any(|x| !x.is_finite()) {
             return Err(to_py(MrError::non_finite(self.name)));

@@ -4,13 +4,25 @@
 //! Each domain file registers its functions in [`_core`]; add a line there for a new domain.
 use pyo3::prelude::*;
 
+mod chain;
+mod control;
 mod convert;
+mod dynamics;
 mod errors;
+mod kinematics;
 mod lie;
+mod spatial;
+mod trajectory;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lie::register(m)?;
+    spatial::register(m)?;
+    chain::register(m)?;
+    kinematics::register(m)?;
+    dynamics::register(m)?;
+    trajectory::register(m)?;
+    control::register(m)?;
     Ok(())
 }

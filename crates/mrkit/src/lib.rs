@@ -2,8 +2,24 @@
 //!
 //! Conventions (book conventions throughout): twists are (ω, v), wrenches are (m, f); `T_sb` is
 //! the frame {b} relative to {s}; SI units and radians; f64 everywhere.
+//!
+//! | module | book | contents |
+//! |---|---|---|
+//! | [`lie`] | ch. 3 | SO(3), SE(3): exp, log, hat, vee, adjoint, projection |
+//! | [`spatial`] | ch. 3, 8 | twists, wrenches, screws, spatial inertias |
+//! | [`model`] | ch. 4, 8 | [`model::OpenChain`], the constant robot description |
+//! | [`kinematics`] | ch. 4-6 | FK, Jacobians, manipulability, IK |
+//! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
+//! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
+//! | [`control`] | ch. 11 | controllers and closed-loop simulation |
+pub mod control;
+pub mod dynamics;
 pub mod error;
+pub mod kinematics;
 pub mod lie;
+pub mod model;
+pub mod spatial;
 pub mod tol;
+pub mod trajectory;
 
 pub use error::{MrError, Result};

@@ -1,0 +1,1 @@
+//! The `dynamics` domain of the core.

@@ -1,0 +1,1 @@
+//! The `kinematics` domain of the core.

@@ -1,0 +1,4 @@
+//! The constant description of a robot (Pinocchio's Model): [`OpenChain`].
+pub mod chain;
+
+pub use chain::{Joint, JointType, LinkInertias, OpenChain};

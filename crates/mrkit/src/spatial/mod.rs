@@ -1,0 +1,1 @@
+//! The `spatial` domain of the core.

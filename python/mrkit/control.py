@@ -1,0 +1,5 @@
+"""mrkit.control."""
+
+from __future__ import annotations
+
+__all__: list[str] = []

@@ -1,0 +1,5 @@
+"""mrkit.robots."""
+
+from __future__ import annotations
+
+__all__: list[str] = []

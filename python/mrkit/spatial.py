@@ -1,0 +1,5 @@
+"""mrkit.spatial."""
+
+from __future__ import annotations
+
+__all__: list[str] = []
