@@ -2,6 +2,7 @@
 # One section per binding file of crates/mrkit-py/src; keep each section next to its marker.
 
 import numpy as np
+from typing_extensions import disjoint_base
 from numpy.typing import ArrayLike, NDArray
 
 __version__: str
@@ -15,6 +16,7 @@ def se3_log(t: ArrayLike) -> NDArray[np.float64]: ...
 # ---- spatial.rs (chapter 3) ----
 
 # ---- chain.rs, kinematics.rs (chapters 4 to 6): OpenChain ----
+@disjoint_base
 class OpenChain:
     @staticmethod
     def _from_mr(
