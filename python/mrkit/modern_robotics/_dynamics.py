@@ -5,10 +5,7 @@ Same names, argument order, defaults and return types as the reference ``modern_
 
 from __future__ import annotations
 
-__all__ = ['ad', 'InverseDynamics', 'MassMatrix', 'VelQuadraticForces', 'GravityForces', 'EndEffectorForces', 'ForwardDynamics', 'EulerStep', 'InverseDynamicsTrajectory', 'ForwardDynamicsTrajectory']
-
-def ad(V):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("ad is not implemented yet")
+__all__ = ['InverseDynamics', 'MassMatrix', 'VelQuadraticForces', 'GravityForces', 'EndEffectorForces', 'ForwardDynamics', 'EulerStep', 'InverseDynamicsTrajectory', 'ForwardDynamicsTrajectory']
 
 def InverseDynamics(thetalist, dthetalist, ddthetalist, g, Ftip, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
     raise NotImplementedError("InverseDynamics is not implemented yet")

@@ -5,7 +5,7 @@ Same names, argument order, defaults and return types as the reference ``modern_
 
 from __future__ import annotations
 
-__all__ = ['NearZero', 'Normalize', 'RotInv', 'VecToso3', 'so3ToVec', 'AxisAng3', 'MatrixExp3', 'MatrixLog3', 'RpToTrans', 'TransToRp', 'TransInv', 'VecTose3', 'se3ToVec', 'Adjoint', 'ScrewToAxis', 'AxisAng6', 'MatrixExp6', 'MatrixLog6', 'ProjectToSO3', 'ProjectToSE3', 'DistanceToSO3', 'DistanceToSE3', 'TestIfSO3', 'TestIfSE3']
+__all__ = ['NearZero', 'Normalize', 'RotInv', 'VecToso3', 'so3ToVec', 'AxisAng3', 'MatrixExp3', 'MatrixLog3', 'RpToTrans', 'TransToRp', 'TransInv', 'VecTose3', 'se3ToVec', 'Adjoint', 'ScrewToAxis', 'AxisAng6', 'MatrixExp6', 'MatrixLog6', 'ProjectToSO3', 'ProjectToSE3', 'DistanceToSO3', 'DistanceToSE3', 'TestIfSO3', 'TestIfSE3', 'ad']
 
 def NearZero(z):  # type: ignore[no-untyped-def]
     raise NotImplementedError("NearZero is not implemented yet")
@@ -78,3 +78,6 @@ def TestIfSO3(mat):  # type: ignore[no-untyped-def]
 
 def TestIfSE3(mat):  # type: ignore[no-untyped-def]
     raise NotImplementedError("TestIfSE3 is not implemented yet")
+
+def ad(V):  # type: ignore[no-untyped-def]
+    raise NotImplementedError("ad is not implemented yet")
