@@ -1,23 +1,112 @@
 """``OpenChain``: the constant description of a serial robot (book chapters 4 to 8).
 
 The class is the compiled ``mrkit._core.OpenChain`` (kinematics and dynamics run in Rust),
-subclassed here so that Python-side conveniences (constructors from the exercises' descriptions,
-plotting, URDF) live next to it.
+subclassed here so that Python-side conveniences (constructors from the exercises'
+descriptions, result objects, pickling) live next to it.
+
+Conventions: twists are (omega, v), wrenches (m, f); ``T_sb`` is the end-effector frame {b} in
+the space frame {s}; joint vectors are ``(n,)`` with leading batch axes accepted by ``fk``,
+``fk_body``, ``link_frames``, the Jacobians and ``ik``.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Sequence
 
-from numpy.typing import ArrayLike
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 
-__all__ = ["OpenChain"]
+__all__ = ["OpenChain", "IKResult", "Ellipsoid"]
+
+_Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of :meth:`OpenChain.ik` (arrays with the targets' batch shape when batched).
+
+    Attributes
+    ----------
+    theta : ndarray
+        The solution, or the closest configuration found when not converged; inside the joint
+        limits (revolute angles wrapped into the limits, or into (-pi, pi] when unlimited).
+    converged : bool or ndarray of bool
+        Orientation and position errors are within their tolerances.
+    iterations : int or ndarray
+        Iterations used (each one evaluation of forward kinematics and the Jacobian).
+    restarts : int or ndarray
+        Random restarts used after the first start.
+    orientation_error : float or ndarray
+        Rotation angle between the reached and the target orientation (rad).
+    position_error : float or ndarray
+        Distance between the reached and the target end-effector origin (m).
+    """
+
+    theta: _Array
+    converged: Any
+    iterations: Any
+    restarts: Any
+    orientation_error: Any
+    position_error: Any
+
+
+@dataclass(frozen=True)
+class Ellipsoid:
+    """A manipulability or force ellipsoid (book section 5.4).
+
+    Attributes
+    ----------
+    semi_axes : ndarray (3,)
+        Principal semi-axis lengths, longest first.
+    directions : ndarray (3, 3)
+        Unit principal directions as columns, in the order of ``semi_axes``.
+    eigenvalues : ndarray (3,)
+        Eigenvalues of ``A = J J^T``, largest first.
+    mu1, mu2, mu3 : float
+        ``mu1`` = longest / shortest semi-axis, ``mu2 = mu1**2`` (condition number of A),
+        ``mu3`` = sqrt(det A) for the manipulability ellipsoid, 1/sqrt(det A) for the force
+        ellipsoid. ``inf`` at a singularity.
+    """
+
+    semi_axes: _Array
+    directions: _Array
+    eigenvalues: _Array
+    mu1: Any
+    mu2: Any
+    mu3: Any
+
+
+def _rebuild(cls: type, M: Any, Slist: Any, Mlist: Any, Glist: Any, kw: dict[str, Any]) -> Any:
+    return cls(M, Slist, Mlist, Glist, **kw)
+
+
+def _limit_kwargs(
+    joint_limits: ArrayLike | None,
+    joint_names: Sequence[str] | None,
+    link_names: Sequence[str] | None,
+    velocity_limits: ArrayLike | None,
+    effort_limits: ArrayLike | None,
+) -> dict[str, Any]:
+    return dict(
+        joint_limits=joint_limits,
+        joint_names=None if joint_names is None else list(joint_names),
+        link_names=None if link_names is None else list(link_names),
+        velocity_limits=velocity_limits,
+        effort_limits=effort_limits,
+    )
 
 
 class OpenChain(_core.OpenChain):
     """A serial chain of revolute and prismatic joints (product-of-exponentials model, eq. 4.14).
+
+    Build it with :meth:`from_mr` (the reference's ``M``, ``Slist``, ``Mlist``, ``Glist``),
+    :meth:`from_body` (``M``, ``Blist``) or :meth:`from_axes` (joint axes and points, as the
+    exercises describe robots). The constructor ``OpenChain(M, Slist, Mlist=None, Glist=None,
+    *, body=False, joint_limits=None, joint_names=None, link_names=None, velocity_limits=None,
+    effort_limits=None, allow_pitch=False)`` is the same as :meth:`from_mr`.
 
     Examples
     --------
@@ -25,8 +114,12 @@ class OpenChain(_core.OpenChain):
     >>> M = np.eye(4); M[0, 3] = 2.0
     >>> S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]], dtype=float).T
     >>> chain = mrkit.OpenChain.from_mr(M, S)
-    >>> chain.dof
-    2
+    >>> chain.dof, chain.joint_types
+    (2, ['revolute', 'revolute'])
+    >>> np.round(chain.fk([0.0, np.pi / 2])[:3, 3], 12)
+    array([1., 1., 0.])
+    >>> chain.fk(np.zeros((5, 2))).shape
+    (5, 4, 4)
     """
 
     @classmethod
@@ -36,10 +129,335 @@ class OpenChain(_core.OpenChain):
         Slist: ArrayLike,
         Mlist: ArrayLike | None = None,
         Glist: ArrayLike | None = None,
-        **kwargs: Any,
+        *,
+        joint_limits: ArrayLike | None = None,
+        joint_names: Sequence[str] | None = None,
+        link_names: Sequence[str] | None = None,
+        velocity_limits: ArrayLike | None = None,
+        effort_limits: ArrayLike | None = None,
     ) -> OpenChain:
-        """From the reference's lists: ``M`` (4, 4), ``Slist`` (6, n) with screw axes as columns,
-        and optionally ``Mlist`` (n+1, 4, 4) and ``Glist`` (n, 6, 6) for dynamics."""
-        if kwargs:
-            raise TypeError(f"unexpected keyword arguments: {sorted(kwargs)}")
-        return cls._from_mr(M, Slist, Mlist, Glist)  # type: ignore[return-value]
+        """From the reference's lists: ``M`` (4, 4), ``Slist`` (6, n) with the space-frame screw
+        axes as columns, and optionally ``Mlist`` (n+1, 4, 4) and ``Glist`` (n, 6, 6) for
+        dynamics.
+
+        Joint types follow from the axes (``|omega| = 1``: revolute, ``omega = 0`` and
+        ``|v| = 1``: prismatic). ``joint_limits`` is (n, 2) rows ``[lower, upper]`` (``±inf``
+        for none); names default to ``joint1..jointn`` and ``base, link1..linkn``.
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 0, 1]], dtype=float).T
+        >>> c = mrkit.OpenChain.from_mr(np.eye(4), S, joint_limits=[[-1, 1], [0, 0.5]])
+        >>> c.joint_types
+        ['revolute', 'prismatic']
+        >>> c.joint_limits
+        array([[-1. ,  1. ],
+               [ 0. ,  0.5]])
+        """
+        kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
+        return cls(M, Slist, Mlist, Glist, **kw)
+
+    @classmethod
+    def from_body(
+        cls,
+        M: ArrayLike,
+        Blist: ArrayLike,
+        Mlist: ArrayLike | None = None,
+        Glist: ArrayLike | None = None,
+        *,
+        joint_limits: ArrayLike | None = None,
+        joint_names: Sequence[str] | None = None,
+        link_names: Sequence[str] | None = None,
+        velocity_limits: ArrayLike | None = None,
+        effort_limits: ArrayLike | None = None,
+    ) -> OpenChain:
+        """From ``M`` and the body-frame screw axes ``Blist`` (6, n) as columns (eq. 4.16);
+        ``S_i = [Ad_M] B_i``.
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M = np.eye(4); M[0, 3] = 2.0
+        >>> c = mrkit.OpenChain.from_body(M, [[0], [0], [1], [0], [2], [0]])
+        >>> c.Slist[:, 0]
+        array([0., 0., 1., 0., 0., 0.])
+        """
+        kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
+        return cls(M, Blist, Mlist, Glist, body=True, **kw)
+
+    @classmethod
+    def from_axes(
+        cls,
+        M: ArrayLike,
+        axes: ArrayLike,
+        points: ArrayLike | None = None,
+        joint_types: str | Sequence[str] | None = None,
+        *,
+        frame: str = "space",
+        Mlist: ArrayLike | None = None,
+        Glist: ArrayLike | None = None,
+        joint_limits: ArrayLike | None = None,
+        joint_names: Sequence[str] | None = None,
+        link_names: Sequence[str] | None = None,
+        velocity_limits: ArrayLike | None = None,
+        effort_limits: ArrayLike | None = None,
+    ) -> OpenChain:
+        """From joint axes and points, the way the exercises describe robots (section 4.1.1).
+
+        Revolute joint i turns about the unit axis ``axes[i]`` through the point ``points[i]``:
+        ``S_i = (omega, -omega x q)``. Prismatic joint i slides along the unit direction
+        ``axes[i]``: ``S_i = (0, v)`` (its point is ignored). ``joint_types`` is a string such as
+        ``"RRPR"`` or a list of ``"revolute"``/``"prismatic"`` (default: all revolute).
+        With ``frame="body"`` axes and points are given in the end-effector frame {b} at home.
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M = np.eye(4); M[:3, 3] = [0.4, 0, 0]
+        >>> c = mrkit.OpenChain.from_axes(M, [[0, 0, 1], [0, 0, 1], [1, 0, 0]],
+        ...                               [[0, 0, 0], [0.2, 0, 0], [0, 0, 0]], "RRP")
+        >>> c.Slist
+        array([[ 0. ,  0. ,  0. ],
+               [ 0. ,  0. ,  0. ],
+               [ 1. ,  1. ,  0. ],
+               [ 0. ,  0. ,  1. ],
+               [ 0. , -0.2,  0. ],
+               [ 0. ,  0. ,  0. ]])
+        """
+        w = np.asarray(axes, dtype=float)
+        if w.ndim != 2 or w.shape[1] != 3:
+            raise ValueError(f"axes: expected (n, 3) joint axes, one row per joint, got {w.shape}")
+        n = w.shape[0]
+        q = np.zeros((n, 3)) if points is None else np.asarray(points, dtype=float)
+        if q.shape != (n, 3):
+            raise ValueError(f"points: expected ({n}, 3) points on the joint axes, got {q.shape}")
+        if joint_types is None:
+            kinds = ["R"] * n
+        else:
+            kinds = [str(k)[:1].upper() for k in joint_types]
+        if len(kinds) != n or any(k not in ("R", "P") for k in kinds):
+            raise ValueError(
+                f"joint_types: expected {n} entries 'R'/'P' (or 'revolute'/'prismatic'), "
+                f"got {joint_types!r}"
+            )
+        if not (np.all(np.isfinite(w)) and np.all(np.isfinite(q))):
+            raise ValueError("axes, points: contain NaN or infinite entries")
+        norms = np.linalg.norm(w, axis=1)
+        bad = np.flatnonzero(np.abs(norms - 1.0) > 1e-6)
+        if bad.size:
+            i = int(bad[0])
+            raise ValueError(f"axes[{i}]: expected a unit vector, got norm {norms[i]:.6g}")
+        S = np.zeros((6, n))
+        for i, k in enumerate(kinds):
+            if k == "R":
+                S[:3, i] = w[i]
+                S[3:, i] = -np.cross(w[i], q[i])
+            else:
+                S[3:, i] = w[i]
+        S += 0.0  # no negative zeros
+        if frame not in ("space", "body"):
+            raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
+        return cls(M, S, Mlist, Glist, body=frame == "body", **kw)
+
+    def to_mr(self) -> tuple[_Array, _Array, _Array | None, _Array | None]:
+        """``(M, Slist, Mlist, Glist)`` for the reference functions (``None`` when absent).
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M, S, Ml, Gl = mrkit.OpenChain.from_mr(np.eye(4), np.eye(6)[:, [2]]).to_mr()
+        >>> S.shape, Ml is None
+        ((6, 1), True)
+        """
+        return self.M, self.Slist, self.Mlist, self.Glist
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        kw = dict(
+            joint_limits=self.joint_limits,
+            joint_names=self.joint_names,
+            link_names=self.link_names,
+            velocity_limits=self.velocity_limits,
+            effort_limits=self.effort_limits,
+        )
+        return (_rebuild, (type(self), self.M, self.Slist, self.Mlist, self.Glist, kw))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, _core.OpenChain):
+            return NotImplemented
+        a, b = self.__reduce__()[1], OpenChain.__reduce__(other)[1]  # type: ignore[arg-type]
+        same = all(
+            (x is None and y is None)
+            or (x is not None and y is not None and np.array_equal(x, y))
+            for x, y in zip(a[1:4], b[1:4])
+        )
+        return same and all(
+            np.array_equal(np.asarray(a[4][k]), np.asarray(b[4][k])) for k in a[4]
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    # ---- kinematics conveniences (the heavy lifting is in Rust) ----
+
+    def jacobian(self, theta: ArrayLike, frame: str = "space") -> _Array:
+        """The space (``frame="space"``, eq. 5.11) or body (eq. 5.18) Jacobian, (..., 6, n)."""
+        if frame == "space":
+            return self.jacobian_space(theta)
+        if frame == "body":
+            return self.jacobian_body(theta)
+        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+
+    def joint_torques(self, theta: ArrayLike, wrench: ArrayLike, frame: str = "space") -> _Array:
+        """Joint forces/torques ``tau = J^T(theta) F`` that produce the end-effector wrench
+        ``F = (m, f)`` given in {s} (``frame="space"``) or {b} (eq. 5.26). Broadcasts over
+        leading axes.
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M = np.eye(4); M[0, 3] = 1.0
+        >>> c = mrkit.OpenChain.from_axes(M, [[0, 0, 1]])
+        >>> c.joint_torques([0.0], [0, 0, 0, 0, 2.0, 0], frame="body")  # 2 N along y_b at 1 m
+        array([2.])
+        >>> c.joint_torques([0.0], [0, 0, 0, 0, 2.0, 0])  # the same force through {s}'s origin
+        array([0.])
+        """
+        J = self.jacobian(theta, frame)
+        F = np.asarray(wrench, dtype=float)
+        if F.shape[-1:] != (6,):
+            raise ValueError(f"wrench: expected (..., 6) wrenches (m, f), got {F.shape}")
+        return np.einsum("...ji,...j->...i", J, F)
+
+    def _ell(self, theta: ArrayLike, frame: str, part: str, force: bool) -> Ellipsoid:
+        d = self._ellipsoid(theta, frame, part, force)
+        lead = d.shape[:-1]
+        return Ellipsoid(
+            semi_axes=d[..., 0:3],
+            directions=d[..., 3:12].reshape(lead + (3, 3)),
+            eigenvalues=d[..., 12:15],
+            mu1=d[..., 15] if lead else float(d[15]),
+            mu2=d[..., 16] if lead else float(d[16]),
+            mu3=d[..., 17] if lead else float(d[17]),
+        )
+
+    def manipulability_ellipsoid(
+        self, theta: ArrayLike, frame: str = "space", part: str = "angular"
+    ) -> Ellipsoid:
+        """The manipulability ellipsoid of the angular (``part="angular"``: rows J_omega) or
+        linear (``"linear"``: rows J_v) part of the space or body Jacobian, or of the position
+        Jacobian of the end-effector origin (``"position"``), with the measures mu1, mu2, mu3 of
+        section 5.4. ``A = J J^T``; semi-axes ``sqrt(lambda_i)``.
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M = np.eye(4); M[0, 3] = 2.0
+        >>> S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]], dtype=float).T
+        >>> e = mrkit.OpenChain.from_mr(M, S).manipulability_ellipsoid([0, np.pi/2], part="position")
+        >>> round(e.mu2, 9)   # planar 2R: A = diag(...) has a zero eigenvalue along z
+        inf
+        """
+        return self._ell(theta, frame, part, False)
+
+    def force_ellipsoid(
+        self, theta: ArrayLike, frame: str = "space", part: str = "angular"
+    ) -> Ellipsoid:
+        """The force ellipsoid ``f^T (J J^T) f <= 1`` of the same blocks as
+        :meth:`manipulability_ellipsoid` (eq. 5.33): semi-axes ``1/sqrt(lambda_i)``,
+        ``mu3 = 1/sqrt(det A)``."""
+        return self._ell(theta, frame, part, True)
+
+    def ik(
+        self,
+        T_target: ArrayLike,
+        theta0: ArrayLike | None = None,
+        *,
+        tol_orientation: float = 1e-9,
+        tol_position: float = 1e-9,
+        position_only: bool = False,
+        respect_limits: bool = True,
+        max_iterations: int = 3000,
+        max_iterations_per_start: int = 60,
+        max_restarts: int = 100,
+        seed: int = 0,
+        timeout: float | None = None,
+    ) -> IKResult:
+        """Inverse kinematics: joint values that put {b} at ``T_target`` (book chapter 6).
+
+        Levenberg-Marquardt (damped least squares) with adaptive damping on the orientation
+        error ``log(R_d R^T)`` (rad) and the position error ``p_d - p`` (m), joint limits
+        respected, revolute angles wrapped into the limits (or (-pi, pi]), and seeded random
+        restarts when a start stalls. Never raises for an unreachable target: the result has
+        ``converged=False`` and the closest configuration found.
+
+        Parameters
+        ----------
+        T_target : (..., 4, 4) array, or (..., 3) positions when ``position_only``
+            Target poses of {b} in {s}; leading axes are a batch (solved in Rust, in parallel).
+        theta0 : (n,) or (..., n) array, optional
+            First guess (shared or one per target); default: a seeded random configuration.
+        tol_orientation, tol_position : float
+            Tolerances on the rotation angle (rad) and on the distance (m) to the target.
+        position_only : bool
+            Reach only the position of the end-effector origin.
+        respect_limits : bool
+            Keep joints inside their limits (default). Revolute angles are always wrapped.
+        max_iterations, max_iterations_per_start, max_restarts : int
+            Total iteration budget, iterations before a start counts as stalled, and random
+            restarts allowed.
+        seed : int
+            Seed of the restart generator (target k of a batch uses ``seed + k``).
+        timeout : float, optional
+            Wall-time budget per target (s).
+
+        Examples
+        --------
+        >>> import numpy as np, mrkit
+        >>> M = np.eye(4); M[0, 3] = 2.0
+        >>> S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0]], dtype=float).T
+        >>> c = mrkit.OpenChain.from_mr(M, S)
+        >>> r = c.ik(c.fk([0.3, -0.8]), theta0=[0.0, -0.5])
+        >>> r.converged, np.round(r.theta, 9)
+        (True, array([ 0.3, -0.8]))
+        >>> far = np.eye(4); far[0, 3] = 3.0
+        >>> r = c.ik(far)                      # out of reach: not an error
+        >>> r.converged, round(r.position_error, 9)
+        (False, 1.0)
+        """
+        T = np.asarray(T_target, dtype=float)
+        if position_only and T.shape[-1:] == (3,) and T.shape[-2:] != (4, 3):
+            full = np.broadcast_to(np.eye(4), T.shape[:-1] + (4, 4)).copy()
+            full[..., :3, 3] = T
+            T = full
+        d = self._ik(
+            T,
+            theta0,
+            tol_orientation=tol_orientation,
+            tol_position=tol_position,
+            position_only=position_only,
+            respect_limits=respect_limits,
+            max_iterations_per_start=max_iterations_per_start,
+            max_iterations=max_iterations,
+            max_restarts=max_restarts,
+            seed=seed,
+            timeout=timeout,
+        )
+        n = self.dof
+        if d.ndim == 1:
+            return IKResult(
+                theta=d[:n].copy(),
+                converged=bool(d[n]),
+                iterations=int(d[n + 1]),
+                restarts=int(d[n + 2]),
+                orientation_error=float(d[n + 3]),
+                position_error=float(d[n + 4]),
+            )
+        return IKResult(
+            theta=d[..., :n].copy(),
+            converged=d[..., n] > 0.5,
+            iterations=d[..., n + 1].astype(np.int64),
+            restarts=d[..., n + 2].astype(np.int64),
+            orientation_error=d[..., n + 3].copy(),
+            position_error=d[..., n + 4].copy(),
+        )

@@ -4,11 +4,13 @@
 //! `#[pymethods]` blocks (PyO3's `multiple-pymethods`), one per domain file: construction and
 //! kinematics here and in `kinematics.rs`, dynamics in `dynamics.rs`, and so on.
 
-use mrkit::model::OpenChain;
+use mrkit::model::{JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::{array, mat};
+use crate::convert::{array, fmt_shape, mat, new_array, put};
 use crate::errors::py_result;
 
 #[pyclass(name = "OpenChain", module = "mrkit._core", subclass, frozen)]
@@ -21,8 +23,13 @@ pub fn screw_columns(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[0] != 6 {
+        let hint = if s.len() == 2 && s[1] == 6 {
+            format!(" (the axes look like rows: pass {name}.T)")
+        } else {
+            String::new()
+        };
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
-            "{name}: expected (6, n) with screw axes as columns, got {}",
+            "{name}: expected (6, n) with screw axes as columns, got {}{hint}",
             crate::convert::fmt_shape(&s)
         )));
     }
@@ -55,8 +62,186 @@ pub fn matrices6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Mat
     Ok(d.chunks(36).map(mat::<6, 6>).collect())
 }
 
+/// Read an array that may hold ±inf (limits): its shape and row-major data. NaN is rejected.
+fn read_allow_inf(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    let np = obj.py().import("numpy")?;
+    let kwargs = pyo3::types::PyDict::new(obj.py());
+    kwargs.set_item("dtype", "float64")?;
+    let conv = np
+        .call_method("ascontiguousarray", (obj,), Some(&kwargs))
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected an array of real numbers")))?;
+    let arr = conv
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected a float64 array")))?;
+    let ro = arr.readonly();
+    let shape = ro.shape().to_vec();
+    let data: Vec<f64> = ro.as_array().iter().copied().collect();
+    if data.iter().any(|x| x.is_nan()) {
+        return Err(PyValueError::new_err(format!("{name}: contains NaN entries")));
+    }
+    Ok((shape, data))
+}
+
+/// Read an optional (n,) vector of per-joint values.
+fn per_joint(obj: Option<&Bound<'_, PyAny>>, name: &'static str, n: usize) -> PyResult<Option<Vec<f64>>> {
+    let Some(o) = obj else { return Ok(None) };
+    // Limits may be infinite: read without the finiteness check, reject NaN only.
+    let (shape, v) = read_allow_inf(o, name)?;
+    if shape != [n] {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected ({n},) values, one per joint, got {}",
+            fmt_shape(&shape)
+        )));
+    }
+    Ok(Some(v))
+}
+
+fn kind_name(k: JointType) -> &'static str {
+    match k {
+        JointType::Revolute => "revolute",
+        JointType::Prismatic => "prismatic",
+    }
+}
+
+impl PyOpenChain {
+    /// The joint-vector length check shared by the kinematics bindings.
+    pub fn n(&self) -> usize {
+        self.inner.dof()
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+#[allow(non_snake_case)]
+fn build(
+    M: &Bound<'_, PyAny>,
+    screws: &Bound<'_, PyAny>,
+    Mlist: Option<&Bound<'_, PyAny>>,
+    Glist: Option<&Bound<'_, PyAny>>,
+    body: bool,
+    joint_limits: Option<&Bound<'_, PyAny>>,
+    joint_names: Option<Vec<String>>,
+    link_names: Option<Vec<String>>,
+    velocity_limits: Option<&Bound<'_, PyAny>>,
+    effort_limits: Option<&Bound<'_, PyAny>>,
+    allow_pitch: bool,
+) -> PyResult<OpenChain> {
+    let m = transform(M, "M")?;
+    let mut chain = if body {
+        py_result(OpenChain::from_body(m, screw_columns(screws, "Blist")?, allow_pitch))?
+    } else {
+        py_result(OpenChain::from_space(m, screw_columns(screws, "Slist")?, allow_pitch))?
+    };
+    let n = chain.dof();
+    match (Mlist, Glist) {
+        (Some(ml), Some(gl)) => {
+            chain = py_result(chain.with_inertias(transforms(ml, "Mlist")?, matrices6(gl, "Glist")?))?;
+        }
+        (None, None) => {}
+        _ => {
+            return Err(PyValueError::new_err(
+                "Mlist and Glist: give both (link frames and spatial inertias) or neither",
+            ));
+        }
+    }
+    if let Some(lim) = joint_limits {
+        let (shape, d) = read_allow_inf(lim, "joint_limits")?;
+        if shape != [n, 2] {
+            return Err(PyValueError::new_err(format!(
+                "joint_limits: expected ({n}, 2) rows [lower, upper], one per joint, got {}",
+                fmt_shape(&shape)
+            )));
+        }
+        let lower: Vec<f64> = (0..n).map(|i| d[2 * i]).collect();
+        let upper: Vec<f64> = (0..n).map(|i| d[2 * i + 1]).collect();
+        chain = py_result(chain.with_position_limits(&lower, &upper)).map_err(|e| {
+            PyValueError::new_err(e.to_string().replacen("limits", "joint_limits", 1))
+        })?;
+    }
+    let vel = per_joint(velocity_limits, "velocity_limits", n)?;
+    let eff = per_joint(effort_limits, "effort_limits", n)?;
+    if joint_names.is_some() || vel.is_some() || eff.is_some() {
+        let mut joints = chain.joints().to_vec();
+        if let Some(names) = joint_names {
+            if names.len() != n {
+                return Err(PyValueError::new_err(format!(
+                    "joint_names: expected {n} names, one per joint, got {}",
+                    names.len()
+                )));
+            }
+            for (j, nm) in joints.iter_mut().zip(names) {
+                j.name = nm;
+            }
+        }
+        for (name, vals, is_vel) in [("velocity_limits", vel, true), ("effort_limits", eff, false)] {
+            if let Some(v) = vals {
+                for (j, x) in joints.iter_mut().zip(v) {
+                    if !(x > 0.0) {
+                        return Err(PyValueError::new_err(format!(
+                            "{name}: expected positive limits, got {x}"
+                        )));
+                    }
+                    if is_vel { j.velocity_limit = x } else { j.effort_limit = x }
+                }
+            }
+        }
+        chain = py_result(chain.with_joints(joints))?;
+    }
+    if let Some(names) = link_names {
+        chain = py_result(chain.with_link_names(names))?;
+    }
+    Ok(chain)
+}
+
+fn mat_to_py<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &nalgebra::SMatrix<f64, R, C>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let mut v = vec![0.0; R * C];
+    put(m, &mut v);
+    new_array(py, v, &[R, C])
+}
+
+fn columns_to_py<'py>(py: Python<'py>, cols: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let n = cols.len();
+    let mut v = vec![0.0; 6 * n];
+    for (j, c) in cols.iter().enumerate() {
+        for i in 0..6 {
+            v[i * n + j] = c[i];
+        }
+    }
+    new_array(py, v, &[6, n])
+}
+
 #[pymethods]
 impl PyOpenChain {
+    /// A chain from its home configuration and screw axes (space frame, or body frame when
+    /// ``body=True``), optionally with the reference's Mlist/Glist, joint limits and names.
+    #[new]
+    #[pyo3(signature = (M, Slist, Mlist=None, Glist=None, *, body=false, joint_limits=None,
+        joint_names=None, link_names=None, velocity_limits=None, effort_limits=None,
+        allow_pitch=false))]
+    #[allow(non_snake_case, clippy::too_many_arguments)]
+    fn py_new(
+        M: &Bound<'_, PyAny>,
+        Slist: &Bound<'_, PyAny>,
+        Mlist: Option<&Bound<'_, PyAny>>,
+        Glist: Option<&Bound<'_, PyAny>>,
+        body: bool,
+        joint_limits: Option<&Bound<'_, PyAny>>,
+        joint_names: Option<Vec<String>>,
+        link_names: Option<Vec<String>>,
+        velocity_limits: Option<&Bound<'_, PyAny>>,
+        effort_limits: Option<&Bound<'_, PyAny>>,
+        allow_pitch: bool,
+    ) -> PyResult<Self> {
+        Ok(PyOpenChain {
+            inner: build(
+                M, Slist, Mlist, Glist, body, joint_limits, joint_names, link_names,
+                velocity_limits, effort_limits, allow_pitch,
+            )?,
+        })
+    }
+
     /// Build from the reference's lists: M (4, 4), Slist (6, n) space screw axes as columns,
     /// optionally Mlist (n+1, 4, 4) and Glist (n, 6, 6).
     #[staticmethod]
@@ -68,31 +253,111 @@ impl PyOpenChain {
         Mlist: Option<&Bound<'_, PyAny>>,
         Glist: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let mut chain = py_result(OpenChain::from_space(
-            transform(M, "M")?,
-            screw_columns(Slist, "Slist")?,
-            false,
-        ))?;
-        match (Mlist, Glist) {
-            (Some(ml), Some(gl)) => {
-                chain = py_result(
-                    chain.with_inertias(transforms(ml, "Mlist")?, matrices6(gl, "Glist")?),
-                )?;
-            }
-            (None, None) => {}
-            _ => {
-                return Err(pyo3::exceptions::PyValueError::new_err(
-                    "Mlist and Glist: give both (link frames and spatial inertias) or neither",
-                ));
-            }
-        }
-        Ok(PyOpenChain { inner: chain })
+        Ok(PyOpenChain {
+            inner: build(M, Slist, Mlist, Glist, false, None, None, None, None, None, false)?,
+        })
     }
 
     /// Number of joints.
     #[getter]
     fn dof(&self) -> usize {
         self.inner.dof()
+    }
+
+    /// Home configuration M of the end-effector frame, (4, 4).
+    #[getter(M)]
+    fn home<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        mat_to_py(py, self.inner.home())
+    }
+
+    /// Space-frame screw axes as columns, (6, n).
+    #[getter(Slist)]
+    fn slist<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        columns_to_py(py, self.inner.screws_space())
+    }
+
+    /// Body-frame screw axes as columns, (6, n).
+    #[getter(Blist)]
+    fn blist<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        columns_to_py(py, self.inner.screws_body())
+    }
+
+    /// "revolute" or "prismatic" for each joint.
+    #[getter]
+    fn joint_types(&self) -> Vec<&'static str> {
+        self.inner.joints().iter().map(|j| kind_name(j.kind)).collect()
+    }
+
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joints().iter().map(|j| j.name.clone()).collect()
+    }
+
+    #[getter]
+    fn link_names(&self) -> Vec<String> {
+        self.inner.link_names().to_vec()
+    }
+
+    /// Position limits, (n, 2) rows [lower, upper] (±inf where absent).
+    #[getter]
+    fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let v = self.inner.joints().iter().flat_map(|j| [j.lower, j.upper]).collect();
+        new_array(py, v, &[self.inner.dof(), 2])
+    }
+
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let v = self.inner.joints().iter().map(|j| j.velocity_limit).collect();
+        new_array(py, v, &[self.inner.dof()])
+    }
+
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let v = self.inner.joints().iter().map(|j| j.effort_limit).collect();
+        new_array(py, v, &[self.inner.dof()])
+    }
+
+    /// Whether the chain has mass properties (Mlist and Glist) for dynamics.
+    #[getter]
+    fn has_dynamics(&self) -> bool {
+        self.inner.inertias().is_some()
+    }
+
+    /// The link frames M_{i-1,i}, (n+1, 4, 4), or None.
+    #[getter(Mlist)]
+    fn mlist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+        let Some(li) = self.inner.inertias() else { return Ok(None) };
+        let mut v = vec![0.0; 16 * li.m_list.len()];
+        for (k, m) in li.m_list.iter().enumerate() {
+            put(m, &mut v[16 * k..16 * (k + 1)]);
+        }
+        Ok(Some(new_array(py, v, &[li.m_list.len(), 4, 4])?))
+    }
+
+    /// The spatial inertias G_i, (n, 6, 6), or None.
+    #[getter(Glist)]
+    fn glist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+        let Some(li) = self.inner.inertias() else { return Ok(None) };
+        let mut v = vec![0.0; 36 * li.g_list.len()];
+        for (k, g) in li.g_list.iter().enumerate() {
+            put(g, &mut v[36 * k..36 * (k + 1)]);
+        }
+        Ok(Some(new_array(py, v, &[li.g_list.len(), 6, 6])?))
+    }
+
+    fn __repr__(&self) -> String {
+        let types: String = self
+            .inner
+            .joints()
+            .iter()
+            .map(|j| if j.kind == JointType::Revolute { 'R' } else { 'P' })
+            .collect();
+        format!(
+            "OpenChain(dof={}, joints='{}', has_dynamics={})",
+            self.inner.dof(),
+            types,
+            self.inner.inertias().is_some()
+        )
     }
 }
 

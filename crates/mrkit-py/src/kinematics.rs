@@ -1,7 +1,462 @@
-//! Bindings of the core's `kinematics` domain.
+//! Bindings of the core's `kinematics` domain (book chapters 4 to 6): the kinematics methods of
+//! `OpenChain` and the raw-matrix functions behind the drop-in `FKinBody`, `FKinSpace`,
+//! `JacobianBody`, `JacobianSpace`, `IKinBody`, `IKinSpace`.
 
+use std::time::Duration;
+
+use mrkit::kinematics::{fk, ik, jacobian, manipulability};
+use mrkit::model::OpenChain;
+use nalgebra::{Matrix4, Vector3, Vector6};
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::chain::{PyOpenChain, screw_columns, transform};
+use crate::convert::{array, fmt_shape, map_batch, mat, new_array, put};
+use crate::errors::{py_result, to_py};
+
+type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
+
+fn theta_what(n: usize) -> String {
+    format!("(..., {n}) joint values (n = {n} joints)")
+}
+
+fn write_columns<const R: usize>(cols: &[nalgebra::SVector<f64, R>], out: &mut [f64]) {
+    let n = cols.len();
+    for (j, c) in cols.iter().enumerate() {
+        for i in 0..R {
+            out[i * n + j] = c[i];
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Frame {
+    Space,
+    Body,
+}
+
+fn parse_frame(frame: &str) -> PyResult<Frame> {
+    match frame {
+        "space" | "s" => Ok(Frame::Space),
+        "body" | "b" => Ok(Frame::Body),
+        _ => Err(PyValueError::new_err(format!(
+            "frame: expected 'space' or 'body', got '{frame}'"
+        ))),
+    }
+}
+
+fn jac_into(c: &OpenChain, f: Frame, th: &[f64], cols: &mut [Vector6<f64>]) -> mrkit::Result<()> {
+    match f {
+        Frame::Space => jacobian::jacobian_space(c, th, cols),
+        Frame::Body => jacobian::jacobian_body(c, th, cols),
+    }
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// End-effector pose `T_sb(θ)` by the space product of exponentials (eq. 4.14):
+    /// (..., n) -> (..., 4, 4).
+    fn fk<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[4, 4], |i, o| {
+            put(&fk::fk_space_unchecked(c, i), o);
+            Ok(())
+        })
+    }
+
+    /// `T_sb(θ)` by the body product of exponentials (eq. 4.16): (..., n) -> (..., 4, 4).
+    fn fk_body<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[4, 4], |i, o| {
+            put(&fk::fk_body(c, i)?, o);
+            Ok(())
+        })
+    }
+
+    /// Poses of the n link frames and of the end-effector: (..., n) -> (..., n + 1, 4, 4).
+    fn link_frames<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[n + 1, 4, 4], |i, o| {
+            let mut frames = vec![Matrix4::zeros(); n + 1];
+            fk::link_frames(c, i, &mut frames)?;
+            for (k, f) in frames.iter().enumerate() {
+                put(f, &mut o[16 * k..16 * (k + 1)]);
+            }
+            Ok(())
+        })
+    }
+
+    /// Space Jacobian `J_s(θ)` (eq. 5.11): (..., n) -> (..., 6, n).
+    fn jacobian_space<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        self.jac(py, theta, Frame::Space)
+    }
+
+    /// Body Jacobian `J_b(θ)` (eq. 5.18): (..., n) -> (..., 6, n).
+    fn jacobian_body<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        self.jac(py, theta, Frame::Body)
+    }
+
+    /// Geometric Jacobian of the end-effector origin, `ṗ_sb = J_p θ̇`: (..., n) -> (..., 3, n).
+    fn jacobian_position<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[3, n], |i, o| {
+            let mut scratch = vec![Vector6::zeros(); n];
+            let mut cols = vec![Vector3::zeros(); n];
+            jacobian::jacobian_position(c, i, &mut scratch, &mut cols)?;
+            write_columns(&cols, o);
+            Ok(())
+        })
+    }
+
+    /// Singular values of `J_s` or `J_b`, largest first: (..., n) -> (..., min(6, n)).
+    #[pyo3(signature = (theta, frame="space"))]
+    fn singular_values<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        frame: &str,
+    ) -> PyResult<Arr<'py>> {
+        let f = parse_frame(frame)?;
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[n.min(6)], |i, o| {
+            let mut cols = vec![Vector6::zeros(); n];
+            jac_into(c, f, i, &mut cols)?;
+            o.copy_from_slice(&manipulability::singular_values(&cols));
+            Ok(())
+        })
+    }
+
+    /// Rank of the Jacobian at θ (the same in both frames): singular values above `tol`
+    /// (default σ_max · max(6, n) · ε).
+    #[pyo3(signature = (theta, tol=None))]
+    fn rank(&self, theta: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<usize> {
+        let th = self.theta1(theta)?;
+        let mut cols = vec![Vector6::zeros(); self.n()];
+        py_result(jacobian::jacobian_space(&self.inner, &th, &mut cols))?;
+        py_result(manipulability::rank(&cols, tol))
+    }
+
+    /// Whether θ is a singularity: rank J(θ) < min(6, n) (section 5.3).
+    #[pyo3(signature = (theta, tol=None))]
+    fn is_singular(&self, theta: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<bool> {
+        Ok(self.rank(theta, tol)? < self.n().min(6))
+    }
+
+    /// Ellipsoid data, packed (..., 18): semi-axes (3), directions (3×3 row-major, columns are
+    /// axes), eigenvalues of J Jᵀ (3), μ1, μ2, μ3. `part` is "angular", "linear" or
+    /// "position" (the position Jacobian; `frame` ignored).
+    #[pyo3(signature = (theta, frame="space", part="angular", force=false))]
+    fn _ellipsoid<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        frame: &str,
+        part: &str,
+        force: bool,
+    ) -> PyResult<Arr<'py>> {
+        let f = parse_frame(frame)?;
+        let rows = match part {
+            "angular" => 0,
+            "linear" => 3,
+            "position" => 6,
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "part: expected 'angular', 'linear' or 'position', got '{part}'"
+                )));
+            }
+        };
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[18], |i, o| {
+            let mut cols = vec![Vector6::zeros(); n];
+            let mut block = vec![Vector3::zeros(); n];
+            if rows == 6 {
+                jacobian::jacobian_position(c, i, &mut cols, &mut block)?;
+            } else {
+                jac_into(c, f, i, &mut cols)?;
+                for (b, col) in block.iter_mut().zip(&cols) {
+                    *b = Vector3::new(col[rows], col[rows + 1], col[rows + 2]);
+                }
+            }
+            let e = manipulability::ellipsoid(&block, force);
+            o[..3].copy_from_slice(e.semi_axes.as_slice());
+            put(&e.directions, &mut o[3..12]);
+            o[12..15].copy_from_slice(e.eigenvalues.as_slice());
+            o[15] = e.mu1;
+            o[16] = e.mu2;
+            o[17] = e.mu3;
+            Ok(())
+        })
+    }
+
+    /// Robust IK, batched over targets (..., 4, 4). Returns (..., n + 5): θ (n), converged,
+    /// iterations, restarts, orientation error, position error.
+    #[pyo3(signature = (T_target, theta0=None, tol_orientation=1e-9, tol_position=1e-9,
+        position_only=false, respect_limits=true, max_iterations_per_start=60,
+        max_iterations=3000, max_restarts=100, seed=0, timeout=None))]
+    #[allow(non_snake_case, clippy::too_many_arguments)]
+    fn _ik<'py>(
+        &self,
+        py: Python<'py>,
+        T_target: &Bound<'py, PyAny>,
+        theta0: Option<&Bound<'py, PyAny>>,
+        tol_orientation: f64,
+        tol_position: f64,
+        position_only: bool,
+        respect_limits: bool,
+        max_iterations_per_start: usize,
+        max_iterations: usize,
+        max_restarts: usize,
+        seed: u64,
+        timeout: Option<f64>,
+    ) -> PyResult<Arr<'py>> {
+        let n = self.n();
+        let timeout = match timeout {
+            None => None,
+            Some(t) if t > 0.0 && t.is_finite() => Some(Duration::from_secs_f64(t)),
+            Some(t) => {
+                return Err(PyValueError::new_err(format!(
+                    "timeout: expected a positive number of seconds, got {t}"
+                )));
+            }
+        };
+        let opts = ik::IkOptions {
+            tol_orientation,
+            tol_position,
+            position_only,
+            respect_limits,
+            max_iterations_per_start,
+            max_iterations,
+            max_restarts,
+            seed,
+            timeout,
+        };
+        py_result(opts.validate())?;
+        let t = array(T_target, "T_target")?;
+        let batch = t.batch_shape(&[4, 4], "(..., 4, 4) target transforms")?;
+        let count: usize = batch.iter().product();
+        let tdata = t.data()?;
+        let th0: Option<(Vec<f64>, bool)> = match theta0 {
+            None => None,
+            Some(o) => {
+                let a = array(o, "theta0")?;
+                let s = a.shape();
+                if s == [n] {
+                    Some((a.data()?.to_vec(), false))
+                } else if s.len() == batch.len() + 1 && s[..batch.len()] == batch[..] && s[batch.len()] == n {
+                    Some((a.data()?.to_vec(), true))
+                } else {
+                    return Err(PyValueError::new_err(format!(
+                        "theta0: expected ({n},) or one guess per target {}, got {}",
+                        fmt_shape(&[batch.clone(), vec![n]].concat()),
+                        fmt_shape(&s)
+                    )));
+                }
+            }
+        };
+        let c = &self.inner;
+        let width = n + 5;
+        let mut out = vec![0.0; count * width];
+        let solve = |k: usize, o: &mut [f64], ws: &mut ik::IkWorkspace| -> mrkit::Result<()> {
+            let target: Matrix4<f64> = mat::<4, 4>(&tdata[16 * k..16 * (k + 1)]);
+            let guess = th0.as_ref().map(|(v, per)| if *per { &v[n * k..n * (k + 1)] } else { &v[..] });
+            let mut o_k = opts.clone();
+            o_k.seed = opts.seed.wrapping_add(k as u64);
+            let r = ik::ik(c, &target, guess, &o_k, ws)?;
+            o[..n].copy_from_slice(&r.theta);
+            o[n] = if r.converged { 1.0 } else { 0.0 };
+            o[n + 1] = r.iterations as f64;
+            o[n + 2] = r.restarts as f64;
+            o[n + 3] = r.orientation_error;
+            o[n + 4] = r.position_error;
+            Ok(())
+        };
+        let run = |out: &mut [f64]| -> mrkit::Result<()> {
+            use rayon::prelude::*;
+            if count >= 64 {
+                out.par_chunks_mut(width).enumerate().try_for_each_init(
+                    || ik::IkWorkspace::new(n),
+                    |ws, (k, o)| solve(k, o, ws),
+                )
+            } else {
+                let mut ws = ik::IkWorkspace::new(n);
+                out.chunks_mut(width).enumerate().try_for_each(|(k, o)| solve(k, o, &mut ws))
+            }
+        };
+        let res = if count > 1 { py.detach(|| run(&mut out)) } else { run(&mut out) };
+        res.map_err(to_py)?;
+        let mut shape = batch;
+        shape.push(width);
+        new_array(py, out, &shape)
+    }
+}
+
+impl PyOpenChain {
+    fn jac<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, f: Frame) -> PyResult<Arr<'py>> {
+        let x = array(theta, "theta")?;
+        let n = self.n();
+        let c = &self.inner;
+        map_batch(py, &x, &[n], &theta_what(n), &[6, n], |i, o| {
+            let mut cols = vec![Vector6::zeros(); n];
+            jac_into(c, f, i, &mut cols)?;
+            write_columns(&cols, o);
+            Ok(())
+        })
+    }
+
+    /// One joint vector of length n.
+    fn theta1(&self, theta: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let n = self.n();
+        let a = array(theta, "theta")?;
+        Ok(a.exact(&[n], &format!("({n},) joint values"))?.to_vec())
+    }
+}
+
+// ---- raw-matrix functions behind the drop-in ----
+
+fn raw_theta(obj: &Bound<'_, PyAny>, name: &'static str, n: usize, screws: &str) -> PyResult<Vec<f64>> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s != [n] {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected ({n},) joint values, one per column of {screws}, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    Ok(a.data()?.to_vec())
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_fkin_space<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+    thetalist: &Bound<'py, PyAny>,
+) -> PyResult<Arr<'py>> {
+    let m = transform(M, "M")?;
+    let s = screw_columns(Slist, "Slist")?;
+    let th = raw_theta(thetalist, "thetalist", s.len(), "Slist")?;
+    let mut o = vec![0.0; 16];
+    put(&fk::fk_space_raw(&m, &s, &th), &mut o);
+    new_array(py, o, &[4, 4])
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_fkin_body<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+    Blist: &Bound<'py, PyAny>,
+    thetalist: &Bound<'py, PyAny>,
+) -> PyResult<Arr<'py>> {
+    let m = transform(M, "M")?;
+    let b = screw_columns(Blist, "Blist")?;
+    let th = raw_theta(thetalist, "thetalist", b.len(), "Blist")?;
+    let mut o = vec![0.0; 16];
+    put(&fk::fk_body_raw(&m, &b, &th), &mut o);
+    new_array(py, o, &[4, 4])
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_jacobian_space<'py>(
+    py: Python<'py>,
+    Slist: &Bound<'py, PyAny>,
+    thetalist: &Bound<'py, PyAny>,
+) -> PyResult<Arr<'py>> {
+    let s = screw_columns(Slist, "Slist")?;
+    let th = raw_theta(thetalist, "thetalist", s.len(), "Slist")?;
+    let mut cols = vec![Vector6::zeros(); s.len()];
+    jacobian::jacobian_space_raw(&s, &th, &mut cols);
+    let mut o = vec![0.0; 6 * s.len()];
+    write_columns(&cols, &mut o);
+    new_array(py, o, &[6, s.len()])
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_jacobian_body<'py>(
+    py: Python<'py>,
+    Blist: &Bound<'py, PyAny>,
+    thetalist: &Bound<'py, PyAny>,
+) -> PyResult<Arr<'py>> {
+    let b = screw_columns(Blist, "Blist")?;
+    let th = raw_theta(thetalist, "thetalist", b.len(), "Blist")?;
+    let mut cols = vec![Vector6::zeros(); b.len()];
+    jacobian::jacobian_body_raw(&b, &th, &mut cols);
+    let mut o = vec![0.0; 6 * b.len()];
+    write_columns(&cols, &mut o);
+    new_array(py, o, &[6, b.len()])
+}
+
+fn tol_arg(x: f64, name: &str) -> PyResult<f64> {
+    if x.is_nan() {
+        return Err(PyValueError::new_err(format!("{name}: expected a tolerance, got NaN")));
+    }
+    Ok(x)
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_ikin_body<'py>(
+    py: Python<'py>,
+    Blist: &Bound<'py, PyAny>,
+    M: &Bound<'py, PyAny>,
+    T: &Bound<'py, PyAny>,
+    thetalist0: &Bound<'py, PyAny>,
+    eomg: f64,
+    ev: f64,
+) -> PyResult<(Arr<'py>, bool)> {
+    let b = screw_columns(Blist, "Blist")?;
+    let m = transform(M, "M")?;
+    let t = transform(T, "T")?;
+    let th = raw_theta(thetalist0, "thetalist0", b.len(), "Blist")?;
+    let (eomg, ev) = (tol_arg(eomg, "eomg")?, tol_arg(ev, "ev")?);
+    let (theta, ok) = py_result(ik::ik_mr_body(&b, &m, &t, &th, eomg, ev))?;
+    let n = theta.len();
+    Ok((new_array(py, theta, &[n])?, ok))
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_ikin_space<'py>(
+    py: Python<'py>,
+    Slist: &Bound<'py, PyAny>,
+    M: &Bound<'py, PyAny>,
+    T: &Bound<'py, PyAny>,
+    thetalist0: &Bound<'py, PyAny>,
+    eomg: f64,
+    ev: f64,
+) -> PyResult<(Arr<'py>, bool)> {
+    let s = screw_columns(Slist, "Slist")?;
+    let m = transform(M, "M")?;
+    let t = transform(T, "T")?;
+    let th = raw_theta(thetalist0, "thetalist0", s.len(), "Slist")?;
+    let (eomg, ev) = (tol_arg(eomg, "eomg")?, tol_arg(ev, "ev")?);
+    let (theta, ok) = py_result(ik::ik_mr_space(&s, &m, &t, &th, eomg, ev))?;
+    let n = theta.len();
+    Ok((new_array(py, theta, &[n])?, ok))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(mr_fkin_space, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_fkin_body, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_jacobian_space, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_jacobian_body, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_ikin_body, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_ikin_space, m)?)?;
     Ok(())
 }

@@ -83,6 +83,24 @@ pub struct OpenChain {
     screws_body: Vec<Vector6<f64>>,
     joints: Vec<Joint>,
     inertias: Option<LinkInertias>,
+    /// Home poses of the joint frames (see [`OpenChain::joint_home_frames`]).
+    joint_frames: Vec<Matrix4<f64>>,
+    /// Names of the n + 1 links: the base, then link i moved by joint i.
+    link_names: Vec<String>,
+}
+
+/// The home pose of the frame of joint i: aligned with {s}, with its origin at the point of the
+/// joint axis nearest the origin of {s} (`q = ω × v` for a revolute or helical axis with
+/// ‖ω‖ = 1, since `v = −ω × q` gives `ω × v = q − (ω·q) ω`), or at the origin for a prismatic
+/// joint.
+fn joint_frame(s: &Vector6<f64>) -> Matrix4<f64> {
+    let (w, v) = se3::split(s);
+    let q = if w.norm_squared() > 0.0 {
+        w.cross(&v)
+    } else {
+        Vector3::zeros()
+    };
+    se3::from_rp(&nalgebra::Matrix3::identity(), &q)
 }
 
 fn check_finite_mat4(arg: &str, m: &Matrix4<f64>) -> Result<()> {
@@ -156,18 +174,35 @@ impl OpenChain {
     ) -> Result<Self> {
         check_transform("M", &m)?;
         let mut joints = Vec::with_capacity(screws.len());
-        for (i, s) in screws.iter().enumerate() {
+        let mut screws = screws;
+        for (i, s) in screws.iter_mut().enumerate() {
             let kind = joint_type_of(&format!("Slist column {i}"), s, allow_pitch)?;
             joints.push(Joint::new(format!("joint{}", i + 1), kind));
+            // Within the unit-norm tolerance, rescale to exactly unit ‖ω‖ (or ‖v‖ for a
+            // prismatic axis): the same screw, and the chain's exponentials stay exact rotations.
+            let (w, v) = se3::split(s);
+            let nrm = if kind == JointType::Prismatic { v.norm() } else { w.norm() };
+            *s /= nrm;
+        }
+        let mut m = m;
+        // Re-orthonormalise M's rotation (accepted within GROUP_MEMBERSHIP of SE(3)).
+        if se3::distance(&m) > 0.0 {
+            m = se3::project(&m);
         }
         let ad_minv = se3::adjoint(&se3::inverse(&m));
         let screws_body = screws.iter().map(|s| ad_minv * s).collect();
+        let joint_frames = screws.iter().map(joint_frame).collect();
+        let n = screws.len();
+        let mut link_names = vec!["base".to_string()];
+        link_names.extend((1..=n).map(|i| format!("link{i}")));
         Ok(OpenChain {
             m,
             screws_space: screws,
             screws_body,
             joints,
             inertias: None,
+            joint_frames,
+            link_names,
         })
     }
 
@@ -327,6 +362,45 @@ impl OpenChain {
         }
         self.joints = joints;
         Ok(self)
+    }
+
+    /// Name the n + 1 links (base first).
+    pub fn with_link_names(mut self, names: Vec<String>) -> Result<Self> {
+        if names.len() != self.dof() + 1 {
+            return Err(MrError::shape(
+                "link_names",
+                format!("{} names (the base and one link per joint)", self.dof() + 1),
+                format!("{}", names.len()),
+            ));
+        }
+        self.link_names = names;
+        Ok(self)
+    }
+
+    /// Names of the n + 1 links, base first.
+    #[inline]
+    pub fn link_names(&self) -> &[String] {
+        &self.link_names
+    }
+
+    /// Home poses of the n joint frames: frame i is aligned with {s} and has its origin on
+    /// joint axis i, at the point nearest the origin of {s} (at the origin for a prismatic
+    /// joint). It is the frame `link_frames` reports for link i of a chain without mass
+    /// properties.
+    #[inline]
+    pub fn joint_home_frames(&self) -> &[Matrix4<f64>] {
+        &self.joint_frames
+    }
+
+    /// Home poses `M_{0,i}` of the n link frames used by forward kinematics of intermediate
+    /// links: the centre-of-mass frames of `Mlist` when the chain has mass properties, the
+    /// joint frames ([`OpenChain::joint_home_frames`]) otherwise.
+    #[inline]
+    pub fn link_home_frames(&self) -> &[Matrix4<f64>] {
+        match &self.inertias {
+            Some(li) => &li.home_frames[..self.dof()],
+            None => &self.joint_frames,
+        }
     }
 
     /// Number of joints n.
