@@ -135,6 +135,7 @@ class OpenChain(_core.OpenChain):
         link_names: Sequence[str] | None = None,
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
+        allow_pitch: bool = False,
     ) -> OpenChain:
         """From the reference's lists: ``M`` (4, 4), ``Slist`` (6, n) with the space-frame screw
         axes as columns, and optionally ``Mlist`` (n+1, 4, 4) and ``Glist`` (n, 6, 6) for
@@ -156,7 +157,7 @@ class OpenChain(_core.OpenChain):
                [ 0. ,  0.5]])
         """
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, Slist, Mlist, Glist, **kw)
+        return cls(M, Slist, Mlist, Glist, allow_pitch=allow_pitch, **kw)
 
     @classmethod
     def from_body(
@@ -171,6 +172,7 @@ class OpenChain(_core.OpenChain):
         link_names: Sequence[str] | None = None,
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
+        allow_pitch: bool = False,
     ) -> OpenChain:
         """From ``M`` and the body-frame screw axes ``Blist`` (6, n) as columns (eq. 4.16);
         ``S_i = [Ad_M] B_i``.
@@ -184,7 +186,7 @@ class OpenChain(_core.OpenChain):
         array([0., 0., 1., 0., 0., 0.])
         """
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, Blist, Mlist, Glist, body=True, **kw)
+        return cls(M, Blist, Mlist, Glist, body=True, allow_pitch=allow_pitch, **kw)
 
     @classmethod
     def from_axes(
@@ -280,6 +282,7 @@ class OpenChain(_core.OpenChain):
             link_names=self.link_names,
             velocity_limits=self.velocity_limits,
             effort_limits=self.effort_limits,
+            allow_pitch=True,
         )
         return (_rebuild, (type(self), self.M, self.Slist, self.Mlist, self.Glist, kw))
 
@@ -290,10 +293,10 @@ class OpenChain(_core.OpenChain):
         same = all(
             (x is None and y is None)
             or (x is not None and y is not None and np.array_equal(x, y))
-            for x, y in zip(a[1:4], b[1:4])
+            for x, y in zip(a[1:5], b[1:5])
         )
         return same and all(
-            np.array_equal(np.asarray(a[4][k]), np.asarray(b[4][k])) for k in a[4]
+            np.array_equal(np.asarray(a[5][k]), np.asarray(b[5][k])) for k in a[5]
         )
 
     __hash__ = None  # type: ignore[assignment]

@@ -356,7 +356,7 @@ impl PyOpenChain {
             "OpenChain(dof={}, joints='{}', has_dynamics={})",
             self.inner.dof(),
             types,
-            self.inner.inertias().is_some()
+            if self.inner.inertias().is_some() { "True" } else { "False" }
         )
     }
 }

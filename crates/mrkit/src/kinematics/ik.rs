@@ -25,9 +25,11 @@
 //! solve, whatever n, and allocates nothing. The step is projected onto the joint limits
 //! (revolute joints are first shifted by multiples of 2π into their limits, or into (−π, π]
 //! when unlimited; anything still outside is clamped), and accepted when the cost ½‖e‖²
-//! decreases; μ then shrinks by max(1/3, 1 − (2ρ − 1)³) with ρ the gain ratio, and otherwise
-//! grows by ν = 2, 4, 8, ... (Nielsen 1999, Madsen-Nielsen-Tingleff section 3.2). Near a solution
-//! μ → 0 and the iteration becomes Gauss-Newton, which converges quadratically. When a start
+//! decreases. The damping is `μ = λ ‖e‖²` (Yamashita-Fukushima 2001, Fan-Yuan 2005): it vanishes
+//! with the residual, so the iteration becomes Gauss-Newton near a solution and converges
+//! quadratically even where the solution is a singular configuration; λ shrinks by
+//! max(1/3, 1 − (2ρ − 1)³) after an accepted step (ρ the gain ratio) and otherwise grows by
+//! ν = 2, 4, 8, ... (Nielsen's rule, Madsen-Nielsen-Tingleff section 3.2). When a start
 //! stalls (tiny steps, huge μ, or its iteration cap) a new start is drawn uniformly inside the
 //! joint limits from a generator seeded by `seed`, so results are reproducible.
 
@@ -154,6 +156,15 @@ pub fn ik_mr_space(
 // The robust solver
 // ---------------------------------------------------------------------------------------------
 
+/// Initial λ of the damping μ = λ‖e‖² (e is dimensionless: rad and position / length scale).
+const LAMBDA_START: f64 = 1e-2;
+/// A floor on μ so that J Jᵀ + μI stays positive definite when the residual is exactly zero in
+/// some rows (fewer than 6 joints, position-only targets).
+const MU_FLOOR: f64 = 1e-24;
+
+/// Cost ½‖e‖² below which a start counts as close to a solution (see the per-start cap).
+const NEAR_COST: f64 = 5e-9;
+
 /// Options of [`ik`]. `Default` gives the documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkOptions {
@@ -241,6 +252,9 @@ pub struct IkWorkspace {
     cand: Vec<f64>,
     step: Vec<f64>,
     best: Vec<f64>,
+    /// How each joint is projected: revolute joints wrap by 2π, prismatic and helical
+    /// (revolute with pitch, where θ + 2π is a different pose) only clamp.
+    kinds: Vec<JointType>,
 }
 
 impl IkWorkspace {
@@ -252,6 +266,7 @@ impl IkWorkspace {
             cand: vec![0.0; n],
             step: vec![0.0; n],
             best: vec![0.0; n],
+            kinds: vec![JointType::Prismatic; n],
         }
     }
 }
@@ -398,6 +413,14 @@ pub fn ik(
         position_only: opts.position_only,
     };
     let joints = chain.joints();
+    for (k, (j, s)) in ws.kinds.iter_mut().zip(joints.iter().zip(chain.screws_space())) {
+        let (w, v) = se3::split(s);
+        *k = if j.kind == JointType::Revolute && w.dot(&v).abs() <= 1e-12 * (1.0 + v.norm()) {
+            JointType::Revolute
+        } else {
+            JointType::Prismatic
+        };
+    }
     let bounds = |i: usize| -> (f64, f64) {
         if opts.respect_limits {
             (joints[i].lower, joints[i].upper)
@@ -440,27 +463,34 @@ pub fn ik(
         }
         for i in 0..n {
             let (lo, hi) = bounds(i);
-            ws.theta[i] = project_joint(joints[i].kind, lo, hi, ws.theta[i]);
+            ws.theta[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i]);
         }
         let (mut e, mut we, mut pe) = prob.eval(&ws.theta, &mut ws.jac);
         total += 1;
         let mut cost = 0.5 * e.norm_squared();
-        let mut jjt = Matrix6::zeros();
-        for c in ws.jac.iter() {
-            jjt += c * c.transpose();
-        }
-        let mut mu = 1e-3 * (0..6).map(|k| jjt[(k, k)]).fold(0.0, f64::max);
-        if !(mu > 0.0) {
-            mu = 1e-3;
-        }
+        // μ = λ ‖e‖²: the damping vanishes with the residual, which keeps the convergence
+        // quadratic even where the solution is a singular configuration (Yamashita-Fukushima
+        // 2001, Fan-Yuan 2005); λ adapts by Nielsen's rule.
+        let mut lambda = LAMBDA_START;
         let mut nu = 2.0;
         let mut iters = 0usize;
         let mut converged = done(we, pe);
-        while !converged && iters < opts.max_iterations_per_start && total < opts.max_iterations {
+        while !converged && total < opts.max_iterations {
+            // A start close to a solution (‖e‖ < 1e-4) may crawl along the valley of a
+            // near-singular target: give it up to 5 times the per-start budget.
+            let cap = if cost < NEAR_COST {
+                5 * opts.max_iterations_per_start
+            } else {
+                opts.max_iterations_per_start
+            };
+            if iters >= cap {
+                break;
+            }
             if timed_out(opts) {
                 break;
             }
             iters += 1;
+            let mu = lambda * 2.0 * cost + MU_FLOOR;
             let mut a = Matrix6::zeros();
             for c in ws.jac.iter() {
                 a += c * c.transpose();
@@ -469,7 +499,7 @@ pub fn ik(
                 a[(k, k)] += mu;
             }
             let Some(ch) = a.cholesky() else {
-                mu *= nu;
+                lambda *= nu;
                 nu *= 2.0;
                 continue;
             };
@@ -483,7 +513,7 @@ pub fn ik(
                 pred += d * (mu * d + ws.jac[i].dot(&e));
                 step_norm2 += d * d;
                 let (lo, hi) = bounds(i);
-                ws.cand[i] = project_joint(joints[i].kind, lo, hi, ws.theta[i] + d);
+                ws.cand[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i] + d);
             }
             pred *= 0.5;
             let (e2, we2, pe2) = prob.eval(&ws.cand, &mut ws.jac_cand);
@@ -497,16 +527,16 @@ pub fn ik(
                 we = we2;
                 pe = pe2;
                 cost = cost2;
-                mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+                lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
                 nu = 2.0;
                 converged = done(we, pe);
             } else {
-                mu *= nu;
+                lambda *= nu;
                 nu *= 2.0;
             }
             // Stalled: the damping has exploded or the steps vanish without reaching the target
             // (a local minimum, or a target out of reach).
-            if mu > 1e12 || step_norm2 < 1e-28 {
+            if lambda > 1e16 || step_norm2 < 1e-28 {
                 break;
             }
         }

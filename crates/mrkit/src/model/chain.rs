@@ -155,7 +155,8 @@ fn joint_type_of(arg: &str, s: &Vector6<f64>, allow_pitch: bool) -> Result<Joint
         return Err(MrError::invalid(
             arg,
             format!(
-                "a revolute joint's screw axis has zero pitch (omega . v = 0), got omega . v = {}",
+                "a revolute joint's screw axis has zero pitch (omega . v = 0), got omega . v = {} \
+                 (a helical joint needs allow_pitch)",
                 w.dot(&v)
             ),
         ));
