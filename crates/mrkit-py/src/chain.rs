@@ -69,21 +69,31 @@ fn read_allow_inf(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<(Vec<u
     kwargs.set_item("dtype", "float64")?;
     let conv = np
         .call_method("ascontiguousarray", (obj,), Some(&kwargs))
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected an array of real numbers")))?;
-    let arr = conv
-        .cast_into::<PyArrayDyn<f64>>()
-        .map_err(|_| pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected a float64 array")))?;
+        .map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "{name}: expected an array of real numbers"
+            ))
+        })?;
+    let arr = conv.cast_into::<PyArrayDyn<f64>>().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected a float64 array"))
+    })?;
     let ro = arr.readonly();
     let shape = ro.shape().to_vec();
     let data: Vec<f64> = ro.as_array().iter().copied().collect();
     if data.iter().any(|x| x.is_nan()) {
-        return Err(PyValueError::new_err(format!("{name}: contains NaN entries")));
+        return Err(PyValueError::new_err(format!(
+            "{name}: contains NaN entries"
+        )));
     }
     Ok((shape, data))
 }
 
 /// Read an optional (n,) vector of per-joint values.
-fn per_joint(obj: Option<&Bound<'_, PyAny>>, name: &'static str, n: usize) -> PyResult<Option<Vec<f64>>> {
+fn per_joint(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    n: usize,
+) -> PyResult<Option<Vec<f64>>> {
     let Some(o) = obj else { return Ok(None) };
     // Limits may be infinite: read without the finiteness check, reject NaN only.
     let (shape, v) = read_allow_inf(o, name)?;
@@ -127,14 +137,23 @@ fn build(
 ) -> PyResult<OpenChain> {
     let m = transform(M, "M")?;
     let mut chain = if body {
-        py_result(OpenChain::from_body(m, screw_columns(screws, "Blist")?, allow_pitch))?
+        py_result(OpenChain::from_body(
+            m,
+            screw_columns(screws, "Blist")?,
+            allow_pitch,
+        ))?
     } else {
-        py_result(OpenChain::from_space(m, screw_columns(screws, "Slist")?, allow_pitch))?
+        py_result(OpenChain::from_space(
+            m,
+            screw_columns(screws, "Slist")?,
+            allow_pitch,
+        ))?
     };
     let n = chain.dof();
     match (Mlist, Glist) {
         (Some(ml), Some(gl)) => {
-            chain = py_result(chain.with_inertias(transforms(ml, "Mlist")?, matrices6(gl, "Glist")?))?;
+            chain =
+                py_result(chain.with_inertias(transforms(ml, "Mlist")?, matrices6(gl, "Glist")?))?;
         }
         (None, None) => {}
         _ => {
@@ -172,7 +191,10 @@ fn build(
                 j.name = nm;
             }
         }
-        for (name, vals, is_vel) in [("velocity_limits", vel, true), ("effort_limits", eff, false)] {
+        for (name, vals, is_vel) in [
+            ("velocity_limits", vel, true),
+            ("effort_limits", eff, false),
+        ] {
             if let Some(v) = vals {
                 for (j, x) in joints.iter_mut().zip(v) {
                     if !(x > 0.0) {
@@ -180,7 +202,11 @@ fn build(
                             "{name}: expected positive limits, got {x}"
                         )));
                     }
-                    if is_vel { j.velocity_limit = x } else { j.effort_limit = x }
+                    if is_vel {
+                        j.velocity_limit = x
+                    } else {
+                        j.effort_limit = x
+                    }
                 }
             }
         }
@@ -201,7 +227,10 @@ fn mat_to_py<'py, const R: usize, const C: usize>(
     new_array(py, v, &[R, C])
 }
 
-fn columns_to_py<'py>(py: Python<'py>, cols: &[Vector6<f64>]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+fn columns_to_py<'py>(
+    py: Python<'py>,
+    cols: &[Vector6<f64>],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let n = cols.len();
     let mut v = vec![0.0; 6 * n];
     for (j, c) in cols.iter().enumerate() {
@@ -236,8 +265,17 @@ impl PyOpenChain {
     ) -> PyResult<Self> {
         Ok(PyOpenChain {
             inner: build(
-                M, Slist, Mlist, Glist, body, joint_limits, joint_names, link_names,
-                velocity_limits, effort_limits, allow_pitch,
+                M,
+                Slist,
+                Mlist,
+                Glist,
+                body,
+                joint_limits,
+                joint_names,
+                link_names,
+                velocity_limits,
+                effort_limits,
+                allow_pitch,
             )?,
         })
     }
@@ -254,7 +292,9 @@ impl PyOpenChain {
         Glist: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         Ok(PyOpenChain {
-            inner: build(M, Slist, Mlist, Glist, false, None, None, None, None, None, false)?,
+            inner: build(
+                M, Slist, Mlist, Glist, false, None, None, None, None, None, false,
+            )?,
         })
     }
 
@@ -285,7 +325,11 @@ impl PyOpenChain {
     /// "revolute" or "prismatic" for each joint.
     #[getter]
     fn joint_types(&self) -> Vec<&'static str> {
-        self.inner.joints().iter().map(|j| kind_name(j.kind)).collect()
+        self.inner
+            .joints()
+            .iter()
+            .map(|j| kind_name(j.kind))
+            .collect()
     }
 
     #[getter]
@@ -301,13 +345,23 @@ impl PyOpenChain {
     /// Position limits, (n, 2) rows [lower, upper] (±inf where absent).
     #[getter]
     fn joint_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let v = self.inner.joints().iter().flat_map(|j| [j.lower, j.upper]).collect();
+        let v = self
+            .inner
+            .joints()
+            .iter()
+            .flat_map(|j| [j.lower, j.upper])
+            .collect();
         new_array(py, v, &[self.inner.dof(), 2])
     }
 
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let v = self.inner.joints().iter().map(|j| j.velocity_limit).collect();
+        let v = self
+            .inner
+            .joints()
+            .iter()
+            .map(|j| j.velocity_limit)
+            .collect();
         new_array(py, v, &[self.inner.dof()])
     }
 
@@ -326,7 +380,9 @@ impl PyOpenChain {
     /// The link frames M_{i-1,i}, (n+1, 4, 4), or None.
     #[getter(Mlist)]
     fn mlist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
-        let Some(li) = self.inner.inertias() else { return Ok(None) };
+        let Some(li) = self.inner.inertias() else {
+            return Ok(None);
+        };
         let mut v = vec![0.0; 16 * li.m_list.len()];
         for (k, m) in li.m_list.iter().enumerate() {
             put(m, &mut v[16 * k..16 * (k + 1)]);
@@ -337,7 +393,9 @@ impl PyOpenChain {
     /// The spatial inertias G_i, (n, 6, 6), or None.
     #[getter(Glist)]
     fn glist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
-        let Some(li) = self.inner.inertias() else { return Ok(None) };
+        let Some(li) = self.inner.inertias() else {
+            return Ok(None);
+        };
         let mut v = vec![0.0; 36 * li.g_list.len()];
         for (k, g) in li.g_list.iter().enumerate() {
             put(g, &mut v[36 * k..36 * (k + 1)]);
@@ -350,13 +408,23 @@ impl PyOpenChain {
             .inner
             .joints()
             .iter()
-            .map(|j| if j.kind == JointType::Revolute { 'R' } else { 'P' })
+            .map(|j| {
+                if j.kind == JointType::Revolute {
+                    'R'
+                } else {
+                    'P'
+                }
+            })
             .collect();
         format!(
             "OpenChain(dof={}, joints='{}', has_dynamics={})",
             self.inner.dof(),
             types,
-            if self.inner.inertias().is_some() { "True" } else { "False" }
+            if self.inner.inertias().is_some() {
+                "True"
+            } else {
+                "False"
+            }
         )
     }
 }

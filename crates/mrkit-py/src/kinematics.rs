@@ -94,7 +94,11 @@ impl PyOpenChain {
     }
 
     /// Space Jacobian `J_s(θ)` (eq. 5.11): (..., n) -> (..., 6, n).
-    fn jacobian_space<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+    fn jacobian_space<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
         self.jac(py, theta, Frame::Space)
     }
 
@@ -104,7 +108,11 @@ impl PyOpenChain {
     }
 
     /// Geometric Jacobian of the end-effector origin, `ṗ_sb = J_p θ̇`: (..., n) -> (..., 3, n).
-    fn jacobian_position<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+    fn jacobian_position<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
         let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
@@ -255,7 +263,10 @@ impl PyOpenChain {
                 let s = a.shape();
                 if s == [n] {
                     Some((a.data()?.to_vec(), false))
-                } else if s.len() == batch.len() + 1 && s[..batch.len()] == batch[..] && s[batch.len()] == n {
+                } else if s.len() == batch.len() + 1
+                    && s[..batch.len()] == batch[..]
+                    && s[batch.len()] == n
+                {
                     Some((a.data()?.to_vec(), true))
                 } else {
                     return Err(PyValueError::new_err(format!(
@@ -271,7 +282,9 @@ impl PyOpenChain {
         let mut out = vec![0.0; count * width];
         let solve = |k: usize, o: &mut [f64], ws: &mut ik::IkWorkspace| -> mrkit::Result<()> {
             let target: Matrix4<f64> = mat::<4, 4>(&tdata[16 * k..16 * (k + 1)]);
-            let guess = th0.as_ref().map(|(v, per)| if *per { &v[n * k..n * (k + 1)] } else { &v[..] });
+            let guess = th0
+                .as_ref()
+                .map(|(v, per)| if *per { &v[n * k..n * (k + 1)] } else { &v[..] });
             let mut o_k = opts.clone();
             o_k.seed = opts.seed.wrapping_add(k as u64);
             let r = ik::ik(c, &target, guess, &o_k, ws)?;
@@ -286,16 +299,21 @@ impl PyOpenChain {
         let run = |out: &mut [f64]| -> mrkit::Result<()> {
             use rayon::prelude::*;
             if count >= 64 {
-                out.par_chunks_mut(width).enumerate().try_for_each_init(
-                    || ik::IkWorkspace::new(n),
-                    |ws, (k, o)| solve(k, o, ws),
-                )
+                out.par_chunks_mut(width)
+                    .enumerate()
+                    .try_for_each_init(|| ik::IkWorkspace::new(n), |ws, (k, o)| solve(k, o, ws))
             } else {
                 let mut ws = ik::IkWorkspace::new(n);
-                out.chunks_mut(width).enumerate().try_for_each(|(k, o)| solve(k, o, &mut ws))
+                out.chunks_mut(width)
+                    .enumerate()
+                    .try_for_each(|(k, o)| solve(k, o, &mut ws))
             }
         };
-        let res = if count > 1 { py.detach(|| run(&mut out)) } else { run(&mut out) };
+        let res = if count > 1 {
+            py.detach(|| run(&mut out))
+        } else {
+            run(&mut out)
+        };
         res.map_err(to_py)?;
         let mut shape = batch;
         shape.push(width);
@@ -326,7 +344,12 @@ impl PyOpenChain {
 
 // ---- raw-matrix functions behind the drop-in ----
 
-fn raw_theta(obj: &Bound<'_, PyAny>, name: &'static str, n: usize, screws: &str) -> PyResult<Vec<f64>> {
+fn raw_theta(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    n: usize,
+    screws: &str,
+) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s != [n] {
@@ -404,7 +427,9 @@ fn mr_jacobian_body<'py>(
 
 fn tol_arg(x: f64, name: &str) -> PyResult<f64> {
     if x.is_nan() {
-        return Err(PyValueError::new_err(format!("{name}: expected a tolerance, got NaN")));
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a tolerance, got NaN"
+        )));
     }
     Ok(x)
 }

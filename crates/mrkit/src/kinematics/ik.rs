@@ -215,11 +215,17 @@ impl IkOptions {
             ("tol_position", self.tol_position),
         ] {
             if !(v > 0.0) || v.is_nan() {
-                return Err(MrError::invalid(name, format!("expected a tolerance > 0, got {v}")));
+                return Err(MrError::invalid(
+                    name,
+                    format!("expected a tolerance > 0, got {v}"),
+                ));
             }
         }
         if self.max_iterations_per_start == 0 {
-            return Err(MrError::invalid("max_iterations_per_start", "expected at least 1"));
+            return Err(MrError::invalid(
+                "max_iterations_per_start",
+                "expected at least 1",
+            ));
         }
         Ok(())
     }
@@ -361,15 +367,43 @@ impl Problem<'_> {
             let w = Vector3::new(c[0], c[1], c[2]);
             let v = Vector3::new(c[3], c[4], c[5]) + w.cross(&p);
             if self.position_only {
-                *c = Vector6::new(0.0, 0.0, 0.0, v.x * self.inv_l, v.y * self.inv_l, v.z * self.inv_l);
+                *c = Vector6::new(
+                    0.0,
+                    0.0,
+                    0.0,
+                    v.x * self.inv_l,
+                    v.y * self.inv_l,
+                    v.z * self.inv_l,
+                );
             } else {
-                *c = Vector6::new(w.x, w.y, w.z, v.x * self.inv_l, v.y * self.inv_l, v.z * self.inv_l);
+                *c = Vector6::new(
+                    w.x,
+                    w.y,
+                    w.z,
+                    v.x * self.inv_l,
+                    v.y * self.inv_l,
+                    v.z * self.inv_l,
+                );
             }
         }
         let e = if self.position_only {
-            Vector6::new(0.0, 0.0, 0.0, dp.x * self.inv_l, dp.y * self.inv_l, dp.z * self.inv_l)
+            Vector6::new(
+                0.0,
+                0.0,
+                0.0,
+                dp.x * self.inv_l,
+                dp.y * self.inv_l,
+                dp.z * self.inv_l,
+            )
         } else {
-            Vector6::new(we.x, we.y, we.z, dp.x * self.inv_l, dp.y * self.inv_l, dp.z * self.inv_l)
+            Vector6::new(
+                we.x,
+                we.y,
+                we.z,
+                dp.x * self.inv_l,
+                dp.y * self.inv_l,
+                dp.z * self.inv_l,
+            )
         };
         (e, we.norm(), dp.norm())
     }
@@ -407,13 +441,21 @@ pub fn ik(
     let (rd, pd) = se3::to_rp(t_target);
     let prob = Problem {
         chain,
-        rd: if opts.position_only { Matrix3::identity() } else { so3::project(&rd) },
+        rd: if opts.position_only {
+            Matrix3::identity()
+        } else {
+            so3::project(&rd)
+        },
         pd,
         inv_l: 1.0 / length_scale(chain),
         position_only: opts.position_only,
     };
     let joints = chain.joints();
-    for (k, (j, s)) in ws.kinds.iter_mut().zip(joints.iter().zip(chain.screws_space())) {
+    for (k, (j, s)) in ws
+        .kinds
+        .iter_mut()
+        .zip(joints.iter().zip(chain.screws_space()))
+    {
         let (w, v) = se3::split(s);
         *k = if j.kind == JointType::Revolute && w.dot(&v).abs() <= 1e-12 * (1.0 + v.norm()) {
             JointType::Revolute
@@ -453,7 +495,9 @@ pub fn ik(
     let mut best_err = (f64::INFINITY, f64::INFINITY);
     let mut total = 0usize;
     let mut restarts = 0usize;
-    let done = |we: f64, pe: f64| pe <= opts.tol_position && (opts.position_only || we <= opts.tol_orientation);
+    let done = |we: f64, pe: f64| {
+        pe <= opts.tol_position && (opts.position_only || we <= opts.tol_orientation)
+    };
 
     loop {
         // A start: the given guess first, random configurations afterwards.
@@ -520,7 +564,11 @@ pub fn ik(
             total += 1;
             let cost2 = 0.5 * e2.norm_squared();
             if cost2 < cost {
-                let rho = if pred > 0.0 { (cost - cost2) / pred } else { 1.0 };
+                let rho = if pred > 0.0 {
+                    (cost - cost2) / pred
+                } else {
+                    1.0
+                };
                 std::mem::swap(&mut ws.theta, &mut ws.cand);
                 std::mem::swap(&mut ws.jac, &mut ws.jac_cand);
                 e = e2;

@@ -44,7 +44,11 @@ pub fn jacobian_body_raw(screws: &[Vector6<f64>], theta: &[f64], out: &mut [Vect
 
 /// Space Jacobian `J_s(θ)` of a chain into `out` (n columns), and `T_sb(θ)` as a by-product of
 /// the same pass (eq. 5.11 and 4.14).
-pub fn jacobian_space_fk(chain: &OpenChain, theta: &[f64], out: &mut [Vector6<f64>]) -> Matrix4<f64> {
+pub fn jacobian_space_fk(
+    chain: &OpenChain,
+    theta: &[f64],
+    out: &mut [Vector6<f64>],
+) -> Matrix4<f64> {
     let mut t = Matrix4::identity();
     for (i, s) in chain.screws_space().iter().enumerate() {
         out[i] = adjoint_apply(&t, s);

@@ -49,7 +49,11 @@ pub fn ellipsoid(columns: &[Vector3<f64>], force: bool) -> Ellipsoid {
     for (k, &i) in order.iter().enumerate() {
         dirs.set_column(k, &eig.eigenvectors.column(i));
     }
-    let ratio = if lam[2] > 0.0 { lam[0] / lam[2] } else { f64::INFINITY };
+    let ratio = if lam[2] > 0.0 {
+        lam[0] / lam[2]
+    } else {
+        f64::INFINITY
+    };
     let det = lam[0] * lam[1] * lam[2];
     let (semi_axes, mu3) = if force {
         // Longest force axis goes with the smallest λ: reverse the order.
@@ -57,11 +61,18 @@ pub fn ellipsoid(columns: &[Vector3<f64>], force: bool) -> Ellipsoid {
         dirs.set_column(0, &d.column(2));
         dirs.set_column(2, &d.column(0));
         (
-            Vector3::new(1.0 / lam[2].sqrt(), 1.0 / lam[1].sqrt(), 1.0 / lam[0].sqrt()),
+            Vector3::new(
+                1.0 / lam[2].sqrt(),
+                1.0 / lam[1].sqrt(),
+                1.0 / lam[0].sqrt(),
+            ),
             1.0 / det.sqrt(),
         )
     } else {
-        (Vector3::new(lam[0].sqrt(), lam[1].sqrt(), lam[2].sqrt()), det.sqrt())
+        (
+            Vector3::new(lam[0].sqrt(), lam[1].sqrt(), lam[2].sqrt()),
+            det.sqrt(),
+        )
     };
     Ellipsoid {
         semi_axes,

@@ -182,7 +182,11 @@ impl OpenChain {
             // Within the unit-norm tolerance, rescale to exactly unit ‖ω‖ (or ‖v‖ for a
             // prismatic axis): the same screw, and the chain's exponentials stay exact rotations.
             let (w, v) = se3::split(s);
-            let nrm = if kind == JointType::Prismatic { v.norm() } else { w.norm() };
+            let nrm = if kind == JointType::Prismatic {
+                v.norm()
+            } else {
+                w.norm()
+            };
             *s /= nrm;
         }
         let mut m = m;
