@@ -20,9 +20,9 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
 
-# Main job: the chapter demo (later, the exercise book).
+# Main job: the exercise book, every practice exercise of the seed solved by the library.
 demo: install
-	$(BIN)/python -m mrkit.demo
+	$(BIN)/mrkit exercises
 
 test: install test-rust test-python stubtest
 

@@ -1,0 +1,171 @@
+"""The ``mrkit`` command line.
+
+``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR]`` runs the exercise book: every
+computational practice exercise solved by the library, each answer next to the printed solution.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["main"]
+
+
+def _format_value(x: Any) -> str:
+    if isinstance(x, (bool, np.bool_)):
+        return str(bool(x))
+    if type(x).__module__.startswith("sympy"):
+        return str(x)
+    if isinstance(x, str):
+        return x
+    try:
+        a = np.asarray(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if a.dtype.kind in "biufc":
+        a = np.where(np.abs(a) < 5e-13, 0, a) if a.dtype.kind != "b" else a
+        return np.array2string(
+            np.asarray(a), precision=4, suppress_small=True, max_line_width=88, separator=", "
+        )
+    return str(x)
+
+
+def _format_answer(ans: dict[str, Any] | None) -> str:
+    if ans is None:
+        return "-"
+    return "\n".join(f"{k} = {_format_value(v)}" for k, v in ans.items())
+
+
+def _select(parts: dict[str, Any], chapter: int | None, ids: Sequence[str] | None) -> list[Any]:
+    chosen = []
+    for pid, p in parts.items():
+        if chapter is not None and p.chapter != chapter:
+            continue
+        if ids and not any(pid == i or (pid.startswith(i) and not pid[len(i) :].isdigit()) for i in ids):
+            continue
+        chosen.append(p)
+    return sorted(chosen, key=lambda p: _sort_key(p.id))
+
+
+def _sort_key(pid: str) -> tuple[int, int, str]:
+    ch, rest = pid.split(".", 1)
+    num = "".join(c for c in rest if c.isdigit())
+    return (int(ch), int(num or 0), rest[len(num) :])
+
+
+def _write_plots(results: list[Any], outdir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for r in results:
+        for filename, make in r.part.plots:
+            fig = make()
+            path = outdir / filename
+            fig.savefig(path, dpi=100)
+            plt.close(fig)
+            written.append(path)
+    return written
+
+
+def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
+    try:
+        from rich.console import Console
+        from rich.table import Table
+    except ImportError:  # plain text
+        for r in results:
+            print(f"[{r.part.id}] {r.part.title}  ({r.status})", file=out)
+            print("  computed: " + _format_answer(r.answer).replace("\n", "\n            "), file=out)
+            print("  book:     " + _format_answer(r.part.book).replace("\n", "\n            "), file=out)
+            if r.part.note:
+                print(f"  note: {r.part.note}", file=out)
+        for o in omitted:
+            print(f"[{o.id}] not computable from the text: {o.reason}", file=out)
+        return
+    console = Console(file=out, width=max(120, Console(file=out).width), soft_wrap=False)
+    table = Table(title="Modern Robotics practice exercises, solved by mrkit", show_lines=True)
+    table.add_column("part", no_wrap=True)
+    table.add_column("computed by mrkit")
+    table.add_column("printed solution")
+    table.add_column("status")
+    colour = {"agrees": "green", "differs": "yellow", "no printed value": "cyan"}
+    for r in results:
+        status = f"[{colour[r.status]}]{r.status}[/]"
+        if r.part.note:
+            status += "\n" + r.part.note
+        table.add_row(
+            f"{r.part.id}\n{r.part.title}",
+            _format_answer(r.answer),
+            _format_answer(r.part.book),
+            status,
+        )
+    console.print(table)
+    if omitted:
+        console.print("Not computable from the text:")
+        for o in omitted:
+            console.print(f"  {o.id}: {o.reason}")
+    counts: dict[str, int] = {}
+    for r in results:
+        counts[r.status] = counts.get(r.status, 0) + 1
+    console.print(", ".join(f"{v} {k}" for k, v in sorted(counts.items())))
+
+
+def _exercises(args: argparse.Namespace) -> int:
+    from . import exercises
+
+    parts = exercises.load()
+    chosen = _select(parts, args.chapter, args.id)
+    if not chosen:
+        print("no exercise part matches the selection", file=sys.stderr)
+        return 2
+    results = [exercises.evaluate(p) for p in chosen]
+    omitted = sorted(
+        (o for o in exercises.OMITTED.values() if args.chapter in (None, o.chapter) and not args.id),
+        key=lambda o: _sort_key(o.id),
+    )
+    if args.plots:
+        _write_plots(results, Path(args.plots))
+    if args.json:
+        doc = {
+            r.part.id: {
+                "title": r.part.title,
+                "answer": exercises.to_json_value(r.answer),
+                "book": exercises.to_json_value(r.part.book),
+                "status": r.status,
+                "note": r.part.note,
+            }
+            for r in results
+        }
+        json.dump(doc, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        _report(results, omitted, sys.stdout)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="mrkit", description="mrkit command line")
+    sub = parser.add_subparsers(dest="command", required=True)
+    ex = sub.add_parser("exercises", help="solve the book's practice exercises")
+    ex.add_argument("--chapter", type=int, help="only this chapter (2, 3, 4, 5, 6, 8, 9, 11)")
+    ex.add_argument("--id", action="append", help="only this part or exercise (e.g. 3.4d or 3.4); repeatable")
+    ex.add_argument("--json", action="store_true", help="write one JSON object to stdout")
+    ex.add_argument("--plots", metavar="DIR", help="also write the exercises' figures as PNG files")
+    args = parser.parse_args(argv)
+    if args.command == "exercises":
+        return _exercises(args)
+    return 2  # pragma: no cover
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,68 @@
+"""The exercise book's command line: JSON format, statuses and notes, plain and rich reports."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from mrkit import exercises
+from mrkit.cli import main
+
+STATUSES = {"agrees", "differs", "no printed value"}
+
+
+@pytest.fixture(scope="module")
+def book() -> dict:
+    out = subprocess.run(
+        [sys.executable, "-m", "mrkit", "exercises", "--json"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    return json.loads(out)
+
+
+def test_json_document_shape(book: dict) -> None:
+    assert book, "no exercise part was run"
+    for pid, entry in book.items():
+        assert re.fullmatch(r"\d+\.\d+[a-z]?", pid), pid
+        assert set(entry) == {"title", "answer", "book", "status", "note"}
+        assert entry["status"] in STATUSES
+        assert isinstance(entry["answer"], dict) and entry["answer"]
+
+
+def test_every_differing_part_explains_itself(book: dict) -> None:
+    for pid, entry in book.items():
+        if entry["status"] == "differs":
+            assert len(entry["note"]) > 20, f"{pid} differs from the printed solution without a note"
+
+
+def test_printed_values_are_never_the_answer_source() -> None:
+    # A part whose status is "agrees" must agree because its own computation matches; check the
+    # comparison is not vacuous: every printed name is also a computed name.
+    for p in exercises.load().values():
+        if p.book:
+            ans = p.compute()
+            assert set(p.book) <= set(ans), f"{p.id}: printed names {set(p.book) - set(ans)} not computed"
+
+
+def test_chapter_2_grubler(book: dict) -> None:
+    assert book["2.1"]["answer"]["dof"] == 3
+    assert book["2.2a"]["answer"]["dof"] == 18
+    assert book["2.2b"]["answer"]["dof"] == 16
+
+
+def test_selection_and_plain_report(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["exercises", "--id", "2.2"]) == 0
+    out = capsys.readouterr().out
+    assert "2.2a" in out and "2.2b" in out and "2.1 " not in out
+    assert main(["exercises", "--id", "9.99"]) == 2
+
+
+def test_console_script_installed() -> None:
+    assert shutil.which("mrkit") or (sys.prefix and shutil.which("mrkit", path=f"{sys.prefix}/bin"))
