@@ -1,7 +1,927 @@
-//! Bindings of the core's `dynamics` domain.
+//! Bindings of the core's `dynamics` domain (chapter 8): the dynamics methods of `OpenChain`,
+//! the free functions behind the drop-in (`_mr_*`, operating on the reference's raw lists), and
+//! the spatial-inertia functions behind `mrkit.inertia` (`inertia_*`).
+//!
+//! Every call runs on a thread-local [`Workspace`], so single calls do not allocate scratch
+//! space; batches over leading axes release the GIL and large ones run on rayon's threads.
 
+use std::borrow::Cow;
+use std::cell::RefCell;
+
+use mrkit::MrError;
+use mrkit::dynamics::{self, Integrator, Workspace, terms};
+use mrkit::model::LinkInertias;
+use mrkit::spatial::inertia;
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::chain::PyOpenChain;
+use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, put};
+use crate::errors::{py_result, to_py};
+
+thread_local! {
+    static WS: RefCell<Workspace> = RefCell::new(Workspace::default());
+}
+
+/// Run `f` with this thread's workspace.
+#[inline]
+fn with_ws<R>(f: impl FnOnce(&mut Workspace) -> R) -> R {
+    WS.with(|w| f(&mut w.borrow_mut()))
+}
+
+/// Batches with at least this many elements release the GIL.
+const DETACH_MIN: usize = 16;
+/// Batches with at least this many elements run in parallel.
+const PARALLEL_MIN: usize = 256;
+
+/// One array input of a batched call: its data, its batch shape and the width of one element.
+struct Input<'a> {
+    data: Cow<'a, [f64]>,
+    batch: Vec<usize>,
+    width: usize,
+}
+
+fn input<'a>(a: &'a ArrayArg<'_>, tail: &[usize], what: &str) -> PyResult<Input<'a>> {
+    let batch = a.batch_shape(tail, what)?;
+    Ok(Input {
+        data: a.data()?,
+        batch,
+        width: tail.iter().product(),
+    })
+}
+
+/// Apply `f` over the common batch shape of `ins` (each input has that batch shape or none,
+/// in which case it is shared by every element). The output has shape `batch + out_tail`.
+fn run_batch<'py, F>(
+    py: Python<'py>,
+    ins: &[Input<'_>],
+    out_tail: &[usize],
+    f: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: Fn(&mut Workspace, &[&[f64]], &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    let mut batch: Vec<usize> = Vec::new();
+    for i in ins {
+        if !i.batch.is_empty() {
+            if batch.is_empty() {
+                batch = i.batch.clone();
+            } else if batch != i.batch {
+                return Err(PyValueError::new_err(format!(
+                    "batch shapes differ: {} and {} (give every batched argument the same \
+                     leading axes)",
+                    fmt_shape(&batch),
+                    fmt_shape(&i.batch)
+                )));
+            }
+        }
+    }
+    let count: usize = batch.iter().product();
+    let n_out: usize = out_tail.iter().product();
+    let mut out = vec![0.0; count * n_out];
+    let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
+        let mut views: [&[f64]; 8] = [&[]; 8];
+        for (j, i) in ins.iter().enumerate() {
+            views[j] = if i.batch.is_empty() {
+                &i.data[..]
+            } else {
+                &i.data[k * i.width..(k + 1) * i.width]
+            };
+        }
+        f(ws, &views[..ins.len()], o)
+    };
+    let run = |out: &mut [f64]| -> mrkit::Result<()> {
+        if n_out == 0 {
+            return with_ws(|ws| (0..count).try_for_each(|k| one(k, &mut [], ws)));
+        }
+        if count >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            out.par_chunks_mut(n_out)
+                .enumerate()
+                .try_for_each(|(k, o)| with_ws(|ws| one(k, o, ws)))
+        } else {
+            with_ws(|ws| {
+                out.chunks_mut(n_out)
+                    .enumerate()
+                    .try_for_each(|(k, o)| one(k, o, ws))
+            })
+        }
+    };
+    let res = if count >= DETACH_MIN {
+        py.detach(|| run(&mut out))
+    } else {
+        run(&mut out)
+    };
+    res.map_err(to_py)?;
+    if batch.is_empty() && out_tail.len() == 1 {
+        return Ok(PyArray1::from_vec(py, out).to_dyn().clone());
+    }
+    let mut shape = batch;
+    shape.extend_from_slice(out_tail);
+    new_array(py, out, &shape)
+}
+
+fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
+    match g {
+        None => Ok(dynamics::GRAVITY),
+        Some(obj) => {
+            let a = array(obj, name)?;
+            let d = a.exact(&[3], "a (3,) gravity vector")?;
+            Ok(Vector3::new(d[0], d[1], d[2]))
+        }
+    }
+}
+
+#[inline]
+fn wrench(s: &[f64]) -> Vector6<f64> {
+    Vector6::from_column_slice(s)
+}
+
+fn joint_what(n: usize) -> String {
+    format!("(..., {n}) joint values")
+}
+
+/// A kinetic/potential energy output: one value per batch element.
+fn energy_out<'py>(py: Python<'py>, arr: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Py<PyAny>> {
+    if arr.ndim() == 1 && arr.len() == 1 {
+        // one configuration: a float
+        let v: f64 = arr.get_item(0)?.extract()?;
+        return Ok(v.into_pyobject(py)?.into_any().unbind());
+    }
+    let shape = arr.shape();
+    let s = &shape[..shape.len() - 1];
+    Ok(arr.reshape(s.to_vec())?.into_any().unbind())
+}
+
+impl PyOpenChain {
+    fn li(&self) -> PyResult<&LinkInertias> {
+        py_result(self.inner.require_inertias())
+    }
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// Inverse dynamics by recursive Newton-Euler (book section 8.3.2).
+    #[pyo3(signature = (theta, dtheta, ddtheta, g=None, f_tip=None))]
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        ddtheta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let gv = gravity(g, "g")?;
+        let w = joint_what(n);
+        let (a, b, c) = (
+            array(theta, "theta")?,
+            array(dtheta, "dtheta")?,
+            array(ddtheta, "ddtheta")?,
+        );
+        let mut ins = vec![
+            input(&a, &[n], &w)?,
+            input(&b, &[n], &w)?,
+            input(&c, &[n], &w)?,
+        ];
+        let ft = f_tip.map(|f| array(f, "f_tip")).transpose()?;
+        if let Some(ft) = &ft {
+            ins.push(input(ft, &[6], "(..., 6) wrenches")?);
+        }
+        let has_ft = ft.is_some();
+        run_batch(py, &ins, &[n], |ws, v, o| {
+            let f = if has_ft { Some(wrench(v[3])) } else { None };
+            dynamics::rnea(li, ws, v[0], v[1], v[2], &gv, f.as_ref(), o)
+        })
+    }
+
+    /// Alias of `rnea`.
+    #[pyo3(signature = (theta, dtheta, ddtheta, g=None, f_tip=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        ddtheta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        self.rnea(py, theta, dtheta, ddtheta, g, f_tip)
+    }
+
+    /// Mass matrix by the composite-rigid-body algorithm.
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        run_batch(py, &ins, &[n, n], |ws, v, o| {
+            dynamics::crba(li, ws, v[0], o)
+        })
+    }
+
+    /// Forward dynamics by the articulated-body algorithm.
+    #[pyo3(signature = (theta, dtheta, tau, g=None, f_tip=None))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let gv = gravity(g, "g")?;
+        let w = joint_what(n);
+        let (a, b, c) = (
+            array(theta, "theta")?,
+            array(dtheta, "dtheta")?,
+            array(tau, "tau")?,
+        );
+        let mut ins = vec![
+            input(&a, &[n], &w)?,
+            input(&b, &[n], &w)?,
+            input(&c, &[n], &w)?,
+        ];
+        let ft = f_tip.map(|f| array(f, "f_tip")).transpose()?;
+        if let Some(ft) = &ft {
+            ins.push(input(ft, &[6], "(..., 6) wrenches")?);
+        }
+        let has_ft = ft.is_some();
+        run_batch(py, &ins, &[n], |ws, v, o| {
+            let f = if has_ft { Some(wrench(v[3])) } else { None };
+            dynamics::aba(li, ws, v[0], v[1], v[2], &gv, f.as_ref(), o)
+        })
+    }
+
+    /// g(θ): gravity torques.
+    #[pyo3(signature = (theta, g=None))]
+    fn gravity_forces<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let gv = gravity(g, "g")?;
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        run_batch(py, &ins, &[n], |ws, v, o| {
+            terms::gravity_forces(li, ws, v[0], &gv, o)
+        })
+    }
+
+    /// c(θ, θ̇): Coriolis and centripetal torques.
+    fn velocity_forces<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let w = joint_what(n);
+        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
+        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
+        run_batch(py, &ins, &[n], |ws, v, o| {
+            terms::velocity_forces(li, ws, v[0], v[1], o)
+        })
+    }
+
+    /// Jᵀ F_tip.
+    fn end_effector_forces<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        f_tip: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let (a, b) = (array(theta, "theta")?, array(f_tip, "f_tip")?);
+        let ins = [
+            input(&a, &[n], &joint_what(n))?,
+            input(&b, &[6], "(..., 6) wrenches")?,
+        ];
+        run_batch(py, &ins, &[n], |ws, v, o| {
+            terms::end_effector_forces(li, ws, v[0], &wrench(v[1]), o)
+        })
+    }
+
+    /// C(θ, θ̇): the Coriolis matrix.
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let w = joint_what(n);
+        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
+        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
+        run_batch(py, &ins, &[n, n], |ws, v, o| {
+            terms::coriolis_matrix(li, ws, v[0], v[1], o)
+        })
+    }
+
+    /// Γ(θ): the Christoffel symbols, shape (..., n, n, n).
+    fn christoffel<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        run_batch(py, &ins, &[n, n, n], |ws, v, o| {
+            terms::christoffel(li, ws, v[0], o)
+        })
+    }
+
+    /// Kinetic energy ½ θ̇ᵀ M θ̇.
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+    ) -> PyResult<Py<PyAny>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let w = joint_what(n);
+        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
+        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
+        let arr = run_batch(py, &ins, &[1], |ws, v, o| {
+            o[0] = terms::kinetic_energy(li, ws, v[0], v[1])?;
+            Ok(())
+        })?;
+        energy_out(py, arr)
+    }
+
+    /// Potential energy −Σ m_i gᵀ r_i.
+    #[pyo3(signature = (theta, g=None))]
+    fn potential_energy<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let gv = gravity(g, "g")?;
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        let arr = run_batch(py, &ins, &[1], |ws, v, o| {
+            o[0] = terms::potential_energy(li, ws, v[0], &gv)?;
+            Ok(())
+        })?;
+        energy_out(py, arr)
+    }
+
+    /// Λ(θ): the end-effector mass matrix (6, 6).
+    fn task_mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        run_batch(py, &ins, &[6, 6], |ws, v, o| {
+            o.copy_from_slice(&terms::task_mass_matrix(li, ws, v[0])?);
+            Ok(())
+        })
+    }
+
+    /// Body Jacobian of the end-effector frame {n+1} of the mass-property frames (6, n).
+    fn _tip_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let li = self.li()?;
+        let n = li.g_list.len();
+        let a = array(theta, "theta")?;
+        let ins = [input(&a, &[n], &joint_what(n))?];
+        run_batch(py, &ins, &[6, n], |ws, v, o| {
+            let j = terms::tip_jacobian(li, ws, v[0])?;
+            for r in 0..6 {
+                for c in 0..n {
+                    o[r * n + c] = j[(r, c)];
+                }
+            }
+            Ok(())
+        })
+    }
+
+    /// Simulate under a torque history; returns (theta, dtheta), each (N + 1, n).
+    #[pyo3(signature = (theta0, dtheta0, tau, dt, method="rk4", substeps=1, g=None, f_tip=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        theta0: &Bound<'py, PyAny>,
+        dtheta0: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        dt: f64,
+        method: &str,
+        substeps: usize,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+        let li = self.li()?;
+        let m = py_result(Integrator::parse(method))?;
+        let gv = gravity(g, "g")?;
+        simulate_impl(
+            py, li, theta0, dtheta0, tau, f_tip, &gv, dt, substeps, m, false,
+        )
+    }
+}
+
+/// Shared by `OpenChain.simulate` and the drop-in's `ForwardDynamicsTrajectory`.
+#[allow(clippy::too_many_arguments)]
+fn simulate_impl<'py>(
+    py: Python<'py>,
+    li: &LinkInertias,
+    theta0: &Bound<'py, PyAny>,
+    dtheta0: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    f_tip: Option<&Bound<'py, PyAny>>,
+    g: &Vector3<f64>,
+    dt: f64,
+    substeps: usize,
+    method: Integrator,
+    drop_last: bool,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    let n = li.g_list.len();
+    let t0 = array(theta0, "thetalist")?;
+    let d0 = array(dtheta0, "dthetalist")?;
+    let t0d = t0.exact(&[n], &format!("({n},) joint values"))?;
+    let d0d = d0.exact(&[n], &format!("({n},) joint values"))?;
+    let ta = array(tau, "taumat")?;
+    let s = ta.shape();
+    if s.len() != 2 || s[1] != n {
+        return Err(PyValueError::new_err(format!(
+            "taumat: expected (N, {n}) joint torques, one row per time step, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    let mut rows = s[0];
+    let tad = ta.data()?;
+    let ft = f_tip.map(|f| array(f, "Ftipmat")).transpose()?;
+    let ftd = match &ft {
+        Some(a) => {
+            let fs = a.shape();
+            if fs != [rows, 6] {
+                return Err(PyValueError::new_err(format!(
+                    "Ftipmat: expected ({rows}, 6) wrenches, one row per torque row, got {}",
+                    fmt_shape(&fs)
+                )));
+            }
+            Some(a.data()?)
+        }
+        None => None,
+    };
+    if drop_last {
+        rows = rows.saturating_sub(1);
+    }
+    let steps = rows;
+    let mut th = vec![0.0; (steps + 1) * n];
+    let mut dth = vec![0.0; (steps + 1) * n];
+    let taus = &tad[..steps * n];
+    let fts = ftd.as_ref().map(|f| &f[..steps * 6]);
+    let run = |th: &mut [f64], dth: &mut [f64]| {
+        with_ws(|ws| {
+            dynamics::simulate(
+                li, ws, &t0d, &d0d, taus, fts, g, dt, substeps, method, th, dth,
+            )
+        })
+    };
+    py.detach(|| run(&mut th, &mut dth)).map_err(to_py)?;
+    Ok((
+        new_array(py, th, &[steps + 1, n])?,
+        new_array(py, dth, &[steps + 1, n])?,
+    ))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Drop-in backing: the reference's raw lists, converted on every call without heavyweight
+// validation (no SE(3) projection, a cheap spatial-inertia check).
+
+/// Read a list of k `R × C` matrices given as a (k, R, C) array or a sequence of (R, C) arrays.
+fn mat_list<const R: usize, const C: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+) -> PyResult<Vec<nalgebra::SMatrix<f64, R, C>>> {
+    let what = format!("(k, {R}, {C}) matrices");
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let len = obj.len()?;
+        let mut out = Vec::with_capacity(len);
+        for (i, item) in obj.try_iter()?.enumerate() {
+            let item = item?;
+            let a = array(&item, name)?;
+            let d = a
+                .exact(&[R, C], &format!("a list of ({R}, {C}) matrices"))
+                .map_err(|e| {
+                    PyValueError::new_err(format!("{name}[{i}]: {}", e.value(obj.py())))
+                })?;
+            out.push(mat::<R, C>(&d));
+        }
+        return Ok(out);
+    }
+    let a = array(obj, name)?;
+    a.batch_shape(&[R, C], &what)?;
+    if a.shape().len() != 3 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected {what}, got {}",
+            fmt_shape(&a.shape())
+        )));
+    }
+    let d = a.data()?;
+    Ok(d.chunks(R * C).map(mat::<R, C>).collect())
+}
+
+fn raw_inertias(
+    mlist: &Bound<'_, PyAny>,
+    glist: &Bound<'_, PyAny>,
+    slist: &Bound<'_, PyAny>,
+) -> PyResult<LinkInertias> {
+    let s = crate::chain::screw_columns(slist, "Slist")?;
+    let m = mat_list::<4, 4>(mlist, "Mlist")?;
+    let g = mat_list::<6, 6>(glist, "Glist")?;
+    py_result(dynamics::link_inertias_from_raw(m, g, &s))
+}
+
+fn vec_arg<'a>(a: &'a ArrayArg<'_>, n: usize) -> PyResult<Input<'a>> {
+    input(a, &[n], &format!("({n},) joint values (or (N, {n}) rows)"))
+}
+
+/// InverseDynamics / InverseDynamicsTrajectory / GravityForces / ... on raw lists. `which`
+/// selects the quantity: 0 full RNEA, 1 gravity, 2 velocity, 3 end-effector forces.
+#[pyfunction]
+#[pyo3(signature = (thetalist, dthetalist, ddthetalist, g, Ftip, Mlist, Glist, Slist))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn _mr_inverse_dynamics<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: Option<&Bound<'py, PyAny>>,
+    ddthetalist: Option<&Bound<'py, PyAny>>,
+    g: Option<&Bound<'py, PyAny>>,
+    Ftip: Option<&Bound<'py, PyAny>>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let n = li.g_list.len();
+    let gv = match g {
+        Some(_) => gravity(g, "g")?,
+        None => Vector3::zeros(),
+    };
+    let t = array(thetalist, "thetalist")?;
+    let dt = dthetalist.map(|x| array(x, "dthetalist")).transpose()?;
+    let ddt = ddthetalist.map(|x| array(x, "ddthetalist")).transpose()?;
+    let ft = Ftip.map(|x| array(x, "Ftip")).transpose()?;
+    let mut ins = vec![vec_arg(&t, n)?];
+    let zeros = vec![0.0; n];
+    let (has_d, has_dd, has_f) = (dt.is_some(), ddt.is_some(), ft.is_some());
+    if let Some(a) = &dt {
+        ins.push(vec_arg(a, n)?);
+    }
+    if let Some(a) = &ddt {
+        ins.push(vec_arg(a, n)?);
+    }
+    if let Some(a) = &ft {
+        ins.push(input(a, &[6], "(6,) wrench (or (N, 6) rows)")?);
+    }
+    run_batch(py, &ins, &[n], |ws, v, o| {
+        let mut k = 1;
+        let d = if has_d {
+            k += 1;
+            v[k - 1]
+        } else {
+            &zeros[..]
+        };
+        let dd = if has_dd {
+            k += 1;
+            v[k - 1]
+        } else {
+            &zeros[..]
+        };
+        let f = if has_f { Some(wrench(v[k])) } else { None };
+        dynamics::rnea(&li, ws, v[0], d, dd, &gv, f.as_ref(), o)
+    })
+}
+
+/// MassMatrix on raw lists.
+#[pyfunction]
+#[allow(non_snake_case)]
+fn _mr_mass_matrix<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let n = li.g_list.len();
+    let t = array(thetalist, "thetalist")?;
+    let ins = [vec_arg(&t, n)?];
+    run_batch(py, &ins, &[n, n], |ws, v, o| {
+        dynamics::crba(&li, ws, v[0], o)
+    })
+}
+
+/// ForwardDynamics on raw lists.
+#[pyfunction]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn _mr_forward_dynamics<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: &Bound<'py, PyAny>,
+    taulist: &Bound<'py, PyAny>,
+    g: &Bound<'py, PyAny>,
+    Ftip: &Bound<'py, PyAny>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let n = li.g_list.len();
+    let gv = gravity(Some(g), "g")?;
+    let (t, d, ta, f) = (
+        array(thetalist, "thetalist")?,
+        array(dthetalist, "dthetalist")?,
+        array(taulist, "taulist")?,
+        array(Ftip, "Ftip")?,
+    );
+    let ins = [
+        vec_arg(&t, n)?,
+        vec_arg(&d, n)?,
+        vec_arg(&ta, n)?,
+        input(&f, &[6], "(6,) wrench")?,
+    ];
+    run_batch(py, &ins, &[n], |ws, v, o| {
+        dynamics::aba(&li, ws, v[0], v[1], v[2], &gv, Some(&wrench(v[3])), o)
+    })
+}
+
+/// ForwardDynamicsTrajectory on raw lists: explicit Euler with `intRes` sub-steps, the last
+/// torque row unused (as in the reference); returns (thetamat, dthetamat), each (N, n).
+#[pyfunction]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn _mr_forward_dynamics_trajectory<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: &Bound<'py, PyAny>,
+    taumat: &Bound<'py, PyAny>,
+    g: &Bound<'py, PyAny>,
+    Ftipmat: &Bound<'py, PyAny>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+    dt: f64,
+    intRes: i64,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    if intRes < 1 {
+        return Err(PyValueError::new_err(format!(
+            "intRes: expected an integer >= 1, got {intRes}"
+        )));
+    }
+    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let gv = gravity(Some(g), "g")?;
+    simulate_impl(
+        py,
+        &li,
+        thetalist,
+        dthetalist,
+        taumat,
+        Some(Ftipmat),
+        &gv,
+        dt,
+        intRes as usize,
+        Integrator::Euler,
+        true,
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Spatial inertia (mrkit.inertia).
+
+fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
+    let a = array(obj, name)?;
+    let d = a.exact(&[3], "a (3,) vector")?;
+    Ok(Vector3::new(d[0], d[1], d[2]))
+}
+
+fn mat3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix3<f64>> {
+    let a = array(obj, name)?;
+    Ok(mat::<3, 3>(&a.exact(&[3, 3], "a (3, 3) matrix")?))
+}
+
+fn mat6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
+    let a = array(obj, name)?;
+    Ok(mat::<6, 6>(&a.exact(&[6, 6], "a (6, 6) spatial inertia")?))
+}
+
+fn out_mat<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &nalgebra::SMatrix<f64, R, C>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let mut v = vec![0.0; R * C];
+    put(m, &mut v);
+    new_array(py, v, &[R, C])
+}
+
+#[pyfunction]
+fn inertia_spatial<'py>(
+    py: Python<'py>,
+    mass: f64,
+    com: &Bound<'py, PyAny>,
+    inertia: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let g = py_result(inertia::spatial_inertia(
+        mass,
+        &vec3(com, "com")?,
+        &mat3(inertia, "inertia")?,
+    ))?;
+    out_mat(py, &g)
+}
+
+#[pyfunction]
+fn inertia_change_frame<'py>(
+    py: Python<'py>,
+    g: &Bound<'py, PyAny>,
+    t_ba: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = array(t_ba, "T_ba")?;
+    let t: Matrix4<f64> = mat::<4, 4>(&a.exact(&[4, 4], "a (4, 4) transform")?);
+    let d = mrkit::lie::se3::distance(&t);
+    if d >= mrkit::tol::GROUP_MEMBERSHIP {
+        return Err(to_py(MrError::NotInGroup {
+            arg: "T_ba".into(),
+            group: "SE(3)",
+            distance: d,
+        }));
+    }
+    out_mat(py, &inertia::change_frame(&mat6(g, "G")?, &t))
+}
+
+#[pyfunction]
+fn inertia_combine<'py>(
+    py: Python<'py>,
+    gs: &Bound<'py, PyAny>,
+    ts: &Bound<'py, PyAny>,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    let g = mat_list::<6, 6>(gs, "inertias")?;
+    let t = mat_list::<4, 4>(ts, "frames")?;
+    if g.len() != t.len() {
+        return Err(PyValueError::new_err(format!(
+            "frames: expected one frame per inertia ({}), got {}",
+            g.len(),
+            t.len()
+        )));
+    }
+    let parts: Vec<_> = g.into_iter().zip(t).collect();
+    let (gc, c) = py_result(inertia::combine(&parts))?;
+    Ok((
+        out_mat(py, &gc)?,
+        new_array(py, c.as_slice().to_vec(), &[3])?,
+    ))
+}
+
+#[pyfunction]
+#[pyo3(signature = (g, name="G"))]
+fn inertia_validate(g: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
+    let a = array(g, "G")?;
+    let s = a.shape();
+    if s != [6, 6] {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a (6, 6) spatial inertia, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    py_result(inertia::validate_named(&mat::<6, 6>(&a.data()?), name))
+}
+
+#[pyfunction]
+fn inertia_check_rotational(i: &Bound<'_, PyAny>) -> PyResult<()> {
+    py_result(inertia::check_rotational(&mat3(i, "inertia")?, "inertia"))
+}
+
+#[pyfunction]
+fn inertia_decompose<'py>(
+    py: Python<'py>,
+    g: &Bound<'py, PyAny>,
+) -> PyResult<(
+    f64,
+    Bound<'py, PyArrayDyn<f64>>,
+    Bound<'py, PyArrayDyn<f64>>,
+)> {
+    let gm = mat6(g, "G")?;
+    py_result(inertia::validate(&gm))?;
+    let (m, c, i) = inertia::decompose(&gm);
+    Ok((
+        m,
+        new_array(py, c.as_slice().to_vec(), &[3])?,
+        out_mat(py, &i)?,
+    ))
+}
+
+#[pyfunction]
+fn inertia_principal_axes<'py>(
+    py: Python<'py>,
+    i: &Bound<'py, PyAny>,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    let (v, ax) = inertia::principal_axes(&mat3(i, "inertia")?);
+    Ok((
+        new_array(py, v.as_slice().to_vec(), &[3])?,
+        out_mat(py, &ax)?,
+    ))
+}
+
+/// A standard solid's rotational inertia about its centre of mass. `kind` names the solid;
+/// `dims` holds its dimensions, `axis` its symmetry axis where it has one.
+#[pyfunction]
+fn inertia_solid<'py>(
+    py: Python<'py>,
+    kind: &str,
+    mass: f64,
+    dims: Vec<f64>,
+    axis: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let ax = vec3(axis, "axis")?;
+    let need = |k: usize| -> PyResult<()> {
+        if dims.len() != k {
+            Err(PyValueError::new_err(format!(
+                "{kind}: expected {k} dimensions"
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    let i = match kind {
+        "point_mass" => py_result(inertia::point_mass(mass))?,
+        "rod" => {
+            need(1)?;
+            py_result(inertia::rod(mass, dims[0], &ax))?
+        }
+        "ring" => {
+            need(1)?;
+            py_result(inertia::ring(mass, dims[0], &ax))?
+        }
+        "disc" => {
+            need(1)?;
+            py_result(inertia::disc(mass, dims[0], &ax))?
+        }
+        "cylinder" => {
+            need(2)?;
+            py_result(inertia::cylinder(mass, dims[0], dims[1], &ax))?
+        }
+        "box" => {
+            need(3)?;
+            py_result(inertia::cuboid(mass, dims[0], dims[1], dims[2]))?
+        }
+        "solid_sphere" => {
+            need(1)?;
+            py_result(inertia::solid_sphere(mass, dims[0]))?
+        }
+        "hollow_sphere" => {
+            need(1)?;
+            py_result(inertia::hollow_sphere(mass, dims[0]))?
+        }
+        other => {
+            return Err(PyValueError::new_err(format!("unknown solid {other:?}")));
+        }
+    };
+    out_mat(py, &i)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_mr_inverse_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(_mr_mass_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(_mr_forward_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(_mr_forward_dynamics_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_spatial, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_change_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_combine, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_validate, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_check_rotational, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_decompose, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_principal_axes, m)?)?;
+    m.add_function(wrap_pyfunction!(inertia_solid, m)?)?;
     Ok(())
 }

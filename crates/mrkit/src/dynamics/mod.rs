@@ -1,1 +1,317 @@
-//! The `dynamics` domain of the core.
+//! Dynamics of open chains (book chapter 8).
+//!
+//! | file | algorithm | book |
+//! |---|---|---|
+//! | [`rnea`] | inverse dynamics, recursive Newton-Euler, O(n) | section 8.3.2, eqs. 8.50-8.56 |
+//! | [`crba`] | mass matrix, composite rigid bodies, O(n²) | section 8.4 (Featherstone ch. 6) |
+//! | [`aba`] | forward dynamics, articulated bodies, O(n) | section 8.5 (Featherstone ch. 7) |
+//! | [`terms`] | g(θ), c(θ, θ̇), Jᵀ F_tip, C(θ, θ̇), Γ(θ), energies, Λ(θ) | sections 8.1-8.6 |
+//! | [`integrate`] | explicit / semi-implicit Euler, RK4, `simulate` | section 8.5 |
+//!
+//! All algorithms work on the link frames of [`crate::model::LinkInertias`]: link i's frame {i}
+//! (at its centre of mass in the reference's data), joint axis `A_i` in {i}, spatial inertia
+//! `G_i` in {i}. Twists (ω, v), wrenches (m, f). Per-call scratch space lives in a
+//! [`Workspace`], sized once for n joints, so calls do not allocate.
+//!
+//! Transforms between successive link frames are kept as rotation/translation pairs ([`Xf`])
+//! and applied to 6-vectors through their 3×3 blocks, never as 6×6 adjoint matrices, except in
+//! the O(n²) inertia congruences of CRBA and ABA.
+
+pub mod aba;
+pub mod crba;
+pub mod integrate;
+pub mod rnea;
+pub mod terms;
+
+pub use aba::aba;
+pub use crba::crba;
+pub use integrate::{Integrator, simulate};
+pub use rnea::rnea;
+
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+
+use crate::error::{MrError, Result};
+use crate::lie::so3;
+use crate::model::{LinkInertias, OpenChain};
+
+/// A rigid transform T = (R, p) acting on twists and wrenches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Xf {
+    pub r: Matrix3<f64>,
+    pub p: Vector3<f64>,
+}
+
+impl Default for Xf {
+    fn default() -> Self {
+        Xf {
+            r: Matrix3::identity(),
+            p: Vector3::zeros(),
+        }
+    }
+}
+
+#[inline]
+fn top(v: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(v[0], v[1], v[2])
+}
+#[inline]
+fn bot(v: &Vector6<f64>) -> Vector3<f64> {
+    Vector3::new(v[3], v[4], v[5])
+}
+#[inline]
+pub(crate) fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+impl Xf {
+    /// From a 4×4 homogeneous transform.
+    #[inline]
+    pub fn from_matrix(t: &Matrix4<f64>) -> Self {
+        Xf {
+            r: t.fixed_view::<3, 3>(0, 0).into_owned(),
+            p: Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]),
+        }
+    }
+    /// The 4×4 matrix.
+    pub fn to_matrix(&self) -> Matrix4<f64> {
+        crate::lie::se3::from_rp(&self.r, &self.p)
+    }
+    /// T⁻¹ = (Rᵀ, −Rᵀ p).
+    #[inline]
+    pub fn inverse(&self) -> Self {
+        let rt = self.r.transpose();
+        Xf {
+            r: rt,
+            p: -(rt * self.p),
+        }
+    }
+    /// T₁ T₂.
+    #[inline]
+    pub fn compose(&self, other: &Xf) -> Self {
+        Xf {
+            r: self.r * other.r,
+            p: self.r * other.p + self.p,
+        }
+    }
+    /// `[Ad_T] V = (R ω, p × R ω + R v)` (eq. 3.83).
+    #[inline]
+    pub fn act(&self, v: &Vector6<f64>) -> Vector6<f64> {
+        let w = self.r * top(v);
+        let lin = self.p.cross(&w) + self.r * bot(v);
+        join(&w, &lin)
+    }
+    /// `[Ad_T]ᵀ F = (Rᵀ (m − p × f), Rᵀ f)`: a wrench expressed in the frame T maps into moved
+    /// back to the frame it came from (eq. 3.95).
+    #[inline]
+    pub fn act_t(&self, f: &Vector6<f64>) -> Vector6<f64> {
+        let fl = bot(f);
+        let m = top(f) - self.p.cross(&fl);
+        join(&(self.r.tr_mul(&m)), &(self.r.tr_mul(&fl)))
+    }
+    /// The 6×6 adjoint `[[R, 0], [[p]R, R]]`.
+    pub fn adjoint(&self) -> Matrix6<f64> {
+        let mut a = Matrix6::zeros();
+        a.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.r);
+        a.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.r);
+        a.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(so3::hat(&self.p) * self.r));
+        a
+    }
+    /// `[Ad_T]ᵀ I [Ad_T]`: an inertia expressed in the frame T maps into, seen from the frame
+    /// it came from (eq. 8.42).
+    #[inline]
+    pub fn congruence(&self, i: &Matrix6<f64>) -> Matrix6<f64> {
+        let a = self.adjoint();
+        a.tr_mul(&(i * a))
+    }
+}
+
+/// `ad_V W = [V, W] = (ω × ω', ω × v' + v × ω')` (eq. 3.87).
+#[inline]
+pub fn ad_mul(v: &Vector6<f64>, w: &Vector6<f64>) -> Vector6<f64> {
+    let (o, l) = (top(v), bot(v));
+    let (o2, l2) = (top(w), bot(w));
+    join(&o.cross(&o2), &(o.cross(&l2) + l.cross(&o2)))
+}
+
+/// `−[ad_V]ᵀ F = (ω × m + v × f, ω × f)`: the velocity-product wrench of eq. 8.41.
+#[inline]
+pub fn ad_t_neg(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    let (o, l) = (top(v), bot(v));
+    let (m, fl) = (top(f), bot(f));
+    join(&(o.cross(&m) + l.cross(&fl)), &o.cross(&fl))
+}
+
+/// `exp(−[A] θ)` for a joint screw A = (ω, v) with ‖ω‖ = 1 (revolute, helical) or ω = 0
+/// (prismatic), eq. 3.88; the general ‖ω‖ ≠ 1 case rescales the angle.
+#[inline]
+pub fn screw_exp(a: &Vector6<f64>, theta: f64) -> Xf {
+    let w = top(a);
+    let v = bot(a);
+    let s = w.norm();
+    if s == 0.0 {
+        return Xf {
+            r: Matrix3::identity(),
+            p: v * theta,
+        };
+    }
+    let phi = theta * s;
+    let (u, vv) = (w / s, v / s);
+    let (sn, cs) = phi.sin_cos();
+    let k = so3::hat(&u);
+    let k2 = k * k;
+    let r = Matrix3::identity() + k * sn + k2 * (1.0 - cs);
+    // G(φ) v = (φ I + (1 − cos φ)[u] + (φ − sin φ)[u]²) v
+    let kv = u.cross(&vv);
+    let k2v = u.cross(&kv);
+    let p = vv * phi + kv * (1.0 - cs) + k2v * (phi - sn);
+    Xf { r, p }
+}
+
+/// Scratch space for the algorithms of this module, sized for n joints. Create one per thread
+/// and reuse it: no call allocates once the workspace has the right size.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    n: usize,
+    /// `T_{i,i-1}(θ_i) = exp(−[A_i]θ_i) M_{i-1,i}⁻¹` for i = 1..n, then `T_{n+1,n} = M_{n,n+1}⁻¹`.
+    pub xf: Vec<Xf>,
+    /// Link twists V_i (n + 1 entries, V_0 = 0 for the base).
+    pub v: Vec<Vector6<f64>>,
+    /// Link accelerations V̇_i (n + 1 entries).
+    pub a: Vec<Vector6<f64>>,
+    /// Wrenches / bias forces (n entries).
+    pub f: Vec<Vector6<f64>>,
+    /// Bias accelerations `ad_{V_i} A_i θ̇_i` (ABA, n entries).
+    pub c: Vec<Vector6<f64>>,
+    /// Composite (CRBA) or articulated (ABA) inertias (n entries).
+    pub inertia: Vec<Matrix6<f64>>,
+    /// ABA: U_i = I^A_i A_i.
+    pub u: Vec<Vector6<f64>>,
+    /// ABA: D_i = A_iᵀ U_i and u_i = τ_i − A_iᵀ p^A_i.
+    pub d: Vec<f64>,
+    pub uu: Vec<f64>,
+    /// A joint vector of scratch (n entries).
+    pub tmp: Vec<f64>,
+}
+
+impl Workspace {
+    /// A workspace for n-joint chains.
+    pub fn new(n: usize) -> Self {
+        let mut w = Workspace::default();
+        w.resize(n);
+        w
+    }
+    /// A workspace for `chain`.
+    pub fn for_chain(chain: &OpenChain) -> Self {
+        Self::new(chain.dof())
+    }
+    /// Number of joints this workspace is sized for.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+    /// Resize for n joints (allocates only when n changes).
+    pub fn resize(&mut self, n: usize) {
+        if self.n == n && self.xf.len() == n + 1 {
+            return;
+        }
+        self.n = n;
+        self.xf = vec![Xf::default(); n + 1];
+        self.v = vec![Vector6::zeros(); n + 1];
+        self.a = vec![Vector6::zeros(); n + 1];
+        self.f = vec![Vector6::zeros(); n];
+        self.c = vec![Vector6::zeros(); n];
+        self.inertia = vec![Matrix6::zeros(); n];
+        self.u = vec![Vector6::zeros(); n];
+        self.d = vec![0.0; n];
+        self.uu = vec![0.0; n];
+        self.tmp = vec![0.0; n];
+    }
+
+    /// Fill `xf` for configuration θ (the first step of every algorithm).
+    #[inline]
+    pub(crate) fn link_transforms(&mut self, li: &LinkInertias, theta: &[f64]) {
+        let n = self.n;
+        for i in 0..n {
+            let minv = Xf::from_matrix(&li.m_list[i]).inverse();
+            self.xf[i] = screw_exp(&li.a_list[i], -theta[i]).compose(&minv);
+        }
+        self.xf[n] = Xf::from_matrix(&li.m_list[n]).inverse();
+    }
+}
+
+/// Check the sizes of a call: the workspace, the chain's inertias and every joint vector.
+pub(crate) fn check_call(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    vecs: &[(&str, &[f64])],
+) -> Result<()> {
+    let n = li.g_list.len();
+    if li.m_list.len() != n + 1 || li.a_list.len() != n {
+        return Err(MrError::invalid(
+            "chain",
+            "inconsistent mass properties (Mlist must have n + 1 frames, Glist n inertias)",
+        ));
+    }
+    ws.resize(n);
+    for (name, v) in vecs {
+        if v.len() != n {
+            return Err(MrError::shape(
+                name,
+                format!("({n},) joint values"),
+                format!("({},)", v.len()),
+            ));
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::non_finite(name));
+        }
+    }
+    Ok(())
+}
+
+/// Build mass properties directly from the reference's raw lists (`Mlist`, `Glist`, `Slist`),
+/// as the drop-in functions receive them on every call: shapes and finiteness are checked and
+/// every `G_i` is validated as a spatial inertia, but the transforms are not projected or tested
+/// for SE(3) membership (the reference does not either).
+pub fn link_inertias_from_raw(
+    m_list: Vec<Matrix4<f64>>,
+    g_list: Vec<Matrix6<f64>>,
+    s_list: &[Vector6<f64>],
+) -> Result<LinkInertias> {
+    let n = s_list.len();
+    if m_list.len() != n + 1 {
+        return Err(MrError::shape(
+            "Mlist",
+            format!("{} link frames M_(i-1,i) (n + 1 for n = {n} joints)", n + 1),
+            format!("{}", m_list.len()),
+        ));
+    }
+    if g_list.len() != n {
+        return Err(MrError::shape(
+            "Glist",
+            format!("{n} spatial inertias (one per joint)"),
+            format!("{}", g_list.len()),
+        ));
+    }
+    for (i, g) in g_list.iter().enumerate() {
+        crate::spatial::inertia::validate_named(g, &format!("Glist[{i}]"))?;
+    }
+    let mut home_frames = Vec::with_capacity(n + 1);
+    let mut acc = Xf::default();
+    let mut a_list = Vec::with_capacity(n);
+    for (i, mi) in m_list.iter().enumerate() {
+        acc = acc.compose(&Xf::from_matrix(mi));
+        home_frames.push(acc.to_matrix());
+        if i < n {
+            a_list.push(acc.inverse().act(&s_list[i]));
+        }
+    }
+    Ok(LinkInertias {
+        m_list,
+        g_list,
+        home_frames,
+        a_list,
+    })
+}
+
+/// Default gravity (m/s²), along −z of the space frame.
+pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);

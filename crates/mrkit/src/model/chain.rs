@@ -241,16 +241,9 @@ impl OpenChain {
             check_transform(&format!("Mlist[{i}]"), mi)?;
         }
         for (i, g) in g_list.iter().enumerate() {
-            let arg = format!("Glist[{i}]");
-            if g.iter().any(|x| !x.is_finite()) {
-                return Err(MrError::non_finite(&arg));
-            }
-            if (g - g.transpose()).norm() > 1e-9 * (1.0 + g.norm()) {
-                return Err(MrError::invalid(
-                    &arg,
-                    "a spatial inertia must be symmetric",
-                ));
-            }
+            // Physical validity (symmetric, rigid-body structure, positive (semi)definite,
+            // triangle inequality): see crate::spatial::inertia::validate.
+            crate::spatial::inertia::validate_named(g, &format!("Glist[{i}]"))?;
         }
         let mut home_frames = Vec::with_capacity(n + 1);
         let mut acc = Matrix4::identity();

@@ -1,1 +1,2 @@
 //! The `spatial` domain of the core.
+pub mod inertia;

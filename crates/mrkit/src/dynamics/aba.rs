@@ -1,0 +1,104 @@
+//! Forward dynamics by the articulated-body algorithm (Featherstone, *Rigid Body Dynamics
+//! Algorithms*, section 7.3), O(n). The reference solves M θ̈ = τ − h with an explicit inverse
+//! of M (book eq. 8.84); ABA never forms M.
+//!
+//! Pass 1 (outward): V_i and the bias acceleration c_i = [ad_{V_i}] A_i θ̇_i as in RNEA; the
+//! articulated inertia starts as I^A_i = G_i and the bias force as p^A_i = −[ad_{V_i}]ᵀ G_i V_i
+//! (plus [Ad_{T_{n+1,n}}]ᵀ F_tip on the last link).
+//! Pass 2 (inward): U_i = I^A_i A_i, D_i = A_iᵀ U_i, u_i = τ_i − A_iᵀ p^A_i, and the parent
+//! receives `[Ad]ᵀ (I^A_i − U_i U_iᵀ / D_i) [Ad]` and `[Ad]ᵀ (p^A_i + I^a_i c_i + U_i u_i / D_i)`.
+//! Pass 3 (outward): a'_i = [Ad_{T_{i,i-1}}] a_{i-1} + c_i, θ̈_i = (u_i − U_iᵀ a'_i) / D_i,
+//! a_i = a'_i + A_i θ̈_i, with the base acceleration a_0 = (0, −g) standing in for gravity.
+
+use nalgebra::{Vector3, Vector6};
+
+use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
+use crate::error::{MrError, Result};
+use crate::model::LinkInertias;
+
+/// θ̈ = M(θ)⁻¹ (τ − c(θ, θ̇) − g(θ) − Jᵀ F_tip) by ABA, written into `ddtheta`.
+/// Fails with a numerical error when an articulated inertia about a joint axis is not positive
+/// (a singular mass matrix, e.g. a distal link without mass).
+#[allow(clippy::too_many_arguments)]
+pub fn aba(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    theta: &[f64],
+    dtheta: &[f64],
+    tau: &[f64],
+    g: &Vector3<f64>,
+    f_tip: Option<&Vector6<f64>>,
+    ddtheta: &mut [f64],
+) -> Result<()> {
+    check_call(
+        li,
+        ws,
+        &[
+            ("theta", theta),
+            ("dtheta", dtheta),
+            ("tau", tau),
+            ("ddtheta", ddtheta),
+        ],
+    )?;
+    ws.link_transforms(li, theta);
+    aba_unchecked(li, ws, dtheta, tau, g, f_tip, ddtheta)
+}
+
+/// ABA once `ws.xf` holds the link transforms.
+pub(crate) fn aba_unchecked(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    dtheta: &[f64],
+    tau: &[f64],
+    g: &Vector3<f64>,
+    f_tip: Option<&Vector6<f64>>,
+    ddtheta: &mut [f64],
+) -> Result<()> {
+    let n = ws.dof();
+    ws.v[0] = Vector6::zeros();
+    for i in 0..n {
+        let ai = &li.a_list[i];
+        let vi = ws.xf[i].act(&ws.v[i]) + ai * dtheta[i];
+        ws.c[i] = ad_mul(&vi, ai) * dtheta[i];
+        let gi = &li.g_list[i];
+        ws.f[i] = ad_t_neg(&vi, &(gi * vi));
+        ws.inertia[i] = *gi;
+        ws.v[i + 1] = vi;
+    }
+    if let (Some(ft), true) = (f_tip, n > 0) {
+        let add = ws.xf[n].act_t(ft);
+        ws.f[n - 1] += add;
+    }
+    for i in (0..n).rev() {
+        let ai = &li.a_list[i];
+        let u = ws.inertia[i] * ai;
+        let d = ai.dot(&u);
+        let scale = ws.inertia[i].abs().max();
+        if !(d > 1e-14 * scale.max(f64::MIN_POSITIVE)) || !d.is_finite() {
+            return Err(MrError::numerical(format!(
+                "forward dynamics: the mass matrix is singular (the links beyond joint {i} have \
+                 no inertia about its axis, D = {d:e})"
+            )));
+        }
+        let uu = tau[i] - ai.dot(&ws.f[i]);
+        ws.u[i] = u;
+        ws.d[i] = d;
+        ws.uu[i] = uu;
+        if i > 0 {
+            let ia = ws.inertia[i] - u * u.transpose() / d;
+            let pa = ws.f[i] + ia * ws.c[i] + u * (uu / d);
+            let x = ws.xf[i];
+            let add_i = x.congruence(&ia);
+            ws.inertia[i - 1] += add_i;
+            ws.f[i - 1] += x.act_t(&pa);
+        }
+    }
+    let mut a = join(&Vector3::zeros(), &(-g));
+    for i in 0..n {
+        let ap = ws.xf[i].act(&a) + ws.c[i];
+        let qdd = (ws.uu[i] - ws.u[i].dot(&ap)) / ws.d[i];
+        ddtheta[i] = qdd;
+        a = ap + li.a_list[i] * qdd;
+    }
+    Ok(())
+}

@@ -1,0 +1,402 @@
+//! Spatial inertias of rigid bodies (book section 8.2.2).
+//!
+//! A rigid body of mass m whose centre of mass sits at `c` in a frame {b}, with rotational
+//! inertia `I_c` about its centre of mass (axes parallel to {b}'s), has the 6×6 spatial inertia
+//! (twists (ω, v), wrenches (m, f), as in the book)
+//!
+//! ```text
+//!        [ I_c + m [c]ᵀ[c]   m [c] ]
+//! G_b =  [                          ]          (eq. 8.32 with the parallel-axis theorem, eq. 8.26)
+//!        [ m [c]ᵀ            m I₃  ]
+//! ```
+//!
+//! and in another frame {a}, `G_a = [Ad_{T_ba}]ᵀ G_b [Ad_{T_ba}]` (eq. 8.42). A 6×6 matrix is a
+//! physically possible spatial inertia when it has this structure, m > 0, and the rotational
+//! inertia about the centre of mass is positive semidefinite with principal moments satisfying
+//! the triangle inequality `I₁ + I₂ ≥ I₃` (equivalently, the second moment of the mass
+//! distribution `Σ = ½ tr(I_c) I₃ − I_c` is positive semidefinite). Idealised bodies of the
+//! exercises (point masses, thin rods, rings' limits) sit on the boundary: their `I_c` is only
+//! semidefinite and they are accepted; a spatial inertia that is exactly zero (a massless link)
+//! is accepted too.
+
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3};
+
+use crate::error::{MrError, Result};
+use crate::lie::{se3, so3};
+
+/// Relative tolerance for the structure checks (symmetry, the m·I₃ block, the skew coupling
+/// blocks) and for the semidefiniteness of `I_c` and `Σ`. Inertias assembled in floating point
+/// (parallel-axis shifts, changes of frame) carry relative rounding of a few 1e-16 per
+/// operation; 1e-9 leaves ample room while still rejecting any physically different matrix.
+pub const INERTIA_TOL: f64 = 1e-9;
+
+/// The spatial inertia of a body of mass `m` with centre of mass at `com` (in the frame) and
+/// rotational inertia `i_com` about the centre of mass (axes of the frame).
+pub fn spatial_inertia(m: f64, com: &Vector3<f64>, i_com: &Matrix3<f64>) -> Result<Matrix6<f64>> {
+    if !m.is_finite() || com.iter().any(|x| !x.is_finite()) || i_com.iter().any(|x| !x.is_finite())
+    {
+        return Err(MrError::non_finite("inertia"));
+    }
+    if m <= 0.0 {
+        return Err(MrError::invalid(
+            "mass",
+            format!("a rigid body needs a positive mass, got {m}"),
+        ));
+    }
+    check_rotational(i_com, "inertia")?;
+    Ok(assemble(m, com, i_com))
+}
+
+/// Assemble `G` from (m, c, I_c) without checks.
+fn assemble(m: f64, c: &Vector3<f64>, i_com: &Matrix3<f64>) -> Matrix6<f64> {
+    let cx = so3::hat(c);
+    let mut g = Matrix6::zeros();
+    let top = i_com + cx.transpose() * cx * m;
+    g.fixed_view_mut::<3, 3>(0, 0).copy_from(&top);
+    g.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * m));
+    g.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(cx.transpose() * m));
+    g.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(Matrix3::identity() * m));
+    g
+}
+
+/// Mass, centre of mass (in the frame of `G`) and rotational inertia about the centre of mass of
+/// a spatial inertia with rigid-body structure (not validated: see [`validate`]).
+pub fn decompose(g: &Matrix6<f64>) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let m = (g[(3, 3)] + g[(4, 4)] + g[(5, 5)]) / 3.0;
+    if m == 0.0 {
+        return (
+            0.0,
+            Vector3::zeros(),
+            g.fixed_view::<3, 3>(0, 0).into_owned(),
+        );
+    }
+    let ur = g.fixed_view::<3, 3>(0, 3).into_owned();
+    let c = so3::vee(&ur) / m;
+    let cx = so3::hat(&c);
+    let top = g.fixed_view::<3, 3>(0, 0).into_owned();
+    let i_com = top - cx.transpose() * cx * m;
+    (m, c, 0.5 * (i_com + i_com.transpose()))
+}
+
+/// `G_a = [Ad_{T_ba}]ᵀ G_b [Ad_{T_ba}]` (eq. 8.42): the inertia `G_b` expressed in {b} seen from
+/// frame {a}, where `t_ba` is {a} relative to {b}.
+pub fn change_frame(g_b: &Matrix6<f64>, t_ba: &Matrix4<f64>) -> Matrix6<f64> {
+    let ad = se3::adjoint(t_ba);
+    let g = ad.transpose() * g_b * ad;
+    0.5 * (g + g.transpose())
+}
+
+/// Combine rigidly attached bodies. Each entry is (G_i expressed in its own frame {i}, T_{a,i}),
+/// the pose of {i} in a common frame {a}. Returns the total spatial inertia expressed in a frame
+/// at the common centre of mass with axes parallel to {a}'s (exercise 8.10), and the position of
+/// that centre of mass in {a}.
+pub fn combine(parts: &[(Matrix6<f64>, Matrix4<f64>)]) -> Result<(Matrix6<f64>, Vector3<f64>)> {
+    if parts.is_empty() {
+        return Err(MrError::invalid(
+            "bodies",
+            "need at least one body to combine",
+        ));
+    }
+    let mut g_a = Matrix6::zeros();
+    for (k, (g, t_ai)) in parts.iter().enumerate() {
+        validate(g).map_err(|e| rename(e, &format!("bodies[{k}]")))?;
+        g_a += change_frame(g, &se3::inverse(t_ai));
+    }
+    let (m, c, i_com) = decompose(&g_a);
+    if m <= 0.0 {
+        return Err(MrError::invalid("bodies", "the combined body has no mass"));
+    }
+    Ok((assemble(m, &Vector3::zeros(), &i_com), c))
+}
+
+fn rename(e: MrError, arg: &str) -> MrError {
+    match e {
+        MrError::Invalid { msg, .. } => MrError::invalid(arg, msg),
+        MrError::NonFinite { .. } => MrError::non_finite(arg),
+        other => other,
+    }
+}
+
+/// Check a rotational inertia about the centre of mass: symmetric, positive semidefinite,
+/// principal moments obeying the triangle inequality.
+pub fn check_rotational(i: &Matrix3<f64>, arg: &str) -> Result<()> {
+    if i.iter().any(|x| !x.is_finite()) {
+        return Err(MrError::non_finite(arg));
+    }
+    let scale = i.abs().max().max(f64::MIN_POSITIVE);
+    let tol = INERTIA_TOL * scale;
+    if (i - i.transpose()).abs().max() > tol {
+        return Err(MrError::invalid(
+            arg,
+            "a rotational inertia must be symmetric",
+        ));
+    }
+    let sym = 0.5 * (i + i.transpose());
+    let ev = sym.symmetric_eigenvalues();
+    let (lo, hi) = (ev.min(), ev.max());
+    if lo < -tol {
+        return Err(MrError::invalid(
+            arg,
+            format!(
+                "the rotational inertia about the centre of mass must be positive semidefinite, \
+                 got principal moments {:.6e}, {:.6e}, {:.6e}",
+                ev[0], ev[1], ev[2]
+            ),
+        ));
+    }
+    let sum = ev.sum();
+    if 2.0 * hi > sum + tol {
+        return Err(MrError::invalid(
+            arg,
+            format!(
+                "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality \
+                 I1 + I2 >= I3 (no mass distribution has them)",
+                ev[0], ev[1], ev[2]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Validate a 6×6 spatial inertia: finite, symmetric, rigid-body structure (m·I₃ lower-right
+/// block, coupling blocks m[c] and m[c]ᵀ), m > 0 (or G = 0 exactly for a massless link), and a
+/// rotational inertia about the centre of mass that is positive semidefinite with principal
+/// moments obeying the triangle inequality. The error names the violated property.
+pub fn validate(g: &Matrix6<f64>) -> Result<()> {
+    validate_named(g, "G")
+}
+
+/// [`validate`] with the argument name used in the error message (e.g. "Glist[2]").
+pub fn validate_named(g: &Matrix6<f64>, arg: &str) -> Result<()> {
+    if g.iter().any(|x| !x.is_finite()) {
+        return Err(MrError::non_finite(arg));
+    }
+    if g.iter().all(|&x| x == 0.0) {
+        return Ok(());
+    }
+    let scale = g.abs().max();
+    let tol = INERTIA_TOL * scale;
+    if (g - g.transpose()).abs().max() > tol {
+        return Err(MrError::invalid(arg, "a spatial inertia must be symmetric"));
+    }
+    let m = g[(3, 3)];
+    if m <= 0.0 {
+        return Err(MrError::invalid(
+            arg,
+            format!("a spatial inertia needs a positive mass G[3,3] = G[4,4] = G[5,5], got {m}"),
+        ));
+    }
+    let lr = g.fixed_view::<3, 3>(3, 3);
+    if (lr - Matrix3::identity() * m).abs().max() > tol {
+        return Err(MrError::invalid(
+            arg,
+            "the lower-right 3x3 block of a spatial inertia must be m*I (one mass for all \
+             three directions)",
+        ));
+    }
+    let ur = g.fixed_view::<3, 3>(0, 3).into_owned();
+    if (ur + ur.transpose()).abs().max() > 2.0 * tol {
+        return Err(MrError::invalid(
+            arg,
+            "the upper-right 3x3 block of a spatial inertia must be skew-symmetric (m[c] for the \
+             centre of mass c)",
+        ));
+    }
+    let (_, _, i_com) = decompose(g);
+    // Shifting the inertia to the centre of mass subtracts m|c|²-sized terms: compare with the
+    // size of the original block, not of the (possibly much smaller) result.
+    let top_scale = g
+        .fixed_view::<3, 3>(0, 0)
+        .abs()
+        .max()
+        .max(f64::MIN_POSITIVE);
+    let tol_i = INERTIA_TOL * top_scale;
+    let ev = i_com.symmetric_eigenvalues();
+    if ev.min() < -tol_i {
+        return Err(MrError::invalid(
+            arg,
+            format!(
+                "not positive definite: the rotational inertia about the centre of mass has \
+                 principal moments {:.6e}, {:.6e}, {:.6e}",
+                ev[0], ev[1], ev[2]
+            ),
+        ));
+    }
+    if 2.0 * ev.max() > ev.sum() + tol_i {
+        return Err(MrError::invalid(
+            arg,
+            format!(
+                "principal moments about the centre of mass {:.6e}, {:.6e}, {:.6e} violate the \
+                 triangle inequality I1 + I2 >= I3 (no mass distribution has them)",
+                ev[0], ev[1], ev[2]
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Principal moments (ascending) and principal axes (columns, right-handed) of a rotational
+/// inertia.
+pub fn principal_axes(i: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    let eig = nalgebra::SymmetricEigen::new(0.5 * (i + i.transpose()));
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let vals = Vector3::new(
+        eig.eigenvalues[idx[0]],
+        eig.eigenvalues[idx[1]],
+        eig.eigenvalues[idx[2]],
+    );
+    let mut axes = Matrix3::zeros();
+    for (k, &j) in idx.iter().enumerate() {
+        axes.set_column(k, &eig.eigenvectors.column(j));
+    }
+    if axes.determinant() < 0.0 {
+        let c = -axes.column(2);
+        axes.set_column(2, &c);
+    }
+    (vals, axes)
+}
+
+/// Unit vector along `axis`, or an error naming it.
+fn unit(axis: &Vector3<f64>) -> Result<Vector3<f64>> {
+    let n = axis.norm();
+    if !n.is_finite() || n == 0.0 {
+        return Err(MrError::invalid("axis", "expected a nonzero finite axis"));
+    }
+    Ok(axis / n)
+}
+
+fn check_positive(name: &str, x: f64) -> Result<()> {
+    if !x.is_finite() {
+        return Err(MrError::non_finite(name));
+    }
+    if x <= 0.0 {
+        return Err(MrError::invalid(
+            name,
+            format!("expected a positive value, got {x}"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_nonneg(name: &str, x: f64) -> Result<()> {
+    if !x.is_finite() {
+        return Err(MrError::non_finite(name));
+    }
+    if x < 0.0 {
+        return Err(MrError::invalid(
+            name,
+            format!("expected a nonnegative value, got {x}"),
+        ));
+    }
+    Ok(())
+}
+
+/// An axisymmetric inertia: `a` about the symmetry axis u, `b` about any perpendicular axis:
+/// `I = a u uᵀ + b (I₃ − u uᵀ)`.
+fn axisymmetric(a: f64, b: f64, axis: &Vector3<f64>) -> Result<Matrix3<f64>> {
+    let u = unit(axis)?;
+    let uu = u * u.transpose();
+    Ok(uu * a + (Matrix3::identity() - uu) * b)
+}
+
+/// Rotational inertia of a point mass about itself: zero.
+pub fn point_mass(m: f64) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    Ok(Matrix3::zeros())
+}
+
+/// Thin rod of length `l` along `axis`, about its centre: m l²/12 about perpendicular axes, 0
+/// about its own axis.
+pub fn rod(m: f64, l: f64, axis: &Vector3<f64>) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("length", l)?;
+    axisymmetric(0.0, m * l * l / 12.0, axis)
+}
+
+/// Thin ring (hoop) of radius `r` with normal `axis`: m r² about the normal, m r²/2 about any
+/// diameter (exercise 8.6).
+pub fn ring(m: f64, r: f64, axis: &Vector3<f64>) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("radius", r)?;
+    axisymmetric(m * r * r, m * r * r / 2.0, axis)
+}
+
+/// Thin uniform disc of radius `r` with normal `axis`: m r²/2 about the normal, m r²/4 about a
+/// diameter.
+pub fn disc(m: f64, r: f64, axis: &Vector3<f64>) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("radius", r)?;
+    axisymmetric(m * r * r / 2.0, m * r * r / 4.0, axis)
+}
+
+/// Solid cylinder of radius `r` and height `h` along `axis`: m r²/2 about the axis,
+/// m (3r² + h²)/12 about perpendicular axes through the centre (book Figure 8.5).
+pub fn cylinder(m: f64, r: f64, h: f64, axis: &Vector3<f64>) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("radius", r)?;
+    check_nonneg("height", h)?;
+    axisymmetric(m * r * r / 2.0, m * (3.0 * r * r + h * h) / 12.0, axis)
+}
+
+/// Solid box with side lengths (a, b, c) along x, y, z: diag(b²+c², a²+c², a²+b²)·m/12.
+pub fn cuboid(m: f64, a: f64, b: f64, c: f64) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("a", a)?;
+    check_nonneg("b", b)?;
+    check_nonneg("c", c)?;
+    Ok(
+        Matrix3::from_diagonal(&Vector3::new(b * b + c * c, a * a + c * c, a * a + b * b))
+            * (m / 12.0),
+    )
+}
+
+/// Solid sphere of radius r: (2/5) m r² I₃.
+pub fn solid_sphere(m: f64, r: f64) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("radius", r)?;
+    Ok(Matrix3::identity() * (0.4 * m * r * r))
+}
+
+/// Thin spherical shell of radius r: (2/3) m r² I₃.
+pub fn hollow_sphere(m: f64, r: f64) -> Result<Matrix3<f64>> {
+    check_positive("mass", m)?;
+    check_nonneg("radius", r)?;
+    Ok(Matrix3::identity() * (2.0 / 3.0 * m * r * r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ring_exercise_8_6() {
+        let i = ring(10.0, 3.0, &Vector3::x()).unwrap();
+        let g = spatial_inertia(10.0, &Vector3::zeros(), &i).unwrap();
+        let want =
+            Matrix6::from_diagonal(&nalgebra::Vector6::new(90.0, 45.0, 45.0, 10.0, 10.0, 10.0));
+        assert!((g - want).abs().max() < 1e-12);
+    }
+
+    #[test]
+    fn triangle_inequality_is_enforced() {
+        let bad = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 3.0));
+        assert!(check_rotational(&bad, "I").is_err());
+        let g = assemble(1.0, &Vector3::new(0.1, 0.2, 0.3), &bad);
+        assert!(validate(&g).is_err());
+        let rodi = rod(2.0, 1.0, &Vector3::z()).unwrap();
+        assert!(validate(&assemble(2.0, &Vector3::x(), &rodi)).is_ok());
+    }
+
+    #[test]
+    fn change_frame_moves_the_centre_of_mass() {
+        let g = spatial_inertia(2.0, &Vector3::zeros(), &solid_sphere(2.0, 0.5).unwrap()).unwrap();
+        // {a} sits at (1, 0, 0) in {b}: the centre of mass is at (-1, 0, 0) in {a}.
+        let t_ba = se3::from_rp(&Matrix3::identity(), &Vector3::new(1.0, 0.0, 0.0));
+        let (m, c, _) = decompose(&change_frame(&g, &t_ba));
+        assert!((m - 2.0).abs() < 1e-14);
+        assert!((c - Vector3::new(-1.0, 0.0, 0.0)).norm() < 1e-14);
+    }
+}
