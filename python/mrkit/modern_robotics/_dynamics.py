@@ -1,35 +1,176 @@
 """Drop-in functions of chapter 8 (dynamics of open chains).
 
 Same names, argument order, defaults and return types as the reference ``modern_robotics``.
+The reference recomputes everything from ``Mlist``, ``Glist`` and ``Slist`` on every call and
+builds the mass matrix from n inverse-dynamics passes and inverts it; these read the lists once
+per call in Rust and run RNEA, CRBA and ABA there (``ForwardDynamicsTrajectory`` reproduces the
+reference's explicit Euler integration step for step). Every ``Glist`` entry is checked to be a
+physically possible spatial inertia (ValueError naming ``Glist[i]`` otherwise).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _core
+
 __all__ = ['InverseDynamics', 'MassMatrix', 'VelQuadraticForces', 'GravityForces', 'EndEffectorForces', 'ForwardDynamics', 'EulerStep', 'InverseDynamicsTrajectory', 'ForwardDynamicsTrajectory']
 
-def InverseDynamics(thetalist, dthetalist, ddthetalist, g, Ftip, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("InverseDynamics is not implemented yet")
+_F = NDArray[np.float64]
 
-def MassMatrix(thetalist, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("MassMatrix is not implemented yet")
 
-def VelQuadraticForces(thetalist, dthetalist, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("VelQuadraticForces is not implemented yet")
+def InverseDynamics(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike,
+                    g: ArrayLike, Ftip: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike) -> _F:
+    """Joint torques by recursive Newton-Euler: tau = M(theta) ddtheta + c + g(theta) + J^T Ftip.
 
-def GravityForces(thetalist, g, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("GravityForces is not implemented yet")
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Glist = [np.diag([0, 0, 0, 2.0, 2, 2])]  # a 2 kg point mass 1 m from a z joint
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> mr.InverseDynamics([0.0], [0.0], [1.0], [0, 0, 0], [0] * 6, Mlist, Glist, S)
+    array([2.])
+    """
+    return _core._mr_inverse_dynamics(thetalist, dthetalist, ddthetalist, g, Ftip, Mlist, Glist, Slist)
 
-def EndEffectorForces(thetalist, Ftip, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("EndEffectorForces is not implemented yet")
 
-def ForwardDynamics(thetalist, dthetalist, taulist, g, Ftip, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("ForwardDynamics is not implemented yet")
+def MassMatrix(thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike) -> _F:
+    """The mass matrix M(theta) (composite-rigid-body algorithm).
 
-def EulerStep(thetalist, dthetalist, ddthetalist, dt):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("EulerStep is not implemented yet")
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> mr.MassMatrix([0.3], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
+    array([[2.]])
+    """
+    return _core._mr_mass_matrix(thetalist, Mlist, Glist, Slist)
 
-def InverseDynamicsTrajectory(thetamat, dthetamat, ddthetamat, g, Ftipmat, Mlist, Glist, Slist):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("InverseDynamicsTrajectory is not implemented yet")
 
-def ForwardDynamicsTrajectory(thetalist, dthetalist, taumat, g, Ftipmat, Mlist, Glist, Slist, dt, intRes):  # type: ignore[no-untyped-def]
-    raise NotImplementedError("ForwardDynamicsTrajectory is not implemented yet")
+def VelQuadraticForces(thetalist: ArrayLike, dthetalist: ArrayLike, Mlist: Any, Glist: Any,
+                       Slist: ArrayLike) -> _F:
+    """The Coriolis and centripetal torques c(theta, dtheta).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> mr.VelQuadraticForces([0.3], [2.0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
+    array([0.])
+    """
+    return _core._mr_inverse_dynamics(thetalist, dthetalist, None, None, None, Mlist, Glist, Slist)
+
+
+def GravityForces(thetalist: ArrayLike, g: ArrayLike, Mlist: Any, Glist: Any,
+                  Slist: ArrayLike) -> _F:
+    """The joint torques g(theta) that hold the robot against gravity.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> mr.GravityForces([0.0], [0, -9.8, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
+    array([19.6])
+    """
+    return _core._mr_inverse_dynamics(thetalist, None, None, g, None, Mlist, Glist, Slist)
+
+
+def EndEffectorForces(thetalist: ArrayLike, Ftip: ArrayLike, Mlist: Any, Glist: Any,
+                      Slist: ArrayLike) -> _F:
+    """The joint torques J^T(theta) Ftip that create the tip wrench Ftip (in frame {n+1}).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> mr.EndEffectorForces([0.0], [0, 0, 0, 0, 1.0, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
+    array([1.])
+    """
+    return _core._mr_inverse_dynamics(thetalist, None, None, None, Ftip, Mlist, Glist, Slist)
+
+
+def ForwardDynamics(thetalist: ArrayLike, dthetalist: ArrayLike, taulist: ArrayLike,
+                    g: ArrayLike, Ftip: ArrayLike, Mlist: Any, Glist: Any,
+                    Slist: ArrayLike) -> _F:
+    """Joint accelerations by the articulated-body algorithm (no explicit inverse of M).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> mr.ForwardDynamics([0.0], [0.0], [4.0], [0, 0, 0], [0] * 6, Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
+    array([2.])
+    """
+    return _core._mr_forward_dynamics(thetalist, dthetalist, taulist, g, Ftip, Mlist, Glist, Slist)
+
+
+def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike,
+              dt: float) -> tuple[_F, _F]:
+    """One explicit Euler step: (theta + dt dtheta, dtheta + dt ddtheta).
+
+    Examples
+    --------
+    >>> import mrkit.modern_robotics as mr
+    >>> mr.EulerStep([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], [2, 1.5, 1], 0.1)
+    (array([0.11, 0.12, 0.13]), array([0.3 , 0.35, 0.4 ]))
+    """
+    th = np.asarray(thetalist, dtype=float)
+    dth = np.asarray(dthetalist, dtype=float)
+    ddth = np.asarray(ddthetalist, dtype=float)
+    for name, a in (("thetalist", th), ("dthetalist", dth), ("ddthetalist", ddth)):
+        if a.shape != th.shape or a.ndim != 1:
+            raise ValueError(f"{name}: expected ({th.shape[0] if th.ndim == 1 else 'n'},) joint values, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name}: contains NaN or infinite entries")
+    return th + dt * dth, dth + dt * ddth
+
+
+def InverseDynamicsTrajectory(thetamat: ArrayLike, dthetamat: ArrayLike, ddthetamat: ArrayLike,
+                              g: ArrayLike, Ftipmat: ArrayLike, Mlist: Any, Glist: Any,
+                              Slist: ArrayLike) -> _F:
+    """Joint torques along a trajectory: rows of (N, n) arrays, Ftipmat (N, 6).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> th = np.zeros((3, 1)); dd = np.array([[0.0], [1.0], [2.0]])
+    >>> mr.InverseDynamicsTrajectory(th, th, dd, [0, 0, 0], np.zeros((3, 6)), Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
+    array([[0.],
+           [2.],
+           [4.]])
+    """
+    th = np.asarray(thetamat, dtype=float)
+    if th.ndim != 2:
+        raise ValueError(f"thetamat: expected (N, n) joint values, one row per time step, got {th.shape}")
+    return _core._mr_inverse_dynamics(th, dthetamat, ddthetamat, g, Ftipmat, Mlist, Glist, Slist)
+
+
+def ForwardDynamicsTrajectory(thetalist: ArrayLike, dthetalist: ArrayLike, taumat: ArrayLike,
+                              g: ArrayLike, Ftipmat: ArrayLike, Mlist: Any, Glist: Any,
+                              Slist: ArrayLike, dt: float, intRes: int) -> tuple[_F, _F]:
+    """Simulate under the torque history ``taumat`` (N, n) with ``intRes`` explicit Euler steps
+    per interval ``dt``, as the reference does (row 0 is the initial state; the last torque row
+    is not used). Returns (thetamat, dthetamat), each (N, n). A diverging simulation raises
+    RuntimeError naming the step.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.modern_robotics as mr
+    >>> Mlist = [np.array([[1, 0, 0, 1.0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]), np.eye(4)]
+    >>> S = np.array([[0, 0, 1.0, 0, 0, 0]]).T
+    >>> th, dth = mr.ForwardDynamicsTrajectory([0.0], [0.0], [[2.0], [2.0], [0.0]], [0, 0, 0],
+    ...     np.zeros((3, 6)), Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S, 0.1, 1)
+    >>> th.ravel(), dth.ravel()
+    (array([0.  , 0.  , 0.01]), array([0. , 0.1, 0.2]))
+    """
+    return _core._mr_forward_dynamics_trajectory(thetalist, dthetalist, taumat, g, Ftipmat,
+                                                 Mlist, Glist, Slist, float(dt), int(intRes))

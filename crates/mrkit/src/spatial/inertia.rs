@@ -141,7 +141,7 @@ pub fn check_rotational(i: &Matrix3<f64>, arg: &str) -> Result<()> {
             arg,
             format!(
                 "the rotational inertia about the centre of mass must be positive semidefinite, \
-                 got principal moments {:.6e}, {:.6e}, {:.6e}",
+                 got principal moments {:.6}, {:.6}, {:.6}",
                 ev[0], ev[1], ev[2]
             ),
         ));
@@ -151,7 +151,7 @@ pub fn check_rotational(i: &Matrix3<f64>, arg: &str) -> Result<()> {
         return Err(MrError::invalid(
             arg,
             format!(
-                "principal moments {:.6e}, {:.6e}, {:.6e} violate the triangle inequality \
+                "principal moments {:.6}, {:.6}, {:.6} violate the triangle inequality \
                  I1 + I2 >= I3 (no mass distribution has them)",
                 ev[0], ev[1], ev[2]
             ),
@@ -219,7 +219,7 @@ pub fn validate_named(g: &Matrix6<f64>, arg: &str) -> Result<()> {
             arg,
             format!(
                 "not positive definite: the rotational inertia about the centre of mass has \
-                 principal moments {:.6e}, {:.6e}, {:.6e}",
+                 principal moments {:.6}, {:.6}, {:.6}",
                 ev[0], ev[1], ev[2]
             ),
         ));
@@ -228,7 +228,7 @@ pub fn validate_named(g: &Matrix6<f64>, arg: &str) -> Result<()> {
         return Err(MrError::invalid(
             arg,
             format!(
-                "principal moments about the centre of mass {:.6e}, {:.6e}, {:.6e} violate the \
+                "principal moments about the centre of mass {:.6}, {:.6}, {:.6} violate the \
                  triangle inequality I1 + I2 >= I3 (no mass distribution has them)",
                 ev[0], ev[1], ev[2]
             ),
