@@ -1,5 +1,0 @@
-"""mrkit.control."""
-
-from __future__ import annotations
-
-__all__: list[str] = []
