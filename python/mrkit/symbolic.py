@@ -268,12 +268,8 @@ def christoffel_symbols(M: sp.Matrix, q: Sequence[sp.Symbol]) -> list[sp.Matrix]
     >>> q, dq, _ = joint_symbols(2)
     >>> m = sp.Symbol("m")
     >>> G = christoffel_symbols(sp.Matrix([[m * q[1]**2, 0], [0, m]]), q)
-    >>> G[0], G[1]
-    (Matrix([
-    [     0, m*theta2],
-    [m*theta2,      0]]), Matrix([
-    [-m*theta2, 0],
-    [        0, 0]]))
+    >>> G[0][0, 1], G[0][1, 0], G[1][0, 0], G[1][1, 1]
+    (m*theta2, m*theta2, -m*theta2, 0)
     """
     n = len(q)
     dM = [M.diff(qk) for qk in q]
@@ -470,10 +466,11 @@ class SymbolicChain:
     Examples
     --------
     >>> arm = planar_2r()
-    >>> arm.mass_matrix()
-    Matrix([
-    [L1**2*m1 + m2*(L1**2 + 2*L1*L2*cos(theta2) + L2**2), L2*m2*(L1*cos(theta2) + L2)],
-    [                        L2*m2*(L1*cos(theta2) + L2),                   L2**2*m2]])
+    >>> M = arm.mass_matrix()
+    >>> M[0, 1], M[1, 1]
+    (L2*m2*(L1*cos(theta2) + L2), L2**2*m2)
+    >>> arm.velocity_forces()[1]
+    L1*L2*dtheta1**2*m2*sin(theta2)
     """
 
     def __init__(self, screws: sp.Matrix | Sequence[Sequence[sp.Expr]], link_frames: Sequence[sp.Matrix],

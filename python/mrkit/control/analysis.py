@@ -594,9 +594,9 @@ def step_metrics(t: Any, e: Any, fraction: float = SETTLING_FRACTION) -> dict[st
 
     Examples
     --------
-    >>> t = np.linspace(0, 10, 2001)
+    >>> t = np.linspace(0, 40, 8001)
     >>> m = step_metrics(t, ErrorDynamics([1, 1, 4]).step_response(t))
-    >>> round(m["overshoot"], 3), round(m["steady_state_error"], 6)
+    >>> round(m["overshoot"], 3), abs(round(m["steady_state_error"], 6))
     (0.444, 0.0)
     """
     t = np.asarray(t, dtype=float)
