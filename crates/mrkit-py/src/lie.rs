@@ -1,22 +1,234 @@
-//! Bindings of `mrkit::lie` (book chapter 3): batched over leading axes.
+//! Bindings of `mrkit::lie` (book chapter 3).
+//!
+//! Two families:
+//! - `so3_*` / `se3_*`: the idiomatic API, batched over leading axes (`convert::map_batch`, or
+//!   [`map_broadcast`] for several arguments with broadcasting batch shapes).
+//! - `mr_*`: exact-shape single-element functions behind the drop-in `mrkit.modern_robotics`
+//!   (chapter 3), returning the reference's shapes with as little per-call work as possible.
+//!
+//! Every matrix argument that must be a rotation or transform is checked against the reference's
+//! own membership test (1e-3, `so3::check` / `se3::check`) and rejected with a `ValueError`.
+#![allow(non_snake_case)]
 
 use mrkit::lie::{se3, so3};
-use numpy::PyArrayDyn;
+use mrkit::{MrError, tol};
+use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
+use numpy::ndarray::Array2;
+use numpy::{
+    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyTuple;
 
-use crate::convert::{array, map_batch, mat, put};
+use crate::convert::{ArrayArg, array, fmt_shape, map_batch, mat, new_array, put};
+use crate::errors::{py_result, to_py};
 
 const VEC3: &str = "(..., 3) vectors";
 const MAT3: &str = "(..., 3, 3) matrices";
+const ROT3: &str = "(..., 3, 3) rotation matrices";
 const VEC6: &str = "(..., 6) twists (omega, v)";
 const MAT4: &str = "(..., 4, 4) matrices";
+const TRANS4: &str = "(..., 4, 4) transforms";
+
+static NUMPY_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// [`convert::array`] with a stricter dtype policy: complex input raises `TypeError` (NumPy would
+/// silently drop the imaginary part) and so do strings (NumPy would parse them). Float64 arrays
+/// take the zero-copy fast path.
+pub(crate) fn real_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &'static str,
+) -> PyResult<ArrayArg<'py>> {
+    if obj.cast::<PyArrayDyn<f64>>().is_ok() {
+        return array(obj, name);
+    }
+    let py = obj.py();
+    let conv = if obj.cast::<PyUntypedArray>().is_ok() {
+        obj.clone()
+    } else {
+        let asarray = NUMPY_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
+        })?;
+        asarray.bind(py).call1((obj,)).map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{name}: expected an array of real numbers, got {}",
+                type_name(obj)
+            ))
+        })?
+    };
+    let kind: char = match conv.cast::<PyUntypedArray>() {
+        Ok(a) => a.dtype().kind() as char,
+        Err(_) => 'O',
+    };
+    if !matches!(kind, 'b' | 'i' | 'u' | 'f' | 'O') {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected an array of real numbers, got {} with dtype kind '{kind}'",
+            type_name(obj)
+        )));
+    }
+    array(&conv, name)
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "an unknown type".into())
+}
+
+/// Read exactly one `R×C` matrix (`C == 1`: a vector of shape `(R,)`).
+pub(crate) fn read<const R: usize, const C: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    what: &str,
+) -> PyResult<SMatrix<f64, R, C>> {
+    let a = real_array(obj, name)?;
+    let want: &[usize] = if C == 1 { &[R] } else { &[R, C] };
+    let d = a.exact(want, what)?;
+    Ok(mat::<R, C>(&d))
+}
+
+/// A new `R×C` float64 NumPy array (or `(R,)` for `C == 1`).
+pub(crate) fn out<'py, const R: usize, const C: usize>(
+    py: Python<'py>,
+    m: &SMatrix<f64, R, C>,
+) -> Bound<'py, PyAny> {
+    if C == 1 {
+        PyArray1::from_slice(py, m.as_slice()).into_any()
+    } else {
+        PyArray2::from_owned_array(py, Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)])).into_any()
+    }
+}
+
+/// Apply `f` over broadcast leading axes of K arguments: argument k has shape
+/// `(..., *tails[k])`; the leading shapes broadcast as in NumPy; the result has shape
+/// `(broadcast..., *tail_out)`. Runs with the GIL released.
+pub(crate) fn map_broadcast<'py, const K: usize, F>(
+    py: Python<'py>,
+    args: [&ArrayArg<'py>; K],
+    tails: [&[usize]; K],
+    whats: [&str; K],
+    tail_out: &[usize],
+    f: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: Fn([&[f64]; K], &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    let mut batches: Vec<Vec<usize>> = Vec::with_capacity(K);
+    for k in 0..K {
+        batches.push(args[k].batch_shape(tails[k], whats[k])?);
+    }
+    let nd = batches.iter().map(|b| b.len()).max().unwrap_or(0);
+    let mut shape = vec![1usize; nd];
+    for b in &batches {
+        let off = nd - b.len();
+        for (i, &d) in b.iter().enumerate() {
+            let s = &mut shape[off + i];
+            if *s == 1 {
+                *s = d;
+            } else if d != 1 && d != *s {
+                let desc: Vec<String> = (0..K)
+                    .map(|k| format!("{} {}", args[k].name, fmt_shape(&batches[k])))
+                    .collect();
+                return Err(PyValueError::new_err(format!(
+                    "{}: leading (batch) shapes do not broadcast: {}",
+                    args[0].name,
+                    desc.join(", ")
+                )));
+            }
+        }
+    }
+    // Element strides of each argument over the broadcast axes (0 on broadcast axes).
+    let mut strides = vec![vec![0usize; nd]; K];
+    for k in 0..K {
+        let b = &batches[k];
+        let off = nd - b.len();
+        let mut acc = 1usize;
+        for i in (0..b.len()).rev() {
+            strides[k][off + i] = if b[i] == 1 { 0 } else { acc };
+            acc *= b[i];
+        }
+    }
+    let mut datas = Vec::with_capacity(K);
+    for k in 0..K {
+        datas.push(args[k].data()?);
+    }
+    let sizes: Vec<usize> = tails.iter().map(|t| t.iter().product()).collect();
+    let n_out: usize = tail_out.iter().product::<usize>().max(1);
+    let count: usize = shape.iter().product();
+    let mut outv = vec![0.0; count * n_out];
+    let slices: Vec<&[f64]> = datas.iter().map(|d| d.as_ref()).collect();
+    let run = |outv: &mut [f64]| -> mrkit::Result<()> {
+        let mut idx = vec![0usize; nd];
+        for (n, o) in outv.chunks_mut(n_out).enumerate() {
+            let mut rem = n;
+            for i in (0..nd).rev() {
+                idx[i] = rem % shape[i];
+                rem /= shape[i];
+            }
+            let blocks: [&[f64]; K] = std::array::from_fn(|k| {
+                let e: usize = (0..nd).map(|i| idx[i] * strides[k][i]).sum();
+                &slices[k][e * sizes[k]..(e + 1) * sizes[k]]
+            });
+            f(blocks, o)?;
+        }
+        Ok(())
+    };
+    let res = if count >= 16 {
+        py.detach(|| run(&mut outv))
+    } else {
+        run(&mut outv)
+    };
+    res.map_err(to_py)?;
+    shape.extend_from_slice(tail_out);
+    new_array(py, outv, &shape)
+}
+
+// ------------------------------------------------------------------------------------------
+// SO(3), batched
+// ------------------------------------------------------------------------------------------
+
+#[pyfunction]
+fn so3_hat<'py>(
+    py: Python<'py>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(omega, "omega")?;
+    map_batch(py, &x, &[3], VEC3, &[3, 3], |i, o| {
+        put(&so3::hat(&mat::<3, 1>(i)), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn so3_vee<'py>(
+    py: Python<'py>,
+    omega_hat: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(omega_hat, "omega_hat")?;
+    map_batch(
+        py,
+        &x,
+        &[3, 3],
+        "(..., 3, 3) skew-symmetric matrices",
+        &[3],
+        |i, o| {
+            let m = mat::<3, 3>(i);
+            so3::check_algebra(&m, "omega_hat")?;
+            put(&so3::vee(&m), o);
+            Ok(())
+        },
+    )
+}
 
 #[pyfunction]
 fn so3_exp<'py>(
     py: Python<'py>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = array(omega, "omega")?;
+    let x = real_array(omega, "omega")?;
     map_batch(py, &x, &[3], VEC3, &[3, 3], |i, o| {
         put(&so3::exp(&mat::<3, 1>(i)), o);
         Ok(())
@@ -24,20 +236,117 @@ fn so3_exp<'py>(
 }
 
 #[pyfunction]
-fn so3_log<'py>(py: Python<'py>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = array(r, "R")?;
-    map_batch(py, &x, &[3, 3], MAT3, &[3], |i, o| {
-        put(&so3::log(&mat::<3, 3>(i)), o);
+fn so3_log<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(R, "R")?;
+    map_batch(py, &x, &[3, 3], ROT3, &[3], |i, o| {
+        let r = mat::<3, 3>(i);
+        so3::check(&r, "R")?;
+        put(&so3::log(&r), o);
         Ok(())
     })
 }
 
 #[pyfunction]
-fn se3_exp<'py>(
+fn so3_inverse<'py>(
     py: Python<'py>,
-    twist: &Bound<'py, PyAny>,
+    R: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = array(twist, "V")?;
+    let x = real_array(R, "R")?;
+    map_batch(py, &x, &[3, 3], ROT3, &[3, 3], |i, o| {
+        let r = mat::<3, 3>(i);
+        so3::check(&r, "R")?;
+        put(&so3::inverse(&r), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn so3_project<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[3, 3], MAT3, &[3, 3], |i, o| {
+        put(&so3::project(&mat::<3, 3>(i)), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn so3_distance<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[3, 3], MAT3, &[], |i, o| {
+        o[0] = so3::distance(&mat::<3, 3>(i));
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn so3_defect<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[3, 3], MAT3, &[], |i, o| {
+        o[0] = so3::orthogonality_defect(&mat::<3, 3>(i));
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn so3_axis_angle<'py>(
+    py: Python<'py>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(omega, "omega")?;
+    map_batch(py, &x, &[3], VEC3, &[4], |i, o| {
+        let (a, t) = so3::axis_angle(&mat::<3, 1>(i));
+        o[..3].copy_from_slice(a.as_slice());
+        o[3] = t;
+        Ok(())
+    })
+}
+
+// ------------------------------------------------------------------------------------------
+// SE(3), batched
+// ------------------------------------------------------------------------------------------
+
+#[pyfunction]
+fn se3_hat<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(V, "V")?;
+    map_batch(py, &x, &[6], VEC6, &[4, 4], |i, o| {
+        put(&se3::hat(&mat::<6, 1>(i)), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_vee<'py>(
+    py: Python<'py>,
+    V_hat: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(V_hat, "V_hat")?;
+    map_batch(
+        py,
+        &x,
+        &[4, 4],
+        "(..., 4, 4) se(3) matrices",
+        &[6],
+        |i, o| {
+            let m = mat::<4, 4>(i);
+            se3::check_algebra(&m, "V_hat")?;
+            put(&se3::vee(&m), o);
+            Ok(())
+        },
+    )
+}
+
+#[pyfunction]
+fn se3_exp<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(V, "V")?;
     map_batch(py, &x, &[6], VEC6, &[4, 4], |i, o| {
         put(&se3::exp(&mat::<6, 1>(i)), o);
         Ok(())
@@ -45,18 +354,437 @@ fn se3_exp<'py>(
 }
 
 #[pyfunction]
-fn se3_log<'py>(py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = array(t, "T")?;
-    map_batch(py, &x, &[4, 4], MAT4, &[6], |i, o| {
-        put(&se3::log(&mat::<4, 4>(i)), o);
+fn se3_log<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(T, "T")?;
+    map_batch(py, &x, &[4, 4], TRANS4, &[6], |i, o| {
+        let t = mat::<4, 4>(i);
+        se3::check(&t, "T")?;
+        put(&se3::log(&t), o);
         Ok(())
     })
 }
 
+#[pyfunction]
+fn se3_inverse<'py>(
+    py: Python<'py>,
+    T: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(T, "T")?;
+    map_batch(py, &x, &[4, 4], TRANS4, &[4, 4], |i, o| {
+        let t = mat::<4, 4>(i);
+        se3::check(&t, "T")?;
+        put(&se3::inverse(&t), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_adjoint<'py>(
+    py: Python<'py>,
+    T: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(T, "T")?;
+    map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
+        let t = mat::<4, 4>(i);
+        se3::check(&t, "T")?;
+        put(&se3::adjoint(&t), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_ad<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(V, "V")?;
+    map_batch(py, &x, &[6], VEC6, &[6, 6], |i, o| {
+        put(&se3::ad(&mat::<6, 1>(i)), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_bracket<'py>(
+    py: Python<'py>,
+    V1: &Bound<'py, PyAny>,
+    V2: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = real_array(V1, "V1")?;
+    let b = real_array(V2, "V2")?;
+    map_broadcast(
+        py,
+        [&a, &b],
+        [&[6], &[6]],
+        [VEC6, VEC6],
+        &[6],
+        |[x, y], o| {
+            put(&se3::bracket(&mat::<6, 1>(x), &mat::<6, 1>(y)), o);
+            Ok(())
+        },
+    )
+}
+
+#[pyfunction]
+fn se3_from_rp<'py>(
+    py: Python<'py>,
+    R: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = real_array(R, "R")?;
+    let b = real_array(p, "p")?;
+    map_broadcast(
+        py,
+        [&a, &b],
+        [&[3, 3], &[3]],
+        [ROT3, VEC3],
+        &[4, 4],
+        |[x, y], o| {
+            let r = mat::<3, 3>(x);
+            so3::check(&r, "R")?;
+            put(&se3::from_rp(&r, &mat::<3, 1>(y)), o);
+            Ok(())
+        },
+    )
+}
+
+/// `(..., 12)`: R row-major then p; split in Python.
+#[pyfunction]
+fn se3_to_rp<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(T, "T")?;
+    map_batch(py, &x, &[4, 4], TRANS4, &[12], |i, o| {
+        let t = mat::<4, 4>(i);
+        se3::check(&t, "T")?;
+        let (r, p) = se3::to_rp(&t);
+        put(&r, &mut o[..9]);
+        o[9..].copy_from_slice(p.as_slice());
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_project<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[4, 4], MAT4, &[4, 4], |i, o| {
+        put(&se3::project(&mat::<4, 4>(i)), o);
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_distance<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[4, 4], MAT4, &[], |i, o| {
+        o[0] = se3::distance(&mat::<4, 4>(i));
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_defect<'py>(
+    py: Python<'py>,
+    M: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(M, "M")?;
+    map_batch(py, &x, &[4, 4], MAT4, &[], |i, o| {
+        o[0] = se3::orthogonality_defect(&mat::<4, 4>(i));
+        Ok(())
+    })
+}
+
+#[pyfunction]
+fn se3_axis_angle<'py>(
+    py: Python<'py>,
+    V: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let x = real_array(V, "V")?;
+    map_batch(py, &x, &[6], VEC6, &[7], |i, o| {
+        let (s, t) = se3::axis_angle(&mat::<6, 1>(i));
+        o[..6].copy_from_slice(s.as_slice());
+        o[6] = t;
+        Ok(())
+    })
+}
+
+// ------------------------------------------------------------------------------------------
+// Drop-in (`mrkit.modern_robotics`, chapter 3): exact shapes, reference argument names.
+// ------------------------------------------------------------------------------------------
+
+const R33: &str = "a (3, 3) rotation matrix";
+const M33: &str = "a (3, 3) matrix";
+const T44: &str = "a (4, 4) transform";
+const M44: &str = "a (4, 4) matrix";
+const V3: &str = "a 3-vector (3,)";
+const V6: &str = "a 6-vector (6,)";
+
+fn rotation(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix3<f64>> {
+    let r = read::<3, 3>(obj, name, R33)?;
+    py_result(so3::check(&r, name))?;
+    Ok(r)
+}
+
+fn transform(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64>> {
+    let t = read::<4, 4>(obj, name, T44)?;
+    py_result(se3::check(&t, name))?;
+    Ok(t)
+}
+
+#[pyfunction]
+fn mr_rot_inv<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &rotation(R, "R")?.transpose()))
+}
+
+#[pyfunction]
+fn mr_vec_to_so3<'py>(py: Python<'py>, omg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &so3::hat(&read::<3, 1>(omg, "omg", V3)?)))
+}
+
+#[pyfunction]
+fn mr_so3_to_vec<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let m = read::<3, 3>(so3mat, "so3mat", "a (3, 3) skew-symmetric matrix")?;
+    py_result(so3::check_algebra(&m, "so3mat"))?;
+    Ok(out(py, &so3::vee(&m)))
+}
+
+#[pyfunction]
+fn mr_axis_ang3<'py>(py: Python<'py>, expc3: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+    let (a, t) = so3::axis_angle(&read::<3, 1>(expc3, "expc3", V3)?);
+    PyTuple::new(py, [out(py, &a), t.into_pyobject(py)?.into_any()])
+}
+
+#[pyfunction]
+fn mr_matrix_exp3<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let m = read::<3, 3>(so3mat, "so3mat", "a (3, 3) skew-symmetric matrix")?;
+    py_result(so3::check_algebra(&m, "so3mat"))?;
+    Ok(out(py, &so3::exp(&so3::vee(&m))))
+}
+
+#[pyfunction]
+fn mr_matrix_log3<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &so3::hat(&so3::log(&rotation(R, "R")?))))
+}
+
+#[pyfunction]
+fn mr_rp_to_trans<'py>(
+    py: Python<'py>,
+    R: &Bound<'py, PyAny>,
+    p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let r = rotation(R, "R")?;
+    Ok(out(py, &se3::from_rp(&r, &read::<3, 1>(p, "p", V3)?)))
+}
+
+#[pyfunction]
+fn mr_trans_to_rp<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+    let (r, p) = se3::to_rp(&transform(T, "T")?);
+    PyTuple::new(py, [out(py, &r), out(py, &p)])
+}
+
+#[pyfunction]
+fn mr_trans_inv<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::inverse(&transform(T, "T")?)))
+}
+
+#[pyfunction]
+fn mr_vec_to_se3<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::hat(&read::<6, 1>(V, "V", V6)?)))
+}
+
+#[pyfunction]
+fn mr_se3_to_vec<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let m = read::<4, 4>(se3mat, "se3mat", "a (4, 4) se(3) matrix")?;
+    py_result(se3::check_algebra(&m, "se3mat"))?;
+    Ok(out(py, &se3::vee(&m)))
+}
+
+#[pyfunction]
+fn mr_adjoint<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::adjoint(&transform(T, "T")?)))
+}
+
+/// `ScrewToAxis(q, s, h)` as in the reference, `(s, q × s + h s)` with `s` used as given (the
+/// reference does not normalize it), plus `h = ±inf`: the pure translation `(0, ±s)`.
+#[pyfunction]
+fn mr_screw_to_axis<'py>(
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    s: &Bound<'py, PyAny>,
+    h: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let qv = read::<3, 1>(q, "q", V3)?;
+    let sv = read::<3, 1>(s, "s", V3)?;
+    let hv = pitch(h)?;
+    let v = if hv.is_infinite() {
+        se3::join(&Vector3::zeros(), &(sv * hv.signum()))
+    } else {
+        se3::join(&sv, &(qv.cross(&sv) + sv * hv))
+    };
+    Ok(out(py, &v))
+}
+
+/// A real scalar pitch: finite or ±inf; NaN, complex and non-numbers are rejected.
+pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if h.cast::<PyUntypedArray>().is_ok() || h.hasattr("dtype").unwrap_or(false) {
+        let a = real_array(h, "h")?;
+        let s = a.shape();
+        if !s.is_empty() {
+            return Err(PyValueError::new_err(format!(
+                "h: expected a scalar pitch, got shape {}",
+                fmt_shape(&s)
+            )));
+        }
+    }
+    let v: f64 = h.extract().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "h: expected a real scalar pitch, got {}",
+            type_name(h)
+        ))
+    })?;
+    if v.is_nan() {
+        return Err(to_py(MrError::invalid("h", "the pitch is NaN")));
+    }
+    Ok(v)
+}
+
+#[pyfunction]
+fn mr_axis_ang6<'py>(py: Python<'py>, expc6: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+    let (s, t) = se3::axis_angle(&read::<6, 1>(expc6, "expc6", V6)?);
+    PyTuple::new(py, [out(py, &s), t.into_pyobject(py)?.into_any()])
+}
+
+#[pyfunction]
+fn mr_matrix_exp6<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let m = read::<4, 4>(se3mat, "se3mat", "a (4, 4) se(3) matrix")?;
+    py_result(se3::check_algebra(&m, "se3mat"))?;
+    Ok(out(py, &se3::exp(&se3::vee(&m))))
+}
+
+#[pyfunction]
+fn mr_matrix_log6<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::hat(&se3::log(&transform(T, "T")?))))
+}
+
+#[pyfunction]
+fn mr_project_to_so3<'py>(py: Python<'py>, mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &so3::project(&read::<3, 3>(mat, "mat", M33)?)))
+}
+
+#[pyfunction]
+fn mr_project_to_se3<'py>(py: Python<'py>, mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::project(&read::<4, 4>(mat, "mat", M44)?)))
+}
+
+/// The reference's sentinel for "not near SO(3)/SE(3)" (det ≤ 0).
+const MR_FAR: f64 = 1e9;
+
+#[pyfunction]
+fn mr_distance_to_so3(mat: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let d = so3::orthogonality_defect(&read::<3, 3>(mat, "mat", M33)?);
+    Ok(if d.is_finite() { d } else { MR_FAR })
+}
+
+#[pyfunction]
+fn mr_distance_to_se3(mat: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let d = se3::orthogonality_defect(&read::<4, 4>(mat, "mat", M44)?);
+    Ok(if d.is_finite() { d } else { MR_FAR })
+}
+
+#[pyfunction]
+fn mr_test_if_so3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
+    Ok(so3::is_member(
+        &read::<3, 3>(mat, "mat", M33)?,
+        tol::GROUP_MEMBERSHIP,
+    ))
+}
+
+#[pyfunction]
+fn mr_test_if_se3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
+    Ok(se3::is_member(
+        &read::<4, 4>(mat, "mat", M44)?,
+        tol::GROUP_MEMBERSHIP,
+    ))
+}
+
+#[pyfunction]
+fn mr_ad<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    Ok(out(py, &se3::ad(&read::<6, 1>(V, "V", V6)?)))
+}
+
+/// `V / ‖V‖` for an array of any shape (Frobenius norm, computed without overflow).
+#[pyfunction]
+fn mr_normalize<'py>(
+    py: Python<'py>,
+    V: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = real_array(V, "V")?;
+    let shape = a.shape();
+    let d = a.data()?;
+    let m = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !(m > 0.0) {
+        return Err(to_py(MrError::invalid(
+            "V",
+            "cannot normalize a zero (or empty) vector",
+        )));
+    }
+    let n = m * d.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt();
+    new_array(py, d.iter().map(|x| x / n).collect(), &shape)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(so3_exp, m)?)?;
-    m.add_function(wrap_pyfunction!(so3_log, m)?)?;
-    m.add_function(wrap_pyfunction!(se3_exp, m)?)?;
-    m.add_function(wrap_pyfunction!(se3_log, m)?)?;
+    macro_rules! add {
+        ($($f:ident),* $(,)?) => { $( m.add_function(wrap_pyfunction!($f, m)?)?; )* };
+    }
+    add!(
+        so3_hat,
+        so3_vee,
+        so3_exp,
+        so3_log,
+        so3_inverse,
+        so3_project,
+        so3_distance,
+        so3_defect,
+        so3_axis_angle,
+        se3_hat,
+        se3_vee,
+        se3_exp,
+        se3_log,
+        se3_inverse,
+        se3_adjoint,
+        se3_ad,
+        se3_bracket,
+        se3_from_rp,
+        se3_to_rp,
+        se3_project,
+        se3_distance,
+        se3_defect,
+        se3_axis_angle,
+        mr_rot_inv,
+        mr_vec_to_so3,
+        mr_so3_to_vec,
+        mr_axis_ang3,
+        mr_matrix_exp3,
+        mr_matrix_log3,
+        mr_rp_to_trans,
+        mr_trans_to_rp,
+        mr_trans_inv,
+        mr_vec_to_se3,
+        mr_se3_to_vec,
+        mr_adjoint,
+        mr_screw_to_axis,
+        mr_axis_ang6,
+        mr_matrix_exp6,
+        mr_matrix_log6,
+        mr_project_to_so3,
+        mr_project_to_se3,
+        mr_distance_to_so3,
+        mr_distance_to_se3,
+        mr_test_if_so3,
+        mr_test_if_se3,
+        mr_ad,
+        mr_normalize,
+    );
     Ok(())
 }

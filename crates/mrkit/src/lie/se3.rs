@@ -3,10 +3,11 @@
 //! Twists and screw axes are 6-vectors (ω, v), as in the book. `exp` is book eq. 3.88
 //! generalised to any (ω, v); `log` is the algorithm of section 3.3.3.2, exact near θ = 0 and π.
 
-use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Matrix6, RowVector4, Vector3, Vector6};
 
 use super::so3;
-use crate::tol::TAYLOR_ANGLE_CUBIC;
+use crate::error::{MrError, Result};
+use crate::tol::{GROUP_MEMBERSHIP, TAYLOR_ANGLE, TAYLOR_ANGLE_CUBIC};
 
 /// Split a twist into its angular and linear parts (ω, v).
 #[inline]
@@ -32,7 +33,7 @@ pub fn to_rp(t: &Matrix4<f64>) -> (Matrix3<f64>, Vector3<f64>) {
     )
 }
 
-/// The transform `[[R, p], [0, 1]]` (`RpToTrans`).
+/// The transform `[[R, p], [0, 1]]` (book eq. 3.62, `RpToTrans`).
 #[inline]
 pub fn from_rp(r: &Matrix3<f64>, p: &Vector3<f64>) -> Matrix4<f64> {
     let mut t = Matrix4::identity();
@@ -58,6 +59,25 @@ pub fn vee(m: &Matrix4<f64>) -> Vector6<f64> {
     join(&w, &Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]))
 }
 
+/// Check that `m` is (to [`GROUP_MEMBERSHIP`], relative to its size) an element of se(3): a
+/// skew-symmetric rotational block and a zero last row.
+pub fn check_algebra(m: &Matrix4<f64>, arg: &str) -> Result<()> {
+    let w = m.fixed_view::<3, 3>(0, 0).into_owned();
+    let scale = m.norm().max(1.0);
+    let sym = (w + w.transpose()) * 0.5;
+    let d = (sym.norm().powi(2) + m.row(3).norm_squared()).sqrt() / scale;
+    if d.is_nan() || d > GROUP_MEMBERSHIP {
+        return Err(MrError::invalid(
+            arg,
+            format!(
+                "expected a (4, 4) matrix in se(3): skew-symmetric top-left block and zero last row \
+                 (defect {d:.3e})"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// `T⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]]` (book eq. 3.64, `TransInv`).
 #[inline]
 pub fn inverse(t: &Matrix4<f64>) -> Matrix4<f64> {
@@ -79,6 +99,15 @@ pub fn adjoint(t: &Matrix4<f64>) -> Matrix6<f64> {
     a
 }
 
+/// `Ad_T V` without forming the 6×6 matrix: `(R ω, p × (R ω) + R v)`.
+#[inline]
+pub fn adjoint_apply(t: &Matrix4<f64>, v: &Vector6<f64>) -> Vector6<f64> {
+    let (r, p) = to_rp(t);
+    let (w, lin) = split(v);
+    let rw = r * w;
+    join(&rw, &(p.cross(&rw) + r * lin))
+}
+
 /// `[ad_V] = [[ [ω], 0 ], [ [v], [ω] ]]` (book eq. 8.38, `ad`), so that `[ad_V1] V2` is the Lie
 /// bracket `[V1, V2]`.
 #[inline]
@@ -92,7 +121,8 @@ pub fn ad(v: &Vector6<f64>) -> Matrix6<f64> {
     a
 }
 
-/// The Lie bracket `[V1, V2] = ad_{V1} V2` of two twists.
+/// The Lie bracket `[V1, V2] = ad_{V1} V2 = (ω₁ × ω₂, ω₁ × v₂ + v₁ × ω₂)` of two twists
+/// (book eq. 8.38); `[[V1], [V2]] = [V1][V2] − [V2][V1]`.
 #[inline]
 pub fn bracket(v1: &Vector6<f64>, v2: &Vector6<f64>) -> Vector6<f64> {
     let (w1, l1) = split(v1);
@@ -100,33 +130,47 @@ pub fn bracket(v1: &Vector6<f64>, v2: &Vector6<f64>) -> Vector6<f64> {
     join(&w1.cross(&w2), &(w1.cross(&l2) + l1.cross(&w2)))
 }
 
+/// `(1 − sin θ/θ)`, accurate for all θ ≥ 0 (series below [`TAYLOR_ANGLE_CUBIC`]).
+#[inline]
+fn one_minus_sinc(theta: f64) -> f64 {
+    if theta < TAYLOR_ANGLE_CUBIC {
+        let t2 = theta * theta;
+        t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))
+    } else {
+        1.0 - theta.sin() / theta
+    }
+}
+
 /// `exp([V])` for a twist V = (ω, v) (book eq. 3.88, `MatrixExp6`):
-/// `R = exp([ω])`, `p = (I + b[ω] + c[ω]²) v` with θ = ‖ω‖, b = (1 − cos θ)/θ²,
-/// c = (θ − sin θ)/θ³. For ω = 0 this is the pure translation by v.
+/// `R = exp([ω])`, `p = (Iθ + (1 − cos θ)[ω̂] + (θ − sin θ)[ω̂]²) v/θ` with θ = ‖ω‖, ω̂ = ω/θ.
+/// For ω = 0 this is the pure translation by v; tiny ω is kept (series, no threshold).
 pub fn exp(v: &Vector6<f64>) -> Matrix4<f64> {
     let (w, lin) = split(v);
-    let theta = w.norm();
-    let (a, b) = so3::rodrigues_coefficients(theta);
-    let c = if theta < TAYLOR_ANGLE_CUBIC {
-        let t2 = theta * theta;
-        1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0
+    let theta = so3::norm3(&w);
+    let r = so3::exp(&w);
+    let p = if theta < TAYLOR_ANGLE {
+        // p = v + [ω]v/2 + [ω]²v/6 + O(θ³)
+        let k = so3::hat(&w);
+        let kv = k * lin;
+        lin + kv * 0.5 + k * kv / 6.0
     } else {
-        (theta - theta.sin()) / (theta * theta * theta)
+        let k = so3::hat(&(w / theta));
+        let kv = k * lin;
+        let sh = (0.5 * theta).sin();
+        // (1 − cos θ)/θ = 2 sin²(θ/2)/θ
+        lin + kv * (2.0 * sh * sh / theta) + k * kv * one_minus_sinc(theta)
     };
-    let k = so3::hat(&w);
-    let k2 = k * k;
-    let r = Matrix3::identity() + k * a + k2 * b;
-    let p = lin + k * lin * b + k2 * lin * c;
     from_rp(&r, &p)
 }
 
-/// `log(T)`: the twist V = (ωθ, vθ) with θ ∈ [0, π] and exp([V]) = T (section 3.3.3.2,
-/// `MatrixLog6`). `v = G⁻¹(ω) p` with `G⁻¹ = I − ½[ω] + d [ω]²`,
-/// `d = (1 − (θ/2) cot(θ/2))/θ²` (series 1/12 + θ²/720 + θ⁴/30240 for small θ).
+/// `log(T)`: the twist V = (ω̂θ, vθ) with θ ∈ [0, π] and exp([V]) = T (book section 3.3.3.2,
+/// `MatrixLog6`). With ω = ω̂θ from [`so3::log`], `vθ = (I − [ω]/2 + d [ω]²) p`,
+/// `d = (1 − (θ/2) cot(θ/2))/θ²` (series 1/12 + θ²/720 + θ⁴/30240 for small θ), which is
+/// `G⁻¹(θ) p θ` of book eq. 3.92 without the 1/θ singularity.
 pub fn log(t: &Matrix4<f64>) -> Vector6<f64> {
     let (r, p) = to_rp(t);
     let w = so3::log(&r);
-    let theta = w.norm();
+    let theta = so3::norm3(&w);
     let d = if theta < TAYLOR_ANGLE_CUBIC {
         let t2 = theta * theta;
         1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
@@ -135,41 +179,79 @@ pub fn log(t: &Matrix4<f64>) -> Vector6<f64> {
         (1.0 - half * half.cos() / half.sin()) / (theta * theta)
     };
     let k = so3::hat(&w);
-    let lin = p - k * p * 0.5 + k * (k * p) * d;
+    let kp = k * p;
+    let lin = p - kp * 0.5 + k * kp * d;
     join(&w, &lin)
 }
 
-/// Distance to SE(3) in the reference's sense: `‖[[RᵀR, 0], [last row]] − I‖_F` when det R > 0,
-/// +∞ otherwise (`DistanceToSE3`).
-pub fn distance(t: &Matrix4<f64>) -> f64 {
+/// Split exponential coordinates Sθ into a normalized screw axis S and θ (`AxisAng6`):
+/// θ = ‖ω‖ when ω ≠ 0, otherwise θ = ‖v‖ (a pure translation). For Sθ = 0 both are zero.
+pub fn axis_angle(expc: &Vector6<f64>) -> (Vector6<f64>, f64) {
+    let (w, lin) = split(expc);
+    let mut theta = so3::norm3(&w);
+    if theta == 0.0 {
+        theta = so3::norm3(&lin);
+    }
+    if theta == 0.0 {
+        (Vector6::zeros(), 0.0)
+    } else {
+        (expc / theta, theta)
+    }
+}
+
+/// The reference library's measure of distance from SE(3) (`DistanceToSE3`, `TestIfSE3`):
+/// `‖[[RᵀR, 0], [last row of T]] − I‖_F` when det R > 0, +∞ otherwise.
+pub fn orthogonality_defect(t: &Matrix4<f64>) -> f64 {
     let r = t.fixed_view::<3, 3>(0, 0).into_owned();
-    if r.determinant() <= 0.0 {
+    if !(r.determinant() > 0.0) {
         return f64::INFINITY;
     }
     let mut m = Matrix4::zeros();
     m.fixed_view_mut::<3, 3>(0, 0)
         .copy_from(&(r.transpose() * r));
-    for j in 0..4 {
-        m[(3, j)] = t[(3, j)];
-    }
+    m.set_row(3, &t.row(3));
     (m - Matrix4::identity()).norm()
 }
 
-/// Whether T is within `tol` of SE(3) in the sense of [`distance`].
+/// Whether T is within `tol` of SE(3) in the sense of [`orthogonality_defect`] (the reference's
+/// `TestIfSE3` with `tol = 1e-3`).
 pub fn is_member(t: &Matrix4<f64>, tol: f64) -> bool {
-    distance(t) < tol
+    orthogonality_defect(t) < tol
 }
 
-/// The transform nearest to `m`: its rotation block projected onto SO(3) ([`so3::project`]),
-/// its translation kept, its last row set to (0, 0, 0, 1) (`ProjectToSE3`).
+/// Check that `t` is a rigid transform to [`GROUP_MEMBERSHIP`]; `arg` names it in the error.
+pub fn check(t: &Matrix4<f64>, arg: &str) -> Result<()> {
+    let d = orthogonality_defect(t);
+    if d < GROUP_MEMBERSHIP {
+        Ok(())
+    } else {
+        Err(MrError::NotInGroup {
+            arg: arg.to_string(),
+            group: "SE(3)",
+            distance: d,
+        })
+    }
+}
+
+/// The transform nearest to `m` in the Frobenius norm: its rotation block projected onto SO(3)
+/// ([`so3::project`]), its translation kept, its last row set to (0, 0, 0, 1) (`ProjectToSE3`).
 pub fn project(m: &Matrix4<f64>) -> Matrix4<f64> {
     let (r, p) = to_rp(m);
     from_rp(&so3::project(&r), &p)
 }
 
+/// The true distance from `m` to SE(3): `‖m − project(m)‖_F`.
+pub fn distance(m: &Matrix4<f64>) -> f64 {
+    let (r, _) = to_rp(m);
+    let dr = so3::distance(&r);
+    let last = m.row(3) - RowVector4::new(0.0, 0.0, 0.0, 1.0);
+    (dr * dr + last.norm_squared()).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn exp_log_round_trip_generic() {
@@ -183,5 +265,28 @@ mod tests {
         let a = exp(&Vector6::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6));
         let b = exp(&Vector6::new(-0.7, 0.2, 1.3, 0.1, -0.5, 2.6));
         assert!((adjoint(&(a * b)) - adjoint(&a) * adjoint(&b)).norm() < 1e-12);
+        let v = Vector6::new(1.0, -2.0, 0.5, 3.0, 0.1, -1.0);
+        assert!((adjoint(&a) * v - adjoint_apply(&a, &v)).norm() < 1e-14);
+    }
+
+    #[test]
+    fn book_example_matrix_log6() {
+        // T = [[1,0,0,0],[0,0,-1,0],[0,1,0,3],[0,0,0,1]]: rotation π/2 about x, log has
+        // ω = (π/2, 0, 0), v = (0, 3π/4, 3π/4) (reference docstring example).
+        let t = Matrix4::new(
+            1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 3.0, 0.0, 0.0, 0.0, 1.0,
+        );
+        let v = log(&t);
+        let want = Vector6::new(PI / 2.0, 0.0, 0.0, 0.0, 3.0 * PI / 4.0, 3.0 * PI / 4.0);
+        assert!((v - want).norm() < 1e-14);
+    }
+
+    #[test]
+    fn bracket_matches_matrix_commutator() {
+        let a = Vector6::new(0.3, -1.0, 2.0, 0.5, 0.25, -4.0);
+        let b = Vector6::new(-1.5, 0.2, 0.7, 1.0, -2.0, 3.0);
+        let comm = hat(&a) * hat(&b) - hat(&b) * hat(&a);
+        assert!((hat(&bracket(&a, &b)) - comm).norm() < 1e-13);
+        assert!((ad(&a) * b - bracket(&a, &b)).norm() < 1e-14);
     }
 }

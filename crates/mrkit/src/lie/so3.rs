@@ -2,10 +2,14 @@
 //!
 //! Exponential coordinates ω̂θ ∈ R³ map to rotations by Rodrigues' formula (book eq. 3.51)
 //! `R = I + sin θ [ω̂] + (1 − cos θ)[ω̂]²`. The logarithm inverts it on the closed ball θ ≤ π.
+//!
+//! Every function is total on finite input: no panics, no NaN for finite arguments. Functions
+//! that need a rotation (`log`, `inverse`) assume one; callers validate with [`check`].
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::tol::TAYLOR_ANGLE;
+use crate::error::{MrError, Result};
+use crate::tol::{GROUP_MEMBERSHIP, TAYLOR_ANGLE};
 
 /// `[ω]`: the 3×3 skew-symmetric matrix with `[ω] x = ω × x` (book eq. 3.30, `VecToso3`).
 #[inline]
@@ -24,87 +28,120 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
-/// Coefficients (a, b) with `exp([ω]) = I + a [ω] + b [ω]²`, a = sin θ/θ, b = (1 − cos θ)/θ².
-///
-/// b is evaluated as ½ (sin(θ/2)/(θ/2))², which has no cancellation for small θ.
+/// Euclidean norm of a 3-vector without overflow or underflow for any finite input
+/// (scaled by the largest magnitude; exact for finite vectors whose plain norm would overflow).
 #[inline]
-pub(crate) fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
-    if theta < TAYLOR_ANGLE {
-        let t2 = theta * theta;
-        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
+pub fn norm3(w: &Vector3<f64>) -> f64 {
+    let m = w.x.abs().max(w.y.abs()).max(w.z.abs());
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    if m > 1e150 || m < 1e-150 {
+        let s = w / m;
+        m * s.norm()
     } else {
-        let half = 0.5 * theta;
-        let sinc_half = half.sin() / half;
-        (theta.sin() / theta, 0.5 * sinc_half * sinc_half)
+        w.norm()
     }
 }
 
-/// `exp([ω])`: the rotation by angle ‖ω‖ about ω/‖ω‖ (Rodrigues, book eq. 3.51, `MatrixExp3`).
-pub fn exp(w: &Vector3<f64>) -> Matrix3<f64> {
-    let theta = w.norm();
-    let (a, b) = rodrigues_coefficients(theta);
-    let k = hat(w);
-    Matrix3::identity() + k * a + k * k * b
+/// How far `m` is from skew-symmetric, relative to its size: `‖m + mᵀ‖_F / (2 max(1, ‖m‖_F))`.
+#[inline]
+pub fn skew_defect(m: &Matrix3<f64>) -> f64 {
+    let sym = (m + m.transpose()) * 0.5;
+    sym.norm() / m.norm().max(1.0)
 }
 
-/// `log(R)`: exponential coordinates ω̂θ with θ ∈ [0, π] (book algorithm of section 3.2.3.3,
-/// `MatrixLog3`, made exact everywhere).
+/// Check that `m` is (to [`GROUP_MEMBERSHIP`]) an element of so(3); `arg` names it in the error.
+pub fn check_algebra(m: &Matrix3<f64>, arg: &str) -> Result<()> {
+    let d = skew_defect(m);
+    if d.is_nan() || d > GROUP_MEMBERSHIP {
+        return Err(MrError::invalid(
+            arg,
+            format!("expected a skew-symmetric (3, 3) matrix in so(3) (symmetric part {d:.3e})"),
+        ));
+    }
+    Ok(())
+}
+
+/// `exp([ω])`: the rotation by angle θ = ‖ω‖ about ω̂ = ω/θ (Rodrigues, book eq. 3.51,
+/// `MatrixExp3`): `R = I + sin θ [ω̂] + (1 − cos θ) [ω̂]²`.
 ///
-/// The angle is `atan2(‖s‖, c)` with `c = (tr R − 1)/2` and `s = vee(R − Rᵀ)/2 = sin θ ω̂`, so a
-/// trace that rounds outside [−1, 3] is harmless. For θ < π/2 the axis comes from the skew part;
-/// for θ ≥ π/2, where sin θ loses precision, it comes from the symmetric part
-/// `(R + Rᵀ)/2 − c I = (1 − c) ω̂ω̂ᵀ` (column of the largest diagonal entry), with the sign chosen so
-/// that ω̂·s ≥ 0. At exactly θ = π both ±ω̂π are logarithms; the one with the first nonzero
-/// component positive is returned.
+/// For θ < [`TAYLOR_ANGLE`] the series `I + [ω] + [ω]²/2` is exact to rounding. Using the unit
+/// axis keeps huge angles finite (no θ² overflow).
+pub fn exp(w: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = norm3(w);
+    if theta < TAYLOR_ANGLE {
+        let k = hat(w);
+        return Matrix3::identity() + k + k * k * 0.5;
+    }
+    let k = hat(&(w / theta));
+    let half = 0.5 * theta;
+    let sh = half.sin();
+    // 1 − cos θ = 2 sin²(θ/2): no cancellation for small θ.
+    Matrix3::identity() + k * theta.sin() + k * k * (2.0 * sh * sh)
+}
+
+/// `log(R)`: exponential coordinates ω̂θ with θ ∈ [0, π] (book section 3.2.3.3, `MatrixLog3`,
+/// made exact everywhere).
+///
+/// With `c = (tr R − 1)/2 = cos θ` and `s = vee(R) = sin θ ω̂` the angle is `atan2(‖s‖, c)`, so a
+/// trace that rounds outside [−1, 3] is harmless. For c ≥ 0 (θ ≤ π/2) the axis comes from the
+/// skew part: `ω̂θ = s θ/‖s‖` (series `s (1 + θ²/6)` for θ < 1e-8). For c < 0, where sin θ is
+/// small, the axis comes from the symmetric part `(R + Rᵀ)/2 − c I = (1 − c) ω̂ω̂ᵀ` (the column of
+/// its largest diagonal entry), its sign from `ω̂·s ≥ 0`, and θ = atan2(ω̂·s, c). At exactly
+/// θ = π (s = 0) both ±ω̂π are logarithms; the one whose last nonzero component is positive is
+/// returned (the reference library's choice on exact half turns).
 pub fn log(r: &Matrix3<f64>) -> Vector3<f64> {
     let s = vee(r);
     let c = 0.5 * (r.trace() - 1.0);
-    let sn = s.norm();
     if c >= 0.0 {
-        // θ ∈ [0, π/2]: θ/sin θ is well conditioned.
+        let sn = norm3(&s);
         let theta = sn.atan2(c);
         if theta < TAYLOR_ANGLE {
-            // θ/sin θ = 1 + θ²/6 + O(θ⁴)
+            // θ / sin θ = 1 + θ²/6 + O(θ⁴)
             return s * (1.0 + theta * theta / 6.0);
         }
         return s * (theta / sn);
     }
-    // θ ∈ (π/2, π]: axis from the symmetric part.
     let mut sym = (r + r.transpose()) * 0.5;
     for i in 0..3 {
         sym[(i, i)] -= c;
     }
-    // sym = (1 − c) ω̂ ω̂ᵀ; take the column with the largest diagonal (best conditioned).
     let mut k = 0;
     for i in 1..3 {
         if sym[(i, i)] > sym[(k, k)] {
             k = i;
         }
     }
-    let col = sym.column(k).into_owned();
-    let mut axis = col / col.norm();
-    let proj = axis.dot(&s);
+    let col: Vector3<f64> = sym.column(k).into_owned();
+    let cn = norm3(&col);
+    if !(cn > 0.0) {
+        // Not reachable for a rotation (the largest diagonal is ≥ (1 − c)/3 > 1/3); keep the
+        // function total for arbitrary finite input.
+        return Vector3::zeros();
+    }
+    let mut axis = col / cn;
+    let mut proj = axis.dot(&s);
     if proj < 0.0 {
         axis = -axis;
+        proj = -proj;
     }
-    let theta = proj.abs().atan2(c);
     if proj == 0.0 {
-        // Exactly π: choose the representative with the first nonzero component positive.
-        let lead = if axis.x != 0.0 {
-            axis.x
+        let lead = if axis.z != 0.0 {
+            axis.z
         } else if axis.y != 0.0 {
             axis.y
         } else {
-            axis.z
+            axis.x
         };
         if lead < 0.0 {
             axis = -axis;
         }
     }
-    axis * theta
+    axis * proj.atan2(c)
 }
 
-/// `Rᵀ`, the inverse of a rotation (`RotInv`).
+/// `Rᵀ`, the inverse of a rotation (book eq. 3.20 ff., `RotInv`).
 #[inline]
 pub fn inverse(r: &Matrix3<f64>) -> Matrix3<f64> {
     r.transpose()
@@ -113,7 +150,7 @@ pub fn inverse(r: &Matrix3<f64>) -> Matrix3<f64> {
 /// Split exponential coordinates ω̂θ into the unit axis ω̂ and the angle θ ≥ 0 (`AxisAng3`).
 /// For θ = 0 the axis is undefined; the zero vector is returned with θ = 0.
 pub fn axis_angle(expc: &Vector3<f64>) -> (Vector3<f64>, f64) {
-    let theta = expc.norm();
+    let theta = norm3(expc);
     if theta == 0.0 {
         (Vector3::zeros(), 0.0)
     } else {
@@ -121,44 +158,66 @@ pub fn axis_angle(expc: &Vector3<f64>) -> (Vector3<f64>, f64) {
     }
 }
 
-/// `‖RᵀR − I‖_F`, the reference's distance to SO(3), when det R > 0; +∞ otherwise (a reflection
-/// or a singular matrix is not near any rotation in the sense of this test).
-pub fn distance(r: &Matrix3<f64>) -> f64 {
-    if r.determinant() > 0.0 {
-        (r.transpose() * r - Matrix3::identity()).norm()
+/// The reference library's measure of distance from SO(3) (`DistanceToSO3`, `TestIfSO3`):
+/// `‖mᵀm − I‖_F` when det m > 0, +∞ otherwise (a reflection or a singular matrix is not near
+/// any rotation in the sense of this test). It is zero exactly on SO(3) and about twice the true
+/// distance ([`distance`]) near it.
+pub fn orthogonality_defect(m: &Matrix3<f64>) -> f64 {
+    if m.determinant() > 0.0 {
+        (m.transpose() * m - Matrix3::identity()).norm()
     } else {
         f64::INFINITY
     }
 }
 
-/// Whether R is within `tol` of SO(3) in the sense of [`distance`].
-pub fn is_member(r: &Matrix3<f64>, tol: f64) -> bool {
-    distance(r) < tol
+/// Whether `m` is within `tol` of SO(3) in the sense of [`orthogonality_defect`] (the reference's
+/// `TestIfSO3` with `tol = 1e-3`).
+pub fn is_member(m: &Matrix3<f64>, tol: f64) -> bool {
+    orthogonality_defect(m) < tol
+}
+
+/// Check that `m` is a rotation to [`GROUP_MEMBERSHIP`]; `arg` names it in the error.
+pub fn check(m: &Matrix3<f64>, arg: &str) -> Result<()> {
+    let d = orthogonality_defect(m);
+    if d < GROUP_MEMBERSHIP {
+        Ok(())
+    } else {
+        Err(MrError::NotInGroup {
+            arg: arg.to_string(),
+            group: "SO(3)",
+            distance: d,
+        })
+    }
 }
 
 /// The rotation nearest to `m` in the Frobenius norm: `U diag(1, 1, det(UVᵀ)) Vᵀ` from the SVD
-/// `m = U Σ Vᵀ` (the orthogonal Procrustes solution). Correct also when det m < 0, where the
-/// sign flip goes on the singular direction of the smallest singular value.
+/// `m = U Σ Vᵀ` with σ₁ ≥ σ₂ ≥ σ₃ (the orthogonal Procrustes solution, `ProjectToSO3`).
+/// Correct also when det m < 0, where the sign flip goes on the singular direction of the
+/// smallest singular value.
 pub fn project(m: &Matrix3<f64>) -> Matrix3<f64> {
     let svd = m.svd(true, true);
-    let mut u = svd.u.expect("svd computed with u");
-    let v_t = svd.v_t.expect("svd computed with v_t");
-    // Find the smallest singular value explicitly rather than relying on the SVD's ordering.
+    let (Some(mut u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Matrix3::identity();
+    };
     let sv = svd.singular_values;
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| {
-        sv[b]
-            .partial_cmp(&sv[a])
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
     let r = u * v_t;
     if r.determinant() < 0.0 {
-        let last = order[2];
+        let mut last = 0;
+        for i in 1..3 {
+            if sv[i] < sv[last] {
+                last = i;
+            }
+        }
         let col = -u.column(last);
         u.set_column(last, &col);
         return u * v_t;
     }
     r
+}
+
+/// The true distance from `m` to SO(3): `‖m − project(m)‖_F` (finite for every finite `m`).
+pub fn distance(m: &Matrix3<f64>) -> f64 {
+    (m - project(m)).norm()
 }
 
 #[cfg(test)]
@@ -177,6 +236,15 @@ mod tests {
     }
 
     #[test]
+    fn exact_half_turn_sign_convention() {
+        // diag(-1, -1, 1): half turn about z, skew part exactly zero.
+        let r = Matrix3::from_diagonal(&Vector3::new(-1.0, -1.0, 1.0));
+        assert_eq!(log(&r), Vector3::new(0.0, 0.0, PI));
+        let r = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+        assert_eq!(log(&r), Vector3::new(PI, 0.0, 0.0));
+    }
+
+    #[test]
     fn tiny_rotation_is_kept() {
         let w = Vector3::new(1e-9, -2e-9, 3e-10);
         let back = log(&exp(&w));
@@ -184,11 +252,26 @@ mod tests {
     }
 
     #[test]
+    fn huge_angle_stays_finite_and_orthogonal() {
+        let r = exp(&Vector3::new(1e200, -3e200, 2e199));
+        assert!(r.iter().all(|x| x.is_finite()));
+        assert!(orthogonality_defect(&r) < 1e-12);
+    }
+
+    #[test]
     fn projection_of_reflection_is_rotation() {
         let m = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -0.9);
         let r = project(&m);
         assert!((r.determinant() - 1.0).abs() < 1e-12);
-        // Nearest rotation flips the direction of the smallest singular value (0.9).
+        // The nearest rotation flips the direction of the smallest singular value (0.9).
         assert!((r - Matrix3::identity()).norm() < 1e-12);
+        assert!((distance(&m) - 1.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn check_rejects_far_and_reflections() {
+        assert!(check(&Matrix3::identity(), "R").is_ok());
+        assert!(check(&(Matrix3::identity() * 1.01), "R").is_err());
+        assert!(check(&(-Matrix3::identity()), "R").is_err());
     }
 }

@@ -1,1 +1,9 @@
-//! The `spatial` domain of the core.
+//! Spatial vectors of chapter 3: twists (ω, v), wrenches (m, f), screw axes, and their changes of
+//! frame. (Spatial inertias live in `inertia.rs`, with the dynamics.)
+pub mod screw;
+pub mod twist;
+pub mod wrench;
+
+pub use screw::{screw_axis, screw_parameters};
+pub use twist::Twist;
+pub use wrench::Wrench;
