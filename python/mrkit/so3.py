@@ -1,7 +1,9 @@
 """SO(3): rotation matrices and exponential coordinates (book section 3.2).
 
-All functions accept leading batch axes: ``omega`` of shape ``(..., 3)``, ``R`` of shape
-``(..., 3, 3)``.
+Every function accepts leading batch axes: vectors ``(..., 3)``, matrices ``(..., 3, 3)``; the
+loop runs in Rust. Functions that need a rotation (``log``, ``inverse``) reject matrices farther
+from SO(3) than the reference library's own test (``det R > 0`` and ``||R^T R - I||_F < 1e-3``)
+with a ``ValueError``.
 """
 
 from __future__ import annotations
@@ -11,13 +13,77 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _core
 
-__all__ = ["exp", "log"]
+__all__ = [
+    "axis_angle",
+    "distance",
+    "exp",
+    "hat",
+    "inverse",
+    "is_rotation",
+    "log",
+    "project",
+    "vee",
+]
+
+
+def hat(omega: ArrayLike) -> NDArray[np.float64]:
+    """Skew-symmetric matrix ``[omega]`` with ``[omega] x = omega x x`` (book eq. 3.30).
+
+    Parameters
+    ----------
+    omega : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import mrkit
+    >>> mrkit.so3.hat([1, 2, 3])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    """
+    return _core.so3_hat(omega)
+
+
+def vee(omega_hat: ArrayLike) -> NDArray[np.float64]:
+    """The vector ``omega`` of a skew-symmetric matrix ``[omega]`` (inverse of :func:`hat`).
+
+    The antisymmetric part is used; a matrix whose symmetric part exceeds 1e-3 (relative to its
+    size) is not in so(3) and raises ``ValueError``.
+
+    Parameters
+    ----------
+    omega_hat : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Examples
+    --------
+    >>> import mrkit
+    >>> mrkit.so3.vee(mrkit.so3.hat([1.0, 2.0, 3.0]))
+    array([1., 2., 3.])
+    """
+    return _core.so3_vee(omega_hat)
 
 
 def exp(omega: ArrayLike) -> NDArray[np.float64]:
-    """Rotation matrix ``exp([omega])`` of exponential coordinates ``omega = w_hat * theta``.
+    """Rotation ``exp([omega])`` of exponential coordinates ``omega = w_hat * theta``.
 
-    Rodrigues' formula (book eq. 3.51): ``R = I + sin(theta) [w] + (1 - cos(theta)) [w]^2``.
+    Rodrigues' formula (book eq. 3.51): ``R = I + sin(theta) [w_hat] + (1 - cos(theta)) [w_hat]^2``,
+    exact for every angle (a series below 1e-8 rad, no threshold that drops small rotations).
+
+    Parameters
+    ----------
+    omega : array_like, shape (..., 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
 
     Examples
     --------
@@ -27,20 +93,136 @@ def exp(omega: ArrayLike) -> NDArray[np.float64]:
     array([[ 0., -1.,  0.],
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
+    >>> mrkit.so3.exp(np.zeros((5, 3))).shape
+    (5, 3, 3)
     """
     return _core.so3_exp(omega)
 
 
 def log(R: ArrayLike) -> NDArray[np.float64]:
-    """Exponential coordinates ``w_hat * theta`` of a rotation, with ``theta`` in ``[0, pi]``.
+    """Exponential coordinates ``w_hat * theta`` of a rotation, ``theta`` in ``[0, pi]``.
 
-    Exact at ``theta = 0``, for tiny angles and at and near ``theta = pi`` (book section 3.2.3.3,
-    with the axis taken from the symmetric part of R when ``theta > pi/2``).
+    Book section 3.2.3.3, made exact everywhere: ``theta = atan2(|vee(R)|, (tr R - 1)/2)``; the
+    axis comes from the skew part for ``theta <= pi/2`` and from the symmetric part
+    ``(R + R^T)/2 - cos(theta) I = (1 - cos(theta)) w_hat w_hat^T`` beyond, with its sign from the
+    skew part. At exactly ``theta = pi`` (where ``-w_hat pi`` is an equally valid answer) the
+    representative whose last nonzero component is positive is returned.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+
+    Raises
+    ------
+    ValueError
+        If some ``R`` is not a rotation (see the module docstring).
 
     Examples
     --------
     >>> import numpy as np, mrkit
     >>> mrkit.so3.log(np.diag([1.0, -1.0, -1.0]))  # a half turn about x
     array([3.14159265, 0.        , 0.        ])
+    >>> w = np.array([0.0, 3e-9, 0.0])  # tiny rotations are kept
+    >>> bool(np.allclose(mrkit.so3.log(mrkit.so3.exp(w)), w, rtol=1e-15, atol=0))
+    True
     """
     return _core.so3_log(R)
+
+
+def inverse(R: ArrayLike) -> NDArray[np.float64]:
+    """Inverse ``R^T`` of rotation matrices (checked to be rotations).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> R = mrkit.so3.exp([0.1, 0.2, 0.3])
+    >>> bool(np.allclose(mrkit.so3.inverse(R) @ R, np.eye(3)))
+    True
+    """
+    return _core.so3_inverse(R)
+
+
+def project(M: ArrayLike) -> NDArray[np.float64]:
+    """The rotation nearest to ``M`` in the Frobenius norm.
+
+    From the SVD ``M = U S V^T``: ``R = U diag(1, 1, det(U V^T)) V^T`` (the orthogonal Procrustes
+    solution; correct also when ``det M < 0``).
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> mrkit.so3.project(np.diag([2.0, 1.0, -0.5]))  # det < 0: flip the smallest direction
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
+    """
+    return _core.so3_project(M)
+
+
+def distance(M: ArrayLike) -> NDArray[np.float64] | float:
+    """The Frobenius distance ``||M - project(M)||_F`` from ``M`` to SO(3).
+
+    This is a true distance (finite for every matrix, also when ``det M <= 0``). The reference's
+    ``DistanceToSO3`` measure ``||M^T M - I||_F`` is what :func:`is_rotation` tests.
+
+    Returns
+    -------
+    float or ndarray of shape (...)
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> round(mrkit.so3.distance(np.diag([1.0, 1.0, -1.0])), 12)
+    2.0
+    """
+    d = _core.so3_distance(M)
+    return float(d) if d.ndim == 0 else d
+
+
+def is_rotation(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
+    """Whether ``det M > 0`` and ``||M^T M - I||_F < tol`` (the reference's ``TestIfSO3``).
+
+    This is the test every function that needs a rotation applies to its argument.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> mrkit.so3.is_rotation(np.eye(3)), mrkit.so3.is_rotation(np.diag([1.0, 1.0, -1.0]))
+    (True, False)
+    """
+    d = _core.so3_defect(M) < tol
+    return bool(d) if d.ndim == 0 else d
+
+
+def axis_angle(omega: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64] | float]:
+    """Split exponential coordinates into a unit axis and an angle ``theta = |omega|``.
+
+    For ``omega = 0`` the axis is undefined and returned as zeros (with ``theta = 0``).
+
+    Returns
+    -------
+    axis : ndarray, shape (..., 3)
+    theta : float or ndarray of shape (...)
+
+    Examples
+    --------
+    >>> import mrkit
+    >>> mrkit.so3.axis_angle([0.0, 3.0, 4.0])
+    (array([0. , 0.6, 0.8]), 5.0)
+    """
+    r = _core.so3_axis_angle(omega)
+    theta = r[..., 3]
+    return r[..., :3], (float(theta) if theta.ndim == 0 else theta)
