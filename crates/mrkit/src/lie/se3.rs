@@ -186,16 +186,23 @@ pub fn log(t: &Matrix4<f64>) -> Vector6<f64> {
 
 /// Split exponential coordinates Sθ into a normalized screw axis S and θ (`AxisAng6`):
 /// θ = ‖ω‖ when ω ≠ 0, otherwise θ = ‖v‖ (a pure translation). For Sθ = 0 both are zero.
+/// No threshold: any nonzero rotation counts (the reference switches to ‖v‖ below 1e-6 rad).
 pub fn axis_angle(expc: &Vector6<f64>) -> (Vector6<f64>, f64) {
     let (w, lin) = split(expc);
-    let mut theta = so3::norm3(&w);
-    if theta == 0.0 {
-        theta = so3::norm3(&lin);
+    let theta = so3::norm3(&w);
+    if theta > 0.0 {
+        let s = expc / theta;
+        // ‖v‖/θ overflows only for rotations far below 1e-300 rad: then the rotation is not
+        // representable next to the translation and the pure translation is returned.
+        if s.iter().all(|x| x.is_finite()) {
+            return (s, theta);
+        }
     }
+    let theta = so3::norm3(&lin);
     if theta == 0.0 {
         (Vector6::zeros(), 0.0)
     } else {
-        (expc / theta, theta)
+        (join(&Vector3::zeros(), &(lin / theta)), theta)
     }
 }
 
