@@ -15,7 +15,8 @@ use mrkit::{MrError, tol};
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{
-    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -90,13 +91,21 @@ pub(crate) fn read<const R: usize, const C: usize>(
     Ok(mat::<R, C>(&d))
 }
 
-/// A new `R×C` float64 NumPy array (or `(R,)` for `C == 1`).
+/// A new `R×C` float64 NumPy array (or `(R,)` for `C == 1`), allocated by NumPy and filled in
+/// place (cheaper than wrapping a Rust-owned buffer).
 pub(crate) fn out<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &SMatrix<f64, R, C>,
 ) -> Bound<'py, PyAny> {
     if C == 1 {
-        PyArray1::from_slice(py, m.as_slice()).into_any()
+        return PyArray1::from_slice(py, m.as_slice()).into_any();
+    }
+    // SAFETY: the array is freshly created, C-contiguous, of R*C elements, and not yet shared;
+    // every element is written before it is returned.
+    let a = unsafe { PyArray2::<f64>::new(py, [R, C], false) };
+    if let Ok(s) = unsafe { a.as_slice_mut() } {
+        put(m, s);
+        a.into_any()
     } else {
         PyArray2::from_owned_array(py, Array2::from_shape_fn((R, C), |(i, j)| m[(i, j)])).into_any()
     }
