@@ -1,7 +1,459 @@
-//! Bindings of the core's `control` domain.
+//! Bindings of the core's `control` domain (chapter 11): the joint controllers and the
+//! closed-loop simulation behind `mrkit.control`, and the drop-in's `ComputedTorque` and
+//! `SimulateControl` on the reference's raw lists. A whole simulation is one call; the loop runs
+//! in Rust with the GIL released (re-acquired only to report progress).
 
+use std::cell::RefCell;
+
+use mrkit::control::{self, ClosedLoop, Gains, IntegralRule, JointController};
+use mrkit::dynamics::{self, Integrator, Workspace};
+use mrkit::model::LinkInertias;
+use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3};
+use numpy::{PyArray1, PyArrayDyn};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::chain::{PyOpenChain, screw_columns};
+use crate::convert::{array, fmt_shape, mat, new_array};
+use crate::errors::{py_result, to_py};
+
+thread_local! {
+    static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
+}
+
+fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
+    let a = array(obj, name)?;
+    let d = a.exact(&[3], "a (3,) gravity vector")?;
+    Ok(Vector3::new(d[0], d[1], d[2]))
+}
+
+/// A joint vector of exactly n entries.
+fn jvec(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
+    let a = array(obj, name)?;
+    Ok(a.exact(&[n], &format!("({n},) joint values"))?.into_owned())
+}
+
+/// A scalar or (n,) gain / limit vector (checked by the core).
+fn gain(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s.len() > 1 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
+            fmt_shape(&s)
+        )));
+    }
+    Ok(a.data()?.into_owned())
+}
+
+fn gains(
+    kp: &Bound<'_, PyAny>,
+    ki: &Bound<'_, PyAny>,
+    kd: &Bound<'_, PyAny>,
+    n: usize,
+) -> PyResult<Gains> {
+    py_result(Gains::new(
+        n,
+        &gain(kp, "Kp", n)?,
+        &gain(ki, "Ki", n)?,
+        &gain(kd, "Kd", n)?,
+    ))
+}
+
+/// N × width rows, returned with N.
+fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(usize, Vec<f64>)> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s.len() != 2 || s[1] != width {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected (N, {width}) rows, one per time step, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    Ok((s[0], a.data()?.into_owned()))
+}
+
+fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
+    if got != want {
+        return Err(PyValueError::new_err(format!(
+            "{name}: has {got} rows but {first} has {want} (the trajectories must have the same \
+             length)"
+        )));
+    }
+    Ok(())
+}
+
+fn mat_list<const R: usize, const C: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+) -> PyResult<Vec<SMatrix<f64, R, C>>> {
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let mut out = Vec::with_capacity(obj.len()?);
+        for (i, item) in obj.try_iter()?.enumerate() {
+            let a = array(&item?, name)?;
+            let s = a.shape();
+            if s != [R, C] {
+                return Err(PyValueError::new_err(format!(
+                    "{name}[{i}]: expected a ({R}, {C}) matrix, got {}",
+                    fmt_shape(&s)
+                )));
+            }
+            out.push(mat::<R, C>(&a.data()?));
+        }
+        return Ok(out);
+    }
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s.len() != 3 || s[1] != R || s[2] != C {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected (k, {R}, {C}) matrices, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    Ok(a.data()?.chunks(R * C).map(mat::<R, C>).collect())
+}
+
+fn raw_inertias(
+    mlist: &Bound<'_, PyAny>,
+    glist: &Bound<'_, PyAny>,
+    slist: &[nalgebra::Vector6<f64>],
+    mname: &'static str,
+    gname: &'static str,
+) -> PyResult<LinkInertias> {
+    let m: Vec<Matrix4<f64>> = mat_list::<4, 4>(mlist, mname)?;
+    let g: Vec<Matrix6<f64>> = mat_list::<6, 6>(glist, gname)?;
+    dynamics::link_inertias_from_raw(m, g, slist).map_err(|e| {
+        // the core names the lists "Mlist" / "Glist"; name the model's lists when they are wrong
+        let msg = e.to_string();
+        let msg = if mname != "Mlist" {
+            msg.replacen("Mlist", mname, 1).replacen("Glist", gname, 1)
+        } else {
+            msg
+        };
+        PyValueError::new_err(msg)
+    })
+}
+
+/// The drop-in's ComputedTorque: τ = M̃(θ)(Kp e + Ki (eint + e) + Kd ė) + RNEA(θ, θ̇, θ̈_d, g).
+#[pyfunction]
+#[pyo3(signature = (thetalist, dthetalist, eint, g, Mlist, Glist, Slist, thetalistd, dthetalistd, ddthetalistd, Kp, Ki, Kd))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn _mr_computed_torque<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: &Bound<'py, PyAny>,
+    eint: &Bound<'py, PyAny>,
+    g: &Bound<'py, PyAny>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+    thetalistd: &Bound<'py, PyAny>,
+    dthetalistd: &Bound<'py, PyAny>,
+    ddthetalistd: &Bound<'py, PyAny>,
+    Kp: &Bound<'py, PyAny>,
+    Ki: &Bound<'py, PyAny>,
+    Kd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let s = screw_columns(Slist, "Slist")?;
+    let li = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
+    let n = s.len();
+    let th = jvec(thetalist, "thetalist", n)?;
+    let dth = jvec(dthetalist, "dthetalist", n)?;
+    let mut ei = jvec(eint, "eint", n)?;
+    let td = jvec(thetalistd, "thetalistd", n)?;
+    let dtd = jvec(dthetalistd, "dthetalistd", n)?;
+    let ddtd = jvec(ddthetalistd, "ddthetalistd", n)?;
+    let gv = vec3(g, "g")?;
+    let k = gains(Kp, Ki, Kd, n)?;
+    // the reference's integral term is Ki (eint + e)
+    for i in 0..n {
+        ei[i] += td[i] - th[i];
+    }
+    let mut tau = vec![0.0; n];
+    WS.with(|w| {
+        let ws = &mut w.borrow_mut().0;
+        control::computed_torque(&li, ws, &th, &dth, &ei, &gv, &td, &dtd, &ddtd, &k, &mut tau)
+    })
+    .map_err(to_py)?;
+    Ok(PyArray1::from_vec(py, tau))
+}
+
+/// A Ftipmat argument: N × 6 rows, or the scalar 0 the reference's docstring allows for "no
+/// tip forces".
+fn ftip_rows(obj: &Bound<'_, PyAny>, steps: usize) -> PyResult<Option<Vec<f64>>> {
+    let a = array(obj, "Ftipmat")?;
+    let s = a.shape();
+    if s.is_empty() {
+        let d = a.data()?;
+        if d[0] == 0.0 {
+            return Ok(None);
+        }
+        return Err(PyValueError::new_err(
+            "Ftipmat: expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
+        ));
+    }
+    let (r, d) = rows(obj, "Ftipmat", 6)?;
+    same_rows("Ftipmat", r, steps, "thetamatd")?;
+    Ok(Some(d))
+}
+
+/// The drop-in's SimulateControl: returns (taumat, thetamat), each (N, n), without plotting.
+#[pyfunction]
+#[pyo3(signature = (thetalist, dthetalist, g, Ftipmat, Mlist, Glist, Slist, thetamatd, dthetamatd, ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt, intRes))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn _mr_simulate_control<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: &Bound<'py, PyAny>,
+    g: &Bound<'py, PyAny>,
+    Ftipmat: &Bound<'py, PyAny>,
+    Mlist: &Bound<'py, PyAny>,
+    Glist: &Bound<'py, PyAny>,
+    Slist: &Bound<'py, PyAny>,
+    thetamatd: &Bound<'py, PyAny>,
+    dthetamatd: &Bound<'py, PyAny>,
+    ddthetamatd: &Bound<'py, PyAny>,
+    gtilde: &Bound<'py, PyAny>,
+    Mtildelist: &Bound<'py, PyAny>,
+    Gtildelist: &Bound<'py, PyAny>,
+    Kp: &Bound<'py, PyAny>,
+    Ki: &Bound<'py, PyAny>,
+    Kd: &Bound<'py, PyAny>,
+    dt: f64,
+    intRes: i64,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    if intRes < 1 {
+        return Err(PyValueError::new_err(format!(
+            "intRes: expected an integer >= 1, got {intRes}"
+        )));
+    }
+    let s = screw_columns(Slist, "Slist")?;
+    let n = s.len();
+    let plant = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
+    let model = raw_inertias(Mtildelist, Gtildelist, &s, "Mtildelist", "Gtildelist")?;
+    let th0 = jvec(thetalist, "thetalist", n)?;
+    let dth0 = jvec(dthetalist, "dthetalist", n)?;
+    let (steps, td) = rows(thetamatd, "thetamatd", n)?;
+    let (r1, dtd) = rows(dthetamatd, "dthetamatd", n)?;
+    same_rows("dthetamatd", r1, steps, "thetamatd")?;
+    let (r2, ddtd) = rows(ddthetamatd, "ddthetamatd", n)?;
+    same_rows("ddthetamatd", r2, steps, "thetamatd")?;
+    let ft = ftip_rows(Ftipmat, steps)?;
+    let k = gains(Kp, Ki, Kd, n)?;
+    let cl = ClosedLoop {
+        plant: &plant,
+        g: vec3(g, "g")?,
+        model: &model,
+        g_model: vec3(gtilde, "gtilde")?,
+        controller: JointController::ComputedTorque,
+        gains: &k,
+        tau_limit: None,
+        dt,
+        substeps: intRes as usize,
+        method: Integrator::Euler,
+        integral: IntegralRule::Reference,
+    };
+    let log = py
+        .detach(|| {
+            WS.with(|w| {
+                let (a, b) = &mut *w.borrow_mut();
+                control::simulate_control(
+                    &cl,
+                    a,
+                    b,
+                    &th0,
+                    &dth0,
+                    &td,
+                    &dtd,
+                    &ddtd,
+                    ft.as_deref(),
+                    None,
+                )
+            })
+        })
+        .map_err(to_py)?;
+    let theta = log.theta[n..].to_vec();
+    Ok((
+        new_array(py, log.tau, &[steps, n])?,
+        new_array(py, theta, &[steps, n])?,
+    ))
+}
+
+fn py_chain_li(c: &PyOpenChain) -> PyResult<&LinkInertias> {
+    py_result(c.inner.require_inertias())
+}
+
+/// One evaluation of a core joint controller on `model` (the `mrkit.control` objects' `__call__`).
+#[pyfunction]
+#[pyo3(signature = (model, controller, theta, dtheta, eint, theta_d, dtheta_d, ddtheta_d, kp, ki, kd, g))]
+#[allow(clippy::too_many_arguments)]
+fn control_joint<'py>(
+    py: Python<'py>,
+    model: PyRef<'py, PyOpenChain>,
+    controller: &str,
+    theta: &Bound<'py, PyAny>,
+    dtheta: &Bound<'py, PyAny>,
+    eint: &Bound<'py, PyAny>,
+    theta_d: &Bound<'py, PyAny>,
+    dtheta_d: &Bound<'py, PyAny>,
+    ddtheta_d: &Bound<'py, PyAny>,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    kd: &Bound<'py, PyAny>,
+    g: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let kind = py_result(JointController::parse(controller))?;
+    let li = py_chain_li(&model)?;
+    let n = li.g_list.len();
+    let k = gains(kp, ki, kd, n)?;
+    let (th, dth) = (jvec(theta, "theta", n)?, jvec(dtheta, "dtheta", n)?);
+    let ei = jvec(eint, "eint", n)?;
+    let td = jvec(theta_d, "theta_d", n)?;
+    let dtd = jvec(dtheta_d, "dtheta_d", n)?;
+    let ddtd = jvec(ddtheta_d, "ddtheta_d", n)?;
+    let gv = vec3(g, "g")?;
+    let mut tau = vec![0.0; n];
+    WS.with(|w| {
+        let ws = &mut w.borrow_mut().0;
+        control::joint_control(
+            kind, li, ws, &th, &dth, &ei, &gv, &td, &dtd, &ddtd, &k, &mut tau,
+        )
+    })
+    .map_err(to_py)?;
+    Ok(PyArray1::from_vec(py, tau))
+}
+
+/// Closed-loop simulation under a core joint controller; returns a dict of logs.
+#[pyfunction]
+#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=1, integral="standard", progress=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_joint_control<'py>(
+    py: Python<'py>,
+    plant: PyRef<'py, PyOpenChain>,
+    model: PyRef<'py, PyOpenChain>,
+    controller: &str,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    kd: &Bound<'py, PyAny>,
+    theta0: &Bound<'py, PyAny>,
+    dtheta0: &Bound<'py, PyAny>,
+    theta_d: &Bound<'py, PyAny>,
+    dtheta_d: &Bound<'py, PyAny>,
+    ddtheta_d: &Bound<'py, PyAny>,
+    dt: f64,
+    g: &Bound<'py, PyAny>,
+    g_model: &Bound<'py, PyAny>,
+    f_tip: Option<&Bound<'py, PyAny>>,
+    tau_limit: Option<&Bound<'py, PyAny>>,
+    method: &str,
+    substeps: usize,
+    integral: &str,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kind = py_result(JointController::parse(controller))?;
+    let m = py_result(Integrator::parse(method))?;
+    let rule = match integral {
+        "standard" => IntegralRule::Standard,
+        "reference" => IntegralRule::Reference,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "integral: expected 'standard' or 'reference', got {other:?}"
+            )));
+        }
+    };
+    let pl = py_chain_li(&plant)?;
+    let mo = py_chain_li(&model)?;
+    let n = pl.g_list.len();
+    if mo.g_list.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "model: has {} joints but the plant has {n}",
+            mo.g_list.len()
+        )));
+    }
+    let th0 = jvec(theta0, "theta0", n)?;
+    let dth0 = jvec(dtheta0, "dtheta0", n)?;
+    let (steps, td) = rows(theta_d, "theta_d", n)?;
+    let (r1, dtd) = rows(dtheta_d, "dtheta_d", n)?;
+    same_rows("dtheta_d", r1, steps, "theta_d")?;
+    let (r2, ddtd) = rows(ddtheta_d, "ddtheta_d", n)?;
+    same_rows("ddtheta_d", r2, steps, "theta_d")?;
+    let ft = match f_tip {
+        Some(f) => {
+            let (r, d) = rows(f, "f_tip", 6)?;
+            same_rows("f_tip", r, steps, "theta_d")?;
+            Some(d)
+        }
+        None => None,
+    };
+    let lim = match tau_limit {
+        Some(l) => {
+            let v = gain(l, "tau_limit", n)?;
+            Some(if v.len() == 1 { vec![v[0]; n] } else { v })
+        }
+        None => None,
+    };
+    let k = gains(kp, ki, kd, n)?;
+    let cl = ClosedLoop {
+        plant: pl,
+        g: vec3(g, "g")?,
+        model: mo,
+        g_model: vec3(g_model, "g_model")?,
+        controller: kind,
+        gains: &k,
+        tau_limit: lim.as_deref(),
+        dt,
+        substeps,
+        method: m,
+        integral: rule,
+    };
+    let cb = progress.map(|p| p.unbind());
+    let log = py
+        .detach(|| {
+            let mut report = |done: usize| {
+                if let Some(p) = &cb {
+                    Python::attach(|py| {
+                        // a failing progress callback must not stop the simulation
+                        let _ = p.bind(py).call1((done,));
+                    });
+                }
+            };
+            let prog: Option<&mut dyn FnMut(usize)> = if cb.is_some() {
+                Some(&mut report)
+            } else {
+                None
+            };
+            WS.with(|w| {
+                let (a, b) = &mut *w.borrow_mut();
+                control::simulate_control(
+                    &cl,
+                    a,
+                    b,
+                    &th0,
+                    &dth0,
+                    &td,
+                    &dtd,
+                    &ddtd,
+                    ft.as_deref(),
+                    prog,
+                )
+            })
+        })
+        .map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("theta", new_array(py, log.theta, &[steps + 1, n])?)?;
+    d.set_item("dtheta", new_array(py, log.dtheta, &[steps + 1, n])?)?;
+    d.set_item("tau", new_array(py, log.tau, &[steps, n])?)?;
+    d.set_item("error", new_array(py, log.error, &[steps, n])?)?;
+    d.set_item("derror", new_array(py, log.derror, &[steps, n])?)?;
+    d.set_item("eint", new_array(py, log.eint, &[steps, n])?)?;
+    Ok(d)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_mr_computed_torque, m)?)?;
+    m.add_function(wrap_pyfunction!(_mr_simulate_control, m)?)?;
+    m.add_function(wrap_pyfunction!(control_joint, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_joint_control, m)?)?;
     Ok(())
 }
