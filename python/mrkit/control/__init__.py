@@ -2,7 +2,10 @@
 
 :mod:`mrkit.control.analysis` analyses linear error dynamics: roots, stability (Routh-Hurwitz),
 natural frequency, damping ratio, overshoot, settling time, steady-state error, gain design, exact
-root-locus events and step responses. Its names are re-exported here.
+root-locus events and step responses. :mod:`mrkit.control.controllers` holds the controllers
+(joint P/PI velocity, PID, PD plus gravity, computed torque; task-space velocity and computed
+torque; force, hybrid motion-force and impedance control), :mod:`mrkit.control.simulate` the
+closed-loop simulation and :mod:`mrkit.control.plot` its plots. Their names are re-exported here.
 
 Importing this package is cheap: SymPy, python-control and matplotlib are imported only by the
 functions that need them.
@@ -30,6 +33,22 @@ from .analysis import (
     stable_gain_range,
     step_metrics,
 )
+from .controllers import (
+    ComputedTorque,
+    Controller,
+    ForceControl,
+    HybridMotionForce,
+    Impedance,
+    JointPID,
+    JointVelocityPI,
+    PDGravity,
+    ReferenceSample,
+    State,
+    TaskComputedTorque,
+    TaskVelocityPI,
+)
+from .plot import plot_joint_tracking, plot_tracking
+from .simulate import Reference, SimulationLog, simulate
 
 __all__ = [
     "ErrorDynamics",
@@ -50,4 +69,21 @@ __all__ = [
     "second_order_gains",
     "stable_gain_range",
     "step_metrics",
+    "ComputedTorque",
+    "Controller",
+    "ForceControl",
+    "HybridMotionForce",
+    "Impedance",
+    "JointPID",
+    "JointVelocityPI",
+    "PDGravity",
+    "ReferenceSample",
+    "State",
+    "TaskComputedTorque",
+    "TaskVelocityPI",
+    "Reference",
+    "SimulationLog",
+    "simulate",
+    "plot_tracking",
+    "plot_joint_tracking",
 ]

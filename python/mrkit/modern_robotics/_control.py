@@ -73,7 +73,7 @@ def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, F
     >>> N = 200; thd = np.full((N, 1), 0.5); z = np.zeros((N, 1))
     >>> tau, th = mr.SimulateControl([0.0], [0.0], [0, 0, -9.8], np.zeros((N, 6)), Mlist, Glist,
     ...                              S, thd, z, z, [0, 0, -9.8], Mlist, Glist, 100, 0, 20, 0.01, 4)
-    >>> tau.shape, th.shape, abs(th[-1, 0] - 0.5) < 1e-3
+    >>> tau.shape, th.shape, bool(abs(th[-1, 0] - 0.5) < 1e-3)
     ((200, 1), (200, 1), True)
     """
     taumat, thetamat = _core._mr_simulate_control(

@@ -1,0 +1,347 @@
+"""Closed-loop simulation of an :class:`~mrkit.OpenChain` under a controller (chapter 11).
+
+:func:`simulate` runs the true robot (``chain``, gravity ``g``) under a controller whose model
+(``controller.model``) may differ from it. Two paths:
+
+* **fast (Rust)**: :class:`~mrkit.control.ComputedTorque`, :class:`~mrkit.control.JointPID` and
+  :class:`~mrkit.control.PDGravity` with no ``environment`` callback run entirely in Rust, one
+  Python call per simulation (controller, saturation, integral term and integrator in one loop);
+* **callback (Python)**: any other controller -- the library's task-space, force, hybrid and
+  impedance controllers, or any callable ``controller(t, state, ref) -> command`` -- is called
+  from Python once per control step and the robot is integrated by one Rust call per step
+  (slower: tens of microseconds per step instead of about one).
+
+Controllers with ``output == "velocity"`` (joint or task velocity control) command joint rates
+directly (the kinematic model of section 11.3: theta_{k+1} = theta_k + dt u_k).
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _core
+from .controllers import ComputedTorque, JointPID, PDGravity, ReferenceSample, State, _x_err
+
+_F = NDArray[np.float64]
+
+__all__ = ["Reference", "SimulationLog", "simulate"]
+
+
+def _rows(name: str, a: Any, width: int | None, N: int | None) -> _F:
+    x = np.asarray(a, dtype=float)
+    if x.ndim == 1 and width is not None and width != 1 and x.shape[0] == width:
+        raise ValueError(f"{name}: expected (N, {width}) rows, one per time step, got shape {x.shape}")
+    if x.ndim == 1:
+        x = x[:, None]
+    if x.ndim != 2 or (width is not None and x.shape[1] != width):
+        w = width if width is not None else "n"
+        raise ValueError(f"{name}: expected (N, {w}) rows, one per time step, got shape {x.shape}")
+    if N is not None and x.shape[0] != N:
+        raise ValueError(f"{name}: has {x.shape[0]} rows but the reference has {N} samples "
+                         "(the trajectories must have the same length)")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name}: contains NaN or infinite entries")
+    return x
+
+
+@dataclass
+class Reference:
+    """A sampled reference, N samples at t_k = k dt. Give the joint part (``theta`` (N, n),
+    optional ``dtheta``, ``ddtheta``), the task part (``X`` (N, 4, 4), optional body twists
+    ``V`` (N, 6) and their derivatives ``dV``) and/or a desired wrench ``F`` (N, 6); missing
+    derivatives are zero. :meth:`joint` and :meth:`setpoint` build common ones; lengths are
+    checked (``ValueError`` naming the argument).
+
+    Examples
+    --------
+    >>> r = Reference.setpoint([0.1, 0.2], 5)
+    >>> r.theta.shape, r.dtheta.shape, len(r)
+    ((5, 2), (5, 2), 5)
+    """
+
+    theta: _F | None = None
+    dtheta: _F | None = None
+    ddtheta: _F | None = None
+    X: _F | None = None
+    V: _F | None = None
+    dV: _F | None = None
+    F: _F | None = None
+
+    def __post_init__(self) -> None:
+        N: int | None = None
+        if self.theta is not None:
+            self.theta = _rows("theta", self.theta, None, None)
+            N, n = self.theta.shape
+            self.dtheta = (np.zeros((N, n)) if self.dtheta is None
+                           else _rows("dtheta", self.dtheta, n, N))
+            self.ddtheta = (np.zeros((N, n)) if self.ddtheta is None
+                            else _rows("ddtheta", self.ddtheta, n, N))
+        if self.X is not None:
+            X = np.asarray(self.X, dtype=float)
+            if X.ndim != 3 or X.shape[1:] != (4, 4):
+                raise ValueError(f"X: expected (N, 4, 4) transforms, got shape {X.shape}")
+            if N is not None and X.shape[0] != N:
+                raise ValueError(f"X: has {X.shape[0]} samples but theta has {N}")
+            self.X = X
+            N = X.shape[0]
+        for name in ("V", "dV", "F"):
+            v = getattr(self, name)
+            if v is not None:
+                v = _rows(name, v, 6, N)
+                setattr(self, name, v)
+                N = v.shape[0]
+        if N is None:
+            raise ValueError("reference: give at least one of theta, X or F")
+        self._N = N
+
+    def __len__(self) -> int:
+        return self._N
+
+    @classmethod
+    def joint(cls, theta: ArrayLike, dt: float | None = None, dtheta: ArrayLike | None = None,
+              ddtheta: ArrayLike | None = None) -> Reference:
+        """A joint reference; with ``dt`` and no derivatives they are taken by central
+        differences (``numpy.gradient``)."""
+        th = _rows("theta", theta, None, None)
+        if dt is not None:
+            _check_dt(dt)
+            if dtheta is None:
+                dtheta = np.gradient(th, dt, axis=0)
+            if ddtheta is None:
+                ddtheta = np.gradient(np.asarray(dtheta, dtype=float), dt, axis=0)
+        return cls(theta=th, dtheta=dtheta, ddtheta=ddtheta)
+
+    @classmethod
+    def setpoint(cls, theta: ArrayLike, N: int) -> Reference:
+        """A constant joint set point held for N samples."""
+        th = np.asarray(theta, dtype=float).reshape(1, -1)
+        if int(N) < 1:
+            raise ValueError(f"N: expected at least one sample, got {N}")
+        return cls(theta=np.repeat(th, int(N), axis=0))
+
+    def sample(self, k: int) -> ReferenceSample:
+        """Sample k as a :class:`~mrkit.control.ReferenceSample`."""
+        def at(a: _F | None) -> _F | None:
+            return None if a is None else a[k]
+        return ReferenceSample(at(self.theta), at(self.dtheta), at(self.ddtheta), at(self.X),
+                               at(self.V), at(self.dV), at(self.F))
+
+
+@dataclass
+class SimulationLog:
+    """Logs of a closed-loop run with N control steps: ``t`` (N + 1,), ``theta`` and ``dtheta``
+    (N + 1, n) (row k at t_k = k dt, row N the final state), ``tau`` (N, n) the applied command
+    (torques after saturation, or joint rates for velocity controllers), ``error`` (N, n) the
+    joint error theta_d - theta (or (N, 6) X_err for a task reference), ``derror`` its rate (for
+    joint references), ``wrench`` (N, 6) the tip wrench applied to the environment (when
+    ``f_tip`` or ``environment`` was given)."""
+
+    t: _F
+    theta: _F
+    dtheta: _F
+    tau: _F
+    error: _F
+    derror: _F | None = None
+    wrench: _F | None = None
+
+    @property
+    def final_error(self) -> _F:
+        """The last logged error row."""
+        return self.error[-1]
+
+    def plot(self, **kw: Any) -> Any:
+        """:func:`mrkit.control.plot_tracking` of this log."""
+        from .plot import plot_tracking
+        return plot_tracking(self, **kw)
+
+
+def _check_dt(dt: Any) -> float:
+    try:
+        d = float(dt)
+    except (TypeError, ValueError):
+        raise ValueError(f"dt: expected a positive number, got {dt!r}") from None
+    if not np.isfinite(d) or d <= 0:
+        raise ValueError(f"dt: expected a positive time step, got {dt}")
+    return d
+
+
+def _progress_bar(enabled: bool | None, N: int) -> Any:
+    if enabled is None:
+        enabled = N >= 2000 and sys.stderr.isatty()
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        return None
+    return tqdm(total=N, desc="simulate", unit="step", disable=not enabled)
+
+
+def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
+             theta0: ArrayLike | None = None, dtheta0: ArrayLike | None = None,
+             g: ArrayLike = (0.0, 0.0, -9.81), f_tip: ArrayLike | None = None,
+             environment: Callable[[float, _F, _F], ArrayLike] | None = None,
+             tau_limit: ArrayLike | float | None = None, method: str = "rk4", substeps: int = 1,
+             progress: bool | None = None) -> SimulationLog:
+    """Simulate ``chain`` (the true robot) under ``controller`` along ``reference``.
+
+    Parameters
+    ----------
+    chain : OpenChain with mass properties (the plant).
+    controller : a controller of :mod:`mrkit.control` (its ``model`` may differ from ``chain``)
+        or any callable ``(t, state, ref) -> command`` (torques unless it has
+        ``output = "velocity"``).
+    reference : :class:`Reference` with N samples; the run has N control steps of ``dt``.
+    theta0, dtheta0 : initial state (default: the first reference sample, at rest).
+    g : the true gravity.
+    f_tip : (N, 6) wrenches the end-effector applies to the environment (in {b}), held over
+        each step.
+    environment : ``f(t, theta, dtheta) -> (6,)`` wrench the end-effector applies to the
+        environment, evaluated at every integration sub-step (e.g. a stiff wall); measured by
+        force controllers as ``state.wrench``.
+    tau_limit : actuator limits, scalar or (n,): torques are clipped to ``[-limit, limit]``.
+    method : ``"rk4"``, ``"euler"`` (the reference's) or ``"semi_implicit_euler"``.
+    substeps : integration steps per control step.
+    progress : show a tqdm bar (default: for runs of 2000 steps or more when stderr is a
+        terminal).
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> from mrkit.control import ComputedTorque, Reference, simulate
+    >>> M = np.eye(4); M[0, 3] = 1.0
+    >>> S = np.array([[0, 1.0, 0, 0, 0, 0]]).T            # a pendulum about y
+    >>> arm = mrkit.OpenChain(M, S, [M, np.eye(4)], [np.diag([0.01, 0.01, 0.01, 1, 1, 1])])
+    >>> log = simulate(arm, ComputedTorque(arm, 100, 0, 20), Reference.setpoint([0.5], 300), 0.01)
+    >>> log.theta.shape, bool(abs(log.theta[-1, 0] - 0.5) < 1e-3)
+    ((301, 1), True)
+    """
+    dt = _check_dt(dt)
+    if not isinstance(reference, Reference):
+        raise ValueError(f"reference: expected a mrkit.control.Reference, got {type(reference).__name__}")
+    if int(substeps) != substeps or substeps < 1:
+        raise ValueError(f"substeps: expected an integer >= 1, got {substeps}")
+    n = chain.dof
+    N = len(reference)
+    gv = np.asarray(g, dtype=float)
+    if gv.shape != (3,):
+        raise ValueError(f"g: expected a (3,) gravity vector, got shape {gv.shape}")
+    if theta0 is None:
+        if reference.theta is None:
+            raise ValueError("theta0: required when the reference has no joint part")
+        theta0 = reference.theta[0]
+    th0 = np.asarray(theta0, dtype=float)
+    if th0.shape != (n,):
+        raise ValueError(f"theta0: expected ({n},) joint values, got shape {th0.shape}")
+    dth0 = np.zeros(n) if dtheta0 is None else np.asarray(dtheta0, dtype=float)
+    if dth0.shape != (n,):
+        raise ValueError(f"dtheta0: expected ({n},) joint rates, got shape {dth0.shape}")
+    if reference.theta is not None and reference.theta.shape[1] != n:
+        raise ValueError(f"theta: expected (N, {n}) joint values, got shape {reference.theta.shape}")
+    ft = None if f_tip is None else _rows("f_tip", f_tip, 6, N)
+    lim = None
+    if tau_limit is not None:
+        lim = np.asarray(tau_limit, dtype=float)
+        lim = np.full(n, float(lim)) if lim.ndim == 0 else lim
+        if lim.shape != (n,):
+            raise ValueError(f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}")
+        if np.any(~(lim > 0)):
+            raise ValueError(f"tau_limit: limits must be positive (inf for none), got {lim}")
+    t = np.arange(N + 1) * dt
+    bar = _progress_bar(progress, N)
+    try:
+        fast = (isinstance(controller, (ComputedTorque, JointPID, PDGravity))
+                and environment is None and reference.theta is not None)
+        if fast:
+            return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft, lim,
+                                  method, int(substeps), bar, t)
+        return _simulate_callback(chain, controller, reference, dt, th0, dth0, gv, ft,
+                                  environment, lim, method, int(substeps), bar, t)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def _simulate_fast(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
+                   ft: _F | None, lim: _F | None, method: str, substeps: int, bar: Any,
+                   t: _F) -> SimulationLog:
+    last = [0]
+
+    def report(done: int) -> None:
+        bar.update(done - last[0])
+        last[0] = done
+
+    d = _core.simulate_joint_control(
+        chain, c.model, c.kind, c.kp, c.ki, c.kd, th0, dth0, ref.theta, ref.dtheta, ref.ddtheta,
+        dt, g, c.g, f_tip=ft, tau_limit=lim, method=method, substeps=substeps,
+        progress=report if bar is not None else None)
+    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
+                         error=d["error"], derror=d["derror"], wrench=ft)
+
+
+def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
+                       ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
+                       bar: Any, t: _F) -> SimulationLog:
+    n = th0.shape[0]
+    N = len(ref)
+    if hasattr(c, "reset"):
+        c.reset()
+    velocity = getattr(c, "output", "torque") == "velocity"
+    theta = np.empty((N + 1, n))
+    dtheta = np.empty((N + 1, n))
+    tau = np.empty((N, n))
+    task = ref.theta is None and ref.X is not None
+    err = np.empty((N, 6 if task else n)) if (task or ref.theta is not None) else np.empty((N, 0))
+    derr = np.empty((N, n)) if ref.theta is not None else None
+    wrench = np.zeros((N, 6)) if (ft is not None or env is not None) else None
+    th, dth = th0.copy(), dth0.copy()
+    theta[0], dtheta[0] = th, dth
+    h = dt / substeps
+    w = np.zeros(6)
+    for k in range(N):
+        tk = k * dt
+        rk = ref.sample(k)
+        if env is not None:
+            w = np.asarray(env(tk, th, dth), dtype=float)
+        elif ft is not None:
+            w = ft[k]
+        state = State(th.copy(), dth.copy(), w.copy() if wrench is not None else None)
+        u = np.asarray(c(tk, state, rk), dtype=float)
+        if u.shape != (n,) or not np.all(np.isfinite(u)):
+            raise ValueError(f"controller: returned {u!r} at t = {tk}; expected ({n},) finite values")
+        if ref.theta is not None:
+            err[k] = rk.theta - th  # type: ignore[operator]
+            derr[k] = rk.dtheta - dth  # type: ignore[index, operator]
+        elif task:
+            err[k] = _x_err(chain.fk(th), rk.X)[0]  # type: ignore[arg-type]
+        if velocity:
+            tau[k] = u
+            th = th + dt * u
+            dth = u
+        else:
+            if lim is not None:
+                u = np.clip(u, -lim, lim)
+            tau[k] = u
+            if env is None:
+                fk = None if ft is None else ft[k][None]
+                ths, dths = chain.simulate(th, dth, u[None], dt, method=method, substeps=substeps,
+                                           g=g, f_tip=fk)
+                th, dth = ths[-1], dths[-1]
+            else:
+                for s in range(substeps):
+                    ws = np.asarray(env(tk + s * h, th, dth), dtype=float)
+                    ths, dths = chain.simulate(th, dth, u[None], h, method=method, g=g,
+                                               f_tip=ws[None])
+                    th, dth = ths[-1], dths[-1]
+        if wrench is not None:
+            wrench[k] = w
+        theta[k + 1], dtheta[k + 1] = th, dth
+        if bar is not None:
+            bar.update(1)
+    return SimulationLog(t=t, theta=theta, dtheta=dtheta, tau=tau, error=err, derror=derr,
+                         wrench=wrench)
