@@ -1,4 +1,5 @@
 //! The constant description of a robot (Pinocchio's Model): [`OpenChain`].
 pub mod chain;
+pub mod urdf;
 
 pub use chain::{Joint, JointType, LinkInertias, OpenChain};
