@@ -20,6 +20,8 @@ control
     Error dynamics, controllers and closed-loop simulation (chapter 11).
 robots
     The robots of the book and of its exercises.
+urdf, description
+    URDF import and export; ``RobotDescription`` (M, Slist, Mlist, Glist, joints).
 symbolic (imported on demand)
     Lagrangian dynamics with SymPy.
 
@@ -27,6 +29,7 @@ The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
 from . import _core, control, inertia, robots, se3, so3, spatial, trajectory
+from . import description, urdf
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -34,11 +37,13 @@ __version__: str = _core.__version__
 __all__ = [
     "OpenChain",
     "control",
+    "description",
     "inertia",
     "robots",
     "se3",
     "so3",
     "spatial",
     "trajectory",
+    "urdf",
     "__version__",
 ]

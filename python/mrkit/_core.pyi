@@ -1,6 +1,8 @@
 # Type stubs of the compiled module mrkit._core (checked by `python -m mypy.stubtest mrkit._core`).
 # One section per binding file of crates/mrkit-py/src; keep each section next to its marker.
 
+from typing import Any
+
 import numpy as np
 from typing_extensions import disjoint_base
 from numpy.typing import ArrayLike, NDArray
@@ -27,6 +29,32 @@ class OpenChain:
     ) -> OpenChain: ...
     @property
     def dof(self) -> int: ...
+    # ---- urdf.rs methods ----
+    @staticmethod
+    def _from_urdf(xml: str, base_link: str | None = None, tip_link: str | None = None) -> OpenChain: ...
+    @staticmethod
+    def _from_description(
+        M: ArrayLike,
+        Slist: ArrayLike,
+        Mlist: ArrayLike | None = None,
+        Glist: ArrayLike | None = None,
+        joint_names: list[str] | None = None,
+        lower: list[float] | None = None,
+        upper: list[float] | None = None,
+        velocity: list[float] | None = None,
+        effort: list[float] | None = None,
+    ) -> OpenChain: ...
+    def to_urdf(
+        self,
+        robot_name: str = "mrkit_robot",
+        link_names: list[str] | None = None,
+        base_link: str = "base_link",
+        tip_link: str = "tip",
+    ) -> str: ...
+    def _joint_table(self) -> dict[str, list[Any]]: ...
+    def _mr_lists(
+        self,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64] | None, NDArray[np.float64] | None]: ...
     # ---- kinematics.rs methods ----
 
     # ---- dynamics.rs methods ----
@@ -38,3 +66,21 @@ class OpenChain:
 # ---- trajectory.rs (chapter 9) ----
 
 # ---- control.rs (chapter 11) ----
+
+# ---- urdf.rs (URDF import and export) ----
+def urdf_to_mr(xml: str, base_link: str | None = None, tip_link: str | None = None) -> dict[str, Any]: ...
+def mr_to_urdf(
+    M: ArrayLike,
+    Slist: ArrayLike,
+    Mlist: ArrayLike,
+    Glist: ArrayLike,
+    joint_names: list[str] | None = None,
+    lower: list[float] | None = None,
+    upper: list[float] | None = None,
+    velocity: list[float] | None = None,
+    effort: list[float] | None = None,
+    link_names: list[str] | None = None,
+    robot_name: str = "mrkit_robot",
+    base_link: str = "base_link",
+    tip_link: str = "tip",
+) -> str: ...

@@ -13,6 +13,7 @@ mod kinematics;
 mod lie;
 mod spatial;
 mod trajectory;
+mod urdf;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     dynamics::register(m)?;
     trajectory::register(m)?;
     control::register(m)?;
+    urdf::register(m)?;
     Ok(())
 }

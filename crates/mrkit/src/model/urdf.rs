@@ -411,7 +411,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             let w = r * a;
             let s = match kind {
                 UrdfJointKind::Prismatic => se3::join(&Vector3::zeros(), &w),
-                _ => se3::join(&w, &(-w.cross(&p))),
+                _ => se3::join(&w, &p.cross(&w)),
             };
             slist.push(s);
             let lim = &joint.limit;
