@@ -244,7 +244,7 @@ def _erd_file(rel: str) -> str | None:
     [
         ("ur_description/urdf/ur5_robot.urdf", None, "tool0", 6),
         ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp", 7),
-        ("kinova_description/robots/kinova.urdf", None, None, None),
+        ("kinova_description/robots/kinova.urdf", None, "j2s6s200_end_effector", 6),
     ],
 )
 def test_example_robot_data(rel, base, tip, n):
