@@ -77,7 +77,7 @@ def load_urdf(
     (('shoulder',), ('upper',), ('revolute',))
     >>> robot.M[:3, 3].tolist(), robot.Slist[:, 0].tolist()
     ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
-    >>> robot.Mlist[0][:3, 3].tolist(), robot.Glist[0][3, 3]
+    >>> robot.Mlist[0][:3, 3].tolist(), float(robot.Glist[0][3, 3])
     ([0.5, 0.0, 0.0], 2.0)
     """
     d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
