@@ -61,8 +61,14 @@ fn chain_dict<'py>(py: Python<'py>, c: &UrdfChain) -> PyResult<Bound<'py, PyDict
         "joint_types",
         c.kinds.iter().map(|k| k.as_str()).collect::<Vec<_>>(),
     )?;
-    d.set_item("lower", vec_array(py, c.joints.iter().map(|j| j.lower).collect())?)?;
-    d.set_item("upper", vec_array(py, c.joints.iter().map(|j| j.upper).collect())?)?;
+    d.set_item(
+        "lower",
+        vec_array(py, c.joints.iter().map(|j| j.lower).collect())?,
+    )?;
+    d.set_item(
+        "upper",
+        vec_array(py, c.joints.iter().map(|j| j.upper).collect())?,
+    )?;
     d.set_item(
         "velocity",
         vec_array(py, c.joints.iter().map(|j| j.velocity_limit).collect())?,
@@ -276,7 +282,10 @@ impl PyOpenChain {
     fn _joint_table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let j = self.inner.joints();
         let d = PyDict::new(py);
-        d.set_item("names", j.iter().map(|x| x.name.clone()).collect::<Vec<_>>())?;
+        d.set_item(
+            "names",
+            j.iter().map(|x| x.name.clone()).collect::<Vec<_>>(),
+        )?;
         d.set_item(
             "types",
             j.iter()
@@ -292,7 +301,10 @@ impl PyOpenChain {
             "velocity",
             j.iter().map(|x| x.velocity_limit).collect::<Vec<_>>(),
         )?;
-        d.set_item("effort", j.iter().map(|x| x.effort_limit).collect::<Vec<_>>())?;
+        d.set_item(
+            "effort",
+            j.iter().map(|x| x.effort_limit).collect::<Vec<_>>(),
+        )?;
         Ok(d)
     }
 
