@@ -326,8 +326,9 @@ def test_openchain_wiring(tmp_path):
     assert table["types"] == ["revolute", "prismatic", "revolute", "revolute"]
     assert table["upper"][0] == 2.5 and table["upper"][2] == math.inf
     robot = load_urdf(path, tip_link="tool0")
-    for a, b in zip(chain._mr_lists(), robot.to_mr()):
-        np.testing.assert_array_equal(a, b)
+    assert isinstance(chain, mrkit.OpenChain)
+    for a, b in zip(chain.to_mr(), robot.to_mr()):
+        np.testing.assert_allclose(a, b, atol=1e-15, rtol=0)
     out = tmp_path / "chain.urdf"
     xml = to_urdf(chain, out, robot_name="mixed_copy")
     assert out.read_text() == xml == chain.to_urdf("mixed_copy")
@@ -413,3 +414,9 @@ def test_export_rejects_bad_inertia():
         to_urdf((M, S, Ml, Gl))
     with pytest.raises(ValueError, match="no mass properties"):
         mrkit.OpenChain.from_mr(M, S).to_urdf()
+
+
+def test_imported_chain_keeps_link_names():
+    chain = mrkit.OpenChain.from_urdf(DATA / "mixed.urdf", tip_link="tool0")
+    assert chain.link_names == ["base_link", "link1", "link2", "link3", "link4"]
+    assert load_urdf(chain.to_urdf()).link_names == ("link1", "link2", "link3", "link4")

@@ -29,6 +29,8 @@ import os
 from pathlib import Path
 from typing import Any, Union
 
+import numpy as np
+
 from . import _core
 from .chain import OpenChain
 from .description import RobotDescription
@@ -146,8 +148,16 @@ def _from_urdf(
     cls: type, path_or_xml: PathOrXml, base_link: str | None = None, tip_link: str | None = None
 ) -> Any:
     """The chain from ``base_link`` to ``tip_link`` of a URDF (see :func:`mrkit.urdf.load_urdf`)
-    as an OpenChain with inertias, joint names and limits."""
-    return _core.OpenChain._from_urdf(read_urdf_text(path_or_xml), base_link, tip_link)
+    as an OpenChain with inertias, joint names, link names (base first) and limits."""
+    d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
+    return cls(
+        d["M"], d["Slist"], d["Mlist"], d["Glist"],
+        joint_limits=np.column_stack([d["lower"], d["upper"]]),
+        joint_names=list(d["joint_names"]),
+        link_names=[d["base_link"], *d["link_names"]],
+        velocity_limits=d["velocity"],
+        effort_limits=d["effort"],
+    )
 
 
 # Thin wiring on the OpenChain class (kept here so that chain.py stays the kinematics module's);

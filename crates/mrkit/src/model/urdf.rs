@@ -107,9 +107,12 @@ pub struct UrdfChain {
 impl UrdfChain {
     /// The chain as an [`OpenChain`] with inertias, joint names and limits.
     pub fn to_chain(&self) -> Result<OpenChain> {
+        let mut names = vec![self.base_link.clone()];
+        names.extend(self.link_names.iter().cloned());
         OpenChain::from_space(self.m, self.slist.clone(), false)?
             .with_inertias(self.mlist.clone(), self.glist.clone())?
-            .with_joints(self.joints.clone())
+            .with_joints(self.joints.clone())?
+            .with_link_names(names)
     }
 }
 
@@ -633,11 +636,14 @@ pub struct UrdfNames {
 pub fn write_urdf(chain: &OpenChain, names: &UrdfNames) -> Result<String> {
     let inertias = chain.require_inertias()?;
     let n = chain.dof();
+    // Link names: given ones, else the chain's own (base first), else link1..linkn.
+    let own = chain.link_names();
     let link_name = |i: usize| -> String {
         names
             .link_names
             .get(i)
             .cloned()
+            .or_else(|| own.get(i + 1).cloned())
             .unwrap_or_else(|| format!("link{}", i + 1))
     };
     if !names.link_names.is_empty() && names.link_names.len() != n {
