@@ -117,6 +117,32 @@ class OpenChain:
     def Mlist(self) -> NDArray[np.float64] | None: ...
     @property
     def Glist(self) -> NDArray[np.float64] | None: ...
+    # ---- urdf.rs methods ----
+    @staticmethod
+    def _from_urdf(xml: str, base_link: str | None = None, tip_link: str | None = None) -> OpenChain: ...
+    @staticmethod
+    def _from_description(
+        M: ArrayLike,
+        Slist: ArrayLike,
+        Mlist: ArrayLike | None = None,
+        Glist: ArrayLike | None = None,
+        joint_names: list[str] | None = None,
+        lower: list[float] | None = None,
+        upper: list[float] | None = None,
+        velocity: list[float] | None = None,
+        effort: list[float] | None = None,
+    ) -> OpenChain: ...
+    def to_urdf(
+        self,
+        robot_name: str = "mrkit_robot",
+        link_names: list[str] | None = None,
+        base_link: str = "base_link",
+        tip_link: str = "tip",
+    ) -> str: ...
+    def _joint_table(self) -> dict[str, list[Any]]: ...
+    def _mr_lists(
+        self,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64] | None, NDArray[np.float64] | None]: ...
     # ---- kinematics.rs methods ----
     def fk(self, theta: ArrayLike) -> NDArray[np.float64]: ...
     def fk_body(self, theta: ArrayLike) -> NDArray[np.float64]: ...
@@ -192,3 +218,21 @@ def inertia_solid(kind: str, mass: float, dims: Sequence[float], axis: ArrayLike
 # ---- trajectory.rs (chapter 9) ----
 
 # ---- control.rs (chapter 11) ----
+
+# ---- urdf.rs (URDF import and export) ----
+def urdf_to_mr(xml: str, base_link: str | None = None, tip_link: str | None = None) -> dict[str, Any]: ...
+def mr_to_urdf(
+    M: ArrayLike,
+    Slist: ArrayLike,
+    Mlist: ArrayLike,
+    Glist: ArrayLike,
+    joint_names: list[str] | None = None,
+    lower: list[float] | None = None,
+    upper: list[float] | None = None,
+    velocity: list[float] | None = None,
+    effort: list[float] | None = None,
+    link_names: list[str] | None = None,
+    robot_name: str = "mrkit_robot",
+    base_link: str = "base_link",
+    tip_link: str = "tip",
+) -> str: ...
