@@ -8,6 +8,8 @@ import math
 
 import modern_robotics as mr
 import numpy as np
+
+import mrkit
 import pytest
 
 from mrkit import robots
@@ -25,7 +27,7 @@ def body(r):
 
 
 def test_ur5_example_4_5():
-    r = robots.ur5()
+    r = robots.description("ur5")
     T = fk(r, [0, -PI / 2, 0, 0, PI / 2, 0])
     expected = np.array([[0, -1, 0, 0.095], [1, 0, 0, 0.109], [0, 0, 1, 0.988], [0, 0, 0, 1]])
     np.testing.assert_allclose(T, expected, atol=1e-12)
@@ -36,7 +38,7 @@ def test_ur5_example_4_5():
 def test_ur5_dynamics_matches_the_mr_model():
     """With the real arm's dimensions substituted, the mass model is the one distributed with the
     Modern Robotics software (its InverseDynamics docstring example's torques)."""
-    r = robots.ur5(W1=0.10915, W2=0.0823, L1=0.425, L2=0.39225, H1=0.089159, H2=0.09465)
+    r = robots.description("ur5", W1=0.10915, W2=0.0823, L1=0.425, L2=0.39225, H1=0.089159, H2=0.09465)
     M, S, Ml, Gl = r.to_mr()
     theta = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
     # independent: the reference library's own UR5 lists
@@ -55,7 +57,7 @@ def test_ur5_dynamics_matches_the_mr_model():
 
 
 def test_wam_example_4_6():
-    r = robots.wam7()
+    r = robots.description("wam7")
     B = body(r)
     np.testing.assert_allclose(B[:, 3], [0, 1, 0, 0.36, 0, 0.045], atol=1e-15)
     # at theta = (0, pi/4, 0, -pi/4, 0, -pi/2, 0) the book's figure: compute from first
@@ -66,7 +68,7 @@ def test_wam_example_4_6():
 
 
 def test_iiwa_exercises_4_1_and_5_1():
-    r = robots.iiwa()
+    r = robots.description("iiwa")
     L1, L2, L3, L4 = 0.34, 0.4, 0.4, 0.15
     np.testing.assert_allclose(r.M[:3, 3], [0, 0, L1 + L2 + L3 + L4])
     Js0 = mr.JacobianSpace(r.Slist, np.zeros(7))
@@ -92,7 +94,7 @@ def test_iiwa_exercises_4_1_and_5_1():
 
 
 def test_kinova_exercise_4_2():
-    r = robots.kinova4()
+    r = robots.description("kinova4")
     S_mm = np.array([[0, 0, 0, 0], [1, 0, 0, 1], [0, 1, 1, 0], [0, 275.5, 685.5, 9.8],
                      [0, 0, 0, 0], [0, 0, 0, 0]])
     np.testing.assert_allclose(r.Slist[:3], S_mm[:3], atol=1e-15)
@@ -101,7 +103,7 @@ def test_kinova_exercise_4_2():
 
 
 def test_sawyer_exercise_4_3():
-    r = robots.sawyer()
+    r = robots.description("sawyer")
     S_printed = np.array([
         [0, 0, 1, 0, 1, 0, 1], [0, 1, 0, -1, 0, 1, 0], [1, 0, 0, 0, 0, 0, 0],
         [0, -317, 0, 317, 0, -317, 0], [0, 0, 317, 0, 317, 0, 317],
@@ -123,7 +125,7 @@ def test_sawyer_exercise_4_3():
 
 
 def test_da_vinci_exercise_4_4():
-    r = robots.da_vinci_arm()
+    r = robots.description("da_vinci_arm")
     T = fk(r, [0, PI / 4, 0, PI / 4, 3 * PI / 4, PI / 2])
     s = 1 / math.sqrt(2)
     np.testing.assert_allclose(T[:3, :3], [[s, -s, 0], [-s, -s, 0], [0, 0, -1]], atol=1e-12)
@@ -132,7 +134,7 @@ def test_da_vinci_exercise_4_4():
 
 
 def test_rpr_exercise_5_3():
-    r = robots.rpr_planar()
+    r = robots.description("rpr_planar")
     Jb = mr.JacobianBody(body(r), np.zeros(3))
     s = 1 / math.sqrt(2)
     expected = np.array([[1, 0, 1], [0, 0, 0], [0, 0, 0], [0, 0, 0], [-7, s, -3], [5, s, 1]])
@@ -141,7 +143,7 @@ def test_rpr_exercise_5_3():
 
 
 def test_pick_and_place_exercise_5_4():
-    r = robots.pick_and_place()
+    r = robots.description("pick_and_place")
     S_printed = np.array([
         [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 1, 1, 0, 0, 1], [0, 0, 0, 1, 0, 0],
         [0, 0, -0.15, 0, 0, -0.40], [1, 0, 0, 0, -1, 0]])
@@ -161,7 +163,7 @@ def test_pick_and_place_exercise_5_4():
 
 
 def test_wam_dressing_exercise_6_3():
-    right = robots.wam_dressing("right")
+    right = robots.description("wam_dressing", "right")
     np.testing.assert_allclose(right.M, [[-1, 0, 0, -0.3], [0, -1, 0, 0], [0, 0, 1, 1.21],
                                          [0, 0, 0, 1]], atol=1e-15)
     Jb = mr.JacobianBody(body(right), np.zeros(7))
@@ -172,13 +174,13 @@ def test_wam_dressing_exercise_6_3():
     np.testing.assert_allclose(fk(right, theta), target, atol=5e-4)
     # the left arm's base is 0.6 m away from the target point: farther than its reach
     # (L2 + L3 + W1 around the shoulder at height 0.85 m)
-    left = robots.wam_dressing("left")
+    left = robots.description("wam_dressing", "left")
     shoulder = np.array([0.3, 0, 0.3 + 0.55])
     reach = math.hypot(0.3 + 0.06, 0.045) + 1e-9
     assert np.linalg.norm(target[:3, 3] - shoulder) > reach
     assert np.allclose(left.M[:3, 3], [0.3, 0, 1.21])
     with pytest.raises(ValueError, match="arm"):
-        robots.wam_dressing("middle")
+        robots.description("wam_dressing", "middle")
 
 
 def _planar_2r_closed_form(theta, dtheta, ddtheta, L1, L2, m1, m2, g):
@@ -195,7 +197,7 @@ def _planar_2r_closed_form(theta, dtheta, ddtheta, L1, L2, m1, m2, g):
 
 def test_planar_2r_exercises_8_2_and_8_11():
     L1, L2, m1, m2 = 0.7, 0.4, 1.3, 0.8
-    r = robots.planar_2r_point_masses(L1, L2, m1, m2)
+    r = robots.description("planar_2r_point_masses", L1, L2, m1, m2)
     M, S, Ml, Gl = r.to_mr()
     rng = np.random.default_rng(0)
     for _ in range(5):
@@ -214,7 +216,7 @@ def test_planar_2r_exercises_8_2_and_8_11():
 
 def test_rp_robot_exercise_8_1():
     m1, L1, I1, m2, I2, g = 1.5, 0.6, 0.07, 0.9, 0.03, 9.81
-    r = robots.rp_robot(m1, L1, I1, m2, I2)
+    r = robots.description("rp_robot", m1, L1, I1, m2, I2)
     M, S, Ml, Gl = r.to_mr()
     rng = np.random.default_rng(1)
     for _ in range(5):
@@ -233,8 +235,10 @@ def test_rp_robot_exercise_8_1():
 
 @pytest.mark.parametrize("name", sorted(robots.ALL))
 def test_every_robot_builds_a_chain(name):
-    r = robots.ALL[name]()
-    chain = r.chain()
+    r = robots.description(name)
+    chain = robots.ALL[name]()
+    assert isinstance(chain, mrkit.OpenChain)
+    np.testing.assert_array_equal(chain.Slist, r.chain().Slist)
     assert chain.dof == r.dof == r.Slist.shape[1]
     if r.has_dynamics:
         back = load_urdf(r.to_urdf())
@@ -248,3 +252,13 @@ def test_every_robot_builds_a_chain(name):
         with pytest.raises(ValueError, match="no mass properties"):
             r.to_mr()
     assert r.source
+
+
+@pytest.mark.parametrize("name", ["iiwa", "wam7", "sawyer", "kinova4", "da_vinci_arm"])
+def test_kinematics_only_robots_refuse_dynamics(name):
+    chain = robots.ALL[name]()
+    assert not chain.has_dynamics
+    with pytest.raises(ValueError, match="no mass properties"):
+        chain.mass_matrix(np.zeros(chain.dof))
+    with pytest.raises(ValueError, match="no mass properties"):
+        chain.rnea(np.zeros(chain.dof), np.zeros(chain.dof), np.zeros(chain.dof))

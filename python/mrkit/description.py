@@ -148,10 +148,15 @@ class RobotDescription:
     def chain(self) -> Any:
         """The robot as an :class:`mrkit.OpenChain` (with inertias when known, joint names and
         limits)."""
-        return _core.OpenChain._from_description(
-            self.M, self.Slist, self.Mlist, self.Glist, list(self.joint_names),
-            self.lower.tolist(), self.upper.tolist(), self.velocity.tolist(),
-            self.effort.tolist())
+        from .chain import OpenChain
+
+        return OpenChain(
+            self.M, self.Slist, self.Mlist, self.Glist,
+            joint_limits=np.column_stack([self.lower, self.upper]),
+            joint_names=list(self.joint_names),
+            velocity_limits=self.velocity,
+            effort_limits=self.effort,
+        )
 
     def to_urdf(self, robot_name: str | None = None, base_link: str = "base_link",
                 tip_link: str = "tip") -> str:

@@ -1,26 +1,35 @@
 """The robots of *Modern Robotics* and of its practice exercises, one call away.
 
-Each factory returns a :class:`mrkit.description.RobotDescription` (``M``, ``Slist`` and, where
-the source gives masses, ``Mlist`` and ``Glist``); ``.chain()`` makes an :class:`mrkit.OpenChain`
-of it, ``.to_mr()`` hands the lists to the drop-in functions, ``.to_urdf()`` writes a URDF.
+Each factory returns a ready :class:`mrkit.OpenChain` (with inertias where the source gives
+masses, joint names and limits); ``description(name, **params)`` returns the underlying
+:class:`mrkit.description.RobotDescription` (``M``, ``Slist``, ``Mlist``, ``Glist``, names,
+limits and the source), whose ``.to_mr()`` hands the lists to the drop-in functions and
+``.to_urdf()`` writes a URDF.
 Lengths are in metres unless a factory says otherwise; screw axes are the space-frame axes at the
-home configuration (book eq. 4.14). Kinematics-only robots say so: their ``to_mr()`` raises a
-``ValueError`` naming the missing mass properties. Sources and verification: docs/robots.md.
+home configuration (book eq. 4.14). Kinematics-only robots say so: their chains' dynamics calls and their descriptions' ``to_mr()``
+raise a ``ValueError`` naming the missing mass properties. Sources and verification: docs/robots.md.
 
 Examples
 --------
 >>> import numpy as np, modern_robotics as mr
 >>> from mrkit import robots
 >>> ur5 = robots.ur5()
->>> T = mr.FKinSpace(ur5.M, ur5.Slist, [0, -np.pi / 2, 0, 0, np.pi / 2, 0])
+>>> T = ur5.fk([0, -np.pi / 2, 0, 0, np.pi / 2, 0])
 >>> np.round(T[:3, 3], 3).tolist()      # book Example 4.5
 [0.095, 0.109, 0.988]
+>>> bool(np.allclose(T, mr.FKinSpace(ur5.M, ur5.Slist, [0, -np.pi / 2, 0, 0, np.pi / 2, 0])))
+True
 """
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+from typing import Any
+
 import numpy as np
 
+from .chain import OpenChain
 from .description import RobotDescription
 
 __all__ = [
@@ -36,6 +45,8 @@ __all__ = [
     "planar_2r_point_masses",
     "rp_robot",
     "ALL",
+    "DESCRIPTIONS",
+    "description",
 ]
 
 
@@ -76,7 +87,7 @@ def _mlist(frames: list[np.ndarray], M: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDescription:
+def _ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDescription:
     """Universal Robots UR5, 6R (book Example 4.5, Figure 4.5), with dynamics.
 
     Kinematics: the book's dimensions (m) W1 = 0.109, W2 = 0.082, L1 = 0.425, L2 = 0.392,
@@ -121,7 +132,7 @@ def ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDesc
         source="Lynch & Park, Example 4.5 (kinematics); Modern Robotics UR5 mass model")
 
 
-def wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
+def _wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
     """Barrett WAM 7R (book Example 4.6, Figure 4.9), kinematics only.
 
     Home: the arm points straight up along z_s; the end-effector frame is aligned with {s} at
@@ -142,7 +153,7 @@ def wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
                             source="Lynch & Park, Example 4.6 (kinematics only)")
 
 
-def iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
+def _iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
     """KUKA LBR iiwa 7R (practice exercises 4.1 and 5.1, Figure 4.1), kinematics only.
 
     {s} at the base with y_s out of the page, {b} aligned with {s} at the end-effector,
@@ -160,7 +171,7 @@ def iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
                             source="Practice exercises 4.1 and 5.1 (kinematics only)")
 
 
-def kinova4() -> RobotDescription:
+def _kinova4() -> RobotDescription:
     """KINOVA ultra-lightweight 4-dof arm (practice exercise 4.2, Figure 4.2), kinematics only.
 
     Axes 1 and 4 along y, 2 and 3 along z, through (0, 0, 0), (0, 0.2755, 0), (0, 0.6855, 0),
@@ -174,7 +185,7 @@ def kinova4() -> RobotDescription:
                             source="Practice exercise 4.2 (kinematics only)")
 
 
-def sawyer() -> RobotDescription:
+def _sawyer() -> RobotDescription:
     """Rethink Sawyer 7R (practice exercise 4.3, Figure 4.4), kinematics only.
 
     Home as in the top view of Figure 4.4, the arm horizontal at the height of joint 2
@@ -199,7 +210,7 @@ def sawyer() -> RobotDescription:
                             source="Practice exercise 4.3 (kinematics only)")
 
 
-def da_vinci_arm() -> RobotDescription:
+def _da_vinci_arm() -> RobotDescription:
     """One da Vinci Xi arm modelled as a 6R serial chain (practice exercise 4.4, Figure 4.6),
     kinematics only. Dimensions from the exercise's solution, converted from cm to m: {b}
     aligned with {s} at (0.10, 0, 0.90); axes 1, 2, 6 along z through x = 0, 0.12, 0.10 (m),
@@ -217,7 +228,7 @@ def da_vinci_arm() -> RobotDescription:
                             source="Practice exercise 4.4 (kinematics only)")
 
 
-def rpr_planar() -> RobotDescription:
+def _rpr_planar() -> RobotDescription:
     """The planar RPR robot of practice exercise 5.3 (Figure 5.1), kinematics only, in the
     figure's length units, with {s} chosen to coincide with {b} at the configuration shown
     (so M = I and the screw axes are the body axes there). Joints 1 and 3 rotate about x_b
@@ -229,7 +240,7 @@ def rpr_planar() -> RobotDescription:
                             source="Practice exercise 5.3 (kinematics only)")
 
 
-def pick_and_place() -> RobotDescription:
+def _pick_and_place() -> RobotDescription:
     """The pick-and-place arm of practice exercise 5.4 (Figure 5.2), kinematics only.
 
     Joints: prismatic along z, revolute about z through the origin, revolute about z through
@@ -245,12 +256,12 @@ def pick_and_place() -> RobotDescription:
                             source="Practice exercise 5.4 (kinematics only)")
 
 
-def wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
+def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
     """One WAM arm of the dressing assistant of practice exercise 6.3 (Figure 6.3), in the world
     frame {w}; kinematics only. Each arm is :func:`wam7`; the right arm's base is at
     (-Dx, 0, Dz) turned by pi about z_w (this reproduces the exercise's printed M), the left
     arm's base, mounted symmetrically, at (+Dx, 0, Dz) aligned with {w}."""
-    w = wam7()
+    w = _wam7()
     if arm == "right":
         base = _T(np.diag([-1.0, -1.0, 1.0]), [-Dx, 0, Dz])
     elif arm == "left":
@@ -261,7 +272,7 @@ def wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
                             source="Practice exercise 6.3 (kinematics only)")
 
 
-def planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
+def _planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
     """The planar 2R arm with point masses at the link ends (book section 8.1, Figure 8.2,
     practice exercises 8.2 and 8.11), with dynamics.
 
@@ -277,7 +288,7 @@ def planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
                             source="Lynch & Park section 8.1; practice exercises 8.2, 8.11")
 
 
-def rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
+def _rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
     """The RP robot of practice exercise 8.1 (Figure 8.1) in a vertical plane, with dynamics.
 
     Joint 1 rotates about z (out of the page) at the origin; joint 2 slides along the arm, x at
@@ -294,17 +305,62 @@ def rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
                             source="Practice exercise 8.1")
 
 
-#: Every factory by name (each callable with its defaults).
-ALL = {
-    "ur5": ur5,
-    "wam7": wam7,
-    "iiwa": iiwa,
-    "kinova4": kinova4,
-    "sawyer": sawyer,
-    "da_vinci_arm": da_vinci_arm,
-    "rpr_planar": rpr_planar,
-    "pick_and_place": pick_and_place,
-    "wam_dressing": wam_dressing,
-    "planar_2r_point_masses": planar_2r_point_masses,
-    "rp_robot": rp_robot,
+#: The description of every built-in robot by name (each callable with its defaults).
+DESCRIPTIONS: dict[str, Callable[..., RobotDescription]] = {
+    "ur5": _ur5,
+    "wam7": _wam7,
+    "iiwa": _iiwa,
+    "kinova4": _kinova4,
+    "sawyer": _sawyer,
+    "da_vinci_arm": _da_vinci_arm,
+    "rpr_planar": _rpr_planar,
+    "pick_and_place": _pick_and_place,
+    "wam_dressing": _wam_dressing,
+    "planar_2r_point_masses": _planar_2r_point_masses,
+    "rp_robot": _rp_robot,
 }
+
+
+def description(name: str, *args: Any, **params: Any) -> RobotDescription:
+    """The :class:`~mrkit.description.RobotDescription` of a built-in robot: its lists
+    (``M``, ``Slist``, ``Mlist``, ``Glist``), joint names and limits, and ``source``.
+
+    Examples
+    --------
+    >>> from mrkit import robots
+    >>> robots.description("ur5").source.startswith("Lynch & Park")
+    True
+    """
+    try:
+        describe = DESCRIPTIONS[name]
+    except KeyError:
+        raise ValueError(f"name: no built-in robot {name!r}; known: {sorted(DESCRIPTIONS)}") from None
+    return describe(*args, **params)
+
+
+def _ready(describe: Callable[..., RobotDescription]) -> Callable[..., OpenChain]:
+    """The public factory: the same parameters and docstring, returning the OpenChain."""
+
+    @functools.wraps(describe)
+    def make(*args: Any, **kwargs: Any) -> OpenChain:
+        d = describe(*args, **kwargs)
+        chain: OpenChain = d.chain()
+        return chain
+
+    return make
+
+
+ur5 = _ready(_ur5)
+wam7 = _ready(_wam7)
+iiwa = _ready(_iiwa)
+kinova4 = _ready(_kinova4)
+sawyer = _ready(_sawyer)
+da_vinci_arm = _ready(_da_vinci_arm)
+rpr_planar = _ready(_rpr_planar)
+pick_and_place = _ready(_pick_and_place)
+wam_dressing = _ready(_wam_dressing)
+planar_2r_point_masses = _ready(_planar_2r_point_masses)
+rp_robot = _ready(_rp_robot)
+
+#: Every built-in robot's factory by name (each returns an OpenChain).
+ALL: dict[str, Callable[..., OpenChain]] = {name: _ready(f) for name, f in DESCRIPTIONS.items()}
