@@ -1,0 +1,1091 @@
+//! Time-optimal time scaling along a path θ(s), s ∈ [0, 1] (book section 9.4).
+//!
+//! Restricted to the path, the dynamics `τ = M(θ)θ̈ + c(θ, θ̇) + g(θ)` become (eq. 9.32)
+//! `τ = m(s) s̈ + c(s) ṡ² + g(s)` with `m(s) = M(θ) θ'`, `c(s) = M(θ) θ'' + θ'ᵀΓ(θ)θ'` and
+//! `g(s) = g(θ)`. Torque limits `τ_min ≤ τ ≤ τ_max` bound s̈ at each state by the motion cone
+//! `L(s, ṡ) ≤ s̈ ≤ U(s, ṡ)` (eqs. 9.34 to 9.36), and the velocity limit curve `ṡ_lim(s)` is where
+//! L = U. The solver is the book's bang-bang algorithm (section 9.4.2): integrate s̈ = L backward
+//! from (1, 0); integrate s̈ = U forward from (0, 0) until it meets that curve (done) or the
+//! velocity limit curve; in the latter case bisect on ṡ to find the curve s̈ = L that touches the
+//! velocity limit curve tangentially, integrate it backward to the forward curve (a switch from U
+//! to L) and restart forward from the tangent point (a switch from L to U).
+//!
+//! Implementation notes. Curves are integrated in s with x = ṡ² as the state
+//! (dx/ds = 2 s̈, classical RK4 on a uniform grid), which removes the singularity of
+//! dt = ds/ṡ at the rest states. All constraints (torques, optional joint accelerations
+//! |θ' s̈ + θ'' ṡ²| ≤ a_max, optional joint velocities |θ' ṡ| ≤ v_max) are rows of one form,
+//! `lo ≤ a s̈ + b ṡ² + c ≤ hi`; a row with a = 0 bounds the speed only (a velocity cap). Beyond the
+//! book, the profile may slide along a velocity cap wherever the cap's slope lies inside the motion
+//! cone (for a straight joint-space line with velocity limits that is the trapezoid's cruise).
+//! The returned trajectory is evaluated at any time by Hermite interpolation of (s, ṡ) between
+//! grid samples with s̈ taken from the active bound at the interpolated state, so the torque limits
+//! hold at every instant, not only at grid points.
+
+use crate::error::{MrError, Result};
+
+/// One constraint row along the path: `lo ≤ a s̈ + b ṡ² + c ≤ hi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// Constraints along a path as rows at each s.
+pub trait PathConstraints: Sync {
+    /// Replace the contents of `out` by the rows at s ∈ [0, 1].
+    fn rows(&self, s: f64, out: &mut Vec<Row>);
+}
+
+/// The dynamics of a robot restricted to a path, and the path's derivatives.
+pub trait PathDynamics: Sync {
+    fn dof(&self) -> usize;
+    /// Write m(s), c(s), g(s), θ'(s), θ''(s) (each of length dof).
+    fn eval(
+        &self,
+        s: f64,
+        m: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    );
+}
+
+/// Joint limits for the time-optimal problem. Velocity and acceleration limits are optional
+/// (+∞ entries mean unlimited).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    pub tau_min: Vec<f64>,
+    pub tau_max: Vec<f64>,
+    pub vel_max: Option<Vec<f64>>,
+    pub acc_max: Option<Vec<f64>>,
+}
+
+impl Limits {
+    pub fn validate(&self, n: usize) -> Result<()> {
+        let chk = |arg: &str, v: &[f64]| -> Result<()> {
+            if v.len() != n {
+                return Err(MrError::shape(
+                    arg,
+                    format!("({n},)"),
+                    format!("({},)", v.len()),
+                ));
+            }
+            if v.iter().any(|x| x.is_nan()) {
+                return Err(MrError::non_finite(arg));
+            }
+            Ok(())
+        };
+        chk("tau_min", &self.tau_min)?;
+        chk("tau_max", &self.tau_max)?;
+        for i in 0..n {
+            if !(self.tau_min[i] < self.tau_max[i]) {
+                return Err(MrError::invalid(
+                    "tau_max",
+                    format!(
+                        "joint {i}: need tau_min < tau_max, got [{}, {}]",
+                        self.tau_min[i], self.tau_max[i]
+                    ),
+                ));
+            }
+        }
+        for (arg, v) in [("vel_max", &self.vel_max), ("acc_max", &self.acc_max)] {
+            if let Some(v) = v {
+                chk(arg, v)?;
+                if v.iter().any(|x| !(*x > 0.0)) {
+                    return Err(MrError::invalid(arg, "limits must be positive"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Torque (and optional velocity/acceleration) limits of a robot along a path as constraint rows.
+pub struct DynamicsConstraints<'a, D: PathDynamics> {
+    pub dynamics: &'a D,
+    pub limits: &'a Limits,
+}
+
+impl<D: PathDynamics> PathConstraints for DynamicsConstraints<'_, D> {
+    fn rows(&self, s: f64, out: &mut Vec<Row>) {
+        let n = self.dynamics.dof();
+        // Stack buffers for up to 16 joints, heap beyond (rare).
+        let mut stack = [0.0f64; 80];
+        let mut heap;
+        let buf: &mut [f64] = if 5 * n <= 80 {
+            &mut stack[..5 * n]
+        } else {
+            heap = vec![0.0; 5 * n];
+            &mut heap
+        };
+        let (m, rest) = buf.split_at_mut(n);
+        let (c, rest) = rest.split_at_mut(n);
+        let (g, rest) = rest.split_at_mut(n);
+        let (dq, ddq) = rest.split_at_mut(n);
+        self.dynamics.eval(s, m, c, g, dq, ddq);
+        out.clear();
+        let l = self.limits;
+        for i in 0..n {
+            out.push(Row {
+                a: m[i],
+                b: c[i],
+                c: g[i],
+                lo: l.tau_min[i],
+                hi: l.tau_max[i],
+            });
+        }
+        if let Some(v) = &l.vel_max {
+            for i in 0..n {
+                if v[i].is_finite() {
+                    out.push(Row {
+                        a: 0.0,
+                        b: dq[i] * dq[i],
+                        c: 0.0,
+                        lo: f64::NEG_INFINITY,
+                        hi: v[i] * v[i],
+                    });
+                }
+            }
+        }
+        if let Some(a) = &l.acc_max {
+            for i in 0..n {
+                if a[i].is_finite() {
+                    out.push(Row {
+                        a: dq[i],
+                        b: ddq[i],
+                        c: 0.0,
+                        lo: -a[i],
+                        hi: a[i],
+                    });
+                }
+            }
+        }
+    }
+}
+
+/// The motion cone at x = ṡ²: `(L, U)` with L = max_i L_i and U = min_i U_i (eq. 9.36), where
+/// row i gives `L_i = (lo_i − c_i − b_i x)/a_i`, `U_i = (hi_i − c_i − b_i x)/a_i` for a_i > 0 and
+/// the bounds swapped for a_i < 0. Rows with a_i = 0 do not bound s̈; if they are violated at x the
+/// cone is empty and `(+∞, −∞)` is returned.
+pub fn motion_cone(rows: &[Row], x: f64) -> (f64, f64) {
+    cone_impl(rows, x, true)
+}
+
+/// The cone from the rows that bound s̈ (a ≠ 0) only; speed caps are enforced separately by the
+/// velocity limit curve (used inside integration steps, whose stages may overshoot a cap).
+fn accel_cone(rows: &[Row], x: f64) -> (f64, f64) {
+    cone_impl(rows, x, false)
+}
+
+fn cone_impl(rows: &[Row], x: f64, check_caps: bool) -> (f64, f64) {
+    let mut l = f64::NEG_INFINITY;
+    let mut u = f64::INFINITY;
+    for r in rows {
+        let rest = r.b * x + r.c;
+        if r.a > 0.0 {
+            l = l.max((r.lo - rest) / r.a);
+            u = u.min((r.hi - rest) / r.a);
+        } else if r.a < 0.0 {
+            l = l.max((r.hi - rest) / r.a);
+            u = u.min((r.lo - rest) / r.a);
+        } else if check_caps && (rest < r.lo || rest > r.hi) {
+            return (f64::INFINITY, f64::NEG_INFINITY);
+        }
+    }
+    (l, u)
+}
+
+/// The per-row bounds (L_i, U_i) at x (a row with a = 0 gives (−∞, ∞) if satisfied, (∞, −∞) if
+/// not). Exercise 9.6 asks for exactly these.
+pub fn motion_cone_rows(rows: &[Row], x: f64) -> Vec<(f64, f64)> {
+    rows.iter()
+        .map(|r| motion_cone(std::slice::from_ref(r), x))
+        .collect()
+}
+
+/// Which constraint bounds the admissible speeds from above at s.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitKind {
+    /// L(s, ṡ) = U(s, ṡ) (two torque/acceleration rows meet).
+    Dynamic,
+    /// A pure speed bound (a row with a = 0, e.g. a joint velocity limit).
+    Velocity,
+    /// Unbounded.
+    None,
+}
+
+/// The admissible squared speeds at s: `x_lo ≤ ṡ² ≤ x_hi` with L ≤ U (the velocity limit curve is
+/// `ṡ_lim = √x_hi`). Each pair of rows (i, j) requires L_i(x) ≤ U_j(x), a linear inequality in x.
+/// Returns `(x_lo, x_hi, kind of the upper bound)`; x_lo > x_hi means no speed is admissible.
+pub fn speed_bounds(rows: &[Row]) -> (f64, f64, LimitKind) {
+    let mut xlo = 0.0f64;
+    let mut xhi = f64::INFINITY;
+    let mut kind = LimitKind::None;
+    // L_i(x) = α_i − β_i x, U_i(x) = γ_i − β_i x with β_i = b_i / a_i.
+    let lin = |r: &Row| -> (f64, f64, f64) {
+        let beta = r.b / r.a;
+        if r.a > 0.0 {
+            ((r.lo - r.c) / r.a, (r.hi - r.c) / r.a, beta)
+        } else {
+            ((r.hi - r.c) / r.a, (r.lo - r.c) / r.a, beta)
+        }
+    };
+    for (i, ri) in rows.iter().enumerate() {
+        if ri.a == 0.0 {
+            // lo ≤ b x + c ≤ hi
+            if ri.b > 0.0 {
+                let up = (ri.hi - ri.c) / ri.b;
+                if up < xhi {
+                    xhi = up;
+                    kind = LimitKind::Velocity;
+                }
+                xlo = xlo.max((ri.lo - ri.c) / ri.b);
+            } else if ri.b < 0.0 {
+                let up = (ri.lo - ri.c) / ri.b;
+                if up < xhi {
+                    xhi = up;
+                    kind = LimitKind::Velocity;
+                }
+                xlo = xlo.max((ri.hi - ri.c) / ri.b);
+            } else if ri.c < ri.lo || ri.c > ri.hi {
+                return (1.0, 0.0, LimitKind::Dynamic);
+            }
+            continue;
+        }
+        let (ai, _, bi) = lin(ri);
+        for (j, rj) in rows.iter().enumerate() {
+            if i == j || rj.a == 0.0 {
+                continue;
+            }
+            let (_, gj, bj) = lin(rj);
+            // α_i − β_i x ≤ γ_j − β_j x  ⇔  (β_j − β_i) x ≤ γ_j − α_i
+            let d = bj - bi;
+            let r = gj - ai;
+            if d > 0.0 {
+                let up = r / d;
+                if up < xhi {
+                    xhi = up;
+                    kind = LimitKind::Dynamic;
+                }
+            } else if d < 0.0 {
+                xlo = xlo.max(r / d);
+            } else if r < 0.0 {
+                return (1.0, 0.0, LimitKind::Dynamic);
+            }
+        }
+    }
+    (xlo, xhi, kind)
+}
+
+/// A switch of the bang-bang control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwitchPoint {
+    pub s: f64,
+    pub sdot: f64,
+    pub t: f64,
+    /// true: from maximum acceleration U to minimum L; false: from L to U (at a tangent point
+    /// of the velocity limit curve) or onto/off a sliding arc.
+    pub to_min: bool,
+}
+
+/// Which bound is applied on a stretch of the profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Max,
+    Min,
+    /// Following a velocity cap x = x_hi(s).
+    Slide,
+}
+
+/// Options of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Number of integration steps over s ∈ [0, 1].
+    pub grid: usize,
+    /// Bisection iterations for the tangent search.
+    pub bisections: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            grid: 2000,
+            bisections: 60,
+        }
+    }
+}
+
+/// The time-optimal scaling: samples (t, s, ṡ, s̈) with the mode on each following interval,
+/// the switch points and the total time. [`TimeOptimal::eval`] gives the state at any time.
+#[derive(Debug, Clone)]
+pub struct TimeOptimal {
+    pub t: Vec<f64>,
+    pub s: Vec<f64>,
+    pub sdot: Vec<f64>,
+    pub sddot: Vec<f64>,
+    /// Mode on [t_k, t_{k+1}].
+    pub modes: Vec<Mode>,
+    pub switches: Vec<SwitchPoint>,
+    pub total_time: f64,
+}
+
+struct Curve {
+    s: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl Curve {
+    fn new() -> Self {
+        Curve {
+            s: Vec::new(),
+            x: Vec::new(),
+        }
+    }
+    fn push(&mut self, s: f64, x: f64) {
+        self.s.push(s);
+        self.x.push(x);
+    }
+    /// Value at s by linear interpolation (s must lie in the curve's range, sorted either way).
+    fn at(&self, s: f64) -> Option<f64> {
+        let n = self.s.len();
+        if n == 0 {
+            return None;
+        }
+        let asc = n < 2 || self.s[n - 1] >= self.s[0];
+        let (lo, hi) = if asc {
+            (self.s[0], self.s[n - 1])
+        } else {
+            (self.s[n - 1], self.s[0])
+        };
+        if s < lo - 1e-15 || s > hi + 1e-15 {
+            return None;
+        }
+        if n == 1 {
+            return Some(self.x[0]);
+        }
+        let k = if asc {
+            self.s.partition_point(|&v| v <= s)
+        } else {
+            self.s.partition_point(|&v| v >= s)
+        };
+        let k = k.clamp(1, n - 1);
+        let (s0, s1, x0, x1) = (self.s[k - 1], self.s[k], self.x[k - 1], self.x[k]);
+        if s1 == s0 {
+            return Some(x0);
+        }
+        Some(x0 + (x1 - x0) * (s - s0) / (s1 - s0))
+    }
+}
+
+enum Stop {
+    /// Reached the end of the domain.
+    End,
+    /// Crossed the target curve at (s, x).
+    Target(f64, f64),
+    /// Penetrated the velocity limit curve between the last sample and (s, x).
+    Limit,
+    /// Speed fell to zero at s.
+    Zero,
+    /// The motion cone is empty (an infeasible region).
+    Empty,
+}
+
+struct Solver<'a, C: PathConstraints> {
+    cons: &'a C,
+    h: f64,
+    rows: Vec<Row>,
+    opts: Options,
+}
+
+impl<C: PathConstraints> Solver<'_, C> {
+    fn cone(&mut self, s: f64, x: f64) -> (f64, f64) {
+        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
+        motion_cone(&self.rows, x.max(0.0))
+    }
+    fn xhi(&mut self, s: f64) -> (f64, f64, LimitKind) {
+        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
+        speed_bounds(&self.rows)
+    }
+    fn accel(&mut self, s: f64, x: f64, mode: Mode) -> f64 {
+        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
+        let (l, u) = accel_cone(&self.rows, x.max(0.0));
+        match mode {
+            Mode::Max => u,
+            _ => l,
+        }
+    }
+    /// One RK4 step of dx/ds = 2 s̈(s, x) from s to s + ds.
+    fn step(&mut self, s: f64, x: f64, ds: f64, mode: Mode) -> f64 {
+        let f = |me: &mut Self, s: f64, x: f64| 2.0 * me.accel(s, x, mode);
+        let k1 = f(self, s, x);
+        let k2 = f(self, s + 0.5 * ds, x + 0.5 * ds * k1);
+        let k3 = f(self, s + 0.5 * ds, x + 0.5 * ds * k2);
+        let k4 = f(self, s + ds, x + ds * k3);
+        x + ds / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    }
+
+    /// Integrate from (s0, x0) in direction `dir` (+1 forward, −1 backward) with the given mode,
+    /// aligned to the grid, until the end, the target curve, the velocity limit or zero speed.
+    fn integrate(
+        &mut self,
+        s0: f64,
+        x0: f64,
+        dir: f64,
+        mode: Mode,
+        target: Option<&Curve>,
+        curve: &mut Curve,
+    ) -> Stop {
+        let h = self.h;
+        let (mut s, mut x) = (s0, x0);
+        curve.push(s, x);
+        loop {
+            let done = if dir > 0.0 {
+                s >= 1.0 - 1e-14
+            } else {
+                s <= 1e-14
+            };
+            if done {
+                return Stop::End;
+            }
+            // next grid node in direction dir
+            let k = s / h;
+            let next = if dir > 0.0 {
+                ((k + 1e-9).floor() + 1.0) * h
+            } else {
+                ((k - 1e-9).ceil() - 1.0) * h
+            };
+            let next = next.clamp(0.0, 1.0);
+            let ds = next - s;
+            let (xl, xh, _) = self.xhi(s);
+            if xl > xh {
+                return Stop::Empty;
+            }
+            let xn = self.step(s, x, ds, mode);
+            let (_, xhn, _) = self.xhi(next);
+            if let Some(tc) = target {
+                if let (Some(ta), Some(tb)) = (tc.at(s), tc.at(next)) {
+                    let (da, db) = (x - ta, xn - tb);
+                    if da < 0.0 && db >= 0.0 || (da <= 0.0 && db > 0.0) {
+                        let f = if db - da != 0.0 { -da / (db - da) } else { 0.0 };
+                        let sc = s + f * ds;
+                        let xc = ta + f * (tb - ta);
+                        return Stop::Target(sc, xc);
+                    }
+                }
+            }
+            if xn > xhn {
+                // Refine the crossing of the limit inside the step by bisection on the step size.
+                let (mut lo, mut hi) = (0.0f64, 1.0f64);
+                for _ in 0..50 {
+                    let mid = 0.5 * (lo + hi);
+                    let sm = s + mid * ds;
+                    let xm = self.step(s, x, mid * ds, mode);
+                    let (_, xhm, _) = self.xhi(sm);
+                    if xm > xhm {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                if lo > 0.0 {
+                    let sm = s + lo * ds;
+                    let xm = self.step(s, x, lo * ds, mode);
+                    curve.push(sm, xm);
+                }
+                return Stop::Limit;
+            }
+            if xn <= 0.0 {
+                // Locate the zero by linear interpolation.
+                let f = if x - xn != 0.0 { x / (x - xn) } else { 0.0 };
+                curve.push(s + f * ds, 0.0);
+                return Stop::Zero;
+            }
+            s = next;
+            x = xn;
+            curve.push(s, x);
+        }
+    }
+}
+
+/// The time-optimal time scaling for the constraints `cons` along s ∈ [0, 1], starting and
+/// ending at rest (section 9.4.2). Errors name the place where the path is infeasible.
+pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeOptimal> {
+    if opts.grid < 10 {
+        return Err(MrError::invalid(
+            "grid",
+            "use at least 10 integration steps",
+        ));
+    }
+    let mut sv = Solver {
+        cons,
+        h: 1.0 / opts.grid as f64,
+        rows: Vec::new(),
+        opts,
+    };
+    // Feasibility at rest at both ends and of the speed bounds along the grid.
+    for k in 0..=opts.grid {
+        let s = k as f64 / opts.grid as f64;
+        let (xl, xh, _) = sv.xhi(s);
+        if xl > xh || xh < 0.0 {
+            return Err(MrError::invalid(
+                "limits",
+                format!(
+                    "infeasible: at s = {s:.4} no acceleration along the path satisfies the limits at any speed"
+                ),
+            ));
+        }
+        if (k == 0 || k == opts.grid) && xl > 0.0 {
+            return Err(MrError::invalid(
+                "limits",
+                format!(
+                    "infeasible: at s = {s} the limits cannot hold the robot at rest (for \
+                     example gravity beyond the torque limits); the path must start and end at rest"
+                ),
+            ));
+        }
+    }
+    let (l0, u0) = sv.cone(0.0, 0.0);
+    if u0 <= 0.0 || l0 > u0 {
+        return Err(MrError::invalid(
+            "limits",
+            "infeasible: the robot cannot start moving along the path from rest at s = 0 (maximum \
+             acceleration U(0, 0) ≤ 0)",
+        ));
+    }
+    // Step 2: the final curve F, integrated backward from (1, 0) with L.
+    let mut fcurve = Curve::new();
+    match sv.integrate(1.0, 0.0, -1.0, Mode::Min, None, &mut fcurve) {
+        Stop::Empty => {
+            return Err(MrError::invalid(
+                "limits",
+                "infeasible: the path passes through states where no acceleration satisfies the limits",
+            ));
+        }
+        Stop::Zero => {
+            return Err(MrError::invalid(
+                "limits",
+                "infeasible: the robot cannot come to rest at s = 1 (decelerating backward from \
+                 the end reaches zero speed)",
+            ));
+        }
+        _ => {}
+    }
+    // Profile pieces: (mode, curve in increasing s).
+    let mut pieces: Vec<(Mode, Curve)> = Vec::new();
+    let mut switches: Vec<(f64, f64, bool)> = Vec::new();
+    let (mut s_cur, mut x_cur) = (0.0f64, 0.0f64);
+    let mut guard = 0usize;
+    loop {
+        guard += 1;
+        if guard > 4 * opts.grid {
+            return Err(MrError::numerical(
+                "time-optimal scaling: the switching search made no progress",
+            ));
+        }
+        let mut a = Curve::new();
+        match sv.integrate(s_cur, x_cur, 1.0, Mode::Max, Some(&fcurve), &mut a) {
+            Stop::Target(sc, xc) => {
+                a.push(sc, xc);
+                pieces.push((Mode::Max, a));
+                switches.push((sc, xc, true));
+                let mut tail = Curve::new();
+                tail.push(sc, xc);
+                for k in (0..fcurve.s.len()).rev() {
+                    if fcurve.s[k] > sc {
+                        tail.push(fcurve.s[k], fcurve.x[k]);
+                    }
+                }
+                pieces.push((Mode::Min, tail));
+                break;
+            }
+            Stop::End => {
+                // Reached s = 1 above F's end: cannot happen for a consistent F; treat as the end.
+                pieces.push((Mode::Max, a));
+                break;
+            }
+            Stop::Zero | Stop::Empty => {
+                return Err(MrError::invalid(
+                    "limits",
+                    format!(
+                        "infeasible: accelerating as hard as possible from s = {s_cur:.4} the \
+                         robot stalls (maximum acceleration falls to zero speed); the limits \
+                         cannot move it along the path"
+                    ),
+                ));
+            }
+            Stop::Limit => {}
+        }
+        // Hit the velocity limit curve just after the last sample of `a`.
+        let s_lim = *a.s.last().unwrap_or(&s_cur);
+        let x_a = *a.x.last().unwrap_or(&x_cur);
+        let (_, xh, kind) = sv.xhi(s_lim);
+        let x_lim = xh.min(x_a.max(0.0)).max(0.0);
+        pieces.push((Mode::Max, a));
+        // Sliding along a velocity cap, when its slope lies in the motion cone.
+        if kind == LimitKind::Velocity {
+            let mut slide = Curve::new();
+            let mut s = s_lim;
+            let mut x = xh;
+            slide.push(s, x);
+            let h = sv.h;
+            let mut stopped_by_target = None;
+            loop {
+                if s >= 1.0 - 1e-14 {
+                    break;
+                }
+                let next = (((s / h) + 1e-9).floor() + 1.0) * h;
+                let next = next.min(1.0);
+                let (_, xn, kn) = sv.xhi(next);
+                if kn != LimitKind::Velocity {
+                    break;
+                }
+                let sdd = 0.5 * (xn - x) / (next - s);
+                let (l, u) = sv.cone(s, x);
+                if sdd > u + 1e-12 * (1.0 + u.abs()) || sdd < l - 1e-12 * (1.0 + l.abs()) {
+                    break;
+                }
+                if let Some(fb) = fcurve.at(next) {
+                    if xn >= fb {
+                        stopped_by_target = Some(match fcurve.at(s) {
+                            Some(fa) if x < fa => {
+                                let da = x - fa;
+                                let db = xn - fb;
+                                let f = -da / (db - da);
+                                (s + f * (next - s), fa + f * (fb - fa))
+                            }
+                            // F begins inside this step (at the cap): join it where it begins.
+                            _ => {
+                                let k = fcurve.s.len() - 1;
+                                (fcurve.s[k].max(s), fcurve.x[k])
+                            }
+                        });
+                        break;
+                    }
+                }
+                s = next;
+                x = xn;
+                slide.push(s, x);
+            }
+            if let Some((sc, xc)) = stopped_by_target {
+                slide.push(sc, xc);
+                switches.push((s_lim, xh, false));
+                pieces.push((Mode::Slide, slide));
+                switches.push((sc, xc, true));
+                let mut tail = Curve::new();
+                tail.push(sc, xc);
+                for k in (0..fcurve.s.len()).rev() {
+                    if fcurve.s[k] > sc {
+                        tail.push(fcurve.s[k], fcurve.x[k]);
+                    }
+                }
+                pieces.push((Mode::Min, tail));
+                break;
+            }
+            if slide.s.len() > 1 {
+                switches.push((s_lim, xh, false));
+                let (se, xe) = (*slide.s.last().unwrap_or(&s), *slide.x.last().unwrap_or(&x));
+                pieces.push((Mode::Slide, slide));
+                // Leave the cap: accelerate if the cap rises too fast, otherwise the cap falls
+                // faster than the robot can decelerate and the tangent search below applies.
+                let (l, u) = sv.cone(se, xe);
+                let next = (se + sv.h).min(1.0);
+                let (_, xn, _) = sv.xhi(next);
+                let slope = 0.5 * (xn - xe) / (next - se).max(1e-300);
+                if slope > u || l > u {
+                    s_cur = se;
+                    x_cur = xe * (1.0 - 1e-12);
+                    switches.push((se, xe, false));
+                    continue;
+                }
+                // fall through to the tangent search from the end of the slide
+                let r = tangent_search(&mut sv, se, xe, &fcurve)?;
+                finish_tangent(
+                    &mut sv,
+                    r,
+                    &mut pieces,
+                    &mut switches,
+                    &mut s_cur,
+                    &mut x_cur,
+                )?;
+                continue;
+            }
+        }
+        let r = tangent_search(&mut sv, s_lim, x_lim, &fcurve)?;
+        finish_tangent(
+            &mut sv,
+            r,
+            &mut pieces,
+            &mut switches,
+            &mut s_cur,
+            &mut x_cur,
+        )?;
+    }
+    assemble(&mut sv, pieces, switches)
+}
+
+/// The book's bisection: the largest x' ∈ [0, x_lim] such that s̈ = L integrated forward from
+/// (s_lim, x') does not penetrate the velocity limit curve; returns the tangent point (where the
+/// curve comes closest to the limit) and that curve.
+fn tangent_search<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    s_lim: f64,
+    x_lim: f64,
+    fcurve: &Curve,
+) -> Result<(f64, f64)> {
+    let (mut lo, mut hi) = (0.0f64, x_lim);
+    let mut best: Option<(f64, f64)> = None;
+    for _ in 0..sv.opts.bisections {
+        let mid = 0.5 * (lo + hi);
+        let mut c = Curve::new();
+        let stop = sv.integrate(s_lim, mid, 1.0, Mode::Min, Some(fcurve), &mut c);
+        let ended_moving = matches!(stop, Stop::End) && c.x.last().is_some_and(|&v| v > 0.0);
+        match stop {
+            Stop::Limit | Stop::Empty => hi = mid,
+            Stop::End if ended_moving => hi = mid,
+            _ => {
+                lo = mid;
+                // Closest approach to the limit along the curve.
+                let mut bestgap = f64::INFINITY;
+                let mut pt = (s_lim, mid);
+                for k in 0..c.s.len() {
+                    let (_, xh, _) = sv.xhi(c.s[k]);
+                    let gap = xh - c.x[k];
+                    if gap < bestgap {
+                        bestgap = gap;
+                        pt = (c.s[k], c.x[k]);
+                    }
+                }
+                best = Some(pt);
+            }
+        }
+        if hi - lo <= 1e-13 * (1.0 + x_lim) {
+            break;
+        }
+    }
+    best.ok_or_else(|| {
+        MrError::invalid(
+            "limits",
+            format!(
+                "infeasible: at s = {s_lim:.4} no deceleration curve below the velocity limit \
+                 exists (the path cannot be followed beyond this point)"
+            ),
+        )
+    })
+}
+
+/// After a tangent point (s_t, x_t): integrate L backward from it until it meets the profile so
+/// far (a switch U → L), truncate the profile there, append the L curve, and restart from the
+/// tangent point.
+fn finish_tangent<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    (st, xt): (f64, f64),
+    pieces: &mut Vec<(Mode, Curve)>,
+    switches: &mut Vec<(f64, f64, bool)>,
+    s_cur: &mut f64,
+    x_cur: &mut f64,
+) -> Result<()> {
+    // Profile so far as one curve for intersection.
+    let mut prof = Curve::new();
+    for (_, c) in pieces.iter() {
+        for k in 0..c.s.len() {
+            if prof.s.last().is_none_or(|&l| c.s[k] > l) {
+                prof.push(c.s[k], c.x[k]);
+            }
+        }
+    }
+    let mut back = Curve::new();
+    let stop = sv.integrate(st, xt, -1.0, Mode::Min, Some(&prof), &mut back);
+    let (sc, xc) = match stop {
+        Stop::Target(sc, xc) => (sc, xc),
+        _ => {
+            return Err(MrError::numerical(format!(
+                "time-optimal scaling: the deceleration curve through the tangent point at \
+                 s = {st:.4} does not meet the profile"
+            )));
+        }
+    };
+    // Truncate the profile at sc.
+    while let Some((_, c)) = pieces.last() {
+        if c.s.first().is_some_and(|&f| f >= sc) {
+            pieces.pop();
+        } else {
+            break;
+        }
+    }
+    switches.retain(|sw| sw.0 < sc);
+    if let Some((_, c)) = pieces.last_mut() {
+        while c.s.last().is_some_and(|&l| l >= sc) {
+            c.s.pop();
+            c.x.pop();
+        }
+        c.push(sc, xc);
+    }
+    switches.push((sc, xc, true));
+    let mut fwd = Curve::new();
+    fwd.push(sc, xc);
+    for k in (0..back.s.len()).rev() {
+        if back.s[k] > sc {
+            fwd.push(back.s[k], back.x[k]);
+        }
+    }
+    pieces.push((Mode::Min, fwd));
+    switches.push((st, xt, false));
+    if st <= *s_cur + 1e-12 {
+        return Err(MrError::numerical(format!(
+            "time-optimal scaling: no progress past s = {st:.6} (the velocity limit curve may be \
+             followed there; try a finer grid)"
+        )));
+    }
+    *s_cur = st;
+    *x_cur = xt;
+    Ok(())
+}
+
+fn assemble<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    pieces: Vec<(Mode, Curve)>,
+    switches: Vec<(f64, f64, bool)>,
+) -> Result<TimeOptimal> {
+    let mut s = Vec::new();
+    let mut x = Vec::new();
+    let mut modes = Vec::new();
+    for (mode, c) in &pieces {
+        for k in 0..c.s.len() {
+            if let Some(&last) = s.last() {
+                if c.s[k] <= last + 1e-15 {
+                    // duplicate joint point: later piece decides the mode after it
+                    if k == 0 {
+                        if let Some(m) = modes.last_mut() {
+                            *m = *mode;
+                        }
+                    }
+                    continue;
+                }
+            }
+            s.push(c.s[k]);
+            x.push(c.x[k].max(0.0));
+            modes.push(*mode);
+        }
+    }
+    // modes[k] applies on [k, k+1]; shift: the mode of the point starting an interval.
+    let n = s.len();
+    if n < 2 {
+        return Err(MrError::numerical("time-optimal scaling: empty profile"));
+    }
+    let mut modes_iv = Vec::with_capacity(n - 1);
+    for k in 0..n - 1 {
+        modes_iv.push(modes[k + 1]);
+    }
+    let mut t = vec![0.0; n];
+    let sdot: Vec<f64> = x.iter().map(|v| v.sqrt()).collect();
+    for k in 0..n - 1 {
+        let ds = s[k + 1] - s[k];
+        let den = sdot[k] + sdot[k + 1];
+        if den <= 0.0 {
+            return Err(MrError::numerical(
+                "time-optimal scaling: zero speed inside the path",
+            ));
+        }
+        // Exact for constant s̈ on the interval: Δt = 2 Δs / (ṡ_k + ṡ_{k+1}).
+        t[k + 1] = t[k] + 2.0 * ds / den;
+    }
+    let mut sddot = vec![0.0; n];
+    for k in 0..n {
+        let mode = if k < n - 1 {
+            modes_iv[k]
+        } else {
+            modes_iv[n - 2]
+        };
+        sddot[k] = match mode {
+            Mode::Slide => {
+                let (a, b) = if k < n - 1 { (k, k + 1) } else { (k - 1, k) };
+                0.5 * (x[b] - x[a]) / (s[b] - s[a])
+            }
+            m => sv.accel(s[k], x[k], m),
+        };
+    }
+    let total_time = t[n - 1];
+    let time_at = |ss: f64| -> f64 {
+        let k = s.partition_point(|&v| v <= ss).clamp(1, n - 1);
+        let f = (ss - s[k - 1]) / (s[k] - s[k - 1]).max(1e-300);
+        t[k - 1] + f * (t[k] - t[k - 1])
+    };
+    let switches = switches
+        .iter()
+        .map(|&(ss, xx, to_min)| SwitchPoint {
+            s: ss,
+            sdot: xx.max(0.0).sqrt(),
+            t: time_at(ss),
+            to_min,
+        })
+        .collect();
+    Ok(TimeOptimal {
+        t,
+        s,
+        sdot,
+        sddot,
+        modes: modes_iv,
+        switches,
+        total_time,
+    })
+}
+
+impl TimeOptimal {
+    /// (s, ṡ, s̈) at time t, clamped to [0, T]. (s, ṡ) are interpolated by the cubic Hermite
+    /// polynomial through the neighbouring samples (matching s, ṡ at both ends); s̈ is the bound
+    /// of the interval's mode at that state, so the constraints hold at every instant.
+    pub fn eval<C: PathConstraints>(
+        &self,
+        cons: &C,
+        t: f64,
+        rows: &mut Vec<Row>,
+    ) -> (f64, f64, f64) {
+        let n = self.t.len();
+        let tc = t.clamp(0.0, self.total_time);
+        let k = self.t.partition_point(|&v| v <= tc).clamp(1, n - 1) - 1;
+        let h = self.t[k + 1] - self.t[k];
+        let u = if h > 0.0 { (tc - self.t[k]) / h } else { 0.0 };
+        let (p0, p1, v0, v1) = (
+            self.s[k],
+            self.s[k + 1],
+            self.sdot[k] * h,
+            self.sdot[k + 1] * h,
+        );
+        let u2 = u * u;
+        let u3 = u2 * u;
+        let s = (2.0 * u3 - 3.0 * u2 + 1.0) * p0
+            + (u3 - 2.0 * u2 + u) * v0
+            + (-2.0 * u3 + 3.0 * u2) * p1
+            + (u3 - u2) * v1;
+        let sd = ((6.0 * u2 - 6.0 * u) * p0
+            + (3.0 * u2 - 4.0 * u + 1.0) * v0
+            + (-6.0 * u2 + 6.0 * u) * p1
+            + (3.0 * u2 - 2.0 * u) * v1)
+            / h.max(1e-300);
+        let s = s.clamp(0.0, 1.0);
+        let sd = sd.max(0.0);
+        if t <= 0.0 || t >= self.total_time {
+            let sdd = if t < 0.0 || t > self.total_time {
+                0.0
+            } else {
+                self.sddot[if t <= 0.0 { 0 } else { n - 1 }]
+            };
+            return (if t <= 0.0 { 0.0 } else { 1.0 }, 0.0, sdd);
+        }
+        let sdd = match self.modes[k] {
+            Mode::Slide => self.sddot[k] + u * (self.sddot[k + 1] - self.sddot[k]),
+            m => {
+                cons.rows(s, rows);
+                let (l, up) = accel_cone(rows, sd * sd);
+                if m == Mode::Max { up } else { l }
+            }
+        };
+        (s, sd, sdd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// θ = D s, unit mass: τ = D s̈, |τ| ≤ F.
+    struct DoubleIntegrator {
+        d: f64,
+    }
+    impl PathDynamics for DoubleIntegrator {
+        fn dof(&self) -> usize {
+            1
+        }
+        fn eval(
+            &self,
+            _s: f64,
+            m: &mut [f64],
+            c: &mut [f64],
+            g: &mut [f64],
+            dq: &mut [f64],
+            ddq: &mut [f64],
+        ) {
+            m[0] = self.d;
+            c[0] = 0.0;
+            g[0] = 0.0;
+            dq[0] = self.d;
+            ddq[0] = 0.0;
+        }
+    }
+
+    #[test]
+    fn double_integrator_is_bang_bang() {
+        let di = DoubleIntegrator { d: 2.0 };
+        let lim = Limits {
+            tau_min: vec![-3.0],
+            tau_max: vec![3.0],
+            vel_max: None,
+            acc_max: None,
+        };
+        let cons = DynamicsConstraints {
+            dynamics: &di,
+            limits: &lim,
+        };
+        let r = time_optimal(&cons, Options::default()).unwrap();
+        // distance 2 at acceleration 3: T = 2 √(D/a) = 2 √(2/3)
+        let want = 2.0 * (2.0f64 / 3.0).sqrt();
+        assert!(
+            (r.total_time - want).abs() < 1e-9 * want,
+            "{} vs {want}",
+            r.total_time
+        );
+        assert_eq!(r.switches.len(), 1);
+        assert!((r.switches[0].s - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn double_integrator_with_velocity_limit_is_a_trapezoid() {
+        let di = DoubleIntegrator { d: 2.0 };
+        let lim = Limits {
+            tau_min: vec![-3.0],
+            tau_max: vec![3.0],
+            vel_max: Some(vec![1.0]),
+            acc_max: None,
+        };
+        let cons = DynamicsConstraints {
+            dynamics: &di,
+            limits: &lim,
+        };
+        let r = time_optimal(&cons, Options::default()).unwrap();
+        // θ: 0 → 2, v = 1, a = 3: T = D/v + v/a
+        let want = 2.0 / 1.0 + 1.0 / 3.0;
+        assert!(
+            (r.total_time - want).abs() < 1e-9 * want,
+            "{} vs {want}",
+            r.total_time
+        );
+    }
+
+    #[test]
+    fn exercise_9_6_cone() {
+        let rows = [
+            Row {
+                a: 1.0,
+                b: 3.0,
+                c: 0.0,
+                lo: -10.0,
+                hi: 10.0,
+            },
+            Row {
+                a: -1.0,
+                b: -3.0,
+                c: 5.0,
+                lo: -10.0,
+                hi: 10.0,
+            },
+        ];
+        let per = motion_cone_rows(&rows, 4.0);
+        assert_eq!(per[0], (-22.0, -2.0));
+        assert_eq!(per[1], (-17.0, 3.0));
+        assert_eq!(motion_cone(&rows, 4.0), (-17.0, -2.0));
+    }
+}
