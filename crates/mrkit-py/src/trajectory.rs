@@ -1,7 +1,730 @@
-//! Bindings of the core's `trajectory` domain.
+//! Bindings of the core's `trajectory` domain (book chapter 9).
 
+use std::sync::Mutex;
+
+use mrkit::MrError;
+use mrkit::trajectory::path::{CartesianPath, PathPoint, ScrewPath};
+use mrkit::trajectory::poly::PiecewisePoly;
+use mrkit::trajectory::time_optimal::{
+    self as topt, DynamicsConstraints, Limits, Mode, PathConstraints, PathDynamics, Row,
+};
+use mrkit::trajectory::{time_scaling, via_points};
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+use crate::chain::transform;
+use crate::convert::{array, fmt_shape, map_batch, new_array, put};
+use crate::errors::{py_result, to_py};
+
+/// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
+#[pyclass(name = "PiecewisePolynomial", module = "mrkit._core", frozen, subclass)]
+pub struct PyPiecewise {
+    pub inner: PiecewisePoly,
+}
+
+fn vec1(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s.len() > 1 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a 1-d array, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    Ok(a.data()?.into_owned())
+}
+
+fn rows2(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Vec<f64>>> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    if s.len() != 2 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a 2-d array (points, joints), got {}",
+            fmt_shape(&s)
+        )));
+    }
+    let d = a.data()?;
+    Ok(d.chunks(s[1].max(1)).map(|c| c.to_vec()).collect())
+}
+
+#[pymethods]
+impl PyPiecewise {
+    /// From breakpoints (K+1,) and local coefficients (K, dim, ncoef): on [t_k, t_{k+1}] component
+    /// i is Σ_j c[k, i, j] (t − t_k)^j.
+    #[new]
+    fn py_new(breaks: &Bound<'_, PyAny>, coefficients: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let b = vec1(breaks, "breaks")?;
+        let c = array(coefficients, "coefficients")?;
+        let s = c.shape();
+        if s.len() != 3 || s[0] + 1 != b.len() {
+            return Err(PyValueError::new_err(format!(
+                "coefficients: expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
+                b.len().saturating_sub(1),
+                fmt_shape(&s)
+            )));
+        }
+        Ok(PyPiecewise {
+            inner: py_result(PiecewisePoly::new(b, s[1], s[2], c.data()?.into_owned()))?,
+        })
+    }
+
+    /// Derivatives 0..=order at times t: shape (*t.shape, order + 1, dim). Outside
+    /// [start, end] the end values are held and the derivatives are zero.
+    #[pyo3(signature = (t, order=2))]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        order: usize,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        if order > 8 {
+            return Err(PyValueError::new_err("order: at most 8"));
+        }
+        let x = array(t, "t")?;
+        let dim = self.inner.dim();
+        let pp = &self.inner;
+        map_batch(py, &x, &[], "times", &[order + 1, dim], |i, o| {
+            pp.eval_into(i[0], order, o);
+            Ok(())
+        })
+    }
+
+    /// The derivative as a piecewise polynomial.
+    fn derivative(&self) -> PyPiecewise {
+        PyPiecewise {
+            inner: self.inner.derivative(),
+        }
+    }
+
+    #[getter]
+    fn breaks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let b = self.inner.breaks().to_vec();
+        let n = b.len();
+        new_array(py, b, &[n])
+    }
+
+    #[getter]
+    fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let p = &self.inner;
+        new_array(py, p.coefs().to_vec(), &[p.intervals(), p.dim(), p.ncoef()])
+    }
+
+    #[getter]
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    #[getter]
+    fn start(&self) -> f64 {
+        self.inner.start()
+    }
+    #[getter]
+    fn end(&self) -> f64 {
+        self.inner.end()
+    }
+
+    /// Join piecewise polynomials end to end.
+    #[staticmethod]
+    fn concatenate(pieces: Vec<PyRef<'_, PyPiecewise>>) -> PyResult<PyPiecewise> {
+        let v: Vec<PiecewisePoly> = pieces.iter().map(|p| p.inner.clone()).collect();
+        Ok(PyPiecewise {
+            inner: py_result(PiecewisePoly::concat(&v))?,
+        })
+    }
+}
+
+fn wrap(p: mrkit::Result<PiecewisePoly>) -> PyResult<PyPiecewise> {
+    Ok(PyPiecewise {
+        inner: py_result(p)?,
+    })
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn scaling_cubic(T: f64) -> PyResult<PyPiecewise> {
+    wrap(time_scaling::cubic(T))
+}
+
+#[pyfunction]
+#[allow(non_snake_case)]
+fn scaling_quintic(T: f64) -> PyResult<PyPiecewise> {
+    wrap(time_scaling::quintic(T))
+}
+
+#[pyfunction]
+#[pyo3(signature = (v_max=None, a_max=None, T=None))]
+#[allow(non_snake_case)]
+fn scaling_trapezoidal(
+    v_max: Option<f64>,
+    a_max: Option<f64>,
+    T: Option<f64>,
+) -> PyResult<PyPiecewise> {
+    wrap(time_scaling::trapezoidal(v_max, a_max, T))
+}
+
+#[pyfunction]
+fn scaling_s_curve(v_max: f64, a_max: f64, j_max: f64) -> PyResult<PyPiecewise> {
+    wrap(time_scaling::s_curve(v_max, a_max, j_max))
+}
+
+#[pyfunction]
+fn hermite_polynomial(
+    t0: f64,
+    t1: f64,
+    start: &Bound<'_, PyAny>,
+    end: &Bound<'_, PyAny>,
+) -> PyResult<PyPiecewise> {
+    let a = rows2(start, "start")?;
+    let b = rows2(end, "end")?;
+    // start: (k0, dim) derivatives at t0; end: (k1, dim)
+    let dim = a.first().map(|r| r.len()).unwrap_or(0);
+    if a.is_empty() && b.is_empty() || b.first().is_some_and(|r| r.len() != dim) && !a.is_empty() {
+        return Err(PyValueError::new_err(
+            "start, end: expected (k, dim) arrays of derivatives with the same dim",
+        ));
+    }
+    let dim = if dim == 0 {
+        b.first().map(|r| r.len()).unwrap_or(0)
+    } else {
+        dim
+    };
+    let mut comps = Vec::with_capacity(dim);
+    for i in 0..dim {
+        let p: Vec<f64> = a.iter().map(|r| r[i]).collect();
+        let q: Vec<f64> = b.iter().map(|r| r[i]).collect();
+        comps.push(py_result(mrkit::trajectory::poly::hermite_coefficients(
+            t0, t1, &p, &q,
+        ))?);
+    }
+    wrap(PiecewisePoly::single(t0, t1, &comps))
+}
+
+fn via_mode(
+    method: &str,
+    velocities: Option<&Bound<'_, PyAny>>,
+    v_start: &[f64],
+    v_end: &[f64],
+) -> PyResult<via_points::ViaVelocities> {
+    Ok(match method {
+        "given" => {
+            let v = velocities.ok_or_else(|| {
+                PyValueError::new_err("velocities: required when velocities are given")
+            })?;
+            via_points::ViaVelocities::Given(rows2(v, "velocities")?)
+        }
+        "heuristic" => via_points::ViaVelocities::Heuristic {
+            start: v_start.to_vec(),
+            end: v_end.to_vec(),
+        },
+        "spline" => via_points::ViaVelocities::Spline {
+            start: v_start.to_vec(),
+            end: v_end.to_vec(),
+        },
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "velocities: expected an array, 'heuristic' or 'spline', got {other:?}"
+            )));
+        }
+    })
+}
+
+#[pyfunction]
+#[pyo3(signature = (times, points, method, velocities, v_start, v_end, quintic, accelerations=None))]
+#[allow(clippy::too_many_arguments)]
+fn via_trajectory(
+    times: &Bound<'_, PyAny>,
+    points: &Bound<'_, PyAny>,
+    method: &str,
+    velocities: Option<&Bound<'_, PyAny>>,
+    v_start: &Bound<'_, PyAny>,
+    v_end: &Bound<'_, PyAny>,
+    quintic: bool,
+    accelerations: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyPiecewise> {
+    let t = vec1(times, "times")?;
+    let p = rows2(points, "points")?;
+    let vs = vec1(v_start, "v_start")?;
+    let ve = vec1(v_end, "v_end")?;
+    let how = via_mode(method, velocities, &vs, &ve)?;
+    if quintic {
+        let acc = match accelerations {
+            Some(a) => Some(rows2(a, "accelerations")?),
+            None => None,
+        };
+        wrap(via_points::quintic_via(&t, &p, &how, acc.as_deref()))
+    } else {
+        wrap(via_points::cubic_via(&t, &p, &how))
+    }
+}
+
+fn path_eval<'py, F>(
+    py: Python<'py>,
+    sarr: &Bound<'py, PyAny>,
+    f: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: Fn(f64, f64, f64) -> PathPoint + Sync,
+{
+    let x = array(sarr, "s")?;
+    // Output per sample: pose (16), V_b, V_s, dV_b, dV_s (24) = 40 numbers.
+    map_batch(
+        py,
+        &x,
+        &[3],
+        "(..., 3) samples (s, sdot, sddot)",
+        &[40],
+        |i, o| {
+            let p = f(i[0], i[1], i[2]);
+            put(&p.pose, &mut o[0..16]);
+            o[16..22].copy_from_slice(p.twist_body.as_slice());
+            o[22..28].copy_from_slice(p.twist_space.as_slice());
+            o[28..34].copy_from_slice(p.accel_body.as_slice());
+            o[34..40].copy_from_slice(p.accel_space.as_slice());
+            Ok(())
+        },
+    )
+}
+
+/// Constant-screw path samples: for each (s, ṡ, s̈) a row of 40 numbers (pose row-major, V_b,
+/// V_s, dV_b/dt, dV_s/dt).
+#[pyfunction]
+#[allow(non_snake_case)]
+fn screw_path<'py>(
+    py: Python<'py>,
+    Xstart: &Bound<'py, PyAny>,
+    Xend: &Bound<'py, PyAny>,
+    samples: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let p = py_result(ScrewPath::new(
+        &transform(Xstart, "Xstart")?,
+        &transform(Xend, "Xend")?,
+    ))?;
+    path_eval(py, samples, |s, sd, sdd| p.eval(s, sd, sdd))
+}
+
+/// Decoupled (Cartesian) path samples, same layout as `screw_path`.
+#[pyfunction]
+#[allow(non_snake_case)]
+fn cartesian_path<'py>(
+    py: Python<'py>,
+    Xstart: &Bound<'py, PyAny>,
+    Xend: &Bound<'py, PyAny>,
+    samples: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let p = py_result(CartesianPath::new(
+        &transform(Xstart, "Xstart")?,
+        &transform(Xend, "Xend")?,
+    ))?;
+    path_eval(py, samples, |s, sd, sdd| p.eval(s, sd, sdd))
+}
+
+// ---------------------------------------------------------------- time-optimal time scaling
+
+/// Path dynamics from a Python callable `f(s) -> (m, c, g[, dtheta, ddtheta])`.
+struct PyDynamics {
+    f: Py<PyAny>,
+    n: usize,
+    err: Mutex<Option<PyErr>>,
+}
+
+impl PyDynamics {
+    fn call(&self, s: f64, out: &mut [&mut [f64]]) -> PyResult<()> {
+        Python::attach(|py| {
+            let r = self.f.bind(py).call1((s,))?;
+            let parts: Vec<Bound<'_, PyAny>> = r.extract()?;
+            if parts.len() != 3 && parts.len() != 5 {
+                return Err(PyValueError::new_err(
+                    "dynamics callback: must return (m, c, g) or (m, c, g, dtheta, ddtheta)",
+                ));
+            }
+            for (k, o) in out.iter_mut().enumerate() {
+                if k >= parts.len() {
+                    o.iter_mut().for_each(|v| *v = 0.0);
+                    continue;
+                }
+                let v = vec1(&parts[k], "dynamics callback output")?;
+                if v.len() != self.n {
+                    return Err(PyValueError::new_err(format!(
+                        "dynamics callback: output {k} has length {}, expected {}",
+                        v.len(),
+                        self.n
+                    )));
+                }
+                o.copy_from_slice(&v);
+            }
+            Ok(())
+        })
+    }
+}
+
+impl PathDynamics for PyDynamics {
+    fn dof(&self) -> usize {
+        self.n
+    }
+    fn eval(
+        &self,
+        s: f64,
+        m: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    ) {
+        if let Err(e) = self.call(s, &mut [m, c, g, dq, ddq]) {
+            if let Ok(mut slot) = self.err.lock() {
+                if slot.is_none() {
+                    *slot = Some(e);
+                }
+            }
+            // Poison the values so the solver stops quickly.
+            for v in m.iter_mut().chain(c.iter_mut()).chain(g.iter_mut()) {
+                *v = f64::NAN;
+            }
+        }
+    }
+}
+
+/// The dynamics source of a time-optimal problem.
+enum Source {
+    Py(PyDynamics),
+}
+
+impl PathDynamics for Source {
+    fn dof(&self) -> usize {
+        match self {
+            Source::Py(p) => p.dof(),
+        }
+    }
+    fn eval(
+        &self,
+        s: f64,
+        m: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+        dq: &mut [f64],
+        ddq: &mut [f64],
+    ) {
+        match self {
+            Source::Py(p) => p.eval(s, m, c, g, dq, ddq),
+        }
+    }
+}
+
+/// A time-optimal time-scaling problem: path dynamics plus joint limits.
+#[pyclass(name = "TimeOptimalProblem", module = "mrkit._core", frozen)]
+pub struct PyTimeOptimalProblem {
+    source: Source,
+    limits: Limits,
+}
+
+impl PyTimeOptimalProblem {
+    fn take_err(&self) -> PyResult<()> {
+        let Source::Py(p) = &self.source;
+        if let Ok(mut slot) = p.err.lock() {
+            if let Some(e) = slot.take() {
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+    fn cons(&self) -> DynamicsConstraints<'_, Source> {
+        DynamicsConstraints {
+            dynamics: &self.source,
+            limits: &self.limits,
+        }
+    }
+}
+
+fn limits_from(
+    n: usize,
+    tau_min: &Bound<'_, PyAny>,
+    tau_max: &Bound<'_, PyAny>,
+    vel_max: Option<&Bound<'_, PyAny>>,
+    acc_max: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Limits> {
+    let l = Limits {
+        tau_min: vec1(tau_min, "tau_min")?,
+        tau_max: vec1(tau_max, "tau_max")?,
+        vel_max: vel_max.map(|v| vec1(v, "vel_max")).transpose()?,
+        acc_max: acc_max.map(|v| vec1(v, "acc_max")).transpose()?,
+    };
+    py_result(l.validate(n))?;
+    Ok(l)
+}
+
+#[pymethods]
+impl PyTimeOptimalProblem {
+    /// From a callable `dynamics(s) -> (m, c, g)` or `(m, c, g, dtheta, ddtheta)` (each (n,)),
+    /// torque limits and optional velocity/acceleration limits (those need dtheta, ddtheta).
+    #[staticmethod]
+    #[pyo3(signature = (dynamics, n, tau_min, tau_max, vel_max=None, acc_max=None))]
+    fn from_callable(
+        dynamics: Py<PyAny>,
+        n: usize,
+        tau_min: &Bound<'_, PyAny>,
+        tau_max: &Bound<'_, PyAny>,
+        vel_max: Option<&Bound<'_, PyAny>>,
+        acc_max: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        if n == 0 {
+            return Err(PyValueError::new_err("n: need at least one joint"));
+        }
+        Ok(PyTimeOptimalProblem {
+            limits: limits_from(n, tau_min, tau_max, vel_max, acc_max)?,
+            source: Source::Py(PyDynamics {
+                f: dynamics,
+                n,
+                err: Mutex::new(None),
+            }),
+        })
+    }
+
+    #[getter]
+    fn dof(&self) -> usize {
+        self.source.dof()
+    }
+
+    /// m(s), c(s), g(s) at each s: shape (*s.shape, 3, n).
+    fn coefficients<'py>(
+        &self,
+        py: Python<'py>,
+        s: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let x = array(s, "s")?;
+        let n = self.dof();
+        let mut buf = vec![0.0; 2 * n];
+        let shape = x.shape();
+        let data = x.data()?;
+        let mut out = vec![0.0; data.len() * 3 * n];
+        for (k, &sv) in data.iter().enumerate() {
+            let o = &mut out[k * 3 * n..(k + 1) * 3 * n];
+            let (m, rest) = o.split_at_mut(n);
+            let (c, g) = rest.split_at_mut(n);
+            let (dq, ddq) = buf.split_at_mut(n);
+            self.source.eval(sv.clamp(0.0, 1.0), m, c, g, dq, ddq);
+        }
+        self.take_err()?;
+        let mut sh = shape;
+        sh.extend_from_slice(&[3, n]);
+        new_array(py, out, &sh)
+    }
+
+    /// Constraint rows (a, b, c, lo, hi) at s: lo ≤ a s̈ + b ṡ² + c ≤ hi.
+    fn rows<'py>(&self, py: Python<'py>, s: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let mut rows = Vec::new();
+        self.cons().rows(s.clamp(0.0, 1.0), &mut rows);
+        self.take_err()?;
+        let k = rows.len();
+        let data = rows
+            .iter()
+            .flat_map(|r| [r.a, r.b, r.c, r.lo, r.hi])
+            .collect();
+        new_array(py, data, &[k, 5])
+    }
+
+    /// Motion cone (L, U) at states (s, ṡ): input (..., 2), output (..., 2).
+    fn motion_cone<'py>(
+        &self,
+        py: Python<'py>,
+        states: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let x = array(states, "states")?;
+        let cons = self.cons();
+        let mut rows = Vec::new();
+        let batch = x.batch_shape(&[2], "(..., 2) states (s, sdot)")?;
+        let d = x.data()?;
+        let mut out = Vec::with_capacity(d.len());
+        for st in d.chunks(2) {
+            cons.rows(st[0].clamp(0.0, 1.0), &mut rows);
+            let (l, u) = topt::motion_cone(&rows, st[1] * st[1]);
+            out.push(l);
+            out.push(u);
+        }
+        self.take_err()?;
+        let mut sh = batch;
+        sh.push(2);
+        new_array(py, out, &sh)
+    }
+
+    /// Admissible speeds at s: (..., 2) array of (ṡ_min, ṡ_lim) (ṡ_lim: the velocity limit
+    /// curve; ṡ_min > 0 where the robot cannot hold the path at rest; NaN where nothing is
+    /// admissible).
+    fn velocity_limit<'py>(
+        &self,
+        py: Python<'py>,
+        s: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let x = array(s, "s")?;
+        let cons = self.cons();
+        let mut rows = Vec::new();
+        let shape = x.shape();
+        let d = x.data()?;
+        let mut out = Vec::with_capacity(2 * d.len());
+        for &sv in d.iter() {
+            cons.rows(sv.clamp(0.0, 1.0), &mut rows);
+            let (lo, hi, _) = topt::speed_bounds(&rows);
+            if lo > hi || hi < 0.0 {
+                out.push(f64::NAN);
+                out.push(f64::NAN);
+            } else {
+                out.push(lo.max(0.0).sqrt());
+                out.push(hi.sqrt());
+            }
+        }
+        self.take_err()?;
+        let mut sh = shape;
+        sh.push(2);
+        new_array(py, out, &sh)
+    }
+
+    /// Solve with the bang-bang algorithm on `grid` integration steps.
+    #[pyo3(signature = (grid=2000, bisections=60))]
+    fn solve(
+        slf: Py<Self>,
+        py: Python<'_>,
+        grid: usize,
+        bisections: usize,
+    ) -> PyResult<PyTimeOptimal> {
+        let me = slf.get();
+        let opts = topt::Options { grid, bisections };
+        let r = topt::time_optimal(&me.cons(), opts);
+        me.take_err()?;
+        let r = r.map_err(|e| match e {
+            MrError::Invalid { .. } => to_py(e),
+            other => to_py(other),
+        })?;
+        let _ = py;
+        Ok(PyTimeOptimal {
+            inner: r,
+            problem: slf,
+        })
+    }
+}
+
+/// The solution of a time-optimal problem.
+#[pyclass(name = "TimeOptimalSolution", module = "mrkit._core", frozen)]
+pub struct PyTimeOptimal {
+    inner: topt::TimeOptimal,
+    problem: Py<PyTimeOptimalProblem>,
+}
+
+#[pymethods]
+impl PyTimeOptimal {
+    #[getter]
+    fn total_time(&self) -> f64 {
+        self.inner.total_time
+    }
+
+    /// Switch points as an (k, 4) array of (s, ṡ, t, to_min) with to_min = 1 for a switch from
+    /// maximum to minimum acceleration and 0 for the reverse.
+    #[getter]
+    fn switch_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let sw = &self.inner.switches;
+        let data = sw
+            .iter()
+            .flat_map(|p| [p.s, p.sdot, p.t, if p.to_min { 1.0 } else { 0.0 }])
+            .collect();
+        new_array(py, data, &[sw.len(), 4])
+    }
+
+    /// The integration samples as an (N, 4) array of (t, s, ṡ, s̈).
+    #[getter]
+    fn samples<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let r = &self.inner;
+        let n = r.t.len();
+        let mut d = Vec::with_capacity(4 * n);
+        for k in 0..n {
+            d.extend_from_slice(&[r.t[k], r.s[k], r.sdot[k], r.sddot[k]]);
+        }
+        new_array(py, d, &[n, 4])
+    }
+
+    /// Modes on the sample intervals: 1 maximum acceleration, −1 minimum, 0 sliding on a
+    /// velocity limit.
+    #[getter]
+    fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let d: Vec<f64> = self
+            .inner
+            .modes
+            .iter()
+            .map(|m| match m {
+                Mode::Max => 1.0,
+                Mode::Min => -1.0,
+                Mode::Slide => 0.0,
+            })
+            .collect();
+        let n = d.len();
+        new_array(py, d, &[n])
+    }
+
+    /// (s, ṡ, s̈) at times t: shape (*t.shape, 3).
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let x = array(t, "t")?;
+        let prob = self.problem.get();
+        let cons = prob.cons();
+        let shape = x.shape();
+        let d = x.data()?;
+        let mut rows: Vec<Row> = Vec::new();
+        let mut out = Vec::with_capacity(3 * d.len());
+        for &tv in d.iter() {
+            let (s, sd, sdd) = self.inner.eval(&cons, tv, &mut rows);
+            out.extend_from_slice(&[s, sd, sdd]);
+        }
+        prob.take_err()?;
+        let mut sh = shape;
+        sh.push(3);
+        new_array(py, out, &sh)
+    }
+}
+
+/// Motion cone of exercise 9.6 style data: rows (k, 5) of (a, b, c, lo, hi) at ṡ. Returns
+/// (k + 1, 2): the per-row (L_i, U_i) then the cone (L, U).
+#[pyfunction]
+fn motion_cone_rows<'py>(
+    py: Python<'py>,
+    rows: &Bound<'py, PyAny>,
+    sdot: f64,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let r = rows2(rows, "rows")?;
+    let mut rr = Vec::with_capacity(r.len());
+    for row in &r {
+        if row.len() != 5 {
+            return Err(PyValueError::new_err(
+                "rows: expected (k, 5) rows (a, b, c, lo, hi)",
+            ));
+        }
+        rr.push(Row {
+            a: row[0],
+            b: row[1],
+            c: row[2],
+            lo: row[3],
+            hi: row[4],
+        });
+    }
+    let x = sdot * sdot;
+    let per = topt::motion_cone_rows(&rr, x);
+    let (l, u) = topt::motion_cone(&rr, x);
+    let mut d: Vec<f64> = per.iter().flat_map(|&(a, b)| [a, b]).collect();
+    d.extend_from_slice(&[l, u]);
+    new_array(py, d, &[rr.len() + 1, 2])
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPiecewise>()?;
+    m.add_class::<PyTimeOptimalProblem>()?;
+    m.add_class::<PyTimeOptimal>()?;
+    m.add_function(wrap_pyfunction!(scaling_cubic, m)?)?;
+    m.add_function(wrap_pyfunction!(scaling_quintic, m)?)?;
+    m.add_function(wrap_pyfunction!(scaling_trapezoidal, m)?)?;
+    m.add_function(wrap_pyfunction!(scaling_s_curve, m)?)?;
+    m.add_function(wrap_pyfunction!(hermite_polynomial, m)?)?;
+    m.add_function(wrap_pyfunction!(via_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(screw_path, m)?)?;
+    m.add_function(wrap_pyfunction!(cartesian_path, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_cone_rows, m)?)?;
     Ok(())
 }
