@@ -279,32 +279,39 @@ pub fn hermite_coefficients(t0: f64, t1: f64, p: &[f64], q: &[f64]) -> Result<Ve
         ));
     }
     let h = t1 - t0;
-    // Solve in the normalized variable u = τ / h (well conditioned), then rescale.
-    let mut a = vec![0.0; n * n];
-    let mut b = vec![0.0; n];
+    // In the normalized variable u = τ / h the start conditions fix the first coefficients
+    // exactly (c_d = h^d x⁽ᵈ⁾(t0) / d!); the end conditions give a small system for the rest.
+    let fact = |d: usize| (1..=d).fold(1.0, |f, m| f * m as f64);
+    let mut coef = vec![0.0; n];
     for (d, &v) in p.iter().enumerate() {
-        // d-th derivative at u = 0: d! c_d, in u-units: value * h^d
-        let row = d;
-        let mut f = 1.0;
-        for m in 1..=d {
-            f *= m as f64;
-        }
-        a[row * n + d] = f;
-        b[row] = v * h.powi(d as i32);
+        coef[d] = v * h.powi(d as i32) / fact(d);
     }
-    for (d, &v) in q.iter().enumerate() {
-        let row = p.len() + d;
-        for j in d..n {
-            let mut f = 1.0;
-            for m in 0..d {
-                f *= (j - m) as f64;
+    let k0 = p.len();
+    let m = q.len();
+    if m > 0 {
+        let mut a = vec![0.0; m * m];
+        let mut b = vec![0.0; m];
+        for (d, &v) in q.iter().enumerate() {
+            // d-th derivative at u = 1 of Σ c_j u^j: Σ_j j!/(j−d)! c_j
+            let ff = |j: usize| (0..d).fold(1.0, |f, r| f * (j - r) as f64);
+            let mut rhs = v * h.powi(d as i32);
+            for (j, cj) in coef.iter().enumerate().take(k0) {
+                if j >= d {
+                    rhs -= ff(j) * cj;
+                }
             }
-            a[row * n + j] = f;
+            for j in k0..n {
+                if j >= d {
+                    a[d * m + (j - k0)] = ff(j);
+                }
+            }
+            b[d] = rhs;
         }
-        b[row] = v * h.powi(d as i32);
+        solve_dense(m, &mut a, &mut b)?;
+        coef[k0..].copy_from_slice(&b);
     }
-    solve_dense(n, &mut a, &mut b)?;
-    Ok(b.iter()
+    Ok(coef
+        .iter()
         .enumerate()
         .map(|(j, c)| c / h.powi(j as i32))
         .collect())

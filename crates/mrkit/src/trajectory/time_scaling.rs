@@ -30,14 +30,20 @@ fn check_positive(arg: &str, v: f64) -> Result<()> {
 /// Cubic time scaling `s = 3(t/T)² − 2(t/T)³` (eq. 9.9 with ṡ(0) = ṡ(T) = 0).
 pub fn cubic(t_total: f64) -> Result<PiecewisePoly> {
     check_duration("T", t_total)?;
-    polynomial(0.0, t_total, &[0.0, 0.0], &[1.0, 0.0])
+    let t2 = t_total * t_total;
+    PiecewisePoly::single(0.0, t_total, &[vec![0.0, 0.0, 3.0 / t2, -2.0 / (t2 * t_total)]])
 }
 
 /// Quintic time scaling `s = 10(t/T)³ − 15(t/T)⁴ + 6(t/T)⁵` (eq. 9.14 with zero end velocities
 /// and accelerations).
 pub fn quintic(t_total: f64) -> Result<PiecewisePoly> {
     check_duration("T", t_total)?;
-    polynomial(0.0, t_total, &[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0])
+    let t3 = t_total * t_total * t_total;
+    PiecewisePoly::single(
+        0.0,
+        t_total,
+        &[vec![0.0, 0.0, 0.0, 10.0 / t3, -15.0 / (t3 * t_total), 6.0 / (t3 * t_total * t_total)]],
+    )
 }
 
 /// The polynomial on [t0, t1] matching `start = (s, ṡ, s̈, …)` at t0 and `end` at t1; its degree
