@@ -575,13 +575,18 @@ class TimeOptimalProblem:
         tau_min: ArrayLike | None = None,
         vel_max: ArrayLike | None = None,
         acc_max: ArrayLike | None = None,
+        path: JointPath | None = None,
     ) -> TimeOptimalProblem:
+        """From ``dynamics(s) -> (m, c, g)`` or ``(m, c, g, theta', theta'')`` (each ``(n,)``);
+        velocity/acceleration limits need the 5-tuple. ``path`` (optional) lets the result
+        report joint trajectories."""
         hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
         lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
         return cls(
             _core.TimeOptimalProblem.from_callable(
                 dynamics, n, lo, hi, _opt(vel_max, n), _opt(acc_max, n)
-            )
+            ),
+            path,
         )
 
     @property

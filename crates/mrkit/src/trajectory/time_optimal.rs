@@ -574,20 +574,56 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         }
         _ => {}
     }
+    let kcurve = controllable_curve(&mut sv);
+    // Feasibility: the controllable set must contain an admissible speed everywhere.
+    for k in 0..=opts.grid {
+        let s = k as f64 * sv.h;
+        let (xl, _, _) = sv.xhi(s);
+        if kcurve.x[k] < xl * (1.0 - 1e-9) {
+            return Err(MrError::invalid(
+                "limits",
+                format!(
+                    "infeasible: from s = {s:.4} on, the robot cannot both respect the limits \
+                     and stop at s = 1 (the controllable speeds fall below the minimum speed)"
+                ),
+            ));
+        }
+    }
+    let (pieces, switches) = match bang_bang(&mut sv, &fcurve, &kcurve) {
+        Ok(r) => r,
+        // The book's construction can fail numerically where the path nearly stops in joint
+        // space (θ'(s) ≈ 0) at speed; the greedy pass along the controllable set always works.
+        Err(MrError::Numerical { .. }) => greedy(&mut sv, &kcurve),
+        Err(e) => return Err(e),
+    };
+    assemble(&mut sv, pieces, switches)
+}
+
+type Profile = (Vec<(Mode, Curve)>, Vec<(f64, f64, bool)>);
+
+/// The bang-bang construction of section 9.4.2 (steps 3 to 6 of the book's algorithm).
+fn bang_bang<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    fcurve: &Curve,
+    kcurve: &Controllable,
+) -> Result<Profile> {
     // Profile pieces: (mode, curve in increasing s).
     let mut pieces: Vec<(Mode, Curve)> = Vec::new();
     let mut switches: Vec<(f64, f64, bool)> = Vec::new();
     let (mut s_cur, mut x_cur) = (0.0f64, 0.0f64);
     let mut guard = 0usize;
     loop {
+        if s_cur >= 1.0 - 1e-14 {
+            break;
+        }
         guard += 1;
-        if guard > 4 * opts.grid {
+        if guard > 4 * sv.opts.grid {
             return Err(MrError::numerical(
                 "time-optimal scaling: the switching search made no progress",
             ));
         }
         let mut a = Curve::new();
-        match sv.integrate(s_cur, x_cur, 1.0, Mode::Max, Some(&fcurve), &mut a) {
+        match sv.integrate(s_cur, x_cur, 1.0, Mode::Max, Some(fcurve), &mut a) {
             Stop::Target(sc, xc) => {
                 a.push(sc, xc);
                 pieces.push((Mode::Max, a));
@@ -608,14 +644,10 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
                 break;
             }
             Stop::Zero | Stop::Empty => {
-                return Err(MrError::invalid(
-                    "limits",
-                    format!(
-                        "infeasible: accelerating as hard as possible from s = {s_cur:.4} the \
-                         robot stalls (maximum acceleration falls to zero speed); the limits \
-                         cannot move it along the path"
-                    ),
-                ));
+                return Err(MrError::numerical(format!(
+                    "time-optimal scaling: accelerating as hard as possible from s = \
+                     {s_cur:.4} the robot stalls"
+                )));
             }
             Stop::Limit => {}
         }
@@ -702,10 +734,12 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
                     continue;
                 }
                 // fall through to the tangent search from the end of the slide
-                let r = tangent_search(&mut sv, se, xe, &fcurve)?;
-                finish_tangent(
-                    &mut sv,
-                    r,
+                tangent_or_singular(
+                    sv,
+                    se,
+                    xe,
+                    fcurve,
+                    kcurve,
                     &mut pieces,
                     &mut switches,
                     &mut s_cur,
@@ -714,17 +748,53 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
                 continue;
             }
         }
-        let r = tangent_search(&mut sv, s_lim, x_lim, &fcurve)?;
-        finish_tangent(
-            &mut sv,
-            r,
+        tangent_or_singular(
+            sv,
+            s_lim,
+            x_lim,
+            fcurve,
+            kcurve,
             &mut pieces,
             &mut switches,
             &mut s_cur,
             &mut x_cur,
         )?;
     }
-    assemble(&mut sv, pieces, switches)
+    Ok((pieces, switches))
+}
+
+/// Greedy forward pass along the controllable set (the continuous analogue of TOPP-RA's forward
+/// pass): x_{k+1} = min(K_{k+1}, x_k + 2h U(s_k, x_k)). First-order accurate; used only where
+/// the bang-bang construction fails numerically.
+fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Profile {
+    let n = sv.opts.grid;
+    let h = sv.h;
+    let mut pieces: Vec<(Mode, Curve)> = Vec::new();
+    let mut switches = Vec::new();
+    let mut cur = Curve::new();
+    let mut mode = Mode::Max;
+    let mut x = 0.0f64;
+    cur.push(0.0, 0.0);
+    for k in 0..n {
+        let s = k as f64 * h;
+        let up = sv.step(s, x, h, Mode::Max);
+        let (xn, m) = if up <= kc.x[k + 1] {
+            (up, Mode::Max)
+        } else {
+            (kc.x[k + 1], Mode::Slide)
+        };
+        if m != mode && cur.s.len() > 1 {
+            switches.push((s, x, m != Mode::Max));
+            pieces.push((mode, cur));
+            cur = Curve::new();
+            cur.push(s, x);
+        }
+        mode = m;
+        x = xn.max(0.0);
+        cur.push(s + h, x);
+    }
+    pieces.push((mode, cur));
+    (pieces, switches)
 }
 
 /// The book's bisection: the largest x' ∈ [0, x_lim] such that s̈ = L integrated forward from
@@ -735,9 +805,9 @@ fn tangent_search<C: PathConstraints>(
     s_lim: f64,
     x_lim: f64,
     fcurve: &Curve,
-) -> Result<(f64, f64)> {
+) -> Result<(f64, f64, f64)> {
     let (mut lo, mut hi) = (0.0f64, x_lim);
-    let mut best: Option<(f64, f64)> = None;
+    let mut best: Option<(f64, f64, f64)> = None;
     for _ in 0..sv.opts.bisections {
         let mid = 0.5 * (lo + hi);
         let mut c = Curve::new();
@@ -750,13 +820,13 @@ fn tangent_search<C: PathConstraints>(
                 lo = mid;
                 // Closest approach to the limit along the curve.
                 let mut bestgap = f64::INFINITY;
-                let mut pt = (s_lim, mid);
+                let mut pt = (s_lim, mid, f64::INFINITY);
                 for k in 0..c.s.len() {
                     let (_, xh, _) = sv.xhi(c.s[k]);
                     let gap = xh - c.x[k];
                     if gap < bestgap {
                         bestgap = gap;
-                        pt = (c.s[k], c.x[k]);
+                        pt = (c.s[k], c.x[k], gap / xh.max(1e-300));
                     }
                 }
                 best = Some(pt);
@@ -775,6 +845,251 @@ fn tangent_search<C: PathConstraints>(
             ),
         )
     })
+}
+
+/// Relative gap to the velocity limit below which the bisection's closest approach counts as a
+/// tangency (a genuine tangent curve touches to the bisection's resolution, ~1e-12).
+const TANGENCY_GAP: f64 = 1e-3;
+
+/// The upper boundary of the controllable set, K(s) on the grid (ascending s): the largest ṡ²
+/// from which the robot can still stop at s = 1, by the backward recursion
+/// `K(s) = min(x_hi(s), x reached by integrating s̈ = L backward from K(s + h))`.
+/// On stretches where it follows the velocity limit it is flagged `clipped`.
+struct Controllable {
+    x: Vec<f64>,
+    clipped: Vec<bool>,
+}
+
+fn controllable_curve<C: PathConstraints>(sv: &mut Solver<'_, C>) -> Controllable {
+    let n = sv.opts.grid;
+    let h = sv.h;
+    let mut x = vec![0.0; n + 1];
+    let mut clipped = vec![false; n + 1];
+    for k in (0..n).rev() {
+        let s0 = k as f64 * h;
+        let (_, xh, _) = sv.xhi(s0);
+        // One implicit step evaluated at s0 only (robust where some a_i(s) crosses zero and the
+        // RK4 stages would be stiff): the largest x with x + 2h L_i(s0, x) ≤ K(s0 + h) for every
+        // row, L_i(x) = α_i − β_i x being the lower bound of row i.
+        let knext = x[k + 1];
+        let mut cand = f64::INFINITY;
+        for r in sv.rows.iter() {
+            if r.a == 0.0 {
+                continue;
+            }
+            let beta = r.b / r.a;
+            let alpha = if r.a > 0.0 {
+                (r.lo - r.c) / r.a
+            } else {
+                (r.hi - r.c) / r.a
+            };
+            let den = 1.0 - 2.0 * h * beta;
+            if den > 0.0 {
+                cand = cand.min((knext - 2.0 * h * alpha) / den);
+            }
+        }
+        let cand = cand.max(0.0);
+        if cand >= xh {
+            x[k] = xh.max(0.0);
+            clipped[k] = true;
+        } else {
+            x[k] = cand;
+        }
+    }
+    Controllable { x, clipped }
+}
+
+/// The book's tangent search; where it finds no genuine tangency (at a zero-inertia point the
+/// velocity limit curve has a corner that the optimal profile passes through, and the book's
+/// bisection does not apply) the profile follows the controllable-set boundary K instead: from
+/// where the profile meets K, along K (minimum acceleration, or the limit itself at the corner)
+/// until maximum acceleration leaves K again.
+#[allow(clippy::too_many_arguments)]
+fn tangent_or_singular<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    s_lim: f64,
+    x_lim: f64,
+    fcurve: &Curve,
+    kc: &Controllable,
+    pieces: &mut Vec<(Mode, Curve)>,
+    switches: &mut Vec<(f64, f64, bool)>,
+    s_cur: &mut f64,
+    x_cur: &mut f64,
+) -> Result<()> {
+    let found = tangent_search(sv, s_lim, x_lim, fcurve);
+    if std::env::var("MRKIT_TOPT_DEBUG").is_ok() {
+        eprintln!("hit at s={s_lim:.5} x={x_lim:.5}: tangent {found:?}");
+    }
+    let mut candidates = Vec::new();
+    if let Ok((st, xt, gap)) = found {
+        if gap <= TANGENCY_GAP {
+            candidates.push((st, xt));
+        }
+        // A corner of the velocity limit curve (a zero-inertia point) near the closest approach:
+        // the local minimum of x_hi(s) by golden-section search.
+        let h = sv.h;
+        let (mut a, mut b) = ((st - 2.0 * h).max(s_lim), (st + 2.0 * h).min(1.0));
+        let gr = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..80 {
+            let c = b - gr * (b - a);
+            let d = a + gr * (b - a);
+            if sv.xhi(c).1 < sv.xhi(d).1 {
+                b = d;
+            } else {
+                a = c;
+            }
+        }
+        let sm = 0.5 * (a + b);
+        let xm = sv.xhi(sm).1;
+        candidates.push((sm, xm * (1.0 - 1e-9)));
+    }
+    for (st, xt) in candidates {
+        {
+            let saved = (pieces.len(), switches.len());
+            let _ = saved;
+            let mut trial_pieces: Vec<(Mode, Curve)> = pieces
+                .iter()
+                .map(|(m, c)| {
+                    (
+                        *m,
+                        Curve {
+                            s: c.s.clone(),
+                            x: c.x.clone(),
+                        },
+                    )
+                })
+                .collect();
+            let mut trial_sw = switches.clone();
+            let (mut sc, mut xc) = (*s_cur, *x_cur);
+            if finish_tangent(
+                sv,
+                (st, xt),
+                &mut trial_pieces,
+                &mut trial_sw,
+                &mut sc,
+                &mut xc,
+            )
+            .is_ok()
+            {
+                *pieces = trial_pieces;
+                *switches = trial_sw;
+                *s_cur = sc;
+                *x_cur = xc;
+                return Ok(());
+            } else if std::env::var("MRKIT_TOPT_DEBUG").is_ok() {
+                eprintln!("  finish_tangent failed: fallback");
+            }
+        }
+    }
+    follow_controllable(sv, kc, pieces, switches, s_cur, x_cur)
+}
+
+/// Intersect the profile with K, then follow K forward while maximum acceleration would exceed it.
+fn follow_controllable<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    kc: &Controllable,
+    pieces: &mut Vec<(Mode, Curve)>,
+    switches: &mut Vec<(f64, f64, bool)>,
+    s_cur: &mut f64,
+    x_cur: &mut f64,
+) -> Result<()> {
+    let h = sv.h;
+    let n = sv.opts.grid;
+    let kat = |s: f64| -> f64 {
+        let f = (s / h).clamp(0.0, n as f64);
+        let k = (f.floor() as usize).min(n - 1);
+        let u = f - k as f64;
+        kc.x[k] + u * (kc.x[k + 1] - kc.x[k])
+    };
+    // First point of the profile (scanning forward over its pieces) at or above K.
+    let mut hit: Option<(usize, usize)> = None;
+    let start = *s_cur;
+    'outer: for (pi, (_, c)) in pieces.iter().enumerate() {
+        for k in 0..c.s.len() {
+            if c.s[k] > start && c.x[k] >= kat(c.s[k]) - 1e-12 * (1.0 + c.x[k]) {
+                hit = Some((pi, k));
+                break 'outer;
+            }
+        }
+    }
+    let (pi, k) = hit.ok_or_else(|| {
+        MrError::numerical("time-optimal scaling: the profile does not meet the controllable set")
+    })?;
+    // Exact crossing between sample k-1 and k by linear interpolation.
+    let (sc, xc) = {
+        let c = &pieces[pi].1;
+        if k == 0 {
+            (c.s[0], c.x[0].min(kat(c.s[0])))
+        } else {
+            let (s0, s1, x0, x1) = (c.s[k - 1], c.s[k], c.x[k - 1], c.x[k]);
+            let (d0, d1) = (x0 - kat(s0), x1 - kat(s1));
+            let f = if d1 - d0 != 0.0 {
+                (-d0 / (d1 - d0)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let ss = s0 + f * (s1 - s0);
+            (ss, kat(ss))
+        }
+    };
+    pieces.truncate(pi + 1);
+    if let Some((_, c)) = pieces.last_mut() {
+        while c.s.last().is_some_and(|&l| l >= sc) {
+            c.s.pop();
+            c.x.pop();
+        }
+        c.push(sc, xc);
+    }
+    switches.retain(|sw| sw.0 < sc);
+    switches.push((sc, xc, true));
+    // Follow K over the grid until U leaves it.
+    let mut follow = Curve::new();
+    follow.push(sc, xc);
+    let mut kk = ((sc / h).floor() as usize + 1).min(n);
+    let (mut s, mut x) = (sc, xc);
+    let mut seg_mode = Mode::Min;
+    loop {
+        if kk > n || s >= 1.0 - 1e-14 {
+            // followed K to the end
+            pieces.push((seg_mode, follow));
+            *s_cur = 1.0;
+            *x_cur = 0.0;
+            return Ok(());
+        }
+        let sn = kk as f64 * h;
+        let up = sv.step(s, x, sn - s, Mode::Max);
+        let kn = kc.x[kk];
+        if up < kn * (1.0 - 1e-9) && s > sc {
+            // maximum acceleration stays below K: leave it here
+            break;
+        }
+        let mode = if kc.clipped[kk] {
+            Mode::Slide
+        } else {
+            Mode::Min
+        };
+        if mode != seg_mode && follow.s.len() > 1 {
+            let (ls, lx) = (s, x);
+            pieces.push((seg_mode, follow));
+            follow = Curve::new();
+            follow.push(ls, lx);
+        }
+        seg_mode = mode;
+        s = sn;
+        x = kn;
+        follow.push(s, x);
+        kk += 1;
+    }
+    pieces.push((seg_mode, follow));
+    switches.push((s, x, false));
+    if s <= *s_cur + 1e-12 {
+        return Err(MrError::numerical(format!(
+            "time-optimal scaling: no progress past s = {s:.6}"
+        )));
+    }
+    *s_cur = s;
+    *x_cur = x;
+    Ok(())
 }
 
 /// After a tangent point (s_t, x_t): integrate L backward from it until it meets the profile so
@@ -801,10 +1116,17 @@ fn finish_tangent<C: PathConstraints>(
     let stop = sv.integrate(st, xt, -1.0, Mode::Min, Some(&prof), &mut back);
     let (sc, xc) = match stop {
         Stop::Target(sc, xc) => (sc, xc),
-        _ => {
+        other => {
+            let why = match other {
+                Stop::Limit => "crosses the velocity limit curve",
+                Stop::Zero => "reaches zero speed",
+                Stop::End => "reaches s = 0",
+                _ => "enters an infeasible region",
+            };
+            let last = back.s.last().copied().unwrap_or(st);
             return Err(MrError::numerical(format!(
                 "time-optimal scaling: the deceleration curve through the tangent point at \
-                 s = {st:.4} does not meet the profile"
+                 s = {st:.4} {why} at s = {last:.4} before meeting the profile"
             )));
         }
     };
@@ -976,12 +1298,20 @@ impl TimeOptimal {
             };
             return (if t <= 0.0 { 0.0 } else { 1.0 }, 0.0, sdd);
         }
-        let sdd = match self.modes[k] {
-            Mode::Slide => self.sddot[k] + u * (self.sddot[k + 1] - self.sddot[k]),
-            m => {
-                cons.rows(s, rows);
-                let (l, up) = accel_cone(rows, sd * sd);
-                if m == Mode::Max { up } else { l }
+        cons.rows(s, rows);
+        let (l, up) = accel_cone(rows, sd * sd);
+        let sdd = if l > up {
+            // Above the velocity limit by interpolation error: the least violating value.
+            0.5 * (l + up)
+        } else {
+            match self.modes[k] {
+                // On a limit the cone is (nearly) a single value: keep the sliding acceleration
+                // inside it, so that the constraints hold at every instant.
+                Mode::Slide => {
+                    (self.sddot[k] + u * (self.sddot[k + 1] - self.sddot[k])).clamp(l, up)
+                }
+                Mode::Max => up,
+                Mode::Min => l,
             }
         };
         (s, sd, sdd)

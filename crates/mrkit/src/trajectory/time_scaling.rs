@@ -31,7 +31,11 @@ fn check_positive(arg: &str, v: f64) -> Result<()> {
 pub fn cubic(t_total: f64) -> Result<PiecewisePoly> {
     check_duration("T", t_total)?;
     let t2 = t_total * t_total;
-    PiecewisePoly::single(0.0, t_total, &[vec![0.0, 0.0, 3.0 / t2, -2.0 / (t2 * t_total)]])
+    PiecewisePoly::single(
+        0.0,
+        t_total,
+        &[vec![0.0, 0.0, 3.0 / t2, -2.0 / (t2 * t_total)]],
+    )
 }
 
 /// Quintic time scaling `s = 10(t/T)³ − 15(t/T)⁴ + 6(t/T)⁵` (eq. 9.14 with zero end velocities
@@ -42,7 +46,14 @@ pub fn quintic(t_total: f64) -> Result<PiecewisePoly> {
     PiecewisePoly::single(
         0.0,
         t_total,
-        &[vec![0.0, 0.0, 0.0, 10.0 / t3, -15.0 / (t3 * t_total), 6.0 / (t3 * t_total * t_total)]],
+        &[vec![
+            0.0,
+            0.0,
+            0.0,
+            10.0 / t3,
+            -15.0 / (t3 * t_total),
+            6.0 / (t3 * t_total * t_total),
+        ]],
     )
 }
 
