@@ -40,3 +40,24 @@ def path_dynamics(path):  # type: ignore[no-untyped-def]
         return Mq @ dq, Mq @ ddq + coriolis(q, dq), gravity(q), dq, ddq
 
     return f
+
+
+def chain():  # type: ignore[no-untyped-def]
+    """The same arm as an mrkit.OpenChain: joints about z at the origin and at (L1, 0, 0); point
+    masses at the link ends (frames {1}, {2} there, inertia diag(0, 0, 0, m, m, m));
+    gravity is (0, -G, 0)."""
+    import mrkit
+
+    def tf(x: float) -> np.ndarray:
+        T = np.eye(4)
+        T[0, 3] = x
+        return T
+
+    M = tf(L1 + L2)
+    S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -L1, 0]], dtype=float).T
+    Mlist = np.array([tf(L1), tf(L2), tf(0.0)])
+    Glist = np.array([np.diag([0, 0, 0, M1, M1, M1]), np.diag([0, 0, 0, M2, M2, M2])], dtype=float)
+    return mrkit.OpenChain.from_mr(M, S, Mlist, Glist)
+
+
+GRAVITY = (0.0, -G, 0.0)

@@ -589,6 +589,28 @@ class TimeOptimalProblem:
             path,
         )
 
+    @classmethod
+    def for_chain(
+        cls,
+        chain: Any,
+        path: JointPath,
+        tau_max: ArrayLike,
+        tau_min: ArrayLike | None = None,
+        vel_max: ArrayLike | None = None,
+        acc_max: ArrayLike | None = None,
+        g: ArrayLike = (0.0, 0.0, -9.81),
+    ) -> TimeOptimalProblem:
+        """For an :class:`mrkit.OpenChain` with mass properties along a :class:`JointPath`:
+        ``m(s) = M theta'``, ``c(s) = M theta'' + theta'^T Gamma theta'``, ``g(s) = g(theta)``
+        by RNEA in Rust (eq. 9.32). ``tau_min`` defaults to ``-tau_max``."""
+        n = path.dof
+        hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
+        lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
+        core = _core.TimeOptimalProblem.from_chain(
+            chain, path.polynomial, lo, hi, _opt(vel_max, n), _opt(acc_max, n), np.asarray(g, dtype=float)
+        )
+        return cls(core, path)
+
     @property
     def dof(self) -> int:
         return int(self._core.dof)

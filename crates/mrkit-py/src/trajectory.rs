@@ -3,6 +3,7 @@
 use std::sync::Mutex;
 
 use mrkit::MrError;
+use mrkit::trajectory::chain_path::ChainPath;
 use mrkit::trajectory::path::{CartesianPath, PathPoint, ScrewPath};
 use mrkit::trajectory::poly::PiecewisePoly;
 use mrkit::trajectory::time_optimal::{
@@ -387,12 +388,14 @@ impl PathDynamics for PyDynamics {
 /// The dynamics source of a time-optimal problem.
 enum Source {
     Py(PyDynamics),
+    Chain(ChainPath),
 }
 
 impl PathDynamics for Source {
     fn dof(&self) -> usize {
         match self {
             Source::Py(p) => p.dof(),
+            Source::Chain(c) => c.dof(),
         }
     }
     fn eval(
@@ -406,6 +409,7 @@ impl PathDynamics for Source {
     ) {
         match self {
             Source::Py(p) => p.eval(s, m, c, g, dq, ddq),
+            Source::Chain(ch) => ch.eval(s, m, c, g, dq, ddq),
         }
     }
 }
@@ -419,10 +423,11 @@ pub struct PyTimeOptimalProblem {
 
 impl PyTimeOptimalProblem {
     fn take_err(&self) -> PyResult<()> {
-        let Source::Py(p) = &self.source;
-        if let Ok(mut slot) = p.err.lock() {
-            if let Some(e) = slot.take() {
-                return Err(e);
+        if let Source::Py(p) = &self.source {
+            if let Ok(mut slot) = p.err.lock() {
+                if let Some(e) = slot.take() {
+                    return Err(e);
+                }
             }
         }
         Ok(())
@@ -476,6 +481,35 @@ impl PyTimeOptimalProblem {
                 n,
                 err: Mutex::new(None),
             }),
+        })
+    }
+
+    /// From a robot with mass properties and a joint path θ(s) (a piecewise polynomial on
+    /// [0, 1] with one component per joint); m, c, g come from RNEA along the path.
+    #[staticmethod]
+    #[pyo3(signature = (chain, path, tau_min, tau_max, vel_max=None, acc_max=None, g=None))]
+    fn from_chain(
+        chain: PyRef<'_, crate::chain::PyOpenChain>,
+        path: PyRef<'_, PyPiecewise>,
+        tau_min: &Bound<'_, PyAny>,
+        tau_max: &Bound<'_, PyAny>,
+        vel_max: Option<&Bound<'_, PyAny>>,
+        acc_max: Option<&Bound<'_, PyAny>>,
+        g: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let gv = match g {
+            Some(g) => {
+                let a = array(g, "g")?;
+                let d = a.exact(&[3], "(3,) gravity vector")?;
+                nalgebra::Vector3::new(d[0], d[1], d[2])
+            }
+            None => nalgebra::Vector3::new(0.0, 0.0, -9.81),
+        };
+        let cp = py_result(ChainPath::new(chain.inner.clone(), path.inner.clone(), gv))?;
+        let n = cp.dof();
+        Ok(PyTimeOptimalProblem {
+            limits: limits_from(n, tau_min, tau_max, vel_max, acc_max)?,
+            source: Source::Chain(cp),
         })
     }
 
@@ -587,13 +621,15 @@ impl PyTimeOptimalProblem {
     ) -> PyResult<PyTimeOptimal> {
         let me = slf.get();
         let opts = topt::Options { grid, bisections };
-        let r = topt::time_optimal(&me.cons(), opts);
+        let r = match &me.source {
+            Source::Chain(_) => py.detach(|| topt::time_optimal(&me.cons(), opts)),
+            Source::Py(_) => topt::time_optimal(&me.cons(), opts),
+        };
         me.take_err()?;
         let r = r.map_err(|e| match e {
             MrError::Invalid { .. } => to_py(e),
             other => to_py(other),
         })?;
-        let _ = py;
         Ok(PyTimeOptimal {
             inner: r,
             problem: slf,

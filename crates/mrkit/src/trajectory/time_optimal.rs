@@ -399,20 +399,68 @@ struct Solver<'a, C: PathConstraints> {
     h: f64,
     rows: Vec<Row>,
     opts: Options,
+    /// Rows and speed bounds at the half-grid points s = k h / 2 (every RK4 stage of an aligned
+    /// step lands on one), computed once.
+    cache: Vec<Vec<Row>>,
+    cache_bounds: Vec<(f64, f64, LimitKind)>,
 }
 
-impl<C: PathConstraints> Solver<'_, C> {
+impl<'a, C: PathConstraints> Solver<'a, C> {
+    fn new(cons: &'a C, opts: Options) -> Self {
+        let h = 1.0 / opts.grid as f64;
+        let m = 2 * opts.grid + 1;
+        let mut cache = Vec::with_capacity(m);
+        let mut cache_bounds = Vec::with_capacity(m);
+        for k in 0..m {
+            let mut r = Vec::new();
+            cons.rows((k as f64 * 0.5 * h).min(1.0), &mut r);
+            cache_bounds.push(speed_bounds(&r));
+            cache.push(r);
+        }
+        Solver {
+            cons,
+            h,
+            rows: Vec::new(),
+            opts,
+            cache,
+            cache_bounds,
+        }
+    }
+    /// Index of the half-grid point at s, if s is one (to rounding).
+    #[inline]
+    fn cached(&self, s: f64) -> Option<usize> {
+        let f = s / (0.5 * self.h);
+        let k = f.round();
+        if (f - k).abs() < 1e-7 && k >= 0.0 && (k as usize) < self.cache.len() {
+            Some(k as usize)
+        } else {
+            None
+        }
+    }
+    fn load(&mut self, s: f64) -> Option<usize> {
+        let c = self.cached(s);
+        if c.is_none() {
+            self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
+        }
+        c
+    }
     fn cone(&mut self, s: f64, x: f64) -> (f64, f64) {
-        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
-        motion_cone(&self.rows, x.max(0.0))
+        match self.load(s) {
+            Some(k) => motion_cone(&self.cache[k], x.max(0.0)),
+            None => motion_cone(&self.rows, x.max(0.0)),
+        }
     }
     fn xhi(&mut self, s: f64) -> (f64, f64, LimitKind) {
-        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
-        speed_bounds(&self.rows)
+        match self.load(s) {
+            Some(k) => self.cache_bounds[k],
+            None => speed_bounds(&self.rows),
+        }
     }
     fn accel(&mut self, s: f64, x: f64, mode: Mode) -> f64 {
-        self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
-        let (l, u) = accel_cone(&self.rows, x.max(0.0));
+        let (l, u) = match self.load(s) {
+            Some(k) => accel_cone(&self.cache[k], x.max(0.0)),
+            None => accel_cone(&self.rows, x.max(0.0)),
+        };
         match mode {
             Mode::Max => u,
             _ => l,
@@ -520,12 +568,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
             "use at least 10 integration steps",
         ));
     }
-    let mut sv = Solver {
-        cons,
-        h: 1.0 / opts.grid as f64,
-        rows: Vec::new(),
-        opts,
-    };
+    let mut sv = Solver::new(cons, opts);
     // Feasibility at rest at both ends and of the speed bounds along the grid.
     for k in 0..=opts.grid {
         let s = k as f64 / opts.grid as f64;
@@ -868,12 +911,13 @@ fn controllable_curve<C: PathConstraints>(sv: &mut Solver<'_, C>) -> Controllabl
     for k in (0..n).rev() {
         let s0 = k as f64 * h;
         let (_, xh, _) = sv.xhi(s0);
+        let rows = &sv.cache[2 * k];
         // One implicit step evaluated at s0 only (robust where some a_i(s) crosses zero and the
         // RK4 stages would be stiff): the largest x with x + 2h L_i(s0, x) ≤ K(s0 + h) for every
         // row, L_i(x) = α_i − β_i x being the lower bound of row i.
         let knext = x[k + 1];
         let mut cand = f64::INFINITY;
-        for r in sv.rows.iter() {
+        for r in rows.iter() {
             if r.a == 0.0 {
                 continue;
             }
