@@ -591,12 +591,26 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
             ));
         }
     }
+
     let (l0, u0) = sv.cone(0.0, 0.0);
     if u0 <= 0.0 || l0 > u0 {
         return Err(MrError::invalid(
             "limits",
-            "infeasible: the robot cannot start moving along the path from rest at s = 0 (maximum \
-             acceleration U(0, 0) ≤ 0)",
+            format!(
+                "infeasible: the limits cannot hold the robot at rest at s = 0 and start it along \
+                 the path (maximum acceleration U(0, 0) = {u0:.4} ≤ 0; for example gravity \
+                 beyond the torque limits)"
+            ),
+        ));
+    }
+    let (l1, u1) = sv.cone(1.0, 0.0);
+    if l1 >= 0.0 || l1 > u1 {
+        return Err(MrError::invalid(
+            "limits",
+            format!(
+                "infeasible: the limits cannot hold the robot at rest at s = 1 (minimum \
+                 acceleration L(1, 0) = {l1:.4} ≥ 0; for example gravity beyond the torque limits)"
+            ),
         ));
     }
     // Step 2: the final curve F, integrated backward from (1, 0) with L.
@@ -636,7 +650,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         Ok(r) => r,
         // The book's construction can fail numerically where the path nearly stops in joint
         // space (θ'(s) ≈ 0) at speed; the greedy pass along the controllable set always works.
-        Err(MrError::Numerical { .. }) => greedy(&mut sv, &kcurve),
+        Err(MrError::Numerical { .. }) => greedy(&mut sv, &kcurve)?,
         Err(e) => return Err(e),
     };
     assemble(&mut sv, pieces, switches)
@@ -809,7 +823,7 @@ fn bang_bang<C: PathConstraints>(
 /// Greedy forward pass along the controllable set (the continuous analogue of TOPP-RA's forward
 /// pass): x_{k+1} = min(K_{k+1}, x_k + 2h U(s_k, x_k)). First-order accurate; used only where
 /// the bang-bang construction fails numerically.
-fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Profile {
+fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Result<Profile> {
     let n = sv.opts.grid;
     let h = sv.h;
     let mut pieces: Vec<(Mode, Curve)> = Vec::new();
@@ -834,10 +848,21 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Prof
         }
         mode = m;
         x = xn.max(0.0);
+        if x <= 0.0 && k + 1 < n {
+            return Err(MrError::invalid(
+                "limits",
+                format!(
+                    "infeasible: the robot cannot get past s = {:.4} (even accelerating as hard \
+                     as the limits allow, its speed along the path falls to zero there; for \
+                     example the torques cannot lift the load)",
+                    s + h
+                ),
+            ));
+        }
         cur.push(s + h, x);
     }
     pieces.push((mode, cur));
-    (pieces, switches)
+    Ok((pieces, switches))
 }
 
 /// The book's bisection: the largest x' ∈ [0, x_lim] such that s̈ = L integrated forward from
@@ -1343,6 +1368,9 @@ impl TimeOptimal {
             return (if t <= 0.0 { 0.0 } else { 1.0 }, 0.0, sdd);
         }
         cons.rows(s, rows);
+        // Keep the interpolated speed on the admissible side of the velocity limit curve.
+        let (_, xh, _) = speed_bounds(rows);
+        let sd = if sd * sd > xh { xh.max(0.0).sqrt() } else { sd };
         let (l, up) = accel_cone(rows, sd * sd);
         let sdd = if l > up {
             // Above the velocity limit by interpolation error: the least violating value.

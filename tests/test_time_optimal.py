@@ -1,0 +1,230 @@
+"""Time-optimal time scaling (book section 9.4): closed forms, TOPP-RA, dense limit checks,
+feasibility reporting."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline
+
+import mrkit
+import mrkit.trajectory as tr
+
+import _twolink as tl
+
+
+def prismatic_mass(mass: float) -> mrkit.OpenChain:
+    """A single prismatic joint along x carrying a point mass (gravity along -z is held by the
+    joint's structure): tau = mass * theta''."""
+    S = np.array([[0, 0, 0, 1, 0, 0]], dtype=float).T
+    G = np.diag([1e-3, 1e-3, 1e-3, mass, mass, mass])
+    return mrkit.OpenChain.from_mr(np.eye(4), S, np.array([np.eye(4)] * 2), np.array([G]))
+
+
+def pendulum(mass: float, length: float) -> mrkit.OpenChain:
+    """A point mass on a massless rod, joint about y at the origin; theta = 0 is horizontal."""
+    S = np.array([[0, 1, 0, 0, 0, 0]], dtype=float).T
+    M = np.eye(4)
+    M[0, 3] = length
+    G = np.diag([0, 0, 0, mass, mass, mass]).astype(float)
+    return mrkit.OpenChain.from_mr(M, S, np.array([M, np.eye(4)]), np.array([G]))
+
+
+# --------------------------------------------------------------------------- closed forms
+
+
+@pytest.mark.parametrize("D,m,F", [(2.0, 1.0, 3.0), (0.5, 4.0, 10.0), (3.0, 0.7, 1.3)])
+def test_double_integrator_is_bang_bang(D: float, m: float, F: float) -> None:
+    path = tr.JointPath.line([0.0], [D])
+    r = tr.time_optimal(prismatic_mass(m), path, tau_max=[F])
+    a = F / m
+    T = 2 * np.sqrt(D / a)
+    assert r.total_time == pytest.approx(T, rel=1e-10)
+    sw = r.switch_points
+    assert len(sw) == 1 and sw[0, 0] == pytest.approx(0.5, abs=1e-10) and sw[0, 3] == 1
+    # the scaling is the triangle: s = (a/D) t^2 / 2 before T/2
+    t = np.linspace(0, T / 2, 50)
+    np.testing.assert_allclose(r.evaluate(t)[:, 0], 0.5 * (a / D) * t**2, atol=1e-10)
+
+
+@pytest.mark.parametrize("D,m,F,v", [(2.0, 1.0, 3.0, 1.0), (1.0, 2.0, 4.0, 0.5)])
+def test_double_integrator_with_velocity_limit_is_the_trapezoid(D, m, F, v) -> None:
+    path = tr.JointPath.line([0.0], [D])
+    r = tr.time_optimal(prismatic_mass(m), path, tau_max=[F], vel_max=[v])
+    a = F / m
+    assert r.total_time == pytest.approx(D / v + v / a, rel=1e-10)
+    # the same as the book's trapezoid in s: v_s = v / D, a_s = a / D
+    trap = tr.trapezoidal(v_max=v / D, a_max=a / D)
+    assert trap.duration == pytest.approx(r.total_time, rel=1e-10)
+    t = np.linspace(0, r.total_time, 301)
+    np.testing.assert_allclose(r.evaluate(t)[:, :2], trap.evaluate(t, 1), atol=1e-8)
+
+
+def test_pendulum_against_topp_ra_and_dense_limits() -> None:
+    toppra = pytest.importorskip("toppra")
+    import toppra.algorithm as ta
+    import toppra.constraint as tc
+
+    m, L, g = 1.0, 0.5, 9.81
+    chain = pendulum(m, L)
+    path = tr.JointPath.line([-1.0], [1.2])
+    tau = 8.0  # above m g L = 4.9: the pendulum can be held anywhere
+    r = tr.time_optimal(chain, path, tau_max=[tau])
+
+    def inv_dyn(q, qd, qdd):  # closed form: I qdd - m g L cos q (a turn about +y lowers the mass)
+        q, qdd = np.atleast_1d(q), np.atleast_1d(qdd)
+        return m * L**2 * qdd - m * g * L * np.cos(q)
+
+    # the closed-form model agrees with the chain's RNEA
+    np.testing.assert_allclose(chain.rnea([0.3], [0.0], [0.7]), inv_dyn(0.3, 0.0, 0.7), atol=1e-12)
+    tp = toppra.SplineInterpolator([0.0, 1.0], [[-1.0], [1.2]])
+    cons = [tc.JointTorqueConstraint(inv_dyn, np.array([[-tau, tau]]), np.zeros(1),
+                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+    ref = ta.TOPPRA(cons, tp, gridpoints=np.linspace(0, 1, 1001)).compute_trajectory(0, 0)
+    assert r.total_time <= ref.duration * 1.005
+    assert r.total_time == pytest.approx(ref.duration, rel=5e-3)
+    t = np.linspace(0, r.total_time, 20001)
+    js = r.joint_trajectory(t)
+    torque = inv_dyn(js.theta[:, 0], js.dtheta[:, 0], js.ddtheta[:, 0])
+    assert np.max(np.abs(torque)) <= tau * (1 + 1e-6)
+
+
+# --------------------------------------------------------------------------- TOPP-RA, 2R arm
+
+
+def spline_path(seed: int) -> tuple[CubicSpline, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(1)
+    for _ in range(seed + 1):
+        way = np.cumsum(rng.normal(size=(5, 2)), axis=0)
+    ss = np.linspace(0, 1, len(way))
+    return CubicSpline(ss, way), ss, way
+
+
+def topp_ra_time(ss, way, tau, vel=None, N=1000) -> float:
+    toppra = pytest.importorskip("toppra")
+    import toppra.algorithm as ta
+    import toppra.constraint as tc
+
+    cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
+                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+    if vel is not None:
+        cons.append(tc.JointVelocityConstraint(np.stack([-vel, vel], 1)))
+    traj = ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way), gridpoints=np.linspace(0, 1, N + 1)).compute_trajectory(0, 0)
+    return float(traj.duration)
+
+
+def dense_violation(r: tr.TimeOptimalResult, tau: np.ndarray, vel=None) -> tuple[float, float]:
+    t = np.linspace(0, r.total_time, 30001)
+    js = r.joint_trajectory(t)
+    torque = np.array([tl.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(js.theta, js.dtheta, js.ddtheta)])
+    tv = float(np.max(np.abs(torque) / tau - 1))
+    vv = -1.0 if vel is None else float(np.max(np.abs(js.dtheta) / vel - 1))
+    return tv, vv
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5, 6])
+def test_two_link_against_topp_ra(seed: int) -> None:
+    spl, ss, way = spline_path(seed)
+    path = tr.JointPath.from_scipy(spl)
+    tau = np.array([40.0, 15.0])
+    r = tr.time_optimal(tl.chain(), path, tau_max=tau, g=tl.GRAVITY)
+    ref = topp_ra_time(ss, way, tau)
+    assert r.total_time <= ref * 1.005, (r.total_time, ref)
+    assert r.total_time >= ref * 0.99  # not faster than the optimum by more than the grid error
+    tv, _ = dense_violation(r, tau)
+    assert tv <= 1e-6
+    # the state is continuous and sdot is the derivative of s
+    t = np.linspace(0.01, r.total_time - 0.01, 2001)
+    st = r.evaluate(t)
+    h = 1e-6
+    fd = (r.evaluate(t + h)[:, 0] - r.evaluate(t - h)[:, 0]) / (2 * h)
+    np.testing.assert_allclose(fd, st[:, 1], atol=1e-5 * st[:, 1].max())
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_two_link_with_velocity_limits_against_topp_ra(seed: int) -> None:
+    spl, ss, way = spline_path(seed)
+    path = tr.JointPath.from_scipy(spl)
+    tau = np.array([40.0, 15.0])
+    vel = np.array([2.0, 3.0])
+    r = tr.time_optimal(tl.chain(), path, tau_max=tau, vel_max=vel, g=tl.GRAVITY)
+    ref = topp_ra_time(ss, way, tau, vel)
+    assert ref * 0.99 <= r.total_time <= ref * 1.005
+    tv, vv = dense_violation(r, tau, vel)
+    assert tv <= 1e-6 and vv <= 1e-6
+
+
+def test_chain_coefficients_match_closed_form() -> None:
+    spl, _, _ = spline_path(2)
+    path = tr.JointPath.from_scipy(spl)
+    prob = tr.TimeOptimalProblem.for_chain(tl.chain(), path, tau_max=[40.0, 15.0], g=tl.GRAVITY)
+    s = np.linspace(0, 1, 13)
+    m, c, g = prob.coefficients(s)
+    for k, sk in enumerate(s):
+        want = tl.path_dynamics(path)(sk)
+        np.testing.assert_allclose(m[k], want[0], atol=1e-10)
+        np.testing.assert_allclose(c[k], want[1], atol=1e-10)
+        np.testing.assert_allclose(g[k], want[2], atol=1e-10)
+    # the motion cone of the problem is the free function's cone on these coefficients
+    L, U = prob.motion_cone(s, 0.7)
+    for k in range(len(s)):
+        mc = tr.motion_cone(m[k], c[k], g[k], [-40, -15], [40, 15], 0.7)
+        assert (L[k], U[k]) == pytest.approx((mc.L, mc.U), rel=1e-12)
+
+
+def test_velocity_limit_curve_is_where_the_cone_closes() -> None:
+    spl, _, _ = spline_path(0)
+    prob = tr.TimeOptimalProblem.for_chain(tl.chain(), tr.JointPath.from_scipy(spl), [40.0, 15.0], g=tl.GRAVITY)
+    s = np.linspace(0.02, 0.98, 41)
+    v = prob.velocity_limit(s)
+    L, U = prob.motion_cone(s, v * (1 - 1e-6))
+    assert np.all(L <= U)
+    L, U = prob.motion_cone(s, v * (1 + 1e-6))
+    assert np.all(L > U)
+
+
+def test_callable_problem_matches_chain_problem() -> None:
+    spl, _, _ = spline_path(4)
+    path = tr.JointPath.from_scipy(spl)
+    a = tr.TimeOptimalProblem.for_chain(tl.chain(), path, [40.0, 15.0], g=tl.GRAVITY).solve()
+    b = tr.TimeOptimalProblem.from_callable(tl.path_dynamics(path), 2, [40.0, 15.0], path=path).solve()
+    assert a.total_time == pytest.approx(b.total_time, rel=1e-8)
+
+
+# --------------------------------------------------------------------------- feasibility
+
+
+def test_gravity_the_torques_cannot_hold_is_reported() -> None:
+    chain = pendulum(1.0, 0.5)  # m g L = 4.905 N m at the horizontal
+    path = tr.JointPath.line([0.0], [0.5])
+    with pytest.raises(ValueError, match="cannot hold the robot at rest"):
+        tr.time_optimal(chain, path, tau_max=[3.0])
+    # Lifting the mass from theta = 1.5 (low) to -1.5 (high) takes m g Δz = 9.78 J but the
+    # torque can do at most 3 N m * 3 rad = 9 J of work: infeasible, although it can be held at
+    # rest at both ends.
+    path = tr.JointPath.line([1.5], [-1.5])
+    with pytest.raises(ValueError, match="cannot get past"):
+        tr.time_optimal(chain, path, tau_max=[3.0])
+    # with 4.5 N m it swings through (it still could not hold the mass horizontal)
+    r = tr.time_optimal(chain, path, tau_max=[4.5])
+    assert r.total_time > 0
+
+
+def test_invalid_limits_and_paths() -> None:
+    chain = pendulum(1.0, 0.5)
+    with pytest.raises(ValueError, match="tau_max"):
+        tr.time_optimal(chain, tr.JointPath.line([0.0], [1.0]), tau_max=[-1.0])
+    with pytest.raises(ValueError, match="path"):
+        tr.time_optimal(chain, tr.JointPath.line([0.0, 1.0], [1.0, 2.0]), tau_max=[5.0])
+    no_mass = mrkit.OpenChain.from_mr(np.eye(4), np.array([[0, 1, 0, 0, 0, 0]], dtype=float).T)
+    with pytest.raises(ValueError, match="mass properties"):
+        tr.time_optimal(no_mass, tr.JointPath.line([0.0], [1.0]), tau_max=[5.0])
+
+
+def test_callback_errors_propagate() -> None:
+    def bad(s: float):
+        raise ZeroDivisionError("boom")
+
+    prob = tr.TimeOptimalProblem.from_callable(bad, 1, tau_max=[1.0])
+    with pytest.raises(ZeroDivisionError, match="boom"):
+        prob.solve()
