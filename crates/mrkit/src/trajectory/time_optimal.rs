@@ -986,9 +986,6 @@ fn tangent_or_singular<C: PathConstraints>(
     x_cur: &mut f64,
 ) -> Result<()> {
     let found = tangent_search(sv, s_lim, x_lim, fcurve);
-    if std::env::var("MRKIT_TOPT_DEBUG").is_ok() {
-        eprintln!("hit at s={s_lim:.5} x={x_lim:.5}: tangent {found:?}");
-    }
     let mut candidates = Vec::new();
     if let Ok((st, xt, gap)) = found {
         if gap <= TANGENCY_GAP {
@@ -1014,8 +1011,6 @@ fn tangent_or_singular<C: PathConstraints>(
     }
     for (st, xt) in candidates {
         {
-            let saved = (pieces.len(), switches.len());
-            let _ = saved;
             let mut trial_pieces: Vec<(Mode, Curve)> = pieces
                 .iter()
                 .map(|(m, c)| {
@@ -1045,8 +1040,6 @@ fn tangent_or_singular<C: PathConstraints>(
                 *s_cur = sc;
                 *x_cur = xc;
                 return Ok(());
-            } else if std::env::var("MRKIT_TOPT_DEBUG").is_ok() {
-                eprintln!("  finish_tangent failed: fallback");
             }
         }
     }

@@ -186,10 +186,9 @@ pub fn quintic_via(
                 let cubic = hermite_pieces(times, points, &v, None)?;
                 let mut out = Vec::with_capacity(times.len());
                 let mut buf = vec![0.0; 3 * n];
-                for (k, &t) in times.iter().enumerate() {
-                    // The spline's second derivative is continuous: evaluate inside the domain.
-                    let tt = if k + 1 == times.len() { t } else { t };
-                    cubic.eval_into(tt, 2, &mut buf);
+                for &t in times.iter() {
+                    // The spline's second derivative is continuous at the via points.
+                    cubic.eval_into(t, 2, &mut buf);
                     out.push(buf[2 * n..3 * n].to_vec());
                 }
                 out
