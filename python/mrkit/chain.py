@@ -301,6 +301,13 @@ class OpenChain(_core.OpenChain):
 
     __hash__ = None  # type: ignore[assignment]
 
+    def plot(self, theta: ArrayLike | None = None, ax: Any = None, **options: Any) -> Any:
+        """Draw the stick-and-cylinder model at ``theta`` (default: home) and return the
+        matplotlib figure; see :func:`mrkit.plot.draw_chain` for the options."""
+        from .plot import draw_chain  # matplotlib is imported only when drawing
+
+        return draw_chain(self, theta, ax, **options)
+
     # ---- kinematics conveniences (the heavy lifting is in Rust) ----
 
     def jacobian(self, theta: ArrayLike, frame: str = "space") -> _Array:
