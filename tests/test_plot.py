@@ -255,3 +255,12 @@ def test_animate_errors(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="needs the ffmpeg program"):
         animate(c, np.zeros((2, 6)), tmp_path / "x.mp4")
     assert not (tmp_path / "x.mp4").exists()
+
+
+def test_import_mrkit_does_not_import_matplotlib():
+    import subprocess
+    import sys
+
+    code = "import sys, mrkit; mrkit.plot.chain_geometry; print('matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -20,13 +20,15 @@ control
     Error dynamics, controllers and closed-loop simulation (chapter 11).
 robots
     The robots of the book and of its exercises.
+plot
+    Stick-and-cylinder drawings and animations (matplotlib, imported when drawing).
 symbolic (imported on demand)
     Lagrangian dynamics with SymPy.
 
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, control, inertia, robots, se3, so3, spatial, trajectory
+from . import _core, control, inertia, plot, robots, se3, so3, spatial, trajectory
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -35,6 +37,7 @@ __all__ = [
     "OpenChain",
     "control",
     "inertia",
+    "plot",
     "robots",
     "se3",
     "so3",

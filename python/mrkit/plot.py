@@ -306,7 +306,7 @@ def _draw_geometry(
     ee_name: str,
 ) -> None:
     from matplotlib.colors import to_rgb
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
 
     L = g.scale
     length, radius = _CYL_LENGTH * L * joint_size, _CYL_RADIUS * L * joint_size
@@ -515,7 +515,7 @@ def animate(
     suffix = out.suffix.lower()
     writer: Any
     if suffix == ".gif":
-        writer = animation.PillowWriter(fps=fps)
+        writer = animation.PillowWriter(fps=fps)  # type: ignore[arg-type]
     elif suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
             raise RuntimeError(
@@ -524,7 +524,7 @@ def animate(
                 f"{__import__('matplotlib').rcParams['animation.ffmpeg_path']!r}); "
                 "install ffmpeg or save a .gif instead"
             )
-        writer = animation.FFMpegWriter(fps=fps)
+        writer = animation.FFMpegWriter(fps=fps)  # type: ignore[arg-type]
     else:
         raise ValueError(f"path: expected a .gif or .mp4 file name, got {str(path)!r}")
 
