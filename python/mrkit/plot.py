@@ -232,8 +232,14 @@ def _cylinder_faces(c: _Array, a: _Array, length: float, radius: float, m: int =
     ]
     mid = 0.5 * (ang + np.roll(ang, -1) + np.where(np.arange(m) == m - 1, 2 * np.pi, 0.0))
     normals = [np.cos(t) * u + np.sin(t) * w for t in mid]
-    faces += [list(bottom[::-1]), list(top)]
-    normals += [-a, a]
+    # caps as fans of quads (centre and three consecutive ring points), so that every face has
+    # four vertices: ragged face lists become masked arrays inside mplot3d
+    for cap, sign in ((bottom, -1.0), (top, 1.0)):
+        centre = c + sign * 0.5 * length * a
+        for k in range(0, m, 2):
+            quad = [centre, cap[k], cap[(k + 1) % m], cap[(k + 2) % m]]
+            faces.append(quad if sign > 0 else quad[::-1])
+            normals.append(sign * a)
     return faces, np.array(normals)
 
 
@@ -324,7 +330,7 @@ def _draw_geometry(
             color = jc
         poly = Poly3DCollection(faces, facecolors=_shade(color, normals), edgecolors="none")
         poly.set_gid(f"joint {i + 1}")
-        ax.add_collection3d(poly)
+        ax.add_collection3d(poly, autolim=False)  # the limits are set below
         if axis_lines:
             h = 0.9 * length if kind != "prismatic" else 1.1 * length
             ax.plot(*zip(c - h * a, c + h * a), color="0.35", lw=0.8, ls=(0, (4, 3)),
