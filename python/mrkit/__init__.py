@@ -22,14 +22,15 @@ robots
     The robots of the book and of its exercises.
 urdf, description
     URDF import and export; ``RobotDescription`` (M, Slist, Mlist, Glist, joints).
+plot
+    Stick-and-cylinder drawings and animations (matplotlib, imported when drawing).
 symbolic (imported on demand)
     Lagrangian dynamics with SymPy.
 
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, control, inertia, robots, se3, so3, spatial, trajectory
-from . import description, urdf
+from . import _core, control, description, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -39,6 +40,7 @@ __all__ = [
     "control",
     "description",
     "inertia",
+    "plot",
     "robots",
     "se3",
     "so3",
