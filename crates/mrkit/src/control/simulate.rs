@@ -14,7 +14,7 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::computed_torque::{Gains, JointController, control_unchecked};
-use crate::dynamics::aba::aba_unchecked;
+use crate::dynamics::integrate::{StepScratch, step};
 use crate::dynamics::{Integrator, Workspace, check_call};
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
@@ -77,85 +77,7 @@ struct Scratch {
     eint: Vec<f64>,
     eint_in: Vec<f64>,
     tau: Vec<f64>,
-    k: [Vec<f64>; 8],
-    th: Vec<f64>,
-    dth: Vec<f64>,
-}
-
-fn fd(
-    li: &LinkInertias,
-    ws: &mut Workspace,
-    th: &[f64],
-    dth: &[f64],
-    tau: &[f64],
-    g: &Vector3<f64>,
-    f: Option<&Vector6<f64>>,
-    out: &mut [f64],
-) -> Result<()> {
-    ws.link_transforms(li, th);
-    aba_unchecked(li, ws, dth, tau, g, f, out)
-}
-
-/// One integration step of size h of the plant under constant τ (in `sc.tau`).
-#[allow(clippy::too_many_arguments)]
-fn plant_step(
-    li: &LinkInertias,
-    ws: &mut Workspace,
-    sc: &mut Scratch,
-    method: Integrator,
-    theta: &mut [f64],
-    dtheta: &mut [f64],
-    g: &Vector3<f64>,
-    f: Option<&Vector6<f64>>,
-    h: f64,
-) -> Result<()> {
-    let n = theta.len();
-    let tau = &sc.tau;
-    let [kv1, ka1, kv2, ka2, kv3, ka3, kv4, ka4] = &mut sc.k;
-    match method {
-        Integrator::Euler => {
-            // the reference's EulerStep: θ + h θ̇, θ̇ + h θ̈ (both from the old state)
-            fd(li, ws, theta, dtheta, tau, g, f, ka1)?;
-            for i in 0..n {
-                theta[i] += h * dtheta[i];
-                dtheta[i] += h * ka1[i];
-            }
-        }
-        Integrator::SemiImplicitEuler => {
-            fd(li, ws, theta, dtheta, tau, g, f, ka1)?;
-            for i in 0..n {
-                dtheta[i] += h * ka1[i];
-                theta[i] += h * dtheta[i];
-            }
-        }
-        Integrator::Rk4 => {
-            kv1.copy_from_slice(dtheta);
-            fd(li, ws, theta, dtheta, tau, g, f, ka1)?;
-            for i in 0..n {
-                sc.th[i] = theta[i] + 0.5 * h * kv1[i];
-                sc.dth[i] = dtheta[i] + 0.5 * h * ka1[i];
-            }
-            kv2.copy_from_slice(&sc.dth);
-            fd(li, ws, &sc.th, &sc.dth, tau, g, f, ka2)?;
-            for i in 0..n {
-                sc.th[i] = theta[i] + 0.5 * h * kv2[i];
-                sc.dth[i] = dtheta[i] + 0.5 * h * ka2[i];
-            }
-            kv3.copy_from_slice(&sc.dth);
-            fd(li, ws, &sc.th, &sc.dth, tau, g, f, ka3)?;
-            for i in 0..n {
-                sc.th[i] = theta[i] + h * kv3[i];
-                sc.dth[i] = dtheta[i] + h * ka3[i];
-            }
-            kv4.copy_from_slice(&sc.dth);
-            fd(li, ws, &sc.th, &sc.dth, tau, g, f, ka4)?;
-            for i in 0..n {
-                theta[i] += h / 6.0 * (kv1[i] + 2.0 * kv2[i] + 2.0 * kv3[i] + kv4[i]);
-                dtheta[i] += h / 6.0 * (ka1[i] + 2.0 * ka2[i] + 2.0 * ka3[i] + ka4[i]);
-            }
-        }
-    }
-    Ok(())
+    step: StepScratch,
 }
 
 fn check_rows(name: &str, data: &[f64], width: usize, rows: usize, what: &str) -> Result<()> {
@@ -265,9 +187,7 @@ pub fn simulate_control(
         eint: vec![0.0; n],
         eint_in: vec![0.0; n],
         tau: vec![0.0; n],
-        k: std::array::from_fn(|_| vec![0.0; n]),
-        th: vec![0.0; n],
-        dth: vec![0.0; n],
+        step: StepScratch::new(n),
     };
     let mut th = theta0.to_vec();
     let mut dth = dtheta0.to_vec();
@@ -329,13 +249,14 @@ pub fn simulate_control(
             }
         }
         for s in 0..cl.substeps {
-            let res = plant_step(
+            let res = step(
                 cl.plant,
                 ws_plant,
-                &mut sc,
+                &mut sc.step,
                 cl.method,
                 &mut th,
                 &mut dth,
+                &sc.tau,
                 &cl.g,
                 fk.as_ref(),
                 h,

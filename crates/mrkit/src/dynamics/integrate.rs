@@ -57,16 +57,17 @@ pub fn euler_step(theta: &mut [f64], dtheta: &mut [f64], ddtheta: &[f64], dt: f6
     }
 }
 
-struct Scratch {
+/// Scratch space of [`step`] for an n-joint chain (allocated once per simulation).
+pub struct StepScratch {
     k: [Vec<f64>; 8],
     th: Vec<f64>,
     dth: Vec<f64>,
     acc: Vec<f64>,
 }
 
-impl Scratch {
-    fn new(n: usize) -> Self {
-        Scratch {
+impl StepScratch {
+    pub fn new(n: usize) -> Self {
+        StepScratch {
             k: std::array::from_fn(|_| vec![0.0; n]),
             th: vec![0.0; n],
             dth: vec![0.0; n],
@@ -89,12 +90,14 @@ fn fd(
     aba_unchecked(li, ws, dtheta, tau, g, f_tip, out)
 }
 
-/// Advance (θ, θ̇) by one step of size h with constant τ.
+/// Advance (θ, θ̇) by one step of size h with constant τ: explicit Euler (the reference's
+/// `EulerStep`, both updates from the old state), semi-implicit Euler (θ̇ first, then θ with the
+/// new θ̇) or classical RK4. The caller has checked the sizes.
 #[allow(clippy::too_many_arguments)]
-fn step(
+pub fn step(
     li: &LinkInertias,
     ws: &mut Workspace,
-    sc: &mut Scratch,
+    sc: &mut StepScratch,
     method: Integrator,
     theta: &mut [f64],
     dtheta: &mut [f64],
@@ -222,7 +225,7 @@ pub fn simulate(
             format!("{} values", theta_out.len()),
         ));
     }
-    let mut sc = Scratch::new(n);
+    let mut sc = StepScratch::new(n);
     let mut th = theta0.to_vec();
     let mut dth = dtheta0.to_vec();
     theta_out[..n].copy_from_slice(&th);
