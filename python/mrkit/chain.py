@@ -79,6 +79,16 @@ class Ellipsoid:
     mu3: Any
 
 
+def _ik_result(theta: _Array, converged: bool, iterations: int, restarts: int,
+               orientation_error: float, position_error: float) -> IKResult:
+    """An IKResult for one target without the frozen dataclass's per-field ``__setattr__``."""
+    r = object.__new__(IKResult)
+    r.__dict__.update(theta=theta, converged=converged, iterations=iterations,
+                      restarts=restarts, orientation_error=orientation_error,
+                      position_error=position_error)
+    return r
+
+
 def _rebuild(cls: type, M: Any, Slist: Any, Mlist: Any, Glist: Any, kw: dict[str, Any]) -> Any:
     return cls(M, Slist, Mlist, Glist, **kw)
 
@@ -428,6 +438,14 @@ class OpenChain(_core.OpenChain):
         >>> r.converged, round(r.position_error, 9)
         (False, 1.0)
         """
+        if not position_only and isinstance(T_target, np.ndarray) and T_target.shape == (4, 4):
+            # One target: the fast path (positional call, result built without dataclass
+            # __init__ overhead).
+            return _ik_result(*self._ik1(
+                T_target, theta0, tol_orientation, tol_position, position_only,
+                respect_limits, max_iterations_per_start, max_iterations, max_restarts, seed,
+                timeout,
+            ))
         T = np.asarray(T_target, dtype=float)
         if position_only and T.shape[-1:] == (3,) and T.shape[-2:] != (4, 3):
             full = np.broadcast_to(np.eye(4), T.shape[:-1] + (4, 4)).copy()

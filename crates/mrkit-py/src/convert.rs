@@ -9,10 +9,13 @@ use std::borrow::Cow;
 
 use mrkit::MrError;
 use nalgebra::SMatrix;
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple};
 
 use crate::errors::to_py;
 
@@ -23,44 +26,254 @@ const PARALLEL_MIN: usize = 2048;
 
 /// A float64 array argument, validated: finite entries, trailing shape checked by the caller.
 pub struct ArrayArg<'py> {
-    arr: PyReadonlyArrayDyn<'py, f64>,
+    src: Source<'py>,
     pub name: &'static str,
 }
 
-/// Borrow `obj` as a float64 array, converting array-likes with `numpy.asarray(obj, float64)`.
-/// Non-numeric input raises `TypeError` naming the argument; NaN or infinite entries raise
-/// `ValueError`.
-pub fn array<'py>(obj: &Bound<'py, PyAny>, name: &'static str) -> PyResult<ArrayArg<'py>> {
-    let arr = match obj.cast::<PyArrayDyn<f64>>() {
-        Ok(a) => a.readonly(),
-        Err(_) => {
-            let py = obj.py();
-            let np = py.import("numpy")?;
-            let kwargs = PyDict::new(py);
-            kwargs.set_item("dtype", "float64")?;
-            let conv = np
-                .call_method("asarray", (obj,), Some(&kwargs))
-                .map_err(|_| {
-                    PyTypeError::new_err(format!(
-                        "{name}: expected an array of real numbers, got {}",
-                        obj.get_type()
-                            .name()
-                            .map(|n| n.to_string())
-                            .unwrap_or_else(|_| "an unknown type".into())
-                    ))
-                })?;
-            conv.cast_into::<PyArrayDyn<f64>>()
-                .map_err(|_| PyTypeError::new_err(format!("{name}: expected a float64 array")))?
-                .readonly()
-        }
+/// Where the numbers of an [`ArrayArg`] live: a borrowed NumPy array (no copy), or a buffer
+/// read directly from nested Python sequences of numbers (no NumPy round trip).
+enum Source<'py> {
+    Array(Bound<'py, PyArrayDyn<f64>>),
+    Owned { shape: Vec<usize>, data: Vec<f64> },
+}
+
+static NUMPY_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FLOAT64: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "an unknown type".into())
+}
+
+fn not_real(name: &str, obj: &Bound<'_, PyAny>, detail: &str) -> PyErr {
+    PyTypeError::new_err(format!(
+        "{name}: expected an array of real numbers, got {}{detail}",
+        type_name(obj)
+    ))
+}
+
+/// Outcome of reading a nested sequence directly.
+enum Seq {
+    /// Rectangular, all numbers: shape and row-major data.
+    Ok(Vec<usize>, Vec<f64>),
+    /// Something the fast reader does not handle (ragged, other element types): let NumPy try.
+    Fallback,
+}
+
+/// Read a list/tuple of numbers (or of equally shaped lists/tuples/float64 arrays) without
+/// NumPy. Strings and complex numbers are rejected with `TypeError`, as NumPy would silently
+/// parse or truncate them.
+fn read_seq(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Seq> {
+    let mut r = SeqReader {
+        shape: Vec::new(),
+        data: Vec::new(),
+        frozen: false,
     };
-    let a = ArrayArg { arr, name };
-    Ok(a)
+    let ok = r.fill(obj, name, 0)?;
+    Ok(if ok {
+        Seq::Ok(r.shape, r.data)
+    } else {
+        Seq::Fallback
+    })
+}
+
+struct SeqReader {
+    shape: Vec<usize>,
+    data: Vec<f64>,
+    /// The full shape is known (a number or an array has been met): no axis may be added.
+    frozen: bool,
+}
+
+impl SeqReader {
+    /// Returns Ok(false) when the input is not a rectangular nest of numbers.
+    fn fill(&mut self, obj: &Bound<'_, PyAny>, name: &str, depth: usize) -> PyResult<bool> {
+        if let Ok(f) = obj.cast::<PyFloat>() {
+            return Ok(self.leaf(depth, f.value()));
+        }
+        if obj.is_instance_of::<PyInt>() {
+            // Python ints and bools (NumPy turns True into 1.0).
+            return match obj.extract::<f64>() {
+                Ok(x) => Ok(self.leaf(depth, x)),
+                Err(_) => Ok(false),
+            };
+        }
+        if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+            return Err(not_real(name, obj, " (a string is not a number)"));
+        }
+        if obj.is_instance_of::<PyComplex>() {
+            return Err(not_real(name, obj, " (complex numbers are not accepted)"));
+        }
+        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+            // A float64 array inside a sequence (e.g. Mlist as a list of (4, 4) arrays).
+            let sub = a.shape();
+            if self.frozen {
+                if self.shape.len() != depth + sub.len() || self.shape[depth..] != *sub {
+                    return Ok(false);
+                }
+            } else {
+                if self.shape.len() != depth {
+                    return Ok(false);
+                }
+                self.shape.extend_from_slice(sub);
+                self.frozen = true;
+            }
+            // SAFETY: read under the GIL, nothing else runs meanwhile.
+            match unsafe { a.as_slice() } {
+                Ok(s) if a.is_c_contiguous() => self.data.extend_from_slice(s),
+                _ => self.data.extend(unsafe { a.as_array() }.iter().copied()),
+            }
+            return Ok(true);
+        }
+        if !(obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
+            return Ok(false);
+        }
+        let items = obj.cast::<PySequence>()?;
+        let len = items.len()?;
+        if depth == self.shape.len() {
+            if self.frozen || depth > 32 {
+                return Ok(false);
+            }
+            self.shape.push(len);
+            if len == 0 {
+                self.frozen = true;
+                return Ok(true);
+            }
+        } else if self.shape[depth] != len {
+            return Ok(false);
+        }
+        for i in 0..len {
+            let item = items.get_item(i)?;
+            if !self.fill(&item, name, depth + 1)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    #[inline]
+    fn leaf(&mut self, depth: usize, x: f64) -> bool {
+        if depth != self.shape.len() {
+            return false;
+        }
+        self.frozen = true;
+        self.data.push(x);
+        true
+    }
+}
+
+/// Borrow `obj` as a float64 array.
+///
+/// - C-contiguous float64 NumPy arrays are borrowed without a copy (the fast path);
+/// - other real NumPy arrays (bool, integer, float32, non-contiguous) are converted once;
+/// - lists and tuples of numbers, or of equally shaped sequences or float64 arrays, are read
+///   directly, without a NumPy round trip;
+/// - anything else goes through `numpy.asarray`.
+///
+/// Complex, string and other non-numeric input raises `TypeError` naming the argument (NumPy
+/// would silently drop imaginary parts or parse strings); NaN or infinite entries raise
+/// `ValueError` when the data is read ([`ArrayArg::data`]).
+pub fn array<'py>(obj: &Bound<'py, PyAny>, name: &'static str) -> PyResult<ArrayArg<'py>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(ArrayArg {
+            src: Source::Array(a.clone()),
+            name,
+        });
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        if let Seq::Ok(shape, data) = read_seq(obj, name)? {
+            return Ok(ArrayArg {
+                src: Source::Owned { shape, data },
+                name,
+            });
+        }
+    } else if let Ok(f) = obj.cast::<PyFloat>() {
+        return Ok(ArrayArg {
+            src: Source::Owned {
+                shape: vec![],
+                data: vec![f.value()],
+            },
+            name,
+        });
+    } else if obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
+        || obj.is_instance_of::<PyComplex>()
+    {
+        return Err(not_real(name, obj, ""));
+    }
+    let py = obj.py();
+    // A NumPy array already, or whatever numpy.asarray makes of the object.
+    let arr = if obj.cast::<PyUntypedArray>().is_ok() {
+        obj.clone()
+    } else {
+        let asarray = NUMPY_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
+        })?;
+        asarray
+            .bind(py)
+            .call1((obj,))
+            .map_err(|_| not_real(name, obj, ""))?
+    };
+    let kind: char = match arr.cast::<PyUntypedArray>() {
+        Ok(a) => a.dtype().kind() as char,
+        Err(_) => return Err(not_real(name, obj, "")),
+    };
+    match kind {
+        'b' | 'i' | 'u' | 'f' => {
+            let f64t = FLOAT64.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+                Ok(py.import("numpy")?.getattr("float64")?.unbind())
+            })?;
+            let conv = arr
+                .call_method1("astype", (f64t.bind(py),))
+                .map_err(|_| not_real(name, obj, ""))?;
+            let a = conv
+                .cast_into::<PyArrayDyn<f64>>()
+                .map_err(|_| not_real(name, obj, ""))?;
+            Ok(ArrayArg {
+                src: Source::Array(a),
+                name,
+            })
+        }
+        'O' => {
+            // Object arrays: read their elements as nested lists (rejecting strings/complex).
+            let shape: Vec<usize> = arr.cast::<PyUntypedArray>()?.shape().to_vec();
+            let flat = arr.call_method0("ravel")?.call_method0("tolist")?;
+            let mut data = Vec::new();
+            for item in flat.try_iter()? {
+                let item = item?;
+                if item.is_instance_of::<PyString>()
+                    || item.is_instance_of::<PyBytes>()
+                    || item.is_instance_of::<PyComplex>()
+                {
+                    return Err(not_real(name, obj, " (an element is not a real number)"));
+                }
+                data.push(
+                    item.extract::<f64>()
+                        .map_err(|_| not_real(name, obj, " (an element is not a real number)"))?,
+                );
+            }
+            Ok(ArrayArg {
+                src: Source::Owned { shape, data },
+                name,
+            })
+        }
+        _ => Err(not_real(name, obj, &format!(" with dtype kind '{kind}'"))),
+    }
 }
 
 impl<'py> ArrayArg<'py> {
     pub fn shape(&self) -> Vec<usize> {
-        self.arr.shape().to_vec()
+        self.dims().to_vec()
+    }
+
+    /// The shape, borrowed.
+    #[inline]
+    pub fn dims(&self) -> &[usize] {
+        match &self.src {
+            Source::Array(a) => a.shape(),
+            Source::Owned { shape, .. } => shape,
+        }
     }
 
     fn shape_str(&self) -> String {
@@ -71,9 +284,17 @@ impl<'py> ArrayArg<'py> {
     /// finite.
     pub fn data(&self) -> PyResult<Cow<'_, [f64]>> {
         // `as_slice` also accepts Fortran-ordered arrays, so test C order first.
-        let data: Cow<[f64]> = match self.arr.as_slice() {
-            Ok(s) if self.arr.is_c_contiguous() => Cow::Borrowed(s),
-            _ => Cow::Owned(self.arr.as_array().iter().copied().collect()),
+        let data: Cow<[f64]> = match &self.src {
+            // SAFETY: the array stays alive (and referenced) for the lifetime of `self`.
+            // NumPy's own borrow tracking is skipped on purpose (it costs a hash-map insert
+            // per argument per call): mrkit never writes into an input, and Python code that
+            // mutates an input from another thread while a call runs without the GIL gets the
+            // same unspecified-but-memory-safe mix of old and new values as in NumPy itself.
+            Source::Array(arr) => match unsafe { arr.as_slice() } {
+                Ok(s) if arr.is_c_contiguous() => Cow::Borrowed(s),
+                _ => Cow::Owned(unsafe { arr.as_array() }.iter().copied().collect()),
+            },
+            Source::Owned { data, .. } => Cow::Borrowed(data),
         };
         if data.iter().any(|x| !x.is_finite()) {
             return Err(to_py(MrError::non_finite(self.name)));
@@ -84,12 +305,21 @@ impl<'py> ArrayArg<'py> {
     /// Check the trailing axes equal `tail` and return the leading (batch) shape.
     /// `what` describes the expected layout for the error message, e.g. "(..., 4, 4) transforms".
     pub fn batch_shape(&self, tail: &[usize], what: &str) -> PyResult<Vec<usize>> {
-        let s = self.shape();
+        self.batch_shape_with(tail, || what.to_string())
+    }
+
+    /// [`Self::batch_shape`] with the description built only when the shape is wrong.
+    pub fn batch_shape_with(
+        &self,
+        tail: &[usize],
+        what: impl FnOnce() -> String,
+    ) -> PyResult<Vec<usize>> {
+        let s = self.dims();
         if s.len() < tail.len() || s[s.len() - tail.len()..] != *tail {
             return Err(PyValueError::new_err(format!(
                 "{}: expected {}, got {}",
                 self.name,
-                what,
+                what(),
                 self.shape_str()
             )));
         }
@@ -147,13 +377,58 @@ pub fn new_array<'py>(
     data: Vec<f64>,
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    numpy::PyArray1::from_vec(py, data).reshape(shape.to_vec())
+    let arr = empty(py, shape);
+    // SAFETY: fresh C-contiguous array, not shared yet.
+    let out = unsafe { arr.as_slice_mut() }
+        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+    if out.len() != data.len() {
+        return Err(PyValueError::new_err(format!(
+            "internal error: {} values for shape {}",
+            data.len(),
+            fmt_shape(shape)
+        )));
+    }
+    out.copy_from_slice(&data);
+    Ok(arr)
+}
+
+/// A new, zeroed, C-contiguous float64 array (NumPy allocates it with calloc: one object, no
+/// Rust buffer to hand over, and large batches get lazily zeroed pages). Zeroed rather than
+/// uninitialised because some core functions check their output buffers' sizes and values.
+#[inline]
+pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
+    PyArrayDyn::<f64>::zeros(py, shape, false)
+}
+
+/// Allocate an output array of `shape` and fill it with `fill`, which receives the row-major
+/// buffer. `fill` runs with the GIL released when `detach` is true.
+pub fn new_filled<'py, F>(
+    py: Python<'py>,
+    shape: &[usize],
+    detach: bool,
+    fill: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: FnOnce(&mut [f64]) -> mrkit::Result<()> + Send,
+{
+    let arr = empty(py, shape);
+    // SAFETY: fresh C-contiguous array owned by this call and not visible to Python until it
+    // is returned; with the GIL released no Python code can reach it either.
+    let out = unsafe { arr.as_slice_mut() }
+        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+    let res = if detach {
+        py.detach(|| fill(out))
+    } else {
+        fill(out)
+    };
+    res.map_err(to_py)?;
+    Ok(arr)
 }
 
 /// Apply `f` to every element of a batch: `x` has shape `(..., *tail_in)`, the result has shape
 /// `(..., *tail_out)`. `f` maps one row-major input block to one output block and may fail with
 /// an `MrError`, which becomes a Python exception. Long batches release the GIL and large ones
-/// run in parallel.
+/// run in parallel. The output is written straight into a NumPy-allocated array.
 pub fn map_batch<'py, F>(
     py: Python<'py>,
     x: &ArrayArg<'py>,
@@ -170,13 +445,22 @@ where
     let n_in: usize = tail_in.iter().product();
     let n_out: usize = tail_out.iter().product();
     let count: usize = batch.iter().product();
-    let mut out = vec![0.0; count * n_out];
-    let run = |out: &mut [f64]| -> mrkit::Result<()> {
+    let mut shape = batch;
+    shape.extend_from_slice(tail_out);
+    let data: &[f64] = &data;
+    let f = &f;
+    new_filled(py, &shape, count >= DETACH_MIN, move |out: &mut [f64]| {
         if count >= PARALLEL_MIN && n_in > 0 && n_out > 0 {
             use rayon::prelude::*;
-            out.par_chunks_mut(n_out)
-                .zip(data.par_chunks(n_in))
-                .try_for_each(|(o, i)| f(i, o))
+            // Chunks of several elements per task keep rayon's overhead small.
+            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 4096);
+            out.par_chunks_mut(n_out * per)
+                .zip(data.par_chunks(n_in * per))
+                .try_for_each(|(o, i)| {
+                    o.chunks_mut(n_out)
+                        .zip(i.chunks(n_in))
+                        .try_for_each(|(o, i)| f(i, o))
+                })
         } else if n_in == 0 {
             out.chunks_mut(n_out.max(1)).try_for_each(|o| f(&[], o))
         } else {
@@ -184,14 +468,5 @@ where
                 .zip(data.chunks(n_in))
                 .try_for_each(|(o, i)| f(i, o))
         }
-    };
-    let res = if count >= DETACH_MIN {
-        py.detach(|| run(&mut out))
-    } else {
-        run(&mut out)
-    };
-    res.map_err(to_py)?;
-    let mut shape = batch;
-    shape.extend_from_slice(tail_out);
-    new_array(py, out, &shape)
+    })
 }

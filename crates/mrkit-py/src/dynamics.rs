@@ -7,19 +7,20 @@
 
 use std::borrow::Cow;
 use std::cell::RefCell;
+use std::sync::Arc;
 
 use mrkit::MrError;
 use mrkit::dynamics::{self, Integrator, Workspace, terms};
 use mrkit::model::LinkInertias;
 use mrkit::spatial::inertia;
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 
 use crate::chain::PyOpenChain;
-use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, put};
+use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, new_filled, put};
 use crate::errors::{py_result, to_py};
 
 thread_local! {
@@ -81,7 +82,6 @@ where
     }
     let count: usize = batch.iter().product();
     let n_out: usize = out_tail.iter().product();
-    let mut out = vec![0.0; count * n_out];
     let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
         let mut views: [&[f64]; 8] = [&[]; 8];
         for (j, i) in ins.iter().enumerate() {
@@ -93,15 +93,24 @@ where
         }
         f(ws, &views[..ins.len()], o)
     };
-    let run = |out: &mut [f64]| -> mrkit::Result<()> {
+    let one = &one;
+    let run = move |out: &mut [f64]| -> mrkit::Result<()> {
         if n_out == 0 {
             return with_ws(|ws| (0..count).try_for_each(|k| one(k, &mut [], ws)));
         }
         if count >= PARALLEL_MIN {
             use rayon::prelude::*;
-            out.par_chunks_mut(n_out)
+            // Several elements per task, one workspace borrow per task.
+            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 1024);
+            out.par_chunks_mut(n_out * per)
                 .enumerate()
-                .try_for_each(|(k, o)| with_ws(|ws| one(k, o, ws)))
+                .try_for_each(|(c, o)| {
+                    with_ws(|ws| {
+                        o.chunks_mut(n_out)
+                            .enumerate()
+                            .try_for_each(|(j, o)| one(c * per + j, o, ws))
+                    })
+                })
         } else {
             with_ws(|ws| {
                 out.chunks_mut(n_out)
@@ -110,18 +119,9 @@ where
             })
         }
     };
-    let res = if count >= DETACH_MIN {
-        py.detach(|| run(&mut out))
-    } else {
-        run(&mut out)
-    };
-    res.map_err(to_py)?;
-    if batch.is_empty() && out_tail.len() == 1 {
-        return Ok(PyArray1::from_vec(py, out).to_dyn().clone());
-    }
     let mut shape = batch;
     shape.extend_from_slice(out_tail);
-    new_array(py, out, &shape)
+    new_filled(py, &shape, count >= DETACH_MIN, run)
 }
 
 fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
@@ -140,8 +140,17 @@ fn wrench(s: &[f64]) -> Vector6<f64> {
     Vector6::from_column_slice(s)
 }
 
-fn joint_what(n: usize) -> String {
-    format!("(..., {n}) joint values")
+/// "(..., n) joint values", formatted once per size (no `format!` on the per-call path).
+fn joint_what(n: usize) -> std::borrow::Cow<'static, str> {
+    static TABLE: std::sync::LazyLock<Vec<String>> = std::sync::LazyLock::new(|| {
+        (0..=16)
+            .map(|n| format!("(..., {n}) joint values"))
+            .collect()
+    });
+    match TABLE.get(n) {
+        Some(s) => std::borrow::Cow::Borrowed(s.as_str()),
+        None => std::borrow::Cow::Owned(format!("(..., {n}) joint values")),
+    }
 }
 
 /// A kinetic/potential energy output: one value per batch element.
@@ -533,12 +542,15 @@ fn mat_list<const R: usize, const C: usize>(
         for (i, item) in obj.try_iter()?.enumerate() {
             let item = item?;
             let a = array(&item, name)?;
-            let d = a
-                .exact(&[R, C], &format!("a list of ({R}, {C}) matrices"))
-                .map_err(|e| {
-                    PyValueError::new_err(format!("{name}[{i}]: {}", e.value(obj.py())))
-                })?;
-            out.push(mat::<R, C>(&d));
+            if a.dims() != [R, C] {
+                let e = a
+                    .exact(&[R, C], &format!("a list of ({R}, {C}) matrices"))
+                    .err()
+                    .map(|e| e.value(obj.py()).to_string())
+                    .unwrap_or_default();
+                return Err(PyValueError::new_err(format!("{name}[{i}]: {e}")));
+            }
+            out.push(mat::<R, C>(&a.data()?));
         }
         return Ok(out);
     }
@@ -554,19 +566,55 @@ fn mat_list<const R: usize, const C: usize>(
     Ok(d.chunks(R * C).map(mat::<R, C>).collect())
 }
 
+thread_local! {
+    /// The last raw (Slist, Mlist, Glist) seen by the drop-in on this thread, bit for bit, and
+    /// the mass properties built from it: drop-in callers pass the same robot on every call,
+    /// and validating and preparing it (spatial-inertia checks, home frames, joint axes in the
+    /// link frames) costs more than the dynamics itself. The key is the content, never the
+    /// identity, of the arguments, so mutated lists are always seen.
+    static RAW_CACHE: RefCell<Option<(Vec<u64>, Arc<LinkInertias>)>> = const { RefCell::new(None) };
+}
+
 fn raw_inertias(
     mlist: &Bound<'_, PyAny>,
     glist: &Bound<'_, PyAny>,
     slist: &Bound<'_, PyAny>,
-) -> PyResult<LinkInertias> {
+) -> PyResult<Arc<LinkInertias>> {
     let s = crate::chain::screw_columns(slist, "Slist")?;
     let m = mat_list::<4, 4>(mlist, "Mlist")?;
     let g = mat_list::<6, 6>(glist, "Glist")?;
-    py_result(dynamics::link_inertias_from_raw(m, g, &s))
+    let mut key = Vec::with_capacity(3 + 6 * s.len() + 16 * m.len() + 36 * g.len());
+    key.extend([s.len() as u64, m.len() as u64, g.len() as u64]);
+    for v in &s {
+        key.extend(v.iter().map(|x| x.to_bits()));
+    }
+    for x in &m {
+        key.extend(x.iter().map(|x| x.to_bits()));
+    }
+    for x in &g {
+        key.extend(x.iter().map(|x| x.to_bits()));
+    }
+    let hit = RAW_CACHE.with(|c| {
+        c.borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, li)| li.clone())
+    });
+    if let Some(li) = hit {
+        return Ok(li);
+    }
+    let li = Arc::new(py_result(dynamics::link_inertias_from_raw(m, g, &s))?);
+    RAW_CACHE.with(|c| *c.borrow_mut() = Some((key, li.clone())));
+    Ok(li)
 }
 
 fn vec_arg<'a>(a: &'a ArrayArg<'_>, n: usize) -> PyResult<Input<'a>> {
-    input(a, &[n], &format!("({n},) joint values (or (N, {n}) rows)"))
+    let batch = a.batch_shape_with(&[n], || format!("({n},) joint values (or (N, {n}) rows)"))?;
+    Ok(Input {
+        data: a.data()?,
+        batch,
+        width: n,
+    })
 }
 
 /// InverseDynamics / InverseDynamicsTrajectory / GravityForces / ... on raw lists. `which`
@@ -585,7 +633,8 @@ fn _mr_inverse_dynamics<'py>(
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let li_arc = raw_inertias(Mlist, Glist, Slist)?;
+    let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
     let gv = match g {
         Some(_) => gravity(g, "g")?,
@@ -622,7 +671,7 @@ fn _mr_inverse_dynamics<'py>(
             &zeros[..]
         };
         let f = if has_f { Some(wrench(v[k])) } else { None };
-        dynamics::rnea(&li, ws, v[0], d, dd, &gv, f.as_ref(), o)
+        dynamics::rnea(li, ws, v[0], d, dd, &gv, f.as_ref(), o)
     })
 }
 
@@ -636,12 +685,13 @@ fn _mr_mass_matrix<'py>(
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let li_arc = raw_inertias(Mlist, Glist, Slist)?;
+    let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
     let t = array(thetalist, "thetalist")?;
     let ins = [vec_arg(&t, n)?];
     run_batch(py, &ins, &[n, n], |ws, v, o| {
-        dynamics::crba(&li, ws, v[0], o)
+        dynamics::crba(li, ws, v[0], o)
     })
 }
 
@@ -659,7 +709,8 @@ fn _mr_forward_dynamics<'py>(
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let li_arc = raw_inertias(Mlist, Glist, Slist)?;
+    let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
     let gv = gravity(Some(g), "g")?;
     let (t, d, ta, f) = (
@@ -675,7 +726,7 @@ fn _mr_forward_dynamics<'py>(
         input(&f, &[6], "(6,) wrench")?,
     ];
     run_batch(py, &ins, &[n], |ws, v, o| {
-        dynamics::aba(&li, ws, v[0], v[1], v[2], &gv, Some(&wrench(v[3])), o)
+        dynamics::aba(li, ws, v[0], v[1], v[2], &gv, Some(&wrench(v[3])), o)
     })
 }
 
@@ -701,11 +752,12 @@ fn _mr_forward_dynamics_trajectory<'py>(
             "intRes: expected an integer >= 1, got {intRes}"
         )));
     }
-    let li = raw_inertias(Mlist, Glist, Slist)?;
+    let li_arc = raw_inertias(Mlist, Glist, Slist)?;
+    let li: &LinkInertias = &li_arc;
     let gv = gravity(Some(g), "g")?;
     simulate_impl(
         py,
-        &li,
+        li,
         thetalist,
         dthetalist,
         taumat,
@@ -716,6 +768,44 @@ fn _mr_forward_dynamics_trajectory<'py>(
         Integrator::Euler,
         true,
     )
+}
+
+/// EulerStep on raw vectors: (θ + dt θ̇, θ̇ + dt θ̈), each (n,).
+#[pyfunction]
+#[allow(non_snake_case)]
+fn _mr_euler_step<'py>(
+    py: Python<'py>,
+    thetalist: &Bound<'py, PyAny>,
+    dthetalist: &Bound<'py, PyAny>,
+    ddthetalist: &Bound<'py, PyAny>,
+    dt: f64,
+) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+    let t = array(thetalist, "thetalist")?;
+    let s = t.dims();
+    if s.len() != 1 {
+        return Err(PyValueError::new_err(format!(
+            "thetalist: expected (n,) joint values, got {}",
+            fmt_shape(s)
+        )));
+    }
+    let n = s[0];
+    let d = array(dthetalist, "dthetalist")?;
+    let dd = array(ddthetalist, "ddthetalist")?;
+    let what = format!("({n},) joint values");
+    let (td, dv, ddv) = (t.data()?, d.exact(&[n], &what)?, dd.exact(&[n], &what)?);
+    let a = new_filled(py, &[n], false, |o| {
+        for i in 0..n {
+            o[i] = td[i] + dt * dv[i];
+        }
+        Ok(())
+    })?;
+    let b = new_filled(py, &[n], false, |o| {
+        for i in 0..n {
+            o[i] = dv[i] + dt * ddv[i];
+        }
+        Ok(())
+    })?;
+    Ok((a, b))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -915,6 +1005,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_mr_mass_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(_mr_forward_dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(_mr_forward_dynamics_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(_mr_euler_step, m)?)?;
     m.add_function(wrap_pyfunction!(inertia_spatial, m)?)?;
     m.add_function(wrap_pyfunction!(inertia_change_frame, m)?)?;
     m.add_function(wrap_pyfunction!(inertia_combine, m)?)?;

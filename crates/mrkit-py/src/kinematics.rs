@@ -17,7 +17,58 @@ use crate::errors::{py_result, to_py};
 
 type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
 
-fn theta_what(n: usize) -> String {
+thread_local! {
+    static IK_WS: std::cell::RefCell<ik::IkWorkspace> = std::cell::RefCell::new(ik::IkWorkspace::new(0));
+}
+
+#[allow(clippy::too_many_arguments)]
+fn ik_options(
+    tol_orientation: f64,
+    tol_position: f64,
+    position_only: bool,
+    respect_limits: bool,
+    max_iterations_per_start: usize,
+    max_iterations: usize,
+    max_restarts: usize,
+    seed: u64,
+    timeout: Option<f64>,
+) -> PyResult<ik::IkOptions> {
+    let timeout = match timeout {
+        None => None,
+        Some(t) if t > 0.0 && t.is_finite() => Some(Duration::from_secs_f64(t)),
+        Some(t) => {
+            return Err(PyValueError::new_err(format!(
+                "timeout: expected a positive number of seconds, got {t}"
+            )));
+        }
+    };
+    let opts = ik::IkOptions {
+        tol_orientation,
+        tol_position,
+        position_only,
+        respect_limits,
+        max_iterations_per_start,
+        max_iterations,
+        max_restarts,
+        seed,
+        timeout,
+    };
+    py_result(opts.validate())?;
+    Ok(opts)
+}
+
+/// Joint-value labels "(..., n) joint values (n = n joints)" for the common sizes, formatted
+/// once (a `format!` per call is measurable on sub-microsecond calls).
+fn theta_what(n: usize) -> std::borrow::Cow<'static, str> {
+    static TABLE: std::sync::LazyLock<Vec<String>> =
+        std::sync::LazyLock::new(|| (0..=16).map(theta_what_fmt).collect());
+    match TABLE.get(n) {
+        Some(s) => std::borrow::Cow::Borrowed(s.as_str()),
+        None => std::borrow::Cow::Owned(theta_what_fmt(n)),
+    }
+}
+
+fn theta_what_fmt(n: usize) -> String {
     format!("(..., {n}) joint values (n = {n} joints)")
 }
 
@@ -27,6 +78,18 @@ fn write_columns<const R: usize>(cols: &[nalgebra::SVector<f64, R>], out: &mut [
         for i in 0..R {
             out[i * n + j] = c[i];
         }
+    }
+}
+
+/// Run `f` on n scratch Jacobian columns: on the stack for up to 16 joints (no allocation per
+/// batch element), on the heap beyond.
+#[inline]
+fn with_cols<R>(n: usize, f: impl FnOnce(&mut [Vector6<f64>]) -> R) -> R {
+    if n <= 16 {
+        let mut buf = [Vector6::zeros(); 16];
+        f(&mut buf[..n])
+    } else {
+        f(&mut vec![Vector6::zeros(); n])
     }
 }
 
@@ -209,6 +272,67 @@ impl PyOpenChain {
         })
     }
 
+    /// Robust IK for one (4, 4) target, the fast path of `OpenChain.ik`: the same options as
+    /// `_ik`, positional; returns (theta, converged, iterations, restarts, orientation error,
+    /// position error).
+    #[allow(non_snake_case, clippy::too_many_arguments)]
+    fn _ik1<'py>(
+        &self,
+        py: Python<'py>,
+        T_target: &Bound<'py, PyAny>,
+        theta0: Option<&Bound<'py, PyAny>>,
+        tol_orientation: f64,
+        tol_position: f64,
+        position_only: bool,
+        respect_limits: bool,
+        max_iterations_per_start: usize,
+        max_iterations: usize,
+        max_restarts: usize,
+        seed: u64,
+        timeout: Option<f64>,
+    ) -> PyResult<(Arr<'py>, bool, usize, usize, f64, f64)> {
+        let n = self.n();
+        let opts = ik_options(
+            tol_orientation,
+            tol_position,
+            position_only,
+            respect_limits,
+            max_iterations_per_start,
+            max_iterations,
+            max_restarts,
+            seed,
+            timeout,
+        )?;
+        let target = transform(T_target, "T_target")?;
+        let guess = match theta0 {
+            None => None,
+            Some(o) => {
+                let a = array(o, "theta0")?;
+                let s = a.dims();
+                if s != [n] {
+                    return Err(PyValueError::new_err(format!(
+                        "theta0: expected ({n},) or one guess per target ({n},), got {}",
+                        fmt_shape(s)
+                    )));
+                }
+                Some(a.data()?.into_owned())
+            }
+        };
+        let c = &self.inner;
+        let r = IK_WS
+            .with(|ws| ik::ik(c, &target, guess.as_deref(), &opts, &mut ws.borrow_mut()))
+            .map_err(to_py)?;
+        let th = new_array(py, r.theta, &[n])?;
+        Ok((
+            th,
+            r.converged,
+            r.iterations,
+            r.restarts,
+            r.orientation_error,
+            r.position_error,
+        ))
+    }
+
     /// Robust IK, batched over targets (..., 4, 4). Returns (..., n + 5): θ (n), converged,
     /// iterations, restarts, orientation error, position error.
     #[pyo3(signature = (T_target, theta0=None, tol_orientation=1e-9, tol_position=1e-9,
@@ -231,16 +355,7 @@ impl PyOpenChain {
         timeout: Option<f64>,
     ) -> PyResult<Arr<'py>> {
         let n = self.n();
-        let timeout = match timeout {
-            None => None,
-            Some(t) if t > 0.0 && t.is_finite() => Some(Duration::from_secs_f64(t)),
-            Some(t) => {
-                return Err(PyValueError::new_err(format!(
-                    "timeout: expected a positive number of seconds, got {t}"
-                )));
-            }
-        };
-        let opts = ik::IkOptions {
+        let opts = ik_options(
             tol_orientation,
             tol_position,
             position_only,
@@ -250,8 +365,7 @@ impl PyOpenChain {
             max_restarts,
             seed,
             timeout,
-        };
-        py_result(opts.validate())?;
+        )?;
         let t = array(T_target, "T_target")?;
         let batch = t.batch_shape(&[4, 4], "(..., 4, 4) target transforms")?;
         let count: usize = batch.iter().product();
@@ -327,10 +441,11 @@ impl PyOpenChain {
         let n = self.n();
         let c = &self.inner;
         map_batch(py, &x, &[n], &theta_what(n), &[6, n], |i, o| {
-            let mut cols = vec![Vector6::zeros(); n];
-            jac_into(c, f, i, &mut cols)?;
-            write_columns(&cols, o);
-            Ok(())
+            with_cols(n, |cols| {
+                jac_into(c, f, i, cols)?;
+                write_columns(cols, o);
+                Ok(())
+            })
         })
     }
 

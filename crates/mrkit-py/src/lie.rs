@@ -14,16 +14,12 @@ use mrkit::lie::{se3, so3};
 use mrkit::{MrError, tol};
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
 use numpy::ndarray::Array2;
-use numpy::{
-    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray,
-    PyUntypedArrayMethods,
-};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
 use pyo3::types::PyTuple;
 
-use crate::convert::{ArrayArg, array, fmt_shape, map_batch, mat, new_array, put};
+use crate::convert::{ArrayArg, array, fmt_shape, map_batch, mat, new_array, put, type_name};
 use crate::errors::{py_result, to_py};
 
 const VEC3: &str = "(..., 3) vectors";
@@ -33,59 +29,13 @@ const VEC6: &str = "(..., 6) twists (omega, v)";
 const MAT4: &str = "(..., 4, 4) matrices";
 const TRANS4: &str = "(..., 4, 4) transforms";
 
-static NUMPY_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-
-/// [`convert::array`] with a stricter dtype policy: complex input raises `TypeError` (NumPy would
-/// silently drop the imaginary part) and so do strings (NumPy would parse them). Float64 arrays
-/// take the zero-copy fast path.
-pub(crate) fn real_array<'py>(
-    obj: &Bound<'py, PyAny>,
-    name: &'static str,
-) -> PyResult<ArrayArg<'py>> {
-    if obj.cast::<PyArrayDyn<f64>>().is_ok() {
-        return array(obj, name);
-    }
-    let py = obj.py();
-    let conv = if obj.cast::<PyUntypedArray>().is_ok() {
-        obj.clone()
-    } else {
-        let asarray = NUMPY_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
-        })?;
-        asarray.bind(py).call1((obj,)).map_err(|_| {
-            PyTypeError::new_err(format!(
-                "{name}: expected an array of real numbers, got {}",
-                type_name(obj)
-            ))
-        })?
-    };
-    let kind: char = match conv.cast::<PyUntypedArray>() {
-        Ok(a) => a.dtype().kind() as char,
-        Err(_) => 'O',
-    };
-    if !matches!(kind, 'b' | 'i' | 'u' | 'f' | 'O') {
-        return Err(PyTypeError::new_err(format!(
-            "{name}: expected an array of real numbers, got {} with dtype kind '{kind}'",
-            type_name(obj)
-        )));
-    }
-    array(&conv, name)
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "an unknown type".into())
-}
-
 /// Read exactly one `R×C` matrix (`C == 1`: a vector of shape `(R,)`).
 pub(crate) fn read<const R: usize, const C: usize>(
     obj: &Bound<'_, PyAny>,
     name: &'static str,
     what: &str,
 ) -> PyResult<SMatrix<f64, R, C>> {
-    let a = real_array(obj, name)?;
+    let a = array(obj, name)?;
     let want: &[usize] = if C == 1 { &[R] } else { &[R, C] };
     let d = a.exact(want, what)?;
     Ok(mat::<R, C>(&d))
@@ -204,7 +154,7 @@ fn so3_hat<'py>(
     py: Python<'py>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(omega, "omega")?;
+    let x = array(omega, "omega")?;
     map_batch(py, &x, &[3], VEC3, &[3, 3], |i, o| {
         put(&so3::hat(&mat::<3, 1>(i)), o);
         Ok(())
@@ -216,7 +166,7 @@ fn so3_vee<'py>(
     py: Python<'py>,
     omega_hat: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(omega_hat, "omega_hat")?;
+    let x = array(omega_hat, "omega_hat")?;
     map_batch(
         py,
         &x,
@@ -237,7 +187,7 @@ fn so3_exp<'py>(
     py: Python<'py>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(omega, "omega")?;
+    let x = array(omega, "omega")?;
     map_batch(py, &x, &[3], VEC3, &[3, 3], |i, o| {
         put(&so3::exp(&mat::<3, 1>(i)), o);
         Ok(())
@@ -246,7 +196,7 @@ fn so3_exp<'py>(
 
 #[pyfunction]
 fn so3_log<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(R, "R")?;
+    let x = array(R, "R")?;
     map_batch(py, &x, &[3, 3], ROT3, &[3], |i, o| {
         let r = mat::<3, 3>(i);
         so3::check(&r, "R")?;
@@ -260,7 +210,7 @@ fn so3_inverse<'py>(
     py: Python<'py>,
     R: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(R, "R")?;
+    let x = array(R, "R")?;
     map_batch(py, &x, &[3, 3], ROT3, &[3, 3], |i, o| {
         let r = mat::<3, 3>(i);
         so3::check(&r, "R")?;
@@ -274,7 +224,7 @@ fn so3_project<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[3, 3], MAT3, &[3, 3], |i, o| {
         put(&so3::project(&mat::<3, 3>(i)), o);
         Ok(())
@@ -286,7 +236,7 @@ fn so3_distance<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[3, 3], MAT3, &[], |i, o| {
         o[0] = so3::distance(&mat::<3, 3>(i));
         Ok(())
@@ -298,7 +248,7 @@ fn so3_defect<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[3, 3], MAT3, &[], |i, o| {
         o[0] = so3::orthogonality_defect(&mat::<3, 3>(i));
         Ok(())
@@ -310,7 +260,7 @@ fn so3_axis_angle<'py>(
     py: Python<'py>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(omega, "omega")?;
+    let x = array(omega, "omega")?;
     map_batch(py, &x, &[3], VEC3, &[4], |i, o| {
         let (a, t) = so3::axis_angle(&mat::<3, 1>(i));
         o[..3].copy_from_slice(a.as_slice());
@@ -325,7 +275,7 @@ fn so3_axis_angle<'py>(
 
 #[pyfunction]
 fn se3_hat<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(V, "V")?;
+    let x = array(V, "V")?;
     map_batch(py, &x, &[6], VEC6, &[4, 4], |i, o| {
         put(&se3::hat(&mat::<6, 1>(i)), o);
         Ok(())
@@ -337,7 +287,7 @@ fn se3_vee<'py>(
     py: Python<'py>,
     V_hat: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(V_hat, "V_hat")?;
+    let x = array(V_hat, "V_hat")?;
     map_batch(
         py,
         &x,
@@ -355,7 +305,7 @@ fn se3_vee<'py>(
 
 #[pyfunction]
 fn se3_exp<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(V, "V")?;
+    let x = array(V, "V")?;
     map_batch(py, &x, &[6], VEC6, &[4, 4], |i, o| {
         put(&se3::exp(&mat::<6, 1>(i)), o);
         Ok(())
@@ -364,7 +314,7 @@ fn se3_exp<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, P
 
 #[pyfunction]
 fn se3_log<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(T, "T")?;
+    let x = array(T, "T")?;
     map_batch(py, &x, &[4, 4], TRANS4, &[6], |i, o| {
         let t = mat::<4, 4>(i);
         se3::check(&t, "T")?;
@@ -378,7 +328,7 @@ fn se3_inverse<'py>(
     py: Python<'py>,
     T: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(T, "T")?;
+    let x = array(T, "T")?;
     map_batch(py, &x, &[4, 4], TRANS4, &[4, 4], |i, o| {
         let t = mat::<4, 4>(i);
         se3::check(&t, "T")?;
@@ -392,7 +342,7 @@ fn se3_adjoint<'py>(
     py: Python<'py>,
     T: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(T, "T")?;
+    let x = array(T, "T")?;
     map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
         let t = mat::<4, 4>(i);
         se3::check(&t, "T")?;
@@ -403,7 +353,7 @@ fn se3_adjoint<'py>(
 
 #[pyfunction]
 fn se3_ad<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(V, "V")?;
+    let x = array(V, "V")?;
     map_batch(py, &x, &[6], VEC6, &[6, 6], |i, o| {
         put(&se3::ad(&mat::<6, 1>(i)), o);
         Ok(())
@@ -416,8 +366,8 @@ fn se3_bracket<'py>(
     V1: &Bound<'py, PyAny>,
     V2: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = real_array(V1, "V1")?;
-    let b = real_array(V2, "V2")?;
+    let a = array(V1, "V1")?;
+    let b = array(V2, "V2")?;
     map_broadcast(
         py,
         [&a, &b],
@@ -437,8 +387,8 @@ fn se3_from_rp<'py>(
     R: &Bound<'py, PyAny>,
     p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = real_array(R, "R")?;
-    let b = real_array(p, "p")?;
+    let a = array(R, "R")?;
+    let b = array(p, "p")?;
     map_broadcast(
         py,
         [&a, &b],
@@ -457,7 +407,7 @@ fn se3_from_rp<'py>(
 /// `(..., 12)`: R row-major then p; split in Python.
 #[pyfunction]
 fn se3_to_rp<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(T, "T")?;
+    let x = array(T, "T")?;
     map_batch(py, &x, &[4, 4], TRANS4, &[12], |i, o| {
         let t = mat::<4, 4>(i);
         se3::check(&t, "T")?;
@@ -473,7 +423,7 @@ fn se3_project<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[4, 4], MAT4, &[4, 4], |i, o| {
         put(&se3::project(&mat::<4, 4>(i)), o);
         Ok(())
@@ -485,7 +435,7 @@ fn se3_distance<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[4, 4], MAT4, &[], |i, o| {
         o[0] = se3::distance(&mat::<4, 4>(i));
         Ok(())
@@ -497,7 +447,7 @@ fn se3_defect<'py>(
     py: Python<'py>,
     M: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(M, "M")?;
+    let x = array(M, "M")?;
     map_batch(py, &x, &[4, 4], MAT4, &[], |i, o| {
         o[0] = se3::orthogonality_defect(&mat::<4, 4>(i));
         Ok(())
@@ -509,7 +459,7 @@ fn se3_axis_angle<'py>(
     py: Python<'py>,
     V: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(V, "V")?;
+    let x = array(V, "V")?;
     map_batch(py, &x, &[6], VEC6, &[7], |i, o| {
         let (s, t) = se3::axis_angle(&mat::<6, 1>(i));
         o[..6].copy_from_slice(s.as_slice());
@@ -637,7 +587,7 @@ fn mr_screw_to_axis<'py>(
 /// A real scalar pitch: finite or ±inf; NaN, complex and non-numbers are rejected.
 pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
     if h.cast::<PyUntypedArray>().is_ok() || h.hasattr("dtype").unwrap_or(false) {
-        let a = real_array(h, "h")?;
+        let a = array(h, "h")?;
         let s = a.shape();
         if !s.is_empty() {
             return Err(PyValueError::new_err(format!(
@@ -728,7 +678,7 @@ fn mr_normalize<'py>(
     py: Python<'py>,
     V: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = real_array(V, "V")?;
+    let a = array(V, "V")?;
     let shape = a.shape();
     let d = a.data()?;
     let m = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));

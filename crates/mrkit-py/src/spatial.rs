@@ -7,8 +7,9 @@ use mrkit::spatial::{Twist, Wrench, screw_axis, screw_parameters};
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 
+use crate::convert::array;
 use crate::convert::{map_batch, mat, put};
-use crate::lie::{map_broadcast, real_array};
+use crate::lie::map_broadcast;
 
 const VEC3: &str = "(..., 3) vectors";
 const VEC6T: &str = "(..., 6) twists (omega, v)";
@@ -26,10 +27,10 @@ fn spatial_screw_axis<'py>(
     h: &Bound<'py, PyAny>,
     translation: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let qa = real_array(q, "q")?;
-    let sa = real_array(s, "s")?;
-    let ha = real_array(h, "h")?;
-    let ta = real_array(translation, "h")?;
+    let qa = array(q, "q")?;
+    let sa = array(s, "s")?;
+    let ha = array(h, "h")?;
+    let ta = array(translation, "h")?;
     map_broadcast(
         py,
         [&qa, &sa, &ha, &ta],
@@ -54,7 +55,7 @@ fn spatial_screw_parameters<'py>(
     py: Python<'py>,
     S: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let x = real_array(S, "S")?;
+    let x = array(S, "S")?;
     map_batch(
         py,
         &x,
@@ -77,8 +78,8 @@ fn spatial_twist_change_frame<'py>(
     T_ab: &Bound<'py, PyAny>,
     V_b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = real_array(T_ab, "T_ab")?;
-    let v = real_array(V_b, "V_b")?;
+    let t = array(T_ab, "T_ab")?;
+    let v = array(V_b, "V_b")?;
     map_broadcast(
         py,
         [&t, &v],
@@ -105,8 +106,8 @@ fn spatial_wrench_change_frame<'py>(
     T_ab: &Bound<'py, PyAny>,
     F_b: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = real_array(T_ab, "T_ab")?;
-    let f = real_array(F_b, "F_b")?;
+    let t = array(T_ab, "T_ab")?;
+    let f = array(F_b, "F_b")?;
     map_broadcast(
         py,
         [&t, &f],
@@ -133,8 +134,8 @@ fn spatial_power<'py>(
     V: &Bound<'py, PyAny>,
     F: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let v = real_array(V, "V")?;
-    let f = real_array(F, "F")?;
+    let v = array(V, "V")?;
+    let f = array(F, "F")?;
     map_broadcast(
         py,
         [&v, &f],

@@ -121,15 +121,7 @@ def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLik
     >>> mr.EulerStep([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], [2, 1.5, 1], 0.1)
     (array([0.11, 0.12, 0.13]), array([0.3 , 0.35, 0.4 ]))
     """
-    th = np.asarray(thetalist, dtype=float)
-    dth = np.asarray(dthetalist, dtype=float)
-    ddth = np.asarray(ddthetalist, dtype=float)
-    for name, a in (("thetalist", th), ("dthetalist", dth), ("ddthetalist", ddth)):
-        if a.shape != th.shape or a.ndim != 1:
-            raise ValueError(f"{name}: expected ({th.shape[0] if th.ndim == 1 else 'n'},) joint values, got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name}: contains NaN or infinite entries")
-    return th + dt * dth, dth + dt * ddth
+    return _core._mr_euler_step(thetalist, dthetalist, ddthetalist, float(dt))
 
 
 def InverseDynamicsTrajectory(thetamat: ArrayLike, dthetamat: ArrayLike, ddthetamat: ArrayLike,

@@ -73,7 +73,10 @@ pub(crate) fn aba_unchecked(
         let ai = &li.a_list[i];
         let u = ws.inertia[i] * ai;
         let d = ai.dot(&u);
-        let scale = ws.inertia[i].abs().max();
+        // The articulated inertia is positive semi-definite, so its largest entry in magnitude
+        // is on the diagonal.
+        let ii = &ws.inertia[i];
+        let scale = (0..6).fold(0.0f64, |m, k| m.max(ii[(k, k)].abs()));
         if !(d > 1e-14 * scale.max(f64::MIN_POSITIVE)) || !d.is_finite() {
             return Err(MrError::numerical(format!(
                 "forward dynamics: the mass matrix is singular (the links beyond joint {i} have \
@@ -85,8 +88,9 @@ pub(crate) fn aba_unchecked(
         ws.d[i] = d;
         ws.uu[i] = uu;
         if i > 0 {
-            let ia = ws.inertia[i] - u * u.transpose() / d;
-            let pa = ws.f[i] + ia * ws.c[i] + u * (uu / d);
+            let ud = u * (1.0 / d);
+            let ia = ws.inertia[i] - ud * u.transpose();
+            let pa = ws.f[i] + ia * ws.c[i] + ud * uu;
             let x = ws.xf[i];
             let add_i = x.congruence(&ia);
             ws.inertia[i - 1] += add_i;

@@ -119,10 +119,71 @@ impl Xf {
     }
     /// `[Ad_T]ᵀ I [Ad_T]`: an inertia expressed in the frame T maps into, seen from the frame
     /// it came from (eq. 8.42).
+    ///
+    /// With `I = [[A, B], [Bᵀ, C]]` (blocks in (ω, v) order) and `[Ad_T] = [[R, 0], [P R, R]]`,
+    /// `P = [p]`, the product is done blockwise on 3×3 blocks (about half the flops of two
+    /// dense 6×6 products):
+    /// `[[Rᵀ (A + BP + (BP)ᵀ − P C P) R, Rᵀ (B − P C) R], [·ᵀ, Rᵀ C R]]`.
+    ///
+    /// A rigid-body inertia (and a sum of them, as CRBA's composite inertias) has `C = m I` and
+    /// `B = [h]` skew-symmetric (h = m c): detected exactly, the product then needs
+    /// `A' = A + p hᵀ + h pᵀ − 2 (h·p) I − m (p pᵀ − |p|² I)`, `B' = [Rᵀ (h − m p)]`, `C' = m I`
+    /// (`[h][p] = p hᵀ − (h·p) I`, `[p]² = p pᵀ − |p|² I`, `Rᵀ [x] R = [Rᵀ x]`), a third of the
+    /// work of the general case.
     #[inline]
     pub fn congruence(&self, i: &Matrix6<f64>) -> Matrix6<f64> {
-        let a = self.adjoint();
-        a.tr_mul(&(i * a))
+        let a: Matrix3<f64> = i.fixed_view::<3, 3>(0, 0).into_owned();
+        let b: Matrix3<f64> = i.fixed_view::<3, 3>(0, 3).into_owned();
+        let c: Matrix3<f64> = i.fixed_view::<3, 3>(3, 3).into_owned();
+        let m = c[(0, 0)];
+        let rigid = c[(1, 1)] == m
+            && c[(2, 2)] == m
+            && c[(0, 1)] == 0.0
+            && c[(0, 2)] == 0.0
+            && c[(1, 2)] == 0.0
+            && c[(1, 0)] == 0.0
+            && c[(2, 0)] == 0.0
+            && c[(2, 1)] == 0.0
+            && b[(0, 0)] == 0.0
+            && b[(1, 1)] == 0.0
+            && b[(2, 2)] == 0.0
+            && b[(0, 1)] == -b[(1, 0)]
+            && b[(0, 2)] == -b[(2, 0)]
+            && b[(1, 2)] == -b[(2, 1)];
+        if rigid {
+            let h = so3::vee(&b);
+            let p = &self.p;
+            let hp = h.dot(p);
+            let ph = p * h.transpose();
+            let a2 = a + ph + ph.transpose() - p * p.transpose() * m
+                + Matrix3::identity() * (m * p.norm_squared() - 2.0 * hp);
+            let r = &self.r;
+            let ta = r.tr_mul(&(a2 * r));
+            let tb = so3::hat(&r.tr_mul(&(h - p * m)));
+            let mut out = Matrix6::zeros();
+            out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ta);
+            out.fixed_view_mut::<3, 3>(0, 3).copy_from(&tb);
+            out.fixed_view_mut::<3, 3>(3, 0).copy_from(&tb.transpose());
+            out[(3, 3)] = m;
+            out[(4, 4)] = m;
+            out[(5, 5)] = m;
+            return out;
+        }
+        let pm = so3::hat(&self.p);
+        let bp = b * pm;
+        let pc = pm * c;
+        let a2 = a + bp + bp.transpose() - pc * pm;
+        let b2 = b - pc;
+        let r = &self.r;
+        let ta = r.tr_mul(&(a2 * r));
+        let tb = r.tr_mul(&(b2 * r));
+        let tc = r.tr_mul(&(c * r));
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ta);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&tb);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&tb.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&tc);
+        out
     }
 }
 
@@ -147,24 +208,21 @@ pub fn ad_t_neg(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
 #[inline]
 pub fn screw_exp(a: &Vector6<f64>, theta: f64) -> Xf {
     let w = top(a);
-    let v = bot(a);
-    let s = w.norm();
-    if s == 0.0 {
+    let s2 = w.norm_squared();
+    if s2 == 0.0 {
         return Xf {
             r: Matrix3::identity(),
-            p: v * theta,
+            p: bot(a) * theta,
         };
     }
-    let phi = theta * s;
-    let (u, vv) = (w / s, v / s);
-    let (sn, cs) = phi.sin_cos();
-    let k = so3::hat(&u);
-    let k2 = k * k;
-    let r = Matrix3::identity() + k * sn + k2 * (1.0 - cs);
-    // G(φ) v = (φ I + (1 − cos φ)[u] + (φ − sin φ)[u]²) v
-    let kv = u.cross(&vv);
-    let k2v = u.cross(&kv);
-    let p = vv * phi + kv * (1.0 - cs) + k2v * (phi - sn);
+    // The joint axes A_i = [Ad_{M_0i^-1}] S_i of a chain have |omega| = 1 to rounding: use the
+    // unit-axis expansion directly; otherwise rescale to a unit axis and angle theta |omega|.
+    let (r, p) = if (s2 - 1.0).abs() <= 4.0 * f64::EPSILON {
+        crate::kinematics::fk::screw_exp_rp(a, theta)
+    } else {
+        let s = s2.sqrt();
+        crate::kinematics::fk::screw_exp_rp(&(a / s), theta * s)
+    };
     Xf { r, p }
 }
 

@@ -5,9 +5,9 @@
 //! They are related by `J_s = [Ad_{T_sb}] J_b` (eq. 5.22). Each is one pass over the joints with
 //! no allocation: the caller provides the n output columns.
 
-use nalgebra::{Matrix4, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 
-use super::fk::{adjoint_apply, screw_exp};
+use super::fk::{adjoint_apply, adjoint_apply_rp, compose_rp, rp_times, screw_exp_rp};
 use crate::error::{MrError, Result};
 use crate::lie::se3;
 use crate::model::OpenChain;
@@ -49,12 +49,18 @@ pub fn jacobian_space_fk(
     theta: &[f64],
     out: &mut [Vector6<f64>],
 ) -> Matrix4<f64> {
-    let mut t = Matrix4::identity();
+    let mut r = Matrix3::identity();
+    let mut p = Vector3::zeros();
     for (i, s) in chain.screws_space().iter().enumerate() {
-        out[i] = adjoint_apply(&t, s);
-        t *= screw_exp(s, theta[i]);
+        out[i] = if i == 0 {
+            *s
+        } else {
+            adjoint_apply_rp(&r, &p, s)
+        };
+        let (re, pe) = screw_exp_rp(s, theta[i]);
+        compose_rp(&mut r, &mut p, &re, &pe);
     }
-    t * chain.home()
+    rp_times(&r, &p, chain.home())
 }
 
 /// Space Jacobian `J_s(θ)` (6 × n, columns in `out`), eq. 5.11.
@@ -69,11 +75,18 @@ pub fn jacobian_space(chain: &OpenChain, theta: &[f64], out: &mut [Vector6<f64>]
 pub fn jacobian_body(chain: &OpenChain, theta: &[f64], out: &mut [Vector6<f64>]) -> Result<()> {
     chain.check_joint_vector("theta", theta)?;
     check_out(chain.dof(), out.len())?;
-    let mut t = Matrix4::identity();
-    for i in (0..chain.dof()).rev() {
+    let mut r = Matrix3::identity();
+    let mut p = Vector3::zeros();
+    let n = chain.dof();
+    for i in (0..n).rev() {
         let b = &chain.screws_body()[i];
-        out[i] = adjoint_apply(&t, b);
-        t *= screw_exp(b, -theta[i]);
+        out[i] = if i + 1 == n {
+            *b
+        } else {
+            adjoint_apply_rp(&r, &p, b)
+        };
+        let (re, pe) = screw_exp_rp(b, -theta[i]);
+        compose_rp(&mut r, &mut p, &re, &pe);
     }
     Ok(())
 }
