@@ -40,6 +40,11 @@ def CubicTimeScaling(Tf, t):  # type: ignore[no-untyped-def]
     >>> round(mr.CubicTimeScaling(2, 0.6), 12)
     0.216
     """
+    tt, tf = type(t), type(Tf)
+    if (tt is float or tt is int) and (tf is float or tf is int) and 0 <= t <= Tf and Tf > 0:
+        # Fast path for one time inside [0, Tf]: the closed form, no array round trip.
+        r = t / Tf
+        return r * r * (3.0 - 2.0 * r)
     return _scalar_or_array(_core.scaling_cubic(float(Tf)), t)
 
 
@@ -50,6 +55,10 @@ def QuinticTimeScaling(Tf, t):  # type: ignore[no-untyped-def]
     >>> round(mr.QuinticTimeScaling(2, 0.6), 12)
     0.16308
     """
+    tt, tf = type(t), type(Tf)
+    if (tt is float or tt is int) and (tf is float or tf is int) and 0 <= t <= Tf and Tf > 0:
+        r = t / Tf
+        return r * r * r * (10.0 + r * (-15.0 + 6.0 * r))
     return _scalar_or_array(_core.scaling_quintic(float(Tf)), t)
 
 
