@@ -517,8 +517,13 @@ class ErrorDynamics:
         Aug[:n, :n] = A
         Aug[:n, n] = B
         z0 = np.append(x0, 1.0)
-        E = expm(t.reshape(-1, 1, 1) * Aug)
-        X = (E @ z0)[:, :n].reshape(t.shape + (n,))
+        flat = t.reshape(-1)
+        step = (flat[-1] - flat[0]) / (flat.size - 1) if flat.size > 1 else 0.0
+        if flat.size > 64 and step > 0 and np.allclose(np.diff(flat), step, rtol=1e-9, atol=0):
+            Z = _expm_on_grid(Aug, z0, float(flat[0]), float(step), flat.size)
+        else:
+            Z = expm(flat.reshape(-1, 1, 1) * Aug) @ z0
+        X = Z[:, :n].reshape(t.shape + (n,))
         return X[..., 0] if derivatives == 0 else X[..., : derivatives + 1]
 
     def step_response(self, t: Any) -> np.ndarray:
@@ -936,3 +941,28 @@ def plot_root_locus(char_poly: Any, gain: Any, s: Any, gains: Any, ax: Any = Non
     ax.set_ylabel("Im(s)")
     ax.legend()
     return fig
+
+
+def _expm_on_grid(A: np.ndarray, z0: np.ndarray, t0: float, step: float, count: int) -> np.ndarray:
+    """``exp(A t_k) z0`` for ``t_k = t0 + k step``, k < count (rows), without one expm per sample.
+
+    With ``E = exp(A step)``, blocks of ``b`` samples share the powers ``E^j`` (j < b) and
+    start from ``exp(A (t0 + m b step)) z0``, itself propagated by ``E^b``: about ``b + count/b``
+    small products, each adding rounding only, so the result is exact to ~1e-13 relative.
+    """
+    from scipy.linalg import expm
+
+    m = A.shape[0]
+    b = min(count, 512)
+    E = expm(A * step)
+    powers = np.empty((b, m, m))
+    powers[0] = np.eye(m)
+    for j in range(1, b):
+        powers[j] = powers[j - 1] @ E
+    Eb = powers[-1] @ E
+    blocks = -(-count // b)
+    starts = np.empty((blocks, m))
+    starts[0] = expm(A * t0) @ z0
+    for k in range(1, blocks):
+        starts[k] = Eb @ starts[k - 1]
+    return np.einsum("bij,kj->kbi", powers, starts).reshape(blocks * b, m)[:count]
