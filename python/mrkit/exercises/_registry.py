@@ -31,15 +31,24 @@ class Part:
     id: str
     title: str
     compute: Callable[[], Answer]
-    book: Answer | None = None
+    book_source: Answer | Callable[[], Answer] | None = None
     note: str = ""
     rtol: float = 1e-2
     atol: float = 1e-2
     plots: list[tuple[str, Callable[[], Any]]] = field(default_factory=list)
+    _book: Answer | None = field(default=None, repr=False)
 
     @property
     def chapter(self) -> int:
         return int(self.id.split(".")[0])
+
+    @property
+    def book(self) -> Answer | None:
+        """The printed solution (a callable ``book=`` is built on first use: SymPy stays lazy)."""
+        if self._book is None and self.book_source is not None:
+            src = self.book_source
+            self._book = src() if callable(src) else src
+        return self._book
 
 
 @dataclass
@@ -69,12 +78,16 @@ def part(
     id: str,
     title: str,
     *,
-    book: Answer | None = None,
+    book: Answer | Callable[[], Answer] | None = None,
     note: str = "",
     rtol: float = 1e-2,
     atol: float = 1e-2,
 ) -> Callable[[Callable[[], Answer]], Callable[[], Answer]]:
-    """Register an exercise part. ``rtol``/``atol`` state how many digits the book prints."""
+    """Register an exercise part. ``rtol``/``atol`` state how many digits the book prints.
+
+    ``book`` holds the printed values exactly as printed (or a function returning them, for
+    symbolic values built with SymPy on first use); it is only ever compared with, never used.
+    """
 
     def register(fn: Callable[[], Answer]) -> Callable[[], Answer]:
         if id in PARTS:
@@ -108,6 +121,8 @@ def values_agree(computed: Any, printed: Any, rtol: float, atol: float) -> bool:
     """Whether a computed value matches a printed one (numbers, arrays, booleans, strings, SymPy)."""
     if isinstance(printed, bool) or isinstance(computed, bool):
         return bool(computed) == bool(printed)
+    if isinstance(printed, str) and isinstance(computed, str) and computed == printed:
+        return True
     if isinstance(printed, str) or _is_symbolic(printed) or _is_symbolic(computed):
         import sympy
 
