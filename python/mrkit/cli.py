@@ -32,7 +32,7 @@ def _format_value(x: Any) -> str:
     if a.dtype.kind in "biufc":
         a = np.where(np.abs(a) < 5e-13, 0, a) if a.dtype.kind != "b" else a
         return np.array2string(
-            np.asarray(a), precision=4, suppress_small=True, max_line_width=88, separator=", "
+            np.asarray(a), precision=4, suppress_small=True, max_line_width=72, separator=", "
         )
     return str(x)
 
@@ -92,24 +92,23 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
         for o in omitted:
             print(f"[{o.id}] not computable from the text: {o.reason}", file=out)
         return
-    console = Console(file=out, width=max(120, Console(file=out).width), soft_wrap=False)
-    table = Table(title="Modern Robotics practice exercises, solved by mrkit", show_lines=True)
-    table.add_column("part", no_wrap=True)
-    table.add_column("computed by mrkit")
-    table.add_column("printed solution")
-    table.add_column("status")
+    from rich import box
+    from rich.markup import escape
+
+    console = Console(file=out, width=max(150, Console(file=out).width), soft_wrap=False)
+    console.rule("[bold]Modern Robotics practice exercises, solved by mrkit[/]")
     colour = {"agrees": "green", "differs": "yellow", "no printed value": "cyan"}
     for r in results:
-        status = f"[{colour[r.status]}]{r.status}[/]"
-        if r.part.note:
-            status += "\n" + r.part.note
-        table.add_row(
-            f"{r.part.id}\n{r.part.title}",
-            _format_answer(r.answer),
-            _format_answer(r.part.book),
-            status,
+        console.print(
+            f"\n[bold]{r.part.id}[/]  {escape(r.part.title)}  [{colour[r.status]}]({r.status})[/]"
         )
-    console.print(table)
+        table = Table(box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)
+        table.add_column("computed by mrkit", overflow="fold")
+        table.add_column("printed solution", overflow="fold")
+        table.add_row(escape(_format_answer(r.answer)), escape(_format_answer(r.part.book)))
+        console.print(table)
+        if r.part.note:
+            console.print(f"note: {escape(r.part.note)}", style="italic")
     if omitted:
         console.print("Not computable from the text:")
         for o in omitted:
@@ -117,7 +116,10 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
     counts: dict[str, int] = {}
     for r in results:
         counts[r.status] = counts.get(r.status, 0) + 1
-    console.print(", ".join(f"{v} {k}" for k, v in sorted(counts.items())))
+    console.print(
+        f"\n{len(results)} parts: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+        + (f"; {len(omitted)} exercises not computable from the text" if omitted else "")
+    )
 
 
 def _exercises(args: argparse.Namespace) -> int:

@@ -224,15 +224,12 @@ def plot_8_1g() -> Any:
     from matplotlib.figure import Figure
 
     M = _rp_numeric(_rp_eom().M)
-    fig = Figure(figsize=(5.5, 4.5))
+    fig = Figure(figsize=(8, 4.5))
     ax = fig.add_subplot()
     for t2 in _THETA2_G:
         _ellipse_axes(ax, np.asarray(M(0.0, t2), float), f"theta2 = {t2}")
-    ax.set(xlabel="tau1", ylabel="tau2", title="8.1(g): M(theta) ddtheta for |ddtheta| = 1 (parameters 1)")
-    ax.set_aspect("equal")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    return fig
+    ax.set(xlabel="tau1", ylabel="tau2", title="8.1(g): M(theta) ddtheta for |ddtheta| = 1\n(all parameters 1; axes not to scale)")
+    return _finish(fig, ax)
 
 
 @plot("8.1h", "8.1h_end_effector_mass_ellipses.png")
@@ -240,14 +237,20 @@ def plot_8_1h() -> Any:
     from matplotlib.figure import Figure
 
     Lam = _rp_numeric(_lambda_rp()[0])
-    fig = Figure(figsize=(5.5, 4.5))
+    fig = Figure(figsize=(8, 4.5))
     ax = fig.add_subplot()
     for t2 in (0.75, 1.0, 2.0, 4.0):
         _ellipse_axes(ax, np.asarray(Lam(0.0, t2), float), f"theta2 = {t2}")
-    ax.set(xlabel="f_x", ylabel="f_y", title="8.1(h): Lambda(theta) at theta1 = 0, unit accelerations")
-    ax.set_aspect("equal")
+    ax.set(xlabel="f_x", ylabel="f_y", title="8.1(h): Lambda(theta) (ddx2, ddy2) for unit accelerations, theta1 = 0\n(all parameters 1; axes not to scale)")
+    return _finish(fig, ax)
+
+
+def _finish(fig: Any, ax: Any) -> Any:
+    ax.axhline(0, color="k", lw=0.5)
+    ax.axvline(0, color="k", lw=0.5)
     ax.grid(True, alpha=0.3)
-    ax.legend()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.tight_layout()
     return fig
 
 

@@ -213,7 +213,7 @@ def plot_11_5e() -> Any:
     poly, ki, s = _locus_11_5e()
     gains = np.concatenate([np.linspace(1e-3, 20000, 300), np.linspace(20000, 160000, 300)])
     fig = control.plot_root_locus(poly, ki, s, gains)
-    fig.set_size_inches(6.5, 5)
+    fig.set_size_inches(7.5, 5.5)
     fig.axes[0].set_title("11.5(e): roots of s^3 + 80 s^2 + 1600 s + k_i, k_i from 0 to 160000")
     return fig
 
