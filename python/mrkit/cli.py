@@ -55,7 +55,7 @@ def _select(parts: dict[str, Any], chapter: int | None, ids: Sequence[str] | Non
 
 
 def _sort_key(pid: str) -> tuple[int, int, str]:
-    ch, rest = pid.split(".", 1)
+    ch, _, rest = pid.partition(".")
     num = "".join(c for c in rest if c.isdigit())
     return (int(ch), int(num or 0), rest[len(num) :])
 
@@ -110,16 +110,16 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
         if r.part.note:
             console.print(f"note: {escape(r.part.note)}", style="italic")
     if omitted:
-        console.print("Not computable from the text:")
+        console.print("\nLeft out, not computable from the text:")
         for o in omitted:
             console.print(f"  {o.id}: {o.reason}")
     counts: dict[str, int] = {}
     for r in results:
         counts[r.status] = counts.get(r.status, 0) + 1
-    console.print(
-        f"\n{len(results)} parts: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
-        + (f"; {len(omitted)} exercises not computable from the text" if omitted else "")
-    )
+    summary = [f"{len(results)} parts"] + [f"{v} {k}" for k, v in sorted(counts.items())]
+    if omitted:
+        summary.append(f"{len(omitted)} left out (not computable from the text)")
+    console.print("\n" + ", ".join(summary))
 
 
 def _exercises(args: argparse.Namespace) -> int:
@@ -127,14 +127,11 @@ def _exercises(args: argparse.Namespace) -> int:
 
     parts = exercises.load()
     chosen = _select(parts, args.chapter, args.id)
-    if not chosen:
+    omitted = sorted(_select(exercises.OMITTED, args.chapter, args.id), key=lambda o: _sort_key(o.id))
+    if not chosen and not omitted:
         print("no exercise part matches the selection", file=sys.stderr)
         return 2
     results = [exercises.evaluate(p) for p in chosen]
-    omitted = sorted(
-        (o for o in exercises.OMITTED.values() if args.chapter in (None, o.chapter) and not args.id),
-        key=lambda o: _sort_key(o.id),
-    )
     if args.plots:
         _write_plots(results, Path(args.plots))
     if args.json:
