@@ -123,7 +123,7 @@ def test_differing_parts_explain_which_value_is_right(book: dict) -> None:
         assert len(book[pid]["note"]) > 40, pid
         assert book[pid]["book"] is not None, pid
     # the known wrong printed solutions are all flagged
-    for pid in ("3.16a", "3.16b", "4.3c", "5.4a", "8.1e", "8.9", "8.10", "11.2a", "11.3"):
+    for pid in ("3.16a", "3.16b", "4.3c", "5.4a", "8.1e", "8.9", "8.10", "8.11", "11.2a", "11.3"):
         assert book[pid]["status"] == "differs", pid
 
 
@@ -429,6 +429,20 @@ def test_8_9_quadcopter_pendulum(book: dict) -> None:
     P = g * (mq * yq + mr_ * (yq + l * sp.sin(thr)))
     ans = book["8.9"]["answer"]
     assert zero(_sym(ans["K"]) - K) and zero(_sym(ans["P"]) - P) and zero(_sym(ans["L"]) - (K - P))
+
+
+def test_8_11_newton_euler_equals_lagrange(book: dict) -> None:
+    L1, L2, m1, m2, g = sp.symbols("L1 L2 m1 m2 g")
+
+    def lag(q: list, dq: list) -> sp.Expr:  # point masses at the link ends, gravity along -y
+        x1, y1 = L1 * sp.cos(q[0]), L1 * sp.sin(q[0])
+        x2, y2 = x1 + L2 * sp.cos(q[0] + q[1]), y1 + L2 * sp.sin(q[0] + q[1])
+        K = (m1 * (x1.diff(t) ** 2 + y1.diff(t) ** 2) + m2 * (x2.diff(t) ** 2 + y2.diff(t) ** 2)) / 2
+        return K - g * (m1 * y1 + m2 * y2)
+
+    tau, *_ = _euler_lagrange(lag, 2)
+    a = book["8.11"]["answer"]
+    assert zero(_sym(a["tau1"]) - tau[0]) and zero(_sym(a["tau2"]) - tau[1])
 
 
 def test_8_6_and_8_10_inertias(book: dict) -> None:

@@ -411,6 +411,14 @@ def _pz(h: float) -> np.ndarray:
     return D
 
 
+def _S2R(expr: str) -> Any:
+    sp, ms = _sym()
+    q, dq, ddq = ms.joint_symbols(2)
+    names = {str(v): v for v in (*q, *dq, *ddq)}
+    names.update({n: sp.Symbol(n, positive=True) for n in ("L1", "L2", "m1", "m2", "g")})
+    return sp.sympify(expr, locals=names)
+
+
 @cache
 def _2r() -> Any:
     _, ms = _sym()
@@ -420,7 +428,18 @@ def _2r() -> Any:
 @part(
     "8.11",
     "Newton-Euler on the 2R arm with point masses: tau1, tau2 (gravity g along -y)",
-    book=None,
+    book=_printed(
+        lambda e: _S2R(e),
+        tau1="g*L1*(m1 + m2)*cos(theta1) + ddtheta2*L2*m2*(L2 + L1*cos(theta2))"
+        " + dtheta1*(L2**2*m2 + L1**2*(m1 + m2) + 2*L1*L2*m2*cos(theta2)) + g*L2*m2*cos(theta1 + theta2)"
+        " - 2*dtheta1*dtheta2*L1*L2*m2*sin(theta2) - dtheta2**2*L1*L2*m2*sin(theta2)",
+        tau2="L2*m2*(ddtheta2*L2 + dtheta1*(L2 + L1*cos(theta2)) + g*cos(theta1 + theta2)"
+        " + dtheta1**2*L1*sin(theta2))",
+    ),
+    note="The printed step-by-step solution has dtheta1 where ddtheta1 belongs in both torques "
+    "(tau1's 'dtheta1 (L2^2 m2 + ...)' and tau2's 'dtheta1 (L2 + L1 cos theta2)', and in its "
+    "twist derivatives); with ddtheta1 there it is the Lagrangian result of book section 8.1.1, "
+    "which mrkit's symbolic Newton-Euler reproduces exactly.",
 )
 def ex_8_11() -> Answer:
     sp, ms = _sym()
