@@ -16,8 +16,17 @@ import numpy as np
 
 from mrkit import so3, trajectory
 
-from ._registry import Answer, omit, part, plot
+from . import _registry
+from ._registry import Answer, omit
 from .ch06 import wam
+
+if hasattr(trajectory, "cubic"):
+    part, plot = _registry.part, _registry.plot
+else:  # mrkit.trajectory is not in this build yet: register nothing (load() says so)
+    def part(*_a: Any, **_k: Any) -> Any:
+        return lambda fn: fn
+
+    plot = part
 
 # ---- 9.1: Cartesian and screw trajectories for the WAM ------------------------------------------
 _r = 1 / np.sqrt(2)
