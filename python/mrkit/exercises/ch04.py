@@ -1,9 +1,11 @@
-"""Chapter 4: forward kinematics. Each robot is built from its joint axes, as the exercise asks.
+"""Chapter 4: forward kinematics. The robots of the exercises are in ``mrkit.robots``.
 
 A revolute joint turning about the unit axis omega_i through the point q_i has the space screw
-axis S_i = (omega_i, -omega_i x q_i) (book section 4.1.1); ``OpenChain.from_axes`` does exactly
-that. The body axes are B_i = [Ad_{M^-1}] S_i, and T(theta) = e^[S_1]theta_1 ... e^[S_n]theta_n M
-(eq. 4.14) = M e^[B_1]theta_1 ... e^[B_n]theta_n (eq. 4.16).
+axis S_i = (omega_i, -omega_i x q_i) (book section 4.1.1): each factory of ``mrkit.robots`` builds
+its S_list that way from the joint axes and points of the exercise's figure (its docstring lists
+them; ``OpenChain.from_axes`` does the same for your own robots). The body axes are
+B_i = [Ad_{M^-1}] S_i, and T(theta) = e^[S_1]theta_1 ... e^[S_n]theta_n M (eq. 4.14)
+= M e^[B_1]theta_1 ... e^[B_n]theta_n (eq. 4.16).
 """
 
 from __future__ import annotations
@@ -11,28 +13,30 @@ from __future__ import annotations
 import numpy as np
 
 import mrkit
+from mrkit import robots
 
-from ._registry import Answer, part, plot
-
-x, y, z = np.eye(3)
-
-
-def T_from(R: object = None, p: object = (0, 0, 0)) -> np.ndarray:
-    """The homogeneous transform (R, p)."""
-    return mrkit.se3.from_rp(np.eye(3) if R is None else R, p)
-
+from ._registry import Answer, part
 
 # ---- 4.1 / 5.1: KUKA LBR iiwa --------------------------------------------------------------------
 IIWA_L = _L1, _L2, _L3, _L4 = (0.34, 0.4, 0.4, 0.15)  # L1..L4 of exercise 5.1 (m)
 
 
-def iiwa(L1: float = 0.34, L2: float = 0.4, L3: float = 0.4, L4: float = 0.15) -> mrkit.OpenChain:
-    """Figure 4.1: joints 1, 3, 5, 7 about z_s through the origin, joints 2, 4, 6 about x_s at
-    heights L1, L1+L2, L1+L2+L3 (the direction the solutions use); {b} aligned with {s} on top."""
-    M = T_from(None, [0, 0, L1 + L2 + L3 + L4])
-    axes = [z, x, z, x, z, x, z]
-    points = [[0, 0, 0], [0, 0, L1], [0, 0, 0], [0, 0, L1 + L2], [0, 0, 0], [0, 0, L1 + L2 + L3], [0, 0, 0]]
-    return mrkit.OpenChain.from_axes(M, axes, points)
+def chain_of(robot: robots.RobotDescription, unit: float = 1.0) -> mrkit.OpenChain:
+    """The robot as an OpenChain with lengths in metres / ``unit`` (``unit=1e-3``: millimetres).
+
+    Lengths enter M's position and the screw axes' linear parts v = -omega x q, so both scale."""
+    M, S = robot.M.copy(), robot.Slist.copy()
+    M[:3, 3] /= unit
+    S[3:] /= unit
+    return mrkit.OpenChain.from_mr(M, S)
+
+
+MM, CM = 1e-3, 1e-2
+
+
+def iiwa() -> mrkit.OpenChain:
+    """Figure 4.1 with the lengths of 5.1 (see :func:`mrkit.robots.iiwa`)."""
+    return chain_of(robots.iiwa(*IIWA_L))
 
 
 @part(
@@ -61,7 +65,7 @@ def iiwa(L1: float = 0.34, L2: float = 0.4, L3: float = 0.4, L4: float = 0.15) -
     atol=1e-12,
 )
 def ex_4_1() -> Answer:
-    c = iiwa(*IIWA_L)
+    c = iiwa()
     return {"M": c.M, "S_list": c.Slist, "B_list": c.Blist}
 
 
@@ -69,11 +73,9 @@ def ex_4_1() -> Answer:
 
 
 def kinova4() -> mrkit.OpenChain:
-    """Figure 4.2 (mm): {b} aligned with {s}, 992.8 along y_s and 9.8 behind (-z_s); joints 1 and
-    4 about y, 2 and 3 about z, at 0, 275.5, 685.5 and 992.8 mm along y_s."""
-    M = T_from(None, [0, 992.8, -9.8])
-    points = [[0, 0, 0], [0, 275.5, 0], [0, 685.5, 0], [0, 992.8, -9.8]]
-    return mrkit.OpenChain.from_axes(M, [y, z, z, y], points)
+    """Figure 4.2 in mm: joints 1 and 4 about y, 2 and 3 about z, at 0, 275.5, 685.5 and 992.8 mm
+    along y_s (joint 4 and {b} 9.8 mm behind, -z_s); {b} aligned with {s}."""
+    return chain_of(robots.kinova4(), MM)
 
 
 @part(
@@ -111,15 +113,10 @@ def ex_4_2b() -> Answer:
 
 
 def sawyer() -> mrkit.OpenChain:
-    """Figure 4.4 (top view, mm; joint 2 is 317 mm above {s}): joint 1 about z_s; joints 2, 4, 6
-    about y, -y, y through x = 83.87, 483.87, 883.87; joints 3, 5, 7 about x through
-    y = 192.5, 24, 160.3 (the figure's dimensions, as the solution reads them); {b} at
-    (1003.9, 160.3, 317) with x_b = y_s, y_b = z_s, z_b = x_s."""
-    h = 317.0
-    M = T_from(np.column_stack([y, z, x]), [1003.9, 160.3, h])
-    axes = [z, y, x, -y, x, y, x]
-    points = [[0, 0, 0], [83.87, 0, h], [0, 192.5, h], [483.87, 0, h], [0, 24, h], [883.87, 0, h], [0, 160.3, h]]
-    return mrkit.OpenChain.from_axes(M, axes, points)
+    """Figure 4.4 in mm (joint 2 is 317 mm above {s}): joint 1 about z_s; joints 2, 4, 6 about
+    y, -y, y through x = 83.87, 483.87, 883.87; joints 3, 5, 7 about x through y = 192.5, 24,
+    160.3; {b} at (1003.9, 160.3, 317) with x_b = y_s, y_b = z_s, z_b = x_s."""
+    return chain_of(robots.sawyer(), MM)
 
 
 @part(
@@ -181,13 +178,9 @@ def ex_4_3d() -> Answer:
 
 
 def da_vinci_arm() -> mrkit.OpenChain:
-    """Figure 4.6 (cm): {b} aligned with {s} at (10, 0, 90); axes 1, 2, 6 along z through x = 0,
-    12, 10; axis 3 along x at height 45, axes 4 and 5 along -x at heights 75 and 50 (the figure's
-    dimensions, as the solution reads them)."""
-    M = T_from(None, [10, 0, 90])
-    axes = [z, z, x, -x, -x, z]
-    points = [[0, 0, 0], [12, 0, 0], [0, 0, 45], [0, 0, 75], [0, 0, 50], [10, 0, 0]]
-    return mrkit.OpenChain.from_axes(M, axes, points)
+    """Figure 4.6 in cm: {b} aligned with {s} at (10, 0, 90); axes 1, 2, 6 along z through x = 0,
+    12, 10; axis 3 along x at height 45, axes 4 and 5 along -x at heights 75 and 50."""
+    return chain_of(robots.da_vinci_arm(), CM)
 
 
 @part(

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 import mrkit
+from mrkit import robots
 
 from ._registry import Answer, omit, part
-from .ch04 import IIWA_L, T_from, iiwa, x, z
+from .ch04 import chain_of, iiwa
 
 # ---- 5.1: the iiwa of 4.1 with L1 = 0.34, L2 = 0.4, L3 = 0.4, L4 = 0.15 m ------------------------
 _home = np.zeros(7)
@@ -38,7 +39,7 @@ _F = np.ones(6)  # (1 Nm, 1 Nm, 1 Nm, 1 N, 1 N, 1 N)
     note="The printed solution says 'linear units are mm'; the numbers are in metres.",
 )
 def ex_5_1a() -> Answer:
-    return {"J_s": iiwa(*IIWA_L).jacobian_space(_home)}
+    return {"J_s": iiwa().jacobian_space(_home)}
 
 
 @part(
@@ -58,7 +59,7 @@ def ex_5_1a() -> Answer:
     atol=1e-9,
 )
 def ex_5_1b() -> Answer:
-    return {"J_b": iiwa(*IIWA_L).jacobian_body(_home)}
+    return {"J_b": iiwa().jacobian_body(_home)}
 
 
 @part(
@@ -69,7 +70,7 @@ def ex_5_1b() -> Answer:
     atol=0,
 )
 def ex_5_1c() -> Answer:
-    c = iiwa(*IIWA_L)
+    c = iiwa()
     rank = c.rank(_home)  # the same for J_s and J_b = [Ad] J_s
     # The feasible twists are the column space of J, of dimension rank J.
     return {"rank": rank, "singular": c.is_singular(_home), "feasible_twist_dimension": rank}
@@ -87,7 +88,7 @@ def ex_5_1c() -> Answer:
     atol=5e-3,
 )
 def ex_5_1d() -> Answer:
-    c = iiwa(*IIWA_L)
+    c = iiwa()
     return {
         "J_s": c.jacobian_space(_theta_51),
         "tau": c.joint_torques(_theta_51, _F, frame="space"),
@@ -108,7 +109,7 @@ def ex_5_1d() -> Answer:
     atol=5e-3,
 )
 def ex_5_1e() -> Answer:
-    c = iiwa(*IIWA_L)
+    c = iiwa()
     return {
         "J_b": c.jacobian_body(_theta_51),
         "tau": c.joint_torques(_theta_51, _F, frame="body"),
@@ -139,11 +140,9 @@ omit("5.2", "answers in terms of an unspecified rank k (8 - k, 6 - k) and qualit
 )
 def ex_5_3() -> Answer:
     # Joints 1 and 3 turn about x_b through q1 = (0, -5, -7) and q3 = (0, -1, -3) (in {b});
-    # joint 2 slides from joint 1 towards joint 3. Take the configuration shown as home, so the
-    # body Jacobian there is the list of body screw axes.
-    q1, q3 = np.array([0, -5.0, -7]), np.array([0, -1.0, -3])
-    d = (q3 - q1) / np.linalg.norm(q3 - q1)
-    c = mrkit.OpenChain.from_axes(np.eye(4), [x, d, x], [q1, [0, 0, 0], q3], "RPR", frame="body")
+    # joint 2 slides from joint 1 towards joint 3. mrkit.robots.rpr_planar takes the configuration
+    # shown as home with {s} = {b} there, so the body Jacobian there is the list of screw axes.
+    c = chain_of(robots.rpr_planar())
     return {"J_b": c.jacobian_body(np.zeros(3))}
 
 
@@ -153,11 +152,8 @@ def ex_5_3() -> Answer:
 def pick_and_place() -> mrkit.OpenChain:
     """Figure 5.2: P along z_s; R about z_s through the origin; R about z through (0.15, 0, 0);
     P along x_s; P along -z_s; R about z through (0.40, 0, 0). {b} aligned with {s}, 0.40 m along
-    x_s and 7 cm above {s}."""
-    M = T_from(None, [0.40, 0, 0.07])
-    axes = [z, z, z, x, -z, z]
-    points = [[0, 0, 0], [0, 0, 0], [0.15, 0, 0], [0, 0, 0], [0, 0, 0], [0.40, 0, 0]]
-    return mrkit.OpenChain.from_axes(M, axes, points, "PRRPPR")
+    x_s and 7 cm above {s} (see :func:`mrkit.robots.pick_and_place`)."""
+    return chain_of(robots.pick_and_place())
 
 
 @part(

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 import mrkit
+from mrkit import robots
 
 from ._registry import Answer, omit, part
-from .ch04 import T_from
+from .ch04 import chain_of
 
 omit("6.1", "graphical Newton-Raphson on a function given only by a plot (Figure 6.1)")
 omit("6.2", "the RRP robot's geometry is given only by a drawing (Figure 6.2)")
@@ -21,29 +22,14 @@ omit("6.2", "the RRP robot's geometry is given only by a drawing (Figure 6.2)")
 WAM_L1, WAM_L2, WAM_L3, WAM_W1 = 0.55, 0.3, 0.06, 0.045  # the WAM of book section 4.1.3 (m)
 
 
-def wam(T_wbase: np.ndarray) -> mrkit.OpenChain:
-    """The 7R WAM of book section 4.1.3 from its body screw axes (book Example 4.7), mounted at
-    T_wbase in the world frame: {b} is L1 + L2 + L3 above the shoulder, aligned with the base."""
-    L1, L2, L3, W1 = WAM_L1, WAM_L2, WAM_L3, WAM_W1
-    B = np.array(
-        [
-            [0, 0, 1, 0, 0, 0],
-            [0, 1, 0, L1 + L2 + L3, 0, 0],
-            [0, 0, 1, 0, 0, 0],
-            [0, 1, 0, L2 + L3, 0, W1],
-            [0, 0, 1, 0, 0, 0],
-            [0, 1, 0, L3, 0, 0],
-            [0, 0, 1, 0, 0, 0],
-        ]
-    ).T
-    return mrkit.OpenChain.from_body(T_wbase @ T_from(None, [0, 0, L1 + L2 + L3]), B)
+def wam(arm: str) -> mrkit.OpenChain:
+    """One arm of Figure 6.3(b), D_x = D_z = 0.3 m, in {w}: the 7R WAM of book section 4.1.3, the
+    right arm's base at (-D_x, 0, D_z) turned by pi about z_w, the left arm's mounted
+    symmetrically at (D_x, 0, D_z) (see :func:`mrkit.robots.wam_dressing`)."""
+    return chain_of(robots.wam_dressing(arm, Dx=0.3, Dz=0.3))
 
 
-# Figure 6.3(b), D_x = D_z = 0.3 m: the right arm's base at (-D_x, 0, D_z) turned by pi about z_w
-# (the solution's M), the left arm mounted symmetrically at (D_x, 0, D_z).
-_D = 0.3
-RIGHT_BASE = T_from(np.diag([-1.0, -1.0, 1.0]), [-_D, 0, _D])
-LEFT_BASE = T_from(None, [_D, 0, _D])
+LEFT_SHOULDER = np.array([0.3, 0, 0.3])  # where joints 1-3 of the left arm meet
 TARGET_63 = np.array([[0, 0, 1, 0.15], [0, -1, 0, 0], [1, 0, 0, 0.3], [0, 0, 0, 1.0]])
 
 
@@ -55,7 +41,7 @@ TARGET_63 = np.array([[0, 0, 1, 0.15], [0, -1, 0, 0], [1, 0, 0, 0.3], [0, 0, 0, 
 def ex_6_3a() -> Answer:
     # A 7R arm positioning a frame in SE(3) (6 dof) is redundant by 7 - 6 = 1: a reachable
     # target generically has a one-parameter family of solutions.
-    redundancy = wam(RIGHT_BASE).dof - 6
+    redundancy = wam("right").dof - 6
     return {"redundancy": redundancy, "solutions": "infinitely many" if redundancy > 0 else "finitely many"}
 
 
@@ -67,7 +53,7 @@ def ex_6_3a() -> Answer:
     "elbow allows: outside the workspace, as printed.",
 )
 def ex_6_3b() -> Answer:
-    left = wam(LEFT_BASE)
+    left = wam("left")
     r = left.ik(TARGET_63, max_restarts=20)
     # Why: joints 1-3 meet at the shoulder, 5-7 at the wrist centre (L3 behind {b} along z_b);
     # their distance depends on theta_4 only, between ||u|| - ||f|| and ||u|| + ||f|| with u, f
@@ -77,7 +63,7 @@ def ex_6_3b() -> Answer:
     return {
         "reachable": bool(r.converged),
         "closest_position_error": r.position_error,
-        "shoulder_to_wrist": np.linalg.norm(wrist - LEFT_BASE[:3, 3]),
+        "shoulder_to_wrist": np.linalg.norm(wrist - LEFT_SHOULDER),
         "shoulder_to_wrist_range": [np.linalg.norm(u) - np.linalg.norm(f), np.linalg.norm(u) + np.linalg.norm(f)],
     }
 
@@ -103,7 +89,7 @@ def ex_6_3b() -> Answer:
     "theta = (0, -2.2130, 0, 2.6198, 0, -1.9776, 0) is another (it reaches T to 3e-4).",
 )
 def ex_6_3c() -> Answer:
-    right = wam(RIGHT_BASE)
+    right = wam("right")
     r = right.ik(TARGET_63)
     return {
         "reachable": bool(r.converged),

@@ -14,11 +14,11 @@ from typing import Any
 
 import numpy as np
 
-from mrkit import so3, trajectory
+from mrkit import robots, so3, trajectory
 
 from . import _registry
 from ._registry import Answer, omit
-from .ch06 import wam
+from .ch04 import chain_of
 
 if hasattr(trajectory, "cubic"):
     part, plot = _registry.part, _registry.plot
@@ -60,7 +60,7 @@ def ex_9_1b() -> Answer:
 
 def _follow(poses: np.ndarray) -> tuple[bool, np.ndarray, list[float]]:
     """IK along the poses, each from the previous solution (the first from a free search)."""
-    arm = wam(np.eye(4))  # the WAM of section 4.1.3 with {s} at its base
+    arm = chain_of(robots.wam7())  # the WAM of section 4.1.3 with {s} at its base
     theta, thetas, errors, ok = None, [], [], True
     for X in poses:
         r = arm.ik(X, theta)
