@@ -7,6 +7,8 @@ axes ``S`` change frame with ``[Ad_T]`` (``spatial.twist_change_frame(T_ab, V_b)
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from mrkit import se3, so3, spatial
@@ -56,7 +58,7 @@ def ex_3_2() -> Answer:
 omit("3.3", "a derivation (F_a = [Ad_T_ba]^T F_b from the invariance of power), no numbers")
 
 # 3.4: the screw axis in the (y_c, z_c) plane, 45 degrees from y_c, through q = (0, 3, 0), h = 10.
-_S34 = {"q": [0, 3, 0], "s": [0, np.cos(np.pi / 4), np.sin(np.pi / 4)], "h": 10.0}
+_S34: dict[str, Any] = {"q": [0, 3, 0], "s": [0, np.cos(np.pi / 4), np.sin(np.pi / 4)], "h": 10.0}
 
 
 @part(
@@ -111,7 +113,7 @@ def ex_3_4e() -> Answer:
     # In a frame {a} at q aligned with {c}: F_a = (10 s_hat, 20 s_hat); F_c = [Ad_T_ac]^T F_a.
     s_hat = np.asarray(_S34["s"])
     F_a = np.concatenate([10 * s_hat, 20 * s_hat])
-    T_ca = se3.from_rp(np.eye(3), _S34["q"])
+    T_ca = se3.from_rp(np.eye(3), np.asarray(_S34["q"], float))
     return {"F_c": spatial.wrench_change_frame(T_ca, F_a)}
 
 
