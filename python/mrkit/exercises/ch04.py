@@ -21,10 +21,9 @@ from ._registry import Answer, part
 IIWA_L = _L1, _L2, _L3, _L4 = (0.34, 0.4, 0.4, 0.15)  # L1..L4 of exercise 5.1 (m)
 
 
-def chain_of(robot: robots.RobotDescription, unit: float = 1.0) -> mrkit.OpenChain:
-    """The robot as an OpenChain with lengths in metres / ``unit`` (``unit=1e-3``: millimetres).
-
-    Lengths enter M's position and the screw axes' linear parts v = -omega x q, so both scale."""
+def in_units(robot: mrkit.OpenChain, unit: float) -> mrkit.OpenChain:
+    """The robot with lengths in metres / ``unit`` (``unit=1e-3``: millimetres), as the exercise
+    states them. Lengths enter M's position and the screw axes' linear parts v = -omega x q."""
     M, S = robot.M.copy(), robot.Slist.copy()
     M[:3, 3] /= unit
     S[3:] /= unit
@@ -36,7 +35,7 @@ MM, CM = 1e-3, 1e-2
 
 def iiwa() -> mrkit.OpenChain:
     """Figure 4.1 with the lengths of 5.1 (see :func:`mrkit.robots.iiwa`)."""
-    return chain_of(robots.iiwa(*IIWA_L))
+    return robots.iiwa(*IIWA_L)
 
 
 @part(
@@ -75,7 +74,7 @@ def ex_4_1() -> Answer:
 def kinova4() -> mrkit.OpenChain:
     """Figure 4.2 in mm: joints 1 and 4 about y, 2 and 3 about z, at 0, 275.5, 685.5 and 992.8 mm
     along y_s (joint 4 and {b} 9.8 mm behind, -z_s); {b} aligned with {s}."""
-    return chain_of(robots.kinova4(), MM)
+    return in_units(robots.kinova4(), MM)
 
 
 @part(
@@ -116,7 +115,7 @@ def sawyer() -> mrkit.OpenChain:
     """Figure 4.4 in mm (joint 2 is 317 mm above {s}): joint 1 about z_s; joints 2, 4, 6 about
     y, -y, y through x = 83.87, 483.87, 883.87; joints 3, 5, 7 about x through y = 192.5, 24,
     160.3; {b} at (1003.9, 160.3, 317) with x_b = y_s, y_b = z_s, z_b = x_s."""
-    return chain_of(robots.sawyer(), MM)
+    return in_units(robots.sawyer(), MM)
 
 
 @part(
@@ -180,7 +179,7 @@ def ex_4_3d() -> Answer:
 def da_vinci_arm() -> mrkit.OpenChain:
     """Figure 4.6 in cm: {b} aligned with {s} at (10, 0, 90); axes 1, 2, 6 along z through x = 0,
     12, 10; axis 3 along x at height 45, axes 4 and 5 along -x at heights 75 and 50."""
-    return chain_of(robots.da_vinci_arm(), CM)
+    return in_units(robots.da_vinci_arm(), CM)
 
 
 @part(

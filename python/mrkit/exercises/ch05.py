@@ -13,7 +13,7 @@ import mrkit
 from mrkit import robots
 
 from ._registry import Answer, omit, part
-from .ch04 import chain_of, iiwa
+from .ch04 import iiwa
 
 # ---- 5.1: the iiwa of 4.1 with L1 = 0.34, L2 = 0.4, L3 = 0.4, L4 = 0.15 m ------------------------
 _home = np.zeros(7)
@@ -142,7 +142,7 @@ def ex_5_3() -> Answer:
     # Joints 1 and 3 turn about x_b through q1 = (0, -5, -7) and q3 = (0, -1, -3) (in {b});
     # joint 2 slides from joint 1 towards joint 3. mrkit.robots.rpr_planar takes the configuration
     # shown as home with {s} = {b} there, so the body Jacobian there is the list of screw axes.
-    c = chain_of(robots.rpr_planar())
+    c = robots.rpr_planar()
     return {"J_b": c.jacobian_body(np.zeros(3))}
 
 
@@ -153,7 +153,7 @@ def pick_and_place() -> mrkit.OpenChain:
     """Figure 5.2: P along z_s; R about z_s through the origin; R about z through (0.15, 0, 0);
     P along x_s; P along -z_s; R about z through (0.40, 0, 0). {b} aligned with {s}, 0.40 m along
     x_s and 7 cm above {s} (see :func:`mrkit.robots.pick_and_place`)."""
-    return chain_of(robots.pick_and_place())
+    return robots.pick_and_place()
 
 
 @part(

@@ -13,7 +13,6 @@ import mrkit
 from mrkit import robots
 
 from ._registry import Answer, omit, part
-from .ch04 import chain_of
 
 omit("6.1", "graphical Newton-Raphson on a function given only by a plot (Figure 6.1)")
 omit("6.2", "the RRP robot's geometry is given only by a drawing (Figure 6.2)")
@@ -26,7 +25,7 @@ def wam(arm: str) -> mrkit.OpenChain:
     """One arm of Figure 6.3(b), D_x = D_z = 0.3 m, in {w}: the 7R WAM of book section 4.1.3, the
     right arm's base at (-D_x, 0, D_z) turned by pi about z_w, the left arm's mounted
     symmetrically at (D_x, 0, D_z) (see :func:`mrkit.robots.wam_dressing`)."""
-    return chain_of(robots.wam_dressing(arm, Dx=0.3, Dz=0.3))
+    return robots.wam_dressing(arm, Dx=0.3, Dz=0.3)
 
 
 LEFT_SHOULDER = np.array([0.3, 0, 0.3])  # where joints 1-3 of the left arm meet

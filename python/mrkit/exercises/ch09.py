@@ -18,7 +18,6 @@ from mrkit import robots, so3, trajectory
 
 from . import _registry
 from ._registry import Answer, omit
-from .ch04 import chain_of
 
 if hasattr(trajectory, "cubic"):
     part, plot = _registry.part, _registry.plot
@@ -60,7 +59,7 @@ def ex_9_1b() -> Answer:
 
 def _follow(poses: np.ndarray) -> tuple[bool, np.ndarray, list[float]]:
     """IK along the poses, each from the previous solution (the first from a free search)."""
-    arm = chain_of(robots.wam7())  # the WAM of section 4.1.3 with {s} at its base
+    arm = robots.wam7()  # the WAM of section 4.1.3 with {s} at its base
     theta, thetas, errors, ok = None, [], [], True
     for X in poses:
         r = arm.ik(X, theta)
