@@ -19,7 +19,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from mrkit import exercises
 
 PI = np.pi
 R2 = np.sqrt(2.0)
@@ -51,9 +50,6 @@ TABLE = {
     "11.5c": ["kp", "kd"],
     "11.5e": ["ki_double_root", "double_root", "third_root", "ki_marginal", "marginal_roots"],
 }  # fmt: skip
-
-# Parts whose library code has not landed on main yet (left out of the book, listed in the docs).
-PENDING = {pid for pid in TABLE if pid.startswith("9.")} - set(exercises.load())
 
 PLOTS = {  # part id -> figure file
     "8.1g": "8.1g_mass_matrix_ellipses.png",
@@ -109,8 +105,6 @@ def rev(w: object, q: object) -> np.ndarray:
 
 def test_every_part_of_the_table_is_answered(book: dict) -> None:
     for pid, names in TABLE.items():
-        if pid in PENDING:
-            continue
         assert pid in book, f"{pid} missing from the exercise book"
         missing = set(names) - set(book[pid]["answer"])
         assert not missing, f"{pid}: answer names {missing} missing"
@@ -123,7 +117,7 @@ def test_differing_parts_explain_which_value_is_right(book: dict) -> None:
         assert len(book[pid]["note"]) > 40, pid
         assert book[pid]["book"] is not None, pid
     # the known wrong printed solutions are all flagged
-    for pid in ("3.16a", "3.16b", "4.3c", "5.4a", "8.1e", "8.9", "8.10", "8.11", "11.2a", "11.3"):
+    for pid in ("3.16a", "3.16b", "4.3c", "5.4a", "8.1e", "8.9", "8.10", "8.11", "9.1c", "11.2a", "11.3"):
         assert book[pid]["status"] == "differs", pid
 
 
@@ -457,7 +451,6 @@ def test_8_6_and_8_10_inertias(book: dict) -> None:
 # ------------------------------------------------------------------------------------- chapter 9
 
 
-@pytest.mark.skipif("9.2" in PENDING, reason="mrkit.trajectory has not landed on main")
 def test_9_2_quintic(book: dict) -> None:
     # s(1) = 1/2, s'(1) = 3/4, s''(1) = 0, s(2) = 1, s'(2) = s''(2) = 0, solved for a0..a5
     r = lambda tt, k: [np.prod(range(j - k + 1, j + 1)) * tt ** (j - k) if j >= k else 0 for j in range(6)]  # noqa: E731
@@ -467,7 +460,6 @@ def test_9_2_quintic(book: dict) -> None:
     close(a, [-3, 12, -18, 14, -21 / 4, 3 / 4], 1e-9)  # the printed quintic is right
 
 
-@pytest.mark.skipif("9.5" in PENDING, reason="mrkit.trajectory has not landed on main")
 def test_9_5_and_9_6(book: dict) -> None:
     a, s = sp.symbols("a s", positive=True)
     assert zero(_sym(book["9.5"]["answer"]["sdot"]) - sp.sqrt(2 * a * s))
@@ -482,7 +474,6 @@ def test_9_5_and_9_6(book: dict) -> None:
     close([b["sddot_min"], b["sddot_max"]], [lo.max(), hi.min()])
 
 
-@pytest.mark.skipif("9.1a" in PENDING, reason="mrkit.trajectory has not landed on main")
 def test_9_1_trajectories(book: dict) -> None:
     r = 1 / R2
     Xs = np.array([[r, 0, r, -0.2], [-r, 0, r, 0.1], [0, -1, 0, 0.4], [0, 0, 0, 1]])
@@ -490,7 +481,20 @@ def test_9_1_trajectories(book: dict) -> None:
     close(A(book, "9.1a", "T_list"), mr.CartesianTrajectory(Xs, Xe, 5, 11, 3), 1e-9)
     close(A(book, "9.1b", "T_list"), mr.ScrewTrajectory(Xs, Xe, 5, 11, 3), 1e-9)
     c = book["9.1c"]["answer"]
-    assert c["feasible_cartesian"] is True and c["feasible_screw"] is False
+    # Both feasible (the printed "screw leaves the workspace" is wrong for this WAM): the wrist
+    # centre, 0.06 behind {b}, stays inside the shell the elbow allows around the shoulder.
+    lo, hi = np.hypot(0.045, 0.55) - np.hypot(0.045, 0.3), np.hypot(0.045, 0.55) + np.hypot(0.045, 0.3)
+    for Ts in (mr.CartesianTrajectory(Xs, Xe, 5, 11, 3), mr.ScrewTrajectory(Xs, Xe, 5, 11, 3)):
+        d = [np.linalg.norm(X[:3, 3] - 0.06 * X[:3, 2]) for X in Ts]
+        assert lo < min(d) and max(d) < hi
+    assert c["feasible_cartesian"] is True and c["feasible_screw"] is True
+    # the joint angles found reach the Cartesian poses (reference FK of the WAM, Example 4.6)
+    L1, L2, L3, W1 = 0.55, 0.3, 0.06, 0.045
+    B = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, L1 + L2 + L3, 0, 0], [0, 0, 1, 0, 0, 0],
+                  [0, 1, 0, L2 + L3, 0, W1], [0, 0, 1, 0, 0, 0], [0, 1, 0, L3, 0, 0], [0, 0, 1, 0, 0, 0.0]]).T
+    Ms = T(None, [0, 0, L1 + L2 + L3])
+    for th, X in zip(c["theta_cartesian"], mr.CartesianTrajectory(Xs, Xe, 5, 11, 3)):
+        close(mr.FKinBody(Ms, B, th), X, 1e-6)
 
 
 # ------------------------------------------------------------------------------------- chapter 11
@@ -532,7 +536,8 @@ def test_plots_are_written_headless(run: tuple[dict, Path]) -> None:
     book, outdir = run
     for pid, name in PLOTS.items():
         if pid not in book:
-            continue  # its library code has not landed (listed in docs/exercises.md)
+            assert pid == "4.3a", pid  # only the drawing may wait for mrkit.plot
+            continue
         path = outdir / name
         assert path.exists(), name
         assert path.stat().st_size > 10_000, name
@@ -542,4 +547,4 @@ def test_plots_are_written_headless(run: tuple[dict, Path]) -> None:
         # not a blank canvas: a good share of pixels differ from the background
         assert (np.abs(img[..., :3] - img[0, 0, :3]).sum(axis=-1) > 0.1).mean() > 0.01, name
     written = {p.name for p in outdir.glob("*.png")}
-    assert {PLOTS[p] for p in ("8.1g", "8.1h", "11.4", "11.5e")} <= written
+    assert {PLOTS[p] for p in ("8.1g", "8.1h", "11.4", "11.5e", "9.1a", "9.1b", "9.6b")} <= written

@@ -18,26 +18,9 @@ CHAPTERS = (2, 3, 4, 5, 6, 8, 9, 11)
 __all__ = ["CHAPTERS", "OMITTED", "PARTS", "Omitted", "Part", "Result", "evaluate", "load", "to_json_value"]
 
 
-# A chapter whose library code has not landed yet is left out (and said so), never stubbed.
-_NEEDS = {9: ("mrkit.trajectory", "cubic")}
-
-
-def _available(ch: int) -> bool:
-    if ch not in _NEEDS:
-        return True
-    module, name = _NEEDS[ch]
-    return hasattr(importlib.import_module(module), name)
-
-
 def load() -> dict[str, Part]:
     """Import every chapter module (registering its parts) and return the registry."""
-    from ._registry import omit
-
     for ch in CHAPTERS:
-        if not _available(ch):
-            if f"{ch}" not in OMITTED:
-                omit(f"{ch}", f"needs {_NEEDS[ch][0]}.{_NEEDS[ch][1]}, not in this build of mrkit yet")
-            continue
         try:
             importlib.import_module(f"{__name__}.ch{ch:02d}")
         except ModuleNotFoundError as e:

@@ -16,16 +16,7 @@ import numpy as np
 
 from mrkit import robots, so3, trajectory
 
-from . import _registry
-from ._registry import Answer, omit
-
-if hasattr(trajectory, "cubic"):
-    part, plot = _registry.part, _registry.plot
-else:  # mrkit.trajectory is not in this build yet: register nothing (load() says so)
-    def part(*_a: Any, **_k: Any) -> Any:
-        return lambda fn: fn
-
-    plot = part
+from ._registry import Answer, omit, part, plot
 
 # ---- 9.1: Cartesian and screw trajectories for the WAM ------------------------------------------
 _r = 1 / np.sqrt(2)
@@ -74,6 +65,12 @@ def _follow(poses: np.ndarray) -> tuple[bool, np.ndarray, list[float]]:
     "9.1c",
     "WAM: can the arm follow both trajectories (IK from pose to pose)?",
     book={"feasible_cartesian": True, "feasible_screw": False},
+    note="The printed 'the screw trajectory leaves the workspace' does not hold for the WAM of "
+    "section 4.1.3 (joint limits ignored, as the exercise says): joints 1-3 and 5-7 meet in "
+    "points (shoulder and wrist), so a pose is reachable iff the wrist centre is between "
+    "0.248 and 0.855 m from the shoulder, and along the screw path it stays 0.456-0.471 m "
+    "away (the Cartesian path: 0.471-0.477 m). IK converges at every pose of both paths "
+    "(mrkit, and the reference IKinBody from the previous solution): both are feasible.",
 )
 def ex_9_1c() -> Answer:
     tr = _trajectories()
@@ -83,8 +80,22 @@ def ex_9_1c() -> Answer:
         "feasible_cartesian": ok_c,
         "feasible_screw": ok_s,
         "theta_cartesian": th_c,
-        "position_error_screw": err_s,  # nonzero where the screw path leaves the workspace
+        "position_error_screw": err_s,  # nonzero where a path would leave the workspace
+        # Why: the distance from the shoulder (joints 1-3) to the wrist centre (L3 behind {b})
+        # depends on theta_4 only, so it must lie in [|u| - |f|, |u| + |f|] (elbow offsets u, f).
+        "wrist_distance_cartesian": _wrist_distance(tr["cartesian"].poses),
+        "wrist_distance_screw": _wrist_distance(tr["screw"].poses),
+        "wrist_distance_reachable": _WRIST_RANGE,
     }
+
+
+_L1, _L2, _L3, _W1 = 0.55, 0.3, 0.06, 0.045  # the WAM of section 4.1.3
+_u, _f = np.array([_W1, 0, _L1]), np.array([-_W1, 0, _L2])
+_WRIST_RANGE = [np.linalg.norm(_u) - np.linalg.norm(_f), np.linalg.norm(_u) + np.linalg.norm(_f)]
+
+
+def _wrist_distance(poses: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(poses[:, :3, 3] - _L3 * poses[:, :3, 2], axis=-1)
 
 
 def _plot_poses(kind: str) -> Any:
@@ -146,7 +157,7 @@ def ex_9_2() -> Answer:
         trajectory.polynomial(0.0, 1.0, [0.0, 0.0], start[:2]),
         trajectory.polynomial(1.0, 2.0, start, [1.0, 0.0, 0.0]),
     )
-    t = np.array([0.5, 1.0, 1.5, 2.0])
+    t = np.array([1.0, 1.25, 1.5, 1.75, 2.0])
     return {"coefficients": a, "start_at_1": start, "t": t, "s": s(t), "s_from_coefficients": np.polyval(a[::-1], t)}
 
 
