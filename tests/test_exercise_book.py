@@ -462,7 +462,9 @@ def test_9_2_quintic(book: dict) -> None:
 
 def test_9_5_and_9_6(book: dict) -> None:
     a, s = sp.symbols("a s", positive=True)
-    assert zero(_sym(book["9.5"]["answer"]["sdot"]) - sp.sqrt(2 * a * s))
+    sdot = sp.sympify(book["9.5"]["answer"]["sdot"], locals={"a": a, "s": s})
+    assert zero(sdot - sp.sqrt(2 * a * s))
+    assert zero(sdot.subs({a: 3, s: 5}) - sp.sqrt(30))
     # 9.6: -10 <= m_i sddot + c_i sdot^2 + g_i <= 10 at sdot = 2, m = (1, -1), c = (3, -3), g = (0, 5)
     m, c, g = np.array([1, -1.0]), np.array([3, -3.0]), np.array([0, 5.0])
     lo = np.minimum((-10 - c * 4 - g) / m, (10 - c * 4 - g) / m)
@@ -510,6 +512,22 @@ def test_11_2_and_11_3(book: dict) -> None:
     expect = np.roots([1, 2, 1, 2, 4, 2])
     assert np.allclose(np.sort_complex(got), np.sort_complex(expect), atol=1e-6)
     assert np.min(np.abs(got + 2 ** (1 / 3))) < 1e-6 and np.min(np.abs(got + np.sqrt(2))) > 0.1
+
+
+def test_11_4_velocity_control(book: dict) -> None:
+    a = book["11.4"]["answer"]
+    t = np.asarray(a["t"])
+    # P: e' + kp e = 1 (theta_d' = 1), e(0) = -0.2; the simulation is explicit Euler, dt = 1e-3
+    kp = 20.0
+    close(a["theta_e_P"], 1 / kp + (-0.2 - 1 / kp) * np.exp(-kp * t), 5e-3)
+    assert a["e_ss_P"] == pytest.approx(1 / kp)
+    # PI: e'' + kp e' + ki e = 0, e(0) = -0.2, e'(0) = 1 - kp e(0) = 5
+    ki = 200.0
+    wn, z = np.sqrt(ki), kp / (2 * np.sqrt(ki))
+    wd = wn * np.sqrt(1 - z * z)
+    c2 = (5.0 + z * wn * -0.2) / wd
+    close(a["theta_e_PI"], np.exp(-z * wn * t) * (-0.2 * np.cos(wd * t) + c2 * np.sin(wd * t)), 5e-3)
+    assert a["e_ss_PI"] == 0
 
 
 def test_11_5(book: dict) -> None:

@@ -82,30 +82,41 @@ def ex_11_3() -> Answer:
 
 # ---- 11.4: P and PI velocity control, theta_d(t) = t, theta(0) = 0.2 ---------------------------
 KP_P, KP_PI, KI_PI = 20.0, 20.0, 200.0  # gains in the spirit of the textbook's Figure 11.8
+DT, T_END = 1e-3, 1.0
 
 
-def _ex_11_4_dynamics() -> tuple[Any, Any, list[float], list[float]]:
-    # P: theta_dot = Kp theta_e, so theta_e' + Kp theta_e = theta_d' = 1 (first order, nonhomogeneous).
-    p = control.ErrorDynamics.from_velocity_control(KP_P, reference_velocity=1.0)
-    # PI: theta_e'' + Kp theta_e' + Ki theta_e = theta_d'' = 0 (second order, homogeneous).
-    pi = control.ErrorDynamics.from_velocity_control(KP_PI, KI_PI)
-    e0 = -0.2  # theta_e(0) = theta_d(0) - theta(0)
-    de0 = 1.0 - KP_PI * e0  # theta_e'(0) = theta_d' - (Kp e + Ki * 0)
-    return p, pi, [e0], [e0, de0]
+@cache
+def _ex_11_4_runs() -> dict[str, Any]:
+    """Simulate one joint commanded in velocity: dtheta = Kp theta_e + Ki int theta_e (the
+    controller of Figure 11.8 has no feedforward of dtheta_d)."""
+    import mrkit
+
+    # One revolute joint (a unit inertia; a velocity-controlled joint follows its command).
+    joint = mrkit.OpenChain.from_mr(np.eye(4), [[0], [0], [1], [0], [0], [0]], [np.eye(4)] * 2, [np.eye(6)])
+    t = np.arange(int(round(T_END / DT))) * DT
+    ref = control.Reference(theta=t[:, None], dtheta=np.ones((t.size, 1)))  # theta_d(t) = t
+    runs = {}
+    for name, kp, ki in (("P", KP_P, 0.0), ("PI", KP_PI, KI_PI)):
+        c = control.JointVelocityPI(kp, ki, n=1, feedforward=False)
+        runs[name] = control.simulate(joint, c, ref, DT, theta0=[0.2], g=(0, 0, 0))
+    # The error dynamics, for comparison: P: e' + Kp e = 1; PI: e'' + Kp e' + Ki e = 0.
+    runs["P_exact"] = control.ErrorDynamics.from_velocity_control(KP_P, reference_velocity=1.0)
+    runs["PI_exact"] = control.ErrorDynamics.from_velocity_control(KP_PI, KI_PI)
+    return runs
 
 
 @part("11.4", "P and PI velocity control of theta_d(t) = t from theta(0) = 0.2 (Kp = 20, Ki = 200)")
 def ex_11_4() -> Answer:
-    p, pi, ic_p, ic_pi = _ex_11_4_dynamics()
-    t = np.array([0.05, 0.1, 0.2, 0.5, 1.0])
+    r = _ex_11_4_runs()
+    k = [50, 100, 200, 500, 999]  # samples at t = 0.05, 0.1, 0.2, 0.5, 0.999 s
     return {
-        "t": t,
-        "theta_e_P": p.response(t, initial=ic_p),
-        "theta_e_PI": pi.response(t, initial=ic_pi),
-        "e_ss_P": p.steady_state_error(),  # c / Kp
-        "e_ss_PI": pi.steady_state_error(),
-        "PI_natural_frequency": pi.natural_frequency,  # sqrt(Ki)
-        "PI_damping_ratio": pi.damping_ratio,  # Kp / (2 sqrt(Ki))
+        "t": r["P"].t[k],
+        "theta_e_P": r["P"].error[k, 0],
+        "theta_e_PI": r["PI"].error[k, 0],
+        "e_ss_P": r["P_exact"].steady_state_error(),  # c / Kp = 0.05: P leaves a ramp error
+        "e_ss_PI": r["PI_exact"].steady_state_error(),  # the integral removes it
+        "PI_natural_frequency": r["PI_exact"].natural_frequency,  # sqrt(Ki)
+        "PI_damping_ratio": r["PI_exact"].damping_ratio,  # Kp / (2 sqrt(Ki))
     }
 
 
@@ -113,19 +124,21 @@ def ex_11_4() -> Answer:
 def plot_11_4() -> Any:
     from matplotlib.figure import Figure
 
-    p, pi, ic_p, ic_pi = _ex_11_4_dynamics()
-    t = np.linspace(0, 1.0, 400)
-    fig = Figure(figsize=(9, 3.8))
+    r = _ex_11_4_runs()
+    fig = Figure(figsize=(10, 4))
     ax1, ax2 = fig.subplots(1, 2)
+    t = r["P"].t
     ax1.plot(t, t, "k--", lw=1, label="theta_d = t")
-    ax1.plot(t, t - p.response(t, initial=ic_p), label=f"P (Kp = {KP_P:g})")
-    ax1.plot(t, t - pi.response(t, initial=ic_pi), label=f"PI (Kp = {KP_PI:g}, Ki = {KI_PI:g})")
-    ax1.set(xlabel="t (s)", ylabel="theta (rad)", title="11.4: joint angle")
-    ax2.plot(t, p.response(t, initial=ic_p), label="P")
-    ax2.plot(t, pi.response(t, initial=ic_pi), label="PI")
-    ax2.axhline(p.steady_state_error(), color="C0", ls=":", lw=1)
+    for name, lab in (("P", f"P (Kp = {KP_P:g})"), ("PI", f"PI (Kp = {KP_PI:g}, Ki = {KI_PI:g})")):
+        ax1.plot(t, r[name].theta[:, 0], label=lab)
+        ax2.plot(t[:-1], r[name].error[:, 0], label=f"{name}, simulated")
+    e0 = -0.2
+    te = np.linspace(0, T_END, 200)
+    ax2.plot(te, r["P_exact"].response(te, initial=[e0]), "k:", lw=1, label="closed forms")
+    ax2.plot(te, r["PI_exact"].response(te, initial=[e0, 1.0 - KP_PI * e0]), "k:", lw=1)
     ax2.axhline(0.0, color="k", lw=0.5)
-    ax2.set(xlabel="t (s)", ylabel="theta_e (rad)", title="11.4: error")
+    ax1.set(xlabel="t (s)", ylabel="theta (rad)", title="11.4: joint angle")
+    ax2.set(xlabel="t (s)", ylabel="theta_e (rad)", title="11.4: error theta_d - theta")
     for ax in (ax1, ax2):
         ax.grid(True, alpha=0.3)
         ax.legend()
