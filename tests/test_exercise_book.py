@@ -553,9 +553,6 @@ def test_plots_are_written_headless(run: tuple[dict, Path]) -> None:
 
     book, outdir = run
     for pid, name in PLOTS.items():
-        if pid not in book:
-            assert pid == "4.3a", pid  # only the drawing may wait for mrkit.plot
-            continue
         path = outdir / name
         assert path.exists(), name
         assert path.stat().st_size > 10_000, name
@@ -565,4 +562,4 @@ def test_plots_are_written_headless(run: tuple[dict, Path]) -> None:
         # not a blank canvas: a good share of pixels differ from the background
         assert (np.abs(img[..., :3] - img[0, 0, :3]).sum(axis=-1) > 0.1).mean() > 0.01, name
     written = {p.name for p in outdir.glob("*.png")}
-    assert {PLOTS[p] for p in ("8.1g", "8.1h", "11.4", "11.5e", "9.1a", "9.1b", "9.6b")} <= written
+    assert set(PLOTS.values()) <= written

@@ -15,7 +15,7 @@ import numpy as np
 import mrkit
 from mrkit import robots
 
-from ._registry import Answer, omit, part, plot
+from ._registry import Answer, part, plot
 
 # ---- 4.1 / 5.1: KUKA LBR iiwa --------------------------------------------------------------------
 IIWA_L = _L1, _L2, _L3, _L4 = (0.34, 0.4, 0.4, 0.15)  # L1..L4 of exercise 5.1 (m)
@@ -118,24 +118,18 @@ def sawyer() -> mrkit.OpenChain:
     return in_units(robots.sawyer(), MM)
 
 
-if hasattr(mrkit.OpenChain, "plot"):  # drawing (mrkit.plot) is in this build
+@part("4.3a", "Sawyer: a stick-and-cylinder model (the figure), joint axes and points (mm)")
+def ex_4_3a() -> Answer:
+    c = sawyer()
+    # The drawing's data: each revolute joint's axis omega_i and a point q_i on it, from S_i.
+    omega = c.Slist[:3].T
+    q = np.cross(omega, c.Slist[3:].T)  # the point of the axis closest to {s}: omega x v
+    return {"joint_axes": omega, "joint_points": q, "M": c.M}
 
-    @part("4.3a", "Sawyer: a stick-and-cylinder model (the figure), joint axes and points (mm)")
-    def ex_4_3a() -> Answer:
-        c = sawyer()
-        # The drawing's data: each revolute joint's axis omega_i and a point q_i on it, from S_i.
-        omega = c.Slist[:3].T
-        q = np.cross(omega, c.Slist[3:].T)  # the point of the axis closest to {s}: omega x v
-        return {"joint_axes": omega, "joint_points": q, "M": c.M}
 
-    @plot("4.3a", "4.3a_sawyer.png")
-    def plot_4_3a() -> object:
-        c = sawyer()
-        home = c.plot(labels=True, title="4.3(a): Sawyer at home (mm)", figsize=(7, 6))
-        return home
-
-else:
-    omit("4.3a", "the drawing needs mrkit.plot (OpenChain.plot), not in this build of mrkit yet")
+@plot("4.3a", "4.3a_sawyer.png")
+def plot_4_3a() -> object:
+    return sawyer().plot(labels=True, title="4.3(a): Sawyer at home (mm)", figsize=(7, 6))
 
 
 @part(
