@@ -32,7 +32,7 @@ def _format_value(x: Any) -> str:
     if a.dtype.kind in "biufc":
         a = np.where(np.abs(a) < 5e-13, 0, a) if a.dtype.kind != "b" else a
         return np.array2string(
-            np.asarray(a), precision=4, suppress_small=True, max_line_width=88, separator=", "
+            np.asarray(a), precision=4, suppress_small=True, max_line_width=72, separator=", "
         )
     return str(x)
 
@@ -55,7 +55,7 @@ def _select(parts: dict[str, Any], chapter: int | None, ids: Sequence[str] | Non
 
 
 def _sort_key(pid: str) -> tuple[int, int, str]:
-    ch, rest = pid.split(".", 1)
+    ch, _, rest = pid.partition(".")
     num = "".join(c for c in rest if c.isdigit())
     return (int(ch), int(num or 0), rest[len(num) :])
 
@@ -92,32 +92,34 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
         for o in omitted:
             print(f"[{o.id}] not computable from the text: {o.reason}", file=out)
         return
-    console = Console(file=out, width=max(120, Console(file=out).width), soft_wrap=False)
-    table = Table(title="Modern Robotics practice exercises, solved by mrkit", show_lines=True)
-    table.add_column("part", no_wrap=True)
-    table.add_column("computed by mrkit")
-    table.add_column("printed solution")
-    table.add_column("status")
+    from rich import box
+    from rich.markup import escape
+
+    console = Console(file=out, width=max(150, Console(file=out).width), soft_wrap=False)
+    console.rule("[bold]Modern Robotics practice exercises, solved by mrkit[/]")
     colour = {"agrees": "green", "differs": "yellow", "no printed value": "cyan"}
     for r in results:
-        status = f"[{colour[r.status]}]{r.status}[/]"
-        if r.part.note:
-            status += "\n" + r.part.note
-        table.add_row(
-            f"{r.part.id}\n{r.part.title}",
-            _format_answer(r.answer),
-            _format_answer(r.part.book),
-            status,
+        console.print(
+            f"\n[bold]{r.part.id}[/]  {escape(r.part.title)}  [{colour[r.status]}]({r.status})[/]"
         )
-    console.print(table)
+        table = Table(box=box.SIMPLE_HEAD, show_edge=False, pad_edge=False)
+        table.add_column("computed by mrkit", overflow="fold")
+        table.add_column("printed solution", overflow="fold")
+        table.add_row(escape(_format_answer(r.answer)), escape(_format_answer(r.part.book)))
+        console.print(table)
+        if r.part.note:
+            console.print(f"note: {escape(r.part.note)}", style="italic")
     if omitted:
-        console.print("Not computable from the text:")
+        console.print("\nLeft out, not computable from the text:")
         for o in omitted:
             console.print(f"  {o.id}: {o.reason}")
     counts: dict[str, int] = {}
     for r in results:
         counts[r.status] = counts.get(r.status, 0) + 1
-    console.print(", ".join(f"{v} {k}" for k, v in sorted(counts.items())))
+    summary = [f"{len(results)} parts"] + [f"{v} {k}" for k, v in sorted(counts.items())]
+    if omitted:
+        summary.append(f"{len(omitted)} left out (not computable from the text)")
+    console.print("\n" + ", ".join(summary))
 
 
 def _exercises(args: argparse.Namespace) -> int:
@@ -125,14 +127,11 @@ def _exercises(args: argparse.Namespace) -> int:
 
     parts = exercises.load()
     chosen = _select(parts, args.chapter, args.id)
-    if not chosen:
+    omitted = sorted(_select(exercises.OMITTED, args.chapter, args.id), key=lambda o: _sort_key(o.id))
+    if not chosen and not omitted:
         print("no exercise part matches the selection", file=sys.stderr)
         return 2
     results = [exercises.evaluate(p) for p in chosen]
-    omitted = sorted(
-        (o for o in exercises.OMITTED.values() if args.chapter in (None, o.chapter) and not args.id),
-        key=lambda o: _sort_key(o.id),
-    )
     if args.plots:
         _write_plots(results, Path(args.plots))
     if args.json:
