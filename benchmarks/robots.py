@@ -1,8 +1,8 @@
 """The benchmark robots, built the same way in mrkit, the reference ``modern_robotics`` (raw
 lists) and Pinocchio.
 
-* ``ur5``: the book's UR5 (example 4.5 kinematics) with the MR course's link inertias, as in
-  ``tests/_dyn_models.py``.
+* ``ur5``: the UR5 of the MR course (``mrkit.robots.ur5`` with the real arm's dimensions and
+  the course's link inertias).
 * ``iiwa``: the KUKA LBR iiwa of practice exercises 4.1 / 5.1 (L1..L4 = 0.34, 0.4, 0.4, 0.15 m)
   with plausible link masses and principal inertias about centres of mass on the z axis. The
   same numbers are in ``crates/mrkit/benches/core.rs``.
@@ -21,34 +21,11 @@ import mrkit
 
 
 def ur5_lists() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(M, Slist, Mlist, Glist) of the MR-course UR5."""
-    Mlist = np.array([
-        [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.089159], [0, 0, 0, 1]],
-        [[0, 0, 1, 0.28], [0, 1, 0, 0.13585], [-1, 0, 0, 0], [0, 0, 0, 1]],
-        [[1, 0, 0, 0], [0, 1, 0, -0.1197], [0, 0, 1, 0.395], [0, 0, 0, 1]],
-        [[0, 0, 1, 0], [0, 1, 0, 0], [-1, 0, 0, 0.14225], [0, 0, 0, 1]],
-        [[1, 0, 0, 0], [0, 1, 0, 0.093], [0, 0, 1, 0], [0, 0, 0, 1]],
-        [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.09465], [0, 0, 0, 1]],
-        [[1, 0, 0, 0], [0, 0, 1, 0.0823], [0, -1, 0, 0], [0, 0, 0, 1]],
-    ], dtype=float)
-    Glist = np.array([
-        np.diag([0.010267495893, 0.010267495893, 0.00666, 3.7, 3.7, 3.7]),
-        np.diag([0.22689067591, 0.22689067591, 0.0151074, 8.393, 8.393, 8.393]),
-        np.diag([0.049443313556, 0.049443313556, 0.004095, 2.275, 2.275, 2.275]),
-        np.diag([0.111172755531, 0.111172755531, 0.21942, 1.219, 1.219, 1.219]),
-        np.diag([0.111172755531, 0.111172755531, 0.21942, 1.219, 1.219, 1.219]),
-        np.diag([0.0171364731454, 0.0171364731454, 0.033822, 0.1879, 0.1879, 0.1879]),
-    ])
-    Slist = np.array([
-        [0, 0, 0, 0, 0, 0],
-        [0, 1, 1, 1, 0, 1],
-        [1, 0, 0, 0, -1, 0],
-        [0, -0.089159, -0.089159, -0.089159, -0.10915, 0.005491],
-        [0, 0, 0, 0, 0.81725, 0],
-        [0, 0, 0.425, 0.81725, 0, 0.81725],
-    ], dtype=float)
-    M = np.linalg.multi_dot(list(Mlist))
-    return M, Slist, Mlist, Glist
+    """(M, Slist, Mlist, Glist) of the MR-course UR5: ``mrkit.robots.ur5`` with the real arm's
+    dimensions, whose lists equal the course's (checked in tests/test_robots.py)."""
+    return mrkit.robots.description(
+        "ur5", W1=0.10915, W2=0.0823, L1=0.425, L2=0.39225, H1=0.089159, H2=0.09465
+    ).to_mr()
 
 
 def iiwa_lists() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -42,9 +42,9 @@ def test_every_differing_part_explains_itself(book: dict) -> None:
             assert len(entry["note"]) > 20, f"{pid} differs from the printed solution without a note"
 
 
-def test_printed_values_are_never_the_answer_source() -> None:
-    # A part whose status is "agrees" must agree because its own computation matches; check the
-    # comparison is not vacuous: every printed name is also a computed name.
+def test_every_printed_value_is_compared_with_a_computed_one() -> None:
+    # The status compares printed and computed values by name; a printed name the part does not
+    # compute would make the comparison fail silently as "differs", so every one must exist.
     for p in exercises.load().values():
         if p.book:
             ans = p.compute()

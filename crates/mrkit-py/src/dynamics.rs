@@ -165,6 +165,39 @@ fn energy_out<'py>(py: Python<'py>, arr: Bound<'py, PyArrayDyn<f64>>) -> PyResul
     Ok(arr.reshape(s.to_vec())?.into_any().unbind())
 }
 
+/// RNEA and ABA share their arguments: three `(..., n)` joint arrays and an optional `(..., 6)`
+/// tip wrench, broadcast over a common batch; the output is `(..., n)`.
+fn state_batch<'py, F>(
+    py: Python<'py>,
+    n: usize,
+    joints: [(&Bound<'py, PyAny>, &'static str); 3],
+    f_tip: Option<&Bound<'py, PyAny>>,
+    f: F,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
+where
+    F: Fn(&mut Workspace, &[&[f64]], Option<&Vector6<f64>>, &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    let w = joint_what(n);
+    let arrays = [
+        array(joints[0].0, joints[0].1)?,
+        array(joints[1].0, joints[1].1)?,
+        array(joints[2].0, joints[2].1)?,
+    ];
+    let ft = f_tip.map(|x| array(x, "f_tip")).transpose()?;
+    let mut ins = Vec::with_capacity(4);
+    for a in &arrays {
+        ins.push(input(a, &[n], &w)?);
+    }
+    if let Some(ft) = &ft {
+        ins.push(input(ft, &[6], "(..., 6) wrenches")?);
+    }
+    let has_ft = ft.is_some();
+    run_batch(py, &ins, &[n], |ws, v, o| {
+        let tip = if has_ft { Some(wrench(v[3])) } else { None };
+        f(ws, v, tip.as_ref(), o)
+    })
+}
+
 impl PyOpenChain {
     fn li(&self) -> PyResult<&LinkInertias> {
         py_result(self.inner.require_inertias())
@@ -185,28 +218,14 @@ impl PyOpenChain {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let li = self.li()?;
-        let n = li.g_list.len();
         let gv = gravity(g, "g")?;
-        let w = joint_what(n);
-        let (a, b, c) = (
-            array(theta, "theta")?,
-            array(dtheta, "dtheta")?,
-            array(ddtheta, "ddtheta")?,
-        );
-        let mut ins = vec![
-            input(&a, &[n], &w)?,
-            input(&b, &[n], &w)?,
-            input(&c, &[n], &w)?,
-        ];
-        let ft = f_tip.map(|f| array(f, "f_tip")).transpose()?;
-        if let Some(ft) = &ft {
-            ins.push(input(ft, &[6], "(..., 6) wrenches")?);
-        }
-        let has_ft = ft.is_some();
-        run_batch(py, &ins, &[n], |ws, v, o| {
-            let f = if has_ft { Some(wrench(v[3])) } else { None };
-            dynamics::rnea(li, ws, v[0], v[1], v[2], &gv, f.as_ref(), o)
-        })
+        state_batch(
+            py,
+            li.g_list.len(),
+            [(theta, "theta"), (dtheta, "dtheta"), (ddtheta, "ddtheta")],
+            f_tip,
+            |ws, v, f, o| dynamics::rnea(li, ws, v[0], v[1], v[2], &gv, f, o),
+        )
     }
 
     /// Alias of `rnea`.
@@ -250,28 +269,14 @@ impl PyOpenChain {
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let li = self.li()?;
-        let n = li.g_list.len();
         let gv = gravity(g, "g")?;
-        let w = joint_what(n);
-        let (a, b, c) = (
-            array(theta, "theta")?,
-            array(dtheta, "dtheta")?,
-            array(tau, "tau")?,
-        );
-        let mut ins = vec![
-            input(&a, &[n], &w)?,
-            input(&b, &[n], &w)?,
-            input(&c, &[n], &w)?,
-        ];
-        let ft = f_tip.map(|f| array(f, "f_tip")).transpose()?;
-        if let Some(ft) = &ft {
-            ins.push(input(ft, &[6], "(..., 6) wrenches")?);
-        }
-        let has_ft = ft.is_some();
-        run_batch(py, &ins, &[n], |ws, v, o| {
-            let f = if has_ft { Some(wrench(v[3])) } else { None };
-            dynamics::aba(li, ws, v[0], v[1], v[2], &gv, f.as_ref(), o)
-        })
+        state_batch(
+            py,
+            li.g_list.len(),
+            [(theta, "theta"), (dtheta, "dtheta"), (tau, "tau")],
+            f_tip,
+            |ws, v, f, o| dynamics::aba(li, ws, v[0], v[1], v[2], &gv, f, o),
+        )
     }
 
     /// g(θ): gravity torques.
