@@ -456,11 +456,14 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
             None => speed_bounds(&self.rows),
         }
     }
-    fn accel(&mut self, s: f64, x: f64, mode: Mode) -> f64 {
-        let (l, u) = match self.load(s) {
+    fn accel_cone(&mut self, s: f64, x: f64) -> (f64, f64) {
+        match self.load(s) {
             Some(k) => accel_cone(&self.cache[k], x.max(0.0)),
             None => accel_cone(&self.rows, x.max(0.0)),
-        };
+        }
+    }
+    fn accel(&mut self, s: f64, x: f64, mode: Mode) -> f64 {
+        let (l, u) = self.accel_cone(s, x);
         match mode {
             Mode::Max => u,
             _ => l,
@@ -821,8 +824,18 @@ fn bang_bang<C: PathConstraints>(
 }
 
 /// Greedy forward pass along the controllable set (the continuous analogue of TOPP-RA's forward
-/// pass): x_{k+1} = min(K_{k+1}, x_k + 2h U(s_k, x_k)). First-order accurate; used only where
-/// the bang-bang construction fails numerically.
+/// pass), used only where the bang-bang construction fails numerically (paths that nearly stop
+/// in joint space at speed, where the rows' `a_i(s) = m_i(s)` all pass near zero and s̈ = U is
+/// stiff). On each grid interval:
+///
+/// - an RK4 step of s̈ = U when it is well behaved (finite, positive, below K(s_{k+1}) and within
+///   10 % of the explicit step's change); the interval keeps mode `Max`;
+/// - otherwise one constant acceleration `u_k = min(U(s_k, x_k), (K_{k+1} − x_k)/(2h))`, so that
+///   `x_{k+1} = x_k + 2h u_k ≤ K_{k+1}`; the interval gets mode `Slide` (constant s̈ = u_k, the
+///   secant slope, which [`TimeOptimal::eval`] returns, clamped into the cone at each instant).
+///
+/// `u_k ≥ L(s_k, x_k)` because `x_k ≤ K_k` (the recursion for K), and `x_{k+1} ≥ 0` because K
+/// also keeps `x + 2h U(s_k, x) ≥ 0`: the pass cannot stall on a path the robot can traverse.
 fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Result<Profile> {
     let n = sv.opts.grid;
     let h = sv.h;
@@ -834,11 +847,27 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
     cur.push(0.0, 0.0);
     for k in 0..n {
         let s = k as f64 * h;
-        let up = sv.step(s, x, h, Mode::Max);
-        let (xn, m) = if up <= kc.x[k + 1] {
-            (up, Mode::Max)
+        let kn = kc.x[k + 1];
+        let u = sv.accel(s, x, Mode::Max);
+        let euler = x + 2.0 * h * u;
+        let rk = sv.step(s, x, h, Mode::Max);
+        let (xn, m) = if rk.is_finite()
+            && rk > 0.0
+            && rk <= kn
+            && (rk - euler).abs() <= 0.1 * (euler - x).abs() + 1e-12 * (1.0 + x)
+        {
+            (rk, Mode::Max)
         } else {
-            (kc.x[k + 1], Mode::Slide)
+            let mut y = euler.min(kn);
+            if y < 0.5 * x {
+                // Stiff deceleration (s̈ = U jumps to a large negative value next to a point
+                // where the path nearly stops in joint space): the implicit step, with the
+                // constraints at the end of the interval, does not overshoot.
+                if let Some(yi) = implicit_step(sv, k + 1, x, kn) {
+                    y = y.max(yi);
+                }
+            }
+            (y, Mode::Slide)
         };
         if m != mode && cur.s.len() > 1 {
             switches.push((s, x, m != Mode::Max));
@@ -847,8 +876,10 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
             cur.push(s, x);
         }
         mode = m;
-        x = xn.max(0.0);
-        if x <= 0.0 && k + 1 < n {
+        let prev = x;
+        x = if k + 1 == n { 0.0 } else { xn.max(0.0) };
+        // One grid point at rest costs finite time; two in a row mean the robot cannot go on.
+        if !(x > 0.0 || prev > 0.0) && k + 1 < n {
             return Err(MrError::invalid(
                 "limits",
                 format!(
@@ -863,6 +894,35 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
     }
     pieces.push((mode, cur));
     Ok((pieces, switches))
+}
+
+/// The implicit (backward Euler) step of the greedy pass from x at s_{k−1} to the grid point k:
+/// the largest `y ∈ [0, min(K_k, x_hi(s_k))]` such that the constant acceleration
+/// `u = (y − x)/(2h)` satisfies every row at `(s_k, y)`, i.e.
+/// `lo ≤ (a/(2h) + b) y + c − a x/(2h) ≤ hi` (an interval in y per row); None if empty.
+fn implicit_step<C: PathConstraints>(
+    sv: &mut Solver<'_, C>,
+    k: usize,
+    x: f64,
+    kn: f64,
+) -> Option<f64> {
+    let h2 = 2.0 * sv.h;
+    let (_, xh, _) = sv.cache_bounds[2 * k];
+    let (mut lo_y, mut hi_y) = (0.0f64, kn.min(xh));
+    for r in &sv.cache[2 * k] {
+        let p = r.a / h2 + r.b;
+        let q = r.c - r.a * x / h2;
+        if p > 0.0 {
+            lo_y = lo_y.max((r.lo - q) / p);
+            hi_y = hi_y.min((r.hi - q) / p);
+        } else if p < 0.0 {
+            lo_y = lo_y.max((r.hi - q) / p);
+            hi_y = hi_y.min((r.lo - q) / p);
+        } else if q < r.lo || q > r.hi {
+            return None;
+        }
+    }
+    (lo_y <= hi_y).then_some(hi_y)
 }
 
 /// The book's bisection: the largest x' ∈ [0, x_lim] such that s̈ = L integrated forward from
@@ -955,6 +1015,14 @@ fn controllable_curve<C: PathConstraints>(sv: &mut Solver<'_, C>) -> Controllabl
             let den = 1.0 - 2.0 * h * beta;
             if den > 0.0 {
                 cand = cand.min((knext - 2.0 * h * alpha) / den);
+            } else if den < 0.0 {
+                // x + 2h U_i(s0, x) ≥ 0 (the next speed stays real) bounds x from above too.
+                let gamma = if r.a > 0.0 {
+                    (r.hi - r.c) / r.a
+                } else {
+                    (r.lo - r.c) / r.a
+                };
+                cand = cand.min(2.0 * h * gamma / -den);
             }
         }
         let cand = cand.max(0.0);
@@ -1285,9 +1353,16 @@ fn assemble<C: PathConstraints>(
             modes_iv[n - 2]
         };
         sddot[k] = match mode {
+            // Constant acceleration on the interval (the secant slope), kept inside the cone.
             Mode::Slide => {
                 let (a, b) = if k < n - 1 { (k, k + 1) } else { (k - 1, k) };
-                0.5 * (x[b] - x[a]) / (s[b] - s[a])
+                let slope = 0.5 * (x[b] - x[a]) / (s[b] - s[a]);
+                let (l, u) = sv.accel_cone(s[k], x[k]);
+                if l <= u {
+                    slope.clamp(l, u)
+                } else {
+                    slope
+                }
             }
             m => sv.accel(s[k], x[k], m),
         };
@@ -1350,16 +1425,16 @@ impl TimeOptimal {
             + (-6.0 * u2 + 6.0 * u) * p1
             + (3.0 * u2 - 2.0 * u) * v1)
             / h.max(1e-300);
-        let s = s.clamp(0.0, 1.0);
-        let sd = sd.max(0.0);
-        if t <= 0.0 || t >= self.total_time {
-            let sdd = if t < 0.0 || t > self.total_time {
-                0.0
-            } else {
-                self.sddot[if t <= 0.0 { 0 } else { n - 1 }]
-            };
-            return (if t <= 0.0 { 0.0 } else { 1.0 }, 0.0, sdd);
-        }
+        let (s, sd) = if t < 0.0 || t > self.total_time {
+            // At rest before the start and after the end.
+            return (if t < 0.0 { 0.0 } else { 1.0 }, 0.0, 0.0);
+        } else if t == 0.0 {
+            (0.0, 0.0)
+        } else if t == self.total_time {
+            (1.0, 0.0)
+        } else {
+            (s.clamp(0.0, 1.0), sd.max(0.0))
+        };
         cons.rows(s, rows);
         // Keep the interpolated speed on the admissible side of the velocity limit curve.
         let (_, xh, _) = speed_bounds(rows);
@@ -1372,8 +1447,18 @@ impl TimeOptimal {
             match self.modes[k] {
                 // On a limit the cone is (nearly) a single value: keep the sliding acceleration
                 // inside it, so that the constraints hold at every instant.
+                // Constant acceleration on the interval (the secant slope of ṡ² against s, for
+                // which the Hermite interpolant of (s, ṡ) is the exact parabola), kept inside the
+                // cone: on a limit the cone is (nearly) a single value.
                 Mode::Slide => {
-                    (self.sddot[k] + u * (self.sddot[k + 1] - self.sddot[k])).clamp(l, up)
+                    let ds = self.s[k + 1] - self.s[k];
+                    let slope = if ds > 0.0 {
+                        0.5 * (self.sdot[k + 1] * self.sdot[k + 1] - self.sdot[k] * self.sdot[k])
+                            / ds
+                    } else {
+                        self.sddot[k]
+                    };
+                    slope.clamp(l, up)
                 }
                 Mode::Max => up,
                 Mode::Min => l,
