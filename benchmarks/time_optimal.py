@@ -54,6 +54,22 @@ def main() -> None:
                                      gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
             tt, j = median_time(inst, 3)
             rows.append((seed, grid, r.total_time, j.duration, tm, tt))
+    # A path that nearly stops in joint space (theta'(1/2) = 1e-4 (1, 1)): the solver's fallback.
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+    from test_time_optimal import near_stop_path  # noqa: E402
+
+    pp = near_stop_path(1e-4)
+    ss = np.linspace(0, 1, 41)
+    way = pp(ss)
+    prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.from_scipy(pp), tau, g=tl.GRAVITY)
+    for grid in (1000, 2000):
+        tm, r = median_time(lambda: prob.solve(grid))
+        cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
+                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
+        inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way),  # noqa: E731
+                                 gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+        tt, j = median_time(inst, 3)
+        rows.append(("stop", grid, r.total_time, j.duration, tm, tt))
     print(f"{'path':>4} {'grid':>5} {'T mrkit':>10} {'T toppra':>10} {'ΔT':>9} {'mrkit ms':>9} {'toppra ms':>9} {'speed-up':>8}")
     for seed, grid, a, b, tm, tt in rows:
         print(f"{seed:>4} {grid:>5} {a:10.6f} {b:10.6f} {100 * (a / b - 1):8.3f}% {1e3 * tm:9.2f} {1e3 * tt:9.2f} {tt / tm:8.1f}")

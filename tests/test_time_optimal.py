@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 
 import mrkit
 import mrkit.trajectory as tr
@@ -228,3 +228,59 @@ def test_callback_errors_propagate() -> None:
     prob = tr.TimeOptimalProblem.from_callable(bad, 1, tau_max=[1.0])
     with pytest.raises(ZeroDivisionError, match="boom"):
         prob.solve()
+
+
+# --------------------------------------------------------------------------- near-stop paths
+
+
+def near_stop_path(eps: float) -> PPoly:
+    """A cubic in joint space with a near-cusp at s = 1/2: theta'(1/2) = eps (1, 1), while
+    theta'' turns the direction there. theta = a + eps d3 u + d1 u^2 + d2 u^3, u = s - 1/2."""
+    a, d1, d2, d3 = (np.array(v) for v in ([0.4, 1.0], [1.5, -1.0], [1.0, 2.0], [1.0, 1.0]))
+    u0 = -0.5
+    C = np.zeros((4, 1, 2))
+    C[0, 0] = d2
+    C[1, 0] = d1 + 3 * d2 * u0
+    C[2, 0] = eps * d3 + 2 * d1 * u0 + 3 * d2 * u0**2
+    C[3, 0] = a + eps * d3 * u0 + d1 * u0**2 + d2 * u0**3
+    return PPoly(C, [0.0, 1.0])
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-4, 1e-5])
+def test_path_that_nearly_stops_in_joint_space(eps: float) -> None:
+    """Where theta'(s) ~ 0 every m_i(s) nearly vanishes and s'' = U is stiff: the bang-bang
+    construction gives way to the fallback along the controllable set (it used to report this
+    feasible path as infeasible and overshoot the limits at the final state). The arm can be held
+    at rest anywhere (|g(theta)| < tau_max), so the path is feasible."""
+    pp = near_stop_path(eps)
+    path = tr.JointPath.from_scipy(pp)
+    tau = np.array([40.0, 15.0])
+    r = tr.time_optimal(tl.chain(), path, tau_max=tau, g=tl.GRAVITY)
+    # the path does nearly stop in joint space, at speed along s
+    dq = path.evaluate(0.5)[1]
+    assert np.max(np.abs(dq)) <= 1.01 * eps
+    tm = r.samples[np.argmin(np.abs(r.samples[:, 1] - 0.5))]
+    assert tm[2] > 1.0
+    # dense torque check through evaluate: tau = M(q) (q' s'' + q'' s'^2) + c + g, closed form
+    t = np.linspace(0, r.total_time, 30001)
+    st = r.evaluate(t)
+    E = path.evaluate(st[:, 0])
+    q, q1, q2 = E[:, 0], E[:, 1], E[:, 2]
+    qd = q1 * st[:, 1:2]
+    qdd = q1 * st[:, 2:3] + q2 * st[:, 1:2] ** 2
+    torque = np.array([tl.inverse_dynamics(*z) for z in zip(q, qd, qdd)])
+    assert np.max(np.abs(torque) / tau) <= 1 + 1e-6
+    # the chain's RNEA agrees with the closed-form model on these states
+    idx = np.arange(0, len(t), 997)
+    np.testing.assert_allclose(
+        tl.chain().rnea(q[idx], qd[idx], qdd[idx], g=tl.GRAVITY), torque[idx], atol=1e-9
+    )
+    # sdot is the derivative of s
+    h = 1e-7
+    ti = t[1:-1]
+    fd = (r.evaluate(ti + h)[:, 0] - r.evaluate(ti - h)[:, 0]) / (2 * h)
+    np.testing.assert_allclose(fd, st[1:-1, 1], atol=1e-3 * st[:, 1].max())
+    # near the optimum: TOPP-RA on the identical path (a not-a-knot spline reproduces the cubic)
+    ss = np.linspace(0, 1, 41)
+    ref = topp_ra_time(ss, pp(ss), tau, N=2000)
+    assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)

@@ -520,7 +520,8 @@ class TimeOptimalResult:
 
     @property
     def modes(self) -> Array:
-        """+1 maximum acceleration, -1 minimum, 0 sliding on a velocity limit, per interval."""
+        """+1 maximum acceleration, -1 minimum, 0 constant acceleration inside the cone (sliding
+        on a velocity limit, or the fallback along the controllable set), per interval."""
         return np.asarray(self._sol.modes)
 
     def evaluate(self, t: ArrayLike) -> Array:

@@ -1358,11 +1358,7 @@ fn assemble<C: PathConstraints>(
                 let (a, b) = if k < n - 1 { (k, k + 1) } else { (k - 1, k) };
                 let slope = 0.5 * (x[b] - x[a]) / (s[b] - s[a]);
                 let (l, u) = sv.accel_cone(s[k], x[k]);
-                if l <= u {
-                    slope.clamp(l, u)
-                } else {
-                    slope
-                }
+                if l <= u { slope.clamp(l, u) } else { slope }
             }
             m => sv.accel(s[k], x[k], m),
         };
@@ -1543,6 +1539,41 @@ mod tests {
             "{} vs {want}",
             r.total_time
         );
+    }
+
+    #[test]
+    fn greedy_fallback_is_near_optimal_and_inside_the_cone() {
+        // The fallback alone on the double integrator: first-order close to the bang-bang time,
+        // and every evaluated state (grid points, between them and both ends) inside the cone.
+        let di = DoubleIntegrator { d: 2.0 };
+        let lim = Limits {
+            tau_min: vec![-3.0],
+            tau_max: vec![3.0],
+            vel_max: None,
+            acc_max: None,
+        };
+        let cons = DynamicsConstraints {
+            dynamics: &di,
+            limits: &lim,
+        };
+        let mut sv = Solver::new(&cons, Options::default());
+        let kc = controllable_curve(&mut sv);
+        let (pieces, switches) = greedy(&mut sv, &kc).unwrap();
+        let r = assemble(&mut sv, pieces, switches).unwrap();
+        let want = 2.0 * (2.0f64 / 3.0).sqrt();
+        assert!(
+            (r.total_time - want).abs() < 2e-3 * want,
+            "{}",
+            r.total_time
+        );
+        let mut rows = Vec::new();
+        for i in 0..=5000 {
+            let t = r.total_time * i as f64 / 5000.0;
+            let (s, sd, sdd) = r.eval(&cons, t, &mut rows);
+            cons.rows(s, &mut rows);
+            let tau = rows[0].a * sdd + rows[0].b * sd * sd + rows[0].c;
+            assert!(tau.abs() <= 3.0 * (1.0 + 1e-12), "t = {t}: tau = {tau}");
+        }
     }
 
     #[test]
