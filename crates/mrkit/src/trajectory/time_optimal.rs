@@ -830,12 +830,16 @@ fn bang_bang<C: PathConstraints>(
 ///
 /// - an RK4 step of s̈ = U when it is well behaved (finite, positive, below K(s_{k+1}) and within
 ///   10 % of the explicit step's change); the interval keeps mode `Max`;
-/// - otherwise one constant acceleration `u_k = min(U(s_k, x_k), (K_{k+1} − x_k)/(2h))`, so that
-///   `x_{k+1} = x_k + 2h u_k ≤ K_{k+1}`; the interval gets mode `Slide` (constant s̈ = u_k, the
-///   secant slope, which [`TimeOptimal::eval`] returns, clamped into the cone at each instant).
+/// - otherwise one constant acceleration `u_k = (x_{k+1} − x_k)/(2h)` with `x_{k+1} ≤ K_{k+1}`;
+///   the interval gets mode `Slide` (constant s̈ = u_k, which [`TimeOptimal::eval`] returns,
+///   clamped into the cone at each instant). Preferably the chord step (every row holds along the
+///   chord at four points of the interval); where no constant acceleration fits, the explicit
+///   step `u_k = min(U(s_k, x_k), (K_{k+1} − x_k)/(2h))` or the implicit one, with the chord
+///   kept under the velocity limit curve.
 ///
-/// `u_k ≥ L(s_k, x_k)` because `x_k ≤ K_k` (the recursion for K), and `x_{k+1} ≥ 0` because K
-/// also keeps `x + 2h U(s_k, x) ≥ 0`: the pass cannot stall on a path the robot can traverse.
+/// The explicit step has `u_k ≥ L(s_k, x_k)` because `x_k ≤ K_k` (the recursion for K) and
+/// `x_{k+1} ≥ 0` because K also keeps `x + 2h U(s_k, x) ≥ 0`: the pass cannot stall on a path the
+/// robot can traverse (at worst a single grid point at rest, which costs finite time).
 fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Result<Profile> {
     let n = sv.opts.grid;
     let h = sv.h;
@@ -858,15 +862,52 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
         {
             (rk, Mode::Max)
         } else {
-            let mut y = euler.min(kn);
-            if y < 0.5 * x {
-                // Stiff deceleration (s̈ = U jumps to a large negative value next to a point
-                // where the path nearly stops in joint space): the implicit step, with the
-                // constraints at the end of the interval, does not overshoot.
-                if let Some(yi) = implicit_step(sv, k + 1, x, kn) {
-                    y = y.max(yi);
-                }
+            // The chord step: the largest x_{k+1} ≤ K_{k+1} whose constant acceleration
+            // u = (x_{k+1} − x_k)/(2h) satisfies every row along the chord
+            // x(s) = x_k + 2u(s − s_k) at s_k, at the midpoint, at s_{k+1} and at the
+            // interval's lowest point of the velocity limit curve (a corner at a zero-inertia
+            // point between grid points, by golden-section search). Each such condition is an
+            // interval in x_{k+1}, so the evaluated state is the exact parabola inside the cone.
+            let h2 = 2.0 * h;
+            let (mut lo_y, mut hi_y) = (0.0f64, kn);
+            let mut ok = true;
+            for (idx, f) in [(2 * k, 0.0), (2 * k + 1, 0.5), (2 * k + 2, 1.0)] {
+                ok &= chord_rows(&sv.cache[idx], f, x, h2, &mut lo_y, &mut hi_y);
             }
+            let (sm, _) = lowest_limit(sv, s, h);
+            let fm = (sm - s) / h;
+            if ok && fm > 1e-6 && fm < 1.0 - 1e-6 {
+                let cons = sv.cons;
+                cons.rows(sm, &mut sv.rows);
+                ok &= chord_rows(&sv.rows, fm, x, h2, &mut lo_y, &mut hi_y);
+            }
+            let y = if ok && lo_y <= hi_y {
+                hi_y
+            } else {
+                // No constant acceleration fits the whole interval (the state rides the velocity
+                // limit curve, or a stiff deceleration next to a point where the path nearly
+                // stops in joint space): the explicit step, or the implicit one (constraints at
+                // the end of the interval), which does not overshoot; the evaluation clamps s̈
+                // into the cone inside the interval.
+                // The chord is still kept under the velocity limit curve at the midpoint and at
+                // the lowest point, so that the evaluated speed needs no clipping.
+                let mut y = euler.min(kn);
+                if y < 0.5 * x {
+                    if let Some(yi) = implicit_step(sv, k + 1, x, kn) {
+                        y = y.max(yi);
+                    }
+                }
+                let xm = sv.xhi(sm).1;
+                for (f, xl) in [(0.5, sv.cache_bounds[2 * k + 1].1), (fm, xm)] {
+                    if f > 1e-6 && xl < x + f * (y - x) {
+                        let cap = x + (xl - x) / f;
+                        if cap > 0.0 {
+                            y = y.min(cap);
+                        }
+                    }
+                }
+                y
+            };
             (y, Mode::Slide)
         };
         if m != mode && cur.s.len() > 1 {
@@ -894,6 +935,52 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
     }
     pieces.push((mode, cur));
     Ok((pieces, switches))
+}
+
+/// Restrict `[lo_y, hi_y]` to the `y = x_{k+1}` for which the chord state at fraction f of the
+/// interval, `(x + f (y − x), u = (y − x)/(2h))`, satisfies every row:
+/// `lo ≤ (a/(2h) + b f) y + c + b x (1 − f) − a x/(2h) ≤ hi`. False if a row excludes every y.
+fn chord_rows(rows: &[Row], f: f64, x: f64, h2: f64, lo_y: &mut f64, hi_y: &mut f64) -> bool {
+    for r in rows {
+        let p = r.a / h2 + r.b * f;
+        let q = r.c + r.b * x * (1.0 - f) - r.a * x / h2;
+        if p > 0.0 {
+            *lo_y = lo_y.max((r.lo - q) / p);
+            *hi_y = hi_y.min((r.hi - q) / p);
+        } else if p < 0.0 {
+            *lo_y = lo_y.max((r.hi - q) / p);
+            *hi_y = hi_y.min((r.lo - q) / p);
+        } else if q < r.lo || q > r.hi {
+            return false;
+        }
+    }
+    true
+}
+
+/// The lowest point `(s, x_hi(s))` of the velocity limit curve on `[s0, s0 + h]` (golden-section
+/// search; the curve is unimodal on one grid interval except at rare double corners).
+fn lowest_limit<C: PathConstraints>(sv: &mut Solver<'_, C>, s0: f64, h: f64) -> (f64, f64) {
+    let gr = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (s0, s0 + h);
+    let mut c = b - gr * (b - a);
+    let mut d = a + gr * (b - a);
+    let (mut fc, mut fd) = (sv.xhi(c).1, sv.xhi(d).1);
+    for _ in 0..40 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - gr * (b - a);
+            fc = sv.xhi(c).1;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + gr * (b - a);
+            fd = sv.xhi(d).1;
+        }
+    }
+    if fc < fd { (c, fc) } else { (d, fd) }
 }
 
 /// The implicit (backward Euler) step of the greedy pass from x at s_{k−1} to the grid point k:
