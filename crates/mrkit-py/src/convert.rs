@@ -328,7 +328,7 @@ impl<'py> ArrayArg<'py> {
 
     /// Exactly the shape `want` (no batch axes).
     pub fn exact(&self, want: &[usize], what: &str) -> PyResult<Cow<'_, [f64]>> {
-        if self.shape() != want {
+        if self.dims() != want {
             return Err(PyValueError::new_err(format!(
                 "{}: expected {}, got {}",
                 self.name,
@@ -338,6 +338,47 @@ impl<'py> ArrayArg<'py> {
         }
         self.data()
     }
+}
+
+/// Exactly one `R×C` matrix (`C == 1`: a vector of shape `(R,)`), for the fixed-shape drop-in
+/// functions: the same checks, conversions and error messages as
+/// `array(obj, name)?.exact(shape, what)`, with a fast path for the common case, a float64 NumPy
+/// array of exactly that shape, contiguous or not (e.g. `T[:3, :3]`), which is read in place
+/// through its strides: no intermediate buffer, no allocation.
+pub fn fixed<const R: usize, const C: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    what: &str,
+) -> PyResult<SMatrix<f64, R, C>> {
+    let want: &[usize] = if C == 1 { &[R] } else { &[R, C] };
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
+        && a.shape() == want
+    {
+        let st = a.strides();
+        let (s0, s1) = (st[0], if C == 1 { 0 } else { st[1] });
+        let base = a.data() as *const u8;
+        let mut m = SMatrix::<f64, R, C>::zeros();
+        for i in 0..R {
+            for j in 0..C {
+                // SAFETY: (i, j) is inside the array's shape, so the byte offset
+                // i * strides[0] + j * strides[1] from its data pointer addresses one of its
+                // float64 elements (possibly unaligned in a NumPy view of a raw buffer); the
+                // array is alive and read under the GIL.
+                m[(i, j)] = unsafe {
+                    base.offset(i as isize * s0 + j as isize * s1)
+                        .cast::<f64>()
+                        .read_unaligned()
+                };
+            }
+        }
+        if m.iter().any(|x| !x.is_finite()) {
+            return Err(to_py(MrError::non_finite(name)));
+        }
+        return Ok(m);
+    }
+    let a = array(obj, name)?;
+    let d = a.exact(want, what)?;
+    Ok(SMatrix::<f64, R, C>::from_row_slice(&d))
 }
 
 /// "(4, 4)" style shape text.

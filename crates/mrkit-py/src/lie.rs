@@ -17,9 +17,11 @@ use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyFloat, PyInt, PyTuple};
 
-use crate::convert::{ArrayArg, array, fmt_shape, map_batch, mat, new_array, put, type_name};
+use crate::convert::{
+    ArrayArg, array, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
+};
 use crate::errors::{py_result, to_py};
 
 const VEC3: &str = "(..., 3) vectors";
@@ -29,16 +31,14 @@ const VEC6: &str = "(..., 6) twists (omega, v)";
 const MAT4: &str = "(..., 4, 4) matrices";
 const TRANS4: &str = "(..., 4, 4) transforms";
 
-/// Read exactly one `R×C` matrix (`C == 1`: a vector of shape `(R,)`).
+/// Read exactly one `R×C` matrix (`C == 1`: a vector of shape `(R,)`), see [`fixed`].
+#[inline]
 pub(crate) fn read<const R: usize, const C: usize>(
     obj: &Bound<'_, PyAny>,
     name: &'static str,
     what: &str,
 ) -> PyResult<SMatrix<f64, R, C>> {
-    let a = array(obj, name)?;
-    let want: &[usize] = if C == 1 { &[R] } else { &[R, C] };
-    let d = a.exact(want, what)?;
-    Ok(mat::<R, C>(&d))
+    fixed::<R, C>(obj, name, what)
 }
 
 /// A new `R×C` float64 NumPy array (or `(R,)` for `C == 1`), allocated by NumPy and filled in
@@ -491,42 +491,102 @@ fn transform(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64
     Ok(t)
 }
 
-#[pyfunction]
+/// Inverse ``R^T`` of a rotation matrix.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.RotInv([[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+/// array([[0., 1., 0.],
+///        [0., 0., 1.],
+///        [1., 0., 0.]])
+#[pyfunction(name = "RotInv")]
 fn mr_rot_inv<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &rotation(R, "R")?.transpose()))
 }
 
-#[pyfunction]
+/// The 3x3 skew-symmetric matrix ``[omg]`` of a 3-vector.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.VecToso3([1, 2, 3])
+/// array([[ 0., -3.,  2.],
+///        [ 3.,  0., -1.],
+///        [-2.,  1.,  0.]])
+#[pyfunction(name = "VecToso3")]
 fn mr_vec_to_so3<'py>(py: Python<'py>, omg: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &so3::hat(&read::<3, 1>(omg, "omg", V3)?)))
 }
 
-#[pyfunction]
+/// The 3-vector of a 3x3 skew-symmetric matrix.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.so3ToVec([[0, -3, 2], [3, 0, -1], [-2, 1, 0]])
+/// array([1., 2., 3.])
+#[pyfunction(name = "so3ToVec")]
 fn mr_so3_to_vec<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let m = read::<3, 3>(so3mat, "so3mat", "a (3, 3) skew-symmetric matrix")?;
     py_result(so3::check_algebra(&m, "so3mat"))?;
     Ok(out(py, &so3::vee(&m)))
 }
 
-#[pyfunction]
+/// ``(omghat, theta)`` of exponential coordinates ``omghat * theta``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.AxisAng3([1, 2, 3])
+/// (array([0.26726124, 0.53452248, 0.80178373]), 3.7416573867739413)
+#[pyfunction(name = "AxisAng3")]
 fn mr_axis_ang3<'py>(py: Python<'py>, expc3: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
     let (a, t) = so3::axis_angle(&read::<3, 1>(expc3, "expc3", V3)?);
     PyTuple::new(py, [out(py, &a), t.into_pyobject(py)?.into_any()])
 }
 
-#[pyfunction]
+/// Rotation ``exp(so3mat)`` of an so(3) matrix (Rodrigues' formula, exact for all angles).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.MatrixExp3([[0, -3, 2], [3, 0, -1], [-2, 1, 0]])
+/// array([[-0.69492056,  0.71352099,  0.08929286],
+///        [-0.19200697, -0.30378504,  0.93319235],
+///        [ 0.69297817,  0.6313497 ,  0.34810748]])
+#[pyfunction(name = "MatrixExp3")]
 fn mr_matrix_exp3<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let m = read::<3, 3>(so3mat, "so3mat", "a (3, 3) skew-symmetric matrix")?;
     py_result(so3::check_algebra(&m, "so3mat"))?;
     Ok(out(py, &so3::exp(&so3::vee(&m))))
 }
 
-#[pyfunction]
+/// The so(3) matrix logarithm ``[omghat] theta``, ``theta`` in ``[0, pi]``, exact near pi.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.MatrixLog3([[0, 0, 1], [1, 0, 0], [0, 1, 0]])
+/// array([[ 0.        , -1.20919958,  1.20919958],
+///        [ 1.20919958,  0.        , -1.20919958],
+///        [-1.20919958,  1.20919958,  0.        ]])
+#[pyfunction(name = "MatrixLog3")]
 fn mr_matrix_log3<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &so3::hat(&so3::log(&rotation(R, "R")?))))
 }
 
-#[pyfunction]
+/// The 4x4 transform ``[[R, p], [0, 1]]``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.RpToTrans([[1, 0, 0], [0, 0, -1], [0, 1, 0]], [1, 2, 5])
+/// array([[ 1.,  0.,  0.,  1.],
+///        [ 0.,  0., -1.,  2.],
+///        [ 0.,  1.,  0.,  5.],
+///        [ 0.,  0.,  0.,  1.]])
+#[pyfunction(name = "RpToTrans")]
 fn mr_rp_to_trans<'py>(
     py: Python<'py>,
     R: &Bound<'py, PyAny>,
@@ -536,37 +596,92 @@ fn mr_rp_to_trans<'py>(
     Ok(out(py, &se3::from_rp(&r, &read::<3, 1>(p, "p", V3)?)))
 }
 
-#[pyfunction]
+/// ``(R, p)`` of a transform.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> R, p = mr.TransToRp([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])
+/// >>> p
+/// array([0., 0., 3.])
+#[pyfunction(name = "TransToRp")]
 fn mr_trans_to_rp<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
     let (r, p) = se3::to_rp(&transform(T, "T")?);
     PyTuple::new(py, [out(py, &r), out(py, &p)])
 }
 
-#[pyfunction]
+/// ``T^-1 = [[R^T, -R^T p], [0, 1]]``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.TransInv([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]]) + 0.0
+/// array([[ 1.,  0.,  0.,  0.],
+///        [ 0.,  0.,  1., -3.],
+///        [ 0., -1.,  0.,  0.],
+///        [ 0.,  0.,  0.,  1.]])
+#[pyfunction(name = "TransInv")]
 fn mr_trans_inv<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::inverse(&transform(T, "T")?)))
 }
 
-#[pyfunction]
+/// The 4x4 se(3) matrix of a twist ``V = (omega, v)``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.VecTose3([1, 2, 3, 4, 5, 6])
+/// array([[ 0., -3.,  2.,  4.],
+///        [ 3.,  0., -1.,  5.],
+///        [-2.,  1.,  0.,  6.],
+///        [ 0.,  0.,  0.,  0.]])
+#[pyfunction(name = "VecTose3")]
 fn mr_vec_to_se3<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::hat(&read::<6, 1>(V, "V", V6)?)))
 }
 
-#[pyfunction]
+/// The twist ``(omega, v)`` of a 4x4 se(3) matrix.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.se3ToVec([[0, -3, 2, 4], [3, 0, -1, 5], [-2, 1, 0, 6], [0, 0, 0, 0]])
+/// array([1., 2., 3., 4., 5., 6.])
+#[pyfunction(name = "se3ToVec")]
 fn mr_se3_to_vec<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let m = read::<4, 4>(se3mat, "se3mat", "a (4, 4) se(3) matrix")?;
     py_result(se3::check_algebra(&m, "se3mat"))?;
     Ok(out(py, &se3::vee(&m)))
 }
 
-#[pyfunction]
+/// The 6x6 adjoint ``[[R, 0], [[p] R, R]]`` of a transform.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.Adjoint([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]])
+/// array([[ 1.,  0.,  0.,  0.,  0.,  0.],
+///        [ 0.,  0., -1.,  0.,  0.,  0.],
+///        [ 0.,  1.,  0.,  0.,  0.,  0.],
+///        [ 0.,  0.,  3.,  1.,  0.,  0.],
+///        [ 3.,  0.,  0.,  0.,  0., -1.],
+///        [ 0.,  0.,  0.,  0.,  1.,  0.]])
+#[pyfunction(name = "Adjoint")]
 fn mr_adjoint<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::adjoint(&transform(T, "T")?)))
 }
 
-/// `ScrewToAxis(q, s, h)` as in the reference, `(s, q × s + h s)` with `s` used as given (the
-/// reference does not normalize it), plus `h = ±inf`: the pure translation `(0, ±s)`.
-#[pyfunction]
+/// Screw axis ``(s, q x s + h s)`` through ``q`` along ``s`` with pitch ``h``.
+///
+/// As in the reference, ``s`` is used as given (pass a unit vector for a normalized axis).
+/// ``h = inf`` gives the pure translation ``(0, s)`` (the reference returns inf/NaN entries).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.ScrewToAxis([3, 0, 0], [0, 0, 1], 2)
+/// array([ 0.,  0.,  1.,  0., -3.,  2.])
+#[pyfunction(name = "ScrewToAxis")]
 fn mr_screw_to_axis<'py>(
     py: Python<'py>,
     q: &Bound<'py, PyAny>,
@@ -586,6 +701,23 @@ fn mr_screw_to_axis<'py>(
 
 /// A real scalar pitch: finite or ±inf; NaN, complex and non-numbers are rejected.
 pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
+    // Fast path: a Python float (or NumPy float64, a float subclass), read directly; the general
+    // path below probes for a `dtype` attribute, which costs an AttributeError on plain floats.
+    if let Ok(f) = h.cast::<PyFloat>() {
+        let v = f.value();
+        if v.is_nan() {
+            return Err(to_py(MrError::invalid("h", "the pitch is NaN")));
+        }
+        return Ok(v);
+    }
+    if h.is_exact_instance_of::<PyInt>() {
+        return h.extract::<f64>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "h: expected a real scalar pitch, got {}",
+                type_name(h)
+            ))
+        });
+    }
     if h.cast::<PyUntypedArray>().is_ok() || h.hasattr("dtype").unwrap_or(false) {
         let a = array(h, "h")?;
         let s = a.shape();
@@ -608,30 +740,82 @@ pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
     Ok(v)
 }
 
-#[pyfunction]
+/// ``(S, theta)`` of exponential coordinates ``S theta``.
+///
+/// ``theta = |omega|`` whenever ``omega != 0`` (the reference switches to ``|v|`` below 1e-6).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.AxisAng6([1, 0, 0, 1, 2, 3])
+/// (array([1., 0., 0., 1., 2., 3.]), 1.0)
+#[pyfunction(name = "AxisAng6")]
 fn mr_axis_ang6<'py>(py: Python<'py>, expc6: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
     let (s, t) = se3::axis_angle(&read::<6, 1>(expc6, "expc6", V6)?);
     PyTuple::new(py, [out(py, &s), t.into_pyobject(py)?.into_any()])
 }
 
-#[pyfunction]
+/// Transform ``exp(se3mat)`` of an se(3) matrix (exact for every angle).
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, mrkit.modern_robotics as mr
+/// >>> se3mat = [[0, 0, 0, 0], [0, 0, -1.57079632, 2.35619449],
+/// ...           [0, 1.57079632, 0, 2.35619449], [0, 0, 0, 0]]
+/// >>> np.round(mr.MatrixExp6(se3mat), 6) + 0.0
+/// array([[ 1.,  0.,  0.,  0.],
+///        [ 0.,  0., -1.,  0.],
+///        [ 0.,  1.,  0.,  3.],
+///        [ 0.,  0.,  0.,  1.]])
+#[pyfunction(name = "MatrixExp6")]
 fn mr_matrix_exp6<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let m = read::<4, 4>(se3mat, "se3mat", "a (4, 4) se(3) matrix")?;
     py_result(se3::check_algebra(&m, "se3mat"))?;
     Ok(out(py, &se3::exp(&se3::vee(&m))))
 }
 
-#[pyfunction]
+/// The se(3) matrix logarithm of a transform, exact at and near ``theta = pi``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.MatrixLog6([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 3], [0, 0, 0, 1]]) + 0.0
+/// array([[ 0.        ,  0.        ,  0.        ,  0.        ],
+///        [ 0.        ,  0.        , -1.57079633,  2.35619449],
+///        [ 0.        ,  1.57079633,  0.        ,  2.35619449],
+///        [ 0.        ,  0.        ,  0.        ,  0.        ]])
+#[pyfunction(name = "MatrixLog6")]
 fn mr_matrix_log6<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::hat(&se3::log(&transform(T, "T")?))))
 }
 
-#[pyfunction]
+/// The rotation nearest to ``mat`` (SVD; correct also when ``det(mat) < 0``).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.ProjectToSO3([[0.675, 0.150, 0.720], [0.370, 0.771, -0.511],
+/// ...                  [-0.630, 0.619, 0.472]])
+/// array([[ 0.67901136,  0.14894516,  0.71885945],
+///        [ 0.37320708,  0.77319584, -0.51272279],
+///        [-0.63218672,  0.61642804,  0.46942137]])
+#[pyfunction(name = "ProjectToSO3")]
 fn mr_project_to_so3<'py>(py: Python<'py>, mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &so3::project(&read::<3, 3>(mat, "mat", M33)?)))
 }
 
-#[pyfunction]
+/// The transform nearest to ``mat``: rotation block projected, last row ``(0, 0, 0, 1)``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.ProjectToSE3([[0.675, 0.150, 0.720, 1.2], [0.370, 0.771, -0.511, 5.4],
+/// ...                  [-0.630, 0.619, 0.472, 3.6], [0.003, 0.002, 0.010, 0.9]])
+/// array([[ 0.67901136,  0.14894516,  0.71885945,  1.2       ],
+///        [ 0.37320708,  0.77319584, -0.51272279,  5.4       ],
+///        [-0.63218672,  0.61642804,  0.46942137,  3.6       ],
+///        [ 0.        ,  0.        ,  0.        ,  1.        ]])
+#[pyfunction(name = "ProjectToSE3")]
 fn mr_project_to_se3<'py>(py: Python<'py>, mat: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::project(&read::<4, 4>(mat, "mat", M44)?)))
 }
@@ -639,19 +823,41 @@ fn mr_project_to_se3<'py>(py: Python<'py>, mat: &Bound<'py, PyAny>) -> PyResult<
 /// The reference's sentinel for "not near SO(3)/SE(3)" (det ≤ 0).
 const MR_FAR: f64 = 1e9;
 
-#[pyfunction]
+/// The reference's measure ``||mat^T mat - I||_F`` (``1e9`` when ``det(mat) <= 0``).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> round(mr.DistanceToSO3([[1.0, 0.0, 0.0], [0.0, 0.1, -0.95], [0.0, 1.0, 0.1]]), 5)
+/// 0.08835
+#[pyfunction(name = "DistanceToSO3")]
 fn mr_distance_to_so3(mat: &Bound<'_, PyAny>) -> PyResult<f64> {
     let d = so3::orthogonality_defect(&read::<3, 3>(mat, "mat", M33)?);
     Ok(if d.is_finite() { d } else { MR_FAR })
 }
 
-#[pyfunction]
+/// The reference's measure ``||[[R^T R, 0], [last row]] - I||_F`` (``1e9`` if ``det R <= 0``).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> round(mr.DistanceToSE3([[1.0, 0.0, 0.0, 1.2], [0.0, 0.1, -0.95, 1.5],
+/// ...                         [0.0, 1.0, 0.1, -0.9], [0.0, 0.0, 0.1, 0.98]]), 6)
+/// 0.134931
+#[pyfunction(name = "DistanceToSE3")]
 fn mr_distance_to_se3(mat: &Bound<'_, PyAny>) -> PyResult<f64> {
     let d = se3::orthogonality_defect(&read::<4, 4>(mat, "mat", M44)?);
     Ok(if d.is_finite() { d } else { MR_FAR })
 }
 
-#[pyfunction]
+/// Whether ``DistanceToSO3(mat) < 1e-3``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.TestIfSO3([[1.0, 0.0, 0.0], [0.0, 0.1, -0.95], [0.0, 1.0, 0.1]])
+/// False
+#[pyfunction(name = "TestIfSO3")]
 fn mr_test_if_so3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
     Ok(so3::is_member(
         &read::<3, 3>(mat, "mat", M33)?,
@@ -659,7 +865,15 @@ fn mr_test_if_so3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
     ))
 }
 
-#[pyfunction]
+/// Whether ``DistanceToSE3(mat) < 1e-3``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.TestIfSE3([[1.0, 0.0, 0.0, 1.2], [0.0, 0.1, -0.95, 1.5],
+/// ...               [0.0, 1.0, 0.1, -0.9], [0.0, 0.0, 0.1, 0.98]])
+/// False
+#[pyfunction(name = "TestIfSE3")]
 fn mr_test_if_se3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
     Ok(se3::is_member(
         &read::<4, 4>(mat, "mat", M44)?,
@@ -667,13 +881,31 @@ fn mr_test_if_se3(mat: &Bound<'_, PyAny>) -> PyResult<bool> {
     ))
 }
 
-#[pyfunction]
+/// The 6x6 matrix ``[ad_V] = [[ [omega], 0 ], [ [v], [omega] ]]``.
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.ad([1, 2, 3, 4, 5, 6])
+/// array([[ 0., -3.,  2.,  0.,  0.,  0.],
+///        [ 3.,  0., -1.,  0.,  0.,  0.],
+///        [-2.,  1.,  0.,  0.,  0.,  0.],
+///        [ 0., -6.,  5.,  0., -3.,  2.],
+///        [ 6.,  0., -4.,  3.,  0., -1.],
+///        [-5.,  4.,  0., -2.,  1.,  0.]])
+#[pyfunction(name = "ad")]
 fn mr_ad<'py>(py: Python<'py>, V: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(out(py, &se3::ad(&read::<6, 1>(V, "V", V6)?)))
 }
 
-/// `V / ‖V‖` for an array of any shape (Frobenius norm, computed without overflow).
-#[pyfunction]
+/// ``V / ||V||`` (any shape). A zero vector raises ``ValueError`` (the reference returns NaN).
+///
+/// Examples
+/// --------
+/// >>> import mrkit.modern_robotics as mr
+/// >>> mr.Normalize([1, 2, 3])
+/// array([0.26726124, 0.53452248, 0.80178373])
+#[pyfunction(name = "Normalize")]
 fn mr_normalize<'py>(
     py: Python<'py>,
     V: &Bound<'py, PyAny>,

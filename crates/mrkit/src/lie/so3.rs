@@ -190,11 +190,82 @@ pub fn check(m: &Matrix3<f64>, arg: &str) -> Result<()> {
     }
 }
 
-/// The rotation nearest to `m` in the Frobenius norm: `U diag(1, 1, det(UVᵀ)) Vᵀ` from the SVD
-/// `m = U Σ Vᵀ` with σ₁ ≥ σ₂ ≥ σ₃ (the orthogonal Procrustes solution, `ProjectToSO3`).
-/// Correct also when det m < 0, where the sign flip goes on the singular direction of the
-/// smallest singular value.
+/// The rotation nearest to `m` in the Frobenius norm (the orthogonal Procrustes solution,
+/// `ProjectToSO3`): `U diag(1, 1, det(UVᵀ)) Vᵀ` from the SVD `m = U Σ Vᵀ`, σ₁ ≥ σ₂ ≥ σ₃.
+///
+/// When det m > 0 this is the orthogonal polar factor of m, computed here without an SVD by
+/// Newton's iteration `X ← (γX + (γX)⁻ᵀ)/2` (Higham, *Functions of Matrices*, ch. 8), which
+/// converges quadratically (2 or 3 steps for a nearly orthogonal m) and needs only 3×3
+/// cofactors: `X⁻ᵀ = cof(X)/det X`. Singular, badly conditioned (det of the max-normalised
+/// matrix below [`POLAR_DET_MIN`]) and reflected (det m ≤ 0) inputs, or an iteration that has
+/// not converged in [`POLAR_MAX_STEPS`], take the SVD route ([`project_svd`]), which also puts
+/// the sign flip of det m < 0 on the direction of the smallest singular value.
 pub fn project(m: &Matrix3<f64>) -> Matrix3<f64> {
+    polar_newton(m).unwrap_or_else(|| project_svd(m))
+}
+
+/// Below this determinant of `m / max|mᵢⱼ|` [`project`] uses the SVD.
+pub const POLAR_DET_MIN: f64 = 1e-3;
+/// Newton steps [`project`] allows before falling back to the SVD.
+pub const POLAR_MAX_STEPS: usize = 16;
+
+/// `cof(X)`, the cofactor matrix: `X cof(X)ᵀ = det(X) I`, so `X⁻ᵀ = cof(X) / det X`.
+#[inline]
+fn cofactor(x: &Matrix3<f64>) -> Matrix3<f64> {
+    let c0 = x.column(0);
+    let c1 = x.column(1);
+    let c2 = x.column(2);
+    // The columns of cof(X) are the cross products of pairs of columns of X.
+    Matrix3::from_columns(&[c1.cross(&c2), c2.cross(&c0), c0.cross(&c1)])
+}
+
+/// The orthogonal polar factor of `m` by scaled Newton iteration, or `None` when `m` is not
+/// safely in the domain where it is also the nearest rotation (see [`project`]).
+fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    // The polar factor is invariant under positive scaling: normalise so cofactors cannot
+    // overflow or underflow.
+    let a = m.amax();
+    if !(a > 0.0 && a.is_finite()) {
+        return None;
+    }
+    let mut x = m * (1.0 / a);
+    let mut scale = true;
+    for _ in 0..POLAR_MAX_STEPS {
+        let cof = cofactor(&x);
+        let det = x.column(0).dot(&cof.column(0));
+        if !(det > POLAR_DET_MIN) {
+            return None;
+        }
+        // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) while far from orthogonal; then plain
+        // Newton, whose quadratic convergence scaling would only blur.
+        let g = if scale {
+            (cof.norm() / (det * x.norm())).sqrt()
+        } else {
+            1.0
+        };
+        let next = (x * g + cof * (1.0 / (g * det))) * 0.5;
+        let step = (next - x).norm();
+        x = next;
+        // The error after a step is about (previous error)² / 2: a step below 1e-8 leaves an
+        // error at rounding level.
+        if step < 1e-8 {
+            return Some(x);
+        }
+        scale = step > 1e-2;
+    }
+    None
+}
+
+/// [`project`] by the SVD, for every finite `m` (the reference algorithm, plus the correct sign
+/// flip for det m < 0). `m` is first scaled to max |mᵢⱼ| = 1 (the projection does not change):
+/// the 3×3 SVD works on mᵀm, which would lose every digit to underflow for entries near 1e-160.
+pub fn project_svd(m: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = m.amax();
+    let m = if a > 0.0 && a.is_finite() {
+        m * (1.0 / a)
+    } else {
+        *m
+    };
     let svd = m.svd(true, true);
     let (Some(mut u), Some(v_t)) = (svd.u, svd.v_t) else {
         return Matrix3::identity();
@@ -266,6 +337,44 @@ mod tests {
         // The nearest rotation flips the direction of the smallest singular value (0.9).
         assert!((r - Matrix3::identity()).norm() < 1e-12);
         assert!((distance(&m) - 1.9).abs() < 1e-12);
+    }
+
+    #[test]
+    fn newton_projection_equals_svd_projection() {
+        // Deterministic pseudo-random matrices: near rotations, general, ill-conditioned,
+        // reflected, scaled far up and down; every route must give the SVD's rotation.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..4000 {
+            let r = exp(&Vector3::new(3.0 * next(), 3.0 * next(), 3.0 * next()));
+            let noise = Matrix3::from_fn(|_, _| next());
+            let m = match k % 5 {
+                0 => r + noise * 1e-4,
+                1 => r + noise * 0.3,
+                2 => noise,
+                3 => r * Matrix3::from_diagonal(&Vector3::new(1.0, 0.5 + next(), 1e-3 * next())),
+                _ => (r + noise * 0.1) * 10f64.powi((k % 600) as i32 - 300),
+            };
+            if k % 5 == 0 || k % 5 == 4 {
+                // Near rotations (at any scale) take the Newton route.
+                assert!(polar_newton(&m).is_some(), "{m}");
+            }
+            let (a, b) = (project(&m), project_svd(&m));
+            // The nearest rotation is unique unless σ₂ + sign(det) σ₃ = 0; the tolerance
+            // scales with the polar factor's condition number 1 / (σ₂ + sign(det) σ₃).
+            let sv = m.singular_values();
+            let mut s = [sv[0], sv[1], sv[2]];
+            s.sort_by(|x, y| y.total_cmp(x));
+            let gap = (s[1] + m.determinant().signum() * s[2]) / s[0];
+            let tol = 1e-14 / gap.max(1e-300);
+            assert!((a - b).norm() <= tol.max(1e-13), "{m} {a} {b}");
+            assert!((a.determinant() - 1.0).abs() < 1e-12);
+        }
     }
 
     #[test]
