@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyTuple};
 
 use crate::convert::{
-    ArrayArg, array, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
+    ArrayArg, array, empty, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
 };
 use crate::errors::{py_result, to_py};
 
@@ -911,7 +911,6 @@ fn mr_normalize<'py>(
     V: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let a = array(V, "V")?;
-    let shape = a.shape();
     let d = a.data()?;
     let m = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     if !(m > 0.0) {
@@ -921,7 +920,15 @@ fn mr_normalize<'py>(
         )));
     }
     let n = m * d.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt();
-    new_array(py, d.iter().map(|x| x / n).collect(), &shape)
+    // Written straight into a new NumPy array: no intermediate Rust buffer.
+    let arr = empty(py, a.dims());
+    // SAFETY: fresh C-contiguous array of the input's shape, not shared yet.
+    let o = unsafe { arr.as_slice_mut() }
+        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+    for (o, x) in o.iter_mut().zip(d.iter()) {
+        *o = x / n;
+    }
+    Ok(arr)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

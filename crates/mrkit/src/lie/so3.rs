@@ -236,22 +236,25 @@ fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
         if !(det > POLAR_DET_MIN) {
             return None;
         }
-        // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) while far from orthogonal; then plain
-        // Newton, whose quadratic convergence scaling would only blur.
-        let g = if scale {
-            (cof.norm() / (det * x.norm())).sqrt()
+        let next = if scale {
+            // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) = (‖cof X‖² / (det² ‖X‖²))^¼ while
+            // far from orthogonal (after a step, every singular value is ≥ 1 and det ≥ 1).
+            let g = (cof.norm_squared() / (det * det * x.norm_squared()))
+                .sqrt()
+                .sqrt();
+            (x * g + cof * (1.0 / (g * det))) * 0.5
         } else {
-            1.0
+            // Plain Newton near convergence, where scaling would only blur its quadratic rate.
+            (x + cof * (1.0 / det)) * 0.5
         };
-        let next = (x * g + cof * (1.0 / (g * det))) * 0.5;
-        let step = (next - x).norm();
+        let step2 = (next - x).norm_squared();
         x = next;
-        // The error after a step is about (previous error)² / 2: a step below 1e-8 leaves an
-        // error at rounding level.
-        if step < 1e-8 {
+        // With X = Q H (polar form), a Newton step maps H to (H + H⁻¹)/2, so the new error is
+        // ‖H' − I‖ ≈ ‖H − I‖²/2 ≈ step²/2: a step below 2e-8 leaves an error of 2e-16.
+        if step2 < 4e-16 {
             return Some(x);
         }
-        scale = step > 1e-2;
+        scale = step2 > 1e-4;
     }
     None
 }
