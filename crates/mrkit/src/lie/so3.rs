@@ -196,8 +196,8 @@ pub fn check(m: &Matrix3<f64>, arg: &str) -> Result<()> {
 /// When det m > 0 this is the orthogonal polar factor of m, computed here without an SVD by
 /// Newton's iteration `X ← (γX + (γX)⁻ᵀ)/2` (Higham, *Functions of Matrices*, ch. 8), which
 /// converges quadratically (2 or 3 steps for a nearly orthogonal m) and needs only 3×3
-/// cofactors: `X⁻ᵀ = cof(X)/det X`. Singular, badly conditioned (det of the max-normalised
-/// matrix below [`POLAR_DET_MIN`]) and reflected (det m ≤ 0) inputs, or an iteration that has
+/// cofactors: `X⁻ᵀ = cof(X)/det X`. Singular, badly conditioned (det m / max|mᵢⱼ|³ below
+/// [`POLAR_DET_MIN`]) and reflected (det m ≤ 0) inputs, or an iteration that has
 /// not converged in [`POLAR_MAX_STEPS`], take the SVD route ([`project_svd`]), which also puts
 /// the sign flip of det m < 0 on the direction of the smallest singular value.
 pub fn project(m: &Matrix3<f64>) -> Matrix3<f64> {
@@ -222,26 +222,41 @@ fn cofactor(x: &Matrix3<f64>) -> Matrix3<f64> {
 /// The orthogonal polar factor of `m` by scaled Newton iteration, or `None` when `m` is not
 /// safely in the domain where it is also the nearest rotation (see [`project`]).
 fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    // The polar factor is invariant under positive scaling: normalise so cofactors cannot
-    // overflow or underflow.
+    // The polar factor is invariant under positive scaling. Entries within 1e±30 keep the
+    // products below (up to det² ‖X‖² ~ a⁸) far from overflow and underflow; others are
+    // normalised to max |xᵢⱼ| = 1.
     let a = m.amax();
     if !(a > 0.0 && a.is_finite()) {
         return None;
     }
-    let mut x = m * (1.0 / a);
+    let (mut x, s) = if (1e-30..=1e30).contains(&a) {
+        (*m, a)
+    } else {
+        (m * (1.0 / a), 1.0)
+    };
+    // det(X) / max|xᵢⱼ|³ below POLAR_DET_MIN: leave it to the SVD. After a step every singular
+    // value is ≥ 1 (σ ↦ (γσ + 1/(γσ))/2), so det ≥ 1 from then on.
+    let mut det_min = POLAR_DET_MIN * s * s * s;
     let mut scale = true;
     for _ in 0..POLAR_MAX_STEPS {
         let cof = cofactor(&x);
         let det = x.column(0).dot(&cof.column(0));
-        if !(det > POLAR_DET_MIN) {
+        if !(det > det_min) {
             return None;
         }
+        det_min = 0.5;
         let next = if scale {
-            // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) = (‖cof X‖² / (det² ‖X‖²))^¼ while
-            // far from orthogonal (after a step, every singular value is ≥ 1 and det ≥ 1).
-            let g = (cof.norm_squared() / (det * det * x.norm_squared()))
-                .sqrt()
-                .sqrt();
+            // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) = r^¼, r = ‖cof X‖² / (det² ‖X‖²),
+            // while far from orthogonal. Any γ > 0 keeps the limit (only the speed depends on
+            // it), so near r = 1 the series 1 + (r−1)/4 − 3(r−1)²/32 (error < 1e-7) spares
+            // the square roots.
+            let r = cof.norm_squared() / (det * det * x.norm_squared());
+            let e = r - 1.0;
+            let g = if e.abs() < 1e-2 {
+                1.0 + e * (0.25 - e * (3.0 / 32.0))
+            } else {
+                r.sqrt().sqrt()
+            };
             (x * g + cof * (1.0 / (g * det))) * 0.5
         } else {
             // Plain Newton near convergence, where scaling would only blur its quadratic rate.
