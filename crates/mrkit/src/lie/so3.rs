@@ -195,17 +195,18 @@ pub fn check(m: &Matrix3<f64>, arg: &str) -> Result<()> {
 ///
 /// When det m > 0 this is the orthogonal polar factor of m, computed here without an SVD by
 /// Newton's iteration `X ← (γX + (γX)⁻ᵀ)/2` (Higham, *Functions of Matrices*, ch. 8), which
-/// converges quadratically (2 or 3 steps for a nearly orthogonal m) and needs only 3×3
-/// cofactors: `X⁻ᵀ = cof(X)/det X`. Singular, badly conditioned (det m / max|mᵢⱼ|³ below
-/// [`POLAR_DET_MIN`]) and reflected (det m ≤ 0) inputs, or an iteration that has
-/// not converged in [`POLAR_MAX_STEPS`], take the SVD route ([`project_svd`]), which also puts
-/// the sign flip of det m < 0 on the direction of the smallest singular value.
+/// converges quadratically and needs only 3×3 cofactors: `X⁻ᵀ = cof(X)/det X`; a nearly
+/// orthogonal m takes one scaled step and one division-free Newton–Schulz step
+/// `X(3I − XᵀX)/2`. Singular, badly conditioned (det m / ‖m‖³_F below [`POLAR_DET_MIN`]) and
+/// reflected (det m ≤ 0) inputs, or an iteration that has not converged in
+/// [`POLAR_MAX_STEPS`], take the SVD route ([`project_svd`]), which also puts the sign flip of
+/// det m < 0 on the direction of the smallest singular value.
 pub fn project(m: &Matrix3<f64>) -> Matrix3<f64> {
     polar_newton(m).unwrap_or_else(|| project_svd(m))
 }
 
-/// Below this determinant of `m / max|mᵢⱼ|` [`project`] uses the SVD.
-pub const POLAR_DET_MIN: f64 = 1e-3;
+/// Below this `det m / ‖m‖³_F` [`project`] uses the SVD (a rotation has 3^(−3/2) ≈ 0.19).
+pub const POLAR_DET_MIN: f64 = 1e-4;
 /// Newton steps [`project`] allows before falling back to the SVD.
 pub const POLAR_MAX_STEPS: usize = 16;
 
@@ -222,54 +223,77 @@ fn cofactor(x: &Matrix3<f64>) -> Matrix3<f64> {
 /// The orthogonal polar factor of `m` by scaled Newton iteration, or `None` when `m` is not
 /// safely in the domain where it is also the nearest rotation (see [`project`]).
 fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    // The polar factor is invariant under positive scaling. Entries within 1e±30 keep the
-    // products below (up to det² ‖X‖² ~ a⁸) far from overflow and underflow; others are
-    // normalised to max |xᵢⱼ| = 1.
-    let a = m.amax();
-    if !(a > 0.0 && a.is_finite()) {
-        return None;
-    }
-    let (mut x, s) = if (1e-30..=1e30).contains(&a) {
-        (*m, a)
+    // The polar factor is invariant under positive scaling. ‖m‖²_F within 1e±60 keeps the
+    // products below (up to det² ‖X‖² ~ ‖X‖⁸) far from overflow and underflow; other matrices
+    // (whose ‖m‖²_F may itself under- or overflow) are normalised to max |xᵢⱼ| = 1.
+    let n2 = m.norm_squared();
+    let (mut x, n2) = if (1e-60..=1e60).contains(&n2) {
+        (*m, n2)
     } else {
-        (m * (1.0 / a), 1.0)
-    };
-    // det(X) / max|xᵢⱼ|³ below POLAR_DET_MIN: leave it to the SVD. After a step every singular
-    // value is ≥ 1 (σ ↦ (γσ + 1/(γσ))/2), so det ≥ 1 from then on.
-    let mut det_min = POLAR_DET_MIN * s * s * s;
-    let mut scale = true;
-    for _ in 0..POLAR_MAX_STEPS {
-        let cof = cofactor(&x);
-        let det = x.column(0).dot(&cof.column(0));
-        if !(det > det_min) {
+        let a = m.amax();
+        if !(a > 0.0 && a.is_finite()) {
             return None;
         }
-        det_min = 0.5;
-        let next = if scale {
-            // Frobenius-norm scaling γ = sqrt(‖X⁻¹‖ / ‖X‖) = r^¼, r = ‖cof X‖² / (det² ‖X‖²),
-            // while far from orthogonal. Any γ > 0 keeps the limit (only the speed depends on
-            // it), so near r = 1 the series 1 + (r−1)/4 − 3(r−1)²/32 (error < 1e-7) spares
-            // the square roots.
-            let r = cof.norm_squared() / (det * det * x.norm_squared());
-            let e = r - 1.0;
-            let g = if e.abs() < 1e-2 {
-                1.0 + e * (0.25 - e * (3.0 / 32.0))
-            } else {
-                r.sqrt().sqrt()
-            };
-            (x * g + cof * (1.0 / (g * det))) * 0.5
-        } else {
-            // Plain Newton near convergence, where scaling would only blur its quadratic rate.
-            (x + cof * (1.0 / det)) * 0.5
-        };
-        let step2 = (next - x).norm_squared();
-        x = next;
+        let x = m * (1.0 / a);
+        (x, x.norm_squared())
+    };
+    // det(X) / ‖X‖³_F below POLAR_DET_MIN: leave it to the SVD (off the critical path).
+    if !(x.determinant() > POLAR_DET_MIN * n2 * n2.sqrt()) {
+        return None;
+    }
+    // First step, scaled by the Frobenius-norm factor γ = sqrt(‖X⁻¹‖ / ‖X‖) = r^¼ with
+    // r = ‖cof X‖² / (det² ‖X‖²). Any γ > 0 keeps the limit (only the speed depends on it): near
+    // r = 1 the series γ = 1 + e/4 − 3e²/32, 1/γ = 1 − e/4 + 5e²/32 (e = r − 1, relative
+    // error < 1e-7) spare the square roots and a division.
+    let cof = cofactor(&x);
+    let det = x.column(0).dot(&cof.column(0));
+    let inv_det = 1.0 / det;
+    let r = cof.norm_squared() * (inv_det * inv_det) / n2;
+    let e = r - 1.0;
+    let (g, inv_g) = if e.abs() < 1e-2 {
+        (
+            1.0 + e * (0.25 - e * (3.0 / 32.0)),
+            1.0 - e * (0.25 - e * (5.0 / 32.0)),
+        )
+    } else {
+        let g = r.sqrt().sqrt();
+        (g, 1.0 / g)
+    };
+    let mut next = (x * g + cof * (inv_det * inv_g)) * 0.5;
+    let mut step2 = (next - x).norm_squared();
+    x = next;
+    for _ in 1..POLAR_MAX_STEPS {
         // With X = Q H (polar form), a Newton step maps H to (H + H⁻¹)/2, so the new error is
         // ‖H' − I‖ ≈ ‖H − I‖²/2 ≈ step²/2: a step below 2e-8 leaves an error of 2e-16.
         if step2 < 4e-16 {
             return Some(x);
         }
-        scale = step2 > 1e-4;
+        if step2 < 1e-10 {
+            // Error ≈ step²/2 < 5e-11: one division-free Newton–Schulz step
+            // X (3I − XᵀX) / 2, whose error is ≈ 1.5 (error)² < 4e-21, finishes.
+            let mut k = -(x.transpose() * x);
+            for i in 0..3 {
+                k[(i, i)] += 3.0;
+            }
+            return Some(x * k * 0.5);
+        }
+        let cof = cofactor(&x);
+        let det = x.column(0).dot(&cof.column(0));
+        if !(det > 0.5) {
+            // After a step every singular value is ≥ 1 (σ ↦ (γσ + 1/(γσ))/2), so det ≥ 1.
+            return None;
+        }
+        next = if step2 > 1e-4 {
+            // Still far from orthogonal: keep scaling.
+            let r = cof.norm_squared() / (det * det * x.norm_squared());
+            let g = r.sqrt().sqrt();
+            (x * g + cof * (1.0 / (g * det))) * 0.5
+        } else {
+            // Plain Newton near convergence, where scaling would only blur its quadratic rate.
+            (x + cof * (1.0 / det)) * 0.5
+        };
+        step2 = (next - x).norm_squared();
+        x = next;
     }
     None
 }
