@@ -10,9 +10,15 @@ use mrkit::trajectory::time_optimal::{
     self as topt, DynamicsConstraints, Limits, Mode, PathConstraints, PathDynamics, Row,
 };
 use mrkit::trajectory::{time_scaling, via_points};
-use numpy::PyArrayDyn;
-use pyo3::exceptions::PyValueError;
+use nalgebra::Matrix4;
+use numpy::npyffi::{self, NPY_TYPES, PY_ARRAY_API, npy_intp};
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyMemoryError, PyValueError};
+use pyo3::ffi;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PySequence, PyTuple};
+use std::os::raw::c_int;
 
 use crate::chain::transform;
 use crate::convert::{array, fmt_shape, map_batch, new_array, put};
@@ -762,5 +768,427 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(screw_path, m)?)?;
     m.add_function(wrap_pyfunction!(cartesian_path, m)?)?;
     m.add_function(wrap_pyfunction!(motion_cone_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_joint_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_screw_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_cartesian_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_cubic_time_scaling, m)?)?;
+    m.add_function(wrap_pyfunction!(mr_quintic_time_scaling, m)?)?;
     Ok(())
+}
+
+// ---------------------------------------------------------------- drop-in backends (chapter 9)
+//
+// One binding per `mrkit.modern_robotics` function: the inputs are validated as the Python
+// drop-in always did (same exception types and messages), the samples are computed in closed
+// form, and the return value is built directly (no intermediate arrays, views or reshapes).
+
+/// A new, uninitialised, C-contiguous float64 array; NumPy reports a failed allocation as
+/// `MemoryError` (no Rust allocation, so no abort on absurd sizes).
+fn new_uninit<'py>(
+    py: Python<'py>,
+    dims: &mut [npy_intp],
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    // SAFETY: plain NumPy C-API calls under the GIL. `PyArray_NewFromDescr` steals the new
+    // descriptor reference; a NULL result carries a Python exception.
+    unsafe {
+        let descr = PY_ARRAY_API.PyArray_DescrFromType(py, NPY_TYPES::NPY_DOUBLE as c_int);
+        if descr.is_null() {
+            return Err(PyErr::fetch(py));
+        }
+        let ptr = PY_ARRAY_API.PyArray_NewFromDescr(
+            py,
+            npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type),
+            descr,
+            dims.len() as c_int,
+            dims.as_mut_ptr(),
+            std::ptr::null_mut(),
+            std::ptr::null_mut(),
+            0,
+            std::ptr::null_mut(),
+        );
+        Ok(Bound::from_owned_ptr_or_err(py, ptr)?.cast_into_unchecked())
+    }
+}
+
+fn intp(n: usize) -> PyResult<npy_intp> {
+    npy_intp::try_from(n).map_err(|_| PyMemoryError::new_err(format!("{n} elements do not fit")))
+}
+
+/// A Python list of `n` C-contiguous (4, 4) float64 arrays, entry i filled with `pose(i)`.
+///
+/// The poses are computed into one fresh (n, 4, 4) buffer and each list entry is a view of its
+/// own 16-number block (base: that buffer): no two entries share memory, so writing into one
+/// never shows in another, and NumPy makes no per-pose data allocation (one allocation per pose
+/// fewer than owning arrays, a quarter of the cost of building the list).
+fn pose_list<'py>(
+    py: Python<'py>,
+    n: usize,
+    pose: impl Fn(usize) -> Matrix4<f64>,
+) -> PyResult<Bound<'py, PyList>> {
+    let len = ffi::Py_ssize_t::try_from(n)
+        .map_err(|_| PyMemoryError::new_err(format!("N = {n} poses do not fit in memory")))?;
+    let big = new_uninit(py, &mut [len as npy_intp, 4, 4])?;
+    let base = big.data();
+    // SAFETY: the fresh (n, 4, 4) buffer, not visible to Python yet.
+    let all = unsafe { std::slice::from_raw_parts_mut(base, 16 * n) };
+    for (i, out) in all.chunks_exact_mut(16).enumerate() {
+        put(&pose(i), out);
+    }
+    // SAFETY: PyList_New returns a new reference or NULL with an exception set; its slots are
+    // NULL until set, which list deallocation tolerates if an error stops the loop early.
+    let list = unsafe { Bound::from_owned_ptr_or_err(py, ffi::PyList_New(len))? };
+    // SAFETY: the NumPy array type object, looked up under the GIL.
+    let array_type = unsafe { npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type) };
+    for i in 0..n {
+        // SAFETY: NumPy C-API calls under the GIL. The view covers block i of `big`, which it
+        // keeps alive through its base reference (PyArray_SetBaseObject steals the new
+        // reference to `big`; on failure it has been released and the view is freed with it).
+        // PyArray_NewFromDescr steals the descriptor reference; PyList_SetItem steals the view.
+        unsafe {
+            let descr = PY_ARRAY_API.PyArray_DescrFromType(py, NPY_TYPES::NPY_DOUBLE as c_int);
+            if descr.is_null() {
+                return Err(PyErr::fetch(py));
+            }
+            let mut dims: [npy_intp; 2] = [4, 4];
+            let ptr = PY_ARRAY_API.PyArray_NewFromDescr(
+                py,
+                array_type,
+                descr,
+                2,
+                dims.as_mut_ptr(),
+                std::ptr::null_mut(),
+                base.add(16 * i).cast(),
+                npyffi::NPY_ARRAY_CARRAY,
+                std::ptr::null_mut(),
+            );
+            let view = Bound::from_owned_ptr_or_err(py, ptr)?;
+            let owner = big.clone().into_any().into_ptr();
+            if PY_ARRAY_API.PyArray_SetBaseObject(py, ptr.cast(), owner) != 0 {
+                return Err(PyErr::fetch(py));
+            }
+            if ffi::PyList_SetItem(list.as_ptr(), i as ffi::Py_ssize_t, view.into_ptr()) != 0 {
+                return Err(PyErr::fetch(py));
+            }
+        }
+    }
+    // SAFETY: made by PyList_New above.
+    Ok(unsafe { list.cast_into_unchecked() })
+}
+
+/// `float(obj)`, with the common float and int arguments read directly.
+fn py_float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        return Ok(f.value());
+    }
+    if obj.is_exact_instance_of::<PyInt>() {
+        if let Ok(v) = obj.extract::<f64>() {
+            return Ok(v);
+        }
+    }
+    obj.py().get_type::<PyFloat>().call1((obj,))?.extract()
+}
+
+/// The number of points: an integer >= 2 (`int(N) == N`, booleans refused).
+fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let bad = || -> PyResult<usize> {
+        Err(PyValueError::new_err(format!(
+            "N: expected an integer number of points >= 2, got {}",
+            obj.repr()?
+        )))
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return bad();
+    }
+    let int = if obj.is_exact_instance_of::<PyInt>() {
+        obj.clone()
+    } else {
+        let i = obj.py().get_type::<PyInt>().call1((obj,))?;
+        if i.ne(obj)? {
+            return bad();
+        }
+        i
+    };
+    match int.extract::<i64>() {
+        Ok(n) if n >= 2 => usize::try_from(n).map_err(|_| too_many(&int)),
+        Ok(_) => bad(),
+        Err(_) if int.lt(2)? => bad(),
+        Err(_) => Err(too_many(&int)),
+    }
+}
+
+fn too_many(n: &Bound<'_, PyAny>) -> PyErr {
+    PyValueError::new_err(format!(
+        "N: {} points exceed the maximum array size",
+        n.repr().map(|r| r.to_string()).unwrap_or_default()
+    ))
+}
+
+/// The time-scaling method: true for 3 (cubic), false for 5 (quintic), anything else refused.
+fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
+    if !obj.is_instance_of::<PyBool>() {
+        if obj.is_exact_instance_of::<PyInt>() {
+            match obj.extract::<i64>() {
+                Ok(3) => return Ok(true),
+                Ok(5) => return Ok(false),
+                _ => {}
+            }
+        } else if obj.eq(3)? {
+            return Ok(true);
+        } else if obj.eq(5)? {
+            return Ok(false);
+        }
+    }
+    Err(PyValueError::new_err(format!(
+        "method: expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
+         modern_robotics treats any other value as quintic; mrkit refuses)",
+        obj.repr()?
+    )))
+}
+
+/// Validate (Tf, N, method) as the drop-in does (N, then method, then Tf) and return the
+/// path parameters s_i at t_i = i Tf/(N − 1) as a closure over i, and N.
+fn samples(
+    tf: &Bound<'_, PyAny>,
+    n: &Bound<'_, PyAny>,
+    method: &Bound<'_, PyAny>,
+) -> PyResult<(usize, impl Fn(usize) -> f64 + use<>)> {
+    let n = points(n)?;
+    let cubic = cubic_method(method)?;
+    py_result(time_scaling::check_duration("T", py_float(tf)?))?;
+    // t_i / Tf = i / (N − 1): exactly 0 and 1 at the ends.
+    let h = 1.0 / (n - 1) as f64;
+    let last = n - 1;
+    Ok((n, move |i: usize| {
+        let r = if i == last { 1.0 } else { i as f64 * h };
+        if cubic {
+            time_scaling::cubic_s(r)
+        } else {
+            time_scaling::quintic_s(r)
+        }
+    }))
+}
+
+/// A joint vector as `numpy.asarray(obj, dtype=float)` sees it (NaN allowed, as before):
+/// float64 arrays are borrowed, lists and tuples of numbers read directly, the rest converted
+/// by NumPy.
+enum Joints<'py> {
+    Array(Bound<'py, PyArrayDyn<f64>>),
+    Owned(Vec<usize>, Vec<f64>),
+}
+
+static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+impl<'py> Joints<'py> {
+    fn read(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+            return Ok(Self::from_array(a.clone()));
+        }
+        if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+            let seq = obj.cast::<PySequence>()?;
+            let len = seq.len()?;
+            let mut v = Vec::with_capacity(len);
+            for i in 0..len {
+                let item = seq.get_item(i)?;
+                if let Ok(f) = item.cast::<PyFloat>() {
+                    v.push(f.value());
+                } else if item.is_instance_of::<PyInt>() {
+                    match item.extract::<f64>() {
+                        Ok(x) => v.push(x),
+                        Err(_) => break,
+                    }
+                } else {
+                    break;
+                }
+            }
+            if v.len() == len {
+                return Ok(Self::Owned(vec![len], v));
+            }
+        }
+        let py = obj.py();
+        let asarray = NP_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
+        })?;
+        let kw = PyDict::new(py);
+        kw.set_item("dtype", py.get_type::<PyFloat>())?;
+        let a = asarray.bind(py).call((obj,), Some(&kw))?;
+        Ok(Self::from_array(a.cast_into::<PyArrayDyn<f64>>()?))
+    }
+
+    fn from_array(a: Bound<'py, PyArrayDyn<f64>>) -> Self {
+        if a.is_c_contiguous() {
+            Self::Array(a)
+        } else {
+            // SAFETY: read under the GIL.
+            let v = unsafe { a.as_array() }.iter().copied().collect();
+            Self::Owned(a.shape().to_vec(), v)
+        }
+    }
+
+    fn shape(&self) -> &[usize] {
+        match self {
+            Self::Array(a) => a.shape(),
+            Self::Owned(s, _) => s,
+        }
+    }
+
+    fn data(&self) -> &[f64] {
+        match self {
+            // SAFETY: C-contiguous (checked in `from_array`), alive as long as `self`; only read.
+            Self::Array(a) => unsafe { a.as_slice() }.unwrap_or(&[]),
+            Self::Owned(_, v) => v,
+        }
+    }
+}
+
+/// A shape as Python prints a tuple: `()`, `(6,)`, `(2, 3)`.
+fn tuple_repr(s: &[usize]) -> String {
+    match s {
+        [] => "()".into(),
+        [a] => format!("({a},)"),
+        _ => format!(
+            "({})",
+            s.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// `JointTrajectory`: the (N, n) array of `s_i θ_end + (1 − s_i) θ_start` (eq. 9.2).
+#[pyfunction]
+#[pyo3(signature = (thetastart, thetaend, Tf, N, method))]
+#[allow(non_snake_case)]
+fn mr_joint_trajectory<'py>(
+    py: Python<'py>,
+    thetastart: &Bound<'py, PyAny>,
+    thetaend: &Bound<'py, PyAny>,
+    Tf: &Bound<'py, PyAny>,
+    N: &Bound<'py, PyAny>,
+    method: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = Joints::read(thetastart)?;
+    let b = Joints::read(thetaend)?;
+    if a.shape().len() != 1 || a.shape() != b.shape() {
+        return Err(PyValueError::new_err(format!(
+            "thetaend: expected the shape of thetastart {}, got {}",
+            tuple_repr(a.shape()),
+            tuple_repr(b.shape())
+        )));
+    }
+    let (n, s_at) = samples(Tf, N, method)?;
+    let (a, b) = (a.data(), b.data());
+    let dof = a.len();
+    let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;
+    if dof > 0 {
+        // SAFETY: a fresh C-contiguous (n, dof) array no one else has seen yet.
+        let o = unsafe { std::slice::from_raw_parts_mut(out.data(), n * dof) };
+        for (i, row) in o.chunks_exact_mut(dof).enumerate() {
+            let s = s_at(i);
+            let c = 1.0 - s;
+            for ((r, &x), &y) in row.iter_mut().zip(a).zip(b) {
+                *r = s * y + c * x;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `ScrewTrajectory`: the list of N poses `X_start exp([log(X_start⁻¹ X_end)] s_i)` (eq. 9.4).
+#[pyfunction]
+#[pyo3(signature = (Xstart, Xend, Tf, N, method))]
+#[allow(non_snake_case)]
+fn mr_screw_trajectory<'py>(
+    py: Python<'py>,
+    Xstart: &Bound<'py, PyAny>,
+    Xend: &Bound<'py, PyAny>,
+    Tf: &Bound<'py, PyAny>,
+    N: &Bound<'py, PyAny>,
+    method: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyList>> {
+    let (n, s_at) = samples(Tf, N, method)?;
+    let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
+    let p = py_result(ScrewPath::new(&x0, &x1))?;
+    pose_list(py, n, |i| p.pose(s_at(i)))
+}
+
+/// `CartesianTrajectory`: straight-line origin, constant-axis rotation (eqs. 9.5, 9.6).
+#[pyfunction]
+#[pyo3(signature = (Xstart, Xend, Tf, N, method))]
+#[allow(non_snake_case)]
+fn mr_cartesian_trajectory<'py>(
+    py: Python<'py>,
+    Xstart: &Bound<'py, PyAny>,
+    Xend: &Bound<'py, PyAny>,
+    Tf: &Bound<'py, PyAny>,
+    N: &Bound<'py, PyAny>,
+    method: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyList>> {
+    let (n, s_at) = samples(Tf, N, method)?;
+    let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
+    let p = py_result(CartesianPath::new(&x0, &x1))?;
+    pose_list(py, n, |i| p.pose(s_at(i)))
+}
+
+/// s(t) of a rest-to-rest scaling `f` (in r = t/Tf, clamped to [0, 1]) at a number or an array.
+fn scaling_at<'py>(
+    py: Python<'py>,
+    tf: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+    f: fn(f64) -> f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let tf = py_float(tf)?;
+    py_result(time_scaling::check_duration("T", tf))?;
+    let scalar = if let Ok(x) = t.cast::<PyFloat>() {
+        Some(x.value())
+    } else if t.is_instance_of::<PyInt>() {
+        t.extract::<f64>().ok()
+    } else {
+        None
+    };
+    if let Some(x) = scalar {
+        if !x.is_finite() {
+            return Err(to_py(MrError::non_finite("t")));
+        }
+        return Ok(PyFloat::new(py, f(x / tf)).into_any());
+    }
+    let x = array(t, "t")?;
+    let shape = x.shape();
+    let d = x.data()?;
+    if shape.is_empty() {
+        return Ok(PyFloat::new(py, f(d[0] / tf)).into_any());
+    }
+    let mut dims = shape
+        .iter()
+        .map(|&k| intp(k))
+        .collect::<PyResult<Vec<_>>>()?;
+    let out = new_uninit(py, &mut dims)?;
+    // SAFETY: a fresh C-contiguous array with as many elements as `d`.
+    let o = unsafe { std::slice::from_raw_parts_mut(out.data(), d.len()) };
+    for (o, &x) in o.iter_mut().zip(d.iter()) {
+        *o = f(x / tf);
+    }
+    Ok(out.into_any())
+}
+
+/// `CubicTimeScaling`: `s = 3 (t/Tf)² − 2 (t/Tf)³`, t clamped to [0, Tf].
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_cubic_time_scaling<'py>(
+    py: Python<'py>,
+    Tf: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    scaling_at(py, Tf, t, time_scaling::cubic_s)
+}
+
+/// `QuinticTimeScaling`: `s = 10 (t/Tf)³ − 15 (t/Tf)⁴ + 6 (t/Tf)⁵`, t clamped to [0, Tf].
+#[pyfunction]
+#[allow(non_snake_case)]
+fn mr_quintic_time_scaling<'py>(
+    py: Python<'py>,
+    Tf: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    scaling_at(py, Tf, t, time_scaling::quintic_s)
 }

@@ -26,8 +26,19 @@ fn check_se3(arg: &str, x: &Matrix4<f64>) -> Result<()> {
     if x.iter().any(|v| !v.is_finite()) {
         return Err(MrError::non_finite(arg));
     }
+    // Fast accept without the SVD of `se3::distance`: with det R > 0 and the polar
+    // decomposition R = Q P, the distance to SO(3) is ‖P − I‖_F ≤ ‖P² − I‖_F = ‖RᵀR − I‖_F
+    // (each singular value σ contributes |σ − 1| ≤ |σ − 1|(σ + 1)), so a small orthogonality
+    // defect already proves membership; otherwise decide (and report) with the true distance.
+    let tol = crate::tol::GROUP_MEMBERSHIP;
+    let (r, _) = se3::to_rp(x);
+    let last = x.row(3) - nalgebra::RowVector4::new(0.0, 0.0, 0.0, 1.0);
+    let bound = so3::orthogonality_defect(&r).powi(2) + last.norm_squared();
+    if bound < (tol * (1.0 - 1e-9)).powi(2) {
+        return Ok(());
+    }
     let d = se3::distance(x);
-    if d >= crate::tol::GROUP_MEMBERSHIP {
+    if d >= tol {
         return Err(MrError::NotInGroup {
             arg: arg.to_string(),
             group: "SE(3)",
@@ -37,22 +48,114 @@ fn check_se3(arg: &str, x: &Matrix4<f64>) -> Result<()> {
     Ok(())
 }
 
+/// Below this rotation angle (rad) the samplers fall back to the general exponentials, whose
+/// series branches handle θ → 0; above it the closed forms below lose nothing to rounding.
+const SAMPLER_MIN_ANGLE: f64 = 1e-6;
+
+/// `(sin φ, 1 − cos φ)` with no cancellation in `1 − cos φ` for small φ: `sin²φ / (1 + cos φ)`
+/// while cos φ ≥ 0, the difference itself beyond.
+#[inline]
+fn sin_omc(phi: f64) -> (f64, f64) {
+    let (s, c) = phi.sin_cos();
+    (s, if c >= 0.0 { s * s / (1.0 + c) } else { 1.0 - c })
+}
+
+/// `R(s) = R₀ exp([ŵ] θ s)` for many s at the cost of one sine and cosine each: Rodrigues'
+/// formula (eq. 3.51) premultiplied by R₀ once, `R(s) = R₀ + sin φ R₀[ŵ] + (1 − cos φ) R₀[ŵ]²`
+/// with φ = θ s.
+#[derive(Debug, Clone, PartialEq)]
+struct RotationSampler {
+    r0: Matrix3<f64>,
+    /// The full displacement ŵθ (used below [`SAMPLER_MIN_ANGLE`]).
+    w: Vector3<f64>,
+    theta: f64,
+    /// R₀[ŵ] and R₀[ŵ]².
+    r0k: Matrix3<f64>,
+    r0k2: Matrix3<f64>,
+}
+
+impl RotationSampler {
+    fn new(r0: &Matrix3<f64>, w: &Vector3<f64>) -> Self {
+        let theta = so3::norm3(w);
+        let k = if theta >= SAMPLER_MIN_ANGLE {
+            so3::hat(&(w / theta))
+        } else {
+            Matrix3::zeros()
+        };
+        RotationSampler {
+            r0: *r0,
+            w: *w,
+            theta,
+            r0k: r0 * k,
+            r0k2: r0 * k * k,
+        }
+    }
+
+    #[inline]
+    fn closed_form(&self) -> bool {
+        self.theta >= SAMPLER_MIN_ANGLE
+    }
+
+    /// R(s), and φ = θ s, sin φ, 1 − cos φ when the closed form applies.
+    #[inline]
+    fn eval(&self, s: f64) -> (Matrix3<f64>, f64, f64, f64) {
+        if !self.closed_form() {
+            return (self.r0 * so3::exp(&(self.w * s)), 0.0, 0.0, 0.0);
+        }
+        let phi = self.theta * s;
+        let (sn, omc) = sin_omc(phi);
+        (self.r0 + self.r0k * sn + self.r0k2 * omc, phi, sn, omc)
+    }
+}
+
 /// The constant-screw path `X(s) = X_start exp([log(X_start⁻¹ X_end)] s)` (eq. 9.4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScrewPath {
     start: Matrix4<f64>,
     /// `log(X_start⁻¹ X_end)`: the body twist travelled for s from 0 to 1.
     xi: Vector6<f64>,
+    rot: RotationSampler,
+    p0: Vector3<f64>,
+    /// With ξ = (ŵθ, v) and u = v/θ: R₀u, R₀[ŵ]u, R₀[ŵ]²u (see [`ScrewPath::pose`]).
+    tr: [Vector3<f64>; 3],
 }
 
 impl ScrewPath {
     pub fn new(start: &Matrix4<f64>, end: &Matrix4<f64>) -> Result<Self> {
         check_se3("Xstart", start)?;
         check_se3("Xend", end)?;
+        let xi = se3::log(&(se3::inverse(start) * end));
+        let (r0, p0) = se3::to_rp(start);
+        let (w, v) = se3::split(&xi);
+        let rot = RotationSampler::new(&r0, &w);
+        let tr = if rot.closed_form() {
+            let u = v / rot.theta;
+            [r0 * u, rot.r0k * u, rot.r0k2 * u]
+        } else {
+            [Vector3::zeros(); 3]
+        };
         Ok(ScrewPath {
             start: *start,
-            xi: se3::log(&(se3::inverse(start) * end)),
+            xi,
+            rot,
+            p0,
+            tr,
         })
+    }
+    /// The pose `X(s) = X_start exp([ξ] s)` alone. With ξ = (ŵθ, v), φ = θ s and u = v/θ,
+    /// eq. 3.88 gives `exp([ξ] s) = [e^{[ŵ]φ}, G(φ) u]` with `G(φ) = I φ + (1 − cos φ)[ŵ] +
+    /// (φ − sin φ)[ŵ]²` (eq. 3.87), so `X(s) = [R(s), p₀ + φ R₀u + (1 − cos φ) R₀[ŵ]u +
+    /// (φ − sin φ) R₀[ŵ]²u]`: one sine and cosine and a few multiply-adds per sample (for
+    /// rotations below 1e-6 rad, the general exponential).
+    #[inline]
+    pub fn pose(&self, s: f64) -> Matrix4<f64> {
+        if !self.rot.closed_form() {
+            return self.start * se3::exp(&(self.xi * s));
+        }
+        let (r, phi, sn, omc) = self.rot.eval(s);
+        let [a, b, c] = &self.tr;
+        let p = self.p0 + a * phi + b * omc + c * (phi - sn);
+        se3::from_rp(&r, &p)
     }
     /// The twist travelled (body frame of X_start).
     pub fn screw(&self) -> &Vector6<f64> {
@@ -61,7 +164,7 @@ impl ScrewPath {
     /// Pose and derivatives at (s, ṡ, s̈). With ξ = log(X_s⁻¹ X_e): `V_b = ξ ṡ`, `V̇_b = ξ s̈`,
     /// `V_s = Ad_X V_b` and `V̇_s = Ad_X V̇_b` (the term `Ad_X [ad_{V_b}] V_b` vanishes).
     pub fn eval(&self, s: f64, sd: f64, sdd: f64) -> PathPoint {
-        let pose = self.start * se3::exp(&(self.xi * s));
+        let pose = self.pose(s);
         let ad = se3::adjoint(&pose);
         let vb = self.xi * sd;
         let ab = self.xi * sdd;
@@ -79,11 +182,11 @@ impl ScrewPath {
 /// R_end)] s)` (eqs. 9.5 and 9.6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CartesianPath {
-    r0: Matrix3<f64>,
     p0: Vector3<f64>,
     dp: Vector3<f64>,
     /// `log(R_startᵀ R_end)`: body angular displacement.
     w: Vector3<f64>,
+    rot: RotationSampler,
 }
 
 impl CartesianPath {
@@ -92,19 +195,26 @@ impl CartesianPath {
         check_se3("Xend", end)?;
         let (r0, p0) = se3::to_rp(start);
         let (r1, p1) = se3::to_rp(end);
+        let w = so3::log(&(r0.transpose() * r1));
         Ok(CartesianPath {
-            r0,
             p0,
             dp: p1 - p0,
-            w: so3::log(&(r0.transpose() * r1)),
+            w,
+            rot: RotationSampler::new(&r0, &w),
         })
+    }
+    /// The pose alone: `(R₀ exp([w] s), p₀ + s Δp)`, the rotation by Rodrigues' formula
+    /// premultiplied by R₀ (one sine and cosine per sample).
+    #[inline]
+    pub fn pose(&self, s: f64) -> Matrix4<f64> {
+        se3::from_rp(&self.rot.eval(s).0, &(self.p0 + self.dp * s))
     }
     /// Pose and derivatives at (s, ṡ, s̈):
     /// `ṗ = Δp ṡ`, `p̈ = Δp s̈`, `ω_b = w ṡ`, `ω̇_b = w s̈` (w = log(R_sᵀR_e)),
     /// body twist `(ω_b, Rᵀ ṗ)` with derivative `(ω̇_b, −[ω_b] Rᵀ ṗ + Rᵀ p̈)`,
     /// space twist `(R ω_b, ṗ − ω_s × p)` with derivative `(R ω̇_b, p̈ − ω̇_s × p − ω_s × ṗ)`.
     pub fn eval(&self, s: f64, sd: f64, sdd: f64) -> PathPoint {
-        let r = self.r0 * so3::exp(&(self.w * s));
+        let r = self.rot.eval(s).0;
         let p = self.p0 + self.dp * s;
         let pd = self.dp * sd;
         let pdd = self.dp * sdd;
@@ -165,5 +275,30 @@ mod tests {
         check_fd(&|s, sd, sdd| cp.eval(s, sd, sdd));
         assert!((sp.eval(1.0, 0.0, 0.0).pose - b).norm() < 1e-12);
         assert!((cp.eval(1.0, 0.0, 0.0).pose - b).norm() < 1e-12);
+    }
+
+    #[test]
+    fn sampled_poses_match_the_exponentials() {
+        // Rotation angles across the closed-form threshold, up to a near half turn, and a
+        // pure translation.
+        let a = pose([0.1, -0.3, 0.4], [1.0, 2.0, -0.5]);
+        for &ang in &[0.0, 1e-9, 5e-7, 2e-6, 1e-3, 0.7, 2.0, 3.1] {
+            let w = Vector3::new(0.6, -0.8, 0.0) * ang;
+            let b = a * pose([w.x, w.y, w.z], [0.3, -1.2, 0.8]);
+            let sp = ScrewPath::new(&a, &b).unwrap();
+            let cp = CartesianPath::new(&a, &b).unwrap();
+            let (r0, p0) = se3::to_rp(&a);
+            let (r1, p1) = se3::to_rp(&b);
+            let wc = so3::log(&(r0.transpose() * r1));
+            for k in 0..=10 {
+                let s = k as f64 / 10.0;
+                let want = a * se3::exp(&(sp.screw() * s));
+                assert!((sp.pose(s) - want).norm() < 1e-14, "screw {ang} {s}");
+                let want = se3::from_rp(&(r0 * so3::exp(&(wc * s))), &(p0 + (p1 - p0) * s));
+                assert!((cp.pose(s) - want).norm() < 1e-14, "cartesian {ang} {s}");
+            }
+            assert!((sp.pose(1.0) - b).norm() < 1e-12);
+            assert!((cp.pose(1.0) - b).norm() < 1e-12);
+        }
     }
 }

@@ -4,7 +4,8 @@
 use super::poly::{PiecewisePoly, hermite_coefficients};
 use crate::error::{MrError, Result};
 
-fn check_duration(arg: &str, t: f64) -> Result<()> {
+/// A duration must be finite and positive.
+pub fn check_duration(arg: &str, t: f64) -> Result<()> {
     if !t.is_finite() {
         return Err(MrError::non_finite(arg));
     }
@@ -25,6 +26,22 @@ fn check_positive(arg: &str, v: f64) -> Result<()> {
         return Err(MrError::invalid(arg, format!("must be positive, got {v}")));
     }
     Ok(())
+}
+
+/// The cubic rest-to-rest scaling in normalised time r = t/T ∈ [0, 1]: `s = r²(3 − 2r)`
+/// (eq. 9.9 with ṡ(0) = ṡ(T) = 0, Horner form). r is clamped to [0, 1].
+#[inline]
+pub fn cubic_s(r: f64) -> f64 {
+    let r = r.clamp(0.0, 1.0);
+    r * r * (3.0 - 2.0 * r)
+}
+
+/// The quintic rest-to-rest scaling in r = t/T ∈ [0, 1]: `s = r³(10 − 15r + 6r²)` (eq. 9.14
+/// with zero end velocities and accelerations). r is clamped to [0, 1].
+#[inline]
+pub fn quintic_s(r: f64) -> f64 {
+    let r = r.clamp(0.0, 1.0);
+    r * r * r * (10.0 + r * (-15.0 + 6.0 * r))
 }
 
 /// Cubic time scaling `s = 3(t/T)² − 2(t/T)³` (eq. 9.9 with ṡ(0) = ṡ(T) = 0).
@@ -243,6 +260,20 @@ mod tests {
         let mut o = [0.0; 4];
         p.eval_into(t, 3, &mut o);
         o
+    }
+
+    #[test]
+    fn closed_forms_match_the_polynomials() {
+        let (c, q) = (cubic(2.5).unwrap(), quintic(2.5).unwrap());
+        for k in -2..=22 {
+            let t = 2.5 * k as f64 / 20.0;
+            assert!((cubic_s(t / 2.5) - eval(&c, t)[0]).abs() < 1e-15);
+            assert!((quintic_s(t / 2.5) - eval(&q, t)[0]).abs() < 1e-15);
+        }
+        assert_eq!(
+            (cubic_s(1.0), quintic_s(1.0), cubic_s(0.0)),
+            (1.0, 1.0, 0.0)
+        );
     }
 
     #[test]
