@@ -814,7 +814,29 @@ fn intp(n: usize) -> PyResult<npy_intp> {
     npy_intp::try_from(n).map_err(|_| PyMemoryError::new_err(format!("{n} elements do not fit")))
 }
 
-/// A Python list of `n` C-contiguous (4, 4) float64 arrays, entry i filled with `pose(i)`.
+/// Fill the row-major (n, 4, 4) buffer `out` with the poses at s_0..s_{n−1} of a rest-to-rest
+/// scaling, which is symmetric (s_{n−1−i} = 1 − s_i): pose i and pose n−1−i come as one pair.
+fn fill_symmetric(
+    out: &mut [f64],
+    n: usize,
+    s_at: impl Fn(usize) -> f64,
+    pair: impl Fn(f64) -> (Matrix4<f64>, Matrix4<f64>),
+    single: impl Fn(f64) -> Matrix4<f64>,
+) {
+    for i in 0..n / 2 {
+        let (x, y) = pair(s_at(i));
+        let j = n - 1 - i;
+        put(&x, &mut out[16 * i..16 * i + 16]);
+        put(&y, &mut out[16 * j..16 * j + 16]);
+    }
+    if n % 2 == 1 {
+        let m = n / 2;
+        put(&single(s_at(m)), &mut out[16 * m..16 * m + 16]);
+    }
+}
+
+/// A Python list of `n` C-contiguous (4, 4) float64 arrays filled by `fill`, which receives
+/// the row-major (n, 4, 4) buffer.
 ///
 /// The poses are computed into one fresh (n, 4, 4) buffer and each list entry is a view of its
 /// own 16-number block (base: that buffer): no two entries share memory, so writing into one
@@ -823,7 +845,7 @@ fn intp(n: usize) -> PyResult<npy_intp> {
 fn pose_list<'py>(
     py: Python<'py>,
     n: usize,
-    pose: impl Fn(usize) -> Matrix4<f64>,
+    fill: impl FnOnce(&mut [f64]),
 ) -> PyResult<Bound<'py, PyList>> {
     let len = ffi::Py_ssize_t::try_from(n)
         .map_err(|_| PyMemoryError::new_err(format!("N = {n} poses do not fit in memory")))?;
@@ -831,9 +853,7 @@ fn pose_list<'py>(
     let base = big.data();
     // SAFETY: the fresh (n, 4, 4) buffer, not visible to Python yet.
     let all = unsafe { std::slice::from_raw_parts_mut(base, 16 * n) };
-    for (i, out) in all.chunks_exact_mut(16).enumerate() {
-        put(&pose(i), out);
-    }
+    fill(all);
     // SAFETY: PyList_New returns a new reference or NULL with an exception set; its slots are
     // NULL until set, which list deallocation tolerates if an error stops the loop early.
     let list = unsafe { Bound::from_owned_ptr_or_err(py, ffi::PyList_New(len))? };
@@ -1109,7 +1129,9 @@ fn mr_screw_trajectory<'py>(
     let (n, s_at) = samples(Tf, N, method)?;
     let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
     let p = py_result(ScrewPath::new(&x0, &x1))?;
-    pose_list(py, n, |i| p.pose(s_at(i)))
+    pose_list(py, n, |out| {
+        fill_symmetric(out, n, s_at, |s| p.pose_pair(s), |s| p.pose(s))
+    })
 }
 
 /// `CartesianTrajectory`: straight-line origin, constant-axis rotation (eqs. 9.5, 9.6).
@@ -1127,7 +1149,9 @@ fn mr_cartesian_trajectory<'py>(
     let (n, s_at) = samples(Tf, N, method)?;
     let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
     let p = py_result(CartesianPath::new(&x0, &x1))?;
-    pose_list(py, n, |i| p.pose(s_at(i)))
+    pose_list(py, n, |out| {
+        fill_symmetric(out, n, s_at, |s| p.pose_pair(s), |s| p.pose(s))
+    })
 }
 
 /// s(t) of a rest-to-rest scaling `f` (in r = t/Tf, clamped to [0, 1]) at a number or an array.

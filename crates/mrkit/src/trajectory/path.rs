@@ -52,12 +52,35 @@ fn check_se3(arg: &str, x: &Matrix4<f64>) -> Result<()> {
 /// series branches handle θ → 0; above it the closed forms below lose nothing to rounding.
 const SAMPLER_MIN_ANGLE: f64 = 1e-6;
 
-/// `(sin φ, 1 − cos φ)` with no cancellation in `1 − cos φ` for small φ: `sin²φ / (1 + cos φ)`
-/// while cos φ ≥ 0, the difference itself beyond.
-#[inline]
-fn sin_omc(phi: f64) -> (f64, f64) {
-    let (s, c) = phi.sin_cos();
-    (s, if c >= 0.0 { s * s / (1.0 + c) } else { 1.0 - c })
+/// Above this rotation angle (rad) pose pairs at s and 1 − s share one sine and cosine
+/// (angle-difference formulas); their rounding error grows like 1/θ, negligible from here on.
+const MIRROR_MIN_ANGLE: f64 = 0.1;
+
+/// φ with sin φ, cos φ and `1 − cos φ` (free of cancellation for small φ: `sin²φ / (1 + cos φ)`
+/// while cos φ ≥ 0, the difference itself beyond).
+#[derive(Debug, Clone, Copy)]
+struct Trig {
+    phi: f64,
+    sin: f64,
+    cos: f64,
+    omc: f64,
+}
+
+impl Trig {
+    #[inline]
+    fn from_sin_cos(phi: f64, sin: f64, cos: f64) -> Self {
+        let omc = if cos >= 0.0 {
+            sin * sin / (1.0 + cos)
+        } else {
+            1.0 - cos
+        };
+        Trig { phi, sin, cos, omc }
+    }
+    #[inline]
+    fn new(phi: f64) -> Self {
+        let (s, c) = phi.sin_cos();
+        Self::from_sin_cos(phi, s, c)
+    }
 }
 
 /// `R(s) = R₀ exp([ŵ] θ s)` for many s at the cost of one sine and cosine each: Rodrigues'
@@ -69,6 +92,9 @@ struct RotationSampler {
     /// The full displacement ŵθ (used below [`SAMPLER_MIN_ANGLE`]).
     w: Vector3<f64>,
     theta: f64,
+    /// sin θ, cos θ (for the mirrored samples).
+    sin_theta: f64,
+    cos_theta: f64,
     /// R₀[ŵ] and R₀[ŵ]².
     r0k: Matrix3<f64>,
     r0k2: Matrix3<f64>,
@@ -82,10 +108,13 @@ impl RotationSampler {
         } else {
             Matrix3::zeros()
         };
+        let (sin_theta, cos_theta) = theta.sin_cos();
         RotationSampler {
             r0: *r0,
             w: *w,
             theta,
+            sin_theta,
+            cos_theta,
             r0k: r0 * k,
             r0k2: r0 * k * k,
         }
@@ -96,15 +125,40 @@ impl RotationSampler {
         self.theta >= SAMPLER_MIN_ANGLE
     }
 
-    /// R(s), and φ = θ s, sin φ, 1 − cos φ when the closed form applies.
     #[inline]
-    fn eval(&self, s: f64) -> (Matrix3<f64>, f64, f64, f64) {
-        if !self.closed_form() {
-            return (self.r0 * so3::exp(&(self.w * s)), 0.0, 0.0, 0.0);
+    fn mirrored(&self) -> bool {
+        self.theta >= MIRROR_MIN_ANGLE
+    }
+
+    #[inline]
+    fn trig(&self, s: f64) -> Trig {
+        Trig::new(self.theta * s)
+    }
+
+    /// The angle θ − φ of the sample at 1 − s, from sin(θ − φ) = sin θ cos φ − cos θ sin φ and
+    /// cos(θ − φ) = cos θ cos φ + sin θ sin φ.
+    #[inline]
+    fn mirror(&self, t: &Trig) -> Trig {
+        Trig::from_sin_cos(
+            self.theta - t.phi,
+            self.sin_theta * t.cos - self.cos_theta * t.sin,
+            self.cos_theta * t.cos + self.sin_theta * t.sin,
+        )
+    }
+
+    #[inline]
+    fn rotation(&self, t: &Trig) -> Matrix3<f64> {
+        self.r0 + self.r0k * t.sin + self.r0k2 * t.omc
+    }
+
+    /// R(s) by the closed form when it applies, the general exponential otherwise.
+    #[inline]
+    fn eval(&self, s: f64) -> Matrix3<f64> {
+        if self.closed_form() {
+            self.rotation(&self.trig(s))
+        } else {
+            self.r0 * so3::exp(&(self.w * s))
         }
-        let phi = self.theta * s;
-        let (sn, omc) = sin_omc(phi);
-        (self.r0 + self.r0k * sn + self.r0k2 * omc, phi, sn, omc)
     }
 }
 
@@ -152,10 +206,23 @@ impl ScrewPath {
         if !self.rot.closed_form() {
             return self.start * se3::exp(&(self.xi * s));
         }
-        let (r, phi, sn, omc) = self.rot.eval(s);
+        self.pose_at(&self.rot.trig(s))
+    }
+    #[inline]
+    fn pose_at(&self, t: &Trig) -> Matrix4<f64> {
         let [a, b, c] = &self.tr;
-        let p = self.p0 + a * phi + b * omc + c * (phi - sn);
-        se3::from_rp(&r, &p)
+        let p = self.p0 + a * t.phi + b * t.omc + c * (t.phi - t.sin);
+        se3::from_rp(&self.rot.rotation(t), &p)
+    }
+    /// The poses at s and at 1 − s, sharing one sine and cosine when the rotation is large
+    /// enough (0.1 rad) for the angle-difference formulas to lose nothing.
+    #[inline]
+    pub fn pose_pair(&self, s: f64) -> (Matrix4<f64>, Matrix4<f64>) {
+        if !self.rot.mirrored() {
+            return (self.pose(s), self.pose(1.0 - s));
+        }
+        let t = self.rot.trig(s);
+        (self.pose_at(&t), self.pose_at(&self.rot.mirror(&t)))
     }
     /// The twist travelled (body frame of X_start).
     pub fn screw(&self) -> &Vector6<f64> {
@@ -207,14 +274,27 @@ impl CartesianPath {
     /// premultiplied by R₀ (one sine and cosine per sample).
     #[inline]
     pub fn pose(&self, s: f64) -> Matrix4<f64> {
-        se3::from_rp(&self.rot.eval(s).0, &(self.p0 + self.dp * s))
+        se3::from_rp(&self.rot.eval(s), &(self.p0 + self.dp * s))
+    }
+    /// The poses at s and at 1 − s (one sine and cosine for both, as [`ScrewPath::pose_pair`]).
+    #[inline]
+    pub fn pose_pair(&self, s: f64) -> (Matrix4<f64>, Matrix4<f64>) {
+        if !self.rot.mirrored() {
+            return (self.pose(s), self.pose(1.0 - s));
+        }
+        let t = self.rot.trig(s);
+        let m = self.rot.mirror(&t);
+        (
+            se3::from_rp(&self.rot.rotation(&t), &(self.p0 + self.dp * s)),
+            se3::from_rp(&self.rot.rotation(&m), &(self.p0 + self.dp * (1.0 - s))),
+        )
     }
     /// Pose and derivatives at (s, ṡ, s̈):
     /// `ṗ = Δp ṡ`, `p̈ = Δp s̈`, `ω_b = w ṡ`, `ω̇_b = w s̈` (w = log(R_sᵀR_e)),
     /// body twist `(ω_b, Rᵀ ṗ)` with derivative `(ω̇_b, −[ω_b] Rᵀ ṗ + Rᵀ p̈)`,
     /// space twist `(R ω_b, ṗ − ω_s × p)` with derivative `(R ω̇_b, p̈ − ω̇_s × p − ω_s × ṗ)`.
     pub fn eval(&self, s: f64, sd: f64, sdd: f64) -> PathPoint {
-        let r = self.rot.eval(s).0;
+        let r = self.rot.eval(s);
         let p = self.p0 + self.dp * s;
         let pd = self.dp * sd;
         let pdd = self.dp * sdd;
@@ -282,7 +362,9 @@ mod tests {
         // Rotation angles across the closed-form threshold, up to a near half turn, and a
         // pure translation.
         let a = pose([0.1, -0.3, 0.4], [1.0, 2.0, -0.5]);
-        for &ang in &[0.0, 1e-9, 5e-7, 2e-6, 1e-3, 0.7, 2.0, 3.1] {
+        for &ang in &[
+            0.0, 1e-9, 5e-7, 2e-6, 1e-3, 0.09, 0.11, 0.7, 2.0, 3.1, 3.14159,
+        ] {
             let w = Vector3::new(0.6, -0.8, 0.0) * ang;
             let b = a * pose([w.x, w.y, w.z], [0.3, -1.2, 0.8]);
             let sp = ScrewPath::new(&a, &b).unwrap();
@@ -290,12 +372,16 @@ mod tests {
             let (r0, p0) = se3::to_rp(&a);
             let (r1, p1) = se3::to_rp(&b);
             let wc = so3::log(&(r0.transpose() * r1));
+            let screw = |s: f64| a * se3::exp(&(sp.screw() * s));
+            let cart = |s: f64| se3::from_rp(&(r0 * so3::exp(&(wc * s))), &(p0 + (p1 - p0) * s));
             for k in 0..=10 {
                 let s = k as f64 / 10.0;
-                let want = a * se3::exp(&(sp.screw() * s));
-                assert!((sp.pose(s) - want).norm() < 1e-14, "screw {ang} {s}");
-                let want = se3::from_rp(&(r0 * so3::exp(&(wc * s))), &(p0 + (p1 - p0) * s));
-                assert!((cp.pose(s) - want).norm() < 1e-14, "cartesian {ang} {s}");
+                assert!((sp.pose(s) - screw(s)).norm() < 1e-14, "screw {ang} {s}");
+                assert!((cp.pose(s) - cart(s)).norm() < 1e-14, "cartesian {ang} {s}");
+                let (x, y) = sp.pose_pair(s);
+                assert!((x - screw(s)).norm() + (y - screw(1.0 - s)).norm() < 1e-14);
+                let (x, y) = cp.pose_pair(s);
+                assert!((x - cart(s)).norm() + (y - cart(1.0 - s)).norm() < 1e-14);
             }
             assert!((sp.pose(1.0) - b).norm() < 1e-12);
             assert!((cp.pose(1.0) - b).norm() < 1e-12);
