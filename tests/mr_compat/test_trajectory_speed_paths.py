@@ -291,3 +291,28 @@ def test_time_scaling_checks() -> None:
             f(2.0, "0.5")
         with pytest.raises(TypeError):
             f(None, 0.5)
+
+
+@pytest.mark.parametrize("fn", POSE_FNS)
+def test_pose_buffers_are_reused_only_when_no_pose_is_left(fn: str) -> None:
+    # The pose buffer of a call goes back to a small pool once every pose of that call is gone;
+    # anything still referring to one pose (the pose, a slice of it) must keep its numbers.
+    f = getattr(mr, fn)
+    Xs, Xe = pose([0.2, 0.1, -0.3], [1, 2, 3]), pose([-0.5, 0.4, 0.9], [0, -1, 2])
+    want = [X.copy() for X in f(Xs, Xe, 2.0, 5, 3)]
+    a = f(Xs, Xe, 2.0, 5, 3)
+    kept_pose = a[3]
+    kept_slice = a[1][:3, 1:]
+    kept_copy = kept_slice.copy()
+    del a
+    others = [f(Xe, Xs, 1.0, 5, 5) for _ in range(10)]  # same size: may take recycled buffers
+    np.testing.assert_array_equal(kept_pose, want[3])
+    np.testing.assert_array_equal(kept_slice, kept_copy)
+    for b, c in itertools.combinations(others, 2):
+        assert not any(np.shares_memory(x, y) for x in b for y in c)
+        for x, y in zip(b, c):
+            np.testing.assert_array_equal(x, y)
+    assert not any(np.shares_memory(kept_pose, x) for b in others for x in b)
+    del others
+    for g, w in zip(f(Xs, Xe, 2.0, 5, 3), want):
+        np.testing.assert_array_equal(g, w)

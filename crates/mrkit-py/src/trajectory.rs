@@ -17,7 +17,7 @@ use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PySequence, PyTuple};
+use pyo3::types::{PyBool, PyCapsule, PyDict, PyFloat, PyInt, PyList, PySequence, PyTuple};
 use std::os::raw::c_int;
 
 use crate::chain::transform;
@@ -814,6 +814,45 @@ fn intp(n: usize) -> PyResult<npy_intp> {
     npy_intp::try_from(n).map_err(|_| PyMemoryError::new_err(format!("{n} elements do not fit")))
 }
 
+/// Pose buffers of at most this many numbers (1024 poses) are recycled by [`POSE_POOL`].
+const POOL_MAX_LEN: usize = 16 * 1024;
+/// How many free pose buffers are kept (at most 4 × 128 KiB).
+const POOL_SLOTS: usize = 4;
+/// Free pose buffers, each of exactly 16 N numbers. A loop computing trajectories of the same N
+/// takes back the buffer its previous result released instead of asking malloc for a large
+/// block each time, a request that makes glibc consolidate its small free chunks (the ones
+/// NumPy's array headers just returned) and slows down every array created after it.
+static POSE_POOL: Mutex<Vec<Vec<f64>>> = Mutex::new(Vec::new());
+
+/// A buffer of `len` numbers, from the pool when one of that size is free; its content is
+/// arbitrary (finite numbers) and is overwritten by the caller.
+fn take_buffer(len: usize) -> PyResult<Vec<f64>> {
+    if len <= POOL_MAX_LEN {
+        if let Ok(mut pool) = POSE_POOL.lock() {
+            if let Some(k) = pool.iter().position(|v| v.len() == len) {
+                return Ok(pool.swap_remove(k));
+            }
+        }
+    }
+    let mut v = Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| PyMemoryError::new_err(format!("{len} pose entries do not fit in memory")))?;
+    v.resize(len, 0.0);
+    Ok(v)
+}
+
+/// Return a buffer whose last pose view has gone (capsule destructor).
+fn give_buffer(v: Vec<f64>) {
+    if v.len() <= POOL_MAX_LEN {
+        if let Ok(mut pool) = POSE_POOL.lock() {
+            if pool.len() >= POOL_SLOTS {
+                pool.remove(0);
+            }
+            pool.push(v);
+        }
+    }
+}
+
 /// Fill the row-major (n, 4, 4) buffer `out` with the poses at s_0..s_{n−1} of a rest-to-rest
 /// scaling, which is symmetric (s_{n−1−i} = 1 − s_i): pose i and pose n−1−i come as one pair.
 fn fill_symmetric(
@@ -838,10 +877,11 @@ fn fill_symmetric(
 /// A Python list of `n` C-contiguous (4, 4) float64 arrays filled by `fill`, which receives
 /// the row-major (n, 4, 4) buffer.
 ///
-/// The poses are computed into one fresh (n, 4, 4) buffer and each list entry is a view of its
-/// own 16-number block (base: that buffer): no two entries share memory, so writing into one
-/// never shows in another, and NumPy makes no per-pose data allocation (one allocation per pose
-/// fewer than owning arrays, a quarter of the cost of building the list).
+/// The poses are computed into one (n, 4, 4) buffer owned by a capsule, and each list entry is
+/// a view of its own 16-number block with the capsule as base: no two entries share memory, so
+/// writing into one never shows in another, and NumPy makes no per-pose data allocation (one
+/// allocation per pose fewer than owning arrays: a quarter of the cost of building the list).
+/// When the last view is gone the capsule hands the buffer back to [`POSE_POOL`].
 fn pose_list<'py>(
     py: Python<'py>,
     n: usize,
@@ -849,20 +889,26 @@ fn pose_list<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let len = ffi::Py_ssize_t::try_from(n)
         .map_err(|_| PyMemoryError::new_err(format!("N = {n} poses do not fit in memory")))?;
-    let big = new_uninit(py, &mut [len as npy_intp, 4, 4])?;
-    let base = big.data();
-    // SAFETY: the fresh (n, 4, 4) buffer, not visible to Python yet.
-    let all = unsafe { std::slice::from_raw_parts_mut(base, 16 * n) };
-    fill(all);
+    let mut buf =
+        take_buffer(n.checked_mul(16).ok_or_else(|| {
+            PyMemoryError::new_err(format!("N = {n} poses do not fit in memory"))
+        })?)?;
+    fill(&mut buf);
+    // The heap block stays where it is when the Vec moves into the capsule.
+    let base = buf.as_mut_ptr();
+    let big = PyCapsule::new_with_value_and_destructor(py, buf, c"mrkit.pose_buffer", |v, _| {
+        give_buffer(v)
+    })?;
     // SAFETY: PyList_New returns a new reference or NULL with an exception set; its slots are
     // NULL until set, which list deallocation tolerates if an error stops the loop early.
     let list = unsafe { Bound::from_owned_ptr_or_err(py, ffi::PyList_New(len))? };
     // SAFETY: the NumPy array type object, looked up under the GIL.
     let array_type = unsafe { npyffi::get_type_object(py, npyffi::NpyTypes::PyArray_Type) };
     for i in 0..n {
-        // SAFETY: NumPy C-API calls under the GIL. The view covers block i of `big`, which it
-        // keeps alive through its base reference (PyArray_SetBaseObject steals the new
-        // reference to `big`; on failure it has been released and the view is freed with it).
+        // SAFETY: NumPy C-API calls under the GIL. The view covers block i of the capsule's
+        // buffer (16 n numbers), which it keeps alive through its base reference
+        // (PyArray_SetBaseObject steals the new reference to the capsule; on failure it has been
+        // released and the view is freed with it).
         // PyArray_NewFromDescr steals the descriptor reference; PyList_SetItem steals the view.
         unsafe {
             let descr = PY_ARRAY_API.PyArray_DescrFromType(py, NPY_TYPES::NPY_DOUBLE as c_int);
@@ -882,7 +928,7 @@ fn pose_list<'py>(
                 std::ptr::null_mut(),
             );
             let view = Bound::from_owned_ptr_or_err(py, ptr)?;
-            let owner = big.clone().into_any().into_ptr();
+            let owner = big.clone().into_ptr();
             if PY_ARRAY_API.PyArray_SetBaseObject(py, ptr.cast(), owner) != 0 {
                 return Err(PyErr::fetch(py));
             }
