@@ -1241,8 +1241,27 @@ fn scaling_at<'py>(
     Ok(out.into_any())
 }
 
-/// `CubicTimeScaling`: `s = 3 (t/Tf)² − 2 (t/Tf)³`, t clamped to [0, Tf].
+// The two scalings are exported as `mrkit.modern_robotics.CubicTimeScaling` and
+// `QuinticTimeScaling` themselves (a Python wrapper would add a third to a call this short), so
+// their docstrings below are the drop-in's, doctests included (run through `__test__` in
+// python/mrkit/modern_robotics/_trajectory.py).
+
+/// Path parameter ``s(t) = 3 (t/Tf)^2 - 2 (t/Tf)^3`` of a cubic rest-to-rest time scaling.
+///
+/// ``t`` may be a number (the result is a float) or an array (an array of its shape); it is
+/// clamped to ``[0, Tf]`` (the reference extrapolates the polynomial).
+///
+/// Example Input:
+///     Tf = 2
+///     t = 0.6
+/// Output:
+///     0.216
+///
+/// >>> import mrkit.modern_robotics as mr
+/// >>> round(mr.CubicTimeScaling(2, 0.6), 12)
+/// 0.216
 #[pyfunction]
+#[pyo3(name = "CubicTimeScaling", signature = (Tf, t))]
 #[allow(non_snake_case)]
 fn mr_cubic_time_scaling<'py>(
     py: Python<'py>,
@@ -1252,8 +1271,22 @@ fn mr_cubic_time_scaling<'py>(
     scaling_at(py, Tf, t, time_scaling::cubic_s)
 }
 
-/// `QuinticTimeScaling`: `s = 10 (t/Tf)³ − 15 (t/Tf)⁴ + 6 (t/Tf)⁵`, t clamped to [0, Tf].
+/// Path parameter ``s(t) = 10 (t/Tf)^3 - 15 (t/Tf)^4 + 6 (t/Tf)^5`` of a quintic time scaling.
+///
+/// ``t`` may be a number (the result is a float) or an array (an array of its shape); it is
+/// clamped to ``[0, Tf]`` (the reference extrapolates the polynomial).
+///
+/// Example Input:
+///     Tf = 2
+///     t = 0.6
+/// Output:
+///     0.16308
+///
+/// >>> import mrkit.modern_robotics as mr
+/// >>> round(mr.QuinticTimeScaling(2, 0.6), 12)
+/// 0.16308
 #[pyfunction]
+#[pyo3(name = "QuinticTimeScaling", signature = (Tf, t))]
 #[allow(non_snake_case)]
 fn mr_quintic_time_scaling<'py>(
     py: Python<'py>,

@@ -16,31 +16,22 @@ from .. import _core
 
 __all__ = ['CubicTimeScaling', 'QuinticTimeScaling', 'JointTrajectory', 'ScrewTrajectory', 'CartesianTrajectory']
 
+# The time scalings are the bindings themselves (docstrings and doctests live with them in
+# crates/mrkit-py/src/trajectory.rs; a Python frame would add half again to a call this short).
+# The trajectories are thin wrappers, for their docstrings, around one binding each that
+# validates the arguments, samples in closed form and builds the return value; module-level
+# aliases spare the attribute lookup on every call.
+CubicTimeScaling = _core.CubicTimeScaling
+QuinticTimeScaling = _core.QuinticTimeScaling
+_joint = _core.mr_joint_trajectory
+_screw = _core.mr_screw_trajectory
+_cartesian = _core.mr_cartesian_trajectory
 
-def CubicTimeScaling(Tf, t):  # type: ignore[no-untyped-def]
-    """Path parameter ``s(t) = 3 (t/Tf)^2 - 2 (t/Tf)^3`` of a cubic rest-to-rest time scaling.
-
-    Example Input:
-        Tf = 2
-        t = 0.6
-    Output:
-        0.216
-
-    >>> import mrkit.modern_robotics as mr
-    >>> round(mr.CubicTimeScaling(2, 0.6), 12)
-    0.216
-    """
-    return _core.mr_cubic_time_scaling(Tf, t)
-
-
-def QuinticTimeScaling(Tf, t):  # type: ignore[no-untyped-def]
-    """Path parameter ``s(t) = 10 (t/Tf)^3 - 15 (t/Tf)^4 + 6 (t/Tf)^5`` of a quintic time scaling.
-
-    >>> import mrkit.modern_robotics as mr
-    >>> round(mr.QuinticTimeScaling(2, 0.6), 12)
-    0.16308
-    """
-    return _core.mr_quintic_time_scaling(Tf, t)
+# Let doctest (pytest --doctest-modules) find the builtins' examples.
+__test__ = {
+    "CubicTimeScaling": CubicTimeScaling.__doc__ or "",
+    "QuinticTimeScaling": QuinticTimeScaling.__doc__ or "",
+}
 
 
 def JointTrajectory(thetastart, thetaend, Tf, N, method):  # type: ignore[no-untyped-def]
@@ -50,7 +41,7 @@ def JointTrajectory(thetastart, thetaend, Tf, N, method):  # type: ignore[no-unt
     >>> mr.JointTrajectory([1, 0], [1.2, 0.5], 4, 3, 3).round(6).tolist()
     [[1.0, 0.0], [1.1, 0.25], [1.2, 0.5]]
     """
-    return _core.mr_joint_trajectory(thetastart, thetaend, Tf, N, method)
+    return _joint(thetastart, thetaend, Tf, N, method)
 
 
 def ScrewTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def]
@@ -61,7 +52,7 @@ def ScrewTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def
     >>> [float(X[0, 3]) for X in mr.ScrewTrajectory(np.eye(4), Xe, 2, 3, 5)]
     [0.0, 0.5, 1.0]
     """
-    return _core.mr_screw_trajectory(Xstart, Xend, Tf, N, method)
+    return _screw(Xstart, Xend, Tf, N, method)
 
 
 def CartesianTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def]
@@ -72,4 +63,4 @@ def CartesianTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped
     >>> [float(X[1, 3]) for X in mr.CartesianTrajectory(np.eye(4), Xe, 2, 3, 3)]
     [0.0, 1.0, 2.0]
     """
-    return _core.mr_cartesian_trajectory(Xstart, Xend, Tf, N, method)
+    return _cartesian(Xstart, Xend, Tf, N, method)
