@@ -1011,27 +1011,62 @@ fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
     )))
 }
 
-/// Validate (Tf, N, method) as the drop-in does (N, then method, then Tf) and return the
-/// path parameters s_i at t_i = i Tf/(N − 1) as a closure over i, and N.
-fn samples(
-    tf: &Bound<'_, PyAny>,
-    n: &Bound<'_, PyAny>,
-    method: &Bound<'_, PyAny>,
-) -> PyResult<(usize, impl Fn(usize) -> f64 + use<>)> {
-    let n = points(n)?;
-    let cubic = cubic_method(method)?;
-    py_result(time_scaling::check_duration("T", py_float(tf)?))?;
-    // t_i / Tf = i / (N − 1): exactly 0 and 1 at the ends.
-    let h = 1.0 / (n - 1) as f64;
-    let last = n - 1;
-    Ok((n, move |i: usize| {
-        let r = if i == last { 1.0 } else { i as f64 * h };
-        if cubic {
+/// The samples s_i, i < n, of a cubic or quintic rest-to-rest scaling at t_i = i Tf/(N − 1),
+/// i.e. at r_i = t_i/Tf = i/(N − 1), exactly 0 and 1 at the ends.
+struct Scaling {
+    n: usize,
+    cubic: bool,
+    h: f64,
+}
+
+impl Scaling {
+    #[inline]
+    fn s(&self, r: f64) -> f64 {
+        if self.cubic {
             time_scaling::cubic_s(r)
         } else {
             time_scaling::quintic_s(r)
         }
-    }))
+    }
+
+    /// s_i.
+    #[inline]
+    fn at(&self, i: usize) -> f64 {
+        self.s(if i + 1 == self.n {
+            1.0
+        } else {
+            i as f64 * self.h
+        })
+    }
+
+    /// s_{i0}, s_{i0+1}, … into `out` (a loop the compiler vectorises).
+    #[inline]
+    fn fill(&self, i0: usize, out: &mut [f64]) {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.s((i0 + k) as f64 * self.h);
+        }
+        if i0 + out.len() == self.n {
+            if let Some(o) = out.last_mut() {
+                *o = 1.0;
+            }
+        }
+    }
+}
+
+/// Validate (Tf, N, method) as the drop-in does (N, then method, then Tf).
+fn samples(
+    tf: &Bound<'_, PyAny>,
+    n: &Bound<'_, PyAny>,
+    method: &Bound<'_, PyAny>,
+) -> PyResult<Scaling> {
+    let n = points(n)?;
+    let cubic = cubic_method(method)?;
+    py_result(time_scaling::check_duration("T", py_float(tf)?))?;
+    Ok(Scaling {
+        n,
+        cubic,
+        h: 1.0 / (n - 1) as f64,
+    })
 }
 
 /// A joint vector as `numpy.asarray(obj, dtype=float)` sees it (NaN allowed, as before):
@@ -1142,18 +1177,26 @@ fn mr_joint_trajectory<'py>(
             tuple_repr(b.shape())
         )));
     }
-    let (n, s_at) = samples(Tf, N, method)?;
+    let sc = samples(Tf, N, method)?;
+    let n = sc.n;
     let (a, b) = (a.data(), b.data());
     let dof = a.len();
     let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;
     if dof > 0 {
         // SAFETY: a fresh C-contiguous (n, dof) array no one else has seen yet.
         let o = unsafe { std::slice::from_raw_parts_mut(out.data(), n * dof) };
-        for (i, row) in o.chunks_exact_mut(dof).enumerate() {
-            let s = s_at(i);
-            let c = 1.0 - s;
-            for ((r, &x), &y) in row.iter_mut().zip(a).zip(b) {
-                *r = s * y + c * x;
+        // The scaling first, 64 rows at a time, then the rows: keeping the polynomial out of
+        // the row loop lets both loops vectorise.
+        const ROWS: usize = 64;
+        let mut sv = [0.0; ROWS];
+        for (blk, rows) in o.chunks_mut(ROWS * dof).enumerate() {
+            let sv = &mut sv[..rows.len() / dof];
+            sc.fill(blk * ROWS, sv);
+            for (row, &s) in rows.chunks_exact_mut(dof).zip(sv.iter()) {
+                let c = 1.0 - s;
+                for ((r, &x), &y) in row.iter_mut().zip(a).zip(b) {
+                    *r = s * y + c * x;
+                }
             }
         }
     }
@@ -1172,11 +1215,12 @@ fn mr_screw_trajectory<'py>(
     N: &Bound<'py, PyAny>,
     method: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (n, s_at) = samples(Tf, N, method)?;
+    let sc = samples(Tf, N, method)?;
+    let n = sc.n;
     let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
     let p = py_result(ScrewPath::new(&x0, &x1))?;
     pose_list(py, n, |out| {
-        fill_symmetric(out, n, s_at, |s| p.pose_pair(s), |s| p.pose(s))
+        fill_symmetric(out, n, |i| sc.at(i), |s| p.pose_pair(s), |s| p.pose(s))
     })
 }
 
@@ -1192,11 +1236,12 @@ fn mr_cartesian_trajectory<'py>(
     N: &Bound<'py, PyAny>,
     method: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (n, s_at) = samples(Tf, N, method)?;
+    let sc = samples(Tf, N, method)?;
+    let n = sc.n;
     let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
     let p = py_result(CartesianPath::new(&x0, &x1))?;
     pose_list(py, n, |out| {
-        fill_symmetric(out, n, s_at, |s| p.pose_pair(s), |s| p.pose(s))
+        fill_symmetric(out, n, |i| sc.at(i), |s| p.pose_pair(s), |s| p.pose(s))
     })
 }
 

@@ -8,6 +8,8 @@ Differences (see ``docs/trajectory.md``):
 - ``N`` must be an integer >= 2 (the reference divides by ``N - 1``).
 - ``CubicTimeScaling`` / ``QuinticTimeScaling`` clamp ``t`` to ``[0, Tf]`` (the reference
   extrapolates the polynomial, leaving [0, 1]); inside the interval the values agree.
+- ``ScrewTrajectory`` / ``CartesianTrajectory`` return a list of C-contiguous (4, 4) arrays that
+  are views of disjoint blocks of one buffer (no two share memory; ``X.copy()`` owns its data).
 """
 
 from __future__ import annotations
