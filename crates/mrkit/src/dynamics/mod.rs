@@ -33,6 +33,7 @@ use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use crate::error::{MrError, Result};
 use crate::lie::so3;
 use crate::model::{LinkInertias, OpenChain};
+use crate::spatial::inertia::RigidInertia;
 
 /// A rigid transform T = (R, p) acting on twists and wrenches.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -241,8 +242,12 @@ pub struct Workspace {
     pub f: Vec<Vector6<f64>>,
     /// Bias accelerations `ad_{V_i} A_i θ̇_i` (ABA, n entries).
     pub c: Vec<Vector6<f64>>,
-    /// Composite (CRBA) or articulated (ABA) inertias (n entries).
+    /// Composite (CRBA's general path) or articulated (ABA) inertias (n entries).
     pub inertia: Vec<Matrix6<f64>>,
+    /// CRBA: composite inertias of links i..n in the base frame, as ten numbers (n entries).
+    pub composite: Vec<RigidInertia>,
+    /// CRBA: joint axes in the base frame, `[Ad_{T_{0,i}}] A_i` (n entries).
+    pub axes: Vec<Vector6<f64>>,
     /// ABA: U_i = I^A_i A_i.
     pub u: Vec<Vector6<f64>>,
     /// ABA: D_i = A_iᵀ U_i and u_i = τ_i − A_iᵀ p^A_i.
@@ -279,6 +284,8 @@ impl Workspace {
         self.f = vec![Vector6::zeros(); n];
         self.c = vec![Vector6::zeros(); n];
         self.inertia = vec![Matrix6::zeros(); n];
+        self.composite = vec![RigidInertia::zero(); n];
+        self.axes = vec![Vector6::zeros(); n];
         self.u = vec![Vector6::zeros(); n];
         self.d = vec![0.0; n];
         self.uu = vec![0.0; n];

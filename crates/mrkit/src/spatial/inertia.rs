@@ -19,7 +19,7 @@
 //! semidefinite and they are accepted; a spatial inertia that is exactly zero (a massless link)
 //! is accepted too.
 
-use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3};
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 
 use crate::error::{MrError, Result};
 use crate::lie::{se3, so3};
@@ -365,6 +365,190 @@ pub fn hollow_sphere(m: f64, r: f64) -> Result<Matrix3<f64>> {
     check_positive("mass", m)?;
     check_nonneg("radius", r)?;
     Ok(Matrix3::identity() * (2.0 / 3.0 * m * r * r))
+}
+
+/// Relative asymmetry of the top-left 3×3 block that [`RigidInertia::from_matrix`] treats as
+/// rounding (a rotated inertia `R I Rᵀ` is symmetric to a few 1e-16 only).
+pub const SYMMETRY_TOL: f64 = 1e-12;
+
+/// A rigid-body spatial inertia (or a sum of them, as a composite inertia) stored as its ten
+/// independent numbers: mass m, first moment of mass `h = m c` (c the centre of mass), and the
+/// rotational inertia `I_o` about the frame's origin (`I_o = I_c + m [c]ᵀ[c]`, symmetric). The
+/// 6×6 matrix it stands for is
+///
+/// ```text
+/// G = [ I_o     [h] ]
+///     [ [h]ᵀ   m I₃ ]
+/// ```
+///
+/// (twists (ω, v), wrenches (m, f)). Changing its frame and applying it to a twist need a few
+/// 3×3 and 3-vector products instead of 6×6 ones (Featherstone, *Rigid Body Dynamics
+/// Algorithms*, section 2.13).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidInertia {
+    pub m: f64,
+    pub h: Vector3<f64>,
+    pub i: Matrix3<f64>,
+}
+
+impl Default for RigidInertia {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl RigidInertia {
+    /// The inertia of nothing (massless).
+    #[inline]
+    pub fn zero() -> Self {
+        RigidInertia {
+            m: 0.0,
+            h: Vector3::zeros(),
+            i: Matrix3::zeros(),
+        }
+    }
+
+    /// The ten numbers of `g` when it has exactly the rigid-body structure: lower-right block
+    /// `m I₃`, coupling blocks `[h]` and `[h]ᵀ`, and a top-left block symmetric to within
+    /// [`SYMMETRY_TOL`] of its diagonal (its symmetric part is kept), as [`spatial_inertia`]
+    /// assembles it and a URDF inertial gives it. `None` otherwise (for instance after a change
+    /// of frame in floating point, or within the 1e-9 that [`validate`] tolerates), so that
+    /// callers can fall back to general 6×6 arithmetic on exactly the matrix they were given.
+    /// The test is a few dozen comparisons.
+    #[inline]
+    pub fn from_matrix(g: &Matrix6<f64>) -> Option<Self> {
+        let m = g[(3, 3)];
+        let h = Vector3::new(g[(2, 4)], g[(0, 5)], g[(1, 3)]);
+        // Every entry the ten numbers do not carry, against its value in the structure.
+        // Branch-free (the compiler vectorises it); a NaN fails `==`.
+        let pairs = [
+            (g[(4, 4)], m),
+            (g[(5, 5)], m),
+            (g[(3, 4)], 0.0),
+            (g[(3, 5)], 0.0),
+            (g[(4, 3)], 0.0),
+            (g[(4, 5)], 0.0),
+            (g[(5, 3)], 0.0),
+            (g[(5, 4)], 0.0),
+            (g[(0, 3)], 0.0),
+            (g[(1, 4)], 0.0),
+            (g[(2, 5)], 0.0),
+            (g[(3, 0)], 0.0),
+            (g[(4, 1)], 0.0),
+            (g[(5, 2)], 0.0),
+            (g[(1, 5)], -h.x),
+            (g[(4, 2)], h.x),
+            (g[(5, 1)], -h.x),
+            (g[(2, 3)], -h.y),
+            (g[(5, 0)], h.y),
+            (g[(3, 2)], -h.y),
+            (g[(0, 4)], -h.z),
+            (g[(3, 1)], h.z),
+            (g[(4, 0)], -h.z),
+            (m, m),
+            (h.x, h.x),
+            (h.y, h.y),
+            (h.z, h.z),
+        ];
+        // The rotational block only to rounding: R I Rᵀ in floating point is symmetric to a few
+        // ulps, not exactly. Its symmetric part is used.
+        let a = g.fixed_view::<3, 3>(0, 0);
+        let tol = SYMMETRY_TOL * (a[(0, 0)].abs() + a[(1, 1)].abs() + a[(2, 2)].abs());
+        let asym = [
+            a[(0, 1)] - a[(1, 0)],
+            a[(0, 2)] - a[(2, 0)],
+            a[(1, 2)] - a[(2, 1)],
+        ];
+        let ok = pairs.iter().fold(true, |ok, (x, y)| ok & (x == y))
+            & asym
+                .iter()
+                .fold(tol.is_finite(), |ok, d| ok & (d.abs() <= tol));
+        if !ok {
+            return None;
+        }
+        let (i01, i02, i12) = (
+            0.5 * (a[(0, 1)] + a[(1, 0)]),
+            0.5 * (a[(0, 2)] + a[(2, 0)]),
+            0.5 * (a[(1, 2)] + a[(2, 1)]),
+        );
+        Some(RigidInertia {
+            m,
+            h,
+            i: Matrix3::new(
+                a[(0, 0)],
+                i01,
+                i02,
+                i01,
+                a[(1, 1)],
+                i12,
+                i02,
+                i12,
+                a[(2, 2)],
+            ),
+        })
+    }
+
+    /// The 6×6 matrix.
+    #[inline]
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let hx = so3::hat(&self.h);
+        let mut g = Matrix6::zeros();
+        g.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i);
+        g.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        g.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        g.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Matrix3::identity() * self.m));
+        g
+    }
+
+    /// The wrench `G V = (I_o ω + h × v, m v − h × ω)` for the twist V = (ω, v).
+    #[inline]
+    pub fn mul(&self, v: &Vector6<f64>) -> Vector6<f64> {
+        let w = Vector3::new(v[0], v[1], v[2]);
+        let l = Vector3::new(v[3], v[4], v[5]);
+        let top = self.i * w + self.h.cross(&l);
+        let bot = l * self.m - self.h.cross(&w);
+        Vector6::new(top.x, top.y, top.z, bot.x, bot.y, bot.z)
+    }
+
+    /// The same inertia expressed in frame {a}, given in {b} with `T_ab = (r, p)` the pose of
+    /// {b} in {a}: `[Ad_{T_ba}]ᵀ G [Ad_{T_ba}]` (eq. 8.42), here
+    /// `h' = R h + m p` and, with `h_R = R h`, the parallel-axis shift of the rotated inertia
+    /// from {b}'s origin p to {a}'s:
+    /// `I' = R I_o Rᵀ − [h_R][p] − [p][h_R] − m [p]²`
+    /// `   = R I_o Rᵀ − (p h_Rᵀ + h_R pᵀ) + 2 (h_R·p) I₃ + m (|p|² I₃ − p pᵀ)`.
+    #[inline]
+    pub fn transform(&self, r: &Matrix3<f64>, p: &Vector3<f64>) -> Self {
+        let m = self.m;
+        let hr = r * self.h;
+        // `p h_Rᵀ + h_R pᵀ + m p pᵀ = p uᵀ + u pᵀ` and `2 h_R·p + m |p|² = 2 u·p` with
+        // u = h_R + m p / 2.
+        let u = hr + p * (0.5 * m);
+        let d = 2.0 * u.dot(p);
+        // R I Rᵀ as (R I) Rᵀ, upper triangle only (it is symmetric).
+        let ri = r * self.i;
+        let s = |a: usize, b: usize| -> f64 {
+            ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
+                - p[a] * u[b]
+                - u[a] * p[b]
+        };
+        let (i00, i11, i22) = (s(0, 0) + d, s(1, 1) + d, s(2, 2) + d);
+        let (i01, i02, i12) = (s(0, 1), s(0, 2), s(1, 2));
+        RigidInertia {
+            m,
+            h: hr + p * m,
+            i: Matrix3::new(i00, i01, i02, i01, i11, i12, i02, i12, i22),
+        }
+    }
+}
+
+impl std::ops::AddAssign for RigidInertia {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        self.m += o.m;
+        self.h += o.h;
+        self.i += o.i;
+    }
 }
 
 #[cfg(test)]
