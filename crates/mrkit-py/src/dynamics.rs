@@ -2,127 +2,29 @@
 //! the free functions behind the drop-in (`_mr_*`, operating on the reference's raw lists), and
 //! the spatial-inertia functions behind `mrkit.inertia` (`inertia_*`).
 //!
-//! Every call runs on a thread-local [`Workspace`], so single calls do not allocate scratch
-//! space; batches over leading axes release the GIL and large ones run on rayon's threads.
+//! Every call runs on a thread-local `Workspace`, so single calls do not allocate scratch
+//! space; batches over leading axes release the GIL and large ones run on rayon's threads
+//! (the shared plumbing is in `batch.rs`).
 
 use std::borrow::Cow;
 use std::cell::RefCell;
 use std::sync::Arc;
 
 use mrkit::MrError;
-use mrkit::dynamics::{self, Integrator, Workspace, terms};
+use mrkit::dynamics::{self, Integrator, terms};
 use mrkit::model::LinkInertias;
 use mrkit::spatial::inertia;
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 
+use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
 use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, new_filled, put};
 use crate::errors::{py_result, to_py};
-
-thread_local! {
-    static WS: RefCell<Workspace> = RefCell::new(Workspace::default());
-}
-
-/// Run `f` with this thread's workspace.
-#[inline]
-fn with_ws<R>(f: impl FnOnce(&mut Workspace) -> R) -> R {
-    WS.with(|w| f(&mut w.borrow_mut()))
-}
-
-/// Batches with at least this many elements release the GIL.
-const DETACH_MIN: usize = 16;
-/// Batches with at least this many elements run in parallel.
-const PARALLEL_MIN: usize = 256;
-
-/// One array input of a batched call: its data, its batch shape and the width of one element.
-struct Input<'a> {
-    data: Cow<'a, [f64]>,
-    batch: Vec<usize>,
-    width: usize,
-}
-
-fn input<'a>(a: &'a ArrayArg<'_>, tail: &[usize], what: &str) -> PyResult<Input<'a>> {
-    let batch = a.batch_shape(tail, what)?;
-    Ok(Input {
-        data: a.data()?,
-        batch,
-        width: tail.iter().product(),
-    })
-}
-
-/// Apply `f` over the common batch shape of `ins` (each input has that batch shape or none,
-/// in which case it is shared by every element). The output has shape `batch + out_tail`.
-fn run_batch<'py, F>(
-    py: Python<'py>,
-    ins: &[Input<'_>],
-    out_tail: &[usize],
-    f: F,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
-where
-    F: Fn(&mut Workspace, &[&[f64]], &mut [f64]) -> mrkit::Result<()> + Sync,
-{
-    let mut batch: Vec<usize> = Vec::new();
-    for i in ins {
-        if !i.batch.is_empty() {
-            if batch.is_empty() {
-                batch = i.batch.clone();
-            } else if batch != i.batch {
-                return Err(PyValueError::new_err(format!(
-                    "batch shapes differ: {} and {} (give every batched argument the same \
-                     leading axes)",
-                    fmt_shape(&batch),
-                    fmt_shape(&i.batch)
-                )));
-            }
-        }
-    }
-    let count: usize = batch.iter().product();
-    let n_out: usize = out_tail.iter().product();
-    let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
-        let mut views: [&[f64]; 8] = [&[]; 8];
-        for (j, i) in ins.iter().enumerate() {
-            views[j] = if i.batch.is_empty() {
-                &i.data[..]
-            } else {
-                &i.data[k * i.width..(k + 1) * i.width]
-            };
-        }
-        f(ws, &views[..ins.len()], o)
-    };
-    let one = &one;
-    let run = move |out: &mut [f64]| -> mrkit::Result<()> {
-        if n_out == 0 {
-            return with_ws(|ws| (0..count).try_for_each(|k| one(k, &mut [], ws)));
-        }
-        if count >= PARALLEL_MIN {
-            use rayon::prelude::*;
-            // Several elements per task, one workspace borrow per task.
-            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 1024);
-            out.par_chunks_mut(n_out * per)
-                .enumerate()
-                .try_for_each(|(c, o)| {
-                    with_ws(|ws| {
-                        o.chunks_mut(n_out)
-                            .enumerate()
-                            .try_for_each(|(j, o)| one(c * per + j, o, ws))
-                    })
-                })
-        } else {
-            with_ws(|ws| {
-                out.chunks_mut(n_out)
-                    .enumerate()
-                    .try_for_each(|(k, o)| one(k, o, ws))
-            })
-        }
-    };
-    let mut shape = batch;
-    shape.extend_from_slice(out_tail);
-    new_filled(py, &shape, count >= DETACH_MIN, run)
-}
+use crate::label_table;
 
 fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
     match g {
@@ -140,21 +42,15 @@ fn wrench(s: &[f64]) -> Vector6<f64> {
     Vector6::from_column_slice(s)
 }
 
-/// "(..., n) joint values", formatted once per size (no `format!` on the per-call path).
-fn joint_what(n: usize) -> std::borrow::Cow<'static, str> {
-    static TABLE: std::sync::LazyLock<Vec<String>> = std::sync::LazyLock::new(|| {
-        (0..=16)
-            .map(|n| format!("(..., {n}) joint values"))
-            .collect()
-    });
-    match TABLE.get(n) {
-        Some(s) => std::borrow::Cow::Borrowed(s.as_str()),
-        None => std::borrow::Cow::Owned(format!("(..., {n}) joint values")),
-    }
-}
+label_table!(
+    /// "(..., n) joint values".
+    fn joint_what(n) => "(..., {n}) joint values"
+);
+
+const WRENCHES: &str = "(..., 6) wrenches";
 
 /// A kinetic/potential energy output: one value per batch element.
-fn energy_out<'py>(py: Python<'py>, arr: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Py<PyAny>> {
+fn energy_out<'py>(py: Python<'py>, arr: Arr<'py>) -> PyResult<Py<PyAny>> {
     if arr.ndim() == 1 && arr.len() == 1 {
         // one configuration: a float
         let v: f64 = arr.get_item(0)?.extract()?;
@@ -165,42 +61,34 @@ fn energy_out<'py>(py: Python<'py>, arr: Bound<'py, PyArrayDyn<f64>>) -> PyResul
     Ok(arr.reshape(s.to_vec())?.into_any().unbind())
 }
 
-/// RNEA and ABA share their arguments: three `(..., n)` joint arrays and an optional `(..., 6)`
-/// tip wrench, broadcast over a common batch; the output is `(..., n)`.
-fn state_batch<'py, F>(
-    py: Python<'py>,
-    n: usize,
-    joints: [(&Bound<'py, PyAny>, &'static str); 3],
-    f_tip: Option<&Bound<'py, PyAny>>,
-    f: F,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>>
-where
-    F: Fn(&mut Workspace, &[&[f64]], Option<&Vector6<f64>>, &mut [f64]) -> mrkit::Result<()> + Sync,
-{
-    let w = joint_what(n);
-    let arrays = [
-        array(joints[0].0, joints[0].1)?,
-        array(joints[1].0, joints[1].1)?,
-        array(joints[2].0, joints[2].1)?,
-    ];
-    let ft = f_tip.map(|x| array(x, "f_tip")).transpose()?;
-    let mut ins = Vec::with_capacity(4);
-    for a in &arrays {
-        ins.push(input(a, &[n], &w)?);
+/// The arguments of a dynamics method: `(..., n)` joint arrays and `(..., 6)` wrenches.
+struct Args {
+    n: [usize; 1],
+    what: Cow<'static, str>,
+}
+
+impl Args {
+    fn new(n: usize) -> Self {
+        Args {
+            n: [n],
+            what: joint_what(n),
+        }
     }
-    if let Some(ft) = &ft {
-        ins.push(input(ft, &[6], "(..., 6) wrenches")?);
+    /// A `(..., n)` joint array.
+    fn joints<'a, 'py>(&'a self, obj: &'a Bound<'py, PyAny>, name: &'static str) -> Arg<'a, 'py> {
+        Arg::new(obj, name, &self.n, &self.what)
     }
-    let has_ft = ft.is_some();
-    run_batch(py, &ins, &[n], |ws, v, o| {
-        let tip = if has_ft { Some(wrench(v[3])) } else { None };
-        f(ws, v, tip.as_ref(), o)
-    })
+    /// A `(..., 6)` wrench array.
+    fn wrench<'a, 'py>(&'a self, obj: &'a Bound<'py, PyAny>, name: &'static str) -> Arg<'a, 'py> {
+        Arg::new(obj, name, &[6], WRENCHES)
+    }
 }
 
 impl PyOpenChain {
-    fn li(&self) -> PyResult<&LinkInertias> {
-        py_result(self.inner.require_inertias())
+    /// The chain's mass properties and the argument helper for its joint count.
+    fn li(&self) -> PyResult<(&LinkInertias, Args)> {
+        let li = py_result(self.inner.require_inertias())?;
+        Ok((li, Args::new(li.g_list.len())))
     }
 }
 
@@ -216,16 +104,18 @@ impl PyOpenChain {
         ddtheta: &Bound<'py, PyAny>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
         let gv = gravity(g, "g")?;
-        state_batch(
-            py,
-            li.g_list.len(),
-            [(theta, "theta"), (dtheta, "dtheta"), (ddtheta, "ddtheta")],
-            f_tip,
-            |ws, v, f, o| dynamics::rnea(li, ws, v[0], v[1], v[2], &gv, f, o),
-        )
+        let args = [
+            a.joints(theta, "theta"),
+            a.joints(dtheta, "dtheta"),
+            a.joints(ddtheta, "ddtheta"),
+        ];
+        let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
+        batch_call(py, args, ft, &a.n, |ws, [t, d, dd], f, o| {
+            dynamics::rnea(li, ws, t, d, dd, &gv, f.map(wrench).as_ref(), o)
+        })
     }
 
     /// Alias of `rnea`.
@@ -238,23 +128,21 @@ impl PyOpenChain {
         ddtheta: &Bound<'py, PyAny>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    ) -> PyResult<Arr<'py>> {
         self.rnea(py, theta, dtheta, ddtheta, g, f_tip)
     }
 
     /// Mass matrix by the composite-rigid-body algorithm.
-    fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        theta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        run_batch(py, &ins, &[n, n], |ws, v, o| {
-            dynamics::crba(li, ws, v[0], o)
-        })
+    fn mass_matrix<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &[n, n],
+            |ws, [t], _, o| dynamics::crba(li, ws, t, o),
+        )
     }
 
     /// Forward dynamics by the articulated-body algorithm.
@@ -267,16 +155,18 @@ impl PyOpenChain {
         tau: &Bound<'py, PyAny>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
         let gv = gravity(g, "g")?;
-        state_batch(
-            py,
-            li.g_list.len(),
-            [(theta, "theta"), (dtheta, "dtheta"), (tau, "tau")],
-            f_tip,
-            |ws, v, f, o| dynamics::aba(li, ws, v[0], v[1], v[2], &gv, f, o),
-        )
+        let args = [
+            a.joints(theta, "theta"),
+            a.joints(dtheta, "dtheta"),
+            a.joints(tau, "tau"),
+        ];
+        let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
+        batch_call(py, args, ft, &a.n, |ws, [t, d, tau], f, o| {
+            dynamics::aba(li, ws, t, d, tau, &gv, f.map(wrench).as_ref(), o)
+        })
     }
 
     /// g(θ): gravity torques.
@@ -286,15 +176,16 @@ impl PyOpenChain {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
         g: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
         let gv = gravity(g, "g")?;
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        run_batch(py, &ins, &[n], |ws, v, o| {
-            terms::gravity_forces(li, ws, v[0], &gv, o)
-        })
+        batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &a.n,
+            |ws, [t], _, o| terms::gravity_forces(li, ws, t, &gv, o),
+        )
     }
 
     /// c(θ, θ̇): Coriolis and centripetal torques.
@@ -303,14 +194,11 @@ impl PyOpenChain {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
         dtheta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let w = joint_what(n);
-        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
-        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
-        run_batch(py, &ins, &[n], |ws, v, o| {
-            terms::velocity_forces(li, ws, v[0], v[1], o)
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let args = [a.joints(theta, "theta"), a.joints(dtheta, "dtheta")];
+        batch_call(py, args, None, &a.n, |ws, [t, d], _, o| {
+            terms::velocity_forces(li, ws, t, d, o)
         })
     }
 
@@ -320,16 +208,11 @@ impl PyOpenChain {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
         f_tip: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let (a, b) = (array(theta, "theta")?, array(f_tip, "f_tip")?);
-        let ins = [
-            input(&a, &[n], &joint_what(n))?,
-            input(&b, &[6], "(..., 6) wrenches")?,
-        ];
-        run_batch(py, &ins, &[n], |ws, v, o| {
-            terms::end_effector_forces(li, ws, v[0], &wrench(v[1]), o)
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let args = [a.joints(theta, "theta"), a.wrench(f_tip, "f_tip")];
+        batch_call(py, args, None, &a.n, |ws, [t, f], _, o| {
+            terms::end_effector_forces(li, ws, t, &wrench(f), o)
         })
     }
 
@@ -339,30 +222,26 @@ impl PyOpenChain {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
         dtheta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let w = joint_what(n);
-        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
-        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
-        run_batch(py, &ins, &[n, n], |ws, v, o| {
-            terms::coriolis_matrix(li, ws, v[0], v[1], o)
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        let args = [a.joints(theta, "theta"), a.joints(dtheta, "dtheta")];
+        batch_call(py, args, None, &[n, n], |ws, [t, d], _, o| {
+            terms::coriolis_matrix(li, ws, t, d, o)
         })
     }
 
     /// Γ(θ): the Christoffel symbols, shape (..., n, n, n).
-    fn christoffel<'py>(
-        &self,
-        py: Python<'py>,
-        theta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        run_batch(py, &ins, &[n, n, n], |ws, v, o| {
-            terms::christoffel(li, ws, v[0], o)
-        })
+    fn christoffel<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &[n, n, n],
+            |ws, [t], _, o| terms::christoffel(li, ws, t, o),
+        )
     }
 
     /// Kinetic energy ½ θ̇ᵀ M θ̇.
@@ -372,13 +251,10 @@ impl PyOpenChain {
         theta: &Bound<'py, PyAny>,
         dtheta: &Bound<'py, PyAny>,
     ) -> PyResult<Py<PyAny>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let w = joint_what(n);
-        let (a, b) = (array(theta, "theta")?, array(dtheta, "dtheta")?);
-        let ins = [input(&a, &[n], &w)?, input(&b, &[n], &w)?];
-        let arr = run_batch(py, &ins, &[1], |ws, v, o| {
-            o[0] = terms::kinetic_energy(li, ws, v[0], v[1])?;
+        let (li, a) = self.li()?;
+        let args = [a.joints(theta, "theta"), a.joints(dtheta, "dtheta")];
+        let arr = batch_call(py, args, None, &[1], |ws, [t, d], _, o| {
+            o[0] = terms::kinetic_energy(li, ws, t, d)?;
             Ok(())
         })?;
         energy_out(py, arr)
@@ -392,15 +268,18 @@ impl PyOpenChain {
         theta: &Bound<'py, PyAny>,
         g: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
+        let (li, a) = self.li()?;
         let gv = gravity(g, "g")?;
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        let arr = run_batch(py, &ins, &[1], |ws, v, o| {
-            o[0] = terms::potential_energy(li, ws, v[0], &gv)?;
-            Ok(())
-        })?;
+        let arr = batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &[1],
+            |ws, [t], _, o| {
+                o[0] = terms::potential_energy(li, ws, t, &gv)?;
+                Ok(())
+            },
+        )?;
         energy_out(py, arr)
     }
 
@@ -409,36 +288,39 @@ impl PyOpenChain {
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        run_batch(py, &ins, &[6, 6], |ws, v, o| {
-            o.copy_from_slice(&terms::task_mass_matrix(li, ws, v[0])?);
-            Ok(())
-        })
+    ) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &[6, 6],
+            |ws, [t], _, o| {
+                o.copy_from_slice(&terms::task_mass_matrix(li, ws, t)?);
+                Ok(())
+            },
+        )
     }
 
     /// Body Jacobian of the end-effector frame {n+1} of the mass-property frames (6, n).
-    fn _tip_jacobian<'py>(
-        &self,
-        py: Python<'py>,
-        theta: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let li = self.li()?;
-        let n = li.g_list.len();
-        let a = array(theta, "theta")?;
-        let ins = [input(&a, &[n], &joint_what(n))?];
-        run_batch(py, &ins, &[6, n], |ws, v, o| {
-            let j = terms::tip_jacobian(li, ws, v[0])?;
-            for r in 0..6 {
-                for c in 0..n {
-                    o[r * n + c] = j[(r, c)];
+    fn _tip_jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        batch_call(
+            py,
+            [a.joints(theta, "theta")],
+            None,
+            &[6, n],
+            |ws, [t], _, o| {
+                let j = terms::tip_jacobian(li, ws, t)?;
+                for r in 0..6 {
+                    for c in 0..n {
+                        o[r * n + c] = j[(r, c)];
+                    }
                 }
-            }
-            Ok(())
-        })
+                Ok(())
+            },
+        )
     }
 
     /// Simulate under a torque history; returns (theta, dtheta), each (N + 1, n).
@@ -455,8 +337,8 @@ impl PyOpenChain {
         substeps: usize,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
-        let li = self.li()?;
+    ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let (li, _) = self.li()?;
         let m = py_result(Integrator::parse(method))?;
         let gv = gravity(g, "g")?;
         simulate_impl(
@@ -479,7 +361,7 @@ fn simulate_impl<'py>(
     substeps: usize,
     method: Integrator,
     drop_last: bool,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
     let n = li.g_list.len();
     let t0 = array(theta0, "thetalist")?;
     let d0 = array(dtheta0, "dthetalist")?;
@@ -637,7 +519,7 @@ fn _mr_inverse_dynamics<'py>(
     Mlist: &Bound<'py, PyAny>,
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let li_arc = raw_inertias(Mlist, Glist, Slist)?;
     let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
@@ -689,7 +571,7 @@ fn _mr_mass_matrix<'py>(
     Mlist: &Bound<'py, PyAny>,
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let li_arc = raw_inertias(Mlist, Glist, Slist)?;
     let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
@@ -713,7 +595,7 @@ fn _mr_forward_dynamics<'py>(
     Mlist: &Bound<'py, PyAny>,
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let li_arc = raw_inertias(Mlist, Glist, Slist)?;
     let li: &LinkInertias = &li_arc;
     let n = li.g_list.len();
@@ -751,7 +633,7 @@ fn _mr_forward_dynamics_trajectory<'py>(
     Slist: &Bound<'py, PyAny>,
     dt: f64,
     intRes: i64,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
     if intRes < 1 {
         return Err(PyValueError::new_err(format!(
             "intRes: expected an integer >= 1, got {intRes}"
@@ -784,7 +666,7 @@ fn _mr_euler_step<'py>(
     dthetalist: &Bound<'py, PyAny>,
     ddthetalist: &Bound<'py, PyAny>,
     dt: f64,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
     let t = array(thetalist, "thetalist")?;
     let s = t.dims();
     if s.len() != 1 {
@@ -835,7 +717,7 @@ fn mat6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
 fn out_mat<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &nalgebra::SMatrix<f64, R, C>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let mut v = vec![0.0; R * C];
     put(m, &mut v);
     new_array(py, v, &[R, C])
@@ -847,7 +729,7 @@ fn inertia_spatial<'py>(
     mass: f64,
     com: &Bound<'py, PyAny>,
     inertia: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let g = py_result(inertia::spatial_inertia(
         mass,
         &vec3(com, "com")?,
@@ -861,7 +743,7 @@ fn inertia_change_frame<'py>(
     py: Python<'py>,
     g: &Bound<'py, PyAny>,
     t_ba: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let a = array(t_ba, "T_ba")?;
     let t: Matrix4<f64> = mat::<4, 4>(&a.exact(&[4, 4], "a (4, 4) transform")?);
     let d = mrkit::lie::se3::distance(&t);
@@ -880,7 +762,7 @@ fn inertia_combine<'py>(
     py: Python<'py>,
     gs: &Bound<'py, PyAny>,
     ts: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
     let g = mat_list::<6, 6>(gs, "inertias")?;
     let t = mat_list::<4, 4>(ts, "frames")?;
     if g.len() != t.len() {
@@ -921,11 +803,7 @@ fn inertia_check_rotational(i: &Bound<'_, PyAny>) -> PyResult<()> {
 fn inertia_decompose<'py>(
     py: Python<'py>,
     g: &Bound<'py, PyAny>,
-) -> PyResult<(
-    f64,
-    Bound<'py, PyArrayDyn<f64>>,
-    Bound<'py, PyArrayDyn<f64>>,
-)> {
+) -> PyResult<(f64, Arr<'py>, Arr<'py>)> {
     let gm = mat6(g, "G")?;
     py_result(inertia::validate(&gm))?;
     let (m, c, i) = inertia::decompose(&gm);
@@ -940,7 +818,7 @@ fn inertia_decompose<'py>(
 fn inertia_principal_axes<'py>(
     py: Python<'py>,
     i: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(Arr<'py>, Arr<'py>)> {
     let (v, ax) = inertia::principal_axes(&mat3(i, "inertia")?);
     Ok((
         new_array(py, v.as_slice().to_vec(), &[3])?,
@@ -957,7 +835,7 @@ fn inertia_solid<'py>(
     mass: f64,
     dims: Vec<f64>,
     axis: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+) -> PyResult<Arr<'py>> {
     let ax = vec3(axis, "axis")?;
     let need = |k: usize| -> PyResult<()> {
         if dims.len() != k {

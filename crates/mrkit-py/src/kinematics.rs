@@ -7,15 +7,14 @@ use std::time::Duration;
 use mrkit::kinematics::{fk, ik, jacobian, manipulability};
 use mrkit::model::OpenChain;
 use nalgebra::{Matrix4, Vector3, Vector6};
-use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::batch::{Arr, theta_map};
 use crate::chain::{PyOpenChain, screw_columns, transform};
-use crate::convert::{array, fmt_shape, map_batch, mat, new_array, put};
+use crate::convert::{array, fmt_shape, mat, new_array, put};
 use crate::errors::{py_result, to_py};
-
-type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
+use crate::label_table;
 
 thread_local! {
     static IK_WS: std::cell::RefCell<ik::IkWorkspace> = std::cell::RefCell::new(ik::IkWorkspace::new(0));
@@ -57,20 +56,10 @@ fn ik_options(
     Ok(opts)
 }
 
-/// Joint-value labels "(..., n) joint values (n = n joints)" for the common sizes, formatted
-/// once (a `format!` per call is measurable on sub-microsecond calls).
-fn theta_what(n: usize) -> std::borrow::Cow<'static, str> {
-    static TABLE: std::sync::LazyLock<Vec<String>> =
-        std::sync::LazyLock::new(|| (0..=16).map(theta_what_fmt).collect());
-    match TABLE.get(n) {
-        Some(s) => std::borrow::Cow::Borrowed(s.as_str()),
-        None => std::borrow::Cow::Owned(theta_what_fmt(n)),
-    }
-}
-
-fn theta_what_fmt(n: usize) -> String {
-    format!("(..., {n}) joint values (n = {n} joints)")
-}
+label_table!(
+    /// Joint-value labels "(..., n) joint values (n = n joints)".
+    fn theta_what(n) => "(..., {n}) joint values (n = {n} joints)"
+);
 
 fn write_columns<const R: usize>(cols: &[nalgebra::SVector<f64, R>], out: &mut [f64]) {
     let n = cols.len();
@@ -121,10 +110,9 @@ impl PyOpenChain {
     /// End-effector pose `T_sb(θ)` by the space product of exponentials (eq. 4.14):
     /// (..., n) -> (..., 4, 4).
     fn fk<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[4, 4], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[4, 4], |i, o| {
             put(&fk::fk_space_unchecked(c, i), o);
             Ok(())
         })
@@ -132,10 +120,9 @@ impl PyOpenChain {
 
     /// `T_sb(θ)` by the body product of exponentials (eq. 4.16): (..., n) -> (..., 4, 4).
     fn fk_body<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[4, 4], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[4, 4], |i, o| {
             put(&fk::fk_body(c, i)?, o);
             Ok(())
         })
@@ -143,10 +130,9 @@ impl PyOpenChain {
 
     /// Poses of the n link frames and of the end-effector: (..., n) -> (..., n + 1, 4, 4).
     fn link_frames<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[n + 1, 4, 4], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[n + 1, 4, 4], |i, o| {
             let mut frames = vec![Matrix4::zeros(); n + 1];
             fk::link_frames(c, i, &mut frames)?;
             for (k, f) in frames.iter().enumerate() {
@@ -176,10 +162,9 @@ impl PyOpenChain {
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[3, n], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[3, n], |i, o| {
             let mut scratch = vec![Vector6::zeros(); n];
             let mut cols = vec![Vector3::zeros(); n];
             jacobian::jacobian_position(c, i, &mut scratch, &mut cols)?;
@@ -197,10 +182,9 @@ impl PyOpenChain {
         frame: &str,
     ) -> PyResult<Arr<'py>> {
         let f = parse_frame(frame)?;
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[n.min(6)], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[n.min(6)], |i, o| {
             let mut cols = vec![Vector6::zeros(); n];
             jac_into(c, f, i, &mut cols)?;
             o.copy_from_slice(&manipulability::singular_values(&cols));
@@ -247,10 +231,9 @@ impl PyOpenChain {
                 )));
             }
         };
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[18], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[18], |i, o| {
             let mut cols = vec![Vector6::zeros(); n];
             let mut block = vec![Vector3::zeros(); n];
             if rows == 6 {
@@ -437,10 +420,9 @@ impl PyOpenChain {
 
 impl PyOpenChain {
     fn jac<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, f: Frame) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let n = self.n();
         let c = &self.inner;
-        map_batch(py, &x, &[n], &theta_what(n), &[6, n], |i, o| {
+        theta_map(py, theta, n, &theta_what(n), &[6, n], |i, o| {
             with_cols(n, |cols| {
                 jac_into(c, f, i, cols)?;
                 write_columns(cols, o);

@@ -4,6 +4,7 @@
 //! Each domain file registers its functions in [`_core`]; add a line there for a new domain.
 use pyo3::prelude::*;
 
+mod batch;
 mod chain;
 mod control;
 mod convert;

@@ -1,0 +1,253 @@
+//! Argument parsing and batch dispatch shared by the batched `OpenChain` methods of
+//! `kinematics.rs` and `dynamics.rs`, so that each method says only what is its own: which
+//! arrays it takes, the shape of one output, and the core call for one batch element.
+//!
+//! * [`theta_map`]: one `(..., n)` joint array in, one output per batch element (kinematics).
+//! * [`batch_call`]: K array arguments with their own element shapes (joint vectors, wrenches)
+//!   and an optional one, broadcast over a common batch shape, run on the thread's dynamics
+//!   [`Workspace`] (dynamics). [`run_batch`] underneath is also what the drop-in's irregular
+//!   signatures use directly.
+//! * [`label_table!`](crate::label_table): shape labels for error messages, formatted once per
+//!   joint count (a `format!` per call is measurable on sub-microsecond calls).
+//!
+//! Batches of at least [`DETACH_MIN`] elements release the GIL and those of at least
+//! [`PARALLEL_MIN`] run on rayon's threads, each task on its own thread-local workspace.
+
+use std::borrow::Cow;
+use std::cell::RefCell;
+
+use mrkit::dynamics::Workspace;
+use numpy::PyArrayDyn;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::convert::{ArrayArg, array, fmt_shape, map_batch, new_filled};
+
+pub(crate) type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
+
+thread_local! {
+    static WS: RefCell<Workspace> = RefCell::new(Workspace::default());
+}
+
+/// Run `f` with this thread's dynamics workspace.
+#[inline]
+pub(crate) fn with_ws<R>(f: impl FnOnce(&mut Workspace) -> R) -> R {
+    WS.with(|w| f(&mut w.borrow_mut()))
+}
+
+/// Most array inputs of one batched call.
+const MAX_INPUTS: usize = 8;
+/// Batches with at least this many elements release the GIL.
+const DETACH_MIN: usize = 16;
+/// Batches with at least this many elements run in parallel.
+const PARALLEL_MIN: usize = 256;
+
+/// `label_table!(fn name(n) => "… {n} …")` defines `fn name(n: usize) -> Cow<'static, str>`
+/// returning that `format!`, formatted once for n = 0..=16 and on demand beyond.
+#[macro_export]
+macro_rules! label_table {
+    ($(#[$doc:meta])* fn $name:ident($n:ident) => $fmt:literal) => {
+        $(#[$doc])*
+        fn $name($n: usize) -> ::std::borrow::Cow<'static, str> {
+            static TABLE: ::std::sync::LazyLock<Vec<String>> =
+                ::std::sync::LazyLock::new(|| (0..=16usize).map(|$n| format!($fmt)).collect());
+            match TABLE.get($n) {
+                Some(s) => ::std::borrow::Cow::Borrowed(s.as_str()),
+                None => ::std::borrow::Cow::Owned(format!($fmt)),
+            }
+        }
+    };
+}
+
+/// Map a `(..., n)` joint array `theta` (argument name "theta", shape label `what`) to outputs
+/// of shape `(..., *out_tail)`, `f` filling one element from one joint vector.
+#[inline]
+pub(crate) fn theta_map<'py, F>(
+    py: Python<'py>,
+    theta: &Bound<'py, PyAny>,
+    n: usize,
+    what: &str,
+    out_tail: &[usize],
+    f: F,
+) -> PyResult<Arr<'py>>
+where
+    F: Fn(&[f64], &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    let x = array(theta, "theta")?;
+    map_batch(py, &x, &[n], what, out_tail, f)
+}
+
+/// One array input of a batched call: its data, its batch shape and the width of one element.
+#[derive(Default)]
+pub(crate) struct Input<'a> {
+    pub data: Cow<'a, [f64]>,
+    pub batch: Vec<usize>,
+    pub width: usize,
+}
+
+/// Check `a` against the element shape `tail` (label `what`) and borrow its data.
+pub(crate) fn input<'a>(a: &'a ArrayArg<'_>, tail: &[usize], what: &str) -> PyResult<Input<'a>> {
+    let batch = a.batch_shape(tail, what)?;
+    Ok(Input {
+        data: a.data()?,
+        batch,
+        width: tail.iter().product(),
+    })
+}
+
+/// Apply `f` over the common batch shape of `ins` (each input has that batch shape or none,
+/// in which case it is shared by every element). The output has shape `batch + out_tail`.
+/// At most [`MAX_INPUTS`] inputs.
+pub(crate) fn run_batch<'py, F>(
+    py: Python<'py>,
+    ins: &[Input<'_>],
+    out_tail: &[usize],
+    f: F,
+) -> PyResult<Arr<'py>>
+where
+    F: Fn(&mut Workspace, &[&[f64]], &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    run_inputs(py, ins, None, out_tail, f)
+}
+
+/// [`run_batch`] on `ins` followed by `extra` when given (no need to gather them in one
+/// buffer).
+fn run_inputs<'py, F>(
+    py: Python<'py>,
+    ins: &[Input<'_>],
+    extra: Option<&Input<'_>>,
+    out_tail: &[usize],
+    f: F,
+) -> PyResult<Arr<'py>>
+where
+    F: Fn(&mut Workspace, &[&[f64]], &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    if ins.len() + usize::from(extra.is_some()) > MAX_INPUTS {
+        return Err(PyValueError::new_err("internal: too many batched inputs"));
+    }
+    let mut batch: Vec<usize> = Vec::new();
+    for i in ins.iter().chain(extra) {
+        if !i.batch.is_empty() {
+            if batch.is_empty() {
+                batch = i.batch.clone();
+            } else if batch != i.batch {
+                return Err(PyValueError::new_err(format!(
+                    "batch shapes differ: {} and {} (give every batched argument the same \
+                     leading axes)",
+                    fmt_shape(&batch),
+                    fmt_shape(&i.batch)
+                )));
+            }
+        }
+    }
+    let count: usize = batch.iter().product();
+    let n_out: usize = out_tail.iter().product();
+    let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
+        let mut views: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+        let mut used = 0;
+        for (v, i) in views.iter_mut().zip(ins.iter().chain(extra)) {
+            *v = if i.batch.is_empty() {
+                &i.data[..]
+            } else {
+                &i.data[k * i.width..(k + 1) * i.width]
+            };
+            used += 1;
+        }
+        f(ws, &views[..used], o)
+    };
+    let one = &one;
+    let run = move |out: &mut [f64]| -> mrkit::Result<()> {
+        if n_out == 0 {
+            return with_ws(|ws| (0..count).try_for_each(|k| one(k, &mut [], ws)));
+        }
+        if count >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            // Several elements per task, one workspace borrow per task.
+            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 1024);
+            out.par_chunks_mut(n_out * per)
+                .enumerate()
+                .try_for_each(|(c, o)| {
+                    with_ws(|ws| {
+                        o.chunks_mut(n_out)
+                            .enumerate()
+                            .try_for_each(|(j, o)| one(c * per + j, o, ws))
+                    })
+                })
+        } else {
+            with_ws(|ws| {
+                out.chunks_mut(n_out)
+                    .enumerate()
+                    .try_for_each(|(k, o)| one(k, o, ws))
+            })
+        }
+    };
+    let mut shape = batch;
+    shape.extend_from_slice(out_tail);
+    new_filled(py, &shape, count >= DETACH_MIN, run)
+}
+
+/// One array argument of [`batch_call`]: the Python object, its argument name (for
+/// conversion errors), the shape of one element and that shape's label (for shape errors).
+pub(crate) struct Arg<'a, 'py> {
+    pub obj: &'a Bound<'py, PyAny>,
+    pub name: &'static str,
+    pub tail: &'a [usize],
+    pub what: &'a str,
+}
+
+impl<'a, 'py> Arg<'a, 'py> {
+    #[inline]
+    pub fn new(
+        obj: &'a Bound<'py, PyAny>,
+        name: &'static str,
+        tail: &'a [usize],
+        what: &'a str,
+    ) -> Self {
+        Arg {
+            obj,
+            name,
+            tail,
+            what,
+        }
+    }
+}
+
+/// Convert `args` and then `opt` (in that order, stopping at the first bad argument), check
+/// their element shapes in the same order, and run `f` on every element of their common batch:
+/// `f(ws, [one element of each arg], the element of opt if given, out)`. No heap allocation.
+pub(crate) fn batch_call<'py, const K: usize, F>(
+    py: Python<'py>,
+    args: [Arg<'_, 'py>; K],
+    opt: Option<Arg<'_, 'py>>,
+    out_tail: &[usize],
+    f: F,
+) -> PyResult<Arr<'py>>
+where
+    F: Fn(&mut Workspace, [&[f64]; K], Option<&[f64]>, &mut [f64]) -> mrkit::Result<()> + Sync,
+{
+    const { assert!(K < MAX_INPUTS, "run_batch takes at most 8 inputs") };
+    let mut arrays: [Option<ArrayArg<'py>>; K] = std::array::from_fn(|_| None);
+    for (slot, a) in arrays.iter_mut().zip(&args) {
+        *slot = Some(array(a.obj, a.name)?);
+    }
+    let opt_array = match &opt {
+        Some(a) => Some(array(a.obj, a.name)?),
+        None => None,
+    };
+    let mut ins: [Input<'_>; K] = std::array::from_fn(|_| Input::default());
+    for ((slot, a), x) in ins.iter_mut().zip(&args).zip(&arrays) {
+        if let Some(x) = x {
+            *slot = input(x, a.tail, a.what)?;
+        }
+    }
+    let extra = match (&opt, &opt_array) {
+        (Some(a), Some(x)) => Some(input(x, a.tail, a.what)?),
+        _ => None,
+    };
+    let has_opt = opt.is_some();
+    run_inputs(py, &ins, extra.as_ref(), out_tail, |ws, v, o| {
+        let each: [&[f64]; K] = std::array::from_fn(|j| v[j]);
+        let extra = if has_opt { v.get(K).copied() } else { None };
+        f(ws, each, extra, o)
+    })
+}
