@@ -130,7 +130,7 @@ mod tests {
     use crate::lie::{se3, so3};
     use crate::model::OpenChain;
     use crate::spatial::inertia;
-    use nalgebra::{Matrix4, Matrix6, Vector6};
+    use nalgebra::{Matrix4, Matrix6, Vector3, Vector6};
 
     /// A 4-joint chain with tilted axes, offset centres of mass and rotated inertias.
     fn chain(moved: bool, perturb: f64) -> OpenChain {
