@@ -205,8 +205,10 @@ pub fn ad_t_neg(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
 }
 
 /// `exp(−[A] θ)` for a joint screw A = (ω, v) with ‖ω‖ = 1 (revolute, helical) or ω = 0
-/// (prismatic), eq. 3.88; the general ‖ω‖ ≠ 1 case rescales the angle.
-#[inline]
+/// (prismatic), eq. 3.88; the general ‖ω‖ ≠ 1 case rescales the angle. Always inlined: with
+/// two callers (the link transforms and CRBA's base-frame poses) LLVM would otherwise keep it
+/// out of line, a call per joint on the hot path of RNEA and ABA.
+#[inline(always)]
 pub fn screw_exp(a: &Vector6<f64>, theta: f64) -> Xf {
     let w = top(a);
     let s2 = w.norm_squared();
