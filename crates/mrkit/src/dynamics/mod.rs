@@ -344,6 +344,20 @@ pub fn link_inertias_from_raw(
     g_list: Vec<Matrix6<f64>>,
     s_list: &[Vector6<f64>],
 ) -> Result<LinkInertias> {
+    build_link_inertias(m_list, g_list, s_list, |_, _| Ok(()))
+}
+
+/// The one place `LinkInertias` are made: list lengths, then `check_frame(i, M_{i-1,i})` on
+/// every link frame, then every `G_i` validated as a spatial inertia (symmetric, rigid-body
+/// structure, positive semidefinite, triangle inequality), then the home frames
+/// `M_{0,i} = M_{0,1} ... M_{i-1,i}` and the joint axes in the link frames
+/// `A_i = [Ad_{M_{0,i}^{-1}}] S_i` (book eq. 8.49).
+pub(crate) fn build_link_inertias(
+    m_list: Vec<Matrix4<f64>>,
+    g_list: Vec<Matrix6<f64>>,
+    s_list: &[Vector6<f64>],
+    check_frame: impl Fn(usize, &Matrix4<f64>) -> Result<()>,
+) -> Result<LinkInertias> {
     let n = s_list.len();
     if m_list.len() != n + 1 {
         return Err(MrError::shape(
@@ -358,6 +372,9 @@ pub fn link_inertias_from_raw(
             format!("{n} spatial inertias (one per joint)"),
             format!("{}", g_list.len()),
         ));
+    }
+    for (i, mi) in m_list.iter().enumerate() {
+        check_frame(i, mi)?;
     }
     for (i, g) in g_list.iter().enumerate() {
         crate::spatial::inertia::validate_named(g, &format!("Glist[{i}]"))?;

@@ -262,44 +262,12 @@ impl OpenChain {
         m_list: Vec<Matrix4<f64>>,
         g_list: Vec<Matrix6<f64>>,
     ) -> Result<Self> {
-        let n = self.dof();
-        if m_list.len() != n + 1 {
-            return Err(MrError::shape(
-                "Mlist",
-                format!("{} link frames M_(i-1,i) (n + 1 for n = {n} joints)", n + 1),
-                format!("{}", m_list.len()),
-            ));
-        }
-        if g_list.len() != n {
-            return Err(MrError::shape(
-                "Glist",
-                format!("{n} spatial inertias (one per joint)"),
-                format!("{}", g_list.len()),
-            ));
-        }
-        for (i, mi) in m_list.iter().enumerate() {
-            check_transform(&format!("Mlist[{i}]"), mi)?;
-        }
-        for (i, g) in g_list.iter().enumerate() {
-            // Physical validity (symmetric, rigid-body structure, positive (semi)definite,
-            // triangle inequality): see crate::spatial::inertia::validate.
-            crate::spatial::inertia::validate_named(g, &format!("Glist[{i}]"))?;
-        }
-        let mut home_frames = Vec::with_capacity(n + 1);
-        let mut acc = Matrix4::identity();
-        for mi in &m_list {
-            acc *= mi;
-            home_frames.push(acc);
-        }
-        let a_list = (0..n)
-            .map(|i| se3::adjoint(&se3::inverse(&home_frames[i])) * self.screws_space[i])
-            .collect();
-        self.inertias = Some(LinkInertias {
+        self.inertias = Some(crate::dynamics::build_link_inertias(
             m_list,
             g_list,
-            home_frames,
-            a_list,
-        });
+            &self.screws_space,
+            |i, mi| check_transform(&format!("Mlist[{i}]"), mi),
+        )?);
         Ok(self)
     }
 
