@@ -284,3 +284,129 @@ def test_path_that_nearly_stops_in_joint_space(eps: float) -> None:
     ss = np.linspace(0, 1, 41)
     ref = topp_ra_time(ss, pp(ss), tau, N=2000)
     assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
+
+
+# --------------------------------------------------------------------------- tiny tangents
+
+
+def tiny_tangent_path(q0, e, v, at_end: bool) -> PPoly:
+    """theta(s) = q0 + b s + e s^2 with theta' = v (tiny) at s = 0 or at s = 1 (at_end): the
+    path comes to (nearly) a standstill in joint space at that end while s keeps moving."""
+    q0, e, v = (np.asarray(z, dtype=float) for z in (q0, e, v))
+    C = np.zeros((3, 1, len(q0)))
+    C[0, 0], C[1, 0], C[2, 0] = e, (v - 2 * e if at_end else v), q0
+    return PPoly(C, [0.0, 1.0])
+
+
+def check_dense_torque(chain, path, r, tau, g) -> float:
+    """Largest relative torque-limit violation on 30,001 samples through evaluate, tau by the
+    chain's RNEA along theta(s), theta' sdot, theta' sddot + theta'' sdot^2."""
+    t = np.linspace(0, r.total_time, 30001)
+    st = r.evaluate(t)
+    E = path.evaluate(st[:, 0])
+    q, q1, q2 = E[:, 0], E[:, 1], E[:, 2]
+    qd = q1 * st[:, 1:2]
+    qdd = q1 * st[:, 2:3] + q2 * st[:, 1:2] ** 2
+    torque = chain.rnea(q, qd, qdd, g=g)
+    return float(np.max(np.abs(torque) / tau - 1))
+
+
+TWO_LINK_TINY = [
+    ("line", 1e-6, (1.0, 0.0)),
+    ("line", 1e-6, (0.6, -0.8)),
+    ("line", 1e-8, (0.0, 1.0)),
+    ("end", 1e-4, (0.6, 0.8)),
+    ("end", 1e-6, (0.6, 0.8)),
+    ("end", 1e-8, (-0.8, 0.6)),
+    ("start", 1e-6, (0.6, 0.8)),
+]
+
+
+@pytest.mark.parametrize("kind,eps,d", TWO_LINK_TINY)
+def test_two_link_path_with_tiny_tangent(kind: str, eps: float, d) -> None:
+    """A tangent of 1e-6 (the robot barely moves per unit s; huge s-dot and s-ddot are allowed):
+    feasible, since the torques hold the arm against gravity everywhere. The backward pass from
+    (1, 0) used to reach zero speed on the stiff stretch where theta'(1) is tiny and reported
+    'cannot come to rest at s = 1'."""
+    q0, e = np.array([0.3, 0.5]), np.array([0.4, -0.3])
+    d = np.asarray(d)
+    if kind == "line":
+        pp = tiny_tangent_path(q0, np.zeros(2), eps * d, False)
+    else:
+        pp = tiny_tangent_path(q0, e, eps * d, kind == "end")
+    path = tr.JointPath.from_scipy(pp)
+    s_tiny = 1.0 if kind == "end" else 0.0
+    assert np.linalg.norm(path.evaluate(s_tiny)[1]) == pytest.approx(eps, rel=1e-6)
+    tau = np.array([40.0, 15.0])  # |g(theta)| <= 23.1, 5.5 N m anywhere
+    chain = tl.chain()
+    r = tr.time_optimal(chain, path, tau_max=tau, g=tl.GRAVITY)
+    assert r.total_time > 0 and np.isfinite(r.total_time)
+    assert check_dense_torque(chain, path, r, tau, tl.GRAVITY) <= 1e-6
+    st = r.evaluate(np.array([0.0, r.total_time]))
+    np.testing.assert_allclose(st[:, :2], [[0, 0], [1, 0]], atol=1e-12)
+    if kind == "line":
+        # theta barely moves: M, g are constant to O(eps) and the Coriolis term is O(eps^2)
+        # against m = M(q0) theta' = O(eps), a double integrator in s. Bang-bang with the
+        # largest acceleration a+ = min_i U_i and deceleration a- = min_i |L_i| at rest over the
+        # distance 1: peak speed v^2 = 2 a+ a- / (a+ + a-), T = v / a+ + v / a-. (TOPP-RA
+        # reports such a line uncontrollable: its s-ddot bounds are ~1e7.)
+        m = tl.mass(q0) @ (eps * d)
+        gq = tl.gravity(q0)
+        hi, lo = (tau - gq) / m, (-tau - gq) / m
+        ap = np.min(np.where(m > 0, hi, lo))
+        am = np.min(np.where(m > 0, -lo, -hi))
+        v = np.sqrt(2 * ap * am / (ap + am))
+        assert r.total_time == pytest.approx(v / ap + v / am, rel=1e-4)
+    else:
+        ss = np.linspace(0, 1, 41)
+        ref = topp_ra_time(ss, pp(ss), tau, N=2000)
+        assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
+
+
+@pytest.mark.parametrize("kind,eps", [("line", 1e-6), ("end", 1e-6), ("end", 1e-4)])
+def test_ur5_path_with_tiny_tangent(kind: str, eps: float) -> None:
+    from mrkit import robots
+
+    chain = robots.ur5()
+    g = (0.0, 0.0, -9.81)
+    q0 = np.array([0.1, -1.0, 1.2, -0.5, 1.0, 0.2])
+    e = np.array([0.3, 0.2, -0.3, 0.4, -0.2, 0.3])
+    d = np.ones(6) / np.sqrt(6)
+    pp = tiny_tangent_path(q0, np.zeros(6) if kind == "line" else e, eps * d, kind == "end")
+    path = tr.JointPath.from_scipy(pp)
+    ss = np.linspace(0, 1, 201)
+    hold = np.abs(chain.gravity_forces(pp(ss), g=g)).max(0)
+    tau = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])
+    assert np.all(hold < 0.5 * tau)
+    r = tr.time_optimal(chain, path, tau_max=tau, g=g)
+    assert check_dense_torque(chain, path, r, tau, g) <= 1e-6
+    if kind == "end":  # TOPP-RA on the same path, with the chain's RNEA as its inverse dynamics
+        toppra = pytest.importorskip("toppra")
+        import toppra.algorithm as ta
+        import toppra.constraint as tc
+
+        def inv_dyn(q, qd, qdd):
+            return chain.rnea(q, qd, qdd, g=g)
+
+        ss = np.linspace(0, 1, 41)
+        cons = [tc.JointTorqueConstraint(inv_dyn, np.stack([-tau, tau], 1), np.zeros(6),
+                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
+        ref = ta.TOPPRA(cons, toppra.SplineInterpolator(ss, pp(ss)),
+                        gridpoints=np.linspace(0, 1, 2001)).compute_trajectory(0, 0).duration
+        assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
+
+
+def test_tiny_tangent_with_gravity_the_torques_cannot_hold_is_still_reported() -> None:
+    """The same tiny-tangent paths stay infeasible where the torques cannot hold the arm."""
+    q0, e = np.array([0.3, 0.5]), np.array([0.4, -0.3])
+    path = tr.JointPath.from_scipy(tiny_tangent_path(q0, e, 1e-6 * np.array([0.6, 0.8]), True))
+    hold = np.abs(tl.gravity(path.evaluate(1.0)[0]))
+    with pytest.raises(ValueError, match="at s = 1 the limits cannot hold the robot at rest"):
+        tr.time_optimal(tl.chain(), path, tau_max=[40.0, 0.9 * hold[1]], g=tl.GRAVITY)
+    # held at both ends, but not in the middle (the elbow passes through horizontal)
+    mid = tr.JointPath.from_scipy(tiny_tangent_path([0.3, -1.2], [0.0, 1.6], [0.0, 1e-6], True))
+    qs = mid.evaluate(np.linspace(0, 1, 201))[:, 0]
+    g2 = np.abs([tl.gravity(q)[1] for q in qs])
+    lim = 0.5 * (g2.max() + max(g2[0], g2[-1]))
+    with pytest.raises(ValueError, match="infeasible"):
+        tr.time_optimal(tl.chain(), mid, tau_max=[40.0, lim], g=tl.GRAVITY)
