@@ -398,15 +398,19 @@ def test_ur5_path_with_tiny_tangent(kind: str, eps: float) -> None:
 
 def test_tiny_tangent_with_gravity_the_torques_cannot_hold_is_still_reported() -> None:
     """The same tiny-tangent paths stay infeasible where the torques cannot hold the arm."""
-    q0, e = np.array([0.3, 0.5]), np.array([0.4, -0.3])
+    # the elbow's gravity torque grows monotonically towards the end, where theta' = 1e-6 d
+    q0, e = np.array([0.7, 0.2]), np.array([0.4, -0.3])
     path = tr.JointPath.from_scipy(tiny_tangent_path(q0, e, 1e-6 * np.array([0.6, 0.8]), True))
-    hold = np.abs(tl.gravity(path.evaluate(1.0)[0]))
+    g0, g1 = (abs(tl.gravity(path.evaluate(s)[0])[1]) for s in (0.0, 1.0))
+    assert g0 < 0.9 * g1
     with pytest.raises(ValueError, match="at s = 1 the limits cannot hold the robot at rest"):
-        tr.time_optimal(tl.chain(), path, tau_max=[40.0, 0.9 * hold[1]], g=tl.GRAVITY)
+        tr.time_optimal(tl.chain(), path, tau_max=[40.0, 0.95 * g1], g=tl.GRAVITY)
+    assert tr.time_optimal(tl.chain(), path, tau_max=[40.0, 1.05 * g1], g=tl.GRAVITY).total_time > 0
     # held at both ends, but not in the middle (the elbow passes through horizontal)
-    mid = tr.JointPath.from_scipy(tiny_tangent_path([0.3, -1.2], [0.0, 1.6], [0.0, 1e-6], True))
+    mid = tr.JointPath.from_scipy(tiny_tangent_path([0.3, -1.2], [0.0, -1.6], [0.0, 1e-6], True))
     qs = mid.evaluate(np.linspace(0, 1, 201))[:, 0]
     g2 = np.abs([tl.gravity(q)[1] for q in qs])
+    assert g2.max() > 1.2 * max(g2[0], g2[-1])
     lim = 0.5 * (g2.max() + max(g2[0], g2[-1]))
     with pytest.raises(ValueError, match="infeasible"):
         tr.time_optimal(tl.chain(), mid, tau_max=[40.0, lim], g=tl.GRAVITY)

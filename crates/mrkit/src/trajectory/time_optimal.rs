@@ -336,6 +336,9 @@ pub struct TimeOptimal {
 struct Curve {
     s: Vec<f64>,
     x: Vec<f64>,
+    /// `stiff[k]`: sample k came from sample k − 1 (in integration order) by an implicit step
+    /// (see [`Solver::integrate`]); that interval is evaluated with constant s̈ (mode `Slide`).
+    stiff: Vec<bool>,
 }
 
 impl Curve {
@@ -343,11 +346,18 @@ impl Curve {
         Curve {
             s: Vec::new(),
             x: Vec::new(),
+            stiff: Vec::new(),
         }
     }
     fn push(&mut self, s: f64, x: f64) {
         self.s.push(s);
         self.x.push(x);
+        self.stiff.push(false);
+    }
+    fn push_stiff(&mut self, s: f64, x: f64) {
+        self.s.push(s);
+        self.x.push(x);
+        self.stiff.push(true);
     }
     /// Value at s by linear interpolation (s must lie in the curve's range, sorted either way).
     fn at(&self, s: f64) -> Option<f64> {
@@ -403,6 +413,9 @@ struct Solver<'a, C: PathConstraints> {
     /// step lands on one), computed once.
     cache: Vec<Vec<Row>>,
     cache_bounds: Vec<(f64, f64, LimitKind)>,
+    /// Backward integrations with s̈ = L take implicit steps where RK4 is stiff (the pass for
+    /// the final curve F only).
+    implicit_back: bool,
 }
 
 impl<'a, C: PathConstraints> Solver<'a, C> {
@@ -424,6 +437,7 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
             opts,
             cache,
             cache_bounds,
+            implicit_back: false,
         }
     }
     /// Index of the half-grid point at s, if s is one (to rounding).
@@ -515,8 +529,30 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
             if xl > xh {
                 return Stop::Empty;
             }
-            let xn = self.step(s, x, ds, mode);
+            let mut xn = self.step(s, x, ds, mode);
             let (_, xhn, _) = self.xhi(next);
+            // Backward with s̈ = L where the RK4 step is stiff (next to a point where θ'(s) nearly
+            // vanishes, so every a_i(s) is tiny and L is huge): the implicit step of the
+            // controllable-set recursion instead (rows at the new point only).
+            let mut stiff = false;
+            if self.implicit_back && dir < 0.0 && mode == Mode::Min {
+                let euler = x + 2.0 * ds * self.accel(s, x, mode);
+                let bad = !xn.is_finite()
+                    || xn <= 0.0
+                    || (xn - euler).abs() > 0.1 * (euler - x).abs() + 1e-12 * (1.0 + x);
+                if bad {
+                    let k = self.load(next);
+                    let rows = match k {
+                        Some(k) => &self.cache[k],
+                        None => &self.rows,
+                    };
+                    let xi = k_step(rows, -ds, x);
+                    if xi.is_finite() && xi > 0.0 {
+                        xn = xi.min(xhn.max(0.0));
+                        stiff = true;
+                    }
+                }
+            }
             if let Some(tc) = target {
                 if let (Some(ta), Some(tb)) = (tc.at(s), tc.at(next)) {
                     let (da, db) = (x - ta, xn - tb);
@@ -527,6 +563,10 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
                         return Stop::Target(sc, xc);
                     }
                 }
+            }
+            if stiff && xn >= xhn {
+                curve.push_stiff(next, xn);
+                return Stop::Limit;
             }
             if xn > xhn {
                 // Refine the crossing of the limit inside the step by bisection on the step size.
@@ -557,7 +597,11 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
             }
             s = next;
             x = xn;
-            curve.push(s, x);
+            if stiff {
+                curve.push_stiff(s, x);
+            } else {
+                curve.push(s, x);
+            }
         }
     }
 }
@@ -606,6 +650,20 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
             ),
         ));
     }
+    // At rest at either end the torques must balance gravity (s̈ = 0 inside the cone): before
+    // t = 0 and after t = T the robot stays there.
+    for (se, (l, u)) in [(0.0, (l0, u0)), (1.0, sv.cone(1.0, 0.0))] {
+        if l > 0.0 || u < 0.0 {
+            return Err(MrError::invalid(
+                "limits",
+                format!(
+                    "infeasible: at s = {se} the limits cannot hold the robot at rest (the \
+                     torques cannot balance gravity there: L = {l:.4}, U = {u:.4} at rest \
+                     exclude s̈ = 0); the path must start and end at rest"
+                ),
+            ));
+        }
+    }
     let (l1, u1) = sv.cone(1.0, 0.0);
     if l1 >= 0.0 || l1 > u1 {
         return Err(MrError::invalid(
@@ -617,23 +675,15 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         ));
     }
     // Step 2: the final curve F, integrated backward from (1, 0) with L.
+    // Stiff steps (θ'(s) nearly vanishing near the end) are implicit. Should F still stall
+    // (reach zero speed or an empty cone), feasibility is decided on the controllable set K below
+    // (its recursion is the same implicit step, so it does not stall on a feasible path) and the
+    // greedy pass along K builds the profile.
     let mut fcurve = Curve::new();
-    match sv.integrate(1.0, 0.0, -1.0, Mode::Min, None, &mut fcurve) {
-        Stop::Empty => {
-            return Err(MrError::invalid(
-                "limits",
-                "infeasible: the path passes through states where no acceleration satisfies the limits",
-            ));
-        }
-        Stop::Zero => {
-            return Err(MrError::invalid(
-                "limits",
-                "infeasible: the robot cannot come to rest at s = 1 (decelerating backward from \
-                 the end reaches zero speed)",
-            ));
-        }
-        _ => {}
-    }
+    sv.implicit_back = true;
+    let f_stop = sv.integrate(1.0, 0.0, -1.0, Mode::Min, None, &mut fcurve);
+    sv.implicit_back = false;
+    let f_ok = !matches!(f_stop, Stop::Empty | Stop::Zero);
     let kcurve = controllable_curve(&mut sv);
     // Feasibility: the controllable set must contain an admissible speed everywhere.
     for k in 0..=opts.grid {
@@ -649,6 +699,10 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
             ));
         }
     }
+    if !f_ok {
+        let (pieces, switches) = greedy(&mut sv, &kcurve)?;
+        return assemble(&mut sv, pieces, switches);
+    }
     let (pieces, switches) = match bang_bang(&mut sv, &fcurve, &kcurve) {
         Ok(r) => r,
         // The book's construction can fail numerically where the path nearly stops in joint
@@ -660,6 +714,36 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
 }
 
 type Profile = (Vec<(Mode, Curve)>, Vec<(f64, f64, bool)>);
+
+/// Append a curve integrated backward with s̈ = L (`back`, decreasing s) from the point (sc, xc)
+/// on it onward, in increasing s: mode `Min`, except that runs of implicit (stiff) steps become
+/// `Slide` pieces (constant s̈ on each interval).
+fn push_reversed(pieces: &mut Vec<(Mode, Curve)>, back: &Curve, sc: f64, xc: f64) {
+    let mut cur = Curve::new();
+    cur.push(sc, xc);
+    let mut mode: Option<Mode> = None;
+    for k in (0..back.s.len()).rev() {
+        if back.s[k] <= sc {
+            continue;
+        }
+        // The interval ending at back[k] (ascending) is [back[k + 1], back[k]], the backward step
+        // that produced sample k + 1 (for the first one, the step containing sc).
+        let m = if back.stiff.get(k + 1).copied().unwrap_or(false) {
+            Mode::Slide
+        } else {
+            Mode::Min
+        };
+        if mode.is_some_and(|pm| pm != m) {
+            let (ls, lx) = (*cur.s.last().unwrap_or(&sc), *cur.x.last().unwrap_or(&xc));
+            pieces.push((mode.unwrap_or(Mode::Min), cur));
+            cur = Curve::new();
+            cur.push(ls, lx);
+        }
+        mode = Some(m);
+        cur.push(back.s[k], back.x[k]);
+    }
+    pieces.push((mode.unwrap_or(Mode::Min), cur));
+}
 
 /// The bang-bang construction of section 9.4.2 (steps 3 to 6 of the book's algorithm).
 fn bang_bang<C: PathConstraints>(
@@ -688,14 +772,7 @@ fn bang_bang<C: PathConstraints>(
                 a.push(sc, xc);
                 pieces.push((Mode::Max, a));
                 switches.push((sc, xc, true));
-                let mut tail = Curve::new();
-                tail.push(sc, xc);
-                for k in (0..fcurve.s.len()).rev() {
-                    if fcurve.s[k] > sc {
-                        tail.push(fcurve.s[k], fcurve.x[k]);
-                    }
-                }
-                pieces.push((Mode::Min, tail));
+                push_reversed(&mut pieces, fcurve, sc, xc);
                 break;
             }
             Stop::End => {
@@ -767,14 +844,7 @@ fn bang_bang<C: PathConstraints>(
                 switches.push((s_lim, xh, false));
                 pieces.push((Mode::Slide, slide));
                 switches.push((sc, xc, true));
-                let mut tail = Curve::new();
-                tail.push(sc, xc);
-                for k in (0..fcurve.s.len()).rev() {
-                    if fcurve.s[k] > sc {
-                        tail.push(fcurve.s[k], fcurve.x[k]);
-                    }
-                }
-                pieces.push((Mode::Min, tail));
+                push_reversed(&mut pieces, fcurve, sc, xc);
                 break;
             }
             if slide.s.len() > 1 {
@@ -1083,36 +1153,7 @@ fn controllable_curve<C: PathConstraints>(sv: &mut Solver<'_, C>) -> Controllabl
     for k in (0..n).rev() {
         let s0 = k as f64 * h;
         let (_, xh, _) = sv.xhi(s0);
-        let rows = &sv.cache[2 * k];
-        // One implicit step evaluated at s0 only (robust where some a_i(s) crosses zero and the
-        // RK4 stages would be stiff): the largest x with x + 2h L_i(s0, x) ≤ K(s0 + h) for every
-        // row, L_i(x) = α_i − β_i x being the lower bound of row i.
-        let knext = x[k + 1];
-        let mut cand = f64::INFINITY;
-        for r in rows.iter() {
-            if r.a == 0.0 {
-                continue;
-            }
-            let beta = r.b / r.a;
-            let alpha = if r.a > 0.0 {
-                (r.lo - r.c) / r.a
-            } else {
-                (r.hi - r.c) / r.a
-            };
-            let den = 1.0 - 2.0 * h * beta;
-            if den > 0.0 {
-                cand = cand.min((knext - 2.0 * h * alpha) / den);
-            } else if den < 0.0 {
-                // x + 2h U_i(s0, x) ≥ 0 (the next speed stays real) bounds x from above too.
-                let gamma = if r.a > 0.0 {
-                    (r.hi - r.c) / r.a
-                } else {
-                    (r.lo - r.c) / r.a
-                };
-                cand = cand.min(2.0 * h * gamma / -den);
-            }
-        }
-        let cand = cand.max(0.0);
+        let cand = k_step(&sv.cache[2 * k], h, x[k + 1]);
         if cand >= xh {
             x[k] = xh.max(0.0);
             clipped[k] = true;
@@ -1121,6 +1162,39 @@ fn controllable_curve<C: PathConstraints>(sv: &mut Solver<'_, C>) -> Controllabl
         }
     }
     Controllable { x, clipped }
+}
+
+/// One implicit backward step of s̈ = L over a distance h to the point whose rows are given,
+/// from the squared speed `knext` at the far end: the largest x ≥ 0 with
+/// `x + 2h L_i(x) ≤ knext` for every row (L_i(x) = α_i − β_i x the lower bound of row i),
+/// evaluated at the new point only, so it stays robust where some a_i(s) crosses zero or all
+/// are tiny and the RK4 stages would be stiff.
+fn k_step(rows: &[Row], h: f64, knext: f64) -> f64 {
+    let mut cand = f64::INFINITY;
+    for r in rows.iter() {
+        if r.a == 0.0 {
+            continue;
+        }
+        let beta = r.b / r.a;
+        let alpha = if r.a > 0.0 {
+            (r.lo - r.c) / r.a
+        } else {
+            (r.hi - r.c) / r.a
+        };
+        let den = 1.0 - 2.0 * h * beta;
+        if den > 0.0 {
+            cand = cand.min((knext - 2.0 * h * alpha) / den);
+        } else if den < 0.0 {
+            // x + 2h U_i(s0, x) ≥ 0 (the next speed stays real) bounds x from above too.
+            let gamma = if r.a > 0.0 {
+                (r.hi - r.c) / r.a
+            } else {
+                (r.lo - r.c) / r.a
+            };
+            cand = cand.min(2.0 * h * gamma / -den);
+        }
+    }
+    cand.max(0.0)
 }
 
 /// The book's tangent search; where it finds no genuine tangency (at a zero-inertia point the
@@ -1174,6 +1248,7 @@ fn tangent_or_singular<C: PathConstraints>(
                         Curve {
                             s: c.s.clone(),
                             x: c.x.clone(),
+                            stiff: c.stiff.clone(),
                         },
                     )
                 })
@@ -1364,14 +1439,7 @@ fn finish_tangent<C: PathConstraints>(
         c.push(sc, xc);
     }
     switches.push((sc, xc, true));
-    let mut fwd = Curve::new();
-    fwd.push(sc, xc);
-    for k in (0..back.s.len()).rev() {
-        if back.s[k] > sc {
-            fwd.push(back.s[k], back.x[k]);
-        }
-    }
-    pieces.push((Mode::Min, fwd));
+    push_reversed(pieces, &back, sc, xc);
     switches.push((st, xt, false));
     if st <= *s_cur + 1e-12 {
         return Err(MrError::numerical(format!(
