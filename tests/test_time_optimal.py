@@ -344,6 +344,12 @@ def test_two_link_path_with_tiny_tangent(kind: str, eps: float, d) -> None:
     assert check_dense_torque(chain, path, r, tau, tl.GRAVITY) <= 1e-6
     st = r.evaluate(np.array([0.0, r.total_time]))
     np.testing.assert_allclose(st[:, :2], [[0, 0], [1, 0]], atol=1e-12)
+    # sdot is the derivative of s, also across the stiff stretch (constant s-ddot steps there)
+    t = np.linspace(0, r.total_time, 20001)[1:-1]
+    h = 1e-7 * r.total_time
+    fd = (r.evaluate(t + h)[:, 0] - r.evaluate(t - h)[:, 0]) / (2 * h)
+    sd = r.evaluate(t)[:, 1]
+    np.testing.assert_allclose(fd, sd, atol=1e-5 * sd.max())
     if kind == "line":
         # theta barely moves: M, g are constant to O(eps) and the Coriolis term is O(eps^2)
         # against m = M(q0) theta' = O(eps), a double integrator in s. Bang-bang with the

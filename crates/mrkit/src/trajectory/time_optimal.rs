@@ -493,6 +493,55 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
         x + ds / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     }
 
+    /// A stiff backward step of s̈ = L from (s_hi, x) to s_lo < s_hi: one constant acceleration
+    /// `u = (x − y)/(2 Δs)`, which [`TimeOptimal::eval`] applies on the interval (mode `Slide`).
+    /// Preferably the chord step (the largest y ≤ x_hi(s_lo) for which every row holds along the
+    /// chord at both ends, the midpoint and the interval's lowest point of the velocity limit
+    /// curve, where a zero of some a_i(s) puts a corner); otherwise the implicit step of the
+    /// controllable-set recursion ([`k_step`], rows at s_lo), with the chord kept under the
+    /// velocity limit curve at that lowest point. None if neither gives a positive speed.
+    fn stiff_back(&mut self, s_hi: f64, x: f64, s_lo: f64, y_max: f64) -> Option<f64> {
+        let dsp = s_hi - s_lo;
+        if !(dsp > 0.0) {
+            return None;
+        }
+        let h2 = -2.0 * dsp;
+        let (mut lo_y, mut hi_y) = (0.0f64, y_max.max(0.0));
+        let mut ok = true;
+        // chord state at s_lo + g Δs is x + f (y − x) with f = 1 − g, u = (y − x)/(−2Δs)
+        for (sp, f) in [(s_lo, 1.0), (0.5 * (s_lo + s_hi), 0.5), (s_hi, 0.0)] {
+            let k = self.load(sp);
+            let rows = match k {
+                Some(k) => &self.cache[k],
+                None => &self.rows,
+            };
+            ok &= chord_rows(rows, f, x, h2, &mut lo_y, &mut hi_y);
+        }
+        let (sm, xm) = lowest_limit(self, s_lo, dsp);
+        let g = (sm - s_lo) / dsp;
+        if ok && g > 1e-6 && g < 1.0 - 1e-6 {
+            let cons = self.cons;
+            cons.rows(sm, &mut self.rows);
+            ok &= chord_rows(&self.rows, 1.0 - g, x, h2, &mut lo_y, &mut hi_y);
+        }
+        if ok && lo_y <= hi_y && hi_y > 0.0 {
+            return Some(hi_y);
+        }
+        let k = self.load(s_lo);
+        let rows = match k {
+            Some(k) => &self.cache[k],
+            None => &self.rows,
+        };
+        let mut y = k_step(rows, dsp, x).min(y_max);
+        if g > 1e-6 && g < 1.0 - 1e-6 && y + g * (x - y) > xm {
+            let cap = (xm - g * x) / (1.0 - g);
+            if cap > 0.0 {
+                y = y.min(cap);
+            }
+        }
+        (y.is_finite() && y > 0.0).then_some(y)
+    }
+
     /// Integrate from (s0, x0) in direction `dir` (+1 forward, −1 backward) with the given mode,
     /// aligned to the grid, until the end, the target curve, the velocity limit or zero speed.
     fn integrate(
@@ -541,14 +590,8 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
                     || xn <= 0.0
                     || (xn - euler).abs() > 0.1 * (euler - x).abs() + 1e-12 * (1.0 + x);
                 if bad {
-                    let k = self.load(next);
-                    let rows = match k {
-                        Some(k) => &self.cache[k],
-                        None => &self.rows,
-                    };
-                    let xi = k_step(rows, -ds, x);
-                    if xi.is_finite() && xi > 0.0 {
-                        xn = xi.min(xhn.max(0.0));
+                    if let Some(y) = self.stiff_back(s, x, next, xhn) {
+                        xn = y;
                         stiff = true;
                     }
                 }
