@@ -70,6 +70,21 @@ def main() -> None:
                                  gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
         tt, j = median_time(inst, 3)
         rows.append(("stop", grid, r.total_time, j.duration, tm, tt))
+    # A path whose tangent nearly vanishes at the end (theta'(1) = 1e-6 (0.6, 0.8)): implicit
+    # (constant-s-ddot) steps in the backward pass.
+    from test_time_optimal import tiny_tangent_path  # noqa: E402
+
+    pp = tiny_tangent_path([0.3, 0.5], [0.4, -0.3], 1e-6 * np.array([0.6, 0.8]), True)
+    way = pp(ss)
+    prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.from_scipy(pp), tau, g=tl.GRAVITY)
+    for grid in (1000, 2000):
+        tm, r = median_time(lambda: prob.solve(grid))
+        cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
+                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
+        inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way),  # noqa: E731
+                                 gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+        tt, j = median_time(inst, 3)
+        rows.append(("tiny", grid, r.total_time, j.duration, tm, tt))
     print(f"{'path':>4} {'grid':>5} {'T mrkit':>10} {'T toppra':>10} {'ΔT':>9} {'mrkit ms':>9} {'toppra ms':>9} {'speed-up':>8}")
     for seed, grid, a, b, tm, tt in rows:
         print(f"{seed:>4} {grid:>5} {a:10.6f} {b:10.6f} {100 * (a / b - 1):8.3f}% {1e3 * tm:9.2f} {1e3 * tt:9.2f} {tt / tm:8.1f}")
