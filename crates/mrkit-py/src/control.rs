@@ -5,10 +5,13 @@
 
 use std::cell::RefCell;
 
-use mrkit::control::{self, ClosedLoop, Gains, IntegralRule, JointController};
+use mrkit::control::{
+    self, ClosedLoop, Gains, IntegralRule, JointController, TaskController, TaskLaw, TaskLoop,
+    TaskReference,
+};
 use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::model::LinkInertias;
-use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3};
+use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -450,10 +453,270 @@ fn simulate_joint_control<'py>(
     Ok(d)
 }
 
+/// A task-space gain: a scalar, (6,) (diagonal) or (6, 6), as a 6 × 6 matrix.
+fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
+    let a = array(obj, name)?;
+    let s = a.shape();
+    let d = a.data()?;
+    match s.as_slice() {
+        [] => Ok(Matrix6::from_diagonal_element(d[0])),
+        [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
+        [6, 6] => Ok(Matrix6::from_row_slice(&d)),
+        _ => Err(PyValueError::new_err(format!(
+            "{name}: expected a scalar, (6,) or (6, 6) gains, got {}",
+            fmt_shape(&s)
+        ))),
+    }
+}
+
+fn gain_item(gains: &Bound<'_, PyDict>, key: &'static str) -> PyResult<Matrix6<f64>> {
+    match gains.get_item(key)? {
+        Some(v) => gain6(&v, key),
+        None => Err(PyValueError::new_err(format!(
+            "gains: missing the gain {key:?}"
+        ))),
+    }
+}
+
+/// Optional N × width rows (checked against N).
+fn opt_rows(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &'static str,
+    width: usize,
+    steps: &mut Option<usize>,
+) -> PyResult<Option<Vec<f64>>> {
+    let Some(o) = obj else { return Ok(None) };
+    let (r, d) = rows(o, name, width)?;
+    match steps {
+        Some(s) if *s != r => same_rows(name, r, *s, "the reference")?,
+        _ => *steps = Some(r),
+    }
+    Ok(Some(d))
+}
+
+/// Closed-loop simulation under a core task-space controller (`controller` one of
+/// "velocity_pi", "computed_torque", "force", "hybrid", "impedance"; `gains` a dict of the
+/// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
+/// the loop (with the GIL) at each control step and before each integration sub-step.
+#[pyfunction]
+#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method="rk4", substeps=1, progress=None))]
+#[allow(non_snake_case, clippy::too_many_arguments)]
+fn simulate_task_control<'py>(
+    py: Python<'py>,
+    plant: PyRef<'py, PyOpenChain>,
+    model: PyRef<'py, PyOpenChain>,
+    controller: &str,
+    gains: &Bound<'py, PyDict>,
+    theta0: &Bound<'py, PyAny>,
+    dtheta0: &Bound<'py, PyAny>,
+    dt: f64,
+    g: &Bound<'py, PyAny>,
+    g_model: &Bound<'py, PyAny>,
+    X: Option<&Bound<'py, PyAny>>,
+    V: Option<&Bound<'py, PyAny>>,
+    dV: Option<&Bound<'py, PyAny>>,
+    F: Option<&Bound<'py, PyAny>>,
+    theta_d: Option<&Bound<'py, PyAny>>,
+    dtheta_d: Option<&Bound<'py, PyAny>>,
+    constraints: Option<&Bound<'py, PyAny>>,
+    f_tip: Option<&Bound<'py, PyAny>>,
+    environment: Option<Bound<'py, PyAny>>,
+    tau_limit: Option<&Bound<'py, PyAny>>,
+    method: &str,
+    substeps: usize,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let law = match controller {
+        "velocity_pi" => TaskLaw::VelocityPi {
+            kp: gain_item(gains, "kp")?,
+            ki: gain_item(gains, "ki")?,
+        },
+        "computed_torque" => TaskLaw::ComputedTorque {
+            kp: gain_item(gains, "kp")?,
+            ki: gain_item(gains, "ki")?,
+            kd: gain_item(gains, "kd")?,
+        },
+        "force" => TaskLaw::Force {
+            kfp: gain_item(gains, "kfp")?,
+            kfi: gain_item(gains, "kfi")?,
+            kv: gain_item(gains, "kv")?,
+        },
+        "hybrid" => {
+            let c = constraints.ok_or_else(|| {
+                PyValueError::new_err("constraints: hybrid control needs the constraint rows")
+            })?;
+            let a = array(c, "constraints")?;
+            let s = a.shape();
+            if s.len() != 2 || s[1] != 6 {
+                return Err(PyValueError::new_err(format!(
+                    "constraints: expected (k, 6) rows, got {}",
+                    fmt_shape(&s)
+                )));
+            }
+            let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
+            TaskLaw::Hybrid {
+                a: am,
+                k,
+                kp: gain_item(gains, "kp")?,
+                ki: gain_item(gains, "ki")?,
+                kd: gain_item(gains, "kd")?,
+                kfp: gain_item(gains, "kfp")?,
+                kfi: gain_item(gains, "kfi")?,
+            }
+        }
+        "impedance" => TaskLaw::Impedance {
+            stiffness: gain_item(gains, "stiffness")?,
+            damping: gain_item(gains, "damping")?,
+        },
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "controller: unknown task-space controller {other:?}; choose 'velocity_pi', \
+                 'computed_torque', 'force', 'hybrid' or 'impedance'"
+            )));
+        }
+    };
+    let m = py_result(Integrator::parse(method))?;
+    let n = plant.inner.dof();
+    let th0 = jvec(theta0, "theta0", n)?;
+    let dth0 = jvec(dtheta0, "dtheta0", n)?;
+    let mut steps: Option<usize> = None;
+    let x = match X {
+        Some(o) => {
+            let a = array(o, "X")?;
+            let s = a.shape();
+            if s.len() != 3 || s[1] != 4 || s[2] != 4 {
+                return Err(PyValueError::new_err(format!(
+                    "X: expected (N, 4, 4) transforms, got {}",
+                    fmt_shape(&s)
+                )));
+            }
+            steps = Some(s[0]);
+            Some(a.data()?.into_owned())
+        }
+        None => None,
+    };
+    let v = opt_rows(V, "V", 6, &mut steps)?;
+    let dv = opt_rows(dV, "dV", 6, &mut steps)?;
+    let f = opt_rows(F, "F", 6, &mut steps)?;
+    let td = opt_rows(theta_d, "theta_d", n, &mut steps)?;
+    let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
+    let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
+    let Some(steps) = steps else {
+        return Err(PyValueError::new_err(
+            "reference: give at least one of X, F or theta_d",
+        ));
+    };
+    let lim = match tau_limit {
+        Some(l) => {
+            let v = gain(l, "tau_limit", n)?;
+            Some(if v.len() == 1 { vec![v[0]; n] } else { v })
+        }
+        None => None,
+    };
+    let reference = TaskReference {
+        steps,
+        x: x.as_deref(),
+        v: v.as_deref(),
+        dv: dv.as_deref(),
+        f: f.as_deref(),
+        theta: td.as_deref(),
+        dtheta: dtd.as_deref(),
+    };
+    let cl = TaskLoop {
+        plant: &plant.inner,
+        g: vec3(g, "g")?,
+        tau_limit: lim.as_deref(),
+        dt,
+        substeps,
+        method: m,
+    };
+    let ctrl = TaskController {
+        law,
+        model: &model.inner,
+        g: vec3(g_model, "g_model")?,
+    };
+    let cb = progress.map(|p| p.unbind());
+    let env = environment.map(|e| e.unbind());
+    // an exception raised by the environment, re-raised as it is after the loop stops
+    let env_err: std::sync::Mutex<Option<PyErr>> = std::sync::Mutex::new(None);
+    let log = py.detach(|| {
+        let mut report = |done: usize| {
+            if let Some(p) = &cb {
+                Python::attach(|py| {
+                    // a failing progress callback must not stop the simulation
+                    let _ = p.bind(py).call1((done,));
+                });
+            }
+        };
+        let prog: Option<&mut dyn FnMut(usize)> = if cb.is_some() {
+            Some(&mut report)
+        } else {
+            None
+        };
+        let mut call_env = |t: f64, th: &[f64], dth: &[f64]| -> mrkit::Result<Vector6<f64>> {
+            let e = env.as_ref().expect("only called with an environment");
+            Python::attach(|py| {
+                let r = (|| -> PyResult<Vector6<f64>> {
+                    let out = e.bind(py).call1((
+                        t,
+                        PyArray1::from_slice(py, th),
+                        PyArray1::from_slice(py, dth),
+                    ))?;
+                    let a = array(&out, "environment")?;
+                    let d = a.exact(&[6], "a (6,) wrench")?;
+                    Ok(Vector6::from_column_slice(&d))
+                })();
+                r.map_err(|err| {
+                    let msg = err.to_string();
+                    if let Ok(mut slot) = env_err.lock() {
+                        *slot = Some(err);
+                    }
+                    mrkit::MrError::invalid("environment", msg)
+                })
+            })
+        };
+        let envf: Option<&mut control::Environment<'_>> = if env.is_some() {
+            Some(&mut call_env)
+        } else {
+            None
+        };
+        control::simulate_task_control(
+            &cl,
+            &ctrl,
+            &reference,
+            &th0,
+            &dth0,
+            ft.as_deref(),
+            envf,
+            prog,
+        )
+    });
+    if let Some(err) = env_err.into_inner().ok().flatten() {
+        return Err(err);
+    }
+    let log = log.map_err(to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("theta", new_array(py, log.theta, &[steps + 1, n])?)?;
+    d.set_item("dtheta", new_array(py, log.dtheta, &[steps + 1, n])?)?;
+    d.set_item("tau", new_array(py, log.tau, &[steps, n])?)?;
+    d.set_item(
+        "error",
+        new_array(py, log.error, &[steps, log.error_width])?,
+    )?;
+    if let Some(de) = log.derror {
+        d.set_item("derror", new_array(py, de, &[steps, n])?)?;
+    }
+    if let Some(w) = log.wrench {
+        d.set_item("wrench", new_array(py, w, &[steps, 6])?)?;
+    }
+    Ok(d)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_mr_computed_torque, m)?)?;
     m.add_function(wrap_pyfunction!(_mr_simulate_control, m)?)?;
     m.add_function(wrap_pyfunction!(control_joint, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_control, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_task_control, m)?)?;
     Ok(())
 }

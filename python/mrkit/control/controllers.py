@@ -313,15 +313,16 @@ def _x_err(X: _F, Xd: _F) -> tuple[_F, _F]:
     return np.asarray(se3.log(Xbd), dtype=float), Xbd
 
 
-def _dj_dtheta(chain: Any, theta: _F, dtheta: _F) -> _F:
-    """dJ_b/dt dtheta by a central difference of J_b along dtheta (step 1e-6 / |dtheta|)."""
-    nrm = float(np.linalg.norm(dtheta))
-    if nrm == 0.0:
-        return np.zeros(6)
-    h = 1e-6 / nrm
-    jp = chain.jacobian_body(theta + h * dtheta)
-    jm = chain.jacobian_body(theta - h * dtheta)
-    return np.asarray((jp - jm) @ dtheta / (2 * h), dtype=float)
+def _dj_dtheta(J: _F, dtheta: _F) -> _F:
+    """dJ_b/dt dtheta, exactly: with dJ_bi/dtheta_j = [ad_{J_bi}] J_bj for j > i (and 0 for
+    j <= i), dJ_b/dt dtheta = sum_i [ad_{J_bi dtheta_i}] sum_{j>i} J_bj dtheta_j."""
+    cols = (J * dtheta).T  # (n, 6): J_bi dtheta_i
+    after = np.zeros_like(cols)
+    acc = np.zeros(6)
+    for i in range(cols.shape[0] - 1, -1, -1):
+        after[i] = acc
+        acc = acc + cols[i]
+    return np.asarray(np.sum(se3.bracket(cols, after), axis=0), dtype=float)
 
 
 class TaskVelocityPI(Controller):
@@ -369,7 +370,7 @@ class _TaskTorque(Controller):
         Mm = self.model.mass_matrix(th)
         Lam = np.linalg.pinv(J @ np.linalg.solve(Mm, J.T))
         h = self.model.rnea(th, dth, np.zeros_like(th), g=self.g)
-        return J, Lam, h, _dj_dtheta(self.model, th, dth)
+        return J, Lam, h, _dj_dtheta(J, dth)
 
     def _motion(self, t: float, state: State, ref: ReferenceSample, kp: _F, ki: _F, kd: _F,
                 who: str) -> tuple[_F, _F, _F, _F]:

@@ -3,13 +3,24 @@
 :func:`simulate` runs the true robot (``chain``, gravity ``g``) under a controller whose model
 (``controller.model``) may differ from it. Two paths:
 
-* **fast (Rust)**: :class:`~mrkit.control.ComputedTorque`, :class:`~mrkit.control.JointPID` and
-  :class:`~mrkit.control.PDGravity` with no ``environment`` callback run entirely in Rust, one
-  Python call per simulation (controller, saturation, integral term and integrator in one loop);
-* **callback (Python)**: any other controller -- the library's task-space, force, hybrid and
-  impedance controllers, or any callable ``controller(t, state, ref) -> command`` -- is called
-  from Python once per control step and the robot is integrated by one Rust call per step
-  (slower: tens of microseconds per step instead of about one).
+* **fast (Rust)**: one Python call per simulation (controller, saturation, integral terms and
+  integrator in one Rust loop) for
+
+  - :class:`~mrkit.control.ComputedTorque`, :class:`~mrkit.control.JointPID` and
+    :class:`~mrkit.control.PDGravity` (and subclasses) with no ``environment`` callback;
+  - :class:`~mrkit.control.TaskVelocityPI`, :class:`~mrkit.control.TaskComputedTorque`,
+    :class:`~mrkit.control.ForceControl`, :class:`~mrkit.control.HybridMotionForce` and
+    :class:`~mrkit.control.Impedance` (exactly these classes, not subclasses, which may override
+    ``__call__``), with or without ``environment``: the environment is then called from the Rust
+    loop, with the same arguments and at the same instants as the callback path calls it (once
+    at each control step for the measured wrench, and before each integration sub-step). The
+    core reproduces the Python control laws term by term (``mrkit::control::task_space``), so
+    both paths agree to rounding; the controller object's own integrators and ``last_error``
+    are not updated by a fast run;
+* **callback (Python)**: any other controller -- subclasses, or any callable
+  ``controller(t, state, ref) -> command`` -- is called from Python once per control step and
+  the robot is integrated by one Rust call per step (slower: tens of microseconds per step
+  instead of a few).
 
 Controllers with ``output == "velocity"`` (joint or task velocity control) command joint rates
 directly (the kinematic model of section 11.3: theta_{k+1} = theta_k + dt u_k).
@@ -25,7 +36,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from .controllers import ComputedTorque, JointPID, PDGravity, ReferenceSample, State, _x_err
+from .controllers import (ComputedTorque, ForceControl, HybridMotionForce, Impedance, JointPID,
+                          PDGravity, ReferenceSample, State, TaskComputedTorque, TaskVelocityPI,
+                          _x_err)
 
 _F = NDArray[np.float64]
 
@@ -187,7 +200,7 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
              g: ArrayLike = (0.0, 0.0, -9.81), f_tip: ArrayLike | None = None,
              environment: Callable[[float, _F, _F], ArrayLike] | None = None,
              tau_limit: ArrayLike | float | None = None, method: str = "rk4", substeps: int = 1,
-             progress: bool | None = None) -> SimulationLog:
+             progress: bool | None = None, _force_callback: bool = False) -> SimulationLog:
     """Simulate ``chain`` (the true robot) under ``controller`` along ``reference``.
 
     Parameters
@@ -209,6 +222,8 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     substeps : integration steps per control step.
     progress : show a tqdm bar (default: for runs of 2000 steps or more when stderr is a
         terminal).
+    _force_callback : private: run a library controller through the Python callback path
+        (for tests comparing the two paths).
 
     Examples
     --------
@@ -257,9 +272,12 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     try:
         fast = (isinstance(controller, (ComputedTorque, JointPID, PDGravity))
                 and environment is None and reference.theta is not None)
-        if fast:
+        if fast and not _force_callback:
             return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft, lim,
                                   method, int(substeps), bar, t)
+        if type(controller) in _TASK_LAWS and not _force_callback:
+            return _simulate_task(chain, controller, reference, dt, th0, dth0, gv, ft,
+                                  environment, lim, method, int(substeps), bar, t)
         return _simulate_callback(chain, controller, reference, dt, th0, dth0, gv, ft,
                                   environment, lim, method, int(substeps), bar, t)
     finally:
@@ -282,6 +300,48 @@ def _simulate_fast(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0:
         progress=report if bar is not None else None)
     return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
                          error=d["error"], derror=d["derror"], wrench=ft)
+
+
+_TASK_LAWS: dict[type, tuple[str, tuple[tuple[str, str], ...]]] = {
+    # class: (core law, ((core gain name, attribute), ...))
+    TaskVelocityPI: ("velocity_pi", (("kp", "kp"), ("ki", "ki"))),
+    TaskComputedTorque: ("computed_torque", (("kp", "kp"), ("ki", "ki"), ("kd", "kd"))),
+    ForceControl: ("force", (("kfp", "kfp"), ("kfi", "kfi"), ("kv", "kv"))),
+    HybridMotionForce: ("hybrid", (("kp", "kp"), ("ki", "ki"), ("kd", "kd"), ("kfp", "kfp"),
+                                   ("kfi", "kfi"))),
+    Impedance: ("impedance", (("stiffness", "K"), ("damping", "B"))),
+}
+
+
+def _reporter(bar: Any) -> Callable[[int], None] | None:
+    if bar is None:
+        return None
+    last = [0]
+
+    def report(done: int) -> None:
+        bar.update(done - last[0])
+        last[0] = done
+
+    return report
+
+
+def _simulate_task(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
+                   ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
+                   bar: Any, t: _F) -> SimulationLog:
+    """The task-space laws in one Rust call (``_core.simulate_task_control``)."""
+    law, names = _TASK_LAWS[type(c)]
+    if hasattr(c, "reset"):
+        c.reset()
+    gains = {key: getattr(c, attr) for key, attr in names}
+    model = c.chain if isinstance(c, TaskVelocityPI) else c.model
+    g_model = getattr(c, "g", g)
+    d = _core.simulate_task_control(
+        chain, model, law, gains, th0, dth0, dt, g, g_model, X=ref.X, V=ref.V, dV=ref.dV,
+        F=ref.F, theta_d=ref.theta, dtheta_d=ref.dtheta,
+        constraints=getattr(c, "A", None), f_tip=ft, environment=env, tau_limit=lim,
+        method=method, substeps=substeps, progress=_reporter(bar))
+    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
+                         error=d["error"], derror=d.get("derror"), wrench=d.get("wrench"))
 
 
 def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
