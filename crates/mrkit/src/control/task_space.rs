@@ -27,7 +27,9 @@
 //! Riemann sum over the call times (`∫e` at t_k = Σ_{j<k} e_j (t_{j+1} − t_j)).
 //!
 //! A [`TaskWorkspace`] holds every buffer, so a control step does not allocate (except the
-//! pseudo-inverse of J_b for the velocity law on chains with more than six joints).
+//! pseudo-inverse of J_b for the velocity law on chains with more than six joints). The
+//! pseudo-inverses Λ̃ = (J M̃⁻¹ Jᵀ)⁺ and J_b⁺ are plain LU inverses when the matrix is well
+//! conditioned and NumPy-style SVD pseudo-inverses otherwise (see `pinv6`).
 
 use nalgebra::{DMatrix, Matrix4, Matrix6, SVD, Vector3, Vector6};
 
@@ -218,13 +220,28 @@ fn jmul(cols: &[Vector6<f64>], x: &[f64]) -> Vector6<f64> {
     v
 }
 
-/// Moore-Penrose pseudo-inverse of a 6 × 6 matrix by SVD, singular values at or below
-/// 1e-15 σ_max dropped (NumPy's `pinv` default).
+/// Moore-Penrose pseudo-inverse of a 6 × 6 matrix, as NumPy's `pinv` (SVD, singular values at
+/// or below 1e-15 σ_max dropped). A well-conditioned matrix (1-norm condition number below 1e6,
+/// measured on the computed inverse) is simply inverted by LU, a few times cheaper than the SVD
+/// and equal to the pseudo-inverse up to rounding (relative 1e-16 times the condition number).
 fn pinv6(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    if let Some(inv) = m.try_inverse() {
+        let cond = norm1(m) * norm1(&inv);
+        if cond.is_finite() && cond < 1e6 {
+            return Ok(inv);
+        }
+    }
     let svd = SVD::new(*m, true, true);
     let smax = svd.singular_values.max();
     svd.pseudo_inverse(1e-15 * smax)
         .map_err(|e| MrError::numerical(format!("pseudo-inverse: {e}")))
+}
+
+/// The 1-norm (largest column sum of absolute values).
+fn norm1(m: &Matrix6<f64>) -> f64 {
+    m.column_iter()
+        .map(|c| c.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }
 
 /// `M x = b` for the n columns of `b` (6 of them, Jᵀ) by an in-place Cholesky factorisation
@@ -505,8 +522,8 @@ pub fn projection(lam: &Matrix6<f64>, am: &Matrix6<f64>, k: usize) -> Result<Mat
     Ok(Matrix6::identity() - am.transpose() * x)
 }
 
-/// θ̇ = J⁺ v (NumPy `pinv` semantics: SVD, singular values ≤ 1e-15 σ_max dropped). For n ≤ 6
-/// J is padded with zero columns to a 6 × 6 matrix (whose pseudo-inverse is J⁺ over zero rows).
+/// θ̇ = J⁺ v (NumPy `pinv` semantics, see [`pinv6`]). For n < 6 J is padded with zero columns
+/// to a 6 × 6 matrix (whose pseudo-inverse is J⁺ over zero rows; always the SVD branch).
 fn pinv_apply(cols: &[Vector6<f64>], v: &Vector6<f64>, out: &mut [f64]) -> Result<()> {
     let n = cols.len();
     if n <= 6 {
@@ -879,6 +896,20 @@ mod tests {
         assert!((p * p - p).norm() < 1e-12);
         assert!((p * a.transpose()).norm() < 1e-12);
         assert!((p.trace() - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pinv6_is_the_inverse_when_well_conditioned_and_svd_otherwise() {
+        let mut m = Matrix6::<f64>::identity() * 2.0;
+        m[(0, 5)] = 0.7;
+        m[(5, 0)] = 0.7;
+        assert!((pinv6(&m).unwrap() * m - Matrix6::identity()).norm() < 1e-14);
+        // rank 5: the pseudo-inverse (Penrose conditions), not an inverse
+        m[(3, 3)] = 0.0;
+        let p = pinv6(&m).unwrap();
+        assert!((m * p * m - m).norm() < 1e-12);
+        assert!((p * m * p - p).norm() < 1e-12);
+        assert!(p[(3, 3)].abs() < 1e-12);
     }
 
     #[test]
