@@ -170,8 +170,13 @@ def test_impedance_matches_callback(ur5, wrong):
     K = np.diag([20.0, 20, 20, 400, 400, 400])
     B = np.diag([8.0, 8, 8, 120, 120, 120])
     ft = np.repeat(np.array([0.1, 0, 0, 0, 2.0, 4.0])[None], N, 0)
-    fast, slow = both(ur5, Impedance(wrong, K, B), ref, f_tip=ft, substeps=3)
+    c = Impedance(wrong, K, B)
+    fast = simulate(ur5, c, ref, DT, theta0=TH0, f_tip=ft, substeps=3)
+    fast_last = c.last_error.copy()
+    slow = simulate(ur5, c, ref, DT, theta0=TH0, f_tip=ft, substeps=3, _force_callback=True)
     assert_same(fast, slow)
+    assert np.abs(fast_last).max() > 1e-4
+    np.testing.assert_allclose(fast_last, c.last_error, rtol=0, atol=ATOL)
 
 
 def test_joint_reference_logs_joint_errors(ur5, wrong):

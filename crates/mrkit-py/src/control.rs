@@ -709,6 +709,10 @@ fn simulate_task_control<'py>(
     if let Some(w) = log.wrench {
         d.set_item("wrench", new_array(py, w, &[steps, 6])?)?;
     }
+    d.set_item(
+        "last_error",
+        new_array(py, log.last_error.as_slice().to_vec(), &[6])?,
+    )?;
     Ok(d)
 }
 

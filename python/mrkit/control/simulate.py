@@ -15,8 +15,8 @@
     loop, with the same arguments and at the same instants as the callback path calls it (once
     at each control step for the measured wrench, and before each integration sub-step). The
     core reproduces the Python control laws term by term (``mrkit::control::task_space``), so
-    both paths agree to rounding; the controller object's own integrators and ``last_error``
-    are not updated by a fast run;
+    both paths agree to rounding; a fast run sets the controller's ``last_error`` but not its
+    integrators (they stay reset);
 * **callback (Python)**: any other controller -- subclasses, or any callable
   ``controller(t, state, ref) -> command`` -- is called from Python once per control step and
   the robot is integrated by one Rust call per step (slower: tens of microseconds per step
@@ -340,6 +340,8 @@ def _simulate_task(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0:
         F=ref.F, theta_d=ref.theta, dtheta_d=ref.dtheta,
         constraints=getattr(c, "A", None), f_tip=ft, environment=env, tau_limit=lim,
         method=method, substeps=substeps, progress=_reporter(bar))
+    if hasattr(c, "last_error"):
+        c.last_error = d["last_error"]
     return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
                          error=d["error"], derror=d.get("derror"), wrench=d.get("wrench"))
 

@@ -594,6 +594,8 @@ pub struct TaskSimulationLog {
     pub derror: Option<Vec<f64>>,
     /// The measured tip wrench per step (N × 6) when `f_tip` or an environment was given.
     pub wrench: Option<Vec<f64>>,
+    /// The controller's last configuration error X_e (its model's pose; zero if never computed).
+    pub last_error: Vector6<f64>,
 }
 
 /// The settings of a task-space closed loop.
@@ -742,6 +744,7 @@ pub fn simulate_task_control(
         } else {
             None
         },
+        last_error: Vector6::zeros(),
     };
     let mut st = TaskState::new();
     let mut ws = TaskWorkspace::new(n);
@@ -852,6 +855,7 @@ pub fn simulate_task_control(
             }
         }
     }
+    log.last_error = st.last_error;
     Ok(log)
 }
 
