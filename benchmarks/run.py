@@ -34,7 +34,10 @@ import warnings
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
+# Small-matrix work only: OpenBLAS worker threads would just add noise to every library alike.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
