@@ -128,36 +128,14 @@ pub fn simulate_control(
             format!("({},)", cl.gains.dof()),
         ));
     }
-    if !cl.dt.is_finite() || cl.dt <= 0.0 {
-        return Err(MrError::invalid(
-            "dt",
-            format!("expected a positive time step, got {}", cl.dt),
-        ));
-    }
-    if cl.substeps == 0 {
-        return Err(MrError::invalid(
-            "intRes",
-            "expected at least one integration step per control step",
-        ));
-    }
-    if cl.g.iter().chain(cl.g_model.iter()).any(|x| !x.is_finite()) {
-        return Err(MrError::non_finite("g"));
-    }
-    if let Some(lim) = cl.tau_limit {
-        if lim.len() != n {
-            return Err(MrError::shape(
-                "tau_limit",
-                format!("a scalar or ({n},) torque limits"),
-                format!("({},)", lim.len()),
-            ));
-        }
-        if let Some(x) = lim.iter().find(|x| !(**x > 0.0)) {
-            return Err(MrError::invalid(
-                "tau_limit",
-                format!("torque limits must be positive (use inf for none), got {x}"),
-            ));
-        }
-    }
+    check_loop_settings(
+        n,
+        cl.dt,
+        cl.substeps,
+        "intRes",
+        &[cl.g, cl.g_model],
+        cl.tau_limit,
+    )?;
     let steps = if n == 0 { 0 } else { theta_d.len() / n };
     check_rows("thetamatd", theta_d, n, steps, "desired joint values")?;
     check_rows("dthetamatd", dtheta_d, n, steps, "desired joint velocities")?;
@@ -291,4 +269,52 @@ pub fn simulate_control(
         }
     }
     Ok(log)
+}
+
+/// The settings every closed loop checks before its first step: a positive finite `dt`, at
+/// least one integration step per control step (`substeps_arg` names it as the caller's API
+/// does), finite gravities, and `n` positive torque limits (+∞ for none) when given.
+pub(crate) fn check_loop_settings(
+    n: usize,
+    dt: f64,
+    substeps: usize,
+    substeps_arg: &str,
+    gravities: &[Vector3<f64>],
+    tau_limit: Option<&[f64]>,
+) -> Result<()> {
+    if !dt.is_finite() || dt <= 0.0 {
+        return Err(MrError::invalid(
+            "dt",
+            format!("expected a positive time step, got {dt}"),
+        ));
+    }
+    if substeps == 0 {
+        return Err(MrError::invalid(
+            substeps_arg,
+            "expected at least one integration step per control step",
+        ));
+    }
+    if gravities
+        .iter()
+        .flat_map(|g| g.iter())
+        .any(|x| !x.is_finite())
+    {
+        return Err(MrError::non_finite("g"));
+    }
+    if let Some(lim) = tau_limit {
+        if lim.len() != n {
+            return Err(MrError::shape(
+                "tau_limit",
+                format!("a scalar or ({n},) torque limits"),
+                format!("({},)", lim.len()),
+            ));
+        }
+        if let Some(x) = lim.iter().find(|x| !(**x > 0.0)) {
+            return Err(MrError::invalid(
+                "tau_limit",
+                format!("torque limits must be positive (use inf for none), got {x}"),
+            ));
+        }
+    }
+    Ok(())
 }

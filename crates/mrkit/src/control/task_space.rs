@@ -667,36 +667,14 @@ pub fn simulate_task_control(
         ctrl.model.require_inertias()?;
         Some(li)
     };
-    if !cl.dt.is_finite() || cl.dt <= 0.0 {
-        return Err(MrError::invalid(
-            "dt",
-            format!("expected a positive time step, got {}", cl.dt),
-        ));
-    }
-    if cl.substeps == 0 {
-        return Err(MrError::invalid(
-            "substeps",
-            "expected at least one integration step per control step",
-        ));
-    }
-    if cl.g.iter().chain(ctrl.g.iter()).any(|x| !x.is_finite()) {
-        return Err(MrError::non_finite("g"));
-    }
-    if let Some(lim) = cl.tau_limit {
-        if lim.len() != n {
-            return Err(MrError::shape(
-                "tau_limit",
-                format!("a scalar or ({n},) torque limits"),
-                format!("({},)", lim.len()),
-            ));
-        }
-        if let Some(x) = lim.iter().find(|x| !(**x > 0.0)) {
-            return Err(MrError::invalid(
-                "tau_limit",
-                format!("torque limits must be positive (use inf for none), got {x}"),
-            ));
-        }
-    }
+    super::simulate::check_loop_settings(
+        n,
+        cl.dt,
+        cl.substeps,
+        "substeps",
+        &[cl.g, ctrl.g],
+        cl.tau_limit,
+    )?;
     let steps = reference.steps;
     check_rows("X", reference.x, 16, steps)?;
     check_rows("V", reference.v, 6, steps)?;
