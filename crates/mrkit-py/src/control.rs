@@ -4,6 +4,7 @@
 //! in Rust with the GIL released (re-acquired only to report progress).
 
 use std::cell::RefCell;
+use std::sync::Mutex;
 
 use mrkit::control::{
     self, ClosedLoop, Gains, IntegralRule, JointController, TaskController, TaskLaw, TaskLoop,
@@ -85,6 +86,149 @@ fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
         )));
     }
     Ok(())
+}
+
+/// K row tables of the same length N (each N × `width`), returned with N; a table whose length
+/// differs from the first's is named.
+fn same_length_rows<const K: usize>(
+    tables: [(&Bound<'_, PyAny>, &'static str); K],
+    width: usize,
+) -> PyResult<(usize, [Vec<f64>; K])> {
+    let mut steps = 0;
+    let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::new());
+    for (i, (obj, name)) in tables.iter().enumerate() {
+        let (r, d) = rows(obj, name, width)?;
+        if i == 0 {
+            steps = r;
+        } else {
+            same_rows(name, r, steps, tables[0].1)?;
+        }
+        out[i] = d;
+    }
+    Ok((steps, out))
+}
+
+/// Optional torque limits: a scalar (shared by the n joints) or (n,) (checked by the core).
+fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
+    obj.map(|l| {
+        let v = gain(l, "tau_limit", n)?;
+        Ok(if v.len() == 1 { vec![v[0]; n] } else { v })
+    })
+    .transpose()
+}
+
+/// The logs every simulation returns: θ, θ̇ ((N + 1) × n) and the applied command (N × n).
+fn log_dict<'py>(
+    py: Python<'py>,
+    steps: usize,
+    n: usize,
+    theta: Vec<f64>,
+    dtheta: Vec<f64>,
+    tau: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("theta", new_array(py, theta, &[steps + 1, n])?)?;
+    d.set_item("dtheta", new_array(py, dtheta, &[steps + 1, n])?)?;
+    d.set_item("tau", new_array(py, tau, &[steps, n])?)?;
+    Ok(d)
+}
+
+/// A core log of a joint-space run as a dict (`wrench` only when measured).
+fn joint_log_dict(py: Python<'_>, log: control::SimulationLog) -> PyResult<Bound<'_, PyDict>> {
+    let (steps, n) = (log.steps, log.n);
+    let d = log_dict(py, steps, n, log.theta, log.dtheta, log.tau)?;
+    d.set_item("error", new_array(py, log.error, &[steps, n])?)?;
+    d.set_item("derror", new_array(py, log.derror, &[steps, n])?)?;
+    d.set_item("eint", new_array(py, log.eint, &[steps, n])?)?;
+    if let Some(w) = log.wrench {
+        d.set_item("wrench", new_array(py, w, &[steps, 6])?)?;
+    }
+    Ok(d)
+}
+
+/// The Python callables a simulation calls from its Rust loop: a progress callback and the
+/// environment `(t, theta, dtheta) -> (6,)`.
+struct Callbacks {
+    progress: Option<Py<PyAny>>,
+    environment: Option<Py<PyAny>>,
+    /// An exception raised by the environment, re-raised as it is after the loop stops.
+    env_err: Mutex<Option<PyErr>>,
+}
+
+impl Callbacks {
+    fn new(progress: Option<Bound<'_, PyAny>>, environment: Option<Bound<'_, PyAny>>) -> Self {
+        Callbacks {
+            progress: progress.map(Bound::unbind),
+            environment: environment.map(Bound::unbind),
+            env_err: Mutex::new(None),
+        }
+    }
+
+    fn report(&self, done: usize) {
+        if let Some(p) = &self.progress {
+            Python::attach(|py| {
+                // a failing progress callback must not stop the simulation
+                let _ = p.bind(py).call1((done,));
+            });
+        }
+    }
+
+    fn environment(&self, t: f64, th: &[f64], dth: &[f64]) -> mrkit::Result<Vector6<f64>> {
+        let Some(e) = &self.environment else {
+            return Ok(Vector6::zeros());
+        };
+        Python::attach(|py| {
+            let r = (|| -> PyResult<Vector6<f64>> {
+                let out = e.bind(py).call1((
+                    t,
+                    PyArray1::from_slice(py, th),
+                    PyArray1::from_slice(py, dth),
+                ))?;
+                let a = array(&out, "environment")?;
+                let d = a.exact(&[6], "a (6,) wrench")?;
+                Ok(Vector6::from_column_slice(&d))
+            })();
+            r.map_err(|err| {
+                let msg = err.to_string();
+                if let Ok(mut slot) = self.env_err.lock() {
+                    *slot = Some(err);
+                }
+                mrkit::MrError::invalid("environment", msg)
+            })
+        })
+    }
+
+    /// `sim(progress, environment)` with the GIL released (re-acquired for each callback); an
+    /// exception of the environment propagates unchanged, a core error is mapped by `to_py`.
+    fn run<T: Send>(
+        self,
+        py: Python<'_>,
+        sim: impl FnOnce(
+            Option<&mut dyn FnMut(usize)>,
+            Option<&mut control::Environment<'_>>,
+        ) -> mrkit::Result<T>
+        + Send,
+    ) -> PyResult<T> {
+        let out = py.detach(|| {
+            let mut report = |done: usize| self.report(done);
+            let mut env = |t: f64, th: &[f64], dth: &[f64]| self.environment(t, th, dth);
+            let prog: Option<&mut dyn FnMut(usize)> = if self.progress.is_some() {
+                Some(&mut report)
+            } else {
+                None
+            };
+            let envf: Option<&mut control::Environment<'_>> = if self.environment.is_some() {
+                Some(&mut env)
+            } else {
+                None
+            };
+            sim(prog, envf)
+        });
+        if let Some(err) = self.env_err.into_inner().ok().flatten() {
+            return Err(err);
+        }
+        out.map_err(to_py)
+    }
 }
 
 fn mat_list<const R: usize, const C: usize>(
@@ -237,11 +381,14 @@ fn _mr_simulate_control<'py>(
     let model = raw_inertias(Mtildelist, Gtildelist, &s, "Mtildelist", "Gtildelist")?;
     let th0 = jvec(thetalist, "thetalist", n)?;
     let dth0 = jvec(dthetalist, "dthetalist", n)?;
-    let (steps, td) = rows(thetamatd, "thetamatd", n)?;
-    let (r1, dtd) = rows(dthetamatd, "dthetamatd", n)?;
-    same_rows("dthetamatd", r1, steps, "thetamatd")?;
-    let (r2, ddtd) = rows(ddthetamatd, "ddthetamatd", n)?;
-    same_rows("ddthetamatd", r2, steps, "thetamatd")?;
+    let (steps, [td, dtd, ddtd]) = same_length_rows(
+        [
+            (thetamatd, "thetamatd"),
+            (dthetamatd, "dthetamatd"),
+            (ddthetamatd, "ddthetamatd"),
+        ],
+        n,
+    )?;
     let ft = ftip_rows(Ftipmat, steps)?;
     let k = gains(Kp, Ki, Kd, n)?;
     let cl = ClosedLoop {
@@ -271,6 +418,7 @@ fn _mr_simulate_control<'py>(
                     &dtd,
                     &ddtd,
                     ft.as_deref(),
+                    None,
                     None,
                 )
             })
@@ -328,8 +476,11 @@ fn control_joint<'py>(
 }
 
 /// Closed-loop simulation under a core joint controller; returns a dict of logs.
+/// `environment(t, theta, dtheta) -> (6,)`, if given, is called from the loop (with the GIL)
+/// at each control step (the measured wrench, logged as "wrench") and before each integration
+/// sub-step, as in `simulate_task_control`.
 #[pyfunction]
-#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=1, integral="standard", progress=None))]
+#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=1, integral="standard", progress=None, environment=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_control<'py>(
     py: Python<'py>,
@@ -353,6 +504,7 @@ fn simulate_joint_control<'py>(
     substeps: usize,
     integral: &str,
     progress: Option<Bound<'py, PyAny>>,
+    environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = py_result(JointController::parse(controller))?;
     let m = py_result(Integrator::parse(method))?;
@@ -376,26 +528,16 @@ fn simulate_joint_control<'py>(
     }
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
-    let (steps, td) = rows(theta_d, "theta_d", n)?;
-    let (r1, dtd) = rows(dtheta_d, "dtheta_d", n)?;
-    same_rows("dtheta_d", r1, steps, "theta_d")?;
-    let (r2, ddtd) = rows(ddtheta_d, "ddtheta_d", n)?;
-    same_rows("ddtheta_d", r2, steps, "theta_d")?;
-    let ft = match f_tip {
-        Some(f) => {
-            let (r, d) = rows(f, "f_tip", 6)?;
-            same_rows("f_tip", r, steps, "theta_d")?;
-            Some(d)
-        }
-        None => None,
-    };
-    let lim = match tau_limit {
-        Some(l) => {
-            let v = gain(l, "tau_limit", n)?;
-            Some(if v.len() == 1 { vec![v[0]; n] } else { v })
-        }
-        None => None,
-    };
+    let (steps, [td, dtd, ddtd]) = same_length_rows(
+        [
+            (theta_d, "theta_d"),
+            (dtheta_d, "dtheta_d"),
+            (ddtheta_d, "ddtheta_d"),
+        ],
+        n,
+    )?;
+    let ft = opt_rows(f_tip, "f_tip", 6, &mut Some(steps))?;
+    let lim = limits(tau_limit, n)?;
     let k = gains(kp, ki, kd, n)?;
     let cl = ClosedLoop {
         plant: pl,
@@ -410,47 +552,81 @@ fn simulate_joint_control<'py>(
         method: m,
         integral: rule,
     };
-    let cb = progress.map(|p| p.unbind());
-    let log = py
-        .detach(|| {
-            let mut report = |done: usize| {
-                if let Some(p) = &cb {
-                    Python::attach(|py| {
-                        // a failing progress callback must not stop the simulation
-                        let _ = p.bind(py).call1((done,));
-                    });
-                }
-            };
-            let prog: Option<&mut dyn FnMut(usize)> = if cb.is_some() {
-                Some(&mut report)
-            } else {
-                None
-            };
-            WS.with(|w| {
-                let (a, b) = &mut *w.borrow_mut();
-                control::simulate_control(
-                    &cl,
-                    a,
-                    b,
-                    &th0,
-                    &dth0,
-                    &td,
-                    &dtd,
-                    &ddtd,
-                    ft.as_deref(),
-                    prog,
-                )
-            })
+    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
+        WS.with(|w| {
+            let (a, b) = &mut *w.borrow_mut();
+            control::simulate_control(
+                &cl,
+                a,
+                b,
+                &th0,
+                &dth0,
+                &td,
+                &dtd,
+                &ddtd,
+                ft.as_deref(),
+                env,
+                prog,
+            )
         })
-        .map_err(to_py)?;
-    let d = PyDict::new(py);
-    d.set_item("theta", new_array(py, log.theta, &[steps + 1, n])?)?;
-    d.set_item("dtheta", new_array(py, log.dtheta, &[steps + 1, n])?)?;
-    d.set_item("tau", new_array(py, log.tau, &[steps, n])?)?;
-    d.set_item("error", new_array(py, log.error, &[steps, n])?)?;
-    d.set_item("derror", new_array(py, log.derror, &[steps, n])?)?;
-    d.set_item("eint", new_array(py, log.eint, &[steps, n])?)?;
-    Ok(d)
+    })?;
+    joint_log_dict(py, log)
+}
+
+/// Joint velocity control (`JointVelocityPI`) on the kinematic plant, theta_{k+1} = theta_k +
+/// dt u_k; returns a dict of logs as `simulate_joint_control` (`tau` holds the commanded
+/// rates). `environment` is called once per control step (the measured wrench).
+#[pyfunction]
+#[pyo3(signature = (kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=true, f_tip=None, progress=None, environment=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate_joint_velocity<'py>(
+    py: Python<'py>,
+    kp: &Bound<'py, PyAny>,
+    ki: &Bound<'py, PyAny>,
+    theta0: &Bound<'py, PyAny>,
+    dtheta0: &Bound<'py, PyAny>,
+    theta_d: &Bound<'py, PyAny>,
+    dtheta_d: &Bound<'py, PyAny>,
+    dt: f64,
+    feedforward: bool,
+    f_tip: Option<&Bound<'py, PyAny>>,
+    progress: Option<Bound<'py, PyAny>>,
+    environment: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let a = array(theta0, "theta0")?;
+    let s = a.shape();
+    if s.len() != 1 {
+        return Err(PyValueError::new_err(format!(
+            "theta0: expected (n,) joint values, got {}",
+            fmt_shape(&s)
+        )));
+    }
+    let n = s[0];
+    let th0 = a.data()?.into_owned();
+    let dth0 = jvec(dtheta0, "dtheta0", n)?;
+    let (steps, [td, dtd]) = same_length_rows([(theta_d, "theta_d"), (dtheta_d, "dtheta_d")], n)?;
+    let ft = opt_rows(f_tip, "f_tip", 6, &mut Some(steps))?;
+    let k = py_result(Gains::new(
+        n,
+        &gain(kp, "Kp", n)?,
+        &gain(ki, "Ki", n)?,
+        &[0.0],
+    ))?;
+    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
+        control::simulate_joint_velocity(
+            &k,
+            feedforward,
+            dt,
+            &th0,
+            &dth0,
+            &td,
+            &dtd,
+            ft.as_deref(),
+            env,
+            prog,
+        )
+    })?;
+    joint_log_dict(py, log)
 }
 
 /// A task-space gain: a scalar, (6,) (diagonal) or (6, 6), as a 6 × 6 matrix.
@@ -606,13 +782,7 @@ fn simulate_task_control<'py>(
             "reference: give at least one of X, F or theta_d",
         ));
     };
-    let lim = match tau_limit {
-        Some(l) => {
-            let v = gain(l, "tau_limit", n)?;
-            Some(if v.len() == 1 { vec![v[0]; n] } else { v })
-        }
-        None => None,
-    };
+    let lim = limits(tau_limit, n)?;
     let reference = TaskReference {
         steps,
         x: x.as_deref(),
@@ -635,51 +805,7 @@ fn simulate_task_control<'py>(
         model: &model.inner,
         g: vec3(g_model, "g_model")?,
     };
-    let cb = progress.map(|p| p.unbind());
-    let env = environment.map(|e| e.unbind());
-    // an exception raised by the environment, re-raised as it is after the loop stops
-    let env_err: std::sync::Mutex<Option<PyErr>> = std::sync::Mutex::new(None);
-    let log = py.detach(|| {
-        let mut report = |done: usize| {
-            if let Some(p) = &cb {
-                Python::attach(|py| {
-                    // a failing progress callback must not stop the simulation
-                    let _ = p.bind(py).call1((done,));
-                });
-            }
-        };
-        let prog: Option<&mut dyn FnMut(usize)> = if cb.is_some() {
-            Some(&mut report)
-        } else {
-            None
-        };
-        let mut call_env = |t: f64, th: &[f64], dth: &[f64]| -> mrkit::Result<Vector6<f64>> {
-            let e = env.as_ref().expect("only called with an environment");
-            Python::attach(|py| {
-                let r = (|| -> PyResult<Vector6<f64>> {
-                    let out = e.bind(py).call1((
-                        t,
-                        PyArray1::from_slice(py, th),
-                        PyArray1::from_slice(py, dth),
-                    ))?;
-                    let a = array(&out, "environment")?;
-                    let d = a.exact(&[6], "a (6,) wrench")?;
-                    Ok(Vector6::from_column_slice(&d))
-                })();
-                r.map_err(|err| {
-                    let msg = err.to_string();
-                    if let Ok(mut slot) = env_err.lock() {
-                        *slot = Some(err);
-                    }
-                    mrkit::MrError::invalid("environment", msg)
-                })
-            })
-        };
-        let envf: Option<&mut control::Environment<'_>> = if env.is_some() {
-            Some(&mut call_env)
-        } else {
-            None
-        };
+    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
         control::simulate_task_control(
             &cl,
             &ctrl,
@@ -687,18 +813,11 @@ fn simulate_task_control<'py>(
             &th0,
             &dth0,
             ft.as_deref(),
-            envf,
+            env,
             prog,
         )
-    });
-    if let Some(err) = env_err.into_inner().ok().flatten() {
-        return Err(err);
-    }
-    let log = log.map_err(to_py)?;
-    let d = PyDict::new(py);
-    d.set_item("theta", new_array(py, log.theta, &[steps + 1, n])?)?;
-    d.set_item("dtheta", new_array(py, log.dtheta, &[steps + 1, n])?)?;
-    d.set_item("tau", new_array(py, log.tau, &[steps, n])?)?;
+    })?;
+    let d = log_dict(py, steps, n, log.theta, log.dtheta, log.tau)?;
     d.set_item(
         "error",
         new_array(py, log.error, &[steps, log.error_width])?,
@@ -721,6 +840,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_mr_simulate_control, m)?)?;
     m.add_function(wrap_pyfunction!(control_joint, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_control, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_joint_velocity, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_task_control, m)?)?;
     Ok(())
 }

@@ -99,7 +99,7 @@ fn run(
     let z = vec![0.0; 3 * steps];
     let (mut a, mut b) = (Workspace::new(3), Workspace::new(3));
     simulate_control(
-        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &td, &z, &z, None, None,
+        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &td, &z, &z, None, None, None,
     )
 }
 
@@ -181,7 +181,7 @@ fn bad_input_names_the_argument() {
     let (mut a, mut b) = (Workspace::new(3), Workspace::new(3));
     let z = vec![0.0; 6];
     let e = simulate_control(
-        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &z, &z, &z, None, None,
+        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &z, &z, &z, None, None, None,
     )
     .unwrap_err();
     assert!(e.to_string().starts_with("dt"), "{e}");
@@ -197,13 +197,14 @@ fn bad_input_names_the_argument() {
         &z,
         None,
         None,
+        None,
     )
     .unwrap_err();
     assert!(e.to_string().starts_with("dthetamatd"), "{e}");
     let lim = [1.0, 0.0, 1.0];
     cl.tau_limit = Some(&lim);
     let e = simulate_control(
-        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &z, &z, &z, None, None,
+        &cl, &mut a, &mut b, &[0.0; 3], &[0.0; 3], &z, &z, &z, None, None, None,
     )
     .unwrap_err();
     assert!(e.to_string().starts_with("tau_limit"), "{e}");

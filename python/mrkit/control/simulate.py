@@ -7,16 +7,19 @@
   integrator in one Rust loop) for
 
   - :class:`~mrkit.control.ComputedTorque`, :class:`~mrkit.control.JointPID` and
-    :class:`~mrkit.control.PDGravity` (and subclasses) with no ``environment`` callback;
+    :class:`~mrkit.control.PDGravity` (and subclasses) and :class:`~mrkit.control.JointVelocityPI`
+    (exactly this class) with a joint reference, with or without ``environment``;
   - :class:`~mrkit.control.TaskVelocityPI`, :class:`~mrkit.control.TaskComputedTorque`,
     :class:`~mrkit.control.ForceControl`, :class:`~mrkit.control.HybridMotionForce` and
     :class:`~mrkit.control.Impedance` (exactly these classes, not subclasses, which may override
-    ``__call__``), with or without ``environment``: the environment is then called from the Rust
-    loop, with the same arguments and at the same instants as the callback path calls it (once
-    at each control step for the measured wrench, and before each integration sub-step). The
-    core reproduces the Python control laws term by term (``mrkit::control::task_space``), so
-    both paths agree to rounding; a fast run sets the controller's ``last_error`` but not its
-    integrators (they stay reset);
+    ``__call__``), with or without ``environment``.
+
+  The environment is then called from the Rust loop, with the same arguments and at the same
+  instants as the callback path calls it (once at each control step for the measured wrench,
+  logged in ``SimulationLog.wrench``, and before each integration sub-step of a torque
+  controller); an exception it raises propagates unchanged. The core reproduces the Python
+  control laws term by term (``mrkit::control::task_space``), so both paths agree to rounding;
+  a fast run sets a task controller's ``last_error`` but not the integrators (they stay reset);
 * **callback (Python)**: any other controller -- subclasses, or any callable
   ``controller(t, state, ref) -> command`` -- is called from Python once per control step and
   the robot is integrated by one Rust call per step (slower: tens of microseconds per step
@@ -37,8 +40,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 from .controllers import (ComputedTorque, ForceControl, HybridMotionForce, Impedance, JointPID,
-                          PDGravity, ReferenceSample, State, TaskComputedTorque, TaskVelocityPI,
-                          _x_err)
+                          JointVelocityPI, PDGravity, ReferenceSample, State, TaskComputedTorque,
+                          TaskVelocityPI, _x_err)
 
 _F = NDArray[np.float64]
 
@@ -270,11 +273,13 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     t = np.arange(N + 1) * dt
     bar = _progress_bar(progress, N)
     try:
-        fast = (isinstance(controller, (ComputedTorque, JointPID, PDGravity))
-                and environment is None and reference.theta is not None)
-        if fast and not _force_callback:
-            return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft, lim,
-                                  method, int(substeps), bar, t)
+        joint = reference.theta is not None and not _force_callback
+        if joint and isinstance(controller, (ComputedTorque, JointPID, PDGravity)):
+            return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft,
+                                  environment, lim, method, int(substeps), bar, t)
+        if joint and type(controller) is JointVelocityPI and controller.n == n:
+            return _simulate_joint_velocity(controller, reference, dt, th0, dth0, ft,
+                                            environment, bar, t)
         if type(controller) in _TASK_LAWS and not _force_callback:
             return _simulate_task(chain, controller, reference, dt, th0, dth0, gv, ft,
                                   environment, lim, method, int(substeps), bar, t)
@@ -286,20 +291,26 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
 
 
 def _simulate_fast(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
-                   ft: _F | None, lim: _F | None, method: str, substeps: int, bar: Any,
-                   t: _F) -> SimulationLog:
-    last = [0]
-
-    def report(done: int) -> None:
-        bar.update(done - last[0])
-        last[0] = done
-
+                   ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
+                   bar: Any, t: _F) -> SimulationLog:
+    """The joint torque controllers in one Rust call (``_core.simulate_joint_control``)."""
     d = _core.simulate_joint_control(
         chain, c.model, c.kind, c.kp, c.ki, c.kd, th0, dth0, ref.theta, ref.dtheta, ref.ddtheta,
         dt, g, c.g, f_tip=ft, tau_limit=lim, method=method, substeps=substeps,
-        progress=report if bar is not None else None)
+        progress=_reporter(bar), environment=env)
     return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
-                         error=d["error"], derror=d["derror"], wrench=ft)
+                         error=d["error"], derror=d["derror"], wrench=d.get("wrench"))
+
+
+def _simulate_joint_velocity(c: Any, ref: Reference, dt: float, th0: _F, dth0: _F,
+                             ft: _F | None, env: Any, bar: Any, t: _F) -> SimulationLog:
+    """:class:`~mrkit.control.JointVelocityPI` in one Rust call
+    (``_core.simulate_joint_velocity``)."""
+    d = _core.simulate_joint_velocity(
+        c.kp, c.ki, th0, dth0, ref.theta, ref.dtheta, dt, feedforward=bool(c.feedforward),
+        f_tip=ft, progress=_reporter(bar), environment=env)
+    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
+                         error=d["error"], derror=d["derror"], wrench=d.get("wrench"))
 
 
 _TASK_LAWS: dict[type, tuple[str, tuple[tuple[str, str], ...]]] = {

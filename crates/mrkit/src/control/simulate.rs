@@ -6,7 +6,11 @@
 //! (θ_d, θ̇_d, θ̈_d)_k to a torque τ_k, which is clipped to ±`tau_limit` (actuator saturation)
 //! and held over [t_k, t_{k+1}] while the *plant* (`plant`, `g`, the tip wrench row k) is
 //! integrated in `substeps` steps of dt / substeps by explicit Euler (the reference's
-//! `EulerStep`), semi-implicit Euler or RK4; θ̈ comes from ABA.
+//! `EulerStep`), semi-implicit Euler or RK4; θ̈ comes from ABA. The tip wrench comes from a
+//! table or from an environment callback `(t, θ, θ̇) -> F`.
+//!
+//! The plant side of the loop (measuring the wrench, saturating, integrating, logging) is
+//! [`run_plant_loop`], shared with the task-space simulation of [`super::task_space`].
 //!
 //! The integral of the joint error follows an [`IntegralRule`]: the ordinary left Riemann sum,
 //! or the reference's accumulation reproduced exactly for the drop-in.
@@ -14,6 +18,7 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::computed_torque::{Gains, JointController, control_unchecked};
+use super::task_space::Environment;
 use crate::dynamics::integrate::{StepScratch, step};
 use crate::dynamics::{Integrator, Workspace, check_call};
 use crate::error::{MrError, Result};
@@ -69,6 +74,8 @@ pub struct SimulationLog {
     pub derror: Vec<f64>,
     /// The integral term handed to the controller at t_k: N × n.
     pub eint: Vec<f64>,
+    /// The measured tip wrench at t_k (N × 6) when `f_tip` or an environment was given.
+    pub wrench: Option<Vec<f64>>,
 }
 
 struct Scratch {
@@ -76,8 +83,6 @@ struct Scratch {
     zeros: Vec<f64>,
     eint: Vec<f64>,
     eint_in: Vec<f64>,
-    tau: Vec<f64>,
-    step: StepScratch,
 }
 
 fn check_rows(name: &str, data: &[f64], width: usize, rows: usize, what: &str) -> Result<()> {
@@ -95,12 +100,16 @@ fn check_rows(name: &str, data: &[f64], width: usize, rows: usize, what: &str) -
 }
 
 /// Simulate the closed loop over the N samples of the reference (θ_d, θ̇_d, θ̈_d, each N × n
-/// row-major) from (θ_0, θ̇_0). `f_tip` (N × 6, the wrench the end-effector applies to the
-/// environment in {n+1}, held over each interval) is optional. `progress`, if given, is called
-/// with the number of completed steps about every 1% of the run.
+/// row-major) from (θ_0, θ̇_0). The tip wrench (the wrench the end-effector applies to the
+/// environment, in {n+1}) is `f_tip` row k (N × 6, held over each interval), or, with an
+/// `environment`, `environment(t, θ, θ̇)` evaluated at t_k (the measured wrench, logged in
+/// [`SimulationLog::wrench`]) and before each integration sub-step, exactly as the task-space
+/// loop and the Python callback path evaluate it (see [`run_plant_loop`]). `progress`, if
+/// given, is called with the number of completed steps about every 1% of the run.
 ///
 /// Errors: mismatched sizes (naming the argument), dt ≤ 0, zero substeps, non-positive torque
-/// limits, and a numerical error naming the step if the state diverges.
+/// limits, an error of the environment (returned unchanged), and a numerical error naming the
+/// step if the state diverges.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_control(
     cl: &ClosedLoop<'_>,
@@ -112,7 +121,8 @@ pub fn simulate_control(
     dtheta_d: &[f64],
     ddtheta_d: &[f64],
     f_tip: Option<&[f64]>,
-    mut progress: Option<&mut dyn FnMut(usize)>,
+    environment: Option<&mut Environment<'_>>,
+    progress: Option<&mut dyn FnMut(usize)>,
 ) -> Result<SimulationLog> {
     check_call(
         cl.plant,
@@ -149,53 +159,54 @@ pub fn simulate_control(
     if let Some(f) = f_tip {
         check_rows("Ftipmat", f, 6, steps, "tip wrenches")?;
     }
-    let mut log = SimulationLog {
-        steps,
-        n,
-        theta: vec![0.0; (steps + 1) * n],
-        dtheta: vec![0.0; (steps + 1) * n],
-        tau: vec![0.0; steps * n],
-        error: vec![0.0; steps * n],
-        derror: vec![0.0; steps * n],
-        eint: vec![0.0; steps * n],
-    };
+    let mut error = vec![0.0; steps * n];
+    let mut derror = vec![0.0; steps * n];
+    let mut eint_log = vec![0.0; steps * n];
     let mut sc = Scratch {
         acc: vec![0.0; n],
         zeros: vec![0.0; n],
         eint: vec![0.0; n],
         eint_in: vec![0.0; n],
-        tau: vec![0.0; n],
-        step: StepScratch::new(n),
     };
-    let mut th = theta0.to_vec();
-    let mut dth = dtheta0.to_vec();
-    log.theta[..n].copy_from_slice(&th);
-    log.dtheta[..n].copy_from_slice(&dth);
-    let h = cl.dt / cl.substeps as f64;
-    let every = (steps / 100).max(1);
-    for k in 0..steps {
+    let pl = PlantLoop {
+        plant: Some(cl.plant),
+        g: cl.g,
+        tau_limit: cl.tau_limit,
+        dt: cl.dt,
+        substeps: cl.substeps,
+        method: cl.method,
+    };
+    let command = |k: usize,
+                   tk: f64,
+                   th: &[f64],
+                   dth: &[f64],
+                   _w: Option<&Vector6<f64>>,
+                   tau: &mut [f64]|
+     -> Result<()> {
         let r = k * n..(k + 1) * n;
-        let (td, dtd, ddtd) = (
-            &theta_d[r.clone()],
-            &dtheta_d[r.clone()],
-            &ddtheta_d[r.clone()],
-        );
+        let (td, dtd, ddtd) = (&theta_d[r.clone()], &dtheta_d[r.clone()], &ddtheta_d[r]);
+        if cl.integral == IntegralRule::Reference && k > 0 {
+            // the reference's `eint += dt (θ_d(t_{k-1}) − θ(t_k))` after step k − 1
+            for i in 0..n {
+                sc.eint[i] += cl.dt * (theta_d[(k - 1) * n + i] - th[i]);
+            }
+        }
         for i in 0..n {
             let e = td[i] - th[i];
-            log.error[k * n + i] = e;
-            log.derror[k * n + i] = dtd[i] - dth[i];
+            error[k * n + i] = e;
+            derror[k * n + i] = dtd[i] - dth[i];
             sc.eint_in[i] = match cl.integral {
                 IntegralRule::Standard => sc.eint[i],
                 IntegralRule::Reference => sc.eint[i] + e,
             };
         }
-        log.eint[r.clone()].copy_from_slice(&sc.eint_in);
+        eint_log[k * n..(k + 1) * n].copy_from_slice(&sc.eint_in);
         control_unchecked(
             cl.controller,
             cl.model,
             ws_model,
-            &th,
-            &dth,
+            th,
+            dth,
             &sc.eint_in,
             &cl.g_model,
             td,
@@ -204,61 +215,271 @@ pub fn simulate_control(
             cl.gains,
             &mut sc.acc,
             &sc.zeros,
-            &mut sc.tau,
+            tau,
         );
-        if let Some(lim) = cl.tau_limit {
-            for i in 0..n {
-                sc.tau[i] = sc.tau[i].clamp(-lim[i], lim[i]);
-            }
-        }
-        if sc.tau.iter().any(|x| !x.is_finite()) {
+        if tau.iter().any(|x| !x.is_finite()) {
             return Err(MrError::numerical(format!(
                 "closed-loop simulation: the controller returned a non-finite torque at step {} \
-                 (t = {:.6} s)",
+                 (t = {tk:.6} s)",
                 k + 1,
-                k as f64 * cl.dt
             )));
         }
-        log.tau[r.clone()].copy_from_slice(&sc.tau);
-        let fk = f_tip.map(|f| Vector6::from_column_slice(&f[k * 6..(k + 1) * 6]));
         if cl.integral == IntegralRule::Standard {
             for i in 0..n {
-                sc.eint[i] += cl.dt * log.error[k * n + i];
+                sc.eint[i] += cl.dt * error[k * n + i];
             }
         }
-        for s in 0..cl.substeps {
-            let res = step(
-                cl.plant,
-                ws_plant,
-                &mut sc.step,
-                cl.method,
-                &mut th,
-                &mut dth,
-                &sc.tau,
-                &cl.g,
-                fk.as_ref(),
-                h,
-            );
-            if res.is_err() || th.iter().chain(dth.iter()).any(|x| !x.is_finite()) {
-                let why = match res {
-                    Err(e) => format!(": {e}"),
-                    Ok(()) => ": the state became non-finite".to_string(),
+        Ok(())
+    };
+    let run = run_plant_loop(
+        &pl,
+        ws_plant,
+        theta0,
+        dtheta0,
+        steps,
+        f_tip,
+        environment,
+        progress,
+        command,
+    )?;
+    Ok(SimulationLog {
+        steps,
+        n,
+        theta: run.theta,
+        dtheta: run.dtheta,
+        tau: run.tau,
+        error,
+        derror,
+        eint: eint_log,
+        wrench: run.wrench,
+    })
+}
+
+/// Joint velocity control (exercise 11.4, the Python `JointVelocityPI`) on the kinematic plant
+/// of section 11.3: at t_k the command is θ̇_cmd = K_p θ_e + K_i ∫θ_e (+ θ̇_d with
+/// `feedforward`), with θ_e = θ_d − θ and ∫θ_e the left Riemann sum Σ_{j<k} θ_e(t_j) dt
+/// (`gains.kd` is unused), and θ_{k+1} = θ_k + dt θ̇_cmd, θ̇_{k+1} = θ̇_cmd. The wrench is
+/// measured and logged as in [`simulate_control`] (an environment is called once per step);
+/// the plant needs no mass properties.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_joint_velocity(
+    gains: &Gains,
+    feedforward: bool,
+    dt: f64,
+    theta0: &[f64],
+    dtheta0: &[f64],
+    theta_d: &[f64],
+    dtheta_d: &[f64],
+    f_tip: Option<&[f64]>,
+    environment: Option<&mut Environment<'_>>,
+    progress: Option<&mut dyn FnMut(usize)>,
+) -> Result<SimulationLog> {
+    let n = gains.dof();
+    for (name, v) in [("theta0", theta0), ("dtheta0", dtheta0)] {
+        if v.len() != n {
+            return Err(MrError::shape(
+                name,
+                format!("({n},) joint values"),
+                format!("({},)", v.len()),
+            ));
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::non_finite(name));
+        }
+    }
+    check_loop_settings(n, dt, 1, "substeps", &[], None)?;
+    let steps = if n == 0 { 0 } else { theta_d.len() / n };
+    check_rows("theta_d", theta_d, n, steps, "desired joint values")?;
+    check_rows("dtheta_d", dtheta_d, n, steps, "desired joint velocities")?;
+    if let Some(f) = f_tip {
+        check_rows("f_tip", f, 6, steps, "tip wrenches")?;
+    }
+    let mut error = vec![0.0; steps * n];
+    let mut derror = vec![0.0; steps * n];
+    let mut eint_log = vec![0.0; steps * n];
+    let mut eint = vec![0.0; n];
+    let pl = PlantLoop {
+        plant: None,
+        g: Vector3::zeros(),
+        tau_limit: None,
+        dt,
+        substeps: 1,
+        method: Integrator::Euler,
+    };
+    let command = |k: usize,
+                   tk: f64,
+                   th: &[f64],
+                   dth: &[f64],
+                   _w: Option<&Vector6<f64>>,
+                   u: &mut [f64]|
+     -> Result<()> {
+        for i in 0..n {
+            let j = k * n + i;
+            let e = theta_d[j] - th[i];
+            error[j] = e;
+            derror[j] = dtheta_d[j] - dth[i];
+            eint_log[j] = eint[i];
+            u[i] = gains.kp[i] * e + gains.ki[i] * eint[i];
+            if feedforward {
+                u[i] += dtheta_d[j];
+            }
+            eint[i] += dt * e;
+        }
+        if u.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::numerical(format!(
+                "closed-loop simulation: the controller returned a non-finite rate at step {} \
+                 (t = {tk:.6} s)",
+                k + 1,
+            )));
+        }
+        Ok(())
+    };
+    let run = run_plant_loop(
+        &pl,
+        &mut Workspace::new(0),
+        theta0,
+        dtheta0,
+        steps,
+        f_tip,
+        environment,
+        progress,
+        command,
+    )?;
+    Ok(SimulationLog {
+        steps,
+        n,
+        theta: run.theta,
+        dtheta: run.dtheta,
+        tau: run.tau,
+        error,
+        derror,
+        eint: eint_log,
+        wrench: run.wrench,
+    })
+}
+
+/// The plant side of a closed loop, shared by the joint-space ([`simulate_control`]) and
+/// task-space ([`super::simulate_task_control`]) simulations.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlantLoop<'a> {
+    /// The plant's mass properties; `None` for a rate-commanded plant (the kinematic model of
+    /// section 11.3, θ_{k+1} = θ_k + dt u_k, θ̇_{k+1} = u_k).
+    pub plant: Option<&'a LinkInertias>,
+    pub g: Vector3<f64>,
+    pub tau_limit: Option<&'a [f64]>,
+    pub dt: f64,
+    pub substeps: usize,
+    pub method: Integrator,
+}
+
+/// What [`run_plant_loop`] logs: θ, θ̇ ((N + 1) × n), the applied command u (N × n) and the
+/// measured wrench (N × 6, when `f_tip` or an environment was given).
+pub(crate) struct PlantLog {
+    pub theta: Vec<f64>,
+    pub dtheta: Vec<f64>,
+    pub tau: Vec<f64>,
+    pub wrench: Option<Vec<f64>>,
+}
+
+/// The loop every closed-loop simulation runs, step for step as `mrkit.control.simulate`'s
+/// Python callback path: at t_k = k dt the wrench is measured (`environment(t_k, θ, θ̇)`, else
+/// `f_tip` row k, else none) and `command(k, t_k, θ, θ̇, wrench, u)` writes the command u (it
+/// also logs its errors and advances its integrators); a rate-commanded plant then sets
+/// θ ← θ + dt u, θ̇ ← u; a torque-driven one clips u to ±`tau_limit` and integrates the plant in
+/// `substeps` steps of h = dt / substeps under the tip wrench `f_tip` row k, or, with an
+/// environment, under `environment(t_k + s h, θ, θ̇)` evaluated before each sub-step s. The
+/// sizes are checked by the caller (`theta0`, `dtheta0`: n; `f_tip`: N × 6).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_plant_loop(
+    pl: &PlantLoop<'_>,
+    ws: &mut Workspace,
+    theta0: &[f64],
+    dtheta0: &[f64],
+    steps: usize,
+    f_tip: Option<&[f64]>,
+    mut environment: Option<&mut Environment<'_>>,
+    mut progress: Option<&mut dyn FnMut(usize)>,
+    mut command: impl FnMut(usize, f64, &[f64], &[f64], Option<&Vector6<f64>>, &mut [f64]) -> Result<()>,
+) -> Result<PlantLog> {
+    let n = theta0.len();
+    let log_wrench = f_tip.is_some() || environment.is_some();
+    let mut log = PlantLog {
+        theta: vec![0.0; (steps + 1) * n],
+        dtheta: vec![0.0; (steps + 1) * n],
+        tau: vec![0.0; steps * n],
+        wrench: if log_wrench {
+            Some(vec![0.0; steps * 6])
+        } else {
+            None
+        },
+    };
+    let mut sc = StepScratch::new(n);
+    let mut u = vec![0.0; n];
+    let mut th = theta0.to_vec();
+    let mut dth = dtheta0.to_vec();
+    log.theta[..n].copy_from_slice(&th);
+    log.dtheta[..n].copy_from_slice(&dth);
+    let h = pl.dt / pl.substeps as f64;
+    let every = (steps / 100).max(1);
+    let mut w = Vector6::zeros();
+    for k in 0..steps {
+        let tk = k as f64 * pl.dt;
+        let fk = f_tip.map(|f| Vector6::from_column_slice(&f[k * 6..k * 6 + 6]));
+        if let Some(env) = environment.as_mut() {
+            w = env_wrench(env, tk, &th, &dth)?;
+        } else if let Some(f) = fk {
+            w = f;
+        }
+        command(
+            k,
+            tk,
+            &th,
+            &dth,
+            if log_wrench { Some(&w) } else { None },
+            &mut u,
+        )?;
+        if let Some(li) = pl.plant {
+            if let Some(lim) = pl.tau_limit {
+                for i in 0..n {
+                    u[i] = u[i].clamp(-lim[i], lim[i]);
+                }
+            }
+            for s in 0..pl.substeps {
+                let ws_env;
+                let fs = match environment.as_mut() {
+                    Some(env) => {
+                        ws_env = env_wrench(env, tk + s as f64 * h, &th, &dth)?;
+                        Some(&ws_env)
+                    }
+                    None => fk.as_ref(),
                 };
-                return Err(MrError::numerical(format!(
-                    "closed-loop simulation diverged at step {} of {} (sub-step {} of {}, \
-                     t = {:.6} s){why}",
-                    k + 1,
-                    steps,
-                    s + 1,
-                    cl.substeps,
-                    k as f64 * cl.dt + (s + 1) as f64 * h
-                )));
+                let res = step(
+                    li, ws, &mut sc, pl.method, &mut th, &mut dth, &u, &pl.g, fs, h,
+                );
+                if res.is_err() || th.iter().chain(dth.iter()).any(|x| !x.is_finite()) {
+                    let why = match res {
+                        Err(e) => format!(": {e}"),
+                        Ok(()) => ": the state became non-finite".to_string(),
+                    };
+                    return Err(MrError::numerical(format!(
+                        "closed-loop simulation diverged at step {} of {steps} (sub-step {} of \
+                         {}, t = {:.6} s){why}",
+                        k + 1,
+                        s + 1,
+                        pl.substeps,
+                        tk + (s + 1) as f64 * h
+                    )));
+                }
             }
-        }
-        if cl.integral == IntegralRule::Reference {
+        } else {
             for i in 0..n {
-                sc.eint[i] += cl.dt * (td[i] - th[i]);
+                th[i] += pl.dt * u[i];
             }
+            dth.copy_from_slice(&u);
+        }
+        log.tau[k * n..(k + 1) * n].copy_from_slice(&u);
+        if let Some(wl) = log.wrench.as_mut() {
+            wl[k * 6..k * 6 + 6].copy_from_slice(w.as_slice());
         }
         log.theta[(k + 1) * n..(k + 2) * n].copy_from_slice(&th);
         log.dtheta[(k + 1) * n..(k + 2) * n].copy_from_slice(&dth);
@@ -269,6 +490,15 @@ pub fn simulate_control(
         }
     }
     Ok(log)
+}
+
+/// `environment(t, θ, θ̇)`, its error returned unchanged, a non-finite wrench refused.
+fn env_wrench(env: &mut Environment<'_>, t: f64, th: &[f64], dth: &[f64]) -> Result<Vector6<f64>> {
+    let w = env(t, th, dth)?;
+    if w.iter().any(|x| !x.is_finite()) {
+        return Err(MrError::non_finite("environment"));
+    }
+    Ok(w)
 }
 
 /// The settings every closed loop checks before its first step: a positive finite `dt`, at
@@ -317,4 +547,157 @@ pub(crate) fn check_loop_settings(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix4, Matrix6};
+
+    /// A planar 2R arm about z with unit links.
+    fn arm() -> LinkInertias {
+        let t = |x: f64| {
+            let mut m = Matrix4::identity();
+            m[(0, 3)] = x;
+            m
+        };
+        let g = Matrix6::from_diagonal(&Vector6::new(0.01, 0.01, 0.01, 1.0, 1.0, 1.0));
+        let s = [
+            Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0),
+            Vector6::new(0.0, 0.0, 1.0, 0.0, -1.0, 0.0),
+        ];
+        crate::dynamics::link_inertias_from_raw(vec![t(1.0), t(1.0), t(0.5)], vec![g, g], &s)
+            .unwrap()
+    }
+
+    fn closed_loop<'a>(li: &'a LinkInertias, gains: &'a Gains) -> ClosedLoop<'a> {
+        ClosedLoop {
+            plant: li,
+            g: Vector3::new(0.0, -9.81, 0.0),
+            model: li,
+            g_model: Vector3::new(0.0, -9.81, 0.0),
+            controller: JointController::ComputedTorque,
+            gains,
+            tau_limit: None,
+            dt: 0.01,
+            substeps: 3,
+            method: Integrator::Rk4,
+            integral: IntegralRule::Standard,
+        }
+    }
+
+    #[test]
+    fn environment_is_called_like_f_tip_rows_and_logged() {
+        let li = arm();
+        let gains = Gains::new(2, &[50.0], &[5.0], &[10.0]).unwrap();
+        let cl = closed_loop(&li, &gains);
+        let steps = 40;
+        let td: Vec<f64> = (0..steps).flat_map(|_| [0.5, -0.3]).collect();
+        let z = vec![0.0; 2 * steps];
+        let ft: Vec<f64> = (0..6 * steps)
+            .map(|i| ((i * 7) % 11) as f64 * 0.1 - 0.5)
+            .collect();
+        let (mut a, mut b) = (Workspace::new(2), Workspace::new(2));
+        let th0 = [0.1, 0.2];
+        let with_rows = simulate_control(
+            &cl,
+            &mut a,
+            &mut b,
+            &th0,
+            &[0.0; 2],
+            &td,
+            &z,
+            &z,
+            Some(&ft),
+            None,
+            None,
+        )
+        .unwrap();
+        let mut times = Vec::new();
+        let mut env = |t: f64, _: &[f64], _: &[f64]| -> Result<Vector6<f64>> {
+            times.push(t);
+            let k = (t / cl.dt + 1e-9).floor() as usize;
+            Ok(Vector6::from_column_slice(&ft[6 * k..6 * k + 6]))
+        };
+        let with_env = simulate_control(
+            &cl,
+            &mut a,
+            &mut b,
+            &th0,
+            &[0.0; 2],
+            &td,
+            &z,
+            &z,
+            None,
+            Some(&mut env),
+            None,
+        )
+        .unwrap();
+        assert_eq!(with_env, with_rows);
+        assert_eq!(with_rows.wrench.as_deref(), Some(&ft[..]));
+        // at t_k (measured), then at t_k + s h before each sub-step
+        assert_eq!(times.len(), steps * 4);
+        let h = cl.dt / 3.0;
+        for k in 0..steps {
+            let tk = k as f64 * cl.dt;
+            assert_eq!(&times[4 * k..4 * k + 4], &[tk, tk, tk + h, tk + 2.0 * h]);
+        }
+    }
+
+    #[test]
+    fn environment_error_stops_the_run_unchanged() {
+        let li = arm();
+        let gains = Gains::new(2, &[50.0], &[0.0], &[10.0]).unwrap();
+        let cl = closed_loop(&li, &gains);
+        let z = vec![0.0; 20];
+        let mut env = |t: f64, _: &[f64], _: &[f64]| -> Result<Vector6<f64>> {
+            if t > 0.05 {
+                Err(MrError::invalid("wall", "broke"))
+            } else {
+                Ok(Vector6::zeros())
+            }
+        };
+        let (mut a, mut b) = (Workspace::new(2), Workspace::new(2));
+        let e = simulate_control(
+            &cl,
+            &mut a,
+            &mut b,
+            &[0.0; 2],
+            &[0.0; 2],
+            &z,
+            &z,
+            &z,
+            None,
+            Some(&mut env),
+            None,
+        )
+        .unwrap_err();
+        assert_eq!(e.to_string(), MrError::invalid("wall", "broke").to_string());
+    }
+
+    #[test]
+    fn joint_velocity_pi_is_the_kinematic_loop() {
+        let gains = Gains::new(2, &[4.0, 2.0], &[1.0, 0.5], &[0.0]).unwrap();
+        let (dt, steps) = (0.01, 30);
+        let td: Vec<f64> = (0..steps).flat_map(|k| [0.5, -0.01 * k as f64]).collect();
+        let dtd: Vec<f64> = (0..steps).flat_map(|_| [0.0, -1.0]).collect();
+        let log = simulate_joint_velocity(
+            &gains, true, dt, &[0.0; 2], &[0.0; 2], &td, &dtd, None, None, None,
+        )
+        .unwrap();
+        // by hand: u = dθ_d + Kp e + Ki Σ e dt, θ ← θ + dt u
+        let (mut th, mut ei) = ([0.0f64; 2], [0.0f64; 2]);
+        for k in 0..steps {
+            for i in 0..2 {
+                let e = td[2 * k + i] - th[i];
+                let u = gains.kp[i] * e + gains.ki[i] * ei[i] + dtd[2 * k + i];
+                assert!((log.tau[2 * k + i] - u).abs() < 1e-15);
+                assert!((log.error[2 * k + i] - e).abs() < 1e-15);
+                ei[i] += dt * e;
+                th[i] += dt * u;
+                assert!((log.theta[2 * (k + 1) + i] - th[i]).abs() < 1e-15);
+            }
+        }
+        assert!(log.wrench.is_none());
+    }
 }

@@ -33,8 +33,8 @@
 
 use nalgebra::{DMatrix, Matrix4, Matrix6, SVD, Vector3, Vector6};
 
+use super::simulate::{PlantLoop, check_loop_settings, run_plant_loop};
 use crate::dynamics::crba::crba_unchecked;
-use crate::dynamics::integrate::{StepScratch, step};
 use crate::dynamics::rnea::rnea_unchecked;
 use crate::dynamics::{Integrator, Workspace, ad_mul, check_call};
 use crate::error::{MrError, Result};
@@ -636,7 +636,8 @@ fn check_rows(name: &str, data: Option<&[f64]>, width: usize, rows: usize) -> Re
 /// at (θ_k, θ̇_k); a velocity law then sets θ ← θ + dt u, θ̇ ← u; a torque law clips u to
 /// ±`tau_limit` and integrates the plant in `substeps` steps of h = dt / substeps under the tip
 /// wrench `f_tip` row k, or, with an environment, under `environment(t_k + s h, θ, θ̇)` evaluated
-/// before each sub-step s.
+/// before each sub-step s. The plant side is [`super::simulate::run_plant_loop`], shared with
+/// the joint-space loop.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_task_control(
     cl: &TaskLoop<'_>,
@@ -645,8 +646,8 @@ pub fn simulate_task_control(
     theta0: &[f64],
     dtheta0: &[f64],
     f_tip: Option<&[f64]>,
-    mut environment: Option<&mut Environment<'_>>,
-    mut progress: Option<&mut dyn FnMut(usize)>,
+    environment: Option<&mut Environment<'_>>,
+    progress: Option<&mut dyn FnMut(usize)>,
 ) -> Result<TaskSimulationLog> {
     let n = cl.plant.dof();
     cl.plant.check_joint_vector("theta0", theta0)?;
@@ -667,7 +668,7 @@ pub fn simulate_task_control(
         ctrl.model.require_inertias()?;
         Some(li)
     };
-    super::simulate::check_loop_settings(
+    check_loop_settings(
         n,
         cl.dt,
         cl.substeps,
@@ -703,146 +704,73 @@ pub fn simulate_task_control(
     } else {
         0
     };
-    let log_wrench = f_tip.is_some() || environment.is_some();
-    let mut log = TaskSimulationLog {
-        steps,
-        n,
-        theta: vec![0.0; (steps + 1) * n],
-        dtheta: vec![0.0; (steps + 1) * n],
-        tau: vec![0.0; steps * n],
-        error: vec![0.0; steps * width],
-        error_width: width,
-        derror: if joint {
-            Some(vec![0.0; steps * n])
-        } else {
-            None
-        },
-        wrench: if log_wrench {
-            Some(vec![0.0; steps * 6])
-        } else {
-            None
-        },
-        last_error: Vector6::zeros(),
+    let mut error = vec![0.0; steps * width];
+    let mut derror = if joint {
+        Some(vec![0.0; steps * n])
+    } else {
+        None
     };
     let mut st = TaskState::new();
     let mut ws = TaskWorkspace::new(n);
-    let mut sc = StepScratch::new(n);
-    let mut u = vec![0.0; n];
-    let mut th = theta0.to_vec();
-    let mut dth = dtheta0.to_vec();
-    log.theta[..n].copy_from_slice(&th);
-    log.dtheta[..n].copy_from_slice(&dth);
-    let h = cl.dt / cl.substeps as f64;
-    let every = (steps / 100).max(1);
-    let mut w = Vector6::zeros();
-    for k in 0..steps {
-        let tk = k as f64 * cl.dt;
+    let pl = PlantLoop {
+        plant: plant_li,
+        g: cl.g,
+        tau_limit: cl.tau_limit,
+        dt: cl.dt,
+        substeps: cl.substeps,
+        method: cl.method,
+    };
+    let command = |k: usize,
+                   tk: f64,
+                   th: &[f64],
+                   dth: &[f64],
+                   w: Option<&Vector6<f64>>,
+                   u: &mut [f64]|
+     -> Result<()> {
         let r = reference.sample(k);
-        if let Some(env) = environment.as_mut() {
-            w = env_wrench(env, tk, &th, &dth)?;
-        } else if let Some(f) = f_tip {
-            w = Vector6::from_column_slice(&f[k * 6..k * 6 + 6]);
-        }
-        ctrl.command(
-            &mut st,
-            &mut ws,
-            tk,
-            &th,
-            &dth,
-            if log_wrench { Some(&w) } else { None },
-            &r,
-            &mut u,
-        )?;
+        ctrl.command(&mut st, &mut ws, tk, th, dth, w, &r, u)?;
         if u.iter().any(|x| !x.is_finite()) {
             return Err(MrError::invalid(
                 "controller",
                 format!("returned a non-finite command at t = {tk}"),
             ));
         }
-        if let (Some(td), Some(dtd)) = (reference.theta, reference.dtheta) {
-            let de = log
-                .derror
-                .as_mut()
-                .expect("allocated with a joint reference");
+        if let (Some(td), Some(dtd), Some(de)) =
+            (reference.theta, reference.dtheta, derror.as_mut())
+        {
             for i in 0..n {
-                log.error[k * n + i] = td[k * n + i] - th[i];
+                error[k * n + i] = td[k * n + i] - th[i];
                 de[k * n + i] = dtd[k * n + i] - dth[i];
             }
         } else if let (true, Some(xd)) = (task, r.x) {
-            let (xe, _) = x_err(&fk_space_unchecked(cl.plant, &th), &xd)?;
-            log.error[k * 6..k * 6 + 6].copy_from_slice(xe.as_slice());
+            let (xe, _) = x_err(&fk_space_unchecked(cl.plant, th), &xd)?;
+            error[k * 6..k * 6 + 6].copy_from_slice(xe.as_slice());
         }
-        if let Some(li) = plant_li {
-            if let Some(lim) = cl.tau_limit {
-                for i in 0..n {
-                    u[i] = u[i].clamp(-lim[i], lim[i]);
-                }
-            }
-            let fk = f_tip.map(|f| Vector6::from_column_slice(&f[k * 6..k * 6 + 6]));
-            for s in 0..cl.substeps {
-                let ws_env;
-                let fs = match environment.as_mut() {
-                    Some(env) => {
-                        ws_env = env_wrench(env, tk + s as f64 * h, &th, &dth)?;
-                        Some(&ws_env)
-                    }
-                    None => fk.as_ref(),
-                };
-                let res = step(
-                    li,
-                    &mut ws_plant,
-                    &mut sc,
-                    cl.method,
-                    &mut th,
-                    &mut dth,
-                    &u,
-                    &cl.g,
-                    fs,
-                    h,
-                );
-                if res.is_err() || th.iter().chain(dth.iter()).any(|x| !x.is_finite()) {
-                    let why = match res {
-                        Err(e) => format!(": {e}"),
-                        Ok(()) => ": the state became non-finite".to_string(),
-                    };
-                    return Err(MrError::numerical(format!(
-                        "closed-loop simulation diverged at step {} of {steps} (sub-step {} of \
-                         {}, t = {:.6} s){why}",
-                        k + 1,
-                        s + 1,
-                        cl.substeps,
-                        tk + (s + 1) as f64 * h
-                    )));
-                }
-            }
-        } else {
-            for i in 0..n {
-                th[i] += cl.dt * u[i];
-            }
-            dth.copy_from_slice(&u);
-        }
-        log.tau[k * n..(k + 1) * n].copy_from_slice(&u);
-        if let Some(wl) = log.wrench.as_mut() {
-            wl[k * 6..k * 6 + 6].copy_from_slice(w.as_slice());
-        }
-        log.theta[(k + 1) * n..(k + 2) * n].copy_from_slice(&th);
-        log.dtheta[(k + 1) * n..(k + 2) * n].copy_from_slice(&dth);
-        if let Some(p) = progress.as_mut() {
-            if (k + 1) % every == 0 || k + 1 == steps {
-                p(k + 1);
-            }
-        }
-    }
-    log.last_error = st.last_error;
-    Ok(log)
-}
-
-fn env_wrench(env: &mut Environment<'_>, t: f64, th: &[f64], dth: &[f64]) -> Result<Vector6<f64>> {
-    let w = env(t, th, dth)?;
-    if w.iter().any(|x| !x.is_finite()) {
-        return Err(MrError::non_finite("environment"));
-    }
-    Ok(w)
+        Ok(())
+    };
+    let run = run_plant_loop(
+        &pl,
+        &mut ws_plant,
+        theta0,
+        dtheta0,
+        steps,
+        f_tip,
+        environment,
+        progress,
+        command,
+    )?;
+    Ok(TaskSimulationLog {
+        steps,
+        n,
+        theta: run.theta,
+        dtheta: run.dtheta,
+        tau: run.tau,
+        error,
+        error_width: width,
+        derror,
+        wrench: run.wrench,
+        last_error: st.last_error,
+    })
 }
 
 #[cfg(test)]
