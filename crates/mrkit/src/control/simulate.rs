@@ -146,7 +146,7 @@ pub fn simulate_control(
         &[cl.g, cl.g_model],
         cl.tau_limit,
     )?;
-    let steps = if n == 0 { 0 } else { theta_d.len() / n };
+    let steps = theta_d.len().checked_div(n).unwrap_or(0);
     check_rows("thetamatd", theta_d, n, steps, "desired joint values")?;
     check_rows("dthetamatd", dtheta_d, n, steps, "desired joint velocities")?;
     check_rows(
@@ -288,7 +288,7 @@ pub fn simulate_joint_velocity(
         }
     }
     check_loop_settings(n, dt, 1, "substeps", &[], None)?;
-    let steps = if n == 0 { 0 } else { theta_d.len() / n };
+    let steps = theta_d.len().checked_div(n).unwrap_or(0);
     check_rows("theta_d", theta_d, n, steps, "desired joint values")?;
     check_rows("dtheta_d", dtheta_d, n, steps, "desired joint velocities")?;
     if let Some(f) = f_tip {
