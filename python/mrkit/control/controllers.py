@@ -13,9 +13,9 @@ Joint space (section 11.3-11.4):
 * :class:`JointPID` -- ``tau = Kp e + Ki int e + Kd de`` (eq. 11.32);
 * :class:`PDGravity` -- ``tau = Kp e + Ki int e + Kd de + g~(theta)`` (eq. 11.38);
 * :class:`ComputedTorque` -- ``tau = M~(theta)(ddtheta_d + Kp e + Ki int e + Kd de) + h~``
-  (eq. 11.35). The last three run entirely in Rust inside :func:`mrkit.control.simulate`, as do
-  the task-space, force, hybrid and impedance controllers below (``mrkit::control::task_space``
-  reproduces their ``__call__`` term by term).
+  (eq. 11.35). These four run entirely in Rust inside :func:`mrkit.control.simulate` (also with
+  an ``environment``), as do the task-space, force, hybrid and impedance controllers below
+  (``mrkit::control::task_space`` reproduces their ``__call__`` term by term).
 
 Task space (sections 11.3.2, 11.4.4; end-effector frame {b}, twists (omega, v), body frame):
 
