@@ -187,3 +187,17 @@ def test_environment_errors_propagate(ur5, wrong, ref):
         with pytest.raises(ValueError, match="environment"):
             simulate(ur5, c, ref, DT, theta0=TH0,
                      environment=lambda t, th, dth: np.full(6, np.nan))
+
+
+def test_subclass_overriding_call_takes_the_callback_path():
+    # A subclass of a built-in joint controller that changes the law must be simulated with its
+    # own __call__, not the Rust loop of the parent class.
+    ur5 = mrkit.robots.ur5()
+
+    class Zero(ComputedTorque):
+        def __call__(self, t, state, ref):
+            return np.zeros(ur5.dof)
+
+    ref = Reference.setpoint(np.full(ur5.dof, 0.3), 20)
+    log = simulate(ur5, Zero(ur5, 50.0, 0.0, 10.0), ref, 0.01)
+    assert np.all(log.tau == 0.0)

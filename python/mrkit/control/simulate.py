@@ -274,7 +274,8 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     bar = _progress_bar(progress, N)
     try:
         joint = reference.theta is not None and not _force_callback
-        if joint and isinstance(controller, (ComputedTorque, JointPID, PDGravity)):
+        # Exact classes only: a subclass may override __call__, which the Rust loop would ignore.
+        if joint and type(controller) in (ComputedTorque, JointPID, PDGravity):
             return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft,
                                   environment, lim, method, int(substeps), bar, t)
         if joint and type(controller) is JointVelocityPI and controller.n == n:
