@@ -142,6 +142,18 @@ where
     }
     let count: usize = batch.iter().product();
     let n_out: usize = out_tail.iter().product();
+    // With an empty output (n = 0 joints) the calls only validate. When no batched input holds
+    // any number either (e.g. theta of shape (10**9, 10**9, 0)), every element is the same
+    // call: make it once instead of `count` times (which would never end).
+    let calls = if ins
+        .iter()
+        .chain(extra)
+        .any(|i| !i.batch.is_empty() && i.width > 0)
+    {
+        count
+    } else {
+        count.min(1)
+    };
     let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
         let mut views: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
         let mut used = 0;
@@ -158,7 +170,7 @@ where
     let one = &one;
     let run = move |out: &mut [f64]| -> mrkit::Result<()> {
         if n_out == 0 {
-            return with_ws(|ws| (0..count).try_for_each(|k| one(k, &mut [], ws)));
+            return with_ws(|ws| (0..calls).try_for_each(|k| one(k, &mut [], ws)));
         }
         if count >= PARALLEL_MIN {
             use rayon::prelude::*;

@@ -9,13 +9,15 @@ use std::borrow::Cow;
 
 use mrkit::MrError;
 use nalgebra::SMatrix;
+use numpy::npyffi::{PY_ARRAY_API, npy_intp};
 use numpy::{
-    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+    Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple};
+use std::os::raw::c_int;
 
 use crate::errors::to_py;
 
@@ -122,7 +124,7 @@ impl SeqReader {
             // SAFETY: read under the GIL, nothing else runs meanwhile.
             match unsafe { a.as_slice() } {
                 Ok(s) if a.is_c_contiguous() => self.data.extend_from_slice(s),
-                _ => self.data.extend(unsafe { a.as_array() }.iter().copied()),
+                _ => self.data.extend_from_slice(&copy_strided(a)?),
             }
             return Ok(true);
         }
@@ -292,7 +294,7 @@ impl<'py> ArrayArg<'py> {
             // same unspecified-but-memory-safe mix of old and new values as in NumPy itself.
             Source::Array(arr) => match unsafe { arr.as_slice() } {
                 Ok(s) if arr.is_c_contiguous() => Cow::Borrowed(s),
-                _ => Cow::Owned(unsafe { arr.as_array() }.iter().copied().collect()),
+                _ => Cow::Owned(copy_strided(arr)?),
             },
             Source::Owned { data, .. } => Cow::Borrowed(data),
         };
@@ -381,6 +383,23 @@ pub fn fixed<const R: usize, const C: usize>(
     Ok(SMatrix::<f64, R, C>::from_row_slice(&d))
 }
 
+/// The elements of a (non-contiguous) float64 array in row-major order. The buffer is
+/// allocated fallibly: a view far larger than its memory (`np.broadcast_to(x, (10**12, 6))`)
+/// raises `MemoryError` instead of aborting the process on a failed allocation.
+pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
+    let len = a.len();
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "cannot copy an array of shape {} ({len} float64 values)",
+            fmt_shape(a.shape())
+        ))
+    })?;
+    // SAFETY: read under the GIL; `as_array` follows the array's own shape and strides.
+    v.extend(unsafe { a.as_array() }.iter().copied());
+    Ok(v)
+}
+
 /// "(4, 4)" style shape text.
 pub fn fmt_shape(s: &[usize]) -> String {
     match s.len() {
@@ -418,7 +437,7 @@ pub fn new_array<'py>(
     data: Vec<f64>,
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let arr = empty(py, shape);
+    let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array, not shared yet.
     let out = unsafe { arr.as_slice_mut() }
         .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
@@ -436,9 +455,29 @@ pub fn new_array<'py>(
 /// A new, zeroed, C-contiguous float64 array (NumPy allocates it with calloc: one object, no
 /// Rust buffer to hand over, and large batches get lazily zeroed pages). Zeroed rather than
 /// uninitialised because some core functions check their output buffers' sizes and values.
+/// A shape too large to allocate raises NumPy's `MemoryError` (or `ValueError` for a size that
+/// overflows), where `PyArrayDyn::zeros` would panic on the NULL result.
 #[inline]
-pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
-    PyArrayDyn::<f64>::zeros(py, shape, false)
+pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let mut dims = shape
+        .iter()
+        .map(|&d| {
+            npy_intp::try_from(d)
+                .map_err(|_| PyValueError::new_err(format!("dimension {d} is too large")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    // SAFETY: NumPy C-API call under the GIL; `PyArray_Zeros` steals the descriptor reference
+    // and returns a new reference, or NULL with a Python exception set.
+    unsafe {
+        let ptr = PY_ARRAY_API.PyArray_Zeros(
+            py,
+            dims.len() as c_int,
+            dims.as_mut_ptr(),
+            f64::get_dtype(py).into_dtype_ptr(),
+            0,
+        );
+        Ok(Bound::from_owned_ptr_or_err(py, ptr)?.cast_into_unchecked())
+    }
 }
 
 /// Allocate an output array of `shape` and fill it with `fill`, which receives the row-major
@@ -452,7 +491,7 @@ pub fn new_filled<'py, F>(
 where
     F: FnOnce(&mut [f64]) -> mrkit::Result<()> + Send,
 {
-    let arr = empty(py, shape);
+    let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array owned by this call and not visible to Python until it
     // is returned; with the GIL released no Python code can reach it either.
     let out = unsafe { arr.as_slice_mut() }

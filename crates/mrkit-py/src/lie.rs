@@ -117,7 +117,18 @@ where
     let sizes: Vec<usize> = tails.iter().map(|t| t.iter().product()).collect();
     let n_out: usize = tail_out.iter().product::<usize>().max(1);
     let count: usize = shape.iter().product();
-    let mut outv = vec![0.0; count * n_out];
+    // Fallible: broadcasting small arguments, e.g. (10**6, 1, 3) against (1, 10**6, 3), can ask
+    // for far more than memory holds; that is a MemoryError, not an aborted process.
+    let mut outv: Vec<f64> = Vec::new();
+    let total = count.checked_mul(n_out);
+    if total.is_none_or(|len| outv.try_reserve_exact(len).is_err()) {
+        return Err(pyo3::exceptions::PyMemoryError::new_err(format!(
+            "{}: the broadcast result of shape {} does not fit in memory",
+            args[0].name,
+            fmt_shape(&shape)
+        )));
+    }
+    outv.resize(count * n_out, 0.0);
     let slices: Vec<&[f64]> = datas.iter().map(|d| d.as_ref()).collect();
     let run = |outv: &mut [f64]| -> mrkit::Result<()> {
         let mut idx = vec![0usize; nd];
@@ -921,7 +932,7 @@ fn mr_normalize<'py>(
     }
     let n = m * d.iter().map(|x| (x / m) * (x / m)).sum::<f64>().sqrt();
     // Written straight into a new NumPy array: no intermediate Rust buffer.
-    let arr = empty(py, a.dims());
+    let arr = empty(py, a.dims())?;
     // SAFETY: fresh C-contiguous array of the input's shape, not shared yet.
     let o = unsafe { arr.as_slice_mut() }
         .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;

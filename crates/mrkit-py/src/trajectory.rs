@@ -1082,7 +1082,7 @@ static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 impl<'py> Joints<'py> {
     fn read(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
         if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-            return Ok(Self::from_array(a.clone()));
+            return Self::from_array(a.clone());
         }
         if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
             let seq = obj.cast::<PySequence>()?;
@@ -1112,17 +1112,16 @@ impl<'py> Joints<'py> {
         let kw = PyDict::new(py);
         kw.set_item("dtype", py.get_type::<PyFloat>())?;
         let a = asarray.bind(py).call((obj,), Some(&kw))?;
-        Ok(Self::from_array(a.cast_into::<PyArrayDyn<f64>>()?))
+        Self::from_array(a.cast_into::<PyArrayDyn<f64>>()?)
     }
 
-    fn from_array(a: Bound<'py, PyArrayDyn<f64>>) -> Self {
-        if a.is_c_contiguous() {
+    fn from_array(a: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Self> {
+        Ok(if a.is_c_contiguous() {
             Self::Array(a)
         } else {
-            // SAFETY: read under the GIL.
-            let v = unsafe { a.as_array() }.iter().copied().collect();
+            let v = crate::convert::copy_strided(&a)?;
             Self::Owned(a.shape().to_vec(), v)
-        }
+        })
     }
 
     fn shape(&self) -> &[usize] {

@@ -198,11 +198,13 @@ impl TaskWorkspace {
     }
 
     fn resize(&mut self, n: usize) {
+        // First, and always (a no-op once sized): a default workspace already has n = 0 and no
+        // Jacobian columns, but its dynamics workspace still lacks the tip transform.
+        self.dynamics.resize(n);
         if self.n == n && self.jac.len() == n {
             return;
         }
         self.n = n;
-        self.dynamics.resize(n);
         self.jac = vec![Vector6::zeros(); n];
         self.mass = vec![0.0; n * n];
         self.mj = vec![0.0; n * 6];
@@ -939,6 +941,56 @@ mod tests {
         let d = TaskController::dj_dtheta(&ws, &dth);
         assert!(d.norm() > 0.1);
         assert!((d - fd).norm() < 1e-8, "{d} vs {fd}");
+    }
+
+    #[test]
+    fn zero_joint_model_commands_nothing() {
+        // A 0-joint chain (the tip fixed to the base): every law gives an empty command, no
+        // out-of-bounds index on the workspace of a default-sized TaskWorkspace.
+        let chain = OpenChain::from_space(Matrix4::identity(), vec![], false)
+            .unwrap()
+            .with_inertias(vec![Matrix4::identity()], vec![])
+            .unwrap();
+        let i6 = Matrix6::identity();
+        for law in [
+            TaskLaw::ComputedTorque {
+                kp: i6,
+                ki: i6,
+                kd: i6,
+            },
+            TaskLaw::Force {
+                kfp: i6,
+                kfi: i6,
+                kv: i6,
+            },
+            TaskLaw::Impedance {
+                stiffness: i6,
+                damping: i6,
+            },
+        ] {
+            let ctrl = TaskController {
+                law,
+                model: &chain,
+                g: Vector3::new(0.0, 0.0, -9.81),
+            };
+            let r = TaskSample {
+                x: Some(Matrix4::identity()),
+                f: Some(Vector6::zeros()),
+                ..TaskSample::default()
+            };
+            let mut out: [f64; 0] = [];
+            ctrl.command(
+                &mut TaskState::new(),
+                &mut TaskWorkspace::default(),
+                0.0,
+                &[],
+                &[],
+                None,
+                &r,
+                &mut out,
+            )
+            .unwrap();
+        }
     }
 
     #[test]

@@ -249,6 +249,11 @@ pub fn coriolis_matrix(
 pub fn task_mass_matrix(li: &LinkInertias, ws: &mut Workspace, theta: &[f64]) -> Result<[f64; 36]> {
     let j = tip_jacobian(li, ws, theta)?;
     let n = ws.dof();
+    if n == 0 {
+        // J⁺ of a 6 × 0 Jacobian is 0 × 6, so Λ = 0 (nalgebra refuses the SVD of an empty
+        // matrix with a panic).
+        return Ok([0.0; 36]);
+    }
     let mut m = vec![0.0; n * n];
     crba_unchecked(li, ws, &mut m);
     let m = DMatrix::from_row_slice(n, n, &m);
