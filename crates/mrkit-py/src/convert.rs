@@ -459,13 +459,15 @@ pub fn new_array<'py>(
 /// overflows), where `PyArrayDyn::zeros` would panic on the NULL result.
 #[inline]
 pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let mut dims = shape
-        .iter()
-        .map(|&d| {
-            npy_intp::try_from(d)
-                .map_err(|_| PyValueError::new_err(format!("dimension {d} is too large")))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
+    // NumPy allows at most 64 dimensions; no heap allocation for the dims on this hot path.
+    let mut buf = [0 as npy_intp; 64];
+    let dims = buf
+        .get_mut(..shape.len())
+        .ok_or_else(|| PyValueError::new_err(format!("{} dimensions are too many", shape.len())))?;
+    for (o, &d) in dims.iter_mut().zip(shape) {
+        *o = npy_intp::try_from(d)
+            .map_err(|_| PyValueError::new_err(format!("dimension {d} is too large")))?;
+    }
     // SAFETY: NumPy C-API call under the GIL; `PyArray_Zeros` steals the descriptor reference
     // and returns a new reference, or NULL with a Python exception set.
     unsafe {
