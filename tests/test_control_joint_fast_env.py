@@ -201,3 +201,14 @@ def test_subclass_overriding_call_takes_the_callback_path():
     ref = Reference.setpoint(np.full(ur5.dof, 0.3), 20)
     log = simulate(ur5, Zero(ur5, 50.0, 0.0, 10.0), ref, 0.01)
     assert np.all(log.tau == 0.0)
+
+
+@pytest.mark.parametrize("force_callback", [False, True])
+def test_velocity_control_that_overflows_stops_with_an_error(force_callback):
+    # theta += dt u overflowing to inf at the last step is a divergence, not a result.
+    ur5 = mrkit.robots.ur5()
+    ref = Reference.joint(np.full((3, ur5.dof), 1.75e308), dt=1.0)
+    # u = kp (theta_d - theta) = 5e307 and the error integral are finite; theta + dt u is not.
+    with pytest.raises(RuntimeError, match="diverged at step 1 "):
+        simulate(ur5, JointVelocityPI(10.0, n=ur5.dof), ref, 1.0,
+                 theta0=np.full(ur5.dof, 1.7e308), _force_callback=force_callback)

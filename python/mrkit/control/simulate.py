@@ -395,8 +395,12 @@ def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, d
             err[k] = _x_err(chain.fk(th), rk.X)[0]  # type: ignore[arg-type]
         if velocity:
             tau[k] = u
-            th = th + dt * u
+            with np.errstate(over="ignore", invalid="ignore"):  # reported just below
+                th = th + dt * u
             dth = u
+            if not np.all(np.isfinite(th)):
+                raise RuntimeError(f"closed-loop simulation diverged at step {k + 1} of {N} "
+                                   f"(t = {tk + dt:.6f} s): the joint values became non-finite")
         else:
             if lim is not None:
                 u = np.clip(u, -lim, lim)

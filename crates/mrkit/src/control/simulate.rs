@@ -476,6 +476,14 @@ pub(crate) fn run_plant_loop(
                 th[i] += pl.dt * u[i];
             }
             dth.copy_from_slice(&u);
+            if th.iter().any(|x| !x.is_finite()) {
+                return Err(MrError::numerical(format!(
+                    "closed-loop simulation diverged at step {} of {steps} (t = {:.6} s): \
+                     the joint values became non-finite",
+                    k + 1,
+                    tk + pl.dt
+                )));
+            }
         }
         log.tau[k * n..(k + 1) * n].copy_from_slice(&u);
         if let Some(wl) = log.wrench.as_mut() {
