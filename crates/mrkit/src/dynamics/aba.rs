@@ -12,7 +12,7 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
+use super::{Workspace, ad_mul, ad_t_neg, check_call, is_rigid, join};
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 
@@ -88,12 +88,24 @@ pub(crate) fn aba_unchecked(
         ws.d[i] = d;
         ws.uu[i] = uu;
         if i > 0 {
-            let ud = u * (1.0 / d);
-            let ia = ws.inertia[i] - ud * u.transpose();
-            let pa = ws.f[i] + ia * ws.c[i] + ud * uu;
             let x = ws.xf[i];
-            let add_i = x.congruence(&ia);
-            ws.inertia[i - 1] += add_i;
+            let c = ws.c[i];
+            let ud = u * (1.0 / d);
+            let (parent, rest) = ws.inertia.split_at_mut(i);
+            let ii = &rest[0];
+            let parent = &mut parent[i - 1];
+            // I^a c = I^A c − U (Uᵀ c) / D, without forming I^a for the bias force.
+            let pa = ws.f[i] + ii * c + ud * (uu - u.dot(&c));
+            if is_rigid(ii) {
+                // A lone rigid link (the last one): [Ad]ᵀ (I^A − U Uᵀ/D) [Ad] =
+                // [Ad]ᵀ I^A [Ad] − (U' U'ᵀ)/D with U' = [Ad]ᵀ U, and the first term takes the
+                // rigid-body congruence, a third of the general one.
+                let xu = x.act_t(&u);
+                *parent += x.congruence_rigid(ii) - xu * (xu.transpose() * (1.0 / d));
+            } else {
+                let ia = ii - ud * u.transpose();
+                x.congruence_add_general(&ia, parent);
+            }
             ws.f[i - 1] += x.act_t(&pa);
         }
     }

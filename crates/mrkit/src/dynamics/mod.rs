@@ -133,59 +133,100 @@ impl Xf {
     /// work of the general case.
     #[inline]
     pub fn congruence(&self, i: &Matrix6<f64>) -> Matrix6<f64> {
+        if is_rigid(i) {
+            return self.congruence_rigid(i);
+        }
+        let mut out = Matrix6::zeros();
+        self.congruence_add_general(i, &mut out);
+        out
+    }
+
+    /// [`Xf::congruence`] of an inertia with the rigid-body structure `C = m I`, `B = [h]`
+    /// (the caller has checked [`is_rigid`]).
+    #[inline]
+    pub(crate) fn congruence_rigid(&self, i: &Matrix6<f64>) -> Matrix6<f64> {
         let a: Matrix3<f64> = i.fixed_view::<3, 3>(0, 0).into_owned();
         let b: Matrix3<f64> = i.fixed_view::<3, 3>(0, 3).into_owned();
-        let c: Matrix3<f64> = i.fixed_view::<3, 3>(3, 3).into_owned();
-        let m = c[(0, 0)];
-        let rigid = c[(1, 1)] == m
-            && c[(2, 2)] == m
-            && c[(0, 1)] == 0.0
-            && c[(0, 2)] == 0.0
-            && c[(1, 2)] == 0.0
-            && c[(1, 0)] == 0.0
-            && c[(2, 0)] == 0.0
-            && c[(2, 1)] == 0.0
-            && b[(0, 0)] == 0.0
-            && b[(1, 1)] == 0.0
-            && b[(2, 2)] == 0.0
-            && b[(0, 1)] == -b[(1, 0)]
-            && b[(0, 2)] == -b[(2, 0)]
-            && b[(1, 2)] == -b[(2, 1)];
-        if rigid {
-            let h = so3::vee(&b);
-            let p = &self.p;
-            let hp = h.dot(p);
-            let ph = p * h.transpose();
-            let a2 = a + ph + ph.transpose() - p * p.transpose() * m
-                + Matrix3::identity() * (m * p.norm_squared() - 2.0 * hp);
-            let r = &self.r;
-            let ta = r.tr_mul(&(a2 * r));
-            let tb = so3::hat(&r.tr_mul(&(h - p * m)));
-            let mut out = Matrix6::zeros();
-            out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ta);
-            out.fixed_view_mut::<3, 3>(0, 3).copy_from(&tb);
-            out.fixed_view_mut::<3, 3>(3, 0).copy_from(&tb.transpose());
-            out[(3, 3)] = m;
-            out[(4, 4)] = m;
-            out[(5, 5)] = m;
-            return out;
-        }
-        let pm = so3::hat(&self.p);
-        let bp = b * pm;
-        let pc = pm * c;
-        let a2 = a + bp + bp.transpose() - pc * pm;
-        let b2 = b - pc;
+        let m = i[(3, 3)];
+        let h = so3::vee(&b);
+        let p = &self.p;
+        let hp = h.dot(p);
+        let ph = p * h.transpose();
+        let a2 = a + ph + ph.transpose() - p * p.transpose() * m
+            + Matrix3::identity() * (m * p.norm_squared() - 2.0 * hp);
         let r = &self.r;
         let ta = r.tr_mul(&(a2 * r));
-        let tb = r.tr_mul(&(b2 * r));
-        let tc = r.tr_mul(&(c * r));
+        let tb = so3::hat(&r.tr_mul(&(h - p * m)));
         let mut out = Matrix6::zeros();
         out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ta);
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&tb);
         out.fixed_view_mut::<3, 3>(3, 0).copy_from(&tb.transpose());
-        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&tc);
+        out[(3, 3)] = m;
+        out[(4, 4)] = m;
+        out[(5, 5)] = m;
         out
     }
+
+    /// `out += [Ad_T]ᵀ I [Ad_T]` for a general symmetric inertia (the blockwise formula of
+    /// [`Xf::congruence`]). The products with `P = [p]` are column cross products
+    /// ([`mul_hat`], 18 multiplications instead of 27): `BP = B[p]`, `E = C[p]` gives
+    /// `PC = −Eᵀ` and `PCP = −Eᵀ[p]` (C symmetric), so `A' = A + BP + (BP)ᵀ + Eᵀ[p]` and
+    /// `B' = B + Eᵀ`; the result is accumulated in place (no 6×6 temporary).
+    #[inline]
+    pub(crate) fn congruence_add_general(&self, i: &Matrix6<f64>, out: &mut Matrix6<f64>) {
+        let a: Matrix3<f64> = i.fixed_view::<3, 3>(0, 0).into_owned();
+        let b: Matrix3<f64> = i.fixed_view::<3, 3>(0, 3).into_owned();
+        let c: Matrix3<f64> = i.fixed_view::<3, 3>(3, 3).into_owned();
+        let p = &self.p;
+        let bp = mul_hat(&b, p);
+        let et = mul_hat(&c, p).transpose();
+        let a2 = a + bp + bp.transpose() + mul_hat(&et, p);
+        let b2 = b + et;
+        let r = &self.r;
+        let ta = r.tr_mul(&(a2 * r));
+        let tb = r.tr_mul(&(b2 * r));
+        let tc = r.tr_mul(&(c * r));
+        for col in 0..3 {
+            for row in 0..3 {
+                out[(row, col)] += ta[(row, col)];
+                out[(row, col + 3)] += tb[(row, col)];
+                out[(row + 3, col)] += tb[(col, row)];
+                out[(row + 3, col + 3)] += tc[(row, col)];
+            }
+        }
+    }
+}
+
+/// `M [p]` by columns: `[p]`'s columns are `(0, p_z, −p_y)`, `(−p_z, 0, p_x)`, `(p_y, −p_x, 0)`.
+#[inline(always)]
+pub(crate) fn mul_hat(m: &Matrix3<f64>, p: &Vector3<f64>) -> Matrix3<f64> {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    Matrix3::from_columns(&[
+        c1 * p.z - c2 * p.y,
+        c2 * p.x - c0 * p.z,
+        c0 * p.y - c1 * p.x,
+    ])
+}
+
+/// Whether a 6×6 inertia has the exact rigid-body structure `[[A, [h]], [[h]ᵀ, m I]]` (a rigid
+/// body or a sum of rigid bodies, as CRBA's composites): `C = m I` and `B` skew-symmetric.
+#[inline]
+pub(crate) fn is_rigid(i: &Matrix6<f64>) -> bool {
+    let m = i[(3, 3)];
+    i[(4, 4)] == m
+        && i[(5, 5)] == m
+        && i[(3, 4)] == 0.0
+        && i[(3, 5)] == 0.0
+        && i[(4, 5)] == 0.0
+        && i[(4, 3)] == 0.0
+        && i[(5, 3)] == 0.0
+        && i[(5, 4)] == 0.0
+        && i[(0, 3)] == 0.0
+        && i[(1, 4)] == 0.0
+        && i[(2, 5)] == 0.0
+        && i[(0, 4)] == -i[(1, 3)]
+        && i[(0, 5)] == -i[(2, 3)]
+        && i[(1, 5)] == -i[(2, 4)]
 }
 
 /// `ad_V W = [V, W] = (ω × ω', ω × v' + v × ω')` (eq. 3.87).
