@@ -440,3 +440,59 @@ pub(crate) fn build_link_inertias(
 
 /// Default gravity (m/s²), along −z of the space frame.
 pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn xf(seed: f64) -> Xf {
+        let w = Vector3::new(0.3 + seed, -0.7, 0.4 * seed - 0.2);
+        Xf {
+            r: so3::exp(&w),
+            p: Vector3::new(0.25 - seed, 0.6, -0.35 * seed),
+        }
+    }
+
+    /// The blockwise congruences against the dense product `[Ad]ᵀ I [Ad]`, for a rigid-body
+    /// inertia (fast path), a general symmetric positive-definite one (the articulated inertias
+    /// of ABA) and the ABA split `[Ad]ᵀ (I − U Uᵀ/D) [Ad] = [Ad]ᵀ I [Ad] − U'U'ᵀ/D`.
+    #[test]
+    fn congruence_matches_dense_product() {
+        for k in 0..5 {
+            let x = xf(k as f64 * 0.37);
+            let ad = x.adjoint();
+            let h = Vector3::new(0.2, -0.1 + 0.05 * k as f64, 0.3);
+            let m = 2.5;
+            let mut g = Matrix6::zeros();
+            let ic = Matrix3::new(0.4, 0.01, -0.02, 0.01, 0.3, 0.03, -0.02, 0.03, 0.5);
+            g.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(ic - so3::hat(&h) * so3::hat(&h) / m));
+            g.fixed_view_mut::<3, 3>(0, 3).copy_from(&so3::hat(&h));
+            g.fixed_view_mut::<3, 3>(3, 0)
+                .copy_from(&so3::hat(&h).transpose());
+            g.fixed_view_mut::<3, 3>(3, 3)
+                .copy_from(&(Matrix3::identity() * m));
+            assert!(is_rigid(&g));
+            let dense = ad.transpose() * g * ad;
+            assert!((x.congruence(&g) - dense).amax() < 1e-13);
+            assert!((x.congruence_rigid(&g) - dense).amax() < 1e-13);
+
+            let l = Matrix6::from_fn(|i, j| ((i * 7 + j * 3 + k) % 11) as f64 * 0.1 - 0.4);
+            let ig = l * l.transpose() + Matrix6::identity();
+            assert!(!is_rigid(&ig));
+            let dense = ad.transpose() * ig * ad;
+            assert!((x.congruence(&ig) - dense).amax() < 1e-12);
+            let mut acc = Matrix6::identity();
+            x.congruence_add_general(&ig, &mut acc);
+            assert!((acc - dense - Matrix6::identity()).amax() < 1e-12);
+
+            let a = Vector6::new(0.0, 0.6, 0.8, 0.1, -0.2, 0.05);
+            let u = g * a;
+            let d = a.dot(&u);
+            let ia = g - u * u.transpose() / d;
+            let xu = x.act_t(&u);
+            let split = x.congruence_rigid(&g) - xu * xu.transpose() / d;
+            assert!((split - ad.transpose() * ia * ad).amax() < 1e-12);
+        }
+    }
+}
