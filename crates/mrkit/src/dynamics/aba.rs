@@ -56,14 +56,18 @@ pub(crate) fn aba_unchecked(
 ) -> Result<()> {
     let n = ws.dof();
     ws.v[0] = Vector6::zeros();
+    // The twist is carried in a local from one link to the next (not re-read from `ws.v`): the
+    // reload of a just-stored vector stalls on store forwarding.
+    let mut v = Vector6::zeros();
     for i in 0..n {
         let ai = &li.a_list[i];
-        let vi = ws.xf[i].act(&ws.v[i]) + ai * dtheta[i];
+        let vi = ws.xf[i].act(&v) + ai * dtheta[i];
         ws.c[i] = ad_mul(&vi, ai) * dtheta[i];
         let gi = &li.g_list[i];
         ws.f[i] = ad_t_neg(&vi, &(gi * vi));
         ws.inertia[i] = *gi;
         ws.v[i + 1] = vi;
+        v = vi;
     }
     if let (Some(ft), true) = (f_tip, n > 0) {
         let add = ws.xf[n].act_t(ft);
