@@ -116,7 +116,11 @@ pub(crate) fn aba_unchecked(
     let mut a = join(&Vector3::zeros(), &(-g));
     for i in 0..n {
         let ap = ws.xf[i].act(&a) + ws.c[i];
-        let qdd = (ws.uu[i] - ws.u[i].dot(&ap)) / ws.d[i];
+        // 1/D_i does not depend on the acceleration carried from the parent: as a separate
+        // reciprocal it leaves the loop-carried chain (a division there is ~15 cycles of latency
+        // per joint).
+        let d_inv = 1.0 / ws.d[i];
+        let qdd = (ws.uu[i] - ws.u[i].dot(&ap)) * d_inv;
         ddtheta[i] = qdd;
         a = ap + li.a_list[i] * qdd;
     }
