@@ -13,7 +13,7 @@ use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::kinematics::{IkOptions, IkWorkspace, fk, ik, jacobian};
 use mrkit::lie::se3;
 use mrkit::model::OpenChain;
-use nalgebra::{Matrix4, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix4, Vector6};
 use rayon::prelude::*;
 
 mod robots;
