@@ -12,7 +12,7 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
+use super::{Workspace, ad_mul, ad_t_neg, check_call, is_rigid, join};
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 
@@ -56,14 +56,18 @@ pub(crate) fn aba_unchecked(
 ) -> Result<()> {
     let n = ws.dof();
     ws.v[0] = Vector6::zeros();
+    // The twist is carried in a local from one link to the next (not re-read from `ws.v`): the
+    // reload of a just-stored vector stalls on store forwarding.
+    let mut v = Vector6::zeros();
     for i in 0..n {
         let ai = &li.a_list[i];
-        let vi = ws.xf[i].act(&ws.v[i]) + ai * dtheta[i];
+        let vi = ws.xf[i].act(&v) + ai * dtheta[i];
         ws.c[i] = ad_mul(&vi, ai) * dtheta[i];
         let gi = &li.g_list[i];
         ws.f[i] = ad_t_neg(&vi, &(gi * vi));
         ws.inertia[i] = *gi;
         ws.v[i + 1] = vi;
+        v = vi;
     }
     if let (Some(ft), true) = (f_tip, n > 0) {
         let add = ws.xf[n].act_t(ft);
@@ -88,19 +92,35 @@ pub(crate) fn aba_unchecked(
         ws.d[i] = d;
         ws.uu[i] = uu;
         if i > 0 {
-            let ud = u * (1.0 / d);
-            let ia = ws.inertia[i] - ud * u.transpose();
-            let pa = ws.f[i] + ia * ws.c[i] + ud * uu;
             let x = ws.xf[i];
-            let add_i = x.congruence(&ia);
-            ws.inertia[i - 1] += add_i;
+            let c = ws.c[i];
+            let ud = u * (1.0 / d);
+            let (parent, rest) = ws.inertia.split_at_mut(i);
+            let ii = &rest[0];
+            let parent = &mut parent[i - 1];
+            // I^a c = I^A c − U (Uᵀ c) / D, without forming I^a for the bias force.
+            let pa = ws.f[i] + ii * c + ud * (uu - u.dot(&c));
+            if is_rigid(ii) {
+                // A lone rigid link (the last one): [Ad]ᵀ (I^A − U Uᵀ/D) [Ad] =
+                // [Ad]ᵀ I^A [Ad] − (U' U'ᵀ)/D with U' = [Ad]ᵀ U, and the first term takes the
+                // rigid-body congruence, a third of the general one.
+                let xu = x.act_t(&u);
+                *parent += x.congruence_rigid(ii) - xu * (xu.transpose() * (1.0 / d));
+            } else {
+                let ia = ii - ud * u.transpose();
+                x.congruence_add_general(&ia, parent);
+            }
             ws.f[i - 1] += x.act_t(&pa);
         }
     }
     let mut a = join(&Vector3::zeros(), &(-g));
     for i in 0..n {
         let ap = ws.xf[i].act(&a) + ws.c[i];
-        let qdd = (ws.uu[i] - ws.u[i].dot(&ap)) / ws.d[i];
+        // 1/D_i does not depend on the acceleration carried from the parent: as a separate
+        // reciprocal it leaves the loop-carried chain (a division there is ~15 cycles of latency
+        // per joint).
+        let d_inv = 1.0 / ws.d[i];
+        let qdd = (ws.uu[i] - ws.u[i].dot(&ap)) * d_inv;
         ddtheta[i] = qdd;
         a = ap + li.a_list[i] * qdd;
     }
