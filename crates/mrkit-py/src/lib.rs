@@ -2,6 +2,11 @@
 //! conversion, shape checks and error mapping; all mathematics lives in the `mrkit` crate.
 //!
 //! Each domain file registers its functions in [`_core`]; add a line there for a new domain.
+
+// `!(x > 0.0)` and friends are deliberate: they reject NaN together with the out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Nested `if let`s stay nested: let-chains would raise the minimum Rust version to 1.88.
+#![allow(clippy::collapsible_if)]
 use pyo3::prelude::*;
 
 mod batch;
