@@ -5,6 +5,8 @@ to rounding; the environment callable is called at the same instants with the sa
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 
@@ -12,7 +14,7 @@ import mrkit
 from mrkit import se3
 from mrkit.control import (ForceControl, HybridMotionForce, Impedance, Reference,
                            TaskComputedTorque, TaskVelocityPI, simulate)
-import importlib
+
 simulate_module = importlib.import_module("mrkit.control.simulate")
 
 TH0 = np.array([0.3, -0.9, 1.1, -0.6, -1.2, 0.4])

@@ -404,26 +404,14 @@ fn _mr_simulate_control<'py>(
         method: Integrator::Euler,
         integral: IntegralRule::Reference,
     };
-    let log = py
-        .detach(|| {
-            WS.with(|w| {
-                let (a, b) = &mut *w.borrow_mut();
-                control::simulate_control(
-                    &cl,
-                    a,
-                    b,
-                    &th0,
-                    &dth0,
-                    &td,
-                    &dtd,
-                    &ddtd,
-                    ft.as_deref(),
-                    None,
-                    None,
-                )
-            })
-        })
-        .map_err(to_py)?;
+    let log = run_joint_loop(
+        py,
+        Callbacks::new(None, None),
+        &cl,
+        [&th0, &dth0],
+        [&td, &dtd, &ddtd],
+        ft.as_deref(),
+    )?;
     let theta = log.theta[n..].to_vec();
     Ok((
         new_array(py, log.tau, &[steps, n])?,
@@ -552,25 +540,34 @@ fn simulate_joint_control<'py>(
         method: m,
         integral: rule,
     };
-    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
+    let log = run_joint_loop(
+        py,
+        Callbacks::new(progress, environment),
+        &cl,
+        [&th0, &dth0],
+        [&td, &dtd, &ddtd],
+        ft.as_deref(),
+    )?;
+    joint_log_dict(py, log)
+}
+
+/// [`control::simulate_control`] with the GIL released and the thread's workspaces, from the
+/// initial state (θ_0, θ̇_0) along the reference (θ_d, θ̇_d, θ̈_d); the drop-in's
+/// `SimulateControl` and `simulate_joint_control` both run through here.
+fn run_joint_loop(
+    py: Python<'_>,
+    callbacks: Callbacks,
+    cl: &ClosedLoop<'_>,
+    [th0, dth0]: [&[f64]; 2],
+    [td, dtd, ddtd]: [&[f64]; 3],
+    f_tip: Option<&[f64]>,
+) -> PyResult<control::SimulationLog> {
+    callbacks.run(py, |prog, env| {
         WS.with(|w| {
             let (a, b) = &mut *w.borrow_mut();
-            control::simulate_control(
-                &cl,
-                a,
-                b,
-                &th0,
-                &dth0,
-                &td,
-                &dtd,
-                &ddtd,
-                ft.as_deref(),
-                env,
-                prog,
-            )
+            control::simulate_control(cl, a, b, th0, dth0, td, dtd, ddtd, f_tip, env, prog)
         })
-    })?;
-    joint_log_dict(py, log)
+    })
 }
 
 /// Joint velocity control (`JointVelocityPI`) on the kinematic plant, theta_{k+1} = theta_k +

@@ -85,7 +85,14 @@ struct Scratch {
     eint_in: Vec<f64>,
 }
 
-fn check_rows(name: &str, data: &[f64], width: usize, rows: usize, what: &str) -> Result<()> {
+/// `data` is `rows × width` finite numbers (row-major), one row per reference sample.
+pub(crate) fn check_rows(
+    name: &str,
+    data: &[f64],
+    width: usize,
+    rows: usize,
+    what: &str,
+) -> Result<()> {
     if data.len() != rows * width {
         return Err(MrError::shape(
             name,

@@ -616,20 +616,12 @@ pub struct TaskLoop<'a> {
 /// The environment: `(t, θ, θ̇) -> F`, the wrench the end-effector applies to it (in {b}).
 pub type Environment<'e> = dyn FnMut(f64, &[f64], &[f64]) -> Result<Vector6<f64>> + 'e;
 
+/// [`super::simulate::check_rows`] of an optional reference part.
 fn check_rows(name: &str, data: Option<&[f64]>, width: usize, rows: usize) -> Result<()> {
-    if let Some(d) = data {
-        if d.len() != rows * width {
-            return Err(MrError::shape(
-                name,
-                format!("({rows}, {width}) rows, one per reference sample"),
-                format!("{} values", d.len()),
-            ));
-        }
-        if d.iter().any(|x| !x.is_finite()) {
-            return Err(MrError::non_finite(name));
-        }
+    match data {
+        Some(d) => super::simulate::check_rows(name, d, width, rows, "values"),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Simulate the plant under a task-space controller, step for step as `mrkit.control.simulate`
