@@ -19,6 +19,9 @@ RANK_TOL = 1e-9
 # An LP optimum t > STRICT_TOL (with every variable boxed to [-1, 1]) certifies that strict
 # inequalities hold: HiGHS' primal feasibility tolerance is 1e-7, so smaller optima are noise.
 STRICT_TOL = 1e-7
+# The fallback LP's margin t (with 1^T k = 1) must exceed this to count as closed: t is the
+# reciprocal of the book's optimum 1^T k, so this caps that optimum at 1e10.
+NORMALISED_TOL = 1e-10
 
 
 def linprog(**kwargs: Any) -> Any:
@@ -60,14 +63,40 @@ def positive_span(W: _Array) -> tuple[int, _Array | None, _Array | None]:
         lp = linprog(c=np.ones(m), A_eq=W.T, b_eq=np.zeros(n), bounds=[(1.0, None)] * m)
         if lp.status == 0:
             return rank, np.asarray(lp.x, dtype=np.float64), None
-        if lp.status != 2:  # pragma: no cover - HiGHS reports only optimal or infeasible here
-            raise RuntimeError(f"HiGHS could not decide the closure LP: {lp.message}")
+        if lp.status != 2:
+            k = _normalised_span(W)
+            if k is not None:
+                return rank, k, None
     sep = linprog(c=-W.sum(axis=0), A_ub=-W, b_ub=np.zeros(m), bounds=[(-1.0, 1.0)] * n)
     V = np.asarray(sep.x, dtype=np.float64) if sep.status == 0 else np.zeros(n)
     if not (sep.status == 0 and -sep.fun > STRICT_TOL):
         V = null[:, 0] if null.shape[1] else V
     norm = np.linalg.norm(V)
     return rank, None, V / norm if norm > 0 else V
+
+
+def _normalised_span(W: _Array) -> _Array | None:
+    """Fallback when HiGHS cannot decide the book's LP (status "unknown", seen within ~1e-9 of
+    the closure boundary, where its solution k grows without bound). The bounded equivalent
+
+        maximize t  subject to  F k = 0,  k_i >= t,  1^T k = 1
+
+    has ``t > 0`` iff the book's LP is feasible; then ``k / t`` solves it (``k / t >= 1``).
+    """
+    m, n = W.shape
+    c = np.zeros(m + 1)
+    c[-1] = -1.0
+    A_eq = np.zeros((n + 1, m + 1))
+    A_eq[:n, :m] = W.T
+    A_eq[n, :m] = 1.0
+    b_eq = np.zeros(n + 1)
+    b_eq[n] = 1.0
+    A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])
+    lp = linprog(c=c, A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=b_eq,
+                 bounds=[(0.0, None)] * m + [(None, None)])
+    if lp.status != 0 or -lp.fun <= NORMALISED_TOL:
+        return None
+    return np.asarray(lp.x[:m] / -lp.fun, dtype=np.float64)
 
 
 def strict_feasible(A_strict: _Array, null: _Array) -> _Array | None:
