@@ -24,7 +24,7 @@ __all__ = ["plot_grasp"]
 def _pyplot() -> Any:
     try:
         import matplotlib.pyplot as plt
-    except ImportError:  # pragma: no cover - matplotlib is a test dependency
+    except ImportError:
         raise ImportError(
             'mrkit.grasp.plot_grasp needs matplotlib: pip install "mrkit[plot]"'
         ) from None

@@ -116,12 +116,16 @@ def push(
     if float(n @ v) <= 0.0:
         return PushResult("breaking", np.zeros(3), np.zeros(2))
     U = mc.velocities  # (2, 2) rows u+, u-
-    # sticking iff v = a u+ + b u- with a, b >= 0
+    scale = max(1.0, float(np.abs(U).max())) * max(1.0, float(np.abs(v).max()))
     det = U[0, 0] * U[1, 1] - U[0, 1] * U[1, 0]
-    if abs(det) > 1e-14 * max(1.0, float(np.abs(U).max()) ** 2):
+    if abs(det) > 1e-12 * scale**2:  # sticking iff v = a u+ + b u- with a, b >= 0
         ab = np.linalg.solve(U.T, v)
         if np.all(ab >= -1e-12):
-            return PushResult("sticking", ab @ mc.twists, ab @ mc.forces)
+            f = ab @ mc.forces
+            return PushResult("sticking", ab @ mc.twists, f / float(f @ n))
+    elif abs(U[0, 0] * v[1] - U[0, 1] * v[0]) <= 1e-12 * scale**2:  # mu = 0: one ray
+        s = float(n @ v) / float(n @ U[0])
+        return PushResult("sticking", s * mc.twists[0], mc.forces[0].copy())
     # sliding: the slider follows the edge on v's side, at the pusher's normal velocity
     t = np.array([-n[1], n[0]])
     ratio = lambda w: float(t @ w) / float(n @ w)  # noqa: E731 - tangential slope of a velocity
