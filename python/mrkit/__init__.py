@@ -18,6 +18,9 @@ trajectory
     Time scalings, paths and time-optimal time scaling (chapter 9).
 control
     Error dynamics, controllers and closed-loop simulation (chapter 11).
+grasp
+    Contact kinematics, form and force closure, friction cones, grasp quality, planar graphical
+    methods, quasistatic assemblies and pushing (chapter 12).
 robots
     The robots of the book and of its exercises.
 urdf, description
@@ -30,7 +33,7 @@ symbolic (imported on demand)
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, control, description, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
+from . import _core, control, description, grasp, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -39,6 +42,7 @@ __all__ = [
     "OpenChain",
     "control",
     "description",
+    "grasp",
     "inertia",
     "plot",
     "robots",
