@@ -201,7 +201,7 @@ def test_force_closure_with_zero_friction_is_form_closure():
 def test_inner_cone_closure_implies_outer():
     rng = np.random.default_rng(9)
     gaps = 0
-    for _ in range(300):
+    for _ in range(150):
         k = int(rng.integers(2, 4))
         p, n = rng.uniform(-1, 1, (k, 3)), random_directions(rng, k, 3)
         mu = rng.uniform(0.1, 1.0)

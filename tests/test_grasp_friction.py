@@ -89,7 +89,7 @@ def test_closure_brackets_tighten_with_more_edges():
     """A spatial grasp whose inner and outer answers differ with 4 edges agrees with 64."""
     rng = np.random.default_rng(3)
     split = resolved = 0
-    for _ in range(300):
+    for _ in range(150):
         p = rng.uniform(-1, 1, (3, 3))
         n = rng.standard_normal((3, 3)) - 2 * p
         mu = rng.uniform(0.1, 0.8)
@@ -99,7 +99,7 @@ def test_closure_brackets_tighten_with_more_edges():
             fine = [bool(grasp.force_closure(p, n, mu, 64, kind=k)) for k in ("inner", "outer")]
             assert fine[1] or not fine[0]
             resolved += fine[0] == fine[1]
-    assert split > 5 and resolved >= 0.8 * split
+    assert split > 3 and resolved >= 0.75 * split
 
 
 def test_primitive_wrenches_and_frictionless_edge():

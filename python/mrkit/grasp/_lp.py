@@ -60,14 +60,14 @@ def positive_span(W: _Array) -> tuple[int, _Array | None, _Array | None]:
     m, n = W.shape
     rank, null = rank_and_null(W)
     if rank == n:
-        lp = linprog(c=np.ones(m), A_eq=W.T, b_eq=np.zeros(n), bounds=[(1.0, None)] * m)
+        lp = linprog(c=np.ones(m), A_eq=W.T, b_eq=np.zeros(n), bounds=(1.0, None))
         if lp.status == 0:
             return rank, np.asarray(lp.x, dtype=np.float64), None
         if lp.status != 2:
             k = _normalised_span(W)
             if k is not None:
                 return rank, k, None
-    sep = linprog(c=-W.sum(axis=0), A_ub=-W, b_ub=np.zeros(m), bounds=[(-1.0, 1.0)] * n)
+    sep = linprog(c=-W.sum(axis=0), A_ub=-W, b_ub=np.zeros(m), bounds=(-1.0, 1.0))
     V = np.asarray(sep.x, dtype=np.float64) if sep.status == 0 else np.zeros(n)
     if not (sep.status == 0 and -sep.fun > STRICT_TOL):
         V = null[:, 0] if null.shape[1] else V

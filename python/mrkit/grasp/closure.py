@@ -97,6 +97,7 @@ def _decide(W: _Array, owner: NDArray[np.intp], edges: _Array | None, what: str)
             forces = np.zeros((int(owner.max()) + 1, edges.shape[1]))
             np.add.at(forces, owner, k[:, None] * edges)
         return ClosureResult(True, k, forces, None, W, owner, rank, "")
+    assert V is not None  # positive_span returns a direction whenever k is None
     if rank < n:
         reason = (f"the {what} span only a {rank}-dimensional subspace of the {n}-dimensional "
                   f"wrench space (rank {rank} < {n})")

@@ -105,7 +105,7 @@ def primitive_wrenches(
     mu: ArrayLike = 0.0,
     cone_edges: int = 8,
     kind: str = "inner",
-) -> tuple[_Array, _Array]:
+) -> tuple[_Array, NDArray[np.intp]]:
     """The wrenches of every friction-cone edge at every contact (section 12.2.1).
 
     Their nonnegative combinations are the composite wrench cone of the grasp. Returns
