@@ -60,8 +60,12 @@ def test_twists_and_points_are_checked():
         grasp.classify_contact([0, 0, 0], [0, 0, 1], [1, 0, 0])
     with pytest.raises(ValueError, match="other_twist"):
         grasp.classify_contact([0, 0], [0, 1], [1, 0, 0], [1, 0])
-    with pytest.raises(ValueError, match="normal: row 0 is zero|normals: row 0 is zero"):
+    with pytest.raises(ValueError, match="normal: is zero"):
         grasp.classify_contact([0, 0], [0, 0], [1, 0, 0])
+    with pytest.raises(ValueError, match="normal: expected shape \\(2,\\)"):
+        grasp.classify_contact([0, 0], [0, 0, 1], [1, 0, 0])
+    with pytest.raises(ValueError, match="point: expected a planar \\(2,\\) point"):
+        grasp.motion_cone([0, 0, 0], [1, 0, 0], 0.3, 0.5)
     with pytest.raises(ValueError, match="point: expected"):
         grasp.point_velocity_matrix([1.0, 2.0, 3.0, 4.0])
     with pytest.raises(ValueError, match="query"):

@@ -27,22 +27,39 @@ def as_float(x: ArrayLike, name: str) -> _Array:
     return a
 
 
-def contacts(points: ArrayLike, normals: ArrayLike) -> tuple[_Array, _Array]:
+def contacts(
+    points: ArrayLike, normals: ArrayLike, names: tuple[str, str] = ("points", "normals")
+) -> tuple[_Array, _Array]:
     """Check ``(k, 2)`` or ``(k, 3)`` points and normals; return them with unit normals."""
-    p = as_float(points, "points")
-    n = as_float(normals, "normals")
+    pname, nname = names
+    p = as_float(points, pname)
+    n = as_float(normals, nname)
     if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 1:
         raise ValueError(
-            "points: expected (k, 2) planar or (k, 3) spatial contact points with k >= 1, "
+            f"{pname}: expected (k, 2) planar or (k, 3) spatial contact points with k >= 1, "
             f"got shape {p.shape}"
         )
     if n.shape != p.shape:
-        raise ValueError(f"normals: expected shape {p.shape} like points, got {n.shape}")
+        raise ValueError(f"{nname}: expected shape {p.shape} like {pname}, got {n.shape}")
     lengths = np.linalg.norm(n, axis=1)
     zero = np.flatnonzero(lengths <= ZERO_NORMAL)
     if zero.size:
-        raise ValueError(f"normals: row {int(zero[0])} is zero (a contact normal needs a direction)")
+        raise ValueError(f"{nname}: row {int(zero[0])} is zero (a contact normal needs a direction)")
     return p, n / lengths[:, None]
+
+
+def one_contact(point: ArrayLike, normal: ArrayLike) -> tuple[_Array, _Array]:
+    """One contact: a (2,) or (3,) ``point`` and a nonzero ``normal`` of the same shape."""
+    p = as_float(point, "point")
+    n = as_float(normal, "normal")
+    if p.shape not in ((2,), (3,)):
+        raise ValueError(f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}")
+    if n.shape != p.shape:
+        raise ValueError(f"normal: expected shape {p.shape} like point, got {n.shape}")
+    length = float(np.linalg.norm(n))
+    if length <= ZERO_NORMAL:
+        raise ValueError("normal: is zero (a contact normal needs a direction)")
+    return p, n / length
 
 
 def friction(mu: ArrayLike, k: int, name: str = "mu") -> _Array:

@@ -37,7 +37,7 @@ from .contacts import point_velocity_matrix
 __all__ = ["Assembly", "AssemblyContact", "AssemblyMode", "Body"]
 
 _Array = NDArray[np.float64]
-# force LP feasibility is decided by HiGHS (status 0 = optimal); modes of at most 4^k labels
+# consistent_modes tries 3^k label strings (times 2^s sliding senses): beyond this, too many LPs
 MAX_CONTACTS = 7
 
 

@@ -148,14 +148,11 @@ def classify_contact(
     >>> [classify_contact(p, n, V) for V in ([0, 0, 1], [0, 1, 0], [0, 0, 0], [0, 0, -1])]
     ['B', 'S', 'R', 'P']
     """
-    p, n = _checks.contacts(np.atleast_2d(_checks.as_float(point, "point")),
-                            np.atleast_2d(_checks.as_float(normal, "normal")))
-    if p.shape[0] != 1:
-        raise ValueError(f"point: expected one planar (2,) or spatial (3,) point, got {p.shape}")
-    V = _checks.twist(twist, p.shape[1])
+    p, n = _checks.one_contact(point, normal)
+    V = _checks.twist(twist, p.shape[0])
     if other_twist is not None:
-        V = V - _checks.twist(other_twist, p.shape[1], "other_twist")
-    return _label(p[0], n[0], V, tol)
+        V = V - _checks.twist(other_twist, p.shape[0], "other_twist")
+    return _label(p, n, V, tol)
 
 
 def contact_mode(

@@ -79,15 +79,14 @@ def motion_cone(point: ArrayLike, normal: ArrayLike, mu: float, c: float) -> Mot
     array([[-1.2,  1. ,  0.3],
            [ 1.2,  1. , -0.3]])
     """
-    p, n = _checks.contacts(np.atleast_2d(_checks.as_float(point, "point")),
-                            np.atleast_2d(_checks.as_float(normal, "normal")))
-    if p.shape != (1, 2):
-        raise ValueError(f"point: expected a planar (2,) point, got shape {p.shape[1:]}")
+    p, n = _checks.one_contact(point, normal)
+    if p.shape != (2,):
+        raise ValueError(f"point: expected a planar (2,) point, got shape {p.shape}")
     m = float(_checks.friction(mu, 1)[0])
     cc = _checks.positive(c, "c")
-    t = np.array([-n[0, 1], n[0, 0]])
-    F = np.array([n[0] + m * t, n[0] - m * t])
-    J = point_velocity_matrix(p[0])
+    t = np.array([-n[1], n[0]])
+    F = np.array([n + m * t, n - m * t])
+    J = point_velocity_matrix(p)
     W = F @ J
     Vs = W * np.array([1.0 / cc**2, 1.0, 1.0])
     return MotionCone(F, W, Vs, Vs @ J.T)
