@@ -47,7 +47,7 @@ def positive_span(W: _Array) -> tuple[int, _Array | None, _Array | None]:
 
     Returns ``(rank, k, V)``. When they do, ``k`` (m,) solves the book's LP
 
-        minimize 1^T k  subject to  F k = 0,  k_i >= 1        (F = W^T, eq. 12.14 ff.)
+        minimize 1^T k  subject to  F k = 0,  k_i >= 1        (F = W^T)
 
     and ``V`` is None. Otherwise ``k`` is None and ``V`` (n,), unit length, is a separating
     direction: ``W @ V >= 0`` for every row (Farkas' lemma). It is found by

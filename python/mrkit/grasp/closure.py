@@ -28,7 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _checks
 from ._lp import positive_span
 from .contacts import _wrenches
-from .friction import friction_cone, primitive_wrenches
+from .friction import edge_rows
 
 __all__ = ["ClosureResult", "form_closure", "force_closure", "positively_spans"]
 
@@ -164,7 +164,5 @@ def force_closure(
     """
     p, n = _checks.contacts(points, normals)
     mus = _checks.friction(mu, p.shape[0])
-    W, owner = primitive_wrenches(p, n, mus, cone_edges, kind)
-    edges = np.vstack([friction_cone(n[i], float(mus[i]), cone_edges, kind)
-                       for i in range(p.shape[0])])
-    return _decide(W, owner, edges, "friction-cone wrenches")
+    P, edges, owner = edge_rows(p, n, mus, cone_edges, kind)
+    return _decide(_wrenches(P, edges), owner, edges, "friction-cone wrenches")

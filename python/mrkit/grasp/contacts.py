@@ -8,7 +8,7 @@ ordering: twists ``(omega_z, v_x, v_y)``, wrenches ``(m_z, f_x, f_y)``; spatial 
 
 - The contact wrench of a unit force along ``n`` at ``p`` is ``F = (p x n, n)``; planar
   ``F = (p_x n_y - p_y n_x, n_x, n_y)`` (section 12.1.1).
-- Impenetrability (eq. 12.4-12.6): ``F^T (V_A - V_B) >= 0``.
+- Impenetrability (section 12.1.1): ``F^T (V_A - V_B) >= 0``.
 - Labels: **B** (breaking) when ``F^T (V_A - V_B) > 0``; otherwise **R** (rolling, the contact
   points have equal velocities ``pdot_A = pdot_B``) or **S** (sliding, ``pdot_A != pdot_B``).
   A twist that violates impenetrability gets the label **P** (penetrating; not one of the book's
@@ -207,14 +207,14 @@ class TwistCone:
 
 
 def feasible_twists(points: ArrayLike, normals: ArrayLike) -> TwistCone:
-    """The cone of twists that penetrate no fixed contact, ``{V : F_i^T V >= 0}`` (eq. 12.8).
+    """The cone of twists that penetrate no fixed contact, ``{V : F_i^T V >= 0}`` (section 12.1.3).
 
     Examples
     --------
     >>> import numpy as np
     >>> from mrkit.grasp import feasible_twists
     >>> cone = feasible_twists([[-1.0, 0.0], [1.0, 0.0]], [[0.0, 1.0], [0.0, 1.0]])
-    >>> cone.dim, cone.rays.shape[0], cone.lineality.shape[0]  # lift, tip left/right; slide x
+    >>> cone.dim, cone.rays.shape[0], cone.lineality.shape[0]  # tip about either corner; slide
     (3, 2, 1)
     >>> cone.contains([0.0, 0.0, 1.0]), cone.contains([0.0, 0.0, -1.0])
     (True, False)

@@ -121,17 +121,20 @@ def primitive_wrenches(
            [ 0.5, -1. ,  0.5]]), array([0, 0]))
     """
     p, n = _checks.contacts(points, normals)
-    mus = _checks.friction(mu, p.shape[0])
+    P, E, owner = edge_rows(p, n, _checks.friction(mu, p.shape[0]), cone_edges, kind)
+    return _wrenches(P, E), owner
+
+
+def edge_rows(
+    p: _Array, n: _Array, mus: _Array, cone_edges: int, kind: str
+) -> tuple[_Array, _Array, NDArray[np.intp]]:
+    """Checked contacts to ``(points, edges, owner)``: one row per friction-cone edge."""
     if p.shape[1] == 3 and np.any(mus > 0):
         _edges_count(cone_edges)
-    rows_p, rows_f, owner = [], [], []
-    for i in range(p.shape[0]):
-        E = friction_cone(n[i], float(mus[i]), cone_edges, kind)
-        rows_p.append(np.repeat(p[i : i + 1], E.shape[0], axis=0))
-        rows_f.append(E)
-        owner += [i] * E.shape[0]
-    P, E = np.vstack(rows_p), np.vstack(rows_f)
-    return _wrenches(P, E), np.array(owner, dtype=np.intp)
+    cones = [friction_cone(n[i], float(mus[i]), cone_edges, kind) for i in range(p.shape[0])]
+    counts = [E.shape[0] for E in cones]
+    owner = np.repeat(np.arange(p.shape[0], dtype=np.intp), counts)
+    return p[owner], np.vstack(cones), owner
 
 
 def cone_angle_gap(mu: float, edges: int, kind: str = "inner") -> float:
