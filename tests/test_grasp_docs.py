@@ -21,3 +21,14 @@ def test_page_opens_with_the_package_example():
     doc = mrkit.grasp.__doc__ or ""
     lines = [ln for ln in first.splitlines() if ln.startswith((">>>", "..."))]
     assert lines and all(ln in doc for ln in lines)
+
+
+def test_import_is_lazy():
+    """``import mrkit`` (which imports mrkit.grasp) loads neither SciPy nor matplotlib."""
+    import subprocess
+    import sys
+
+    code = ("import sys, mrkit, mrkit.grasp; "
+            "print(sorted(m for m in ('scipy', 'matplotlib') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
