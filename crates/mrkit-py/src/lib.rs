@@ -17,6 +17,7 @@ mod dynamics;
 mod errors;
 mod kinematics;
 mod lie;
+mod mobile;
 mod spatial;
 mod trajectory;
 mod urdf;
@@ -32,5 +33,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     control::register(m)?;
     urdf::register(m)?;
+    mobile::register(m)?;
     Ok(())
 }

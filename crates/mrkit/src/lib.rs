@@ -12,6 +12,7 @@
 //! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
 //! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
 //! | [`control`] | ch. 11 | controllers and closed-loop simulation |
+//! | [`mobile`] | ch. 13 | wheeled bases, odometry, Dubins/Reeds-Shepp, mobile manipulation |
 
 // `!(x > 0.0)` and friends are deliberate: they reject NaN together with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -22,6 +23,7 @@ pub mod dynamics;
 pub mod error;
 pub mod kinematics;
 pub mod lie;
+pub mod mobile;
 pub mod model;
 pub mod spatial;
 pub mod tol;
