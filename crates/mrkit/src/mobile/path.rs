@@ -90,7 +90,8 @@ impl CarPath {
         q
     }
 
-    /// Configurations every `step` metres of path length, plus the end: rows `(φ, x, y)` with φ
+    /// Configurations every `step` metres of path length (those more than 1e-9 step before the
+    /// end), plus the end: max(1, ⌈L/step − 1e-9⌉) + 1 rows `(φ, x, y)` with φ
     /// continuous (unwrapped) from q0's. The first row is q0 exactly; the last has q1's x, y
     /// exactly and q1's φ plus the multiple of 2π that keeps φ continuous.
     pub fn sample(&self, step: f64) -> Result<Vec<[f64; 3]>> {
@@ -107,9 +108,11 @@ impl CarPath {
         let mut q = self.q0;
         let mut s0 = 0.0; // path length at the start of the current segment
         let mut k = 0usize;
+        // Samples strictly before the end (a sample within 1e-9 step of it would duplicate it).
+        let last = total - 1e-9 * step;
         for &(turn, t) in &self.segments {
             let len = self.radius * t.abs();
-            while (k as f64) * step < s0 + len && (k as f64) * step < total {
+            while (k as f64) * step < s0 + len && (k as f64) * step < last {
                 let ds = (k as f64) * step - s0;
                 out.push(advance(&q, turn, t.signum() * ds / self.radius, self.radius));
                 k += 1;
