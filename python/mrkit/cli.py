@@ -160,9 +160,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     ex.add_argument("--id", action="append", help="only this part or exercise (e.g. 3.4d or 3.4); repeatable")
     ex.add_argument("--json", action="store_true", help="write one JSON object to stdout")
     ex.add_argument("--plots", metavar="DIR", help="also write the exercises' figures as PNG files")
+    from .mobile import cli as mobile_cli
+
+    mobile_cli.add_parser(sub)
     args = parser.parse_args(argv)
     if args.command == "exercises":
         return _exercises(args)
+    if args.command == "youbot":
+        return mobile_cli.run_command(args)
     return 2  # pragma: no cover
 
 
