@@ -33,7 +33,9 @@ fn vector_any(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> 
 
 fn dmatrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let (r, c) = m.shape();
-    let data = (0..r).flat_map(|i| (0..c).map(move |j| m[(i, j)])).collect();
+    let data = (0..r)
+        .flat_map(|i| (0..c).map(move |j| m[(i, j)]))
+        .collect();
     new_array(py, data, &[r, c])
 }
 
@@ -126,7 +128,11 @@ impl PyWheeledBase {
 
     /// H(φ) (..., m, 3) for φ of shape (...).
     #[allow(non_snake_case)]
-    fn H<'py>(&self, py: Python<'py>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn H<'py>(
+        &self,
+        py: Python<'py>,
+        phi: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let a = array(phi, "phi")?;
         let base = &self.inner;
         map_batch(py, &a, &[], "angles", &[base.n_wheels(), 3], |i, o| {
@@ -136,14 +142,25 @@ impl PyWheeledBase {
     }
 
     /// V_b = F u, (..., 3) for u of shape (..., m).
-    fn body_twist<'py>(&self, py: Python<'py>, u: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn body_twist<'py>(
+        &self,
+        py: Python<'py>,
+        u: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let a = array(u, "u")?;
         let base = &self.inner;
         let m = base.n_wheels();
-        map_batch(py, &a, &[m], &format!("(..., {m}) wheel speeds"), &[3], |i, o| {
-            o.copy_from_slice(&base.body_twist(i));
-            Ok(())
-        })
+        map_batch(
+            py,
+            &a,
+            &[m],
+            &format!("(..., {m}) wheel speeds"),
+            &[3],
+            |i, o| {
+                o.copy_from_slice(&base.body_twist(i));
+                Ok(())
+            },
+        )
     }
 
     /// Odometry from q0 (3,) over wheel increments (m,) or (N, m): (3,) or (N, 3).
@@ -246,18 +263,33 @@ impl PyMobileManipulator {
 
     /// T_se (..., 4, 4) for configurations (..., 3 + n + m).
     #[allow(non_snake_case)]
-    fn T_se<'py>(&self, py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn T_se<'py>(
+        &self,
+        py: Python<'py>,
+        config: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let a = array(config, "config")?;
         let r = &self.inner;
         let k = r.config_len();
-        map_batch(py, &a, &[k], &format!("(..., {k}) configurations"), &[4, 4], |i, o| {
-            put(&r.t_se(i)?, o);
-            Ok(())
-        })
+        map_batch(
+            py,
+            &a,
+            &[k],
+            &format!("(..., {k}) configurations"),
+            &[4, 4],
+            |i, o| {
+                put(&r.t_se(i)?, o);
+                Ok(())
+            },
+        )
     }
 
     /// J_e (6, m + n) in {e}.
-    fn jacobian_e<'py>(&self, py: Python<'py>, config: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn jacobian_e<'py>(
+        &self,
+        py: Python<'py>,
+        config: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let c = vector(config, "config", self.inner.config_len())?;
         dmatrix(py, &py_result(self.inner.jacobian_e(&c))?)
     }
@@ -331,7 +363,12 @@ fn mobile_feedback_control<'py>(
         &Vector6::from_column_slice(&vector(integral, "integral", 6)?),
     ))?;
     let v = |x: &Vector6<f64>| new_array(py, x.as_slice().to_vec(), &[6]);
-    Ok((v(&fb.twist)?, v(&fb.x_err)?, v(&fb.integral)?, v(&fb.feedforward)?))
+    Ok((
+        v(&fb.twist)?,
+        v(&fb.x_err)?,
+        v(&fb.integral)?,
+        v(&fb.feedforward)?,
+    ))
 }
 
 /// A Dubins or Reeds-Shepp path.
@@ -395,7 +432,11 @@ fn dubins_path(q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>, radius: f64) -> PyR
 }
 
 #[pyfunction]
-fn reeds_shepp_path(q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>, radius: f64) -> PyResult<PyCarPath> {
+fn reeds_shepp_path(
+    q0: &Bound<'_, PyAny>,
+    q1: &Bound<'_, PyAny>,
+    radius: f64,
+) -> PyResult<PyCarPath> {
     let (a, b) = (vector(q0, "q0", 3)?, vector(q1, "q1", 3)?);
     Ok(PyCarPath {
         inner: py_result(reeds_shepp::reeds_shepp(&a, &b, radius))?,

@@ -98,7 +98,12 @@ fn pinv_solve(j: &DMatrix<f64>, v: &Vector6<f64>, tol: f64) -> Result<DVector<f6
 }
 
 impl MobileManipulator {
-    pub fn new(base: WheeledBase, t_b0: Matrix4<f64>, arm: OpenChain, chassis_height: f64) -> Result<Self> {
+    pub fn new(
+        base: WheeledBase,
+        t_b0: Matrix4<f64>,
+        arm: OpenChain,
+        chassis_height: f64,
+    ) -> Result<Self> {
         check_finite("T_b0", t_b0.as_slice())?;
         se3::check(&t_b0, "T_b0")?;
         check_finite("chassis_height", &[chassis_height])?;
@@ -235,7 +240,10 @@ impl MobileManipulator {
         check_finite("V", v.as_slice())?;
         check_positive("dt", dt)?;
         if !(pinv_tol >= 0.0) || !pinv_tol.is_finite() {
-            return Err(MrError::invalid("pinv_tol", format!("expected a finite value >= 0, got {pinv_tol}")));
+            return Err(MrError::invalid(
+                "pinv_tol",
+                format!("expected a finite value >= 0, got {pinv_tol}"),
+            ));
         }
         let mut j = self.jacobian_e(config)?;
         let (m, n) = (self.n_wheels(), self.n_joints());

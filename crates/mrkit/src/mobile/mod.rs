@@ -33,7 +33,11 @@ pub(crate) fn check_finite(arg: &str, x: &[f64]) -> Result<()> {
 /// Reject a length other than `n`.
 pub(crate) fn check_len(arg: &str, x: &[f64], n: usize) -> Result<()> {
     if x.len() != n {
-        return Err(MrError::shape(arg, format!("({n},)"), format!("({},)", x.len())));
+        return Err(MrError::shape(
+            arg,
+            format!("({n},)"),
+            format!("({},)", x.len()),
+        ));
     }
     check_finite(arg, x)
 }
@@ -41,7 +45,10 @@ pub(crate) fn check_len(arg: &str, x: &[f64], n: usize) -> Result<()> {
 /// Reject a radius, step or duration that is not finite and > 0.
 pub(crate) fn check_positive(arg: &str, x: f64) -> Result<()> {
     if !(x > 0.0) || !x.is_finite() {
-        return Err(MrError::invalid(arg, format!("expected a finite value > 0, got {x}")));
+        return Err(MrError::invalid(
+            arg,
+            format!("expected a finite value > 0, got {x}"),
+        ));
     }
     Ok(())
 }

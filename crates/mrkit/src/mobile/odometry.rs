@@ -36,21 +36,20 @@ pub fn body_displacement(vb: &[f64; 3]) -> [f64; 3] {
 pub fn integrate_twist(q: &[f64; 3], vb: &[f64; 3]) -> [f64; 3] {
     let d = body_displacement(vb);
     let (sp, cp) = q[0].sin_cos();
-    [q[0] + d[0], q[1] + cp * d[1] - sp * d[2], q[2] + sp * d[1] + cp * d[2]]
+    [
+        q[0] + d[0],
+        q[1] + cp * d[1] - sp * d[2],
+        q[2] + sp * d[1] + cp * d[2],
+    ]
 }
 
 /// Odometry over N steps: `increments` holds N rows of m wheel-angle increments (row-major),
 /// `out` receives the N configurations after each step (row-major N × 3).
-pub fn odometry(
-    base: &WheeledBase,
-    q0: &[f64],
-    increments: &[f64],
-    out: &mut [f64],
-) -> Result<()> {
+pub fn odometry(base: &WheeledBase, q0: &[f64], increments: &[f64], out: &mut [f64]) -> Result<()> {
     check_len("q0", q0, 3)?;
     check_finite("dtheta", increments)?;
     let m = base.n_wheels();
-    if increments.len() % m != 0 || out.len() * m != increments.len() * 3 {
+    if !increments.len().is_multiple_of(m) || out.len() * m != increments.len() * 3 {
         return Err(MrError::shape(
             "dtheta",
             format!("(N, {m}) wheel increments"),

@@ -74,15 +74,24 @@ impl WheeledBase {
     /// parallel to the driving direction (cos γ = 0).
     pub fn new(kind: BaseKind, wheels: Vec<Wheel>) -> Result<Self> {
         if wheels.is_empty() {
-            return Err(MrError::invalid("wheels", "a base needs at least one wheel"));
+            return Err(MrError::invalid(
+                "wheels",
+                "a base needs at least one wheel",
+            ));
         }
         for (i, w) in wheels.iter().enumerate() {
-            check_finite(&format!("wheel {i}"), &[w.x, w.y, w.beta, w.gamma, w.radius])?;
+            check_finite(
+                &format!("wheel {i}"),
+                &[w.x, w.y, w.beta, w.gamma, w.radius],
+            )?;
             check_positive(&format!("wheel {i} radius"), w.radius)?;
             if w.gamma.cos().abs() < MIN_COS_GAMMA {
                 return Err(MrError::invalid(
                     &format!("wheel {i} gamma"),
-                    format!("free-sliding angle {} makes cos(gamma) = 0: the wheel cannot drive", w.gamma),
+                    format!(
+                        "free-sliding angle {} makes cos(gamma) = 0: the wheel cannot drive",
+                        w.gamma
+                    ),
                 ));
             }
         }
@@ -92,7 +101,12 @@ impl WheeledBase {
             .clone()
             .pseudo_inverse(PINV_RCOND * h0.norm().max(1.0))
             .map_err(|e| MrError::numerical(format!("pseudo-inverse of H(0): {e}")))?;
-        Ok(WheeledBase { kind, wheels, h0, f })
+        Ok(WheeledBase {
+            kind,
+            wheels,
+            h0,
+            f,
+        })
     }
 
     /// An omnidirectional base from per-wheel arrays (all of one length).
@@ -104,13 +118,28 @@ impl WheeledBase {
         radius: &[f64],
     ) -> Result<Self> {
         let m = x.len();
-        for (arg, a) in [("y", y), ("beta", beta), ("gamma", gamma), ("radius", radius)] {
+        for (arg, a) in [
+            ("y", y),
+            ("beta", beta),
+            ("gamma", gamma),
+            ("radius", radius),
+        ] {
             if a.len() != m {
-                return Err(MrError::shape(arg, format!("({m},) like x"), format!("({},)", a.len())));
+                return Err(MrError::shape(
+                    arg,
+                    format!("({m},) like x"),
+                    format!("({},)", a.len()),
+                ));
             }
         }
         let wheels = (0..m)
-            .map(|i| Wheel { x: x[i], y: y[i], beta: beta[i], gamma: gamma[i], radius: radius[i] })
+            .map(|i| Wheel {
+                x: x[i],
+                y: y[i],
+                beta: beta[i],
+                gamma: gamma[i],
+                radius: radius[i],
+            })
             .collect();
         Self::new(BaseKind::Omnidirectional, wheels)
     }
@@ -156,7 +185,13 @@ impl WheeledBase {
     pub fn diff_drive(radius: f64, d: f64) -> Result<Self> {
         check_positive("radius", radius)?;
         check_positive("d", d)?;
-        let wheel = |y| Wheel { x: 0.0, y, beta: 0.0, gamma: 0.0, radius };
+        let wheel = |y| Wheel {
+            x: 0.0,
+            y,
+            beta: 0.0,
+            gamma: 0.0,
+            radius,
+        };
         Self::new(BaseKind::DiffDrive, vec![wheel(d), wheel(-d)])
     }
 

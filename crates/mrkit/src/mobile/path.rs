@@ -114,7 +114,12 @@ impl CarPath {
             let len = self.radius * t.abs();
             while (k as f64) * step < s0 + len && (k as f64) * step < last {
                 let ds = (k as f64) * step - s0;
-                out.push(advance(&q, turn, t.signum() * ds / self.radius, self.radius));
+                out.push(advance(
+                    &q,
+                    turn,
+                    t.signum() * ds / self.radius,
+                    self.radius,
+                ));
                 k += 1;
             }
             q = advance(&q, turn, t, self.radius);

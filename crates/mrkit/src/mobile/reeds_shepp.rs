@@ -53,7 +53,11 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
     let b = u.cos() - delta.cos() - 1.0;
     let t1 = (eta * a - xi * b).atan2(xi * a + eta * b);
     let t2 = 2.0 * (delta.cos() - v.cos() - u.cos()) + 3.0;
-    let tau = if t2 < 0.0 { mod2pi(t1 + PI) } else { mod2pi(t1) };
+    let tau = if t2 < 0.0 {
+        mod2pi(t1 + PI)
+    } else {
+        mod2pi(t1)
+    };
     (tau, mod2pi(tau - u + v - phi))
 }
 
@@ -248,13 +252,25 @@ fn search(x: f64, y: f64, phi: f64) -> Best {
     four(&mut b, lp_rm_l, g, (0, 1), &|t, u, v| vec![t, u, v]);
     four(&mut b, lp_rm_l, gb, (0, 1), &|t, u, v| vec![v, u, t]);
     // CCCC
-    four(&mut b, lp_rup_lum_rm, g, (2, 3), &|t, u, v| vec![t, u, -u, v]);
-    four(&mut b, lp_rum_lum_rp, g, (2, 3), &|t, u, v| vec![t, u, u, v]);
+    four(&mut b, lp_rup_lum_rm, g, (2, 3), &|t, u, v| {
+        vec![t, u, -u, v]
+    });
+    four(&mut b, lp_rum_lum_rp, g, (2, 3), &|t, u, v| {
+        vec![t, u, u, v]
+    });
     // CCSC, forwards and backwards
-    four(&mut b, lp_rm_sm_lm, g, (4, 5), &|t, u, v| vec![t, -HALF_PI, u, v]);
-    four(&mut b, lp_rm_sm_rm, g, (8, 9), &|t, u, v| vec![t, -HALF_PI, u, v]);
-    four(&mut b, lp_rm_sm_lm, gb, (6, 7), &|t, u, v| vec![v, u, -HALF_PI, t]);
-    four(&mut b, lp_rm_sm_rm, gb, (10, 11), &|t, u, v| vec![v, u, -HALF_PI, t]);
+    four(&mut b, lp_rm_sm_lm, g, (4, 5), &|t, u, v| {
+        vec![t, -HALF_PI, u, v]
+    });
+    four(&mut b, lp_rm_sm_rm, g, (8, 9), &|t, u, v| {
+        vec![t, -HALF_PI, u, v]
+    });
+    four(&mut b, lp_rm_sm_lm, gb, (6, 7), &|t, u, v| {
+        vec![v, u, -HALF_PI, t]
+    });
+    four(&mut b, lp_rm_sm_rm, gb, (10, 11), &|t, u, v| {
+        vec![v, u, -HALF_PI, t]
+    });
     // CCSCC
     four(&mut b, lp_rm_s_lm_rp, g, (16, 17), &|t, u, v| {
         vec![t, -HALF_PI, u, -HALF_PI, v]
