@@ -92,6 +92,24 @@ def test_degenerate_cases(name: str) -> None:
         assert length == pytest.approx(np.sqrt(2), abs=10 * radius)
 
 
+@pytest.mark.parametrize("name", SPACES)
+def test_batched_lengths(name: str) -> None:
+    fn, space = SPACES[name]
+    batch = mob.reeds_shepp_length if name == "reeds_shepp" else mob.dubins_length
+    rng = np.random.default_rng(14)
+    q0 = rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4], size=(40, 50, 3))
+    q1 = rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4], size=(40, 50, 3))
+    lengths = batch(q0, q1, 0.7)
+    assert lengths.shape == (40, 50)
+    for i, j in [(0, 0), (3, 7), (39, 49)]:
+        assert lengths[i, j] == fn(q0[i, j], q1[i, j], 0.7).length
+        assert lengths[i, j] == pytest.approx(_ompl_distance(space, q0[i, j], q1[i, j], 0.7), abs=1e-9)
+    with pytest.raises(ValueError, match="q1"):
+        batch(q0, q1[:, :10], 0.7)
+    with pytest.raises(ValueError, match="radius"):
+        batch(q0, q1, -1.0)
+
+
 def test_reeds_shepp_reverse_and_never_longer_than_dubins() -> None:
     p = mob.reeds_shepp([0, 0, 0], [0, -2, 0], 1.0)
     assert p.length == pytest.approx(2.0) and p.segments[1][1] == pytest.approx(-2.0)

@@ -11,7 +11,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::chain::{PyOpenChain, transform};
-use crate::convert::{array, fmt_shape, map_batch, mat, new_array, put};
+use crate::convert::{array, fmt_shape, map_batch, mat, new_array, new_filled, put};
 use crate::errors::py_result;
 
 fn vector(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
@@ -443,6 +443,42 @@ fn reeds_shepp_path(
     })
 }
 
+/// Shortest lengths (...,) for start and goal configurations of one shape (..., 3).
+#[pyfunction]
+#[pyo3(signature = (q0, q1, radius, reverse))]
+fn car_path_length<'py>(
+    py: Python<'py>,
+    q0: &Bound<'py, PyAny>,
+    q1: &Bound<'py, PyAny>,
+    radius: f64,
+    reverse: bool,
+) -> PyResult<Arr<'py>> {
+    let (a, b) = (array(q0, "q0")?, array(q1, "q1")?);
+    let batch = a.batch_shape(&[3], "(..., 3) configurations")?;
+    if b.shape() != a.shape() {
+        return Err(PyValueError::new_err(format!(
+            "q1: expected the shape of q0 {}, got {}",
+            fmt_shape(&a.shape()),
+            fmt_shape(&b.shape())
+        )));
+    }
+    let (da, db) = (a.data()?, b.data()?);
+    let (da, db): (&[f64], &[f64]) = (&da, &db);
+    let count: usize = batch.iter().product();
+    new_filled(py, &batch, count >= 16, move |out: &mut [f64]| {
+        for (k, o) in out.iter_mut().enumerate() {
+            let (x, y) = (&da[3 * k..3 * k + 3], &db[3 * k..3 * k + 3]);
+            let p = if reverse {
+                reeds_shepp::reeds_shepp(x, y, radius)?
+            } else {
+                dubins::dubins(x, y, radius)?
+            };
+            *o = p.length();
+        }
+        Ok(())
+    })
+}
+
 /// The Lie bracket [g1, g2] of the canonical model's fields at q, by central differences.
 #[pyfunction]
 fn canonical_lie_bracket<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
@@ -460,5 +496,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dubins_path, m)?)?;
     m.add_function(wrap_pyfunction!(reeds_shepp_path, m)?)?;
     m.add_function(wrap_pyfunction!(canonical_lie_bracket, m)?)?;
+    m.add_function(wrap_pyfunction!(car_path_length, m)?)?;
     Ok(())
 }

@@ -41,7 +41,7 @@ from .nonholonomic import (
     lie_bracket,
     lie_bracket_symbolic,
 )
-from .paths import CarPath, dubins, reeds_shepp
+from .paths import CarPath, dubins, dubins_length, reeds_shepp, reeds_shepp_length
 
 __all__ = [
     "CarPath",
@@ -53,6 +53,7 @@ __all__ = [
     "diff_drive",
     "diff_drive_to_canonical",
     "dubins",
+    "dubins_length",
     "feedback_control",
     "gain_matrix",
     "lie_bracket",
@@ -60,6 +61,7 @@ __all__ = [
     "mecanum_base",
     "omni_base",
     "reeds_shepp",
+    "reeds_shepp_length",
     "three_omni_base",
     "youbot",
     "youbot_base",

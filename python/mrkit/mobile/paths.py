@@ -10,13 +10,14 @@ both endpoints exact (the last row has q1's x, y and q1's phi up to a multiple o
 
 from __future__ import annotations
 
-from numpy.typing import ArrayLike
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 
 CarPath = _core.CarPath
 
-__all__ = ["CarPath", "dubins", "reeds_shepp"]
+__all__ = ["CarPath", "dubins", "dubins_length", "reeds_shepp", "reeds_shepp_length"]
 
 
 def dubins(q0: ArrayLike, q1: ArrayLike, radius: float) -> CarPath:
@@ -43,3 +44,29 @@ def reeds_shepp(q0: ArrayLike, q1: ArrayLike, radius: float) -> CarPath:
     ('LSL', 1.0, -1.0)
     """
     return _core.reeds_shepp_path(q0, q1, radius)
+
+
+def dubins_length(q0: ArrayLike, q1: ArrayLike, radius: float) -> NDArray[np.float64]:
+    """Shortest Dubins lengths for batches of start and goal configurations ``(..., 3)``
+    (computed in the core, without building path objects): shape ``(...)``.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.mobile as mob
+    >>> mob.dubins_length([[0, 0, 0], [0, 0, 0]], [[0, 2, 0], [np.pi, 0, 2]], 1.0).round(9).tolist()
+    [2.0, 3.141592654]
+    """
+    return _core.car_path_length(q0, q1, radius, False)
+
+
+def reeds_shepp_length(q0: ArrayLike, q1: ArrayLike, radius: float) -> NDArray[np.float64]:
+    """Shortest Reeds-Shepp lengths for batches of start and goal configurations ``(..., 3)``
+    (the metric of a car planner): shape ``(...)``.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit.mobile as mob
+    >>> mob.reeds_shepp_length(np.zeros((2, 3)), [[0, -2, 0], [0, 2, 0]], 1.0).tolist()
+    [2.0, 2.0]
+    """
+    return _core.car_path_length(q0, q1, radius, True)

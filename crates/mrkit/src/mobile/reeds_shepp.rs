@@ -193,20 +193,23 @@ fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64) -> Tuv {
     None
 }
 
+/// Signed segment lengths of a candidate (up to five; the type says how many are used).
+type Lengths = [f64; 5];
+
 /// The best candidate so far: base type index and signed segment lengths.
 struct Best {
     len: f64,
     kind: usize,
-    t: Vec<f64>,
+    t: Lengths,
 }
 
 impl Best {
-    fn offer(&mut self, kind: usize, t: &[f64]) {
+    fn offer(&mut self, kind: usize, t: &Lengths, sign: f64) {
         let len: f64 = t.iter().map(|v| v.abs()).sum();
         if len < self.len {
             self.len = len;
             self.kind = kind;
-            self.t = t.to_vec();
+            self.t = t.map(|v| sign * v);
         }
     }
 }
@@ -218,20 +221,19 @@ fn four(
     f: fn(f64, f64, f64) -> Tuv,
     (x, y, phi): (f64, f64, f64),
     kinds: (usize, usize),
-    build: &dyn Fn(f64, f64, f64) -> Vec<f64>,
+    build: fn(f64, f64, f64) -> Lengths,
 ) {
-    let neg = |v: Vec<f64>| v.into_iter().map(|a| -a).collect::<Vec<f64>>();
     if let Some((t, u, v)) = f(x, y, phi) {
-        best.offer(kinds.0, &build(t, u, v));
+        best.offer(kinds.0, &build(t, u, v), 1.0);
     }
     if let Some((t, u, v)) = f(-x, y, -phi) {
-        best.offer(kinds.0, &neg(build(t, u, v)));
+        best.offer(kinds.0, &build(t, u, v), -1.0);
     }
     if let Some((t, u, v)) = f(x, -y, -phi) {
-        best.offer(kinds.1, &build(t, u, v));
+        best.offer(kinds.1, &build(t, u, v), 1.0);
     }
     if let Some((t, u, v)) = f(-x, -y, phi) {
-        best.offer(kinds.1, &neg(build(t, u, v)));
+        best.offer(kinds.1, &build(t, u, v), -1.0);
     }
 }
 
@@ -240,40 +242,40 @@ fn search(x: f64, y: f64, phi: f64) -> Best {
     let mut b = Best {
         len: f64::INFINITY,
         kind: 14,
-        t: vec![0.0, 0.0, 0.0],
+        t: [0.0; 5],
     };
     let g = (x, y, phi);
     let (sp, cp) = phi.sin_cos();
     let gb = (x * cp + y * sp, x * sp - y * cp, phi);
     // CSC
-    four(&mut b, lp_sp_lp, g, (14, 15), &|t, u, v| vec![t, u, v]);
-    four(&mut b, lp_sp_rp, g, (12, 13), &|t, u, v| vec![t, u, v]);
+    four(&mut b, lp_sp_lp, g, (14, 15), |t, u, v| [t, u, v, 0.0, 0.0]);
+    four(&mut b, lp_sp_rp, g, (12, 13), |t, u, v| [t, u, v, 0.0, 0.0]);
     // CCC, forwards and backwards
-    four(&mut b, lp_rm_l, g, (0, 1), &|t, u, v| vec![t, u, v]);
-    four(&mut b, lp_rm_l, gb, (0, 1), &|t, u, v| vec![v, u, t]);
+    four(&mut b, lp_rm_l, g, (0, 1), |t, u, v| [t, u, v, 0.0, 0.0]);
+    four(&mut b, lp_rm_l, gb, (0, 1), |t, u, v| [v, u, t, 0.0, 0.0]);
     // CCCC
-    four(&mut b, lp_rup_lum_rm, g, (2, 3), &|t, u, v| {
-        vec![t, u, -u, v]
+    four(&mut b, lp_rup_lum_rm, g, (2, 3), |t, u, v| {
+        [t, u, -u, v, 0.0]
     });
-    four(&mut b, lp_rum_lum_rp, g, (2, 3), &|t, u, v| {
-        vec![t, u, u, v]
+    four(&mut b, lp_rum_lum_rp, g, (2, 3), |t, u, v| {
+        [t, u, u, v, 0.0]
     });
     // CCSC, forwards and backwards
-    four(&mut b, lp_rm_sm_lm, g, (4, 5), &|t, u, v| {
-        vec![t, -HALF_PI, u, v]
+    four(&mut b, lp_rm_sm_lm, g, (4, 5), |t, u, v| {
+        [t, -HALF_PI, u, v, 0.0]
     });
-    four(&mut b, lp_rm_sm_rm, g, (8, 9), &|t, u, v| {
-        vec![t, -HALF_PI, u, v]
+    four(&mut b, lp_rm_sm_rm, g, (8, 9), |t, u, v| {
+        [t, -HALF_PI, u, v, 0.0]
     });
-    four(&mut b, lp_rm_sm_lm, gb, (6, 7), &|t, u, v| {
-        vec![v, u, -HALF_PI, t]
+    four(&mut b, lp_rm_sm_lm, gb, (6, 7), |t, u, v| {
+        [v, u, -HALF_PI, t, 0.0]
     });
-    four(&mut b, lp_rm_sm_rm, gb, (10, 11), &|t, u, v| {
-        vec![v, u, -HALF_PI, t]
+    four(&mut b, lp_rm_sm_rm, gb, (10, 11), |t, u, v| {
+        [v, u, -HALF_PI, t, 0.0]
     });
     // CCSCC
-    four(&mut b, lp_rm_s_lm_rp, g, (16, 17), &|t, u, v| {
-        vec![t, -HALF_PI, u, -HALF_PI, v]
+    four(&mut b, lp_rm_s_lm_rp, g, (16, 17), |t, u, v| {
+        [t, -HALF_PI, u, -HALF_PI, v]
     });
     b
 }
