@@ -18,6 +18,8 @@ trajectory
     Time scalings, paths and time-optimal time scaling (chapter 9).
 control
     Error dynamics, controllers and closed-loop simulation (chapter 11).
+mobile
+    Wheeled bases, odometry, Dubins and Reeds-Shepp paths, mobile manipulation (chapter 13).
 robots
     The robots of the book and of its exercises.
 urdf, description
@@ -30,7 +32,7 @@ symbolic (imported on demand)
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, control, description, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
+from . import _core, control, description, inertia, mobile, plot, robots, se3, so3, spatial, trajectory, urdf
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -40,6 +42,7 @@ __all__ = [
     "control",
     "description",
     "inertia",
+    "mobile",
     "plot",
     "robots",
     "se3",

@@ -479,6 +479,37 @@ fn car_path_length<'py>(
     })
 }
 
+/// `q` (..., 3) followed by the planar body twist `Vb` (..., 3) for unit time (exact integral).
+#[pyfunction]
+#[allow(non_snake_case)]
+fn integrate_planar_twist<'py>(
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    Vb: &Bound<'py, PyAny>,
+) -> PyResult<Arr<'py>> {
+    let (a, b) = (array(q, "q")?, array(Vb, "Vb")?);
+    let mut shape = a.batch_shape(&[3], "(..., 3) configurations")?;
+    if b.shape() != a.shape() {
+        return Err(PyValueError::new_err(format!(
+            "Vb: expected the shape of q {}, got {}",
+            fmt_shape(&a.shape()),
+            fmt_shape(&b.shape())
+        )));
+    }
+    let (da, db) = (a.data()?, b.data()?);
+    let (da, db): (&[f64], &[f64]) = (&da, &db);
+    shape.push(3);
+    new_filled(py, &shape, da.len() >= 48, move |out: &mut [f64]| {
+        for ((o, x), v) in out.chunks_mut(3).zip(da.chunks(3)).zip(db.chunks(3)) {
+            o.copy_from_slice(&odometry::integrate_twist(
+                &[x[0], x[1], x[2]],
+                &[v[0], v[1], v[2]],
+            ));
+        }
+        Ok(())
+    })
+}
+
 /// The Lie bracket [g1, g2] of the canonical model's fields at q, by central differences.
 #[pyfunction]
 fn canonical_lie_bracket<'py>(py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
@@ -497,5 +528,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reeds_shepp_path, m)?)?;
     m.add_function(wrap_pyfunction!(canonical_lie_bracket, m)?)?;
     m.add_function(wrap_pyfunction!(car_path_length, m)?)?;
+    m.add_function(wrap_pyfunction!(integrate_planar_twist, m)?)?;
     Ok(())
 }

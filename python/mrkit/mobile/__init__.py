@@ -3,7 +3,9 @@
 Kinematic models of wheeled bases from their geometry (``H(0)``, ``H(phi)``, ``F = H(0)^+``,
 section 13.2), exact odometry (13.4), canonical nonholonomic models and Lie brackets (13.3),
 Dubins and Reeds-Shepp shortest paths (13.3.3), mobile manipulators with the task-space feedback
-controller (13.5) and the youBot pick-and-place pipeline of the book's capstone project.
+controller (13.5), trajectory tracking for the unicycle (13.5), drawings, and the youBot
+pick-and-place pipeline of the book's capstone project (:mod:`mrkit.mobile.pick_place`, the
+``mrkit youbot`` command).
 Configurations of a chassis are ``(phi, x, y)`` and planar body twists
 ``(omega_bz, v_bx, v_by)``, in the book's order.
 
@@ -41,15 +43,20 @@ from .nonholonomic import (
     lie_bracket,
     lie_bracket_symbolic,
 )
+from . import pick_place
 from .paths import CarPath, dubins, dubins_length, reeds_shepp, reeds_shepp_length
+from .plot import plot_base, plot_car_path
+from .tracking import TrackingLog, circle_reference, simulate_tracking, tracking_control
 
 __all__ = [
     "CarPath",
     "FeedbackResult",
     "MobileManipulator",
+    "TrackingLog",
     "WheeledBase",
     "canonical_velocity",
     "car_to_canonical",
+    "circle_reference",
     "diff_drive",
     "diff_drive_to_canonical",
     "dubins",
@@ -60,9 +67,14 @@ __all__ = [
     "lie_bracket_symbolic",
     "mecanum_base",
     "omni_base",
+    "pick_place",
+    "plot_base",
+    "plot_car_path",
     "reeds_shepp",
     "reeds_shepp_length",
+    "simulate_tracking",
     "three_omni_base",
+    "tracking_control",
     "youbot",
     "youbot_base",
 ]
