@@ -111,7 +111,8 @@ def lie_bracket(
         raise ValueError(f"h: expected > 0, got {h}")
 
     def along(field: Callable[[Array], ArrayLike], w: Array) -> Array:
-        return (np.asarray(field(q + h * w), float) - np.asarray(field(q - h * w), float)) / (2 * h)
+        diff = np.asarray(field(q + h * w), float) - np.asarray(field(q - h * w), float)
+        return np.asarray(diff / (2 * h), dtype=float)
 
     fq, gq = np.asarray(f(q), float), np.asarray(g(q), float)
     return along(g, fq) - along(f, gq)

@@ -44,7 +44,7 @@ def plot_base(base: _core.WheeledBase, q: ArrayLike = (0.0, 0.0, 0.0), ax: Any =
     Rm = np.array([[c, -s], [s, c]])
 
     def world(p: np.ndarray) -> np.ndarray:
-        return np.asarray(p) @ Rm.T + [x0, y0]
+        return np.asarray(np.asarray(p) @ Rm.T + [x0, y0], dtype=float)
 
     wheels = base.wheels
     r_max = float(wheels[:, 4].max())
