@@ -121,3 +121,18 @@ def test_drawings() -> None:
     xy = np.vstack([line.get_xydata() for line in ax.lines])
     np.testing.assert_allclose(xy[-1], [2, 1], atol=1e-9)  # the last segment ends at the goal
     plt.close("all")
+
+
+def test_animation(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from PIL import Image
+
+    from mrkit.mobile.plot import animate_base
+
+    q = mob.dubins([0, 0, 0], [1.0, 1, 0.5], 0.5).sample(0.25)
+    out = animate_base(mob.youbot_base(), q, tmp_path / "base.gif", fps=10)
+    with Image.open(out) as im:
+        assert im.n_frames == q.shape[0]
+    with pytest.raises(ValueError, match="path"):
+        animate_base(mob.youbot_base(), q, tmp_path / "base.avi")
+    with pytest.raises(ValueError, match="q_traj"):
+        animate_base(mob.youbot_base(), q[:, :2], tmp_path / "base.gif")

@@ -45,7 +45,7 @@ from .nonholonomic import (
 )
 from . import pick_place
 from .paths import CarPath, dubins, dubins_length, reeds_shepp, reeds_shepp_length
-from .plot import plot_base, plot_car_path
+from .plot import animate_base, plot_base, plot_car_path
 from .tracking import TrackingLog, circle_reference, simulate_tracking, tracking_control
 
 __all__ = [
@@ -54,6 +54,7 @@ __all__ = [
     "MobileManipulator",
     "TrackingLog",
     "WheeledBase",
+    "animate_base",
     "canonical_velocity",
     "car_to_canonical",
     "circle_reference",

@@ -200,7 +200,7 @@ def run(
     """
     yb = robot if robot is not None else youbot()
     cfg = np.array(DEFAULT_CONFIG0 if config0 is None else config0, dtype=float)
-    if cfg.shape != (12,) and cfg.shape != (yb.config_size,):
+    if cfg.shape != (yb.config_size,):
         raise ValueError(f"config0: expected ({yb.config_size},), got {cfg.shape}")
     g, s = grasp if grasp is not None else grasp_poses()
     ref = reference_trajectory(

@@ -1,8 +1,9 @@
-"""Drawings for chapter 13 (matplotlib, imported only here): a wheeled base seen from above and a
-Dubins / Reeds-Shepp path."""
+"""Drawings for chapter 13 (matplotlib, imported only here): a wheeled base seen from above, a
+Dubins / Reeds-Shepp path, and a GIF of a base following a chassis trajectory."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -10,7 +11,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core
 
-__all__ = ["plot_base", "plot_car_path"]
+__all__ = ["animate_base", "plot_base", "plot_car_path"]
 
 
 def _axes(ax: Any) -> Any:
@@ -118,3 +119,55 @@ def _segment_samples(q: np.ndarray, turn: str, length: float, rho: float, step: 
     side = 1.0 if turn == "L" else -1.0
     a = phi + side * s / rho
     return np.column_stack([a, x + side * rho * (np.sin(a) - np.sin(phi)), y - side * rho * (np.cos(a) - np.cos(phi))])
+
+
+def animate_base(
+    base: _core.WheeledBase,
+    q_traj: ArrayLike,
+    path: str | Path,
+    fps: float = 20.0,
+    *,
+    dpi: float = 80.0,
+    figsize: tuple[float, float] = (5.0, 5.0),
+) -> Path:
+    """Save a GIF of ``base`` following the chassis configurations ``q_traj`` (N, 3) (e.g. a
+    ``CarPath.sample`` or the first three columns of a youBot run), with the trace of {b}'s origin.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, pathlib, mrkit.mobile as mob
+    >>> from mrkit.mobile.plot import animate_base
+    >>> q = mob.reeds_shepp([0, 0, 0], [1.0, 1, 0.5], 0.5).sample(0.2)
+    >>> out = animate_base(mob.diff_drive(0.05, 0.15), q, pathlib.Path(tempfile.mkdtemp()) / "a.gif")
+    >>> out.stat().st_size > 0
+    True
+    """
+    from matplotlib import animation
+    from matplotlib.figure import Figure
+
+    traj = np.asarray(q_traj, dtype=float)
+    if traj.ndim != 2 or traj.shape[1] != 3 or traj.shape[0] == 0 or not np.isfinite(traj).all():
+        raise ValueError(f"q_traj: expected (N, 3) finite configurations (phi, x, y), got {traj.shape}")
+    if not (np.isfinite(fps) and fps > 0):
+        raise ValueError(f"fps: expected a positive number, got {fps}")
+    out = Path(path)
+    if out.suffix.lower() != ".gif":
+        raise ValueError(f"path: expected a .gif file name, got {str(path)!r}")
+    wheels = base.wheels
+    size = float(np.abs(wheels[:, :2]).max() + 2 * wheels[:, 4].max())
+    lo, hi = traj[:, 1:].min(axis=0) - 1.5 * size, traj[:, 1:].max(axis=0) + 1.5 * size
+    fig = Figure(figsize=figsize, dpi=dpi)
+    ax = fig.add_subplot()
+
+    def frame(k: int) -> list[Any]:
+        ax.clear()
+        ax.plot(traj[: k + 1, 1], traj[: k + 1, 2], color="C1", lw=1)
+        plot_base(base, traj[k], ax)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        return []
+
+    anim = animation.FuncAnimation(fig, frame, frames=traj.shape[0], blit=False)
+    anim.save(out, writer=animation.PillowWriter(fps=fps))  # type: ignore[arg-type]
+    return out
