@@ -21,6 +21,8 @@ control
 grasp
     Contact kinematics, form and force closure, friction cones, grasp quality, planar graphical
     methods, quasistatic assemblies and pushing (chapter 12).
+mobile
+    Wheeled bases, odometry, Dubins and Reeds-Shepp paths, mobile manipulation (chapter 13).
 robots
     The robots of the book and of its exercises.
 urdf, description
@@ -33,7 +35,21 @@ symbolic (imported on demand)
 The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 """
 
-from . import _core, control, description, grasp, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
+from . import (
+    _core,
+    control,
+    description,
+    grasp,
+    inertia,
+    mobile,
+    plot,
+    robots,
+    se3,
+    so3,
+    spatial,
+    trajectory,
+    urdf,
+)
 from .chain import OpenChain
 
 __version__: str = _core.__version__
@@ -44,6 +60,7 @@ __all__ = [
     "description",
     "grasp",
     "inertia",
+    "mobile",
     "plot",
     "robots",
     "se3",
