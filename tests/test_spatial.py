@@ -57,7 +57,7 @@ def test_screw_axis_batches_and_infinite_pitch():
     )
     q, s, h = spatial.screw_parameters(S[2])
     assert h == np.inf and np.array_equal(s, [0, 0, 1.0])
-    with pytest.raises(ValueError, match="h: the pitch is NaN"):
+    with pytest.raises(ValueError, match="h: .*NaN"):
         spatial.screw_axis([0, 0, 0], [0, 0, 1], np.nan)
     with pytest.raises(ValueError, match="s: the screw direction"):
         spatial.screw_axis([0, 0, 0], [0, 0, 0], 1.0)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from . import _args
+
 __all__ = ["grubler"]
 
 
@@ -20,11 +22,15 @@ def grubler(links: int, joint_freedoms: Sequence[int], m: int = 6) -> int:
     >>> grubler(links=4, joint_freedoms=[1, 1, 1, 1], m=3)   # a planar four-bar linkage
     1
     """
+    m = _args.count("m", m)
     if m not in (3, 6):
         raise ValueError(f"m: expected 3 (planar) or 6 (spatial), got {m}")
+    links = _args.count("links", links)
     if links < 1:
         raise ValueError(f"links: expected at least 1 (the ground), got {links}")
-    freedoms = list(joint_freedoms)
+    if isinstance(joint_freedoms, (str, bytes)) or not hasattr(joint_freedoms, "__iter__"):
+        raise TypeError(f"joint_freedoms: expected a sequence of integers, got {type(joint_freedoms).__name__}")
+    freedoms = [_args.count(f"joint_freedoms[{i}]", f) for i, f in enumerate(joint_freedoms)]
     if any(f < 1 or f > m for f in freedoms):
         raise ValueError(f"joint_freedoms: each joint has between 1 and {m} freedoms, got {freedoms}")
     return m * (links - 1 - len(freedoms)) + sum(freedoms)

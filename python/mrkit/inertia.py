@@ -23,7 +23,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = [
     "spatial_inertia",
@@ -62,8 +62,8 @@ def spatial_inertia(mass: float, com: ArrayLike = (0.0, 0.0, 0.0),
     >>> mrkit.inertia.spatial_inertia(10.0, inertia=mrkit.inertia.ring(10.0, 3.0, axis="x")).diagonal()
     array([90., 45., 45., 10., 10., 10.])
     """
-    i = np.zeros((3, 3)) if inertia is None else inertia
-    return _core.inertia_spatial(float(mass), com, i)
+    i = np.zeros((3, 3)) if inertia is None else _args.matrix("inertia", inertia, (3, 3))
+    return _core.inertia_spatial(_args.real("mass", mass), _args.vector("com", com, 3), i)
 
 
 def change_frame(G_b: ArrayLike, T_ba: ArrayLike) -> _F:
@@ -78,6 +78,7 @@ def change_frame(G_b: ArrayLike, T_ba: ArrayLike) -> _F:
     >>> mrkit.inertia.center_of_mass(mrkit.inertia.change_frame(G, T_ba))
     array([-1.,  0.,  0.])
     """
+    _core.inertia_validate(G_b, "G_b")
     return _core.inertia_change_frame(G_b, T_ba)
 
 
@@ -96,7 +97,14 @@ def combine(inertias: Sequence[ArrayLike], frames: Sequence[ArrayLike]) -> tuple
     >>> G.diagonal(), com
     (array([0., 2., 2., 2., 2., 2.]), array([0., 0., 0.]))
     """
-    return _core.inertia_combine(list(inertias), list(frames))
+    return _core.inertia_combine(_sequence("inertias", inertias), _sequence("frames", frames))
+
+
+def _sequence(name: str, x: object) -> list[object]:
+    """A list of the items of a sequence of arrays (a single 2-D array is not a sequence here)."""
+    if x is None or isinstance(x, (str, bytes)) or not hasattr(x, "__iter__"):
+        raise TypeError(f"{name}: expected a sequence of arrays, got {type(x).__name__}")
+    return list(x)  # type: ignore[call-overload]
 
 
 def validate(G: ArrayLike, name: str = "G") -> None:
@@ -194,11 +202,15 @@ def moment_about(inertia: ArrayLike, axis: ArrayLike, mass: float = 0.0,
     >>> round(mrkit.inertia.moment_about(I, [1, 1, 0]), 9)     # (90 + 45) / 2
     67.5
     """
-    u = np.asarray(axis, dtype=float)
-    u = u / np.linalg.norm(u)
-    r = np.asarray(offset, dtype=float)
+    u = _args.vector("axis", axis, 3)
+    norm = float(np.linalg.norm(u))
+    if not norm > 0 or not np.isfinite(norm):
+        raise ValueError(f"axis: expected a nonzero finite direction, got {u}")
+    u = u / norm
+    m = _args.nonnegative("mass", mass)
+    r = _args.vector("offset", offset, 3)
     d = r - (r @ u) * u
-    return float(u @ np.asarray(inertia, dtype=float) @ u + mass * (d @ d))
+    return float(u @ _args.matrix("inertia", inertia, (3, 3)) @ u + m * (d @ d))
 
 
 def _axis(axis: ArrayLike | str) -> _F:
@@ -207,7 +219,7 @@ def _axis(axis: ArrayLike | str) -> _F:
             return np.eye(3)["xyz".index(axis.lower())]
         except ValueError:
             raise ValueError(f"axis: expected 'x', 'y', 'z' or a 3-vector, got {axis!r}") from None
-    return np.asarray(axis, dtype=float)
+    return _args.vector("axis", axis, 3)
 
 
 def point_mass(mass: float) -> _F:
@@ -221,7 +233,7 @@ def point_mass(mass: float) -> _F:
            [0., 0., 0.],
            [0., 0., 0.]])
     """
-    return _core.inertia_solid("point_mass", float(mass), [], _Z)
+    return _core.inertia_solid("point_mass", _args.real("mass", mass), [], _Z)
 
 
 def rod(mass: float, length: float, axis: ArrayLike | str = "z") -> _F:
@@ -233,7 +245,7 @@ def rod(mass: float, length: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.rod(12.0, 1.0).diagonal()
     array([1., 1., 0.])
     """
-    return _core.inertia_solid("rod", float(mass), [float(length)], _axis(axis))
+    return _core.inertia_solid("rod", _args.real("mass", mass), [_args.real("length", length)], _axis(axis))
 
 
 def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -245,7 +257,7 @@ def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.ring(10.0, 3.0, axis="x").diagonal()
     array([90., 45., 45.])
     """
-    return _core.inertia_solid("ring", float(mass), [float(radius)], _axis(axis))
+    return _core.inertia_solid("ring", _args.real("mass", mass), [_args.real("radius", radius)], _axis(axis))
 
 
 def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -258,7 +270,7 @@ def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.disc(4.0, 1.0).diagonal()
     array([1., 1., 2.])
     """
-    return _core.inertia_solid("disc", float(mass), [float(radius)], _axis(axis))
+    return _core.inertia_solid("disc", _args.real("mass", mass), [_args.real("radius", radius)], _axis(axis))
 
 
 def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = "z") -> _F:
@@ -271,7 +283,7 @@ def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = 
     >>> mrkit.inertia.cylinder(12.0, 1.0, 2.0).diagonal()
     array([7., 7., 6.])
     """
-    return _core.inertia_solid("cylinder", float(mass), [float(radius), float(height)], _axis(axis))
+    return _core.inertia_solid("cylinder", _args.real("mass", mass), [_args.real("radius", radius), _args.real("height", height)], _axis(axis))
 
 
 def box(mass: float, a: float, b: float, c: float) -> _F:
@@ -283,7 +295,7 @@ def box(mass: float, a: float, b: float, c: float) -> _F:
     >>> mrkit.inertia.box(12.0, 1.0, 2.0, 3.0).diagonal()
     array([13., 10.,  5.])
     """
-    return _core.inertia_solid("box", float(mass), [float(a), float(b), float(c)], _Z)
+    return _core.inertia_solid("box", _args.real("mass", mass), [_args.real("a", a), _args.real("b", b), _args.real("c", c)], _Z)
 
 
 def cube(mass: float, side: float) -> _F:
@@ -295,7 +307,8 @@ def cube(mass: float, side: float) -> _F:
     >>> mrkit.inertia.cube(3.0, 2.0).diagonal()
     array([2., 2., 2.])
     """
-    return box(mass, side, side, side)
+    s = _args.real("side", side)
+    return box(mass, s, s, s)
 
 
 def solid_sphere(mass: float, radius: float) -> _F:
@@ -307,7 +320,7 @@ def solid_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.solid_sphere(5.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("solid_sphere", float(mass), [float(radius)], _Z)
+    return _core.inertia_solid("solid_sphere", _args.real("mass", mass), [_args.real("radius", radius)], _Z)
 
 
 def hollow_sphere(mass: float, radius: float) -> _F:
@@ -319,4 +332,4 @@ def hollow_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.hollow_sphere(3.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("hollow_sphere", float(mass), [float(radius)], _Z)
+    return _core.inertia_solid("hollow_sphere", _args.real("mass", mass), [_args.real("radius", radius)], _Z)

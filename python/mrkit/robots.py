@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _args
 from .chain import OpenChain
 from .description import RobotDescription
 
@@ -48,6 +49,16 @@ __all__ = [
     "DESCRIPTIONS",
     "description",
 ]
+
+
+def _lengths(**params: Any) -> list[float]:
+    """Dimensions as Python floats (finite reals: offsets may be negative)."""
+    return [_args.real(k, v) for k, v in params.items()]
+
+
+def _masses(**params: Any) -> list[float]:
+    """Masses and scalar inertias as Python floats (finite, non-negative)."""
+    return [_args.nonnegative(k, v) for k, v in params.items()]
 
 
 def _T(R=None, p=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -97,6 +108,7 @@ def _ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDes
     the book's geometry (centres of mass 0.28 m along link 2 and 0.25 m along link 3, the
     shoulder offset 0.13585 m and elbow offset 0.1197 m of the real arm).
     """
+    W1, W2, L1, L2, H1, H2 = _lengths(W1=W1, W2=W2, L1=L1, L2=L2, H1=H1, H2=H2)
     M = _T([[-1, 0, 0], [0, 0, 1], [0, 1, 0]], [L1 + L2, W1 + W2, H1 - H2])
     S = np.array([
         _rev([0, 0, 1], [0, 0, 0]),
@@ -139,6 +151,7 @@ def _wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
     height L1 + L2 + L3. Joint axes 1, 3, 5, 7 along z, 2, 4, 6 along y; joint 4 is offset by W1
     along x (elbow offset). Body axes B_i as in Example 4.6; S_i = [Ad_M] B_i.
     """
+    L1, L2, L3, W1 = _lengths(L1=L1, L2=L2, L3=L3, W1=W1)
     M = _T(None, [0, 0, L1 + L2 + L3])
     B = np.array([
         [0, 0, 1, 0, 0, 0],
@@ -160,6 +173,7 @@ def _iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
     L1 + L2 + L3 + L4 above it. Axes 1, 3, 5, 7 along z_s (coincident at home), 2, 4, 6 along
     x_s at heights L1, L1 + L2, L1 + L2 + L3. Dimensions of exercise 5.1 (m).
     """
+    L1, L2, L3, L4 = _lengths(L1=L1, L2=L2, L3=L3, L4=L4)
     M = _T(None, [0, 0, L1 + L2 + L3 + L4])
     z, x = [0, 0, 1], [1, 0, 0]
     S = np.array([
@@ -262,6 +276,8 @@ def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
     (-Dx, 0, Dz) turned by pi about z_w (this reproduces the exercise's printed M), the left
     arm's base, mounted symmetrically, at (+Dx, 0, Dz) aligned with {w}."""
     w = _wam7()
+    arm = _args.choice("arm", arm, ("left", "right"))
+    Dx, Dz = _lengths(Dx=Dx, Dz=Dz)
     if arm == "right":
         base = _T(np.diag([-1.0, -1.0, 1.0]), [-Dx, 0, Dz])
     elif arm == "left":
@@ -280,6 +296,8 @@ def _planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
     link i), G_i = diag(0, 0, 0, m_i, m_i, m_i); the end-effector frame {3} coincides with {2}
     (exercise 8.11). Gravity acts along -y: use g = (0, -9.81, 0).
     """
+    L1, L2 = _lengths(L1=L1, L2=L2)
+    m1, m2 = _masses(m1=m1, m2=m2)
     M = _T(None, [L1 + L2, 0, 0])
     S = np.array([_rev([0, 0, 1], [0, 0, 0]), _rev([0, 0, 1], [L1, 0, 0])]).T
     frames = [_T(None, [L1, 0, 0]), _T(None, [L1 + L2, 0, 0])]
@@ -297,6 +315,8 @@ def _rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
     planar laminae: I_xx = I_yy = I/2, I_zz = I (only I_zz acts in planar motion). The
     end-effector frame is link 2's centre of mass. Gravity acts along -y: g = (0, -9.81, 0).
     """
+    (L1,) = _lengths(L1=L1)
+    m1, I1, m2, I2 = _masses(m1=m1, I1=I1, m2=m2, I2=I2)
     M = np.eye(4)
     S = np.array([_rev([0, 0, 1], [0, 0, 0]), _pri([1, 0, 0])]).T
     frames = [_T(None, [L1, 0, 0]), np.eye(4)]
@@ -331,6 +351,8 @@ def description(name: str, *args: Any, **params: Any) -> RobotDescription:
     >>> robots.description("ur5").source.startswith("Lynch & Park")
     True
     """
+    if not isinstance(name, str):
+        raise TypeError(f"name: expected the name of a built-in robot, got {type(name).__name__}")
     try:
         describe = DESCRIPTIONS[name]
     except KeyError:

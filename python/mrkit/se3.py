@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = [
     "ad",
@@ -229,7 +229,7 @@ def is_transform(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
     >>> mrkit.se3.is_transform(np.eye(4)), mrkit.se3.is_transform(2 * np.eye(4))
     (True, False)
     """
-    d = _core.se3_defect(M) < tol
+    d = _core.se3_defect(M) < _args.positive("tol", tol)
     return bool(d) if d.ndim == 0 else d
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = [
     "axis_angle",
@@ -203,7 +203,7 @@ def is_rotation(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
     >>> mrkit.so3.is_rotation(np.eye(3)), mrkit.so3.is_rotation(np.diag([1.0, 1.0, -1.0]))
     (True, False)
     """
-    d = _core.so3_defect(M) < tol
+    d = _core.so3_defect(M) < _args.positive("tol", tol)
     return bool(d) if d.ndim == 0 else d
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = [
     "Twist",
@@ -58,12 +58,7 @@ def screw_axis(q: ArrayLike, s: ArrayLike, h: ArrayLike) -> NDArray[np.float64]:
     >>> mrkit.spatial.screw_axis([0.0, 0.0, 0.0], [0.0, 2.0, 0.0], np.inf)
     array([0., 0., 0., 0., 1., 0.])
     """
-    ha = np.asarray(h)
-    if ha.dtype.kind not in "biuf":
-        raise TypeError(f"h: expected real pitches, got dtype {ha.dtype}")
-    ha = ha.astype(np.float64, copy=False)
-    if np.isnan(ha).any():
-        raise ValueError("h: the pitch is NaN")
+    ha = _args.array("h", h, finite=False)
     inf = np.isinf(ha)
     return _core.spatial_screw_axis(q, s, np.where(inf, 0.0, ha), np.where(inf, np.sign(ha), 0.0))
 
@@ -139,14 +134,20 @@ def wrench_from_force(f: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
     >>> mrkit.spatial.wrench_from_force([0, 0, -10.0], [1.0, 0, 0]) + 0.0
     array([  0.,  10.,   0.,   0.,   0., -10.])
     """
-    fa = np.asarray(f, dtype=np.float64)
-    ra = np.asarray(r, dtype=np.float64)
-    if fa.shape[-1:] != (3,) or ra.shape[-1:] != (3,):
-        raise ValueError(
-            f"f, r: expected (..., 3) vectors, got {fa.shape} and {ra.shape}"
-        )
-    fa, ra = np.broadcast_arrays(fa, ra)
+    fa, ra = _last_axis("f", f, 3), _last_axis("r", r, 3)
+    try:
+        fa, ra = np.broadcast_arrays(fa, ra)
+    except ValueError:
+        raise ValueError(f"f, r: batch shapes {fa.shape[:-1]} and {ra.shape[:-1]} do not broadcast") from None
     return np.concatenate([np.cross(ra, fa), fa], axis=-1)
+
+
+def _last_axis(name: str, x: ArrayLike, k: int) -> NDArray[np.float64]:
+    """A float64 array of shape ``(..., k)`` (checked by :mod:`mrkit._args`)."""
+    a = _args.array(name, x)
+    if a.shape[-1:] != (k,):
+        raise ValueError(f"{name}: expected shape (..., {k}), got {a.shape}")
+    return a
 
 
 @dataclass(frozen=True)
@@ -165,13 +166,13 @@ class Twist:
     v: NDArray[np.float64]
 
     def __init__(self, omega: ArrayLike, v: ArrayLike) -> None:
-        object.__setattr__(self, "omega", np.asarray(omega, dtype=np.float64))
-        object.__setattr__(self, "v", np.asarray(v, dtype=np.float64))
+        object.__setattr__(self, "omega", _last_axis("omega", omega, 3).copy())
+        object.__setattr__(self, "v", _last_axis("v", v, 3).copy())
 
     @classmethod
     def from_vector(cls, V: ArrayLike) -> Twist:
         """From a ``(..., 6)`` array ``(omega, v)``."""
-        a = np.asarray(V, dtype=np.float64)
+        a = _last_axis("V", V, 6)
         return cls(a[..., :3], a[..., 3:])
 
     @property
@@ -185,6 +186,8 @@ class Twist:
 
     def power(self, F: Wrench) -> NDArray[np.float64] | float:
         """Power of the wrench ``F`` (same frame) along this twist."""
+        if not isinstance(F, Wrench):
+            raise TypeError(f"F: expected a mrkit.spatial.Wrench, got {type(F).__name__}")
         return power(self.vector, F.vector)
 
 
@@ -204,13 +207,13 @@ class Wrench:
     f: NDArray[np.float64]
 
     def __init__(self, m: ArrayLike, f: ArrayLike) -> None:
-        object.__setattr__(self, "m", np.asarray(m, dtype=np.float64))
-        object.__setattr__(self, "f", np.asarray(f, dtype=np.float64))
+        object.__setattr__(self, "m", _last_axis("m", m, 3).copy())
+        object.__setattr__(self, "f", _last_axis("f", f, 3).copy())
 
     @classmethod
     def from_vector(cls, F: ArrayLike) -> Wrench:
         """From a ``(..., 6)`` array ``(m, f)``."""
-        a = np.asarray(F, dtype=np.float64)
+        a = _last_axis("F", F, 6)
         return cls(a[..., :3], a[..., 3:])
 
     @property

@@ -19,7 +19,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = [
     "PiecewisePolynomial",
@@ -69,6 +69,8 @@ class TimeScaling:
     """
 
     def __init__(self, pp: Any) -> None:
+        if not isinstance(pp, _core.PiecewisePolynomial):
+            raise TypeError(f"pp: expected a PiecewisePolynomial, got {type(pp).__name__}")
         if pp.dim != 1:
             raise ValueError(f"a time scaling has one component, got {pp.dim}")
         self._pp = pp
@@ -103,7 +105,8 @@ class TimeScaling:
 
     def evaluate(self, t: ArrayLike, order: int = 2) -> Array:
         """Derivatives ``0..order`` at t, shape ``(*t.shape, order + 1)``."""
-        return np.asarray(self._pp.evaluate(t, order))[..., 0]
+        return np.asarray(self._pp.evaluate(_args.array("t", t, finite=False),
+                                            _args.count("order", order)))[..., 0]
 
     def __call__(self, t: ArrayLike) -> Array:
         return self.evaluate(t, 0)[..., 0]
@@ -130,7 +133,7 @@ def cubic(T: float) -> TimeScaling:
     >>> tr.cubic(2.0).coefficients.round(12).tolist()
     [[0.0, 0.0, 0.75, -0.25]]
     """
-    return TimeScaling(_core.scaling_cubic(T))
+    return TimeScaling(_core.scaling_cubic(_args.positive("T", T)))
 
 
 def quintic(T: float) -> TimeScaling:
@@ -143,7 +146,7 @@ def quintic(T: float) -> TimeScaling:
     >>> float(tr.quintic(1.0).sddot(0.0))
     0.0
     """
-    return TimeScaling(_core.scaling_quintic(T))
+    return TimeScaling(_core.scaling_quintic(_args.positive("T", T)))
 
 
 def trapezoidal(
@@ -168,7 +171,9 @@ def trapezoidal(
     ...
     ValueError: v_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
     """
-    return TimeScaling(_core.scaling_trapezoidal(v_max, a_max, T))
+    return TimeScaling(_core.scaling_trapezoidal(_args.optional(_args.positive, "v_max", v_max),
+                                                 _args.optional(_args.positive, "a_max", a_max),
+                                                 _args.optional(_args.positive, "T", T)))
 
 
 def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
@@ -184,7 +189,9 @@ def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
     >>> len(s.breaks) - 1, round(float(s(s.duration)), 12)
     (7, 1.0)
     """
-    return TimeScaling(_core.scaling_s_curve(v_max, a_max, j_max))
+    return TimeScaling(_core.scaling_s_curve(_args.positive("v_max", v_max),
+                                             _args.positive("a_max", a_max),
+                                             _args.positive("j_max", j_max)))
 
 
 def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeScaling:
@@ -198,9 +205,11 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     >>> round(float(q(1.5)), 12)
     0.8671875
     """
-    a = np.atleast_1d(np.asarray(start, dtype=float)).reshape(-1, 1)
-    b = np.atleast_1d(np.asarray(end, dtype=float)).reshape(-1, 1)
-    return TimeScaling(_core.hermite_polynomial(t0, t1, a, b))
+    a = _args.array("start", start).reshape(-1, 1)
+    b = _args.array("end", end).reshape(-1, 1)
+    if a.shape[0] == 0 or b.shape[0] == 0:
+        raise ValueError(f"start, end: expected at least one value each, got {a.shape[0]} and {b.shape[0]}")
+    return TimeScaling(_core.hermite_polynomial(_args.real("t0", t0), _args.real("t1", t1), a, b))
 
 
 def piecewise(*scalings: TimeScaling) -> TimeScaling:
@@ -216,7 +225,18 @@ def piecewise(*scalings: TimeScaling) -> TimeScaling:
     >>> s.breaks.tolist()
     [0.0, 1.0, 2.0]
     """
+    if not scalings:
+        raise ValueError("scalings: expected at least one time scaling")
+    for k, s in enumerate(scalings):
+        _scaling(f"scalings[{k}]", s)
     return TimeScaling(_core.PiecewisePolynomial.concatenate([s._pp for s in scalings]))
+
+
+def _scaling(name: str, s: Any) -> TimeScaling:
+    if not isinstance(s, TimeScaling):
+        raise TypeError(f"{name}: expected a mrkit.trajectory.TimeScaling (e.g. cubic(T)), "
+                        f"got {type(s).__name__}")
+    return s
 
 
 # --------------------------------------------------------------------------- paths
@@ -245,8 +265,10 @@ class PoseSamples:
 
 
 def _scaling_samples(scaling: TimeScaling, t: ArrayLike) -> tuple[Array, Array]:
-    tt = np.atleast_1d(np.asarray(t, dtype=float))
-    return tt, scaling.evaluate(tt, 2)
+    tt = np.atleast_1d(_args.array("t", t, finite=False))
+    if tt.ndim != 1:
+        raise ValueError(f"t: expected a scalar or a 1-D array of times, got shape {tt.shape}")
+    return tt, _scaling("scaling", scaling).evaluate(tt, 2)
 
 
 def joint_trajectory(
@@ -262,12 +284,8 @@ def joint_trajectory(
     >>> r.theta.tolist()
     [[0.0, 0.0], [0.5, 1.0], [1.0, 2.0]]
     """
-    a = np.asarray(theta_start, dtype=float)
-    b = np.asarray(theta_end, dtype=float)
-    if a.ndim != 1 or a.shape != b.shape:
-        raise ValueError(
-            f"theta_end: expected the shape of theta_start {a.shape}, got {b.shape}"
-        )
+    a = _args.vector("theta_start", theta_start)
+    b = _args.vector("theta_end", theta_end, a.shape[0])
     tt, sv = _scaling_samples(scaling, t)
     d = b - a
     return JointSamples(
@@ -337,6 +355,8 @@ class ViaPointTrajectory:
     """
 
     def __init__(self, pp: Any) -> None:
+        if not isinstance(pp, _core.PiecewisePolynomial):
+            raise TypeError(f"pp: expected a PiecewisePolynomial, got {type(pp).__name__}")
         self._pp = pp
 
     @property
@@ -349,7 +369,8 @@ class ViaPointTrajectory:
 
     def evaluate(self, t: ArrayLike, order: int = 2) -> Array:
         """Shape ``(*t.shape, order + 1, n)``: position, velocity, acceleration, ..."""
-        return np.asarray(self._pp.evaluate(t, order))
+        return np.asarray(self._pp.evaluate(_args.array("t", t, finite=False),
+                                            _args.count("order", order)))
 
     def __call__(self, t: ArrayLike) -> Array:
         return self.evaluate(t, 0)[..., 0, :]
@@ -380,22 +401,24 @@ def via_points(
     >>> v([3.0]).tolist()
     [[2.0, 0.0]]
     """
-    p = np.asarray(points, dtype=float)
+    p = _args.array("points", points)
     if p.ndim == 1:
         p = p[:, None]
+    if p.ndim != 2:
+        raise ValueError(f"points: expected (K, n) via points, got shape {p.shape}")
     n = p.shape[-1]
-    vs = np.zeros(n) if v_start is None else np.asarray(v_start, dtype=float)
-    ve = np.zeros(n) if v_end is None else np.asarray(v_end, dtype=float)
+    ts = _args.vector("times", times, p.shape[0])
+    vs = np.zeros(n) if v_start is None else _broadcast("v_start", v_start, (n,))
+    ve = np.zeros(n) if v_end is None else _broadcast("v_end", v_end, (n,))
+    order = _args.count("order", order)
     if order not in (3, 5):
         raise ValueError(f"order: expected 3 (cubic) or 5 (quintic), got {order}")
     if isinstance(velocities, str):
-        method, vel = velocities, None
+        method, vel = _args.choice("velocities", velocities, ("spline", "heuristic")), None
     else:
-        method, vel = "given", np.asarray(velocities, dtype=float).reshape(p.shape)
-    acc = None if accelerations is None else np.asarray(accelerations, dtype=float).reshape(p.shape)
-    pp = _core.via_trajectory(
-        np.asarray(times, dtype=float), p, method, vel, vs, ve, order == 5, acc
-    )
+        method, vel = "given", _broadcast("velocities", velocities, p.shape)
+    acc = None if accelerations is None else _broadcast("accelerations", accelerations, p.shape)
+    pp = _core.via_trajectory(ts, p, method, vel, vs, ve, order == 5, acc)
     return ViaPointTrajectory(pp)
 
 
@@ -414,6 +437,8 @@ class JointPath:
     """
 
     def __init__(self, pp: Any) -> None:
+        if not isinstance(pp, _core.PiecewisePolynomial):
+            raise TypeError(f"pp: expected a PiecewisePolynomial, got {type(pp).__name__}")
         if abs(pp.start) > 1e-12 or abs(pp.end - 1.0) > 1e-12:
             raise ValueError(f"path: expected the domain s in [0, 1], got [{pp.start}, {pp.end}]")
         self._pp = pp
@@ -421,8 +446,8 @@ class JointPath:
     @classmethod
     def line(cls, theta_start: ArrayLike, theta_end: ArrayLike) -> JointPath:
         """``theta(s) = theta_start + s (theta_end - theta_start)``."""
-        a = np.asarray(theta_start, dtype=float)
-        b = np.asarray(theta_end, dtype=float)
+        a = _args.vector("theta_start", theta_start)
+        b = _args.vector("theta_end", theta_end, a.shape[0])
         c = np.stack([a, b - a], axis=-1)[None]
         return cls(_core.PiecewisePolynomial([0.0, 1.0], c))
 
@@ -430,18 +455,25 @@ class JointPath:
     def through(cls, waypoints: ArrayLike, knots: ArrayLike | None = None) -> JointPath:
         """A C2 cubic spline through waypoints ``(K, n)`` at knots (default uniform on [0, 1]),
         with zero path velocity at both ends."""
-        w = np.asarray(waypoints, dtype=float)
-        k = np.linspace(0.0, 1.0, len(w)) if knots is None else np.asarray(knots, dtype=float)
+        w = _args.array("waypoints", waypoints)
+        if w.ndim not in (1, 2) or w.shape[0] < 2:
+            raise ValueError(f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}")
+        k = (np.linspace(0.0, 1.0, len(w)) if knots is None
+             else _args.vector("knots", knots, w.shape[0]))
         return cls(via_points(k, w, "spline").polynomial)
 
     @classmethod
     def from_scipy(cls, spline: Any) -> JointPath:
         """From a ``scipy.interpolate.PPoly`` / ``CubicSpline`` on [0, 1] with vector values."""
-        c = np.asarray(spline.c, dtype=float)  # (k+1, m, n), highest power first
+        if not hasattr(spline, "c") or not hasattr(spline, "x"):
+            raise TypeError(f"spline: expected a scipy.interpolate.PPoly, got {type(spline).__name__}")
+        c = _args.array("spline.c", spline.c)  # (k+1, m, n), highest power first
+        if c.ndim not in (2, 3):
+            raise ValueError(f"spline.c: expected (k+1, m) or (k+1, m, n) coefficients, got shape {c.shape}")
         if c.ndim == 2:
             c = c[..., None]
         coef = np.ascontiguousarray(np.transpose(c[::-1], (1, 2, 0)))
-        return cls(_core.PiecewisePolynomial(np.asarray(spline.x, dtype=float), coef))
+        return cls(_core.PiecewisePolynomial(_args.vector("spline.x", spline.x), coef))
 
     @property
     def polynomial(self) -> Any:
@@ -453,7 +485,8 @@ class JointPath:
 
     def evaluate(self, s: ArrayLike, order: int = 2) -> Array:
         """``(*s.shape, order + 1, n)``: theta, theta', theta'' (derivatives in s)."""
-        return np.asarray(self._pp.evaluate(s, order))
+        return np.asarray(self._pp.evaluate(_args.array("s", s, finite=False),
+                                            _args.count("order", order)))
 
 
 @dataclass(frozen=True)
@@ -642,6 +675,15 @@ class TimeOptimalProblem:
     def solve(self, grid: int = 2000, bisections: int = 60) -> TimeOptimalResult:
         """Run the bang-bang algorithm; ``ValueError`` explains an infeasible path."""
         return TimeOptimalResult(self._core.solve(grid, bisections), self)
+
+
+def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
+    """``x`` (checked by :mod:`mrkit._args`) broadcast to ``shape``, as a new array."""
+    a = _args.array(name, x)
+    try:
+        return np.broadcast_to(a, shape).copy()
+    except ValueError:
+        raise ValueError(f"{name}: expected shape {shape} (or one that broadcasts to it), got {a.shape}") from None
 
 
 def _opt(v: ArrayLike | None, n: int) -> Array | None:
