@@ -198,7 +198,7 @@ def test_hybrid_projection_properties(ur5):
     (lambda c: JointVelocityPI("a", n=2), "Kp"),
 ])
 def test_bad_gains(ur5, make, name):
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises((ValueError, TypeError), match=name):
         make(ur5)
 
 

@@ -28,6 +28,8 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
+from .. import _args
+
 if TYPE_CHECKING:  # pragma: no cover
     import sympy as sp
 
@@ -64,30 +66,55 @@ def _sympy():  # type: ignore[no-untyped-def]
     return sympy
 
 
-def _exact(x: Any) -> Any:
-    """A SymPy number for ``x``: integers and fractions stay exact, floats become their exact rational."""
+def _exact(x: Any, name: str = "coeffs") -> Any:
+    """A SymPy number for ``x``: integers and fractions stay exact, floats become their exact
+    rational; SymPy expressions pass unchanged (symbolic coefficients)."""
     sp = _sympy()
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
     if isinstance(x, sp.Basic):
         return x
-    if isinstance(x, (bool, np.bool_)):
-        raise ValueError("coefficients must be numbers, got a bool")
-    if isinstance(x, (int, np.integer)):
+    if isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)):
         return sp.Integer(int(x))
     if isinstance(x, Fraction):
         return sp.Rational(x.numerator, x.denominator)
-    if isinstance(x, (float, np.floating)):
-        if not math.isfinite(float(x)):
-            raise ValueError(f"coeffs: expected finite real numbers, got {x}")
-        # The float's shortest repr as a rational: 0.1 -> 1/10, as the user typed it.
-        return sp.Rational(repr(float(x)))
-    return sp.sympify(x)
+    # The float's shortest repr as a rational: 0.1 -> 1/10, as the user typed it.
+    return sp.Rational(repr(_args.real(name, x)))
 
 
-def _positive(name: str, x: float, allow_zero: bool = False) -> float:
-    x = float(x)
-    if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
-        raise ValueError(f"{name}: expected a {'non-negative' if allow_zero else 'positive'} finite number, got {x}")
+def _coef(name: str, x: Any) -> Any:
+    """A coefficient argument: a finite real number (ints, fractions and SymPy numbers kept
+    exact, 0-d arrays unwrapped) for the exact analyses."""
+    sp = _sympy()
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
+    if isinstance(x, sp.Basic):
+        if not (x.is_number and x.is_real and x.is_finite):
+            raise ValueError(f"{name}: expected a finite real number, got {x}")
+        return x
+    if isinstance(x, (Fraction, np.integer)) or (isinstance(x, int) and not isinstance(x, bool)):
+        return x
+    return _args.real(name, x)
+
+
+def _symbol(name: str, x: Any) -> Any:
+    """A SymPy symbol argument (the polynomial variable or the gain)."""
+    sp = _sympy()
+    if not isinstance(x, sp.Symbol):
+        raise TypeError(f"{name}: expected a SymPy symbol, got {type(x).__name__}")
     return x
+
+
+def _expression(name: str, x: Any) -> Any:
+    """A SymPy expression argument (never a string: SymPy would evaluate it as code)."""
+    sp = _sympy()
+    if not isinstance(x, sp.Basic):
+        raise TypeError(f"{name}: expected a SymPy expression, got {type(x).__name__}")
+    return x
+
+
+def _positive(name: str, x: Any, allow_zero: bool = False) -> float:
+    return _args.nonnegative(name, x) if allow_zero else _args.positive(name, x)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -146,7 +173,18 @@ def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
                 raise ValueError("s: give the polynomial variable when the expression has no symbol named 's'")
             s = cand[0]
         return list(sp.Poly(sp.expand(coeffs), s).all_coeffs())
-    c = [_exact(x) for x in np.atleast_1d(np.asarray(coeffs, dtype=object)).ravel()]
+    if s is not None:
+        _symbol("s", s)
+    if coeffs is None or isinstance(coeffs, (str, bytes)):
+        raise TypeError(f"coeffs: expected a sequence of coefficients or a SymPy polynomial, "
+                        f"got {type(coeffs).__name__}")
+    try:
+        flat = np.atleast_1d(np.asarray(coeffs, dtype=object))
+    except ValueError:
+        raise ValueError("coeffs: expected a flat sequence of coefficients") from None
+    if flat.ndim != 1:
+        raise ValueError(f"coeffs: expected a flat sequence of coefficients, got shape {flat.shape}")
+    c = [_exact(x) for x in flat]
     if len(c) == 0:
         raise ValueError("coeffs: expected at least one coefficient")
     return c
@@ -273,7 +311,7 @@ def stable_gain_range(char_poly: Any, gain: Any, s: Any = None) -> Any:
     Interval.open(0, 128000)
     """
     sp = _sympy()
-    gain = sp.sympify(gain)
+    gain = _symbol("gain", gain)
     r = routh_hurwitz(char_poly, s)
     out = sp.Reals
     for e in r.first_column:
@@ -316,16 +354,19 @@ class ErrorDynamics:
 
     def __init__(self, coeffs: Sequence[Any], forcing: float = 0.0) -> None:
         exact = _coeff_list(coeffs)
-        vals = np.array([complex(x) for x in exact])
+        if any(getattr(x, "free_symbols", None) for x in exact):
+            raise ValueError(f"coeffs: expected numbers, got symbolic coefficients {exact}")
+        try:
+            vals = np.array([complex(x) for x in exact])
+        except OverflowError:
+            raise ValueError(f"coeffs: a coefficient is too large for float64: {list(coeffs)!r:.80}") from None
         if np.any(vals.imag != 0) or not np.all(np.isfinite(vals.real)):
             raise ValueError(f"coeffs: expected finite real numbers, got {list(coeffs)}")
         if len(exact) < 2:
             raise ValueError("coeffs: error dynamics need order >= 1 (at least two coefficients)")
         if vals[0] == 0:
             raise ValueError("coeffs: the leading coefficient (highest derivative) must be non-zero")
-        f = float(forcing)
-        if not math.isfinite(f):
-            raise ValueError(f"forcing: expected a finite number, got {forcing}")
+        f = _args.real("forcing", forcing)
         self._exact = exact
         self.coeffs = vals.real.astype(float)
         self.forcing = f
@@ -334,8 +375,9 @@ class ErrorDynamics:
     @classmethod
     def from_mass_spring_damper(cls, m: float, b: float, k: float, forcing: float = 0.0) -> ErrorDynamics:
         """``m e'' + b e' + k e = forcing`` (book section 11.2.2.2, the mass-spring-damper analogy)."""
+        m = _coef("m", m)
         _positive("m", m)
-        return cls([m, b, k], forcing)
+        return cls([m, _coef("b", b), _coef("k", k)], _args.real("forcing", forcing))
 
     @classmethod
     def from_pid(cls, kp: float, ki: float = 0.0, kd: float = 0.0, *, mass: float = 1.0,
@@ -348,10 +390,13 @@ class ErrorDynamics:
         (book section 11.2.2.3). Computed-torque control (exercise 11.5) is ``mass = 1``,
         ``damping = 0`` and ``disturbance`` the disturbance acceleration.
         """
+        kp, ki, kd = _coef("kp", kp), _coef("ki", ki), _coef("kd", kd)
+        mass, damping = _coef("mass", mass), _coef("damping", damping)
         _positive("mass", mass)
+        d = _args.real("disturbance", disturbance)
         if ki != 0:
             return cls([mass, damping + kd, kp, ki], 0.0)
-        return cls([mass, damping + kd, kp], -float(disturbance))
+        return cls([mass, damping + kd, kp], -d)
 
     @classmethod
     def from_velocity_control(cls, kp: float, ki: float = 0.0, reference_velocity: float = 0.0) -> ErrorDynamics:
@@ -360,14 +405,16 @@ class ErrorDynamics:
         P control (``ki = 0``, no feedforward) of a reference moving at constant speed ``c``:
         ``e' + kp e = c``. PI control: ``e'' + kp e' + ki e = 0`` (book section 11.3.1).
         """
+        kp, ki = _coef("kp", kp), _coef("ki", ki)
+        c = _args.real("reference_velocity", reference_velocity)
         if ki != 0:
             return cls([1, kp, ki], 0.0)
-        return cls([1, kp], float(reference_velocity))
+        return cls([1, kp], c)
 
     @classmethod
     def from_polynomial(cls, poly: Any, s: Any = None, forcing: float = 0.0) -> ErrorDynamics:
         """From a SymPy characteristic polynomial in ``s`` with numeric coefficients."""
-        return cls(_coeff_list(poly, s), forcing)
+        return cls(_coeff_list(_expression("poly", poly), s), _args.real("forcing", forcing))
 
     # -- basic properties ---------------------------------------------------------------------------
     @property
@@ -498,18 +545,17 @@ class ErrorDynamics:
         """
         from scipy.linalg import expm
 
-        t = np.asarray(t, dtype=float)
-        if not np.all(np.isfinite(t)):
-            raise ValueError("t: expected finite times")
+        t = _args.array("t", t)
         n = self.order
         x0 = np.zeros(n)
         if initial is None:
             x0[0] = 1.0
         else:
-            init = np.asarray(initial, dtype=float).ravel()
+            init = _args.array("initial", initial).ravel()
             if init.size != n:
                 raise ValueError(f"initial: expected {n} initial conditions (e, ..., e^({n - 1})), got {init.size}")
             x0[:] = init
+        derivatives = _args.count("derivatives", derivatives)
         if not 0 <= derivatives < n:
             raise ValueError(f"derivatives: expected 0..{n - 1}, got {derivatives}")
         A, B = self._companion()
@@ -604,8 +650,9 @@ def step_metrics(t: Any, e: Any, fraction: float = SETTLING_FRACTION) -> dict[st
     >>> round(m["overshoot"], 3), abs(round(m["steady_state_error"], 6))
     (0.444, 0.0)
     """
-    t = np.asarray(t, dtype=float)
-    e = np.asarray(e, dtype=float)
+    _positive("fraction", fraction)
+    t = _args.array("t", t)
+    e = _args.array("e", e)
     if t.shape != e.shape or t.ndim != 1 or t.size < 2:
         raise ValueError(f"t, e: expected two 1-D arrays of equal length >= 2, got {t.shape} and {e.shape}")
     ess = float(e[-1])
@@ -646,7 +693,7 @@ def damping_ratio_from_overshoot(overshoot: float) -> float:
     >>> round(damping_ratio_from_overshoot(0.1), 4)
     0.5912
     """
-    mp = float(overshoot)
+    mp = _args.real("overshoot", overshoot)
     if not 0 < mp < 1:
         raise ValueError(f"overshoot: expected a fraction in (0, 1), got {overshoot}")
     lm = math.log(mp)
@@ -667,15 +714,28 @@ def second_order_gains(*, settling_time: float | None = None, damping_ratio: flo
     >>> second_order_gains(settling_time=0.1, damping_ratio=1.0)
     PDGains(kp=1600.0, kd=80.0)
     """
-    _positive("mass", mass)
+    mass = _positive("mass", mass)
+    damping = _args.real("damping", damping)
     if (damping_ratio is None) == (overshoot is None):
         raise ValueError("damping_ratio, overshoot: give exactly one of them")
     z = _positive("damping_ratio", damping_ratio) if damping_ratio is not None else damping_ratio_from_overshoot(overshoot)  # type: ignore[arg-type]
     if (natural_frequency is None) == (settling_time is None):
         raise ValueError("natural_frequency, settling_time: give exactly one of them")
     wn = (_positive("natural_frequency", natural_frequency) if natural_frequency is not None
-          else BOOK_SETTLING_FACTOR / (z * _positive("settling_time", settling_time)))  # type: ignore[arg-type]
-    return PDGains(kp=mass * wn * wn, kd=2.0 * z * wn * mass - damping)
+          else _ratio(BOOK_SETTLING_FACTOR, z * _positive("settling_time", settling_time)))  # type: ignore[arg-type]
+    kp, kd = mass * wn * wn, 2.0 * z * wn * mass - damping
+    if not (math.isfinite(kp) and math.isfinite(kd)):
+        raise ValueError(f"settling_time, natural_frequency, damping_ratio, mass: the gains overflow "
+                         f"float64 (omega_n = {wn:g}, mass = {mass:g})")
+    return PDGains(kp=kp, kd=kd)
+
+
+def _ratio(a: float, b: float) -> float:
+    """a / b for the gain formulas; an underflowed denominator is a ValueError naming the inputs."""
+    if b == 0.0 or not math.isfinite(a / b):
+        raise ValueError(f"settling_time, damping_ratio: zeta t_s = {b:g} is too small "
+                         "(the natural frequency overflows)")
+    return a / b
 
 
 def critically_damped_gains(settling_time: float, mass: float = 1.0, damping: float = 0.0) -> PDGains:
@@ -706,8 +766,9 @@ def pid_gains_from_poles(poles: Sequence[complex], mass: float = 1.0, damping: f
     >>> pid_gains_from_poles([-40, -40, -1])
     PIDGains(kp=1680.0, ki=1600.0, kd=81.0)
     """
-    _positive("mass", mass)
-    p = np.asarray(poles, dtype=complex).ravel()
+    mass = _positive("mass", mass)
+    damping = _args.real("damping", damping)
+    p = _poles(poles)
     if p.size != 3:
         raise ValueError(f"poles: expected 3 poles for a PID loop, got {p.size}")
     c = np.poly(p)
@@ -790,10 +851,14 @@ def root_locus_events(char_poly: Any, gain: Any, s: Any, gain_range: tuple[Any, 
     [(128000, 40*I)]
     """
     sp = _sympy()
-    K = sp.sympify(gain)
-    p = sp.expand(char_poly)
-    lo = sp.sympify(gain_range[0]) if gain_range[0] is not None else -sp.oo
-    hi = sp.sympify(gain_range[1]) if gain_range[1] is not None else sp.oo
+    K = _symbol("gain", gain)
+    _symbol("s", s)
+    p = sp.expand(_expression("char_poly", char_poly))
+    if not isinstance(gain_range, (tuple, list)) or len(gain_range) != 2:
+        raise TypeError(f"gain_range: expected a pair (low, high), got {gain_range!r:.40}")
+    lo = _coef("gain_range[0]", gain_range[0]) if gain_range[0] is not None else -sp.oo
+    hi = _coef("gain_range[1]", gain_range[1]) if gain_range[1] is not None else sp.oo
+    lo, hi = sp.sympify(lo), sp.sympify(hi)
 
     def in_range(k: Any) -> bool:
         return bool(k.is_real) and bool(lo < k) and bool(k < hi)
@@ -865,7 +930,10 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
     continuously); otherwise the roots are found with ``numpy.roots`` at each gain.
     """
     sp = _sympy()
-    gains = np.asarray(gains, dtype=float).ravel()
+    _expression("char_poly", char_poly)
+    _symbol("gain", gain)
+    _symbol("s", s)
+    gains = _args.array("gains", gains).ravel()
     split = _affine_split(char_poly, gain, s)
     if split is not None:
         import control
@@ -878,6 +946,23 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
         c = [float(x) for x in sp.Poly(sp.expand(char_poly).subs(gain, k), s).all_coeffs()]
         rows.append(np.sort_complex(np.roots(c)))
     return gains, np.array(rows)
+
+
+def _poles(poles: Any) -> np.ndarray:
+    """Poles as a complex array: real or complex finite numbers (never None or strings)."""
+    if poles is None or isinstance(poles, (str, bytes)):
+        raise TypeError(f"poles: expected a sequence of numbers, got {type(poles).__name__}")
+    a = np.asarray(poles)
+    if a.dtype.kind == "O":
+        for v in a.ravel():
+            if isinstance(v, (bool, np.bool_)) or not isinstance(v, (Number, np.number)):
+                raise TypeError(f"poles: expected numbers, got {'None' if v is None else type(v).__name__}")
+    elif a.dtype.kind not in "iufc":
+        raise TypeError(f"poles: expected numbers, got an array of dtype {a.dtype}")
+    p = a.astype(complex).ravel()
+    if not np.all(np.isfinite(p)):
+        raise ValueError("poles: contains NaN or infinite entries")
+    return p
 
 
 # --------------------------------------------------------------------------------------------------

@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core, se3
+from .. import _args, _core, se3
 
 _F = NDArray[np.float64]
 
@@ -90,12 +90,7 @@ def check_gain(name: str, k: Any, n: int, *, matrix: bool = False) -> _F:
     ...
     ValueError: Kp: gains must be non-negative, got [ 1. -1.  1.]
     """
-    try:
-        a = np.asarray(k, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number or an array of numbers, got {k!r}") from None
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: contains NaN or infinite entries")
+    a = _args.array(name, k)
     if a.ndim == 0:
         a = np.full(n, float(a))
     if a.shape == (n,):
@@ -118,7 +113,7 @@ def _apply(k: _F, x: _F) -> _F:
 
 def _model(model: Any, name: str = "model") -> Any:
     if not isinstance(model, _core.OpenChain):
-        raise ValueError(f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}")
+        raise TypeError(f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}")
     try:
         model.mass_matrix(np.zeros(model.dof))
     except ValueError as e:
@@ -127,10 +122,7 @@ def _model(model: Any, name: str = "model") -> Any:
 
 
 def _vec3(g: ArrayLike, name: str) -> _F:
-    a = np.asarray(g, dtype=float)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: expected a finite (3,) gravity vector, got shape {a.shape}")
-    return a
+    return _args.vector(name, g, 3)
 
 
 # --------------------------------------------------------------------------------------------
@@ -217,10 +209,10 @@ class JointVelocityPI(Controller):
 
     def __init__(self, kp: Any, ki: Any = 0.0, *, n: int, feedforward: bool = True) -> None:
         super().__init__()
-        self.n = n
+        self.n = n = _args.count("n", n, minimum=1)
         self.kp = check_gain("Kp", kp, n)
         self.ki = check_gain("Ki", ki, n)
-        self.feedforward = feedforward
+        self.feedforward = _args.boolean("feedforward", feedforward)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
         e = _need(ref, "theta", "JointVelocityPI") - state.theta
@@ -338,6 +330,8 @@ class TaskVelocityPI(Controller):
 
     def __init__(self, chain: Any, kp: Any, ki: Any = 0.0) -> None:
         super().__init__()
+        if not isinstance(chain, _core.OpenChain):
+            raise TypeError(f"chain: expected an OpenChain, got {type(chain).__name__}")
         self.chain = chain
         self.kp = check_gain("Kp", kp, 6, matrix=True)
         self.ki = check_gain("Ki", ki, 6, matrix=True)
@@ -451,13 +445,14 @@ class HybridMotionForce(_TaskTorque):
     def __init__(self, model: Any, constraints: Any, kp: Any, ki: Any, kd: Any, kfp: Any,
                  kfi: Any = 0.0, g: ArrayLike = _G) -> None:
         super().__init__(model, g)
-        A = np.asarray(constraints)
-        if A.ndim == 1 and A.dtype.kind in "iu":
-            idx = A
+        A = _args.array("constraints", constraints)
+        raw = np.asarray(constraints)
+        if raw.ndim == 1 and raw.dtype.kind in "iu":
+            idx = raw
             if np.any(idx < 0) or np.any(idx > 5):
                 raise ValueError(f"constraints: indices must be in 0..5, got {idx}")
             A = np.eye(6)[idx]
-        A = np.atleast_2d(np.asarray(A, dtype=float))
+        A = np.atleast_2d(A)
         if A.ndim != 2 or A.shape[1] != 6 or not 1 <= A.shape[0] <= 6:
             raise ValueError(f"constraints: expected (k, 6) rows or indices, got shape {A.shape}")
         self.A = A

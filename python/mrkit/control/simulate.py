@@ -38,7 +38,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core
+from .. import _args, _core
 from .controllers import (ComputedTorque, ForceControl, HybridMotionForce, Impedance, JointPID,
                           JointVelocityPI, PDGravity, ReferenceSample, State, TaskComputedTorque,
                           TaskVelocityPI, _x_err)
@@ -49,7 +49,7 @@ __all__ = ["Reference", "SimulationLog", "simulate"]
 
 
 def _rows(name: str, a: Any, width: int | None, N: int | None) -> _F:
-    x = np.asarray(a, dtype=float)
+    x = _args.array(name, a)
     if x.ndim == 1 and width is not None and width != 1 and x.shape[0] == width:
         raise ValueError(f"{name}: expected (N, {width}) rows, one per time step, got shape {x.shape}")
     if x.ndim == 1:
@@ -60,8 +60,6 @@ def _rows(name: str, a: Any, width: int | None, N: int | None) -> _F:
     if N is not None and x.shape[0] != N:
         raise ValueError(f"{name}: has {x.shape[0]} rows but the reference has {N} samples "
                          "(the trajectories must have the same length)")
-    if not np.all(np.isfinite(x)):
-        raise ValueError(f"{name}: contains NaN or infinite entries")
     return x
 
 
@@ -98,7 +96,7 @@ class Reference:
             self.ddtheta = (np.zeros((N, n)) if self.ddtheta is None
                             else _rows("ddtheta", self.ddtheta, n, N))
         if self.X is not None:
-            X = np.asarray(self.X, dtype=float)
+            X = _args.array("X", self.X)
             if X.ndim != 3 or X.shape[1:] != (4, 4):
                 raise ValueError(f"X: expected (N, 4, 4) transforms, got shape {X.shape}")
             if N is not None and X.shape[0] != N:
@@ -135,13 +133,14 @@ class Reference:
     @classmethod
     def setpoint(cls, theta: ArrayLike, N: int) -> Reference:
         """A constant joint set point held for N samples."""
-        th = np.asarray(theta, dtype=float).reshape(1, -1)
-        if int(N) < 1:
-            raise ValueError(f"N: expected at least one sample, got {N}")
-        return cls(theta=np.repeat(th, int(N), axis=0))
+        th = _args.vector("theta", theta).reshape(1, -1)
+        N = _args.count("N", N, minimum=1, maximum=10**9)
+        return cls(theta=np.repeat(th, N, axis=0))
 
     def sample(self, k: int) -> ReferenceSample:
         """Sample k as a :class:`~mrkit.control.ReferenceSample`."""
+        k = _args.count("k", k, maximum=self._N - 1) if self._N > 0 else _args.count("k", k)
+
         def at(a: _F | None) -> _F | None:
             return None if a is None else a[k]
         return ReferenceSample(at(self.theta), at(self.dtheta), at(self.ddtheta), at(self.X),
@@ -177,13 +176,7 @@ class SimulationLog:
 
 
 def _check_dt(dt: Any) -> float:
-    try:
-        d = float(dt)
-    except (TypeError, ValueError):
-        raise ValueError(f"dt: expected a positive number, got {dt!r}") from None
-    if not np.isfinite(d) or d <= 0:
-        raise ValueError(f"dt: expected a positive time step, got {dt}")
-    return d
+    return _args.positive("dt", dt)
 
 
 def _progress_bar(enabled: bool | None, N: int) -> Any:
@@ -239,32 +232,33 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     >>> log.theta.shape, bool(abs(log.theta[-1, 0] - 0.5) < 1e-3)
     ((301, 1), True)
     """
-    dt = _check_dt(dt)
+    if not isinstance(chain, _core.OpenChain):
+        raise TypeError(f"chain: expected an OpenChain with mass properties, got {type(chain).__name__}")
+    _args.callable_("controller", controller)
     if not isinstance(reference, Reference):
-        raise ValueError(f"reference: expected a mrkit.control.Reference, got {type(reference).__name__}")
-    if int(substeps) != substeps or substeps < 1:
-        raise ValueError(f"substeps: expected an integer >= 1, got {substeps}")
+        raise TypeError(f"reference: expected a mrkit.control.Reference, got {type(reference).__name__}")
+    dt = _check_dt(dt)
+    substeps = _args.count("substeps", substeps, minimum=1, maximum=10**6)
+    method = _args.choice("method", method, ("rk4", "euler", "semi_implicit_euler"))
+    _args.optional(_args.callable_, "environment", environment)
+    _args.optional(_args.boolean, "progress", progress)
     n = chain.dof
     N = len(reference)
-    gv = np.asarray(g, dtype=float)
-    if gv.shape != (3,):
-        raise ValueError(f"g: expected a (3,) gravity vector, got shape {gv.shape}")
+    gv = _args.vector("g", g, 3)
+    if reference.theta is not None and reference.theta.shape[1] != n:
+        raise ValueError(f"reference: its theta has {reference.theta.shape[1]} joint values per "
+                         f"sample but the chain has {n} joints")
     if theta0 is None:
         if reference.theta is None:
             raise ValueError("theta0: required when the reference has no joint part")
-        theta0 = reference.theta[0]
-    th0 = np.asarray(theta0, dtype=float)
-    if th0.shape != (n,):
-        raise ValueError(f"theta0: expected ({n},) joint values, got shape {th0.shape}")
-    dth0 = np.zeros(n) if dtheta0 is None else np.asarray(dtheta0, dtype=float)
-    if dth0.shape != (n,):
-        raise ValueError(f"dtheta0: expected ({n},) joint rates, got shape {dth0.shape}")
-    if reference.theta is not None and reference.theta.shape[1] != n:
-        raise ValueError(f"theta: expected (N, {n}) joint values, got shape {reference.theta.shape}")
+        th0 = reference.theta[0]
+    else:
+        th0 = _args.vector("theta0", theta0, n)
+    dth0 = np.zeros(n) if dtheta0 is None else _args.vector("dtheta0", dtheta0, n)
     ft = None if f_tip is None else _rows("f_tip", f_tip, 6, N)
     lim = None
     if tau_limit is not None:
-        lim = np.asarray(tau_limit, dtype=float)
+        lim = _args.array("tau_limit", tau_limit, finite=False)
         lim = np.full(n, float(lim)) if lim.ndim == 0 else lim
         if lim.shape != (n,):
             raise ValueError(f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}")
