@@ -79,9 +79,9 @@ def test_joint_trajectory_derivatives() -> None:
 def test_bad_poses_raise() -> None:
     bad = np.eye(4)
     bad[0, 0] = 2.0
-    with pytest.raises(ValueError, match="Xstart"):
+    with pytest.raises(ValueError, match="X_start"):
         tr.screw_trajectory(bad, np.eye(4), tr.cubic(1.0), [0.5])
-    with pytest.raises(ValueError, match="Xend"):
+    with pytest.raises(ValueError, match="X_end"):
         tr.cartesian_trajectory(np.eye(4), np.eye(3), tr.cubic(1.0), [0.5])
 
 

@@ -17,7 +17,7 @@ from typing import Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = ["OpenChain", "IKResult", "Ellipsoid"]
 
@@ -344,7 +344,7 @@ class OpenChain(_core.OpenChain):
         array([0.])
         """
         J = self.jacobian(theta, frame)
-        F = np.asarray(wrench, dtype=float)
+        F = _args.array("wrench", wrench)
         if F.shape[-1:] != (6,):
             raise ValueError(f"wrench: expected (..., 6) wrenches (m, f), got {F.shape}")
         return np.einsum("...ji,...j->...i", J, F)

@@ -78,8 +78,9 @@ def change_frame(G_b: ArrayLike, T_ba: ArrayLike) -> _F:
     >>> mrkit.inertia.center_of_mass(mrkit.inertia.change_frame(G, T_ba))
     array([-1.,  0.,  0.])
     """
-    _core.inertia_validate(G_b, "G_b")
-    return _core.inertia_change_frame(G_b, T_ba)
+    G = _args.matrix("G_b", G_b, (6, 6))
+    _core.inertia_validate(G, "G_b")
+    return _core.inertia_change_frame(G, T_ba)
 
 
 def combine(inertias: Sequence[ArrayLike], frames: Sequence[ArrayLike]) -> tuple[_F, _F]:
@@ -119,6 +120,8 @@ def validate(G: ArrayLike, name: str = "G") -> None:
         ...
     ValueError: G: principal moments about the centre of mass 1.000000, 1.000000, 3.000000 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
     """
+    if not isinstance(name, str):
+        raise TypeError(f"name: expected the argument name to report, a str, got {type(name).__name__}")
     _core.inertia_validate(G, name)
 
 
@@ -245,7 +248,7 @@ def rod(mass: float, length: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.rod(12.0, 1.0).diagonal()
     array([1., 1., 0.])
     """
-    return _core.inertia_solid("rod", _args.real("mass", mass), [_args.real("length", length)], _axis(axis))
+    return _core.inertia_solid("rod", _args.real("mass", mass), [_args.nonnegative("length", length)], _axis(axis))
 
 
 def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -257,7 +260,7 @@ def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.ring(10.0, 3.0, axis="x").diagonal()
     array([90., 45., 45.])
     """
-    return _core.inertia_solid("ring", _args.real("mass", mass), [_args.real("radius", radius)], _axis(axis))
+    return _core.inertia_solid("ring", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis))
 
 
 def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -270,7 +273,7 @@ def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.disc(4.0, 1.0).diagonal()
     array([1., 1., 2.])
     """
-    return _core.inertia_solid("disc", _args.real("mass", mass), [_args.real("radius", radius)], _axis(axis))
+    return _core.inertia_solid("disc", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis))
 
 
 def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = "z") -> _F:
@@ -283,7 +286,7 @@ def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = 
     >>> mrkit.inertia.cylinder(12.0, 1.0, 2.0).diagonal()
     array([7., 7., 6.])
     """
-    return _core.inertia_solid("cylinder", _args.real("mass", mass), [_args.real("radius", radius), _args.real("height", height)], _axis(axis))
+    return _core.inertia_solid("cylinder", _args.real("mass", mass), [_args.nonnegative("radius", radius), _args.nonnegative("height", height)], _axis(axis))
 
 
 def box(mass: float, a: float, b: float, c: float) -> _F:
@@ -295,7 +298,7 @@ def box(mass: float, a: float, b: float, c: float) -> _F:
     >>> mrkit.inertia.box(12.0, 1.0, 2.0, 3.0).diagonal()
     array([13., 10.,  5.])
     """
-    return _core.inertia_solid("box", _args.real("mass", mass), [_args.real("a", a), _args.real("b", b), _args.real("c", c)], _Z)
+    return _core.inertia_solid("box", _args.real("mass", mass), [_args.nonnegative("a", a), _args.nonnegative("b", b), _args.nonnegative("c", c)], _Z)
 
 
 def cube(mass: float, side: float) -> _F:
@@ -307,7 +310,7 @@ def cube(mass: float, side: float) -> _F:
     >>> mrkit.inertia.cube(3.0, 2.0).diagonal()
     array([2., 2., 2.])
     """
-    s = _args.real("side", side)
+    s = _args.nonnegative("side", side)
     return box(mass, s, s, s)
 
 
@@ -320,7 +323,7 @@ def solid_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.solid_sphere(5.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("solid_sphere", _args.real("mass", mass), [_args.real("radius", radius)], _Z)
+    return _core.inertia_solid("solid_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z)
 
 
 def hollow_sphere(mass: float, radius: float) -> _F:
@@ -332,4 +335,4 @@ def hollow_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.hollow_sphere(3.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("hollow_sphere", _args.real("mass", mass), [_args.real("radius", radius)], _Z)
+    return _core.inertia_solid("hollow_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z)

@@ -316,7 +316,8 @@ def _rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
     end-effector frame is link 2's centre of mass. Gravity acts along -y: g = (0, -9.81, 0).
     """
     (L1,) = _lengths(L1=L1)
-    m1, I1, m2, I2 = _masses(m1=m1, I1=I1, m2=m2, I2=I2)
+    m1, m2 = (_args.positive(k, v) for k, v in (("m1", m1), ("m2", m2)))
+    I1, I2 = _masses(I1=I1, I2=I2)
     M = np.eye(4)
     S = np.array([_rev([0, 0, 1], [0, 0, 0]), _pri([1, 0, 0])]).T
     frames = [_T(None, [L1, 0, 0]), np.eye(4)]

@@ -28,7 +28,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
+import numpy as np
 import sympy as sp
+
+from . import _args
 
 __all__ = [
     "EquationsOfMotion",
@@ -65,6 +68,9 @@ def joint_symbols(n: int, name: str = "theta") -> tuple[list[sp.Symbol], list[sp
     >>> q, dq, ddq
     ([theta1, theta2], [dtheta1, dtheta2], [ddtheta1, ddtheta2])
     """
+    n = _args.count("n", n, maximum=10_000)
+    if not isinstance(name, str) or not name.isidentifier():
+        raise TypeError(f"name: expected an identifier (str) for the symbols, got {name!r:.40}")
     q = list(sp.symbols(f"{name}1:{n + 1}", real=True))
     dq = list(sp.symbols(f"d{name}1:{n + 1}", real=True))
     ddq = list(sp.symbols(f"dd{name}1:{n + 1}", real=True))
@@ -312,6 +318,19 @@ def _is_zero(v: sp.Matrix) -> bool:
     return all(_is_zero_scalar(e) for e in v)
 
 
+def _scalar(name: str, x: object) -> sp.Expr:
+    """A scalar SymPy expression or a real number (0-d arrays unwrapped; never a string, which
+    SymPy would evaluate as code)."""
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
+    if isinstance(x, sp.Basic):
+        if not isinstance(x, sp.Expr):
+            raise TypeError(f"{name}: expected a scalar expression, got {type(x).__name__}")
+        return x
+    return sp.Float(_args.real(name, x)) if not isinstance(x, (int, np.integer)) or isinstance(x, bool) \
+        else sp.Integer(int(x))
+
+
 def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:
     """``exp([S] theta)`` for a screw axis with ``|omega| = 1`` or ``omega = 0`` (book section 3.3.3.2).
 
@@ -323,9 +342,12 @@ def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:
     [cos(t), -sin(t)],
     [sin(t),  cos(t)]])
     """
-    S = sp.Matrix(S)
+    if isinstance(S, (str, bytes)) or not hasattr(S, "__len__"):
+        raise TypeError(f"S: expected a 6-vector screw axis, got {type(S).__name__}")
+    S = sp.Matrix([_scalar("S", e) for e in (list(S) if not isinstance(S, sp.MatrixBase) else S)])
     if S.shape != (6, 1):
         raise ValueError(f"S: expected a 6-vector screw axis, got shape {S.shape}")
+    theta = _scalar("theta", theta)
     w, v = S[:3, 0], S[3:, 0]
     T = sp.eye(4)
     if _is_zero(w):
@@ -385,7 +407,7 @@ def spatial_inertia(m: sp.Expr, I: sp.Matrix | Sequence[sp.Expr] | None = None,
     [0, a**2*m,      0],
     [0,      0, a**2*m]])
     """
-    m = sp.sympify(m)
+    m = _scalar("m", m)
     if I is None:
         Ic = sp.zeros(3, 3)
     else:

@@ -133,7 +133,7 @@ def cubic(T: float) -> TimeScaling:
     >>> tr.cubic(2.0).coefficients.round(12).tolist()
     [[0.0, 0.0, 0.75, -0.25]]
     """
-    return TimeScaling(_core.scaling_cubic(_args.positive("T", T)))
+    return _built("T", _core.scaling_cubic, _args.positive("T", T))
 
 
 def quintic(T: float) -> TimeScaling:
@@ -146,7 +146,7 @@ def quintic(T: float) -> TimeScaling:
     >>> float(tr.quintic(1.0).sddot(0.0))
     0.0
     """
-    return TimeScaling(_core.scaling_quintic(_args.positive("T", T)))
+    return _built("T", _core.scaling_quintic, _args.positive("T", T))
 
 
 def trapezoidal(
@@ -171,9 +171,10 @@ def trapezoidal(
     ...
     ValueError: v_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
     """
-    return TimeScaling(_core.scaling_trapezoidal(_args.optional(_args.positive, "v_max", v_max),
-                                                 _args.optional(_args.positive, "a_max", a_max),
-                                                 _args.optional(_args.positive, "T", T)))
+    return _built("v_max, a_max, T", _core.scaling_trapezoidal,
+                  _args.optional(_args.positive, "v_max", v_max),
+                  _args.optional(_args.positive, "a_max", a_max),
+                  _args.optional(_args.positive, "T", T))
 
 
 def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
@@ -189,9 +190,8 @@ def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
     >>> len(s.breaks) - 1, round(float(s(s.duration)), 12)
     (7, 1.0)
     """
-    return TimeScaling(_core.scaling_s_curve(_args.positive("v_max", v_max),
-                                             _args.positive("a_max", a_max),
-                                             _args.positive("j_max", j_max)))
+    return _built("v_max, a_max, j_max", _core.scaling_s_curve, _args.positive("v_max", v_max),
+                  _args.positive("a_max", a_max), _args.positive("j_max", j_max))
 
 
 def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeScaling:
@@ -209,7 +209,24 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     b = _args.array("end", end).reshape(-1, 1)
     if a.shape[0] == 0 or b.shape[0] == 0:
         raise ValueError(f"start, end: expected at least one value each, got {a.shape[0]} and {b.shape[0]}")
-    return TimeScaling(_core.hermite_polynomial(_args.real("t0", t0), _args.real("t1", t1), a, b))
+    t0, t1 = _args.real("t0", t0), _args.real("t1", t1)
+    if not t1 > t0:
+        raise ValueError(f"t0, t1: expected t0 < t1, got t0 = {t0}, t1 = {t1}")
+    return _built("t0, t1, start, end", _core.hermite_polynomial, t0, t1, a, b)
+
+
+def _built(names: str, make: Callable[..., Any], *args: Any) -> TimeScaling:
+    """A time scaling from the core. The core checks the polynomial it builds (``breaks``,
+    ``coefs``); such an error from valid-looking arguments means their combination overflows or
+    underflows float64, and is reported with the user's argument names."""
+    try:
+        return TimeScaling(make(*args))
+    except ValueError as e:
+        msg = str(e)
+        if msg.startswith(("breaks:", "coefs:", "coefficients:")):
+            raise ValueError(f"{names}: these values give a time scaling that float64 cannot "
+                             f"represent ({msg})") from None
+        raise
 
 
 def piecewise(*scalings: TimeScaling) -> TimeScaling:
@@ -284,8 +301,7 @@ def joint_trajectory(
     >>> r.theta.tolist()
     [[0.0, 0.0], [0.5, 1.0], [1.0, 2.0]]
     """
-    a = _args.vector("theta_start", theta_start)
-    b = _args.vector("theta_end", theta_end, a.shape[0])
+    a, b = _endpoints(theta_start, theta_end)
     tt, sv = _scaling_samples(scaling, t)
     d = b - a
     return JointSamples(
@@ -293,9 +309,32 @@ def joint_trajectory(
     )
 
 
+def _endpoints(theta_start: ArrayLike, theta_end: ArrayLike) -> tuple[Array, Array]:
+    a = _args.vector("theta_start", theta_start)
+    b = _args.vector("theta_end", theta_end)
+    if a.shape != b.shape:
+        raise ValueError(f"theta_end: expected the shape of theta_start {a.shape}, got {b.shape}")
+    return a, b
+
+
+def _renamed(names: dict[str, str], fn: Callable[..., Any], *args: Any) -> Any:
+    """Call a core function whose messages use its own parameter names (``Xstart:``), and
+    report them with the names of this module's arguments (``X_start:``)."""
+    try:
+        return fn(*args)
+    except (ValueError, TypeError) as e:
+        msg = str(e)
+        for core, user in names.items():
+            if msg.startswith(core + ":"):
+                raise type(e)(user + msg[len(core):]) from None
+        raise
+
+
 def _pose_samples(fn: Any, X_start: ArrayLike, X_end: ArrayLike, scaling: TimeScaling, t: ArrayLike) -> PoseSamples:
     tt, sv = _scaling_samples(scaling, t)
-    out = np.asarray(fn(X_start, X_end, sv))
+    Xs = _args.matrix("X_start", X_start, (4, 4))
+    Xe = _args.matrix("X_end", X_end, (4, 4))
+    out = np.asarray(_renamed({"Xstart": "X_start", "Xend": "X_end"}, fn, Xs, Xe, sv))
     return PoseSamples(
         tt,
         out[:, :16].reshape(-1, 4, 4),
@@ -407,7 +446,9 @@ def via_points(
     if p.ndim != 2:
         raise ValueError(f"points: expected (K, n) via points, got shape {p.shape}")
     n = p.shape[-1]
-    ts = _args.vector("times", times, p.shape[0])
+    ts = _args.vector("times", times)
+    if ts.shape[0] != p.shape[0]:
+        raise ValueError(f"times: expected one time per via point of points ({p.shape[0]}), got {ts.shape[0]}")
     vs = np.zeros(n) if v_start is None else _broadcast("v_start", v_start, (n,))
     ve = np.zeros(n) if v_end is None else _broadcast("v_end", v_end, (n,))
     order = _args.count("order", order)
@@ -418,7 +459,13 @@ def via_points(
     else:
         method, vel = "given", _broadcast("velocities", velocities, p.shape)
     acc = None if accelerations is None else _broadcast("accelerations", accelerations, p.shape)
-    pp = _core.via_trajectory(ts, p, method, vel, vs, ve, order == 5, acc)
+    try:
+        pp = _core.via_trajectory(ts, p, method, vel, vs, ve, order == 5, acc)
+    except ValueError as e:
+        if str(e).startswith(("coefs:", "breaks:")):
+            raise ValueError(f"times, points, velocities, v_start, v_end, accelerations: the "
+                             f"interpolating polynomials overflow float64 ({e})") from None
+        raise
     return ViaPointTrajectory(pp)
 
 
@@ -446,8 +493,7 @@ class JointPath:
     @classmethod
     def line(cls, theta_start: ArrayLike, theta_end: ArrayLike) -> JointPath:
         """``theta(s) = theta_start + s (theta_end - theta_start)``."""
-        a = _args.vector("theta_start", theta_start)
-        b = _args.vector("theta_end", theta_end, a.shape[0])
+        a, b = _endpoints(theta_start, theta_end)
         c = np.stack([a, b - a], axis=-1)[None]
         return cls(_core.PiecewisePolynomial([0.0, 1.0], c))
 
@@ -460,7 +506,7 @@ class JointPath:
             raise ValueError(f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}")
         k = (np.linspace(0.0, 1.0, len(w)) if knots is None
              else _args.vector("knots", knots, w.shape[0]))
-        return cls(via_points(k, w, "spline").polynomial)
+        return cls(_renamed({"times": "knots", "points": "waypoints"}, via_points, k, w, "spline").polynomial)
 
     @classmethod
     def from_scipy(cls, spline: Any) -> JointPath:
@@ -683,7 +729,8 @@ def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
     try:
         return np.broadcast_to(a, shape).copy()
     except ValueError:
-        raise ValueError(f"{name}: expected shape {shape} (or one that broadcasts to it), got {a.shape}") from None
+        raise ValueError(f"{name}: expected shape {shape} (one value per joint of the points, or one "
+                         f"that broadcasts to it), got {a.shape}") from None
 
 
 def _opt(v: ArrayLike | None, n: int) -> Array | None:

@@ -92,9 +92,10 @@ def _coef(name: str, x: Any) -> Any:
         if not (x.is_number and x.is_real and x.is_finite):
             raise ValueError(f"{name}: expected a finite real number, got {x}")
         return x
+    v = _args.real(name, x)  # the checks (type, finite in float64) for every kind of number
     if isinstance(x, (Fraction, np.integer)) or (isinstance(x, int) and not isinstance(x, bool)):
         return x
-    return _args.real(name, x)
+    return v
 
 
 def _symbol(name: str, x: Any) -> Any:
@@ -163,6 +164,8 @@ class RouthHurwitz:
 
 def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
     sp = _sympy()
+    if s is not None:
+        _symbol("s", s)
     if isinstance(coeffs, sp.Poly):
         return list(coeffs.all_coeffs())
     if isinstance(coeffs, sp.Basic):
@@ -173,8 +176,6 @@ def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
                 raise ValueError("s: give the polynomial variable when the expression has no symbol named 's'")
             s = cand[0]
         return list(sp.Poly(sp.expand(coeffs), s).all_coeffs())
-    if s is not None:
-        _symbol("s", s)
     if coeffs is None or isinstance(coeffs, (str, bytes)):
         raise TypeError(f"coeffs: expected a sequence of coefficients or a SymPy polynomial, "
                         f"got {type(coeffs).__name__}")
@@ -312,6 +313,8 @@ def stable_gain_range(char_poly: Any, gain: Any, s: Any = None) -> Any:
     """
     sp = _sympy()
     gain = _symbol("gain", gain)
+    if not isinstance(char_poly, sp.Basic):
+        raise TypeError(f"char_poly: expected a SymPy polynomial in s, got {type(char_poly).__name__}")
     r = routh_hurwitz(char_poly, s)
     out = sp.Reals
     for e in r.first_column:
@@ -569,6 +572,8 @@ class ErrorDynamics:
             Z = _expm_on_grid(Aug, z0, float(flat[0]), float(step), flat.size)
         else:
             Z = expm(flat.reshape(-1, 1, 1) * Aug) @ z0
+        if not np.all(np.isfinite(Z)):
+            raise ValueError(f"t: the response overflows float64 at times up to {np.abs(flat).max():g}")
         X = Z[:, :n].reshape(t.shape + (n,))
         return X[..., 0] if derivatives == 0 else X[..., : derivatives + 1]
 
@@ -604,7 +609,8 @@ class ErrorDynamics:
             return 0.0
         i = int(outside[-1])
         if i == grid.size - 1:
-            raise RuntimeError("exact_settling_time: the response has not settled within the search window")
+            raise RuntimeError(f"exact_settling_time: the response has not settled within the search "
+                               f"window (fraction = {fraction:g})")
         return float(brentq(f, grid[i], grid[i + 1], xtol=1e-14, rtol=1e-12))
 
     def transfer_function(self):  # type: ignore[no-untyped-def]
@@ -934,6 +940,8 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
     _symbol("gain", gain)
     _symbol("s", s)
     gains = _args.array("gains", gains).ravel()
+    if gains.size == 0:
+        raise ValueError("gains: expected at least one gain value")
     split = _affine_split(char_poly, gain, s)
     if split is not None:
         import control

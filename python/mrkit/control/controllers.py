@@ -154,6 +154,16 @@ class ReferenceSample:
     F: _F | None = None
 
 
+def _inputs(t: Any, state: Any, ref: Any) -> float:
+    """Check the arguments of a controller call: the time, a :class:`State` and a
+    :class:`ReferenceSample`."""
+    if not isinstance(state, State):
+        raise TypeError(f"state: expected a mrkit.control.State, got {type(state).__name__}")
+    if not isinstance(ref, ReferenceSample):
+        raise TypeError(f"ref: expected a mrkit.control.ReferenceSample, got {type(ref).__name__}")
+    return _args.real("t", t)
+
+
 def _need(ref: ReferenceSample, name: str, who: str) -> _F:
     v = getattr(ref, name)
     if v is None:
@@ -215,6 +225,7 @@ class JointVelocityPI(Controller):
         self.feedforward = _args.boolean("feedforward", feedforward)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         e = _need(ref, "theta", "JointVelocityPI") - state.theta
         u = self.kp * e + self.ki * self._integral(t, e)
         if self.feedforward and ref.dtheta is not None:
@@ -235,6 +246,7 @@ class _JointTorque(Controller):
         self.g = _vec3(g, "g")
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         td = _need(ref, "theta", type(self).__name__)
         n = td.shape[0]
         dtd = ref.dtheta if ref.dtheta is not None else np.zeros(n)
@@ -339,6 +351,7 @@ class TaskVelocityPI(Controller):
 
     def twist(self, t: float, state: State, ref: ReferenceSample) -> _F:
         """The commanded end-effector body twist V_b."""
+        t = _inputs(t, state, ref)
         X = self.chain.fk(state.theta)
         xe, Xbd = _x_err(X, _need(ref, "X", "TaskVelocityPI"))
         self.last_error = xe
@@ -348,6 +361,7 @@ class TaskVelocityPI(Controller):
         return np.asarray(v, dtype=float)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         v = self.twist(t, state, ref)
         return np.asarray(np.linalg.pinv(self.chain.jacobian_body(state.theta)) @ v, dtype=float)
 
@@ -401,6 +415,7 @@ class TaskComputedTorque(_TaskTorque):
         self.kd = check_gain("Kd", kd, 6, matrix=True)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         a, *_ = self._motion(t, state, ref, self.kp, self.ki, self.kd, "TaskComputedTorque")
         return np.asarray(J.T @ (Lam @ (a - djdq)) + h, dtype=float)
@@ -421,6 +436,7 @@ class ForceControl(Controller):
         self.g = _vec3(g, "g")
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         Fd = _need(ref, "F", "ForceControl")
         F = state.wrench if state.wrench is not None else np.zeros(6)
         fe = Fd - F
@@ -474,6 +490,7 @@ class HybridMotionForce(_TaskTorque):
         return np.asarray(np.eye(6) - A.T @ np.linalg.solve(A @ Li @ A.T, A @ Li), dtype=float)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         P = self.projection(Lam)
         if ref.X is not None:
@@ -508,6 +525,7 @@ class Impedance(_TaskTorque):
         self.B = check_gain("damping", damping, 6, matrix=True)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         z = np.zeros(6)
         a, xe, ve, _ = self._motion(t, state, ref, z, z, z, "Impedance")

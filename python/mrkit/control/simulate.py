@@ -124,6 +124,8 @@ class Reference:
         th = _rows("theta", theta, None, None)
         if dt is not None:
             _check_dt(dt)
+            if th.shape[0] < 2:
+                raise ValueError(f"theta: differences need at least 2 samples, got {th.shape[0]}")
             if dtheta is None:
                 dtheta = np.gradient(th, dt, axis=0)
             if ddtheta is None:
