@@ -237,11 +237,11 @@ class OpenChain(_core.OpenChain):
                [ 0. , -0.2,  0. ],
                [ 0. ,  0. ,  0. ]])
         """
-        w = np.asarray(axes, dtype=float)
+        w = _args.array("axes", axes)
         if w.ndim != 2 or w.shape[1] != 3:
             raise ValueError(f"axes: expected (n, 3) joint axes, one row per joint, got {w.shape}")
         n = w.shape[0]
-        q = np.zeros((n, 3)) if points is None else np.asarray(points, dtype=float)
+        q = np.zeros((n, 3)) if points is None else _args.array("points", points)
         if q.shape != (n, 3):
             raise ValueError(f"points: expected ({n}, 3) points on the joint axes, got {q.shape}")
         if joint_types is None:
@@ -322,11 +322,9 @@ class OpenChain(_core.OpenChain):
 
     def jacobian(self, theta: ArrayLike, frame: str = "space") -> _Array:
         """The space (``frame="space"``, eq. 5.11) or body (eq. 5.18) Jacobian, (..., 6, n)."""
-        if frame == "space":
+        if _args.choice("frame", frame, ("space", "body")) == "space":
             return self.jacobian_space(theta)
-        if frame == "body":
-            return self.jacobian_body(theta)
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        return self.jacobian_body(theta)
 
     def joint_torques(self, theta: ArrayLike, wrench: ArrayLike, frame: str = "space") -> _Array:
         """Joint forces/torques ``tau = J^T(theta) F`` that produce the end-effector wrench
@@ -453,7 +451,7 @@ class OpenChain(_core.OpenChain):
                 respect_limits, max_iterations_per_start, max_iterations, max_restarts, seed,
                 timeout,
             ))
-        T = np.asarray(T_target, dtype=float)
+        T = _args.array("T_target", T_target)
         if position_only and T.shape[-1:] == (3,) and T.shape[-2:] != (4, 3):
             full = np.broadcast_to(np.eye(4), T.shape[:-1] + (4, 4)).copy()
             full[..., :3, 3] = T

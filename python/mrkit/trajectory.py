@@ -169,12 +169,18 @@ def trapezoidal(
     >>> tr.trapezoidal(v_max=2.0, a_max=1.0)
     Traceback (most recent call last):
     ...
-    ValueError: v_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
+    ValueError: v_max, a_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
     """
-    return _built("v_max, a_max, T", _core.scaling_trapezoidal,
-                  _args.optional(_args.positive, "v_max", v_max),
-                  _args.optional(_args.positive, "a_max", a_max),
-                  _args.optional(_args.positive, "T", T))
+    args = (_args.optional(_args.positive, "v_max", v_max), _args.optional(_args.positive, "a_max", a_max),
+            _args.optional(_args.positive, "T", T))
+    try:
+        return _built("v_max, a_max, T", _core.scaling_trapezoidal, *args)
+    except ValueError as e:  # the core names one limit; the condition involves the pair given
+        given = ", ".join(k for k, v in zip(("v_max", "a_max", "T"), args) if v is not None)
+        msg = str(e)
+        if msg.startswith(given):
+            raise
+        raise ValueError(f"{given}: {msg.split(': ', 1)[-1]}") from None
 
 
 def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:

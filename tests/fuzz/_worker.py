@@ -18,6 +18,7 @@ import select
 import struct
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -188,10 +189,14 @@ class Worker:
         self.restarts = 0
 
     def _start(self) -> None:
-        env = dict(os.environ)
+        # the parent's import path, made absolute (the child runs elsewhere)
+        path = [os.path.abspath(p) for p in sys.path if p]
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(path))
+        # in a scratch directory: callables given a hostile path (to_urdf(path="abc")) write there
+        self._tmp = tempfile.TemporaryDirectory(prefix="mrkit-fuzz-")
         self.proc = subprocess.Popen([sys.executable, str(Path(__file__)), "--worker"],
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     stderr=subprocess.DEVNULL, env=env)
+                                     stderr=subprocess.DEVNULL, cwd=self._tmp.name, env=env)
         ready = self._read(60.0)
         if ready is None or ready.get("status") != "ready":
             raise RuntimeError(f"fuzz worker did not start: {ready}")
@@ -259,6 +264,8 @@ class Worker:
             except subprocess.TimeoutExpired:
                 self._kill()
             self.proc = None
+        if getattr(self, "_tmp", None) is not None:
+            self._tmp.cleanup()
 
 
 if __name__ == "__main__" and sys.argv[1:] == ["--worker"]:

@@ -23,7 +23,8 @@ clear       a clear error; ok: a finite result
 
 The test fails on any crash, hang, panic, modified, wrong or nonfinite call, and when more than
 1% of the calls are unclear; it prints the counts per class. ``MRKIT_FUZZ_EXAMPLES`` sets the
-number of Hypothesis draws (default 400; e.g. 20000 for a long run). Hypothesis runs with the
+number of Hypothesis draws (default 400; e.g. 20000 for a long run); ``MRKIT_FUZZ_NO_SKIP=1``
+ignores the list of defects known to be fixed on other branches (raw counts). Hypothesis runs with the
 ``ci`` profile of ``tests/conftest.py`` (no example database, derandomized), so the run is
 deterministic.
 """
@@ -121,6 +122,8 @@ def classify(label: str, arg: str | None, kind: str, res: dict[str, Any]) -> str
 
 
 def known(label: str, arg: str | None, kind: str, cls: str) -> str | None:
+    if os.environ.get("MRKIT_FUZZ_NO_SKIP"):  # raw counts, every call run
+        return None
     for (pl, pa, pk, pc), why in KNOWN_ELSEWHERE.items():
         if (fnmatch.fnmatchcase(label, pl) and fnmatch.fnmatchcase(arg or "", pa)
                 and fnmatch.fnmatchcase(kind, pk) and pc == cls):
@@ -148,6 +151,7 @@ class Tally:
         self.known: Counter[str] = Counter()
         self.covered: set[str] = set()
         self.restarts = 0
+        self.base_failures: list[str] = []
         self.seconds: Counter[str] = Counter()
 
     def add(self, label: str, arg: str | None, kind: str, res: dict[str, Any]) -> None:
@@ -170,7 +174,8 @@ class Tally:
         return sum(self.counts.values())
 
     def report(self) -> str:
-        lines = [f"fuzz: {len(self.covered)} callables, {self.calls} calls, "
+        lines = [f"base calls failing: {b}" for b in self.base_failures]
+        lines += [f"fuzz: {len(self.covered)} callables, {self.calls} calls, "
                  f"{self.restarts} worker restarts"]
         lines += [f"  {k:16s} {v}" for k, v in sorted(self.counts.items())]
         slow = ", ".join(f"{k} {v:.1f}s" for k, v in self.seconds.most_common(8))
@@ -187,7 +192,7 @@ class Tally:
 def run_fuzz(examples: int = EXAMPLES) -> Tally:
     tally = Tally()
     worker = Worker(TIMEOUT)
-    base_failures = []
+    base_failures = tally.base_failures
     try:
         for label, case in _cases.CASES.items():
             res = worker.call(label, None, "base")
@@ -204,7 +209,6 @@ def run_fuzz(examples: int = EXAMPLES) -> Tally:
                     t1 = time.perf_counter()
                     tally.add(label, arg, kind, worker.call(label, arg, kind))
                     tally.seconds[label] += time.perf_counter() - t1
-        assert not base_failures, "base calls of the fuzz table fail:\n" + "\n".join(base_failures)
 
         targets = [(label, arg) for label, case in _cases.CASES.items() for arg in case.args]
 
@@ -227,6 +231,7 @@ def test_fuzz_public_api() -> None:
     tally = run_fuzz()
     report = tally.report() + f"\n  ({time.perf_counter() - t0:.0f} s)"
     print(report)
+    assert not tally.base_failures, "base calls of the fuzz table fail:\n" + "\n".join(tally.base_failures)
     bad = {k: tally.counts[k] for k in FAILING if tally.counts[k]}
     assert not bad, report
     unclear = tally.counts["unclear"] / max(tally.calls, 1)
