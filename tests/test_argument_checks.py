@@ -195,3 +195,58 @@ def test_sympy_entry_points_refuse_strings():
         control.routh_hurwitz("1, 2, 3")
     with pytest.raises(TypeError, match="^poles: "):
         control.pid_gains_from_poles([-1, None, -3])
+
+
+# ------------------------------------------------------------------------ found by the fuzzing suite
+
+
+def test_joint_symbols_refuses_absurd_counts_instead_of_hanging():
+    from mrkit import symbolic
+
+    with pytest.raises(ValueError, match="^n: "):
+        symbolic.joint_symbols(2**64)
+    with pytest.raises(TypeError, match="^theta: "):
+        symbolic.screw_exp([0, 0, 1, 0, 0, 0], None)
+    with pytest.raises(TypeError, match="^m: "):
+        symbolic.spatial_inertia("m")
+
+
+def test_error_response_that_overflows_is_an_error_not_nan():
+    d = control.ErrorDynamics([1.0, 2.0, 5.0])
+    with pytest.raises(ValueError, match="^t: .*overflows"):
+        d.response([0.0, 1e140])
+    assert np.isfinite(d.response([0.0, 10.0])).all()
+
+
+def test_time_scaling_errors_name_the_users_arguments():
+    with pytest.raises(ValueError, match="^v_max, a_max: "):
+        traj.trapezoidal(v_max=1.0, a_max=5e-324)
+    with pytest.raises(ValueError, match="^t0, t1: "):
+        traj.polynomial(1e300, 1.0, [0.0], [1.0])
+    with pytest.raises(ValueError, match="^v_max, a_max, j_max: "):
+        traj.s_curve(5e-324, 1.0, 1.0)
+    with pytest.raises(ValueError, match="^X_start: "):
+        traj.screw_trajectory(2 * np.eye(4), np.eye(4), traj.cubic(1.0), [0.0])
+    with pytest.raises(ValueError, match="^knots: "):
+        traj.JointPath.through([[0.0], [1.0], [2.0]], [0.0, 1.0, 0.5])
+
+
+def test_controller_calls_check_state_and_reference():
+    pid = control.JointPID(robots.ur5(), 10.0)
+    ref = control.Reference.setpoint(TH, 2).sample(0)
+    with pytest.raises(TypeError, match="^state: "):
+        pid(0.0, None, ref)
+    with pytest.raises(TypeError, match="^ref: "):
+        pid(0.0, control.State(TH, TH * 0), {"theta": TH})
+    with pytest.raises(ValueError, match="^t: "):
+        pid(10**400, control.State(TH, TH * 0), ref)
+
+
+def test_openchain_python_conveniences_check_their_arguments():
+    ur5 = robots.ur5()
+    with pytest.raises(TypeError, match="^frame: "):
+        ur5.jacobian(TH, np.ones(3))
+    with pytest.raises(TypeError, match="^wrench: "):
+        ur5.joint_torques(TH, [None] * 6)
+    with pytest.raises(TypeError, match="^axes: "):
+        mrkit.OpenChain.from_axes(np.eye(4), [["a", "b", "c"]])
