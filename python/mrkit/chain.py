@@ -246,8 +246,11 @@ class OpenChain(_core.OpenChain):
             raise ValueError(f"points: expected ({n}, 3) points on the joint axes, got {q.shape}")
         if joint_types is None:
             kinds = ["R"] * n
-        else:
+        elif isinstance(joint_types, str) or hasattr(joint_types, "__iter__"):
             kinds = [str(k)[:1].upper() for k in joint_types]
+        else:
+            raise TypeError(f"joint_types: expected a string or a sequence of joint types, got "
+                            f"{type(joint_types).__name__}")
         if len(kinds) != n or any(k not in ("R", "P") for k in kinds):
             raise ValueError(
                 f"joint_types: expected {n} entries 'R'/'P' (or 'revolute'/'prismatic'), "

@@ -232,9 +232,21 @@ class Worker:
     def _kill(self) -> None:
         if self.proc is not None:
             self.proc.kill()
-            self.proc.wait()
-            self.proc = None
+            self._reap()
             self.restarts += 1
+
+    def _reap(self) -> int:
+        """Wait for the child and close its pipes."""
+        assert self.proc is not None
+        rc = self.proc.wait()
+        for f in (self.proc.stdin, self.proc.stdout):
+            if f is not None:
+                try:
+                    f.close()
+                except OSError:  # the pipe of a dead child
+                    pass
+        self.proc = None
+        return rc
 
     def call(self, label: str, arg: str | None, kind: str, value: Any = None) -> dict[str, Any]:
         if self.proc is None:
@@ -247,8 +259,7 @@ class Worker:
             return {"status": "crash", "returncode": None}
         res = self._read(self.timeout)
         if res is None:
-            rc = self.proc.wait()
-            self.proc = None
+            rc = self._reap()
             self.restarts += 1
             return {"status": "crash", "returncode": rc}
         if res.get("status") == "hang":
@@ -262,8 +273,8 @@ class Worker:
             try:
                 self.proc.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                self._kill()
-            self.proc = None
+                self.proc.kill()
+            self._reap()
         if getattr(self, "_tmp", None) is not None:
             self._tmp.cleanup()
 

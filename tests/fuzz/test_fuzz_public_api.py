@@ -178,6 +178,8 @@ class Tally:
         lines += [f"fuzz: {len(self.covered)} callables, {self.calls} calls, "
                  f"{self.restarts} worker restarts"]
         lines += [f"  {k:16s} {v}" for k, v in sorted(self.counts.items())]
+        lines.append(f"  unclear fraction {self.counts['unclear'] / max(self.calls, 1):.2%} "
+                     f"(limit {UNCLEAR_LIMIT:.0%})")
         slow = ", ".join(f"{k} {v:.1f}s" for k, v in self.seconds.most_common(8))
         lines.append(f"  slowest: {slow}")
         lines += [f"  known elsewhere: {v} ({w})" for w, v in self.known.items()]
