@@ -327,8 +327,8 @@ def _scalar(name: str, x: object) -> sp.Expr:
         if not isinstance(x, sp.Expr):
             raise TypeError(f"{name}: expected a scalar expression, got {type(x).__name__}")
         return x
-    return sp.Float(_args.real(name, x)) if not isinstance(x, (int, np.integer)) or isinstance(x, bool) \
-        else sp.Integer(int(x))
+    v = _args.real(name, x)  # rejects None, strings, bools, complex, NaN and infinities
+    return sp.Integer(int(x)) if isinstance(x, (int, np.integer)) else sp.Float(v)
 
 
 def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:

@@ -221,18 +221,23 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     return _built("t0, t1, start, end", _core.hermite_polynomial, t0, t1, a, b)
 
 
-def _built(names: str, make: Callable[..., Any], *args: Any) -> TimeScaling:
-    """A time scaling from the core. The core checks the polynomial it builds (``breaks``,
-    ``coefs``); such an error from valid-looking arguments means their combination overflows or
-    underflows float64, and is reported with the user's argument names."""
+def _polynomial_from(names: str, make: Callable[..., Any], *args: Any) -> Any:
+    """A piecewise polynomial from the core. The core checks the polynomial it builds
+    (``breaks``, ``coefs``); such an error from checked arguments means their combination
+    overflows or underflows float64, and is reported with the user's argument names."""
     try:
-        return TimeScaling(make(*args))
+        return make(*args)
     except ValueError as e:
         msg = str(e)
         if msg.startswith(("breaks:", "coefs:", "coefficients:")):
-            raise ValueError(f"{names}: these values give a time scaling that float64 cannot "
+            raise ValueError(f"{names}: these values give polynomials that float64 cannot "
                              f"represent ({msg})") from None
         raise
+
+
+def _built(names: str, make: Callable[..., Any], *args: Any) -> TimeScaling:
+    """A time scaling from the core (:func:`_polynomial_from`)."""
+    return TimeScaling(_polynomial_from(names, make, *args))
 
 
 def piecewise(*scalings: TimeScaling) -> TimeScaling:
@@ -465,13 +470,8 @@ def via_points(
     else:
         method, vel = "given", _broadcast("velocities", velocities, p.shape)
     acc = None if accelerations is None else _broadcast("accelerations", accelerations, p.shape)
-    try:
-        pp = _core.via_trajectory(ts, p, method, vel, vs, ve, order == 5, acc)
-    except ValueError as e:
-        if str(e).startswith(("coefs:", "breaks:")):
-            raise ValueError(f"times, points, velocities, v_start, v_end, accelerations: the "
-                             f"interpolating polynomials overflow float64 ({e})") from None
-        raise
+    pp = _polynomial_from("times, points, velocities, v_start, v_end, accelerations",
+                          _core.via_trajectory, ts, p, method, vel, vs, ve, order == 5, acc)
     return ViaPointTrajectory(pp)
 
 
@@ -735,6 +735,8 @@ def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
     try:
         return np.broadcast_to(a, shape).copy()
     except ValueError:
+        if a.size == int(np.prod(shape)):  # e.g. (K,) values for (K, 1) via points
+            return a.reshape(shape).copy()
         raise ValueError(f"{name}: expected shape {shape} (one value per joint of the points, or one "
                          f"that broadcasts to it), got {a.shape}") from None
 

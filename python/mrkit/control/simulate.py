@@ -141,7 +141,7 @@ class Reference:
 
     def sample(self, k: int) -> ReferenceSample:
         """Sample k as a :class:`~mrkit.control.ReferenceSample`."""
-        k = _args.count("k", k, maximum=self._N - 1) if self._N > 0 else _args.count("k", k)
+        k = _args.count("k", k, maximum=max(self._N - 1, 0))
 
         def at(a: _F | None) -> _F | None:
             return None if a is None else a[k]
