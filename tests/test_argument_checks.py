@@ -250,3 +250,11 @@ def test_openchain_python_conveniences_check_their_arguments():
         ur5.joint_torques(TH, [None] * 6)
     with pytest.raises(TypeError, match="^axes: "):
         mrkit.OpenChain.from_axes(np.eye(4), [["a", "b", "c"]])
+
+
+def test_boundary_conditions_and_knots_name_the_users_arguments():
+    with pytest.raises(ValueError, match="^start, end: "):
+        traj.polynomial(0.0, 1.0, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                        [1e300] * 12)
+    with pytest.raises(ValueError, match="^knots: "):
+        traj.JointPath.through([[0.0], [1.0], [2.0]], [0.0, 0.5, 2.0])

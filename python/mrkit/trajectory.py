@@ -218,7 +218,8 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     t0, t1 = _args.real("t0", t0), _args.real("t1", t1)
     if not t1 > t0:
         raise ValueError(f"t0, t1: expected t0 < t1, got t0 = {t0}, t1 = {t1}")
-    return _built("t0, t1, start, end", _core.hermite_polynomial, t0, t1, a, b)
+    return TimeScaling(_renamed({"boundary conditions": "start, end"}, _polynomial_from,
+                                "t0, t1, start, end", _core.hermite_polynomial, t0, t1, a, b))
 
 
 def _polynomial_from(names: str, make: Callable[..., Any], *args: Any) -> Any:
@@ -512,6 +513,8 @@ class JointPath:
             raise ValueError(f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}")
         k = (np.linspace(0.0, 1.0, len(w)) if knots is None
              else _args.vector("knots", knots, w.shape[0]))
+        if k[0] != 0.0 or k[-1] != 1.0:
+            raise ValueError(f"knots: expected knots from 0 to 1 (the path's domain), got [{k[0]}, {k[-1]}]")
         return cls(_renamed({"times": "knots", "points": "waypoints"}, via_points, k, w, "spline").polynomial)
 
     @classmethod
