@@ -511,8 +511,9 @@ class JointPath:
         w = _args.array("waypoints", waypoints)
         if w.ndim not in (1, 2) or w.shape[0] < 2:
             raise ValueError(f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}")
-        k = (np.linspace(0.0, 1.0, len(w)) if knots is None
-             else _args.vector("knots", knots, w.shape[0]))
+        k = np.linspace(0.0, 1.0, len(w)) if knots is None else _args.vector("knots", knots)
+        if k.shape[0] != w.shape[0]:
+            raise ValueError(f"knots: expected one knot per row of waypoints ({w.shape[0]}), got {k.shape[0]}")
         if k[0] != 0.0 or k[-1] != 1.0:
             raise ValueError(f"knots: expected knots from 0 to 1 (the path's domain), got [{k[0]}, {k[-1]}]")
         return cls(_renamed({"times": "knots", "points": "waypoints"}, via_points, k, w, "spline").polynomial)
