@@ -24,7 +24,8 @@ clear       a clear error; ok: a finite result
 The test fails on any crash, hang, panic, modified, wrong or nonfinite call, and when more than
 1% of the calls are unclear; it prints the counts per class. ``MRKIT_FUZZ_EXAMPLES`` sets the
 number of Hypothesis draws (default 400; e.g. 20000 for a long run); ``MRKIT_FUZZ_NO_SKIP=1``
-ignores the list of defects known to be fixed on other branches (raw counts). Hypothesis runs with the
+ignores the list of defects known to be fixed on other branches (raw counts); run as a script,
+``MRKIT_FUZZ_RANDOM=1`` draws new examples each run. Hypothesis runs with the
 ``ci`` profile of ``tests/conftest.py`` (no example database, derandomized), so the run is
 deterministic.
 """
@@ -225,8 +226,9 @@ def run_fuzz(examples: int = EXAMPLES) -> Tally:
             tally.add(label, arg, "drawn", worker.call(label, arg, "drawn", value))
 
         if examples > 0:
-            settings(max_examples=examples, suppress_health_check=list(HealthCheck),
-                     deadline=None)(given(st.data())(draw))()
+            # no example database even when run as a script (without tests/conftest.py)
+            settings(max_examples=examples, suppress_health_check=list(HealthCheck), deadline=None,
+                     database=None)(given(st.data())(draw))()
     finally:
         worker.close()
     tally.restarts = worker.restarts
@@ -246,4 +248,6 @@ def test_fuzz_public_api() -> None:
 
 
 if __name__ == "__main__":  # a long run: MRKIT_FUZZ_EXAMPLES=20000 python tests/fuzz/test_fuzz_public_api.py
+    settings.register_profile("script", derandomize=not os.environ.get("MRKIT_FUZZ_RANDOM"))
+    settings.load_profile("script")
     print(run_fuzz().report())
