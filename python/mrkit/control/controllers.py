@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core, se3
+from .. import _args, _core, se3
 
 _F = NDArray[np.float64]
 
@@ -90,12 +90,7 @@ def check_gain(name: str, k: Any, n: int, *, matrix: bool = False) -> _F:
     ...
     ValueError: Kp: gains must be non-negative, got [ 1. -1.  1.]
     """
-    try:
-        a = np.asarray(k, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected a number or an array of numbers, got {k!r}") from None
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: contains NaN or infinite entries")
+    a = _args.array(name, k)
     if a.ndim == 0:
         a = np.full(n, float(a))
     if a.shape == (n,):
@@ -118,7 +113,7 @@ def _apply(k: _F, x: _F) -> _F:
 
 def _model(model: Any, name: str = "model") -> Any:
     if not isinstance(model, _core.OpenChain):
-        raise ValueError(f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}")
+        raise TypeError(f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}")
     try:
         model.mass_matrix(np.zeros(model.dof))
     except ValueError as e:
@@ -127,10 +122,7 @@ def _model(model: Any, name: str = "model") -> Any:
 
 
 def _vec3(g: ArrayLike, name: str) -> _F:
-    a = np.asarray(g, dtype=float)
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: expected a finite (3,) gravity vector, got shape {a.shape}")
-    return a
+    return _args.vector(name, g, 3)
 
 
 # --------------------------------------------------------------------------------------------
@@ -160,6 +152,16 @@ class ReferenceSample:
     V: _F | None = None
     dV: _F | None = None
     F: _F | None = None
+
+
+def _inputs(t: Any, state: Any, ref: Any) -> float:
+    """Check the arguments of a controller call: the time, a :class:`State` and a
+    :class:`ReferenceSample`."""
+    if not isinstance(state, State):
+        raise TypeError(f"state: expected a mrkit.control.State, got {type(state).__name__}")
+    if not isinstance(ref, ReferenceSample):
+        raise TypeError(f"ref: expected a mrkit.control.ReferenceSample, got {type(ref).__name__}")
+    return _args.real("t", t)
 
 
 def _need(ref: ReferenceSample, name: str, who: str) -> _F:
@@ -217,12 +219,13 @@ class JointVelocityPI(Controller):
 
     def __init__(self, kp: Any, ki: Any = 0.0, *, n: int, feedforward: bool = True) -> None:
         super().__init__()
-        self.n = n
+        self.n = n = _args.count("n", n, minimum=1)
         self.kp = check_gain("Kp", kp, n)
         self.ki = check_gain("Ki", ki, n)
-        self.feedforward = feedforward
+        self.feedforward = _args.boolean("feedforward", feedforward)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         e = _need(ref, "theta", "JointVelocityPI") - state.theta
         u = self.kp * e + self.ki * self._integral(t, e)
         if self.feedforward and ref.dtheta is not None:
@@ -243,6 +246,7 @@ class _JointTorque(Controller):
         self.g = _vec3(g, "g")
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         td = _need(ref, "theta", type(self).__name__)
         n = td.shape[0]
         dtd = ref.dtheta if ref.dtheta is not None else np.zeros(n)
@@ -338,6 +342,8 @@ class TaskVelocityPI(Controller):
 
     def __init__(self, chain: Any, kp: Any, ki: Any = 0.0) -> None:
         super().__init__()
+        if not isinstance(chain, _core.OpenChain):
+            raise TypeError(f"chain: expected an OpenChain, got {type(chain).__name__}")
         self.chain = chain
         self.kp = check_gain("Kp", kp, 6, matrix=True)
         self.ki = check_gain("Ki", ki, 6, matrix=True)
@@ -345,6 +351,7 @@ class TaskVelocityPI(Controller):
 
     def twist(self, t: float, state: State, ref: ReferenceSample) -> _F:
         """The commanded end-effector body twist V_b."""
+        t = _inputs(t, state, ref)
         X = self.chain.fk(state.theta)
         xe, Xbd = _x_err(X, _need(ref, "X", "TaskVelocityPI"))
         self.last_error = xe
@@ -354,6 +361,7 @@ class TaskVelocityPI(Controller):
         return np.asarray(v, dtype=float)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         v = self.twist(t, state, ref)
         return np.asarray(np.linalg.pinv(self.chain.jacobian_body(state.theta)) @ v, dtype=float)
 
@@ -407,6 +415,7 @@ class TaskComputedTorque(_TaskTorque):
         self.kd = check_gain("Kd", kd, 6, matrix=True)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         a, *_ = self._motion(t, state, ref, self.kp, self.ki, self.kd, "TaskComputedTorque")
         return np.asarray(J.T @ (Lam @ (a - djdq)) + h, dtype=float)
@@ -427,6 +436,7 @@ class ForceControl(Controller):
         self.g = _vec3(g, "g")
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         Fd = _need(ref, "F", "ForceControl")
         F = state.wrench if state.wrench is not None else np.zeros(6)
         fe = Fd - F
@@ -451,13 +461,14 @@ class HybridMotionForce(_TaskTorque):
     def __init__(self, model: Any, constraints: Any, kp: Any, ki: Any, kd: Any, kfp: Any,
                  kfi: Any = 0.0, g: ArrayLike = _G) -> None:
         super().__init__(model, g)
-        A = np.asarray(constraints)
-        if A.ndim == 1 and A.dtype.kind in "iu":
-            idx = A
+        A = _args.array("constraints", constraints)
+        raw = np.asarray(constraints)
+        if raw.ndim == 1 and raw.dtype.kind in "iu":
+            idx = raw
             if np.any(idx < 0) or np.any(idx > 5):
                 raise ValueError(f"constraints: indices must be in 0..5, got {idx}")
             A = np.eye(6)[idx]
-        A = np.atleast_2d(np.asarray(A, dtype=float))
+        A = np.atleast_2d(A)
         if A.ndim != 2 or A.shape[1] != 6 or not 1 <= A.shape[0] <= 6:
             raise ValueError(f"constraints: expected (k, 6) rows or indices, got shape {A.shape}")
         self.A = A
@@ -479,6 +490,7 @@ class HybridMotionForce(_TaskTorque):
         return np.asarray(np.eye(6) - A.T @ np.linalg.solve(A @ Li @ A.T, A @ Li), dtype=float)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         P = self.projection(Lam)
         if ref.X is not None:
@@ -513,6 +525,7 @@ class Impedance(_TaskTorque):
         self.B = check_gain("damping", damping, 6, matrix=True)
 
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
         J, Lam, h, djdq = self._terms(state)
         z = np.zeros(6)
         a, xe, ve, _ = self._motion(t, state, ref, z, z, z, "Impedance")
