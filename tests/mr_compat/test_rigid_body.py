@@ -235,17 +235,20 @@ def test_screw_to_axis_infinite_pitch_is_a_translation():
 
 
 def test_matrices_off_the_group_are_rejected():
-    bad_R = np.diag([1.0, 1.0, 1.01])
+    # Accepted and used as given up to DistanceToSO3 0.05 (tests/mr_compat/test_user_inputs.py);
+    # 1.05 on a diagonal entry is 0.1 away.
+    bad_R = np.diag([1.0, 1.0, 1.05])
     for f in (mr.RotInv, mr.MatrixLog3):
-        with pytest.raises(ValueError, match=r"^R: not an element of SO\(3\)"):
+        with pytest.raises(ValueError, match=r"^R: not a rotation: DistanceToSO3 = 0\.103"):
             f(bad_R)
-    with pytest.raises(ValueError, match=r"^R: not an element of SO\(3\)"):
+    with pytest.raises(ValueError, match=r"^R: not a rotation: determinant -1"):
         mr.RpToTrans(np.diag([1.0, 1.0, -1.0]), [0, 0, 0])
     bad_T = np.eye(4)
     bad_T[3, 0] = 0.1
     for f in (mr.TransInv, mr.TransToRp, mr.Adjoint, mr.MatrixLog6):
-        with pytest.raises(ValueError, match=r"^T: not an element of SE\(3\)"):
+        with pytest.raises(ValueError, match=r"^T: not a rigid transform: DistanceToSE3 = 0\.100"):
             f(bad_T)
+    same(mr.RotInv(np.diag([1.0, 1.0, 1.01])), ref.RotInv(np.diag([1.0, 1.0, 1.01])))
     # Within the reference's 1e-3 test: accepted.
     mr.MatrixLog3(np.diag([1.0, 1.0, 1.0 + 1e-4]))
     with pytest.raises(ValueError, match="so3mat: expected a skew-symmetric"):

@@ -552,3 +552,46 @@ where
         }
     })
 }
+
+/// How a drop-in vector argument was laid out: `(R,)`, an `(R, 1)` column or a `(1, R)` row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VecLayout {
+    Flat,
+    Column,
+    Row,
+}
+
+impl VecLayout {
+    /// The shape of an R-vector in this layout (results given back in the caller's layout).
+    pub fn shape(self, r: usize) -> Vec<usize> {
+        match self {
+            VecLayout::Flat => vec![r],
+            VecLayout::Column => vec![r, 1],
+            VecLayout::Row => vec![1, r],
+        }
+    }
+}
+
+/// A drop-in vector argument of length R given as `(R,)` or, as the reference accepts it, as an
+/// `(R, 1)` column (`np.matrix(...).T`, `x.reshape(-1, 1)`), and as a `(1, R)` row when `row`.
+/// `what` describes the accepted layouts for the error message.
+pub fn vector_or_column<const R: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    what: &str,
+    row: bool,
+) -> PyResult<(SMatrix<f64, R, 1>, VecLayout)> {
+    let a = array(obj, name)?;
+    let layout = match *a.dims() {
+        [r] if r == R => VecLayout::Flat,
+        [r, 1] if r == R => VecLayout::Column,
+        [1, c] if row && c == R => VecLayout::Row,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected {what}, got {}",
+                a.shape_str()
+            )));
+        }
+    };
+    Ok((SMatrix::<f64, R, 1>::from_column_slice(&a.data()?), layout))
+}

@@ -6,10 +6,14 @@
 //! - `mr_*`: exact-shape single-element functions behind the drop-in `mrkit.modern_robotics`
 //!   (chapter 3), returning the reference's shapes with as little per-call work as possible.
 //!
-//! Every matrix argument that must be a rotation or transform is checked against the reference's
-//! own membership test (1e-3, `so3::check` / `se3::check`) and rejected with a `ValueError`.
+//! The idiomatic API checks every matrix that must be a rotation or transform against the
+//! reference's own membership test (1e-3, `so3::check` / `se3::check`). The drop-in computes with
+//! the matrix as given, like the reference, and refuses only what is clearly not a pose
+//! (`mrkit::compat::pose`: a determinant <= 0, or farther from SO(3) than any rotation typed with
+//! 2 decimals); its matrix logarithms are the reference's formulas (`mrkit::compat::log`).
 #![allow(non_snake_case)]
 
+use mrkit::compat;
 use mrkit::lie::{se3, so3};
 use mrkit::{MrError, tol};
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
@@ -20,7 +24,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyTuple};
 
 use crate::convert::{
-    ArrayArg, array, empty, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
+    ArrayArg, VecLayout, array, empty, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
+    vector_or_column,
 };
 use crate::errors::{py_result, to_py};
 
@@ -490,16 +495,30 @@ const M44: &str = "a (4, 4) matrix";
 const V3: &str = "a 3-vector (3,)";
 const V6: &str = "a 6-vector (6,)";
 
+/// A drop-in rotation argument, used as given (see `mrkit::compat::pose`).
 fn rotation(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix3<f64>> {
     let r = read::<3, 3>(obj, name, R33)?;
-    py_result(so3::check(&r, name))?;
+    py_result(compat::pose::check_rotation(&r, name))?;
     Ok(r)
 }
 
+/// A drop-in transform argument, used as given (see `mrkit::compat::pose`).
 fn transform(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64>> {
     let t = read::<4, 4>(obj, name, T44)?;
-    py_result(se3::check(&t, name))?;
+    py_result(compat::pose::check_transform(&t, name))?;
     Ok(t)
+}
+
+/// An R-vector in the caller's layout (see [`VecLayout`]).
+fn out_vec<'py, const R: usize>(
+    py: Python<'py>,
+    v: &SMatrix<f64, R, 1>,
+    layout: VecLayout,
+) -> PyResult<Bound<'py, PyAny>> {
+    if layout == VecLayout::Flat {
+        return Ok(out(py, v));
+    }
+    Ok(new_array(py, v.as_slice().to_vec(), &layout.shape(R))?.into_any())
 }
 
 /// Inverse ``R^T`` of a rotation matrix.
@@ -544,7 +563,8 @@ fn mr_so3_to_vec<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<B
     Ok(out(py, &so3::vee(&m)))
 }
 
-/// ``(omghat, theta)`` of exponential coordinates ``omghat * theta``.
+/// ``(omghat, theta)`` of exponential coordinates ``omghat * theta``; ``omghat`` has the
+/// layout of ``expc3`` ((3,), (3, 1) or (1, 3)), as in the reference.
 ///
 /// Examples
 /// --------
@@ -553,8 +573,10 @@ fn mr_so3_to_vec<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<B
 /// (array([0.26726124, 0.53452248, 0.80178373]), 3.7416573867739413)
 #[pyfunction(name = "AxisAng3")]
 fn mr_axis_ang3<'py>(py: Python<'py>, expc3: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
-    let (a, t) = so3::axis_angle(&read::<3, 1>(expc3, "expc3", V3)?);
-    PyTuple::new(py, [out(py, &a), t.into_pyobject(py)?.into_any()])
+    let what = "a 3-vector (3,), (3, 1) or (1, 3)";
+    let (v, layout) = vector_or_column::<3>(expc3, "expc3", what, true)?;
+    let (a, t) = so3::axis_angle(&v);
+    PyTuple::new(py, [out_vec(py, &a, layout)?, t.into_pyobject(py)?.into_any()])
 }
 
 /// Rotation ``exp(so3mat)`` of an so(3) matrix (Rodrigues' formula, exact for all angles).
@@ -573,7 +595,12 @@ fn mr_matrix_exp3<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<
     Ok(out(py, &so3::exp(&so3::vee(&m))))
 }
 
-/// The so(3) matrix logarithm ``[omghat] theta``, ``theta`` in ``[0, pi]``, exact near pi.
+/// The so(3) matrix logarithm ``[omghat] theta``, ``theta`` in ``[0, pi]``.
+///
+/// Computed as the reference computes it, on the matrix as given (``theta = arccos((tr R - 1)/2)``,
+/// ``[omghat] theta = theta / (2 sin theta) (R - R^T)``), so rotations typed with a few decimals
+/// give the reference's numbers; within 0.045 rad of a half turn, and for exact rotations below
+/// 1e-7 rad (which the reference returns as zero), the exact logarithm instead.
 ///
 /// Examples
 /// --------
@@ -584,10 +611,10 @@ fn mr_matrix_exp3<'py>(py: Python<'py>, so3mat: &Bound<'py, PyAny>) -> PyResult<
 ///        [-1.20919958,  1.20919958,  0.        ]])
 #[pyfunction(name = "MatrixLog3")]
 fn mr_matrix_log3<'py>(py: Python<'py>, R: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    Ok(out(py, &so3::hat(&so3::log(&rotation(R, "R")?))))
+    Ok(out(py, &so3::hat(&compat::log::log3(&rotation(R, "R")?))))
 }
 
-/// The 4x4 transform ``[[R, p], [0, 1]]``.
+/// The 4x4 transform ``[[R, p], [0, 1]]``; ``p`` may be a (3,) vector or a (3, 1) column.
 ///
 /// Examples
 /// --------
@@ -604,7 +631,8 @@ fn mr_rp_to_trans<'py>(
     p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = rotation(R, "R")?;
-    Ok(out(py, &se3::from_rp(&r, &read::<3, 1>(p, "p", V3)?)))
+    let (pv, _) = vector_or_column::<3>(p, "p", "a 3-vector (3,) or a (3, 1) column", false)?;
+    Ok(out(py, &se3::from_rp(&r, &pv)))
 }
 
 /// ``(R, p)`` of a transform.
@@ -754,6 +782,7 @@ pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
 /// ``(S, theta)`` of exponential coordinates ``S theta``.
 ///
 /// ``theta = |omega|`` whenever ``omega != 0`` (the reference switches to ``|v|`` below 1e-6).
+/// ``S`` has the layout of ``expc6`` ((6,) or (6, 1)), as in the reference.
 ///
 /// Examples
 /// --------
@@ -762,8 +791,10 @@ pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
 /// (array([1., 0., 0., 1., 2., 3.]), 1.0)
 #[pyfunction(name = "AxisAng6")]
 fn mr_axis_ang6<'py>(py: Python<'py>, expc6: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
-    let (s, t) = se3::axis_angle(&read::<6, 1>(expc6, "expc6", V6)?);
-    PyTuple::new(py, [out(py, &s), t.into_pyobject(py)?.into_any()])
+    let what = "a 6-vector (6,) or a (6, 1) column";
+    let (v, layout) = vector_or_column::<6>(expc6, "expc6", what, false)?;
+    let (s, t) = se3::axis_angle(&v);
+    PyTuple::new(py, [out_vec(py, &s, layout)?, t.into_pyobject(py)?.into_any()])
 }
 
 /// Transform ``exp(se3mat)`` of an se(3) matrix (exact for every angle).
@@ -785,7 +816,8 @@ fn mr_matrix_exp6<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<
     Ok(out(py, &se3::exp(&se3::vee(&m))))
 }
 
-/// The se(3) matrix logarithm of a transform, exact at and near ``theta = pi``.
+/// The se(3) matrix logarithm of a transform, computed as the reference computes it on the
+/// matrix as given (see ``MatrixLog3``), exact within 0.045 rad of ``theta = pi``.
 ///
 /// Examples
 /// --------
@@ -797,7 +829,7 @@ fn mr_matrix_exp6<'py>(py: Python<'py>, se3mat: &Bound<'py, PyAny>) -> PyResult<
 ///        [ 0.        ,  0.        ,  0.        ,  0.        ]])
 #[pyfunction(name = "MatrixLog6")]
 fn mr_matrix_log6<'py>(py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    Ok(out(py, &se3::hat(&se3::log(&transform(T, "T")?))))
+    Ok(out(py, &se3::hat(&compat::log::log6(&transform(T, "T")?))))
 }
 
 /// The rotation nearest to ``mat`` (SVD; correct also when ``det(mat) < 0``).

@@ -61,6 +61,15 @@ impl fmt::Display for MrError {
                 arg,
                 group,
                 distance,
+            } if distance.is_infinite() => write!(
+                f,
+                "{arg}: not an element of {group}: the rotation has determinant <= 0 (a \
+                 reflection or a singular matrix)"
+            ),
+            MrError::NotInGroup {
+                arg,
+                group,
+                distance,
             } => write!(
                 f,
                 "{arg}: not an element of {group} (distance {distance:.3e} exceeds the tolerance)"

@@ -12,11 +12,13 @@
 //! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
 //! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
 //! | [`control`] | ch. 11 | controllers and closed-loop simulation |
+//! | [`compat`] | | reference-compatible behaviour behind the drop-in `mrkit.modern_robotics` |
 
 // `!(x > 0.0)` and friends are deliberate: they reject NaN together with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Nested `if let`s stay nested: let-chains would raise the minimum Rust version to 1.88.
 #![allow(clippy::collapsible_if)]
+pub mod compat;
 pub mod control;
 pub mod dynamics;
 pub mod error;

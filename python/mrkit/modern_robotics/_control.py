@@ -9,7 +9,7 @@ accumulation step for step.
 Differences from the reference (see docs/control.md): ``SimulateControl`` does not plot; pass
 ``plot=True`` for the reference's figure of actual and desired joint angles, returned
 (``(taumat, thetamat, fig)``) rather than shown. Gains may be scalars (as in the reference) or
-one value per joint; negative gains, mismatched trajectory lengths, ``dt <= 0`` and
+one value per joint; joint vectors may be (n, 1) columns; negative gains, mismatched trajectory lengths, ``dt <= 0`` and
 ``intRes < 1`` raise ``ValueError`` naming the argument. ``Ftipmat`` may be the scalar ``0``
 for no tip forces, as the reference's docstring says (the reference itself fails on it).
 """
@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
+from ._args import joint_vector
 
 __all__ = ['ComputedTorque', 'SimulateControl']
 
@@ -47,8 +48,10 @@ def ComputedTorque(thetalist: ArrayLike, dthetalist: ArrayLike, eint: ArrayLike,
     ...                   [0.5], [0.0], [1.0], 10, 0, 0)
     array([12.])
     """
-    return _core._mr_computed_torque(thetalist, dthetalist, eint, g, Mlist, Glist, Slist,
-                                     thetalistd, dthetalistd, ddthetalistd, Kp, Ki, Kd)
+    th, dth, e, thd, dthd, ddthd = (joint_vector(x, Slist) for x in (
+        thetalist, dthetalist, eint, thetalistd, dthetalistd, ddthetalistd))
+    return _core._mr_computed_torque(th, dth, e, g, Mlist, Glist, Slist, thd, dthd, ddthd,
+                                     Kp, Ki, Kd)
 
 
 def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, Ftipmat: ArrayLike,
@@ -77,8 +80,9 @@ def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, F
     ((200, 1), (200, 1), True)
     """
     taumat, thetamat = _core._mr_simulate_control(
-        thetalist, dthetalist, g, Ftipmat, Mlist, Glist, Slist, thetamatd, dthetamatd,
-        ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt, intRes)
+        joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist), g, Ftipmat, Mlist, Glist,
+        Slist, thetamatd, dthetamatd, ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt,
+        intRes)
     if not plot:
         return taumat, thetamat
     from ..control.plot import plot_joint_tracking

@@ -5,7 +5,8 @@ The reference recomputes everything from ``Mlist``, ``Glist`` and ``Slist`` on e
 builds the mass matrix from n inverse-dynamics passes and inverts it; these read the lists once
 per call in Rust and run RNEA, CRBA and ABA there (``ForwardDynamicsTrajectory`` reproduces the
 reference's explicit Euler integration step for step). Every ``Glist`` entry is checked to be a
-physically possible spatial inertia (ValueError naming ``Glist[i]`` otherwise).
+physically possible spatial inertia (ValueError naming ``Glist[i]`` otherwise). Joint vectors
+may also be (n, 1) columns, as in the reference.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
+from ._args import joint_vector
 
 __all__ = ['InverseDynamics', 'MassMatrix', 'VelQuadraticForces', 'GravityForces', 'EndEffectorForces', 'ForwardDynamics', 'EulerStep', 'InverseDynamicsTrajectory', 'ForwardDynamicsTrajectory']
 
@@ -35,7 +37,8 @@ def InverseDynamics(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: Ar
     >>> mr.InverseDynamics([0.0], [0.0], [1.0], [0, 0, 0], [0] * 6, Mlist, Glist, S)
     array([2.])
     """
-    return _core._mr_inverse_dynamics(thetalist, dthetalist, ddthetalist, g, Ftip, Mlist, Glist, Slist)
+    return _core._mr_inverse_dynamics(joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist),
+                                      joint_vector(ddthetalist, Slist), g, Ftip, Mlist, Glist, Slist)
 
 
 def MassMatrix(thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike) -> _F:
@@ -48,7 +51,7 @@ def MassMatrix(thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike) -
     >>> mr.MassMatrix([0.3], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
     array([[2.]])
     """
-    return _core._mr_mass_matrix(thetalist, Mlist, Glist, Slist)
+    return _core._mr_mass_matrix(joint_vector(thetalist, Slist), Mlist, Glist, Slist)
 
 
 def VelQuadraticForces(thetalist: ArrayLike, dthetalist: ArrayLike, Mlist: Any, Glist: Any,
@@ -62,7 +65,8 @@ def VelQuadraticForces(thetalist: ArrayLike, dthetalist: ArrayLike, Mlist: Any, 
     >>> mr.VelQuadraticForces([0.3], [2.0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
     array([0.])
     """
-    return _core._mr_inverse_dynamics(thetalist, dthetalist, None, None, None, Mlist, Glist, Slist)
+    return _core._mr_inverse_dynamics(joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist),
+                                      None, None, None, Mlist, Glist, Slist)
 
 
 def GravityForces(thetalist: ArrayLike, g: ArrayLike, Mlist: Any, Glist: Any,
@@ -77,7 +81,8 @@ def GravityForces(thetalist: ArrayLike, g: ArrayLike, Mlist: Any, Glist: Any,
     >>> mr.GravityForces([0.0], [0, -9.8, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([19.6])
     """
-    return _core._mr_inverse_dynamics(thetalist, None, None, g, None, Mlist, Glist, Slist)
+    return _core._mr_inverse_dynamics(joint_vector(thetalist, Slist), None, None, g, None, Mlist,
+                                      Glist, Slist)
 
 
 def EndEffectorForces(thetalist: ArrayLike, Ftip: ArrayLike, Mlist: Any, Glist: Any,
@@ -92,7 +97,8 @@ def EndEffectorForces(thetalist: ArrayLike, Ftip: ArrayLike, Mlist: Any, Glist: 
     >>> mr.EndEffectorForces([0.0], [0, 0, 0, 0, 1.0, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([1.])
     """
-    return _core._mr_inverse_dynamics(thetalist, None, None, None, Ftip, Mlist, Glist, Slist)
+    return _core._mr_inverse_dynamics(joint_vector(thetalist, Slist), None, None, None, Ftip, Mlist,
+                                      Glist, Slist)
 
 
 def ForwardDynamics(thetalist: ArrayLike, dthetalist: ArrayLike, taulist: ArrayLike,
@@ -108,12 +114,16 @@ def ForwardDynamics(thetalist: ArrayLike, dthetalist: ArrayLike, taulist: ArrayL
     >>> mr.ForwardDynamics([0.0], [0.0], [4.0], [0, 0, 0], [0] * 6, Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([2.])
     """
-    return _core._mr_forward_dynamics(thetalist, dthetalist, taulist, g, Ftip, Mlist, Glist, Slist)
+    return _core._mr_forward_dynamics(joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist),
+                                      joint_vector(taulist, Slist), g, Ftip, Mlist, Glist, Slist)
 
 
 def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike,
               dt: float) -> tuple[_F, _F]:
     """One explicit Euler step: (theta + dt dtheta, dtheta + dt ddtheta).
+
+    The three vectors have one shape: (n,), or, as in the reference, all (n, 1) columns or all
+    (1, n) rows (the results then have that shape too). ``dt`` must be finite.
 
     Examples
     --------
@@ -121,7 +131,20 @@ def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLik
     >>> mr.EulerStep([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], [2, 1.5, 1], 0.1)
     (array([0.11, 0.12, 0.13]), array([0.3 , 0.35, 0.4 ]))
     """
-    return _core._mr_euler_step(thetalist, dthetalist, ddthetalist, float(dt))
+    h = float(dt)
+    if not np.isfinite(h):
+        raise ValueError(f"dt: expected a finite time step, got {h}")
+    shape = getattr(thetalist, "shape", None)
+    if shape is not None and len(shape) == 2 and 1 in shape:
+        # Columns or rows, as the reference accepts them when all three agree.
+        args = [np.asarray(a, dtype=float) for a in (thetalist, dthetalist, ddthetalist)]
+        for a, name in zip(args[1:], ("dthetalist", "ddthetalist")):
+            if a.shape != shape:
+                raise ValueError(f"{name}: expected the shape of thetalist {tuple(shape)}, "
+                                 f"got {a.shape}")
+        th, dth = _core._mr_euler_step(*(a.reshape(-1) for a in args), h)
+        return th.reshape(shape), dth.reshape(shape)
+    return _core._mr_euler_step(thetalist, dthetalist, ddthetalist, h)
 
 
 def InverseDynamicsTrajectory(thetamat: ArrayLike, dthetamat: ArrayLike, ddthetamat: ArrayLike,

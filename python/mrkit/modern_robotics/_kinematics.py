@@ -10,7 +10,10 @@ is built per call) and run in Rust. Differences from the reference, all where it
   NumPy's pseudo-inverse cut-off, 20 iterations, ``(theta, success)``), except that an error
   twist within 0.045 rad of a half turn uses the exact logarithm, where the reference's formula
   loses its digits (or returns NaN).
-* Malformed input raises ``ValueError`` naming the argument and the expected shape.
+* Joint vectors may also be (n, 1) columns, as the reference's loops accept them; ``M`` and
+  ``T`` are used as given (3-decimal poses included), as in the reference.
+* Malformed input raises ``ValueError`` naming the argument and the expected shape; so do a
+  negative or NaN ``eomg``/``ev`` (the reference would iterate with them and report failure).
 """
 
 from __future__ import annotations
@@ -20,8 +23,18 @@ from typing import Any
 import numpy as np
 
 from .. import _core
+from ._args import joint_vector
 
 __all__ = ['FKinBody', 'FKinSpace', 'JacobianBody', 'JacobianSpace', 'IKinBody', 'IKinSpace']
+
+
+def _tol(x: Any, name: str) -> float:
+    """An IK tolerance: a real number >= 0 (the reference iterates 20 times with a negative one
+    and reports failure; NaN would never stop)."""
+    v = float(x)
+    if not v >= 0.0:
+        raise ValueError(f"{name}: expected a tolerance >= 0, got {v}")
+    return v
 
 
 def FKinBody(M: Any, Blist: Any, thetalist: Any) -> np.ndarray:
@@ -39,7 +52,7 @@ def FKinBody(M: Any, Blist: Any, thetalist: Any) -> np.ndarray:
            [ 0.        ,  0.        , -1.        ,  1.68584073],
            [ 0.        ,  0.        ,  0.        ,  1.        ]])
     """
-    return _core.mr_fkin_body(M, Blist, thetalist)
+    return _core.mr_fkin_body(M, Blist, joint_vector(thetalist, Blist))
 
 
 def FKinSpace(M: Any, Slist: Any, thetalist: Any) -> np.ndarray:
@@ -54,7 +67,7 @@ def FKinSpace(M: Any, Slist: Any, thetalist: Any) -> np.ndarray:
     >>> np.round(mr.FKinSpace(M, Slist, [np.pi / 2.0, 3, np.pi])[:3, 3], 8)
     array([-5.        ,  4.        ,  1.68584073])
     """
-    return _core.mr_fkin_space(M, Slist, thetalist)
+    return _core.mr_fkin_space(M, Slist, joint_vector(thetalist, Slist))
 
 
 def JacobianBody(Blist: Any, thetalist: Any) -> np.ndarray:
@@ -69,7 +82,7 @@ def JacobianBody(Blist: Any, thetalist: Any) -> np.ndarray:
     >>> np.round(mr.JacobianBody(Blist, [0.2, 1.1, 0.1, 1.2])[:, 0], 6)
     array([-0.045284,  0.743593, -0.667097,  2.32586 , -1.443212, -2.066396])
     """
-    return _core.mr_jacobian_body(Blist, thetalist)
+    return _core.mr_jacobian_body(Blist, joint_vector(thetalist, Blist))
 
 
 def JacobianSpace(Slist: Any, thetalist: Any) -> np.ndarray:
@@ -84,7 +97,7 @@ def JacobianSpace(Slist: Any, thetalist: Any) -> np.ndarray:
     >>> np.round(mr.JacobianSpace(Slist, [0.2, 1.1, 0.1, 1.2])[:, 3], 6)
     array([ 0.957494,  0.284876, -0.045284, -0.511615,  2.775357,  2.225124])
     """
-    return _core.mr_jacobian_space(Slist, thetalist)
+    return _core.mr_jacobian_space(Slist, joint_vector(thetalist, Slist))
 
 
 def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -> tuple[np.ndarray, bool]:
@@ -104,7 +117,8 @@ def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) ->
     >>> np.round(theta, 6), ok
     (array([1.570738, 2.999667, 3.141539]), True)
     """
-    return _core.mr_ikin_body(Blist, M, T, thetalist0, float(eomg), float(ev))
+    return _core.mr_ikin_body(Blist, M, T, joint_vector(thetalist0, Blist), _tol(eomg, 'eomg'),
+                              _tol(ev, 'ev'))
 
 
 def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -> tuple[np.ndarray, bool]:
@@ -123,4 +137,5 @@ def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -
     >>> np.round(theta, 6), ok
     (array([1.570738, 2.999664, 3.141534]), True)
     """
-    return _core.mr_ikin_space(Slist, M, T, thetalist0, float(eomg), float(ev))
+    return _core.mr_ikin_space(Slist, M, T, joint_vector(thetalist0, Slist), _tol(eomg, 'eomg'),
+                               _tol(ev, 'ev'))

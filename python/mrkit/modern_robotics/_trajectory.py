@@ -6,6 +6,8 @@ Differences (see ``docs/trajectory.md``):
 - ``method`` must be 3 (cubic) or 5 (quintic); the reference silently treats any other value as
   quintic, mrkit raises ``ValueError``.
 - ``N`` must be an integer >= 2 (the reference divides by ``N - 1``).
+- ``JointTrajectory`` accepts a (1, n) row ``thetaend`` with an (n,) ``thetastart``, as the
+  reference's broadcasting does; ``Xstart``/``Xend`` are used as given (3-decimal poses).
 - ``CubicTimeScaling`` / ``QuinticTimeScaling`` clamp ``t`` to ``[0, Tf]`` (the reference
   extrapolates the polynomial, leaving [0, 1]); inside the interval the values agree.
 - ``ScrewTrajectory`` / ``CartesianTrajectory`` return a list of C-contiguous (4, 4) arrays that
@@ -13,6 +15,8 @@ Differences (see ``docs/trajectory.md``):
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from .. import _core
 
@@ -43,7 +47,14 @@ def JointTrajectory(thetastart, thetaend, Tf, N, method):  # type: ignore[no-unt
     >>> mr.JointTrajectory([1, 0], [1.2, 0.5], 4, 3, 3).round(6).tolist()
     [[1.0, 0.0], [1.1, 0.25], [1.2, 0.5]]
     """
-    return _joint(thetastart, thetaend, Tf, N, method)
+    try:
+        return _joint(thetastart, thetaend, Tf, N, method)
+    except ValueError:
+        # The reference broadcasts a (1, n) row thetaend against an (n,) thetastart.
+        start, end = np.asarray(thetastart), np.asarray(thetaend)
+        if start.ndim == 1 and end.shape == (1, start.size):
+            return _joint(thetastart, end[0], Tf, N, method)
+        raise
 
 
 def ScrewTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def]

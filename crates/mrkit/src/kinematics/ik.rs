@@ -48,30 +48,9 @@ use crate::model::{JointType, OpenChain};
 // The reference's Newton-Raphson (drop-in)
 // ---------------------------------------------------------------------------------------------
 
-/// The reference's `MatrixLog6` as a twist, reproduced so that the drop-in iterates are the
-/// reference's: θ = arccos((tr R − 1)/2), ω = θ/(2 sin θ) vee(R − Rᵀ), and a zero rotation when
-/// the arccos argument rounds to ≥ 1. Near θ = π (argument below −0.999), where the reference's
-/// formula loses every digit (and returns NaN when the trace rounds below −1), the exact
-/// [`se3::log`] is used instead.
-fn mr_log6(t: &Matrix4<f64>) -> Vector6<f64> {
-    let (r, p) = se3::to_rp(t);
-    let c = (r.trace() - 1.0) / 2.0;
-    if c >= 1.0 {
-        return se3::join(&Vector3::zeros(), &p);
-    }
-    if c < -0.999 {
-        return se3::log(t);
-    }
-    let theta = c.acos();
-    let k = (r - r.transpose()) * (theta / 2.0 / theta.sin());
-    let w = so3::vee(&k);
-    if w == Vector3::zeros() {
-        return se3::join(&w, &p);
-    }
-    let g = Matrix3::identity() - k / 2.0
-        + k * k * ((1.0 / theta - 1.0 / (theta / 2.0).tan() / 2.0) / theta);
-    se3::join(&w, &(g * p))
-}
+// The reference's `MatrixLog6` as a twist, so that the drop-in iterates are the reference's
+// (exact near a half turn, where the reference's formula loses its digits).
+use crate::compat::log::log6 as mr_log6;
 
 /// NumPy's `pinv(J) x` with its default cut-off: singular values ≤ 1e-15 σ_max are dropped.
 fn pinv_apply(cols: &[Vector6<f64>], x: &Vector6<f64>) -> Result<DVector<f64>> {

@@ -231,6 +231,12 @@ pub fn check(t: &Matrix4<f64>, arg: &str) -> Result<()> {
     let d = orthogonality_defect(t);
     if d < GROUP_MEMBERSHIP {
         Ok(())
+    } else if d.is_infinite() {
+        let det = t.fixed_view::<3, 3>(0, 0).determinant();
+        Err(MrError::invalid(
+            arg,
+            format!("rotation block: {}", so3::not_a_rotation(det)),
+        ))
     } else {
         Err(MrError::NotInGroup {
             arg: arg.to_string(),

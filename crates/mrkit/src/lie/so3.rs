@@ -176,11 +176,31 @@ pub fn is_member(m: &Matrix3<f64>, tol: f64) -> bool {
     orthogonality_defect(m) < tol
 }
 
+/// Why a matrix with determinant `det ≤ 0` is not a rotation, for error messages.
+pub fn not_a_rotation(det: f64) -> String {
+    // Three decimals without trailing zeros: "-1", "-0.25", "0".
+    let mut d = format!("{det:.3}");
+    if d.contains('.') {
+        d = d.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    if d == "-0" {
+        d = "0".into();
+    }
+    let why = if d.starts_with('-') {
+        "a reflection"
+    } else {
+        "the matrix is singular"
+    };
+    format!("not a rotation: determinant {d} ({why}; a rotation has determinant 1)")
+}
+
 /// Check that `m` is a rotation to [`GROUP_MEMBERSHIP`]; `arg` names it in the error.
 pub fn check(m: &Matrix3<f64>, arg: &str) -> Result<()> {
     let d = orthogonality_defect(m);
     if d < GROUP_MEMBERSHIP {
         Ok(())
+    } else if d.is_infinite() {
+        Err(MrError::invalid(arg, not_a_rotation(m.determinant())))
     } else {
         Err(MrError::NotInGroup {
             arg: arg.to_string(),
