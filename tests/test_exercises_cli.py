@@ -66,3 +66,40 @@ def test_selection_and_plain_report(capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_console_script_installed() -> None:
     assert shutil.which("mrkit") or (sys.prefix and shutil.which("mrkit", path=f"{sys.prefix}/bin"))
+
+
+def test_version_comes_from_the_package(capsys: pytest.CaptureFixture[str]) -> None:
+    import mrkit
+
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    assert capsys.readouterr().out.strip() == f"mrkit {mrkit.__version__}"
+
+
+def test_a_closed_pipe_ends_quietly() -> None:
+    # `mrkit exercises --json | head -c 20`: the reader stops after 20 bytes.
+    proc = subprocess.Popen([sys.executable, "-m", "mrkit", "exercises", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    assert len(proc.stdout.read(20)) == 20
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    proc.stderr.close()
+    assert proc.wait(timeout=300) == 1
+    assert "Traceback" not in err and "BrokenPipeError" not in err, err
+
+
+def test_plots_without_matplotlib_stop_before_computing(monkeypatch: pytest.MonkeyPatch,
+                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    for name in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
+        monkeypatch.setitem(sys.modules, name, None)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+
+    def no_evaluation(part):  # type: ignore[no-untyped-def]
+        raise AssertionError(f"{part.id} computed before the missing package was reported")
+
+    monkeypatch.setattr(exercises, "evaluate", no_evaluation)
+    assert main(["exercises", "--chapter", "9", "--plots", "figures"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == 'mrkit: exercises --plots needs matplotlib: pip install "mrkit[plot]"'

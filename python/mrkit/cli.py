@@ -2,12 +2,17 @@
 
 ``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR]`` runs the exercise book: every
 computational practice exercise solved by the library, each answer next to the printed solution.
+``mrkit --version`` prints the package version (``mrkit.__version__``).
+
+Output may be piped into a program that stops reading early (``mrkit exercises --json | head``):
+the command then ends quietly with exit status 1, without a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -124,6 +129,12 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
 
 def _exercises(args: argparse.Namespace) -> int:
     from . import exercises
+    from ._optional import available, missing_message
+
+    if args.plots and not available("matplotlib"):
+        # Checked before the exercises are computed, not after.
+        print(f"mrkit: {missing_message('matplotlib', 'exercises --plots')}", file=sys.stderr)
+        return 2
 
     parts = exercises.load()
     chosen = _select(parts, args.chapter, args.id)
@@ -153,7 +164,23 @@ def _exercises(args: argparse.Namespace) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        status = _main(argv)
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        # The reader of our stdout has gone (`mrkit exercises --json | head`). Point stdout at
+        # /dev/null so that the interpreter's final flush does not raise again, and stop.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    from . import __version__
+
     parser = argparse.ArgumentParser(prog="mrkit", description="mrkit command line")
+    parser.add_argument("--version", action="version", version=f"mrkit {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     ex = sub.add_parser("exercises", help="solve the book's practice exercises")
     ex.add_argument("--chapter", type=int, help="only this chapter (2, 3, 4, 5, 6, 8, 9, 11)")

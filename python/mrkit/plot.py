@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._optional import require
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
@@ -444,6 +446,7 @@ def draw_chain(
     ['joint 1', 'joint 2']
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
+    require("matplotlib", "drawing a chain")
     g = chain_geometry(chain, theta)
     names = _labels_for(chain, labels)
     if ax is None:
@@ -505,7 +508,7 @@ def animate(
     pathlib.Path
         ``path``.
     """
-    from matplotlib import animation
+    animation = require("matplotlib.animation", "mrkit.plot.animate")
     from matplotlib.figure import Figure
 
     n = chain.dof

@@ -1,6 +1,6 @@
 """Plots of chapter 9: poses along a path, time scalings, and the (s, sdot) phase plane.
 
-matplotlib is an optional dependency (``pip install mrkit[plot]``) imported when a function is
+matplotlib is an optional dependency (``pip install "mrkit[plot]"``) imported when a function is
 called. Every function returns the :class:`matplotlib.figure.Figure` and never calls
 ``plt.show()``; pass ``ax``/``axes`` to draw into existing axes.
 """
@@ -13,16 +13,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import so3
+from ._optional import require
 
 __all__ = ["plot_pose_trajectory", "plot_time_scaling", "plot_phase_plane"]
 
 
 def _plt() -> Any:
-    try:
-        import matplotlib.pyplot as plt
-    except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("mrkit plots need matplotlib: pip install 'mrkit[plot]'") from e
-    return plt
+    return require("matplotlib.pyplot", "mrkit's trajectory plots")
 
 
 def plot_pose_trajectory(t: ArrayLike, poses: ArrayLike, axes: Sequence[Any] | None = None, label: str = "") -> Any:

@@ -28,6 +28,8 @@ from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
+from .._optional import require
+
 if TYPE_CHECKING:  # pragma: no cover
     import sympy as sp
 
@@ -563,7 +565,7 @@ class ErrorDynamics:
 
     def transfer_function(self):  # type: ignore[no-untyped-def]
         """The python-control transfer function from the forcing to the error, ``1 / (a_n s^n + ... + a_0)``."""
-        import control
+        control = require("control", "ErrorDynamics.transfer_function")
 
         return control.tf([1.0], list(self.coeffs))
 
@@ -868,7 +870,7 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
     gains = np.asarray(gains, dtype=float).ravel()
     split = _affine_split(char_poly, gain, s)
     if split is not None:
-        import control
+        control = require("control", "root_locus")
 
         a, b = split
         data = control.root_locus_map(control.tf(b, a), gains)
@@ -887,9 +889,7 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
 def _axes(ax: Any):  # type: ignore[no-untyped-def]
     if ax is not None:
         return ax.figure, ax
-    from matplotlib.figure import Figure
-
-    fig = Figure()
+    fig = require("matplotlib.figure", "mrkit's control plots").Figure()
     return fig, fig.add_subplot(1, 1, 1)
 
 

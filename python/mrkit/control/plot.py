@@ -11,12 +11,13 @@ from typing import Any, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._optional import require
+
 __all__ = ["plot_tracking", "plot_joint_tracking"]
 
 
 def _figure(rows: int) -> Any:
-    from matplotlib.figure import Figure
-
+    Figure = require("matplotlib.figure", "mrkit's tracking plots").Figure
     fig = Figure(figsize=(7.0, 2.6 * rows), layout="constrained")
     axes = [fig.add_subplot(rows, 1, i + 1) for i in range(rows)]
     return fig, axes
