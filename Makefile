@@ -7,13 +7,37 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.deps-installed
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
+# Every recipe line runs with `bash -e -o pipefail`: a failing command stops the build (no step
+# is skipped past with only a printed error).
+SHELL := /bin/bash
+.SHELLFLAGS := -e -o pipefail -c
+
 .PHONY: demo test test-rust test-python install dev bench stubtest fmt clean
 
-# The virtual environment with the test, plot and benchmark dependencies.
+# The runtime and test dependencies listed in pyproject.toml, one per line. tomllib is in the
+# standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.
+define READ_DEPS
+import sys
+if sys.version_info >= (3, 11):
+    import tomllib
+else:
+    import tomli as tomllib
+with open("pyproject.toml", "rb") as f:
+    project = tomllib.load(f)["project"]
+print("\n".join(project["dependencies"] + project["optional-dependencies"]["test"]))
+endef
+export READ_DEPS
+
+# The virtual environment with the test, plot and benchmark dependencies. The stamp is written
+# only when every step has succeeded, so a failed or interrupted run is repeated in full by the
+# next `make`.
 $(STAMP): pyproject.toml
+	rm -f $(STAMP)
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet "maturin>=1.7,<2" $$($(PYTHON) -c "import tomllib;d=tomllib.load(open('pyproject.toml','rb'))['project'];print(' '.join(repr(x) for x in d['dependencies']+d['optional-dependencies']['test']))" | tr -d "'")
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet "maturin>=1.7,<2" "tomli>=2; python_version < '3.11'"
+	$(BIN)/python -c "$$READ_DEPS" > $(VENV)/requirements.txt
+	$(BIN)/python -m pip install --quiet -r $(VENV)/requirements.txt
 	touch $(STAMP)
 
 # Editable install in release mode: the compiled module lands in python/mrkit/.
