@@ -576,7 +576,10 @@ fn mr_axis_ang3<'py>(py: Python<'py>, expc3: &Bound<'py, PyAny>) -> PyResult<Bou
     let what = "a 3-vector (3,), (3, 1) or (1, 3)";
     let (v, layout) = vector_or_column::<3>(expc3, "expc3", what, true)?;
     let (a, t) = so3::axis_angle(&v);
-    PyTuple::new(py, [out_vec(py, &a, layout)?, t.into_pyobject(py)?.into_any()])
+    PyTuple::new(
+        py,
+        [out_vec(py, &a, layout)?, t.into_pyobject(py)?.into_any()],
+    )
 }
 
 /// Rotation ``exp(so3mat)`` of an so(3) matrix (Rodrigues' formula, exact for all angles).
@@ -794,7 +797,10 @@ fn mr_axis_ang6<'py>(py: Python<'py>, expc6: &Bound<'py, PyAny>) -> PyResult<Bou
     let what = "a 6-vector (6,) or a (6, 1) column";
     let (v, layout) = vector_or_column::<6>(expc6, "expc6", what, false)?;
     let (s, t) = se3::axis_angle(&v);
-    PyTuple::new(py, [out_vec(py, &s, layout)?, t.into_pyobject(py)?.into_any()])
+    PyTuple::new(
+        py,
+        [out_vec(py, &s, layout)?, t.into_pyobject(py)?.into_any()],
+    )
 }
 
 /// Transform ``exp(se3mat)`` of an se(3) matrix (exact for every angle).

@@ -71,12 +71,16 @@ mod tests {
     #[test]
     fn three_decimal_pose_is_accepted_and_reflections_are_named() {
         let t = Matrix4::new(
-            0.170, 0.0, 0.985, 0.387, 0.0, 1.0, 0.0, 0.0, -0.985, 0.0, 0.170, 0.570, 0.0, 0.0,
-            0.0, 1.0,
+            0.170, 0.0, 0.985, 0.387, 0.0, 1.0, 0.0, 0.0, -0.985, 0.0, 0.170, 0.570, 0.0, 0.0, 0.0,
+            1.0,
         );
         assert!(check_transform(&t, "T").is_ok());
         let e = check_rotation(&Matrix3::from_diagonal_element(-1.0), "R").unwrap_err();
-        assert!(e.to_string().starts_with("R: not a rotation: determinant -1"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("R: not a rotation: determinant -1"),
+            "{e}"
+        );
         let e = check_rotation(&Matrix3::zeros(), "R").unwrap_err();
         assert!(e.to_string().contains("singular"), "{e}");
         let e = check_rotation(&(Matrix3::identity() * 1.02), "R").unwrap_err();
