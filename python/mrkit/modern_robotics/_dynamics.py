@@ -142,7 +142,8 @@ def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLik
             if a.shape != shape:
                 raise ValueError(f"{name}: expected the shape of thetalist {tuple(shape)}, "
                                  f"got {a.shape}")
-        th, dth = _core._mr_euler_step(*(a.reshape(-1) for a in args), h)
+        th, dth = _core._mr_euler_step(args[0].reshape(-1), args[1].reshape(-1),
+                                       args[2].reshape(-1), h)
         return th.reshape(shape), dth.reshape(shape)
     return _core._mr_euler_step(thetalist, dthetalist, ddthetalist, h)
 
