@@ -581,6 +581,12 @@ pub fn vector_or_column<const R: usize>(
     what: &str,
     row: bool,
 ) -> PyResult<(SMatrix<f64, R, 1>, VecLayout)> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
+        && a.shape() == [R]
+    {
+        // The common case, read in place through its strides (e.g. `T[:3, 3]`).
+        return Ok((fixed::<R, 1>(obj, name, what)?, VecLayout::Flat));
+    }
     let a = array(obj, name)?;
     let layout = match *a.dims() {
         [r] if r == R => VecLayout::Flat,
