@@ -166,7 +166,7 @@ def test_views_raise_the_same_errors_as_lists(name, arg):
 
 def test_view_of_a_non_rotation_is_rejected_like_its_copy():
     T = np.eye(4)
-    T[:3, :3] *= 1.01
+    T[:3, :3] *= 1.05  # DistanceToSO3 0.18: beyond the drop-in tolerance 0.05
     for f in (mr.RotInv, mr.MatrixLog3):
         with pytest.raises(ValueError) as a:
             f(T[:3, :3])

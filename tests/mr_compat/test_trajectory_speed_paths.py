@@ -28,15 +28,6 @@ def pose(rotvec: object, p: object) -> np.ndarray:
     return X
 
 
-def true_distance_se3(X: np.ndarray) -> float:
-    """Frobenius distance of the rotation block to SO(3) (via the SVD) and of the last row to
-    (0, 0, 0, 1): the measure the drop-in uses to refuse a non-transform."""
-    u, _, vt = np.linalg.svd(X[:3, :3])
-    d = np.diag([1.0, 1.0, np.sign(np.linalg.det(u @ vt))])
-    rot = u @ d @ vt
-    return float(np.sqrt(np.sum((X[:3, :3] - rot) ** 2) + np.sum((X[3] - [0, 0, 0, 1]) ** 2)))
-
-
 # ---------------------------------------------------------------- agreement with the reference
 
 
@@ -238,7 +229,7 @@ def test_transform_checks(fn: str) -> None:
     bad = np.eye(4)
     bad[3, 0] = 0.5
     for a, b, name in [(bad, X, "Xstart"), (X, bad, "Xend")]:
-        with pytest.raises(ValueError, match=f"^{name}.*SE\\(3\\)"):
+        with pytest.raises(ValueError, match=f"^{name}: not a rigid transform: DistanceToSE3 = 0.500"):
             f(a, b, 1.0, 3, 3)
     nan = np.eye(4)
     nan[0, 3] = np.nan
@@ -249,32 +240,35 @@ def test_transform_checks(fn: str) -> None:
 
 
 @pytest.mark.parametrize("fn", POSE_FNS)
-def test_se3_membership_decided_by_the_true_distance(fn: str) -> None:
-    # The membership check accepts cheaply when the orthogonality defect is small (it bounds
-    # the true distance from above) and otherwise decides by the true (SVD) distance; either
-    # way the decision must be "true distance < 1e-3". Scaling a rotation by 1 + d moves it
-    # sqrt(3) d away while its defect is about twice that, so d near 1e-3/sqrt(3) exercises
-    # both paths on either side of the threshold.
+def test_poses_are_used_as_given_up_to_the_dropin_tolerance(fn: str) -> None:
+    # As the reference, the drop-in computes with the poses it is given (3-decimal poses
+    # included); it refuses only those whose DistanceToSE3 exceeds 0.05
+    # (docs/modern_robotics_differences.md). Perturbations on either side of the threshold.
     R = pose([0.4, -0.3, 1.1], [1, 2, 3])
-    for rel in (1e-6, 0.3, 0.45, 0.9, 0.99, 1.01, 1.1, 2.0):
+    for rel in (1e-6, 0.02, 0.5, 0.9, 0.99, 1.01, 1.1, 2.0):
         for k in range(4):
             X = R.copy()
             if k == 0:
-                X[:3, :3] *= 1 + rel * 1e-3 / np.sqrt(3)
+                X[:3, :3] *= np.sqrt(1 + rel * 0.05 / np.sqrt(3))
             elif k == 1:
-                X[:3, :3] = X[:3, :3] @ (np.eye(3) + np.diag([rel * 1e-3, 0, 0]))
+                X[:3, :3] = X[:3, :3] @ (np.eye(3) + np.diag([rel * 0.025, 0, 0]))
             elif k == 2:
-                X[3, :3] = [rel * 1e-3, 0, 0]
+                X[3, :3] = [rel * 0.05, 0, 0]
             else:
                 E = rng.normal(size=(3, 3))
-                X[:3, :3] += E / np.linalg.norm(E) * rel * 1e-3
-            d = true_distance_se3(X)
-            if abs(d - 1e-3) < 1e-9:
+                X[:3, :3] += E / np.linalg.norm(E) * rel * 0.025
+            d = ref.DistanceToSE3(X)
+            if abs(d - 0.05) < 1e-9:
                 continue
-            if d < 1e-3:
-                assert len(getattr(mr, fn)(X, R, 1.0, 3, 3)) == 3
+            if d <= 0.05:
+                got = getattr(mr, fn)(X, R, 1.0, 3, 3)
+                if rel < 1e-3:
+                    continue  # X within 1e-6 rad of R: the reference drops the rotation
+                want = getattr(ref, fn)(X, R, 1.0, 3, 3)
+                for a, b in zip(got, want):
+                    np.testing.assert_allclose(a, b, rtol=0, atol=1e-12)
             else:
-                with pytest.raises(ValueError, match="^Xstart.*SE\\(3\\)"):
+                with pytest.raises(ValueError, match="^Xstart: not a rigid transform"):
                     getattr(mr, fn)(X, R, 1.0, 3, 3)
 
 

@@ -96,13 +96,18 @@ def test_three_decimal_poses_in_kinematics_and_trajectories():
     m3 = np.round(UR5_M + 0.0, 3)
     th = np.array([0.1, -0.4, 0.3, 0.2, -0.5, 0.6])
     close(mr.FKinBody(m3, UR5_B, th), ref.FKinBody(m3, UR5_B, th))
-    # The trajectories take the exact log of Xstart^-1 Xend (the reference's formula on this
-    # not-quite-rotation differs by up to 3e-5): accepted, and equal to the reference to 1e-4.
+    # The trajectories take the reference's log of Xstart^-1 Xend (the exact log differs by
+    # up to 3e-5 on these not-quite-rotations).
+    poses = [X, XD] + [np.asarray(ref.RpToTrans(rounded_rotation(3, cos_min=-1.0), [1, 2, 3]))
+                       for _ in range(100)]
     for f in ("ScrewTrajectory", "CartesianTrajectory"):
-        got = getattr(mr, f)(X, XD, 2.0, 5, 5)
-        want = getattr(ref, f)(X, XD, 2.0, 5, 5)
-        for a, b in zip(got, want):
-            close(a, b, 1e-4)
+        for a_pose, b_pose in zip(poses[:-1], poses[1:]):
+            got = getattr(mr, f)(a_pose, b_pose, 2.0, 5, 5)
+            if np.trace(a_pose[:3, :3].T @ b_pose[:3, :3]) < 1 + 2 * -0.999:
+                continue  # within 0.045 rad of a half turn apart: the reference's log is off
+            want = quiet(getattr(ref, f), a_pose, b_pose, 2.0, 5, 5)
+            for a, b in zip(got, want):
+                close(a, b, 1e-9)
 
 
 def test_clearly_not_a_pose_is_refused_with_a_clear_message():

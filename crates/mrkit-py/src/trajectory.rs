@@ -1202,6 +1202,13 @@ fn mr_joint_trajectory<'py>(
     Ok(out)
 }
 
+/// A drop-in pose, used as given (`mrkit::compat::pose`: poses typed with 3 decimals pass).
+fn dropin_pose(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64>> {
+    let t = transform(obj, name)?;
+    py_result(mrkit::compat::pose::check_transform(&t, name))?;
+    Ok(t)
+}
+
 /// `ScrewTrajectory`: the list of N poses `X_start exp([log(X_start⁻¹ X_end)] s_i)` (eq. 9.4).
 #[pyfunction]
 #[pyo3(signature = (Xstart, Xend, Tf, N, method))]
@@ -1216,8 +1223,8 @@ fn mr_screw_trajectory<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let sc = samples(Tf, N, method)?;
     let n = sc.n;
-    let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
-    let p = py_result(ScrewPath::new(&x0, &x1))?;
+    let (x0, x1) = (dropin_pose(Xstart, "Xstart")?, dropin_pose(Xend, "Xend")?);
+    let p = ScrewPath::reference_compatible(&x0, &x1);
     pose_list(py, n, |out| {
         fill_symmetric(out, n, |i| sc.at(i), |s| p.pose_pair(s), |s| p.pose(s))
     })
@@ -1237,8 +1244,8 @@ fn mr_cartesian_trajectory<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let sc = samples(Tf, N, method)?;
     let n = sc.n;
-    let (x0, x1) = (transform(Xstart, "Xstart")?, transform(Xend, "Xend")?);
-    let p = py_result(CartesianPath::new(&x0, &x1))?;
+    let (x0, x1) = (dropin_pose(Xstart, "Xstart")?, dropin_pose(Xend, "Xend")?);
+    let p = CartesianPath::reference_compatible(&x0, &x1);
     pose_list(py, n, |out| {
         fill_symmetric(out, n, |i| sc.at(i), |s| p.pose_pair(s), |s| p.pose(s))
     })

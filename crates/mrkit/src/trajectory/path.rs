@@ -178,7 +178,22 @@ impl ScrewPath {
     pub fn new(start: &Matrix4<f64>, end: &Matrix4<f64>) -> Result<Self> {
         check_se3("Xstart", start)?;
         check_se3("Xend", end)?;
-        let xi = se3::log(&(se3::inverse(start) * end));
+        Ok(Self::with_screw(
+            start,
+            se3::log(&(se3::inverse(start) * end)),
+        ))
+    }
+    /// The drop-in's `ScrewTrajectory` path: `start` and `end` used as given (the caller checks
+    /// them with [`crate::compat::pose`]) and the twist from the reference's `MatrixLog6`
+    /// ([`crate::compat::log::log6`]), so that poses typed with 3 decimals give the reference's
+    /// samples.
+    pub fn reference_compatible(start: &Matrix4<f64>, end: &Matrix4<f64>) -> Self {
+        Self::with_screw(
+            start,
+            crate::compat::log::log6(&(se3::inverse(start) * end)),
+        )
+    }
+    fn with_screw(start: &Matrix4<f64>, xi: Vector6<f64>) -> Self {
         let (r0, p0) = se3::to_rp(start);
         let (w, v) = se3::split(&xi);
         let rot = RotationSampler::new(&r0, &w);
@@ -188,13 +203,13 @@ impl ScrewPath {
         } else {
             [Vector3::zeros(); 3]
         };
-        Ok(ScrewPath {
+        ScrewPath {
             start: *start,
             xi,
             rot,
             p0,
             tr,
-        })
+        }
     }
     /// The pose `X(s) = X_start exp([ξ] s)` alone. With ξ = (ŵθ, v), φ = θ s and u = v/θ,
     /// eq. 3.88 gives `exp([ξ] s) = [e^{[ŵ]φ}, G(φ) u]` with `G(φ) = I φ + (1 − cos φ)[ŵ] +
@@ -260,15 +275,28 @@ impl CartesianPath {
     pub fn new(start: &Matrix4<f64>, end: &Matrix4<f64>) -> Result<Self> {
         check_se3("Xstart", start)?;
         check_se3("Xend", end)?;
+        Ok(Self::with_log(start, end, so3::log))
+    }
+    /// The drop-in's `CartesianTrajectory` path: `start` and `end` used as given (the caller
+    /// checks them with [`crate::compat::pose`]) and the rotation from the reference's
+    /// `MatrixLog3` ([`crate::compat::log::log3`]).
+    pub fn reference_compatible(start: &Matrix4<f64>, end: &Matrix4<f64>) -> Self {
+        Self::with_log(start, end, crate::compat::log::log3)
+    }
+    fn with_log(
+        start: &Matrix4<f64>,
+        end: &Matrix4<f64>,
+        log: fn(&Matrix3<f64>) -> Vector3<f64>,
+    ) -> Self {
         let (r0, p0) = se3::to_rp(start);
         let (r1, p1) = se3::to_rp(end);
-        let w = so3::log(&(r0.transpose() * r1));
-        Ok(CartesianPath {
+        let w = log(&(r0.transpose() * r1));
+        CartesianPath {
             p0,
             dp: p1 - p0,
             w,
             rot: RotationSampler::new(&r0, &w),
-        })
+        }
     }
     /// The pose alone: `(R₀ exp([w] s), p₀ + s Δp)`, the rotation by Rodrigues' formula
     /// premultiplied by R₀ (one sine and cosine per sample).
