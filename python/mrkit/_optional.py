@@ -1,12 +1,9 @@
 """Optional dependencies: imported when used, with an error that says which extra installs them.
 
-=============  ===============  ===========================
-module         extra            used by
-=============  ===============  ===========================
-matplotlib     ``mrkit[plot]``  ``mrkit.plot``, ``OpenChain.plot``, every ``plot_*`` function,
-                                ``mrkit exercises --plots``
-control        ``mrkit[control]``  ``ErrorDynamics.transfer_function``, ``root_locus``
-=============  ===============  ===========================
+- matplotlib, ``pip install "mrkit[plot]"``: ``mrkit.plot``, ``OpenChain.plot``, every
+  ``plot_*`` function, ``SimulateControl(..., plot=True)``, ``mrkit exercises --plots``.
+- python-control, ``pip install "mrkit[control]"``: ``ErrorDynamics.transfer_function``,
+  ``root_locus``.
 """
 
 from __future__ import annotations
