@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any, Sequence
 import numpy as np
 
 from .. import _args
+from .._optional import require
 
 if TYPE_CHECKING:  # pragma: no cover
     import sympy as sp
@@ -615,7 +616,7 @@ class ErrorDynamics:
 
     def transfer_function(self):  # type: ignore[no-untyped-def]
         """The python-control transfer function from the forcing to the error, ``1 / (a_n s^n + ... + a_0)``."""
-        import control
+        control = require("control", "ErrorDynamics.transfer_function")
 
         return control.tf([1.0], list(self.coeffs))
 
@@ -944,7 +945,7 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
         raise ValueError("gains: expected at least one gain value")
     split = _affine_split(char_poly, gain, s)
     if split is not None:
-        import control
+        control = require("control", "root_locus")
 
         a, b = split
         data = control.root_locus_map(control.tf(b, a), gains)
@@ -980,9 +981,7 @@ def _poles(poles: Any) -> np.ndarray:
 def _axes(ax: Any):  # type: ignore[no-untyped-def]
     if ax is not None:
         return ax.figure, ax
-    from matplotlib.figure import Figure
-
-    fig = Figure()
+    fig = require("matplotlib.figure", "mrkit's control plots").Figure()
     return fig, fig.add_subplot(1, 1, 1)
 
 
