@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
-from ._args import joint_vector
+from ._layout import joint_vector
 
 __all__ = ['ComputedTorque', 'SimulateControl']
 
