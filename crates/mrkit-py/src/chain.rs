@@ -6,7 +6,7 @@
 
 use mrkit::model::{JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -64,28 +64,12 @@ pub fn matrices6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Mat
 
 /// Read an array that may hold ±inf (limits): its shape and row-major data. NaN is rejected.
 fn read_allow_inf(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<(Vec<usize>, Vec<f64>)> {
-    let np = obj.py().import("numpy")?;
-    let kwargs = pyo3::types::PyDict::new(obj.py());
-    kwargs.set_item("dtype", "float64")?;
-    let conv = np
-        .call_method("ascontiguousarray", (obj,), Some(&kwargs))
-        .map_err(|_| {
-            pyo3::exceptions::PyTypeError::new_err(format!(
-                "{name}: expected an array of real numbers"
-            ))
-        })?;
-    let arr = conv.cast_into::<PyArrayDyn<f64>>().map_err(|_| {
-        pyo3::exceptions::PyTypeError::new_err(format!("{name}: expected a float64 array"))
-    })?;
-    let ro = arr.readonly();
-    let shape = ro.shape().to_vec();
-    let data: Vec<f64> = ro.as_array().iter().copied().collect();
+    let a = crate::convert::array(obj, name)?;
+    let data = a.data_raw()?.into_owned();
     if data.iter().any(|x| x.is_nan()) {
-        return Err(PyValueError::new_err(format!(
-            "{name}: contains NaN entries"
-        )));
+        return Err(PyValueError::new_err(format!("{name}: contains NaN entries")));
     }
-    Ok((shape, data))
+    Ok((a.shape(), data))
 }
 
 /// Read an optional (n,) vector of per-joint values.

@@ -121,11 +121,7 @@ impl SeqReader {
                 self.shape.extend_from_slice(sub);
                 self.frozen = true;
             }
-            // SAFETY: read under the GIL, nothing else runs meanwhile.
-            match unsafe { a.as_slice() } {
-                Ok(s) if a.is_c_contiguous() => self.data.extend_from_slice(s),
-                _ => self.data.extend_from_slice(&copy_strided(a)?),
-            }
+            self.data.extend_from_slice(&borrow_or_copy(a)?);
             return Ok(true);
         }
         if !(obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
@@ -282,26 +278,23 @@ impl<'py> ArrayArg<'py> {
         fmt_shape(&self.shape())
     }
 
-    /// The data in row-major order, borrowed when C-contiguous and copied otherwise; checked
-    /// finite.
+    /// The data in row-major order, borrowed when C-contiguous and aligned and copied otherwise;
+    /// checked finite.
     pub fn data(&self) -> PyResult<Cow<'_, [f64]>> {
-        // `as_slice` also accepts Fortran-ordered arrays, so test C order first.
-        let data: Cow<[f64]> = match &self.src {
-            // SAFETY: the array stays alive (and referenced) for the lifetime of `self`.
-            // NumPy's own borrow tracking is skipped on purpose (it costs a hash-map insert
-            // per argument per call): mrkit never writes into an input, and Python code that
-            // mutates an input from another thread while a call runs without the GIL gets the
-            // same unspecified-but-memory-safe mix of old and new values as in NumPy itself.
-            Source::Array(arr) => match unsafe { arr.as_slice() } {
-                Ok(s) if arr.is_c_contiguous() => Cow::Borrowed(s),
-                _ => Cow::Owned(copy_strided(arr)?),
-            },
-            Source::Owned { data, .. } => Cow::Borrowed(data),
-        };
+        let data = self.data_raw()?;
         if data.iter().any(|x| !x.is_finite()) {
             return Err(to_py(MrError::non_finite(self.name)));
         }
         Ok(data)
+    }
+
+    /// [`Self::data`] without the finiteness check, for the callers that accept NaN or infinite
+    /// entries (joint limits, the drop-in functions that pass NaN through as the reference does).
+    pub fn data_raw(&self) -> PyResult<Cow<'_, [f64]>> {
+        Ok(match &self.src {
+            Source::Array(arr) => borrow_or_copy(arr)?,
+            Source::Owned { data, .. } => Cow::Borrowed(data),
+        })
     }
 
     /// Check the trailing axes equal `tail` and return the leading (batch) shape.
@@ -383,21 +376,78 @@ pub fn fixed<const R: usize, const C: usize>(
     Ok(SMatrix::<f64, R, C>::from_row_slice(&d))
 }
 
-/// The elements of a (non-contiguous) float64 array in row-major order. The buffer is
-/// allocated fallibly: a view far larger than its memory (`np.broadcast_to(x, (10**12, 6))`)
-/// raises `MemoryError` instead of aborting the process on a failed allocation.
+/// The elements of a float64 array in row-major order: borrowed when the array is C-contiguous
+/// and aligned (the fast path), copied by [`copy_strided`] otherwise.
+pub(crate) fn borrow_or_copy<'a>(a: &'a Bound<'_, PyArrayDyn<f64>>) -> PyResult<Cow<'a, [f64]>> {
+    // `as_slice` refuses misaligned and non-contiguous arrays but accepts Fortran-ordered ones,
+    // so C order is tested as well.
+    // SAFETY: the array stays alive (and referenced) for the lifetime of the borrow. NumPy's own
+    // borrow tracking is skipped on purpose (it costs a hash-map insert per argument per call):
+    // mrkit never writes into an input, and Python code that mutates an input from another
+    // thread while a call runs without the GIL gets the same unspecified-but-memory-safe mix of
+    // old and new values as in NumPy itself.
+    match unsafe { a.as_slice() } {
+        Ok(s) if a.is_c_contiguous() => Ok(Cow::Borrowed(s)),
+        _ => Ok(Cow::Owned(copy_strided(a)?)),
+    }
+}
+
+/// The elements of any float64 array in row-major order, read through its byte strides one
+/// unaligned load at a time, so that every NumPy layout is read right: views with negative or
+/// zero strides, Fortran order, misaligned buffers (`np.frombuffer(b, offset=1)`) and strides
+/// that are not a multiple of 8 (a field of a structured array). The buffer is allocated
+/// fallibly: a view far larger than its memory (`np.broadcast_to(x, (10**12, 6))`) raises
+/// `MemoryError` instead of aborting the process on a failed allocation.
 pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
     let len = a.len();
+    let shape = a.shape();
+    let strides = a.strides();
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| {
         PyMemoryError::new_err(format!(
             "cannot copy an array of shape {} ({len} float64 values)",
-            fmt_shape(a.shape())
+            fmt_shape(shape)
         ))
     })?;
-    // SAFETY: read under the GIL; `as_array` follows the array's own shape and strides.
-    v.extend(unsafe { a.as_array() }.iter().copied());
-    Ok(v)
+    if len == 0 {
+        return Ok(v);
+    }
+    let base = a.data() as *const u8;
+    // SAFETY (both reads): the index (i_0, ..., i_{d-1}) stays inside the array's shape, so the
+    // byte offset sum_k i_k strides[k] from its data pointer addresses one of its float64
+    // elements (possibly misaligned, hence `read_unaligned`); the array is alive and read under
+    // the GIL.
+    let Some((&n_last, outer)) = shape.split_last() else {
+        v.push(unsafe { base.cast::<f64>().read_unaligned() });
+        return Ok(v);
+    };
+    let s_last = strides[outer.len()];
+    let mut idx = vec![0usize; outer.len()];
+    let mut off: isize = 0;
+    loop {
+        for k in 0..n_last {
+            v.push(unsafe {
+                base.offset(off + k as isize * s_last)
+                    .cast::<f64>()
+                    .read_unaligned()
+            });
+        }
+        // Advance the index over the outer axes, last axis fastest (an odometer).
+        let mut ax = outer.len();
+        loop {
+            if ax == 0 {
+                return Ok(v);
+            }
+            ax -= 1;
+            idx[ax] += 1;
+            off += strides[ax];
+            if idx[ax] < outer[ax] {
+                break;
+            }
+            off -= strides[ax] * outer[ax] as isize;
+            idx[ax] = 0;
+        }
+    }
 }
 
 /// "(4, 4)" style shape text.

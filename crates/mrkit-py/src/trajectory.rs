@@ -12,12 +12,11 @@ use mrkit::trajectory::time_optimal::{
 use mrkit::trajectory::{time_scaling, via_points};
 use nalgebra::Matrix4;
 use numpy::npyffi::{self, NPY_TYPES, PY_ARRAY_API, npy_intp};
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::ffi;
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBool, PyCapsule, PyDict, PyFloat, PyInt, PyList, PySequence, PyTuple};
+use pyo3::types::{PyBool, PyCapsule, PyFloat, PyInt, PyList};
 use std::os::raw::c_int;
 
 use crate::chain::transform;
@@ -1069,77 +1068,6 @@ fn samples(
     })
 }
 
-/// A joint vector as `numpy.asarray(obj, dtype=float)` sees it (NaN allowed, as before):
-/// float64 arrays are borrowed, lists and tuples of numbers read directly, the rest converted
-/// by NumPy.
-enum Joints<'py> {
-    Array(Bound<'py, PyArrayDyn<f64>>),
-    Owned(Vec<usize>, Vec<f64>),
-}
-
-static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-
-impl<'py> Joints<'py> {
-    fn read(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
-        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-            return Self::from_array(a.clone());
-        }
-        if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-            let seq = obj.cast::<PySequence>()?;
-            let len = seq.len()?;
-            let mut v = Vec::with_capacity(len);
-            for i in 0..len {
-                let item = seq.get_item(i)?;
-                if let Ok(f) = item.cast::<PyFloat>() {
-                    v.push(f.value());
-                } else if item.is_instance_of::<PyInt>() {
-                    match item.extract::<f64>() {
-                        Ok(x) => v.push(x),
-                        Err(_) => break,
-                    }
-                } else {
-                    break;
-                }
-            }
-            if v.len() == len {
-                return Ok(Self::Owned(vec![len], v));
-            }
-        }
-        let py = obj.py();
-        let asarray = NP_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
-        })?;
-        let kw = PyDict::new(py);
-        kw.set_item("dtype", py.get_type::<PyFloat>())?;
-        let a = asarray.bind(py).call((obj,), Some(&kw))?;
-        Self::from_array(a.cast_into::<PyArrayDyn<f64>>()?)
-    }
-
-    fn from_array(a: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Self> {
-        Ok(if a.is_c_contiguous() {
-            Self::Array(a)
-        } else {
-            let v = crate::convert::copy_strided(&a)?;
-            Self::Owned(a.shape().to_vec(), v)
-        })
-    }
-
-    fn shape(&self) -> &[usize] {
-        match self {
-            Self::Array(a) => a.shape(),
-            Self::Owned(s, _) => s,
-        }
-    }
-
-    fn data(&self) -> &[f64] {
-        match self {
-            // SAFETY: C-contiguous (checked in `from_array`), alive as long as `self`; only read.
-            Self::Array(a) => unsafe { a.as_slice() }.unwrap_or(&[]),
-            Self::Owned(_, v) => v,
-        }
-    }
-}
-
 /// A shape as Python prints a tuple: `()`, `(6,)`, `(2, 3)`.
 fn tuple_repr(s: &[usize]) -> String {
     match s {
@@ -1167,18 +1095,20 @@ fn mr_joint_trajectory<'py>(
     N: &Bound<'py, PyAny>,
     method: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = Joints::read(thetastart)?;
-    let b = Joints::read(thetaend)?;
-    if a.shape().len() != 1 || a.shape() != b.shape() {
+    // NaN passes through, as in the reference (the samples are NaN too).
+    let a = array(thetastart, "thetastart")?;
+    let b = array(thetaend, "thetaend")?;
+    if a.dims().len() != 1 || a.dims() != b.dims() {
         return Err(PyValueError::new_err(format!(
             "thetaend: expected the shape of thetastart {}, got {}",
-            tuple_repr(a.shape()),
-            tuple_repr(b.shape())
+            tuple_repr(a.dims()),
+            tuple_repr(b.dims())
         )));
     }
     let sc = samples(Tf, N, method)?;
     let n = sc.n;
-    let (a, b) = (a.data(), b.data());
+    let (a, b) = (a.data_raw()?, b.data_raw()?);
+    let (a, b): (&[f64], &[f64]) = (&a, &b);
     let dof = a.len();
     let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;
     if dof > 0 {
