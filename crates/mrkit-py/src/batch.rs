@@ -18,10 +18,10 @@ use std::cell::RefCell;
 
 use mrkit::dynamics::Workspace;
 use numpy::PyArrayDyn;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{ArrayArg, array, fmt_shape, map_batch, new_filled};
+use crate::errors::{arg_error, internal};
 
 pub(crate) type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
 
@@ -123,7 +123,7 @@ where
     F: Fn(&mut Workspace, &[&[f64]], &mut [f64]) -> mrkit::Result<()> + Sync,
 {
     if ins.len() + usize::from(extra.is_some()) > MAX_INPUTS {
-        return Err(PyValueError::new_err("internal: too many batched inputs"));
+        return Err(internal("too many batched inputs"));
     }
     let mut batch: Vec<usize> = Vec::new();
     for i in ins.iter().chain(extra) {
@@ -131,12 +131,14 @@ where
             if batch.is_empty() {
                 batch = i.batch.clone();
             } else if batch != i.batch {
-                return Err(PyValueError::new_err(format!(
-                    "batch shapes differ: {} and {} (give every batched argument the same \
-                     leading axes)",
-                    fmt_shape(&batch),
-                    fmt_shape(&i.batch)
-                )));
+                return Err(arg_error(
+                    "batch shapes differ",
+                    format!(
+                        "{} and {} (give every batched argument the same leading axes)",
+                        fmt_shape(&batch),
+                        fmt_shape(&i.batch)
+                    ),
+                ));
             }
         }
     }

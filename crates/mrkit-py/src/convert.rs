@@ -13,13 +13,15 @@ use numpy::npyffi::{PY_ARRAY_API, npy_intp};
 use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple};
+use pyo3::types::{
+    PyBool, PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple,
+};
 use std::os::raw::c_int;
 
-use crate::errors::to_py;
+use crate::errors::{arg_error, arg_type_error, internal, shape_error, to_py};
 
 /// Batches with at least this many elements release the GIL while they run.
 const DETACH_MIN: usize = 16;
@@ -50,10 +52,13 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
 }
 
 fn not_real(name: &str, obj: &Bound<'_, PyAny>, detail: &str) -> PyErr {
-    PyTypeError::new_err(format!(
-        "{name}: expected an array of real numbers, got {}{detail}",
-        type_name(obj)
-    ))
+    arg_type_error(
+        name,
+        format!(
+            "expected an array of real numbers, got {}{detail}",
+            type_name(obj)
+        ),
+    )
 }
 
 /// Outcome of reading a nested sequence directly.
@@ -311,12 +316,7 @@ impl<'py> ArrayArg<'py> {
     ) -> PyResult<Vec<usize>> {
         let s = self.dims();
         if s.len() < tail.len() || s[s.len() - tail.len()..] != *tail {
-            return Err(PyValueError::new_err(format!(
-                "{}: expected {}, got {}",
-                self.name,
-                what(),
-                self.shape_str()
-            )));
+            return Err(shape_error(self.name, what(), self.shape_str()));
         }
         Ok(s[..s.len() - tail.len()].to_vec())
     }
@@ -324,12 +324,7 @@ impl<'py> ArrayArg<'py> {
     /// Exactly the shape `want` (no batch axes).
     pub fn exact(&self, want: &[usize], what: &str) -> PyResult<Cow<'_, [f64]>> {
         if self.dims() != want {
-            return Err(PyValueError::new_err(format!(
-                "{}: expected {}, got {}",
-                self.name,
-                what,
-                self.shape_str()
-            )));
+            return Err(shape_error(self.name, what, self.shape_str()));
         }
         self.data()
     }
@@ -450,6 +445,91 @@ pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>>
     }
 }
 
+/// A count argument (N, grid sizes, steps, substeps, iterations, restarts, method numbers): a
+/// Python or NumPy integer, or a float with an integral value (the reference passes `N` through
+/// `int`), at least `min`. Anything else is a `ValueError` naming the argument (`N: expected a
+/// non-negative integer, got -3`) where PyO3's extraction would raise `OverflowError` or
+/// `TypeError` without the name; booleans are refused (True is not a count). A value beyond
+/// `u64` is refused as too large; callers that allocate from a count do so fallibly.
+pub fn count(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
+    let expected = || {
+        if min == 0 {
+            "a non-negative integer".to_string()
+        } else {
+            format!("an integer >= {min}")
+        }
+    };
+    let bad = |why: &str| -> PyErr {
+        let got = obj
+            .repr()
+            .map(|r| r.to_string())
+            .unwrap_or_else(|_| type_name(obj));
+        arg_error(name, format!("expected {}, got {got}{why}", expected()))
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return Err(bad(""));
+    }
+    let int = if obj.is_instance_of::<PyInt>() {
+        obj.clone()
+    } else if let Ok(i) = obj.call_method0("__index__") {
+        // NumPy integers and other integer-like objects, exactly.
+        i
+    } else if let Ok(f) = obj.extract::<f64>() {
+        if !(f.is_finite() && f == f.trunc()) {
+            return Err(bad(""));
+        }
+        // An integral float: through Python's int for the exact value.
+        obj.py().get_type::<PyInt>().call1((f,))?
+    } else {
+        return Err(bad(&format!(" (of type {})", type_name(obj))));
+    };
+    match int.extract::<i128>() {
+        Ok(v) if v < i128::from(min) => Err(bad("")),
+        Ok(v) => u64::try_from(v).map_err(|_| bad(" (too large)")),
+        // Beyond i128: negative ones are below `min`, positive ones too large.
+        Err(_) if int.lt(0)? => Err(bad("")),
+        Err(_) => Err(bad(" (too large)")),
+    }
+}
+
+/// [`count`] as a `usize` (a count beyond the address space is refused as too large).
+pub fn count_usize(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<usize> {
+    let n = count(obj, name, min)?;
+    usize::try_from(n).map_err(|_| arg_error(name, format!("{n} is too large")))
+}
+
+/// A boolean flag argument: `True`/`False` or NumPy booleans; anything else (None, numbers,
+/// strings) is a `TypeError` naming the argument.
+pub fn flag(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(b.is_true());
+    }
+    if obj.get_type().name().is_ok_and(|n| n == "bool") {
+        // numpy.bool_ (a subclass of neither bool nor int).
+        return obj.is_truthy();
+    }
+    Err(arg_type_error(
+        name,
+        format!(
+            "expected True or False, got {}",
+            obj.repr()
+                .map(|r| r.to_string())
+                .unwrap_or_else(|_| type_name(obj))
+        ),
+    ))
+}
+
+/// A string argument (a method or frame name): `TypeError` naming the argument otherwise.
+pub fn text<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<String> {
+    match obj.cast::<PyString>() {
+        Ok(s) => Ok(s.to_str()?.to_owned()),
+        Err(_) => Err(arg_type_error(
+            name,
+            format!("expected a string, got {}", type_name(obj)),
+        )),
+    }
+}
+
 /// "(4, 4)" style shape text.
 pub fn fmt_shape(s: &[usize]) -> String {
     match s.len() {
@@ -490,10 +570,10 @@ pub fn new_array<'py>(
     let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array, not shared yet.
     let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+        .map_err(|_| internal("new array not contiguous"))?;
     if out.len() != data.len() {
-        return Err(PyValueError::new_err(format!(
-            "internal error: {} values for shape {}",
+        return Err(internal(format!(
+            "{} values for shape {}",
             data.len(),
             fmt_shape(shape)
         )));
@@ -513,10 +593,10 @@ pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArr
     let mut buf = [0 as npy_intp; 64];
     let dims = buf
         .get_mut(..shape.len())
-        .ok_or_else(|| PyValueError::new_err(format!("{} dimensions are too many", shape.len())))?;
+        .ok_or_else(|| arg_error("result", format!("{} dimensions are too many", shape.len())))?;
     for (o, &d) in dims.iter_mut().zip(shape) {
         *o = npy_intp::try_from(d)
-            .map_err(|_| PyValueError::new_err(format!("dimension {d} is too large")))?;
+            .map_err(|_| arg_error("result", format!("dimension {d} is too large")))?;
     }
     // SAFETY: NumPy C-API call under the GIL; `PyArray_Zeros` steals the descriptor reference
     // and returns a new reference, or NULL with a Python exception set.
@@ -547,7 +627,7 @@ where
     // SAFETY: fresh C-contiguous array owned by this call and not visible to Python until it
     // is returned; with the GIL released no Python code can reach it either.
     let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+        .map_err(|_| internal("new array not contiguous"))?;
     let res = if detach {
         py.detach(|| fill(out))
     } else {

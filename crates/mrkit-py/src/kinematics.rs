@@ -7,53 +7,68 @@ use std::time::Duration;
 use mrkit::kinematics::{fk, ik, jacobian, manipulability};
 use mrkit::model::OpenChain;
 use nalgebra::{Matrix4, Vector3, Vector6};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::batch::{Arr, theta_map};
 use crate::chain::{PyOpenChain, screw_columns, transform};
-use crate::convert::{array, fmt_shape, mat, new_array, put};
-use crate::errors::{py_result, to_py};
+use crate::convert::{array, count, count_usize, flag, fmt_shape, mat, new_array, put};
+use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
 thread_local! {
     static IK_WS: std::cell::RefCell<ik::IkWorkspace> = std::cell::RefCell::new(ik::IkWorkspace::new(0));
 }
 
+/// The options of `OpenChain.ik` from its Python arguments (`None`: the default of
+/// [`ik::IkOptions`]): the counts through [`count_usize`], the flags through [`flag`], the
+/// timeout through [`timeout_arg`].
 #[allow(clippy::too_many_arguments)]
 fn ik_options(
     tol_orientation: f64,
     tol_position: f64,
-    position_only: bool,
-    respect_limits: bool,
-    max_iterations_per_start: usize,
-    max_iterations: usize,
-    max_restarts: usize,
-    seed: u64,
+    position_only: Option<&Bound<'_, PyAny>>,
+    respect_limits: Option<&Bound<'_, PyAny>>,
+    max_iterations_per_start: Option<&Bound<'_, PyAny>>,
+    max_iterations: Option<&Bound<'_, PyAny>>,
+    max_restarts: Option<&Bound<'_, PyAny>>,
+    seed: Option<&Bound<'_, PyAny>>,
     timeout: Option<f64>,
 ) -> PyResult<ik::IkOptions> {
-    let timeout = match timeout {
-        None => None,
-        Some(t) if t > 0.0 && t.is_finite() => Some(Duration::from_secs_f64(t)),
-        Some(t) => {
-            return Err(PyValueError::new_err(format!(
-                "timeout: expected a positive number of seconds, got {t}"
-            )));
-        }
-    };
+    let d = ik::IkOptions::default();
+    let flag_or = |o: Option<&Bound<'_, PyAny>>, name, v| o.map_or(Ok(v), |o| flag(o, name));
+    let count_or =
+        |o: Option<&Bound<'_, PyAny>>, name, min, v| o.map_or(Ok(v), |o| count_usize(o, name, min));
     let opts = ik::IkOptions {
         tol_orientation,
         tol_position,
-        position_only,
-        respect_limits,
-        max_iterations_per_start,
-        max_iterations,
-        max_restarts,
-        seed,
-        timeout,
+        position_only: flag_or(position_only, "position_only", d.position_only)?,
+        respect_limits: flag_or(respect_limits, "respect_limits", d.respect_limits)?,
+        max_iterations_per_start: count_or(
+            max_iterations_per_start,
+            "max_iterations_per_start",
+            1,
+            d.max_iterations_per_start,
+        )?,
+        max_iterations: count_or(max_iterations, "max_iterations", 0, d.max_iterations)?,
+        max_restarts: count_or(max_restarts, "max_restarts", 0, d.max_restarts)?,
+        seed: seed.map_or(Ok(d.seed), |o| count(o, "seed", 0))?,
+        timeout: timeout_arg(timeout)?,
     };
     py_result(opts.validate())?;
     Ok(opts)
+}
+
+/// A wall-time budget in seconds: `None` or one too large for a `Duration` (1e308) is no limit;
+/// zero, negative and NaN budgets are refused.
+fn timeout_arg(timeout: Option<f64>) -> PyResult<Option<Duration>> {
+    match timeout {
+        None => Ok(None),
+        Some(t) if t > 0.0 => Ok(Duration::try_from_secs_f64(t).ok()),
+        Some(t) => Err(arg_error(
+            "timeout",
+            format!("expected a positive number of seconds or None, got {t}"),
+        )),
+    }
 }
 
 label_table!(
@@ -92,9 +107,10 @@ fn parse_frame(frame: &str) -> PyResult<Frame> {
     match frame {
         "space" | "s" => Ok(Frame::Space),
         "body" | "b" => Ok(Frame::Body),
-        _ => Err(PyValueError::new_err(format!(
-            "frame: expected 'space' or 'body', got '{frame}'"
-        ))),
+        _ => Err(arg_error(
+            "frame",
+            format!("expected 'space' or 'body', got '{frame}'"),
+        )),
     }
 }
 
@@ -226,9 +242,10 @@ impl PyOpenChain {
             "linear" => 3,
             "position" => 6,
             _ => {
-                return Err(PyValueError::new_err(format!(
-                    "part: expected 'angular', 'linear' or 'position', got '{part}'"
-                )));
+                return Err(arg_error(
+                    "part",
+                    format!("expected 'angular', 'linear' or 'position', got '{part}'"),
+                ));
             }
         };
         let n = self.n();
@@ -266,24 +283,24 @@ impl PyOpenChain {
         theta0: Option<&Bound<'py, PyAny>>,
         tol_orientation: f64,
         tol_position: f64,
-        position_only: bool,
-        respect_limits: bool,
-        max_iterations_per_start: usize,
-        max_iterations: usize,
-        max_restarts: usize,
-        seed: u64,
+        position_only: &Bound<'py, PyAny>,
+        respect_limits: &Bound<'py, PyAny>,
+        max_iterations_per_start: &Bound<'py, PyAny>,
+        max_iterations: &Bound<'py, PyAny>,
+        max_restarts: &Bound<'py, PyAny>,
+        seed: &Bound<'py, PyAny>,
         timeout: Option<f64>,
     ) -> PyResult<(Arr<'py>, bool, usize, usize, f64, f64)> {
         let n = self.n();
         let opts = ik_options(
             tol_orientation,
             tol_position,
-            position_only,
-            respect_limits,
-            max_iterations_per_start,
-            max_iterations,
-            max_restarts,
-            seed,
+            Some(position_only),
+            Some(respect_limits),
+            Some(max_iterations_per_start),
+            Some(max_iterations),
+            Some(max_restarts),
+            Some(seed),
             timeout,
         )?;
         let target = transform(T_target, "T_target")?;
@@ -293,10 +310,11 @@ impl PyOpenChain {
                 let a = array(o, "theta0")?;
                 let s = a.dims();
                 if s != [n] {
-                    return Err(PyValueError::new_err(format!(
-                        "theta0: expected ({n},) or one guess per target ({n},), got {}",
-                        fmt_shape(s)
-                    )));
+                    return Err(shape_error(
+                        "theta0",
+                        format!("({n},) or one guess per target ({n},)"),
+                        fmt_shape(s),
+                    ));
                 }
                 Some(a.data()?.into_owned())
             }
@@ -318,9 +336,16 @@ impl PyOpenChain {
 
     /// Robust IK, batched over targets (..., 4, 4). Returns (..., n + 5): θ (n), converged,
     /// iterations, restarts, orientation error, position error.
+    // The count and flag arguments are taken as Python objects (their converters name the
+    // argument in every error), with their defaults filled in here and shown by the text
+    // signature.
     #[pyo3(signature = (T_target, theta0=None, tol_orientation=1e-9, tol_position=1e-9,
-        position_only=false, respect_limits=true, max_iterations_per_start=60,
-        max_iterations=3000, max_restarts=100, seed=0, timeout=None))]
+        position_only=None, respect_limits=None, max_iterations_per_start=None,
+        max_iterations=None, max_restarts=None, seed=None, timeout=None),
+        text_signature = "($self, T_target, theta0=None, tol_orientation=1e-9, \
+        tol_position=1e-9, position_only=False, respect_limits=True, \
+        max_iterations_per_start=60, max_iterations=3000, max_restarts=100, seed=0, \
+        timeout=None)")]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _ik<'py>(
         &self,
@@ -329,12 +354,12 @@ impl PyOpenChain {
         theta0: Option<&Bound<'py, PyAny>>,
         tol_orientation: f64,
         tol_position: f64,
-        position_only: bool,
-        respect_limits: bool,
-        max_iterations_per_start: usize,
-        max_iterations: usize,
-        max_restarts: usize,
-        seed: u64,
+        position_only: Option<&Bound<'py, PyAny>>,
+        respect_limits: Option<&Bound<'py, PyAny>>,
+        max_iterations_per_start: Option<&Bound<'py, PyAny>>,
+        max_iterations: Option<&Bound<'py, PyAny>>,
+        max_restarts: Option<&Bound<'py, PyAny>>,
+        seed: Option<&Bound<'py, PyAny>>,
         timeout: Option<f64>,
     ) -> PyResult<Arr<'py>> {
         let n = self.n();
@@ -366,11 +391,14 @@ impl PyOpenChain {
                 {
                     Some((a.data()?.to_vec(), true))
                 } else {
-                    return Err(PyValueError::new_err(format!(
-                        "theta0: expected ({n},) or one guess per target {}, got {}",
-                        fmt_shape(&[batch.clone(), vec![n]].concat()),
-                        fmt_shape(&s)
-                    )));
+                    return Err(shape_error(
+                        "theta0",
+                        format!(
+                            "({n},) or one guess per target {}",
+                            fmt_shape(&[batch.clone(), vec![n]].concat())
+                        ),
+                        fmt_shape(&s),
+                    ));
                 }
             }
         };
@@ -450,10 +478,11 @@ fn raw_theta(
     let a = array(obj, name)?;
     let s = a.shape();
     if s != [n] {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected ({n},) joint values, one per column of {screws}, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(shape_error(
+            name,
+            format!("({n},) joint values, one per column of {screws}"),
+            fmt_shape(&s),
+        ));
     }
     Ok(a.data()?.to_vec())
 }
@@ -524,9 +553,7 @@ fn mr_jacobian_body<'py>(
 
 fn tol_arg(x: f64, name: &str) -> PyResult<f64> {
     if x.is_nan() {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a tolerance, got NaN"
-        )));
+        return Err(arg_error(name, "expected a tolerance, got NaN"));
     }
     Ok(x)
 }

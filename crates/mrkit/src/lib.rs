@@ -22,6 +22,7 @@ pub mod dynamics;
 pub mod error;
 pub mod kinematics;
 pub mod lie;
+pub mod linalg;
 pub mod model;
 pub mod spatial;
 pub mod tol;

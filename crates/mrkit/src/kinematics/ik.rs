@@ -74,20 +74,29 @@ fn mr_log6(t: &Matrix4<f64>) -> Vector6<f64> {
 }
 
 /// NumPy's `pinv(J) x` with its default cut-off: singular values ≤ 1e-15 σ_max are dropped.
-fn pinv_apply(cols: &[Vector6<f64>], x: &Vector6<f64>) -> Result<DVector<f64>> {
+/// A non-finite Jacobian or twist error (the iteration overflowed, e.g. for screw axes near
+/// 1e200) stops the solve with an error naming `what`, as NumPy's `LinAlgError`.
+fn pinv_apply(cols: &[Vector6<f64>], x: &Vector6<f64>, what: &str) -> Result<DVector<f64>> {
     let n = cols.len();
+    crate::linalg::ensure_finite(what, x.iter())?;
     let j = DMatrix::from_fn(6, n, |r, c| cols[c][r]);
-    let svd = j.svd(true, true);
-    let smax = svd.singular_values.iter().copied().fold(0.0, f64::max);
-    let pinv = svd
-        .pseudo_inverse(1e-15 * smax)
-        .map_err(|e| MrError::numerical(format!("pseudo-inverse failed: {e}")))?;
+    let pinv = crate::linalg::pinv(&j, 1e-15, what)?;
     Ok(pinv * DVector::from_column_slice(x.as_slice()))
 }
 
 fn mr_err(v: &Vector6<f64>, eomg: f64, ev: f64) -> bool {
     let (w, lin) = se3::split(v);
-    w.norm() > eomg || lin.norm() > ev
+    // Negated so that a NaN error never counts as converged.
+    !(w.norm() <= eomg && lin.norm() <= ev)
+}
+
+/// The twist error `log(T_ab⁻¹ T)`, finite: a pose or an error that has overflowed (screw axes
+/// or joint values near 1e150 and beyond) stops the solve.
+fn mr_twist_error(tab: &Matrix4<f64>, t: &Matrix4<f64>, what: &str) -> Result<Vector6<f64>> {
+    crate::linalg::ensure_finite(what, tab.iter())?;
+    let v = mr_log6(&(se3::inverse(tab) * t));
+    crate::linalg::ensure_finite(what, v.iter())?;
+    Ok(v)
 }
 
 /// The reference `IKinBody` (book section 6.2.2): Newton-Raphson on the body twist error,
@@ -103,17 +112,17 @@ pub fn ik_mr_body(
     let n = blist.len();
     let mut theta = theta0.to_vec();
     let mut cols = vec![Vector6::zeros(); n];
-    let mut vb = mr_log6(&(se3::inverse(&fk_body_raw(m, blist, &theta)) * t));
+    let mut vb = mr_twist_error(&fk_body_raw(m, blist, &theta), t, "IKinBody")?;
     let mut err = mr_err(&vb, eomg, ev);
     let mut i = 0;
     while err && i < 20 {
         jacobian_body_raw(blist, &theta, &mut cols);
-        let d = pinv_apply(&cols, &vb)?;
+        let d = pinv_apply(&cols, &vb, "IKinBody")?;
         for (th, dd) in theta.iter_mut().zip(d.iter()) {
             *th += dd;
         }
         i += 1;
-        vb = mr_log6(&(se3::inverse(&fk_body_raw(m, blist, &theta)) * t));
+        vb = mr_twist_error(&fk_body_raw(m, blist, &theta), t, "IKinBody")?;
         err = mr_err(&vb, eomg, ev);
     }
     Ok((theta, !err))
@@ -132,21 +141,21 @@ pub fn ik_mr_space(
     let n = slist.len();
     let mut theta = theta0.to_vec();
     let mut cols = vec![Vector6::zeros(); n];
-    let vs_of = |theta: &[f64]| {
+    let vs_of = |theta: &[f64]| -> Result<Vector6<f64>> {
         let tsb = fk_space_raw(m, slist, theta);
-        se3::adjoint(&tsb) * mr_log6(&(se3::inverse(&tsb) * t))
+        Ok(se3::adjoint(&tsb) * mr_twist_error(&tsb, t, "IKinSpace")?)
     };
-    let mut vs = vs_of(&theta);
+    let mut vs = vs_of(&theta)?;
     let mut err = mr_err(&vs, eomg, ev);
     let mut i = 0;
     while err && i < 20 {
         jacobian_space_raw(slist, &theta, &mut cols);
-        let d = pinv_apply(&cols, &vs)?;
+        let d = pinv_apply(&cols, &vs, "IKinSpace")?;
         for (th, dd) in theta.iter_mut().zip(d.iter()) {
             *th += dd;
         }
         i += 1;
-        vs = vs_of(&theta);
+        vs = vs_of(&theta)?;
         err = mr_err(&vs, eomg, ev);
     }
     Ok((theta, !err))
@@ -356,10 +365,13 @@ struct Problem<'a> {
 
 impl Problem<'_> {
     /// FK and Jacobian at θ into `jac` (rows transformed in place to the residual's Jacobian);
-    /// returns the residual, the orientation error (rad) and the position error.
+    /// returns the residual, the orientation error (rad) and the position error. A pose,
+    /// Jacobian or residual that has overflowed (a chain or joint values near 1e150 and beyond)
+    /// stops the solve with an error.
     #[inline]
-    fn eval(&self, theta: &[f64], jac: &mut [Vector6<f64>]) -> (Vector6<f64>, f64, f64) {
+    fn eval(&self, theta: &[f64], jac: &mut [Vector6<f64>]) -> Result<(Vector6<f64>, f64, f64)> {
         let t = jacobian_space_fk(self.chain, theta, jac);
+        crate::linalg::ensure_finite("ik", t.iter())?;
         let (r, p) = se3::to_rp(&t);
         let dp = self.pd - p;
         let we = so3::log(&(self.rd * r.transpose()));
@@ -405,7 +417,8 @@ impl Problem<'_> {
                 dp.z * self.inv_l,
             )
         };
-        (e, we.norm(), dp.norm())
+        crate::linalg::ensure_finite("ik", e.iter().chain(jac.iter().flat_map(|c| c.iter())))?;
+        Ok((e, we.norm(), dp.norm()))
     }
 }
 
@@ -509,7 +522,7 @@ pub fn ik(
             let (lo, hi) = bounds(i);
             ws.theta[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i]);
         }
-        let (mut e, mut we, mut pe) = prob.eval(&ws.theta, &mut ws.jac);
+        let (mut e, mut we, mut pe) = prob.eval(&ws.theta, &mut ws.jac)?;
         total += 1;
         let mut cost = 0.5 * e.norm_squared();
         // μ = λ ‖e‖²: the damping vanishes with the residual, which keeps the convergence
@@ -560,7 +573,7 @@ pub fn ik(
                 ws.cand[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i] + d);
             }
             pred *= 0.5;
-            let (e2, we2, pe2) = prob.eval(&ws.cand, &mut ws.jac_cand);
+            let (e2, we2, pe2) = prob.eval(&ws.cand, &mut ws.jac_cand)?;
             total += 1;
             let cost2 = 0.5 * e2.norm_squared();
             if cost2 < cost {
