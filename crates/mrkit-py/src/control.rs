@@ -19,8 +19,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, fmt_shape, mat, new_array};
-use crate::errors::{py_result, to_py};
+use crate::convert::{array, count_usize, fmt_shape, mat, new_array};
+use crate::errors::{arg_error, py_result, to_py};
 
 thread_local! {
     static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
@@ -43,10 +43,8 @@ fn gain(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f6
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
+            fmt_shape(&s))));
     }
     Ok(a.data()?.into_owned())
 }
@@ -70,20 +68,16 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(u
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != width {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected (N, {width}) rows, one per time step, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected (N, {width}) rows, one per time step, got {}",
+            fmt_shape(&s))));
     }
     Ok((s[0], a.data()?.into_owned()))
 }
 
 fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
     if got != want {
-        return Err(PyValueError::new_err(format!(
-            "{name}: has {got} rows but {first} has {want} (the trajectories must have the same \
-             length)"
-        )));
+        return Err(arg_error(name, format!("has {got} rows but {first} has {want} (the trajectories must have the same \
+             length)")));
     }
     Ok(())
 }
@@ -253,10 +247,8 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 3 || s[1] != R || s[2] != C {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected (k, {R}, {C}) matrices, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected (k, {R}, {C}) matrices, got {}",
+            fmt_shape(&s))));
     }
     Ok(a.data()?.chunks(R * C).map(mat::<R, C>).collect())
 }
@@ -336,9 +328,7 @@ fn ftip_rows(obj: &Bound<'_, PyAny>, steps: usize) -> PyResult<Option<Vec<f64>>>
         if d[0] == 0.0 {
             return Ok(None);
         }
-        return Err(PyValueError::new_err(
-            "Ftipmat: expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
-        ));
+        return Err(arg_error("Ftipmat", "expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar"));
     }
     let (r, d) = rows(obj, "Ftipmat", 6)?;
     same_rows("Ftipmat", r, steps, "thetamatd")?;
@@ -368,13 +358,9 @@ fn _mr_simulate_control<'py>(
     Ki: &Bound<'py, PyAny>,
     Kd: &Bound<'py, PyAny>,
     dt: f64,
-    intRes: i64,
+    intRes: &Bound<'py, PyAny>,
 ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
-    if intRes < 1 {
-        return Err(PyValueError::new_err(format!(
-            "intRes: expected an integer >= 1, got {intRes}"
-        )));
-    }
+    let int_res = count_usize(intRes, "intRes", 1)?;
     let s = screw_columns(Slist, "Slist")?;
     let n = s.len();
     let plant = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
@@ -400,7 +386,7 @@ fn _mr_simulate_control<'py>(
         gains: &k,
         tau_limit: None,
         dt,
-        substeps: intRes as usize,
+        substeps: int_res,
         method: Integrator::Euler,
         integral: IntegralRule::Reference,
     };
@@ -468,7 +454,10 @@ fn control_joint<'py>(
 /// at each control step (the measured wrench, logged as "wrench") and before each integration
 /// sub-step, as in `simulate_task_control`.
 #[pyfunction]
-#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=1, integral="standard", progress=None, environment=None))]
+// `substeps` is taken as a Python object for its named converter (default 1, shown by the text
+// signature).
+#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=None, integral="standard", progress=None, environment=None),
+    text_signature = "(plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method=\"rk4\", substeps=1, integral=\"standard\", progress=None, environment=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_control<'py>(
     py: Python<'py>,
@@ -489,30 +478,27 @@ fn simulate_joint_control<'py>(
     f_tip: Option<&Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
     method: &str,
-    substeps: usize,
+    substeps: Option<&Bound<'py, PyAny>>,
     integral: &str,
     progress: Option<Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
     let kind = py_result(JointController::parse(controller))?;
     let m = py_result(Integrator::parse(method))?;
     let rule = match integral {
         "standard" => IntegralRule::Standard,
         "reference" => IntegralRule::Reference,
         other => {
-            return Err(PyValueError::new_err(format!(
-                "integral: expected 'standard' or 'reference', got {other:?}"
-            )));
+            return Err(arg_error("integral", format!("expected 'standard' or 'reference', got {other:?}")));
         }
     };
     let pl = py_chain_li(&plant)?;
     let mo = py_chain_li(&model)?;
     let n = pl.g_list.len();
     if mo.g_list.len() != n {
-        return Err(PyValueError::new_err(format!(
-            "model: has {} joints but the plant has {n}",
-            mo.g_list.len()
-        )));
+        return Err(arg_error("model", format!("has {} joints but the plant has {n}",
+            mo.g_list.len())));
     }
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
@@ -593,10 +579,8 @@ fn simulate_joint_velocity<'py>(
     let a = array(theta0, "theta0")?;
     let s = a.shape();
     if s.len() != 1 {
-        return Err(PyValueError::new_err(format!(
-            "theta0: expected (n,) joint values, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error("theta0", format!("expected (n,) joint values, got {}",
+            fmt_shape(&s))));
     }
     let n = s[0];
     let th0 = a.data()?.into_owned();
@@ -635,19 +619,15 @@ fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
         [] => Ok(Matrix6::from_diagonal_element(d[0])),
         [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
         [6, 6] => Ok(Matrix6::from_row_slice(&d)),
-        _ => Err(PyValueError::new_err(format!(
-            "{name}: expected a scalar, (6,) or (6, 6) gains, got {}",
-            fmt_shape(&s)
-        ))),
+        _ => Err(arg_error(name, format!("expected a scalar, (6,) or (6, 6) gains, got {}",
+            fmt_shape(&s)))),
     }
 }
 
 fn gain_item(gains: &Bound<'_, PyDict>, key: &'static str) -> PyResult<Matrix6<f64>> {
     match gains.get_item(key)? {
         Some(v) => gain6(&v, key),
-        None => Err(PyValueError::new_err(format!(
-            "gains: missing the gain {key:?}"
-        ))),
+        None => Err(arg_error("gains", format!("missing the gain {key:?}"))),
     }
 }
 
@@ -672,7 +652,9 @@ fn opt_rows(
 /// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
 /// the loop (with the GIL) at each control step and before each integration sub-step.
 #[pyfunction]
-#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method="rk4", substeps=1, progress=None))]
+// `substeps`: as in `simulate_joint_control`.
+#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method="rk4", substeps=None, progress=None),
+    text_signature = "(plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=\"rk4\", substeps=1, progress=None)")]
 #[allow(non_snake_case, clippy::too_many_arguments)]
 fn simulate_task_control<'py>(
     py: Python<'py>,
@@ -696,9 +678,10 @@ fn simulate_task_control<'py>(
     environment: Option<Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
     method: &str,
-    substeps: usize,
+    substeps: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
     let law = match controller {
         "velocity_pi" => TaskLaw::VelocityPi {
             kp: gain_item(gains, "kp")?,
@@ -716,15 +699,13 @@ fn simulate_task_control<'py>(
         },
         "hybrid" => {
             let c = constraints.ok_or_else(|| {
-                PyValueError::new_err("constraints: hybrid control needs the constraint rows")
+                arg_error("constraints", "hybrid control needs the constraint rows")
             })?;
             let a = array(c, "constraints")?;
             let s = a.shape();
             if s.len() != 2 || s[1] != 6 {
-                return Err(PyValueError::new_err(format!(
-                    "constraints: expected (k, 6) rows, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(arg_error("constraints", format!("expected (k, 6) rows, got {}",
+                    fmt_shape(&s))));
             }
             let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
             TaskLaw::Hybrid {
@@ -742,10 +723,8 @@ fn simulate_task_control<'py>(
             damping: gain_item(gains, "damping")?,
         },
         other => {
-            return Err(PyValueError::new_err(format!(
-                "controller: unknown task-space controller {other:?}; choose 'velocity_pi', \
-                 'computed_torque', 'force', 'hybrid' or 'impedance'"
-            )));
+            return Err(arg_error("controller", format!("unknown task-space controller {other:?}; choose 'velocity_pi', \
+                 'computed_torque', 'force', 'hybrid' or 'impedance'")));
         }
     };
     let m = py_result(Integrator::parse(method))?;
@@ -758,10 +737,8 @@ fn simulate_task_control<'py>(
             let a = array(o, "X")?;
             let s = a.shape();
             if s.len() != 3 || s[1] != 4 || s[2] != 4 {
-                return Err(PyValueError::new_err(format!(
-                    "X: expected (N, 4, 4) transforms, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(arg_error("X", format!("expected (N, 4, 4) transforms, got {}",
+                    fmt_shape(&s))));
             }
             steps = Some(s[0]);
             Some(a.data()?.into_owned())
@@ -775,9 +752,7 @@ fn simulate_task_control<'py>(
     let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
     let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
     let Some(steps) = steps else {
-        return Err(PyValueError::new_err(
-            "reference: give at least one of X, F or theta_d",
-        ));
+        return Err(arg_error("reference", "give at least one of X, F or theta_d"));
     };
     let lim = limits(tau_limit, n)?;
     let reference = TaskReference {

@@ -448,9 +448,10 @@ pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>>
 /// A count argument (N, grid sizes, steps, substeps, iterations, restarts, method numbers): a
 /// Python or NumPy integer, or a float with an integral value (the reference passes `N` through
 /// `int`), at least `min`. Anything else is a `ValueError` naming the argument (`N: expected a
-/// non-negative integer, got -3`) where PyO3's extraction would raise `OverflowError` or
-/// `TypeError` without the name; booleans are refused (True is not a count). A value beyond
-/// `u64` is refused as too large; callers that allocate from a count do so fallibly.
+/// non-negative integer, got -3`) where PyO3's extraction would raise `OverflowError` without
+/// the name; booleans are refused (True is not a count). Objects that are not numbers at all
+/// (None, strings, lists) are a `TypeError` naming the argument. A value beyond `u64` is refused
+/// as too large; callers that allocate from a count do so fallibly.
 pub fn count(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
     let expected = || {
         if min == 0 {
@@ -481,7 +482,10 @@ pub fn count(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
         // An integral float: through Python's int for the exact value.
         obj.py().get_type::<PyInt>().call1((f,))?
     } else {
-        return Err(bad(&format!(" (of type {})", type_name(obj))));
+        return Err(arg_type_error(
+            name,
+            format!("expected {}, got {}", expected(), type_name(obj)),
+        ));
     };
     match int.extract::<i128>() {
         Ok(v) if v < i128::from(min) => Err(bad("")),

@@ -22,8 +22,8 @@ use pyo3::types::{PyList, PyTuple};
 
 use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
-use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, new_filled, put};
-use crate::errors::{py_result, to_py};
+use crate::convert::{ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put};
+use crate::errors::{arg_error, py_result, to_py};
 use crate::label_table;
 
 fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
@@ -324,7 +324,11 @@ impl PyOpenChain {
     }
 
     /// Simulate under a torque history; returns (theta, dtheta), each (N + 1, n).
-    #[pyo3(signature = (theta0, dtheta0, tau, dt, method="rk4", substeps=1, g=None, f_tip=None))]
+    // `substeps` is taken as a Python object for its named converter (default 1, shown by the
+    // text signature).
+    #[pyo3(signature = (theta0, dtheta0, tau, dt, method="rk4", substeps=None, g=None, f_tip=None),
+        text_signature = "($self, theta0, dtheta0, tau, dt, method=\"rk4\", substeps=1, g=None, \
+        f_tip=None)")]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -334,10 +338,11 @@ impl PyOpenChain {
         tau: &Bound<'py, PyAny>,
         dt: f64,
         method: &str,
-        substeps: usize,
+        substeps: Option<&Bound<'py, PyAny>>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
         let (li, _) = self.li()?;
         let m = py_result(Integrator::parse(method))?;
         let gv = gravity(g, "g")?;
@@ -370,10 +375,8 @@ fn simulate_impl<'py>(
     let ta = array(tau, "taumat")?;
     let s = ta.shape();
     if s.len() != 2 || s[1] != n {
-        return Err(PyValueError::new_err(format!(
-            "taumat: expected (N, {n}) joint torques, one row per time step, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error("taumat", format!("expected (N, {n}) joint torques, one row per time step, got {}",
+            fmt_shape(&s))));
     }
     let mut rows = s[0];
     let tad = ta.data()?;
@@ -382,10 +385,8 @@ fn simulate_impl<'py>(
         Some(a) => {
             let fs = a.shape();
             if fs != [rows, 6] {
-                return Err(PyValueError::new_err(format!(
-                    "Ftipmat: expected ({rows}, 6) wrenches, one row per torque row, got {}",
-                    fmt_shape(&fs)
-                )));
+                return Err(arg_error("Ftipmat", format!("expected ({rows}, 6) wrenches, one row per torque row, got {}",
+                    fmt_shape(&fs))));
             }
             Some(a.data()?)
         }
@@ -444,8 +445,7 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     a.batch_shape(&[R, C], &what)?;
     if a.shape().len() != 3 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected {what}, got {}",
+        return Err(arg_error(name, format!("expected {what}, got {}",
             fmt_shape(&a.shape())
         )));
     }
@@ -632,13 +632,9 @@ fn _mr_forward_dynamics_trajectory<'py>(
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
     dt: f64,
-    intRes: i64,
+    intRes: &Bound<'py, PyAny>,
 ) -> PyResult<(Arr<'py>, Arr<'py>)> {
-    if intRes < 1 {
-        return Err(PyValueError::new_err(format!(
-            "intRes: expected an integer >= 1, got {intRes}"
-        )));
-    }
+    let int_res = count_usize(intRes, "intRes", 1)?;
     let li_arc = raw_inertias(Mlist, Glist, Slist)?;
     let li: &LinkInertias = &li_arc;
     let gv = gravity(Some(g), "g")?;
@@ -651,7 +647,7 @@ fn _mr_forward_dynamics_trajectory<'py>(
         Some(Ftipmat),
         &gv,
         dt,
-        intRes as usize,
+        int_res,
         Integrator::Euler,
         true,
     )
@@ -670,10 +666,8 @@ fn _mr_euler_step<'py>(
     let t = array(thetalist, "thetalist")?;
     let s = t.dims();
     if s.len() != 1 {
-        return Err(PyValueError::new_err(format!(
-            "thetalist: expected (n,) joint values, got {}",
-            fmt_shape(s)
-        )));
+        return Err(arg_error("thetalist", format!("expected (n,) joint values, got {}",
+            fmt_shape(s))));
     }
     let n = s[0];
     let d = array(dthetalist, "dthetalist")?;
@@ -766,11 +760,9 @@ fn inertia_combine<'py>(
     let g = mat_list::<6, 6>(gs, "inertias")?;
     let t = mat_list::<4, 4>(ts, "frames")?;
     if g.len() != t.len() {
-        return Err(PyValueError::new_err(format!(
-            "frames: expected one frame per inertia ({}), got {}",
+        return Err(arg_error("frames", format!("expected one frame per inertia ({}), got {}",
             g.len(),
-            t.len()
-        )));
+            t.len())));
     }
     let parts: Vec<_> = g.into_iter().zip(t).collect();
     let (gc, c) = py_result(inertia::combine(&parts))?;
@@ -786,10 +778,8 @@ fn inertia_validate(g: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
     let a = array(g, "G")?;
     let s = a.shape();
     if s != [6, 6] {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a (6, 6) spatial inertia, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected a (6, 6) spatial inertia, got {}",
+            fmt_shape(&s))));
     }
     py_result(inertia::validate_named(&mat::<6, 6>(&a.data()?), name))
 }
@@ -839,9 +829,7 @@ fn inertia_solid<'py>(
     let ax = vec3(axis, "axis")?;
     let need = |k: usize| -> PyResult<()> {
         if dims.len() != k {
-            Err(PyValueError::new_err(format!(
-                "{kind}: expected {k} dimensions"
-            )))
+            Err(arg_error(kind, format!("expected {k} dimensions")))
         } else {
             Ok(())
         }

@@ -21,7 +21,7 @@ use std::os::raw::c_int;
 
 use crate::chain::transform;
 use crate::convert::{array, fmt_shape, map_batch, new_array, put};
-use crate::errors::{py_result, to_py};
+use crate::errors::{arg_error, py_result, to_py};
 
 /// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
 #[pyclass(name = "PiecewisePolynomial", module = "mrkit._core", frozen, subclass)]
@@ -33,10 +33,8 @@ fn vec1(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a 1-d array, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected a 1-d array, got {}",
+            fmt_shape(&s))));
     }
     Ok(a.data()?.into_owned())
 }
@@ -45,10 +43,8 @@ fn rows2(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Vec<f64>>> 
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a 2-d array (points, joints), got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(name, format!("expected a 2-d array (points, joints), got {}",
+            fmt_shape(&s))));
     }
     let d = a.data()?;
     Ok(d.chunks(s[1].max(1)).map(|c| c.to_vec()).collect())
@@ -64,11 +60,9 @@ impl PyPiecewise {
         let c = array(coefficients, "coefficients")?;
         let s = c.shape();
         if s.len() != 3 || s[0] + 1 != b.len() {
-            return Err(PyValueError::new_err(format!(
-                "coefficients: expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
+            return Err(arg_error("coefficients", format!("expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
                 b.len().saturating_sub(1),
-                fmt_shape(&s)
-            )));
+                fmt_shape(&s))));
         }
         Ok(PyPiecewise {
             inner: py_result(PiecewisePoly::new(b, s[1], s[2], c.data()?.into_owned()))?,
@@ -85,7 +79,7 @@ impl PyPiecewise {
         order: usize,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         if order > 8 {
-            return Err(PyValueError::new_err("order: at most 8"));
+            return Err(arg_error("order", "at most 8"));
         }
         let x = array(t, "t")?;
         let dim = self.inner.dim();
@@ -214,7 +208,7 @@ fn via_mode(
     Ok(match method {
         "given" => {
             let v = velocities.ok_or_else(|| {
-                PyValueError::new_err("velocities: required when velocities are given")
+                arg_error("velocities", "required when velocities are given")
             })?;
             via_points::ViaVelocities::Given(rows2(v, "velocities")?)
         }
@@ -227,9 +221,7 @@ fn via_mode(
             end: v_end.to_vec(),
         },
         other => {
-            return Err(PyValueError::new_err(format!(
-                "velocities: expected an array, 'heuristic' or 'spline', got {other:?}"
-            )));
+            return Err(arg_error("velocities", format!("expected an array, 'heuristic' or 'spline', got {other:?}")));
         }
     })
 }
@@ -956,10 +948,8 @@ fn py_float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
 /// The number of points: an integer >= 2 (`int(N) == N`, booleans refused).
 fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let bad = || -> PyResult<usize> {
-        Err(PyValueError::new_err(format!(
-            "N: expected an integer number of points >= 2, got {}",
-            obj.repr()?
-        )))
+        Err(arg_error("N", format!("expected an integer number of points >= 2, got {}",
+            obj.repr()?)))
     };
     if obj.is_instance_of::<PyBool>() {
         return bad();
@@ -967,7 +957,13 @@ fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let int = if obj.is_exact_instance_of::<PyInt>() {
         obj.clone()
     } else {
-        let i = obj.py().get_type::<PyInt>().call1((obj,))?;
+        // `int(N)`: a wrong type stays a TypeError; inf (OverflowError) and NaN are refused
+        // with the message of every other bad count.
+        let i = match obj.py().get_type::<PyInt>().call1((obj,)) {
+            Ok(i) => i,
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyTypeError>(obj.py()) => return Err(e),
+            Err(_) => return bad(),
+        };
         if i.ne(obj)? {
             return bad();
         }
@@ -982,8 +978,7 @@ fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 }
 
 fn too_many(n: &Bound<'_, PyAny>) -> PyErr {
-    PyValueError::new_err(format!(
-        "N: {} points exceed the maximum array size",
+    arg_error("N", format!("{} points exceed the maximum array size",
         n.repr().map(|r| r.to_string()).unwrap_or_default()
     ))
 }
@@ -1003,11 +998,9 @@ fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
             return Ok(false);
         }
     }
-    Err(PyValueError::new_err(format!(
-        "method: expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
+    Err(arg_error("method", format!("expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
          modern_robotics treats any other value as quintic; mrkit refuses)",
-        obj.repr()?
-    )))
+        obj.repr()?)))
 }
 
 /// The samples s_i, i < n, of a cubic or quintic rest-to-rest scaling at t_i = i Tf/(N − 1),
@@ -1099,8 +1092,7 @@ fn mr_joint_trajectory<'py>(
     let a = array(thetastart, "thetastart")?;
     let b = array(thetaend, "thetaend")?;
     if a.dims().len() != 1 || a.dims() != b.dims() {
-        return Err(PyValueError::new_err(format!(
-            "thetaend: expected the shape of thetastart {}, got {}",
+        return Err(arg_error("thetaend", format!("expected the shape of thetastart {}, got {}",
             tuple_repr(a.dims()),
             tuple_repr(b.dims())
         )));

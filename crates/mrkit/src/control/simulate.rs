@@ -19,7 +19,7 @@ use nalgebra::{Vector3, Vector6};
 
 use super::computed_torque::{Gains, JointController, control_unchecked};
 use super::task_space::Environment;
-use crate::dynamics::integrate::{StepScratch, step};
+use crate::dynamics::integrate::{StepScratch, check_work, log_buffer, step};
 use crate::dynamics::{Integrator, Workspace, check_call};
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
@@ -410,12 +410,18 @@ pub(crate) fn run_plant_loop(
 ) -> Result<PlantLog> {
     let n = theta0.len();
     let log_wrench = f_tip.is_some() || environment.is_some();
+    // A kinematic loop takes one step per control step.
+    let substeps = if pl.plant.is_some() { pl.substeps } else { 1 };
+    check_work(steps, substeps, "substeps")?;
+    let rows = steps
+        .checked_add(1)
+        .ok_or_else(|| MrError::invalid("steps", format!("{steps} steps are too many")))?;
     let mut log = PlantLog {
-        theta: vec![0.0; (steps + 1) * n],
-        dtheta: vec![0.0; (steps + 1) * n],
-        tau: vec![0.0; steps * n],
+        theta: log_buffer(rows, n, "theta")?,
+        dtheta: log_buffer(rows, n, "dtheta")?,
+        tau: log_buffer(steps, n, "tau")?,
         wrench: if log_wrench {
-            Some(vec![0.0; steps * 6])
+            Some(log_buffer(steps, 6, "wrench")?)
         } else {
             None
         },

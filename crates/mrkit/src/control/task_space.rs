@@ -31,7 +31,7 @@
 //! pseudo-inverses Λ̃ = (J M̃⁻¹ Jᵀ)⁺ and J_b⁺ are plain LU inverses when the matrix is well
 //! conditioned and NumPy-style SVD pseudo-inverses otherwise (see `pinv6`).
 
-use nalgebra::{DMatrix, Matrix4, Matrix6, SVD, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix4, Matrix6, Vector3, Vector6};
 
 use super::simulate::{PlantLoop, check_loop_settings, run_plant_loop};
 use crate::dynamics::crba::crba_unchecked;
@@ -233,10 +233,9 @@ fn pinv6(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
             return Ok(inv);
         }
     }
-    let svd = SVD::new(*m, true, true);
-    let smax = svd.singular_values.max();
-    svd.pseudo_inverse(1e-15 * smax)
-        .map_err(|e| MrError::numerical(format!("pseudo-inverse: {e}")))
+    // Checked: a non-finite matrix (a diverged or overflowed run) is an error, not an endless
+    // SVD (see `crate::linalg`).
+    crate::linalg::pinv(m, 1e-15, "task-space control")
 }
 
 /// The 1-norm (largest column sum of absolute values).
@@ -537,11 +536,7 @@ fn pinv_apply(cols: &[Vector6<f64>], v: &Vector6<f64>, out: &mut [f64]) -> Resul
         out.copy_from_slice(&x.as_slice()[..n]);
     } else {
         let j = DMatrix::from_fn(6, n, |r, c| cols[c][r]);
-        let svd = j.svd(true, true);
-        let smax = svd.singular_values.max();
-        let jp = svd
-            .pseudo_inverse(1e-15 * smax)
-            .map_err(|e| MrError::numerical(format!("pseudo-inverse: {e}")))?;
+        let jp = crate::linalg::pinv(&j, 1e-15, "task-space control")?;
         for i in 0..n {
             out[i] = (0..6).map(|r| jp[(i, r)] * v[r]).sum();
         }

@@ -57,6 +57,38 @@ pub fn euler_step(theta: &mut [f64], dtheta: &mut [f64], ddtheta: &[f64], dt: f6
     }
 }
 
+/// Most integration sub-steps (steps × substeps) one simulation may take: about a quarter of an
+/// hour of forward dynamics on a 6-joint arm. A larger request (`substeps=10**18`, which would
+/// never return) is refused before any work.
+pub const MAX_INTEGRATION_STEPS: u64 = 1_000_000_000;
+
+/// Refuse a simulation of `steps` control steps of `substeps` sub-steps each beyond
+/// [`MAX_INTEGRATION_STEPS`] (`substeps_arg` names the sub-step count as the caller's API does).
+pub fn check_work(steps: usize, substeps: usize, substeps_arg: &str) -> Result<()> {
+    let total = (steps as u128) * (substeps as u128);
+    if total > u128::from(MAX_INTEGRATION_STEPS) {
+        return Err(MrError::invalid(
+            substeps_arg,
+            format!(
+                "{steps} steps of {substeps} sub-steps each ({total} integration steps) exceed \
+                 the limit of {MAX_INTEGRATION_STEPS}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A zeroed buffer of `rows × width` numbers for a simulation log, allocated fallibly: a size
+/// that overflows or does not fit in memory is an error naming `what`, not an abort.
+pub fn log_buffer(rows: usize, width: usize, what: &str) -> Result<Vec<f64>> {
+    let too_big = || MrError::invalid(what, format!("{rows} × {width} values do not fit in memory"));
+    let len = rows.checked_mul(width).ok_or_else(too_big)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_big())?;
+    v.resize(len, 0.0);
+    Ok(v)
+}
+
 /// Scratch space of [`step`] for an n-joint chain (allocated once per simulation).
 pub struct StepScratch {
     k: [Vec<f64>; 8],
@@ -191,6 +223,9 @@ pub fn simulate(
     }
     if g.iter().any(|x| !x.is_finite()) {
         return Err(MrError::non_finite("g"));
+    }
+    if n > 0 {
+        check_work(tau.len() / n, substeps, "substeps")?;
     }
     if n == 0 {
         return Ok(());

@@ -257,11 +257,7 @@ pub fn task_mass_matrix(li: &LinkInertias, ws: &mut Workspace, theta: &[f64]) ->
     let mut m = vec![0.0; n * n];
     crba_unchecked(li, ws, &mut m);
     let m = DMatrix::from_row_slice(n, n, &m);
-    let svd = j.clone().svd(true, true);
-    let smax = svd.singular_values.iter().cloned().fold(0.0, f64::max);
-    let jp = svd
-        .pseudo_inverse(1e-12 * smax.max(f64::MIN_POSITIVE))
-        .map_err(|e| MrError::numerical(format!("task_mass_matrix: {e}")))?;
+    let jp = crate::linalg::pinv(&j, 1e-12, "task_mass_matrix")?;
     let lam = jp.transpose() * m * &jp;
     let mut out = [0.0; 36];
     for r in 0..6 {

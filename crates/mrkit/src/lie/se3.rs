@@ -247,12 +247,13 @@ pub fn project(m: &Matrix4<f64>) -> Matrix4<f64> {
     from_rp(&so3::project(&r), &p)
 }
 
-/// The true distance from `m` to SE(3): `‖m − project(m)‖_F`.
+/// The true distance from `m` to SE(3): `‖m − project(m)‖_F` (finite for every finite `m`, from
+/// subnormal to 1e300 entries: no squares are formed unscaled).
 pub fn distance(m: &Matrix4<f64>) -> f64 {
     let (r, _) = to_rp(m);
     let dr = so3::distance(&r);
     let last = m.row(3) - RowVector4::new(0.0, 0.0, 0.0, 1.0);
-    (dr * dr + last.norm_squared()).sqrt()
+    so3::scaled_norm([dr, last[0], last[1], last[2], last[3]].iter())
 }
 
 #[cfg(test)]

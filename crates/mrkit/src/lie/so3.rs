@@ -230,11 +230,7 @@ fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     let (mut x, n2) = if (1e-60..=1e60).contains(&n2) {
         (*m, n2)
     } else {
-        let a = m.amax();
-        if !(a > 0.0 && a.is_finite()) {
-            return None;
-        }
-        let x = m * (1.0 / a);
+        let x = normalised(m)?;
         (x, x.norm_squared())
     };
     // det(X) / ‖X‖³_F below POLAR_DET_MIN: leave it to the SVD (off the critical path).
@@ -302,12 +298,7 @@ fn polar_newton(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// flip for det m < 0). `m` is first scaled to max |mᵢⱼ| = 1 (the projection does not change):
 /// the 3×3 SVD works on mᵀm, which would lose every digit to underflow for entries near 1e-160.
 pub fn project_svd(m: &Matrix3<f64>) -> Matrix3<f64> {
-    let a = m.amax();
-    let m = if a > 0.0 && a.is_finite() {
-        m * (1.0 / a)
-    } else {
-        *m
-    };
+    let m = normalised(m).unwrap_or(*m);
     let svd = m.svd(true, true);
     let (Some(mut u), Some(v_t)) = (svd.u, svd.v_t) else {
         return Matrix3::identity();
@@ -328,15 +319,64 @@ pub fn project_svd(m: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
-/// The true distance from `m` to SO(3): `‖m − project(m)‖_F` (finite for every finite `m`).
+/// `m / max |mᵢⱼ|` (the projection onto SO(3) is invariant under positive scaling), or `None`
+/// for a zero or non-finite `m`. A division rather than a product with `1 / max |mᵢⱼ|`, which
+/// overflows to infinity for subnormal matrices (`5e-324`, whose reciprocal exceeds `f64::MAX`).
+fn normalised(m: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let a = m.amax();
+    if a > 0.0 && a.is_finite() {
+        Some(m.map(|x| x / a))
+    } else {
+        None
+    }
+}
+
+/// The Euclidean norm of `x` without overflow or underflow in the squares (for entries near
+/// 1e±200): `s ‖x / s‖` with s = max |xᵢ|.
+pub(crate) fn scaled_norm<'a>(x: impl IntoIterator<Item = &'a f64> + Clone) -> f64 {
+    let s = x.clone().into_iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    if !(s > 0.0) || !s.is_finite() {
+        // Zero, or non-finite (then the plain sum gives the right inf/NaN).
+        return x.into_iter().map(|v| v * v).sum::<f64>().sqrt();
+    }
+    s * x.into_iter().map(|v| (v / s) * (v / s)).sum::<f64>().sqrt()
+}
+
+/// The true distance from `m` to SO(3): `‖m − project(m)‖_F` (finite for every finite `m`, from
+/// subnormal to 1e300 entries).
 pub fn distance(m: &Matrix3<f64>) -> f64 {
-    (m - project(m)).norm()
+    scaled_norm((m - project(m)).iter())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn projection_and_distance_are_finite_from_subnormal_to_huge_matrices() {
+        // The projection is invariant under positive scaling: every scale of m has the
+        // projection of m. Its distance ‖s m − R‖ tends to ‖R‖ = √3 for tiny s and to s ‖m‖
+        // for huge s.
+        let m = Matrix3::new(1.0, 0.2, -0.1, 0.3, 0.9, 0.0, 0.1, -0.2, 1.2);
+        let p = project(&m);
+        for s in [5e-324, 1e-310, 1e-300, 1e300, 0.25e308] {
+            let ms = m.map(|x| x * s);
+            let (ps, ds) = (project(&ms), distance(&ms));
+            if ms.amax() < 1e-300 {
+                // Subnormal entries hold few digits: s m is not exactly m scaled.
+                assert!((ps.transpose() * ps - Matrix3::identity()).amax() < 1e-14);
+                assert!(ps.determinant() > 0.0, "scale {s:e}");
+            } else {
+                assert!((ps - p).amax() < 1e-14, "scale {s:e}: {ps} vs {p}");
+            }
+            let want = if s < 1.0 { 3f64.sqrt() } else { s * m.norm() };
+            assert!((ds / want - 1.0).abs() < 1e-12, "scale {s:e}: {ds:e} vs {want:e}");
+        }
+        // All entries 5e-324: the projection of the all-ones matrix (rank 1).
+        let tiny = Matrix3::from_element(5e-324);
+        assert!((project(&tiny) - project(&Matrix3::from_element(1.0))).amax() < 1e-14);
+    }
 
     #[test]
     fn log_at_pi_about_each_axis() {
