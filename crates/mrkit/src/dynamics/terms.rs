@@ -258,6 +258,9 @@ pub fn task_mass_matrix(li: &LinkInertias, ws: &mut Workspace, theta: &[f64]) ->
     crba_unchecked(li, ws, &mut m);
     let m = DMatrix::from_row_slice(n, n, &m);
     let jp = crate::linalg::pinv(&j, 1e-12, "task_mass_matrix")?;
+    // A mass matrix that overflowed (joint values near 1e150 and beyond) is refused rather
+    // than turned into a NaN Λ.
+    crate::linalg::ensure_finite("task_mass_matrix", m.iter())?;
     let lam = jp.transpose() * m * &jp;
     let mut out = [0.0; 36];
     for r in 0..6 {

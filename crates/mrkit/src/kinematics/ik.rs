@@ -601,7 +601,9 @@ pub fn ik(
                 break;
             }
         }
-        if converged || cost < best_cost {
+        // The first start always sets the best (its cost may be infinite for a target near
+        // 1e308), so a result never carries a configuration left in `ws` by an earlier solve.
+        if converged || cost < best_cost || (restarts == 0 && best_cost == f64::INFINITY) {
             best_cost = cost;
             best_err = (we, pe);
             ws.best.copy_from_slice(&ws.theta);
