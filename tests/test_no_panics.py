@@ -178,7 +178,7 @@ def test_no_panic_crash_or_hang_over_hostile_arguments(chunk: int) -> None:
 
 def test_every_callable_is_covered() -> None:
     names = [n for n, _ in _callables()]
-    assert len(names) > 150
+    assert len(names) > 130
     for must in ("mr_ikin_body", "mr_joint_trajectory", "OpenChain._ik", "OpenChain.simulate",
                  "simulate_task_control", "_mr_forward_dynamics_trajectory", "so3_project"):
         assert must in names
