@@ -19,7 +19,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, count_usize, fmt_shape, mat, new_array};
+use crate::convert::{array, count_usize, fmt_shape, mat, new_array, text, text_or};
 use crate::errors::{arg_error, py_result, to_py};
 
 thread_local! {
@@ -43,8 +43,13 @@ fn gain(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f6
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(arg_error(name, format!("expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     Ok(a.data()?.into_owned())
 }
@@ -68,16 +73,26 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(u
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != width {
-        return Err(arg_error(name, format!("expected (N, {width}) rows, one per time step, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected (N, {width}) rows, one per time step, got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     Ok((s[0], a.data()?.into_owned()))
 }
 
 fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
     if got != want {
-        return Err(arg_error(name, format!("has {got} rows but {first} has {want} (the trajectories must have the same \
-             length)")));
+        return Err(arg_error(
+            name,
+            format!(
+                "has {got} rows but {first} has {want} (the trajectories must have the same \
+             length)"
+            ),
+        ));
     }
     Ok(())
 }
@@ -247,8 +262,10 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 3 || s[1] != R || s[2] != C {
-        return Err(arg_error(name, format!("expected (k, {R}, {C}) matrices, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!("expected (k, {R}, {C}) matrices, got {}", fmt_shape(&s)),
+        ));
     }
     Ok(a.data()?.chunks(R * C).map(mat::<R, C>).collect())
 }
@@ -328,7 +345,10 @@ fn ftip_rows(obj: &Bound<'_, PyAny>, steps: usize) -> PyResult<Option<Vec<f64>>>
         if d[0] == 0.0 {
             return Ok(None);
         }
-        return Err(arg_error("Ftipmat", "expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar"));
+        return Err(arg_error(
+            "Ftipmat",
+            "expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
+        ));
     }
     let (r, d) = rows(obj, "Ftipmat", 6)?;
     same_rows("Ftipmat", r, steps, "thetamatd")?;
@@ -416,7 +436,7 @@ fn py_chain_li(c: &PyOpenChain) -> PyResult<&LinkInertias> {
 fn control_joint<'py>(
     py: Python<'py>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     theta: &Bound<'py, PyAny>,
     dtheta: &Bound<'py, PyAny>,
     eint: &Bound<'py, PyAny>,
@@ -428,7 +448,7 @@ fn control_joint<'py>(
     kd: &Bound<'py, PyAny>,
     g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let kind = py_result(JointController::parse(controller))?;
+    let kind = py_result(JointController::parse(&text(controller, "controller")?))?;
     let li = py_chain_li(&model)?;
     let n = li.g_list.len();
     let k = gains(kp, ki, kd, n)?;
@@ -454,16 +474,17 @@ fn control_joint<'py>(
 /// at each control step (the measured wrench, logged as "wrench") and before each integration
 /// sub-step, as in `simulate_task_control`.
 #[pyfunction]
-// `substeps` is taken as a Python object for its named converter (default 1, shown by the text
-// signature).
-#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=None, integral="standard", progress=None, environment=None),
+// `controller`, `method`, `substeps` and `integral` are taken as Python objects for their named
+// converters (PyO3's own extraction errors do not name the argument); the defaults are filled in
+// the body and shown by the text signature.
+#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method=None, substeps=None, integral=None, progress=None, environment=None),
     text_signature = "(plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method=\"rk4\", substeps=1, integral=\"standard\", progress=None, environment=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_control<'py>(
     py: Python<'py>,
     plant: PyRef<'py, PyOpenChain>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     kp: &Bound<'py, PyAny>,
     ki: &Bound<'py, PyAny>,
     kd: &Bound<'py, PyAny>,
@@ -477,28 +498,34 @@ fn simulate_joint_control<'py>(
     g_model: &Bound<'py, PyAny>,
     f_tip: Option<&Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
-    method: &str,
+    method: Option<&Bound<'py, PyAny>>,
     substeps: Option<&Bound<'py, PyAny>>,
-    integral: &str,
+    integral: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
-    let kind = py_result(JointController::parse(controller))?;
-    let m = py_result(Integrator::parse(method))?;
-    let rule = match integral {
+    let kind = py_result(JointController::parse(&text(controller, "controller")?))?;
+    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
+    let integral = text_or(integral, "integral", "standard")?;
+    let rule = match integral.as_str() {
         "standard" => IntegralRule::Standard,
         "reference" => IntegralRule::Reference,
         other => {
-            return Err(arg_error("integral", format!("expected 'standard' or 'reference', got {other:?}")));
+            return Err(arg_error(
+                "integral",
+                format!("expected 'standard' or 'reference', got {other:?}"),
+            ));
         }
     };
     let pl = py_chain_li(&plant)?;
     let mo = py_chain_li(&model)?;
     let n = pl.g_list.len();
     if mo.g_list.len() != n {
-        return Err(arg_error("model", format!("has {} joints but the plant has {n}",
-            mo.g_list.len())));
+        return Err(arg_error(
+            "model",
+            format!("has {} joints but the plant has {n}", mo.g_list.len()),
+        ));
     }
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
@@ -579,8 +606,10 @@ fn simulate_joint_velocity<'py>(
     let a = array(theta0, "theta0")?;
     let s = a.shape();
     if s.len() != 1 {
-        return Err(arg_error("theta0", format!("expected (n,) joint values, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            "theta0",
+            format!("expected (n,) joint values, got {}", fmt_shape(&s)),
+        ));
     }
     let n = s[0];
     let th0 = a.data()?.into_owned();
@@ -619,8 +648,13 @@ fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
         [] => Ok(Matrix6::from_diagonal_element(d[0])),
         [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
         [6, 6] => Ok(Matrix6::from_row_slice(&d)),
-        _ => Err(arg_error(name, format!("expected a scalar, (6,) or (6, 6) gains, got {}",
-            fmt_shape(&s)))),
+        _ => Err(arg_error(
+            name,
+            format!(
+                "expected a scalar, (6,) or (6, 6) gains, got {}",
+                fmt_shape(&s)
+            ),
+        )),
     }
 }
 
@@ -652,15 +686,15 @@ fn opt_rows(
 /// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
 /// the loop (with the GIL) at each control step and before each integration sub-step.
 #[pyfunction]
-// `substeps`: as in `simulate_joint_control`.
-#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method="rk4", substeps=None, progress=None),
+// `controller`, `method`, `substeps`: as in `simulate_joint_control`.
+#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=None, substeps=None, progress=None),
     text_signature = "(plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=\"rk4\", substeps=1, progress=None)")]
 #[allow(non_snake_case, clippy::too_many_arguments)]
 fn simulate_task_control<'py>(
     py: Python<'py>,
     plant: PyRef<'py, PyOpenChain>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     gains: &Bound<'py, PyDict>,
     theta0: &Bound<'py, PyAny>,
     dtheta0: &Bound<'py, PyAny>,
@@ -677,12 +711,13 @@ fn simulate_task_control<'py>(
     f_tip: Option<&Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
-    method: &str,
+    method: Option<&Bound<'py, PyAny>>,
     substeps: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
-    let law = match controller {
+    let controller = text(controller, "controller")?;
+    let law = match controller.as_str() {
         "velocity_pi" => TaskLaw::VelocityPi {
             kp: gain_item(gains, "kp")?,
             ki: gain_item(gains, "ki")?,
@@ -704,8 +739,10 @@ fn simulate_task_control<'py>(
             let a = array(c, "constraints")?;
             let s = a.shape();
             if s.len() != 2 || s[1] != 6 {
-                return Err(arg_error("constraints", format!("expected (k, 6) rows, got {}",
-                    fmt_shape(&s))));
+                return Err(arg_error(
+                    "constraints",
+                    format!("expected (k, 6) rows, got {}", fmt_shape(&s)),
+                ));
             }
             let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
             TaskLaw::Hybrid {
@@ -723,11 +760,16 @@ fn simulate_task_control<'py>(
             damping: gain_item(gains, "damping")?,
         },
         other => {
-            return Err(arg_error("controller", format!("unknown task-space controller {other:?}; choose 'velocity_pi', \
-                 'computed_torque', 'force', 'hybrid' or 'impedance'")));
+            return Err(arg_error(
+                "controller",
+                format!(
+                    "unknown task-space controller {other:?}; choose 'velocity_pi', \
+                 'computed_torque', 'force', 'hybrid' or 'impedance'"
+                ),
+            ));
         }
     };
-    let m = py_result(Integrator::parse(method))?;
+    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
     let n = plant.inner.dof();
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
@@ -737,8 +779,10 @@ fn simulate_task_control<'py>(
             let a = array(o, "X")?;
             let s = a.shape();
             if s.len() != 3 || s[1] != 4 || s[2] != 4 {
-                return Err(arg_error("X", format!("expected (N, 4, 4) transforms, got {}",
-                    fmt_shape(&s))));
+                return Err(arg_error(
+                    "X",
+                    format!("expected (N, 4, 4) transforms, got {}", fmt_shape(&s)),
+                ));
             }
             steps = Some(s[0]);
             Some(a.data()?.into_owned())
@@ -752,7 +796,10 @@ fn simulate_task_control<'py>(
     let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
     let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
     let Some(steps) = steps else {
-        return Err(arg_error("reference", "give at least one of X, F or theta_d"));
+        return Err(arg_error(
+            "reference",
+            "give at least one of X, F or theta_d",
+        ));
     };
     let lim = limits(tau_limit, n)?;
     let reference = TaskReference {

@@ -417,6 +417,8 @@ pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>>
         return Ok(v);
     };
     let s_last = strides[outer.len()];
+    // The `as isize` casts below are exact: NumPy keeps every dimension (and every byte offset
+    // inside an array) within `npy_intp`, i.e. `isize`.
     let mut idx = vec![0usize; outer.len()];
     let mut off: isize = 0;
     loop {
@@ -523,8 +525,13 @@ pub fn flag(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {
     ))
 }
 
+/// An optional string argument: `default` when not given, else as [`text`].
+pub fn text_or(obj: Option<&Bound<'_, PyAny>>, name: &str, default: &str) -> PyResult<String> {
+    obj.map_or_else(|| Ok(default.to_owned()), |o| text(o, name))
+}
+
 /// A string argument (a method or frame name): `TypeError` naming the argument otherwise.
-pub fn text<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<String> {
+pub fn text(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
     match obj.cast::<PyString>() {
         Ok(s) => Ok(s.to_str()?.to_owned()),
         Err(_) => Err(arg_type_error(
@@ -573,8 +580,7 @@ pub fn new_array<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array, not shared yet.
-    let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| internal("new array not contiguous"))?;
+    let out = unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))?;
     if out.len() != data.len() {
         return Err(internal(format!(
             "{} values for shape {}",
@@ -630,8 +636,7 @@ where
     let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array owned by this call and not visible to Python until it
     // is returned; with the GIL released no Python code can reach it either.
-    let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| internal("new array not contiguous"))?;
+    let out = unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))?;
     let res = if detach {
         py.detach(|| fill(out))
     } else {

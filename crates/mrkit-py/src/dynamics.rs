@@ -22,7 +22,9 @@ use pyo3::types::{PyList, PyTuple};
 
 use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
-use crate::convert::{ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put};
+use crate::convert::{
+    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, text_or,
+};
 use crate::errors::{arg_error, py_result, to_py};
 use crate::label_table;
 
@@ -324,9 +326,9 @@ impl PyOpenChain {
     }
 
     /// Simulate under a torque history; returns (theta, dtheta), each (N + 1, n).
-    // `substeps` is taken as a Python object for its named converter (default 1, shown by the
-    // text signature).
-    #[pyo3(signature = (theta0, dtheta0, tau, dt, method="rk4", substeps=None, g=None, f_tip=None),
+    // `method` and `substeps` are taken as Python objects for their named converters (defaults
+    // "rk4" and 1, shown by the text signature).
+    #[pyo3(signature = (theta0, dtheta0, tau, dt, method=None, substeps=None, g=None, f_tip=None),
         text_signature = "($self, theta0, dtheta0, tau, dt, method=\"rk4\", substeps=1, g=None, \
         f_tip=None)")]
     #[allow(clippy::too_many_arguments)]
@@ -337,14 +339,14 @@ impl PyOpenChain {
         dtheta0: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         dt: f64,
-        method: &str,
+        method: Option<&Bound<'py, PyAny>>,
         substeps: Option<&Bound<'py, PyAny>>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
         let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
         let (li, _) = self.li()?;
-        let m = py_result(Integrator::parse(method))?;
+        let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
         let gv = gravity(g, "g")?;
         simulate_impl(
             py, li, theta0, dtheta0, tau, f_tip, &gv, dt, substeps, m, false,
@@ -375,8 +377,13 @@ fn simulate_impl<'py>(
     let ta = array(tau, "taumat")?;
     let s = ta.shape();
     if s.len() != 2 || s[1] != n {
-        return Err(arg_error("taumat", format!("expected (N, {n}) joint torques, one row per time step, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            "taumat",
+            format!(
+                "expected (N, {n}) joint torques, one row per time step, got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     let mut rows = s[0];
     let tad = ta.data()?;
@@ -385,8 +392,13 @@ fn simulate_impl<'py>(
         Some(a) => {
             let fs = a.shape();
             if fs != [rows, 6] {
-                return Err(arg_error("Ftipmat", format!("expected ({rows}, 6) wrenches, one row per torque row, got {}",
-                    fmt_shape(&fs))));
+                return Err(arg_error(
+                    "Ftipmat",
+                    format!(
+                        "expected ({rows}, 6) wrenches, one row per torque row, got {}",
+                        fmt_shape(&fs)
+                    ),
+                ));
             }
             Some(a.data()?)
         }
@@ -445,9 +457,10 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     a.batch_shape(&[R, C], &what)?;
     if a.shape().len() != 3 {
-        return Err(arg_error(name, format!("expected {what}, got {}",
-            fmt_shape(&a.shape())
-        )));
+        return Err(arg_error(
+            name,
+            format!("expected {what}, got {}", fmt_shape(&a.shape())),
+        ));
     }
     let d = a.data()?;
     Ok(d.chunks(R * C).map(mat::<R, C>).collect())
@@ -666,8 +679,10 @@ fn _mr_euler_step<'py>(
     let t = array(thetalist, "thetalist")?;
     let s = t.dims();
     if s.len() != 1 {
-        return Err(arg_error("thetalist", format!("expected (n,) joint values, got {}",
-            fmt_shape(s))));
+        return Err(arg_error(
+            "thetalist",
+            format!("expected (n,) joint values, got {}", fmt_shape(s)),
+        ));
     }
     let n = s[0];
     let d = array(dthetalist, "dthetalist")?;
@@ -760,9 +775,14 @@ fn inertia_combine<'py>(
     let g = mat_list::<6, 6>(gs, "inertias")?;
     let t = mat_list::<4, 4>(ts, "frames")?;
     if g.len() != t.len() {
-        return Err(arg_error("frames", format!("expected one frame per inertia ({}), got {}",
-            g.len(),
-            t.len())));
+        return Err(arg_error(
+            "frames",
+            format!(
+                "expected one frame per inertia ({}), got {}",
+                g.len(),
+                t.len()
+            ),
+        ));
     }
     let parts: Vec<_> = g.into_iter().zip(t).collect();
     let (gc, c) = py_result(inertia::combine(&parts))?;
@@ -778,8 +798,10 @@ fn inertia_validate(g: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
     let a = array(g, "G")?;
     let s = a.shape();
     if s != [6, 6] {
-        return Err(arg_error(name, format!("expected a (6, 6) spatial inertia, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!("expected a (6, 6) spatial inertia, got {}", fmt_shape(&s)),
+        ));
     }
     py_result(inertia::validate_named(&mat::<6, 6>(&a.data()?), name))
 }

@@ -33,8 +33,10 @@ fn vec1(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(arg_error(name, format!("expected a 1-d array, got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!("expected a 1-d array, got {}", fmt_shape(&s)),
+        ));
     }
     Ok(a.data()?.into_owned())
 }
@@ -43,8 +45,13 @@ fn rows2(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Vec<f64>>> 
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 {
-        return Err(arg_error(name, format!("expected a 2-d array (points, joints), got {}",
-            fmt_shape(&s))));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected a 2-d array (points, joints), got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     let d = a.data()?;
     Ok(d.chunks(s[1].max(1)).map(|c| c.to_vec()).collect())
@@ -60,9 +67,14 @@ impl PyPiecewise {
         let c = array(coefficients, "coefficients")?;
         let s = c.shape();
         if s.len() != 3 || s[0] + 1 != b.len() {
-            return Err(arg_error("coefficients", format!("expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
-                b.len().saturating_sub(1),
-                fmt_shape(&s))));
+            return Err(arg_error(
+                "coefficients",
+                format!(
+                    "expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
+                    b.len().saturating_sub(1),
+                    fmt_shape(&s)
+                ),
+            ));
         }
         Ok(PyPiecewise {
             inner: py_result(PiecewisePoly::new(b, s[1], s[2], c.data()?.into_owned()))?,
@@ -207,9 +219,8 @@ fn via_mode(
 ) -> PyResult<via_points::ViaVelocities> {
     Ok(match method {
         "given" => {
-            let v = velocities.ok_or_else(|| {
-                arg_error("velocities", "required when velocities are given")
-            })?;
+            let v = velocities
+                .ok_or_else(|| arg_error("velocities", "required when velocities are given"))?;
             via_points::ViaVelocities::Given(rows2(v, "velocities")?)
         }
         "heuristic" => via_points::ViaVelocities::Heuristic {
@@ -221,7 +232,10 @@ fn via_mode(
             end: v_end.to_vec(),
         },
         other => {
-            return Err(arg_error("velocities", format!("expected an array, 'heuristic' or 'spline', got {other:?}")));
+            return Err(arg_error(
+                "velocities",
+                format!("expected an array, 'heuristic' or 'spline', got {other:?}"),
+            ));
         }
     })
 }
@@ -948,8 +962,13 @@ fn py_float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
 /// The number of points: an integer >= 2 (`int(N) == N`, booleans refused).
 fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let bad = || -> PyResult<usize> {
-        Err(arg_error("N", format!("expected an integer number of points >= 2, got {}",
-            obj.repr()?)))
+        Err(arg_error(
+            "N",
+            format!(
+                "expected an integer number of points >= 2, got {}",
+                obj.repr()?
+            ),
+        ))
     };
     if obj.is_instance_of::<PyBool>() {
         return bad();
@@ -978,9 +997,13 @@ fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 }
 
 fn too_many(n: &Bound<'_, PyAny>) -> PyErr {
-    arg_error("N", format!("{} points exceed the maximum array size",
-        n.repr().map(|r| r.to_string()).unwrap_or_default()
-    ))
+    arg_error(
+        "N",
+        format!(
+            "{} points exceed the maximum array size",
+            n.repr().map(|r| r.to_string()).unwrap_or_default()
+        ),
+    )
 }
 
 /// The time-scaling method: true for 3 (cubic), false for 5 (quintic), anything else refused.
@@ -998,9 +1021,14 @@ fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
             return Ok(false);
         }
     }
-    Err(arg_error("method", format!("expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
+    Err(arg_error(
+        "method",
+        format!(
+            "expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
          modern_robotics treats any other value as quintic; mrkit refuses)",
-        obj.repr()?)))
+            obj.repr()?
+        ),
+    ))
 }
 
 /// The samples s_i, i < n, of a cubic or quintic rest-to-rest scaling at t_i = i Tf/(N − 1),
@@ -1092,10 +1120,14 @@ fn mr_joint_trajectory<'py>(
     let a = array(thetastart, "thetastart")?;
     let b = array(thetaend, "thetaend")?;
     if a.dims().len() != 1 || a.dims() != b.dims() {
-        return Err(arg_error("thetaend", format!("expected the shape of thetastart {}, got {}",
-            tuple_repr(a.dims()),
-            tuple_repr(b.dims())
-        )));
+        return Err(arg_error(
+            "thetaend",
+            format!(
+                "expected the shape of thetastart {}, got {}",
+                tuple_repr(a.dims()),
+                tuple_repr(b.dims())
+            ),
+        ));
     }
     let sc = samples(Tf, N, method)?;
     let n = sc.n;

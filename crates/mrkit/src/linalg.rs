@@ -46,6 +46,7 @@ fn pow2_pair(k: i32) -> (f64, f64) {
 fn exponent(a: f64) -> i32 {
     // log2 is exact at powers of two and monotone, so floor(log2 a) is e up to the rounding of
     // a value just below a power of two, which the correction fixes.
+    // For finite a > 0, log2 a lies in [−1074, 1024]: the cast is exact.
     let mut e = a.log2().floor() as i32;
     let (x, y) = pow2_pair(-e);
     if a * x * y >= 2.0 {
@@ -105,7 +106,17 @@ mod tests {
 
     #[test]
     fn exponent_is_exact_at_and_between_powers_of_two() {
-        for a in [1.0, 1.5, 2.0, 0.75, 1e300, 1e-300, 5e-324, f64::MAX, 2f64.powi(-1022)] {
+        for a in [
+            1.0,
+            1.5,
+            2.0,
+            0.75,
+            1e300,
+            1e-300,
+            5e-324,
+            f64::MAX,
+            2f64.powi(-1022),
+        ] {
             let e = exponent(a);
             let (x, y) = pow2_pair(-e);
             let s = a * x * y;
@@ -127,7 +138,8 @@ mod tests {
     fn pinv_satisfies_the_penrose_identities_for_a_wide_rank_deficient_matrix() {
         // Rank 2, 3 × 5, entries near 1e250 (their squares overflow without the scaling).
         let u = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 2.0, 1.0, -1.0, 3.0]);
-        let v = DMatrix::from_row_slice(2, 5, &[1.0, 2.0, 0.0, -1.0, 1.0, 0.0, 1.0, 1.0, 2.0, -2.0]);
+        let v =
+            DMatrix::from_row_slice(2, 5, &[1.0, 2.0, 0.0, -1.0, 1.0, 0.0, 1.0, 1.0, 2.0, -2.0]);
         let a = (&u * &v) * 1e250;
         let p = pinv(&a, 1e-15, "test").unwrap();
         let apa = &a * &p * &a;
@@ -144,10 +156,16 @@ mod tests {
         m[(2, 3)] = f64::NAN;
         let e = pinv(&m, 1e-15, "IKinBody").unwrap_err();
         assert!(matches!(e, MrError::Numerical { .. }));
-        assert!(e.to_string().starts_with("IKinBody: NaN or infinite"), "{e}");
+        assert!(
+            e.to_string().starts_with("IKinBody: NaN or infinite"),
+            "{e}"
+        );
         m[(2, 3)] = f64::INFINITY;
         assert!(pinv(&m, 1e-15, "x").is_err());
-        assert_eq!(pinv(&Matrix6::zeros(), 1e-15, "x").unwrap(), Matrix6::zeros());
+        assert_eq!(
+            pinv(&Matrix6::zeros(), 1e-15, "x").unwrap(),
+            Matrix6::zeros()
+        );
         let empty = DMatrix::<f64>::zeros(6, 0);
         assert_eq!(pinv(&empty, 1e-15, "x").unwrap().shape(), (0, 6));
     }

@@ -81,7 +81,12 @@ pub fn check_work(steps: usize, substeps: usize, substeps_arg: &str) -> Result<(
 /// A zeroed buffer of `rows × width` numbers for a simulation log, allocated fallibly: a size
 /// that overflows or does not fit in memory is an error naming `what`, not an abort.
 pub fn log_buffer(rows: usize, width: usize, what: &str) -> Result<Vec<f64>> {
-    let too_big = || MrError::invalid(what, format!("{rows} × {width} values do not fit in memory"));
+    let too_big = || {
+        MrError::invalid(
+            what,
+            format!("{rows} × {width} values do not fit in memory"),
+        )
+    };
     let len = rows.checked_mul(width).ok_or_else(too_big)?;
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| too_big())?;

@@ -536,7 +536,8 @@ pub fn ik(
             // A start close to a solution (‖e‖ < 1e-4) may crawl along the valley of a
             // near-singular target: give it up to 5 times the per-start budget.
             let cap = if cost < NEAR_COST {
-                5 * opts.max_iterations_per_start
+                // Saturating: the per-start cap is a user count (up to 2^64 − 1).
+                opts.max_iterations_per_start.saturating_mul(5)
             } else {
                 opts.max_iterations_per_start
             };

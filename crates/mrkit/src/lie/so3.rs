@@ -371,7 +371,10 @@ mod tests {
                 assert!((ps - p).amax() < 1e-14, "scale {s:e}: {ps} vs {p}");
             }
             let want = if s < 1.0 { 3f64.sqrt() } else { s * m.norm() };
-            assert!((ds / want - 1.0).abs() < 1e-12, "scale {s:e}: {ds:e} vs {want:e}");
+            assert!(
+                (ds / want - 1.0).abs() < 1e-12,
+                "scale {s:e}: {ds:e} vs {want:e}"
+            );
         }
         // All entries 5e-324: the projection of the all-ones matrix (rank 1).
         let tiny = Matrix3::from_element(5e-324);
