@@ -13,7 +13,7 @@ use mrkit::control::{
 use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::model::LinkInertias;
 use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
-use numpy::{PyArray1, PyArrayDyn};
+use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -379,7 +379,7 @@ fn _mr_simulate_control<'py>(
     Kd: &Bound<'py, PyAny>,
     dt: f64,
     intRes: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
+) -> PyResult<(crate::batch::Arr<'py>, crate::batch::Arr<'py>)> {
     let int_res = count_usize(intRes, "intRes", 1)?;
     let s = screw_columns(Slist, "Slist")?;
     let n = s.len();

@@ -229,12 +229,10 @@ pub fn simulate(
     if g.iter().any(|x| !x.is_finite()) {
         return Err(MrError::non_finite("g"));
     }
-    if n > 0 {
-        check_work(tau.len() / n, substeps, "substeps")?;
-    }
     if n == 0 {
         return Ok(());
     }
+    check_work(tau.len() / n, substeps, "substeps")?;
     if tau.len() % n != 0 {
         return Err(MrError::shape(
             "tau",
