@@ -14,13 +14,12 @@ use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::model::LinkInertias;
 use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, count_usize, fmt_shape, mat, new_array, text, text_or};
-use crate::errors::{arg_error, py_result, to_py};
+use crate::convert::{array, count_usize, flag, fmt_shape, mat, new_array, text, text_or};
+use crate::errors::{arg_error, py_result, shape_error, to_py, value_error};
 
 thread_local! {
     static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
@@ -250,10 +249,11 @@ fn mat_list<const R: usize, const C: usize>(
             let a = array(&item?, name)?;
             let s = a.shape();
             if s != [R, C] {
-                return Err(PyValueError::new_err(format!(
-                    "{name}[{i}]: expected a ({R}, {C}) matrix, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(shape_error(
+                    &format!("{name}[{i}]"),
+                    format!("a ({R}, {C}) matrix"),
+                    fmt_shape(&s),
+                ));
             }
             out.push(mat::<R, C>(&a.data()?));
         }
@@ -287,7 +287,7 @@ fn raw_inertias(
         } else {
             msg
         };
-        PyValueError::new_err(msg)
+        value_error(msg)
     })
 }
 
@@ -587,7 +587,9 @@ fn run_joint_loop(
 /// dt u_k; returns a dict of logs as `simulate_joint_control` (`tau` holds the commanded
 /// rates). `environment` is called once per control step (the measured wrench).
 #[pyfunction]
-#[pyo3(signature = (kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=true, f_tip=None, progress=None, environment=None))]
+// `feedforward` through the named flag converter (default True).
+#[pyo3(signature = (kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=None, f_tip=None, progress=None, environment=None),
+    text_signature = "(kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=True, f_tip=None, progress=None, environment=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_velocity<'py>(
     py: Python<'py>,
@@ -598,11 +600,12 @@ fn simulate_joint_velocity<'py>(
     theta_d: &Bound<'py, PyAny>,
     dtheta_d: &Bound<'py, PyAny>,
     dt: f64,
-    feedforward: bool,
+    feedforward: Option<&Bound<'py, PyAny>>,
     f_tip: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let feedforward = feedforward.map_or(Ok(true), |o| flag(o, "feedforward"))?;
     let a = array(theta0, "theta0")?;
     let s = a.shape();
     if s.len() != 1 {

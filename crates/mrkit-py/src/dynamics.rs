@@ -16,7 +16,6 @@ use mrkit::model::LinkInertias;
 use mrkit::spatial::inertia;
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 
@@ -408,6 +407,14 @@ fn simulate_impl<'py>(
         rows = rows.saturating_sub(1);
     }
     let steps = rows;
+    // Absurd work is refused before the logs are allocated (the drop-in calls the sub-step
+    // count intRes).
+    let substeps_arg = if drop_last { "intRes" } else { "substeps" };
+    py_result(dynamics::integrate::check_work(
+        steps,
+        substeps,
+        substeps_arg,
+    ))?;
     let mut th = vec![0.0; (steps + 1) * n];
     let mut dth = vec![0.0; (steps + 1) * n];
     let taus = &tad[..steps * n];
@@ -448,7 +455,7 @@ fn mat_list<const R: usize, const C: usize>(
                     .err()
                     .map(|e| e.value(obj.py()).to_string())
                     .unwrap_or_default();
-                return Err(PyValueError::new_err(format!("{name}[{i}]: {e}")));
+                return Err(arg_error(&format!("{name}[{i}]"), e));
             }
             out.push(mat::<R, C>(&a.data()?));
         }
@@ -887,7 +894,7 @@ fn inertia_solid<'py>(
             py_result(inertia::hollow_sphere(mass, dims[0]))?
         }
         other => {
-            return Err(PyValueError::new_err(format!("unknown solid {other:?}")));
+            return Err(arg_error("kind", format!("unknown solid {other:?}")));
         }
     };
     out_mat(py, &i)

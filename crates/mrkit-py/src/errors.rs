@@ -27,6 +27,12 @@ pub fn arg_error(arg: &str, msg: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(format!("{arg}: {msg}"))
 }
 
+/// `ValueError(msg)` for a message that already names the argument (a core message with the
+/// argument renamed to the caller's).
+pub fn value_error(msg: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(msg.to_string())
+}
+
 /// `TypeError("{arg}: {msg}")`: an argument of the wrong type.
 pub fn arg_type_error(arg: &str, msg: impl std::fmt::Display) -> PyErr {
     PyTypeError::new_err(format!("{arg}: {msg}"))

@@ -20,7 +20,7 @@ use pyo3::types::{PyBool, PyCapsule, PyFloat, PyInt, PyList};
 use std::os::raw::c_int;
 
 use crate::chain::transform;
-use crate::convert::{array, fmt_shape, map_batch, new_array, put};
+use crate::convert::{array, count_usize, fmt_shape, map_batch, new_array, put};
 use crate::errors::{arg_error, py_result, to_py};
 
 /// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
@@ -83,15 +83,17 @@ impl PyPiecewise {
 
     /// Derivatives 0..=order at times t: shape (*t.shape, order + 1, dim). Outside
     /// [start, end] the end values are held and the derivatives are zero.
-    #[pyo3(signature = (t, order=2))]
+    // `order` is taken as a Python object for its named count converter (default 2).
+    #[pyo3(signature = (t, order=None), text_signature = "($self, t, order=2)")]
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
-        order: usize,
+        order: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let order = order.map_or(Ok(2), |o| count_usize(o, "order", 0))?;
         if order > 8 {
-            return Err(arg_error("order", "at most 8"));
+            return Err(arg_error("order", format!("at most 8, got {order}")));
         }
         let x = array(t, "t")?;
         let dim = self.inner.dim();
@@ -191,8 +193,9 @@ fn hermite_polynomial(
     // start: (k0, dim) derivatives at t0; end: (k1, dim)
     let dim = a.first().map(|r| r.len()).unwrap_or(0);
     if a.is_empty() && b.is_empty() || b.first().is_some_and(|r| r.len() != dim) && !a.is_empty() {
-        return Err(PyValueError::new_err(
-            "start, end: expected (k, dim) arrays of derivatives with the same dim",
+        return Err(arg_error(
+            "start, end",
+            "expected (k, dim) arrays of derivatives with the same dim",
         ));
     }
     let dim = if dim == 0 {

@@ -165,4 +165,4 @@ def ForwardDynamicsTrajectory(thetalist: ArrayLike, dthetalist: ArrayLike, tauma
     (array([0.  , 0.  , 0.01]), array([0. , 0.1, 0.2]))
     """
     return _core._mr_forward_dynamics_trajectory(thetalist, dthetalist, taumat, g, Ftipmat,
-                                                 Mlist, Glist, Slist, float(dt), int(intRes))
+                                                 Mlist, Glist, Slist, float(dt), intRes)
