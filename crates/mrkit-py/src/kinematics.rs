@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 
 use crate::batch::{Arr, theta_map};
 use crate::chain::{PyOpenChain, screw_columns, transform};
-use crate::convert::{array, count, count_usize, flag, fmt_shape, mat, new_array, put};
+use crate::convert::{array, count, count_usize, flag, fmt_shape, mat, new_array, put, text_or};
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
@@ -190,14 +190,15 @@ impl PyOpenChain {
     }
 
     /// Singular values of `J_s` or `J_b`, largest first: (..., n) -> (..., min(6, n)).
-    #[pyo3(signature = (theta, frame="space"))]
+    // `frame` through the named string converter (default "space").
+    #[pyo3(signature = (theta, frame=None), text_signature = "($self, theta, frame=\"space\")")]
     fn singular_values<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
-        frame: &str,
+        frame: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Arr<'py>> {
-        let f = parse_frame(frame)?;
+        let f = parse_frame(&text_or(frame, "frame", "space")?)?;
         let n = self.n();
         let c = &self.inner;
         theta_map(py, theta, n, &theta_what(n), &[n.min(6)], |i, o| {
@@ -227,17 +228,21 @@ impl PyOpenChain {
     /// Ellipsoid data, packed (..., 18): semi-axes (3), directions (3×3 row-major, columns are
     /// axes), eigenvalues of J Jᵀ (3), μ1, μ2, μ3. `part` is "angular", "linear" or
     /// "position" (the position Jacobian; `frame` ignored).
-    #[pyo3(signature = (theta, frame="space", part="angular", force=false))]
+    // `frame`, `part`, `force` through the named converters (defaults shown by the signature).
+    #[pyo3(signature = (theta, frame=None, part=None, force=None),
+        text_signature = "($self, theta, frame=\"space\", part=\"angular\", force=False)")]
     fn _ellipsoid<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
-        frame: &str,
-        part: &str,
-        force: bool,
+        frame: Option<&Bound<'py, PyAny>>,
+        part: Option<&Bound<'py, PyAny>>,
+        force: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Arr<'py>> {
-        let f = parse_frame(frame)?;
-        let rows = match part {
+        let f = parse_frame(&text_or(frame, "frame", "space")?)?;
+        let part = text_or(part, "part", "angular")?;
+        let force = force.map_or(Ok(false), |o| flag(o, "force"))?;
+        let rows = match part.as_str() {
             "angular" => 0,
             "linear" => 3,
             "position" => 6,
