@@ -22,9 +22,9 @@ use pyo3::types::{PyList, PyTuple};
 use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
 use crate::convert::{
-    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, text_or,
+    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, text, text_or,
 };
-use crate::errors::{arg_error, py_result, to_py};
+use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
 fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
@@ -850,11 +850,22 @@ fn inertia_principal_axes<'py>(
 #[pyfunction]
 fn inertia_solid<'py>(
     py: Python<'py>,
-    kind: &str,
+    kind: &Bound<'py, PyAny>,
     mass: f64,
-    dims: Vec<f64>,
+    dims: &Bound<'py, PyAny>,
     axis: &Bound<'py, PyAny>,
 ) -> PyResult<Arr<'py>> {
+    let kind = text(kind, "kind")?;
+    let kind = kind.as_str();
+    let dims_arg = array(dims, "dims")?;
+    if dims_arg.dims().len() > 1 {
+        return Err(shape_error(
+            "dims",
+            "a sequence of dimensions",
+            fmt_shape(dims_arg.dims()),
+        ));
+    }
+    let dims = dims_arg.data()?;
     let ax = vec3(axis, "axis")?;
     let need = |k: usize| -> PyResult<()> {
         if dims.len() != k {

@@ -791,7 +791,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 // form, and the return value is built directly (no intermediate arrays, views or reshapes).
 
 /// A new, uninitialised, C-contiguous float64 array; NumPy reports a failed allocation as
-/// `MemoryError` (no Rust allocation, so no abort on absurd sizes).
+/// `MemoryError` (no Rust allocation, so no abort on absurd sizes). Both callers write every
+/// element before returning it (`mr_joint_trajectory`: every row of the (N, n) block from inputs
+/// already read in full; `scaling_at`: one output per input element), and return nothing else
+/// on an error.
 fn new_uninit<'py>(
     py: Python<'py>,
     dims: &mut [npy_intp],
