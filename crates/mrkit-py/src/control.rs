@@ -13,14 +13,13 @@ use mrkit::control::{
 use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::model::LinkInertias;
 use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
-use numpy::{PyArray1, PyArrayDyn};
-use pyo3::exceptions::PyValueError;
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, fmt_shape, mat, new_array};
-use crate::errors::{py_result, to_py};
+use crate::convert::{array, count_usize, flag, fmt_shape, mat, new_array, text, text_or};
+use crate::errors::{arg_error, py_result, shape_error, to_py, value_error};
 
 thread_local! {
     static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
@@ -43,10 +42,13 @@ fn gain(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f6
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected a scalar or ({n},) gains, one per joint (diagonal gains), got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     Ok(a.data()?.into_owned())
 }
@@ -70,20 +72,26 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(u
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != width {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected (N, {width}) rows, one per time step, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected (N, {width}) rows, one per time step, got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     Ok((s[0], a.data()?.into_owned()))
 }
 
 fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
     if got != want {
-        return Err(PyValueError::new_err(format!(
-            "{name}: has {got} rows but {first} has {want} (the trajectories must have the same \
+        return Err(arg_error(
+            name,
+            format!(
+                "has {got} rows but {first} has {want} (the trajectories must have the same \
              length)"
-        )));
+            ),
+        ));
     }
     Ok(())
 }
@@ -241,10 +249,11 @@ fn mat_list<const R: usize, const C: usize>(
             let a = array(&item?, name)?;
             let s = a.shape();
             if s != [R, C] {
-                return Err(PyValueError::new_err(format!(
-                    "{name}[{i}]: expected a ({R}, {C}) matrix, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(shape_error(
+                    &format!("{name}[{i}]"),
+                    format!("a ({R}, {C}) matrix"),
+                    fmt_shape(&s),
+                ));
             }
             out.push(mat::<R, C>(&a.data()?));
         }
@@ -253,10 +262,10 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 3 || s[1] != R || s[2] != C {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected (k, {R}, {C}) matrices, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!("expected (k, {R}, {C}) matrices, got {}", fmt_shape(&s)),
+        ));
     }
     Ok(a.data()?.chunks(R * C).map(mat::<R, C>).collect())
 }
@@ -278,7 +287,7 @@ fn raw_inertias(
         } else {
             msg
         };
-        PyValueError::new_err(msg)
+        value_error(msg)
     })
 }
 
@@ -336,8 +345,9 @@ fn ftip_rows(obj: &Bound<'_, PyAny>, steps: usize) -> PyResult<Option<Vec<f64>>>
         if d[0] == 0.0 {
             return Ok(None);
         }
-        return Err(PyValueError::new_err(
-            "Ftipmat: expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
+        return Err(arg_error(
+            "Ftipmat",
+            "expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
         ));
     }
     let (r, d) = rows(obj, "Ftipmat", 6)?;
@@ -368,13 +378,9 @@ fn _mr_simulate_control<'py>(
     Ki: &Bound<'py, PyAny>,
     Kd: &Bound<'py, PyAny>,
     dt: f64,
-    intRes: i64,
-) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)> {
-    if intRes < 1 {
-        return Err(PyValueError::new_err(format!(
-            "intRes: expected an integer >= 1, got {intRes}"
-        )));
-    }
+    intRes: &Bound<'py, PyAny>,
+) -> PyResult<(crate::batch::Arr<'py>, crate::batch::Arr<'py>)> {
+    let int_res = count_usize(intRes, "intRes", 1)?;
     let s = screw_columns(Slist, "Slist")?;
     let n = s.len();
     let plant = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
@@ -400,7 +406,7 @@ fn _mr_simulate_control<'py>(
         gains: &k,
         tau_limit: None,
         dt,
-        substeps: intRes as usize,
+        substeps: int_res,
         method: Integrator::Euler,
         integral: IntegralRule::Reference,
     };
@@ -430,7 +436,7 @@ fn py_chain_li(c: &PyOpenChain) -> PyResult<&LinkInertias> {
 fn control_joint<'py>(
     py: Python<'py>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     theta: &Bound<'py, PyAny>,
     dtheta: &Bound<'py, PyAny>,
     eint: &Bound<'py, PyAny>,
@@ -442,7 +448,7 @@ fn control_joint<'py>(
     kd: &Bound<'py, PyAny>,
     g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let kind = py_result(JointController::parse(controller))?;
+    let kind = py_result(JointController::parse(&text(controller, "controller")?))?;
     let li = py_chain_li(&model)?;
     let n = li.g_list.len();
     let k = gains(kp, ki, kd, n)?;
@@ -468,13 +474,17 @@ fn control_joint<'py>(
 /// at each control step (the measured wrench, logged as "wrench") and before each integration
 /// sub-step, as in `simulate_task_control`.
 #[pyfunction]
-#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method="rk4", substeps=1, integral="standard", progress=None, environment=None))]
+// `controller`, `method`, `substeps` and `integral` are taken as Python objects for their named
+// converters (PyO3's own extraction errors do not name the argument); the defaults are filled in
+// the body and shown by the text signature.
+#[pyo3(signature = (plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method=None, substeps=None, integral=None, progress=None, environment=None),
+    text_signature = "(plant, model, controller, kp, ki, kd, theta0, dtheta0, theta_d, dtheta_d, ddtheta_d, dt, g, g_model, f_tip=None, tau_limit=None, method=\"rk4\", substeps=1, integral=\"standard\", progress=None, environment=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_control<'py>(
     py: Python<'py>,
     plant: PyRef<'py, PyOpenChain>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     kp: &Bound<'py, PyAny>,
     ki: &Bound<'py, PyAny>,
     kd: &Bound<'py, PyAny>,
@@ -488,31 +498,34 @@ fn simulate_joint_control<'py>(
     g_model: &Bound<'py, PyAny>,
     f_tip: Option<&Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
-    method: &str,
-    substeps: usize,
-    integral: &str,
+    method: Option<&Bound<'py, PyAny>>,
+    substeps: Option<&Bound<'py, PyAny>>,
+    integral: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let kind = py_result(JointController::parse(controller))?;
-    let m = py_result(Integrator::parse(method))?;
-    let rule = match integral {
+    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
+    let kind = py_result(JointController::parse(&text(controller, "controller")?))?;
+    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
+    let integral = text_or(integral, "integral", "standard")?;
+    let rule = match integral.as_str() {
         "standard" => IntegralRule::Standard,
         "reference" => IntegralRule::Reference,
         other => {
-            return Err(PyValueError::new_err(format!(
-                "integral: expected 'standard' or 'reference', got {other:?}"
-            )));
+            return Err(arg_error(
+                "integral",
+                format!("expected 'standard' or 'reference', got {other:?}"),
+            ));
         }
     };
     let pl = py_chain_li(&plant)?;
     let mo = py_chain_li(&model)?;
     let n = pl.g_list.len();
     if mo.g_list.len() != n {
-        return Err(PyValueError::new_err(format!(
-            "model: has {} joints but the plant has {n}",
-            mo.g_list.len()
-        )));
+        return Err(arg_error(
+            "model",
+            format!("has {} joints but the plant has {n}", mo.g_list.len()),
+        ));
     }
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
@@ -574,7 +587,9 @@ fn run_joint_loop(
 /// dt u_k; returns a dict of logs as `simulate_joint_control` (`tau` holds the commanded
 /// rates). `environment` is called once per control step (the measured wrench).
 #[pyfunction]
-#[pyo3(signature = (kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=true, f_tip=None, progress=None, environment=None))]
+// `feedforward` through the named flag converter (default True).
+#[pyo3(signature = (kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=None, f_tip=None, progress=None, environment=None),
+    text_signature = "(kp, ki, theta0, dtheta0, theta_d, dtheta_d, dt, feedforward=True, f_tip=None, progress=None, environment=None)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate_joint_velocity<'py>(
     py: Python<'py>,
@@ -585,18 +600,19 @@ fn simulate_joint_velocity<'py>(
     theta_d: &Bound<'py, PyAny>,
     dtheta_d: &Bound<'py, PyAny>,
     dt: f64,
-    feedforward: bool,
+    feedforward: Option<&Bound<'py, PyAny>>,
     f_tip: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let feedforward = feedforward.map_or(Ok(true), |o| flag(o, "feedforward"))?;
     let a = array(theta0, "theta0")?;
     let s = a.shape();
     if s.len() != 1 {
-        return Err(PyValueError::new_err(format!(
-            "theta0: expected (n,) joint values, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            "theta0",
+            format!("expected (n,) joint values, got {}", fmt_shape(&s)),
+        ));
     }
     let n = s[0];
     let th0 = a.data()?.into_owned();
@@ -635,19 +651,20 @@ fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
         [] => Ok(Matrix6::from_diagonal_element(d[0])),
         [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
         [6, 6] => Ok(Matrix6::from_row_slice(&d)),
-        _ => Err(PyValueError::new_err(format!(
-            "{name}: expected a scalar, (6,) or (6, 6) gains, got {}",
-            fmt_shape(&s)
-        ))),
+        _ => Err(arg_error(
+            name,
+            format!(
+                "expected a scalar, (6,) or (6, 6) gains, got {}",
+                fmt_shape(&s)
+            ),
+        )),
     }
 }
 
 fn gain_item(gains: &Bound<'_, PyDict>, key: &'static str) -> PyResult<Matrix6<f64>> {
     match gains.get_item(key)? {
         Some(v) => gain6(&v, key),
-        None => Err(PyValueError::new_err(format!(
-            "gains: missing the gain {key:?}"
-        ))),
+        None => Err(arg_error("gains", format!("missing the gain {key:?}"))),
     }
 }
 
@@ -672,13 +689,15 @@ fn opt_rows(
 /// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
 /// the loop (with the GIL) at each control step and before each integration sub-step.
 #[pyfunction]
-#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method="rk4", substeps=1, progress=None))]
+// `controller`, `method`, `substeps`: as in `simulate_joint_control`.
+#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=None, substeps=None, progress=None),
+    text_signature = "(plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=\"rk4\", substeps=1, progress=None)")]
 #[allow(non_snake_case, clippy::too_many_arguments)]
 fn simulate_task_control<'py>(
     py: Python<'py>,
     plant: PyRef<'py, PyOpenChain>,
     model: PyRef<'py, PyOpenChain>,
-    controller: &str,
+    controller: &Bound<'py, PyAny>,
     gains: &Bound<'py, PyDict>,
     theta0: &Bound<'py, PyAny>,
     dtheta0: &Bound<'py, PyAny>,
@@ -695,11 +714,13 @@ fn simulate_task_control<'py>(
     f_tip: Option<&Bound<'py, PyAny>>,
     environment: Option<Bound<'py, PyAny>>,
     tau_limit: Option<&Bound<'py, PyAny>>,
-    method: &str,
-    substeps: usize,
+    method: Option<&Bound<'py, PyAny>>,
+    substeps: Option<&Bound<'py, PyAny>>,
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let law = match controller {
+    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
+    let controller = text(controller, "controller")?;
+    let law = match controller.as_str() {
         "velocity_pi" => TaskLaw::VelocityPi {
             kp: gain_item(gains, "kp")?,
             ki: gain_item(gains, "ki")?,
@@ -716,15 +737,15 @@ fn simulate_task_control<'py>(
         },
         "hybrid" => {
             let c = constraints.ok_or_else(|| {
-                PyValueError::new_err("constraints: hybrid control needs the constraint rows")
+                arg_error("constraints", "hybrid control needs the constraint rows")
             })?;
             let a = array(c, "constraints")?;
             let s = a.shape();
             if s.len() != 2 || s[1] != 6 {
-                return Err(PyValueError::new_err(format!(
-                    "constraints: expected (k, 6) rows, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(arg_error(
+                    "constraints",
+                    format!("expected (k, 6) rows, got {}", fmt_shape(&s)),
+                ));
             }
             let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
             TaskLaw::Hybrid {
@@ -742,13 +763,16 @@ fn simulate_task_control<'py>(
             damping: gain_item(gains, "damping")?,
         },
         other => {
-            return Err(PyValueError::new_err(format!(
-                "controller: unknown task-space controller {other:?}; choose 'velocity_pi', \
+            return Err(arg_error(
+                "controller",
+                format!(
+                    "unknown task-space controller {other:?}; choose 'velocity_pi', \
                  'computed_torque', 'force', 'hybrid' or 'impedance'"
-            )));
+                ),
+            ));
         }
     };
-    let m = py_result(Integrator::parse(method))?;
+    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
     let n = plant.inner.dof();
     let th0 = jvec(theta0, "theta0", n)?;
     let dth0 = jvec(dtheta0, "dtheta0", n)?;
@@ -758,10 +782,10 @@ fn simulate_task_control<'py>(
             let a = array(o, "X")?;
             let s = a.shape();
             if s.len() != 3 || s[1] != 4 || s[2] != 4 {
-                return Err(PyValueError::new_err(format!(
-                    "X: expected (N, 4, 4) transforms, got {}",
-                    fmt_shape(&s)
-                )));
+                return Err(arg_error(
+                    "X",
+                    format!("expected (N, 4, 4) transforms, got {}", fmt_shape(&s)),
+                ));
             }
             steps = Some(s[0]);
             Some(a.data()?.into_owned())
@@ -775,8 +799,9 @@ fn simulate_task_control<'py>(
     let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
     let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
     let Some(steps) = steps else {
-        return Err(PyValueError::new_err(
-            "reference: give at least one of X, F or theta_d",
+        return Err(arg_error(
+            "reference",
+            "give at least one of X, F or theta_d",
         ));
     };
     let lim = limits(tau_limit, n)?;

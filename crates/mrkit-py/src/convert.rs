@@ -13,13 +13,15 @@ use numpy::npyffi::{PY_ARRAY_API, npy_intp};
 use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple};
+use pyo3::types::{
+    PyBool, PyBytes, PyComplex, PyFloat, PyInt, PyList, PySequence, PyString, PyTuple,
+};
 use std::os::raw::c_int;
 
-use crate::errors::to_py;
+use crate::errors::{arg_error, arg_type_error, internal, shape_error, to_py};
 
 /// Batches with at least this many elements release the GIL while they run.
 const DETACH_MIN: usize = 16;
@@ -50,10 +52,13 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
 }
 
 fn not_real(name: &str, obj: &Bound<'_, PyAny>, detail: &str) -> PyErr {
-    PyTypeError::new_err(format!(
-        "{name}: expected an array of real numbers, got {}{detail}",
-        type_name(obj)
-    ))
+    arg_type_error(
+        name,
+        format!(
+            "expected an array of real numbers, got {}{detail}",
+            type_name(obj)
+        ),
+    )
 }
 
 /// Outcome of reading a nested sequence directly.
@@ -121,11 +126,7 @@ impl SeqReader {
                 self.shape.extend_from_slice(sub);
                 self.frozen = true;
             }
-            // SAFETY: read under the GIL, nothing else runs meanwhile.
-            match unsafe { a.as_slice() } {
-                Ok(s) if a.is_c_contiguous() => self.data.extend_from_slice(s),
-                _ => self.data.extend_from_slice(&copy_strided(a)?),
-            }
+            self.data.extend_from_slice(&borrow_or_copy(a)?);
             return Ok(true);
         }
         if !(obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>()) {
@@ -282,26 +283,23 @@ impl<'py> ArrayArg<'py> {
         fmt_shape(&self.shape())
     }
 
-    /// The data in row-major order, borrowed when C-contiguous and copied otherwise; checked
-    /// finite.
+    /// The data in row-major order, borrowed when C-contiguous and aligned and copied otherwise;
+    /// checked finite.
     pub fn data(&self) -> PyResult<Cow<'_, [f64]>> {
-        // `as_slice` also accepts Fortran-ordered arrays, so test C order first.
-        let data: Cow<[f64]> = match &self.src {
-            // SAFETY: the array stays alive (and referenced) for the lifetime of `self`.
-            // NumPy's own borrow tracking is skipped on purpose (it costs a hash-map insert
-            // per argument per call): mrkit never writes into an input, and Python code that
-            // mutates an input from another thread while a call runs without the GIL gets the
-            // same unspecified-but-memory-safe mix of old and new values as in NumPy itself.
-            Source::Array(arr) => match unsafe { arr.as_slice() } {
-                Ok(s) if arr.is_c_contiguous() => Cow::Borrowed(s),
-                _ => Cow::Owned(copy_strided(arr)?),
-            },
-            Source::Owned { data, .. } => Cow::Borrowed(data),
-        };
+        let data = self.data_raw()?;
         if data.iter().any(|x| !x.is_finite()) {
             return Err(to_py(MrError::non_finite(self.name)));
         }
         Ok(data)
+    }
+
+    /// [`Self::data`] without the finiteness check, for the callers that accept NaN or infinite
+    /// entries (joint limits, the drop-in functions that pass NaN through as the reference does).
+    pub fn data_raw(&self) -> PyResult<Cow<'_, [f64]>> {
+        Ok(match &self.src {
+            Source::Array(arr) => borrow_or_copy(arr)?,
+            Source::Owned { data, .. } => Cow::Borrowed(data),
+        })
     }
 
     /// Check the trailing axes equal `tail` and return the leading (batch) shape.
@@ -318,12 +316,7 @@ impl<'py> ArrayArg<'py> {
     ) -> PyResult<Vec<usize>> {
         let s = self.dims();
         if s.len() < tail.len() || s[s.len() - tail.len()..] != *tail {
-            return Err(PyValueError::new_err(format!(
-                "{}: expected {}, got {}",
-                self.name,
-                what(),
-                self.shape_str()
-            )));
+            return Err(shape_error(self.name, what(), self.shape_str()));
         }
         Ok(s[..s.len() - tail.len()].to_vec())
     }
@@ -331,12 +324,7 @@ impl<'py> ArrayArg<'py> {
     /// Exactly the shape `want` (no batch axes).
     pub fn exact(&self, want: &[usize], what: &str) -> PyResult<Cow<'_, [f64]>> {
         if self.dims() != want {
-            return Err(PyValueError::new_err(format!(
-                "{}: expected {}, got {}",
-                self.name,
-                what,
-                self.shape_str()
-            )));
+            return Err(shape_error(self.name, what, self.shape_str()));
         }
         self.data()
     }
@@ -383,21 +371,174 @@ pub fn fixed<const R: usize, const C: usize>(
     Ok(SMatrix::<f64, R, C>::from_row_slice(&d))
 }
 
-/// The elements of a (non-contiguous) float64 array in row-major order. The buffer is
-/// allocated fallibly: a view far larger than its memory (`np.broadcast_to(x, (10**12, 6))`)
-/// raises `MemoryError` instead of aborting the process on a failed allocation.
+/// The elements of a float64 array in row-major order: borrowed when the array is C-contiguous
+/// and aligned (the fast path), copied by [`copy_strided`] otherwise.
+pub(crate) fn borrow_or_copy<'a>(a: &'a Bound<'_, PyArrayDyn<f64>>) -> PyResult<Cow<'a, [f64]>> {
+    // `as_slice` refuses misaligned and non-contiguous arrays but accepts Fortran-ordered ones,
+    // so C order is tested as well.
+    // SAFETY: the array stays alive (and referenced) for the lifetime of the borrow. NumPy's own
+    // borrow tracking is skipped on purpose (it costs a hash-map insert per argument per call):
+    // mrkit never writes into an input, and Python code that mutates an input from another
+    // thread while a call runs without the GIL gets the same unspecified-but-memory-safe mix of
+    // old and new values as in NumPy itself.
+    match unsafe { a.as_slice() } {
+        Ok(s) if a.is_c_contiguous() => Ok(Cow::Borrowed(s)),
+        _ => Ok(Cow::Owned(copy_strided(a)?)),
+    }
+}
+
+/// The elements of any float64 array in row-major order, read through its byte strides one
+/// unaligned load at a time, so that every NumPy layout is read right: views with negative or
+/// zero strides, Fortran order, misaligned buffers (`np.frombuffer(b, offset=1)`) and strides
+/// that are not a multiple of 8 (a field of a structured array). The buffer is allocated
+/// fallibly: a view far larger than its memory (`np.broadcast_to(x, (10**12, 6))`) raises
+/// `MemoryError` instead of aborting the process on a failed allocation.
 pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
     let len = a.len();
+    let shape = a.shape();
+    let strides = a.strides();
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| {
         PyMemoryError::new_err(format!(
             "cannot copy an array of shape {} ({len} float64 values)",
-            fmt_shape(a.shape())
+            fmt_shape(shape)
         ))
     })?;
-    // SAFETY: read under the GIL; `as_array` follows the array's own shape and strides.
-    v.extend(unsafe { a.as_array() }.iter().copied());
-    Ok(v)
+    if len == 0 {
+        return Ok(v);
+    }
+    let base = a.data() as *const u8;
+    // SAFETY (both reads): the index (i_0, ..., i_{d-1}) stays inside the array's shape, so the
+    // byte offset sum_k i_k strides[k] from its data pointer addresses one of its float64
+    // elements (possibly misaligned, hence `read_unaligned`); the array is alive and read under
+    // the GIL.
+    let Some((&n_last, outer)) = shape.split_last() else {
+        v.push(unsafe { base.cast::<f64>().read_unaligned() });
+        return Ok(v);
+    };
+    let s_last = strides[outer.len()];
+    // The `as isize` casts below are exact: NumPy keeps every dimension (and every byte offset
+    // inside an array) within `npy_intp`, i.e. `isize`.
+    let mut idx = vec![0usize; outer.len()];
+    let mut off: isize = 0;
+    loop {
+        for k in 0..n_last {
+            v.push(unsafe {
+                base.offset(off + k as isize * s_last)
+                    .cast::<f64>()
+                    .read_unaligned()
+            });
+        }
+        // Advance the index over the outer axes, last axis fastest (an odometer).
+        let mut ax = outer.len();
+        loop {
+            if ax == 0 {
+                return Ok(v);
+            }
+            ax -= 1;
+            idx[ax] += 1;
+            off += strides[ax];
+            if idx[ax] < outer[ax] {
+                break;
+            }
+            off -= strides[ax] * outer[ax] as isize;
+            idx[ax] = 0;
+        }
+    }
+}
+
+/// A count argument (N, grid sizes, steps, substeps, iterations, restarts, method numbers): a
+/// Python or NumPy integer, or a float with an integral value (the reference passes `N` through
+/// `int`), at least `min`. Anything else is a `ValueError` naming the argument (`N: expected a
+/// non-negative integer, got -3`) where PyO3's extraction would raise `OverflowError` without
+/// the name; booleans are refused (True is not a count). Objects that are not numbers at all
+/// (None, strings, lists) are a `TypeError` naming the argument. A value beyond `u64` is refused
+/// as too large; callers that allocate from a count do so fallibly.
+pub fn count(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<u64> {
+    let expected = || {
+        if min == 0 {
+            "a non-negative integer".to_string()
+        } else {
+            format!("an integer >= {min}")
+        }
+    };
+    let bad = |why: &str| -> PyErr {
+        let got = obj
+            .repr()
+            .map(|r| r.to_string())
+            .unwrap_or_else(|_| type_name(obj));
+        arg_error(name, format!("expected {}, got {got}{why}", expected()))
+    };
+    if obj.is_instance_of::<PyBool>() {
+        return Err(bad(""));
+    }
+    let int = if obj.is_instance_of::<PyInt>() {
+        obj.clone()
+    } else if let Ok(i) = obj.call_method0("__index__") {
+        // NumPy integers and other integer-like objects, exactly.
+        i
+    } else if let Ok(f) = obj.extract::<f64>() {
+        if !(f.is_finite() && f == f.trunc()) {
+            return Err(bad(""));
+        }
+        // An integral float: through Python's int for the exact value.
+        obj.py().get_type::<PyInt>().call1((f,))?
+    } else {
+        return Err(arg_type_error(
+            name,
+            format!("expected {}, got {}", expected(), type_name(obj)),
+        ));
+    };
+    match int.extract::<i128>() {
+        Ok(v) if v < i128::from(min) => Err(bad("")),
+        Ok(v) => u64::try_from(v).map_err(|_| bad(" (too large)")),
+        // Beyond i128: negative ones are below `min`, positive ones too large.
+        Err(_) if int.lt(0)? => Err(bad("")),
+        Err(_) => Err(bad(" (too large)")),
+    }
+}
+
+/// [`count`] as a `usize` (a count beyond the address space is refused as too large).
+pub fn count_usize(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<usize> {
+    let n = count(obj, name, min)?;
+    usize::try_from(n).map_err(|_| arg_error(name, format!("{n} is too large")))
+}
+
+/// A boolean flag argument: `True`/`False` or NumPy booleans; anything else (None, numbers,
+/// strings) is a `TypeError` naming the argument.
+pub fn flag(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(b.is_true());
+    }
+    if obj.get_type().name().is_ok_and(|n| n == "bool") {
+        // numpy.bool_ (a subclass of neither bool nor int).
+        return obj.is_truthy();
+    }
+    Err(arg_type_error(
+        name,
+        format!(
+            "expected True or False, got {}",
+            obj.repr()
+                .map(|r| r.to_string())
+                .unwrap_or_else(|_| type_name(obj))
+        ),
+    ))
+}
+
+/// An optional string argument: `default` when not given, else as [`text`].
+pub fn text_or(obj: Option<&Bound<'_, PyAny>>, name: &str, default: &str) -> PyResult<String> {
+    obj.map_or_else(|| Ok(default.to_owned()), |o| text(o, name))
+}
+
+/// A string argument (a method or frame name): `TypeError` naming the argument otherwise.
+pub fn text(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
+    match obj.cast::<PyString>() {
+        Ok(s) => Ok(s.to_str()?.to_owned()),
+        Err(_) => Err(arg_type_error(
+            name,
+            format!("expected a string, got {}", type_name(obj)),
+        )),
+    }
 }
 
 /// "(4, 4)" style shape text.
@@ -439,11 +580,10 @@ pub fn new_array<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array, not shared yet.
-    let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+    let out = unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))?;
     if out.len() != data.len() {
-        return Err(PyValueError::new_err(format!(
-            "internal error: {} values for shape {}",
+        return Err(internal(format!(
+            "{} values for shape {}",
             data.len(),
             fmt_shape(shape)
         )));
@@ -463,10 +603,10 @@ pub fn empty<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArr
     let mut buf = [0 as npy_intp; 64];
     let dims = buf
         .get_mut(..shape.len())
-        .ok_or_else(|| PyValueError::new_err(format!("{} dimensions are too many", shape.len())))?;
+        .ok_or_else(|| arg_error("result", format!("{} dimensions are too many", shape.len())))?;
     for (o, &d) in dims.iter_mut().zip(shape) {
         *o = npy_intp::try_from(d)
-            .map_err(|_| PyValueError::new_err(format!("dimension {d} is too large")))?;
+            .map_err(|_| arg_error("result", format!("dimension {d} is too large")))?;
     }
     // SAFETY: NumPy C-API call under the GIL; `PyArray_Zeros` steals the descriptor reference
     // and returns a new reference, or NULL with a Python exception set.
@@ -496,8 +636,7 @@ where
     let arr = empty(py, shape)?;
     // SAFETY: fresh C-contiguous array owned by this call and not visible to Python until it
     // is returned; with the GIL released no Python code can reach it either.
-    let out = unsafe { arr.as_slice_mut() }
-        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+    let out = unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))?;
     let res = if detach {
         py.detach(|| fill(out))
     } else {

@@ -16,14 +16,15 @@ use mrkit::model::LinkInertias;
 use mrkit::spatial::inertia;
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 
 use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
-use crate::convert::{ArrayArg, array, fmt_shape, mat, new_array, new_filled, put};
-use crate::errors::{py_result, to_py};
+use crate::convert::{
+    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, text, text_or,
+};
+use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
 fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
@@ -324,7 +325,11 @@ impl PyOpenChain {
     }
 
     /// Simulate under a torque history; returns (theta, dtheta), each (N + 1, n).
-    #[pyo3(signature = (theta0, dtheta0, tau, dt, method="rk4", substeps=1, g=None, f_tip=None))]
+    // `method` and `substeps` are taken as Python objects for their named converters (defaults
+    // "rk4" and 1, shown by the text signature).
+    #[pyo3(signature = (theta0, dtheta0, tau, dt, method=None, substeps=None, g=None, f_tip=None),
+        text_signature = "($self, theta0, dtheta0, tau, dt, method=\"rk4\", substeps=1, g=None, \
+        f_tip=None)")]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -333,13 +338,14 @@ impl PyOpenChain {
         dtheta0: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         dt: f64,
-        method: &str,
-        substeps: usize,
+        method: Option<&Bound<'py, PyAny>>,
+        substeps: Option<&Bound<'py, PyAny>>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
         let (li, _) = self.li()?;
-        let m = py_result(Integrator::parse(method))?;
+        let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
         let gv = gravity(g, "g")?;
         simulate_impl(
             py, li, theta0, dtheta0, tau, f_tip, &gv, dt, substeps, m, false,
@@ -370,10 +376,13 @@ fn simulate_impl<'py>(
     let ta = array(tau, "taumat")?;
     let s = ta.shape();
     if s.len() != 2 || s[1] != n {
-        return Err(PyValueError::new_err(format!(
-            "taumat: expected (N, {n}) joint torques, one row per time step, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            "taumat",
+            format!(
+                "expected (N, {n}) joint torques, one row per time step, got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     let mut rows = s[0];
     let tad = ta.data()?;
@@ -382,10 +391,13 @@ fn simulate_impl<'py>(
         Some(a) => {
             let fs = a.shape();
             if fs != [rows, 6] {
-                return Err(PyValueError::new_err(format!(
-                    "Ftipmat: expected ({rows}, 6) wrenches, one row per torque row, got {}",
-                    fmt_shape(&fs)
-                )));
+                return Err(arg_error(
+                    "Ftipmat",
+                    format!(
+                        "expected ({rows}, 6) wrenches, one row per torque row, got {}",
+                        fmt_shape(&fs)
+                    ),
+                ));
             }
             Some(a.data()?)
         }
@@ -395,6 +407,14 @@ fn simulate_impl<'py>(
         rows = rows.saturating_sub(1);
     }
     let steps = rows;
+    // Absurd work is refused before the logs are allocated (the drop-in calls the sub-step
+    // count intRes).
+    let substeps_arg = if drop_last { "intRes" } else { "substeps" };
+    py_result(dynamics::integrate::check_work(
+        steps,
+        substeps,
+        substeps_arg,
+    ))?;
     let mut th = vec![0.0; (steps + 1) * n];
     let mut dth = vec![0.0; (steps + 1) * n];
     let taus = &tad[..steps * n];
@@ -435,7 +455,7 @@ fn mat_list<const R: usize, const C: usize>(
                     .err()
                     .map(|e| e.value(obj.py()).to_string())
                     .unwrap_or_default();
-                return Err(PyValueError::new_err(format!("{name}[{i}]: {e}")));
+                return Err(arg_error(&format!("{name}[{i}]"), e));
             }
             out.push(mat::<R, C>(&a.data()?));
         }
@@ -444,10 +464,10 @@ fn mat_list<const R: usize, const C: usize>(
     let a = array(obj, name)?;
     a.batch_shape(&[R, C], &what)?;
     if a.shape().len() != 3 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected {what}, got {}",
-            fmt_shape(&a.shape())
-        )));
+        return Err(arg_error(
+            name,
+            format!("expected {what}, got {}", fmt_shape(&a.shape())),
+        ));
     }
     let d = a.data()?;
     Ok(d.chunks(R * C).map(mat::<R, C>).collect())
@@ -632,13 +652,9 @@ fn _mr_forward_dynamics_trajectory<'py>(
     Glist: &Bound<'py, PyAny>,
     Slist: &Bound<'py, PyAny>,
     dt: f64,
-    intRes: i64,
+    intRes: &Bound<'py, PyAny>,
 ) -> PyResult<(Arr<'py>, Arr<'py>)> {
-    if intRes < 1 {
-        return Err(PyValueError::new_err(format!(
-            "intRes: expected an integer >= 1, got {intRes}"
-        )));
-    }
+    let int_res = count_usize(intRes, "intRes", 1)?;
     let li_arc = raw_inertias(Mlist, Glist, Slist)?;
     let li: &LinkInertias = &li_arc;
     let gv = gravity(Some(g), "g")?;
@@ -651,7 +667,7 @@ fn _mr_forward_dynamics_trajectory<'py>(
         Some(Ftipmat),
         &gv,
         dt,
-        intRes as usize,
+        int_res,
         Integrator::Euler,
         true,
     )
@@ -670,10 +686,10 @@ fn _mr_euler_step<'py>(
     let t = array(thetalist, "thetalist")?;
     let s = t.dims();
     if s.len() != 1 {
-        return Err(PyValueError::new_err(format!(
-            "thetalist: expected (n,) joint values, got {}",
-            fmt_shape(s)
-        )));
+        return Err(arg_error(
+            "thetalist",
+            format!("expected (n,) joint values, got {}", fmt_shape(s)),
+        ));
     }
     let n = s[0];
     let d = array(dthetalist, "dthetalist")?;
@@ -766,11 +782,14 @@ fn inertia_combine<'py>(
     let g = mat_list::<6, 6>(gs, "inertias")?;
     let t = mat_list::<4, 4>(ts, "frames")?;
     if g.len() != t.len() {
-        return Err(PyValueError::new_err(format!(
-            "frames: expected one frame per inertia ({}), got {}",
-            g.len(),
-            t.len()
-        )));
+        return Err(arg_error(
+            "frames",
+            format!(
+                "expected one frame per inertia ({}), got {}",
+                g.len(),
+                t.len()
+            ),
+        ));
     }
     let parts: Vec<_> = g.into_iter().zip(t).collect();
     let (gc, c) = py_result(inertia::combine(&parts))?;
@@ -786,10 +805,10 @@ fn inertia_validate(g: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
     let a = array(g, "G")?;
     let s = a.shape();
     if s != [6, 6] {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a (6, 6) spatial inertia, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!("expected a (6, 6) spatial inertia, got {}", fmt_shape(&s)),
+        ));
     }
     py_result(inertia::validate_named(&mat::<6, 6>(&a.data()?), name))
 }
@@ -831,17 +850,26 @@ fn inertia_principal_axes<'py>(
 #[pyfunction]
 fn inertia_solid<'py>(
     py: Python<'py>,
-    kind: &str,
+    kind: &Bound<'py, PyAny>,
     mass: f64,
-    dims: Vec<f64>,
+    dims: &Bound<'py, PyAny>,
     axis: &Bound<'py, PyAny>,
 ) -> PyResult<Arr<'py>> {
+    let kind = text(kind, "kind")?;
+    let kind = kind.as_str();
+    let dims_arg = array(dims, "dims")?;
+    if dims_arg.dims().len() > 1 {
+        return Err(shape_error(
+            "dims",
+            "a sequence of dimensions",
+            fmt_shape(dims_arg.dims()),
+        ));
+    }
+    let dims = dims_arg.data()?;
     let ax = vec3(axis, "axis")?;
     let need = |k: usize| -> PyResult<()> {
         if dims.len() != k {
-            Err(PyValueError::new_err(format!(
-                "{kind}: expected {k} dimensions"
-            )))
+            Err(arg_error(kind, format!("expected {k} dimensions")))
         } else {
             Ok(())
         }
@@ -877,7 +905,7 @@ fn inertia_solid<'py>(
             py_result(inertia::hollow_sphere(mass, dims[0]))?
         }
         other => {
-            return Err(PyValueError::new_err(format!("unknown solid {other:?}")));
+            return Err(arg_error("kind", format!("unknown solid {other:?}")));
         }
     };
     out_mat(py, &i)

@@ -12,17 +12,16 @@ use mrkit::trajectory::time_optimal::{
 use mrkit::trajectory::{time_scaling, via_points};
 use nalgebra::Matrix4;
 use numpy::npyffi::{self, NPY_TYPES, PY_ARRAY_API, npy_intp};
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::ffi;
 use pyo3::prelude::*;
-use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyBool, PyCapsule, PyDict, PyFloat, PyInt, PyList, PySequence, PyTuple};
+use pyo3::types::{PyBool, PyCapsule, PyFloat, PyInt, PyList};
 use std::os::raw::c_int;
 
 use crate::chain::transform;
-use crate::convert::{array, fmt_shape, map_batch, new_array, put};
-use crate::errors::{py_result, to_py};
+use crate::convert::{array, count_usize, fmt_shape, map_batch, new_array, put};
+use crate::errors::{arg_error, py_result, to_py};
 
 /// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
 #[pyclass(name = "PiecewisePolynomial", module = "mrkit._core", frozen, subclass)]
@@ -34,10 +33,10 @@ fn vec1(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() > 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a 1-d array, got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!("expected a 1-d array, got {}", fmt_shape(&s)),
+        ));
     }
     Ok(a.data()?.into_owned())
 }
@@ -46,10 +45,13 @@ fn rows2(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<Vec<f64>>> 
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a 2-d array (points, joints), got {}",
-            fmt_shape(&s)
-        )));
+        return Err(arg_error(
+            name,
+            format!(
+                "expected a 2-d array (points, joints), got {}",
+                fmt_shape(&s)
+            ),
+        ));
     }
     let d = a.data()?;
     Ok(d.chunks(s[1].max(1)).map(|c| c.to_vec()).collect())
@@ -65,11 +67,14 @@ impl PyPiecewise {
         let c = array(coefficients, "coefficients")?;
         let s = c.shape();
         if s.len() != 3 || s[0] + 1 != b.len() {
-            return Err(PyValueError::new_err(format!(
-                "coefficients: expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
-                b.len().saturating_sub(1),
-                fmt_shape(&s)
-            )));
+            return Err(arg_error(
+                "coefficients",
+                format!(
+                    "expected (K, dim, ncoef) with K = len(breaks) - 1 = {}, got {}",
+                    b.len().saturating_sub(1),
+                    fmt_shape(&s)
+                ),
+            ));
         }
         Ok(PyPiecewise {
             inner: py_result(PiecewisePoly::new(b, s[1], s[2], c.data()?.into_owned()))?,
@@ -78,15 +83,17 @@ impl PyPiecewise {
 
     /// Derivatives 0..=order at times t: shape (*t.shape, order + 1, dim). Outside
     /// [start, end] the end values are held and the derivatives are zero.
-    #[pyo3(signature = (t, order=2))]
+    // `order` is taken as a Python object for its named count converter (default 2).
+    #[pyo3(signature = (t, order=None), text_signature = "($self, t, order=2)")]
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
-        order: usize,
+        order: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let order = order.map_or(Ok(2), |o| count_usize(o, "order", 0))?;
         if order > 8 {
-            return Err(PyValueError::new_err("order: at most 8"));
+            return Err(arg_error("order", format!("at most 8, got {order}")));
         }
         let x = array(t, "t")?;
         let dim = self.inner.dim();
@@ -186,8 +193,9 @@ fn hermite_polynomial(
     // start: (k0, dim) derivatives at t0; end: (k1, dim)
     let dim = a.first().map(|r| r.len()).unwrap_or(0);
     if a.is_empty() && b.is_empty() || b.first().is_some_and(|r| r.len() != dim) && !a.is_empty() {
-        return Err(PyValueError::new_err(
-            "start, end: expected (k, dim) arrays of derivatives with the same dim",
+        return Err(arg_error(
+            "start, end",
+            "expected (k, dim) arrays of derivatives with the same dim",
         ));
     }
     let dim = if dim == 0 {
@@ -214,9 +222,8 @@ fn via_mode(
 ) -> PyResult<via_points::ViaVelocities> {
     Ok(match method {
         "given" => {
-            let v = velocities.ok_or_else(|| {
-                PyValueError::new_err("velocities: required when velocities are given")
-            })?;
+            let v = velocities
+                .ok_or_else(|| arg_error("velocities", "required when velocities are given"))?;
             via_points::ViaVelocities::Given(rows2(v, "velocities")?)
         }
         "heuristic" => via_points::ViaVelocities::Heuristic {
@@ -228,9 +235,10 @@ fn via_mode(
             end: v_end.to_vec(),
         },
         other => {
-            return Err(PyValueError::new_err(format!(
-                "velocities: expected an array, 'heuristic' or 'spline', got {other:?}"
-            )));
+            return Err(arg_error(
+                "velocities",
+                format!("expected an array, 'heuristic' or 'spline', got {other:?}"),
+            ));
         }
     })
 }
@@ -783,7 +791,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 // form, and the return value is built directly (no intermediate arrays, views or reshapes).
 
 /// A new, uninitialised, C-contiguous float64 array; NumPy reports a failed allocation as
-/// `MemoryError` (no Rust allocation, so no abort on absurd sizes).
+/// `MemoryError` (no Rust allocation, so no abort on absurd sizes). Both callers write every
+/// element before returning it (`mr_joint_trajectory`: every row of the (N, n) block from inputs
+/// already read in full; `scaling_at`: one output per input element), and return nothing else
+/// on an error.
 fn new_uninit<'py>(
     py: Python<'py>,
     dims: &mut [npy_intp],
@@ -957,10 +968,13 @@ fn py_float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
 /// The number of points: an integer >= 2 (`int(N) == N`, booleans refused).
 fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let bad = || -> PyResult<usize> {
-        Err(PyValueError::new_err(format!(
-            "N: expected an integer number of points >= 2, got {}",
-            obj.repr()?
-        )))
+        Err(arg_error(
+            "N",
+            format!(
+                "expected an integer number of points >= 2, got {}",
+                obj.repr()?
+            ),
+        ))
     };
     if obj.is_instance_of::<PyBool>() {
         return bad();
@@ -968,7 +982,13 @@ fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let int = if obj.is_exact_instance_of::<PyInt>() {
         obj.clone()
     } else {
-        let i = obj.py().get_type::<PyInt>().call1((obj,))?;
+        // `int(N)`: a wrong type stays a TypeError; inf (OverflowError) and NaN are refused
+        // with the message of every other bad count.
+        let i = match obj.py().get_type::<PyInt>().call1((obj,)) {
+            Ok(i) => i,
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyTypeError>(obj.py()) => return Err(e),
+            Err(_) => return bad(),
+        };
         if i.ne(obj)? {
             return bad();
         }
@@ -983,10 +1003,13 @@ fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 }
 
 fn too_many(n: &Bound<'_, PyAny>) -> PyErr {
-    PyValueError::new_err(format!(
-        "N: {} points exceed the maximum array size",
-        n.repr().map(|r| r.to_string()).unwrap_or_default()
-    ))
+    arg_error(
+        "N",
+        format!(
+            "{} points exceed the maximum array size",
+            n.repr().map(|r| r.to_string()).unwrap_or_default()
+        ),
+    )
 }
 
 /// The time-scaling method: true for 3 (cubic), false for 5 (quintic), anything else refused.
@@ -1004,11 +1027,14 @@ fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
             return Ok(false);
         }
     }
-    Err(PyValueError::new_err(format!(
-        "method: expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
+    Err(arg_error(
+        "method",
+        format!(
+            "expected 3 (cubic) or 5 (quintic) time scaling, got {} (the reference \
          modern_robotics treats any other value as quintic; mrkit refuses)",
-        obj.repr()?
-    )))
+            obj.repr()?
+        ),
+    ))
 }
 
 /// The samples s_i, i < n, of a cubic or quintic rest-to-rest scaling at t_i = i Tf/(N − 1),
@@ -1069,77 +1095,6 @@ fn samples(
     })
 }
 
-/// A joint vector as `numpy.asarray(obj, dtype=float)` sees it (NaN allowed, as before):
-/// float64 arrays are borrowed, lists and tuples of numbers read directly, the rest converted
-/// by NumPy.
-enum Joints<'py> {
-    Array(Bound<'py, PyArrayDyn<f64>>),
-    Owned(Vec<usize>, Vec<f64>),
-}
-
-static NP_ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-
-impl<'py> Joints<'py> {
-    fn read(obj: &Bound<'py, PyAny>) -> PyResult<Self> {
-        if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-            return Self::from_array(a.clone());
-        }
-        if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-            let seq = obj.cast::<PySequence>()?;
-            let len = seq.len()?;
-            let mut v = Vec::with_capacity(len);
-            for i in 0..len {
-                let item = seq.get_item(i)?;
-                if let Ok(f) = item.cast::<PyFloat>() {
-                    v.push(f.value());
-                } else if item.is_instance_of::<PyInt>() {
-                    match item.extract::<f64>() {
-                        Ok(x) => v.push(x),
-                        Err(_) => break,
-                    }
-                } else {
-                    break;
-                }
-            }
-            if v.len() == len {
-                return Ok(Self::Owned(vec![len], v));
-            }
-        }
-        let py = obj.py();
-        let asarray = NP_ASARRAY.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-            Ok(py.import("numpy")?.getattr("asarray")?.unbind())
-        })?;
-        let kw = PyDict::new(py);
-        kw.set_item("dtype", py.get_type::<PyFloat>())?;
-        let a = asarray.bind(py).call((obj,), Some(&kw))?;
-        Self::from_array(a.cast_into::<PyArrayDyn<f64>>()?)
-    }
-
-    fn from_array(a: Bound<'py, PyArrayDyn<f64>>) -> PyResult<Self> {
-        Ok(if a.is_c_contiguous() {
-            Self::Array(a)
-        } else {
-            let v = crate::convert::copy_strided(&a)?;
-            Self::Owned(a.shape().to_vec(), v)
-        })
-    }
-
-    fn shape(&self) -> &[usize] {
-        match self {
-            Self::Array(a) => a.shape(),
-            Self::Owned(s, _) => s,
-        }
-    }
-
-    fn data(&self) -> &[f64] {
-        match self {
-            // SAFETY: C-contiguous (checked in `from_array`), alive as long as `self`; only read.
-            Self::Array(a) => unsafe { a.as_slice() }.unwrap_or(&[]),
-            Self::Owned(_, v) => v,
-        }
-    }
-}
-
 /// A shape as Python prints a tuple: `()`, `(6,)`, `(2, 3)`.
 fn tuple_repr(s: &[usize]) -> String {
     match s {
@@ -1167,18 +1122,23 @@ fn mr_joint_trajectory<'py>(
     N: &Bound<'py, PyAny>,
     method: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = Joints::read(thetastart)?;
-    let b = Joints::read(thetaend)?;
-    if a.shape().len() != 1 || a.shape() != b.shape() {
-        return Err(PyValueError::new_err(format!(
-            "thetaend: expected the shape of thetastart {}, got {}",
-            tuple_repr(a.shape()),
-            tuple_repr(b.shape())
-        )));
+    // NaN passes through, as in the reference (the samples are NaN too).
+    let a = array(thetastart, "thetastart")?;
+    let b = array(thetaend, "thetaend")?;
+    if a.dims().len() != 1 || a.dims() != b.dims() {
+        return Err(arg_error(
+            "thetaend",
+            format!(
+                "expected the shape of thetastart {}, got {}",
+                tuple_repr(a.dims()),
+                tuple_repr(b.dims())
+            ),
+        ));
     }
     let sc = samples(Tf, N, method)?;
     let n = sc.n;
-    let (a, b) = (a.data(), b.data());
+    let (a, b) = (a.data_raw()?, b.data_raw()?);
+    let (a, b): (&[f64], &[f64]) = (&a, &b);
     let dof = a.len();
     let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;
     if dof > 0 {

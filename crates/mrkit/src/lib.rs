@@ -25,6 +25,7 @@ pub mod dynamics;
 pub mod error;
 pub mod kinematics;
 pub mod lie;
+pub mod linalg;
 pub mod mobile;
 pub mod model;
 pub mod spatial;
