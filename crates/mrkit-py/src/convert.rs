@@ -732,10 +732,7 @@ pub fn vector_or_column<const R: usize>(
         [r, 1] if r == R => VecLayout::Column,
         [1, c] if row && c == R => VecLayout::Row,
         _ => {
-            return Err(PyValueError::new_err(format!(
-                "{name}: expected {what}, got {}",
-                a.shape_str()
-            )));
+            return Err(crate::errors::shape_error(name, what, a.shape_str()));
         }
     };
     Ok((SMatrix::<f64, R, 1>::from_column_slice(&a.data()?), layout))
