@@ -54,6 +54,7 @@ use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use crate::error::{MrError, Result};
 use crate::lie::{se3, so3};
 use crate::model::chain::{Joint, JointType, OpenChain};
+use crate::model::urdf_xml;
 
 /// The kind of a movable URDF joint on the chain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -156,9 +157,9 @@ pub fn rotation_to_rpy(r: &Matrix3<f64>) -> Vector3<f64> {
     }
 }
 
-fn pose(element: &str, p: &urdf_rs::Pose) -> Result<Matrix4<f64>> {
-    let xyz = finite3(element, "origin xyz", &p.xyz.0)?;
-    let rpy = finite3(element, "origin rpy", &p.rpy.0)?;
+fn pose(element: &str, p: &urdf_xml::Pose) -> Result<Matrix4<f64>> {
+    let xyz = finite3(element, "origin xyz", &p.xyz)?;
+    let rpy = finite3(element, "origin rpy", &p.rpy)?;
     Ok(se3::from_rp(&rpy_to_rotation(&rpy), &xyz))
 }
 
@@ -170,19 +171,12 @@ struct MassProps {
     inertia: Matrix3<f64>,
 }
 
-fn link_mass(link: &urdf_rs::Link) -> Result<MassProps> {
+fn link_mass(link: &urdf_xml::Link) -> Result<MassProps> {
     let el = format!("link '{}' inertial", link.name);
     let i = &link.inertial;
     let t = pose(&el, &i.origin)?;
-    let m = i.mass.value;
-    let v = [
-        i.inertia.ixx,
-        i.inertia.ixy,
-        i.inertia.ixz,
-        i.inertia.iyy,
-        i.inertia.iyz,
-        i.inertia.izz,
-    ];
+    let m = i.mass;
+    let v = i.inertia;
     if !m.is_finite() || v.iter().any(|x| !x.is_finite()) {
         return Err(err(&el, "mass or inertia holds NaN or infinite values"));
     }
@@ -210,8 +204,7 @@ fn spatial_inertia(m: f64, i: &Matrix3<f64>) -> Matrix6<f64> {
 /// Parse a URDF and extract the serial chain from `base_link` to `tip_link` (see the module
 /// documentation for the conventions and the defaults).
 pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) -> Result<UrdfChain> {
-    let robot =
-        urdf_rs::read_from_string(xml).map_err(|e| err("urdf", format!("malformed URDF: {e}")))?;
+    let robot = urdf_xml::read(xml)?;
 
     // Index links and joints; reject duplicates.
     let mut link_idx: HashMap<&str, usize> = HashMap::new();
@@ -232,16 +225,16 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         if !joint_names.insert(joint.name.as_str()) {
             return Err(err(&el, "duplicate joint name"));
         }
-        let p = *link_idx.get(joint.parent.link.as_str()).ok_or_else(|| {
+        let p = *link_idx.get(joint.parent.as_str()).ok_or_else(|| {
             err(
                 &el,
-                format!("parent link '{}' does not exist", joint.parent.link),
+                format!("parent link '{}' does not exist", joint.parent),
             )
         })?;
-        let c = *link_idx.get(joint.child.link.as_str()).ok_or_else(|| {
+        let c = *link_idx.get(joint.child.as_str()).ok_or_else(|| {
             err(
                 &el,
-                format!("child link '{}' does not exist", joint.child.link),
+                format!("child link '{}' does not exist", joint.child),
             )
         })?;
         if let Some(other) = parent_joint[c] {
@@ -250,7 +243,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
                 format!(
                     "link '{}' already has the parent joint '{}' (a URDF must be a tree; \
                      closed loops are not supported)",
-                    joint.child.link, robot.joints[other].name
+                    joint.child, robot.joints[other].name
                 ),
             ));
         }
@@ -260,24 +253,35 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         parent_joint[c] = Some(j);
         children[p].push(j);
     }
-    // Loops: walking up from any link must reach a root within #links steps.
-    for start in 0..robot.links.len() {
-        let mut cur = start;
-        let mut steps = 0;
-        while let Some(j) = parent_joint[cur] {
-            cur = link_idx[robot.joints[j].parent.link.as_str()];
-            steps += 1;
-            if steps > robot.links.len() {
-                return Err(err(
-                    format!("joint '{}'", robot.joints[j].name),
-                    "the joints form a closed loop (a URDF must be a tree)",
-                ));
-            }
-        }
-    }
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&i| parent_joint[i].is_none())
         .collect();
+    // Loops: every link has at most one parent, so a link not reached from a root lies on (or
+    // below) a cycle. One pass down from the roots, then one walk up the cycle to name a joint.
+    let mut reached = vec![false; robot.links.len()];
+    let mut stack = roots.clone();
+    while let Some(l) = stack.pop() {
+        reached[l] = true;
+        stack.extend(
+            children[l]
+                .iter()
+                .map(|&j| link_idx[robot.joints[j].child.as_str()]),
+        );
+    }
+    if let Some(start) = reached.iter().position(|r| !r) {
+        let mut seen = vec![false; robot.links.len()];
+        let mut cur = start;
+        let mut j = 0;
+        while !seen[cur] {
+            seen[cur] = true;
+            j = parent_joint[cur].expect("a link off the tree has a parent");
+            cur = link_idx[robot.joints[j].parent.as_str()];
+        }
+        return Err(err(
+            format!("joint '{}'", robot.joints[j].name),
+            "the joints form a closed loop (a URDF must be a tree)",
+        ));
+    }
     if roots.len() > 1 {
         let names: Vec<&str> = roots
             .iter()
@@ -295,8 +299,8 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             .ok_or_else(|| err("base_link", format!("no link named '{b}'")))?,
         None => roots[0],
     };
-    let is_movable = |j: usize| robot.joints[j].joint_type != urdf_rs::JointType::Fixed;
-    let child_of = |j: usize| link_idx[robot.joints[j].child.link.as_str()];
+    let is_movable = |j: usize| robot.joints[j].kind != urdf_xml::JointKind::Fixed;
+    let child_of = |j: usize| link_idx[robot.joints[j].child.as_str()];
 
     let tip = match tip_link {
         Some(t) => *link_idx
@@ -344,7 +348,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         match parent_joint[cur] {
             Some(j) => {
                 path.push(j);
-                cur = link_idx[robot.joints[j].parent.link.as_str()];
+                cur = link_idx[robot.joints[j].parent.as_str()];
             }
             None => {
                 return Err(err(
@@ -377,15 +381,15 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         t_link *= pose(&el, &joint.origin)?;
         let c = child_of(j);
         link_frames.insert(c, t_link);
-        let kind = match joint.joint_type {
-            urdf_rs::JointType::Fixed => None,
-            urdf_rs::JointType::Revolute => Some(UrdfJointKind::Revolute),
-            urdf_rs::JointType::Continuous => Some(UrdfJointKind::Continuous),
-            urdf_rs::JointType::Prismatic => Some(UrdfJointKind::Prismatic),
-            ref other => {
+        let kind = match joint.kind {
+            urdf_xml::JointKind::Fixed => None,
+            urdf_xml::JointKind::Revolute => Some(UrdfJointKind::Revolute),
+            urdf_xml::JointKind::Continuous => Some(UrdfJointKind::Continuous),
+            urdf_xml::JointKind::Prismatic => Some(UrdfJointKind::Prismatic),
+            other => {
                 let t = match other {
-                    urdf_rs::JointType::Floating => "floating",
-                    urdf_rs::JointType::Planar => "planar",
+                    urdf_xml::JointKind::Floating => "floating",
+                    urdf_xml::JointKind::Planar => "planar",
                     _ => "spherical",
                 };
                 return Err(err(
@@ -405,7 +409,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
                      coordinate)",
                 ));
             }
-            let a = finite3(&el, "axis xyz", &joint.axis.xyz.0)?;
+            let a = finite3(&el, "axis xyz", &joint.axis)?;
             if a.norm() < 1e-9 {
                 return Err(err(&el, "axis xyz is the zero vector"));
             }
@@ -448,7 +452,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             body_frames.push(t_link);
             body_of_link.insert(c, slist.len());
         } else {
-            let parent = link_idx[joint.parent.link.as_str()];
+            let parent = link_idx[joint.parent.as_str()];
             let b = body_of_link[&parent];
             body_of_link.insert(c, b);
         }
