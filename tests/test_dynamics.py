@@ -184,16 +184,19 @@ class TestBadInput:
             self.robot.rnea(np.zeros((2, 3)), np.zeros((3, 3)), np.zeros(3))
 
     def test_invalid_inertias_rejected_at_construction(self):
+        # physically impossible: a warning, or a ValueError with strict=True (issue 13.3)
         M, S, Mlist, Glist = arm3_lists()
         bad = Glist.copy(); bad[1, 0, 0] = -1.0
-        with pytest.raises(ValueError, match="^Glist\\[1\\]: not positive definite"):
+        with pytest.raises(ValueError, match="^Glist\\[1\\] \\(link 'link2'\\): not positive definite"):
+            mrkit.OpenChain.from_mr(M, S, Mlist, bad, strict=True)
+        with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning, match="Glist\\[1\\]"):
             mrkit.OpenChain.from_mr(M, S, Mlist, bad)
         asym = Glist.copy(); asym[2, 0, 1] = 0.01
         with pytest.raises(ValueError, match="^Glist\\[2\\]: a spatial inertia must be symmetric"):
             mrkit.OpenChain.from_mr(M, S, Mlist, asym)
         masses = Glist.copy(); masses[0, 5, 5] = 1.0
-        with pytest.raises(ValueError, match="^Glist\\[0\\]: the lower-right 3x3 block"):
-            mrkit.OpenChain.from_mr(M, S, Mlist, masses)
+        with pytest.raises(ValueError, match="^Glist\\[0\\] \\(link 'link1'\\): the lower-right 3x3 block"):
+            mrkit.OpenChain.from_mr(M, S, Mlist, masses, strict=True)
 
     def test_wrong_link_frame_count(self):
         M, S, Mlist, Glist = arm3_lists()

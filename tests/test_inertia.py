@@ -132,3 +132,129 @@ def test_combine_sums_about_the_common_centre_of_mass():
     np.testing.assert_allclose(G[:3, 3:], 0.0, atol=1e-14)
     with pytest.raises(ValueError, match="^bodies\\[1\\]"):
         inertia.combine([G1, -np.eye(6)], [T1, T2])
+
+
+# ------------------------------------------------------------- inertias as users have them
+# (issue 13.3: compute with physically impossible inertias, warn once in the idiomatic API)
+
+import warnings  # noqa: E402
+
+import modern_robotics as ref  # noqa: E402
+
+from mrkit import modern_robotics as mr  # noqa: E402
+
+
+def random_spd_robot(rng, n):
+    """Random kinematics and random symmetric positive definite 6 x 6 Glist (no rigid-body
+    structure), as course code tests dynamics."""
+    Slist = np.zeros((6, n))
+    for i in range(n):
+        w = rng.normal(size=3); w /= np.linalg.norm(w)
+        Slist[:3, i], Slist[3:, i] = w, -np.cross(w, rng.normal(size=3))
+    Mlist = []
+    for _ in range(n + 1):
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+        T[:3, 3] = rng.normal(size=3)
+        Mlist.append(T)
+    Glist = []
+    for _ in range(n):
+        A = rng.normal(size=(6, 6))
+        Glist.append(A @ A.T + 0.1 * np.eye(6))
+    return np.array(Mlist), np.array(Glist), Slist
+
+
+@pytest.mark.parametrize("seed", range(100))
+def test_drop_in_computes_with_random_spd_inertias_as_the_reference(seed):
+    rng = np.random.default_rng(1000 + seed)
+    n = int(rng.integers(1, 7))
+    Ml, Gl, S = random_spd_robot(rng, n)
+    th, dth, ddth = rng.normal(size=(3, n))
+    g, Ftip, tau = np.array([0, 0, -9.8]), rng.normal(size=6), rng.normal(size=n)
+    close = dict(rtol=1e-9, atol=1e-9)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the drop-in does not warn (docs/modern_robotics_differences.md)
+        np.testing.assert_allclose(mr.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S),
+                                   ref.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S), **close)
+        np.testing.assert_allclose(mr.MassMatrix(th, Ml, Gl, S), ref.MassMatrix(th, Ml, Gl, S),
+                                   **close)
+        np.testing.assert_allclose(mr.VelQuadraticForces(th, dth, Ml, Gl, S),
+                                   ref.VelQuadraticForces(th, dth, Ml, Gl, S), **close)
+        np.testing.assert_allclose(mr.GravityForces(th, g, Ml, Gl, S),
+                                   ref.GravityForces(th, g, Ml, Gl, S), **close)
+        np.testing.assert_allclose(mr.EndEffectorForces(th, Ftip, Ml, Gl, S),
+                                   ref.EndEffectorForces(th, Ftip, Ml, Gl, S), **close)
+        np.testing.assert_allclose(mr.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
+                                   ref.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
+                                   rtol=1e-7, atol=1e-7)
+        eint = rng.normal(size=n)
+        args = (th, dth, eint, g, Ml, Gl, S, th + 0.1, dth, ddth, 2.0, 0.5, 1.0)
+        np.testing.assert_allclose(mr.ComputedTorque(*args), ref.ComputedTorque(*args), **close)
+        if seed % 10 == 0:  # the trajectory functions loop over the same entry points
+            k = 4
+            taumat, Ftipmat = rng.normal(size=(k, n)), np.zeros((k, 6))
+            a = mr.ForwardDynamicsTrajectory(th, dth, taumat, g, Ftipmat, Ml, Gl, S, 1e-3, 2)
+            b = ref.ForwardDynamicsTrajectory(th, dth, taumat, g, Ftipmat, Ml, Gl, S, 1e-3, 2)
+            np.testing.assert_allclose(a[0], b[0], rtol=1e-7, atol=1e-9)
+            thd = np.tile(th, (k, 1))
+            a = mr.SimulateControl(th, dth, g, Ftipmat, Ml, Gl, S, thd, 0 * thd, 0 * thd, g, Ml,
+                                   Gl, 1.0, 0.1, 1.0, 1e-3, 2)
+            b = ref.SimulateControl(th, dth, g, Ftipmat, Ml, Gl, S, thd, 0 * thd, 0 * thd, g, Ml,
+                                    Gl, 1.0, 0.1, 1.0, 1e-3, 2)
+            np.testing.assert_allclose(a[0], b[0], rtol=1e-7, atol=1e-9)
+
+
+def test_idiomatic_api_warns_once_naming_the_links_and_strict_refuses():
+    rng = np.random.default_rng(7)
+    Ml, Gl, S = random_spd_robot(rng, 3)
+    M = Ml[0] @ Ml[1] @ Ml[2] @ Ml[3]
+    with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning) as rec:
+        chain = mrkit.OpenChain(M, S, Ml, Gl, link_names=["b", "x", "y", "z"])
+    assert len(rec) == 1
+    assert all(f"link '{n}'" in str(rec[0].message) for n in "xyz")
+    th = rng.normal(size=3)
+    np.testing.assert_allclose(chain.mass_matrix(th), ref.MassMatrix(th, Ml, Gl, S), rtol=1e-10)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        chain.mass_matrix(th)  # computing does not warn again
+    with pytest.raises(ValueError, match=r"^Glist\[0\] \(link 'x'\)"):
+        mrkit.OpenChain(M, S, Ml, Gl, link_names=["b", "x", "y", "z"], strict=True)
+    with pytest.raises(ValueError, match="no mass distribution"):
+        inertia.validate(inertia.spatial_inertia(1.0) + np.diag([1, 1, 3, 0, 0, 0.0]))
+
+
+@pytest.mark.parametrize("G, why", [
+    (np.full((6, 6), np.nan), "NaN|non-finite|finite"),
+    (np.eye(6) + 0.1 * np.triu(np.ones((6, 6)), 1), "symmetric"),
+    (np.diag([1.0, 1, 1, -1, -1, -1]), "positive mass"),
+])
+def test_only_inertias_without_an_answer_raise(G, why):
+    S = np.eye(6)[:, [2]]
+    with pytest.raises(ValueError, match=why):
+        mrkit.OpenChain(np.eye(4), S, [np.eye(4)] * 2, [G])
+    with pytest.raises(ValueError, match=why):
+        mr.MassMatrix([0.0], [np.eye(4)] * 2, [G], S)
+
+
+def test_round_off_moments_pass_and_real_violations_warn():
+    # iCub r_hip_2: ixx = iyy = -5.42e-20 with m = 0.526 kg is round-off, not a bad model
+    G = inertia.spatial_inertia(0.526, [0.0, 0.0, 0.0], np.zeros((3, 3)))
+    G[0, 0] = G[1, 1] = -5.42e-20
+    inertia.validate(G)
+    # romeo_small RShoulderYawLink: 0.006565 > 0.000679 + 0.000662 (triangle inequality)
+    G2 = inertia.spatial_inertia(1.0, [0.0, 0.0, 0.1], np.eye(3) * 1e-3)
+    G2[:3, :3] += np.diag([0.000679, 0.000662, 0.006565]) - 1e-3 * np.eye(3)
+    assert not inertia.is_valid(G2)
+    with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning, match="triangle"):
+        mrkit.OpenChain(np.eye(4), np.eye(6)[:, [2]], [np.eye(4)] * 2, [G2])
+
+
+def test_massless_body_with_rotational_inertia_is_kept():
+    # URDF allows it and Pinocchio keeps it: a joint turning it needs torque
+    G = np.diag([0.5, 0.5, 0.5, 0.0, 0.0, 0.0])
+    inertia.validate(G)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        chain = mrkit.OpenChain(np.eye(4), np.eye(6)[:, [2]], [np.eye(4)] * 2, [G])
+    np.testing.assert_allclose(chain.mass_matrix([0.3]), [[0.5]])
+    np.testing.assert_allclose(chain.forward_dynamics([0.3], [0.0], [1.0], g=[0, 0, 0]), [2.0])

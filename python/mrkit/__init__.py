@@ -32,11 +32,13 @@ The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 
 from . import _core, control, description, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
 from .chain import OpenChain
+from .inertia import PhysicallyImpossibleInertiaWarning
 
 __version__: str = _core.__version__
 
 __all__ = [
     "OpenChain",
+    "PhysicallyImpossibleInertiaWarning",
     "control",
     "description",
     "inertia",

@@ -85,6 +85,7 @@ class OpenChain:
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
         allow_pitch: bool = False,
+        strict: bool = False,
     ) -> Self: ...
     @staticmethod
     def _from_mr(

@@ -11,6 +11,7 @@ the space frame {s}; joint vectors are ``(n,)`` with leading batch axes accepted
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Any, Sequence
 
@@ -116,7 +117,13 @@ class OpenChain(_core.OpenChain):
     :meth:`from_body` (``M``, ``Blist``) or :meth:`from_axes` (joint axes and points, as the
     exercises describe robots). The constructor ``OpenChain(M, Slist, Mlist=None, Glist=None,
     *, body=False, joint_limits=None, joint_names=None, link_names=None, velocity_limits=None,
-    effort_limits=None, allow_pitch=False)`` is the same as :meth:`from_mr`.
+    effort_limits=None, allow_pitch=False, strict=False)`` is the same as :meth:`from_mr`.
+
+    Spatial inertias no rigid body has (principal moments breaking ``I1 + I2 >= I3``, slightly
+    negative ones, off the rigid-body block structure) are computed with as given and reported
+    once per model by a :class:`mrkit.PhysicallyImpossibleInertiaWarning` naming the links;
+    ``strict=True`` raises ValueError instead. Non-finite, asymmetric or negative-mass inertias
+    always raise.
 
     Examples
     --------
@@ -146,6 +153,7 @@ class OpenChain(_core.OpenChain):
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
         allow_pitch: bool = False,
+        strict: bool = False,
     ) -> OpenChain:
         """From the reference's lists: ``M`` (4, 4), ``Slist`` (6, n) with the space-frame screw
         axes as columns, and optionally ``Mlist`` (n+1, 4, 4) and ``Glist`` (n, 6, 6) for
@@ -153,7 +161,8 @@ class OpenChain(_core.OpenChain):
 
         Joint types follow from the axes (``|omega| = 1``: revolute, ``omega = 0`` and
         ``|v| = 1``: prismatic). ``joint_limits`` is (n, 2) rows ``[lower, upper]`` (``±inf``
-        for none); names default to ``joint1..jointn`` and ``base, link1..linkn``.
+        for none); names default to ``joint1..jointn`` and ``base, link1..linkn``. ``strict``
+        refuses physically impossible inertias instead of warning.
 
         Examples
         --------
@@ -167,7 +176,7 @@ class OpenChain(_core.OpenChain):
                [ 0. ,  0.5]])
         """
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, Slist, Mlist, Glist, allow_pitch=allow_pitch, **kw)
+        return cls(M, Slist, Mlist, Glist, allow_pitch=allow_pitch, strict=strict, **kw)
 
     @classmethod
     def from_body(
@@ -183,6 +192,7 @@ class OpenChain(_core.OpenChain):
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
         allow_pitch: bool = False,
+        strict: bool = False,
     ) -> OpenChain:
         """From ``M`` and the body-frame screw axes ``Blist`` (6, n) as columns (eq. 4.16);
         ``S_i = [Ad_M] B_i``.
@@ -196,7 +206,8 @@ class OpenChain(_core.OpenChain):
         array([0., 0., 1., 0., 0., 0.])
         """
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, Blist, Mlist, Glist, body=True, allow_pitch=allow_pitch, **kw)
+        return cls(M, Blist, Mlist, Glist, body=True, allow_pitch=allow_pitch, strict=strict,
+                   **kw)
 
     @classmethod
     def from_axes(
@@ -214,6 +225,7 @@ class OpenChain(_core.OpenChain):
         link_names: Sequence[str] | None = None,
         velocity_limits: ArrayLike | None = None,
         effort_limits: ArrayLike | None = None,
+        strict: bool = False,
     ) -> OpenChain:
         """From joint axes and points, the way the exercises describe robots (section 4.1.1).
 
@@ -271,7 +283,48 @@ class OpenChain(_core.OpenChain):
         if frame not in ("space", "body"):
             raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, S, Mlist, Glist, body=frame == "body", **kw)
+        return cls(M, S, Mlist, Glist, body=frame == "body", strict=strict, **kw)
+
+    @classmethod
+    def from_urdf(
+        cls,
+        path_or_xml: str | os.PathLike[str],
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        *,
+        strict: bool = False,
+    ) -> OpenChain:
+        """The chain from ``base_link`` to ``tip_link`` of a URDF (a path, or the XML text) with
+        inertias, joint names, link names (base first) and limits; see
+        :func:`mrkit.urdf.load_urdf` for the conventions. ``strict`` refuses physically
+        impossible inertias instead of warning.
+
+        Examples
+        --------
+        >>> import mrkit
+        >>> xml = '''<robot name="r"><link name="base"/>
+        ...   <link name="arm"><inertial><origin xyz="0.5 0 0"/><mass value="1"/>
+        ...     <inertia ixx="0" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+        ...   <joint name="shoulder" type="continuous"><parent link="base"/><child link="arm"/>
+        ...     <axis xyz="0 0 1"/></joint></robot>'''
+        >>> c = mrkit.OpenChain.from_urdf(xml)
+        >>> c.joint_names, c.link_names
+        (['shoulder'], ['base', 'arm'])
+        >>> c.mass_matrix([0.0]).round(6)      # 0.02 + 1 kg * (0.5 m)^2
+        array([[0.27]])
+        """
+        from .urdf import read_urdf_text  # urdf.py imports this module
+
+        d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
+        return cls(
+            d["M"], d["Slist"], d["Mlist"], d["Glist"],
+            joint_limits=np.column_stack([d["lower"], d["upper"]]),
+            joint_names=list(d["joint_names"]),
+            link_names=[d["base_link"], *d["link_names"]],
+            velocity_limits=d["velocity"],
+            effort_limits=d["effort"],
+            strict=strict,
+        )
 
     def to_mr(self) -> tuple[_Array, _Array, _Array | None, _Array | None]:
         """``(M, Slist, Mlist, Glist)`` for the reference functions (``None`` when absent).

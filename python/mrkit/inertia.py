@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _core
 
 __all__ = [
+    "PhysicallyImpossibleInertiaWarning",
     "spatial_inertia",
     "change_frame",
     "combine",
@@ -99,9 +100,37 @@ def combine(inertias: Sequence[ArrayLike], frames: Sequence[ArrayLike]) -> tuple
     return _core.inertia_combine(list(inertias), list(frames))
 
 
+class PhysicallyImpossibleInertiaWarning(UserWarning):
+    """A model holds a spatial inertia no rigid body has (principal moments about the centre of
+    mass that are negative or break the triangle inequality ``I1 + I2 >= I3``, or a 6 x 6 matrix
+    without the rigid-body block structure).
+
+    The dynamics is well defined for any symmetric 6 x 6 matrix, so :class:`mrkit.OpenChain`
+    computes with it and warns once per model, naming the links; ``OpenChain(...,
+    strict=True)`` (or :func:`validate`) refuses it instead. Filter it as any warning::
+
+        warnings.filterwarnings("ignore", category=mrkit.PhysicallyImpossibleInertiaWarning)
+
+    Examples
+    --------
+    >>> import warnings, numpy as np, mrkit
+    >>> G = np.diag([1.0, 1.0, 3.0, 1.0, 1.0, 1.0])          # 1 + 1 < 3
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     chain = mrkit.OpenChain(np.eye(4), np.eye(6)[:, [2]], [np.eye(4)] * 2, [G])
+    >>> w[0].category.__name__, "link 'link1'" in str(w[0].message)
+    ('PhysicallyImpossibleInertiaWarning', True)
+    >>> chain.mass_matrix([0.0])
+    array([[3.]])
+    """
+
+
 def validate(G: ArrayLike, name: str = "G") -> None:
     """Raise ValueError (naming ``name`` and the violated property) unless ``G`` is a physically
-    possible spatial inertia.
+    possible spatial inertia (the strict check; models only warn, see
+    :class:`PhysicallyImpossibleInertiaWarning`). Moments about the centre of mass are compared
+    with the absolute tolerance ``1e-9 (|A| + m * 1 m^2)`` (``A`` the upper-left block), so a
+    point-like link whose moments are round-off (``-5e-20``) passes.
 
     Examples
     --------
@@ -109,7 +138,7 @@ def validate(G: ArrayLike, name: str = "G") -> None:
     >>> mrkit.inertia.validate(np.diag([1.0, 1.0, 3.0, 1.0, 1.0, 1.0]))
     Traceback (most recent call last):
         ...
-    ValueError: G: principal moments about the centre of mass 1.000000, 1.000000, 3.000000 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
+    ValueError: G: principal moments about the centre of mass 1.000000e0, 1.000000e0, 3.000000e0 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
     """
     _core.inertia_validate(G, name)
 

@@ -142,24 +142,3 @@ def to_urdf(
     if path is not None:
         Path(path).write_text(xml, encoding="utf-8")
     return xml
-
-
-def _from_urdf(
-    cls: type, path_or_xml: PathOrXml, base_link: str | None = None, tip_link: str | None = None
-) -> Any:
-    """The chain from ``base_link`` to ``tip_link`` of a URDF (see :func:`mrkit.urdf.load_urdf`)
-    as an OpenChain with inertias, joint names, link names (base first) and limits."""
-    d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
-    return cls(
-        d["M"], d["Slist"], d["Mlist"], d["Glist"],
-        joint_limits=np.column_stack([d["lower"], d["upper"]]),
-        joint_names=list(d["joint_names"]),
-        link_names=[d["base_link"], *d["link_names"]],
-        velocity_limits=d["velocity"],
-        effort_limits=d["effort"],
-    )
-
-
-# Thin wiring on the OpenChain class (kept here so that chain.py stays the kinematics module's);
-# ``chain.to_urdf()`` is a method of the compiled class itself (crates/mrkit-py/src/urdf.rs).
-OpenChain.from_urdf = classmethod(_from_urdf)  # type: ignore[attr-defined]

@@ -218,6 +218,37 @@ fn build(
     Ok(chain)
 }
 
+/// The physically impossible inertias of a chain (see `mrkit::spatial::inertia::
+/// check_computable`): with `strict` a ValueError naming the first one, otherwise one
+/// `mrkit.PhysicallyImpossibleInertiaWarning` per model naming every such link.
+pub fn check_inertias(py: Python<'_>, chain: &OpenChain, strict: bool) -> PyResult<()> {
+    let Some(li) = chain.inertias() else {
+        return Ok(());
+    };
+    if li.impossible.is_empty() {
+        return Ok(());
+    }
+    let names = chain.link_names();
+    let describe = |(i, reason): &(usize, String)| {
+        let link = names.get(i + 1).map(String::as_str).unwrap_or("?");
+        format!("Glist[{i}] (link '{link}'): {reason}")
+    };
+    if strict {
+        return Err(PyValueError::new_err(describe(&li.impossible[0])));
+    }
+    let all: Vec<String> = li.impossible.iter().map(describe).collect();
+    let cls = py
+        .import("mrkit.inertia")?
+        .getattr("PhysicallyImpossibleInertiaWarning")?;
+    let msg = std::ffi::CString::new(format!(
+        "physically impossible spatial inertia (no rigid body has it; dynamics computes with it \
+         as given, strict=True refuses it): {}",
+        all.join("; ")
+    ))
+    .unwrap_or_default();
+    PyErr::warn(py, &cls, &msg, 1)
+}
+
 fn mat_to_py<'py, const R: usize, const C: usize>(
     py: Python<'py>,
     m: &nalgebra::SMatrix<f64, R, C>,
@@ -248,9 +279,10 @@ impl PyOpenChain {
     #[new]
     #[pyo3(signature = (M, Slist, Mlist=None, Glist=None, *, body=false, joint_limits=None,
         joint_names=None, link_names=None, velocity_limits=None, effort_limits=None,
-        allow_pitch=false))]
+        allow_pitch=false, strict=false))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn py_new(
+        py: Python<'_>,
         M: &Bound<'_, PyAny>,
         Slist: &Bound<'_, PyAny>,
         Mlist: Option<&Bound<'_, PyAny>>,
@@ -262,22 +294,23 @@ impl PyOpenChain {
         velocity_limits: Option<&Bound<'_, PyAny>>,
         effort_limits: Option<&Bound<'_, PyAny>>,
         allow_pitch: bool,
+        strict: bool,
     ) -> PyResult<Self> {
-        Ok(PyOpenChain {
-            inner: build(
-                M,
-                Slist,
-                Mlist,
-                Glist,
-                body,
-                joint_limits,
-                joint_names,
-                link_names,
-                velocity_limits,
-                effort_limits,
-                allow_pitch,
-            )?,
-        })
+        let inner = build(
+            M,
+            Slist,
+            Mlist,
+            Glist,
+            body,
+            joint_limits,
+            joint_names,
+            link_names,
+            velocity_limits,
+            effort_limits,
+            allow_pitch,
+        )?;
+        check_inertias(py, &inner, strict)?;
+        Ok(PyOpenChain { inner })
     }
 
     /// Build from the reference's lists: M (4, 4), Slist (6, n) space screw axes as columns,
@@ -286,16 +319,17 @@ impl PyOpenChain {
     #[pyo3(signature = (M, Slist, Mlist=None, Glist=None))]
     #[allow(non_snake_case)]
     fn _from_mr(
+        py: Python<'_>,
         M: &Bound<'_, PyAny>,
         Slist: &Bound<'_, PyAny>,
         Mlist: Option<&Bound<'_, PyAny>>,
         Glist: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        Ok(PyOpenChain {
-            inner: build(
-                M, Slist, Mlist, Glist, false, None, None, None, None, None, false,
-            )?,
-        })
+        let inner = build(
+            M, Slist, Mlist, Glist, false, None, None, None, None, None, false,
+        )?;
+        check_inertias(py, &inner, false)?;
+        Ok(PyOpenChain { inner })
     }
 
     /// Number of joints.

@@ -4,8 +4,10 @@ Same names, argument order, defaults and return types as the reference ``modern_
 The reference recomputes everything from ``Mlist``, ``Glist`` and ``Slist`` on every call and
 builds the mass matrix from n inverse-dynamics passes and inverts it; these read the lists once
 per call in Rust and run RNEA, CRBA and ABA there (``ForwardDynamicsTrajectory`` reproduces the
-reference's explicit Euler integration step for step). Every ``Glist`` entry is checked to be a
-physically possible spatial inertia (ValueError naming ``Glist[i]`` otherwise).
+reference's explicit Euler integration step for step). Like the reference, they compute with
+any symmetric 6 x 6 ``Glist`` entry (random positive definite matrices, inertias breaking the
+triangle inequality) without a warning; only non-finite entries, wrong shapes, asymmetric
+matrices and negative masses raise ValueError naming ``Glist[i]``.
 """
 
 from __future__ import annotations

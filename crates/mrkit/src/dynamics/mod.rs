@@ -378,7 +378,8 @@ pub(crate) fn check_call(
 
 /// Build mass properties directly from the reference's raw lists (`Mlist`, `Glist`, `Slist`),
 /// as the drop-in functions receive them on every call: shapes and finiteness are checked and
-/// every `G_i` is validated as a spatial inertia, but the transforms are not projected or tested
+/// every `G_i` must be a symmetric matrix with nonnegative mass (physically impossible ones are
+/// computed with, as the reference does), but the transforms are not projected or tested
 /// for SE(3) membership (the reference does not either).
 pub fn link_inertias_from_raw(
     m_list: Vec<Matrix4<f64>>,
@@ -389,8 +390,8 @@ pub fn link_inertias_from_raw(
 }
 
 /// The one place `LinkInertias` are made: list lengths, then `check_frame(i, M_{i-1,i})` on
-/// every link frame, then every `G_i` validated as a spatial inertia (symmetric, rigid-body
-/// structure, positive semidefinite, triangle inequality), then the home frames
+/// every link frame, then every `G_i` checked as a spatial inertia (errors for what cannot be
+/// computed with; physically impossible ones are listed in `impossible`), then the home frames
 /// `M_{0,i} = M_{0,1} ... M_{i-1,i}` and the joint axes in the link frames
 /// `A_i = [Ad_{M_{0,i}^{-1}}] S_i` (book eq. 8.49).
 pub(crate) fn build_link_inertias(
@@ -417,8 +418,12 @@ pub(crate) fn build_link_inertias(
     for (i, mi) in m_list.iter().enumerate() {
         check_frame(i, mi)?;
     }
+    let mut impossible = Vec::new();
     for (i, g) in g_list.iter().enumerate() {
-        crate::spatial::inertia::validate_named(g, &format!("Glist[{i}]"))?;
+        if let Some(reason) = crate::spatial::inertia::check_computable(g, &format!("Glist[{i}]"))?
+        {
+            impossible.push((i, reason));
+        }
     }
     let mut home_frames = Vec::with_capacity(n + 1);
     let mut acc = Xf::default();
@@ -435,6 +440,7 @@ pub(crate) fn build_link_inertias(
         g_list,
         home_frames,
         a_list,
+        impossible,
     })
 }
 

@@ -73,6 +73,9 @@ pub struct LinkInertias {
     pub home_frames: Vec<Matrix4<f64>>,
     /// `A_i = [Ad_{M_{0,i}⁻¹}] S_i`: joint i's screw axis in link frame {i} (n entries).
     pub a_list: Vec<Vector6<f64>>,
+    /// The links whose `G_i` no rigid body has (index, reason; see
+    /// [`crate::spatial::inertia::check_computable`]). Dynamics computes with them as given.
+    pub impossible: Vec<(usize, String)>,
 }
 
 /// A serial robot: home configuration, screw axes (space and body), joints and optional inertias.

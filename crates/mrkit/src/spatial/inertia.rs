@@ -163,78 +163,101 @@ pub fn check_rotational(i: &Matrix3<f64>, arg: &str) -> Result<()> {
 /// Validate a 6×6 spatial inertia: finite, symmetric, rigid-body structure (m·I₃ lower-right
 /// block, coupling blocks m[c] and m[c]ᵀ), m > 0 (or G = 0 exactly for a massless link), and a
 /// rotational inertia about the centre of mass that is positive semidefinite with principal
-/// moments obeying the triangle inequality. The error names the violated property.
+/// moments obeying the triangle inequality. The error names the violated property. This is the
+/// strict check (`OpenChain(..., strict=True)`, `mrkit.inertia.validate`); models are built with
+/// [`check_computable`], which only refuses what cannot be computed with.
 pub fn validate(g: &Matrix6<f64>) -> Result<()> {
     validate_named(g, "G")
 }
 
 /// [`validate`] with the argument name used in the error message (e.g. "Glist[2]").
 pub fn validate_named(g: &Matrix6<f64>, arg: &str) -> Result<()> {
+    match check_computable(g, arg)? {
+        Some(reason) => Err(MrError::invalid(arg, reason)),
+        None => Ok(()),
+    }
+}
+
+/// Length of the absolute part of the tolerance on rotational inertias (m): moments about the
+/// centre of mass are compared with `INERTIA_TOL · (|A| + m·L²)`, where `|A|` is the largest entry
+/// of the upper-left block (about the frame's origin). A near-zero tensor (a point-like link
+/// whose moments are round-off such as −5e-20 kg·m²) is then judged against its mass, not
+/// against its own vanishing size.
+pub const INERTIA_LENGTH: f64 = 1.0;
+
+/// The checks every model runs on a spatial inertia. Refused (an error naming `arg`), because
+/// nothing can be computed with it: non-finite entries, an asymmetric matrix, a negative mass
+/// (a negative diagonal entry of the lower-right block). Returned as `Some(reason)`, because the
+/// dynamics is well defined for any symmetric 6×6 matrix but no rigid body has it: a
+/// lower-right block that is not m·I₃, coupling blocks that are not m[c], a rotational inertia
+/// about the centre of mass that is not positive semidefinite or breaks the triangle inequality
+/// `I₁ + I₂ ≥ I₃`. A zero matrix, and a massless body with a valid rotational inertia (URDF
+/// allows it), are physically possible.
+pub fn check_computable(g: &Matrix6<f64>, arg: &str) -> Result<Option<String>> {
     if g.iter().any(|x| !x.is_finite()) {
         return Err(MrError::non_finite(arg));
     }
     if g.iter().all(|&x| x == 0.0) {
-        return Ok(());
+        return Ok(None);
     }
     let scale = g.abs().max();
     let tol = INERTIA_TOL * scale;
     if (g - g.transpose()).abs().max() > tol {
         return Err(MrError::invalid(arg, "a spatial inertia must be symmetric"));
     }
-    let m = g[(3, 3)];
-    if m <= 0.0 {
+    let m_min = g[(3, 3)].min(g[(4, 4)]).min(g[(5, 5)]);
+    if m_min < -tol {
         return Err(MrError::invalid(
             arg,
-            format!("a spatial inertia needs a positive mass G[3,3] = G[4,4] = G[5,5], got {m}"),
+            format!(
+                "a spatial inertia needs a positive mass G[3,3] = G[4,4] = G[5,5] (or zero for \
+                 a massless link), got {m_min}"
+            ),
         ));
     }
+    let m = g[(3, 3)];
     let lr = g.fixed_view::<3, 3>(3, 3);
     if (lr - Matrix3::identity() * m).abs().max() > tol {
-        return Err(MrError::invalid(
-            arg,
+        return Ok(Some(
             "the lower-right 3x3 block of a spatial inertia must be m*I (one mass for all \
-             three directions)",
+             three directions)"
+                .into(),
         ));
     }
     let ur = g.fixed_view::<3, 3>(0, 3).into_owned();
     if (ur + ur.transpose()).abs().max() > 2.0 * tol {
-        return Err(MrError::invalid(
-            arg,
-            "the upper-right 3x3 block of a spatial inertia must be skew-symmetric (m[c] for the \
-             centre of mass c)",
+        return Ok(Some(
+            "the upper-right 3x3 block of a spatial inertia must be skew-symmetric (m[c] for \
+             the centre of mass c)"
+                .into(),
+        ));
+    }
+    if m <= tol && ur.abs().max() > tol {
+        return Ok(Some(
+            "a massless body has no coupling blocks (upper-right 3x3 block must be 0)".into(),
         ));
     }
     let (_, _, i_com) = decompose(g);
     // Shifting the inertia to the centre of mass subtracts m|c|²-sized terms: compare with the
-    // size of the original block, not of the (possibly much smaller) result.
-    let top_scale = g
-        .fixed_view::<3, 3>(0, 0)
-        .abs()
-        .max()
-        .max(f64::MIN_POSITIVE);
-    let tol_i = INERTIA_TOL * top_scale;
+    // size of the original block and the mass, not with the (possibly much smaller) result.
+    let top_scale = g.fixed_view::<3, 3>(0, 0).abs().max();
+    let tol_i = INERTIA_TOL * (top_scale + m.max(0.0) * INERTIA_LENGTH * INERTIA_LENGTH);
     let ev = i_com.symmetric_eigenvalues();
     if ev.min() < -tol_i {
-        return Err(MrError::invalid(
-            arg,
-            format!(
-                "not positive definite: the rotational inertia about the centre of mass has \
-                 principal moments {:.6}, {:.6}, {:.6}",
-                ev[0], ev[1], ev[2]
-            ),
-        ));
+        return Ok(Some(format!(
+            "not positive definite: the rotational inertia about the centre of mass has \
+             principal moments {:.6e}, {:.6e}, {:.6e}",
+            ev[0], ev[1], ev[2]
+        )));
     }
     if 2.0 * ev.max() > ev.sum() + tol_i {
-        return Err(MrError::invalid(
-            arg,
-            format!(
-                "principal moments about the centre of mass {:.6}, {:.6}, {:.6} violate the \
-                 triangle inequality I1 + I2 >= I3 (no mass distribution has them)",
-                ev[0], ev[1], ev[2]
-            ),
-        ));
+        return Ok(Some(format!(
+            "principal moments about the centre of mass {:.6e}, {:.6e}, {:.6e} violate the \
+             triangle inequality I1 + I2 >= I3 (no mass distribution has them)",
+            ev[0], ev[1], ev[2]
+        )));
     }
-    Ok(())
+    Ok(None)
 }
 
 /// Principal moments (ascending) and principal axes (columns, right-handed) of a rotational
