@@ -355,8 +355,6 @@ MIXED = read("mixed.urdf")
          "joint 'j2'.*floating"),
         (MIXED.replace('type="prismatic"', 'type="planar"'), None, "tool0", "joint 'j2'.*planar"),
         (MIXED.replace('type="prismatic"', 'type="telescopic"'), None, "tool0", "malformed"),
-        (MIXED.replace('<axis xyz="0 0.6 0.8"/>', '<axis xyz="0 0.6 0.8"/><mimic joint="j1"/>'),
-         None, "tool0", "joint 'j2'.*mimic"),
         (MIXED.replace('xyz="0.1 0 0.4"', 'xyz="0.1 NaN 0.4"'), None, "tool0",
          "joint 'j2'.*NaN"),
         (MIXED.replace('<mass value="1.5"/>', '<mass value="nan"/>'), None, "tool0",

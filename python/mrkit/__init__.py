@@ -33,10 +33,12 @@ The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 from . import _core, control, description, inertia, plot, robots, se3, so3, spatial, trajectory, urdf
 from .chain import OpenChain
 from .inertia import PhysicallyImpossibleInertiaWarning
+from .mimic import MimicChain
 
 __version__: str = _core.__version__
 
 __all__ = [
+    "MimicChain",
     "OpenChain",
     "PhysicallyImpossibleInertiaWarning",
     "control",

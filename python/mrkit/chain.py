@@ -297,7 +297,8 @@ class OpenChain(_core.OpenChain):
         """The chain from ``base_link`` to ``tip_link`` of a URDF (a path, or the XML text) with
         inertias, joint names, link names (base first) and limits; see
         :func:`mrkit.urdf.load_urdf` for the conventions. ``strict`` refuses physically
-        impossible inertias instead of warning.
+        impossible inertias instead of warning. A chain with mimic joints raises ValueError:
+        it is a :class:`mrkit.MimicChain` (``MimicChain.from_urdf``).
 
         Examples
         --------
@@ -313,9 +314,9 @@ class OpenChain(_core.OpenChain):
         >>> c.mass_matrix([0.0]).round(6)      # 0.02 + 1 kg * (0.5 m)^2
         array([[0.27]])
         """
-        from .urdf import read_urdf_text  # urdf.py imports this module
+        from .urdf import _uncoupled_dict  # urdf.py imports this module
 
-        d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
+        d = _uncoupled_dict(path_or_xml, base_link, tip_link)
         return cls(
             d["M"], d["Slist"], d["Mlist"], d["Glist"],
             joint_limits=np.column_stack([d["lower"], d["upper"]]),

@@ -17,8 +17,12 @@ links of its tree in the book's description (:class:`mrkit.description.RobotDesc
   other branches of a tree) are left out, and so is what is attached to the base (it does not
   move). Meshes are never read.
 
-Malformed XML, a joint naming a missing link, loops, floating/planar joints or mimic joints on the
-chain, NaN values and a tip that is not below the base raise ``ValueError`` naming the element.
+Malformed XML, a joint naming a missing link, loops, floating/planar joints on the chain, NaN
+values and a tip that is not below the base raise ``ValueError`` naming the element. A chain with
+mimic joints is a :class:`mrkit.MimicChain` (``MimicChain.from_urdf``): ``load_urdf`` and
+``OpenChain.from_urdf`` refuse it, since its joints are not independent coordinates. Visual,
+collision, material and other elements are never read, so an empty ``<texture/>`` or a missing
+mesh does not stop an import.
 
 :func:`to_urdf` writes a URDF that loads back to the same kinematics and dynamics.
 """
@@ -49,6 +53,29 @@ def read_urdf_text(path_or_xml: PathOrXml) -> str:
     if not p.is_file():
         raise ValueError(f"urdf: {str(path_or_xml)!r} is neither URDF text nor an existing file")
     return p.read_text(encoding="utf-8")
+
+
+def _chain_dict(path_or_xml: PathOrXml, base_link: str | None,
+                tip_link: str | None) -> dict[str, Any]:
+    """The chain as the core's dict (with the mimic coupling)."""
+    return dict(_core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link))
+
+
+def _uncoupled_dict(path_or_xml: PathOrXml, base_link: str | None,
+                    tip_link: str | None) -> dict[str, Any]:
+    """:func:`_chain_dict`, refusing a chain with mimic joints (its joints are not its
+    coordinates, so ``M, Slist`` cannot describe it)."""
+    d = _chain_dict(path_or_xml, base_link, tip_link)
+    if d["coupled"]:
+        names, coords = d["joint_names"], d["coordinate_names"]
+        i = next(i for i, c in enumerate(d["mimic_coordinate"])
+                 if names[i] != coords[c] or d["mimic_multiplier"][i] != 1.0
+                 or d["mimic_offset"][i] != 0.0)
+        raise ValueError(
+            f"joint '{names[i]}': a mimic joint is on the chain (it follows "
+            f"'{coords[d['mimic_coordinate'][i]]}'), so its joints are not independent "
+            "coordinates; load it with mrkit.MimicChain.from_urdf")
+    return d
 
 
 def load_urdf(
@@ -82,7 +109,7 @@ def load_urdf(
     >>> robot.Mlist[0][:3, 3].tolist(), float(robot.Glist[0][3, 3])
     ([0.5, 0.0, 0.0], 2.0)
     """
-    d = _core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link)
+    d = _uncoupled_dict(path_or_xml, base_link, tip_link)
     return RobotDescription(
         name=d["robot_name"],
         M=d["M"],

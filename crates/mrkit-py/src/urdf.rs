@@ -82,6 +82,43 @@ fn chain_dict<'py>(py: Python<'py>, c: &UrdfChain) -> PyResult<Bound<'py, PyDict
     d.set_item("base_link", c.base_link.clone())?;
     d.set_item("tip_link", c.tip_link.clone())?;
     d.set_item("robot_name", c.robot_name.clone())?;
+    // Mimic joints: chain joint i moves as multiplier[i] * q[coordinate[i]] + offset[i].
+    d.set_item("coupled", c.is_coupled())?;
+    let co = &c.coordinates;
+    d.set_item(
+        "coordinate_names",
+        co.iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "coordinate_types",
+        c.coordinate_kinds
+            .iter()
+            .map(|k| k.as_str())
+            .collect::<Vec<_>>(),
+    )?;
+    for (key, vals) in [
+        ("coordinate_lower", co.iter().map(|j| j.lower).collect()),
+        ("coordinate_upper", co.iter().map(|j| j.upper).collect()),
+        (
+            "coordinate_velocity",
+            co.iter().map(|j| j.velocity_limit).collect(),
+        ),
+        (
+            "coordinate_effort",
+            co.iter().map(|j| j.effort_limit).collect(),
+        ),
+        (
+            "mimic_multiplier",
+            c.coupling.iter().map(|m| m.multiplier).collect(),
+        ),
+        ("mimic_offset", c.coupling.iter().map(|m| m.offset).collect()),
+    ] {
+        d.set_item(key, vec_array(py, vals)?)?;
+    }
+    d.set_item(
+        "mimic_coordinate",
+        c.coupling.iter().map(|m| m.coordinate).collect::<Vec<_>>(),
+    )?;
     Ok(d)
 }
 

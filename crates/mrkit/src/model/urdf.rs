@@ -103,11 +103,47 @@ pub struct UrdfChain {
     pub link_names: Vec<String>,
     /// Every link merged into each moving body (child link first), n entries.
     pub body_links: Vec<Vec<String>>,
+    /// The chain's coordinates: its independent joints and the leaders of its mimic joints
+    /// (the same as `joints` when no mimic joint is on the chain).
+    pub coordinates: Vec<Joint>,
+    pub coordinate_kinds: Vec<UrdfJointKind>,
+    /// How each of the n joints follows the coordinates (n entries).
+    pub coupling: Vec<Coupling>,
+}
+
+/// Chain joint i moves as `multiplier · q[coordinate] + offset` (a URDF `<mimic>`; 1 and 0
+/// for an independent joint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    pub coordinate: usize,
+    pub multiplier: f64,
+    pub offset: f64,
 }
 
 impl UrdfChain {
-    /// The chain as an [`OpenChain`] with inertias, joint names and limits.
+    /// Whether some joint of the chain is a mimic joint (its coordinates differ from its joints).
+    pub fn is_coupled(&self) -> bool {
+        (0..self.joints.len()).any(|i| self.follows(i))
+    }
+
+    /// Whether chain joint i is not its own coordinate.
+    fn follows(&self, i: usize) -> bool {
+        let c = self.coupling[i];
+        self.coordinates[c.coordinate].name != self.joints[i].name
+            || c.multiplier != 1.0
+            || c.offset != 0.0
+    }
+
+    /// The chain as an [`OpenChain`] with inertias, joint names and limits (an error for a
+    /// chain with mimic joints, whose joints are not its coordinates).
     pub fn to_chain(&self) -> Result<OpenChain> {
+        if let Some(i) = (0..self.joints.len()).find(|&i| self.follows(i)) {
+            return Err(err(
+                format!("joint '{}'", self.joints[i].name),
+                "a mimic joint is on the chain: its joints are not independent coordinates \
+                 (load it with mrkit.MimicChain.from_urdf)",
+            ));
+        }
         let mut names = vec![self.base_link.clone()];
         names.extend(self.link_names.iter().cloned());
         OpenChain::from_space(self.m, self.slist.clone(), false)?
@@ -189,6 +225,60 @@ fn link_mass(link: &urdf_xml::Link) -> Result<MassProps> {
         mass: m,
         com: p,
         inertia: r * ic * r.transpose(),
+    })
+}
+
+/// A movable joint's description (name, type, limits) from its URDF element.
+fn joint_description(el: &str, joint: &urdf_xml::JointEl, kind: UrdfJointKind) -> Result<Joint> {
+    let lim = &joint.limit;
+    for (name, v) in [
+        ("lower", lim.lower),
+        ("upper", lim.upper),
+        ("effort", lim.effort),
+        ("velocity", lim.velocity),
+    ] {
+        if v.is_nan() {
+            return Err(err(el, format!("limit {name} is NaN")));
+        }
+    }
+    let unset = |v: f64| if v == 0.0 { f64::INFINITY } else { v.abs() };
+    let mut jt = Joint::new(joint.name.clone(), kind.joint_type());
+    if kind != UrdfJointKind::Continuous && !(lim.lower == 0.0 && lim.upper == 0.0) {
+        if lim.lower > lim.upper {
+            return Err(err(
+                el,
+                format!("limit lower {} > upper {}", lim.lower, lim.upper),
+            ));
+        }
+        jt.lower = lim.lower;
+        jt.upper = lim.upper;
+    }
+    jt.velocity_limit = unset(lim.velocity);
+    jt.effort_limit = unset(lim.effort);
+    Ok(jt)
+}
+
+/// The one-dof kind of a joint element (`None` for fixed), or an error for a multi-dof joint.
+fn movable_kind(el: &str, joint: &urdf_xml::JointEl) -> Result<Option<UrdfJointKind>> {
+    Ok(match joint.kind {
+        urdf_xml::JointKind::Fixed => None,
+        urdf_xml::JointKind::Revolute => Some(UrdfJointKind::Revolute),
+        urdf_xml::JointKind::Continuous => Some(UrdfJointKind::Continuous),
+        urdf_xml::JointKind::Prismatic => Some(UrdfJointKind::Prismatic),
+        other => {
+            let t = match other {
+                urdf_xml::JointKind::Floating => "floating",
+                urdf_xml::JointKind::Planar => "planar",
+                _ => "spherical",
+            };
+            return Err(err(
+                el,
+                format!(
+                    "a {t} joint is not a one-dof joint; a serial chain takes revolute, \
+                     continuous, prismatic and fixed joints (choose a base_link below it)"
+                ),
+            ));
+        }
     })
 }
 
@@ -375,40 +465,15 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
     body_of_link.insert(base, 0);
     let mut link_frames: HashMap<usize, Matrix4<f64>> = HashMap::new();
     link_frames.insert(base, Matrix4::identity());
+    let mut path_joints = Vec::new(); // the joint element of each movable joint on the chain
     for &j in &path {
         let joint = &robot.joints[j];
         let el = format!("joint '{}'", joint.name);
         t_link *= pose(&el, &joint.origin)?;
         let c = child_of(j);
         link_frames.insert(c, t_link);
-        let kind = match joint.kind {
-            urdf_xml::JointKind::Fixed => None,
-            urdf_xml::JointKind::Revolute => Some(UrdfJointKind::Revolute),
-            urdf_xml::JointKind::Continuous => Some(UrdfJointKind::Continuous),
-            urdf_xml::JointKind::Prismatic => Some(UrdfJointKind::Prismatic),
-            other => {
-                let t = match other {
-                    urdf_xml::JointKind::Floating => "floating",
-                    urdf_xml::JointKind::Planar => "planar",
-                    _ => "spherical",
-                };
-                return Err(err(
-                    &el,
-                    format!(
-                        "a {t} joint is not a one-dof joint; a serial chain takes revolute, \
-                         continuous, prismatic and fixed joints (choose a base_link below it)"
-                    ),
-                ));
-            }
-        };
+        let kind = movable_kind(&el, joint)?;
         if let Some(kind) = kind {
-            if joint.mimic.is_some() {
-                return Err(err(
-                    &el,
-                    "mimic joints are not supported on the chain (each joint is an independent \
-                     coordinate)",
-                ));
-            }
             let a = finite3(&el, "axis xyz", &joint.axis)?;
             if a.norm() < 1e-9 {
                 return Err(err(&el, "axis xyz is the zero vector"));
@@ -421,31 +486,8 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
                 _ => se3::join(&w, &p.cross(&w)),
             };
             slist.push(s);
-            let lim = &joint.limit;
-            for (name, v) in [
-                ("lower", lim.lower),
-                ("upper", lim.upper),
-                ("effort", lim.effort),
-                ("velocity", lim.velocity),
-            ] {
-                if v.is_nan() {
-                    return Err(err(&el, format!("limit {name} is NaN")));
-                }
-            }
-            let unset = |v: f64| if v == 0.0 { f64::INFINITY } else { v.abs() };
-            let mut jt = Joint::new(joint.name.clone(), kind.joint_type());
-            if kind != UrdfJointKind::Continuous && !(lim.lower == 0.0 && lim.upper == 0.0) {
-                if lim.lower > lim.upper {
-                    return Err(err(
-                        &el,
-                        format!("limit lower {} > upper {}", lim.lower, lim.upper),
-                    ));
-                }
-                jt.lower = lim.lower;
-                jt.upper = lim.upper;
-            }
-            jt.velocity_limit = unset(lim.velocity);
-            jt.effort_limit = unset(lim.effort);
+            let jt = joint_description(&el, joint, kind)?;
+            path_joints.push(j);
             joints.push(jt);
             kinds.push(kind);
             link_names.push(robot.links[c].name.clone());
@@ -459,6 +501,8 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
     }
     m_home.copy_from(&t_link);
     let n = slist.len();
+    let (coordinates, coordinate_kinds, coupling) =
+        resolve_mimic(&robot, &path_joints, &joints, &kinds)?;
 
     // Rigidly attached off-path links (fixed joints only) join the body of their parent; the
     // tip's fixed descendants join the tip's body. Off-path links behind movable joints are
@@ -551,7 +595,85 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         kinds,
         link_names,
         body_links,
+        coordinates,
+        coordinate_kinds,
+        coupling,
     })
+}
+
+/// The chain's coordinates and how each chain joint follows them (book: a coupled chain,
+/// θ_all = G θ + b). A joint with `<mimic joint="l" multiplier="a" offset="b"/>` moves as
+/// `a · θ_l + b`; a mimic of a mimic is composed. The coordinates are the independent joints
+/// driving the chain, in the order they first drive a chain joint: the chain's own independent
+/// joints and the leaders of its mimic joints (on the chain or not: a gripper finger usually
+/// mimics the other finger's joint). A `<mimic>` naming a joint that does not exist is ignored
+/// (the joint is independent, as urdfdom and Pinocchio without mimic support read it).
+#[allow(clippy::type_complexity)]
+fn resolve_mimic(
+    robot: &urdf_xml::Robot,
+    path_joints: &[usize],
+    joints: &[Joint],
+    kinds: &[UrdfJointKind],
+) -> Result<(Vec<Joint>, Vec<UrdfJointKind>, Vec<Coupling>)> {
+    let joint_idx: HashMap<&str, usize> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.as_str(), i))
+        .collect();
+    let mut coord_of: HashMap<usize, usize> = HashMap::new();
+    let mut coordinates = Vec::new();
+    let mut coordinate_kinds = Vec::new();
+    let mut coupling = Vec::with_capacity(path_joints.len());
+    for (k, &j) in path_joints.iter().enumerate() {
+        let el = format!("joint '{}'", robot.joints[j].name);
+        let (mut cur, mut multiplier, mut offset) = (j, 1.0, 0.0);
+        let mut steps = 0;
+        while let Some(m) = &robot.joints[cur].mimic {
+            let Some(&leader) = joint_idx.get(m.joint.as_str()) else {
+                break;
+            };
+            if !m.multiplier.is_finite() || !m.offset.is_finite() {
+                return Err(err(
+                    format!("joint '{}'", robot.joints[cur].name),
+                    "mimic multiplier or offset holds NaN or infinite values",
+                ));
+            }
+            offset += multiplier * m.offset;
+            multiplier *= m.multiplier;
+            cur = leader;
+            steps += 1;
+            if steps > robot.joints.len() {
+                return Err(err(&el, "the mimic joints form a cycle"));
+            }
+        }
+        let c = match coord_of.get(&cur) {
+            Some(&c) => c,
+            None => {
+                let lel = format!("joint '{}'", robot.joints[cur].name);
+                let (jt, kind) = if cur == j {
+                    (joints[k].clone(), kinds[k])
+                } else if let Some(pos) = path_joints.iter().position(|&p| p == cur) {
+                    (joints[pos].clone(), kinds[pos])
+                } else {
+                    let kind = movable_kind(&lel, &robot.joints[cur])?.ok_or_else(|| {
+                        err(&el, format!("mimics the fixed joint '{}'", robot.joints[cur].name))
+                    })?;
+                    (joint_description(&lel, &robot.joints[cur], kind)?, kind)
+                };
+                coordinates.push(jt);
+                coordinate_kinds.push(kind);
+                coord_of.insert(cur, coordinates.len() - 1);
+                coordinates.len() - 1
+            }
+        };
+        coupling.push(Coupling {
+            coordinate: c,
+            multiplier,
+            offset,
+        });
+    }
+    Ok((coordinates, coordinate_kinds, coupling))
 }
 
 /// Escape a name for an XML attribute.
