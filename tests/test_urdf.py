@@ -105,7 +105,8 @@ class PinChain:
         pin.updateFramePlacements(self.model, self.data)
         jw = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.WORLD)
         jl = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.LOCAL)
-        sw = lambda J: np.vstack([J[3:], J[:3]])[:, self.idx_v]  # noqa: E731
+        # (6, nv); Pinocchio returns a one-column Jacobian as a (6,) vector
+        sw = lambda J: np.vstack([J[3:], J[:3]]).reshape(6, -1)[:, self.idx_v]  # noqa: E731
         return sw(jw), sw(jl)
 
     def rnea(self, theta, dtheta, ddtheta):
@@ -418,3 +419,91 @@ def test_imported_chain_keeps_link_names():
     chain = mrkit.OpenChain.from_urdf(DATA / "mixed.urdf", tip_link="tool0")
     assert chain.link_names == ["base_link", "link1", "link2", "link3", "link4"]
     assert load_urdf(chain.to_urdf()).link_names == ("link1", "link2", "link3", "link4")
+
+
+# ---------------------------------------------------------------- what urdfdom tolerates (issue 13.2)
+
+ARM = """<?xml version="1.0"?>
+<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  {top}
+  <link name="base"/>
+  <link name="upper">{inlink}<inertial><origin xyz="0.5 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="50" velocity="3"/>{injoint}</joint>
+</robot>"""
+
+
+@pytest.mark.parametrize("top, inlink, injoint", [
+    # an empty <texture/> (icub.urdf, romeo_laas_small.urdf): urdf-rs refused it
+    ('<material name="skin"><texture/></material>', "", ""),
+    ("", '<visual><geometry><mesh filename="x.stl"/></geometry>'
+         '<material name="m"><texture/></material></visual>', ""),
+    # a material without colour, visuals without geometry, several visuals and collisions
+    ('<material name="grey"/>', "<visual/><visual><origin/></visual><collision/>", ""),
+    # simulator and transmission extensions, xacro leftovers, comments, processing instructions
+    ('<gazebo reference="upper"><material>Gazebo/Grey</material><plugin><a><b/></a></plugin>'
+     '</gazebo><transmission name="t"><type>x</type></transmission><xacro:property name="p"/>'
+     "<!-- a comment --><?pi data?>", "", ""),
+    # joint extras urdfdom reads and a kinematic import ignores
+    ("", "", '<dynamics damping="0.1" friction="0"/><safety_controller k_velocity="1"/>'
+             "<calibration rising=\"0.0\"/>"),
+    # a document type declaration (never expanded)
+    ("", "", ""),
+])
+def test_tolerated_forms_import(top, inlink, injoint):
+    xml = ARM.format(top=top, inlink=inlink, injoint=injoint)
+    if not (top or inlink or injoint):
+        xml = xml.replace('<?xml version="1.0"?>', '<?xml version="1.0"?><!DOCTYPE robot>')
+    robot = load_urdf(xml)
+    assert robot.joint_names == ("shoulder",)
+    np.testing.assert_allclose(robot.M[:3, 3], [0, 0, 0])
+    assert float(robot.Glist[0][3, 3]) == 2.0
+    check_against_pinocchio(xml)
+
+
+def test_deeply_nested_xml_raises_instead_of_crashing():
+    # issue 14: 15,000 levels overflowed the stack of the recursive parser
+    xml = '<robot name="r">' + "<a>" * 20000 + "</a>" * 20000 + "</robot>"
+    with pytest.raises(ValueError, match="nested deeper"):
+        mrkit.OpenChain.from_urdf(xml)
+    with pytest.raises(ValueError, match="malformed URDF"):
+        mrkit.OpenChain.from_urdf("<robot>" * 100000)
+    # entities are never expanded: an undefined one is malformed, not a billion laughs
+    with pytest.raises(ValueError, match="malformed URDF"):
+        load_urdf('<!DOCTYPE r [<!ENTITY a "aaaa">]><robot name="&a;"><link name="b"/></robot>')
+
+
+def test_long_chains_import():
+    """A 20,000-link chain (a 6 MB file): linear-time import, right kinematics."""
+    n = 20000
+    parts = ['<robot name="long"><link name="l0"/>']
+    for i in range(1, n + 1):
+        parts.append(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" '
+                     f'ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>')
+        kind = "revolute" if i % 1000 == 0 else "fixed"
+        parts.append(f'<joint name="j{i}" type="{kind}"><parent link="l{i - 1}"/>'
+                     f'<child link="l{i}"/><origin xyz="0 0 0.001"/><axis xyz="0 1 0"/></joint>')
+    parts.append("</robot>")
+    d = _core.urdf_to_mr("".join(parts))
+    assert d["Slist"].shape == (6, 20)
+    np.testing.assert_allclose(d["M"][:3, 3], [0, 0, n * 0.001], rtol=1e-12)
+    assert float(d["Glist"][0][3, 3]) == 1000.0   # links 1000..1999 make body 1
+
+
+def test_export_refuses_names_xml_cannot_hold():
+    chain = mrkit.OpenChain.from_urdf(DATA / "mixed.urdf", tip_link="tool0")
+    with pytest.raises(ValueError, match="^robot_name: .*control character"):
+        to_urdf(chain, robot_name="a\x00b")
+    with pytest.raises(ValueError, match="^tip_link: "):
+        chain.to_urdf("ok", None, "base_link", "t\x01")
+    xml = to_urdf(chain, robot_name='a<&>"b')
+    assert load_urdf(xml).name == 'a<&>"b'
+
+
+def test_warning_and_strict_name_the_urdf_link():
+    xml = MIXED.replace('ixx="0.05"', 'ixx="0.5"', 1)  # 0.5 > 0.06 + 0.03
+    with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning, match=r"link '\w+'.*triangle"):
+        mrkit.OpenChain.from_urdf(xml, tip_link="tool0")
+    with pytest.raises(ValueError, match=r"\(link '\w+'\).*triangle"):
+        mrkit.OpenChain.from_urdf(xml, tip_link="tool0", strict=True)

@@ -794,6 +794,32 @@ pub fn write_urdf(chain: &OpenChain, names: &UrdfNames) -> Result<String> {
     } else {
         names.robot_name.clone()
     };
+    // XML 1.0 has no escape for control characters (a NUL in a name would make the file
+    // unreadable): refuse them, naming the argument.
+    let xml_name = |arg: &str, v: &str| -> Result<()> {
+        match v
+            .chars()
+            .find(|c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+        {
+            Some(c) => Err(err(
+                arg,
+                format!(
+                    "{v:?} holds the control character {:?}, which XML cannot represent",
+                    c
+                ),
+            )),
+            None => Ok(()),
+        }
+    };
+    xml_name("robot_name", &robot)?;
+    xml_name("base_link", &base)?;
+    xml_name("tip_link", &tip)?;
+    for i in 0..n {
+        xml_name("link_names", &link_name(i))?;
+    }
+    for j in chain.joints() {
+        xml_name("joint_names", &j.name)?;
+    }
     let mut all = HashSet::new();
     for l in (0..n).map(link_name).chain([base.clone(), tip.clone()]) {
         if !all.insert(l.clone()) {
@@ -1018,6 +1044,23 @@ mod tests {
             assert!((c.mlist[i] - c2.mlist[i]).norm() < 1e-12);
         }
         assert_eq!(c.joints, c2.joints);
+    }
+
+    #[test]
+    fn export_refuses_names_xml_cannot_hold() {
+        let chain = parse_urdf(TWO_LINK, None, None).unwrap().to_chain().unwrap();
+        let names = UrdfNames {
+            robot_name: "a\0b".into(),
+            ..Default::default()
+        };
+        let e = write_urdf(&chain, &names).unwrap_err().to_string();
+        assert!(e.starts_with("robot_name:"), "{e}");
+        let names = UrdfNames {
+            robot_name: "a<&>\"b".into(),
+            ..Default::default()
+        };
+        let xml = write_urdf(&chain, &names).unwrap();
+        assert_eq!(parse_urdf(&xml, None, None).unwrap().robot_name, "a<&>\"b");
     }
 
     #[test]
