@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import mrkit
+from mrkit import modern_robotics as mr
 from _dyn_models import arm3_lists, chain, random_lists, ur5_lists
 
 RNG = np.random.default_rng(8)
@@ -212,5 +213,8 @@ class TestBadInput:
         M, S, Mlist, Glist = arm3_lists()
         z = Glist.copy(); z[2] = 0.0
         robot = mrkit.OpenChain.from_mr(M, S, Mlist, z)
-        with pytest.raises(RuntimeError, match="singular"):
+        # a property of the model: numpy's LinAlgError (a ValueError) naming the joint
+        with pytest.raises(np.linalg.LinAlgError, match="singular.*joint 'joint3' \\(index 2\\)"):
             robot.forward_dynamics(self.th, self.th, self.th)
+        with pytest.raises(ValueError, match="singular"):
+            mr.ForwardDynamics(self.th, self.th, self.th, [0, 0, -9.81], np.zeros(6), Mlist, z, S)

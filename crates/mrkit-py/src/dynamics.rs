@@ -166,6 +166,7 @@ impl PyOpenChain {
         let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
         batch_call(py, args, ft, &a.n, |ws, [t, d, tau], f, o| {
             dynamics::aba(li, ws, t, d, tau, &gv, f.map(wrench).as_ref(), o)
+                .map_err(|e| self.inner.name_joint(e))
         })
     }
 

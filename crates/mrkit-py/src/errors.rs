@@ -4,11 +4,15 @@ use mrkit::MrError;
 use pyo3::PyErr;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 
+pyo3::import_exception!(numpy.linalg, LinAlgError);
+
 /// Map a core error to a Python exception: invalid input is `ValueError`, a computation that
 /// cannot proceed (a diverged simulation, a singular system) is `RuntimeError`.
 pub fn to_py(e: MrError) -> PyErr {
     match e {
         MrError::Numerical { .. } => PyRuntimeError::new_err(e.to_string()),
+        // numpy.linalg.LinAlgError is a ValueError: the model, not the computation, is at fault
+        MrError::SingularMassMatrix { .. } => LinAlgError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
     }
 }

@@ -24,6 +24,9 @@ pub enum MrError {
     Invalid { arg: String, msg: String },
     /// A computation cannot proceed (a singular matrix, a diverged simulation, ...).
     Numerical { msg: String },
+    /// The model's mass matrix is singular: the bodies beyond `joint` (0-based) carry no
+    /// inertia about its axis (a property of the input model: Python's `LinAlgError`).
+    SingularMassMatrix { joint: usize, msg: String },
 }
 
 impl MrError {
@@ -66,7 +69,9 @@ impl fmt::Display for MrError {
                 "{arg}: not an element of {group} (distance {distance:.3e} exceeds the tolerance)"
             ),
             MrError::Invalid { arg, msg } => write!(f, "{arg}: {msg}"),
-            MrError::Numerical { msg } => write!(f, "{msg}"),
+            MrError::Numerical { msg } | MrError::SingularMassMatrix { msg, .. } => {
+                write!(f, "{msg}")
+            }
         }
     }
 }

@@ -82,10 +82,13 @@ pub(crate) fn aba_unchecked(
         let ii = &ws.inertia[i];
         let scale = (0..6).fold(0.0f64, |m, k| m.max(ii[(k, k)].abs()));
         if !(d > 1e-14 * scale.max(f64::MIN_POSITIVE)) || !d.is_finite() {
-            return Err(MrError::numerical(format!(
-                "forward dynamics: the mass matrix is singular (the links beyond joint {i} have \
-                 no inertia about its axis, D = {d:e})"
-            )));
+            return Err(MrError::SingularMassMatrix {
+                joint: i,
+                msg: format!(
+                    "forward dynamics: the mass matrix is singular (the links beyond joint {i} \
+                     have no inertia about its axis, D = {d:e})"
+                ),
+            });
         }
         let uu = tau[i] - ai.dot(&ws.f[i]);
         ws.u[i] = u;

@@ -412,6 +412,24 @@ impl OpenChain {
         })
     }
 
+    /// Name the joint of a [`MrError::SingularMassMatrix`] (the algorithms know its index only).
+    pub fn name_joint(&self, e: MrError) -> MrError {
+        match e {
+            MrError::SingularMassMatrix { joint, msg } => {
+                let name = self.joints.get(joint).map(|j| j.name.as_str()).unwrap_or("?");
+                MrError::SingularMassMatrix {
+                    joint,
+                    msg: msg.replacen(
+                        &format!("beyond joint {joint} "),
+                        &format!("beyond joint '{name}' (index {joint}) "),
+                        1,
+                    ),
+                }
+            }
+            other => other,
+        }
+    }
+
     /// Check a joint vector has length n and finite entries.
     pub fn check_joint_vector(&self, arg: &str, theta: &[f64]) -> Result<()> {
         if theta.len() != self.dof() {
