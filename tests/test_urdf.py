@@ -507,3 +507,11 @@ def test_warning_and_strict_name_the_urdf_link():
         mrkit.OpenChain.from_urdf(xml, tip_link="tool0")
     with pytest.raises(ValueError, match=r"\(link '\w+'\).*triangle"):
         mrkit.OpenChain.from_urdf(xml, tip_link="tool0", strict=True)
+
+
+def test_docs_robots_md_examples_run():
+    import doctest
+
+    path = Path(__file__).parent.parent / "docs" / "robots.md"
+    r = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
+    assert r.attempted > 0 and r.failed == 0

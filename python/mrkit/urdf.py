@@ -1,4 +1,4 @@
-"""URDF import and export for serial chains (the Rust core parses with the ``urdf-rs`` crate).
+"""URDF import and export for serial chains (the XML is read in the Rust core).
 
 :func:`load_urdf` reads a URDF (a path or the XML text) and extracts the serial chain between two
 links of its tree in the book's description (:class:`mrkit.description.RobotDescription`):

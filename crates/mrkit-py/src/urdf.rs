@@ -111,7 +111,10 @@ fn chain_dict<'py>(py: Python<'py>, c: &UrdfChain) -> PyResult<Bound<'py, PyDict
             "mimic_multiplier",
             c.coupling.iter().map(|m| m.multiplier).collect(),
         ),
-        ("mimic_offset", c.coupling.iter().map(|m| m.offset).collect()),
+        (
+            "mimic_offset",
+            c.coupling.iter().map(|m| m.offset).collect(),
+        ),
     ] {
         d.set_item(key, vec_array(py, vals)?)?;
     }

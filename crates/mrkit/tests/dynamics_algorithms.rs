@@ -141,15 +141,21 @@ fn size_errors_and_divergence() {
 }
 
 #[test]
-fn invalid_inertia_is_rejected_by_the_chain() {
+fn impossible_inertia_is_computed_with_and_listed() {
+    // Issue 13.3: a spatial inertia no rigid body has is kept (and reported), not refused.
     let chain = random_chain(&[0.3, -0.7, 1.1, 0.2, -0.4], 2);
     let li = chain.require_inertias().unwrap();
     let mut bad = li.g_list.clone();
     bad[1] = Matrix6::from_diagonal(&Vector6::new(1.0, 1.0, 5.0, 1.0, 1.0, 1.0));
-    let e = OpenChain::from_space(*chain.home(), chain.screws_space().to_vec(), false)
+    let c = OpenChain::from_space(*chain.home(), chain.screws_space().to_vec(), false)
         .unwrap()
-        .with_inertias(li.m_list.clone(), bad)
-        .unwrap_err();
+        .with_inertias(li.m_list.clone(), bad.clone())
+        .unwrap();
+    let imp = &c.require_inertias().unwrap().impossible;
+    assert_eq!(imp.len(), 1);
+    assert_eq!(imp[0].0, 1);
+    assert!(imp[0].1.starts_with("principal moments"), "{}", imp[0].1);
+    let e = mrkit::spatial::inertia::validate_named(&bad[1], "Glist[1]").unwrap_err();
     assert!(
         e.to_string().starts_with("Glist[1]: principal moments"),
         "{e}"

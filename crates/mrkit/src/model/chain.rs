@@ -416,7 +416,11 @@ impl OpenChain {
     pub fn name_joint(&self, e: MrError) -> MrError {
         match e {
             MrError::SingularMassMatrix { joint, msg } => {
-                let name = self.joints.get(joint).map(|j| j.name.as_str()).unwrap_or("?");
+                let name = self
+                    .joints
+                    .get(joint)
+                    .map(|j| j.name.as_str())
+                    .unwrap_or("?");
                 MrError::SingularMassMatrix {
                     joint,
                     msg: msg.replacen(

@@ -2,8 +2,9 @@
 //!
 //! # Import ([`parse_urdf`])
 //!
-//! The XML is parsed by the `urdf-rs` crate; this module turns the link/joint tree into the
-//! product-of-exponentials description of one serial chain of it (book sections 4.1 and 8.3):
+//! The XML is read by [`urdf_xml`] (one linear pass, tolerant of what urdfdom tolerates); this
+//! module turns the link/joint tree into the product-of-exponentials description of one serial
+//! chain of it (book sections 4.1 and 8.3):
 //!
 //! * the chain runs from `base_link` (default: the root of the tree) to `tip_link` (default: the
 //!   deepest leaf below the base, counted in movable joints; an error when two leaves tie);
@@ -31,8 +32,14 @@
 //!
 //! Errors (all [`MrError::Invalid`] naming the element): malformed XML, duplicate link or joint
 //! names, a joint naming a missing link, a link with two parents or a loop, no or several roots,
-//! a floating, planar or spherical joint or a mimic joint on the chain, NaN or infinite numbers,
-//! a zero joint axis, a tip link that is not below the base link, an ambiguous default tip.
+//! a floating, planar or spherical joint on the chain, NaN or infinite numbers, a zero joint
+//! axis, a tip link that is not below the base link, an ambiguous default tip, mimic joints
+//! forming a cycle.
+//!
+//! Mimic joints: each chain joint follows the chain's coordinates through
+//! [`UrdfChain::coupling`] (θ_joint = multiplier · q_coordinate + offset; see `resolve_mimic`).
+//! [`UrdfChain::to_chain`] refuses a chain with mimic joints, whose joints are not independent
+//! coordinates; Python's `mrkit.MimicChain` applies the map around the chain of all joints.
 //!
 //! Limits: `lower`/`upper` of revolute and prismatic joints; continuous joints have none. Since
 //! URDF 1.0 fills omitted attributes with 0, a velocity or effort limit of 0 and a position range
@@ -321,12 +328,9 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
                 format!("parent link '{}' does not exist", joint.parent),
             )
         })?;
-        let c = *link_idx.get(joint.child.as_str()).ok_or_else(|| {
-            err(
-                &el,
-                format!("child link '{}' does not exist", joint.child),
-            )
-        })?;
+        let c = *link_idx
+            .get(joint.child.as_str())
+            .ok_or_else(|| err(&el, format!("child link '{}' does not exist", joint.child)))?;
         if let Some(other) = parent_joint[c] {
             return Err(err(
                 &el,
@@ -657,7 +661,10 @@ fn resolve_mimic(
                     (joints[pos].clone(), kinds[pos])
                 } else {
                     let kind = movable_kind(&lel, &robot.joints[cur])?.ok_or_else(|| {
-                        err(&el, format!("mimics the fixed joint '{}'", robot.joints[cur].name))
+                        err(
+                            &el,
+                            format!("mimics the fixed joint '{}'", robot.joints[cur].name),
+                        )
                     })?;
                     (joint_description(&lel, &robot.joints[cur], kind)?, kind)
                 };
@@ -1048,7 +1055,10 @@ mod tests {
 
     #[test]
     fn export_refuses_names_xml_cannot_hold() {
-        let chain = parse_urdf(TWO_LINK, None, None).unwrap().to_chain().unwrap();
+        let chain = parse_urdf(TWO_LINK, None, None)
+            .unwrap()
+            .to_chain()
+            .unwrap();
         let names = UrdfNames {
             robot_name: "a\0b".into(),
             ..Default::default()

@@ -138,9 +138,9 @@ fn get<'a>(a: &'a [(String, String)], key: &str) -> Option<&'a str> {
 }
 
 fn number(el: &str, key: &str, s: &str) -> Result<f64> {
-    s.trim().parse::<f64>().map_err(|_| {
-        MrError::invalid(el, format!("malformed URDF: {key}=\"{s}\" is not a number"))
-    })
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| MrError::invalid(el, format!("malformed URDF: {key}=\"{s}\" is not a number")))
 }
 
 fn number_or(el: &str, a: &[(String, String)], key: &str, default: f64) -> Result<f64> {
@@ -242,7 +242,10 @@ impl State {
                 b"link" => {
                     let a = attrs(e)?;
                     let n = get(&a, "name").ok_or_else(|| {
-                        malformed(format!("<link> number {} has no name", self.links.len() + 1))
+                        malformed(format!(
+                            "<link> number {} has no name",
+                            self.links.len() + 1
+                        ))
                     })?;
                     self.links.push(Link {
                         name: n.to_string(),
@@ -431,9 +434,9 @@ pub fn read(xml: &str) -> Result<Robot> {
     let mut st = State::default();
     let mut root_done = false;
     loop {
-        let ev = reader.read_event().map_err(|e| {
-            malformed(format!("{e} (at byte {})", reader.error_position()))
-        })?;
+        let ev = reader
+            .read_event()
+            .map_err(|e| malformed(format!("{e} (at byte {})", reader.error_position())))?;
         match ev {
             Event::Start(ref e) | Event::Empty(ref e) => {
                 if root_done && stack.is_empty() {
@@ -455,23 +458,21 @@ pub fn read(xml: &str) -> Result<Robot> {
                 }
             }
             Event::End(_) => {
-                let ctx = stack.pop().ok_or_else(|| malformed("unbalanced closing tag"))?;
+                let ctx = stack
+                    .pop()
+                    .ok_or_else(|| malformed("unbalanced closing tag"))?;
                 st.close(ctx)?;
                 if stack.is_empty() {
                     root_done = true;
                 }
             }
-            Event::Text(ref t) => {
-                if stack.is_empty() && !t.iter().all(u8::is_ascii_whitespace) {
-                    return Err(malformed("text outside the <robot> element"));
-                }
+            Event::Text(ref t) if stack.is_empty() && !t.iter().all(u8::is_ascii_whitespace) => {
+                return Err(malformed("text outside the <robot> element"));
             }
-            Event::DocType(_) => {
-                // Entities are never expanded; a document type declaration is only allowed
-                // before the root and is otherwise ignored (urdfdom ignores it too).
-                if root_done || !stack.is_empty() {
-                    return Err(malformed("a document type declaration inside the document"));
-                }
+            // Entities are never expanded; a document type declaration is only allowed before
+            // the root and is otherwise ignored (urdfdom ignores it too).
+            Event::DocType(_) if root_done || !stack.is_empty() => {
+                return Err(malformed("a document type declaration inside the document"));
             }
             Event::Eof => break,
             _ => {}
@@ -523,7 +524,11 @@ mod tests {
 
     #[test]
     fn unbalanced_documents_are_malformed() {
-        for xml in ["<robot name='x'><link name='a'>", "<robot name='x'></link></robot>", "x <"] {
+        for xml in [
+            "<robot name='x'><link name='a'>",
+            "<robot name='x'></link></robot>",
+            "x <",
+        ] {
             let e = read(xml).unwrap_err().to_string();
             assert!(e.contains("malformed"), "{xml}: {e}");
         }
