@@ -93,9 +93,13 @@ class TestBadInput:
     _, S, Ml, Gl = ur5_lists()
     th = np.zeros(6)
 
-    def test_glist_not_positive_definite(self):
+    def test_glist_not_positive_definite_is_computed_as_the_reference_does(self):
+        # issue 13.3: the drop-in runs existing code unchanged; only asymmetry raises
         bad = self.Gl.copy(); bad[3, 1, 1] = -0.5
-        with pytest.raises(ValueError, match="^Glist\\[3\\]"):
+        np.testing.assert_allclose(mr.MassMatrix(self.th, self.Ml, bad, self.S),
+                                   ref.MassMatrix(self.th, self.Ml, bad, self.S), atol=1e-12)
+        bad[3, 0, 1] = 0.3
+        with pytest.raises(ValueError, match="^Glist\\[3\\]: a spatial inertia must be symmetric"):
             mr.MassMatrix(self.th, self.Ml, bad, self.S)
 
     def test_wrong_mlist_length(self):

@@ -242,7 +242,8 @@ pub fn check_computable(g: &Matrix6<f64>, arg: &str) -> Result<Option<String>> {
     // size of the original block and the mass, not with the (possibly much smaller) result.
     let top_scale = g.fixed_view::<3, 3>(0, 0).abs().max();
     let tol_i = INERTIA_TOL * (top_scale + m.max(0.0) * INERTIA_LENGTH * INERTIA_LENGTH);
-    let ev = i_com.symmetric_eigenvalues();
+    let mut ev = i_com.symmetric_eigenvalues();
+    ev.as_mut_slice().sort_by(f64::total_cmp);
     if ev.min() < -tol_i {
         return Ok(Some(format!(
             "not positive definite: the rotational inertia about the centre of mass has \
