@@ -119,10 +119,11 @@ class MimicChain:
             a.flags.writeable = False
             return a
 
-        lim = per(joint_limits, "joint_limits", (k, 2), np.inf)
-        if joint_limits is None:
-            lim = np.column_stack([np.full(k, -np.inf), np.full(k, np.inf)])
-        self.joint_limits = lim
+        unlimited = np.column_stack([np.full(k, -np.inf), np.full(k, np.inf)])
+        self.joint_limits = per(unlimited if joint_limits is None else joint_limits,
+                                "joint_limits", (k, 2), np.inf)
+        if np.any(self.joint_limits[:, 0] > self.joint_limits[:, 1]):
+            raise ValueError("joint_limits: lower > upper")
         self.velocity_limits = per(velocity_limits, "velocity_limits", (k,), np.inf)
         self.effort_limits = per(effort_limits, "effort_limits", (k,), np.inf)
 

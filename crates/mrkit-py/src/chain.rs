@@ -221,7 +221,7 @@ fn build(
 /// The physically impossible inertias of a chain (see `mrkit::spatial::inertia::
 /// check_computable`): with `strict` a ValueError naming the first one, otherwise one
 /// `mrkit.PhysicallyImpossibleInertiaWarning` per model naming every such link.
-pub fn check_inertias(py: Python<'_>, chain: &OpenChain, strict: bool) -> PyResult<()> {
+pub(crate) fn check_inertias(py: Python<'_>, chain: &OpenChain, strict: bool) -> PyResult<()> {
     let Some(li) = chain.inertias() else {
         return Ok(());
     };

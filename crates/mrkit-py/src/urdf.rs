@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::chain::{PyOpenChain, matrices6, screw_columns, transform, transforms};
+use crate::chain::{PyOpenChain, check_inertias, matrices6, screw_columns, transform, transforms};
 use crate::convert::{new_array, put};
 use crate::errors::py_result;
 
@@ -272,6 +272,7 @@ impl PyOpenChain {
         upper=None, velocity=None, effort=None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _from_description(
+        py: Python<'_>,
         M: &Bound<'_, PyAny>,
         Slist: &Bound<'_, PyAny>,
         Mlist: Option<&Bound<'_, PyAny>>,
@@ -296,9 +297,9 @@ impl PyOpenChain {
             }
         };
         let joints = joints_from(&chain, joint_names, lower, upper, velocity, effort)?;
-        Ok(PyOpenChain {
-            inner: py_result(chain.with_joints(joints))?,
-        })
+        let inner = py_result(chain.with_joints(joints))?;
+        check_inertias(py, &inner, false)?;
+        Ok(PyOpenChain { inner })
     }
 
     /// This chain as a URDF document (needs inertias; see `mrkit.urdf.to_urdf`). Link names
