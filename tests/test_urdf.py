@@ -515,3 +515,14 @@ def test_docs_robots_md_examples_run():
     path = Path(__file__).parent.parent / "docs" / "robots.md"
     r = doctest.testfile(str(path), module_relative=False, optionflags=doctest.ELLIPSIS)
     assert r.attempted > 0 and r.failed == 0
+
+
+def test_massless_link_keeps_its_rotational_inertia():
+    """URDF allows a zero mass with rotational inertia (a flywheel idealised); Pinocchio keeps
+    it, and so does the import: the joint turning it needs torque."""
+    xml = ARM.format(top="", inlink="", injoint="").replace('<mass value="2"/>',
+                                                            '<mass value="0"/>')
+    d = check_against_pinocchio(xml)
+    np.testing.assert_allclose(d["Glist"][0], np.diag([0.01, 0.1, 0.1, 0, 0, 0]), atol=1e-15)
+    chain = mrkit.OpenChain.from_urdf(xml)
+    np.testing.assert_allclose(chain.mass_matrix([0.3]), [[0.1]], atol=1e-15)

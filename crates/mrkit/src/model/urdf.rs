@@ -21,7 +21,7 @@
 //!   of mass and its axes aligned with the URDF frame of the child link of joint i (not with the
 //!   principal axes, which are not unique for symmetric bodies); `G_i = diag(I_i, m_i·1)` is
 //!   expressed in `{i}`, in the book's (ω, v) order (eq. 8.32). A massless body puts `{i}` at the
-//!   link frame with `G_i = 0`;
+//!   link frame, keeping any rotational inertia it has (`G_i = diag(I_i, 0)`);
 //! * `Mlist` holds `M_{i-1,i}` for i = 1..n and `M_{n,n+1}` = the tip frame in `{n}`; `{0}` is
 //!   the base frame.
 //!
@@ -565,7 +565,9 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             }
             (com, i_s)
         } else {
-            (pb, Matrix3::zeros())
+            // A massless body keeps its rotational inertia (URDF allows it; Pinocchio keeps
+            // it): with no mass, moving it to another point changes nothing.
+            (pb, parts.iter().map(|(_, _, i)| i).sum())
         };
         // Rotate into the child link's axes; symmetrise against rounding.
         let ib = rb.transpose() * inertia * rb;
