@@ -33,10 +33,7 @@ import os
 from pathlib import Path
 from typing import Any, Union
 
-import numpy as np
-
 from . import _core
-from .chain import OpenChain
 from .description import RobotDescription
 
 __all__ = ["load_urdf", "to_urdf", "read_urdf_text"]
