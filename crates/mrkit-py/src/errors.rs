@@ -7,7 +7,8 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 pyo3::import_exception!(numpy.linalg, LinAlgError);
 
 /// Map a core error to a Python exception: invalid input is `ValueError`, a computation that
-/// cannot proceed (a diverged simulation, a singular system) is `RuntimeError`.
+/// cannot proceed (a diverged simulation, a singular system) is `RuntimeError`, a singular mass
+/// matrix of the user's model is `numpy.linalg.LinAlgError` (a `ValueError` subclass).
 pub fn to_py(e: MrError) -> PyErr {
     match e {
         MrError::Numerical { .. } => PyRuntimeError::new_err(e.to_string()),
