@@ -51,11 +51,15 @@ from . import (
     urdf,
 )
 from .chain import OpenChain
+from .inertia import PhysicallyImpossibleInertiaWarning
+from .mimic import MimicChain
 
 __version__: str = _core.__version__
 
 __all__ = [
+    "MimicChain",
     "OpenChain",
+    "PhysicallyImpossibleInertiaWarning",
     "control",
     "description",
     "grasp",

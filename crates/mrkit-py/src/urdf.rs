@@ -9,7 +9,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::chain::{PyOpenChain, matrices6, screw_columns, transform, transforms};
+use crate::chain::{PyOpenChain, check_inertias, matrices6, screw_columns, transform, transforms};
 use crate::convert::{new_array, put};
 use crate::errors::py_result;
 
@@ -82,6 +82,46 @@ fn chain_dict<'py>(py: Python<'py>, c: &UrdfChain) -> PyResult<Bound<'py, PyDict
     d.set_item("base_link", c.base_link.clone())?;
     d.set_item("tip_link", c.tip_link.clone())?;
     d.set_item("robot_name", c.robot_name.clone())?;
+    // Mimic joints: chain joint i moves as multiplier[i] * q[coordinate[i]] + offset[i].
+    d.set_item("coupled", c.is_coupled())?;
+    let co = &c.coordinates;
+    d.set_item(
+        "coordinate_names",
+        co.iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "coordinate_types",
+        c.coordinate_kinds
+            .iter()
+            .map(|k| k.as_str())
+            .collect::<Vec<_>>(),
+    )?;
+    for (key, vals) in [
+        ("coordinate_lower", co.iter().map(|j| j.lower).collect()),
+        ("coordinate_upper", co.iter().map(|j| j.upper).collect()),
+        (
+            "coordinate_velocity",
+            co.iter().map(|j| j.velocity_limit).collect(),
+        ),
+        (
+            "coordinate_effort",
+            co.iter().map(|j| j.effort_limit).collect(),
+        ),
+        (
+            "mimic_multiplier",
+            c.coupling.iter().map(|m| m.multiplier).collect(),
+        ),
+        (
+            "mimic_offset",
+            c.coupling.iter().map(|m| m.offset).collect(),
+        ),
+    ] {
+        d.set_item(key, vec_array(py, vals)?)?;
+    }
+    d.set_item(
+        "mimic_coordinate",
+        c.coupling.iter().map(|m| m.coordinate).collect::<Vec<_>>(),
+    )?;
     Ok(d)
 }
 
@@ -232,6 +272,7 @@ impl PyOpenChain {
         upper=None, velocity=None, effort=None))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _from_description(
+        py: Python<'_>,
         M: &Bound<'_, PyAny>,
         Slist: &Bound<'_, PyAny>,
         Mlist: Option<&Bound<'_, PyAny>>,
@@ -256,9 +297,9 @@ impl PyOpenChain {
             }
         };
         let joints = joints_from(&chain, joint_names, lower, upper, velocity, effort)?;
-        Ok(PyOpenChain {
-            inner: py_result(chain.with_joints(joints))?,
-        })
+        let inner = py_result(chain.with_joints(joints))?;
+        check_inertias(py, &inner, false)?;
+        Ok(PyOpenChain { inner })
     }
 
     /// This chain as a URDF document (needs inertias; see `mrkit.urdf.to_urdf`). Link names

@@ -73,6 +73,9 @@ pub struct LinkInertias {
     pub home_frames: Vec<Matrix4<f64>>,
     /// `A_i = [Ad_{M_{0,i}⁻¹}] S_i`: joint i's screw axis in link frame {i} (n entries).
     pub a_list: Vec<Vector6<f64>>,
+    /// The links whose `G_i` no rigid body has (index, reason; see
+    /// [`crate::spatial::inertia::check_computable`]). Dynamics computes with them as given.
+    pub impossible: Vec<(usize, String)>,
 }
 
 /// A serial robot: home configuration, screw axes (space and body), joints and optional inertias.
@@ -407,6 +410,28 @@ impl OpenChain {
                  Glist); dynamics needs them",
             )
         })
+    }
+
+    /// Name the joint of a [`MrError::SingularMassMatrix`] (the algorithms know its index only).
+    pub fn name_joint(&self, e: MrError) -> MrError {
+        match e {
+            MrError::SingularMassMatrix { joint, msg } => {
+                let name = self
+                    .joints
+                    .get(joint)
+                    .map(|j| j.name.as_str())
+                    .unwrap_or("?");
+                MrError::SingularMassMatrix {
+                    joint,
+                    msg: msg.replacen(
+                        &format!("beyond joint {joint} "),
+                        &format!("beyond joint '{name}' (index {joint}) "),
+                        1,
+                    ),
+                }
+            }
+            other => other,
+        }
     }
 
     /// Check a joint vector has length n and finite entries.

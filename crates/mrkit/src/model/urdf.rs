@@ -2,8 +2,9 @@
 //!
 //! # Import ([`parse_urdf`])
 //!
-//! The XML is parsed by the `urdf-rs` crate; this module turns the link/joint tree into the
-//! product-of-exponentials description of one serial chain of it (book sections 4.1 and 8.3):
+//! The XML is read by [`urdf_xml`] (one linear pass, tolerant of what urdfdom tolerates); this
+//! module turns the link/joint tree into the product-of-exponentials description of one serial
+//! chain of it (book sections 4.1 and 8.3):
 //!
 //! * the chain runs from `base_link` (default: the root of the tree) to `tip_link` (default: the
 //!   deepest leaf below the base, counted in movable joints; an error when two leaves tie);
@@ -20,7 +21,7 @@
 //!   of mass and its axes aligned with the URDF frame of the child link of joint i (not with the
 //!   principal axes, which are not unique for symmetric bodies); `G_i = diag(I_i, m_i·1)` is
 //!   expressed in `{i}`, in the book's (ω, v) order (eq. 8.32). A massless body puts `{i}` at the
-//!   link frame with `G_i = 0`;
+//!   link frame, keeping any rotational inertia it has (`G_i = diag(I_i, 0)`);
 //! * `Mlist` holds `M_{i-1,i}` for i = 1..n and `M_{n,n+1}` = the tip frame in `{n}`; `{0}` is
 //!   the base frame.
 //!
@@ -31,8 +32,14 @@
 //!
 //! Errors (all [`MrError::Invalid`] naming the element): malformed XML, duplicate link or joint
 //! names, a joint naming a missing link, a link with two parents or a loop, no or several roots,
-//! a floating, planar or spherical joint or a mimic joint on the chain, NaN or infinite numbers,
-//! a zero joint axis, a tip link that is not below the base link, an ambiguous default tip.
+//! a floating, planar or spherical joint on the chain, NaN or infinite numbers, a zero joint
+//! axis, a tip link that is not below the base link, an ambiguous default tip, mimic joints
+//! forming a cycle.
+//!
+//! Mimic joints: each chain joint follows the chain's coordinates through
+//! [`UrdfChain::coupling`] (θ_joint = multiplier · q_coordinate + offset; see `resolve_mimic`).
+//! [`UrdfChain::to_chain`] refuses a chain with mimic joints, whose joints are not independent
+//! coordinates; Python's `mrkit.MimicChain` applies the map around the chain of all joints.
 //!
 //! Limits: `lower`/`upper` of revolute and prismatic joints; continuous joints have none. Since
 //! URDF 1.0 fills omitted attributes with 0, a velocity or effort limit of 0 and a position range
@@ -54,6 +61,7 @@ use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use crate::error::{MrError, Result};
 use crate::lie::{se3, so3};
 use crate::model::chain::{Joint, JointType, OpenChain};
+use crate::model::urdf_xml;
 
 /// The kind of a movable URDF joint on the chain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,11 +110,47 @@ pub struct UrdfChain {
     pub link_names: Vec<String>,
     /// Every link merged into each moving body (child link first), n entries.
     pub body_links: Vec<Vec<String>>,
+    /// The chain's coordinates: its independent joints and the leaders of its mimic joints
+    /// (the same as `joints` when no mimic joint is on the chain).
+    pub coordinates: Vec<Joint>,
+    pub coordinate_kinds: Vec<UrdfJointKind>,
+    /// How each of the n joints follows the coordinates (n entries).
+    pub coupling: Vec<Coupling>,
+}
+
+/// Chain joint i moves as `multiplier · q[coordinate] + offset` (a URDF `<mimic>`; 1 and 0
+/// for an independent joint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    pub coordinate: usize,
+    pub multiplier: f64,
+    pub offset: f64,
 }
 
 impl UrdfChain {
-    /// The chain as an [`OpenChain`] with inertias, joint names and limits.
+    /// Whether some joint of the chain is a mimic joint (its coordinates differ from its joints).
+    pub fn is_coupled(&self) -> bool {
+        (0..self.joints.len()).any(|i| self.follows(i))
+    }
+
+    /// Whether chain joint i is not its own coordinate.
+    fn follows(&self, i: usize) -> bool {
+        let c = self.coupling[i];
+        self.coordinates[c.coordinate].name != self.joints[i].name
+            || c.multiplier != 1.0
+            || c.offset != 0.0
+    }
+
+    /// The chain as an [`OpenChain`] with inertias, joint names and limits (an error for a
+    /// chain with mimic joints, whose joints are not its coordinates).
     pub fn to_chain(&self) -> Result<OpenChain> {
+        if let Some(i) = (0..self.joints.len()).find(|&i| self.follows(i)) {
+            return Err(err(
+                format!("joint '{}'", self.joints[i].name),
+                "a mimic joint is on the chain: its joints are not independent coordinates \
+                 (load it with mrkit.MimicChain.from_urdf)",
+            ));
+        }
         let mut names = vec![self.base_link.clone()];
         names.extend(self.link_names.iter().cloned());
         OpenChain::from_space(self.m, self.slist.clone(), false)?
@@ -156,9 +200,9 @@ pub fn rotation_to_rpy(r: &Matrix3<f64>) -> Vector3<f64> {
     }
 }
 
-fn pose(element: &str, p: &urdf_rs::Pose) -> Result<Matrix4<f64>> {
-    let xyz = finite3(element, "origin xyz", &p.xyz.0)?;
-    let rpy = finite3(element, "origin rpy", &p.rpy.0)?;
+fn pose(element: &str, p: &urdf_xml::Pose) -> Result<Matrix4<f64>> {
+    let xyz = finite3(element, "origin xyz", &p.xyz)?;
+    let rpy = finite3(element, "origin rpy", &p.rpy)?;
     Ok(se3::from_rp(&rpy_to_rotation(&rpy), &xyz))
 }
 
@@ -170,19 +214,12 @@ struct MassProps {
     inertia: Matrix3<f64>,
 }
 
-fn link_mass(link: &urdf_rs::Link) -> Result<MassProps> {
+fn link_mass(link: &urdf_xml::Link) -> Result<MassProps> {
     let el = format!("link '{}' inertial", link.name);
     let i = &link.inertial;
     let t = pose(&el, &i.origin)?;
-    let m = i.mass.value;
-    let v = [
-        i.inertia.ixx,
-        i.inertia.ixy,
-        i.inertia.ixz,
-        i.inertia.iyy,
-        i.inertia.iyz,
-        i.inertia.izz,
-    ];
+    let m = i.mass;
+    let v = i.inertia;
     if !m.is_finite() || v.iter().any(|x| !x.is_finite()) {
         return Err(err(&el, "mass or inertia holds NaN or infinite values"));
     }
@@ -198,6 +235,60 @@ fn link_mass(link: &urdf_rs::Link) -> Result<MassProps> {
     })
 }
 
+/// A movable joint's description (name, type, limits) from its URDF element.
+fn joint_description(el: &str, joint: &urdf_xml::JointEl, kind: UrdfJointKind) -> Result<Joint> {
+    let lim = &joint.limit;
+    for (name, v) in [
+        ("lower", lim.lower),
+        ("upper", lim.upper),
+        ("effort", lim.effort),
+        ("velocity", lim.velocity),
+    ] {
+        if v.is_nan() {
+            return Err(err(el, format!("limit {name} is NaN")));
+        }
+    }
+    let unset = |v: f64| if v == 0.0 { f64::INFINITY } else { v.abs() };
+    let mut jt = Joint::new(joint.name.clone(), kind.joint_type());
+    if kind != UrdfJointKind::Continuous && !(lim.lower == 0.0 && lim.upper == 0.0) {
+        if lim.lower > lim.upper {
+            return Err(err(
+                el,
+                format!("limit lower {} > upper {}", lim.lower, lim.upper),
+            ));
+        }
+        jt.lower = lim.lower;
+        jt.upper = lim.upper;
+    }
+    jt.velocity_limit = unset(lim.velocity);
+    jt.effort_limit = unset(lim.effort);
+    Ok(jt)
+}
+
+/// The one-dof kind of a joint element (`None` for fixed), or an error for a multi-dof joint.
+fn movable_kind(el: &str, joint: &urdf_xml::JointEl) -> Result<Option<UrdfJointKind>> {
+    Ok(match joint.kind {
+        urdf_xml::JointKind::Fixed => None,
+        urdf_xml::JointKind::Revolute => Some(UrdfJointKind::Revolute),
+        urdf_xml::JointKind::Continuous => Some(UrdfJointKind::Continuous),
+        urdf_xml::JointKind::Prismatic => Some(UrdfJointKind::Prismatic),
+        other => {
+            let t = match other {
+                urdf_xml::JointKind::Floating => "floating",
+                urdf_xml::JointKind::Planar => "planar",
+                _ => "spherical",
+            };
+            return Err(err(
+                el,
+                format!(
+                    "a {t} joint is not a one-dof joint; a serial chain takes revolute, \
+                     continuous, prismatic and fixed joints (choose a base_link below it)"
+                ),
+            ));
+        }
+    })
+}
+
 /// Spatial inertia at the centre of mass, (ω, v) order: diag(I, m·1) (eq. 8.32).
 fn spatial_inertia(m: f64, i: &Matrix3<f64>) -> Matrix6<f64> {
     let mut g = Matrix6::zeros();
@@ -210,8 +301,7 @@ fn spatial_inertia(m: f64, i: &Matrix3<f64>) -> Matrix6<f64> {
 /// Parse a URDF and extract the serial chain from `base_link` to `tip_link` (see the module
 /// documentation for the conventions and the defaults).
 pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) -> Result<UrdfChain> {
-    let robot =
-        urdf_rs::read_from_string(xml).map_err(|e| err("urdf", format!("malformed URDF: {e}")))?;
+    let robot = urdf_xml::read(xml)?;
 
     // Index links and joints; reject duplicates.
     let mut link_idx: HashMap<&str, usize> = HashMap::new();
@@ -232,25 +322,22 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         if !joint_names.insert(joint.name.as_str()) {
             return Err(err(&el, "duplicate joint name"));
         }
-        let p = *link_idx.get(joint.parent.link.as_str()).ok_or_else(|| {
+        let p = *link_idx.get(joint.parent.as_str()).ok_or_else(|| {
             err(
                 &el,
-                format!("parent link '{}' does not exist", joint.parent.link),
+                format!("parent link '{}' does not exist", joint.parent),
             )
         })?;
-        let c = *link_idx.get(joint.child.link.as_str()).ok_or_else(|| {
-            err(
-                &el,
-                format!("child link '{}' does not exist", joint.child.link),
-            )
-        })?;
+        let c = *link_idx
+            .get(joint.child.as_str())
+            .ok_or_else(|| err(&el, format!("child link '{}' does not exist", joint.child)))?;
         if let Some(other) = parent_joint[c] {
             return Err(err(
                 &el,
                 format!(
                     "link '{}' already has the parent joint '{}' (a URDF must be a tree; \
                      closed loops are not supported)",
-                    joint.child.link, robot.joints[other].name
+                    joint.child, robot.joints[other].name
                 ),
             ));
         }
@@ -260,24 +347,35 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         parent_joint[c] = Some(j);
         children[p].push(j);
     }
-    // Loops: walking up from any link must reach a root within #links steps.
-    for start in 0..robot.links.len() {
-        let mut cur = start;
-        let mut steps = 0;
-        while let Some(j) = parent_joint[cur] {
-            cur = link_idx[robot.joints[j].parent.link.as_str()];
-            steps += 1;
-            if steps > robot.links.len() {
-                return Err(err(
-                    format!("joint '{}'", robot.joints[j].name),
-                    "the joints form a closed loop (a URDF must be a tree)",
-                ));
-            }
-        }
-    }
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&i| parent_joint[i].is_none())
         .collect();
+    // Loops: every link has at most one parent, so a link not reached from a root lies on (or
+    // below) a cycle. One pass down from the roots, then one walk up the cycle to name a joint.
+    let mut reached = vec![false; robot.links.len()];
+    let mut stack = roots.clone();
+    while let Some(l) = stack.pop() {
+        reached[l] = true;
+        stack.extend(
+            children[l]
+                .iter()
+                .map(|&j| link_idx[robot.joints[j].child.as_str()]),
+        );
+    }
+    if let Some(start) = reached.iter().position(|r| !r) {
+        let mut seen = vec![false; robot.links.len()];
+        let mut cur = start;
+        let mut j = 0;
+        while !seen[cur] {
+            seen[cur] = true;
+            j = parent_joint[cur].expect("a link off the tree has a parent");
+            cur = link_idx[robot.joints[j].parent.as_str()];
+        }
+        return Err(err(
+            format!("joint '{}'", robot.joints[j].name),
+            "the joints form a closed loop (a URDF must be a tree)",
+        ));
+    }
     if roots.len() > 1 {
         let names: Vec<&str> = roots
             .iter()
@@ -295,8 +393,8 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             .ok_or_else(|| err("base_link", format!("no link named '{b}'")))?,
         None => roots[0],
     };
-    let is_movable = |j: usize| robot.joints[j].joint_type != urdf_rs::JointType::Fixed;
-    let child_of = |j: usize| link_idx[robot.joints[j].child.link.as_str()];
+    let is_movable = |j: usize| robot.joints[j].kind != urdf_xml::JointKind::Fixed;
+    let child_of = |j: usize| link_idx[robot.joints[j].child.as_str()];
 
     let tip = match tip_link {
         Some(t) => *link_idx
@@ -344,7 +442,7 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         match parent_joint[cur] {
             Some(j) => {
                 path.push(j);
-                cur = link_idx[robot.joints[j].parent.link.as_str()];
+                cur = link_idx[robot.joints[j].parent.as_str()];
             }
             None => {
                 return Err(err(
@@ -371,41 +469,16 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
     body_of_link.insert(base, 0);
     let mut link_frames: HashMap<usize, Matrix4<f64>> = HashMap::new();
     link_frames.insert(base, Matrix4::identity());
+    let mut path_joints = Vec::new(); // the joint element of each movable joint on the chain
     for &j in &path {
         let joint = &robot.joints[j];
         let el = format!("joint '{}'", joint.name);
         t_link *= pose(&el, &joint.origin)?;
         let c = child_of(j);
         link_frames.insert(c, t_link);
-        let kind = match joint.joint_type {
-            urdf_rs::JointType::Fixed => None,
-            urdf_rs::JointType::Revolute => Some(UrdfJointKind::Revolute),
-            urdf_rs::JointType::Continuous => Some(UrdfJointKind::Continuous),
-            urdf_rs::JointType::Prismatic => Some(UrdfJointKind::Prismatic),
-            ref other => {
-                let t = match other {
-                    urdf_rs::JointType::Floating => "floating",
-                    urdf_rs::JointType::Planar => "planar",
-                    _ => "spherical",
-                };
-                return Err(err(
-                    &el,
-                    format!(
-                        "a {t} joint is not a one-dof joint; a serial chain takes revolute, \
-                         continuous, prismatic and fixed joints (choose a base_link below it)"
-                    ),
-                ));
-            }
-        };
+        let kind = movable_kind(&el, joint)?;
         if let Some(kind) = kind {
-            if joint.mimic.is_some() {
-                return Err(err(
-                    &el,
-                    "mimic joints are not supported on the chain (each joint is an independent \
-                     coordinate)",
-                ));
-            }
-            let a = finite3(&el, "axis xyz", &joint.axis.xyz.0)?;
+            let a = finite3(&el, "axis xyz", &joint.axis)?;
             if a.norm() < 1e-9 {
                 return Err(err(&el, "axis xyz is the zero vector"));
             }
@@ -417,44 +490,23 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
                 _ => se3::join(&w, &p.cross(&w)),
             };
             slist.push(s);
-            let lim = &joint.limit;
-            for (name, v) in [
-                ("lower", lim.lower),
-                ("upper", lim.upper),
-                ("effort", lim.effort),
-                ("velocity", lim.velocity),
-            ] {
-                if v.is_nan() {
-                    return Err(err(&el, format!("limit {name} is NaN")));
-                }
-            }
-            let unset = |v: f64| if v == 0.0 { f64::INFINITY } else { v.abs() };
-            let mut jt = Joint::new(joint.name.clone(), kind.joint_type());
-            if kind != UrdfJointKind::Continuous && !(lim.lower == 0.0 && lim.upper == 0.0) {
-                if lim.lower > lim.upper {
-                    return Err(err(
-                        &el,
-                        format!("limit lower {} > upper {}", lim.lower, lim.upper),
-                    ));
-                }
-                jt.lower = lim.lower;
-                jt.upper = lim.upper;
-            }
-            jt.velocity_limit = unset(lim.velocity);
-            jt.effort_limit = unset(lim.effort);
+            let jt = joint_description(&el, joint, kind)?;
+            path_joints.push(j);
             joints.push(jt);
             kinds.push(kind);
             link_names.push(robot.links[c].name.clone());
             body_frames.push(t_link);
             body_of_link.insert(c, slist.len());
         } else {
-            let parent = link_idx[joint.parent.link.as_str()];
+            let parent = link_idx[joint.parent.as_str()];
             let b = body_of_link[&parent];
             body_of_link.insert(c, b);
         }
     }
     m_home.copy_from(&t_link);
     let n = slist.len();
+    let (coordinates, coordinate_kinds, coupling) =
+        resolve_mimic(&robot, &path_joints, &joints, &kinds)?;
 
     // Rigidly attached off-path links (fixed joints only) join the body of their parent; the
     // tip's fixed descendants join the tip's body. Off-path links behind movable joints are
@@ -513,7 +565,9 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
             }
             (com, i_s)
         } else {
-            (pb, Matrix3::zeros())
+            // A massless body keeps its rotational inertia (URDF allows it; Pinocchio keeps
+            // it): with no mass, moving it to another point changes nothing.
+            (pb, parts.iter().map(|(_, _, i)| i).sum())
         };
         // Rotate into the child link's axes; symmetrise against rounding.
         let ib = rb.transpose() * inertia * rb;
@@ -547,7 +601,88 @@ pub fn parse_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) ->
         kinds,
         link_names,
         body_links,
+        coordinates,
+        coordinate_kinds,
+        coupling,
     })
+}
+
+/// The chain's coordinates and how each chain joint follows them (book: a coupled chain,
+/// θ_all = G θ + b). A joint with `<mimic joint="l" multiplier="a" offset="b"/>` moves as
+/// `a · θ_l + b`; a mimic of a mimic is composed. The coordinates are the independent joints
+/// driving the chain, in the order they first drive a chain joint: the chain's own independent
+/// joints and the leaders of its mimic joints (on the chain or not: a gripper finger usually
+/// mimics the other finger's joint). A `<mimic>` naming a joint that does not exist is ignored
+/// (the joint is independent, as urdfdom and Pinocchio without mimic support read it).
+#[allow(clippy::type_complexity)]
+fn resolve_mimic(
+    robot: &urdf_xml::Robot,
+    path_joints: &[usize],
+    joints: &[Joint],
+    kinds: &[UrdfJointKind],
+) -> Result<(Vec<Joint>, Vec<UrdfJointKind>, Vec<Coupling>)> {
+    let joint_idx: HashMap<&str, usize> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.as_str(), i))
+        .collect();
+    let mut coord_of: HashMap<usize, usize> = HashMap::new();
+    let mut coordinates = Vec::new();
+    let mut coordinate_kinds = Vec::new();
+    let mut coupling = Vec::with_capacity(path_joints.len());
+    for (k, &j) in path_joints.iter().enumerate() {
+        let el = format!("joint '{}'", robot.joints[j].name);
+        let (mut cur, mut multiplier, mut offset) = (j, 1.0, 0.0);
+        let mut steps = 0;
+        while let Some(m) = &robot.joints[cur].mimic {
+            let Some(&leader) = joint_idx.get(m.joint.as_str()) else {
+                break;
+            };
+            if !m.multiplier.is_finite() || !m.offset.is_finite() {
+                return Err(err(
+                    format!("joint '{}'", robot.joints[cur].name),
+                    "mimic multiplier or offset holds NaN or infinite values",
+                ));
+            }
+            offset += multiplier * m.offset;
+            multiplier *= m.multiplier;
+            cur = leader;
+            steps += 1;
+            if steps > robot.joints.len() {
+                return Err(err(&el, "the mimic joints form a cycle"));
+            }
+        }
+        let c = match coord_of.get(&cur) {
+            Some(&c) => c,
+            None => {
+                let lel = format!("joint '{}'", robot.joints[cur].name);
+                let (jt, kind) = if cur == j {
+                    (joints[k].clone(), kinds[k])
+                } else if let Some(pos) = path_joints.iter().position(|&p| p == cur) {
+                    (joints[pos].clone(), kinds[pos])
+                } else {
+                    let kind = movable_kind(&lel, &robot.joints[cur])?.ok_or_else(|| {
+                        err(
+                            &el,
+                            format!("mimics the fixed joint '{}'", robot.joints[cur].name),
+                        )
+                    })?;
+                    (joint_description(&lel, &robot.joints[cur], kind)?, kind)
+                };
+                coordinates.push(jt);
+                coordinate_kinds.push(kind);
+                coord_of.insert(cur, coordinates.len() - 1);
+                coordinates.len() - 1
+            }
+        };
+        coupling.push(Coupling {
+            coordinate: c,
+            multiplier,
+            offset,
+        });
+    }
+    Ok((coordinates, coordinate_kinds, coupling))
 }
 
 /// Escape a name for an XML attribute.
@@ -668,6 +803,32 @@ pub fn write_urdf(chain: &OpenChain, names: &UrdfNames) -> Result<String> {
     } else {
         names.robot_name.clone()
     };
+    // XML 1.0 has no escape for control characters (a NUL in a name would make the file
+    // unreadable): refuse them, naming the argument.
+    let xml_name = |arg: &str, v: &str| -> Result<()> {
+        match v
+            .chars()
+            .find(|c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+        {
+            Some(c) => Err(err(
+                arg,
+                format!(
+                    "{v:?} holds the control character {:?}, which XML cannot represent",
+                    c
+                ),
+            )),
+            None => Ok(()),
+        }
+    };
+    xml_name("robot_name", &robot)?;
+    xml_name("base_link", &base)?;
+    xml_name("tip_link", &tip)?;
+    for i in 0..n {
+        xml_name("link_names", &link_name(i))?;
+    }
+    for j in chain.joints() {
+        xml_name("joint_names", &j.name)?;
+    }
     let mut all = HashSet::new();
     for l in (0..n).map(link_name).chain([base.clone(), tip.clone()]) {
         if !all.insert(l.clone()) {
@@ -892,6 +1053,26 @@ mod tests {
             assert!((c.mlist[i] - c2.mlist[i]).norm() < 1e-12);
         }
         assert_eq!(c.joints, c2.joints);
+    }
+
+    #[test]
+    fn export_refuses_names_xml_cannot_hold() {
+        let chain = parse_urdf(TWO_LINK, None, None)
+            .unwrap()
+            .to_chain()
+            .unwrap();
+        let names = UrdfNames {
+            robot_name: "a\0b".into(),
+            ..Default::default()
+        };
+        let e = write_urdf(&chain, &names).unwrap_err().to_string();
+        assert!(e.starts_with("robot_name:"), "{e}");
+        let names = UrdfNames {
+            robot_name: "a<&>\"b".into(),
+            ..Default::default()
+        };
+        let xml = write_urdf(&chain, &names).unwrap();
+        assert_eq!(parse_urdf(&xml, None, None).unwrap().robot_name, "a<&>\"b");
     }
 
     #[test]
