@@ -581,11 +581,11 @@ class TimeOptimalProblem:
         """From ``dynamics(s) -> (m, c, g)`` or ``(m, c, g, theta', theta'')`` (each ``(n,)``);
         velocity/acceleration limits need the 5-tuple. ``path`` (optional) lets the result
         report joint trajectories."""
-        hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
-        lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
+        hi = _limit(tau_max, n, "tau_max")
+        lo = -hi if tau_min is None else _limit(tau_min, n, "tau_min")
         return cls(
             _core.TimeOptimalProblem.from_callable(
-                dynamics, n, lo, hi, _opt(vel_max, n), _opt(acc_max, n)
+                dynamics, n, lo, hi, _opt(vel_max, n, "vel_max"), _opt(acc_max, n, "acc_max")
             ),
             path,
         )
@@ -605,10 +605,11 @@ class TimeOptimalProblem:
         ``m(s) = M theta'``, ``c(s) = M theta'' + theta'^T Gamma theta'``, ``g(s) = g(theta)``
         by RNEA in Rust (eq. 9.32). ``tau_min`` defaults to ``-tau_max``."""
         n = path.dof
-        hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
-        lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
+        hi = _limit(tau_max, n, "tau_max")
+        lo = -hi if tau_min is None else _limit(tau_min, n, "tau_min")
         core = _core.TimeOptimalProblem.from_chain(
-            chain, path.polynomial, lo, hi, _opt(vel_max, n), _opt(acc_max, n), np.asarray(g, dtype=float)
+            chain, path.polynomial, lo, hi, _opt(vel_max, n, "vel_max"), _opt(acc_max, n, "acc_max"),
+            np.asarray(g, dtype=float),
         )
         return cls(core, path)
 
@@ -640,14 +641,38 @@ class TimeOptimalProblem:
         return np.asarray(self._core.rows(s))
 
     def solve(self, grid: int = 2000, bisections: int = 60) -> TimeOptimalResult:
-        """Run the bang-bang algorithm; ``ValueError`` explains an infeasible path."""
-        return TimeOptimalResult(self._core.solve(grid, bisections), self)
+        """Time-optimal scaling on ``grid`` integration steps (10 to 100,000); ``ValueError``
+        explains an infeasible path."""
+        return TimeOptimalResult(
+            self._core.solve(_count(grid, "grid", 10, 100_000), _count(bisections, "bisections", 1, 200)), self
+        )
 
 
-def _opt(v: ArrayLike | None, n: int) -> Array | None:
-    if v is None:
-        return None
-    return np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy()
+def _count(v: Any, name: str, lo: int, hi: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {type(v).__name__}")
+    if not lo <= v <= hi:
+        raise ValueError(f"{name}: expected {lo} to {hi}, got {v}")
+    return int(v)
+
+
+def _limit(v: ArrayLike, n: int, name: str) -> Array:
+    """A per-joint limit: a number (every joint) or a vector of length n."""
+    if v is None or isinstance(v, (str, bytes)):
+        raise TypeError(f"{name}: expected a number or a vector of {n} numbers, got {type(v).__name__}")
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{name}: expected a number or a vector of {n} numbers ({e})") from None
+    if a.size == 1 and a.ndim <= 1:
+        return np.full(n, float(a.reshape(-1)[0]))
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected a number or shape ({n},) (one per joint), got shape {a.shape}")
+    return a.copy()
+
+
+def _opt(v: ArrayLike | None, n: int, name: str) -> Array | None:
+    return None if v is None else _limit(v, n, name)
 
 
 def time_optimal(

@@ -402,6 +402,8 @@ enum Stop {
     Zero,
     /// The motion cone is empty (an infeasible region).
     Empty,
+    /// The integration produced a non-finite speed (it is stopped, never continued with NaN).
+    NonFinite,
 }
 
 struct Solver<'a, C: PathConstraints> {
@@ -416,6 +418,13 @@ struct Solver<'a, C: PathConstraints> {
     /// Backward integrations with s̈ = L take implicit steps where RK4 is stiff (the pass for
     /// the final curve F only).
     implicit_back: bool,
+    /// Whether the step in which the last `Stop::Target` was found was a chord (stiff) step.
+    last_stiff: bool,
+    /// Integration steps taken so far, and the bound on them for the bang-bang construction
+    /// (beyond it the construction gives way to the greedy pass, whose work is one step per
+    /// grid interval).
+    work: usize,
+    budget: usize,
 }
 
 impl<'a, C: PathConstraints> Solver<'a, C> {
@@ -438,6 +447,9 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
             cache,
             cache_bounds,
             implicit_back: false,
+            last_stiff: false,
+            work: 0,
+            budget: WORK_PER_GRID_STEP * opts.grid,
         }
     }
     /// Index of the half-grid point at s, if s is one (to rounding).
@@ -542,6 +554,36 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
         (y.is_finite() && y > 0.0).then_some(y)
     }
 
+    /// The forward chord step from (s, x) to the grid point `next`: the largest
+    /// `y ≤ y_max` such that the constant acceleration `u = (y − x)/(2(next − s))` satisfies
+    /// every row along the chord at both ends, the midpoint and the interval's lowest point of
+    /// the velocity limit curve. None if no such y ≥ 0 exists.
+    fn chord_forward(&mut self, s: f64, x: f64, next: f64, y_max: f64) -> Option<f64> {
+        let ds = next - s;
+        if !(ds > 0.0) || !(y_max >= 0.0) {
+            return None;
+        }
+        let h2 = 2.0 * ds;
+        let (mut lo_y, mut hi_y) = (0.0f64, y_max.max(0.0));
+        let mut ok = true;
+        for (sp, f) in [(s, 0.0), (0.5 * (s + next), 0.5), (next, 1.0)] {
+            let k = self.load(sp);
+            let rows = match k {
+                Some(k) => &self.cache[k],
+                None => &self.rows,
+            };
+            ok &= chord_rows(rows, f, x, h2, &mut lo_y, &mut hi_y);
+        }
+        let (sm, _) = lowest_limit(self, s, ds);
+        let g = (sm - s) / ds;
+        if ok && g > 1e-6 && g < 1.0 - 1e-6 {
+            let cons = self.cons;
+            cons.rows(sm, &mut self.rows);
+            ok &= chord_rows(&self.rows, g, x, h2, &mut lo_y, &mut hi_y);
+        }
+        (ok && lo_y <= hi_y && hi_y.is_finite() && hi_y > 0.0).then_some(hi_y)
+    }
+
     /// Integrate from (s0, x0) in direction `dir` (+1 forward, −1 backward) with the given mode,
     /// aligned to the grid, until the end, the target curve, the velocity limit or zero speed.
     fn integrate(
@@ -557,6 +599,10 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
         let (mut s, mut x) = (s0, x0);
         curve.push(s, x);
         loop {
+            self.work += 1;
+            if self.work > self.budget {
+                return Stop::NonFinite;
+            }
             let done = if dir > 0.0 {
                 s >= 1.0 - 1e-14
             } else {
@@ -603,9 +649,30 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
                         let f = if db - da != 0.0 { -da / (db - da) } else { 0.0 };
                         let sc = s + f * ds;
                         let xc = ta + f * (tb - ta);
+                        self.last_stiff = stiff;
                         return Stop::Target(sc, xc);
                     }
                 }
+            }
+            // Forward with s̈ = U where the RK4 step is stiff or undefined: next to a point where
+            // θ'(s) = 0 (a rest-to-rest path's ends, a via point where the path stops) every
+            // a_i(s) vanishes, U is +∞ at the point and ~1/|s − s*| next to it. One constant
+            // acceleration on the interval instead: the largest end speed whose chord satisfies
+            // every row (the chord step of the greedy pass), mode `Slide` on that interval.
+            if dir > 0.0 && mode == Mode::Max {
+                let euler = x + 2.0 * ds * self.accel(s, x, mode);
+                let bad = !xn.is_finite()
+                    || !euler.is_finite()
+                    || (xn - euler).abs() > 0.1 * (euler - x).abs() + 1e-9 * (1.0 + x);
+                if bad {
+                    if let Some(y) = self.chord_forward(s, x, next, xhn) {
+                        xn = y;
+                        stiff = true;
+                    }
+                }
+            }
+            if !xn.is_finite() {
+                return Stop::NonFinite;
             }
             if stiff && xn >= xhn {
                 curve.push_stiff(next, xn);
@@ -652,13 +719,23 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
 /// The time-optimal time scaling for the constraints `cons` along s ∈ [0, 1], starting and
 /// ending at rest (section 9.4.2). Errors name the place where the path is infeasible.
 pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeOptimal> {
-    if opts.grid < 10 {
+    if opts.grid < 10 || opts.grid > MAX_GRID {
         return Err(MrError::invalid(
             "grid",
-            "use at least 10 integration steps",
+            format!(
+                "use 10 to {MAX_GRID} integration steps (memory and time grow linearly), got {}",
+                opts.grid
+            ),
+        ));
+    }
+    if opts.bisections > MAX_BISECTIONS {
+        return Err(MrError::invalid(
+            "bisections",
+            format!("use at most {MAX_BISECTIONS} (60 reach double precision)"),
         ));
     }
     let mut sv = Solver::new(cons, opts);
+    check_rows(&sv)?;
     // Feasibility at rest at both ends and of the speed bounds along the grid.
     for k in 0..=opts.grid {
         let s = k as f64 / opts.grid as f64;
@@ -726,7 +803,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
     sv.implicit_back = true;
     let f_stop = sv.integrate(1.0, 0.0, -1.0, Mode::Min, None, &mut fcurve);
     sv.implicit_back = false;
-    let f_ok = !matches!(f_stop, Stop::Empty | Stop::Zero);
+    let f_ok = !matches!(f_stop, Stop::Empty | Stop::Zero | Stop::NonFinite);
     let kcurve = controllable_curve(&mut sv);
     // Feasibility: the controllable set must contain an admissible speed everywhere.
     for k in 0..=opts.grid {
@@ -746,17 +823,96 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         let (pieces, switches) = greedy(&mut sv, &kcurve)?;
         return assemble(&mut sv, pieces, switches);
     }
-    let (pieces, switches) = match bang_bang(&mut sv, &fcurve, &kcurve) {
-        Ok(r) => r,
+    let bb = bang_bang(&mut sv, &fcurve, &kcurve)
+        .and_then(|(pieces, switches)| assemble(&mut sv, pieces, switches));
+    match bb {
+        Ok(r) => Ok(r),
         // The book's construction can fail numerically where the path nearly stops in joint
         // space (θ'(s) ≈ 0) at speed; the greedy pass along the controllable set always works.
-        Err(MrError::Numerical { .. }) => greedy(&mut sv, &kcurve)?,
-        Err(e) => return Err(e),
-    };
-    assemble(&mut sv, pieces, switches)
+        Err(MrError::Numerical { .. }) => {
+            let (pieces, switches) = greedy(&mut sv, &kcurve)?;
+            assemble(&mut sv, pieces, switches)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Largest accepted `grid` (the rows are cached at 2 grid + 1 points).
+pub const MAX_GRID: usize = 100_000;
+/// Largest accepted number of bisections.
+pub const MAX_BISECTIONS: usize = 200;
+
+/// Every cached row finite, and s̈ bounded somewhere on every grid interval. Where θ'(s) = 0
+/// every row's a_i vanishes and s̈ is free (a zero-inertia point of all rows at once: the ends
+/// of a rest-to-rest path, a via point where the path stops); that is fine at isolated points,
+/// but at two neighbouring grid points it means the path stands still on a stretch (or the
+/// dynamics are zero), where nothing bounds the speed and the time scaling is undefined.
+fn check_rows<C: PathConstraints>(sv: &Solver<'_, C>) -> Result<()> {
+    let h = sv.h;
+    for (k, rows) in sv.cache.iter().enumerate() {
+        if let Some(r) = rows
+            .iter()
+            .find(|r| !(r.a.is_finite() && r.b.is_finite() && r.c.is_finite()))
+        {
+            return Err(MrError::invalid(
+                "dynamics",
+                format!(
+                    "non-finite path dynamics at s = {:.6} (row a = {}, b = {}, c = {})",
+                    k as f64 * 0.5 * h,
+                    r.a,
+                    r.b,
+                    r.c
+                ),
+            ));
+        }
+    }
+    let free = |k: usize| sv.cache[2 * k].iter().all(|r| r.a == 0.0);
+    for k in 0..sv.opts.grid {
+        if free(k) && free(k + 1) {
+            let (a, b) = (k as f64 * h, (k + 1) as f64 * h);
+            let what = if (0..=sv.opts.grid).all(free) {
+                "everywhere: the path does not move (zero length) or the dynamics are zero"
+                    .to_string()
+            } else {
+                format!("on [{a:.6}, {b:.6}]: the path stands still there")
+            };
+            return Err(MrError::invalid(
+                "path",
+                format!(
+                    "no constraint involves the path acceleration (θ'(s) = 0 {what}), so                      nothing bounds the time scaling"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 type Profile = (Vec<(Mode, Curve)>, Vec<(f64, f64, bool)>);
+
+/// Append a curve integrated forward with s̈ = U: mode `Max`, except that runs of chord (stiff)
+/// steps become `Slide` pieces (constant s̈ on each interval).
+fn push_forward(pieces: &mut Vec<(Mode, Curve)>, a: Curve) {
+    if !a.stiff.iter().any(|&v| v) {
+        pieces.push((Mode::Max, a));
+        return;
+    }
+    let mut cur = Curve::new();
+    let mut mode: Option<Mode> = None;
+    for k in 0..a.s.len() {
+        if k > 0 {
+            let m = if a.stiff[k] { Mode::Slide } else { Mode::Max };
+            if mode.is_some_and(|pm| pm != m) {
+                let (ls, lx) = (a.s[k - 1], a.x[k - 1]);
+                pieces.push((mode.unwrap_or(Mode::Max), cur));
+                cur = Curve::new();
+                cur.push(ls, lx);
+            }
+            mode = Some(m);
+        }
+        cur.push(a.s[k], a.x[k]);
+    }
+    pieces.push((mode.unwrap_or(Mode::Max), cur));
+}
 
 /// Append a curve integrated backward with s̈ = L (`back`, decreasing s) from the point (sc, xc)
 /// on it onward, in increasing s: mode `Min`, except that runs of implicit (stiff) steps become
@@ -804,7 +960,7 @@ fn bang_bang<C: PathConstraints>(
             break;
         }
         guard += 1;
-        if guard > 4 * sv.opts.grid {
+        if guard > 4 * sv.opts.grid || sv.work > sv.budget {
             return Err(MrError::numerical(
                 "time-optimal scaling: the switching search made no progress",
             ));
@@ -812,18 +968,22 @@ fn bang_bang<C: PathConstraints>(
         let mut a = Curve::new();
         match sv.integrate(s_cur, x_cur, 1.0, Mode::Max, Some(fcurve), &mut a) {
             Stop::Target(sc, xc) => {
-                a.push(sc, xc);
-                pieces.push((Mode::Max, a));
+                if sv.last_stiff {
+                    a.push_stiff(sc, xc);
+                } else {
+                    a.push(sc, xc);
+                }
+                push_forward(&mut pieces, a);
                 switches.push((sc, xc, true));
                 push_reversed(&mut pieces, fcurve, sc, xc);
                 break;
             }
             Stop::End => {
                 // Reached s = 1 above F's end: cannot happen for a consistent F; treat as the end.
-                pieces.push((Mode::Max, a));
+                push_forward(&mut pieces, a);
                 break;
             }
-            Stop::Zero | Stop::Empty => {
+            Stop::Zero | Stop::Empty | Stop::NonFinite => {
                 return Err(MrError::numerical(format!(
                     "time-optimal scaling: accelerating as hard as possible from s = \
                      {s_cur:.4} the robot stalls"
@@ -836,7 +996,7 @@ fn bang_bang<C: PathConstraints>(
         let x_a = *a.x.last().unwrap_or(&x_cur);
         let (_, xh, kind) = sv.xhi(s_lim);
         let x_lim = xh.min(x_a.max(0.0)).max(0.0);
-        pieces.push((Mode::Max, a));
+        push_forward(&mut pieces, a);
         // Sliding along a velocity cap, when its slope lies in the motion cone.
         if kind == LimitKind::Velocity {
             let mut slide = Curve::new();
@@ -1030,6 +1190,11 @@ fn greedy<C: PathConstraints>(sv: &mut Solver<'_, C>, kc: &Controllable) -> Resu
             cur.push(s, x);
         }
         mode = m;
+        if !xn.is_finite() {
+            return Err(MrError::numerical(format!(
+                "time-optimal scaling: non-finite speed after s = {s:.6}"
+            )));
+        }
         let prev = x;
         x = if k + 1 == n { 0.0 } else { xn.max(0.0) };
         // One grid point at rest costs finite time; two in a row mean the robot cannot go on.
@@ -1137,12 +1302,17 @@ fn tangent_search<C: PathConstraints>(
     let (mut lo, mut hi) = (0.0f64, x_lim);
     let mut best: Option<(f64, f64, f64)> = None;
     for _ in 0..sv.opts.bisections {
+        if sv.work > sv.budget {
+            return Err(MrError::numerical(
+                "time-optimal scaling: the tangent search exceeded its work bound",
+            ));
+        }
         let mid = 0.5 * (lo + hi);
         let mut c = Curve::new();
         let stop = sv.integrate(s_lim, mid, 1.0, Mode::Min, Some(fcurve), &mut c);
         let ended_moving = matches!(stop, Stop::End) && c.x.last().is_some_and(|&v| v > 0.0);
         match stop {
-            Stop::Limit | Stop::Empty => hi = mid,
+            Stop::Limit | Stop::Empty | Stop::NonFinite => hi = mid,
             Stop::End if ended_moving => hi = mid,
             _ => {
                 lo = mid;
@@ -1174,6 +1344,11 @@ fn tangent_search<C: PathConstraints>(
         )
     })
 }
+
+/// Bound on the bang-bang construction's integration steps, per grid interval (a solution with
+/// a few switches takes ~10² per interval: the final curve, the forward curves and the
+/// bisections of each tangent search).
+const WORK_PER_GRID_STEP: usize = 500;
 
 /// Relative gap to the velocity limit below which the bisection's closest approach counts as a
 /// tangency (a genuine tangent curve touches to the bisection's resolution, ~1e-12).
@@ -1456,6 +1631,7 @@ fn finish_tangent<C: PathConstraints>(
                 Stop::Limit => "crosses the velocity limit curve",
                 Stop::Zero => "reaches zero speed",
                 Stop::End => "reaches s = 0",
+                Stop::NonFinite => "becomes non-finite",
                 _ => "enters an infeasible region",
             };
             let last = back.s.last().copied().unwrap_or(st);
@@ -1500,35 +1676,32 @@ fn assemble<C: PathConstraints>(
     pieces: Vec<(Mode, Curve)>,
     switches: Vec<(f64, f64, bool)>,
 ) -> Result<TimeOptimal> {
-    let mut s = Vec::new();
+    // modes_iv[k] is the mode on [s_k, s_{k+1}]: that of the piece holding both samples (a
+    // piece's first sample repeats the previous piece's last one and opens no interval).
+    let mut s: Vec<f64> = Vec::new();
     let mut x = Vec::new();
-    let mut modes = Vec::new();
+    let mut modes_iv = Vec::new();
     for (mode, c) in &pieces {
         for k in 0..c.s.len() {
             if let Some(&last) = s.last() {
                 if c.s[k] <= last + 1e-15 {
-                    // duplicate joint point: later piece decides the mode after it
-                    if k == 0 {
-                        if let Some(m) = modes.last_mut() {
-                            *m = *mode;
-                        }
-                    }
                     continue;
                 }
+                modes_iv.push(*mode);
+            }
+            if !(c.x[k].is_finite() && c.s[k].is_finite()) {
+                return Err(MrError::numerical(format!(
+                    "time-optimal scaling: non-finite speed at s = {:.6}",
+                    c.s[k]
+                )));
             }
             s.push(c.s[k]);
             x.push(c.x[k].max(0.0));
-            modes.push(*mode);
         }
     }
-    // modes[k] applies on [k, k+1]; shift: the mode of the point starting an interval.
     let n = s.len();
     if n < 2 {
         return Err(MrError::numerical("time-optimal scaling: empty profile"));
-    }
-    let mut modes_iv = Vec::with_capacity(n - 1);
-    for k in 0..n - 1 {
-        modes_iv.push(modes[k + 1]);
     }
     let mut t = vec![0.0; n];
     let sdot: Vec<f64> = x.iter().map(|v| v.sqrt()).collect();
