@@ -420,3 +420,195 @@ def test_tiny_tangent_with_gravity_the_torques_cannot_hold_is_still_reported() -
     lim = 0.5 * (g2.max() + max(g2[0], g2[-1]))
     with pytest.raises(ValueError, match="infeasible"):
         tr.time_optimal(tl.chain(), mid, tau_max=[40.0, lim], g=tl.GRAVITY)
+
+
+# --------------------------------------------------------------------------- rest-to-rest paths
+
+
+def _concat(a: PPoly, b: PPoly) -> PPoly:
+    """``a`` on [0, 1/2] and ``b`` on [1/2, 1] (both given on [0, 1]) as one PPoly."""
+    k = a.c.shape[0]
+    scale = (2.0 ** np.arange(k - 1, -1, -1))[:, None, None]  # s -> 2 s: power p gets 2^p
+    return PPoly(np.concatenate([a.c * scale, b.c * scale], axis=1),
+                 np.concatenate([0.5 * a.x, 0.5 + 0.5 * b.x[1:]]))
+
+
+def rest_to_rest_case(seed: int):  # type: ignore[no-untyped-def]
+    """A seeded random path at rest in joint space at both ends (theta'(0) = theta'(1) = 0):
+    ``through`` (JointPath.through, 2 to 6 waypoints), a clamped CubicSpline, a path that goes
+    A -> B and back towards A (it stops and reverses at s = 1/2), or two clamped splines joined
+    at rest at s = 1/2; on the 2R arm or the UR5, with torque limits only, joint velocity limits,
+    or joint velocity and acceleration limits."""
+    from mrkit import robots
+
+    rng = np.random.default_rng(1000 + seed)
+    kind = ["through", "clamped", "reverse", "via-stop"][seed % 4]
+    robot = ["2R", "UR5"][(seed // 4) % 2]
+    lims = ["tau", "vel", "vel+acc"][(seed // 8) % 3]
+    if robot == "2R":
+        chain, g, q0, tau = tl.chain(), tl.GRAVITY, np.array([0.3, 0.5]), np.array([40.0, 15.0])
+    else:
+        chain, g = robots.ur5(), (0.0, 0.0, -9.81)
+        q0, tau = np.array([0.1, -1.0, 1.2, -0.5, 1.0, 0.2]), np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])
+    n = len(q0)
+    K = int(rng.integers(2, 7))
+    way = q0 + np.cumsum(rng.normal(scale=0.5, size=(K, n)), axis=0)
+    ss = np.linspace(0, 1, K)
+    if kind in ("through", "clamped"):
+        pp = CubicSpline(ss, way, bc_type="clamped")
+    elif kind == "reverse":
+        A, B = way[0], way[0] + rng.normal(scale=0.8, size=n)
+        pp = _concat(CubicSpline([0, 1], [A, B], bc_type="clamped"),
+                     CubicSpline([0, 1], [B, A + rng.normal(scale=0.3, size=n)], bc_type="clamped"))
+    else:
+        w2 = way[-1] + np.cumsum(rng.normal(scale=0.5, size=(3, n)), axis=0)
+        pp = _concat(CubicSpline(ss, way, bc_type="clamped"),
+                     CubicSpline(np.linspace(0, 1, 4), np.vstack([way[-1], w2]), bc_type="clamped"))
+    path = tr.JointPath.through(way) if kind == "through" else tr.JointPath.from_scipy(pp)
+    vel = rng.uniform(0.5, 2.0, n) if "vel" in lims else None
+    acc = rng.uniform(2.0, 8.0, n) if "acc" in lims else None
+    return chain, g, tau, vel, acc, path, pp
+
+
+def topp_ra_on_ppoly(chain, g, tau, vel, acc, pp, inv=None, N=2000) -> float:  # type: ignore[no-untyped-def]
+    """TOPP-RA's duration on the identical path (the PPoly itself), N + 1 grid points."""
+    toppra = pytest.importorskip("toppra")
+    import toppra.algorithm as ta
+    import toppra.constraint as tc
+    from toppra.interpolator import AbstractGeometricPath
+
+    class Path(AbstractGeometricPath):
+        d = [pp, pp.derivative(), pp.derivative(2)]
+
+        def __call__(self, s, order=0):  # type: ignore[no-untyped-def]
+            return self.d[order](s)
+
+        @property
+        def dof(self) -> int:
+            return int(pp.c.shape[-1])
+
+        @property
+        def path_interval(self):  # type: ignore[no-untyped-def]
+            return np.array([0.0, 1.0])
+
+    n = len(tau)
+    if inv is None:
+        def inv(q, qd, qdd):  # type: ignore[no-untyped-def]
+            return chain.rnea(q, qd, qdd, g=g)
+    cons = [tc.JointTorqueConstraint(inv, np.stack([-tau, tau], 1), np.zeros(n),
+                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+    if vel is not None:
+        cons.append(tc.JointVelocityConstraint(np.stack([-vel, vel], 1)))
+    if acc is not None:
+        cons.append(tc.JointAccelerationConstraint(np.stack([-acc, acc], 1),
+                                                   discretization_scheme=tc.DiscretizationType.Interpolation))
+    traj = ta.TOPPRA(cons, Path(), gridpoints=np.linspace(0, 1, N + 1)).compute_trajectory(0, 0)
+    assert traj is not None, "TOPP-RA found no solution"
+    return float(traj.duration)
+
+
+@pytest.mark.parametrize("seed", range(24))
+def test_rest_to_rest_paths_against_topp_ra(seed: int) -> None:
+    """Paths whose tangent is zero at both ends (and for half of them at s = 1/2, where the
+    path stops or reverses): every one used to fail with 'zero speed inside the path'. Total
+    time within +0.5 % of TOPP-RA's on the identical path (2001 grid points); torque, velocity
+    and acceleration limits held at 4000 dense times to 1e-6 relative."""
+    chain, g, tau, vel, acc, path, pp = rest_to_rest_case(seed)
+    s = np.linspace(0, 1, 101)
+    np.testing.assert_allclose(path.evaluate(s)[:, 0], pp(s), atol=1e-12)  # the same path
+    np.testing.assert_allclose(path.evaluate([0.0, 1.0])[:, 1], 0.0, atol=1e-12)  # at rest
+    r = tr.time_optimal(chain, path, tau_max=tau, vel_max=vel, acc_max=acc, g=g)
+    inv = tl.inverse_dynamics if len(tau) == 2 else None
+    ref = topp_ra_on_ppoly(chain, g, tau, vel, acc, pp, inv)
+    assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
+    t = np.linspace(0, r.total_time, 4000)
+    js = r.joint_trajectory(t)
+    if inv is not None:  # the arm's closed-form model, independent of mrkit's RNEA
+        torque = np.array([inv(*z) for z in zip(js.theta, js.dtheta, js.ddtheta)])
+    else:
+        torque = chain.rnea(js.theta, js.dtheta, js.ddtheta, g=g)
+    assert np.max(np.abs(torque) / tau) <= 1 + 1e-6
+    if vel is not None:
+        assert np.max(np.abs(js.dtheta) / vel) <= 1 + 1e-6
+    if acc is not None:
+        assert np.max(np.abs(js.ddtheta) / acc) <= 1 + 1e-6
+    # at rest in joint space at both ends; s runs from 0 to 1; sdot is the derivative of s
+    np.testing.assert_allclose(js.dtheta[[0, -1]], 0.0, atol=1e-9)
+    np.testing.assert_allclose(js.theta[[0, -1]], pp([0.0, 1.0]), atol=1e-12)
+    st = r.evaluate(t)
+    h = 1e-7 * r.total_time
+    fd = (r.evaluate(t[1:-1] + h)[:, 0] - r.evaluate(t[1:-1] - h)[:, 0]) / (2 * h)
+    np.testing.assert_allclose(fd, st[1:-1, 1], atol=2e-3 * st[:, 1].max())
+
+
+def test_joint_path_through_is_the_clamped_spline_and_solves() -> None:
+    """``JointPath.through`` (the example of docs/trajectory.md): a clamped C2 spline, at rest
+    at both ends, solved on the UR5 within 0.5 % of TOPP-RA on scipy's clamped spline."""
+    from mrkit import robots
+
+    way = np.array([[0.0, -1.2, 1.0, 0.0, 1.2, 0.0], [0.8, -0.6, 0.4, 0.5, 1.0, 0.3], [1.2, -1.0, 0.9, 0.2, 0.6, 0.0]])
+    path = tr.JointPath.through(way)
+    spl = CubicSpline(np.linspace(0, 1, 3), way, bc_type="clamped")
+    s = np.linspace(0, 1, 57)
+    E = path.evaluate(s)
+    for d in range(3):
+        np.testing.assert_allclose(E[:, d], spl(s, d), atol=1e-12)
+    tau = np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])
+    ur5 = robots.ur5()
+    r = tr.time_optimal(ur5, path, tau_max=tau, vel_max=3.0)
+    ref = topp_ra_on_ppoly(ur5, (0.0, 0.0, -9.81), tau, np.full(6, 3.0), None, spl)
+    assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
+
+
+# --------------------------------------------------------------------------- hostile input
+
+
+def test_absurd_grid_sizes_are_refused_quickly() -> None:
+    path = tr.JointPath.line([0.0], [1.0])
+    for grid in (2**63, 2**40, 100_001, 9, 0, -1):
+        with pytest.raises(ValueError, match="grid"):
+            tr.time_optimal(prismatic_mass(1.0), path, tau_max=[1.0], grid=grid)
+    for grid in (2.5, "2000", None, True):
+        with pytest.raises(TypeError, match="grid"):
+            tr.time_optimal(prismatic_mass(1.0), path, tau_max=[1.0], grid=grid)  # type: ignore[arg-type]
+
+
+def test_a_path_that_does_not_move_is_a_value_error() -> None:
+    """A zero-length path (theta(s) constant) has no time scaling: every row is free of s'' and
+    s'^2 and nothing bounds the speed (it used to return total_time 0 with inf samples)."""
+    from mrkit import robots
+
+    th = np.array([0.1, -1.0, 1.2, -0.5, 1.0, 0.2])
+    with pytest.raises(ValueError, match="path.*does not move"):
+        tr.time_optimal(robots.ur5(), tr.JointPath.line(th, th), tau_max=150.0)
+    # zero dynamics from a callable (it used to return NaN)
+    prob = tr.TimeOptimalProblem.from_callable(lambda s: ([0.0], [0.0], [0.0]), 1, tau_max=[1.0])
+    with pytest.raises(ValueError, match="dynamics are zero"):
+        prob.solve()
+    # a path that stands still on a stretch in the middle
+    a = CubicSpline([0, 1], [[0.0, 0.0], [1.0, -0.5]], bc_type="clamped")
+    still = PPoly(np.zeros((4, 1, 2)), [0.0, 1.0])
+    still.c[-1, 0] = [1.0, -0.5]
+    with pytest.raises(ValueError, match="stands still"):
+        tr.time_optimal(tl.chain(), tr.JointPath.from_scipy(_concat(a, still)), tau_max=[40.0, 15.0], g=tl.GRAVITY)
+
+
+def test_non_finite_dynamics_are_reported() -> None:
+    prob = tr.TimeOptimalProblem.from_callable(
+        lambda s: ([2.0], [np.nan if s > 0.5 else 0.0], [0.0]), 1, tau_max=[3.0])
+    with pytest.raises(ValueError, match="dynamics.*(NaN|non-finite)"):
+        prob.solve()
+
+
+def test_limits_of_the_wrong_length_name_the_argument() -> None:
+    path = tr.JointPath.line([0.0, 0.0], [1.0, -1.0])
+    for name in ("tau_max", "tau_min", "vel_max", "acc_max"):
+        kw = {"tau_max": [40.0, 15.0], name: [1.0, 2.0, 3.0]}
+        with pytest.raises(ValueError, match=rf"{name}: expected a number or shape \(2,\)"):
+            tr.time_optimal(tl.chain(), path, g=tl.GRAVITY, **kw)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="tau_max"):
+        tr.time_optimal(tl.chain(), path, tau_max=None, g=tl.GRAVITY)  # type: ignore[arg-type]
+    # a number (or one value) applies to every joint
+    r1 = tr.time_optimal(tl.chain(), path, tau_max=40.0, g=tl.GRAVITY)
+    r2 = tr.time_optimal(tl.chain(), path, tau_max=[40.0, 40.0], g=tl.GRAVITY)
+    assert r1.total_time == r2.total_time

@@ -415,14 +415,15 @@ struct Solver<'a, C: PathConstraints> {
     /// step lands on one), computed once.
     cache: Vec<Vec<Row>>,
     cache_bounds: Vec<(f64, f64, LimitKind)>,
-    /// Backward integrations with s̈ = L take implicit steps where RK4 is stiff (the pass for
-    /// the final curve F only).
+    /// Backward integrations with s̈ = L take implicit steps where RK4 is stiff (after the
+    /// final curve F: also the deceleration curves through tangent points, where L changes fast
+    /// near a zero-inertia corner of the limit curve).
     implicit_back: bool,
     /// Whether the step in which the last `Stop::Target` was found was a chord (stiff) step.
     last_stiff: bool,
-    /// Integration steps taken so far, and the bound on them for the bang-bang construction
-    /// (beyond it the construction gives way to the greedy pass, whose work is one step per
-    /// grid interval).
+    /// Work so far (integration steps and evaluations of the rows off the cached grid), and the
+    /// bound on it for the bang-bang construction (beyond it the construction gives way to the
+    /// greedy pass, whose work is a fixed number of evaluations per grid interval).
     work: usize,
     budget: usize,
 }
@@ -466,6 +467,7 @@ impl<'a, C: PathConstraints> Solver<'a, C> {
     fn load(&mut self, s: f64) -> Option<usize> {
         let c = self.cached(s);
         if c.is_none() {
+            self.work += 1;
             self.cons.rows(s.clamp(0.0, 1.0), &mut self.rows);
         }
         c
@@ -802,7 +804,6 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
     let mut fcurve = Curve::new();
     sv.implicit_back = true;
     let f_stop = sv.integrate(1.0, 0.0, -1.0, Mode::Min, None, &mut fcurve);
-    sv.implicit_back = false;
     let f_ok = !matches!(f_stop, Stop::Empty | Stop::Zero | Stop::NonFinite);
     let kcurve = controllable_curve(&mut sv);
     // Feasibility: the controllable set must contain an admissible speed everywhere.
@@ -824,7 +825,8 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         return assemble(&mut sv, pieces, switches);
     }
     let bb = bang_bang(&mut sv, &fcurve, &kcurve)
-        .and_then(|(pieces, switches)| assemble(&mut sv, pieces, switches));
+        .and_then(|(pieces, switches)| assemble(&mut sv, pieces, switches))
+        .and_then(|r| consistent(&mut sv, r));
     match bb {
         Ok(r) => Ok(r),
         // The book's construction can fail numerically where the path nearly stops in joint
@@ -955,12 +957,22 @@ fn bang_bang<C: PathConstraints>(
     let mut switches: Vec<(f64, f64, bool)> = Vec::new();
     let (mut s_cur, mut x_cur) = (0.0f64, 0.0f64);
     let mut guard = 0usize;
+    // Restarts from the same point: the construction repeats itself (e.g. at a via point where
+    // the path stops, θ'(s*) = 0, the limit curve dips to a single point that no tangent
+    // reaches); give way to the greedy pass after two.
+    let (mut s_prev, mut stalls) = (f64::NEG_INFINITY, 0usize);
     loop {
         if s_cur >= 1.0 - 1e-14 {
             break;
         }
+        if s_cur <= s_prev + 1e-12 {
+            stalls += 1;
+        } else {
+            stalls = 0;
+        }
+        s_prev = s_cur;
         guard += 1;
-        if guard > 4 * sv.opts.grid || sv.work > sv.budget {
+        if guard > 4 * sv.opts.grid || sv.work > sv.budget || stalls >= 2 {
             return Err(MrError::numerical(
                 "time-optimal scaling: the switching search made no progress",
             ));
@@ -1345,10 +1357,10 @@ fn tangent_search<C: PathConstraints>(
     })
 }
 
-/// Bound on the bang-bang construction's integration steps, per grid interval (a solution with
-/// a few switches takes ~10² per interval: the final curve, the forward curves and the
-/// bisections of each tangent search).
-const WORK_PER_GRID_STEP: usize = 500;
+/// Bound on the bang-bang construction's work, per grid interval (a solution with a few
+/// switches takes ~10 per interval: the final curve, the forward curves and the bisections of
+/// each tangent search).
+const WORK_PER_GRID_STEP: usize = 100;
 
 /// Relative gap to the velocity limit below which the bisection's closest approach counts as a
 /// tangency (a genuine tangent curve touches to the bisection's resolution, ~1e-12).
@@ -1669,6 +1681,32 @@ fn finish_tangent<C: PathConstraints>(
     *s_cur = st;
     *x_cur = xt;
     Ok(())
+}
+
+/// The bang-bang profile's own check: on every interval of mode `Max` (`Min`) the secant slope
+/// `(ṡ²_{k+1} − ṡ²_k)/(2Δs)`, the mean s̈ of the interval, lies between the values of U (L) at its
+/// two ends (to 5 %). An integration step that jumped (a stiff step that RK4 got wrong) breaks
+/// this: the profile's ṡ would then not be the integral of the s̈ that [`TimeOptimal::eval`]
+/// reports; the greedy pass is used instead.
+fn consistent<C: PathConstraints>(sv: &mut Solver<'_, C>, r: TimeOptimal) -> Result<TimeOptimal> {
+    for k in 0..r.modes.len() {
+        let m = r.modes[k];
+        if m == Mode::Slide {
+            continue;
+        }
+        let (s0, s1) = (r.s[k], r.s[k + 1]);
+        let (x0, x1) = (r.sdot[k] * r.sdot[k], r.sdot[k + 1] * r.sdot[k + 1]);
+        let slope = 0.5 * (x1 - x0) / (s1 - s0);
+        let (a0, a1) = (sv.accel(s0, x0, m), sv.accel(s1, x1, m));
+        let tol = 0.05 * (a0.abs() + a1.abs()) + 1e-9 * (1.0 + x0.max(x1)) / (s1 - s0);
+        if !(slope >= a0.min(a1) - tol && slope <= a0.max(a1) + tol) {
+            return Err(MrError::numerical(format!(
+                "time-optimal scaling: inconsistent step at s = {s0:.6} (mean s̈ {slope:.4}, \
+                 bound {a0:.4} … {a1:.4})"
+            )));
+        }
+    }
+    Ok(r)
 }
 
 fn assemble<C: PathConstraints>(
