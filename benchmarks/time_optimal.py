@@ -1,5 +1,6 @@
 """Time-optimal time scaling: mrkit (book's bang-bang algorithm, Rust, RNEA along the path)
-against TOPP-RA on the same 2R arm, spline paths and torque limits.
+against TOPP-RA on the same 2R arm, spline paths (not-a-knot, and rest-to-rest through
+JointPath.through) and torque limits.
 
 Run: .venv/bin/python benchmarks/time_optimal.py
 TOPP-RA gets the arm's closed-form inverse dynamics as a Python function (its usual interface);
@@ -54,6 +55,20 @@ def main() -> None:
                                      gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
             tt, j = median_time(inst, 3)
             rows.append((seed, grid, r.total_time, j.duration, tm, tt))
+    # Rest-to-rest paths (theta' = 0 at both ends): JointPath.through, the clamped spline that
+    # TOPP-RA is given too.
+    for seed in range(3):
+        way = np.cumsum(rng.normal(size=(4, 2)), axis=0)
+        ss = np.linspace(0, 1, len(way))
+        prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.through(way), tau, g=tl.GRAVITY)
+        for grid in (1000, 2000):
+            tm, r = median_time(lambda: prob.solve(grid))
+            cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
+                                             discretization_scheme=tc.DiscretizationType.Interpolation)]
+            inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way, bc_type="clamped"),  # noqa: E731
+                                     gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+            tt, j = median_time(inst, 3)
+            rows.append((f"r{seed}", grid, r.total_time, j.duration, tm, tt))
     # A path that nearly stops in joint space (theta'(1/2) = 1e-4 (1, 1)): the solver's fallback.
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
     from test_time_optimal import near_stop_path  # noqa: E402

@@ -685,5 +685,20 @@ def time_optimal(
     g: ArrayLike = (0.0, 0.0, -9.81),
     grid: int = 2000,
 ) -> TimeOptimalResult:
-    """Time-optimal time scaling of ``path`` for the robot ``chain`` (section 9.4)."""
+    """Time-optimal time scaling of ``path`` for the robot ``chain`` (section 9.4).
+
+    Limits are a number (every joint) or one value per joint; ``tau_min`` defaults to
+    ``-tau_max``. The path may start, end or stop in between with ``theta'(s) = 0`` (a
+    rest-to-rest path such as :meth:`JointPath.through`); a path that does not move is a
+    ``ValueError``.
+
+    Examples
+    --------
+    >>> import mrkit.trajectory as tr
+    >>> from mrkit import robots
+    >>> path = tr.JointPath.through([[0, -1.2, 1.0, 0, 1.2, 0], [1.2, -1.0, 0.9, 0.2, 0.6, 0]])
+    >>> r = tr.time_optimal(robots.ur5(), path, tau_max=[150, 150, 150, 28, 28, 28])
+    >>> r.evaluate([0.0, r.total_time])[:, 0].tolist()   # s runs from 0 to 1
+    [0.0, 1.0]
+    """
     return TimeOptimalProblem.for_chain(chain, path, tau_max, tau_min, vel_max, acc_max, g).solve(grid)
