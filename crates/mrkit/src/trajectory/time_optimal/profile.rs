@@ -59,7 +59,7 @@ pub(super) type Profile = (Vec<(Mode, Curve)>, Vec<(f64, f64, bool)>);
 
 /// The bang-bang profile's own check: on every interval of mode `Max` (`Min`) the secant slope
 /// `(ṡ²_{k+1} − ṡ²_k)/(2Δs)`, the mean s̈ of the interval, lies between the values of U (L) at its
-/// two ends (to 5 %). An integration step that jumped (a stiff step that RK4 got wrong) breaks
+/// two ends (to 5 %, and to 1e-4 of ṡ² over the interval). An integration step that jumped (a stiff step that RK4 got wrong) breaks
 /// this: the profile's ṡ would then not be the integral of the s̈ that [`TimeOptimal::eval`]
 /// reports; the greedy pass is used instead.
 pub(super) fn consistent<C: PathConstraints>(
@@ -75,8 +75,13 @@ pub(super) fn consistent<C: PathConstraints>(
         let (x0, x1) = (r.sdot[k] * r.sdot[k], r.sdot[k + 1] * r.sdot[k + 1]);
         let slope = 0.5 * (x1 - x0) / (s1 - s0);
         let (a0, a1) = (sv.accel(s0, x0, m), sv.accel(s1, x1, m));
-        let tol = 0.05 * (a0.abs() + a1.abs()) + 1e-9 * (1.0 + x0.max(x1)) / (s1 - s0);
-        if !(slope >= a0.min(a1) - tol && slope <= a0.max(a1) + tol) {
+        // The excess of the mean s̈ over the bounds (5 % slack), as an error in ṡ² over the
+        // interval: a step that jumped gives an error of the order of ṡ² itself; the short
+        // intervals next to switch points, whose end is an interpolated intersection, give
+        // ~1e-9 of it (rounding and linear interpolation, harmless).
+        let slack = 0.05 * (a0.abs() + a1.abs());
+        let excess = (a0.min(a1) - slack - slope).max(slope - a0.max(a1) - slack);
+        if !(2.0 * (s1 - s0) * excess <= 1e-4 * x0.max(x1) + 1e-12) {
             return Err(MrError::numerical(format!(
                 "time-optimal scaling: inconsistent step at s = {s0:.6} (mean s̈ {slope:.4}, \
                  bound {a0:.4} … {a1:.4})"
