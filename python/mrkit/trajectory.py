@@ -670,11 +670,11 @@ class TimeOptimalProblem:
         """From ``dynamics(s) -> (m, c, g)`` or ``(m, c, g, theta', theta'')`` (each ``(n,)``);
         velocity/acceleration limits need the 5-tuple. ``path`` (optional) lets the result
         report joint trajectories."""
-        hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
-        lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
+        hi = _limit(tau_max, n, "tau_max")
+        lo = -hi if tau_min is None else _limit(tau_min, n, "tau_min")
         return cls(
             _core.TimeOptimalProblem.from_callable(
-                dynamics, n, lo, hi, _opt(vel_max, n), _opt(acc_max, n)
+                dynamics, n, lo, hi, _opt(vel_max, n, "vel_max"), _opt(acc_max, n, "acc_max")
             ),
             path,
         )
@@ -694,10 +694,11 @@ class TimeOptimalProblem:
         ``m(s) = M theta'``, ``c(s) = M theta'' + theta'^T Gamma theta'``, ``g(s) = g(theta)``
         by RNEA in Rust (eq. 9.32). ``tau_min`` defaults to ``-tau_max``."""
         n = path.dof
-        hi = np.broadcast_to(np.asarray(tau_max, dtype=float), (n,)).copy()
-        lo = -hi if tau_min is None else np.broadcast_to(np.asarray(tau_min, dtype=float), (n,)).copy()
+        hi = _limit(tau_max, n, "tau_max")
+        lo = -hi if tau_min is None else _limit(tau_min, n, "tau_min")
         core = _core.TimeOptimalProblem.from_chain(
-            chain, path.polynomial, lo, hi, _opt(vel_max, n), _opt(acc_max, n), np.asarray(g, dtype=float)
+            chain, path.polynomial, lo, hi, _opt(vel_max, n, "vel_max"), _opt(acc_max, n, "acc_max"),
+            np.asarray(g, dtype=float),
         )
         return cls(core, path)
 
@@ -729,8 +730,14 @@ class TimeOptimalProblem:
         return np.asarray(self._core.rows(s))
 
     def solve(self, grid: int = 2000, bisections: int = 60) -> TimeOptimalResult:
-        """Run the bang-bang algorithm; ``ValueError`` explains an infeasible path."""
-        return TimeOptimalResult(self._core.solve(grid, bisections), self)
+        """Time-optimal scaling on ``grid`` integration steps (10 to 100,000); ``ValueError``
+        explains an infeasible path."""
+        return TimeOptimalResult(
+            self._core.solve(
+                _args.count("grid", grid, minimum=10, maximum=100_000),
+                _args.count("bisections", bisections, minimum=1, maximum=200),
+            ), self
+        )
 
 
 def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
@@ -745,10 +752,18 @@ def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
                          f"that broadcasts to it), got {a.shape}") from None
 
 
-def _opt(v: ArrayLike | None, n: int) -> Array | None:
-    if v is None:
-        return None
-    return np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy()
+def _limit(v: ArrayLike, n: int, name: str) -> Array:
+    """A per-joint limit: a number (every joint) or a vector of length n."""
+    a = _args.array(name, v)
+    if a.size == 1 and a.ndim <= 1:
+        return np.full(n, float(a.reshape(-1)[0]))
+    if a.shape != (n,):
+        raise ValueError(f"{name}: expected a number or shape ({n},) (one per joint), got shape {a.shape}")
+    return a.copy()
+
+
+def _opt(v: ArrayLike | None, n: int, name: str) -> Array | None:
+    return None if v is None else _limit(v, n, name)
 
 
 def time_optimal(
@@ -761,5 +776,20 @@ def time_optimal(
     g: ArrayLike = (0.0, 0.0, -9.81),
     grid: int = 2000,
 ) -> TimeOptimalResult:
-    """Time-optimal time scaling of ``path`` for the robot ``chain`` (section 9.4)."""
+    """Time-optimal time scaling of ``path`` for the robot ``chain`` (section 9.4).
+
+    Limits are a number (every joint) or one value per joint; ``tau_min`` defaults to
+    ``-tau_max``. The path may start, end or stop in between with ``theta'(s) = 0`` (a
+    rest-to-rest path such as :meth:`JointPath.through`); a path that does not move is a
+    ``ValueError``.
+
+    Examples
+    --------
+    >>> import mrkit.trajectory as tr
+    >>> from mrkit import robots
+    >>> path = tr.JointPath.through([[0, -1.2, 1.0, 0, 1.2, 0], [1.2, -1.0, 0.9, 0.2, 0.6, 0]])
+    >>> r = tr.time_optimal(robots.ur5(), path, tau_max=[150, 150, 150, 28, 28, 28])
+    >>> r.evaluate([0.0, r.total_time])[:, 0].tolist()   # s runs from 0 to 1
+    [0.0, 1.0]
+    """
     return TimeOptimalProblem.for_chain(chain, path, tau_max, tau_min, vel_max, acc_max, g).solve(grid)
