@@ -17,6 +17,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Nested `if let`s stay nested: let-chains would raise the minimum Rust version to 1.88.
 #![allow(clippy::collapsible_if)]
+pub mod closed_chains;
 pub mod control;
 pub mod dynamics;
 pub mod error;
