@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 
 mod batch;
 mod chain;
+mod closed_chains;
 mod control;
 mod convert;
 mod dynamics;
@@ -32,5 +33,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     control::register(m)?;
     urdf::register(m)?;
+    closed_chains::register(m)?;
     Ok(())
 }

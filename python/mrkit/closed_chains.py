@@ -1,0 +1,617 @@
+"""Kinematics of closed chains (book chapter 7): parallel mechanisms with every assembly mode.
+
+Four mechanisms, each built from its geometry, with closed-form inverse kinematics (batched over
+leading axes), forward kinematics that returns every real assembly mode it can, Jacobians,
+statics by virtual work and the singularity classification of section 7.4:
+
+* :class:`StewartGough` -- the 6xUPS platform from six base and six platform anchors;
+* :class:`FourBar` -- the planar four-bar linkage from its four link lengths;
+* :class:`ThreeRPR` -- the planar 3xRPR platform (all real assembly modes, up to 6);
+* :class:`Delta` -- the Delta robot (3xRUU) from its radii and arm lengths.
+
+Twists are (omega, v) and wrenches (m, f) as everywhere in mrkit. The mathematics runs in Rust
+(``crates/mrkit/src/closed_chains``); the formulas are in ``docs/closed_chains.md``.
+
+Examples
+--------
+>>> import numpy as np
+>>> from mrkit import se3
+>>> from mrkit.closed_chains import StewartGough, ThreeRPR
+>>> sg = StewartGough.symmetric(base_radius=1.0, platform_radius=0.6)
+>>> T = se3.exp([0.05, -0.1, 0.2, 0.02, 0.03, 1.0])     # platform pose T_sb
+>>> L = sg.ik(T)                                         # six leg lengths, closed form
+>>> r = sg.fk(L, guess=se3.exp([0, 0, 0, 0, 0, 0.9]))   # Newton on SE(3)
+>>> bool(r.converged), bool(np.allclose(r.T, T, atol=1e-10))
+(True, True)
+>>> rpr = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
+>>> modes = rpr.fk_all(rpr.ik([0.3, 1.5, 1.2]))         # every real assembly (phi, x, y)
+>>> bool(np.any(np.all(np.abs(modes - [0.3, 1.5, 1.2]) < 1e-10, axis=1)))
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _core
+
+__all__ = [
+    "StewartGough",
+    "FourBar",
+    "ThreeRPR",
+    "Delta",
+    "ForwardResult",
+    "SolutionSet",
+    "FourBarAssembly",
+    "Singularity",
+]
+
+_Array = NDArray[np.float64]
+
+#: Default relative singular-value threshold of the singularity classification.
+RANK_TOL = 1e-9
+
+
+def _frame(frame: str) -> bool:
+    if frame not in ("space", "body"):
+        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+    return frame == "body"
+
+
+def _scalar_or_array(x: _Array) -> Any:
+    return x.item() if x.ndim == 0 else x
+
+
+@dataclass(frozen=True)
+class ForwardResult:
+    """Outcome of :meth:`StewartGough.fk` (arrays with the batch shape when batched).
+
+    Attributes
+    ----------
+    T : ndarray (..., 4, 4)
+        The platform pose found (the last iterate when not converged).
+    converged : bool or ndarray of bool
+        Every leg length is matched to ``tol`` (relative to the platform's size).
+    iterations : int or ndarray
+        Newton iterations used.
+    residual : float or ndarray
+        ``max_i |l_i(T) - L_i|`` at ``T``.
+    """
+
+    T: _Array
+    converged: Any
+    iterations: Any
+    residual: Any
+
+
+@dataclass(frozen=True)
+class SolutionSet:
+    """Distinct real forward-kinematics solutions found by a multi-start search.
+
+    Attributes
+    ----------
+    poses : ndarray (k, 4, 4)
+        The solutions, by decreasing height of the platform origin.
+    count : int
+        ``k``, the number of distinct solutions found.
+    starts, converged_starts : int
+        Starts tried and starts whose Newton iteration converged.
+    """
+
+    poses: _Array
+    count: int
+    starts: int
+    converged_starts: int
+
+
+@dataclass(frozen=True)
+class FourBarAssembly:
+    """Both assembly branches of a four-bar for each input (or output) angle.
+
+    Attributes
+    ----------
+    theta_coupler : ndarray (..., 2)
+        The coupler angle on branch 0 and branch 1.
+    theta_output : ndarray (..., 2)
+        The output angle (for :meth:`FourBar.fk`) or the input angle (for :meth:`FourBar.ik`,
+        where the field is named ``theta_input``) on each branch.
+    reachable : bool or ndarray of bool
+        False where the loop cannot be closed; the angles there are 0 and meaningless.
+    """
+
+    theta_coupler: _Array
+    theta_output: _Array
+    reachable: Any
+
+
+@dataclass(frozen=True)
+class Singularity:
+    """Singularity classification of a closed-chain configuration (book section 7.4).
+
+    Attributes
+    ----------
+    configuration_space : bool or ndarray of bool
+        The constraint Jacobian ``H = [H_a H_p]`` loses rank: the configuration space is not
+        smooth here.
+    actuator : bool or ndarray of bool
+        ``H_p`` loses rank: with the actuators locked the mechanism can still move (the forward
+        kinematics branches meet; for platforms, the leg lines are dependent).
+    end_effector : bool or ndarray of bool
+        The end-effector map restricted to the configuration space loses rank: the end effector
+        cannot move in some direction whatever the actuators do.
+    sigma_constraint, sigma_passive, sigma_end_effector : float or ndarray
+        The smallest relative singular value behind each decision (0 = exactly singular).
+    """
+
+    configuration_space: Any
+    actuator: Any
+    end_effector: Any
+    sigma_constraint: Any
+    sigma_passive: Any
+    sigma_end_effector: Any
+
+    @property
+    def any(self) -> Any:
+        """True where the configuration is singular of some kind."""
+        return np.logical_or(np.logical_or(self.configuration_space, self.actuator),
+                             self.end_effector)
+
+
+def _singularity(d: _Array) -> Singularity:
+    def f(k: int, flag: bool) -> Any:
+        v = d[..., k] > 0.5 if flag else d[..., k]
+        return _scalar_or_array(np.asarray(v))
+
+    return Singularity(f(0, True), f(1, True), f(2, True), f(3, False), f(4, False), f(5, False))
+
+
+class StewartGough:
+    """The Stewart-Gough platform (6xUPS, book sections 7.1.2 and 7.3.2).
+
+    Leg ``i`` joins the base anchor ``a_i`` (fixed frame {s}) to the platform anchor ``b_i``
+    (platform frame {b}); for the pose ``T_sb = (R, p)`` its length is
+    ``l_i = |p + R b_i - a_i|``.
+
+    Parameters
+    ----------
+    base_anchors : array_like (6, 3)
+        The ``a_i`` in {s}.
+    platform_anchors : array_like (6, 3)
+        The ``b_i`` in {b}.
+
+    Raises
+    ------
+    ValueError
+        Non-finite anchors, two legs with the same base and platform anchors, or either set of
+        anchors on one line (every pose would be singular). Shared anchors of 6-3 and 3-3
+        designs are accepted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mrkit.closed_chains import StewartGough
+    >>> sg = StewartGough.symmetric(1.0, 0.6)
+    >>> T = np.eye(4); T[2, 3] = 1.0
+    >>> np.round(sg.ik(T), 6)
+    array([1.169488, 1.169488, 1.169488, 1.169488, 1.169488, 1.169488])
+    """
+
+    def __init__(self, base_anchors: ArrayLike, platform_anchors: ArrayLike) -> None:
+        self._core = _core.StewartGough(base_anchors, platform_anchors)
+
+    @classmethod
+    def symmetric(cls, base_radius: float, platform_radius: float,
+                  base_half_angle: float = 0.2, platform_half_angle: float = 0.25,
+                  ) -> StewartGough:
+        """The common symmetric 6-6 design: base anchor pairs at ``0, 120, 240`` degrees
+        ``± base_half_angle`` (rad) on a circle of radius ``base_radius`` in the plane z = 0,
+        platform pairs at ``60, 180, 300`` degrees ``± platform_half_angle``, each leg going to
+        the nearer anchor of the neighbouring platform pair."""
+        for name, v in (("base_radius", base_radius), ("platform_radius", platform_radius)):
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name}: expected a positive finite length, got {v}")
+        base = np.zeros((6, 3))
+        plat = np.zeros((6, 3))
+        for k in range(3):
+            c = 2 * np.pi / 3 * k
+            for s, sign in ((0, -1.0), (1, 1.0)):
+                ab = c + sign * base_half_angle
+                ap = c + sign * (np.pi / 3 - platform_half_angle)
+                base[2 * k + s, :2] = base_radius * np.cos(ab), base_radius * np.sin(ab)
+                plat[2 * k + s, :2] = platform_radius * np.cos(ap), platform_radius * np.sin(ap)
+        return cls(base, plat)
+
+    @property
+    def base_anchors(self) -> _Array:
+        return self._core.base_anchors
+
+    @property
+    def platform_anchors(self) -> _Array:
+        return self._core.platform_anchors
+
+    def ik(self, T: ArrayLike) -> _Array:
+        """Leg lengths ``l_i = |p + R b_i - a_i|`` for poses ``(..., 4, 4)`` -> ``(..., 6)``."""
+        return self._core.ik(T)
+
+    def home(self, height: float | None = None) -> _Array:
+        """A pose with the platform parallel to the base, its origin above the base centroid at
+        ``height`` (default: the mean distance between base and platform anchor radii plus 1,
+        a neutral starting guess)."""
+        c = self.base_anchors.mean(axis=0)
+        T = np.eye(4)
+        T[:3, 3] = c
+        T[2, 3] += 1.0 if height is None else height
+        return T
+
+    def fk(self, lengths: ArrayLike, guess: ArrayLike | None = None, tol: float = 1e-12,
+           max_iterations: int = 100) -> ForwardResult:
+        """Forward kinematics by Newton's method on SE(3).
+
+        Each iteration solves ``J^-1_b(T) delta = -(l(T) - L)`` for a body twist ``delta``
+        (rows of ``J^-1_b`` are the legs' unit line coordinates in {b}) and sets
+        ``T <- T exp([delta])``; when that step does not reduce the residual a damped
+        (Levenberg-Marquardt) step is taken. Lengths that no pose realises give
+        ``converged=False`` with the residual reached; the call never raises for that.
+
+        Parameters
+        ----------
+        lengths : array_like (..., 6)
+            Leg lengths (positive).
+        guess : array_like (4, 4) or (..., 4, 4), optional
+            Starting pose; the assembly mode found is the one Newton reaches from it. Default
+            :meth:`home`.
+        tol : float
+            Stop when ``max_i |l_i - L_i| <= tol * max(1, anchor radius)``.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from mrkit import se3
+        >>> from mrkit.closed_chains import StewartGough
+        >>> sg = StewartGough.symmetric(1.0, 0.6)
+        >>> T = se3.exp([0.1, 0.0, 0.0, 0.0, 0.1, 1.1])
+        >>> r = sg.fk(sg.ik(T))
+        >>> bool(r.converged), r.iterations < 10, bool(np.allclose(r.T, T, atol=1e-10))
+        (True, True, True)
+        """
+        if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
+            raise ValueError(f"max_iterations: expected a non-negative int, got {max_iterations!r}")
+        g = self.home() if guess is None else guess
+        d = self._core.fk(lengths, g, float(tol), int(max_iterations))
+        T = d[..., :16].reshape(d.shape[:-1] + (4, 4))
+        return ForwardResult(
+            T=T,
+            converged=_scalar_or_array(d[..., 16] > 0.5),
+            iterations=_scalar_or_array(d[..., 17].astype(np.int64)),
+            residual=_scalar_or_array(d[..., 18]),
+        )
+
+    def fk_solutions(self, lengths: ArrayLike, starts: int = 200, seed: int = 0) -> SolutionSet:
+        """Distinct real forward-kinematics solutions from ``starts`` random starting poses.
+
+        Newton (as :meth:`fk`) runs from uniformly random rotations and positions in a ball about
+        the base centroid large enough to hold every pose the legs allow; converged poses that
+        differ by more than 1e-6 are kept. The count is what the search found: a general
+        platform has up to 40 complex solutions, of which the real ones vary; more ``starts``
+        find more. For a planar base and platform the mirror image of each solution in the
+        base plane is a solution too.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from mrkit import se3
+        >>> from mrkit.closed_chains import StewartGough
+        >>> sg = StewartGough.symmetric(1.0, 0.6)
+        >>> T = se3.exp([0.1, 0.0, 0.0, 0.0, 0.1, 1.1])
+        >>> s = sg.fk_solutions(sg.ik(T), starts=200, seed=1)
+        >>> s.count >= 2, bool(min(np.abs(P - T).max() for P in s.poses) < 1e-9)
+        (True, True)
+        """
+        if not isinstance(starts, (int, np.integer)) or starts < 1:
+            raise ValueError(f"starts: expected a positive int, got {starts!r}")
+        if not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed: expected a non-negative int, got {seed!r}")
+        poses, conv = self._core.fk_solutions(lengths, int(starts), int(seed))
+        return SolutionSet(poses=poses, count=len(poses), starts=int(starts),
+                           converged_starts=int(conv))
+
+    def inverse_jacobian(self, T: ArrayLike, frame: str = "space") -> _Array:
+        """``J^-1`` with ``ldot = J^-1 V`` (book section 7.3.2): row i is the unit line of leg
+        i, ``[(r_i x u_i)^T, u_i^T]`` for the space twist (``r_i = p + R b_i``) or
+        ``[(b_i x R^T u_i)^T, (R^T u_i)^T]`` for the body twist. ``(..., 4, 4) -> (..., 6, 6)``.
+        """
+        return self._core.inverse_jacobian(T, _frame(frame))
+
+    def jacobian(self, T: ArrayLike, frame: str = "space") -> _Array:
+        """The forward Jacobian ``J = (J^-1)^-1``, ``V = J ldot`` (twist (omega, v) in the space
+        or body frame). Raises ValueError at an actuator singularity."""
+        return self._core.jacobian(T, _frame(frame))
+
+    def wrench(self, T: ArrayLike, forces: ArrayLike, frame: str = "space") -> _Array:
+        """The wrench (m, f) the leg forces apply to the platform, ``F = J^-T tau``, so that
+        ``tau . ldot = F . V`` (virtual work)."""
+        return self._core.wrench(T, forces, _frame(frame))
+
+    def leg_forces(self, T: ArrayLike, wrench: ArrayLike, frame: str = "space") -> _Array:
+        """The leg forces that apply the wrench (m, f) to the platform: ``tau = J^T F``
+        (to hold a load ``F_ext``, pass ``-F_ext``). Raises ValueError at an actuator
+        singularity."""
+        return self._core.leg_forces(T, wrench, _frame(frame))
+
+    def singularity(self, T: ArrayLike, tol: float = RANK_TOL) -> Singularity:
+        """Classify poses ``(..., 4, 4)`` (legs at their IK lengths) from the closure
+        ``|d_i|^2 - l_i^2 = 0``: actuator singular where the six leg lines are linearly
+        dependent; a zero-length leg is a configuration-space singularity; the end effector
+        (the platform) has no singularities of its own."""
+        return _singularity(self._core.singularity(T, float(tol)))
+
+
+class FourBar:
+    """The planar four-bar linkage (book sections 7.1-7.2) from its link lengths.
+
+    Ground pivots at ``O2 = (0, 0)`` and ``O4 = (ground, 0)``; the input crank turns about O2 by
+    ``theta`` (theta_2), the output link about O4 by theta_4, the coupler makes theta_3 with
+    the ground line. Loop closure: ``a e^{i th2} + b e^{i th3} - c e^{i th4} - g = 0``.
+    Branch 0 puts the coupler-output joint B on the left of the line from the crank tip A to
+    O4, branch 1 on its right.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mrkit.closed_chains import FourBar
+    >>> fb = FourBar(ground=4.0, input=1.0, coupler=3.5, output=3.0)
+    >>> fb.grashof()
+    'crank-rocker'
+    >>> s = fb.fk(0.5)
+    >>> bool(s.reachable), s.theta_output.shape
+    (True, (2,))
+    >>> th = np.array([0.5, s.theta_coupler[0], s.theta_output[0]])
+    >>> bool(np.abs(fb.closure(th)).max() < 1e-12)
+    True
+    """
+
+    def __init__(self, ground: float, input: float, coupler: float, output: float) -> None:
+        self._core = _core.FourBar(float(ground), float(input), float(coupler), float(output))
+
+    @property
+    def lengths(self) -> tuple[float, float, float, float]:
+        """(ground, input, coupler, output)."""
+        return self._core.lengths
+
+    def grashof(self) -> str:
+        """Grashof's classification from s + l versus p + q (shortest, longest, the other two):
+        ``'crank-rocker'`` (shortest is the input), ``'rocker-crank'`` (the output),
+        ``'double-crank'`` (the ground), ``'double-rocker'`` (the coupler), ``'change-point'``
+        (s + l = p + q) or ``'non-Grashof'`` (s + l > p + q)."""
+        return self._core.grashof()
+
+    def input_range(self) -> tuple[float, float]:
+        """``(lo, hi)`` with the input assembling for ``|theta| in [lo, hi]`` (wrapped to
+        (-pi, pi]); ``(0, pi)`` when the input turns fully."""
+        return self._core.input_range()
+
+    def fk(self, theta: ArrayLike) -> FourBarAssembly:
+        """Both assemblies for input angles ``(...)``: coupler and output angles ``(..., 2)``
+        (branch 0, branch 1) and a ``reachable`` flag (unreachable inputs give False and zeros,
+        never NaN). Closed form: B is an intersection of the circle of radius ``coupler``
+        about the crank tip and the circle of radius ``output`` about O4."""
+        d = self._core.fk(theta)
+        return FourBarAssembly(theta_coupler=d[..., [0, 2]], theta_output=d[..., [1, 3]],
+                               reachable=_scalar_or_array(d[..., 4] > 0.5))
+
+    def fk_all(self, theta: float) -> _Array:
+        """The distinct assemblies ``(k, 2)`` of (theta_coupler, theta_output) for one input
+        angle: k = 0 (unreachable), 1 (a branch point) or 2."""
+        s = self.fk(float(theta))
+        if not s.reachable:
+            return np.zeros((0, 2))
+        out = np.stack([s.theta_coupler, s.theta_output], axis=-1)
+        same = np.abs(np.angle(np.exp(1j * (out[0] - out[1])))).max() < 1e-12
+        return out[:1] if same else out
+
+    def ik(self, theta_output: ArrayLike) -> FourBarAssembly:
+        """Both input angles (in the ``theta_output`` field: the unknown) and coupler angles for
+        output angles ``(...)``, with ``reachable`` flags."""
+        d = self._core.ik(theta_output)
+        return FourBarAssembly(theta_coupler=d[..., [1, 3]], theta_output=d[..., [0, 2]],
+                               reachable=_scalar_or_array(d[..., 4] > 0.5))
+
+    def closure(self, theta: ArrayLike) -> _Array:
+        """Loop-closure residual ``(..., 2)`` of joint angles ``(..., 3)`` = (th2, th3, th4)."""
+        return self._core.closure(theta)
+
+    def _config(self, theta: ArrayLike, branch: int) -> _Array:
+        if branch not in (0, 1):
+            raise ValueError(f"branch: expected 0 or 1, got {branch!r}")
+        th = np.asarray(theta, dtype=np.float64)
+        s = self.fk(th)
+        if not np.all(s.reachable):
+            raise ValueError("theta: the loop cannot be closed at (some of) these input angles")
+        return np.stack([th, s.theta_coupler[..., branch], s.theta_output[..., branch]], axis=-1)
+
+    def jacobian(self, theta: ArrayLike, branch: int = 0) -> _Array:
+        """``(..., 2)`` passive rates per unit input rate, (dth3/dth2, dth4/dth2), on the given
+        branch: ``dth4/dth2 = a sin(th3 - th2) / (c sin(th3 - th4))``,
+        ``dth3/dth2 = -a sin(th4 - th2) / (b sin(th4 - th3))``. Raises ValueError at an
+        actuator singularity (coupler and output aligned) or an unreachable input."""
+        return self._core.jacobian(self._config(theta, branch))
+
+    def input_torque(self, theta: ArrayLike, output_torque: ArrayLike, branch: int = 0) -> _Array:
+        """The input torque that delivers ``output_torque`` at the output (no losses):
+        ``tau_in = (dth4/dth2) tau_out`` from ``tau_in th2dot = tau_out th4dot``."""
+        return self.jacobian(theta, branch)[..., 1] * np.asarray(output_torque, dtype=np.float64)
+
+    def singularity(self, theta: ArrayLike, tol: float = RANK_TOL) -> Singularity:
+        """Classify joint configurations ``(..., 3)`` = (th2, th3, th4), input actuated, output
+        angle as end effector: configuration-space singular where all links are parallel,
+        actuator singular where coupler and output are aligned, end-effector singular where
+        crank and coupler are aligned (the output at a limit)."""
+        return _singularity(self._core.singularity(theta, float(tol)))
+
+
+class ThreeRPR:
+    """The planar 3xRPR parallel mechanism (book section 7.1.1).
+
+    Leg ``i`` is a prismatic joint between the base pivot ``a_i`` and the platform pivot
+    ``b_i`` (platform frame); poses are ``(phi, x, y)`` and ``l_i = |p + R(phi) b_i - a_i|``.
+
+    Parameters
+    ----------
+    base_points, platform_points : array_like (3, 2)
+
+    Raises
+    ------
+    ValueError
+        Non-finite points, or two base (or two platform) pivots coinciding.
+    """
+
+    def __init__(self, base_points: ArrayLike, platform_points: ArrayLike) -> None:
+        self._core = _core.ThreeRPR(base_points, platform_points)
+
+    @property
+    def base_points(self) -> _Array:
+        return self._core.base_points
+
+    @property
+    def platform_points(self) -> _Array:
+        return self._core.platform_points
+
+    def ik(self, pose: ArrayLike) -> _Array:
+        """Leg lengths ``(..., 3)`` for poses ``(..., 3)`` = (phi, x, y)."""
+        return self._core.ik(pose)
+
+    def fk_all(self, lengths: ArrayLike) -> _Array:
+        """Every real assembly mode ``(k, 3)`` (phi in (-pi, pi], sorted by phi), k <= 6.
+
+        The three circle equations minus the first are linear in p; eliminating p leaves a
+        trigonometric polynomial of degree 3 in phi (Gosselin's sextic in tan(phi/2)), whose
+        coefficients come from a DFT of the eliminant and whose roots come from a companion
+        matrix; each root is polished by Newton's method on the loop closures and kept only if
+        every leg closes to 1e-10. Empty when the lengths cannot close the loop.
+
+        Examples
+        --------
+        >>> from mrkit.closed_chains import ThreeRPR
+        >>> m = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
+        >>> m.fk_all([0.01, 0.01, 0.01]).shape        # far too short: no assembly
+        (0, 3)
+        """
+        return self._core.fk_all(lengths)
+
+    def eliminant(self, phi: ArrayLike, lengths: ArrayLike) -> _Array:
+        """The eliminant ``f(phi)`` whose zeros are the assembly modes' platform angles."""
+        return self._core.eliminant(phi, lengths)
+
+    def inverse_jacobian(self, pose: ArrayLike) -> _Array:
+        """``J^-1`` ``(..., 3, 3)``: ``ldot = J^-1 (phidot, xdot, ydot)``, rows
+        ``[(R b_i) x u_i, u_i^T]``."""
+        return self._core.inverse_jacobian(pose)
+
+    def jacobian(self, pose: ArrayLike) -> _Array:
+        """``(phidot, xdot, ydot) = J ldot`` ``(..., 3, 3)``; ValueError at an actuator
+        singularity (leg lines concurrent or parallel)."""
+        return self._core.jacobian(pose)
+
+    def wrench(self, pose: ArrayLike, forces: ArrayLike) -> _Array:
+        """Platform wrench (m_z about the platform origin, f_x, f_y) from leg forces:
+        ``F = J^-T tau``."""
+        ji = self.inverse_jacobian(pose)
+        return np.einsum("...ji,...j->...i", ji, np.asarray(forces, dtype=np.float64))
+
+    def leg_forces(self, pose: ArrayLike, wrench: ArrayLike) -> _Array:
+        """Leg forces that apply the platform wrench (m_z, f_x, f_y): ``tau = J^T F``."""
+        j = self.jacobian(pose)
+        return np.einsum("...ji,...j->...i", j, np.asarray(wrench, dtype=np.float64))
+
+    def singularity(self, pose: ArrayLike, tol: float = RANK_TOL) -> Singularity:
+        """Classify poses (legs at their IK lengths): actuator singular where the leg lines are
+        concurrent or parallel; a zero-length leg is a configuration-space singularity."""
+        return _singularity(self._core.singularity(pose, float(tol)))
+
+
+class Delta:
+    """The Delta robot (3xRUU, book section 7.1.3).
+
+    Motor ``i`` sits at ``base_radius`` along the direction at ``120 i`` degrees about z; its
+    upper arm (``upper_arm``) makes the angle theta_i below the horizontal (positive down);
+    the forearm parallelogram (``forearm``) reaches the platform point at ``platform_radius``
+    from the platform centre p, which stays parallel to the base. Loop closure per arm:
+    ``|p - C_i(theta_i)| = forearm`` with ``C_i = (R - r + L_a cos th_i) e_i - L_a sin th_i e_z``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mrkit.closed_chains import Delta
+    >>> d = Delta(base_radius=0.2, platform_radius=0.05, upper_arm=0.3, forearm=0.8)
+    >>> th = d.ik([0.05, -0.02, -0.6])
+    >>> bool(np.allclose(d.fk(th)[0], [0.05, -0.02, -0.6], atol=1e-12))
+    True
+    """
+
+    def __init__(self, base_radius: float, platform_radius: float, upper_arm: float,
+                 forearm: float) -> None:
+        self._core = _core.Delta(float(base_radius), float(platform_radius), float(upper_arm),
+                                 float(forearm))
+
+    @property
+    def dimensions(self) -> tuple[float, float, float, float]:
+        """(base_radius, platform_radius, upper_arm, forearm)."""
+        return self._core.dimensions
+
+    def reachable(self, p: ArrayLike, elbow: str = "out") -> Any:
+        """Whether each platform position ``(..., 3)`` can be reached by all three arms."""
+        return _scalar_or_array(self._core.ik(p, elbow)[..., 3] > 0.5)
+
+    def ik(self, p: ArrayLike, elbow: str = "out") -> _Array:
+        """Motor angles ``(..., 3)`` for platform positions ``(..., 3)``, closed form per arm:
+        ``th = -atan2(z, rho) -/+ acos(K / sqrt(rho^2 + z^2))`` with
+        ``K = (|q|^2 + L_a^2 - L_b^2) / (2 L_a)``. ``elbow='out'`` (the usual assembly) or
+        ``'in'``. Raises ValueError when some position is out of reach (see
+        :meth:`reachable`)."""
+        d = self._core.ik(p, elbow)
+        ok = d[..., 3] > 0.5
+        if not np.all(ok):
+            raise ValueError(f"p: {int(np.size(ok) - np.count_nonzero(ok))} position(s) out of "
+                             "the workspace (use Delta.reachable to mask them)")
+        return d[..., :3]
+
+    def fk(self, theta: ArrayLike) -> _Array:
+        """Platform positions ``(k, 3)`` for motor angles ``(3,)``: the intersections of the
+        three spheres of radius ``forearm`` about the ``C_i``, the lower one (the working
+        assembly) first; k = 0 when the arms cannot close the loops."""
+        return self._core.fk(theta)
+
+    def _position(self, theta: ArrayLike, p: ArrayLike | None) -> ArrayLike:
+        if p is not None:
+            return p
+        sols = self.fk(theta)
+        if len(sols) == 0:
+            raise ValueError("theta: the loops cannot be closed at these motor angles")
+        return sols[0]
+
+    def jacobian(self, theta: ArrayLike, p: ArrayLike | None = None) -> _Array:
+        """``pdot = J thetadot`` ``(..., 3, 3)``, ``J = A^-1 B`` from ``A pdot = B thetadot``
+        (rows of A: ``(p - C_i)^T``, ``B_ii = (p - C_i) . dC_i/dth_i``), at (theta, p); p
+        defaults to the lower FK solution. ValueError at an actuator singularity."""
+        return self._core.jacobian(theta, self._position(theta, p))
+
+    def motor_torques(self, theta: ArrayLike, force: ArrayLike,
+                      p: ArrayLike | None = None) -> _Array:
+        """Motor torques that apply the force ``force`` to the platform: ``tau = J^T F``."""
+        j = self.jacobian(theta, p)
+        return np.einsum("...ji,...j->...i", j, np.asarray(force, dtype=np.float64))
+
+    def elbows(self, theta: ArrayLike) -> _Array:
+        """Elbow positions ``(..., 3, 3)`` (one row per arm), for drawings."""
+        return self._core.elbows(theta)
+
+    def singularity(self, theta: ArrayLike, p: ArrayLike | None = None,
+                    tol: float = RANK_TOL) -> Singularity:
+        """Classify (theta, p): actuator singular where A is (the forearms parallel to one
+        plane), end-effector singular where some ``B_ii = 0`` (an upper arm in line with its
+        forearm)."""
+        return _singularity(self._core.singularity(theta, self._position(theta, p), float(tol)))
