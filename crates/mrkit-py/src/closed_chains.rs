@@ -66,7 +66,10 @@ fn points<const N: usize, const D: usize>(
     }))
 }
 
-fn points_array<'py, const D: usize>(py: Python<'py>, p: &[nalgebra::SVector<f64, D>]) -> PyResult<Arr<'py>> {
+fn points_array<'py, const D: usize>(
+    py: Python<'py>,
+    p: &[nalgebra::SVector<f64, D>],
+) -> PyResult<Arr<'py>> {
     let data: Vec<f64> = p.iter().flat_map(|v| v.iter().cloned()).collect();
     new_array(py, data, &[p.len(), D])
 }
@@ -74,7 +77,10 @@ fn points_array<'py, const D: usize>(py: Python<'py>, p: &[nalgebra::SVector<f64
 #[pymethods]
 impl PyStewartGough {
     #[new]
-    fn py_new(base_anchors: &Bound<'_, PyAny>, platform_anchors: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn py_new(
+        base_anchors: &Bound<'_, PyAny>,
+        platform_anchors: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let b = points::<6, 3>(base_anchors, "base_anchors")?;
         let p = points::<6, 3>(platform_anchors, "platform_anchors")?;
         Ok(PyStewartGough {
@@ -160,7 +166,12 @@ impl PyStewartGough {
     }
 
     /// `J⁻¹` (..., 6, 6): l̇ = J⁻¹ V, space or body twists (ω, v).
-    fn inverse_jacobian<'py>(&self, py: Python<'py>, T: &Bound<'py, PyAny>, body: bool) -> PyResult<Arr<'py>> {
+    fn inverse_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        T: &Bound<'py, PyAny>,
+        body: bool,
+    ) -> PyResult<Arr<'py>> {
         let x = array(T, "T")?;
         let sg = &self.inner;
         map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
@@ -176,7 +187,12 @@ impl PyStewartGough {
     }
 
     /// The forward Jacobian `J` (..., 6, 6): V = J l̇.
-    fn jacobian<'py>(&self, py: Python<'py>, T: &Bound<'py, PyAny>, body: bool) -> PyResult<Arr<'py>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        T: &Bound<'py, PyAny>,
+        body: bool,
+    ) -> PyResult<Arr<'py>> {
         let x = array(T, "T")?;
         let sg = &self.inner;
         map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
@@ -196,10 +212,17 @@ impl PyStewartGough {
         let t = array(T, "T")?;
         let f = array(forces, "forces")?;
         let sg = &self.inner;
-        map_broadcast(py, [&t, &f], [&[4, 4], &[6]], [TRANS4, "(..., 6) leg forces"], &[6], |[ti, fi], o| {
-            put(&sg.wrench(&pose(ti)?, &mat::<6, 1>(fi), body), o);
-            Ok(())
-        })
+        map_broadcast(
+            py,
+            [&t, &f],
+            [&[4, 4], &[6]],
+            [TRANS4, "(..., 6) leg forces"],
+            &[6],
+            |[ti, fi], o| {
+                put(&sg.wrench(&pose(ti)?, &mat::<6, 1>(fi), body), o);
+                Ok(())
+            },
+        )
     }
 
     /// The leg forces (..., 6) that produce the platform wrench (..., 6) (m, f).
@@ -213,15 +236,27 @@ impl PyStewartGough {
         let t = array(T, "T")?;
         let f = array(wrench, "wrench")?;
         let sg = &self.inner;
-        map_broadcast(py, [&t, &f], [&[4, 4], &[6]], [TRANS4, "(..., 6) wrenches (m, f)"], &[6], |[ti, fi], o| {
-            put(&sg.leg_forces(&pose(ti)?, &mat::<6, 1>(fi), body)?, o);
-            Ok(())
-        })
+        map_broadcast(
+            py,
+            [&t, &f],
+            [&[4, 4], &[6]],
+            [TRANS4, "(..., 6) wrenches (m, f)"],
+            &[6],
+            |[ti, fi], o| {
+                put(&sg.leg_forces(&pose(ti)?, &mat::<6, 1>(fi), body)?, o);
+                Ok(())
+            },
+        )
     }
 
     /// (..., 6): configuration-space, actuator, end-effector flags and the three relative
     /// singular values behind them.
-    fn singularity<'py>(&self, py: Python<'py>, T: &Bound<'py, PyAny>, tol: f64) -> PyResult<Arr<'py>> {
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        T: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
         let x = array(T, "T")?;
         let sg = &self.inner;
@@ -322,7 +357,12 @@ impl PyFourBar {
         })
     }
 
-    fn singularity<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, tol: f64) -> PyResult<Arr<'py>> {
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
         let x = array(theta, "theta")?;
         let fb = &self.inner;
@@ -345,7 +385,10 @@ const POSE3: &str = "(..., 3) poses (phi, x, y)";
 #[pymethods]
 impl PyThreeRpr {
     #[new]
-    fn py_new(base_points: &Bound<'_, PyAny>, platform_points: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn py_new(
+        base_points: &Bound<'_, PyAny>,
+        platform_points: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         let b: [Vector2<f64>; 3] = points::<3, 2>(base_points, "base_points")?;
         let p: [Vector2<f64>; 3] = points::<3, 2>(platform_points, "platform_points")?;
         Ok(PyThreeRpr {
@@ -378,11 +421,20 @@ impl PyThreeRpr {
         let l = mat::<3, 1>(&l.exact(&[3], "(3,) leg lengths")?);
         let sols = py_result(self.inner.fk_all(&l))?;
         let k = sols.len();
-        new_array(py, sols.iter().flat_map(|s| s.iter().cloned()).collect(), &[k, 3])
+        new_array(
+            py,
+            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
+            &[k, 3],
+        )
     }
 
     /// The eliminant f(φ) (...,) for fixed leg lengths (3,).
-    fn eliminant<'py>(&self, py: Python<'py>, phi: &Bound<'py, PyAny>, lengths: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+    fn eliminant<'py>(
+        &self,
+        py: Python<'py>,
+        phi: &Bound<'py, PyAny>,
+        lengths: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
         let l = array(lengths, "lengths")?;
         let l = mat::<3, 1>(&l.exact(&[3], "(3,) leg lengths")?);
         let x = array(phi, "phi")?;
@@ -393,7 +445,11 @@ impl PyThreeRpr {
         })
     }
 
-    fn inverse_jacobian<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+    fn inverse_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
         let x = array(pose, "pose")?;
         let m = &self.inner;
         map_batch(py, &x, &[3], POSE3, &[3, 3], |i, o| {
@@ -411,7 +467,12 @@ impl PyThreeRpr {
         })
     }
 
-    fn singularity<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>, tol: f64) -> PyResult<Arr<'py>> {
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
         let x = array(pose, "pose")?;
         let m = &self.inner;
@@ -442,7 +503,12 @@ fn elbow(s: &str) -> PyResult<Elbow> {
 #[pymethods]
 impl PyDelta {
     #[new]
-    fn py_new(base_radius: f64, platform_radius: f64, upper_arm: f64, forearm: f64) -> PyResult<Self> {
+    fn py_new(
+        base_radius: f64,
+        platform_radius: f64,
+        upper_arm: f64,
+        forearm: f64,
+    ) -> PyResult<Self> {
         Ok(PyDelta {
             inner: py_result(Delta::new(base_radius, platform_radius, upper_arm, forearm))?,
         })
@@ -455,7 +521,12 @@ impl PyDelta {
     }
 
     /// (..., 4): the three angles and reachable (zeros when not).
-    fn ik<'py>(&self, py: Python<'py>, p: &Bound<'py, PyAny>, elbow_branch: &str) -> PyResult<Arr<'py>> {
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        p: &Bound<'py, PyAny>,
+        elbow_branch: &str,
+    ) -> PyResult<Arr<'py>> {
         let e = elbow(elbow_branch)?;
         let x = array(p, "p")?;
         let d = &self.inner;
@@ -474,18 +545,34 @@ impl PyDelta {
         let t = mat::<3, 1>(&t.exact(&[3], "(3,) motor angles")?);
         let sols = py_result(self.inner.fk(&t))?;
         let k = sols.len();
-        new_array(py, sols.iter().flat_map(|s| s.iter().cloned()).collect(), &[k, 3])
+        new_array(
+            py,
+            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
+            &[k, 3],
+        )
     }
 
     /// (..., 3, 3): ṗ = J θ̇ at configurations (θ, p).
-    fn jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, p: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        p: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
         let t = array(theta, "theta")?;
         let x = array(p, "p")?;
         let d = &self.inner;
-        map_broadcast(py, [&t, &x], [&[3], &[3]], ["(..., 3) motor angles", "(..., 3) platform positions"], &[3, 3], |[ti, pi], o| {
-            put(&d.jacobian(&mat::<3, 1>(ti), &mat::<3, 1>(pi))?, o);
-            Ok(())
-        })
+        map_broadcast(
+            py,
+            [&t, &x],
+            [&[3], &[3]],
+            ["(..., 3) motor angles", "(..., 3) platform positions"],
+            &[3, 3],
+            |[ti, pi], o| {
+                put(&d.jacobian(&mat::<3, 1>(ti), &mat::<3, 1>(pi))?, o);
+                Ok(())
+            },
+        )
     }
 
     fn elbows<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
@@ -500,15 +587,28 @@ impl PyDelta {
         })
     }
 
-    fn singularity<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, p: &Bound<'py, PyAny>, tol: f64) -> PyResult<Arr<'py>> {
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        p: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
         let t = array(theta, "theta")?;
         let x = array(p, "p")?;
         let d = &self.inner;
-        map_broadcast(py, [&t, &x], [&[3], &[3]], ["(..., 3) motor angles", "(..., 3) platform positions"], &[6], |[ti, pi], o| {
-            singularity_row(&d.singularity(&mat::<3, 1>(ti), &mat::<3, 1>(pi), tol)?, o);
-            Ok(())
-        })
+        map_broadcast(
+            py,
+            [&t, &x],
+            [&[3], &[3]],
+            ["(..., 3) motor angles", "(..., 3) platform positions"],
+            &[6],
+            |[ti, pi], o| {
+                singularity_row(&d.singularity(&mat::<3, 1>(ti), &mat::<3, 1>(pi), tol)?, o);
+                Ok(())
+            },
+        )
     }
 }
 

@@ -365,8 +365,12 @@ impl StewartGough {
             if !accepted {
                 break; // a local minimum of the residual that is not a solution
             }
-            // Re-orthonormalise against drift over many products of exponentials.
+        }
+        // Products of exact exponentials drift from SE(3) by rounding only (~1e-16 per step);
+        // one projection at the end removes it.
+        if it > 0 {
             t = se3::project(&t);
+            r = self.ik(&t) - lengths;
         }
         let residual = r.amax();
         ForwardResult {
