@@ -7,11 +7,12 @@
 
 use mrkit::closed_chains::delta::{Delta, Elbow};
 use mrkit::closed_chains::four_bar::{Assembly, FourBar};
+use mrkit::closed_chains::loops::{LoopChain, Step};
 use mrkit::closed_chains::singularity::Singularity;
 use mrkit::closed_chains::stewart_gough::{NewtonOptions, StewartGough};
 use mrkit::closed_chains::three_rpr::ThreeRpr;
 use mrkit::lie::se3;
-use nalgebra::{Matrix4, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix4, Vector2, Vector3, Vector6};
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -612,7 +613,156 @@ impl PyDelta {
     }
 }
 
+// ---------------------------------------------------------------- general loops
+
+#[pyclass(name = "LoopChain", module = "mrkit._core", frozen, subclass)]
+pub struct PyLoopChain {
+    inner: LoopChain,
+}
+
+fn dmatrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Arr<'py>> {
+    let data: Vec<f64> = (0..m.nrows())
+        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+        .collect();
+    new_array(py, data, &[m.nrows(), m.ncols()])
+}
+
+impl PyLoopChain {
+    fn theta(&self, theta: &Bound<'_, PyAny>) -> PyResult<DVector<f64>> {
+        let n = self.inner.dof();
+        let t = array(theta, "theta")?;
+        Ok(DVector::from_column_slice(
+            &t.exact(&[n], &format!("({n},) joint values"))?,
+        ))
+    }
+}
+
+#[pymethods]
+impl PyLoopChain {
+    #[new]
+    #[pyo3(signature = (screw_axes, loops, actuated, ee_path, ee_home, planar))]
+    fn py_new(
+        screw_axes: &Bound<'_, PyAny>,
+        loops: Vec<Vec<Step>>,
+        actuated: Vec<usize>,
+        ee_path: Vec<Step>,
+        ee_home: &Bound<'_, PyAny>,
+        planar: bool,
+    ) -> PyResult<Self> {
+        let s = array(screw_axes, "screw_axes")?;
+        let dims = s.shape();
+        if dims.len() != 2 || dims[1] != 6 {
+            return Err(PyValueError::new_err(format!(
+                "screw_axes: expected (n, 6) with one screw axis (omega, v) per row, got {}",
+                crate::convert::fmt_shape(&dims)
+            )));
+        }
+        let d = s.data()?;
+        let screws = d.chunks(6).map(Vector6::from_column_slice).collect();
+        let m = array(ee_home, "end_effector")?;
+        let m = mat::<4, 4>(&m.exact(&[4, 4], "(4, 4) home pose")?);
+        Ok(PyLoopChain {
+            inner: py_result(LoopChain::new(screws, loops, actuated, ee_path, m, planar))?,
+        })
+    }
+
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    #[getter]
+    fn actuated(&self) -> Vec<usize> {
+        self.inner.actuated.clone()
+    }
+    #[getter]
+    fn passive(&self) -> Vec<usize> {
+        self.inner.passive.clone()
+    }
+
+    fn closure<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let h = py_result(self.inner.closure(&self.theta(theta)?))?;
+        let n = h.len();
+        new_array(py, h.as_slice().to_vec(), &[n])
+    }
+
+    fn constraint_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        dmatrix(
+            py,
+            &py_result(self.inner.constraint_jacobian(&self.theta(theta)?))?,
+        )
+    }
+
+    fn passive_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        dmatrix(
+            py,
+            &py_result(self.inner.passive_jacobian(&self.theta(theta)?))?,
+        )
+    }
+
+    fn forward_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        dmatrix(
+            py,
+            &py_result(self.inner.forward_jacobian(&self.theta(theta)?))?,
+        )
+    }
+
+    fn end_effector<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let t = py_result(self.inner.end_effector(&self.theta(theta)?))?;
+        let mut data = vec![0.0; 16];
+        put(&t, &mut data);
+        new_array(py, data, &[4, 4])
+    }
+
+    /// (theta, converged, iterations, residual).
+    fn solve_passive<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        tol: f64,
+        max_iterations: usize,
+    ) -> PyResult<(Arr<'py>, bool, usize, f64)> {
+        check_tol(tol)?;
+        let r = py_result(
+            self.inner
+                .solve_passive(&self.theta(theta)?, tol, max_iterations),
+        )?;
+        let n = r.theta.len();
+        Ok((
+            new_array(py, r.theta.as_slice().to_vec(), &[n])?,
+            r.converged,
+            r.iterations,
+            r.residual,
+        ))
+    }
+
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
+        check_tol(tol)?;
+        let s = py_result(self.inner.singularity(&self.theta(theta)?, tol))?;
+        let mut o = vec![0.0; 6];
+        singularity_row(&s, &mut o);
+        new_array(py, o, &[6])
+    }
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyLoopChain>()?;
     m.add_class::<PyStewartGough>()?;
     m.add_class::<PyFourBar>()?;
     m.add_class::<PyThreeRpr>()?;

@@ -442,3 +442,135 @@ fn delta_singularities() {
     let th = d.ik(&p, Elbow::Out).unwrap().unwrap();
     assert!(!d.singularity(&th, &p, 1e-9).unwrap().any());
 }
+
+mod general_loops {
+    use super::*;
+    use mrkit::closed_chains::loops::LoopChain;
+    use nalgebra::DVector;
+
+    fn revolute_z(x: f64, y: f64) -> Vector6<f64> {
+        Vector6::new(0.0, 0.0, 1.0, y, -x, 0.0)
+    }
+
+    /// The four-bar (4, 1, 3.5, 3) as one loop of four revolute joints at its pivots, assembled
+    /// at the input angle t0 on branch 0; joint values are relative angles from there.
+    fn four_bar_loop(t0: f64) -> (FourBar, LoopChain, [f64; 3]) {
+        let fb = FourBar::new(4.0, 1.0, 3.5, 3.0).unwrap();
+        let s = fb.fk(t0).unwrap().unwrap()[0];
+        let a = (t0.cos(), t0.sin());
+        let b = (
+            a.0 + 3.5 * s.theta_coupler.cos(),
+            a.1 + 3.5 * s.theta_coupler.sin(),
+        );
+        let screws = vec![
+            revolute_z(0.0, 0.0),
+            revolute_z(a.0, a.1),
+            revolute_z(b.0, b.1),
+            revolute_z(4.0, 0.0),
+        ];
+        let mut m = Matrix4::identity();
+        m[(0, 3)] = b.0;
+        m[(1, 3)] = b.1;
+        let lc = LoopChain::new(
+            screws,
+            vec![vec![(0, 1.0), (1, 1.0), (2, 1.0), (3, 1.0)]],
+            vec![0],
+            vec![(0, 1.0), (1, 1.0)],
+            m,
+            true,
+        )
+        .unwrap();
+        (fb, lc, [t0, s.theta_coupler, s.theta_output])
+    }
+
+    #[test]
+    fn four_bar_as_a_general_loop_matches_the_closed_form() {
+        let (fb, lc, home) = four_bar_loop(0.7);
+        for d in [-0.3, -0.1, 0.05, 0.2, 0.4] {
+            let mut th = DVector::zeros(4);
+            th[0] = d;
+            let r = lc.solve_passive(&th, 1e-13, 50).unwrap();
+            assert!(r.converged, "{r:?}");
+            let t2 = home[0] + d;
+            let t3 = home[1] + r.theta[0] + r.theta[1];
+            let t4 = home[2] + r.theta[0] + r.theta[1] + r.theta[2];
+            assert!(fb.closure(&[t2, t3, t4]).amax() < 1e-12);
+            let s = fb.fk(t2).unwrap().unwrap()[0];
+            assert!((s.theta_output - t4).abs() < 1e-10);
+            // Passive rates in relative angles: θ₃ = θ₂ + θ_A, θ₄ = θ₃ + θ_B.
+            let dp = lc.passive_jacobian(&r.theta).unwrap();
+            let (d3, d4) = fb.jacobian(t2, &s).unwrap();
+            assert!((1.0 + dp[(0, 0)] - d3).abs() < 1e-9);
+            assert!((1.0 + dp[(0, 0)] + dp[(1, 0)] - d4).abs() < 1e-9);
+            // Forward Jacobian (planar twist of the coupler point frame) against differences.
+            let ja = lc.forward_jacobian(&r.theta).unwrap();
+            let h = 1e-6;
+            let pose_at = |x: f64| {
+                let mut t = r.theta.clone();
+                t[0] = x;
+                let rr = lc.solve_passive(&t, 1e-14, 50).unwrap();
+                lc.end_effector(&rr.theta).unwrap()
+            };
+            let v = se3::log(&(pose_at(d + h) * se3::inverse(&pose_at(d - h)))) / (2.0 * h);
+            for row in 0..6 {
+                assert!((v[row] - ja[(row, 0)]).abs() < 1e-6, "{v:?} {ja:?}");
+            }
+        }
+        let th = DVector::zeros(4);
+        assert!(!lc.singularity(&th, 1e-9).unwrap().any());
+    }
+
+    #[test]
+    fn bad_loop_descriptions() {
+        let s = vec![revolute_z(0.0, 0.0), revolute_z(1.0, 0.0)];
+        let m = Matrix4::identity();
+        assert!(
+            LoopChain::new(
+                s.clone(),
+                vec![vec![(0, 1.0), (5, 1.0)]],
+                vec![0],
+                vec![],
+                m,
+                true
+            )
+            .is_err()
+        );
+        assert!(
+            LoopChain::new(
+                s.clone(),
+                vec![vec![(0, 1.0), (1, 2.0)]],
+                vec![0],
+                vec![],
+                m,
+                true
+            )
+            .is_err()
+        );
+        assert!(
+            LoopChain::new(
+                s.clone(),
+                vec![vec![(0, 1.0), (1, 1.0)]],
+                vec![0, 0],
+                vec![],
+                m,
+                true
+            )
+            .is_err()
+        );
+        let bad = vec![
+            Vector6::new(0.0, 0.0, 2.0, 0.0, 0.0, 0.0),
+            revolute_z(1.0, 0.0),
+        ];
+        assert!(
+            LoopChain::new(
+                bad,
+                vec![vec![(0, 1.0), (1, 1.0)]],
+                vec![0],
+                vec![],
+                m,
+                true
+            )
+            .is_err()
+        );
+    }
+}

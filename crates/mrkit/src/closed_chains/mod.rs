@@ -7,6 +7,7 @@
 //! | [`four_bar`] | planar four-bar linkage | 7.1, 7.2 |
 //! | [`three_rpr`] | planar 3×RPR platform | 7.1.1 |
 //! | [`delta`] | Delta robot (3×RUU) | 7.1.3 |
+//! | [`loops`] | general loops of joints with screw axes | 7.2, 7.3 |
 //! | [`singularity`] | actuator, configuration-space and end-effector singularities | 7.4 |
 //!
 //! Every mechanism is a constant description validated once at construction; the methods are
@@ -15,6 +16,7 @@
 
 pub mod delta;
 pub mod four_bar;
+pub mod loops;
 pub mod singularity;
 pub mod stewart_gough;
 pub mod three_rpr;
