@@ -65,7 +65,7 @@ def _frame(frame: str) -> bool:
     return frame == "body"
 
 
-def _scalar_or_array(x: _Array) -> Any:
+def _scalar_or_array(x: NDArray[Any]) -> Any:
     return x.item() if x.ndim == 0 else x
 
 
@@ -352,6 +352,13 @@ class StewartGough:
         (the platform) has no singularities of its own."""
         return _singularity(self._core.singularity(T, float(tol)))
 
+    def plot(self, T: ArrayLike, ax: Any = None, **kw: Any) -> Any:
+        """Draw the platform at pose ``T`` (matplotlib, 3D); see
+        :func:`mrkit.plot_closed_chains.draw_stewart_gough`."""
+        from .plot_closed_chains import draw_stewart_gough
+
+        return draw_stewart_gough(self, T, ax=ax, **kw)
+
 
 class FourBar:
     """The planar four-bar linkage (book sections 7.1-7.2) from its link lengths.
@@ -455,6 +462,12 @@ class FourBar:
         crank and coupler are aligned (the output at a limit)."""
         return _singularity(self._core.singularity(theta, float(tol)))
 
+    def plot(self, theta: float, branch: int = 0, ax: Any = None, **kw: Any) -> Any:
+        """Draw the linkage at input angle ``theta`` (matplotlib)."""
+        from .plot_closed_chains import draw_four_bar
+
+        return draw_four_bar(self, theta, branch=branch, ax=ax, **kw)
+
 
 class ThreeRPR:
     """The planar 3xRPR parallel mechanism (book section 7.1.1).
@@ -534,6 +547,12 @@ class ThreeRPR:
         """Classify poses (legs at their IK lengths): actuator singular where the leg lines are
         concurrent or parallel; a zero-length leg is a configuration-space singularity."""
         return _singularity(self._core.singularity(pose, float(tol)))
+
+    def plot(self, pose: ArrayLike, ax: Any = None, **kw: Any) -> Any:
+        """Draw the mechanism at ``pose`` = (phi, x, y) (matplotlib)."""
+        from .plot_closed_chains import draw_three_rpr
+
+        return draw_three_rpr(self, pose, ax=ax, **kw)
 
 
 class Delta:
@@ -618,6 +637,12 @@ class Delta:
         plane), end-effector singular where some ``B_ii = 0`` (an upper arm in line with its
         forearm)."""
         return _singularity(self._core.singularity(theta, self._position(theta, p), float(tol)))
+
+    def plot(self, theta: ArrayLike, ax: Any = None, **kw: Any) -> Any:
+        """Draw the robot at motor angles ``theta`` (matplotlib, 3D)."""
+        from .plot_closed_chains import draw_delta
+
+        return draw_delta(self, theta, ax=ax, **kw)
 
 
 @dataclass(frozen=True)
