@@ -39,7 +39,7 @@ def test_fk_round_trip_random_poses(sg):
     r = sg.fk(L, guess)
     assert r.T.shape == (300, 4, 4) and r.converged.all()
     assert np.abs(r.T - T).max() < 1e-10
-    assert r.residual.max() < 1e-12 and r.iterations.max() <= 8
+    assert r.residual.max() < 2e-12 and r.iterations.max() <= 8   # 1e-12 x the longest leg
     # From the default guess (the home pose) the working assembly is reached too.
     one = sg.fk(L[0])
     assert one.converged and np.abs(one.T - T[0]).max() < 1e-10

@@ -268,7 +268,7 @@ class StewartGough:
             Starting pose; the assembly mode found is the one Newton reaches from it. Default
             :meth:`home`.
         tol : float
-            Stop when ``max_i |l_i - L_i| <= tol * max(1, anchor radius)``.
+            Stop when ``max_i |l_i - L_i| <= tol * max(1, anchor radius, longest leg)``.
 
         Examples
         --------

@@ -35,7 +35,8 @@ fn pose(rng: &mut Rng, amp: f64) -> Matrix4<f64> {
     se3::exp(&v)
 }
 
-const SG_TOL: f64 = 1e-12;
+/// The stopping tolerance 1e-12 relative to the longest leg (about 1.2 here).
+const SG_TOL: f64 = 2e-12;
 
 #[test]
 fn stewart_gough_round_trip_from_a_nearby_guess() {

@@ -18,7 +18,7 @@
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::singularity::{Singularity, classify};
-use super::{check_finite, check_length, wrap_angle};
+use super::{check_finite, check_finite_matrix, check_length, wrap_angle};
 use crate::error::{MrError, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,13 +125,19 @@ impl Delta {
     /// (the intersection is a circle: a singular configuration).
     pub fn fk(&self, theta: &Vector3<f64>) -> Result<Vec<Vector3<f64>>> {
         check_finite(theta.as_slice(), "theta")?;
-        let c: [Vector3<f64>; 3] = std::array::from_fn(|i| self.centre(i, theta[i]).0);
+        // In units of the largest dimension, so that the squares below cannot overflow.
+        let scale = self
+            .base_radius
+            .max(self.platform_radius)
+            .max(self.upper_arm)
+            .max(self.forearm);
+        let c: [Vector3<f64>; 3] = std::array::from_fn(|i| self.centre(i, theta[i]).0 / scale);
+        let lb = self.forearm / scale;
         let u = c[1] - c[0];
         let v = c[2] - c[0];
         let n = u.cross(&v);
         let n2 = n.norm_squared();
-        let scale = self.base_radius + self.upper_arm + self.forearm;
-        if !(n2.sqrt() > 1e-12 * scale * scale) {
+        if !(n2.sqrt() > 1e-12) {
             return Err(MrError::invalid(
                 "theta",
                 "the three sphere centres are collinear: a continuum of platform positions (singular)",
@@ -140,7 +146,7 @@ impl Delta {
         // Circumcentre of the triangle of centres, then ± the height along its normal.
         let off = (v * u.norm_squared() - u * v.norm_squared()).cross(&n) / (2.0 * n2);
         let c0 = c[0] + off;
-        let h2 = self.forearm * self.forearm - off.norm_squared();
+        let h2 = lb * lb - off.norm_squared();
         let nh = n / n2.sqrt();
         let mut out = if h2 >= 0.0 {
             let h = h2.sqrt();
@@ -149,11 +155,14 @@ impl Delta {
             } else {
                 vec![c0 + nh * h, c0 - nh * h]
             }
-        } else if h2 > -1e-12 * self.forearm * self.forearm {
+        } else if h2 > -1e-12 * lb * lb {
             vec![c0]
         } else {
             vec![]
         };
+        for p in &mut out {
+            *p *= scale;
+        }
         out.sort_by(|a, b| a.z.total_cmp(&b.z));
         Ok(out)
     }
@@ -184,6 +193,8 @@ impl Delta {
         check_finite(theta.as_slice(), "theta")?;
         check_finite(p.as_slice(), "p")?;
         let (a, b) = self.closure_jacobians(theta, p);
+        check_finite_matrix(a.as_slice(), "p")?;
+        check_finite_matrix(b.as_slice(), "p")?;
         let sv = a.singular_values();
         if !(sv.min() > super::RANK_TOL * sv.max()) {
             return Err(MrError::invalid(
@@ -212,6 +223,6 @@ impl Delta {
         let h_a = DMatrix::from_fn(3, 3, |i, j| -2.0 * b[(i, j)]);
         let h_p = DMatrix::from_fn(3, 3, |i, j| 2.0 * a[(i, j)]);
         let e = DMatrix::from_fn(3, 6, |i, j| if j == i + 3 { 1.0 } else { 0.0 });
-        Ok(classify(&h_a, &h_p, &e, tol))
+        classify(&h_a, &h_p, &e, tol, "p")
     }
 }

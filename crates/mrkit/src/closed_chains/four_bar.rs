@@ -124,7 +124,17 @@ impl FourBar {
     /// ‖O₄ − A‖² = a² + g² − 2ag cos θ₂ ∈ [(b − c)², (b + c)²]. Returns (θ_min, θ_max) with
     /// θ₂ ∈ [θ_min, θ_max] ∪ [−θ_max, −θ_min], θ in [0, π]; (0, π) for a full-turn input.
     pub fn input_range(&self) -> (f64, f64) {
-        let (a, b, c, g) = (self.input, self.coupler, self.output, self.ground);
+        let s = self
+            .input
+            .max(self.coupler)
+            .max(self.output)
+            .max(self.ground);
+        let (a, b, c, g) = (
+            self.input / s,
+            self.coupler / s,
+            self.output / s,
+            self.ground / s,
+        );
         let lo = ((a * a + g * g - (b + c) * (b + c)) / (2.0 * a * g)).clamp(-1.0, 1.0);
         let hi = ((a * a + g * g - (b - c) * (b - c)) / (2.0 * a * g)).clamp(-1.0, 1.0);
         (hi.acos(), lo.acos())
@@ -222,6 +232,6 @@ impl FourBar {
         let h_a = DMatrix::from_fn(2, 1, |r, _| h[(r, 0)]);
         let h_p = DMatrix::from_fn(2, 2, |r, c| h[(r, c + 1)]);
         let e = DMatrix::from_row_slice(1, 3, &[0.0, 0.0, 1.0]);
-        Ok(classify(&h_a, &h_p, &e, tol))
+        classify(&h_a, &h_p, &e, tol, "theta")
     }
 }

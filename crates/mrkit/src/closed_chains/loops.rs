@@ -232,6 +232,7 @@ impl LoopChain {
     /// full column rank).
     pub fn passive_jacobian(&self, theta: &DVector<f64>) -> Result<DMatrix<f64>> {
         let h = self.constraint_jacobian(theta)?;
+        super::check_finite_matrix(h.as_slice(), "theta")?;
         let (ha, hp) = self.split(&h);
         let svd = hp.clone().svd(true, true);
         let smax = svd.singular_values.max();
@@ -276,6 +277,9 @@ impl LoopChain {
         while it < max_iterations && h.amax() > tol {
             it += 1;
             let hm = self.constraint_jacobian(&th)?;
+            if !(hm.iter().all(|v| v.is_finite()) && h.iter().all(|v| v.is_finite())) {
+                break;
+            }
             let (_, hp) = self.split(&hm);
             let Ok(step) = hp.svd(true, true).solve(&h, 1e-12) else {
                 break;
@@ -326,6 +330,6 @@ impl LoopChain {
             .cloned()
             .collect();
         let e = DMatrix::from_fn(rows.len(), order.len(), |r, c| jee[(rows[r], order[c])]);
-        Ok(classify(&ha, &hp, &e, tol))
+        classify(&ha, &hp, &e, tol, "theta")
     }
 }

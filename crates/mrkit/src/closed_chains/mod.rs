@@ -71,26 +71,44 @@ pub(crate) fn circle_intersection(
     c2: &Vector2<f64>,
     r2: f64,
 ) -> Option<[Vector2<f64>; 2]> {
+    // Work in units of the largest dimension so that squares cannot overflow or underflow.
+    let s = c1.amax().max(c2.amax()).max(r1).max(r2);
+    if !(s > 0.0) || !s.is_finite() {
+        return None;
+    }
+    let (c1, c2, r1, r2) = (c1 / s, c2 / s, r1 / s, r2 / s);
     let e = c2 - c1;
     let d = e.norm();
-    let scale = r1.max(r2).max(d).max(f64::MIN_POSITIVE);
-    if d <= 1e-15 * scale {
+    if d <= 1e-15 {
         return None;
     }
     let e = e / d;
     let x = (r1 * r1 - r2 * r2 + d * d) / (2.0 * d);
     let h2 = r1 * r1 - x * x;
-    // Tangency up to rounding: the computed h² may be a few ulps of r1² below zero.
+    // Tangency up to rounding: the computed h² may be a few ulps below zero.
     let h = if h2 >= 0.0 {
         h2.sqrt()
-    } else if h2 > -1e-12 * r1 * r1 {
+    } else if h2 > -1e-12 {
         0.0
     } else {
         return None;
     };
     let perp = Vector2::new(-e.y, e.x);
     let m = c1 + e * x;
-    Some([m + perp * h, m - perp * h])
+    Some([(m + perp * h) * s, (m - perp * h) * s])
+}
+
+/// Reject matrices with non-finite entries before a factorisation (an SVD or eigenvalue
+/// iteration on infinities does not terminate meaningfully): the configuration overflowed.
+pub(crate) fn check_finite_matrix(m: &[f64], arg: &str) -> Result<()> {
+    if m.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(MrError::invalid(
+            arg,
+            "the configuration is too large for the mechanism's size (overflow)",
+        ))
+    }
 }
 
 /// splitmix64: a small, seedable, portable generator for the random starts of the multi-start

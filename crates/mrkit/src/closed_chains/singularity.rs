@@ -19,6 +19,9 @@
 
 use nalgebra::DMatrix;
 
+use super::check_finite_matrix;
+use crate::error::Result;
+
 /// The classification of one configuration, with the smallest relative singular value behind
 /// each decision (0 = exactly singular).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,7 +52,22 @@ fn singular_values_padded(m: &DMatrix<f64>) -> (nalgebra::DVector<f64>, DMatrix<
 
 /// Classify a configuration from `H_a` (m × n_a), `H_p` (m × n_p) and `E` (k × (n_a + n_p)),
 /// columns of E ordered (actuated, passive).
-pub fn classify(h_a: &DMatrix<f64>, h_p: &DMatrix<f64>, e: &DMatrix<f64>, tol: f64) -> Singularity {
+/// An error naming `arg` when an entry is not finite (the configuration overflowed).
+pub fn classify(
+    h_a: &DMatrix<f64>,
+    h_p: &DMatrix<f64>,
+    e: &DMatrix<f64>,
+    tol: f64,
+    arg: &str,
+) -> Result<Singularity> {
+    for m in [h_a, h_p, e] {
+        check_finite_matrix(m.as_slice(), arg)?;
+    }
+    // Ranks do not depend on scale: work with the largest entry of each matrix at 1.
+    let hs = h_a.amax().max(h_p.amax());
+    let hs = if hs > 0.0 { hs } else { 1.0 };
+    let es = if e.amax() > 0.0 { e.amax() } else { 1.0 };
+    let (h_a, h_p, e) = (&(h_a / hs), &(h_p / hs), &(e / es));
     let (m, na, np) = (h_a.nrows(), h_a.ncols(), h_p.ncols());
     let n = na + np;
     let mut h = DMatrix::zeros(m, n);
@@ -93,12 +111,12 @@ pub fn classify(h_a: &DMatrix<f64>, h_p: &DMatrix<f64>, e: &DMatrix<f64>, tol: f
             0.0
         }
     };
-    Singularity {
+    Ok(Singularity {
         configuration_space: rank_h < m,
         actuator,
         end_effector: sigma_end_effector <= tol,
         sigma_constraint,
         sigma_passive,
         sigma_end_effector,
-    }
+    })
 }

@@ -44,7 +44,7 @@ pub struct ForwardResult {
 /// Options of the Newton forward kinematics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonOptions {
-    /// Stop when max_i |l_i(T) − L_i| ≤ tol · scale (scale = max(1, largest anchor radius)).
+    /// Stop when max_i |l_i(T) − L_i| ≤ tol · max(1, largest anchor radius, longest leg).
     pub tol: f64,
     pub max_iterations: usize,
 }
@@ -99,10 +99,14 @@ impl StewartGough {
             check_finite(p.as_slice(), "platform_anchors")?;
         }
         let scale = scale3(&base).max(scale3(&platform));
-        let tol = COINCIDENT * scale;
+        // Coincidence and collinearity relative to each set's own size.
+        let size = |p: &[Vector3<f64>; 6]| p.iter().map(|q| q.norm()).fold(0.0, f64::max);
+        let (tol_b, tol_p) = (COINCIDENT * size(&base), COINCIDENT * size(&platform));
         for i in 0..6 {
             for j in i + 1..6 {
-                if (base[i] - base[j]).norm() <= tol && (platform[i] - platform[j]).norm() <= tol {
+                if (base[i] - base[j]).norm() <= tol_b
+                    && (platform[i] - platform[j]).norm() <= tol_p
+                {
                     return Err(MrError::invalid(
                         "base_anchors",
                         format!(
@@ -112,13 +116,13 @@ impl StewartGough {
                 }
             }
         }
-        if points_collinear(&base, tol) {
+        if points_collinear(&base, tol_b) {
             return Err(MrError::invalid(
                 "base_anchors",
                 "the six base anchors lie on one line (every pose is singular)",
             ));
         }
-        if points_collinear(&platform, tol) {
+        if points_collinear(&platform, tol_p) {
             return Err(MrError::invalid(
                 "platform_anchors",
                 "the six platform anchors lie on one line (every pose is singular)",
@@ -268,7 +272,7 @@ impl StewartGough {
             }
         });
         let e = DMatrix::from_fn(6, 12, |i, j| if j == i + 6 { 1.0 } else { 0.0 });
-        Ok(classify(&h_a, &h_p, &e, tol))
+        classify(&h_a, &h_p, &e, tol, "T")
     }
 
     fn check_lengths(&self, lengths: &Vector6<f64>) -> Result<()> {
@@ -290,7 +294,7 @@ impl StewartGough {
     /// `T ← T exp([δ])` (quadratic convergence near a regular solution). When that step does
     /// not decrease ‖l(T) − L‖ (far from a solution, or near a singularity) a
     /// Levenberg-Marquardt step `(J⁻¹ᵀJ⁻¹ + λ D) δ = −J⁻¹ᵀ r` with growing λ is taken
-    /// instead. Converged when max_i |l_i − L_i| ≤ `tol · scale`; lengths that no pose can
+    /// instead. Converged when max_i |l_i − L_i| ≤ `tol · max(scale, max L)`; lengths no pose can
     /// realise end with `converged = false` and the residual reached (never an error).
     pub fn fk(
         &self,
@@ -311,7 +315,8 @@ impl StewartGough {
         guess: &Matrix4<f64>,
         opts: &NewtonOptions,
     ) -> ForwardResult {
-        let tol = opts.tol * self.scale;
+        // Relative to the mechanism's size, legs included.
+        let tol = opts.tol * self.scale.max(lengths.max());
         let mut t = *guess;
         let mut r = self.ik(&t) - lengths;
         let mut cost = r.norm_squared();
@@ -436,6 +441,7 @@ pub(crate) fn pose_distance(a: &Matrix4<f64>, b: &Matrix4<f64>, scale: f64) -> f
 
 /// Inverse of a 6×6 matrix with a relative singularity check on its singular values.
 fn invert_checked(m: &Matrix6<f64>) -> Result<Matrix6<f64>> {
+    super::check_finite_matrix(m.as_slice(), "T")?;
     let sv = m.singular_values();
     let (smax, smin) = (sv.max(), sv.min());
     if !(smin > super::RANK_TOL * smax) {

@@ -28,7 +28,7 @@
 use nalgebra::{Complex, DMatrix, Matrix2, Matrix3, Vector2, Vector3};
 
 use super::singularity::{Singularity, classify};
-use super::{COINCIDENT, check_finite, check_length, wrap_angle};
+use super::{COINCIDENT, check_finite, check_finite_matrix, check_length, wrap_angle};
 use crate::error::{MrError, Result};
 
 /// A 3×RPR platform: base pivots (fixed frame) and platform pivots (platform frame).
@@ -60,15 +60,17 @@ impl ThreeRpr {
         for p in &platform {
             check_finite(p.as_slice(), "platform_points")?;
         }
-        let scale = base
+        // Coincidence is relative to the mechanism's own size; tolerances elsewhere to max(1, size).
+        let size = base
             .iter()
             .chain(platform.iter())
             .map(|p| p.norm())
-            .fold(1.0, f64::max);
+            .fold(0.0, f64::max);
+        let scale = size.max(1.0);
         for (pts, arg) in [(&base, "base_points"), (&platform, "platform_points")] {
             for i in 0..3 {
                 for j in i + 1..3 {
-                    if (pts[i] - pts[j]).norm() <= COINCIDENT * scale {
+                    if (pts[i] - pts[j]).norm() <= COINCIDENT * size {
                         return Err(MrError::invalid(
                             arg,
                             format!("points {i} and {j} coincide"),
@@ -124,6 +126,7 @@ impl ThreeRpr {
     /// three leg lines concurrent or parallel).
     pub fn jacobian(&self, pose: &Vector3<f64>) -> Result<Matrix3<f64>> {
         let ji = self.inverse_jacobian(pose);
+        check_finite_matrix(ji.as_slice(), "pose")?;
         let sv = ji.singular_values();
         if !(sv.min() > super::RANK_TOL * sv.max()) {
             return Err(MrError::invalid(
@@ -178,6 +181,31 @@ impl ThreeRpr {
     /// architecture singularity with a continuum of assemblies).
     pub fn fk_all(&self, lengths: &Vector3<f64>) -> Result<Vec<Vector3<f64>>> {
         self.check_lengths(lengths)?;
+        // Solve in units of the largest dimension (the eliminant has degree 8 in lengths, so
+        // unscaled it would overflow from lengths of about 1e38 on).
+        let s = self
+            .base
+            .iter()
+            .chain(self.platform.iter())
+            .map(|p| p.norm())
+            .fold(lengths.max(), f64::max);
+        if s != 1.0 {
+            let unit = ThreeRpr {
+                base: self.base.map(|p| p / s),
+                platform: self.platform.map(|p| p / s),
+                scale: 1.0,
+            };
+            let mut out = unit.fk_all_unit(&(lengths / s))?;
+            for q in &mut out {
+                q[1] *= s;
+                q[2] *= s;
+            }
+            return Ok(out);
+        }
+        self.fk_all_unit(lengths)
+    }
+
+    fn fk_all_unit(&self, lengths: &Vector3<f64>) -> Result<Vec<Vector3<f64>>> {
         const N: usize = 16;
         let samples: [f64; N] = std::array::from_fn(|j| {
             self.eliminant(std::f64::consts::TAU * j as f64 / N as f64, lengths)
@@ -190,7 +218,7 @@ impl ThreeRpr {
         if fmax <= 1e-13 * lscale.powi(8) {
             return Err(MrError::invalid(
                 "lengths",
-                "the eliminant vanishes for every platform angle: a continuum of assemblies (architecture singularity)",
+                "the eliminant vanishes to working precision at every platform angle: a continuum of assemblies (architecture singularity), or legs far longer than the mechanism",
             ));
         }
         // Fourier coefficients c_k, k = 0..3 (c_{-k} = conj c_k), rotated by φ₀.
@@ -260,7 +288,7 @@ impl ThreeRpr {
             _ => 2.0 * d[i][j - 1],
         });
         let e = DMatrix::from_fn(3, 6, |i, j| if j == i + 3 { 1.0 } else { 0.0 });
-        Ok(classify(&h_a, &h_p, &e, tol))
+        classify(&h_a, &h_p, &e, tol, "pose")
     }
 
     /// Newton's method on the loop closures `‖d_i‖² − L_i² = 0` from `pose`; the polished pose
