@@ -214,19 +214,11 @@ class StewartGough:
         ``± base_half_angle`` (rad) on a circle of radius ``base_radius`` in the plane z = 0,
         platform pairs at ``60, 180, 300`` degrees ``± platform_half_angle``, each leg going to
         the nearer anchor of the neighbouring platform pair."""
-        for name, v in (("base_radius", base_radius), ("platform_radius", platform_radius)):
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"{name}: expected a positive finite length, got {v}")
-        base = np.zeros((6, 3))
-        plat = np.zeros((6, 3))
-        for k in range(3):
-            c = 2 * np.pi / 3 * k
-            for s, sign in ((0, -1.0), (1, 1.0)):
-                ab = c + sign * base_half_angle
-                ap = c + sign * (np.pi / 3 - platform_half_angle)
-                base[2 * k + s, :2] = base_radius * np.cos(ab), base_radius * np.sin(ab)
-                plat[2 * k + s, :2] = platform_radius * np.cos(ap), platform_radius * np.sin(ap)
-        return cls(base, plat)
+        obj = cls.__new__(cls)
+        obj._core = _core.StewartGough.symmetric(float(base_radius), float(platform_radius),
+                                                 float(base_half_angle),
+                                                 float(platform_half_angle))
+        return obj
 
     @property
     def base_anchors(self) -> _Array:

@@ -89,6 +89,24 @@ impl PyStewartGough {
         })
     }
 
+    /// The symmetric 6-6 design (`mrkit::closed_chains::stewart_gough::StewartGough::symmetric`).
+    #[staticmethod]
+    fn symmetric(
+        base_radius: f64,
+        platform_radius: f64,
+        base_half_angle: f64,
+        platform_half_angle: f64,
+    ) -> PyResult<Self> {
+        Ok(PyStewartGough {
+            inner: py_result(StewartGough::symmetric(
+                base_radius,
+                platform_radius,
+                base_half_angle,
+                platform_half_angle,
+            ))?,
+        })
+    }
+
     #[getter]
     fn base_anchors<'py>(&self, py: Python<'py>) -> PyResult<Arr<'py>> {
         points_array(py, &self.inner.base)

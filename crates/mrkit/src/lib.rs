@@ -9,6 +9,7 @@
 //! | [`spatial`] | ch. 3, 8 | twists, wrenches, screws, spatial inertias |
 //! | [`model`] | ch. 4, 8 | [`model::OpenChain`], the constant robot description |
 //! | [`kinematics`] | ch. 4-6 | FK, Jacobians, manipulability, IK |
+//! | [`closed_chains`] | ch. 7 | parallel mechanisms: assembly modes, Jacobians, singularities |
 //! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
 //! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
 //! | [`control`] | ch. 11 | controllers and closed-loop simulation |
