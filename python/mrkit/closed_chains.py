@@ -7,6 +7,7 @@ statics by virtual work and the singularity classification of section 7.4:
 * :class:`StewartGough` -- the 6xUPS platform from six base and six platform anchors;
 * :class:`FourBar` -- the planar four-bar linkage from its four link lengths;
 * :class:`ThreeRPR` -- the planar 3xRPR platform (all real assembly modes, up to 6);
+* :class:`ThreeRRR` -- the planar 3xRRR platform (its FK is a 3xRPR's from the elbows);
 * :class:`Delta` -- the Delta robot (3xRUU) from its radii and arm lengths;
 * :class:`LoopChain` -- any closed chain as loops of joints with screw axes (section 7.2).
 
@@ -44,6 +45,7 @@ __all__ = [
     "StewartGough",
     "FourBar",
     "ThreeRPR",
+    "ThreeRRR",
     "Delta",
     "LoopChain",
     "LoopClosure",
@@ -545,6 +547,80 @@ class ThreeRPR:
         from .plot_closed_chains import draw_three_rpr
 
         return draw_three_rpr(self, pose, ax=ax, **kw)
+
+
+class ThreeRRR:
+    """The planar 3xRRR parallel mechanism (book section 7.1.1).
+
+    Leg ``i``: the actuated joint at ``base_points[i]`` turns the proximal link (``proximal[i]``)
+    by theta_i to the elbow; the distal link (``distal[i]``) joins it to the platform pivot
+    ``platform_points[i]`` (platform frame). Poses are ``(phi, x, y)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mrkit.closed_chains import ThreeRRR
+    >>> m = ThreeRRR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]],
+    ...              proximal=[1.2, 1.2, 1.2], distal=[1.5, 1.5, 1.5])
+    >>> q = np.array([0.2, 1.7, 1.3])
+    >>> th = m.ik(q)                                    # closed form, elbow branches (0, 0, 0)
+    >>> bool(np.abs(m.fk_all(th) - q).max(axis=1).min() < 1e-10)
+    True
+    """
+
+    def __init__(self, base_points: ArrayLike, platform_points: ArrayLike, proximal: ArrayLike,
+                 distal: ArrayLike) -> None:
+        self._core = _core.ThreeRRR(base_points, platform_points, proximal, distal)
+
+    @property
+    def base_points(self) -> _Array:
+        return self._core.base_points
+
+    @property
+    def platform_points(self) -> _Array:
+        return self._core.platform_points
+
+    def reachable(self, pose: ArrayLike, branches: Any = (0, 0, 0)) -> Any:
+        """Whether every leg reaches its platform pivot at each pose ``(..., 3)``."""
+        return _scalar_or_array(self._core.ik(pose, [int(b) for b in branches])[..., 3] > 0.5)
+
+    def ik(self, pose: ArrayLike, branches: Any = (0, 0, 0)) -> _Array:
+        """Actuated angles ``(..., 3)`` for poses ``(..., 3)``: per leg the elbow is an
+        intersection of the circle of radius ``proximal`` about the base point and the circle
+        of radius ``distal`` about the platform pivot; ``branches[i]`` picks it (0: left of the
+        line from base point to pivot). ValueError when some leg cannot reach."""
+        d = self._core.ik(pose, [int(b) for b in branches])
+        ok = d[..., 3] > 0.5
+        if not np.all(ok):
+            raise ValueError(f"pose: {int(np.size(ok) - np.count_nonzero(ok))} pose(s) out of "
+                             "reach (use ThreeRRR.reachable to mask them)")
+        return d[..., :3]
+
+    def fk_all(self, theta: ArrayLike) -> _Array:
+        """Every real assembly mode ``(k, 3)`` for actuated angles ``(3,)``: with the elbows
+        fixed, the platform hangs on three links of fixed length, a 3xRPR with base points at
+        the elbows (:meth:`ThreeRPR.fk_all`, k <= 6)."""
+        return self._core.fk_all(theta)
+
+    def elbows(self, theta: ArrayLike) -> _Array:
+        """Elbow positions ``(..., 3, 2)``."""
+        return self._core.elbows(theta)
+
+    def jacobian(self, pose: ArrayLike, theta: ArrayLike) -> _Array:
+        """``(phidot, xdot, ydot) = J thetadot``, ``J = A^-1 B`` from the differentiated closures
+        (rows of A ``[(R b_i) x d_i, d_i^T]``, ``B_ii = d_i . dE_i/dtheta_i``,
+        ``d_i = P_i - E_i``); ValueError at an actuator singularity."""
+        return self._core.jacobian(pose, theta)
+
+    def actuator_torques(self, pose: ArrayLike, theta: ArrayLike, wrench: ArrayLike) -> _Array:
+        """Joint torques that apply the platform wrench (m_z, f_x, f_y): ``tau = J^T F``."""
+        j = self.jacobian(pose, theta)
+        return np.einsum("...ji,...j->...i", j, np.asarray(wrench, dtype=np.float64))
+
+    def singularity(self, pose: ArrayLike, theta: ArrayLike, tol: float = RANK_TOL) -> Singularity:
+        """Actuator singular where the distal links' lines are concurrent or parallel,
+        end-effector singular where a leg is stretched or folded."""
+        return _singularity(self._core.singularity(pose, theta, float(tol)))
 
 
 class Delta:

@@ -11,6 +11,7 @@ use mrkit::closed_chains::loops::{LoopChain, Step};
 use mrkit::closed_chains::singularity::Singularity;
 use mrkit::closed_chains::stewart_gough::{NewtonOptions, StewartGough};
 use mrkit::closed_chains::three_rpr::ThreeRpr;
+use mrkit::closed_chains::three_rrr::ThreeRrr;
 use mrkit::lie::se3;
 use nalgebra::{DMatrix, DVector, Matrix4, Vector2, Vector3, Vector6};
 use numpy::PyArrayDyn;
@@ -502,6 +503,148 @@ impl PyThreeRpr {
     }
 }
 
+// ---------------------------------------------------------------- 3×RRR
+
+#[pyclass(name = "ThreeRRR", module = "mrkit._core", frozen, subclass)]
+pub struct PyThreeRrr {
+    inner: ThreeRrr,
+}
+
+fn three(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
+    let a = array(obj, name)?;
+    let d = a.exact(&[3], "(3,) link lengths")?;
+    Ok([d[0], d[1], d[2]])
+}
+
+#[pymethods]
+impl PyThreeRrr {
+    #[new]
+    fn py_new(
+        base_points: &Bound<'_, PyAny>,
+        platform_points: &Bound<'_, PyAny>,
+        proximal: &Bound<'_, PyAny>,
+        distal: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let b: [Vector2<f64>; 3] = points::<3, 2>(base_points, "base_points")?;
+        let p: [Vector2<f64>; 3] = points::<3, 2>(platform_points, "platform_points")?;
+        Ok(PyThreeRrr {
+            inner: py_result(ThreeRrr::new(
+                b,
+                p,
+                three(proximal, "proximal")?,
+                three(distal, "distal")?,
+            ))?,
+        })
+    }
+
+    #[getter]
+    fn base_points<'py>(&self, py: Python<'py>) -> PyResult<Arr<'py>> {
+        points_array(py, &self.inner.base)
+    }
+
+    #[getter]
+    fn platform_points<'py>(&self, py: Python<'py>) -> PyResult<Arr<'py>> {
+        points_array(py, &self.inner.platform)
+    }
+
+    #[getter]
+    fn link_lengths(&self) -> ([f64; 3], [f64; 3]) {
+        (self.inner.proximal, self.inner.distal)
+    }
+
+    /// (..., 4): the three actuated angles and reachable (zeros when not).
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        branches: [usize; 3],
+    ) -> PyResult<Arr<'py>> {
+        if branches.iter().any(|&b| b > 1) {
+            return Err(PyValueError::new_err(format!(
+                "branches: expected three 0/1 values, got {branches:?}"
+            )));
+        }
+        let x = array(pose, "pose")?;
+        let m = &self.inner;
+        map_batch(py, &x, &[3], POSE3, &[4], |i, o| {
+            if let Some(th) = m.ik(&mat::<3, 1>(i), branches)? {
+                put(&th, &mut o[..3]);
+                o[3] = 1.0;
+            }
+            Ok(())
+        })
+    }
+
+    fn fk_all<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let t = array(theta, "theta")?;
+        let t = mat::<3, 1>(&t.exact(&[3], "(3,) actuated angles")?);
+        let sols = py_result(self.inner.fk_all(&t))?;
+        let k = sols.len();
+        new_array(
+            py,
+            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
+            &[k, 3],
+        )
+    }
+
+    fn elbows<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let t = array(theta, "theta")?;
+        let m = &self.inner;
+        map_batch(py, &t, &[3], "(..., 3) actuated angles", &[3, 2], |i, o| {
+            for (k, e) in m.elbows(&mat::<3, 1>(i)).iter().enumerate() {
+                o[2 * k..2 * k + 2].copy_from_slice(e.as_slice());
+            }
+            Ok(())
+        })
+    }
+
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        let x = array(pose, "pose")?;
+        let t = array(theta, "theta")?;
+        let m = &self.inner;
+        map_broadcast(
+            py,
+            [&x, &t],
+            [&[3], &[3]],
+            [POSE3, "(..., 3) actuated angles"],
+            &[3, 3],
+            |[xi, ti], o| {
+                put(&m.jacobian(&mat::<3, 1>(xi), &mat::<3, 1>(ti))?, o);
+                Ok(())
+            },
+        )
+    }
+
+    fn singularity<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+        tol: f64,
+    ) -> PyResult<Arr<'py>> {
+        check_tol(tol)?;
+        let x = array(pose, "pose")?;
+        let t = array(theta, "theta")?;
+        let m = &self.inner;
+        map_broadcast(
+            py,
+            [&x, &t],
+            [&[3], &[3]],
+            [POSE3, "(..., 3) actuated angles"],
+            &[6],
+            |[xi, ti], o| {
+                singularity_row(&m.singularity(&mat::<3, 1>(xi), &mat::<3, 1>(ti), tol)?, o);
+                Ok(())
+            },
+        )
+    }
+}
+
 // ---------------------------------------------------------------- Delta
 
 #[pyclass(name = "Delta", module = "mrkit._core", frozen, subclass)]
@@ -784,6 +927,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyStewartGough>()?;
     m.add_class::<PyFourBar>()?;
     m.add_class::<PyThreeRpr>()?;
+    m.add_class::<PyThreeRrr>()?;
     m.add_class::<PyDelta>()?;
     Ok(())
 }

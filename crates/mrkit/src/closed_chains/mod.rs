@@ -6,6 +6,7 @@
 //! | [`stewart_gough`] | 6×UPS Stewart-Gough platform | 7.1.2, 7.3.2 |
 //! | [`four_bar`] | planar four-bar linkage | 7.1, 7.2 |
 //! | [`three_rpr`] | planar 3×RPR platform | 7.1.1 |
+//! | [`three_rrr`] | planar 3×RRR platform | 7.1.1 |
 //! | [`delta`] | Delta robot (3×RUU) | 7.1.3 |
 //! | [`loops`] | general loops of joints with screw axes | 7.2, 7.3 |
 //! | [`singularity`] | actuator, configuration-space and end-effector singularities | 7.4 |
@@ -20,6 +21,7 @@ pub mod loops;
 pub mod singularity;
 pub mod stewart_gough;
 pub mod three_rpr;
+pub mod three_rrr;
 
 use nalgebra::{Vector2, Vector3};
 
