@@ -575,3 +575,31 @@ mod general_loops {
         );
     }
 }
+
+#[test]
+fn three_rrr_round_trip_on_every_branch() {
+    use mrkit::closed_chains::three_rrr::ThreeRrr;
+    let m = ThreeRrr::new(rpr().base, rpr().platform, [1.2, 1.3, 1.1], [1.5, 1.4, 1.6]).unwrap();
+    let mut rng = Rng(8);
+    let mut n = 0;
+    for _ in 0..100 {
+        let pose = Vector3::new(rng.s() * 0.6, 1.7 + rng.s() * 0.5, 1.2 + rng.s() * 0.4);
+        for br in 0..8usize {
+            let branches = [br & 1, (br >> 1) & 1, (br >> 2) & 1];
+            let Some(th) = m.ik(&pose, branches).unwrap() else {
+                continue;
+            };
+            let modes = m.fk_all(&th).unwrap();
+            assert!(modes.iter().any(|q| (q - pose).amax() < 1e-10));
+            let el = m.elbows(&th);
+            for q in &modes {
+                let piv = m.pivots(q);
+                for i in 0..3 {
+                    assert!(((piv[i] - el[i]).norm() - m.distal[i]).abs() < 1e-10);
+                }
+            }
+            n += 1;
+        }
+    }
+    assert!(n > 100, "{n}");
+}
