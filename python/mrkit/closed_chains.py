@@ -234,14 +234,12 @@ class StewartGough:
         """Leg lengths ``l_i = |p + R b_i - a_i|`` for poses ``(..., 4, 4)`` -> ``(..., 6)``."""
         return self._core.ik(T)
 
-    def home(self, height: float | None = None) -> _Array:
-        """A pose with the platform parallel to the base, its origin above the base centroid at
-        ``height`` (default: the mean distance between base and platform anchor radii plus 1,
-        a neutral starting guess)."""
-        c = self.base_anchors.mean(axis=0)
+    def home(self, height: float = 1.0) -> _Array:
+        """A pose with the platform parallel to the base, its origin ``height`` above the base
+        anchors' centroid (a neutral starting guess for :meth:`fk`)."""
         T = np.eye(4)
-        T[:3, 3] = c
-        T[2, 3] += 1.0 if height is None else height
+        T[:3, 3] = self.base_anchors.mean(axis=0)
+        T[2, 3] += float(height)
         return T
 
     def fk(self, lengths: ArrayLike, guess: ArrayLike | None = None, tol: float = 1e-12,
@@ -260,7 +258,7 @@ class StewartGough:
             Leg lengths (positive).
         guess : array_like (4, 4) or (..., 4, 4), optional
             Starting pose; the assembly mode found is the one Newton reaches from it. Default
-            :meth:`home`.
+            :meth:`home` at the mean leg length.
         tol : float
             Stop when ``max_i |l_i - L_i| <= tol * max(1, anchor radius, longest leg)``.
 
@@ -277,8 +275,16 @@ class StewartGough:
         """
         if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
             raise ValueError(f"max_iterations: expected a non-negative int, got {max_iterations!r}")
-        g = self.home() if guess is None else guess
+        if guess is None:
+            mean = float(np.mean(np.asarray(lengths, dtype=np.float64)))
+            g: ArrayLike = self.home(mean if np.isfinite(mean) else 1.0)
+        else:
+            g = guess
         d = self._core.fk(lengths, g, float(tol), int(max_iterations))
+        if d.ndim == 1:                                   # one pose: plain Python scalars
+            v = d.tolist()
+            return ForwardResult(T=d[:16].reshape(4, 4), converged=v[16] > 0.5,
+                                 iterations=int(v[17]), residual=v[18])
         T = d[..., :16].reshape(d.shape[:-1] + (4, 4))
         return ForwardResult(
             T=T,
