@@ -52,8 +52,8 @@ def test_four_bar_ik_round_trip():
     for b in (0, 1):
         back = fb.ik(s.theta_output[:, b])
         assert back.reachable.all()
-        err = np.minimum(np.abs(wrap(back.theta_output[:, 0] - th)),
-                         np.abs(wrap(back.theta_output[:, 1] - th)))
+        err = np.minimum(np.abs(wrap(back.theta_input[:, 0] - th)),
+                         np.abs(wrap(back.theta_input[:, 1] - th)))
         assert err.max() < 1e-10
 
 

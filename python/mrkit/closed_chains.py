@@ -52,6 +52,7 @@ __all__ = [
     "ForwardResult",
     "SolutionSet",
     "FourBarAssembly",
+    "FourBarInverse",
     "Singularity",
 ]
 
@@ -122,14 +123,31 @@ class FourBarAssembly:
     theta_coupler : ndarray (..., 2)
         The coupler angle on branch 0 and branch 1.
     theta_output : ndarray (..., 2)
-        The output angle (for :meth:`FourBar.fk`) or the input angle (for :meth:`FourBar.ik`,
-        where the field is named ``theta_input``) on each branch.
+        The output angle on each branch.
     reachable : bool or ndarray of bool
         False where the loop cannot be closed; the angles there are 0 and meaningless.
     """
 
     theta_coupler: _Array
     theta_output: _Array
+    reachable: Any
+
+
+@dataclass(frozen=True)
+class FourBarInverse:
+    """Both inverse-kinematics branches of a four-bar for each output angle.
+
+    Attributes
+    ----------
+    theta_input, theta_coupler : ndarray (..., 2)
+        Input and coupler angles on branch 0 (the crank tip on the left of the line from the
+        output tip to O2) and branch 1.
+    reachable : bool or ndarray of bool
+        False where the loop cannot be closed; the angles there are 0 and meaningless.
+    """
+
+    theta_input: _Array
+    theta_coupler: _Array
     reachable: Any
 
 
@@ -423,12 +441,13 @@ class FourBar:
         same = np.abs(np.angle(np.exp(1j * (out[0] - out[1])))).max() < 1e-12
         return out[:1] if same else out
 
-    def ik(self, theta_output: ArrayLike) -> FourBarAssembly:
-        """Both input angles (in the ``theta_output`` field: the unknown) and coupler angles for
-        output angles ``(...)``, with ``reachable`` flags."""
+    def ik(self, theta_output: ArrayLike) -> FourBarInverse:
+        """Both input angles and coupler angles for output angles ``(...)``, with
+        ``reachable`` flags (the crank tip is an intersection of the circle of radius
+        ``input`` about O2 and the circle of radius ``coupler`` about the output tip)."""
         d = self._core.ik(theta_output)
-        return FourBarAssembly(theta_coupler=d[..., [1, 3]], theta_output=d[..., [0, 2]],
-                               reachable=_scalar_or_array(d[..., 4] > 0.5))
+        return FourBarInverse(theta_input=d[..., [0, 2]], theta_coupler=d[..., [1, 3]],
+                              reachable=_scalar_or_array(d[..., 4] > 0.5))
 
     def closure(self, theta: ArrayLike) -> _Array:
         """Loop-closure residual ``(..., 2)`` of joint angles ``(..., 3)`` = (th2, th3, th4)."""
@@ -748,8 +767,6 @@ def _steps(steps: Any, name: str) -> list[tuple[int, float]]:
         else:
             j, d = s
             out.append((int(j), float(d)))
-    if not out and name == "loops":
-        raise ValueError("loops: each loop needs joints")
     return out
 
 
