@@ -567,6 +567,22 @@ class ThreeRPR:
         concurrent or parallel; a zero-length leg is a configuration-space singularity."""
         return _singularity(self._core.singularity(pose, float(tol)))
 
+    def singularity_map(self, phi: float, x: ArrayLike, y: ArrayLike) -> _Array:
+        """``det J^-1(phi, x, y)`` on the grid ``x`` (nx,) by ``y`` (ny,) -> (ny, nx) at a fixed
+        platform angle: its zero level set is the curve of actuator singularities (leg lines
+        concurrent or parallel) over the workspace, book section 7.4."""
+        X, Y = np.meshgrid(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64))
+        poses = np.stack([np.full_like(X, float(phi)), X, Y], axis=-1)
+        return np.asarray(np.linalg.det(self.inverse_jacobian(poses)))
+
+    def plot_singularities(self, phi: float, x: ArrayLike, y: ArrayLike, ax: Any = None,
+                           **kw: Any) -> Any:
+        """Draw the actuator-singularity curves at platform angle ``phi`` over the grid (the
+        zero contour of :meth:`singularity_map`) with the base points."""
+        from .plot_closed_chains import draw_singularity_curves
+
+        return draw_singularity_curves(self, phi, x, y, ax=ax, **kw)
+
     def plot(self, pose: ArrayLike, ax: Any = None, **kw: Any) -> Any:
         """Draw the mechanism at ``pose`` = (phi, x, y) (matplotlib)."""
         from .plot_closed_chains import draw_three_rpr

@@ -24,7 +24,8 @@ import numpy as np
 if TYPE_CHECKING:
     from .closed_chains import Delta, FourBar, StewartGough, ThreeRPR
 
-__all__ = ["draw_four_bar", "draw_three_rpr", "draw_stewart_gough", "draw_delta"]
+__all__ = ["draw_four_bar", "draw_three_rpr", "draw_singularity_curves", "draw_stewart_gough",
+           "draw_delta"]
 
 
 def _axes(ax: Any, three_d: bool, figsize: tuple[float, float]) -> Any:
@@ -83,6 +84,21 @@ def draw_three_rpr(m: ThreeRPR, pose: Any, ax: Any = None,
         _line(ax, [m.base_points[i], P[i]], f"leg {i}", color="tab:red", lw=2, marker="o")
     _line(ax, np.vstack([P, P[:1]]), "platform", color="tab:blue", lw=2)
     ax.set_aspect("equal")
+    return ax.figure
+
+
+def draw_singularity_curves(m: ThreeRPR, phi: float, x: Any, y: Any, ax: Any = None,
+                            figsize: tuple[float, float] = (5, 4)) -> Any:
+    """The actuator-singularity curves of a 3xRPR at platform angle ``phi``: the zero contour
+    of ``det J^-1`` over the grid ``x`` by ``y`` (gid ``'singular'``), with the base points."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    D = m.singularity_map(phi, x, y)
+    ax = _axes(ax, False, figsize)
+    cs = ax.contour(x, y, D, levels=[0.0], colors="tab:red")
+    cs.set_gid("singular")
+    _line(ax, m.base_points, "base", color="0.3", ls="none", marker="s")
+    ax.set_aspect("equal")
+    ax.set_title(f"actuator singularities at phi = {phi:.3g} rad")
     return ax.figure
 
 
