@@ -3,7 +3,7 @@
 //! Ground pivots O₂ = (0, 0) and O₄ = (g, 0); the input crank of length `a` turns about O₂ by
 //! θ₂, the coupler of length `b` joins the crank tip A to the output tip B, the output link of
 //! length `c` turns about O₄ by θ₄; θ₃ is the coupler's angle. All angles are measured from the
-//! ground line, counterclockwise. The loop closure (book eq. 7.x) is
+//! ground line, counterclockwise. The loop closure is
 //!
 //! ```text
 //!   a e^{iθ₂} + b e^{iθ₃} − c e^{iθ₄} − g = 0
@@ -184,7 +184,7 @@ impl FourBar {
         )
     }
 
-    /// The constraint Jacobian ∂h/∂(θ₂, θ₃, θ₄) of the loop closure (2 × 3, book eq. 7.x):
+    /// The constraint Jacobian ∂h/∂(θ₂, θ₃, θ₄) of the loop closure (2 × 3, section 7.3):
     /// columns `a(−sin θ₂, cos θ₂)`, `b(−sin θ₃, cos θ₃)`, `−c(−sin θ₄, cos θ₄)`.
     pub fn constraint_jacobian(&self, theta: &[f64; 3]) -> Matrix2x3<f64> {
         let [t2, t3, t4] = *theta;

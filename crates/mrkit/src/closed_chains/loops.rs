@@ -4,7 +4,7 @@
 //! Joint j has the screw axis `S_j` in the fixed frame at the home configuration θ = 0, which is
 //! assembled. A loop is a sequence of joints met walking from the ground around to the ground,
 //! each with a direction σ = ±1 (−1 when the loop passes the joint from its child link to its
-//! parent); its closure is the product of exponentials (book eq. 7.x)
+//! parent); its closure is the product of exponentials (section 7.2)
 //!
 //! ```text
 //!   h_loop(θ) = log( Π_k exp([S_{j_k}] σ_k θ_{j_k}) ) = 0 ,

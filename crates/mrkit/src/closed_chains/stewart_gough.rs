@@ -2,7 +2,7 @@
 //!
 //! Leg i joins the base anchor `a_i` (fixed frame {s}) to the platform anchor `b_i` (platform
 //! frame {b}). For the platform pose `T_sb = (R, p)` the leg vector is `d_i = p + R b_i − a_i`
-//! and its length `l_i = ‖d_i‖` (the closed-form inverse kinematics, book eq. 7.x). With the
+//! and its length `l_i = ‖d_i‖` (the closed-form inverse kinematics of section 7.1.2). With the
 //! unit leg directions `u_i = d_i / l_i` and `r_i = p + R b_i`,
 //!
 //! ```text
