@@ -9,6 +9,7 @@
 //! | [`spatial`] | ch. 3, 8 | twists, wrenches, screws, spatial inertias |
 //! | [`model`] | ch. 4, 8 | [`model::OpenChain`], the constant robot description |
 //! | [`kinematics`] | ch. 4-6 | FK, Jacobians, manipulability, IK |
+//! | [`closed_chains`] | ch. 7 | parallel mechanisms: assembly modes, Jacobians, singularities |
 //! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
 //! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
 //! | [`control`] | ch. 11 | controllers and closed-loop simulation |
@@ -19,6 +20,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Nested `if let`s stay nested: let-chains would raise the minimum Rust version to 1.88.
 #![allow(clippy::collapsible_if)]
+pub mod closed_chains;
 pub mod compat;
 pub mod control;
 pub mod dynamics;
