@@ -18,6 +18,8 @@ trajectory
     Time scalings, paths and time-optimal time scaling (chapter 9).
 control
     Error dynamics, controllers and closed-loop simulation (chapter 11).
+closed_chains
+    Parallel mechanisms: Stewart-Gough, four-bar, 3xRPR, 3xRRR, Delta, general loops (chapter 7).
 grasp
     Contact kinematics, form and force closure, friction cones, grasp quality, planar graphical
     methods, quasistatic assemblies and pushing (chapter 12).
@@ -37,6 +39,7 @@ The drop-in replacement for the reference package is ``mrkit.modern_robotics``.
 
 from . import (
     _core,
+    closed_chains,
     control,
     description,
     grasp,
@@ -59,6 +62,7 @@ __version__: str = _core.__version__
 __all__ = [
     "MimicChain",
     "OpenChain",
+    "closed_chains",
     "PhysicallyImpossibleInertiaWarning",
     "control",
     "description",
