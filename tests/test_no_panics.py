@@ -21,10 +21,6 @@ from typing import Any
 import pytest
 
 CHUNKS = 6
-# Huge sizes of the time-optimal grid are bounded by the time-optimal solver's own work limit
-# (issue 14, time_optimal item); until it lands, `solve(grid=2**63)` runs for ever, so these
-# values are not sent there.
-SKIP = {("TimeOptimalProblem.solve", "grid"), ("TimeOptimalProblem.solve", "bisections")}
 
 if __name__ != "__main__":
     import numpy as np
@@ -133,10 +129,8 @@ def _child(chunk: int) -> None:
         params = [p for p in sig.parameters.values() if p.name not in ("self", "$self")]
         base = [good.get(p.name, 1.0) for p in params]
         trials: list[tuple[int, Any]] = [(-1, None)]
-        for i, p in enumerate(params):
-            huge = (name, p.name) in SKIP
-            trials += [(i, h) for h in hostile + variants(base[i])
-                       if not (huge and isinstance(h, int) and h > 1000)]
+        for i, _p in enumerate(params):
+            trials += [(i, h) for h in hostile + variants(base[i])]
         for i, h in trials:
             args = list(base)
             if i >= 0:

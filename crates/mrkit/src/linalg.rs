@@ -99,6 +99,24 @@ where
     Ok(p)
 }
 
+/// The SVD of a dynamic matrix for the solvers that need it whole (ranks, null spaces,
+/// least-squares steps): non-finite entries are refused with an error naming `what`, and the
+/// iterations are bounded by [`SVD_MAX_ITERATIONS`] (nalgebra's unbounded SVD can spin on
+/// subnormal or non-finite entries).
+pub fn svd(
+    m: nalgebra::DMatrix<f64>,
+    compute_u: bool,
+    compute_v: bool,
+    what: &str,
+) -> Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    ensure_finite(what, m.iter())?;
+    if m.is_empty() {
+        return Err(MrError::numerical(format!("{what}: SVD of an empty matrix")));
+    }
+    m.try_svd(compute_u, compute_v, f64::EPSILON, SVD_MAX_ITERATIONS)
+        .ok_or_else(|| MrError::numerical(format!("{what}: SVD did not converge")))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -234,7 +234,7 @@ impl LoopChain {
         let h = self.constraint_jacobian(theta)?;
         super::check_finite_matrix(h.as_slice(), "theta")?;
         let (ha, hp) = self.split(&h);
-        let svd = hp.clone().svd(true, true);
+        let svd = crate::linalg::svd(hp.clone(), true, true, "passive Jacobian")?;
         let smax = svd.singular_values.max();
         let smin = svd.singular_values.min();
         if hp.ncols() > hp.nrows() || !(smin > super::RANK_TOL * smax) {
@@ -281,7 +281,10 @@ impl LoopChain {
                 break;
             }
             let (_, hp) = self.split(&hm);
-            let Ok(step) = hp.svd(true, true).solve(&h, 1e-12) else {
+            let Ok(svd) = crate::linalg::svd(hp, true, true, "loop closure") else {
+                break;
+            };
+            let Ok(step) = svd.solve(&h, 1e-12) else {
                 break;
             };
             // Backtracking on ‖h‖₂ (the quantity Gauss-Newton decreases): full step first.

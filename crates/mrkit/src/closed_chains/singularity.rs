@@ -40,14 +40,14 @@ impl Singularity {
     }
 }
 
-fn singular_values_padded(m: &DMatrix<f64>) -> (nalgebra::DVector<f64>, DMatrix<f64>) {
+fn singular_values_padded(m: &DMatrix<f64>) -> Result<(nalgebra::DVector<f64>, DMatrix<f64>)> {
     // Pad to a square matrix so the SVD returns a full set of right singular vectors.
     let n = m.nrows().max(m.ncols());
     let mut sq = DMatrix::zeros(n, n);
     sq.view_mut((0, 0), (m.nrows(), m.ncols())).copy_from(m);
-    let svd = sq.svd(false, true);
+    let svd = crate::linalg::svd(sq, false, true, "singularity classification")?;
     let vt = svd.v_t.unwrap_or_else(|| DMatrix::identity(n, n));
-    (svd.singular_values, vt)
+    Ok((svd.singular_values, vt))
 }
 
 /// Classify a configuration from `H_a` (m × n_a), `H_p` (m × n_p) and `E` (k × (n_a + n_p)),
@@ -73,7 +73,7 @@ pub fn classify(
     let mut h = DMatrix::zeros(m, n);
     h.view_mut((0, 0), (m, na)).copy_from(h_a);
     h.view_mut((0, na), (m, np)).copy_from(h_p);
-    let (sv, vt) = singular_values_padded(&h);
+    let (sv, vt) = singular_values_padded(&h)?;
     let smax = sv.max();
     let rel = |s: f64| if smax > 0.0 { s / smax } else { 0.0 };
     // The m largest singular values of H decide its row rank.
@@ -82,7 +82,7 @@ pub fn classify(
     let sigma_constraint = if m <= n { rel(sorted[m - 1]) } else { 0.0 };
     let rank_h = sorted.iter().filter(|&&s| rel(s) > tol).count();
 
-    let (svp, _) = singular_values_padded(h_p);
+    let (svp, _) = singular_values_padded(h_p)?;
     let mut sp: Vec<f64> = svp.iter().cloned().collect();
     sp.sort_by(|a, b| b.total_cmp(a));
     let sigma_passive = rel(sp.get(np.min(m).saturating_sub(1)).cloned().unwrap_or(0.0));
@@ -100,9 +100,11 @@ pub fn classify(
             }
         }
         let en = e * basis;
-        let emax = e.clone().svd(false, false).singular_values.max();
+        let emax = crate::linalg::svd(e.clone(), false, false, "singularity classification")?
+            .singular_values
+            .max();
         let want = e.nrows().min(null.len());
-        let (s_en, _) = singular_values_padded(&en);
+        let (s_en, _) = singular_values_padded(&en)?;
         let mut s: Vec<f64> = s_en.iter().cloned().collect();
         s.sort_by(|a, b| b.total_cmp(a));
         if emax > 0.0 {

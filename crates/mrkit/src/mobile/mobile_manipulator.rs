@@ -92,7 +92,11 @@ pub fn chassis_pose(phi: f64, x: f64, y: f64, height: f64) -> Matrix4<f64> {
 
 /// `J_e⁺ V` by the SVD with singular values below `tol` treated as zero.
 fn pinv_solve(j: &DMatrix<f64>, v: &Vector6<f64>, tol: f64) -> Result<DVector<f64>> {
-    let svd = j.clone().svd(true, true);
+    crate::linalg::ensure_finite("pseudo-inverse of J_e", j.iter().chain(v.iter()))?;
+    let svd = j
+        .clone()
+        .try_svd(true, true, f64::EPSILON, crate::linalg::SVD_MAX_ITERATIONS)
+        .ok_or_else(|| MrError::numerical("pseudo-inverse of J_e: SVD did not converge"))?;
     svd.solve(&DVector::from_column_slice(v.as_slice()), tol)
         .map_err(|e| MrError::numerical(format!("pseudo-inverse of J_e: {e}")))
 }

@@ -97,10 +97,9 @@ impl WheeledBase {
         }
         let m = wheels.len();
         let h0 = DMatrix::from_fn(m, 3, |i, j| wheel_row(&wheels[i])[j]);
-        let f = h0
-            .clone()
-            .pseudo_inverse(PINV_RCOND * h0.norm().max(1.0))
-            .map_err(|e| MrError::numerical(format!("pseudo-inverse of H(0): {e}")))?;
+        // Checked and scaled (crate::linalg): extreme radii (1/r overflowing) are refused, and the
+        // SVD never spins on subnormal entries.
+        let f = crate::linalg::pinv(&h0, PINV_RCOND, "pseudo-inverse of H(0)")?;
         Ok(WheeledBase {
             kind,
             wheels,
