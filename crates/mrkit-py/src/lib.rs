@@ -14,6 +14,7 @@ mod chain;
 mod closed_chains;
 mod control;
 mod convert;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod kinematics;
@@ -31,6 +32,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     chain::register(m)?;
     kinematics::register(m)?;
     dynamics::register(m)?;
+    derivatives::register(m)?;
     trajectory::register(m)?;
     control::register(m)?;
     urdf::register(m)?;

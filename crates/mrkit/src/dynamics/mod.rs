@@ -5,6 +5,7 @@
 //! | [`rnea`] | inverse dynamics, recursive Newton-Euler, O(n) | section 8.3.2, eqs. 8.50-8.56 |
 //! | [`crba`] | mass matrix, composite rigid bodies, O(n²) | section 8.4 (Featherstone ch. 6) |
 //! | [`aba`] | forward dynamics, articulated bodies, O(n) | section 8.5 (Featherstone ch. 7) |
+//! | [`derivatives`] | ∂τ/∂θ, ∂τ/∂θ̇ (RNEA), ∂θ̈/∂(θ, θ̇, τ) (FD), O(n²) | Carpentier & Mansard 2018 |
 //! | [`terms`] | g(θ), c(θ, θ̇), Jᵀ F_tip, C(θ, θ̇), Γ(θ), energies, Λ(θ) | sections 8.1-8.6 |
 //! | [`integrate`] | explicit / semi-implicit Euler, RK4, `simulate` | section 8.5 |
 //!
@@ -19,12 +20,14 @@
 
 pub mod aba;
 pub mod crba;
+pub mod derivatives;
 pub mod integrate;
 pub mod rnea;
 pub mod terms;
 
 pub use aba::aba;
 pub use crba::crba;
+pub use derivatives::{aba_derivatives, rnea_derivatives};
 pub use integrate::{Integrator, simulate};
 pub use rnea::rnea;
 

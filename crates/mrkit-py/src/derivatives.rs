@@ -1,0 +1,107 @@
+//! Bindings of the analytical derivatives of dynamics (`mrkit::dynamics::derivatives`, issue 20):
+//! `OpenChain.rnea_derivatives` and `OpenChain.aba_derivatives`, batched over leading axes like
+//! the other dynamics methods (the plumbing is in `batch.rs`). Each batch element's matrices are
+//! computed into one `(..., k, n, n)` array, returned as its k `(..., n, n)` slices.
+
+use mrkit::dynamics;
+use mrkit::model::LinkInertias;
+use nalgebra::{Vector3, Vector6};
+use pyo3::prelude::*;
+use pyo3::types::{PySlice, PyTuple};
+
+use crate::batch::{Arg, Arr, batch_call};
+use crate::chain::PyOpenChain;
+use crate::convert::array;
+use crate::errors::py_result;
+
+fn gravity(g: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
+    match g {
+        None => Ok(dynamics::GRAVITY),
+        Some(obj) => {
+            let d = array(obj, "g")?;
+            let d = d.exact(&[3], "a (3,) gravity vector")?;
+            Ok(Vector3::new(d[0], d[1], d[2]))
+        }
+    }
+}
+
+/// The k `(..., n, n)` slices `out[..., i, :, :]` of a `(..., k, n, n)` array, as a tuple.
+fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, PyTuple>> {
+    let mut parts = Vec::with_capacity(k);
+    for i in 0..k {
+        let key = (py.Ellipsis(), i, PySlice::full(py), PySlice::full(py));
+        parts.push(out.get_item(key)?);
+    }
+    PyTuple::new(py, parts)
+}
+
+fn inertias(chain: &PyOpenChain) -> PyResult<(&LinkInertias, [usize; 1], String)> {
+    let li = py_result(chain.inner.require_inertias())?;
+    let n = li.g_list.len();
+    Ok((li, [n], format!("(..., {n}) joint values")))
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// (∂τ/∂θ, ∂τ/∂θ̇) of inverse dynamics, each (..., n, n).
+    #[pyo3(signature = (theta, dtheta, ddtheta, g=None, f_tip=None))]
+    fn rnea_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        ddtheta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let (li, nn, what) = inertias(self)?;
+        let n = nn[0];
+        let gv = gravity(g)?;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+            Arg::new(ddtheta, "ddtheta", &nn, &what),
+        ];
+        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let out = batch_call(py, args, ft, &[2, n, n], |ws, [t, d, dd], f, o| {
+            let f = f.map(Vector6::from_column_slice);
+            let (a, b) = o.split_at_mut(n * n);
+            dynamics::rnea_derivatives(li, ws, t, d, dd, &gv, f.as_ref(), a, b)
+        })?;
+        split(py, out, 2)
+    }
+
+    /// (∂θ̈/∂θ, ∂θ̈/∂θ̇, ∂θ̈/∂τ = M⁻¹) of forward dynamics, each (..., n, n).
+    #[pyo3(signature = (theta, dtheta, tau, g=None, f_tip=None))]
+    fn aba_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let (li, nn, what) = inertias(self)?;
+        let n = nn[0];
+        let gv = gravity(g)?;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+            Arg::new(tau, "tau", &nn, &what),
+        ];
+        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let out = batch_call(py, args, ft, &[3, n, n], |ws, [t, d, tq], f, o| {
+            let f = f.map(Vector6::from_column_slice);
+            let (a, rest) = o.split_at_mut(n * n);
+            let (b, c) = rest.split_at_mut(n * n);
+            dynamics::aba_derivatives(li, ws, t, d, tq, &gv, f.as_ref(), a, b, c)
+                .map_err(|e| self.inner.name_joint(e))
+        })?;
+        split(py, out, 3)
+    }
+}
+
+pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+    Ok(())
+}
