@@ -4,15 +4,16 @@
 //! computed into one `(..., k, n, n)` array, returned as its k `(..., n, n)` slices.
 
 use mrkit::dynamics;
+use mrkit::kinematics::jacobian_derivatives;
 use mrkit::model::LinkInertias;
 use nalgebra::{Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 
-use crate::batch::{Arg, Arr, batch_call};
+use crate::batch::{Arg, Arr, batch_call, theta_map};
 use crate::chain::PyOpenChain;
-use crate::convert::array;
-use crate::errors::py_result;
+use crate::convert::{array, text_or};
+use crate::errors::{arg_error, py_result};
 
 fn gravity(g: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
     match g {
@@ -99,6 +100,60 @@ impl PyOpenChain {
                 .map_err(|e| self.inner.name_joint(e))
         })?;
         split(py, out, 3)
+    }
+}
+
+fn frame_is_body(frame: Option<&Bound<'_, PyAny>>) -> PyResult<bool> {
+    match text_or(frame, "frame", "space")?.as_str() {
+        "space" | "s" => Ok(false),
+        "body" | "b" => Ok(true),
+        other => Err(arg_error(
+            "frame",
+            format!("expected 'space' or 'body', got '{other}'"),
+        )),
+    }
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// dJ/dt of the space or body Jacobian: (..., n), (..., n) -> (..., 6, n).
+    #[pyo3(signature = (theta, dtheta, frame=None))]
+    fn jacobian_dot<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr<'py>> {
+        let body = frame_is_body(frame)?;
+        let n = self.inner.dof();
+        let nn = [n];
+        let what = format!("(..., {n}) joint values");
+        let c = &self.inner;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+        ];
+        batch_call(py, args, None, &[6, n], |_, [t, d], _, o| {
+            jacobian_derivatives::jacobian_dot(c, body, t, d, o)
+        })
+    }
+
+    /// Kinematic Hessian ∂J/∂θ of the space or body Jacobian: (..., n) -> (..., n, 6, n).
+    #[pyo3(signature = (theta, frame=None))]
+    fn kinematic_hessian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr<'py>> {
+        let body = frame_is_body(frame)?;
+        let n = self.inner.dof();
+        let c = &self.inner;
+        let what = format!("(..., {n}) joint values");
+        theta_map(py, theta, n, &what, &[n, 6, n], |t, o| {
+            jacobian_derivatives::kinematic_hessian(c, body, t, o)
+        })
     }
 }
 

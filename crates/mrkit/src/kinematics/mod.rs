@@ -7,6 +7,7 @@
 pub mod fk;
 pub mod ik;
 pub mod jacobian;
+pub mod jacobian_derivatives;
 pub mod manipulability;
 
 pub use fk::{fk_body, fk_space, link_frames};
