@@ -44,7 +44,11 @@ fn inertias(chain: &PyOpenChain) -> PyResult<(&LinkInertias, [usize; 1], String)
 
 #[pymethods]
 impl PyOpenChain {
-    /// (∂τ/∂θ, ∂τ/∂θ̇) of inverse dynamics, each (..., n, n).
+    /// Partial derivatives of inverse dynamics τ = RNEA(θ, θ̇, θ̈, g, F_tip): returns
+    /// `(dtau_dtheta, dtau_ddtheta)`, each (..., n, n) with entry (i, j) = ∂τ_i/∂x_j;
+    /// ∂τ/∂θ̈ is `mass_matrix(theta)`. Recursive O(n²) differentiation of the RNEA of book
+    /// section 8.3.2 (Carpentier & Mansard, RSS 2018); formulas and an example in
+    /// docs/derivatives.md.
     #[pyo3(signature = (theta, dtheta, ddtheta, g=None, f_tip=None))]
     fn rnea_derivatives<'py>(
         &self,
@@ -72,7 +76,10 @@ impl PyOpenChain {
         split(py, out, 2)
     }
 
-    /// (∂θ̈/∂θ, ∂θ̈/∂θ̇, ∂θ̈/∂τ = M⁻¹) of forward dynamics, each (..., n, n).
+    /// Partial derivatives of forward dynamics θ̈ = FD(θ, θ̇, τ, g, F_tip): returns
+    /// `(dddtheta_dtheta, dddtheta_ddtheta, Minv)`, each (..., n, n), by
+    /// ∂FD/∂x = −M⁻¹ ∂ID/∂x at θ̈ = FD (x = θ, θ̇) and ∂FD/∂τ = M⁻¹ (Cholesky of M);
+    /// Carpentier & Mansard, RSS 2018. See docs/derivatives.md.
     #[pyo3(signature = (theta, dtheta, tau, g=None, f_tip=None))]
     fn aba_derivatives<'py>(
         &self,
@@ -116,7 +123,9 @@ fn frame_is_body(frame: Option<&Bound<'_, PyAny>>) -> PyResult<bool> {
 
 #[pymethods]
 impl PyOpenChain {
-    /// dJ/dt of the space or body Jacobian: (..., n), (..., n) -> (..., 6, n).
+    /// Time derivative of the space (`frame="space"`, default) or body Jacobian at (θ, θ̇):
+    /// (..., n), (..., n) -> (..., 6, n). Columns dJ_si/dt = [ad_{Σ_{j<i} J_sj θ̇_j}] J_si,
+    /// dJ_bi/dt = [ad_{J_bi}] Σ_{j>i} J_bj θ̇_j (book section 5.1). See docs/derivatives.md.
     #[pyo3(signature = (theta, dtheta, frame=None))]
     fn jacobian_dot<'py>(
         &self,
@@ -139,7 +148,9 @@ impl PyOpenChain {
         })
     }
 
-    /// Kinematic Hessian ∂J/∂θ of the space or body Jacobian: (..., n) -> (..., n, 6, n).
+    /// Kinematic Hessian of the space (default) or body Jacobian: (..., n) -> (..., n, 6, n),
+    /// slice j = ∂J/∂θ_j; ∂J_si/∂θ_j = [ad_{J_sj}] J_si (j < i), ∂J_bi/∂θ_j = [ad_{J_bi}] J_bj
+    /// (j > i), zero otherwise. See docs/derivatives.md.
     #[pyo3(signature = (theta, frame=None))]
     fn kinematic_hessian<'py>(
         &self,
