@@ -1,7 +1,8 @@
 //! Time derivative and joint-angle derivatives of the Jacobians of section 5.1 (issue 20).
 //!
 //! From eq. 5.11, `J_si = [Ad_{e^{[S_1]θ_1} ⋯ e^{[S_{i−1}]θ_{i−1}}}] S_i` changes with θ_j only
-//! for j < i, and then by the Lie bracket (Lynch & Park, exercise 5.x; Carpentier & Mansard 2018):
+//! for j < i, and then by the Lie bracket (differentiating the adjoint products of eq. 5.11; the
+//! kinematic Hessian of Carpentier & Mansard 2018):
 //! ```text
 //! ∂J_si/∂θ_j = [ad_{J_sj}] J_si    (j < i),   0 otherwise
 //! ∂J_bi/∂θ_j = [ad_{J_bi}] J_bj    (j > i),   0 otherwise   (from eq. 5.18)
