@@ -1,0 +1,173 @@
+//! Bindings of the analytical derivatives of dynamics (`mrkit::dynamics::derivatives`, issue 20):
+//! `OpenChain.rnea_derivatives` and `OpenChain.aba_derivatives`, batched over leading axes like
+//! the other dynamics methods (the plumbing is in `batch.rs`). Each batch element's matrices are
+//! computed into one `(..., k, n, n)` array, returned as its k `(..., n, n)` slices.
+
+use mrkit::dynamics;
+use mrkit::kinematics::jacobian_derivatives;
+use mrkit::model::LinkInertias;
+use nalgebra::{Vector3, Vector6};
+use pyo3::prelude::*;
+use pyo3::types::{PySlice, PyTuple};
+
+use crate::batch::{Arg, Arr, batch_call, theta_map};
+use crate::chain::PyOpenChain;
+use crate::convert::{array, text_or};
+use crate::errors::{arg_error, py_result};
+
+fn gravity(g: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
+    match g {
+        None => Ok(dynamics::GRAVITY),
+        Some(obj) => {
+            let d = array(obj, "g")?;
+            let d = d.exact(&[3], "a (3,) gravity vector")?;
+            Ok(Vector3::new(d[0], d[1], d[2]))
+        }
+    }
+}
+
+/// The k `(..., n, n)` slices `out[..., i, :, :]` of a `(..., k, n, n)` array, as a tuple.
+fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, PyTuple>> {
+    let mut parts = Vec::with_capacity(k);
+    for i in 0..k {
+        let key = (py.Ellipsis(), i, PySlice::full(py), PySlice::full(py));
+        parts.push(out.get_item(key)?);
+    }
+    PyTuple::new(py, parts)
+}
+
+fn inertias(chain: &PyOpenChain) -> PyResult<(&LinkInertias, [usize; 1], String)> {
+    let li = py_result(chain.inner.require_inertias())?;
+    let n = li.g_list.len();
+    Ok((li, [n], format!("(..., {n}) joint values")))
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// Partial derivatives of inverse dynamics τ = RNEA(θ, θ̇, θ̈, g, F_tip): returns
+    /// `(dtau_dtheta, dtau_ddtheta)`, each (..., n, n) with entry (i, j) = ∂τ_i/∂x_j;
+    /// ∂τ/∂θ̈ is `mass_matrix(theta)`. Recursive O(n²) differentiation of the RNEA of book
+    /// section 8.3.2 (Carpentier & Mansard, RSS 2018); formulas and an example in
+    /// docs/derivatives.md.
+    #[pyo3(signature = (theta, dtheta, ddtheta, g=None, f_tip=None))]
+    fn rnea_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        ddtheta: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let (li, nn, what) = inertias(self)?;
+        let n = nn[0];
+        let gv = gravity(g)?;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+            Arg::new(ddtheta, "ddtheta", &nn, &what),
+        ];
+        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let out = batch_call(py, args, ft, &[2, n, n], |ws, [t, d, dd], f, o| {
+            let f = f.map(Vector6::from_column_slice);
+            let (a, b) = o.split_at_mut(n * n);
+            dynamics::rnea_derivatives(li, ws, t, d, dd, &gv, f.as_ref(), a, b)
+        })?;
+        split(py, out, 2)
+    }
+
+    /// Partial derivatives of forward dynamics θ̈ = FD(θ, θ̇, τ, g, F_tip): returns
+    /// `(dddtheta_dtheta, dddtheta_ddtheta, Minv)`, each (..., n, n), by
+    /// ∂FD/∂x = −M⁻¹ ∂ID/∂x at θ̈ = FD (x = θ, θ̇) and ∂FD/∂τ = M⁻¹ (Cholesky of M);
+    /// Carpentier & Mansard, RSS 2018. See docs/derivatives.md.
+    #[pyo3(signature = (theta, dtheta, tau, g=None, f_tip=None))]
+    fn aba_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let (li, nn, what) = inertias(self)?;
+        let n = nn[0];
+        let gv = gravity(g)?;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+            Arg::new(tau, "tau", &nn, &what),
+        ];
+        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let out = batch_call(py, args, ft, &[3, n, n], |ws, [t, d, tq], f, o| {
+            let f = f.map(Vector6::from_column_slice);
+            let (a, rest) = o.split_at_mut(n * n);
+            let (b, c) = rest.split_at_mut(n * n);
+            dynamics::aba_derivatives(li, ws, t, d, tq, &gv, f.as_ref(), a, b, c)
+                .map_err(|e| self.inner.name_joint(e))
+        })?;
+        split(py, out, 3)
+    }
+}
+
+fn frame_is_body(frame: Option<&Bound<'_, PyAny>>) -> PyResult<bool> {
+    match text_or(frame, "frame", "space")?.as_str() {
+        "space" | "s" => Ok(false),
+        "body" | "b" => Ok(true),
+        other => Err(arg_error(
+            "frame",
+            format!("expected 'space' or 'body', got '{other}'"),
+        )),
+    }
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// Time derivative of the space (`frame="space"`, default) or body Jacobian at (θ, θ̇):
+    /// (..., n), (..., n) -> (..., 6, n). Columns dJ_si/dt = [ad_{Σ_{j<i} J_sj θ̇_j}] J_si,
+    /// dJ_bi/dt = [ad_{J_bi}] Σ_{j>i} J_bj θ̇_j (book section 5.1). See docs/derivatives.md.
+    #[pyo3(signature = (theta, dtheta, frame=None))]
+    fn jacobian_dot<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr<'py>> {
+        let body = frame_is_body(frame)?;
+        let n = self.inner.dof();
+        let nn = [n];
+        let what = format!("(..., {n}) joint values");
+        let c = &self.inner;
+        let args = [
+            Arg::new(theta, "theta", &nn, &what),
+            Arg::new(dtheta, "dtheta", &nn, &what),
+        ];
+        batch_call(py, args, None, &[6, n], |_, [t, d], _, o| {
+            jacobian_derivatives::jacobian_dot(c, body, t, d, o)
+        })
+    }
+
+    /// Kinematic Hessian of the space (default) or body Jacobian: (..., n) -> (..., n, 6, n),
+    /// slice j = ∂J/∂θ_j; ∂J_si/∂θ_j = [ad_{J_sj}] J_si (j < i), ∂J_bi/∂θ_j = [ad_{J_bi}] J_bj
+    /// (j > i), zero otherwise. See docs/derivatives.md.
+    #[pyo3(signature = (theta, frame=None))]
+    fn kinematic_hessian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        frame: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Arr<'py>> {
+        let body = frame_is_body(frame)?;
+        let n = self.inner.dof();
+        let c = &self.inner;
+        let what = format!("(..., {n}) joint values");
+        theta_map(py, theta, n, &what, &[n, 6, n], |t, o| {
+            jacobian_derivatives::kinematic_hessian(c, body, t, o)
+        })
+    }
+}
+
+pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+    Ok(())
+}
