@@ -1,5 +1,7 @@
 # mrkit: the two commands of the README are `make demo` and `make test`.
 # Both create .venv, install the package (release build of the Rust core) and its dependencies.
+# `make lint` is the contributor's gate (formatting, clippy, ruff, mypy, stubtest); CI runs it
+# before `make test`.
 
 PYTHON ?= python3
 VENV   := .venv
@@ -12,9 +14,9 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 
-.PHONY: demo test test-rust test-python install dev bench stubtest fmt clean
+.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean
 
-# The runtime and test dependencies listed in pyproject.toml, one per line. tomllib is in the
+# The runtime, test and lint dependencies listed in pyproject.toml, one per line. tomllib is in the
 # standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.
 define READ_DEPS
 import sys
@@ -24,7 +26,8 @@ else:
     import tomli as tomllib
 with open("pyproject.toml", "rb") as f:
     project = tomllib.load(f)["project"]
-print("\n".join(project["dependencies"] + project["optional-dependencies"]["test"]))
+extras = project["optional-dependencies"]
+print("\n".join(project["dependencies"] + extras["test"] + extras["lint"]))
 endef
 export READ_DEPS
 
@@ -44,17 +47,30 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 	$(BIN)/pip install --quiet --no-deps --no-build-isolation -e .
 
-# Main job: the exercise book, every practice exercise of the seed solved by the library.
+# Main job: the exercise book, every practice exercise of the book solved by the library.
 demo: install
 	$(BIN)/mrkit exercises
 
 test: install test-rust test-python stubtest
 
+# The core's tests on the optimised non-LTO profile: the fat-LTO release build is left to the
+# extension (`make install`), so it is not built a second time for the tests.
 test-rust:
-	cargo test --release -p mrkit
+	cargo test --profile dev-opt -p mrkit
 
 test-python: install
 	$(BIN)/python -m pytest -q
+
+# Check builds only for clippy (dev-opt: the profile `make dev` uses, no LTO). Ruff's rules and
+# mypy's settings are in pyproject.toml.
+PY_SOURCES := python tests benchmarks
+lint: $(STAMP)
+	cargo fmt --all -- --check
+	cargo clippy --profile dev-opt --all-targets -p mrkit -p mrkit-py -- -D warnings
+	$(BIN)/python -m ruff check $(PY_SOURCES)
+	$(BIN)/python -m ruff format --check $(PY_SOURCES)
+	$(BIN)/python -m mypy
+	$(MAKE) stubtest
 
 stubtest: install
 	$(BIN)/python -m mypy.stubtest mrkit._core --allowlist stubtest-allowlist.txt

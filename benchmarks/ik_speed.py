@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from kinematics_robots import iiwa, ur5  # noqa: E402
+import modern_robotics as ref
 
-import modern_robotics as ref  # noqa: E402
+from kinematics_robots import iiwa, ur5
 
 
 def median_single(chain, T, guess, k=500):
@@ -45,7 +45,7 @@ def main() -> None:
             batch = (time.perf_counter() - t0) / N
             print(f"  {label}: median single call {single * 1e6:7.1f} us, batch mean {batch * 1e6:6.1f} us/target,"
                   f" success {r.converged.mean() * 100:.2f}%, median iterations {np.median(r.iterations):.0f}")
-        M, S = chain.M, chain.Slist
+        M = chain.M
         B = chain.Blist
         ts, ok = [], 0
         for i in range(300):

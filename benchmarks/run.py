@@ -31,22 +31,23 @@ import sys
 import time
 import timeit
 import warnings
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 # Small-matrix work only: OpenBLAS worker threads would just add noise to every library alike.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import modern_robotics as ref  # noqa: E402
-import pinocchio as pin  # noqa: E402
+import modern_robotics as ref
+import pinocchio as pin
 
-import mrkit  # noqa: E402
-import mrkit.modern_robotics as mrd  # noqa: E402
-import robots  # noqa: E402
+import mrkit
+import mrkit.modern_robotics as mrd
+import robots
 
 G = np.array([0.0, 0.0, -9.81])
 # Pinocchio (v, omega) <-> book (omega, v)
@@ -433,7 +434,7 @@ THOUSAND = {"MassMatrix", "ForwardDynamics", "JointTrajectory", "ScrewTrajectory
 
 
 def outputs_agree(name: str, a: Any, b: Any) -> None:
-    if isinstance(a, tuple) or isinstance(a, list) and name != "Normalize":
+    if isinstance(a, tuple) or (isinstance(a, list) and name != "Normalize"):
         if not isinstance(b, (tuple, list)) or len(a) != len(b):
             raise CheckFailed(f"CHECK FAILED drop-in {name}: structure differs from the reference")
         for x, y in zip(a, b):

@@ -18,12 +18,12 @@ from scipy.interpolate import CubicSpline
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-import _twolink as tl  # noqa: E402
-import toppra  # noqa: E402
-import toppra.algorithm as ta  # noqa: E402
-import toppra.constraint as tc  # noqa: E402
+import toppra
+import toppra.algorithm as ta
+import toppra.constraint as tc
 
-import mrkit.trajectory as tr  # noqa: E402
+import _twolink as tl
+import mrkit.trajectory as tr
 
 toppra.setup_logging("WARNING")
 
@@ -71,7 +71,7 @@ def main() -> None:
             rows.append((f"r{seed}", grid, r.total_time, j.duration, tm, tt))
     # A path that nearly stops in joint space (theta'(1/2) = 1e-4 (1, 1)): the solver's fallback.
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-    from test_time_optimal import near_stop_path  # noqa: E402
+    from test_time_optimal import near_stop_path
 
     pp = near_stop_path(1e-4)
     ss = np.linspace(0, 1, 41)
@@ -87,7 +87,7 @@ def main() -> None:
         rows.append(("stop", grid, r.total_time, j.duration, tm, tt))
     # A path whose tangent nearly vanishes at the end (theta'(1) = 1e-6 (0.6, 0.8)): implicit
     # (constant-s-ddot) steps in the backward pass.
-    from test_time_optimal import tiny_tangent_path  # noqa: E402
+    from test_time_optimal import tiny_tangent_path
 
     pp = tiny_tangent_path([0.3, 0.5], [0.4, -0.3], 1e-6 * np.array([0.6, 0.8]), True)
     way = pp(ss)

@@ -38,7 +38,7 @@ def test_from_body_equals_from_mr():
 
 def test_from_axes_builds_screws_from_axis_and_point():
     # UR5, Example 4.5: the book's printed space screw axes
-    W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
+    W1, L1, L2, H1, H2 = 0.109, 0.425, 0.392, 0.089, 0.095
     S = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, -H1, 0, 0], [0, 1, 0, -H1, 0, L1],
                   [0, 1, 0, -H1, 0, L1 + L2], [0, 0, -1, -W1, L1 + L2, 0],
                   [0, 1, 0, H2 - H1, 0, L1 + L2]]).T

@@ -4,12 +4,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-from mrkit import se3  # noqa: E402
-from mrkit.closed_chains import Delta, FourBar, StewartGough, ThreeRPR  # noqa: E402
+from mrkit import se3
+from mrkit.closed_chains import Delta, FourBar, StewartGough, ThreeRPR
 
 
 def lines(fig):
@@ -69,7 +69,7 @@ def test_three_rpr_singularity_curves_are_singular():
     m = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
     x, y = np.linspace(-1, 5, 241), np.linspace(-1, 4.5, 221)
     fig = m.plot_singularities(0.3, x, y)
-    cs = [c for c in fig.axes[0].collections if c.get_gid() == "singular"][0]
+    cs = next(c for c in fig.axes[0].collections if c.get_gid() == "singular")
     paths = [p.vertices for p in cs.get_paths() if len(p.vertices)]
     assert paths
     pts = np.vstack(paths)[::7]

@@ -178,7 +178,7 @@ def test_singularities():
     m = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
     assert not m.singularity([0.2, 1.5, 1.2]).any
     # Leg lines concurrent: a zero of det J^-1 along phi at fixed (x, y), by bisection.
-    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))
+    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))  # noqa: E731
     grid = np.linspace(-3.1, 3.1, 401)
     k = np.nonzero(np.sign([f(g) for g in grid[:-1]]) != np.sign([f(g) for g in grid[1:]]))[0][0]
     lo, hi = grid[k], grid[k + 1]

@@ -51,7 +51,7 @@ def test_jacobian_and_statics(m):
     th = m.ik(q)
     J = m.jacobian(q, th)
     h = 1e-6
-    near = lambda t: (lambda s: s[np.argmin(np.abs(s - q).sum(1))])(m.fk_all(t))
+    near = lambda t: (lambda s: s[np.argmin(np.abs(s - q).sum(1))])(m.fk_all(t))  # noqa: E731
     for k in range(3):
         e = np.zeros(3)
         e[k] = h

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 import mrkit
-from mrkit.control import (ComputedTorque, JointPID, JointVelocityPI, PDGravity, Reference,
-                           simulate)
+from mrkit.control import ComputedTorque, JointPID, JointVelocityPI, PDGravity, Reference, simulate
 
 simulate_module = importlib.import_module("mrkit.control.simulate")
 

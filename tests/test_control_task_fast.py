@@ -12,8 +12,15 @@ import pytest
 
 import mrkit
 from mrkit import se3
-from mrkit.control import (ForceControl, HybridMotionForce, Impedance, Reference,
-                           TaskComputedTorque, TaskVelocityPI, simulate)
+from mrkit.control import (
+    ForceControl,
+    HybridMotionForce,
+    Impedance,
+    Reference,
+    TaskComputedTorque,
+    TaskVelocityPI,
+    simulate,
+)
 
 simulate_module = importlib.import_module("mrkit.control.simulate")
 

@@ -8,11 +8,23 @@ import numpy as np
 import pytest
 
 import mrkit
-from mrkit import se3
-from mrkit.control import (ComputedTorque, ForceControl, HybridMotionForce, Impedance, JointPID,
-                           JointVelocityPI, PDGravity, Reference, ReferenceSample, State,
-                           TaskComputedTorque, TaskVelocityPI, simulate)
 from _dyn_models import ur5_lists
+from mrkit import se3
+from mrkit.control import (
+    ComputedTorque,
+    ForceControl,
+    HybridMotionForce,
+    Impedance,
+    JointPID,
+    JointVelocityPI,
+    PDGravity,
+    Reference,
+    ReferenceSample,
+    State,
+    TaskComputedTorque,
+    TaskVelocityPI,
+    simulate,
+)
 
 TH0 = np.array([0.3, -0.9, 1.1, -0.6, -1.2, 0.4])
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import mrkit
-from mrkit import modern_robotics as mr
 from _dyn_models import arm3_lists, chain, random_lists, ur5_lists
+from mrkit import modern_robotics as mr
 
 RNG = np.random.default_rng(8)
 CHAINS = [
@@ -109,7 +109,9 @@ def test_end_effector_forces_are_jacobian_transpose():
         T = np.eye(4)
         for i in range(6):
             w, v = S[:3, i], S[3:, i]
-            X = np.zeros((4, 4)); X[:3, :3] = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]; X[:3, 3] = v
+            X = np.zeros((4, 4))
+            X[:3, :3] = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
+            X[:3, 3] = v
             T = T @ expm(X * t[i])
         return T @ M
 
@@ -138,7 +140,9 @@ def test_task_mass_matrix_pseudo_inverse_for_non_square():
 
 def test_batches_and_trajectories(robot):
     n = robot.dof
-    th = RNG.uniform(-1, 1, (5, 4, n)); dth = RNG.uniform(-1, 1, (5, 4, n)); ddth = RNG.uniform(-1, 1, (5, 4, n))
+    th = RNG.uniform(-1, 1, (5, 4, n))
+    dth = RNG.uniform(-1, 1, (5, 4, n))
+    ddth = RNG.uniform(-1, 1, (5, 4, n))
     tau = robot.rnea(th, dth, ddth)
     assert tau.shape == (5, 4, n)
     np.testing.assert_allclose(tau[2, 3], robot.rnea(th[2, 3], dth[2, 3], ddth[2, 3]), atol=1e-12)
@@ -187,15 +191,18 @@ class TestBadInput:
     def test_invalid_inertias_rejected_at_construction(self):
         # physically impossible: a warning, or a ValueError with strict=True (issue 13.3)
         M, S, Mlist, Glist = arm3_lists()
-        bad = Glist.copy(); bad[1, 0, 0] = -1.0
+        bad = Glist.copy()
+        bad[1, 0, 0] = -1.0
         with pytest.raises(ValueError, match="^Glist\\[1\\] \\(link 'link2'\\): not positive definite"):
             mrkit.OpenChain.from_mr(M, S, Mlist, bad, strict=True)
         with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning, match="Glist\\[1\\]"):
             mrkit.OpenChain.from_mr(M, S, Mlist, bad)
-        asym = Glist.copy(); asym[2, 0, 1] = 0.01
+        asym = Glist.copy()
+        asym[2, 0, 1] = 0.01
         with pytest.raises(ValueError, match="^Glist\\[2\\]: a spatial inertia must be symmetric"):
             mrkit.OpenChain.from_mr(M, S, Mlist, asym)
-        masses = Glist.copy(); masses[0, 5, 5] = 1.0
+        masses = Glist.copy()
+        masses[0, 5, 5] = 1.0
         with pytest.raises(ValueError, match="^Glist\\[0\\] \\(link 'link1'\\): the lower-right 3x3 block"):
             mrkit.OpenChain.from_mr(M, S, Mlist, masses, strict=True)
 
@@ -211,7 +218,8 @@ class TestBadInput:
 
     def test_massless_tip_is_a_singular_mass_matrix(self):
         M, S, Mlist, Glist = arm3_lists()
-        z = Glist.copy(); z[2] = 0.0
+        z = Glist.copy()
+        z[2] = 0.0
         robot = mrkit.OpenChain.from_mr(M, S, Mlist, z)
         # a property of the model: numpy's LinAlgError (a ValueError) naming the joint
         with pytest.raises(np.linalg.LinAlgError, match="singular.*joint 'joint3' \\(index 2\\)"):

@@ -19,7 +19,6 @@ import numpy as np
 import pytest
 import sympy as sp
 
-
 PI = np.pi
 R2 = np.sqrt(2.0)
 
@@ -352,7 +351,7 @@ def _euler_lagrange(L_of: object, n: int) -> tuple[list, list, list, list]:
     dth = sp.symbols(f"dtheta1:{n + 1}")
     ddth = sp.symbols(f"ddtheta1:{n + 1}")
     sub = {}
-    for f, a, b, c in zip(qf, th, dth, ddth):
+    for f, _, b, c in zip(qf, th, dth, ddth):
         sub[f.diff(t, 2)] = c
         sub[f.diff(t)] = b
     out = [e.subs(sub) for e in tau]
@@ -552,7 +551,7 @@ def test_plots_are_written_headless(run: tuple[dict, Path]) -> None:
     import matplotlib.image as mpimg
 
     book, outdir = run
-    for pid, name in PLOTS.items():
+    for name in PLOTS.values():
         path = outdir / name
         assert path.exists(), name
         assert path.stat().st_size > 10_000, name

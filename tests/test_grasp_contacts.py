@@ -123,7 +123,7 @@ def test_feasible_twist_generators(dim):
     rng = np.random.default_rng(20 + dim)
     nv = 3 if dim == 2 else 6
     insides = 0
-    for trial in range(25):
+    for _ in range(25):
         k = int(rng.integers(1, 8 if dim == 2 else 9))
         p = rng.uniform(-1, 1, (k, dim))
         n = np.array([unit(-q + rng.standard_normal(dim)) for q in p])

@@ -8,11 +8,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
 
-from mrkit import grasp  # noqa: E402
+from mrkit import grasp
 
 SQ = [[0, 0], [1, 0], [1, 1], [0, 1]]
 

@@ -25,8 +25,14 @@ from numpy.lib.stride_tricks import as_strided
 import mrkit
 import mrkit.modern_robotics as mr
 from mrkit import se3, so3
-from mrkit.control import (ForceControl, Impedance, Reference, TaskComputedTorque,
-                           TaskVelocityPI, simulate)
+from mrkit.control import (
+    ForceControl,
+    Impedance,
+    Reference,
+    TaskComputedTorque,
+    TaskVelocityPI,
+    simulate,
+)
 
 R0 = so3.exp([0.3, -0.5, 0.9])
 T0 = se3.from_rp(R0, [0.4, -1.2, 2.5])

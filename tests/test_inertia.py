@@ -28,10 +28,12 @@ def test_solids_against_sampled_mass_distributions():
     pts = (u - 0.5) * [a, b, c]
     np.testing.assert_allclose(inertia.box(2.0, a, b, c), sampled_inertia(pts, 2.0), rtol=2e-2, atol=1e-2)
     # solid sphere by rejection
-    p = RNG.uniform(-1, 1, size=(n, 3)); p = p[np.sum(p * p, axis=1) <= 1]
+    p = RNG.uniform(-1, 1, size=(n, 3))
+    p = p[np.sum(p * p, axis=1) <= 1]
     np.testing.assert_allclose(inertia.solid_sphere(3.0, 1.0), sampled_inertia(p, 3.0), rtol=2e-2, atol=2e-2)
     # hollow sphere: normalised gaussians
-    s = RNG.normal(size=(n, 3)); s /= np.linalg.norm(s, axis=1, keepdims=True)
+    s = RNG.normal(size=(n, 3))
+    s /= np.linalg.norm(s, axis=1, keepdims=True)
     np.testing.assert_allclose(inertia.hollow_sphere(3.0, 1.0), sampled_inertia(s, 3.0), rtol=2e-2, atol=2e-2)
     # ring of radius 3 in the y-z plane (normal x), uniform in angle
     t = RNG.uniform(0, 2 * np.pi, n)
@@ -77,8 +79,12 @@ def test_spatial_inertia_roundtrip_and_kinetic_energy():
 
 def test_change_frame_is_eq_8_42_and_composes():
     G = inertia.spatial_inertia(1.3, [0.1, 0.0, 0.2], inertia.cylinder(1.3, 0.1, 0.5))
-    T1 = np.eye(4); T1[:3, :3] = Rotation.from_rotvec([0.3, -0.2, 0.5]).as_matrix(); T1[:3, 3] = [1, 2, 3]
-    T2 = np.eye(4); T2[:3, :3] = Rotation.from_rotvec([-0.4, 0.1, 0.2]).as_matrix(); T2[:3, 3] = [-1, 0, 0.5]
+    T1 = np.eye(4)
+    T1[:3, :3] = Rotation.from_rotvec([0.3, -0.2, 0.5]).as_matrix()
+    T1[:3, 3] = [1, 2, 3]
+    T2 = np.eye(4)
+    T2[:3, :3] = Rotation.from_rotvec([-0.4, 0.1, 0.2]).as_matrix()
+    T2[:3, 3] = [-1, 0, 0.5]
     R, p = T1[:3, :3], T1[:3, 3]
     px = np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
     Ad = np.block([[R, np.zeros((3, 3))], [px @ R, R]])
@@ -121,7 +127,8 @@ def test_combine_sums_about_the_common_centre_of_mass():
     G1 = inertia.spatial_inertia(2.0, inertia=inertia.box(2.0, 1, 1, 1))
     G2 = inertia.spatial_inertia(1.0, inertia=inertia.solid_sphere(1.0, 0.5))
     T1, T2 = np.eye(4), np.eye(4)
-    T1[:3, 3] = [0, 0, 0]; T2[:3, 3] = [3.0, 0, 0]
+    T1[:3, 3] = [0, 0, 0]
+    T2[:3, 3] = [3.0, 0, 0]
     G, com = inertia.combine([G1, G2], [T1, T2])
     np.testing.assert_allclose(com, [1.0, 0, 0], atol=1e-15)
     # parallel axis: about y through the COM, 2·1² + 1·2² added to the bodies' own moments
@@ -149,7 +156,8 @@ def random_spd_robot(rng, n):
     structure), as course code tests dynamics."""
     Slist = np.zeros((6, n))
     for i in range(n):
-        w = rng.normal(size=3); w /= np.linalg.norm(w)
+        w = rng.normal(size=3)
+        w /= np.linalg.norm(w)
         Slist[:3, i], Slist[3:, i] = w, -np.cross(w, rng.normal(size=3))
     Mlist = []
     for _ in range(n + 1):

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import mrkit
-
 from _dyn_models import arm3_lists, chain
 
 G = np.array([0.0, 0.0, -9.81])

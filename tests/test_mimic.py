@@ -73,7 +73,8 @@ def test_jacobians_are_derivatives_of_fk(chain):
     T = chain.fk(q)
     Js, Jb = chain.jacobian_space(q), chain.jacobian_body(q)
     for c in range(2):
-        dq = np.zeros(2); dq[c] = h
+        dq = np.zeros(2)
+        dq[c] = h
         dT = (chain.fk(q + dq) - chain.fk(q - dq)) / (2 * h)
         Vs = dT @ se3.inverse(T)        # [V_s] = dT T^-1
         Vb = se3.inverse(T) @ dT
@@ -109,7 +110,8 @@ def test_ik_reaches_poses_of_the_coupled_chain(chain):
     assert r.converged
     np.testing.assert_allclose(chain.fk(r.theta), target, atol=1e-8)
     # a pose the full chain reaches but the coupling does not (follower moved on its own)
-    th = chain.expand([0.5, -0.4]); th[1] += 0.5
+    th = chain.expand([0.5, -0.4])
+    th[1] += 0.5
     r = chain.ik(chain.full.fk(th), q0=[0.5, -0.4], max_restarts=2, max_iterations=200)
     assert not r.converged
 

@@ -7,16 +7,16 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-import sympy as sp  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+import sympy as sp
 
-import mrkit.mobile as mob  # noqa: E402
-import mrkit.mobile.nonholonomic as nh  # noqa: E402
-import mrkit.mobile.tracking as tk  # noqa: E402
-from mrkit import _core  # noqa: E402
-from mrkit.mobile.plot import plot_base, plot_car_path  # noqa: E402
+import mrkit.mobile as mob
+import mrkit.mobile.nonholonomic as nh
+import mrkit.mobile.tracking as tk
+from mrkit import _core
+from mrkit.mobile.plot import plot_base, plot_car_path
 
 
 def g1(q: np.ndarray) -> np.ndarray:

@@ -27,9 +27,8 @@ CHUNKS = 6
 SKIP = {("TimeOptimalProblem.solve", "grid"), ("TimeOptimalProblem.solve", "bisections")}
 
 if __name__ != "__main__":
-    import numpy as np
 
-    import mrkit._core as core
+    pass
 
 
 def _callables() -> list[tuple[str, Any]]:
@@ -151,7 +150,7 @@ def _child(chunk: int) -> None:
             calls += 1
             try:
                 call(*args)
-            except BaseException as e:  # noqa: BLE001 - a panic is a BaseException
+            except BaseException as e:
                 if type(e).__name__ == "PanicException":
                     panics += 1
                     print(json.dumps({"panic": where, "msg": str(e)[:200]}), flush=True)

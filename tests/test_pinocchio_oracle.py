@@ -9,12 +9,11 @@ import pytest
 
 pin = pytest.importorskip("pinocchio")
 
+import mrkit  # noqa: E402
 from _dyn_models import chain, random_lists, ur5_lists  # noqa: E402
 
-import mrkit  # noqa: E402
 
-
-def to_pin_force(w: np.ndarray) -> "pin.Force":
+def to_pin_force(w: np.ndarray) -> pin.Force:
     """Book wrench (m, f) -> Pinocchio Force(linear=f, angular=m)."""
     return pin.Force(np.asarray(w[3:], dtype=float), np.asarray(w[:3], dtype=float))
 

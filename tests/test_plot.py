@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.image as mpimg  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import modern_robotics as ref  # noqa: E402
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from kinematics_robots import iiwa, ur5  # noqa: E402
-from PIL import Image  # noqa: E402
+import matplotlib.image as mpimg
+import matplotlib.pyplot as plt
+import modern_robotics as ref
+import numpy as np
+import pytest
+from PIL import Image
 
-import mrkit  # noqa: E402
-from mrkit.plot import animate, chain_geometry, draw_chain  # noqa: E402
+import mrkit
+from kinematics_robots import iiwa, ur5
+from mrkit.plot import animate, chain_geometry, draw_chain
 
 
 def sawyer() -> mrkit.OpenChain:
@@ -53,7 +55,7 @@ def lines(fig, prefix: str) -> dict[str, np.ndarray]:
 def link_polyline(fig) -> np.ndarray:
     segs = lines(fig, "link ")
     pts = [segs[f"link {k}"] for k in range(len(segs))]
-    for a, b in zip(pts, pts[1:]):
+    for a, b in itertools.pairwise(pts):
         np.testing.assert_allclose(a[1], b[0])  # consecutive sticks join
     return np.vstack([pts[0][:1]] + [p[1:] for p in pts])
 

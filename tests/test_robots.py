@@ -8,10 +8,9 @@ import math
 
 import modern_robotics as mr
 import numpy as np
-
-import mrkit
 import pytest
 
+import mrkit
 from mrkit import robots
 from mrkit.urdf import load_urdf
 

@@ -9,7 +9,6 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from mrkit import se3, so3
-
 from test_so3 import omegas
 
 lin = arrays(np.float64, 3, elements=st.floats(-100, 100, allow_nan=False))

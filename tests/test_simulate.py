@@ -8,9 +8,16 @@ import numpy as np
 import pytest
 
 import mrkit
-from mrkit.control import (ComputedTorque, JointPID, PDGravity, Reference, SimulationLog,
-                           plot_tracking, simulate)
 from _dyn_models import ur5_lists
+from mrkit.control import (
+    ComputedTorque,
+    JointPID,
+    PDGravity,
+    Reference,
+    SimulationLog,
+    plot_tracking,
+    simulate,
+)
 
 TH1 = np.array([1.0, -0.8, 1.2, 0.5, -0.7, 0.9])
 

@@ -8,7 +8,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mrkit import se3, spatial
-
 from test_se3 import twists
 
 

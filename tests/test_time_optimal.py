@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline, PPoly
 
+import _twolink as tl
 import mrkit
 import mrkit.trajectory as tr
-
-import _twolink as tl
 
 
 def prismatic_mass(mass: float) -> mrkit.OpenChain:
@@ -472,13 +471,13 @@ def rest_to_rest_case(seed: int):  # type: ignore[no-untyped-def]
 
 def topp_ra_on_ppoly(chain, g, tau, vel, acc, pp, inv=None, N=2000) -> float:  # type: ignore[no-untyped-def]
     """TOPP-RA's duration on the identical path (the PPoly itself), N + 1 grid points."""
-    toppra = pytest.importorskip("toppra")
+    pytest.importorskip("toppra")
     import toppra.algorithm as ta
     import toppra.constraint as tc
     from toppra.interpolator import AbstractGeometricPath
 
     class Path(AbstractGeometricPath):
-        d = [pp, pp.derivative(), pp.derivative(2)]
+        d = (pp, pp.derivative(), pp.derivative(2))
 
         def __call__(self, s, order=0):  # type: ignore[no-untyped-def]
             return self.d[order](s)

@@ -51,7 +51,7 @@ def _files() -> list[str]:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 pin.buildModelFromUrdf(str(f))
-        except Exception:  # noqa: BLE001 - a file Pinocchio does not load is not in the sweep
+        except Exception:
             continue
         out.append(str(f.relative_to(ROBOTS)))
     return out
@@ -149,7 +149,7 @@ class PinModel:
         k = chain.dof
         # chain rule for the fallback model of all joints: theta = G q + b
         Gm = np.eye(k) if self.G is None else self.G
-        up = (lambda x: x) if self.G is None else (lambda x: self.G @ x)  # noqa: E731
+        up = (lambda x: x) if self.G is None else (lambda x: self.G @ x)
         for _ in range(2):
             th, dth, ddth = rng.uniform(-1.5, 1.5, k), rng.normal(size=k), rng.normal(size=k)
             q = self.q(th if self.G is None else chain.expand(th))

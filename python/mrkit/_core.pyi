@@ -3,10 +3,11 @@
 
 from collections.abc import Sequence
 from typing import Any
+from typing import final as _final
 
 import numpy as np
-from typing_extensions import Self, disjoint_base
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import Self, disjoint_base
 
 __version__: str
 
@@ -234,7 +235,6 @@ def inertia_principal_axes(i: ArrayLike) -> tuple[NDArray[np.float64], NDArray[n
 def inertia_solid(kind: str, mass: float, dims: Sequence[float], axis: ArrayLike) -> NDArray[np.float64]: ...
 
 # ---- trajectory.rs (chapter 9) ----
-from typing import final as _final
 
 @disjoint_base
 class PiecewisePolynomial:

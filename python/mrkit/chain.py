@@ -12,8 +12,9 @@ the space frame {s}; joint vectors are ``(n,)`` with leading batch axes accepted
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray

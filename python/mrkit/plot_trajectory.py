@@ -7,7 +7,8 @@ called. Every function returns the :class:`matplotlib.figure.Figure` and never c
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike

@@ -25,8 +25,8 @@ the centre of mass).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
 
 import numpy as np
 import sympy as sp
@@ -279,8 +279,9 @@ def christoffel_symbols(M: sp.Matrix, q: Sequence[sp.Symbol]) -> list[sp.Matrix]
     """
     n = len(q)
     dM = [M.diff(qk) for qk in q]
+    # sp.Matrix calls the lambda while building row i, so the loop variable is bound in time.
     return [
-        sp.Matrix(n, n, lambda j, k: sp.simplify((dM[k][i, j] + dM[j][i, k] - dM[i][j, k]) / 2))
+        sp.Matrix(n, n, lambda j, k: sp.simplify((dM[k][i, j] + dM[j][i, k] - dM[i][j, k]) / 2))  # noqa: B023
         for i in range(n)
     ]
 
@@ -344,11 +345,11 @@ def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:
     """
     if isinstance(S, (str, bytes)) or not hasattr(S, "__len__"):
         raise TypeError(f"S: expected a 6-vector screw axis, got {type(S).__name__}")
-    S = sp.Matrix([_scalar("S", e) for e in (list(S) if not isinstance(S, sp.MatrixBase) else S)])
-    if S.shape != (6, 1):
-        raise ValueError(f"S: expected a 6-vector screw axis, got shape {S.shape}")
+    Sm = sp.Matrix([_scalar("S", e) for e in (list(S) if not isinstance(S, sp.MatrixBase) else S)])
+    if Sm.shape != (6, 1):
+        raise ValueError(f"S: expected a 6-vector screw axis, got shape {Sm.shape}")
     theta = _scalar("theta", theta)
-    w, v = S[:3, 0], S[3:, 0]
+    w, v = Sm[:3, 0], Sm[3:, 0]
     T = sp.eye(4)
     if _is_zero(w):
         T[:3, 3] = v * theta
@@ -382,11 +383,11 @@ def adjoint(T: sp.Matrix) -> sp.Matrix:
 
 def ad(V: Sequence[sp.Expr]) -> sp.Matrix:
     """``[ad_V] = [[[w], 0], [[v], [w]]]`` (book section 8.2.2)."""
-    V = sp.Matrix(V)
+    Vm = sp.Matrix(V)
     A = sp.zeros(6, 6)
-    A[:3, :3] = skew(V[:3, 0])
-    A[3:, 3:] = skew(V[:3, 0])
-    A[3:, :3] = skew(V[3:, 0])
+    A[:3, :3] = skew(Vm[:3, 0])
+    A[3:, 3:] = skew(Vm[:3, 0])
+    A[3:, :3] = skew(Vm[3:, 0])
     return A
 
 
@@ -457,8 +458,9 @@ def _reduce_pythagoras(e: sp.Expr) -> sp.Expr:
         ep = sp.expand(ep.subs(S_**2, 1 - C_**2)) if ep.has(S_) else ep
         # odd powers keep one sin: s**3 -> s (1 - c**2)
         while any(isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1 for t in ep.atoms(sp.Pow)):
-            ep = sp.expand(ep.replace(lambda t: isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1,
-                                      lambda t: S_ ** (t.exp - 2) * (1 - C_**2)))
+            # replace() calls both lambdas before the loop moves on: S_ and C_ are current.
+            ep = sp.expand(ep.replace(lambda t: isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1,  # noqa: B023
+                                      lambda t: S_ ** (t.exp - 2) * (1 - C_**2)))  # noqa: B023
     return ep.xreplace(back)
 
 

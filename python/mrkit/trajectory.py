@@ -13,8 +13,9 @@ Twists follow the book: ``(omega, v)``; ``V_b`` with ``[V_b] = X^-1 Xdot`` and `
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray

@@ -8,8 +8,9 @@ with a hostile value (``_hostile.py``); all other arguments keep their valid bas
 from __future__ import annotations
 
 import inspect
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import sympy as sp

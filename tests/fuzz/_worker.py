@@ -90,7 +90,7 @@ def _same(a: Any, b: Any) -> bool:
         return True
     try:
         return bool(a == b) if isinstance(a, (int, float, str, bytes, type(None), complex)) else True
-    except Exception:  # noqa: BLE001
+    except Exception:
         return True
 
 
@@ -113,7 +113,7 @@ def _snapshot(args: dict[str, Any]) -> dict[str, Any]:
     for k, v in args.items():
         try:
             out[k] = copy.deepcopy(v)
-        except Exception:  # noqa: BLE001 - objects that cannot be copied are not compared
+        except Exception:
             out[k] = v
     return out
 
@@ -132,7 +132,7 @@ def _run(label: str, arg: str | None, kind: str, value: Any) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         result = case.call(args)
-    except BaseException as e:  # noqa: BLE001 - PanicException is a BaseException
+    except BaseException as e:
         if isinstance(e, (KeyboardInterrupt, SystemExit)):
             raise
         return {"status": "error", "type": type(e).__name__, "module": type(e).__module__,
@@ -146,7 +146,7 @@ def _run(label: str, arg: str | None, kind: str, value: Any) -> dict[str, Any]:
         try:
             base = case.call(_snapshot(case.args))
             r["equivalent_ok"] = _close(result, base)
-        except Exception:  # noqa: BLE001
+        except Exception:
             r["equivalent_ok"] = False
     return r
 
@@ -169,11 +169,11 @@ def main() -> None:
             return
         try:
             res = _run(label, arg, kind, value)
-        except BaseException as e:  # noqa: BLE001 - failures of the harness itself
+        except BaseException as e:
             res = {"status": "harness", "message": f"{type(e).__name__}: {e}"[:500]}
         try:
             _send(proto_out, res)
-        except Exception as e:  # noqa: BLE001 - an unpicklable result message
+        except Exception as e:
             _send(proto_out, {"status": "harness", "message": f"result not picklable: {e}"})
 
 

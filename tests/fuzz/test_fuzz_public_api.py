@@ -47,9 +47,9 @@ from hypothesis.extra import numpy as hnp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import _cases  # noqa: E402
-import _hostile  # noqa: E402
-from _worker import Worker  # noqa: E402
+import _cases
+import _hostile
+from _worker import Worker
 
 EXAMPLES = int(os.environ.get("MRKIT_FUZZ_EXAMPLES", "400"))
 TIMEOUT = float(os.environ.get("MRKIT_FUZZ_TIMEOUT", "20"))

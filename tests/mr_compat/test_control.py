@@ -13,7 +13,7 @@ import pytest
 import mrkit.modern_robotics as mr
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from _dyn_models import arm3_lists, ur5_lists  # noqa: E402
+from _dyn_models import arm3_lists, ur5_lists
 
 
 def close(a, b, tol=1e-9):

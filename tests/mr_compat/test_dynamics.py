@@ -12,7 +12,7 @@ import pytest
 import mrkit.modern_robotics as mr
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from _dyn_models import random_lists, ur5_lists  # noqa: E402
+from _dyn_models import random_lists, ur5_lists
 
 
 def close(a, b, rtol=1e-9):
@@ -63,7 +63,8 @@ def test_single_configuration_functions(lists):
         close(mr.EndEffectorForces(th, F, Ml, Gl, S), ref.EndEffectorForces(th, F, Ml, Gl, S))
         close(mr.ForwardDynamics(th, dth, tau, g, F, Ml, Gl, S), ref.ForwardDynamics(th, dth, tau, g, F, Ml, Gl, S), 1e-8)
         a, b = mr.EulerStep(th, dth, ddth, 0.01), ref.EulerStep(th, dth, ddth, 0.01)
-        close(a[0], b[0]); close(a[1], b[1])
+        close(a[0], b[0])
+        close(a[1], b[1])
 
 
 def test_lists_of_lists_are_accepted():
@@ -86,7 +87,8 @@ def test_trajectories(lists):
     th0, dth0 = rng.uniform(-1, 1, (2, n))
     a = mr.ForwardDynamicsTrajectory(th0, dth0, taum, g, Fm, Ml, Gl, S, 0.01, 3)
     b = ref.ForwardDynamicsTrajectory(th0, dth0, taum, g, Fm, Ml, Gl, S, 0.01, 3)
-    close(a[0], b[0], 1e-9); close(a[1], b[1], 1e-9)
+    close(a[0], b[0], 1e-9)
+    close(a[1], b[1], 1e-9)
 
 
 class TestBadInput:
@@ -95,7 +97,8 @@ class TestBadInput:
 
     def test_glist_not_positive_definite_is_computed_as_the_reference_does(self):
         # issue 13.3: the drop-in runs existing code unchanged; only asymmetry raises
-        bad = self.Gl.copy(); bad[3, 1, 1] = -0.5
+        bad = self.Gl.copy()
+        bad[3, 1, 1] = -0.5
         np.testing.assert_allclose(mr.MassMatrix(self.th, self.Ml, bad, self.S),
                                    ref.MassMatrix(self.th, self.Ml, bad, self.S), atol=1e-12)
         bad[3, 0, 1] = 0.3
@@ -117,6 +120,7 @@ class TestBadInput:
             mr.EulerStep([np.nan] * 6, self.th, self.th, 0.1)
 
     def test_diverging_trajectory(self):
-        taum = np.zeros((50, 6)); taum[10:] = 1e300
+        taum = np.zeros((50, 6))
+        taum[10:] = 1e300
         with pytest.raises(RuntimeError, match="diverged at step 1[0-9] of 49"):
             mr.ForwardDynamicsTrajectory(self.th, self.th, taum, [0, 0, -9.8], np.zeros((50, 6)), self.Ml, self.Gl, self.S, 0.01, 2)

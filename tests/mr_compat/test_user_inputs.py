@@ -8,6 +8,7 @@ the reference's answers on all of these; the reference ``modern_robotics`` 1.1.1
 
 from __future__ import annotations
 
+import itertools
 import warnings
 
 import modern_robotics as ref
@@ -101,7 +102,7 @@ def test_three_decimal_poses_in_kinematics_and_trajectories():
     poses = [X, XD] + [np.asarray(ref.RpToTrans(rounded_rotation(3, cos_min=-1.0), [1, 2, 3]))
                        for _ in range(100)]
     for f in ("ScrewTrajectory", "CartesianTrajectory"):
-        for a_pose, b_pose in zip(poses[:-1], poses[1:]):
+        for a_pose, b_pose in itertools.pairwise(poses):
             got = getattr(mr, f)(a_pose, b_pose, 2.0, 5, 5)
             if np.trace(a_pose[:3, :3].T @ b_pose[:3, :3]) < 1 + 2 * -0.999:
                 continue  # within 0.045 rad of a half turn apart: the reference's log is off
@@ -211,7 +212,7 @@ def test_column_vectors_where_the_reference_takes_them(name, args, idx, layout):
             call[j] = col(args[j])
         try:
             want = quiet(getattr(ref, name), *call)
-        except Exception:  # noqa: BLE001 - the reference refuses this layout: nothing to match
+        except Exception:
             continue
         _same(getattr(mr, name)(*call), tuple(want) if isinstance(want, tuple) else np.asarray(want))
         if name in {"FKinBody", "FKinSpace", "JacobianBody", "JacobianSpace"}:

@@ -116,8 +116,8 @@ where
         }
     }
     let mut datas = Vec::with_capacity(K);
-    for k in 0..K {
-        datas.push(args[k].data()?);
+    for a in args.iter().take(K) {
+        datas.push(a.data()?);
     }
     let sizes: Vec<usize> = tails.iter().map(|t| t.iter().product()).collect();
     let n_out: usize = tail_out.iter().product::<usize>().max(1);

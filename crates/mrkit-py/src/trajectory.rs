@@ -399,10 +399,11 @@ impl PathDynamics for PyDynamics {
     }
 }
 
-/// The dynamics source of a time-optimal problem.
+/// The dynamics source of a time-optimal problem (the chain's path data boxed: it is large and
+/// built once per problem).
 enum Source {
     Py(PyDynamics),
-    Chain(ChainPath),
+    Chain(Box<ChainPath>),
 }
 
 impl PathDynamics for Source {
@@ -523,7 +524,7 @@ impl PyTimeOptimalProblem {
         let n = cp.dof();
         Ok(PyTimeOptimalProblem {
             limits: limits_from(n, tau_min, tau_max, vel_max, acc_max)?,
-            source: Source::Chain(cp),
+            source: Source::Chain(Box::new(cp)),
         })
     }
 

@@ -303,7 +303,11 @@ fn three_rpr_forward_kinematics_contains_the_pose_and_closes() {
         let l = m.ik(&pose);
         let sols = m.fk_all(&l).unwrap();
         // A real sextic has an even number of real roots (no root at t = ∞ by construction).
-        assert!(sols.len() <= 6 && sols.len() % 2 == 0, "{}", sols.len());
+        assert!(
+            sols.len() <= 6 && sols.len().is_multiple_of(2),
+            "{}",
+            sols.len()
+        );
         assert!(
             sols.iter().any(|s| (s - pose).amax() < 1e-10),
             "{pose:?} {sols:?}"

@@ -20,11 +20,13 @@ python-control and matplotlib are imported lazily.
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 from numbers import Number
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,7 +34,7 @@ from .. import _args
 from .._optional import require
 
 if TYPE_CHECKING:  # pragma: no cover
-    import sympy as sp
+    pass
 
 __all__ = [
     "ErrorDynamics",
@@ -276,7 +278,7 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
         if v == 0:
             raise RuntimeError("Routh-Hurwitz: first-column entry vanishes in the limit; cannot decide")
         signs.append(1 if v > 0 else -1)
-    changes = sum(1 for a, b in zip(signs, signs[1:]) if a != b)
+    changes = sum(1 for a, b in itertools.pairwise(signs) if a != b)
     # Roots on the imaginary axis: the real omega with p(j omega) = 0 (every symmetric pair the
     # auxiliary polynomials reveal is among them), plus the roots at the origin factored out above.
     imag = zero_roots + _imaginary_axis_root_count(sp.Poly(sp.Add(*[a * x ** (n - i) for i, a in enumerate(c)]), x))

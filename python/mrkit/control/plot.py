@@ -6,7 +6,8 @@ ever shown. Display them with ``fig.savefig(...)`` or, in a notebook, by returni
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike

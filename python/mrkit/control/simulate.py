@@ -32,16 +32,28 @@ directly (the kinematic model of section 11.3: theta_{k+1} = theta_k + dt u_k).
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
-from .controllers import (ComputedTorque, ForceControl, HybridMotionForce, Impedance, JointPID,
-                          JointVelocityPI, PDGravity, ReferenceSample, State, TaskComputedTorque,
-                          TaskVelocityPI, _x_err)
+from .controllers import (
+    ComputedTorque,
+    ForceControl,
+    HybridMotionForce,
+    Impedance,
+    JointPID,
+    JointVelocityPI,
+    PDGravity,
+    ReferenceSample,
+    State,
+    TaskComputedTorque,
+    TaskVelocityPI,
+    _x_err,
+)
 
 _F = NDArray[np.float64]
 
@@ -122,15 +134,18 @@ class Reference:
         """A joint reference; with ``dt`` and no derivatives they are taken by central
         differences (``numpy.gradient``)."""
         th = _rows("theta", theta, None, None)
+        N, n = th.shape
+        dth = None if dtheta is None else _rows("dtheta", dtheta, n, N)
+        ddth = None if ddtheta is None else _rows("ddtheta", ddtheta, n, N)
         if dt is not None:
             _check_dt(dt)
-            if th.shape[0] < 2:
-                raise ValueError(f"theta: differences need at least 2 samples, got {th.shape[0]}")
-            if dtheta is None:
-                dtheta = np.gradient(th, dt, axis=0)
-            if ddtheta is None:
-                ddtheta = np.gradient(np.asarray(dtheta, dtype=float), dt, axis=0)
-        return cls(theta=th, dtheta=dtheta, ddtheta=ddtheta)
+            if N < 2:
+                raise ValueError(f"theta: differences need at least 2 samples, got {N}")
+            if dth is None:
+                dth = np.gradient(th, dt, axis=0)
+            if ddth is None:
+                ddth = np.gradient(dth, dt, axis=0)
+        return cls(theta=th, dtheta=dth, ddtheta=ddth)
 
     @classmethod
     def setpoint(cls, theta: ArrayLike, N: int) -> Reference:
@@ -266,7 +281,7 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
             raise ValueError(f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}")
         if np.any(~(lim > 0)):
             raise ValueError(f"tau_limit: limits must be positive (inf for none), got {lim}")
-    t = np.arange(N + 1) * dt
+    t = np.arange(N + 1, dtype=np.float64) * dt
     bar = _progress_bar(progress, N)
     try:
         joint = reference.theta is not None and not _force_callback
@@ -287,12 +302,20 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
             bar.close()
 
 
+def _joint_rows(ref: Reference) -> tuple[_F, _F, _F]:
+    """theta_d, dtheta_d, ddtheta_d of a joint reference (``__post_init__`` fills both
+    derivatives whenever theta is given)."""
+    assert ref.theta is not None and ref.dtheta is not None and ref.ddtheta is not None
+    return ref.theta, ref.dtheta, ref.ddtheta
+
+
 def _simulate_fast(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
                    ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
                    bar: Any, t: _F) -> SimulationLog:
     """The joint torque controllers in one Rust call (``_core.simulate_joint_control``)."""
+    th_d, dth_d, ddth_d = _joint_rows(ref)
     d = _core.simulate_joint_control(
-        chain, c.model, c.kind, c.kp, c.ki, c.kd, th0, dth0, ref.theta, ref.dtheta, ref.ddtheta,
+        chain, c.model, c.kind, c.kp, c.ki, c.kd, th0, dth0, th_d, dth_d, ddth_d,
         dt, g, c.g, f_tip=ft, tau_limit=lim, method=method, substeps=substeps,
         progress=_reporter(bar), environment=env)
     return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
@@ -303,8 +326,9 @@ def _simulate_joint_velocity(c: Any, ref: Reference, dt: float, th0: _F, dth0: _
                              ft: _F | None, env: Any, bar: Any, t: _F) -> SimulationLog:
     """:class:`~mrkit.control.JointVelocityPI` in one Rust call
     (``_core.simulate_joint_velocity``)."""
+    th_d, dth_d, _ = _joint_rows(ref)
     d = _core.simulate_joint_velocity(
-        c.kp, c.ki, th0, dth0, ref.theta, ref.dtheta, dt, feedforward=bool(c.feedforward),
+        c.kp, c.ki, th0, dth0, th_d, dth_d, dt, feedforward=bool(c.feedforward),
         f_tip=ft, progress=_reporter(bar), environment=env)
     return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
                          error=d["error"], derror=d["derror"], wrench=d.get("wrench"))

@@ -5,7 +5,7 @@ exercise and returns a dict ``{name: value}`` computed with mrkit's public API. 
 solution, when there is one, is given separately as ``book`` and is used only to compare: the
 status is ``"agrees"`` when every printed value matches the computed one within the part's
 tolerance, ``"differs"`` otherwise (the part must then carry a ``note`` saying which value is
-right and why), and ``"no printed value"`` when the seed prints none.
+right and why), and ``"no printed value"`` when the book prints none.
 """
 
 from __future__ import annotations
@@ -170,7 +170,7 @@ def to_json_value(x: Any) -> Any:
     if isinstance(x, (list, tuple)):
         return [to_json_value(v) for v in x]
     if isinstance(x, (complex, np.complexfloating)):
-        return [float(np.real(x)), float(np.imag(x))]
+        return [float(x.real), float(x.imag)]
     if isinstance(x, (int, np.integer)):
         return int(x)
     if isinstance(x, (float, np.floating)):

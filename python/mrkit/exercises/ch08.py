@@ -86,8 +86,8 @@ def _printed(parse: Any = None, **printed: Any) -> Any:
         dx1="-L1*dtheta1*sin(theta1)", dy1="L1*dtheta1*cos(theta1)",
         dx2="dtheta2*cos(theta1) - theta2*dtheta1*sin(theta1)",
         dy2="dtheta2*sin(theta1) + theta2*dtheta1*cos(theta1)",
-    ),  # fmt: skip
-)
+    ),
+)  # fmt: skip
 def ex_8_1a() -> Answer:
     s = _rp()
     return {k: s[k] for k in ("x1", "y1", "x2", "y2", "dx1", "dy1", "dx2", "dy2")}
@@ -289,7 +289,7 @@ def ex_8_3a() -> Answer:
 @part(
     "8.3b",
     "M1, c1, g1 of the component L1",
-    book=_printed(_S83, 
+    book=_printed(_S83,
         M=[["0", "m*cos(theta2)"], ["m*cos(theta2)", "0"]],
         c=[["-m*dtheta2**2*sin(theta2)"], ["0"]],
         g=[["0"], ["0"]],
@@ -363,7 +363,7 @@ _K89 = (
 @part(
     "8.9",
     "Quadcopter with a pendulum: kinetic and potential energy, Lagrangian",
-    book=_printed(_S89, 
+    book=_printed(_S89,
         K=_K89,
         P="m_q*y_q/2 + m_r*(y_q + l*sin(theta_r))/2",
         L=_K89 + " - m_q*y_q/2 + m_r*(y_q + l*sin(theta_r))/2",

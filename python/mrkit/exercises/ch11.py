@@ -93,9 +93,9 @@ def _ex_11_4_runs() -> dict[str, Any]:
 
     # One revolute joint (a unit inertia; a velocity-controlled joint follows its command).
     joint = mrkit.OpenChain.from_mr(np.eye(4), [[0], [0], [1], [0], [0], [0]], [np.eye(4)] * 2, [np.eye(6)])
-    t = np.arange(int(round(T_END / DT))) * DT
+    t = np.arange(int(round(T_END / DT)), dtype=np.float64) * DT
     ref = control.Reference(theta=t[:, None], dtheta=np.ones((t.size, 1)))  # theta_d(t) = t
-    runs = {}
+    runs: dict[str, Any] = {}
     for name, kp, ki in (("P", KP_P, 0.0), ("PI", KP_PI, KI_PI)):
         c = control.JointVelocityPI(kp, ki, n=1, feedforward=False)
         runs[name] = control.simulate(joint, c, ref, DT, theta0=[0.2], g=(0, 0, 0))

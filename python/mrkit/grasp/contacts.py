@@ -250,7 +250,7 @@ def contact_modes(points: ArrayLike, normals: ArrayLike) -> tuple[ContactMode, .
     ['R', 'S', 'B']
     """
     p, n = _checks.contacts(points, normals)
-    k, d = p.shape
+    k = p.shape[0]
     if k > MAX_MODE_CONTACTS:
         raise ValueError(
             f"points: contact_modes tries up to 3^k label strings; k = {k} > {MAX_MODE_CONTACTS}"

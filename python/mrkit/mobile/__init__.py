@@ -34,6 +34,7 @@ True
 
 from __future__ import annotations
 
+from . import pick_place
 from .bases import WheeledBase, diff_drive, mecanum_base, omni_base, three_omni_base, youbot_base
 from .manipulator import FeedbackResult, MobileManipulator, feedback_control, gain_matrix, youbot
 from .nonholonomic import (
@@ -43,7 +44,6 @@ from .nonholonomic import (
     lie_bracket,
     lie_bracket_symbolic,
 )
-from . import pick_place
 from .paths import CarPath, dubins, dubins_length, reeds_shepp, reeds_shepp_length
 from .plot import animate_base, plot_base, plot_car_path
 from .tracking import TrackingLog, circle_reference, simulate_tracking, tracking_control

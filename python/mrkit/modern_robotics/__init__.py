@@ -7,12 +7,12 @@ wrong, mrkit returns the mathematically right answer. The differences are listed
 ``docs/modern_robotics_differences.md``.
 """
 
-from ._rigid_body import *  # noqa: F403
-from ._kinematics import *  # noqa: F403
-from ._dynamics import *  # noqa: F403
-from ._trajectory import *  # noqa: F403
-from ._control import *  # noqa: F403
 from . import _control, _dynamics, _kinematics, _rigid_body, _trajectory
+from ._control import *  # noqa: F403
+from ._dynamics import *  # noqa: F403
+from ._kinematics import *  # noqa: F403
+from ._rigid_body import *  # noqa: F403
+from ._trajectory import *  # noqa: F403
 
 __all__ = [
     *_rigid_body.__all__,

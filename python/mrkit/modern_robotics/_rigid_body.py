@@ -21,34 +21,80 @@ from __future__ import annotations
 
 from typing import Any
 
-from .._core import (  # noqa: F401  (re-exported through __all__)
-    Normalize as Normalize,
-    RotInv as RotInv,
-    VecToso3 as VecToso3,
-    so3ToVec as so3ToVec,
-    AxisAng3 as AxisAng3,
-    MatrixExp3 as MatrixExp3,
-    MatrixLog3 as MatrixLog3,
-    RpToTrans as RpToTrans,
-    TransToRp as TransToRp,
-    TransInv as TransInv,
-    VecTose3 as VecTose3,
-    se3ToVec as se3ToVec,
+from .._core import (
     Adjoint as Adjoint,
-    ScrewToAxis as ScrewToAxis,
+)
+from .._core import (
+    AxisAng3 as AxisAng3,
+)
+from .._core import (
     AxisAng6 as AxisAng6,
-    MatrixExp6 as MatrixExp6,
-    MatrixLog6 as MatrixLog6,
-    ProjectToSO3 as ProjectToSO3,
-    ProjectToSE3 as ProjectToSE3,
-    DistanceToSO3 as DistanceToSO3,
+)
+from .._core import (
     DistanceToSE3 as DistanceToSE3,
-    TestIfSO3 as TestIfSO3,
+)
+from .._core import (
+    DistanceToSO3 as DistanceToSO3,
+)
+from .._core import (
+    MatrixExp3 as MatrixExp3,
+)
+from .._core import (
+    MatrixExp6 as MatrixExp6,
+)
+from .._core import (
+    MatrixLog3 as MatrixLog3,
+)
+from .._core import (
+    MatrixLog6 as MatrixLog6,
+)
+from .._core import (
+    Normalize as Normalize,
+)
+from .._core import (
+    ProjectToSE3 as ProjectToSE3,
+)
+from .._core import (
+    ProjectToSO3 as ProjectToSO3,
+)
+from .._core import (
+    RotInv as RotInv,
+)
+from .._core import (
+    RpToTrans as RpToTrans,
+)
+from .._core import (
+    ScrewToAxis as ScrewToAxis,
+)
+from .._core import (
     TestIfSE3 as TestIfSE3,
+)
+from .._core import (
+    TestIfSO3 as TestIfSO3,
+)
+from .._core import (
+    TransInv as TransInv,
+)
+from .._core import (
+    TransToRp as TransToRp,
+)
+from .._core import (
+    VecTose3 as VecTose3,
+)
+from .._core import (
+    VecToso3 as VecToso3,
+)
+from .._core import (
     ad as ad,
 )
+from .._core import (
+    se3ToVec as se3ToVec,
+)
+from .._core import (
+    so3ToVec as so3ToVec,
+)
 
-__all__ = ['NearZero', 'Normalize', 'RotInv', 'VecToso3', 'so3ToVec', 'AxisAng3', 'MatrixExp3', 'MatrixLog3', 'RpToTrans', 'TransToRp', 'TransInv', 'VecTose3', 'se3ToVec', 'Adjoint', 'ScrewToAxis', 'AxisAng6', 'MatrixExp6', 'MatrixLog6', 'ProjectToSO3', 'ProjectToSE3', 'DistanceToSO3', 'DistanceToSE3', 'TestIfSO3', 'TestIfSE3', 'ad']  # noqa: E501
+__all__ = ['NearZero', 'Normalize', 'RotInv', 'VecToso3', 'so3ToVec', 'AxisAng3', 'MatrixExp3', 'MatrixLog3', 'RpToTrans', 'TransToRp', 'TransInv', 'VecTose3', 'se3ToVec', 'Adjoint', 'ScrewToAxis', 'AxisAng6', 'MatrixExp6', 'MatrixLog6', 'ProjectToSO3', 'ProjectToSE3', 'DistanceToSO3', 'DistanceToSE3', 'TestIfSO3', 'TestIfSE3', 'ad']
 
 for _name in __all__:
     if _name != 'NearZero':

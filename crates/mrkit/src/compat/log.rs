@@ -104,6 +104,8 @@ mod tests {
     }
 
     #[test]
+    // 0.7071 is the rounded cos 45° a user types, not a misspelt FRAC_1_SQRT_2.
+    #[allow(clippy::approx_constant)]
     fn reproduces_the_reference_on_a_rounded_rotation() {
         // Rotation by 45° about z typed with 4 digits: not exactly a rotation.
         let r = Matrix3::new(0.7071, -0.7071, 0.0, 0.7071, 0.7071, 0.0, 0.0, 0.0, 1.0);

@@ -45,6 +45,9 @@ use crate::model::{LinkInertias, OpenChain};
 
 /// A task-space control law with its gains (6 × 6 matrices; a diagonal gain is a diagonal
 /// matrix). Gains are checked (symmetric, positive semidefinite) by the caller.
+// A law is built once per simulation and never stored in bulk: boxing `Hybrid` would only add
+// an indirection to every control step.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum TaskLaw {
     /// Task velocity control, θ̇ = J_b⁺ ([Ad] V_d + K_p X_e + K_i ∫X_e) (section 11.3.2).
@@ -100,7 +103,7 @@ impl TaskLaw {
     /// The constraint rows of hybrid control from a k × 6 row-major slice (1 ≤ k ≤ 6).
     pub fn constraint_rows(rows: &[f64]) -> Result<(Matrix6<f64>, usize)> {
         let k = rows.len() / 6;
-        if rows.len() % 6 != 0 || !(1..=6).contains(&k) {
+        if !rows.len().is_multiple_of(6) || !(1..=6).contains(&k) {
             return Err(MrError::shape(
                 "constraints",
                 "(k, 6) rows with 1 <= k <= 6",
@@ -467,6 +470,8 @@ impl TaskController<'_> {
                     None,
                     &mut ws.bias,
                 );
+                // Indexes several per-joint arrays in step; clearer than a zip of iterators.
+                #[allow(clippy::needless_range_loop)]
                 for i in 0..n {
                     out[i] = ws.bias[i] + ws.jac[i].dot(&cmd);
                 }

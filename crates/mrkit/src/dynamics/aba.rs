@@ -59,6 +59,8 @@ pub(crate) fn aba_unchecked(
     // The twist is carried in a local from one link to the next (not re-read from `ws.v`): the
     // reload of a just-stored vector stalls on store forwarding.
     let mut v = Vector6::zeros();
+    // Indexes several per-joint arrays in step; clearer than a zip of iterators.
+    #[allow(clippy::needless_range_loop)]
     for i in 0..n {
         let ai = &li.a_list[i];
         let vi = ws.xf[i].act(&v) + ai * dtheta[i];
@@ -117,6 +119,8 @@ pub(crate) fn aba_unchecked(
         }
     }
     let mut a = join(&Vector3::zeros(), &(-g));
+    // Indexes several per-joint arrays in step; clearer than a zip of iterators.
+    #[allow(clippy::needless_range_loop)]
     for i in 0..n {
         let ap = ws.xf[i].act(&a) + ws.c[i];
         // 1/D_i does not depend on the acceleration carried from the parent: as a separate

@@ -113,6 +113,8 @@ impl StepScratch {
     }
 }
 
+// The arguments of forward dynamics (eq. 8.1) plus the workspace and output buffer.
+#[allow(clippy::too_many_arguments)]
 fn fd(
     li: &LinkInertias,
     ws: &mut Workspace,
@@ -233,7 +235,7 @@ pub fn simulate(
         return Ok(());
     }
     check_work(tau.len() / n, substeps, "substeps")?;
-    if tau.len() % n != 0 {
+    if !tau.len().is_multiple_of(n) {
         return Err(MrError::shape(
             "tau",
             format!("(N, {n}) torques"),

@@ -339,6 +339,8 @@ impl Workspace {
     #[inline]
     pub(crate) fn link_transforms(&mut self, li: &LinkInertias, theta: &[f64]) {
         let n = self.n;
+        // Indexes several per-joint arrays in step; clearer than a zip of iterators.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..n {
             let minv = Xf::from_matrix(&li.m_list[i]).inverse();
             self.xf[i] = screw_exp(&li.a_list[i], -theta[i]).compose(&minv);

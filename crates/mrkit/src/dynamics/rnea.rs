@@ -21,6 +21,8 @@ use crate::error::Result;
 use crate::model::LinkInertias;
 
 /// τ = M(θ) θ̈ + c(θ, θ̇) + g(θ) + Jᵀ(θ) F_tip by RNEA; writes n torques into `tau`.
+// The book's argument list (InverseDynamics, section 8.3) plus the workspace and output buffer.
+#[allow(clippy::too_many_arguments)]
 pub fn rnea(
     li: &LinkInertias,
     ws: &mut Workspace,

@@ -117,6 +117,8 @@ pub fn kinetic_energy(
     let n = ws.dof();
     let mut v = Vector6::zeros();
     let mut k = 0.0;
+    // Indexes several per-joint arrays in step; clearer than a zip of iterators.
+    #[allow(clippy::needless_range_loop)]
     for i in 0..n {
         v = ws.xf[i].act(&v) + li.a_list[i] * dtheta[i];
         k += 0.5 * v.dot(&(li.g_list[i] * v));

@@ -36,7 +36,7 @@ pub fn norm3(w: &Vector3<f64>) -> f64 {
     if m == 0.0 || !m.is_finite() {
         return m;
     }
-    if m > 1e150 || m < 1e-150 {
+    if !(1e-150..=1e150).contains(&m) {
         let s = w / m;
         m * s.norm()
     } else {
@@ -463,7 +463,7 @@ mod tests {
                 1 => r + noise * 0.3,
                 2 => noise,
                 3 => r * Matrix3::from_diagonal(&Vector3::new(1.0, 0.5 + next(), 1e-3 * next())),
-                _ => (r + noise * 0.1) * 10f64.powi((k % 600) as i32 - 300),
+                _ => (r + noise * 0.1) * 10f64.powi((k % 600) - 300),
             };
             if k % 5 == 0 || k % 5 == 4 {
                 // Near rotations (at any scale) take the Newton route.

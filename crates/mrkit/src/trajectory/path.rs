@@ -386,6 +386,8 @@ mod tests {
     }
 
     #[test]
+    // 3.14159 is a deliberate near half turn just short of π, not a misspelt PI.
+    #[allow(clippy::approx_constant)]
     fn sampled_poses_match_the_exponentials() {
         // Rotation angles across the closed-form threshold, up to a near half turn, and a
         // pure translation.

@@ -1,5 +1,5 @@
 //! Shared generators for the Lie-group tests: a tiny deterministic RNG (no extra dependency) and
-//! the curated hard inputs of DESIGN.md.
+//! the curated hard inputs (near π, tiny angles, huge scales; docs/rigid_body.md, Numerics).
 #![allow(dead_code)]
 
 use mrkit::lie::so3;
