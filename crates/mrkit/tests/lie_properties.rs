@@ -1,5 +1,6 @@
 //! Property tests (proptest) of SO(3), SE(3), twists, wrenches and screws: the identities of
-//! the Lie groups (docs/rigid_body.md) at identity, near identity, on random elements and on the curated singular inputs.
+//! the Lie groups (docs/rigid_body.md) at identity, near identity, on random elements and on the
+//! curated singular inputs.
 
 mod lie_common;
 
