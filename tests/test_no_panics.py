@@ -23,9 +23,8 @@ import pytest
 CHUNKS = 6
 
 if __name__ != "__main__":
-    import numpy as np
 
-    import mrkit._core as core
+    pass
 
 
 def _callables() -> list[tuple[str, Any]]:
@@ -145,7 +144,7 @@ def _child(chunk: int) -> None:
             calls += 1
             try:
                 call(*args)
-            except BaseException as e:  # noqa: BLE001 - a panic is a BaseException
+            except BaseException as e:
                 if type(e).__name__ == "PanicException":
                     panics += 1
                     print(json.dumps({"panic": where, "msg": str(e)[:200]}), flush=True)
