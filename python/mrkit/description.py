@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import _core
+from . import _args, _core
 
 __all__ = ["RobotDescription"]
 
@@ -69,9 +69,9 @@ class RobotDescription:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        M = np.array(self.M, dtype=np.float64)
-        S = np.array(self.Slist, dtype=np.float64)
-        if S.ndim == 1:
+        M = _args.array("M", self.M, finite=False).copy()
+        S = _args.array("Slist", self.Slist, finite=False).copy()
+        if S.ndim == 1 and S.size % 6 == 0:
             S = S.reshape(6, -1)
         if M.shape != (4, 4):
             raise ValueError(f"M: expected (4, 4), got {M.shape}")
@@ -83,12 +83,14 @@ class RobotDescription:
         if (self.Mlist is None) != (self.Glist is None):
             raise ValueError("Mlist and Glist: give both or neither")
         if self.Mlist is not None and self.Glist is not None:
-            Ml = np.array(self.Mlist, dtype=np.float64)
-            Gl = np.array(self.Glist, dtype=np.float64)
+            Ml = _args.array("Mlist", self.Mlist, finite=False).copy()
+            Gl = _args.array("Glist", self.Glist, finite=False).copy()
             if Ml.shape != (n + 1, 4, 4):
-                raise ValueError(f"Mlist: expected ({n + 1}, 4, 4), got {Ml.shape}")
+                raise ValueError(f"Mlist: expected ({n + 1}, 4, 4) for the {n} joints of Slist, "
+                                 f"got {Ml.shape}")
             if Gl.shape != (n, 6, 6):
-                raise ValueError(f"Glist: expected ({n}, 6, 6), got {Gl.shape}")
+                raise ValueError(f"Glist: expected ({n}, 6, 6) for the {n} joints of Slist, "
+                                 f"got {Gl.shape}")
             set_(self, "Mlist", Ml)
             set_(self, "Glist", Gl)
         kinds = []

@@ -46,15 +46,27 @@ def read_urdf_text(path_or_xml: PathOrXml) -> str:
     contents of the file it names."""
     if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
         return path_or_xml
+    if not isinstance(path_or_xml, (str, os.PathLike)):
+        raise TypeError("path_or_xml: expected URDF text or the path of a URDF file, got "
+                        f"{type(path_or_xml).__name__}")
     p = Path(path_or_xml)
     if not p.is_file():
-        raise ValueError(f"urdf: {str(path_or_xml)!r} is neither URDF text nor an existing file")
+        raise ValueError(f"path_or_xml: {str(path_or_xml)!r} is neither URDF text nor an "
+                         "existing file")
     return p.read_text(encoding="utf-8")
+
+
+def _link_name(name: str, x: Any) -> None:
+    """A link name argument is None (the default) or a string."""
+    if x is not None and not isinstance(x, str):
+        raise TypeError(f"{name}: expected a link name (str) or None, got {type(x).__name__}")
 
 
 def _chain_dict(path_or_xml: PathOrXml, base_link: str | None,
                 tip_link: str | None) -> dict[str, Any]:
     """The chain as the core's dict (with the mimic coupling)."""
+    _link_name("base_link", base_link)
+    _link_name("tip_link", tip_link)
     return dict(_core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link))
 
 
@@ -152,6 +164,9 @@ def to_urdf(
     >>> np.allclose(back.M, M), np.allclose(back.Glist, Glist), back.joint_types
     (True, True, ('continuous',))
     """
+    for name, x in (("robot_name", robot_name), ("base_link", base_link), ("tip_link", tip_link)):
+        if not isinstance(x, str) and not (x is None and name == "robot_name"):
+            raise TypeError(f"{name}: expected a string, got {type(x).__name__}")
     if isinstance(robot, tuple):
         M, S, Ml, Gl = robot
         robot = RobotDescription(robot_name or "mrkit_robot", M, S, Ml, Gl)

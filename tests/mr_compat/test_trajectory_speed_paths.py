@@ -275,7 +275,7 @@ def test_poses_are_used_as_given_up_to_the_dropin_tolerance(fn: str) -> None:
 def test_time_scaling_checks() -> None:
     for f in (mr.CubicTimeScaling, mr.QuinticTimeScaling):
         for Tf in (0, -1.0):
-            with pytest.raises(ValueError, match="^T: a duration must be positive"):
+            with pytest.raises(ValueError, match="^Tf: a duration must be positive"):
                 f(Tf, 0.5)
         with pytest.raises(ValueError, match="^t: contains NaN or infinite entries"):
             f(2.0, float("nan"))

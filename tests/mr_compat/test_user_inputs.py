@@ -331,5 +331,5 @@ def test_ik_rejects_negative_tolerances_and_euler_step_a_nan_dt():
     with pytest.raises(ValueError, match=r"^ev: expected a tolerance >= 0"):
         mr.IKinSpace(RRP_S, RRP_M, T, TH, 0.01, -1)
     for dt in (np.nan, np.inf):
-        with pytest.raises(ValueError, match="^dt: expected a finite time step"):
+        with pytest.raises(ValueError, match="^dt: expected a finite"):
             mr.EulerStep(T3, D3, DD3, dt)

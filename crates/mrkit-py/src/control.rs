@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, count_usize, flag, fmt_shape, mat, new_array, text, text_or};
+use crate::convert::{array, count_usize, flag, fmt_shape, mat, new_array, real, text, text_or};
 use crate::errors::{arg_error, py_result, shape_error, to_py, value_error};
 
 thread_local! {
@@ -329,7 +329,8 @@ fn _mr_computed_torque<'py>(
     let mut tau = vec![0.0; n];
     WS.with(|w| {
         let ws = &mut w.borrow_mut().0;
-        control::computed_torque(&li, ws, &th, &dth, &ei, &gv, &td, &dtd, &ddtd, &k, &mut tau)
+        control::computed_torque(&li, ws, &th, &dth, &ei, &gv, &td, &dtd, &ddtd, &k, &mut tau)?;
+        crate::dynamics::finite_dynamics(&tau)
     })
     .map_err(to_py)?;
     Ok(PyArray1::from_vec(py, tau))
@@ -377,9 +378,10 @@ fn _mr_simulate_control<'py>(
     Kp: &Bound<'py, PyAny>,
     Ki: &Bound<'py, PyAny>,
     Kd: &Bound<'py, PyAny>,
-    dt: f64,
+    dt: &Bound<'py, PyAny>,
     intRes: &Bound<'py, PyAny>,
 ) -> PyResult<(crate::batch::Arr<'py>, crate::batch::Arr<'py>)> {
+    let dt = real(dt, "dt")?;
     let int_res = count_usize(intRes, "intRes", 1)?;
     let s = screw_columns(Slist, "Slist")?;
     let n = s.len();

@@ -504,6 +504,65 @@ pub fn count_usize(obj: &Bound<'_, PyAny>, name: &str, min: u64) -> PyResult<usi
     usize::try_from(n).map_err(|_| arg_error(name, format!("{n} is too large")))
 }
 
+/// A real scalar argument (a tolerance, a time step, a duration, a timeout): a Python float or
+/// int, a NumPy real scalar or a 0-d real array. Anything else is a `TypeError` naming the
+/// argument (PyO3's extraction says only "must be real number" and lets a complex NumPy scalar
+/// through with a warning): None, strings, bytes, booleans, complex numbers, arrays with axes.
+/// An integer too large for float64 is a `ValueError` naming it (not an `OverflowError`). NaN
+/// and the infinities pass: callers check the range their argument allows.
+pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        return Ok(f.value());
+    }
+    let got = || {
+        obj.repr()
+            .map(|r| format!("{} {:.40}", type_name(obj), r.to_string()))
+            .unwrap_or_else(|_| type_name(obj))
+    };
+    let refuse = || arg_type_error(name, format!("expected a real number, got {}", got()));
+    if obj.is_instance_of::<PyBool>()
+        || obj.is_instance_of::<PyString>()
+        || obj.is_instance_of::<PyBytes>()
+        || obj.is_instance_of::<PyComplex>()
+    {
+        return Err(refuse());
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj.extract::<f64>().map_err(|_| {
+            arg_error(
+                name,
+                "expected a finite real number, got an integer too large for float64",
+            )
+        });
+    }
+    if let Ok(dtype) = obj.getattr("dtype") {
+        // NumPy scalars and arrays: real dtypes only, no axes.
+        let kind: String = dtype.getattr("kind")?.extract()?;
+        let ndim: usize = obj.getattr("ndim")?.extract()?;
+        if !"iuf".contains(kind.as_str()) || kind.len() != 1 || ndim != 0 {
+            return Err(refuse());
+        }
+    }
+    match obj.py().get_type::<PyFloat>().call1((obj,)) {
+        Ok(f) => f.extract(),
+        Err(e) if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) => {
+            Err(arg_error(
+                name,
+                "expected a finite real number, got a value too large for float64",
+            ))
+        }
+        Err(_) => Err(refuse()),
+    }
+}
+
+/// [`real`] for an optional argument (`None` or absent: `None`).
+pub fn real_opt(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<f64>> {
+    match obj {
+        Some(o) if !o.is_none() => real(o, name).map(Some),
+        _ => Ok(None),
+    }
+}
+
 /// A boolean flag argument: `True`/`False` or NumPy booleans; anything else (None, numbers,
 /// strings) is a `TypeError` naming the argument.
 pub fn flag(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<bool> {

@@ -22,7 +22,7 @@ use pyo3::types::{PyList, PyTuple};
 use crate::batch::{Arg, Arr, Input, batch_call, input, run_batch, with_ws};
 use crate::chain::PyOpenChain;
 use crate::convert::{
-    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, text, text_or,
+    ArrayArg, array, count_usize, fmt_shape, mat, new_array, new_filled, put, real, text, text_or,
 };
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
@@ -338,12 +338,13 @@ impl PyOpenChain {
         theta0: &Bound<'py, PyAny>,
         dtheta0: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
-        dt: f64,
+        dt: &Bound<'py, PyAny>,
         method: Option<&Bound<'py, PyAny>>,
         substeps: Option<&Bound<'py, PyAny>>,
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Arr<'py>, Arr<'py>)> {
+        let dt = real(dt, "dt")?;
         let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
         let (li, _) = self.li()?;
         let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
@@ -370,15 +371,21 @@ fn simulate_impl<'py>(
     drop_last: bool,
 ) -> PyResult<(Arr<'py>, Arr<'py>)> {
     let n = li.g_list.len();
-    let t0 = array(theta0, "thetalist")?;
-    let d0 = array(dtheta0, "dthetalist")?;
+    // The argument names of the caller: the drop-in's, or those of `OpenChain.simulate`.
+    let [theta_arg, dtheta_arg, tau_arg, ftip_arg] = if drop_last {
+        ["thetalist", "dthetalist", "taumat", "Ftipmat"]
+    } else {
+        ["theta0", "dtheta0", "tau", "f_tip"]
+    };
+    let t0 = array(theta0, theta_arg)?;
+    let d0 = array(dtheta0, dtheta_arg)?;
     let t0d = t0.exact(&[n], &format!("({n},) joint values"))?;
     let d0d = d0.exact(&[n], &format!("({n},) joint values"))?;
-    let ta = array(tau, "taumat")?;
+    let ta = array(tau, tau_arg)?;
     let s = ta.shape();
     if s.len() != 2 || s[1] != n {
         return Err(arg_error(
-            "taumat",
+            tau_arg,
             format!(
                 "expected (N, {n}) joint torques, one row per time step, got {}",
                 fmt_shape(&s)
@@ -387,15 +394,15 @@ fn simulate_impl<'py>(
     }
     let mut rows = s[0];
     let tad = ta.data()?;
-    let ft = f_tip.map(|f| array(f, "Ftipmat")).transpose()?;
+    let ft = f_tip.map(|f| array(f, ftip_arg)).transpose()?;
     let ftd = match &ft {
         Some(a) => {
             let fs = a.shape();
             if fs != [rows, 6] {
                 return Err(arg_error(
-                    "Ftipmat",
+                    ftip_arg,
                     format!(
-                        "expected ({rows}, 6) wrenches, one row per torque row, got {}",
+                        "expected ({rows}, 6) wrenches, one row per row of {tau_arg}, got {}",
                         fmt_shape(&fs)
                     ),
                 ));
@@ -579,7 +586,8 @@ fn _mr_inverse_dynamics<'py>(
             &zeros[..]
         };
         let f = if has_f { Some(wrench(v[k])) } else { None };
-        dynamics::rnea(li, ws, v[0], d, dd, &gv, f.as_ref(), o)
+        dynamics::rnea(li, ws, v[0], d, dd, &gv, f.as_ref(), o)?;
+        finite_dynamics(o)
     })
 }
 
@@ -599,8 +607,26 @@ fn _mr_mass_matrix<'py>(
     let t = array(thetalist, "thetalist")?;
     let ins = [vec_arg(&t, n)?];
     run_batch(py, &ins, &[n, n], |ws, v, o| {
-        dynamics::crba(li, ws, v[0], o)
+        dynamics::crba(li, ws, v[0], o)?;
+        finite_dynamics(o)
     })
+}
+
+/// The drop-in's raw lists are not tested for SE(3) membership (as in the reference), so link
+/// frames or screw axes of huge but finite magnitude (1e140), like joint values near 1e308,
+/// overflow float64 in the products of the recursions: a non-finite result from the (finite,
+/// checked) inputs is the error of a computation that cannot proceed (`RuntimeError`), never
+/// returned silently.
+pub(crate) fn finite_dynamics(o: &[f64]) -> mrkit::Result<()> {
+    if o.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(MrError::numerical(
+            "dynamics: the result overflows float64 (NaN or infinite values from finite inputs: \
+             joint values, link frames (Mlist), inertias (Glist) or screw axes (Slist) far too \
+             large)",
+        ))
+    }
 }
 
 /// ForwardDynamics on raw lists.

@@ -11,7 +11,9 @@ use pyo3::prelude::*;
 
 use crate::batch::{Arr, theta_map};
 use crate::chain::{PyOpenChain, screw_columns, transform};
-use crate::convert::{array, count, count_usize, flag, fmt_shape, mat, new_array, put, text_or};
+use crate::convert::{
+    array, count, count_usize, flag, fmt_shape, mat, new_array, put, real, real_opt, text_or,
+};
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
@@ -24,23 +26,24 @@ thread_local! {
 /// timeout through [`timeout_arg`].
 #[allow(clippy::too_many_arguments)]
 fn ik_options(
-    tol_orientation: f64,
-    tol_position: f64,
+    tol_orientation: Option<&Bound<'_, PyAny>>,
+    tol_position: Option<&Bound<'_, PyAny>>,
     position_only: Option<&Bound<'_, PyAny>>,
     respect_limits: Option<&Bound<'_, PyAny>>,
     max_iterations_per_start: Option<&Bound<'_, PyAny>>,
     max_iterations: Option<&Bound<'_, PyAny>>,
     max_restarts: Option<&Bound<'_, PyAny>>,
     seed: Option<&Bound<'_, PyAny>>,
-    timeout: Option<f64>,
+    timeout: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<ik::IkOptions> {
     let d = ik::IkOptions::default();
     let flag_or = |o: Option<&Bound<'_, PyAny>>, name, v| o.map_or(Ok(v), |o| flag(o, name));
     let count_or =
         |o: Option<&Bound<'_, PyAny>>, name, min, v| o.map_or(Ok(v), |o| count_usize(o, name, min));
+    let tol_or = |o: Option<&Bound<'_, PyAny>>, name, v| o.map_or(Ok(v), |o| real(o, name));
     let opts = ik::IkOptions {
-        tol_orientation,
-        tol_position,
+        tol_orientation: tol_or(tol_orientation, "tol_orientation", d.tol_orientation)?,
+        tol_position: tol_or(tol_position, "tol_position", d.tol_position)?,
         position_only: flag_or(position_only, "position_only", d.position_only)?,
         respect_limits: flag_or(respect_limits, "respect_limits", d.respect_limits)?,
         max_iterations_per_start: count_or(
@@ -52,7 +55,7 @@ fn ik_options(
         max_iterations: count_or(max_iterations, "max_iterations", 0, d.max_iterations)?,
         max_restarts: count_or(max_restarts, "max_restarts", 0, d.max_restarts)?,
         seed: seed.map_or(Ok(d.seed), |o| count(o, "seed", 0))?,
-        timeout: timeout_arg(timeout)?,
+        timeout: timeout_arg(real_opt(timeout, "timeout")?)?,
     };
     py_result(opts.validate())?;
     Ok(opts)
@@ -212,7 +215,8 @@ impl PyOpenChain {
     /// Rank of the Jacobian at θ (the same in both frames): singular values above `tol`
     /// (default σ_max · max(6, n) · ε).
     #[pyo3(signature = (theta, tol=None))]
-    fn rank(&self, theta: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<usize> {
+    fn rank(&self, theta: &Bound<'_, PyAny>, tol: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+        let tol = real_opt(tol, "tol")?;
         let th = self.theta1(theta)?;
         let mut cols = vec![Vector6::zeros(); self.n()];
         py_result(jacobian::jacobian_space(&self.inner, &th, &mut cols))?;
@@ -221,7 +225,11 @@ impl PyOpenChain {
 
     /// Whether θ is a singularity: rank J(θ) < min(6, n) (section 5.3).
     #[pyo3(signature = (theta, tol=None))]
-    fn is_singular(&self, theta: &Bound<'_, PyAny>, tol: Option<f64>) -> PyResult<bool> {
+    fn is_singular(
+        &self,
+        theta: &Bound<'_, PyAny>,
+        tol: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<bool> {
         Ok(self.rank(theta, tol)? < self.n().min(6))
     }
 
@@ -286,20 +294,20 @@ impl PyOpenChain {
         py: Python<'py>,
         T_target: &Bound<'py, PyAny>,
         theta0: Option<&Bound<'py, PyAny>>,
-        tol_orientation: f64,
-        tol_position: f64,
+        tol_orientation: &Bound<'py, PyAny>,
+        tol_position: &Bound<'py, PyAny>,
         position_only: &Bound<'py, PyAny>,
         respect_limits: &Bound<'py, PyAny>,
         max_iterations_per_start: &Bound<'py, PyAny>,
         max_iterations: &Bound<'py, PyAny>,
         max_restarts: &Bound<'py, PyAny>,
         seed: &Bound<'py, PyAny>,
-        timeout: Option<f64>,
+        timeout: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Arr<'py>, bool, usize, usize, f64, f64)> {
         let n = self.n();
         let opts = ik_options(
-            tol_orientation,
-            tol_position,
+            Some(tol_orientation),
+            Some(tol_position),
             Some(position_only),
             Some(respect_limits),
             Some(max_iterations_per_start),
@@ -344,7 +352,7 @@ impl PyOpenChain {
     // The count and flag arguments are taken as Python objects (their converters name the
     // argument in every error), with their defaults filled in here and shown by the text
     // signature.
-    #[pyo3(signature = (T_target, theta0=None, tol_orientation=1e-9, tol_position=1e-9,
+    #[pyo3(signature = (T_target, theta0=None, tol_orientation=None, tol_position=None,
         position_only=None, respect_limits=None, max_iterations_per_start=None,
         max_iterations=None, max_restarts=None, seed=None, timeout=None),
         text_signature = "($self, T_target, theta0=None, tol_orientation=1e-9, \
@@ -357,15 +365,15 @@ impl PyOpenChain {
         py: Python<'py>,
         T_target: &Bound<'py, PyAny>,
         theta0: Option<&Bound<'py, PyAny>>,
-        tol_orientation: f64,
-        tol_position: f64,
+        tol_orientation: Option<&Bound<'py, PyAny>>,
+        tol_position: Option<&Bound<'py, PyAny>>,
         position_only: Option<&Bound<'py, PyAny>>,
         respect_limits: Option<&Bound<'py, PyAny>>,
         max_iterations_per_start: Option<&Bound<'py, PyAny>>,
         max_iterations: Option<&Bound<'py, PyAny>>,
         max_restarts: Option<&Bound<'py, PyAny>>,
         seed: Option<&Bound<'py, PyAny>>,
-        timeout: Option<f64>,
+        timeout: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Arr<'py>> {
         let n = self.n();
         let opts = ik_options(

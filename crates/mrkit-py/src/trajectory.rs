@@ -20,7 +20,7 @@ use pyo3::types::{PyBool, PyCapsule, PyFloat, PyInt, PyList};
 use std::os::raw::c_int;
 
 use crate::chain::transform;
-use crate::convert::{array, count_usize, fmt_shape, map_batch, new_array, put};
+use crate::convert::{array, count_usize, fmt_shape, map_batch, new_array, put, real};
 use crate::errors::{arg_error, py_result, to_py};
 
 /// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
@@ -952,19 +952,6 @@ fn pose_list<'py>(
     Ok(unsafe { list.cast_into_unchecked() })
 }
 
-/// `float(obj)`, with the common float and int arguments read directly.
-fn py_float(obj: &Bound<'_, PyAny>) -> PyResult<f64> {
-    if let Ok(f) = obj.cast::<PyFloat>() {
-        return Ok(f.value());
-    }
-    if obj.is_exact_instance_of::<PyInt>() {
-        if let Ok(v) = obj.extract::<f64>() {
-            return Ok(v);
-        }
-    }
-    obj.py().get_type::<PyFloat>().call1((obj,))?.extract()
-}
-
 /// The number of points: an integer >= 2 (`int(N) == N`, booleans refused).
 fn points(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     let bad = || -> PyResult<usize> {
@@ -1021,9 +1008,11 @@ fn cubic_method(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
                 Ok(5) => return Ok(false),
                 _ => {}
             }
-        } else if obj.eq(3)? {
+        } else if obj.eq(3).unwrap_or(false) {
+            // `unwrap_or`: a comparison that raises (an array's ambiguous truth value) is no
+            // method number.
             return Ok(true);
-        } else if obj.eq(5)? {
+        } else if obj.eq(5).unwrap_or(false) {
             return Ok(false);
         }
     }
@@ -1087,7 +1076,7 @@ fn samples(
 ) -> PyResult<Scaling> {
     let n = points(n)?;
     let cubic = cubic_method(method)?;
-    py_result(time_scaling::check_duration("T", py_float(tf)?))?;
+    py_result(time_scaling::check_duration("Tf", real(tf, "Tf")?))?;
     Ok(Scaling {
         n,
         cubic,
@@ -1140,6 +1129,14 @@ fn mr_joint_trajectory<'py>(
     let (a, b) = (a.data_raw()?, b.data_raw()?);
     let (a, b): (&[f64], &[f64]) = (&a, &b);
     let dof = a.len();
+    // A sample count whose (N, n) array cannot exist is refused before NumPy is asked for it.
+    if n.checked_mul(dof.max(1) * std::mem::size_of::<f64>())
+        .is_none_or(|b| b > isize::MAX as usize)
+    {
+        return Err(PyMemoryError::new_err(format!(
+            "N: {n} samples of {dof} joint values do not fit in memory"
+        )));
+    }
     let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;
     if dof > 0 {
         // SAFETY: a fresh C-contiguous (n, dof) array no one else has seen yet.
@@ -1218,8 +1215,8 @@ fn scaling_at<'py>(
     t: &Bound<'py, PyAny>,
     f: fn(f64) -> f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let tf = py_float(tf)?;
-    py_result(time_scaling::check_duration("T", tf))?;
+    let tf = real(tf, "Tf")?;
+    py_result(time_scaling::check_duration("Tf", tf))?;
     let scalar = if let Ok(x) = t.cast::<PyFloat>() {
         Some(x.value())
     } else if t.is_instance_of::<PyInt>() {

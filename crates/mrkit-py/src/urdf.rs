@@ -7,11 +7,11 @@ use mrkit::model::{Joint, JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyString};
 
 use crate::chain::{PyOpenChain, check_inertias, matrices6, screw_columns, transform, transforms};
-use crate::convert::{new_array, put};
-use crate::errors::py_result;
+use crate::convert::{new_array, put, text, text_or, type_name};
+use crate::errors::{arg_type_error, py_result};
 
 fn mat4_array<'py>(py: Python<'py>, ms: &[Matrix4<f64>]) -> PyResult<Bound<'py, PyAny>> {
     let mut d = vec![0.0; 16 * ms.len()];
@@ -209,25 +209,50 @@ fn chain_from_mr(
     py_result(chain.with_inertias(transforms(Mlist, "Mlist")?, matrices6(Glist, "Glist")?))
 }
 
-fn names(
-    robot_name: &str,
-    link_names: Option<Vec<String>>,
-    base_link: &str,
-    tip_link: &str,
-) -> UrdfNames {
-    UrdfNames {
-        robot_name: robot_name.to_string(),
-        link_names: link_names.unwrap_or_default(),
-        base_link: base_link.to_string(),
-        tip_link: tip_link.to_string(),
-    }
+/// The names of a written URDF, through the named string converters (`None`: the default).
+fn names<'py>(
+    robot_name: Option<&Bound<'py, PyAny>>,
+    link_names: Option<&Bound<'py, PyAny>>,
+    base_link: Option<&Bound<'py, PyAny>>,
+    tip_link: Option<&Bound<'py, PyAny>>,
+) -> PyResult<UrdfNames> {
+    let given = |o: Option<&Bound<'py, PyAny>>| -> Option<Bound<'py, PyAny>> {
+        o.filter(|o| !o.is_none()).cloned()
+    };
+    let links = match given(link_names) {
+        None => Vec::new(),
+        Some(l) if l.is_instance_of::<PyString>() => {
+            return Err(arg_type_error(
+                "link_names",
+                "expected a sequence of link names, got one string",
+            ));
+        }
+        Some(l) => l
+            .try_iter()
+            .map_err(|_| {
+                arg_type_error(
+                    "link_names",
+                    format!("expected a sequence of link names, got {}", type_name(&l)),
+                )
+            })?
+            .map(|item| text(&item?, "link_names"))
+            .collect::<PyResult<Vec<_>>>()?,
+    };
+    Ok(UrdfNames {
+        robot_name: text_or(given(robot_name).as_ref(), "robot_name", "mrkit_robot")?,
+        link_names: links,
+        base_link: text_or(given(base_link).as_ref(), "base_link", "base_link")?,
+        tip_link: text_or(given(tip_link).as_ref(), "tip_link", "tip")?,
+    })
 }
 
 /// Write a URDF from the reference's lists and optional names and limits.
 #[pyfunction]
 #[pyo3(signature = (M, Slist, Mlist, Glist, joint_names=None, lower=None, upper=None,
-    velocity=None, effort=None, link_names=None, robot_name="mrkit_robot",
-    base_link="base_link", tip_link="tip"))]
+    velocity=None, effort=None, link_names=None, robot_name=None, base_link=None, tip_link=None),
+    text_signature = "(M, Slist, Mlist, Glist, joint_names=None, lower=None, upper=None, \
+    velocity=None, effort=None, link_names=None, robot_name=\"mrkit_robot\", \
+    base_link=\"base_link\", tip_link=\"tip\")")]
 #[allow(non_snake_case, clippy::too_many_arguments)]
 fn mr_to_urdf(
     M: &Bound<'_, PyAny>,
@@ -239,18 +264,16 @@ fn mr_to_urdf(
     upper: Option<Vec<f64>>,
     velocity: Option<Vec<f64>>,
     effort: Option<Vec<f64>>,
-    link_names: Option<Vec<String>>,
-    robot_name: &str,
-    base_link: &str,
-    tip_link: &str,
+    link_names: Option<&Bound<'_, PyAny>>,
+    robot_name: Option<&Bound<'_, PyAny>>,
+    base_link: Option<&Bound<'_, PyAny>>,
+    tip_link: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<String> {
+    let names = names(robot_name, link_names, base_link, tip_link)?;
     let chain = chain_from_mr(M, Slist, Mlist, Glist)?;
     let joints = joints_from(&chain, joint_names, lower, upper, velocity, effort)?;
     let chain = py_result(chain.with_joints(joints))?;
-    py_result(write_urdf(
-        &chain,
-        &names(robot_name, link_names, base_link, tip_link),
-    ))
+    py_result(write_urdf(&chain, &names))
 }
 
 #[pymethods]
@@ -304,19 +327,19 @@ impl PyOpenChain {
 
     /// This chain as a URDF document (needs inertias; see `mrkit.urdf.to_urdf`). Link names
     /// default to link1..linkn, the end-effector frame is the massless `tip_link`.
-    #[pyo3(signature = (robot_name="mrkit_robot", link_names=None, base_link="base_link",
-        tip_link="tip"))]
+    // The names through their converters (`None`: the defaults shown by the text signature).
+    #[pyo3(signature = (robot_name=None, link_names=None, base_link=None, tip_link=None),
+        text_signature = "($self, robot_name=\"mrkit_robot\", link_names=None, \
+        base_link=\"base_link\", tip_link=\"tip\")")]
     fn to_urdf(
         &self,
-        robot_name: &str,
-        link_names: Option<Vec<String>>,
-        base_link: &str,
-        tip_link: &str,
+        robot_name: Option<&Bound<'_, PyAny>>,
+        link_names: Option<&Bound<'_, PyAny>>,
+        base_link: Option<&Bound<'_, PyAny>>,
+        tip_link: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<String> {
-        py_result(write_urdf(
-            &self.inner,
-            &names(robot_name, link_names, base_link, tip_link),
-        ))
+        let names = names(robot_name, link_names, base_link, tip_link)?;
+        py_result(write_urdf(&self.inner, &names))
     }
 
     /// Joint names, kinds ("revolute"/"prismatic") and limits as a dict of lists.

@@ -83,6 +83,10 @@ def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, F
         joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist), g, Ftipmat, Mlist, Glist,
         Slist, thetamatd, dthetamatd, ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt,
         intRes)
+    try:
+        plot = bool(plot)
+    except (TypeError, ValueError):  # an array of several flags
+        raise TypeError(f"plot: expected True or False, got {type(plot).__name__}") from None
     if not plot:
         return taumat, thetamat
     from ..control.plot import plot_joint_tracking

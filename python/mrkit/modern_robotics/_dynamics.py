@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _core
+from .. import _args, _core
 from ._layout import joint_vector
 
 __all__ = ['InverseDynamics', 'MassMatrix', 'VelQuadraticForces', 'GravityForces', 'EndEffectorForces', 'ForwardDynamics', 'EulerStep', 'InverseDynamicsTrajectory', 'ForwardDynamicsTrajectory']
@@ -133,9 +133,7 @@ def EulerStep(thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLik
     >>> mr.EulerStep([0.1, 0.1, 0.1], [0.1, 0.2, 0.3], [2, 1.5, 1], 0.1)
     (array([0.11, 0.12, 0.13]), array([0.3 , 0.35, 0.4 ]))
     """
-    h = float(dt)
-    if not np.isfinite(h):
-        raise ValueError(f"dt: expected a finite time step, got {h}")
+    h = _args.real("dt", dt)
     shape = getattr(thetalist, "shape", None)
     if shape is not None and len(shape) == 2 and 1 in shape:
         # Columns or rows, as the reference accepts them when all three agree.
@@ -166,10 +164,23 @@ def InverseDynamicsTrajectory(thetamat: ArrayLike, dthetamat: ArrayLike, ddtheta
            [2.],
            [4.]])
     """
-    th = np.asarray(thetamat, dtype=float)
+    # The rows are checked here, under the user's names (the binding's are those of
+    # InverseDynamics: thetalist, ..., Ftip).
+    th = _args.array("thetamat", thetamat)
     if th.ndim != 2:
         raise ValueError(f"thetamat: expected (N, n) joint values, one row per time step, got {th.shape}")
-    return _core._mr_inverse_dynamics(th, dthetamat, ddthetamat, g, Ftipmat, Mlist, Glist, Slist)
+    S = np.shape(Slist) if isinstance(Slist, np.ndarray) else ()
+    if len(S) == 2 and S[0] == 6 and th.shape[1] != S[1]:
+        raise ValueError(f"thetamat: expected (N, {S[1]}) rows for the {S[1]} screw axes of "
+                         f"Slist, got {th.shape}")
+    rows = [th]
+    for name, x, want in (("dthetamat", dthetamat, th.shape), ("ddthetamat", ddthetamat, th.shape),
+                          ("Ftipmat", Ftipmat, (th.shape[0], 6))):
+        a = _args.array(name, x)
+        if a.shape != want:
+            raise ValueError(f"{name}: expected {want}, one row per row of thetamat, got {a.shape}")
+        rows.append(a)
+    return _core._mr_inverse_dynamics(*rows[:3], g, rows[3], Mlist, Glist, Slist)
 
 
 def ForwardDynamicsTrajectory(thetalist: ArrayLike, dthetalist: ArrayLike, taumat: ArrayLike,
@@ -191,4 +202,5 @@ def ForwardDynamicsTrajectory(thetalist: ArrayLike, dthetalist: ArrayLike, tauma
     (array([0.  , 0.  , 0.01]), array([0. , 0.1, 0.2]))
     """
     return _core._mr_forward_dynamics_trajectory(thetalist, dthetalist, taumat, g, Ftipmat,
-                                                 Mlist, Glist, Slist, float(dt), intRes)
+                                                 Mlist, Glist, Slist, _args.real("dt", dt),
+                                                 intRes)

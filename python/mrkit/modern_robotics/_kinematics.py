@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import _core
+from .. import _args, _core
 from ._layout import joint_vector
 
 __all__ = ['FKinBody', 'FKinSpace', 'JacobianBody', 'JacobianSpace', 'IKinBody', 'IKinSpace']
@@ -31,7 +31,7 @@ __all__ = ['FKinBody', 'FKinSpace', 'JacobianBody', 'JacobianSpace', 'IKinBody',
 def _tol(x: Any, name: str) -> float:
     """An IK tolerance: a real number >= 0 (the reference iterates 20 times with a negative one
     and reports failure; NaN would never stop)."""
-    v = float(x)
+    v = _args.real(name, x)
     if not v >= 0.0:
         raise ValueError(f"{name}: expected a tolerance >= 0, got {v}")
     return v

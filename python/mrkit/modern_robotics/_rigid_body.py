@@ -65,4 +65,7 @@ def NearZero(z: Any) -> Any:
     >>> mr.NearZero(-1e-7)
     True
     """
-    return abs(z) < 1e-6
+    try:
+        return abs(z) < 1e-6
+    except TypeError:
+        raise TypeError(f"z: expected a number or an array of numbers, got {type(z).__name__}") from None

@@ -82,13 +82,20 @@ pub(crate) fn aba_unchecked(
         let ii = &ws.inertia[i];
         let scale = (0..6).fold(0.0f64, |m, k| m.max(ii[(k, k)].abs()));
         if !(d > 1e-14 * scale.max(f64::MIN_POSITIVE)) || !d.is_finite() {
-            return Err(MrError::SingularMassMatrix {
-                joint: i,
-                msg: format!(
+            // The message names the inputs the articulated inertias come from.
+            let msg = if d.is_finite() {
+                format!(
                     "forward dynamics: the mass matrix is singular (the links beyond joint {i} \
-                     have no inertia about its axis, D = {d:e})"
-                ),
-            });
+                     have no inertia about its axis, D = {d:e}; see Glist, Mlist and Slist)"
+                )
+            } else {
+                format!(
+                    "forward dynamics: the articulated inertia about joint {i} is not finite \
+                     (D = {d:e}): the link frames, inertias or screw axes (Mlist, Glist, Slist) \
+                     are too large for float64"
+                )
+            };
+            return Err(MrError::SingularMassMatrix { joint: i, msg });
         }
         let uu = tau[i] - ai.dot(&ws.f[i]);
         ws.u[i] = u;

@@ -404,7 +404,10 @@ pub(crate) fn build_link_inertias(
     if m_list.len() != n + 1 {
         return Err(MrError::shape(
             "Mlist",
-            format!("{} link frames M_(i-1,i) (n + 1 for n = {n} joints)", n + 1),
+            format!(
+                "{} link frames M_(i-1,i) (n + 1 for the n = {n} screw axes of Slist)",
+                n + 1
+            ),
             format!("{}", m_list.len()),
         ));
     }
