@@ -73,35 +73,12 @@ DOCUMENTED_INFINITE = {
 #: Defects fixed on other branches (issue 14), skipped here until those branches are merged:
 #: (callable, argument, hostile kind, class) patterns -> the fix that removes them.
 #: Known hangs are not run (each would cost the whole timeout).
-HOSTILE = "branch hostile: Rust core and bindings"
 KNOWN_ELSEWHERE: dict[tuple[str, str, str, str], str] = {
-    ("mr.IKin*", "*list", "*big", "hang"): HOSTILE + " (IK stops on non-finite values)",
-    ("mr.IKin*", "*", "*", "nonfinite"): HOSTILE + " (IK stops on non-finite values)",
-    ("OpenChain.ik", "timeout", "*", "panic"): HOSTILE + " (ik timeout Duration panic)",
-    ("so3.project", "M", "subnormal", "nonfinite"): HOSTILE + " (subnormal projections)",
-    ("so3.distance", "M", "subnormal", "nonfinite"): HOSTILE + " (subnormal projections)",
-    ("se3.project", "M", "subnormal", "nonfinite"): HOSTILE + " (subnormal projections)",
-    ("se3.distance", "M", "subnormal", "nonfinite"): HOSTILE + " (subnormal projections)",
-    ("mr.ProjectToS?3", "mat", "subnormal", "nonfinite"): HOSTILE + " (subnormal projections)",
-    ("mr.*", "[MS]list", "large", "nonfinite"): HOSTILE + " (dynamics overflow from 1e140 inputs)",
-    ("mr.*", "[MS]list", "drawn", "nonfinite"): HOSTILE + " (dynamics overflow from 1e140 inputs)",
-    ("mr.JointTrajectory", "N", "drawn", "hang"): HOSTILE + " (bounds on counts)",
-    ("mr.ForwardDynamicsTrajectory", "intRes", "drawn", "hang"): HOSTILE + " (bounds on counts)",
-    ("OpenChain.simulate", "substeps", "drawn", "hang"): HOSTILE + " (bounds on counts)",
     ("trajectory.time_optimal", "grid", "drawn", "hang"): "branch topp (time_optimal(grid=2**63))",
-    ("mr.JointTrajectory", "*", "unaligned", "wrong"): HOSTILE + " (unaligned arrays in trajectory bindings)",
-    ("mr.JointTrajectory", "theta*", "*none", "nonfinite"): "branch dropin (None becomes NaN in mr.JointTrajectory)",
     ("trajectory.motion_cone", "m", "*", "nonfinite"): "branch topp (motion cone of a zero or subnormal m)",
-    # unclear messages of code owned by the other branches (PyO3 extraction messages such as
-    # "'None' is not an instance of 'str'", core parameter names, OverflowError counts)
-    ("OpenChain.*", "*", "*", "unclear"): HOSTILE + " (binding messages and counts)",
     ("trajectory.time_optimal", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
     ("trajectory.TimeOptimalProblem*", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
     ("trajectory.motion_cone", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
-    ("urdf.*", "*", "*", "unclear"): "branch urdf (URDF arguments)",
-    ("OpenChain.from_urdf", "*", "*", "unclear"): "branch urdf (URDF arguments)",
-    ("description.*", "*", "*", "unclear"): "branch urdf (RobotDescription arguments)",
-    ("mr.*", "*", "*", "unclear"): "branch dropin (mrkit.modern_robotics arguments)",
 }
 
 

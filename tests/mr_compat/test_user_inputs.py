@@ -333,3 +333,92 @@ def test_ik_rejects_negative_tolerances_and_euler_step_a_nan_dt():
     for dt in (np.nan, np.inf):
         with pytest.raises(ValueError, match="^dt: expected a finite"):
             mr.EulerStep(T3, D3, DD3, dt)
+
+
+# ------------------------------------------------------------ fuzz findings (issue 14)
+
+
+def _ur5_lists():
+    d = mrkit.robots.description("ur5")
+    return d.Mlist, d.Glist, d.Slist
+
+
+@pytest.mark.parametrize("name, call", [
+    ("eomg", lambda x: mr.IKinSpace(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], x, 1e-3)),
+    ("ev", lambda x: mr.IKinBody(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], 1e-3, x)),
+    ("dt", lambda x: mr.EulerStep([0.1], [0.2], [0.3], x)),
+    ("Tf", lambda x: mr.JointTrajectory([0.0], [1.0], x, 3, 3)),
+    ("Tf", lambda x: mr.ScrewTrajectory(np.eye(4), np.eye(4), x, 3, 5)),
+    ("Tf", lambda x: mr.QuinticTimeScaling(x, 0.5)),
+])
+@pytest.mark.parametrize("bad", [None, "abc", {"a": 1}, 1 + 1j, np.ones(2), 10**400])
+def test_real_parameters_name_the_argument(name, call, bad):
+    with pytest.raises((TypeError, ValueError), match=f"^{name}: expected a"):
+        call(bad)
+
+
+def test_dropin_scalings_name_tf_and_n():
+    with pytest.raises(TypeError, match="^Tf: expected a real number"):
+        mr.CubicTimeScaling("x", 0.5)
+    with pytest.raises(ValueError, match="^Tf: a duration must be positive"):
+        mr.CartesianTrajectory(np.eye(4), np.eye(4), -1.0, 3, 3)
+    with pytest.raises(ValueError, match="^N: expected an integer number of points"):
+        mr.JointTrajectory([0.0], [1.0], 2.0, "a", 3)
+    with pytest.raises(ValueError, match="^method: expected 3 .cubic. or 5"):
+        mr.JointTrajectory([0.0], [1.0], 2.0, 3, np.array([3, 3]))
+    # a huge N is refused before anything is allocated
+    with pytest.raises(MemoryError, match="^N: 4611686018427387904 samples of 6 joint values"):
+        mr.JointTrajectory(np.zeros(6), np.ones(6), 2.0, 2**62, 3)
+
+
+def test_dropin_dynamics_overflow_is_a_runtime_error_not_nan():
+    Ml, Gl, Sl = _ur5_lists()
+    th = np.full(6, 0.1)
+    assert np.isfinite(ref.InverseDynamics(th, th, th, [0, 0, -9.8], np.zeros(6), Ml, Gl, Sl)).all()
+    with warnings.catch_warnings():  # the reference overflows to inf/NaN with a warning
+        warnings.simplefilter("ignore")
+        big = ref.MassMatrix(th, np.full_like(Ml, 1e140), Gl, Sl)
+    assert not np.isfinite(big).all()
+    with pytest.raises(RuntimeError, match="^dynamics: the result overflows float64"):
+        mr.MassMatrix(th, np.full_like(Ml, 1e140), Gl, Sl)
+    with pytest.raises(RuntimeError, match="^dynamics: the result overflows float64"):
+        mr.InverseDynamics(th, th, th, [0, 0, -9.8], np.zeros(6), Ml, Gl, np.full_like(Sl, 1e140))
+    with pytest.raises(RuntimeError, match="^dynamics: the result overflows float64"):
+        mr.VelQuadraticForces(th, np.full(6, 1e308), Ml, Gl, Sl)
+
+
+def test_dropin_forward_dynamics_singular_or_overflowing_mass_matrix_names_the_lists():
+    Ml, Gl, Sl = _ur5_lists()
+    th = np.full(6, 0.1)
+    with pytest.raises(np.linalg.LinAlgError, match="singular .*see Glist, Mlist and Slist"):
+        mr.ForwardDynamics(th, th, th, [0, 0, -9.8], np.zeros(6), Ml, np.zeros_like(Gl), Sl)
+    with pytest.raises(np.linalg.LinAlgError, match=r"not finite .*\(Mlist, Glist, Slist\)"):
+        mr.ForwardDynamics(th, th, th, [0, 0, -9.8], np.zeros(6), np.full_like(Ml, 1e308), Gl, Sl)
+    with pytest.raises(ValueError, match="^Mlist: expected 6 link frames .* screw axes of Slist"):
+        mr.MassMatrix(th[:5], Ml, Gl[:5], Sl[:, :5])
+
+
+def test_inverse_dynamics_trajectory_names_the_users_matrices():
+    Ml, Gl, Sl = _ur5_lists()
+    z = np.zeros((4, 6))
+    call = lambda **kw: mr.InverseDynamicsTrajectory(  # noqa: E731
+        kw.get("th", z), kw.get("dth", z), kw.get("ddth", z), [0, 0, -9.8], kw.get("F", z), Ml, Gl, Sl)
+    np.testing.assert_allclose(call(), ref.InverseDynamicsTrajectory(z, z, z, [0, 0, -9.8], z, Ml, Gl, Sl),
+                               rtol=1e-12, atol=1e-12)
+    with pytest.raises(TypeError, match="^thetamat: "):
+        call(th="abc")
+    with pytest.raises(ValueError, match=r"^thetamat: expected \(N, 6\) rows for the 6 screw axes"):
+        call(th=np.zeros((4, 5)))
+    with pytest.raises(ValueError, match=r"^dthetamat: expected \(4, 6\), one row per row of thetamat"):
+        call(dth=np.zeros((3, 6)))
+    with pytest.raises(ValueError, match="^ddthetamat: contains NaN"):
+        call(ddth=np.full((4, 6), np.nan))
+    with pytest.raises(ValueError, match=r"^Ftipmat: expected \(4, 6\)"):
+        call(F=np.zeros(6))
+
+
+def test_near_zero_names_z():
+    with pytest.raises(TypeError, match="^z: expected a number"):
+        mr.NearZero("abc")
+    assert mr.NearZero(1e-7) and not mr.NearZero(-1.0)
+    np.testing.assert_array_equal(mr.NearZero(np.array([1e-7, 1.0])), [True, False])
