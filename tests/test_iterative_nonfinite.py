@@ -65,7 +65,7 @@ def test_dropin_ik_still_solves_ordinary_and_degenerate_problems() -> None:
 
 
 def test_dropin_ik_nan_tolerance_never_counts_as_converged() -> None:
-    with pytest.raises(ValueError, match="eomg: expected a tolerance, got NaN"):
+    with pytest.raises(ValueError, match="eomg: expected a finite real number, got nan"):
         mr.IKinBody(np.eye(6)[:, :2], np.eye(4), np.eye(4), np.zeros(2), np.nan, 1e-6)
 
 

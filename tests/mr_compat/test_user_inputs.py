@@ -367,8 +367,9 @@ def test_dropin_scalings_name_tf_and_n():
     with pytest.raises(ValueError, match="^method: expected 3 .cubic. or 5"):
         mr.JointTrajectory([0.0], [1.0], 2.0, 3, np.array([3, 3]))
     # a huge N is refused before anything is allocated
-    with pytest.raises(MemoryError, match="^N: 4611686018427387904 samples of 6 joint values"):
-        mr.JointTrajectory(np.zeros(6), np.ones(6), 2.0, 2**62, 3)
+    for N in (2**62, 10**9):
+        with pytest.raises(MemoryError, match=f"^N: {N} samples of 6 joint values exceed the limit"):
+            mr.JointTrajectory(np.zeros(6), np.ones(6), 2.0, N, 3)
 
 
 def test_dropin_dynamics_overflow_is_a_runtime_error_not_nan():

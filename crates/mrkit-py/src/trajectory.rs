@@ -1129,12 +1129,12 @@ fn mr_joint_trajectory<'py>(
     let (a, b) = (a.data_raw()?, b.data_raw()?);
     let (a, b): (&[f64], &[f64]) = (&a, &b);
     let dof = a.len();
-    // A sample count whose (N, n) array cannot exist is refused before NumPy is asked for it.
-    if n.checked_mul(dof.max(1) * std::mem::size_of::<f64>())
-        .is_none_or(|b| b > isize::MAX as usize)
-    {
+    // A sample count whose (N, n) array would hold more than 1e9 values (8 GB, and minutes to
+    // fill) is refused before NumPy is asked for it.
+    const MAX_VALUES: usize = 1_000_000_000;
+    if n.checked_mul(dof.max(1)).is_none_or(|k| k > MAX_VALUES) {
         return Err(PyMemoryError::new_err(format!(
-            "N: {n} samples of {dof} joint values do not fit in memory"
+            "N: {n} samples of {dof} joint values exceed the limit of {MAX_VALUES} values"
         )));
     }
     let out = new_uninit(py, &mut [intp(n)?, intp(dof)?])?;

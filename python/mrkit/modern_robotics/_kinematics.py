@@ -31,7 +31,7 @@ __all__ = ['FKinBody', 'FKinSpace', 'JacobianBody', 'JacobianSpace', 'IKinBody',
 def _tol(x: Any, name: str) -> float:
     """An IK tolerance: a real number >= 0 (the reference iterates 20 times with a negative one
     and reports failure; NaN would never stop)."""
-    v = _args.real(name, x)
+    v = _args.real(name, x, finite=False)
     if not v >= 0.0:
         raise ValueError(f"{name}: expected a tolerance >= 0, got {v}")
     return v
