@@ -570,7 +570,8 @@ def motion_cone(
     sdot: float,
 ) -> MotionCone:
     """The motion cone of ``tau = m sddot + c sdot^2 + g`` with ``tau_min <= tau <= tau_max`` at
-    speed ``sdot`` (the same core function the time-optimal solver uses).
+    speed ``sdot`` (the same core function the time-optimal solver uses). A row with ``m = 0``
+    does not bound ``sddot``: ``L = -inf`` or ``U = inf`` when no row does.
 
     Examples
     --------
@@ -581,9 +582,15 @@ def motion_cone(
     >>> mc.lower_joint.tolist(), mc.upper_joint.tolist(), mc.L, mc.U
     ([-22.0, -17.0], [-2.0, 3.0], -17.0, -2.0)
     """
-    arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (m, c, g, tau_min, tau_max)))
+    names = ("m", "c", "g", "tau_min", "tau_max")
+    vals = [_args.array(name, v) for name, v in zip(names, (m, c, g, tau_min, tau_max))]
+    try:
+        arrs = np.broadcast_arrays(*vals)
+    except ValueError:
+        shapes = ", ".join(f"{name} {v.shape}" for name, v in zip(names, vals))
+        raise ValueError(f"m, c, g, tau_min, tau_max: expected shapes that broadcast together, got {shapes}") from None
     rows = np.stack([a.reshape(-1) for a in arrs], axis=-1)
-    out = np.asarray(_core.motion_cone_rows(rows, float(sdot)))
+    out = np.asarray(_core.motion_cone_rows(rows, _args.real("sdot", sdot)))
     return MotionCone(out[:-1, 0], out[:-1, 1], float(out[-1, 0]), float(out[-1, 1]))
 
 

@@ -68,17 +68,13 @@ DOCUMENTED_INFINITE = {
     "urdf.load_urdf": "continuous joints have limits +-inf",
     "OpenChain.force_ellipsoid": "infinite semi-axes at a singularity",
     "OpenChain.manipulability_ellipsoid": "condition number inf at a singularity",
+    "trajectory.motion_cone": "rows with m = 0 leave sddot unbounded: L = -inf, U = inf",
 }
 
-#: Defects fixed on other branches (issue 14), skipped here until those branches are merged:
-#: (callable, argument, hostile kind, class) patterns -> the fix that removes them.
+#: Known defects not fixed yet, skipped with the reason (empty today; keep it empty):
+#: (callable, argument, hostile kind, class) patterns -> the fix that will remove them.
 #: Known hangs are not run (each would cost the whole timeout).
 KNOWN_ELSEWHERE: dict[tuple[str, str, str, str], str] = {
-    ("trajectory.time_optimal", "grid", "drawn", "hang"): "branch topp (time_optimal(grid=2**63))",
-    ("trajectory.motion_cone", "m", "*", "nonfinite"): "branch topp (motion cone of a zero or subnormal m)",
-    ("trajectory.time_optimal", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
-    ("trajectory.TimeOptimalProblem*", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
-    ("trajectory.motion_cone", "*", "*", "unclear"): "branch topp (time_optimal arguments)",
 }
 
 
