@@ -16,6 +16,7 @@ mod control;
 mod convert;
 mod dynamics;
 mod errors;
+mod ik_closed_form;
 mod kinematics;
 mod lie;
 mod mobile;
@@ -36,5 +37,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     urdf::register(m)?;
     closed_chains::register(m)?;
     mobile::register(m)?;
+    ik_closed_form::register(m)?;
     Ok(())
 }
