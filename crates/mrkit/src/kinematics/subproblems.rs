@@ -46,7 +46,7 @@ pub fn sp1(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> f64 {
 /// `exp([−ω1]θ1) q = c`; with `u = p − r`, `v = q − r`, `k = ω1ᵀω2`:
 /// `α = (k ω2ᵀu − ω1ᵀv)/(k² − 1)`, `β = (k ω1ᵀv − ω2ᵀu)/(k² − 1)`,
 /// `γ² = (|u|² − α² − β² − 2αβk)/|ω1 × ω2|²`. Then each angle is subproblem 1.
-/// Needs non-parallel axes (returns nothing otherwise).
+/// Needs non-parallel axes; returns nothing when they are parallel or when `|u| ≠ |v|`.
 pub fn sp2(a1: &Axis, a2: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -> Vec<(f64, f64)> {
     let r = a1.r;
     let (w1, w2) = (a1.w, a2.w);
@@ -62,7 +62,8 @@ pub fn sp2(a1: &Axis, a2: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -
     let beta = (k * w1.dot(&v) - w2.dot(&u)) / den;
     let g2 = (u.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * k) / x2;
     let scale = u.norm_squared().max(v.norm_squared()).max(1.0);
-    if g2 < -tol * scale {
+    // Rotations about axes through r keep the distance to r.
+    if g2 < -tol * scale || (u.norm() - v.norm()).abs() > tol.sqrt() * scale.sqrt() {
         return Vec::new();
     }
     let a1r = Axis { w: w1, r };
