@@ -16,15 +16,57 @@ pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
 
 #[pymethods]
 impl PyOpenChain {
-    /// The closed-form IK solver the chain admits ("spherical wrist", "three parallel axes"),
-    /// or None.
+    /// The closed-form inverse kinematics the chain admits, detected from its space screw axes
+    /// (tolerance 1e-9): ``"spherical wrist"`` (6R, axes 4, 5, 6 meeting in a point, Pieper's
+    /// condition, book section 6.1.1), ``"three parallel axes"`` (6R, axes 2, 3, 4 parallel and
+    /// axes 5, 6 meeting: the UR family), or None.
+    ///
+    /// Examples
+    /// --------
+    /// >>> from mrkit import robots
+    /// >>> robots.ur5().ik_closed_form
+    /// 'three parallel axes'
+    /// >>> robots.wam7().ik_closed_form is None
+    /// True
     #[getter]
     fn ik_closed_form(&self) -> Option<&'static str> {
         ClosedFormIk::detect(&self.inner).ok().map(|s| s.describe())
     }
 
-    /// Every distinct IK solution of a (4, 4) target as a (k, 6) array (k = 0: unreachable);
-    /// (..., 4, 4) targets give nested lists of such arrays.
+    /// Every distinct solution θ of ``fk(θ) = T`` in closed form (book section 6.1).
+    ///
+    /// The Paden-Kahan subproblems on the space screw axes: for a spherical wrist the wrist
+    /// centre ``p_w = T M⁻¹ w`` gives θ1..θ3, then ``e4 e5 e6 = (e1 e2 e3)⁻¹ T M⁻¹`` gives
+    /// θ4..θ6; for three parallel axes θ1, θ5, θ6, θ2, θ3, θ4 in turn. Each solution reaches
+    /// T to 1e-10 in every entry (after Newton steps when needed; failures are dropped), is
+    /// wrapped into the joint limits (into (-pi, pi] when that fits, else the nearest 2π shift
+    /// that fits; solutions with no fitting shift are dropped), and solutions equal modulo 2π
+    /// are merged.
+    ///
+    /// Parameters
+    /// ----------
+    /// T : (4, 4) or (..., 4, 4) array
+    ///     Target poses of {b} in {s}.
+    ///
+    /// Returns
+    /// -------
+    /// (k, 6) array for one target (k = 0 when T is unreachable, never an error), for a batch
+    /// nested lists with the batch shape holding one (k, 6) array per target.
+    ///
+    /// Raises ValueError for a chain with no closed form (the reason named), non-finite T or a
+    /// T that is not a rigid transform.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from mrkit import robots
+    /// >>> ur5 = robots.ur5()
+    /// >>> theta = np.array([0.1, -0.5, 0.9, 0.3, 1.2, -0.4])
+    /// >>> sols = ur5.ik_all(ur5.fk(theta))
+    /// >>> sols.shape
+    /// (8, 6)
+    /// >>> bool(np.abs(sols - theta).max(axis=1).min() < 1e-9)
+    /// True
     #[pyo3(name = "ik_all")]
     fn ik_all_py<'py>(
         &self,
