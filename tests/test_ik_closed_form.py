@@ -171,3 +171,35 @@ def test_bad_targets():
         chain.ik_all(np.eye(3))
     with pytest.raises(ValueError, match="T"):
         chain.ik_all(2 * np.eye(4))
+
+
+def _erd_ur(name):
+    import pathlib
+
+    import mrkit.urdf
+
+    root = pathlib.Path(np.__file__).parents[1] / "cmeel.prefix/share/example-robot-data/robots"
+    path = root / "ur_description/urdf" / f"{name}_robot.urdf"
+    if not path.exists():
+        pytest.skip("example-robot-data not installed")
+    return mrkit.urdf.load_urdf(str(path), tip_link="tool0").chain()
+
+
+@pytest.mark.parametrize("name", ["ur3", "ur5", "ur10", "ur5_joint_limited"])
+def test_ur_family_from_urdf(name):
+    chain = _erd_ur(name)
+    assert chain.ik_closed_form == "three parallel axes"
+    lo, hi = chain.joint_limits.T
+    rng = np.random.default_rng(6)
+    for _ in range(20):
+        th = rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
+        T = chain.fk(th)
+        sols = chain.ik_all(T)
+        assert len(sols) >= 1
+        assert max(np.abs(chain.fk(s) - T).max() for s in sols) <= 1e-10
+        assert np.all(sols >= lo - 1e-12) and np.all(sols <= hi + 1e-12)
+        assert _gap(sols, th).min() < 1e-7
+    guesses = rng.uniform(-np.pi, np.pi, (1000, 6))
+    r = chain.ik(np.broadcast_to(T, (1000, 4, 4)).copy(), guesses, max_restarts=0)
+    for t in r.theta[r.converged]:
+        assert _gap(sols, t).min() < 1e-6
