@@ -17,6 +17,7 @@ mod convert;
 mod derivatives;
 mod dynamics;
 mod errors;
+mod ik_closed_form;
 mod kinematics;
 mod lie;
 mod mobile;
@@ -38,5 +39,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     urdf::register(m)?;
     closed_chains::register(m)?;
     mobile::register(m)?;
+    ik_closed_form::register(m)?;
     Ok(())
 }
