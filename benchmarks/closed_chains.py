@@ -47,13 +47,19 @@ def main() -> None:
     row("IK, single call", median(sg.ik, [(t,) for t in T[:500]]))
     row("IK, batch of 10,000 (per pose)", per_item(lambda: sg.ik(T), N))
     r = sg.fk(L, near)
-    row("Newton FK, nearby guess, single call", median(sg.fk, list(zip(L[:500], near[:500]))),
-        f"(median {np.median(r.iterations):.0f} iterations, {r.converged.mean() * 100:.1f}% converged)")
+    row(
+        "Newton FK, nearby guess, single call",
+        median(sg.fk, list(zip(L[:500], near[:500]))),
+        f"(median {np.median(r.iterations):.0f} iterations, {r.converged.mean() * 100:.1f}% converged)",
+    )
     row("Newton FK, batch of 10,000 (per pose)", per_item(lambda: sg.fk(L, near), N))
     home = sg.home()
     r = sg.fk(L, home)
-    row("Newton FK from the home pose, single call", median(sg.fk, [(l, home) for l in L[:500]]),
-        f"(median {np.median(r.iterations):.0f} iterations, {r.converged.mean() * 100:.1f}% converged)")
+    row(
+        "Newton FK from the home pose, single call",
+        median(sg.fk, [(l, home) for l in L[:500]]),
+        f"(median {np.median(r.iterations):.0f} iterations, {r.converged.mean() * 100:.1f}% converged)",
+    )
     t0 = time.perf_counter()
     s = sg.fk_solutions(L[0], starts=200)
     row("fk_solutions, 200 starts", time.perf_counter() - t0, f"({s.count} distinct solutions)")

@@ -21,12 +21,12 @@ from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import pinocchio as pin  # noqa: E402
+import pinocchio as pin
 
-import robots  # noqa: E402
+import robots
 
 G = np.array([0.0, 0.0, -9.81])
 
@@ -44,7 +44,9 @@ def main() -> None:
     args = ap.parse_args()
     budget, repeats = (0.05, 3) if args.quick else (0.3, 7)
     rng = np.random.default_rng(0)
-    print(f"{'robot':6} {'operation':18} {'mrkit us':>10} {'pinocchio us':>13} {'ratio':>7}  max |diff|")
+    print(
+        f"{'robot':6} {'operation':18} {'mrkit us':>10} {'pinocchio us':>13} {'ratio':>7}  max |diff|"
+    )
     for name in ("ur5", "iiwa"):
         r = robots.build(name)
         model, data, chain, n = r.pin_model, r.pin_data, r.chain, r.n
@@ -60,10 +62,18 @@ def main() -> None:
         if max(err_r, err_a) > 1e-8:
             raise SystemExit(f"{name}: mrkit and Pinocchio disagree ({err_r:.2e}, {err_a:.2e})")
         rows = [
-            ("rnea_derivatives", lambda: chain.rnea_derivatives(q, v, a, g=G),
-             lambda: pin.computeRNEADerivatives(model, data, q, v, a), err_r),
-            ("aba_derivatives", lambda: chain.aba_derivatives(q, v, a, g=G),
-             lambda: pin.computeABADerivatives(model, data, q, v, a), err_a),
+            (
+                "rnea_derivatives",
+                lambda: chain.rnea_derivatives(q, v, a, g=G),
+                lambda: pin.computeRNEADerivatives(model, data, q, v, a),
+                err_r,
+            ),
+            (
+                "aba_derivatives",
+                lambda: chain.aba_derivatives(q, v, a, g=G),
+                lambda: pin.computeABADerivatives(model, data, q, v, a),
+                err_a,
+            ),
         ]
         for op, f_mr, f_pin, err in rows:
             t_mr = per_call(f_mr, budget, repeats) * 1e6
@@ -71,7 +81,9 @@ def main() -> None:
             print(f"{name:6} {op:18} {t_mr:10.2f} {t_pin:13.2f} {t_mr / t_pin:7.2f}  {err:.1e}")
         Q, V, A = rng.uniform(-2, 2, (3, 1000, n))
         t_b = per_call(lambda: chain.rnea_derivatives(Q, V, A, g=G), budget, repeats) * 1e3
-        print(f"{name:6} {'rnea_deriv. x1000':18} {t_b:10.2f} {'':>13} {'':>7}  (us per element, batched)")
+        print(
+            f"{name:6} {'rnea_deriv. x1000':18} {t_b:10.2f} {'':>13} {'':>7}  (us per element, batched)"
+        )
 
 
 if __name__ == "__main__":

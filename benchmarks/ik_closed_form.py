@@ -36,7 +36,9 @@ def main() -> None:
         batched = min(batched, (time.perf_counter() - t0) / len(T))
     numeric = median(lambda t: chain.ik(t, th[0] * 0.0), list(T), k=300)
     mean_k = np.mean([len(s) for s in sols])
-    print(f"UR5 ik_all, single target      : {single * 1e6:8.1f} us ({mean_k:.2f} solutions on average)")
+    print(
+        f"UR5 ik_all, single target      : {single * 1e6:8.1f} us ({mean_k:.2f} solutions on average)"
+    )
     print(f"UR5 ik_all, batch of {len(T)}     : {batched * 1e6:8.1f} us per target")
     print(f"UR5 numerical ik, single target: {numeric * 1e6:8.1f} us (one solution)")
 

@@ -43,8 +43,10 @@ def main() -> None:
             t0 = time.perf_counter()
             r = chain.ik(T, guess)
             batch = (time.perf_counter() - t0) / N
-            print(f"  {label}: median single call {single * 1e6:7.1f} us, batch mean {batch * 1e6:6.1f} us/target,"
-                  f" success {r.converged.mean() * 100:.2f}%, median iterations {np.median(r.iterations):.0f}")
+            print(
+                f"  {label}: median single call {single * 1e6:7.1f} us, batch mean {batch * 1e6:6.1f} us/target,"
+                f" success {r.converged.mean() * 100:.2f}%, median iterations {np.median(r.iterations):.0f}"
+            )
         M = chain.M
         B = chain.Blist
         ts, ok = [], 0
@@ -53,8 +55,10 @@ def main() -> None:
             th, s = ref.IKinBody(B, M, T[i], rand[i], 1e-6, 1e-6)
             ts.append(time.perf_counter() - t0)
             ok += s
-        print(f"  reference IKinBody, random guess: median {np.median(ts) * 1e6:7.1f} us,"
-              f" success {ok / 3:.1f}%")
+        print(
+            f"  reference IKinBody, random guess: median {np.median(ts) * 1e6:7.1f} us,"
+            f" success {ok / 3:.1f}%"
+        )
 
 
 if __name__ == "__main__":

@@ -20,12 +20,25 @@ import numpy as np
 import mrkit.mobile as mob
 
 R, L, W = 0.0475, 0.235, 0.15
-F = R / 4 * np.array([[-1 / (L + W), 1 / (L + W), 1 / (L + W), -1 / (L + W)], [1, 1, 1, 1], [-1, 1, -1, 1]])
+F = (
+    R
+    / 4
+    * np.array(
+        [[-1 / (L + W), 1 / (L + W), 1 / (L + W), -1 / (L + W)], [1, 1, 1, 1], [-1, 1, -1, 1]]
+    )
+)
 F6 = np.vstack([np.zeros((2, 4)), F, np.zeros((1, 4))])
 T_B0 = np.array([[1, 0, 0, 0.1662], [0, 1, 0, 0], [0, 0, 1, 0.0026], [0, 0, 0, 1.0]])
 M_0E = np.array([[1, 0, 0, 0.033], [0, 1, 0, 0], [0, 0, 1, 0.6546], [0, 0, 0, 1.0]])
-BLIST = np.array([[0, 0, 1, 0, 0.033, 0], [0, -1, 0, -0.5076, 0, 0], [0, -1, 0, -0.3526, 0, 0],
-                  [0, -1, 0, -0.2176, 0, 0], [0, 0, 1, 0, 0, 0]]).T
+BLIST = np.array(
+    [
+        [0, 0, 1, 0, 0.033, 0],
+        [0, -1, 0, -0.5076, 0, 0],
+        [0, -1, 0, -0.3526, 0, 0],
+        [0, -1, 0, -0.2176, 0, 0],
+        [0, 0, 1, 0, 0, 0],
+    ]
+).T
 
 
 def np_next_state(cfg: np.ndarray, u: np.ndarray, dt: float, vmax: float) -> np.ndarray:
@@ -37,22 +50,39 @@ def np_next_state(cfg: np.ndarray, u: np.ndarray, dt: float, vmax: float) -> np.
     if abs(wz) < 1e-12:
         dqb = np.array([0, vx, vy])
     else:
-        dqb = np.array([wz, (vx * np.sin(wz) + vy * (np.cos(wz) - 1)) / wz, (vy * np.sin(wz) + vx * (1 - np.cos(wz))) / wz])
+        dqb = np.array(
+            [
+                wz,
+                (vx * np.sin(wz) + vy * (np.cos(wz) - 1)) / wz,
+                (vy * np.sin(wz) + vx * (1 - np.cos(wz))) / wz,
+            ]
+        )
     phi = cfg[0]
-    new[:3] += np.array([[1, 0, 0], [0, np.cos(phi), -np.sin(phi)], [0, np.sin(phi), np.cos(phi)]]) @ dqb
+    new[:3] += (
+        np.array([[1, 0, 0], [0, np.cos(phi), -np.sin(phi)], [0, np.sin(phi), np.cos(phi)]]) @ dqb
+    )
     return new
 
 
 def np_step(cfg, Xd, Xd_next, Kp, Ki, dt, integral):
     phi, x, y = cfg[:3]
-    T_sb = np.array([[np.cos(phi), -np.sin(phi), 0, x], [np.sin(phi), np.cos(phi), 0, y], [0, 0, 1, 0.0963], [0, 0, 0, 1]])
+    T_sb = np.array(
+        [
+            [np.cos(phi), -np.sin(phi), 0, x],
+            [np.sin(phi), np.cos(phi), 0, y],
+            [0, 0, 1, 0.0963],
+            [0, 0, 0, 1],
+        ]
+    )
     T_0e = mr.FKinBody(M_0E, BLIST, cfg[3:8])
     X = T_sb @ T_B0 @ T_0e
     Vd = mr.se3ToVec(mr.MatrixLog6(mr.TransInv(Xd) @ Xd_next)) / dt
     X_err = mr.se3ToVec(mr.MatrixLog6(mr.TransInv(X) @ Xd))
     integral = integral + X_err * dt
     V = mr.Adjoint(mr.TransInv(X) @ Xd) @ Vd + Kp @ X_err + Ki @ integral
-    J = np.hstack([mr.Adjoint(mr.TransInv(T_0e) @ mr.TransInv(T_B0)) @ F6, mr.JacobianBody(BLIST, cfg[3:8])])
+    J = np.hstack(
+        [mr.Adjoint(mr.TransInv(T_0e) @ mr.TransInv(T_B0)) @ F6, mr.JacobianBody(BLIST, cfg[3:8])]
+    )
     u = np.linalg.pinv(J, rcond=1e-3 / np.linalg.norm(J, 2)) @ V
     return np_next_state(cfg, u, dt, 30.0), integral
 
@@ -81,7 +111,10 @@ Z = 10 * np.finfo(float).eps
 
 
 def _lsl(x, y, phi):
-    u, t = math.hypot(x - math.sin(phi), y - 1 + math.cos(phi)), math.atan2(y - 1 + math.cos(phi), x - math.sin(phi))
+    u, t = (
+        math.hypot(x - math.sin(phi), y - 1 + math.cos(phi)),
+        math.atan2(y - 1 + math.cos(phi), x - math.sin(phi)),
+    )
     v = _m2pi(phi - t)
     return abs(t) + u + abs(v) if t >= -Z and v >= -Z else None
 
@@ -171,10 +204,20 @@ def py_reeds_shepp_length(q0, q1, rho):
     x, y, phi = c * dx + s * dy, -s * dx + c * dy, q1[0] - q0[0]
     xb, yb = x * math.cos(phi) + y * math.sin(phi), x * math.sin(phi) - y * math.cos(phi)
     best = math.inf
-    sym = lambda X, Y, P: ((X, Y, P), (-X, Y, -P), (X, -Y, -P), (-X, -Y, P))  # noqa: E731
-    for f, g in ((_lsl, (x, y, phi)), (_lsr, (x, y, phi)), (_lrl, (x, y, phi)), (_lrl, (xb, yb, phi)),
-                 (_lrlr_a, (x, y, phi)), (_lrlr_b, (x, y, phi)), (_lrsl, (x, y, phi)), (_lrsr, (x, y, phi)),
-                 (_lrsl, (xb, yb, phi)), (_lrsr, (xb, yb, phi)), (_lrslr, (x, y, phi))):
+    sym = lambda X, Y, P: ((X, Y, P), (-X, Y, -P), (X, -Y, -P), (-X, -Y, P))
+    for f, g in (
+        (_lsl, (x, y, phi)),
+        (_lsr, (x, y, phi)),
+        (_lrl, (x, y, phi)),
+        (_lrl, (xb, yb, phi)),
+        (_lrlr_a, (x, y, phi)),
+        (_lrlr_b, (x, y, phi)),
+        (_lrsl, (x, y, phi)),
+        (_lrsr, (x, y, phi)),
+        (_lrsl, (xb, yb, phi)),
+        (_lrsr, (xb, yb, phi)),
+        (_lrslr, (x, y, phi)),
+    ):
         for a in sym(*g):
             length = f(*a)
             if length is not None and length < best:
@@ -204,12 +247,20 @@ def main() -> None:
     t_np = median(lambda: np_step(cfg, Xd, Xd_next, Kp, Ki, 0.01, np.zeros(6)), 2000)
     print("youBot control step (feedback_control + J_e^+ + next_state)")
     print(f"  mrkit        {t_mk * 1e6:8.1f} us")
-    print(f"  NumPy + mr   {t_np * 1e6:8.1f} us   ratio {t_np / t_mk:5.1f}x   max |difference| {np.abs(a - b).max():.1e}")
+    print(
+        f"  NumPy + mr   {t_np * 1e6:8.1f} us   ratio {t_np / t_mk:5.1f}x   max |difference| {np.abs(a - b).max():.1e}"
+    )
 
     from ompl import base as ob
 
-    pairs = [(rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4]), rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4]),
-              float(rng.uniform(0.2, 2))) for _ in range(2000)]
+    pairs = [
+        (
+            rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4]),
+            rng.uniform([-np.pi, -4, -4], [np.pi, 4, 4]),
+            float(rng.uniform(0.2, 2)),
+        )
+        for _ in range(2000)
+    ]
     spaces, states = {}, []
     for q0, q1, rho in pairs:
         sp = spaces.setdefault(rho, ob.ReedsSheppStateSpace(rho))
@@ -227,12 +278,19 @@ def main() -> None:
     t_mk = median(lambda: mob.reeds_shepp(*pick(pairs)).length, 20000)
     t_om = median(lambda: (lambda sp, s0, s1: sp.distance(s0, s1))(*pick(states)), 20000)
     t_py = median(lambda: py_reeds_shepp_length(*pick(pairs)), 5000)
-    d_om = max(abs(mob.reeds_shepp(*p).length - sp.distance(s0, s1)) for p, (sp, s0, s1) in zip(pairs, states))
+    d_om = max(
+        abs(mob.reeds_shepp(*p).length - sp.distance(s0, s1))
+        for p, (sp, s0, s1) in zip(pairs, states)
+    )
     d_py = max(abs(mob.reeds_shepp(*p).length - py_reeds_shepp_length(*p)) for p in pairs)
     print("Reeds-Shepp shortest length, one query (2000 random pairs)")
     print(f"  mrkit        {t_mk * 1e6:8.1f} us")
-    print(f"  OMPL         {t_om * 1e6:8.1f} us   ratio {t_om / t_mk:5.1f}x   max |difference| {d_om:.1e}")
-    print(f"  pure Python  {t_py * 1e6:8.1f} us   ratio {t_py / t_mk:5.1f}x   max |difference| {d_py:.1e}")
+    print(
+        f"  OMPL         {t_om * 1e6:8.1f} us   ratio {t_om / t_mk:5.1f}x   max |difference| {d_om:.1e}"
+    )
+    print(
+        f"  pure Python  {t_py * 1e6:8.1f} us   ratio {t_py / t_mk:5.1f}x   max |difference| {d_py:.1e}"
+    )
     q0 = np.array([p[0] for p in pairs])
     q1 = np.array([p[1] for p in pairs])
     t0 = time.perf_counter()

@@ -33,9 +33,15 @@ def iiwa_lists() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     L1, L2, L3, L4 = 0.34, 0.4, 0.4, 0.15
     com = [0.17, 0.44, 0.64, 0.84, 1.04, 1.19, 1.26]
     mass = [4.0, 4.0, 3.0, 2.7, 1.7, 1.8, 0.3]
-    inert = [[0.03, 0.03, 0.012], [0.03, 0.03, 0.012], [0.025, 0.025, 0.01],
-             [0.02, 0.02, 0.008], [0.012, 0.012, 0.005], [0.006, 0.006, 0.004],
-             [0.0008, 0.0008, 0.0005]]
+    inert = [
+        [0.03, 0.03, 0.012],
+        [0.03, 0.03, 0.012],
+        [0.025, 0.025, 0.01],
+        [0.02, 0.02, 0.008],
+        [0.012, 0.012, 0.005],
+        [0.006, 0.006, 0.004],
+        [0.0008, 0.0008, 0.0005],
+    ]
     tip = L1 + L2 + L3 + L4
     heights = com + [tip]
     Mlist = np.array([np.eye(4) for _ in heights])
@@ -87,7 +93,7 @@ def pinocchio_model(lists):
         m = mrkit.inertia.mass(G)
         c = mrkit.inertia.center_of_mass(G)
         Ic = mrkit.inertia.rotational_inertia(G)
-        T_Ji = np.linalg.inv(J) @ home[i + 1]                # {i} seen from J_i
+        T_Ji = np.linalg.inv(J) @ home[i + 1]  # {i} seen from J_i
         R, p = T_Ji[:3, :3], T_Ji[:3, 3]
         model.appendBodyToJoint(jid, pin.Inertia(m, R @ c + p, R @ Ic @ R.T), pin.SE3.Identity())
         parent, J_prev = jid, J

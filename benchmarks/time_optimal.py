@@ -49,10 +49,19 @@ def main() -> None:
         prob = tr.TimeOptimalProblem.for_chain(chain, path, tau, g=tl.GRAVITY)
         for grid in (1000, 2000):
             tm, r = median_time(lambda: prob.solve(grid))
-            cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
-                                             discretization_scheme=tc.DiscretizationType.Interpolation)]
-            inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way),  # noqa: E731
-                                     gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+            cons = [
+                tc.JointTorqueConstraint(
+                    tl.inverse_dynamics,
+                    np.stack([-tau, tau], 1),
+                    np.zeros(2),
+                    discretization_scheme=tc.DiscretizationType.Interpolation,
+                )
+            ]
+            inst = lambda: ta.TOPPRA(
+                cons,
+                toppra.SplineInterpolator(ss, way),
+                gridpoints=np.linspace(0, 1, grid + 1),
+            ).compute_trajectory(0, 0)
             tt, j = median_time(inst, 3)
             rows.append((seed, grid, r.total_time, j.duration, tm, tt))
     # Rest-to-rest paths (theta' = 0 at both ends): JointPath.through, the clamped spline that
@@ -63,10 +72,19 @@ def main() -> None:
         prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.through(way), tau, g=tl.GRAVITY)
         for grid in (1000, 2000):
             tm, r = median_time(lambda: prob.solve(grid))
-            cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
-                                             discretization_scheme=tc.DiscretizationType.Interpolation)]
-            inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way, bc_type="clamped"),  # noqa: E731
-                                     gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+            cons = [
+                tc.JointTorqueConstraint(
+                    tl.inverse_dynamics,
+                    np.stack([-tau, tau], 1),
+                    np.zeros(2),
+                    discretization_scheme=tc.DiscretizationType.Interpolation,
+                )
+            ]
+            inst = lambda: ta.TOPPRA(
+                cons,
+                toppra.SplineInterpolator(ss, way, bc_type="clamped"),
+                gridpoints=np.linspace(0, 1, grid + 1),
+            ).compute_trajectory(0, 0)
             tt, j = median_time(inst, 3)
             rows.append((f"r{seed}", grid, r.total_time, j.duration, tm, tt))
     # A path that nearly stops in joint space (theta'(1/2) = 1e-4 (1, 1)): the solver's fallback.
@@ -79,10 +97,19 @@ def main() -> None:
     prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.from_scipy(pp), tau, g=tl.GRAVITY)
     for grid in (1000, 2000):
         tm, r = median_time(lambda: prob.solve(grid))
-        cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
-                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
-        inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way),  # noqa: E731
-                                 gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+        cons = [
+            tc.JointTorqueConstraint(
+                tl.inverse_dynamics,
+                np.stack([-tau, tau], 1),
+                np.zeros(2),
+                discretization_scheme=tc.DiscretizationType.Interpolation,
+            )
+        ]
+        inst = lambda: ta.TOPPRA(
+            cons,
+            toppra.SplineInterpolator(ss, way),
+            gridpoints=np.linspace(0, 1, grid + 1),
+        ).compute_trajectory(0, 0)
         tt, j = median_time(inst, 3)
         rows.append(("stop", grid, r.total_time, j.duration, tm, tt))
     # A path whose tangent nearly vanishes at the end (theta'(1) = 1e-6 (0.6, 0.8)): implicit
@@ -94,18 +121,33 @@ def main() -> None:
     prob = tr.TimeOptimalProblem.for_chain(chain, tr.JointPath.from_scipy(pp), tau, g=tl.GRAVITY)
     for grid in (1000, 2000):
         tm, r = median_time(lambda: prob.solve(grid))
-        cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
-                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
-        inst = lambda: ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way),  # noqa: E731
-                                 gridpoints=np.linspace(0, 1, grid + 1)).compute_trajectory(0, 0)
+        cons = [
+            tc.JointTorqueConstraint(
+                tl.inverse_dynamics,
+                np.stack([-tau, tau], 1),
+                np.zeros(2),
+                discretization_scheme=tc.DiscretizationType.Interpolation,
+            )
+        ]
+        inst = lambda: ta.TOPPRA(
+            cons,
+            toppra.SplineInterpolator(ss, way),
+            gridpoints=np.linspace(0, 1, grid + 1),
+        ).compute_trajectory(0, 0)
         tt, j = median_time(inst, 3)
         rows.append(("tiny", grid, r.total_time, j.duration, tm, tt))
-    print(f"{'path':>4} {'grid':>5} {'T mrkit':>10} {'T toppra':>10} {'ΔT':>9} {'mrkit ms':>9} {'toppra ms':>9} {'speed-up':>8}")
+    print(
+        f"{'path':>4} {'grid':>5} {'T mrkit':>10} {'T toppra':>10} {'ΔT':>9} {'mrkit ms':>9} {'toppra ms':>9} {'speed-up':>8}"
+    )
     for seed, grid, a, b, tm, tt in rows:
-        print(f"{seed:>4} {grid:>5} {a:10.6f} {b:10.6f} {100 * (a / b - 1):8.3f}% {1e3 * tm:9.2f} {1e3 * tt:9.2f} {tt / tm:8.1f}")
+        print(
+            f"{seed:>4} {grid:>5} {a:10.6f} {b:10.6f} {100 * (a / b - 1):8.3f}% {1e3 * tm:9.2f} {1e3 * tt:9.2f} {tt / tm:8.1f}"
+        )
     tms = np.array([r[4] for r in rows])
     tts = np.array([r[5] for r in rows])
-    print(f"median speed-up {np.median(tts / tms):.1f}x; worst ΔT {max(100 * (r[2] / r[3] - 1) for r in rows):+.3f}%")
+    print(
+        f"median speed-up {np.median(tts / tms):.1f}x; worst ΔT {max(100 * (r[2] / r[3] - 1) for r in rows):+.3f}%"
+    )
 
 
 if __name__ == "__main__":

@@ -15,8 +15,14 @@ def ur5(limits: bool = True) -> mrkit.OpenChain:
     W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
     M = np.array([[-1, 0, 0, L1 + L2], [0, 0, 1, W1 + W2], [0, 1, 0, H1 - H2], [0, 0, 0, 1]], float)
     axes = [[0, 0, 1], [0, 1, 0], [0, 1, 0], [0, 1, 0], [0, 0, -1], [0, 1, 0]]
-    points = [[0, 0, 0], [0, 0, H1], [L1, 0, H1], [L1 + L2, 0, H1], [L1 + L2, W1, 0],
-              [L1 + L2, 0, H1 - H2]]
+    points = [
+        [0, 0, 0],
+        [0, 0, H1],
+        [L1, 0, H1],
+        [L1 + L2, 0, H1],
+        [L1 + L2, W1, 0],
+        [L1 + L2, 0, H1 - H2],
+    ]
     lim = np.tile([-np.pi, np.pi], (6, 1)) if limits else None
     return mrkit.OpenChain.from_axes(M, axes, points, "RRRRRR", joint_limits=lim)
 
@@ -31,7 +37,14 @@ def iiwa(limits: bool = True) -> mrkit.OpenChain:
     M[2, 3] = L1 + L2 + L3 + L4
     z, x = [0, 0, 1], [1, 0, 0]
     axes = [z, x, z, x, z, x, z]
-    points = [[0, 0, 0], [0, 0, L1], [0, 0, 0], [0, 0, L1 + L2], [0, 0, 0],
-              [0, 0, L1 + L2 + L3], [0, 0, 0]]
+    points = [
+        [0, 0, 0],
+        [0, 0, L1],
+        [0, 0, 0],
+        [0, 0, L1 + L2],
+        [0, 0, 0],
+        [0, 0, L1 + L2 + L3],
+        [0, 0, 0],
+    ]
     lim = np.tile([-np.pi, np.pi], (7, 1)) if limits else None
     return mrkit.OpenChain.from_axes(M, axes, points, joint_limits=lim)

@@ -21,34 +21,79 @@ TH = np.array([0.1, -0.2, 0.3, -0.4, 0.5, -0.6])
 # ------------------------------------------------------------------------ the converters
 
 
-@pytest.mark.parametrize("x", [1, 1.5, np.float32(1.5), np.int8(3), np.array(2.0), np.array(2), Fraction(1, 4),
-                               np.float64(7.0), np.array(1.0, dtype=">f8")])
+@pytest.mark.parametrize(
+    "x",
+    [
+        1,
+        1.5,
+        np.float32(1.5),
+        np.int8(3),
+        np.array(2.0),
+        np.array(2),
+        Fraction(1, 4),
+        np.float64(7.0),
+        np.array(1.0, dtype=">f8"),
+    ],
+)
 def test_real_accepts_real_scalars_as_python_float(x):
     v = _args.real("x", x)
     assert type(v) is float and v == float(np.asarray(x))
 
 
-@pytest.mark.parametrize("x, err", [(None, TypeError), ("1", TypeError), (b"1", TypeError),
-                                    (1 + 0j, TypeError), (np.complex64(1), TypeError),
-                                    (True, TypeError), (np.nan, ValueError), (np.inf, ValueError),
-                                    (np.ones(2), ValueError), (10**400, ValueError), ([1.0], TypeError)])
+@pytest.mark.parametrize(
+    "x, err",
+    [
+        (None, TypeError),
+        ("1", TypeError),
+        (b"1", TypeError),
+        (1 + 0j, TypeError),
+        (np.complex64(1), TypeError),
+        (True, TypeError),
+        (np.nan, ValueError),
+        (np.inf, ValueError),
+        (np.ones(2), ValueError),
+        (10**400, ValueError),
+        ([1.0], TypeError),
+    ],
+)
 def test_real_rejects_non_real_values_naming_the_argument(x, err):
     with pytest.raises(err, match="^mass: "):
         _args.real("mass", x)
 
 
-@pytest.mark.parametrize("x, err", [(-1, ValueError), (2.5, ValueError), (np.inf, ValueError), (2**64, ValueError),
-                                    (-(2**64), ValueError), (None, TypeError), (True, TypeError), ("3", TypeError)])
+@pytest.mark.parametrize(
+    "x, err",
+    [
+        (-1, ValueError),
+        (2.5, ValueError),
+        (np.inf, ValueError),
+        (2**64, ValueError),
+        (-(2**64), ValueError),
+        (None, TypeError),
+        (True, TypeError),
+        ("3", TypeError),
+    ],
+)
 def test_count_raises_value_or_type_error_never_overflow(x, err):
     with pytest.raises(err, match="^N: "):
         _args.count("N", x)
     assert _args.count("N", np.int64(3)) == 3 and _args.count("N", 4.0) == 4
 
 
-@pytest.mark.parametrize("x, err", [(None, TypeError), ([1.0, None, 2.0], TypeError), ([1.0 + 1j, 0, 0], TypeError),
-                                    ("abc", TypeError), (b"abc", TypeError), (["1", "2", "3"], TypeError),
-                                    ([[1.0, 2.0], [3.0]], ValueError), ([1.0, np.nan, 2.0], ValueError),
-                                    (np.ones(4), ValueError)])
+@pytest.mark.parametrize(
+    "x, err",
+    [
+        (None, TypeError),
+        ([1.0, None, 2.0], TypeError),
+        ([1.0 + 1j, 0, 0], TypeError),
+        ("abc", TypeError),
+        (b"abc", TypeError),
+        (["1", "2", "3"], TypeError),
+        ([[1.0, 2.0], [3.0]], ValueError),
+        ([1.0, np.nan, 2.0], ValueError),
+        (np.ones(4), ValueError),
+    ],
+)
 def test_vector_rejects_what_would_become_nan_or_lose_information(x, err):
     with pytest.raises(err, match="^p: "):
         _args.vector("p", x, 3)
@@ -58,7 +103,13 @@ def test_vector_converts_odd_layouts_to_the_same_float64_values():
     a = np.arange(3.0)
     strided = np.zeros((3, 2))[:, 0]
     strided[:] = a
-    for x in ([0, 1, 2], a.astype(">f8"), strided, np.array([0, 1, 2], dtype=object), a.astype(np.float32)):
+    for x in (
+        [0, 1, 2],
+        a.astype(">f8"),
+        strided,
+        np.array([0, 1, 2], dtype=object),
+        a.astype(np.float32),
+    ):
         out = _args.vector("p", x, 3)
         assert out.dtype == np.float64 and out.flags.c_contiguous and np.array_equal(out, a)
 
@@ -78,16 +129,19 @@ def test_float32_scalars_do_not_switch_arithmetic_to_float32():
 # ------------------------------------------------------------------------ None never becomes NaN
 
 
-@pytest.mark.parametrize("call, name", [
-    (lambda: spatial.Twist(None, [0, 0, 0]), "omega"),
-    (lambda: spatial.Wrench([0, 0, 0], None), "f"),
-    (lambda: spatial.wrench_from_force([None] * 3, [0, 0, 1.0]), "f"),
-    (lambda: traj.joint_trajectory(TH, [None] * 6, traj.cubic(2.0), [0.0, 1.0]), "theta_end"),
-    (lambda: traj.joint_trajectory(TH, TH + 1, traj.cubic(2.0), [0.0, None]), "t"),
-    (lambda: inertia.moment_about(np.eye(3), [1.0, None, 0.0]), "axis"),
-    (lambda: inertia.moment_about(np.eye(3), [1.0, 0, 0.0], mass=None), "mass"),
-    (lambda: control.JointVelocityPI(None, n=2), "Kp"),
-])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda: spatial.Twist(None, [0, 0, 0]), "omega"),
+        (lambda: spatial.Wrench([0, 0, 0], None), "f"),
+        (lambda: spatial.wrench_from_force([None] * 3, [0, 0, 1.0]), "f"),
+        (lambda: traj.joint_trajectory(TH, [None] * 6, traj.cubic(2.0), [0.0, 1.0]), "theta_end"),
+        (lambda: traj.joint_trajectory(TH, TH + 1, traj.cubic(2.0), [0.0, None]), "t"),
+        (lambda: inertia.moment_about(np.eye(3), [1.0, None, 0.0]), "axis"),
+        (lambda: inertia.moment_about(np.eye(3), [1.0, 0, 0.0], mass=None), "mass"),
+        (lambda: control.JointVelocityPI(None, n=2), "Kp"),
+    ],
+)
 def test_none_is_a_type_error_not_nan(call, name):
     with pytest.raises(TypeError, match=f"^{name}: "):
         call()
@@ -116,16 +170,27 @@ def test_joint_trajectory_rejects_a_piecewise_polynomial_in_place_of_a_time_scal
         traj.joint_trajectory(TH, TH + 1, traj.cubic(2.0).polynomial, np.linspace(0, 2, 11))
 
 
-@pytest.mark.parametrize("call, name", [
-    (lambda: traj.joint_trajectory(TH, TH + 1, None, [0.0]), "scaling"),
-    (lambda: traj.screw_trajectory(np.eye(4), np.eye(4), "cubic", [0.0]), "scaling"),
-    (lambda: traj.piecewise(traj.cubic(1.0), 2.0), "scalings[1]"),
-    (lambda: control.simulate(None, lambda *a: np.zeros(6), control.Reference.setpoint(TH, 3), 0.01), "chain"),
-    (lambda: control.simulate(robots.ur5(), None, control.Reference.setpoint(TH, 3), 0.01), "controller"),
-    (lambda: control.simulate(robots.ur5(), lambda *a: 0, np.zeros((3, 6)), 0.01), "reference"),
-    (lambda: robots.description(None), "name"),
-    (lambda: cspace.grubler(None, [1, 1]), "links"),
-])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda: traj.joint_trajectory(TH, TH + 1, None, [0.0]), "scaling"),
+        (lambda: traj.screw_trajectory(np.eye(4), np.eye(4), "cubic", [0.0]), "scaling"),
+        (lambda: traj.piecewise(traj.cubic(1.0), 2.0), "scalings[1]"),
+        (
+            lambda: control.simulate(
+                None, lambda *a: np.zeros(6), control.Reference.setpoint(TH, 3), 0.01
+            ),
+            "chain",
+        ),
+        (
+            lambda: control.simulate(robots.ur5(), None, control.Reference.setpoint(TH, 3), 0.01),
+            "controller",
+        ),
+        (lambda: control.simulate(robots.ur5(), lambda *a: 0, np.zeros((3, 6)), 0.01), "reference"),
+        (lambda: robots.description(None), "name"),
+        (lambda: cspace.grubler(None, [1, 1]), "links"),
+    ],
+)
 def test_wrong_object_types_are_type_errors_naming_the_argument(call, name):
     with pytest.raises(TypeError, match=f"^{name.replace('[', '.').replace(']', '.')}: "):
         call()
@@ -254,7 +319,8 @@ def test_openchain_python_conveniences_check_their_arguments():
 
 def test_boundary_conditions_and_knots_name_the_users_arguments():
     with pytest.raises(ValueError, match="^start, end: "):
-        traj.polynomial(0.0, 1.0, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                        [1e300] * 12)
+        traj.polynomial(
+            0.0, 1.0, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [1e300] * 12
+        )
     with pytest.raises(ValueError, match="^knots: "):
         traj.JointPath.through([[0.0], [1.0], [2.0]], [0.0, 0.5, 2.0])

@@ -14,9 +14,18 @@ from mrkit import robots, urdf
 from mrkit.description import RobotDescription
 
 TH = np.array([0.1, -0.2, 0.3, -0.4, 0.5, -0.6])
-BAD_REALS = [(None, TypeError), ("abc", TypeError), (b"1", TypeError), (True, TypeError),
-             (1 + 1j, TypeError), (np.complex128(1.0), TypeError), (np.ones(2), TypeError),
-             (np.array([1.0]), TypeError), ({"a": 1}, TypeError), (10**400, ValueError)]
+BAD_REALS = [
+    (None, TypeError),
+    ("abc", TypeError),
+    (b"1", TypeError),
+    (True, TypeError),
+    (1 + 1j, TypeError),
+    (np.complex128(1.0), TypeError),
+    (np.ones(2), TypeError),
+    (np.array([1.0]), TypeError),
+    ({"a": 1}, TypeError),
+    (10**400, ValueError),
+]
 
 
 @pytest.fixture(scope="module")
@@ -46,8 +55,10 @@ def test_real_parameters_name_the_argument(ur5, arg, bad, err):
         _calls(ur5)[arg](bad)
 
 
-@pytest.mark.parametrize("arg, value", [("tol", 1e-6), ("dt", 0.01), ("Tf", 2.0), ("timeout", 5.0),
-                                        ("tol_position", 1e-8)])
+@pytest.mark.parametrize(
+    "arg, value",
+    [("tol", 1e-6), ("dt", 0.01), ("Tf", 2.0), ("timeout", 5.0), ("tol_position", 1e-8)],
+)
 def test_real_parameters_accept_numpy_scalars_and_0d_arrays_as_the_float(ur5, arg, value):
     f = _calls(ur5)[arg]
     ref = f(value)
@@ -71,13 +82,25 @@ def test_simulate_names_theta0_dtheta0_tau_and_f_tip(ur5):
         ur5.simulate(TH, "x", tau, 0.01)
     with pytest.raises(ValueError, match=r"^tau: expected \(N, 6\)"):
         ur5.simulate(TH, np.zeros(6), np.zeros((3, 5)), 0.01)
-    with pytest.raises(ValueError, match=r"^f_tip: expected \(0, 6\) wrenches, one row per row of tau"):
+    with pytest.raises(
+        ValueError, match=r"^f_tip: expected \(0, 6\) wrenches, one row per row of tau"
+    ):
         ur5.simulate(TH, np.zeros(6), np.zeros((0, 6)), 0.01, f_tip=np.zeros((3, 6)))
     # the drop-in keeps the reference's names
     d = robots.description("ur5")
     with pytest.raises(ValueError, match="^thetalist: "):
-        mr.ForwardDynamicsTrajectory(TH[:5], np.zeros(6), tau, [0, 0, -9.8], np.zeros((3, 6)),
-                                     d.Mlist, d.Glist, d.Slist, 0.01, 1)
+        mr.ForwardDynamicsTrajectory(
+            TH[:5],
+            np.zeros(6),
+            tau,
+            [0, 0, -9.8],
+            np.zeros((3, 6)),
+            d.Mlist,
+            d.Glist,
+            d.Slist,
+            0.01,
+            1,
+        )
 
 
 @pytest.mark.parametrize("arg", ["robot_name", "base_link", "tip_link", "link_names"])
@@ -91,7 +114,9 @@ def test_to_urdf_names_are_strings_naming_the_argument(ur5, arg, bad):
 
 
 def test_to_urdf_link_names_refuses_one_string_and_none_means_the_defaults(ur5):
-    with pytest.raises(TypeError, match="^link_names: expected a sequence of link names, got one string"):
+    with pytest.raises(
+        TypeError, match="^link_names: expected a sequence of link names, got one string"
+    ):
         ur5.to_urdf(link_names="abc")
     assert ur5.to_urdf(robot_name=None) == ur5.to_urdf()
     xml = ur5.to_urdf(link_names=[f"l{i}" for i in range(6)], base_link="b", tip_link="t")

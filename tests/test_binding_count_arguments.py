@@ -29,15 +29,42 @@ def sim(**kw: Any) -> Any:
 
 
 def fdt(int_res: Any) -> Any:
-    return mr.ForwardDynamicsTrajectory(np.zeros(6), np.zeros(6), np.ones((3, 6)), [0, 0, -9.81],
-                                        np.zeros((3, 6)), ML, GL, S, 0.01, int_res)
+    return mr.ForwardDynamicsTrajectory(
+        np.zeros(6),
+        np.zeros(6),
+        np.ones((3, 6)),
+        [0, 0, -9.81],
+        np.zeros((3, 6)),
+        ML,
+        GL,
+        S,
+        0.01,
+        int_res,
+    )
 
 
 def sim_control(int_res: Any) -> Any:
     traj = np.stack([TH] * 3)
-    return mr.SimulateControl(np.zeros(6), np.zeros(6), [0, 0, -9.81], np.zeros((3, 6)), ML, GL, S,
-                              traj, traj * 0, traj * 0, [0, 0, -9.81], ML, GL, 1.0, 0.1, 1.0,
-                              0.01, int_res)
+    return mr.SimulateControl(
+        np.zeros(6),
+        np.zeros(6),
+        [0, 0, -9.81],
+        np.zeros((3, 6)),
+        ML,
+        GL,
+        S,
+        traj,
+        traj * 0,
+        traj * 0,
+        [0, 0, -9.81],
+        ML,
+        GL,
+        1.0,
+        0.1,
+        1.0,
+        0.01,
+        int_res,
+    )
 
 
 COUNTS: list[tuple[str, Callable[[Any], Any], int]] = [
@@ -46,17 +73,26 @@ COUNTS: list[tuple[str, Callable[[Any], Any], int]] = [
     ("intRes", sim_control, 1),
     ("max_iterations", lambda k: UR5.ik(UR5.fk(TH), theta0=TH, max_iterations=k), 0),
     ("max_restarts", lambda k: UR5.ik(UR5.fk(TH), theta0=TH, max_restarts=k), 0),
-    ("max_iterations_per_start", lambda k: UR5.ik(UR5.fk(TH), theta0=TH,
-                                                 max_iterations_per_start=k), 1),
+    (
+        "max_iterations_per_start",
+        lambda k: UR5.ik(UR5.fk(TH), theta0=TH, max_iterations_per_start=k),
+        1,
+    ),
     ("seed", lambda k: UR5.ik(UR5.fk(TH), seed=k), 0),
-    ("order", lambda k: core.PiecewisePolynomial(np.array([0.0, 1.0]),
-                                                 np.ones((1, 1, 2))).evaluate(0.5, k), 0),
+    (
+        "order",
+        lambda k: core.PiecewisePolynomial(np.array([0.0, 1.0]), np.ones((1, 1, 2))).evaluate(
+            0.5, k
+        ),
+        0,
+    ),
 ]
 
 
 @pytest.mark.parametrize("name,call,lo", COUNTS, ids=[f"{c[0]}-{i}" for i, c in enumerate(COUNTS)])
-def test_bad_counts_are_value_errors_naming_the_argument(name: str, call: Callable[[Any], Any],
-                                                         lo: int) -> None:
+def test_bad_counts_are_value_errors_naming_the_argument(
+    name: str, call: Callable[[Any], Any], lo: int
+) -> None:
     want = "a non-negative integer" if lo == 0 else f"an integer >= {lo}"
     for bad in (-3, lo - 1, 2**70, -(2**70), float("inf"), float("nan"), 2.5, True):
         if bad == lo - 1 and lo == 0:
@@ -99,18 +135,44 @@ def test_dropin_N_inf_and_nan_are_value_errors() -> None:
             mr.JointTrajectory(np.zeros(3), np.ones(3), 1.0, bad, 3)
 
 
-@pytest.mark.parametrize("call,name,want", [
-    (lambda v: sim(method=v), "method", "a string"),
-    (lambda v: core.simulate_joint_control(UR5, UR5, v, 1.0, 0.0, 1.0, TH, TH, np.stack([TH] * 2),
-                                           np.zeros((2, 6)), np.zeros((2, 6)), 0.01,
-                                           [0, 0, -9.81], [0, 0, -9.81]), "controller", "a string"),
-    (lambda v: core.simulate_joint_velocity(1.0, 0.0, TH, TH, np.stack([TH] * 2), np.zeros((2, 6)),
-                                            0.01, v), "feedforward", "True or False"),
-    (lambda v: UR5.ik(UR5.fk(TH), position_only=v), "position_only", "True or False"),
-    (lambda v: UR5.ik(UR5.fk(TH), respect_limits=v), "respect_limits", "True or False"),
-])
+@pytest.mark.parametrize(
+    "call,name,want",
+    [
+        (lambda v: sim(method=v), "method", "a string"),
+        (
+            lambda v: core.simulate_joint_control(
+                UR5,
+                UR5,
+                v,
+                1.0,
+                0.0,
+                1.0,
+                TH,
+                TH,
+                np.stack([TH] * 2),
+                np.zeros((2, 6)),
+                np.zeros((2, 6)),
+                0.01,
+                [0, 0, -9.81],
+                [0, 0, -9.81],
+            ),
+            "controller",
+            "a string",
+        ),
+        (
+            lambda v: core.simulate_joint_velocity(
+                1.0, 0.0, TH, TH, np.stack([TH] * 2), np.zeros((2, 6)), 0.01, v
+            ),
+            "feedforward",
+            "True or False",
+        ),
+        (lambda v: UR5.ik(UR5.fk(TH), position_only=v), "position_only", "True or False"),
+        (lambda v: UR5.ik(UR5.fk(TH), respect_limits=v), "respect_limits", "True or False"),
+    ],
+)
 def test_wrong_types_of_flags_and_names_are_type_errors_naming_the_argument(
-        call: Callable[[Any], Any], name: str, want: str) -> None:
+    call: Callable[[Any], Any], name: str, want: str
+) -> None:
     # None means the default where the argument has one (method, feedforward).
     for bad in (3, 1.5, [True]) if name in ("method", "feedforward") else (None, 3, 1.5, [True]):
         with pytest.raises(TypeError, match=rf"^{name}: expected {want}, got "):

@@ -97,7 +97,11 @@ def cases() -> list[tuple[str, Callable[..., Any], tuple[np.ndarray, ...]]]:
     return [
         ("so3.exp", so3.exp, (np.array([[0.3, -0.5, 0.9], [1.0, 2.0, 3.0]]),)),
         ("so3.log", so3.log, (so3.exp([0.3, -0.5, 0.9]),)),
-        ("so3.project", so3.project, (np.array([[1.0, 0.2, 0.1], [0.0, 0.9, 0.3], [0.2, 0.0, 1.1]]),)),
+        (
+            "so3.project",
+            so3.project,
+            (np.array([[1.0, 0.2, 0.1], [0.0, 0.9, 0.3], [0.2, 0.0, 1.1]]),),
+        ),
         ("se3.exp", se3.exp, (np.stack([V6, -V6]),)),
         ("se3.log", se3.log, (T0,)),
         ("se3.inverse", se3.inverse, (np.stack([T0, T1]),)),
@@ -109,25 +113,43 @@ def cases() -> list[tuple[str, Callable[..., Any], tuple[np.ndarray, ...]]]:
         ("chain.rnea", UR5.rnea, (batch_th, batch_th * 0.3, batch_th * -0.2)),
         ("chain.mass_matrix", UR5.mass_matrix, (TH,)),
         ("chain.forward_dynamics", UR5.forward_dynamics, (TH, DTH, TAU)),
-        ("chain.simulate", lambda a, b, c: UR5.simulate(a, b, c, 0.01), (TH, DTH, np.stack([TAU] * 4))),
+        (
+            "chain.simulate",
+            lambda a, b, c: UR5.simulate(a, b, c, 0.01),
+            (TH, DTH, np.stack([TAU] * 4)),
+        ),
         ("mr.MatrixExp6", mr.MatrixExp6, (mr.VecTose3(V6),)),
         ("mr.TransInv", mr.TransInv, (T0,)),
         ("mr.Adjoint", mr.Adjoint, (T0,)),
         ("mr.ProjectToSO3", mr.ProjectToSO3, (T0[:3, :3] * 1.1,)),
         ("mr.FKinSpace", mr.FKinSpace, (M, S, TH)),
         ("mr.JacobianBody", mr.JacobianBody, (B, TH)),
-        ("mr.IKinSpace", lambda s, m, t, th: mr.IKinSpace(s, m, t, th, 1e-9, 1e-9),
-         (S, M, UR5.fk(TH), TH + 0.05)),
-        ("mr.InverseDynamics", lambda a, b, c: mr.InverseDynamics(a, b, c, [0, 0, -9.81], np.zeros(6), Ml, Gl, S),
-         (TH, DTH, TAU)),
+        (
+            "mr.IKinSpace",
+            lambda s, m, t, th: mr.IKinSpace(s, m, t, th, 1e-9, 1e-9),
+            (S, M, UR5.fk(TH), TH + 0.05),
+        ),
+        (
+            "mr.InverseDynamics",
+            lambda a, b, c: mr.InverseDynamics(a, b, c, [0, 0, -9.81], np.zeros(6), Ml, Gl, S),
+            (TH, DTH, TAU),
+        ),
         ("mr.MassMatrix", lambda a: mr.MassMatrix(a, Ml, Gl, S), (TH,)),
         ("mr.JointTrajectory", lambda a, b: mr.JointTrajectory(a, b, 2.0, 5, 3), (TH, -TH)),
         ("mr.ScrewTrajectory", lambda a, b: mr.ScrewTrajectory(a, b, 2.0, 4, 5), (T0, T1)),
         ("mr.CartesianTrajectory", lambda a, b: mr.CartesianTrajectory(a, b, 2.0, 4, 3), (T0, T1)),
-        ("mr.QuinticTimeScaling", lambda t: mr.QuinticTimeScaling(2.0, t), (np.array([0.0, 0.3, 1.7]),)),
-        ("mr.ComputedTorque", lambda a, b, e, td, dtd, ddtd: mr.ComputedTorque(
-            a, b, e, [0, 0, -9.81], Ml, Gl, S, td, dtd, ddtd, 1.3, 0.2, 1.1),
-         (TH, DTH, TH * 0.1, -TH, DTH * 0.5, TAU)),
+        (
+            "mr.QuinticTimeScaling",
+            lambda t: mr.QuinticTimeScaling(2.0, t),
+            (np.array([0.0, 0.3, 1.7]),),
+        ),
+        (
+            "mr.ComputedTorque",
+            lambda a, b, e, td, dtd, ddtd: mr.ComputedTorque(
+                a, b, e, [0, 0, -9.81], Ml, Gl, S, td, dtd, ddtd, 1.3, 0.2, 1.1
+            ),
+            (TH, DTH, TH * 0.1, -TH, DTH * 0.5, TAU),
+        ),
     ]
 
 
@@ -154,8 +176,9 @@ def _same(a: Any, b: Any) -> None:
 
 @pytest.mark.parametrize("layout", list(LAYOUTS))
 @pytest.mark.parametrize("name,fn,args", CASES, ids=[c[0] for c in CASES])
-def test_every_layout_gives_the_plain_result(name: str, fn: Callable[..., Any],
-                                             args: tuple[np.ndarray, ...], layout: str) -> None:
+def test_every_layout_gives_the_plain_result(
+    name: str, fn: Callable[..., Any], args: tuple[np.ndarray, ...], layout: str
+) -> None:
     plain = fn(*[np.ascontiguousarray(a, dtype=float) for a in args])
     f = LAYOUTS[layout]
     for k in range(len(args)):

@@ -39,9 +39,16 @@ def test_from_body_equals_from_mr():
 def test_from_axes_builds_screws_from_axis_and_point():
     # UR5, Example 4.5: the book's printed space screw axes
     W1, L1, L2, H1, H2 = 0.109, 0.425, 0.392, 0.089, 0.095
-    S = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, -H1, 0, 0], [0, 1, 0, -H1, 0, L1],
-                  [0, 1, 0, -H1, 0, L1 + L2], [0, 0, -1, -W1, L1 + L2, 0],
-                  [0, 1, 0, H2 - H1, 0, L1 + L2]]).T
+    S = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, -H1, 0, 0],
+            [0, 1, 0, -H1, 0, L1],
+            [0, 1, 0, -H1, 0, L1 + L2],
+            [0, 0, -1, -W1, L1 + L2, 0],
+            [0, 1, 0, H2 - H1, 0, L1 + L2],
+        ]
+    ).T
     np.testing.assert_allclose(ur5().Slist, S, atol=1e-15)
 
 
@@ -53,13 +60,21 @@ def test_from_axes_prismatic_and_body_frame():
     cb = mrkit.OpenChain.from_axes(M, [[0, 0, 1]], [[-1.0, -2.0, 0]], frame="body")
     # joint through {b}'s (-1,-2,0), i.e. {s}'s origin
     np.testing.assert_allclose(cb.Slist[:, 0], [0, 0, 1, 0, 0, 0], atol=1e-15)
-    assert mrkit.OpenChain.from_axes(M, [[0, 0, 1]], joint_types=["prismatic"]).joint_types == ["prismatic"]
+    assert mrkit.OpenChain.from_axes(M, [[0, 0, 1]], joint_types=["prismatic"]).joint_types == [
+        "prismatic"
+    ]
 
 
 def test_limits_names_and_to_mr_round_trip():
     lim = [[-1, 1], [0, 2], [-np.inf, np.inf]]
-    c = mrkit.OpenChain.from_mr(M3, S3, allow_pitch=True, joint_limits=lim, joint_names=["a", "b", "c"],
-                                velocity_limits=[1, 2, 3])
+    c = mrkit.OpenChain.from_mr(
+        M3,
+        S3,
+        allow_pitch=True,
+        joint_limits=lim,
+        joint_names=["a", "b", "c"],
+        velocity_limits=[1, 2, 3],
+    )
     np.testing.assert_array_equal(c.joint_limits, lim)
     np.testing.assert_array_equal(c.velocity_limits, [1, 2, 3])
     assert c.joint_names == ["a", "b", "c"]
@@ -86,8 +101,13 @@ def test_dynamics_lists_kept():
 
 
 def test_pickle_and_repr():
-    c = mrkit.OpenChain.from_mr(M3, S3, allow_pitch=True, joint_limits=[[-1, 1], [0, 2], [-3, 3]],
-                                joint_names=["a", "b", "c"])
+    c = mrkit.OpenChain.from_mr(
+        M3,
+        S3,
+        allow_pitch=True,
+        joint_limits=[[-1, 1], [0, 2], [-3, 3]],
+        joint_names=["a", "b", "c"],
+    )
     d = pickle.loads(pickle.dumps(c))
     assert type(d) is mrkit.OpenChain
     assert d == c
@@ -98,8 +118,11 @@ def test_pickle_and_repr():
 
 # ---- bad input (issue 3, item 7) ----
 
+
 def test_screw_list_wrong_shape():
-    with pytest.raises(ValueError, match=r"Slist: expected \(6, n\) with screw axes as columns, got \(7, 3\)"):
+    with pytest.raises(
+        ValueError, match=r"Slist: expected \(6, n\) with screw axes as columns, got \(7, 3\)"
+    ):
         mrkit.OpenChain.from_mr(M3, np.zeros((7, 3)))
 
 

@@ -37,7 +37,7 @@ def test_overflowing_configurations_raise():
         sg.jacobian(T)
     m = ThreeRPR(BASE, PLAT)
     with pytest.raises(ValueError, match="lengths"):
-        m.fk_all([1e200, 1e200, 1e200])            # far beyond the mechanism: undetermined
+        m.fk_all([1e200, 1e200, 1e200])  # far beyond the mechanism: undetermined
 
 
 def test_unreachable_and_empty_batches():

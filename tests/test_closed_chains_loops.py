@@ -10,7 +10,7 @@ from mrkit.closed_chains import LoopChain, ThreeRPR
 
 BASE = np.array([[0, 0], [4, 0], [1, 3.5]], float)
 PLAT = np.array([[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]], float)
-HOME = np.array([-1.2, 1.5, 1.2])     # well away from the singularity near phi = 0.1
+HOME = np.array([-1.2, 1.5, 1.2])  # well away from the singularity near phi = 0.1
 
 
 def rz(q):
@@ -26,12 +26,17 @@ def rpr_loops(home=HOME):
     for a, b in zip(BASE, pivots):
         u = (b - a) / np.linalg.norm(b - a)
         screws += [rz(a), [0, 0, 0, u[0], u[1], 0], rz(b)]
-    leg = lambda i: [3 * i, 3 * i + 1, 3 * i + 2]  # noqa: E731
-    back = lambda i: [(3 * i + 2, -1), (3 * i + 1, -1), (3 * i, -1)]  # noqa: E731
+    leg = lambda i: [3 * i, 3 * i + 1, 3 * i + 2]
+    back = lambda i: [(3 * i + 2, -1), (3 * i + 1, -1), (3 * i, -1)]
     T0 = np.eye(4)
     T0[:2, :2], T0[:2, 3] = R, home[1:]
-    return LoopChain(screws, loops=[leg(0) + back(1), leg(0) + back(2)], actuated=[1, 4, 7],
-                     end_effector=(leg(0), T0), planar=True)
+    return LoopChain(
+        screws,
+        loops=[leg(0) + back(1), leg(0) + back(2)],
+        actuated=[1, 4, 7],
+        end_effector=(leg(0), T0),
+        planar=True,
+    )
 
 
 def pose_of(T):
@@ -66,7 +71,7 @@ def test_three_rpr_as_loops_matches_the_dedicated_mechanism():
 
 def test_singularity_agrees_with_the_dedicated_mechanism():
     m = ThreeRPR(BASE, PLAT)
-    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))  # noqa: E731
+    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))
     grid = np.linspace(-3.1, 3.1, 401)
     k = np.nonzero(np.sign([f(g) for g in grid[:-1]]) != np.sign([f(g) for g in grid[1:]]))[0][0]
     lo, hi = grid[k], grid[k + 1]

@@ -12,19 +12,22 @@ def wrap(x):
     return np.angle(np.exp(1j * np.asarray(x)))
 
 
-@pytest.mark.parametrize("lengths, kind", [
-    ((4.0, 1.0, 3.5, 3.0), "crank-rocker"),
-    ((1.0, 3.0, 3.5, 3.0), "double-crank"),
-    ((3.0, 3.5, 1.0, 3.0), "double-rocker"),
-    ((4.0, 3.5, 3.0, 1.0), "rocker-crank"),
-    ((2.0, 1.0, 2.0, 1.0), "change-point"),
-    ((3.0, 2.0, 2.5, 2.2), "non-Grashof"),
-])
+@pytest.mark.parametrize(
+    "lengths, kind",
+    [
+        ((4.0, 1.0, 3.5, 3.0), "crank-rocker"),
+        ((1.0, 3.0, 3.5, 3.0), "double-crank"),
+        ((3.0, 3.5, 1.0, 3.0), "double-rocker"),
+        ((4.0, 3.5, 3.0, 1.0), "rocker-crank"),
+        ((2.0, 1.0, 2.0, 1.0), "change-point"),
+        ((3.0, 2.0, 2.5, 2.2), "non-Grashof"),
+    ],
+)
 def test_grashof(lengths, kind):
     fb = FourBar(*lengths)
     assert fb.grashof() == kind
     if kind == "change-point":
-        return                                  # on the boundary: turning passes a branch point
+        return  # on the boundary: turning passes a branch point
     # Independent check: which links turn fully, by sampling the input (and output) range.
     th = np.linspace(-np.pi, np.pi, 2001)
     input_turns = bool(np.all(fb.fk(th).reachable))
@@ -52,13 +55,14 @@ def test_four_bar_ik_round_trip():
     for b in (0, 1):
         back = fb.ik(s.theta_output[:, b])
         assert back.reachable.all()
-        err = np.minimum(np.abs(wrap(back.theta_input[:, 0] - th)),
-                         np.abs(wrap(back.theta_input[:, 1] - th)))
+        err = np.minimum(
+            np.abs(wrap(back.theta_input[:, 0] - th)), np.abs(wrap(back.theta_input[:, 1] - th))
+        )
         assert err.max() < 1e-10
 
 
 def test_four_bar_unreachable_is_flagged_not_nan():
-    fb = FourBar(3.0, 3.5, 1.0, 3.0)                         # double rocker
+    fb = FourBar(3.0, 3.5, 1.0, 3.0)  # double rocker
     lo, hi = fb.input_range()
     th = np.array([0.5 * lo, 0.5 * (lo + hi), -0.5 * (lo + hi), 0.5 * (hi + np.pi)])
     s = fb.fk(th)
@@ -66,7 +70,7 @@ def test_four_bar_unreachable_is_flagged_not_nan():
     assert np.all(np.isfinite(s.theta_output))
     assert fb.fk_all(0.5 * lo).shape == (0, 2)
     assert fb.fk_all(0.5 * (lo + hi)).shape == (2, 2)
-    assert fb.fk_all(lo).shape[0] in (1, 2)                   # a branch point
+    assert fb.fk_all(lo).shape[0] in (1, 2)  # a branch point
     with pytest.raises(ValueError, match="cannot be closed"):
         fb.jacobian(0.5 * lo)
 
@@ -78,10 +82,12 @@ def test_four_bar_jacobian_and_statics():
     for b in (0, 1):
         J = fb.jacobian(th, b)
         p, m = fb.fk(th + h), fb.fk(th - h)
-        np.testing.assert_allclose(wrap(p.theta_coupler[:, b] - m.theta_coupler[:, b]) / (2 * h),
-                                   J[:, 0], atol=1e-6)
-        np.testing.assert_allclose(wrap(p.theta_output[:, b] - m.theta_output[:, b]) / (2 * h),
-                                   J[:, 1], atol=1e-6)
+        np.testing.assert_allclose(
+            wrap(p.theta_coupler[:, b] - m.theta_coupler[:, b]) / (2 * h), J[:, 0], atol=1e-6
+        )
+        np.testing.assert_allclose(
+            wrap(p.theta_output[:, b] - m.theta_output[:, b]) / (2 * h), J[:, 1], atol=1e-6
+        )
         tau_out = np.linspace(-2, 2, 25)
         # Virtual work: tau_in th2dot = tau_out th4dot.
         np.testing.assert_allclose(fb.input_torque(th, tau_out, b) * 1.0, tau_out * J[:, 1])
@@ -148,7 +154,9 @@ def test_delta_round_trip(delta):
             E = delta.elbows(ti)
             e = np.array([[np.cos(a), np.sin(a), 0] for a in 2 * np.pi / 3 * np.arange(3)])
             for s in sols:
-                np.testing.assert_allclose(np.linalg.norm(s + 0.05 * e - E, axis=1), 0.8, atol=1e-12)
+                np.testing.assert_allclose(
+                    np.linalg.norm(s + 0.05 * e - E, axis=1), 0.8, atol=1e-12
+                )
     # The usual (elbow-out) assembly is the lower FK solution.
     th = delta.ik(p, "out")
     np.testing.assert_allclose(np.array([delta.fk(t)[0] for t in th]), p, atol=1e-10)
@@ -163,8 +171,9 @@ def test_delta_jacobian_and_statics(delta):
         for k in range(3):
             e = np.zeros(3)
             e[k] = h
-            np.testing.assert_allclose((delta.fk(th + e)[0] - delta.fk(th - e)[0]) / (2 * h),
-                                       J[:, k], atol=1e-7)
+            np.testing.assert_allclose(
+                (delta.fk(th + e)[0] - delta.fk(th - e)[0]) / (2 * h), J[:, k], atol=1e-7
+            )
         F, w = rng.normal(size=3), rng.normal(size=3)
         assert abs(delta.motor_torques(th, F) @ w - F @ (J @ w)) < 1e-12
 
@@ -181,8 +190,9 @@ def test_delta_unreachable_and_singular(delta):
         sols = delta.fk(th)
         counts.add(len(sols))
         for s in sols:
-            np.testing.assert_allclose(np.linalg.norm(s + 0.05 * e - delta.elbows(th), axis=1),
-                                       0.8, atol=1e-12)
+            np.testing.assert_allclose(
+                np.linalg.norm(s + 0.05 * e - delta.elbows(th), axis=1), 0.8, atol=1e-12
+            )
     assert counts == {0, 2}
     # Arms folded back along the forearms (cos th = (R - r)/(L_b - L_a)): end-effector singular.
     th0 = -np.arccos(0.15 / 0.5)

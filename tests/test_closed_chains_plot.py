@@ -39,15 +39,17 @@ def test_three_rpr_and_stewart_gough_legs_have_the_ik_lengths():
     q = [0.3, 1.5, 1.2]
     fig = m.plot(q)
     g = lines(fig)
-    np.testing.assert_allclose([np.linalg.norm(np.diff(g[f"leg {i}"], axis=0)) for i in range(3)],
-                               m.ik(q))
+    np.testing.assert_allclose(
+        [np.linalg.norm(np.diff(g[f"leg {i}"], axis=0)) for i in range(3)], m.ik(q)
+    )
     plt.close(fig)
     sg = StewartGough.symmetric(1.0, 0.6)
     T = se3.exp([0.1, 0.0, 0.2, 0.0, 0.1, 1.0])
     fig = sg.plot(T)
     g = lines(fig)
-    np.testing.assert_allclose([np.linalg.norm(np.diff(g[f"leg {i}"], axis=0)) for i in range(6)],
-                               sg.ik(T))
+    np.testing.assert_allclose(
+        [np.linalg.norm(np.diff(g[f"leg {i}"], axis=0)) for i in range(6)], sg.ik(T)
+    )
     plt.close(fig)
     with pytest.raises(ValueError, match="3D axes"):
         sg.plot(T, ax=plt.figure().add_subplot())

@@ -39,7 +39,7 @@ def test_fk_round_trip_random_poses(sg):
     r = sg.fk(L, guess)
     assert r.T.shape == (300, 4, 4) and r.converged.all()
     assert np.abs(r.T - T).max() < 1e-10
-    assert r.residual.max() < 2e-12 and r.iterations.max() <= 8   # 1e-12 x the longest leg
+    assert r.residual.max() < 2e-12 and r.iterations.max() <= 8  # 1e-12 x the longest leg
     # From the default guess (the home pose) the working assembly is reached too.
     one = sg.fk(L[0])
     assert one.converged and np.abs(one.T - T[0]).max() < 1e-10
@@ -89,8 +89,9 @@ def test_jacobian_against_central_differences_of_fk(sg):
                 V = se3.log(se3.inverse(Tm) @ Tp) / (2 * h)
             np.testing.assert_allclose(V, J[:, k], atol=1e-6)
         np.testing.assert_allclose(J @ sg.inverse_jacobian(T, frame), np.eye(6), atol=1e-10)
-    np.testing.assert_allclose(sg.jacobian(T, "body"), se3.adjoint(se3.inverse(T)) @ sg.jacobian(T),
-                               atol=1e-10)
+    np.testing.assert_allclose(
+        sg.jacobian(T, "body"), se3.adjoint(se3.inverse(T)) @ sg.jacobian(T), atol=1e-10
+    )
 
 
 def test_statics_by_virtual_work(sg):
@@ -104,14 +105,17 @@ def test_statics_by_virtual_work(sg):
         np.testing.assert_allclose(np.sum(tau * ldot, -1), np.sum(F * V, -1), atol=1e-10)
         np.testing.assert_allclose(sg.leg_forces(T, F, frame), tau, atol=1e-9)
     # Body and space wrenches are related by the adjoint transpose.
-    np.testing.assert_allclose(sg.wrench(T, tau, "body"),
-                               np.einsum("nji,nj->ni", se3.adjoint(T), sg.wrench(T, tau)), atol=1e-12)
+    np.testing.assert_allclose(
+        sg.wrench(T, tau, "body"),
+        np.einsum("nji,nj->ni", se3.adjoint(T), sg.wrench(T, tau)),
+        atol=1e-12,
+    )
 
 
 def test_singularities(sg):
     T = se3.exp([0, 0, 0, 0, 0, 1.0])
     assert not sg.singularity(T).any
-    flat = se3.exp([0, 0, 0.3, 0, 0, 0.0])          # platform in the base plane: legs coplanar
+    flat = se3.exp([0, 0, 0.3, 0, 0, 0.0])  # platform in the base plane: legs coplanar
     s = sg.singularity(flat)
     assert s.actuator and not s.configuration_space and not s.end_effector
     with pytest.raises(ValueError, match="actuator singularity"):

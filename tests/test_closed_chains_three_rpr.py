@@ -33,12 +33,12 @@ def independent_modes(base, platform, lengths, n=20000):
 
     def branches(phi):
         R = _rot(phi)
-        c = np.einsum("...ij,kj->...ki", R, b) - a            # (..., 3, 2)
+        c = np.einsum("...ij,kj->...ki", R, b) - a  # (..., 3, 2)
         c1, c2 = -c[..., 0, :], -c[..., 1, :]
         e = c2 - c1
         d = np.linalg.norm(e, axis=-1)
-        x = (L[0] ** 2 - L[1] ** 2 + d ** 2) / (2 * d)
-        h2 = L[0] ** 2 - x ** 2
+        x = (L[0] ** 2 - L[1] ** 2 + d**2) / (2 * d)
+        h2 = L[0] ** 2 - x**2
         ok = h2 >= 0
         h = np.sqrt(np.where(ok, h2, 0.0))
         u = e / d[..., None]
@@ -76,7 +76,7 @@ def independent_modes(base, platform, lengths, n=20000):
                 roots.append(refine(phi[k], hi, s))
         return roots
     # Runs of defined samples, cyclically: start after each False.
-    idx = np.roll(np.arange(n), -int(np.argmin(ok)))       # begin at an undefined sample
+    idx = np.roll(np.arange(n), -int(np.argmin(ok)))  # begin at an undefined sample
     okr = ok[idx]
     k = 0
     while k < n:
@@ -92,11 +92,11 @@ def independent_modes(base, platform, lengths, n=20000):
         sgn = np.sign(cyc)
         for m in np.nonzero(sgn != np.roll(sgn, -1))[0]:
             i0, i1 = where[m], where[(m + 1) % len(where)]
-            if m < len(run) - 1:                                    # along branch +
+            if m < len(run) - 1:  # along branch +
                 roots.append(refine(phi[i0], phi[i0] + 2 * np.pi / n, 1))
-            elif len(run) <= m < 2 * len(run) - 1:                  # along branch -
+            elif len(run) <= m < 2 * len(run) - 1:  # along branch -
                 roots.append(refine(phi[i1], phi[i1] + 2 * np.pi / n, -1))
-            else:                                                   # across a junction
+            else:  # across a junction
                 roots.append((phi[i0], 2 * step))
         k = j
     return roots
@@ -170,7 +170,7 @@ def test_jacobian_against_central_differences_of_fk_and_statics():
     rng = np.random.default_rng(2)
     tau, ldot = rng.normal(size=3), rng.normal(size=3)
     F = m.wrench(q, tau)
-    assert abs(tau @ ldot - F @ (J @ ldot)) < 1e-12       # tau . ldot = F . qdot
+    assert abs(tau @ ldot - F @ (J @ ldot)) < 1e-12  # tau . ldot = F . qdot
     np.testing.assert_allclose(m.leg_forces(q, F), tau, atol=1e-12)
 
 
@@ -178,7 +178,7 @@ def test_singularities():
     m = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
     assert not m.singularity([0.2, 1.5, 1.2]).any
     # Leg lines concurrent: a zero of det J^-1 along phi at fixed (x, y), by bisection.
-    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))  # noqa: E731
+    f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))
     grid = np.linspace(-3.1, 3.1, 401)
     k = np.nonzero(np.sign([f(g) for g in grid[:-1]]) != np.sign([f(g) for g in grid[1:]]))[0][0]
     lo, hi = grid[k], grid[k + 1]

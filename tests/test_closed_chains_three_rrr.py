@@ -51,7 +51,7 @@ def test_jacobian_and_statics(m):
     th = m.ik(q)
     J = m.jacobian(q, th)
     h = 1e-6
-    near = lambda t: (lambda s: s[np.argmin(np.abs(s - q).sum(1))])(m.fk_all(t))  # noqa: E731
+    near = lambda t: (lambda s: s[np.argmin(np.abs(s - q).sum(1))])(m.fk_all(t))
     for k in range(3):
         e = np.zeros(3)
         e[k] = h
@@ -69,7 +69,7 @@ def test_singularities(m):
     phi = 0.1
     c, s = np.cos(phi), np.sin(phi)
     u = np.array([np.cos(0.8), np.sin(0.8)])
-    p = u * 2.7 - np.array([[c, -s], [s, c]]) @ P0           # P_0 = 2.7 u from a_0 = 0
+    p = u * 2.7 - np.array([[c, -s], [s, c]]) @ P0  # P_0 = 2.7 u from a_0 = 0
     pose = np.array([phi, *p])
     th = np.array([0.8, *m.ik(pose, (0, 0, 0))[1:]]) if m.reachable(pose) else None
     assert th is not None

@@ -32,13 +32,19 @@ K = sp.Symbol("K")
 
 def test_import_is_lazy() -> None:
     code = "import sys, mrkit, mrkit.control; print(sorted(m for m in ('sympy', 'control', 'matplotlib') if m in sys.modules))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "[]"
 
 
 # -- second-order closed forms -------------------------------------------------------------------
 
-@pytest.mark.parametrize("m,b,k", [(1.0, 0.4, 4.0), (2.5, 3.0, 7.0), (0.3, 2.0 * math.sqrt(0.3 * 5.0), 5.0), (1.0, 9.0, 4.0)])
+
+@pytest.mark.parametrize(
+    "m,b,k",
+    [(1.0, 0.4, 4.0), (2.5, 3.0, 7.0), (0.3, 2.0 * math.sqrt(0.3 * 5.0), 5.0), (1.0, 9.0, 4.0)],
+)
 def test_second_order_quantities(m: float, b: float, k: float) -> None:
     d = ErrorDynamics.from_mass_spring_damper(m, b, k)
     wn, z = math.sqrt(k / m), b / (2 * math.sqrt(k * m))
@@ -73,7 +79,10 @@ def _closed_form_step(m: float, b: float, k: float, t: np.ndarray) -> np.ndarray
     return c1 * np.exp(s1 * t) + c2 * np.exp(s2 * t)
 
 
-@pytest.mark.parametrize("m,b,k", [(1.0, 0.4, 4.0), (2.0, 2.0 * math.sqrt(2.0 * 8.0), 8.0), (1.0, 9.0, 4.0), (1.0, 0.0, 4.0)])
+@pytest.mark.parametrize(
+    "m,b,k",
+    [(1.0, 0.4, 4.0), (2.0, 2.0 * math.sqrt(2.0 * 8.0), 8.0), (1.0, 9.0, 4.0), (1.0, 0.0, 4.0)],
+)
 def test_step_response_matches_closed_form(m: float, b: float, k: float) -> None:
     t = np.linspace(0, 10, 501)
     d = ErrorDynamics([m, b, k])
@@ -117,7 +126,9 @@ def test_first_order_with_constant_forcing() -> None:
     kp, c, e0 = 4.0, 1.0, -0.2
     d = ErrorDynamics.from_velocity_control(kp, reference_velocity=c)
     t = np.linspace(0, 3, 61)
-    np.testing.assert_allclose(d.response(t, initial=[e0]), c / kp + (e0 - c / kp) * np.exp(-kp * t), atol=1e-13)
+    np.testing.assert_allclose(
+        d.response(t, initial=[e0]), c / kp + (e0 - c / kp) * np.exp(-kp * t), atol=1e-13
+    )
     assert d.steady_state_error() == pytest.approx(c / kp)
 
 
@@ -126,10 +137,13 @@ def test_response_derivatives() -> None:
     t = np.linspace(0, 5, 11)
     X = d.response(t, derivatives=1)
     h = 1e-6
-    np.testing.assert_allclose(X[:, 1], (d.response(t + h) - d.response(t - h)) / (2 * h), atol=1e-7)
+    np.testing.assert_allclose(
+        X[:, 1], (d.response(t + h) - d.response(t - h)) / (2 * h), atol=1e-7
+    )
 
 
 # -- Routh-Hurwitz -------------------------------------------------------------------------------
+
 
 def test_routh_matches_numpy_roots_on_random_polynomials() -> None:
     rng = np.random.default_rng(1)
@@ -156,11 +170,11 @@ def test_routh_third_order_condition(a3: int, a2: int, a1: int, a0: int) -> None
 @pytest.mark.parametrize(
     "poly,rhp,imag",
     [
-        ((S + 1) * (S**2 + 4), 0, 2),           # row of zeros
-        ((S**2 + 1) ** 2 * (S + 3), 0, 4),      # repeated imaginary pair
-        (S * (S + 1) * (S + 2), 0, 1),          # root at the origin
+        ((S + 1) * (S**2 + 4), 0, 2),  # row of zeros
+        ((S**2 + 1) ** 2 * (S + 3), 0, 4),  # repeated imaginary pair
+        (S * (S + 1) * (S + 2), 0, 1),  # root at the origin
         ((S - 1) * (S**2 + 2) * (S + 5), 1, 2),
-        ((S**2 - 4) * (S + 1), 1, 0),           # symmetric real pair: row of zeros, no axis roots
+        ((S**2 - 4) * (S + 1), 1, 0),  # symmetric real pair: row of zeros, no axis roots
         (S**4 + S**3 + 2 * S**2 + 2 * S + 3, 2, 0),  # zero pivot
     ],
 )
@@ -177,6 +191,7 @@ def test_stable_gain_range_general_cubic() -> None:
 
 
 # -- root locus ----------------------------------------------------------------------------------
+
 
 def test_root_locus_events_classic_cubic() -> None:
     ev = root_locus_events(sp.expand(S * (S + 1) * (S + 2)) + K, K, S)
@@ -209,10 +224,13 @@ def test_root_locus_uses_python_control_and_matches_numpy() -> None:
     assert loci.shape == (41, 3)
     for gi, row in zip(g, loci):
         expect = np.sort_complex(np.roots([1, 80, 1600, gi]))
-        np.testing.assert_allclose(np.sort_complex(row), expect, atol=1e-6 * max(1.0, abs(expect).max()))
+        np.testing.assert_allclose(
+            np.sort_complex(row), expect, atol=1e-6 * max(1.0, abs(expect).max())
+        )
 
 
 # -- gain design ---------------------------------------------------------------------------------
+
 
 def test_critically_damped_gains() -> None:
     g = critically_damped_gains(0.5, mass=2.0, damping=1.0)
@@ -249,11 +267,14 @@ def test_step_metrics_on_sampled_response() -> None:
 
 # -- plots ---------------------------------------------------------------------------------------
 
+
 def test_plots_return_figures() -> None:
     pytest.importorskip("matplotlib")
     from matplotlib.figure import Figure
 
-    fig = plot_step_response([ErrorDynamics([1, 2, 4]), ErrorDynamics([1, 4, 4])], labels=["a", "b"])
+    fig = plot_step_response(
+        [ErrorDynamics([1, 2, 4]), ErrorDynamics([1, 4, 4])], labels=["a", "b"]
+    )
     assert isinstance(fig, Figure) and len(fig.axes[0].lines) >= 2
     fig = plot_root_locus(S**3 + 80 * S**2 + 1600 * S + K, K, S, np.linspace(0, 150000, 200))
     assert isinstance(fig, Figure)
@@ -262,6 +283,7 @@ def test_plots_return_figures() -> None:
 
 
 # -- bad input -----------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize(
     "call,match",

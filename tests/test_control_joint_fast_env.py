@@ -40,8 +40,11 @@ def ref():
     w = np.array([4.0, 5, 6, 7, 8, 9])
     a = np.array([0.05, -0.06, 0.07, 0.1, -0.1, 0.12])
     theta = TH0 + a * np.sin(w * t[:, None])
-    return Reference(theta=theta, dtheta=a * w * np.cos(w * t[:, None]),
-                     ddtheta=-a * w**2 * np.sin(w * t[:, None]))
+    return Reference(
+        theta=theta,
+        dtheta=a * w * np.cos(w * t[:, None]),
+        ddtheta=-a * w**2 * np.sin(w * t[:, None]),
+    )
 
 
 def wall(ur5, k_env=2e4, b_env=200.0):
@@ -98,8 +101,9 @@ def controllers(ur5, wrong):
     return {
         "computed_torque": ComputedTorque(wrong, 120.0, 15.0, 22.0, g=[0.05, 0, -9.7]),
         "pid": JointPID(ur5, [300.0, 300, 200, 40, 40, 20], 30.0, [30.0, 30, 20, 4, 4, 2]),
-        "pd_gravity": PDGravity(wrong, [300.0, 300, 200, 40, 40, 20], [30.0, 30, 20, 4, 4, 2],
-                                ki=5.0),
+        "pd_gravity": PDGravity(
+            wrong, [300.0, 300, 200, 40, 40, 20], [30.0, 30, 20, 4, 4, 2], ki=5.0
+        ),
     }
 
 
@@ -109,16 +113,18 @@ def controllers(ur5, wrong):
 def test_joint_torque_with_environment_matches_callback(ur5, wrong, ref, method, substeps, kind):
     c = controllers(ur5, wrong)[kind]
     lim = [150.0, 150, 150, 2.0, 2.0, 2.0]
-    fast, calls = run_both(ur5, c, ref, method=method, substeps=substeps, tau_limit=lim,
-                           dtheta0=np.full(6, 0.05))
+    fast, calls = run_both(
+        ur5, c, ref, method=method, substeps=substeps, tau_limit=lim, dtheta0=np.full(6, 0.05)
+    )
     # the environment: once per control step for the measured wrench, once per sub-step
     assert len(calls) == N * (1 + substeps)
     # the logged wrench is the measured one at t_k; the run was in and out of contact
     assert fast.wrench is not None and fast.wrench.shape == (N, 6)
     env, _ = wall(ur5)
     for k in (0, N // 3, N - 1):
-        np.testing.assert_allclose(fast.wrench[k], env(k * DT, fast.theta[k], fast.dtheta[k]),
-                                   rtol=0, atol=1e-12)
+        np.testing.assert_allclose(
+            fast.wrench[k], env(k * DT, fast.theta[k], fast.dtheta[k]), rtol=0, atol=1e-12
+        )
     contact = np.abs(fast.wrench).max(axis=1) > 0
     assert contact.any() and not contact.all()
     # the saturation was exercised
@@ -132,8 +138,15 @@ def test_environment_and_f_tip_rows_agree(ur5, wrong, ref):
     ft = rng.normal(scale=3.0, size=(N, 6))
     c = ComputedTorque(wrong, 100.0, 5.0, 20.0)
     with_ft = simulate(ur5, c, ref, DT, theta0=TH0, f_tip=ft, substeps=2)
-    with_env = simulate(ur5, c, ref, DT, theta0=TH0, substeps=2,
-                        environment=lambda t, th, dth: ft[int(round(t / DT - 0.25))])
+    with_env = simulate(
+        ur5,
+        c,
+        ref,
+        DT,
+        theta0=TH0,
+        substeps=2,
+        environment=lambda t, th, dth: ft[int(round(t / DT - 0.25))],
+    )
     assert_same(with_env, with_ft)
     np.testing.assert_array_equal(with_ft.wrench, ft)
 
@@ -147,22 +160,22 @@ def test_fast_path_is_taken(ur5, wrong, ref, monkeypatch):
         env, calls = wall(ur5)
         log = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2)
         assert log.wrench is not None and len(calls) >= N
+
     # a subclass of JointVelocityPI may override __call__: it takes the callback path
     class Mine(JointVelocityPI):
         pass
+
     with pytest.raises(AssertionError, match="callback path"):
         simulate(ur5, Mine(5.0, n=6), ref, DT, theta0=TH0)
 
 
 @pytest.mark.parametrize("feedforward", [True, False])
 def test_joint_velocity_pi_matches_callback(ur5, ref, feedforward):
-    c = JointVelocityPI([5.0, 6, 7, 8, 9, 10], [2.0, 1, 0, 3, 1, 2], n=6,
-                        feedforward=feedforward)
+    c = JointVelocityPI([5.0, 6, 7, 8, 9, 10], [2.0, 1, 0, 3, 1, 2], n=6, feedforward=feedforward)
     fast, calls = run_both(ur5, c, ref, dtheta0=np.full(6, 0.1), substeps=3)
     assert len(calls) == N  # a rate-commanded plant: only the measured wrench
     # the kinematic plant: theta_{k+1} = theta_k + dt u_k, dtheta_{k+1} = u_k
-    np.testing.assert_allclose(fast.theta[1:], fast.theta[:-1] + DT * fast.tau, rtol=0,
-                               atol=1e-15)
+    np.testing.assert_allclose(fast.theta[1:], fast.theta[:-1] + DT * fast.tau, rtol=0, atol=1e-15)
     np.testing.assert_array_equal(fast.dtheta[1:], fast.tau)
     # no environment, with and without f_tip rows
     ft = np.random.default_rng(1).normal(size=(N, 6))
@@ -184,8 +197,7 @@ def test_environment_errors_propagate(ur5, wrong, ref):
         with pytest.raises(ValueError, match="environment"):
             simulate(ur5, c, ref, DT, theta0=TH0, environment=lambda t, th, dth: np.zeros(5))
         with pytest.raises(ValueError, match="environment"):
-            simulate(ur5, c, ref, DT, theta0=TH0,
-                     environment=lambda t, th, dth: np.full(6, np.nan))
+            simulate(ur5, c, ref, DT, theta0=TH0, environment=lambda t, th, dth: np.full(6, np.nan))
 
 
 def test_subclass_overriding_call_takes_the_callback_path():
@@ -209,5 +221,11 @@ def test_velocity_control_that_overflows_stops_with_an_error(force_callback):
     ref = Reference.joint(np.full((3, ur5.dof), 1.75e308), dt=1.0)
     # u = kp (theta_d - theta) = 5e307 and the error integral are finite; theta + dt u is not.
     with pytest.raises(RuntimeError, match="diverged at step 1 "):
-        simulate(ur5, JointVelocityPI(10.0, n=ur5.dof), ref, 1.0,
-                 theta0=np.full(ur5.dof, 1.7e308), _force_callback=force_callback)
+        simulate(
+            ur5,
+            JointVelocityPI(10.0, n=ur5.dof),
+            ref,
+            1.0,
+            theta0=np.full(ur5.dof, 1.7e308),
+            _force_callback=force_callback,
+        )

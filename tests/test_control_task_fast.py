@@ -97,12 +97,17 @@ def test_fast_path_is_taken(ur5, wrong, monkeypatch):
 
     monkeypatch.setattr(simulate_module, "_simulate_callback", boom)
     ref = moving_reference(ur5)
-    for c in (TaskVelocityPI(wrong, 5.0), TaskComputedTorque(wrong, 64, 1, 16),
-              Impedance(wrong, 100.0, 20.0)):
+    for c in (
+        TaskVelocityPI(wrong, 5.0),
+        TaskComputedTorque(wrong, 64, 1, 16),
+        Impedance(wrong, 100.0, 20.0),
+    ):
         simulate(ur5, c, ref, DT, theta0=TH0)
+
     # a subclass may override __call__: it takes the callback path
     class Mine(TaskComputedTorque):
         pass
+
     with pytest.raises(AssertionError, match="callback path"):
         simulate(ur5, Mine(wrong, 64, 1, 16), ref, DT, theta0=TH0)
 
@@ -126,9 +131,16 @@ def test_task_computed_torque_matches_callback(ur5, wrong, method):
     Kp[0, 1] = Kp[1, 0] = 10.0  # a full symmetric gain matrix
     c = TaskComputedTorque(wrong, Kp, 20.0, np.full(6, 18.0), g=[0.05, 0, -9.7])
     ft = rng.normal(scale=2.0, size=(N, 6))
-    fast, slow = both(ur5, c, ref, method=method, substeps=2, f_tip=ft,
-                      dtheta0=rng.normal(scale=0.3, size=6),
-                      tau_limit=[150, 150, 150, 1.5, 1.5, 1.5])
+    fast, slow = both(
+        ur5,
+        c,
+        ref,
+        method=method,
+        substeps=2,
+        f_tip=ft,
+        dtheta0=rng.normal(scale=0.3, size=6),
+        tau_limit=[150, 150, 150, 1.5, 1.5, 1.5],
+    )
     assert_same(fast, slow)
     assert np.isclose(np.abs(fast.tau[:, 3:]).max(), 1.5)  # saturation was exercised
 
@@ -141,8 +153,7 @@ def test_force_control_matches_callback_with_environment(ur5, wrong):
     fast = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2)
     fast_calls = list(calls)
     calls.clear()
-    slow = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2,
-                    _force_callback=True)
+    slow = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2, _force_callback=True)
     assert_same(fast, slow)
     # the environment is called at the same instants, in the same order, with the same states
     assert len(fast_calls) == len(calls) == 3 * N
@@ -206,8 +217,14 @@ def test_environment_errors_propagate(ur5, wrong):
     with pytest.raises(KeyError, match="boom"):
         simulate(ur5, ForceControl(wrong, 1.0), ref, DT, theta0=TH0, environment=env)
     with pytest.raises(ValueError, match="environment"):
-        simulate(ur5, ForceControl(wrong, 1.0), ref, DT, theta0=TH0,
-                 environment=lambda t, th, dth: np.zeros(5))
+        simulate(
+            ur5,
+            ForceControl(wrong, 1.0),
+            ref,
+            DT,
+            theta0=TH0,
+            environment=lambda t, th, dth: np.zeros(5),
+        )
 
 
 def test_missing_reference_part_is_named(ur5, wrong):

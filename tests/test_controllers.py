@@ -51,17 +51,23 @@ def test_joint_torque_laws_match_formulas(ur5):
     g = np.array([0.1, 0.2, -9.7])
     # the first call has a zero integral
     np.testing.assert_allclose(JointPID(ur5, kp, ki, kd)(0.0, st, r), kp * e + kd * de, atol=1e-12)
-    np.testing.assert_allclose(PDGravity(wrong, kp, kd, g=g)(0.0, st, r),
-                               kp * e + kd * de + wrong.gravity_forces(th, g=g), atol=1e-10)
+    np.testing.assert_allclose(
+        PDGravity(wrong, kp, kd, g=g)(0.0, st, r),
+        kp * e + kd * de + wrong.gravity_forces(th, g=g),
+        atol=1e-10,
+    )
     ct = ComputedTorque(wrong, kp, ki, kd, g=g)
-    expect = wrong.mass_matrix(th) @ (ddtd + kp * e + kd * de) + wrong.rnea(th, dth, np.zeros(6), g=g)
+    expect = wrong.mass_matrix(th) @ (ddtd + kp * e + kd * de) + wrong.rnea(
+        th, dth, np.zeros(6), g=g
+    )
     np.testing.assert_allclose(ct(0.0, st, r), expect, atol=1e-10)
     # the integral: left Riemann sum over the call times
     ct(0.5, st, r)
     out = ct(0.75, st, r)
     eint = 0.5 * e + 0.25 * e
     expect = wrong.mass_matrix(th) @ (ddtd + kp * e + ki * eint + kd * de) + wrong.rnea(
-        th, dth, np.zeros(6), g=g)
+        th, dth, np.zeros(6), g=g
+    )
     np.testing.assert_allclose(out, expect, atol=1e-10)
 
 
@@ -179,8 +185,9 @@ def test_impedance_steady_deflection_is_compliance_times_force(ur5):
     B = np.diag([8.0, 8, 8, 120, 120, 120])
     ftip = np.array([0.1, 0, 0, 0, 2.0, 4.0])  # the end-effector pushes on the environment
     ref = Reference(X=np.repeat(X0[None], N, 0))
-    log = simulate(ur5, Impedance(ur5, K, B), ref, 1e-3, theta0=TH0,
-                   f_tip=np.repeat(ftip[None], N, 0))
+    log = simulate(
+        ur5, Impedance(ur5, K, B), ref, 1e-3, theta0=TH0, f_tip=np.repeat(ftip[None], N, 0)
+    )
     xe = se3.log(se3.inverse(ur5.fk(log.theta[-1])) @ X0)
     np.testing.assert_allclose(xe, np.linalg.solve(K, ftip), atol=1e-6)
 
@@ -195,20 +202,23 @@ def test_hybrid_projection_properties(ur5):
     np.testing.assert_allclose(np.linalg.matrix_rank(P), 4)
 
 
-@pytest.mark.parametrize("make, name", [
-    (lambda c: JointPID(c, -1.0), "Kp"),
-    (lambda c: JointPID(c, 1.0, [1, 2]), "Ki"),
-    (lambda c: PDGravity(c, 1.0, np.ones((6, 6))), "Kd"),
-    (lambda c: ComputedTorque(c, 1, 1, 1, g=[0, 0]), "g"),
-    (lambda c: TaskVelocityPI(c, np.ones(5)), "Kp"),
-    (lambda c: TaskComputedTorque(c, 1, 1, -np.eye(6)), "Kd"),
-    (lambda c: TaskComputedTorque(c, np.triu(np.ones((6, 6))), 0, 1), "Kp"),
-    (lambda c: Impedance(c, np.diag([1.0] * 5 + [-1.0]), 1), "stiffness"),
-    (lambda c: HybridMotionForce(c, [7], 1, 0, 1, 1), "constraints"),
-    (lambda c: HybridMotionForce(c, np.ones((2, 5)), 1, 0, 1, 1), "constraints"),
-    (lambda c: ForceControl(c, [np.nan] * 6), "Kfp"),
-    (lambda c: JointVelocityPI("a", n=2), "Kp"),
-])
+@pytest.mark.parametrize(
+    "make, name",
+    [
+        (lambda c: JointPID(c, -1.0), "Kp"),
+        (lambda c: JointPID(c, 1.0, [1, 2]), "Ki"),
+        (lambda c: PDGravity(c, 1.0, np.ones((6, 6))), "Kd"),
+        (lambda c: ComputedTorque(c, 1, 1, 1, g=[0, 0]), "g"),
+        (lambda c: TaskVelocityPI(c, np.ones(5)), "Kp"),
+        (lambda c: TaskComputedTorque(c, 1, 1, -np.eye(6)), "Kd"),
+        (lambda c: TaskComputedTorque(c, np.triu(np.ones((6, 6))), 0, 1), "Kp"),
+        (lambda c: Impedance(c, np.diag([1.0] * 5 + [-1.0]), 1), "stiffness"),
+        (lambda c: HybridMotionForce(c, [7], 1, 0, 1, 1), "constraints"),
+        (lambda c: HybridMotionForce(c, np.ones((2, 5)), 1, 0, 1, 1), "constraints"),
+        (lambda c: ForceControl(c, [np.nan] * 6), "Kfp"),
+        (lambda c: JointVelocityPI("a", n=2), "Kp"),
+    ],
+)
 def test_bad_gains(ur5, make, name):
     with pytest.raises((ValueError, TypeError), match=name):
         make(ur5)

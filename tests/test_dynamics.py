@@ -56,11 +56,16 @@ def test_rnea_decomposes_into_the_terms(robot):
     th, dth, ddth = state(n)
     f = RNG.normal(size=6)
     tau = robot.rnea(th, dth, ddth, g=G, f_tip=f)
-    parts = (robot.mass_matrix(th) @ ddth + robot.velocity_forces(th, dth)
-             + robot.gravity_forces(th, g=G) + robot.end_effector_forces(th, f))
+    parts = (
+        robot.mass_matrix(th) @ ddth
+        + robot.velocity_forces(th, dth)
+        + robot.gravity_forces(th, g=G)
+        + robot.end_effector_forces(th, f)
+    )
     np.testing.assert_allclose(tau, parts, rtol=1e-10, atol=1e-10)
-    np.testing.assert_allclose(robot.rnea(th, np.zeros(n), np.zeros(n), g=G),
-                               robot.gravity_forces(th, g=G), atol=1e-12)
+    np.testing.assert_allclose(
+        robot.rnea(th, np.zeros(n), np.zeros(n), g=G), robot.gravity_forces(th, g=G), atol=1e-12
+    )
     np.testing.assert_allclose(robot.inverse_dynamics(th, dth, ddth, G, f), tau, atol=0)
 
 
@@ -91,8 +96,13 @@ def test_energies(robot):
     assert robot.kinetic_energy(th, dth) == pytest.approx(0.5 * dth @ M @ dth, rel=1e-12)
     # g(θ) = ∂P/∂θ
     h = 1e-6
-    grad = np.array([(robot.potential_energy(th + h * e, g=G) - robot.potential_energy(th - h * e, g=G)) / (2 * h)
-                     for e in np.eye(robot.dof)])
+    grad = np.array(
+        [
+            (robot.potential_energy(th + h * e, g=G) - robot.potential_energy(th - h * e, g=G))
+            / (2 * h)
+            for e in np.eye(robot.dof)
+        ]
+    )
     np.testing.assert_allclose(grad, robot.gravity_forces(th, g=G), rtol=1e-6, atol=1e-6)
 
 
@@ -125,8 +135,9 @@ def test_end_effector_forces_are_jacobian_transpose():
     np.testing.assert_allclose(robot.end_effector_forces(th, F), J.T @ F, rtol=1e-6, atol=1e-6)
     # the task-space mass matrix of the square, nonsingular UR5: Λ = J⁻ᵀ M J⁻¹
     Ji = np.linalg.inv(J)
-    np.testing.assert_allclose(robot.task_mass_matrix(th), Ji.T @ robot.mass_matrix(th) @ Ji,
-                               rtol=1e-5, atol=1e-5)
+    np.testing.assert_allclose(
+        robot.task_mass_matrix(th), Ji.T @ robot.mass_matrix(th) @ Ji, rtol=1e-5, atol=1e-5
+    )
 
 
 def test_task_mass_matrix_pseudo_inverse_for_non_square():
@@ -151,9 +162,10 @@ def test_batches_and_trajectories(robot):
     np.testing.assert_allclose(M[1, 2], robot.mass_matrix(th[1, 2]), atol=1e-12)
     acc = robot.forward_dynamics(th, dth, tau)
     np.testing.assert_allclose(acc, ddth, rtol=1e-8, atol=1e-8)
-    big = RNG.uniform(-1, 1, (3000, n))      # large enough to run in parallel
-    np.testing.assert_allclose(robot.forward_dynamics(big, big, robot.rnea(big, big, big)), big,
-                               rtol=1e-8, atol=1e-8)
+    big = RNG.uniform(-1, 1, (3000, n))  # large enough to run in parallel
+    np.testing.assert_allclose(
+        robot.forward_dynamics(big, big, robot.rnea(big, big, big)), big, rtol=1e-8, atol=1e-8
+    )
     assert robot.kinetic_energy(th, dth).shape == (5, 4)
     assert isinstance(robot.kinetic_energy(th[0, 0], dth[0, 0]), float)
     assert robot.christoffel(th[0]).shape == (4, n, n, n)
@@ -171,7 +183,9 @@ class TestBadInput:
     th = np.zeros(3)
 
     def test_wrong_gravity_size(self):
-        with pytest.raises(ValueError, match="^g: expected a \\(3,\\) gravity vector, got \\(2,\\)"):
+        with pytest.raises(
+            ValueError, match="^g: expected a \\(3,\\) gravity vector, got \\(2,\\)"
+        ):
             self.robot.rnea(self.th, self.th, self.th, g=[0, -9.8])
 
     def test_nan_state(self):
@@ -181,7 +195,9 @@ class TestBadInput:
             self.robot.forward_dynamics(self.th, self.th, [np.inf, 0, 0])
 
     def test_wrong_joint_count(self):
-        with pytest.raises(ValueError, match="^theta: expected \\(\\.\\.\\., 3\\) joint values, got \\(4,\\)"):
+        with pytest.raises(
+            ValueError, match="^theta: expected \\(\\.\\.\\., 3\\) joint values, got \\(4,\\)"
+        ):
             self.robot.mass_matrix(np.zeros(4))
 
     def test_mismatched_batches(self):
@@ -193,7 +209,9 @@ class TestBadInput:
         M, S, Mlist, Glist = arm3_lists()
         bad = Glist.copy()
         bad[1, 0, 0] = -1.0
-        with pytest.raises(ValueError, match="^Glist\\[1\\] \\(link 'link2'\\): not positive definite"):
+        with pytest.raises(
+            ValueError, match="^Glist\\[1\\] \\(link 'link2'\\): not positive definite"
+        ):
             mrkit.OpenChain.from_mr(M, S, Mlist, bad, strict=True)
         with pytest.warns(mrkit.PhysicallyImpossibleInertiaWarning, match="Glist\\[1\\]"):
             mrkit.OpenChain.from_mr(M, S, Mlist, bad)
@@ -203,7 +221,9 @@ class TestBadInput:
             mrkit.OpenChain.from_mr(M, S, Mlist, asym)
         masses = Glist.copy()
         masses[0, 5, 5] = 1.0
-        with pytest.raises(ValueError, match="^Glist\\[0\\] \\(link 'link1'\\): the lower-right 3x3 block"):
+        with pytest.raises(
+            ValueError, match="^Glist\\[0\\] \\(link 'link1'\\): the lower-right 3x3 block"
+        ):
             mrkit.OpenChain.from_mr(M, S, Mlist, masses, strict=True)
 
     def test_wrong_link_frame_count(self):

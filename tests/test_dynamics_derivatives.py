@@ -7,13 +7,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from _dyn_models import chain, random_lists, ur5_lists
-
 import mrkit
+from _dyn_models import chain, random_lists, ur5_lists
 
 # 60 random chains of 1 to 7 joints (revolute and prismatic), plus the UR5.
 CASES = [("ur5", ur5_lists())] + [
-    (f"random{k}_n{1 + k % 7}", random_lists(np.random.default_rng(2000 + k), 1 + k % 7)) for k in range(60)
+    (f"random{k}_n{1 + k % 7}", random_lists(np.random.default_rng(2000 + k), 1 + k % 7))
+    for k in range(60)
 ]
 G = np.array([0.3, -1.2, -9.81])
 
@@ -99,14 +99,17 @@ def test_public_ur5():
     close(dv, fd(lambda x: robot.rnea(q, x, q), q), 1e-6)
 
 
-@pytest.mark.parametrize("bad, name", [
-    (dict(theta=np.zeros(5)), "theta"),
-    (dict(dtheta=np.zeros((6, 2))), "dtheta"),
-    (dict(theta=np.full(6, np.nan)), "theta"),
-    (dict(ddtheta=np.array([0, 0, np.inf, 0, 0, 0.0])), "ddtheta"),
-    (dict(g=np.zeros(2)), "g"),
-    (dict(f_tip=np.zeros(5)), "f_tip"),
-])
+@pytest.mark.parametrize(
+    "bad, name",
+    [
+        (dict(theta=np.zeros(5)), "theta"),
+        (dict(dtheta=np.zeros((6, 2))), "dtheta"),
+        (dict(theta=np.full(6, np.nan)), "theta"),
+        (dict(ddtheta=np.array([0, 0, np.inf, 0, 0, 0.0])), "ddtheta"),
+        (dict(g=np.zeros(2)), "g"),
+        (dict(f_tip=np.zeros(5)), "f_tip"),
+    ],
+)
 def test_bad_input(bad, name):
     robot = chain(ur5_lists())
     args = dict(theta=np.zeros(6), dtheta=np.zeros(6), ddtheta=np.zeros(6)) | bad

@@ -86,7 +86,9 @@ def A(book: dict, pid: str, name: str) -> np.ndarray:
 
 
 def close(x: object, y: object, tol: float = 1e-9) -> None:
-    np.testing.assert_allclose(np.asarray(x, dtype=float), np.asarray(y, dtype=float), rtol=0, atol=tol)
+    np.testing.assert_allclose(
+        np.asarray(x, dtype=float), np.asarray(y, dtype=float), rtol=0, atol=tol
+    )
 
 
 def T(R: object = None, p: object = (0, 0, 0)) -> np.ndarray:
@@ -116,7 +118,19 @@ def test_differing_parts_explain_which_value_is_right(book: dict) -> None:
         assert len(book[pid]["note"]) > 40, pid
         assert book[pid]["book"] is not None, pid
     # the known wrong printed solutions are all flagged
-    for pid in ("3.16a", "3.16b", "4.3c", "5.4a", "8.1e", "8.9", "8.10", "8.11", "9.1c", "11.2a", "11.3"):
+    for pid in (
+        "3.16a",
+        "3.16b",
+        "4.3c",
+        "5.4a",
+        "8.1e",
+        "8.9",
+        "8.10",
+        "8.11",
+        "9.1c",
+        "11.2a",
+        "11.3",
+    ):
         assert book[pid]["status"] == "differs", pid
 
 
@@ -202,7 +216,10 @@ def test_3_13_and_3_14(book: dict) -> None:
     T_tq = T(mr.MatrixExp3(mr.VecToso3([PI / 2, 0, 0])), [10, 5, 5])
     close(A(book, "3.14a", "V_q"), V_q)
     close(A(book, "3.14a", "V_t"), mr.Adjoint(T_tq) @ V_q)
-    close(A(book, "3.14b", "V_h"), mr.Adjoint(mr.TransInv(T(None, [0, 10, 10]))) @ mr.Adjoint(T_tq) @ V_q)
+    close(
+        A(book, "3.14b", "V_h"),
+        mr.Adjoint(mr.TransInv(T(None, [0, 10, 10]))) @ mr.Adjoint(T_tq) @ V_q,
+    )
 
 
 def test_3_15(book: dict) -> None:
@@ -226,7 +243,9 @@ def test_3_16_with_g_981(book: dict) -> None:
 # ------------------------------------------------------------------------------------- chapter 4
 
 
-def _check_chain(book: dict, pid_M: str, pid_S: str, M: np.ndarray, S: np.ndarray, tol: float = 1e-9) -> None:
+def _check_chain(
+    book: dict, pid_M: str, pid_S: str, M: np.ndarray, S: np.ndarray, tol: float = 1e-9
+) -> None:
     close(A(book, pid_M, "M"), M, tol)
     close(A(book, pid_S, "S_list"), S, tol)
 
@@ -234,8 +253,17 @@ def _check_chain(book: dict, pid_M: str, pid_S: str, M: np.ndarray, S: np.ndarra
 def test_4_1(book: dict) -> None:
     L1, L2, L3, L4 = 0.34, 0.4, 0.4, 0.15
     z, x = [0, 0, 1], [1, 0, 0]
-    S = np.array([rev(z, [0, 0, 0]), rev(x, [0, 0, L1]), rev(z, [0, 0, 0]), rev(x, [0, 0, L1 + L2]),
-                  rev(z, [0, 0, 0]), rev(x, [0, 0, L1 + L2 + L3]), rev(z, [0, 0, 0])]).T
+    S = np.array(
+        [
+            rev(z, [0, 0, 0]),
+            rev(x, [0, 0, L1]),
+            rev(z, [0, 0, 0]),
+            rev(x, [0, 0, L1 + L2]),
+            rev(z, [0, 0, 0]),
+            rev(x, [0, 0, L1 + L2 + L3]),
+            rev(z, [0, 0, 0]),
+        ]
+    ).T
     M = T(None, [0, 0, L1 + L2 + L3 + L4])
     _check_chain(book, "4.1", "4.1", M, S)
     close(A(book, "4.1", "B_list"), mr.Adjoint(mr.TransInv(M)) @ S)
@@ -243,15 +271,26 @@ def test_4_1(book: dict) -> None:
 
 def test_4_2(book: dict) -> None:
     y, z = [0, 1, 0], [0, 0, 1]
-    S = np.array([rev(y, [0, 0, 0]), rev(z, [0, 275.5, 0]), rev(z, [0, 685.5, 0]), rev(y, [0, 992.8, -9.8])]).T
+    S = np.array(
+        [rev(y, [0, 0, 0]), rev(z, [0, 275.5, 0]), rev(z, [0, 685.5, 0]), rev(y, [0, 992.8, -9.8])]
+    ).T
     close(A(book, "4.2a", "M"), T(None, [0, 992.8, -9.8]))
     close(A(book, "4.2b", "S_list"), S)
 
 
 def test_4_3_sawyer(book: dict) -> None:
     x, y, z, h = [1, 0, 0], [0, 1, 0], [0, 0, 1], 317.0
-    S = np.array([rev(z, [0, 0, 0]), rev(y, [83.87, 0, h]), rev(x, [0, 192.5, h]), rev([0, -1, 0], [483.87, 0, h]),
-                  rev(x, [0, 24, h]), rev(y, [883.87, 0, h]), rev(x, [0, 160.3, h])]).T
+    S = np.array(
+        [
+            rev(z, [0, 0, 0]),
+            rev(y, [83.87, 0, h]),
+            rev(x, [0, 192.5, h]),
+            rev([0, -1, 0], [483.87, 0, h]),
+            rev(x, [0, 24, h]),
+            rev(y, [883.87, 0, h]),
+            rev(x, [0, 160.3, h]),
+        ]
+    ).T
     M = np.array([[0, 0, 1, 1003.9], [1, 0, 0, 160.3], [0, 1, 0, 317.0], [0, 0, 0, 1]])
     close(A(book, "4.3b", "M"), M)
     close(A(book, "4.3c", "S_list"), S)
@@ -265,8 +304,16 @@ def test_4_3_sawyer(book: dict) -> None:
 
 def test_4_4_da_vinci(book: dict) -> None:
     x, z = [1, 0, 0], [0, 0, 1]
-    S = np.array([rev(z, [0, 0, 0]), rev(z, [12, 0, 0]), rev(x, [0, 0, 45]), rev([-1, 0, 0], [0, 0, 75]),
-                  rev([-1, 0, 0], [0, 0, 50]), rev(z, [10, 0, 0])]).T
+    S = np.array(
+        [
+            rev(z, [0, 0, 0]),
+            rev(z, [12, 0, 0]),
+            rev(x, [0, 0, 45]),
+            rev([-1, 0, 0], [0, 0, 75]),
+            rev([-1, 0, 0], [0, 0, 50]),
+            rev(z, [10, 0, 0]),
+        ]
+    ).T
     M = T(None, [10, 0, 90])
     _check_chain(book, "4.4b", "4.4c", M, S)
     close(A(book, "4.4c", "T"), mr.FKinSpace(M, S, [0, PI / 4, 0, PI / 4, 3 * PI / 4, PI / 2]))
@@ -293,7 +340,9 @@ def test_5_1_iiwa(book: dict) -> None:
         close(A(book, pid, "tau"), J.T @ np.ones(6))
         assert book[pid]["answer"]["mu2_angular"] == pytest.approx(_mu2(J[:3]), rel=1e-9)
         assert book[pid]["answer"]["mu2_linear"] == pytest.approx(_mu2(J[3:]), rel=1e-9)
-    assert book["5.1d"]["answer"]["mu2_linear"] == pytest.approx(30.5, abs=0.05)  # printed, 3 digits
+    assert book["5.1d"]["answer"]["mu2_linear"] == pytest.approx(
+        30.5, abs=0.05
+    )  # printed, 3 digits
 
 
 def test_5_3_rpr(book: dict) -> None:
@@ -307,8 +356,16 @@ def test_5_3_rpr(book: dict) -> None:
 def test_5_4_pick_and_place(book: dict) -> None:
     M = T(None, [0.40, 0, 0.07])  # aligned with {s}: R = I (the printed M's 0 is a typo)
     z, x = [0, 0, 1], [1, 0, 0]
-    S = np.array([np.r_[0, 0, 0, z], rev(z, [0, 0, 0]), rev(z, [0.15, 0, 0]), np.r_[0, 0, 0, x],
-                  np.r_[0, 0, 0, 0, 0, -1], rev(z, [0.40, 0, 0])]).T
+    S = np.array(
+        [
+            np.r_[0, 0, 0, z],
+            rev(z, [0, 0, 0]),
+            rev(z, [0.15, 0, 0]),
+            np.r_[0, 0, 0, x],
+            np.r_[0, 0, 0, 0, 0, -1],
+            rev(z, [0.40, 0, 0]),
+        ]
+    ).T
     close(A(book, "5.4a", "M"), M)
     close(A(book, "5.4b", "S_list"), S)
     close(A(book, "5.4c", "J_b"), mr.Adjoint(mr.TransInv(M)) @ S)
@@ -329,8 +386,17 @@ def test_6_3_dressing_assistant(book: dict) -> None:
     c = book["6.3c"]["answer"]
     assert c["reachable"] is True
     L1, L2, L3, W1 = 0.55, 0.3, 0.06, 0.045
-    B = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, L1 + L2 + L3, 0, 0], [0, 0, 1, 0, 0, 0],
-                  [0, 1, 0, L2 + L3, 0, W1], [0, 0, 1, 0, 0, 0], [0, 1, 0, L3, 0, 0], [0, 0, 1, 0, 0, 0.0]]).T
+    B = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L1 + L2 + L3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L2 + L3, 0, W1],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L3, 0, 0],
+            [0, 0, 1, 0, 0, 0.0],
+        ]
+    ).T
     M = T(np.diag([-1.0, -1, 1]), [-0.3, 0, 0.3]) @ T(None, [0, 0, L1 + L2 + L3])
     close(mr.FKinBody(M, B, c["theta"]), target, 1e-8)
     close(c["T_reached"], target, 1e-8)
@@ -376,7 +442,11 @@ def test_8_1_rp_robot(book: dict) -> None:
 
     def lag(q: list, dq: list) -> sp.Expr:
         x2, y2 = q[1] * sp.cos(q[0]), q[1] * sp.sin(q[0])
-        K = (I1 + m1 * L1**2) * dq[0] ** 2 / 2 + m2 * (x2.diff(t) ** 2 + y2.diff(t) ** 2) / 2 + I2 * dq[0] ** 2 / 2
+        K = (
+            (I1 + m1 * L1**2) * dq[0] ** 2 / 2
+            + m2 * (x2.diff(t) ** 2 + y2.diff(t) ** 2) / 2
+            + I2 * dq[0] ** 2 / 2
+        )
         return K - m1 * g * L1 * sp.sin(q[0]) - m2 * g * y2
 
     tau, (t1, t2), dq, ddq = _euler_lagrange(lag, 2)
@@ -390,7 +460,10 @@ def test_8_1_rp_robot(book: dict) -> None:
     J = sp.Matrix([t2 * sp.cos(t1), t2 * sp.sin(t1)]).jacobian([t1, t2])
     Lam = (J.inv().T * M * J.inv()).subs(t1, 0)
     assert zero(_sym(book["8.1h"]["answer"]["Lambda"]) - Lam)
-    assert zero(_sym(book["8.1h"]["answer"]["Lambda"]) - sp.diag(m2, (I1 + I2 + m1 * L1**2 + m2 * t2**2) / t2**2))
+    assert zero(
+        _sym(book["8.1h"]["answer"]["Lambda"])
+        - sp.diag(m2, (I1 + I2 + m1 * L1**2 + m2 * t2**2) / t2**2)
+    )
     # (e) the printed tau2 = -m2 theta2 ddtheta1 is wrong: tau2 = -m2 theta2 dtheta1^2
     e, *_ = _euler_lagrange(lambda q, dq: m2 * q[1] ** 2 * dq[0] ** 2 / 2, 2)
     assert zero(_sym(book["8.1e"]["answer"]["tau2"]) - e[1]) and zero(e[1] + m2 * t2 * dq[0] ** 2)
@@ -417,8 +490,12 @@ def test_8_9_quadcopter_pendulum(book: dict) -> None:
         "x_q y_q theta_q theta_r dx_q dy_q dtheta_q dtheta_r m_q m_r I_q I_r l g"
     )
     # the rod's centre at (x_q + l cos theta_r, y_q + l sin theta_r); gravity g down (-y)
-    K = (mq * (dxq**2 + dyq**2) + Iq * dthq**2 + Ir * dthr**2
-         + mr_ * ((dxq - l * sp.sin(thr) * dthr) ** 2 + (dyq + l * sp.cos(thr) * dthr) ** 2)) / 2
+    K = (
+        mq * (dxq**2 + dyq**2)
+        + Iq * dthq**2
+        + Ir * dthr**2
+        + mr_ * ((dxq - l * sp.sin(thr) * dthr) ** 2 + (dyq + l * sp.cos(thr) * dthr) ** 2)
+    ) / 2
     P = g * (mq * yq + mr_ * (yq + l * sp.sin(thr)))
     ans = book["8.9"]["answer"]
     assert zero(_sym(ans["K"]) - K) and zero(_sym(ans["P"]) - P) and zero(_sym(ans["L"]) - (K - P))
@@ -430,7 +507,9 @@ def test_8_11_newton_euler_equals_lagrange(book: dict) -> None:
     def lag(q: list, dq: list) -> sp.Expr:  # point masses at the link ends, gravity along -y
         x1, y1 = L1 * sp.cos(q[0]), L1 * sp.sin(q[0])
         x2, y2 = x1 + L2 * sp.cos(q[0] + q[1]), y1 + L2 * sp.sin(q[0] + q[1])
-        K = (m1 * (x1.diff(t) ** 2 + y1.diff(t) ** 2) + m2 * (x2.diff(t) ** 2 + y2.diff(t) ** 2)) / 2
+        K = (
+            m1 * (x1.diff(t) ** 2 + y1.diff(t) ** 2) + m2 * (x2.diff(t) ** 2 + y2.diff(t) ** 2)
+        ) / 2
         return K - g * (m1 * y1 + m2 * y2)
 
     tau, *_ = _euler_lagrange(lag, 2)
@@ -452,7 +531,9 @@ def test_8_6_and_8_10_inertias(book: dict) -> None:
 
 def test_9_2_quintic(book: dict) -> None:
     # s(1) = 1/2, s'(1) = 3/4, s''(1) = 0, s(2) = 1, s'(2) = s''(2) = 0, solved for a0..a5
-    r = lambda tt, k: [np.prod(range(j - k + 1, j + 1)) * tt ** (j - k) if j >= k else 0 for j in range(6)]  # noqa: E731
+    r = lambda tt, k: [
+        np.prod(range(j - k + 1, j + 1)) * tt ** (j - k) if j >= k else 0 for j in range(6)
+    ]
     Amat = np.array([r(1, 0), r(2, 0), r(1, 1), r(2, 1), r(1, 2), r(2, 2)], float)
     a = np.linalg.solve(Amat, [0.5, 1, 0.75, 0, 0, 0])
     close(A(book, "9.2", "coefficients"), a, 1e-9)
@@ -484,15 +565,27 @@ def test_9_1_trajectories(book: dict) -> None:
     c = book["9.1c"]["answer"]
     # Both feasible (the printed "screw leaves the workspace" is wrong for this WAM): the wrist
     # centre, 0.06 behind {b}, stays inside the shell the elbow allows around the shoulder.
-    lo, hi = np.hypot(0.045, 0.55) - np.hypot(0.045, 0.3), np.hypot(0.045, 0.55) + np.hypot(0.045, 0.3)
+    lo, hi = (
+        np.hypot(0.045, 0.55) - np.hypot(0.045, 0.3),
+        np.hypot(0.045, 0.55) + np.hypot(0.045, 0.3),
+    )
     for Ts in (mr.CartesianTrajectory(Xs, Xe, 5, 11, 3), mr.ScrewTrajectory(Xs, Xe, 5, 11, 3)):
         d = [np.linalg.norm(X[:3, 3] - 0.06 * X[:3, 2]) for X in Ts]
         assert lo < min(d) and max(d) < hi
     assert c["feasible_cartesian"] is True and c["feasible_screw"] is True
     # the joint angles found reach the Cartesian poses (reference FK of the WAM, Example 4.6)
     L1, L2, L3, W1 = 0.55, 0.3, 0.06, 0.045
-    B = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, L1 + L2 + L3, 0, 0], [0, 0, 1, 0, 0, 0],
-                  [0, 1, 0, L2 + L3, 0, W1], [0, 0, 1, 0, 0, 0], [0, 1, 0, L3, 0, 0], [0, 0, 1, 0, 0, 0.0]]).T
+    B = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L1 + L2 + L3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L2 + L3, 0, W1],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L3, 0, 0],
+            [0, 0, 1, 0, 0, 0.0],
+        ]
+    ).T
     Ms = T(None, [0, 0, L1 + L2 + L3])
     for th, X in zip(c["theta_cartesian"], mr.CartesianTrajectory(Xs, Xe, 5, 11, 3)):
         close(mr.FKinBody(Ms, B, th), X, 1e-6)
@@ -525,23 +618,31 @@ def test_11_4_velocity_control(book: dict) -> None:
     wn, z = np.sqrt(ki), kp / (2 * np.sqrt(ki))
     wd = wn * np.sqrt(1 - z * z)
     c2 = (5.0 + z * wn * -0.2) / wd
-    close(a["theta_e_PI"], np.exp(-z * wn * t) * (-0.2 * np.cos(wd * t) + c2 * np.sin(wd * t)), 5e-3)
+    close(
+        a["theta_e_PI"], np.exp(-z * wn * t) * (-0.2 * np.cos(wd * t) + c2 * np.sin(wd * t)), 5e-3
+    )
     assert a["e_ss_PI"] == 0
 
 
 def test_11_5(book: dict) -> None:
     # (s + 4/0.1)^2 = s^2 + 80 s + 1600
-    assert book["11.5c"]["answer"]["kp"] == pytest.approx(1600) and book["11.5c"]["answer"]["kd"] == pytest.approx(80)
+    assert book["11.5c"]["answer"]["kp"] == pytest.approx(1600) and book["11.5c"]["answer"][
+        "kd"
+    ] == pytest.approx(80)
     e = book["11.5e"]["answer"]
     # (s + a)^2 (s + b) = s^3 + 80 s^2 + 1600 s + k_i: b = 80 - 2a, a^2 + 2ab = 1600 -> 3a^2 - 160a
     # + 1600 = 0, a = 40/3 (a = 40 gives b = 0), b = 160/3, k_i = a^2 b
     a_ = 40 / 3
-    assert e["double_root"] == pytest.approx(-a_) and e["third_root"] == pytest.approx(-(80 - 2 * a_))
+    assert e["double_root"] == pytest.approx(-a_) and e["third_root"] == pytest.approx(
+        -(80 - 2 * a_)
+    )
     assert e["ki_double_root"] == pytest.approx(a_**2 * (80 - 2 * a_))
     # (s + a)(s^2 + w^2): a = 80, w^2 = 1600, k_i = a w^2 = 128000
     assert e["ki_marginal"] == pytest.approx(128000)
     got = np.array([complex(re, im) for re, im in e["marginal_roots"]])
-    assert np.allclose(np.sort_complex(got), np.sort_complex(np.roots([1, 80, 1600, 128000])), atol=1e-6)
+    assert np.allclose(
+        np.sort_complex(got), np.sort_complex(np.roots([1, 80, 1600, 128000])), atol=1e-6
+    )
 
 
 # ------------------------------------------------------------------------------------- figures

@@ -86,7 +86,9 @@ def test_11_1_b_to_f_orderings() -> None:
 
 def test_11_1_g_best_is_A() -> None:
     a = SYSTEMS["A"]
-    assert all(a.settling_time <= d.settling_time and a.overshoot <= d.overshoot for d in SYSTEMS.values())
+    assert all(
+        a.settling_time <= d.settling_time and a.overshoot <= d.overshoot for d in SYSTEMS.values()
+    )
 
 
 def test_11_1_h_make_A_like_C() -> None:
@@ -98,11 +100,14 @@ def test_11_1_h_make_A_like_C() -> None:
 def test_11_1_i_make_E_like_C() -> None:
     (_, bE, kE), (_, bC, kC) = SYSTEMS["E"].coeffs, SYSTEMS["C"].coeffs
     assert kC > kE and bC > bE  # both increase ...
-    assert bC / math.sqrt(kC) == pytest.approx(bE / math.sqrt(kE))  # ... keeping b / sqrt(k) (zeta) fixed
+    assert bC / math.sqrt(kC) == pytest.approx(
+        bE / math.sqrt(kE)
+    )  # ... keeping b / sqrt(k) (zeta) fixed
     assert bC == pytest.approx(bE * math.sqrt(kC / kE))
 
 
 # -- 11.2 ----------------------------------------------------------------------------------------
+
 
 def test_11_2_overshoot_from_plot_values() -> None:
     # Values read off figure 11.2 (as the printed solution uses them): e(0) = 1, the extreme
@@ -117,6 +122,7 @@ def test_11_2_overshoot_from_plot_values() -> None:
 
 # -- 11.3 ----------------------------------------------------------------------------------------
 
+
 def test_11_3_homogeneous_and_unstable() -> None:
     d = ErrorDynamics([1, 2, 1, 2, 4, 2])
     assert d.is_homogeneous
@@ -127,7 +133,9 @@ def test_11_3_homogeneous_and_unstable() -> None:
     s = sp.Symbol("s")
     assert sp.expand((s**3 + 2) * (s + 1) ** 2 - d.polynomial(s)) == 0
     roots = d.roots
-    np.testing.assert_allclose(np.sort(roots.real[np.abs(roots.imag) < 1e-6]), [-2 ** (1 / 3), -1, -1], atol=1e-6)
+    np.testing.assert_allclose(
+        np.sort(roots.real[np.abs(roots.imag) < 1e-6]), [-(2 ** (1 / 3)), -1, -1], atol=1e-6
+    )
     # The printed "-sqrt(2)" is wrong: the cube root of -2 is -1.2599, and -sqrt(2) is not a root.
     assert abs(complex(d.polynomial(s).subs(s, -sp.sqrt(2)))) > 0.1
     cplx = roots[roots.imag > 1e-6][0]
@@ -146,12 +154,15 @@ def test_11_3_literal_reading_is_nonhomogeneous() -> None:
 
 # -- 11.4 ----------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("kp", [2.0, 20.0])
 def test_11_4_p_velocity_control(kp: float) -> None:
     # theta_d = t (c = 1), theta(0) = 0.2: e' + kp e = 1, e(0) = -0.2.
     d = ErrorDynamics.from_velocity_control(kp, reference_velocity=1.0)
     t = np.linspace(0, 2, 201)
-    np.testing.assert_allclose(d.response(t, initial=[-0.2]), 1 / kp + (-0.2 - 1 / kp) * np.exp(-kp * t), atol=1e-13)
+    np.testing.assert_allclose(
+        d.response(t, initial=[-0.2]), 1 / kp + (-0.2 - 1 / kp) * np.exp(-kp * t), atol=1e-13
+    )
     assert d.steady_state_error() == pytest.approx(1 / kp)
 
 
@@ -171,6 +182,7 @@ def test_11_4_pi_velocity_control() -> None:
 
 
 # -- 11.5 ----------------------------------------------------------------------------------------
+
 
 def test_11_5_b_error_dynamics_sign() -> None:
     # e'' + kd e' + kp e + ki int e = -dist (printed (11.1)): with ki = 0 the forcing is -dist, and
@@ -217,7 +229,9 @@ def test_11_5_e_root_locus_in_ki() -> None:
     (dbl,) = ev.double_roots
     assert dbl.gain == sp.Rational(256000, 27) and dbl.point == sp.Rational(-40, 3)
     assert sorted(dbl.roots) == [sp.Rational(-160, 3), sp.Rational(-40, 3), sp.Rational(-40, 3)]
-    assert round(float(dbl.gain), 2) == 9481.48  # printed a = 13.33, b = 53.33, k_i = 9481.48: right
+    assert (
+        round(float(dbl.gain), 2) == 9481.48
+    )  # printed a = 13.33, b = 53.33, k_i = 9481.48: right
     (cross,) = ev.crossings
     assert cross.gain == 128000 and cross.point == 40 * sp.I
     assert set(cross.roots) == {-80, 40 * sp.I, -40 * sp.I}

@@ -63,7 +63,9 @@ def test_exercise_3_4_screw_in_the_yz_plane():
     S_c = spatial.screw_axis(q, s_hat, h)
     close(S_c, np.array([0, 1, 1, 3, 10, 10]) / S2)
     close(mr.ScrewToAxis(q, s_hat, h), S_c)
-    close(mr.VecTose3(S_c), [[0, -a, a, 3 * a], [a, 0, 0, 10 * a], [-a, 0, 0, 10 * a], [0, 0, 0, 0]])
+    close(
+        mr.VecTose3(S_c), [[0, -a, a, 3 * a], [a, 0, 0, 10 * a], [-a, 0, 0, 10 * a], [0, 0, 0, 0]]
+    )
     # (b) V = S theta_dot with theta_dot = sqrt 2.
     close(S_c * S2, [0, 1, 1, 3, 10, 10])
     # (c) exponential coordinates for theta = pi/2.

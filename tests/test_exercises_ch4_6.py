@@ -50,11 +50,16 @@ def test_5_1_iiwa_jacobians_rank_torques_and_mu2():
     # (d), (e): printed tau, mu2 (two significant digits) agree with independent evaluations
     # tau = J^T F (numpy on mrkit's Jacobian is the definition; checked against the finite
     # difference Jacobians in test_fk_jacobian)
-    np.testing.assert_allclose(c.joint_torques(th, F), [1, 1.44, 0.78, 1.72, 1.13, 0.54, 2.29], atol=6e-3)
-    np.testing.assert_allclose(c.joint_torques(th, F, "body"),
-                               [-0.19, 1.76, 0.18, 0.26, 1.36, -0.96, 1], atol=6e-3)
+    np.testing.assert_allclose(
+        c.joint_torques(th, F), [1, 1.44, 0.78, 1.72, 1.13, 0.54, 2.29], atol=6e-3
+    )
+    np.testing.assert_allclose(
+        c.joint_torques(th, F, "body"), [-0.19, 1.76, 0.18, 0.26, 1.36, -0.96, 1], atol=6e-3
+    )
     for frame, lin in (("space", 30.5), ("body", 20.6)):
-        assert c.manipulability_ellipsoid(th, frame, "angular").mu2 == pytest.approx(2.427, abs=6e-4)
+        assert c.manipulability_ellipsoid(th, frame, "angular").mu2 == pytest.approx(
+            2.427, abs=6e-4
+        )
         assert c.manipulability_ellipsoid(th, frame, "linear").mu2 == pytest.approx(lin, abs=0.06)
     # the angular ellipsoid is the same in both frames (J_sw = R_sb J_bw is a rotation of it)
     Js, Jb = c.jacobian_space(th), c.jacobian_body(th)
@@ -64,6 +69,7 @@ def test_5_1_iiwa_jacobians_rank_torques_and_mu2():
 
 # ---- 4.2: KINOVA 4-dof, mm ----
 
+
 def test_4_2_kinova():
     M = np.eye(4)
     M[1, 3], M[2, 3] = 992.8, -9.8
@@ -72,8 +78,9 @@ def test_4_2_kinova():
     c = mrkit.OpenChain.from_axes(M, [y, z, z, y], q)
     # v = -omega x q: joint 2: -z × (0, 275.5, 0) = (275.5, 0, 0); joint 4: -y × (0, 992.8, -9.8)
     # = (9.8, 0, 0)
-    S = np.array([[0, 1, 0, 0, 0, 0], [0, 0, 1, 275.5, 0, 0], [0, 0, 1, 685.5, 0, 0],
-                  [0, 1, 0, 9.8, 0, 0]]).T
+    S = np.array(
+        [[0, 1, 0, 0, 0, 0], [0, 0, 1, 275.5, 0, 0], [0, 0, 1, 685.5, 0, 0], [0, 1, 0, 9.8, 0, 0]]
+    ).T
     np.testing.assert_allclose(c.Slist, S, atol=1e-12)
     # (c) T(theta) = e^[S1]th1 ... e^[S4]th4 M, checked against composing the rotations about
     # the four axes by hand for one configuration
@@ -88,21 +95,37 @@ def test_4_2_kinova():
 
 # ---- 4.3: Sawyer (mm); axes and points read off the solution's figure data ----
 
+
 def sawyer():
     M = np.array([[0, 0, 1, 1003.9], [1, 0, 0, 160.3], [0, 1, 0, 317.0], [0, 0, 0, 1]])
     x, y, z = np.eye(3)
     axes = [z, y, x, -y, x, y, x]
     h = 317.0
-    pts = [[0, 0, 0], [83.87, 0, h], [0, 192.5, h], [483.87, 0, h], [0, 24, h], [883.87, 0, h],
-           [0, 160.3, h]]
+    pts = [
+        [0, 0, 0],
+        [83.87, 0, h],
+        [0, 192.5, h],
+        [483.87, 0, h],
+        [0, 24, h],
+        [883.87, 0, h],
+        [0, 160.3, h],
+    ]
     return mrkit.OpenChain.from_axes(M, axes, pts)
 
 
 def test_4_3_sawyer():
     c = sawyer()
-    S = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, -317, 0, 83.87], [1, 0, 0, 0, 317, -192.5],
-                  [0, -1, 0, 317, 0, -483.87], [1, 0, 0, 0, 317, -24], [0, 1, 0, -317, 0, 883.87],
-                  [1, 0, 0, 0, 317, -160.3]]).T
+    S = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, -317, 0, 83.87],
+            [1, 0, 0, 0, 317, -192.5],
+            [0, -1, 0, 317, 0, -483.87],
+            [1, 0, 0, 0, 317, -24],
+            [0, 1, 0, -317, 0, 883.87],
+            [1, 0, 0, 0, 317, -160.3],
+        ]
+    ).T
     np.testing.assert_allclose(c.Slist, S, atol=1e-12)  # the printed S_list is right
     # B_3: axis 3 is x_s through (.., 192.5, 317), i.e. z_b through q_b = (32.2, 0, *) in {b}
     # (R_sb^T (q - p) with p = (1003.9, 160.3, 317)), so v_b = -z × q_b = (0, -32.2, 0).
@@ -120,6 +143,7 @@ def test_4_3_sawyer():
 
 # ---- 4.4: da Vinci arm (cm), axes from the solution's S_list ----
 
+
 def test_4_4_da_vinci():
     M = np.eye(4)
     M[0, 3], M[2, 3] = 10, 90
@@ -127,8 +151,16 @@ def test_4_4_da_vinci():
     axes = [z, z, x, -x, -x, z]
     pts = [[0, 0, 0], [12, 0, 0], [0, 0, 45], [0, 0, 75], [0, 0, 50], [10, 0, 0]]
     c = mrkit.OpenChain.from_axes(M, axes, pts)
-    S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -12, 0], [1, 0, 0, 0, 45, 0],
-                  [-1, 0, 0, 0, -75, 0], [-1, 0, 0, 0, -50, 0], [0, 0, 1, 0, -10, 0]]).T
+    S = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 0, 1, 0, -12, 0],
+            [1, 0, 0, 0, 45, 0],
+            [-1, 0, 0, 0, -75, 0],
+            [-1, 0, 0, 0, -50, 0],
+            [0, 0, 1, 0, -10, 0],
+        ]
+    ).T
     np.testing.assert_allclose(c.Slist, S, atol=1e-12)
     T = c.fk([0, PI / 4, 0, PI / 4, 3 * PI / 4, PI / 2])
     # orientation as printed; the printed position (23, -14, 17) is rounded to the centimetre:
@@ -140,6 +172,7 @@ def test_4_4_da_vinci():
 
 
 # ---- 5.3: planar RPR, body Jacobian at the configuration shown ----
+
 
 def test_5_3_rpr_body_jacobian():
     q1, q3 = np.array([0, -5, -7.0]), np.array([0, -1, -3.0])
@@ -153,6 +186,7 @@ def test_5_3_rpr_body_jacobian():
 
 
 # ---- 5.4: pick-and-place robot PRRPPR (m) ----
+
 
 def pick_and_place():
     # {b} 0.40 m along x_s and 0.07 m above {s}, aligned with {s}. The printed M has a 0 in the
@@ -171,8 +205,16 @@ def pick_and_place():
 def test_5_4_pick_and_place():
     c = pick_and_place()
     np.testing.assert_allclose(c.M[:3, :3], np.eye(3))
-    Js0 = np.array([[0, 0, 0, 0, 0, 1], [0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -0.15, 0],
-                    [0, 0, 0, 1, 0, 0], [0, 0, 0, 0, 0, -1], [0, 0, 1, 0, -0.40, 0]]).T
+    Js0 = np.array(
+        [
+            [0, 0, 0, 0, 0, 1],
+            [0, 0, 1, 0, 0, 0],
+            [0, 0, 1, 0, -0.15, 0],
+            [0, 0, 0, 1, 0, 0],
+            [0, 0, 0, 0, 0, -1],
+            [0, 0, 1, 0, -0.40, 0],
+        ]
+    ).T
     np.testing.assert_allclose(c.jacobian_space(np.zeros(6)), Js0, atol=1e-15)
     # J_b(0) = Ad_{M^-1} S: v_b = v_s + omega × p with p = (0.4, 0, 0.07)
     Jb0 = Js0.copy()
@@ -204,24 +246,36 @@ WL1, WL2, WL3, WW1 = 0.55, 0.3, 0.06, 0.045  # the WAM of book section 4.1.3
 def wam(T_base):
     """The 7R WAM from its body screw axes (book Example 4.? in section 4.1.3): {s} at the
     shoulder, {b} L1 + L2 + L3 above it; mounted at T_base in the world frame."""
-    B = np.array([[0, 0, 1, 0, 0, 0], [0, 1, 0, WL1 + WL2 + WL3, 0, 0], [0, 0, 1, 0, 0, 0],
-                  [0, 1, 0, WL2 + WL3, 0, WW1], [0, 0, 1, 0, 0, 0], [0, 1, 0, WL3, 0, 0],
-                  [0, 0, 1, 0, 0, 0]], float).T
+    B = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, WL1 + WL2 + WL3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, WL2 + WL3, 0, WW1],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, WL3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+        ],
+        float,
+    ).T
     Mw = np.eye(4)
     Mw[2, 3] = WL1 + WL2 + WL3
     return mrkit.OpenChain.from_body(T_base @ Mw, B)
 
 
 D = 0.3
-T_RIGHT = np.array([[-1, 0, 0, -D], [0, -1, 0, 0], [0, 0, 1, D], [0, 0, 0, 1.0]])  # M = T_RIGHT M_wam
+T_RIGHT = np.array(
+    [[-1, 0, 0, -D], [0, -1, 0, 0], [0, 0, 1, D], [0, 0, 0, 1.0]]
+)  # M = T_RIGHT M_wam
 T_LEFT = np.array([[1, 0, 0, D], [0, 1, 0, 0], [0, 0, 1, D], [0, 0, 0, 1.0]])  # its mirror image
 TARGET = np.array([[0, 0, 1, 0.15], [0, -1, 0, 0], [1, 0, 0, 0.3], [0, 0, 0, 1.0]])
 
 
 def test_6_3_right_arm_reaches():
     right = wam(T_RIGHT)
-    np.testing.assert_allclose(right.M, [[-1, 0, 0, -0.3], [0, -1, 0, 0], [0, 0, 1, 1.21],
-                                         [0, 0, 0, 1]], atol=1e-15)  # the printed M
+    np.testing.assert_allclose(
+        right.M, [[-1, 0, 0, -0.3], [0, -1, 0, 0], [0, 0, 1, 1.21], [0, 0, 0, 1]], atol=1e-15
+    )  # the printed M
     # the printed solution, given to 4 decimals, reaches the target to ~1e-4
     printed = np.array([0, -2.2130, 0, 2.6198, 0, -1.9776, 0])
     np.testing.assert_allclose(right.fk(printed), TARGET, atol=3e-4)

@@ -49,22 +49,35 @@ def test_exercise_8_11_rnea_on_the_2r_arm(seed):
     L1, L2, m1, m2 = rng.uniform(0.5, 2.0, 4)
     g = 9.81
     Mlist = np.array([np.eye(4)] * 3)
-    Mlist[0][0, 3], Mlist[1][0, 3] = L1, L2         # M_01, M_12; {3} = {2}
+    Mlist[0][0, 3], Mlist[1][0, 3] = L1, L2  # M_01, M_12; {3} = {2}
     Glist = np.array([np.diag([0, 0, 0, m, m, m]) for m in (m1, m2)])
     S = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -L1, 0]], dtype=float).T
     M = Mlist[0] @ Mlist[1]
     arm = mrkit.OpenChain.from_mr(M, S, Mlist, Glist)
     th, dth, ddth = rng.uniform(-2, 2, (3, 2))
     c1, c2, s2, c12 = np.cos(th[0]), np.cos(th[1]), np.sin(th[1]), np.cos(th.sum())
-    tau1 = ((m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2)) * ddth[0]
-            + m2 * (L1 * L2 * c2 + L2**2) * ddth[1]
-            - m2 * L1 * L2 * s2 * (2 * dth[0] * dth[1] + dth[1] ** 2)
-            + (m1 + m2) * L1 * g * c1 + m2 * g * L2 * c12)
-    tau2 = (m2 * (L1 * L2 * c2 + L2**2) * ddth[0] + m2 * L2**2 * ddth[1]
-            + m2 * L1 * L2 * dth[0] ** 2 * s2 + m2 * g * L2 * c12)
+    tau1 = (
+        (m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2)) * ddth[0]
+        + m2 * (L1 * L2 * c2 + L2**2) * ddth[1]
+        - m2 * L1 * L2 * s2 * (2 * dth[0] * dth[1] + dth[1] ** 2)
+        + (m1 + m2) * L1 * g * c1
+        + m2 * g * L2 * c12
+    )
+    tau2 = (
+        m2 * (L1 * L2 * c2 + L2**2) * ddth[0]
+        + m2 * L2**2 * ddth[1]
+        + m2 * L1 * L2 * dth[0] ** 2 * s2
+        + m2 * g * L2 * c12
+    )
     tau = arm.rnea(th, dth, ddth, g=[0, -g, 0])
     np.testing.assert_allclose(tau, [tau1, tau2], rtol=1e-12, atol=1e-12)
     # and the mass matrix of exercise 8.2
     Mm = arm.mass_matrix(th)
-    np.testing.assert_allclose(Mm, [[m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2), m2 * (L1 * L2 * c2 + L2**2)],
-                                    [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2]], rtol=1e-12)
+    np.testing.assert_allclose(
+        Mm,
+        [
+            [m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2), m2 * (L1 * L2 * c2 + L2**2)],
+            [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2],
+        ],
+        rtol=1e-12,
+    )

@@ -15,15 +15,18 @@ WAM_M = np.eye(4)
 WAM_M[2, 3] = L1 + L2 + L3
 # body screw axes: revolute about z or y through the shoulder (0, 0, 0), the elbow (W1, 0, L1)
 # and the wrist (0, 0, L1 + L2), expressed in the end-effector frame: v = -w x q
-WAM_B = np.array([
-    [0, 0, 1, 0, 0, 0],
-    [0, 1, 0, L1 + L2 + L3, 0, 0],
-    [0, 0, 1, 0, 0, 0],
-    [0, 1, 0, L2 + L3, 0, W1],
-    [0, 0, 1, 0, 0, 0],
-    [0, 1, 0, L3, 0, 0],
-    [0, 0, 1, 0, 0, 0],
-], dtype=float).T
+WAM_B = np.array(
+    [
+        [0, 0, 1, 0, 0, 0],
+        [0, 1, 0, L1 + L2 + L3, 0, 0],
+        [0, 0, 1, 0, 0, 0],
+        [0, 1, 0, L2 + L3, 0, W1],
+        [0, 0, 1, 0, 0, 0],
+        [0, 1, 0, L3, 0, 0],
+        [0, 0, 1, 0, 0, 0],
+    ],
+    dtype=float,
+).T
 R2 = np.sqrt(2) / 2
 X_START = np.array([[R2, 0, R2, -0.2], [-R2, 0, R2, 0.1], [0, -1, 0, 0.4], [0, 0, 0, 1]])
 X_END = np.array([[-R2, 0, R2, -0.2], [-R2, 0, -R2, -0.1], [0, -1, 0, 0.4], [0, 0, 0, 1]])
@@ -31,8 +34,15 @@ X_END = np.array([[-R2, 0, R2, -0.2], [-R2, 0, -R2, -0.1], [0, -1, 0, 0.4], [0, 
 
 def test_9_1_wam_axes_from_geometry() -> None:
     # each body axis is the space axis (w, -w x q) mapped by Ad_{M^-1}
-    pts = [np.zeros(3), np.zeros(3), np.zeros(3), np.array([W1, 0, L1]), np.zeros(3),
-           np.array([0, 0, L1 + L2]), np.zeros(3)]
+    pts = [
+        np.zeros(3),
+        np.zeros(3),
+        np.zeros(3),
+        np.array([W1, 0, L1]),
+        np.zeros(3),
+        np.array([0, 0, L1 + L2]),
+        np.zeros(3),
+    ]
     ws = [np.array(w, float) for w in ([0, 0, 1], [0, 1, 0]) * 3] + [np.array([0, 0, 1.0])]
     S = np.array([np.hstack([w, -np.cross(w, q)]) for w, q in zip(ws, pts)]).T
     np.testing.assert_allclose(mr.Adjoint(mr.TransInv(WAM_M)) @ S, WAM_B, atol=1e-15)
@@ -44,7 +54,9 @@ def test_9_1_trajectories_and_plots(fn) -> None:
     r = fn(X_START, X_END, tr.cubic(5.0), t)
     np.testing.assert_allclose(r.poses[0], X_START, atol=1e-14)
     np.testing.assert_allclose(r.poses[-1], X_END, atol=1e-12)
-    drop = (mr.CartesianTrajectory if fn is tr.cartesian_trajectory else mr.ScrewTrajectory)(X_START, X_END, 5, 11, 3)
+    drop = (mr.CartesianTrajectory if fn is tr.cartesian_trajectory else mr.ScrewTrajectory)(
+        X_START, X_END, 5, 11, 3
+    )
     np.testing.assert_allclose(r.poses, np.array(drop), atol=1e-12)
     if fn is tr.cartesian_trajectory:
         # straight line in position: x, z constant, y from 0.1 to -0.1
@@ -91,13 +103,20 @@ def test_9_2_switching_time_scaling_with_sympy() -> None:
     t = sp.symbols("t")
     a = sp.symbols("a0:6")
     q = sum(ai * t**i for i, ai in enumerate(a))
-    eqs = [q.subs(t, 1) - sp.Rational(1, 2), sp.diff(q, t).subs(t, 1) - sp.Rational(3, 4),
-           sp.diff(q, t, 2).subs(t, 1), q.subs(t, 2) - 1, sp.diff(q, t).subs(t, 2),
-           sp.diff(q, t, 2).subs(t, 2)]
+    eqs = [
+        q.subs(t, 1) - sp.Rational(1, 2),
+        sp.diff(q, t).subs(t, 1) - sp.Rational(3, 4),
+        sp.diff(q, t, 2).subs(t, 1),
+        q.subs(t, 2) - 1,
+        sp.diff(q, t).subs(t, 2),
+        sp.diff(q, t, 2).subs(t, 2),
+    ]
     sol = sp.solve(eqs, a)
     quintic = sp.expand(q.subs(sol))
     # the printed solution is right
-    assert quintic == sp.expand(-3 + 12 * t - 18 * t**2 + 14 * t**3 - sp.Rational(21, 4) * t**4 + sp.Rational(3, 4) * t**5)
+    assert quintic == sp.expand(
+        -3 + 12 * t - 18 * t**2 + 14 * t**3 - sp.Rational(21, 4) * t**4 + sp.Rational(3, 4) * t**5
+    )
     cubic = sp.Rational(3, 4) * t**2 - sp.Rational(1, 4) * t**3
     # mrkit: the cubic of T = 2 on [0, 1], then the polynomial from the boundary conditions
     c = tr.polynomial(0.0, 1.0, [0.0, 0.0], [0.5, 0.75])

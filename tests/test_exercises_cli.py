@@ -39,7 +39,9 @@ def test_json_document_shape(book: dict) -> None:
 def test_every_differing_part_explains_itself(book: dict) -> None:
     for pid, entry in book.items():
         if entry["status"] == "differs":
-            assert len(entry["note"]) > 20, f"{pid} differs from the printed solution without a note"
+            assert len(entry["note"]) > 20, (
+                f"{pid} differs from the printed solution without a note"
+            )
 
 
 def test_every_printed_value_is_compared_with_a_computed_one() -> None:
@@ -48,7 +50,9 @@ def test_every_printed_value_is_compared_with_a_computed_one() -> None:
     for p in exercises.load().values():
         if p.book:
             ans = p.compute()
-            assert set(p.book) <= set(ans), f"{p.id}: printed names {set(p.book) - set(ans)} not computed"
+            assert set(p.book) <= set(ans), (
+                f"{p.id}: printed names {set(p.book) - set(ans)} not computed"
+            )
 
 
 def test_chapter_2_grubler(book: dict) -> None:
@@ -79,8 +83,11 @@ def test_version_comes_from_the_package(capsys: pytest.CaptureFixture[str]) -> N
 
 def test_a_closed_pipe_ends_quietly() -> None:
     # `mrkit exercises --json | head -c 20`: the reader stops after 20 bytes.
-    proc = subprocess.Popen([sys.executable, "-m", "mrkit", "exercises", "--json"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mrkit", "exercises", "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
     assert proc.stdout is not None and proc.stderr is not None
     assert len(proc.stdout.read(20)) == 20
     proc.stdout.close()
@@ -90,8 +97,9 @@ def test_a_closed_pipe_ends_quietly() -> None:
     assert "Traceback" not in err and "BrokenPipeError" not in err, err
 
 
-def test_plots_without_matplotlib_stop_before_computing(monkeypatch: pytest.MonkeyPatch,
-                                                        capsys: pytest.CaptureFixture[str]) -> None:
+def test_plots_without_matplotlib_stop_before_computing(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
     for name in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
         monkeypatch.setitem(sys.modules, name, None)
     monkeypatch.setitem(sys.modules, "matplotlib", None)

@@ -54,10 +54,14 @@ def test_fk_is_product_of_exponentials(chain):
 
 def test_batch_equals_single(chain):
     th = thetas(chain.dof, 40).reshape(4, 10, chain.dof)  # 40 >= 16: runs without the GIL
-    for f, tail in [(chain.fk, (4, 4)), (chain.fk_body, (4, 4)),
-                    (chain.jacobian_space, (6, chain.dof)), (chain.jacobian_body, (6, chain.dof)),
-                    (chain.jacobian_position, (3, chain.dof)),
-                    (chain.link_frames, (chain.dof + 1, 4, 4))]:
+    for f, tail in [
+        (chain.fk, (4, 4)),
+        (chain.fk_body, (4, 4)),
+        (chain.jacobian_space, (6, chain.dof)),
+        (chain.jacobian_body, (6, chain.dof)),
+        (chain.jacobian_position, (3, chain.dof)),
+        (chain.link_frames, (chain.dof + 1, 4, 4)),
+    ]:
         out = f(th)
         assert out.shape == (4, 10) + tail
         np.testing.assert_array_equal(out[2, 3], f(th[2, 3]))
@@ -94,8 +98,13 @@ def test_position_jacobian_matches_differences_and_rotated_body_rows(chain):
     h = 1e-6
     for t in thetas(chain.dof, 5, seed=4):
         Jp = chain.jacobian_position(t)
-        fd = np.stack([(chain.fk(t + h * e)[:3, 3] - chain.fk(t - h * e)[:3, 3]) / (2 * h)
-                       for e in np.eye(chain.dof)], axis=1)
+        fd = np.stack(
+            [
+                (chain.fk(t + h * e)[:3, 3] - chain.fk(t - h * e)[:3, 3]) / (2 * h)
+                for e in np.eye(chain.dof)
+            ],
+            axis=1,
+        )
         np.testing.assert_allclose(Jp, fd, atol=1e-8)
         R = chain.fk(t)[:3, :3]
         np.testing.assert_allclose(Jp, R @ chain.jacobian_body(t)[3:], atol=1e-12)
@@ -109,7 +118,7 @@ def test_link_frames(chain):
     # frame i rides on link i: only joints 1..i move it
     for i in range(chain.dof):
         t2 = t.copy()
-        t2[i + 1:] += 0.7
+        t2[i + 1 :] += 0.7
         np.testing.assert_allclose(chain.link_frames(t2)[i], F[i], atol=1e-13)
     # joint frame i's origin stays on joint axis i (revolute): the axis point moves with
     # links < i, so its velocity is the space-Jacobian column's point

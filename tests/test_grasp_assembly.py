@@ -16,10 +16,12 @@ def stack(offset, mu=0.5, width=1.0):
     """Block 0 on the table, block 1 (same size, mass 2) on it shifted by ``offset``."""
     lo, hi = max(0.0, offset), min(width, offset + width)
     bodies = [Body(1.0, [width / 2, 0.5]), Body(2.0, [offset + width / 2, 1.5])]
-    contacts = [AssemblyContact(0, None, [0.0, 0.0], UP, mu),
-                AssemblyContact(0, None, [width, 0.0], UP, mu),
-                AssemblyContact(1, 0, [lo, 1.0], UP, mu),
-                AssemblyContact(1, 0, [hi, 1.0], UP, mu)]
+    contacts = [
+        AssemblyContact(0, None, [0.0, 0.0], UP, mu),
+        AssemblyContact(0, None, [width, 0.0], UP, mu),
+        AssemblyContact(1, 0, [lo, 1.0], UP, mu),
+        AssemblyContact(1, 0, [hi, 1.0], UP, mu),
+    ]
     return Assembly(bodies, contacts)
 
 
@@ -31,7 +33,15 @@ def test_two_block_stack_stands_iff_the_top_com_is_over_the_support():
         com_top = a + 0.5
         com_all = (1.0 * 0.5 + 2.0 * com_top) / 3.0
         expected = max(0.0, a) <= com_top <= min(1.0, a + 1.0) and 0.0 <= com_all <= 1.0
-        if min(abs(com_top - max(0.0, a)), abs(com_top - min(1.0, a + 1)), abs(com_all), abs(com_all - 1)) < 1e-6:
+        if (
+            min(
+                abs(com_top - max(0.0, a)),
+                abs(com_top - min(1.0, a + 1)),
+                abs(com_all),
+                abs(com_all - 1),
+            )
+            < 1e-6
+        ):
             continue
         s = stack(a)
         m = s.stands()
@@ -57,16 +67,24 @@ def test_block_on_a_slope(slope):
     n = [-s, c]
     along = np.array([c, s])
     for mu in (np.tan(slope) * 0.9, np.tan(slope) * 1.1):
-        a = Assembly([Body(1.0, 0.2 * along + 0.1 * np.array(n))],
-                     [AssemblyContact(0, None, [0.0, 0.0], n, mu),
-                      AssemblyContact(0, None, 0.4 * along, n, mu)])
+        a = Assembly(
+            [Body(1.0, 0.2 * along + 0.1 * np.array(n))],
+            [
+                AssemblyContact(0, None, [0.0, 0.0], n, mu),
+                AssemblyContact(0, None, 0.4 * along, n, mu),
+            ],
+        )
         assert (a.stands() is not None) == (mu >= np.tan(slope))
         # sliding down the slope is never quasistatic unless mu = tan exactly
         assert a.mode("SS") is None
     # at mu = tan(slope) exactly, sliding down balances: the friction edge opposes it
-    a = Assembly([Body(1.0, 0.2 * along + 0.1 * np.array(n))],
-                 [AssemblyContact(0, None, [0.0, 0.0], n, np.tan(slope)),
-                  AssemblyContact(0, None, 0.4 * along, n, np.tan(slope))])
+    a = Assembly(
+        [Body(1.0, 0.2 * along + 0.1 * np.array(n))],
+        [
+            AssemblyContact(0, None, [0.0, 0.0], n, np.tan(slope)),
+            AssemblyContact(0, None, 0.4 * along, n, np.tan(slope)),
+        ],
+    )
     m = a.mode("SS")
     assert m is not None and m.sliding == (1, 1)  # t = (-n_y, n_x) = -(cos, sin): down the slope
     assert np.allclose(m.twists[0, 0], 0) and np.dot(m.twists[0, 1:], along) < 0
@@ -85,10 +103,14 @@ def test_pushed_block_slides_or_tips_against_closed_form():
         if min(abs(slide), abs(tip)) < 1e-6:
             continue
         # the push at (-w, h) along +x: wrench (m_z, f_x, f_y) = (-h F, F, 0)
-        a = Assembly([Body(m, [0.0, 0.5])],
-                     [AssemblyContact(0, None, [-w, 0.0], UP, mu),
-                      AssemblyContact(0, None, [w, 0.0], UP, mu)],
-                     external={0: [-h * F, F, 0.0]})
+        a = Assembly(
+            [Body(m, [0.0, 0.5])],
+            [
+                AssemblyContact(0, None, [-w, 0.0], UP, mu),
+                AssemblyContact(0, None, [w, 0.0], UP, mu),
+            ],
+            external={0: [-h * F, F, 0.0]},
+        )
         expected = slide > 0 and tip > 0
         assert (a.stands() is not None) == expected
         counts[expected] += 1

@@ -93,7 +93,9 @@ def test_spatial_form_closure_matches_hull_oracle():
 
 
 def test_spatial_force_closure_matches_hull_oracle():
-    agree, closed, undecided = run_random(np.random.default_rng(4), 800, 3, 2, 4, 1.2, edges=5, inward=2.0)
+    agree, closed, undecided = run_random(
+        np.random.default_rng(4), 800, 3, 2, 4, 1.2, edges=5, inward=2.0
+    )
     assert undecided <= 2 and closed >= 100 and agree - closed >= 100
 
 
@@ -107,7 +109,9 @@ def test_two_finger_planar_force_closure_matches_nguyen():
         d = (p[1] - p[0]) / np.linalg.norm(p[1] - p[0])
         # normals near the joining line so that both answers occur
         a = rng.uniform(-1.2, 1.2, 2)
-        rot = lambda v, t: np.array([np.cos(t) * v[0] - np.sin(t) * v[1], np.sin(t) * v[0] + np.cos(t) * v[1]])  # noqa: E731
+        rot = lambda v, t: np.array(
+            [np.cos(t) * v[0] - np.sin(t) * v[1], np.sin(t) * v[0] + np.cos(t) * v[1]]
+        )
         n = np.array([rot(d, a[0]), rot(-d, a[1])])
         mu = rng.uniform(0.05, 1.5)
         margin = np.arctan(mu) - np.abs(a)
@@ -127,7 +131,9 @@ def test_book_four_frictionless_fingers_on_a_square():
     assert r and r.closed and r.rank == 3
     check_certificate(r)
     # the internal forces are nonzero pushes along each normal and balance
-    assert r.forces is not None and np.all(np.einsum("ij,ij->i", r.forces, np.array(nrm, float)) >= 1 - 1e-9)
+    assert r.forces is not None and np.all(
+        np.einsum("ij,ij->i", r.forces, np.array(nrm, float)) >= 1 - 1e-9
+    )
     # the same offsets in one rotational sense: every finger resists clockwise turning only
     pin = [[0.3, 0.0], [1.0, 0.3], [0.7, 1.0], [0.0, 0.7]]
     r = grasp.form_closure(pin, nrm)
@@ -145,8 +151,17 @@ def test_book_four_frictionless_fingers_on_a_square():
 def test_counting_is_a_consequence_spatial():
     """Six frictionless contacts never form-close a spatial body; seven can (a cube)."""
     # a cube [-1, 1]^3: the bottom face three times, two side faces, the top, the far side
-    pts = np.array([[0.5, 0.5, -1], [-0.5, 0.5, -1], [0.0, -0.5, -1], [1, 0.3, 0.3],
-                    [-1, -0.3, -0.3], [0.2, 0.6, 1], [0.4, -1, 0.4]])
+    pts = np.array(
+        [
+            [0.5, 0.5, -1],
+            [-0.5, 0.5, -1],
+            [0.0, -0.5, -1],
+            [1, 0.3, 0.3],
+            [-1, -0.3, -0.3],
+            [0.2, 0.6, 1],
+            [0.4, -1, 0.4],
+        ]
+    )
     nrm = np.array([[0, 0, 1], [0, 0, 1], [0, 0, 1], [-1, 0, 0], [1, 0, 0], [0, 0, -1], [0, 1, 0]])
     r = grasp.form_closure(pts, nrm)
     assert bool(r) == hull_oracle(r.wrenches)

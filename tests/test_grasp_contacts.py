@@ -39,7 +39,9 @@ def test_contact_wrench_is_p_cross_n():
     assert np.allclose(F, np.hstack([np.cross(p, nu), nu]))
     P, N = p[:, :2], n[:, :2]
     F2 = grasp.contact_wrenches(P, N)
-    assert np.allclose(F2, grasp.contact_wrenches(np.c_[P, 0 * P[:, :1]], np.c_[N, 0 * N[:, :1]])[:, [2, 3, 4]])
+    assert np.allclose(
+        F2, grasp.contact_wrenches(np.c_[P, 0 * P[:, :1]], np.c_[N, 0 * N[:, :1]])[:, [2, 3, 4]]
+    )
 
 
 @pytest.mark.parametrize("dim", [2, 3])
@@ -54,10 +56,19 @@ def test_constructed_twists_roll_slide_break(dim):
         press = roll - np.concatenate([np.zeros(1 if dim == 2 else 3), rng.uniform(0.1, 2) * n])
         assert np.allclose(velocity(p, roll), 0)
         assert np.allclose(grasp.point_velocity(p, slide), velocity(p, slide))
-        assert [grasp.classify_contact(p, n, V) for V in (roll, slide, lift, press)] == ["R", "S", "B", "P"]
+        assert [grasp.classify_contact(p, n, V) for V in (roll, slide, lift, press)] == [
+            "R",
+            "S",
+            "B",
+            "P",
+        ]
         # relative to a moving body B: only V_A - V_B matters
         VB = rng.standard_normal(3 if dim == 2 else 6)
-        assert [grasp.classify_contact(p, n, V + VB, VB) for V in (roll, slide, lift)] == ["R", "S", "B"]
+        assert [grasp.classify_contact(p, n, V + VB, VB) for V in (roll, slide, lift)] == [
+            "R",
+            "S",
+            "B",
+        ]
 
 
 def test_contact_mode_of_multi_contact_twists():

@@ -28,7 +28,11 @@ def test_import_is_lazy():
     import subprocess
     import sys
 
-    code = ("import sys, mrkit, mrkit.grasp; "
-            "print(sorted(m for m in ('scipy', 'matplotlib') if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    code = (
+        "import sys, mrkit, mrkit.grasp; "
+        "print(sorted(m for m in ('scipy', 'matplotlib') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "[]"

@@ -103,8 +103,9 @@ def test_closure_brackets_tighten_with_more_edges():
 
 
 def test_primitive_wrenches_and_frictionless_edge():
-    W, owner = grasp.primitive_wrenches([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]],
-                                        [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]], [0.5, 0.0], 6)
+    W, owner = grasp.primitive_wrenches(
+        [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]], [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]], [0.5, 0.0], 6
+    )
     assert W.shape == (7, 6) and owner.tolist() == [0] * 6 + [1]
     assert np.allclose(W[:, :3], np.cross([[0, 0, 1]] * 6 + [[1, 0, 0]], W[:, 3:]))
     t = grasp.tangent_basis([0.3, -0.2, 0.9])

@@ -12,9 +12,16 @@ P4 = [[0.3, 0.0], [1.0, 0.7], [0.7, 1.0], [0.0, 0.3]]
 N4 = [[0, 1], [-1, 0], [0, -1], [1, 0]]
 
 
-@pytest.mark.parametrize("fn", [grasp.form_closure, lambda p, n: grasp.force_closure(p, n, 0.5),
-                                grasp.feasible_twists, grasp.contact_modes,
-                                lambda p, n: grasp.epsilon_metric(p, n, 0.5)])
+@pytest.mark.parametrize(
+    "fn",
+    [
+        grasp.form_closure,
+        lambda p, n: grasp.force_closure(p, n, 0.5),
+        grasp.feasible_twists,
+        grasp.contact_modes,
+        lambda p, n: grasp.epsilon_metric(p, n, 0.5),
+    ],
+)
 def test_contact_arrays_are_checked(fn):
     with pytest.raises(ValueError, match="normals: row 1 is zero"):
         fn(P4, [[0, 1], [0, 0], [0, -1], [1, 0]])
@@ -22,7 +29,9 @@ def test_contact_arrays_are_checked(fn):
         fn([[0.3, np.nan], [1, 0.7], [0.7, 1], [0, 0.3]], N4)
     with pytest.raises(ValueError, match="normals: entry"):
         fn(P4, [[0, np.inf], [-1, 0], [0, -1], [1, 0]])
-    with pytest.raises(ValueError, match="points: expected \\(k, 2\\) planar or \\(k, 3\\) spatial"):
+    with pytest.raises(
+        ValueError, match="points: expected \\(k, 2\\) planar or \\(k, 3\\) spatial"
+    ):
         fn([0.3, 0.0], [0, 1])
     with pytest.raises(ValueError, match="points: expected"):
         fn(np.zeros((3, 4)), np.ones((3, 4)))

@@ -28,7 +28,12 @@ def test_labels_are_the_feasible_rotation_centres():
         q = rng.uniform(-4, 4, (50, 2))
         for r, lab in zip(q, grasp.moment_labels(p, n, q)):
             ccw, cw = cone.contains(rotation_about(r, 1.0)), cone.contains(rotation_about(r, -1.0))
-            assert lab == {(True, False): "+", (False, True): "-", (False, False): "", (True, True): "±"}[(ccw, cw)]
+            assert (
+                lab
+                == {(True, False): "+", (False, True): "-", (False, False): "", (True, True): "±"}[
+                    (ccw, cw)
+                ]
+            )
             seen.add(lab)
     assert seen == {"+", "-", ""}
     # on the normal line of a single contact both senses are allowed

@@ -18,8 +18,12 @@ SQ = [[0, 0], [1, 0], [1, 1], [0, 1]]
 
 
 def test_plot_frictionless_form_closure_has_no_regions():
-    fig = grasp.plot_grasp([[0.3, 0.0], [1.0, 0.7], [0.7, 1.0], [0.0, 0.3]],
-                           [[0, 1], [-1, 0], [0, -1], [1, 0]], body=SQ, title="form closure")
+    fig = grasp.plot_grasp(
+        [[0.3, 0.0], [1.0, 0.7], [0.7, 1.0], [0.0, 0.3]],
+        [[0, 1], [-1, 0], [0, -1], [1, 0]],
+        body=SQ,
+        title="form closure",
+    )
     ax = fig.axes[0]
     gids = {a.get_gid() for a in ax.patches} | {a.get_gid() for a in ax.collections}
     assert "body" in gids and "contacts" in gids and not {"region +", "region -"} & gids

@@ -15,7 +15,7 @@ def test_push_satisfies_the_quasistatic_conditions():
     modes = {"sticking": 0, "sliding": 0, "breaking": 0}
     for _ in range(1000):
         a = rng.uniform(0, 2 * np.pi)
-        p = 0.5 * np.array([np.cos(a), np.sin(a)])          # on a disc of radius 0.5
+        p = 0.5 * np.array([np.cos(a), np.sin(a)])  # on a disc of radius 0.5
         n = -p / np.linalg.norm(p) + 0.3 * rng.standard_normal(2)
         n /= np.linalg.norm(n)
         mu, c = rng.uniform(0, 1), rng.uniform(0.2, 0.6)

@@ -64,8 +64,8 @@ def test_planar_epsilon_matches_facet_enumeration_and_sampling():
         assert eps == pytest.approx(brute_force_epsilon(W), rel=1e-9, abs=1e-12)
         sampled, _ = support_min(W, U)
         R = np.linalg.norm(W, axis=1).max()
-        assert eps <= sampled + 1e-12                    # sampling only overestimates
-        assert sampled - eps <= R * 0.02 + 1e-9          # h is R-Lipschitz; spacing < 0.02 rad
+        assert eps <= sampled + 1e-12  # sampling only overestimates
+        assert sampled - eps <= R * 0.02 + 1e-9  # h is R-Lipschitz; spacing < 0.02 rad
         checked += 1
 
 

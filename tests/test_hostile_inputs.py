@@ -66,34 +66,68 @@ def check(f, *args):
 
 
 ONE_ARG = [
-    (so3.hat, (3,)), (so3.vee, (3, 3)), (so3.exp, (3,)), (so3.log, (3, 3)),
-    (so3.inverse, (3, 3)), (so3.project, (3, 3)), (so3.distance, (3, 3)),
-    (so3.is_rotation, (3, 3)), (so3.axis_angle, (3,)),
-    (se3.hat, (6,)), (se3.vee, (4, 4)), (se3.exp, (6,)), (se3.log, (4, 4)),
-    (se3.inverse, (4, 4)), (se3.adjoint, (4, 4)), (se3.ad, (6,)), (se3.to_rp, (4, 4)),
-    (se3.project, (4, 4)), (se3.distance, (4, 4)), (se3.is_transform, (4, 4)),
-    (se3.axis_angle, (6,)), (spatial.screw_parameters, (6,)),
-    (mr.Normalize, (3,)), (mr.RotInv, (3, 3)), (mr.VecToso3, (3,)), (mr.so3ToVec, (3, 3)),
-    (mr.AxisAng3, (3,)), (mr.MatrixExp3, (3, 3)), (mr.MatrixLog3, (3, 3)),
-    (mr.TransToRp, (4, 4)), (mr.TransInv, (4, 4)), (mr.VecTose3, (6,)),
-    (mr.se3ToVec, (4, 4)), (mr.Adjoint, (4, 4)), (mr.AxisAng6, (6,)),
-    (mr.MatrixExp6, (4, 4)), (mr.MatrixLog6, (4, 4)), (mr.ProjectToSO3, (3, 3)),
-    (mr.ProjectToSE3, (4, 4)), (mr.DistanceToSO3, (3, 3)), (mr.DistanceToSE3, (4, 4)),
-    (mr.TestIfSO3, (3, 3)), (mr.TestIfSE3, (4, 4)), (mr.ad, (6,)),
+    (so3.hat, (3,)),
+    (so3.vee, (3, 3)),
+    (so3.exp, (3,)),
+    (so3.log, (3, 3)),
+    (so3.inverse, (3, 3)),
+    (so3.project, (3, 3)),
+    (so3.distance, (3, 3)),
+    (so3.is_rotation, (3, 3)),
+    (so3.axis_angle, (3,)),
+    (se3.hat, (6,)),
+    (se3.vee, (4, 4)),
+    (se3.exp, (6,)),
+    (se3.log, (4, 4)),
+    (se3.inverse, (4, 4)),
+    (se3.adjoint, (4, 4)),
+    (se3.ad, (6,)),
+    (se3.to_rp, (4, 4)),
+    (se3.project, (4, 4)),
+    (se3.distance, (4, 4)),
+    (se3.is_transform, (4, 4)),
+    (se3.axis_angle, (6,)),
+    (spatial.screw_parameters, (6,)),
+    (mr.Normalize, (3,)),
+    (mr.RotInv, (3, 3)),
+    (mr.VecToso3, (3,)),
+    (mr.so3ToVec, (3, 3)),
+    (mr.AxisAng3, (3,)),
+    (mr.MatrixExp3, (3, 3)),
+    (mr.MatrixLog3, (3, 3)),
+    (mr.TransToRp, (4, 4)),
+    (mr.TransInv, (4, 4)),
+    (mr.VecTose3, (6,)),
+    (mr.se3ToVec, (4, 4)),
+    (mr.Adjoint, (4, 4)),
+    (mr.AxisAng6, (6,)),
+    (mr.MatrixExp6, (4, 4)),
+    (mr.MatrixLog6, (4, 4)),
+    (mr.ProjectToSO3, (3, 3)),
+    (mr.ProjectToSE3, (4, 4)),
+    (mr.DistanceToSO3, (3, 3)),
+    (mr.DistanceToSE3, (4, 4)),
+    (mr.TestIfSO3, (3, 3)),
+    (mr.TestIfSE3, (4, 4)),
+    (mr.ad, (6,)),
 ]
 
 
-@pytest.mark.parametrize("f,shape", ONE_ARG, ids=[f"{f.__module__}.{f.__name__}" for f, _ in ONE_ARG])
+@pytest.mark.parametrize(
+    "f,shape", ONE_ARG, ids=[f"{f.__module__}.{f.__name__}" for f, _ in ONE_ARG]
+)
 def test_one_argument_functions(f, shape):
     for x in hostile(shape):
         check(f, x)
 
 
 TWO_ARG = [
-    (se3.bracket, (6,), np.ones(6), True), (se3.from_rp, (3, 3), np.zeros(3), True),
+    (se3.bracket, (6,), np.ones(6), True),
+    (se3.from_rp, (3, 3), np.zeros(3), True),
     (spatial.twist_change_frame, (4, 4), np.ones(6), True),
     (spatial.wrench_change_frame, (4, 4), np.ones(6), True),
-    (spatial.power, (6,), np.ones(6), True), (mr.RpToTrans, (3, 3), np.zeros(3), True),
+    (spatial.power, (6,), np.ones(6), True),
+    (mr.RpToTrans, (3, 3), np.zeros(3), True),
 ]
 
 

@@ -93,8 +93,12 @@ def test_limits_exclude_the_only_solution():
 
 
 def test_prismatic_limits():
-    c = mrkit.OpenChain.from_axes(np.eye(4), [[1, 0, 0], [0, 0, 1]], joint_types="PR",
-                                  joint_limits=[[0, 0.5], [-np.pi, np.pi]])
+    c = mrkit.OpenChain.from_axes(
+        np.eye(4),
+        [[1, 0, 0], [0, 0, 1]],
+        joint_types="PR",
+        joint_limits=[[0, 0.5], [-np.pi, np.pi]],
+    )
     T = c.fk([0.3, 0.2])
     r = c.ik(T)
     assert r.converged and 0 <= r.theta[0] <= 0.5

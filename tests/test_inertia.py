@@ -26,29 +26,43 @@ def test_solids_against_sampled_mass_distributions():
     # box a x b x c
     a, b, c = 1.0, 2.0, 3.0
     pts = (u - 0.5) * [a, b, c]
-    np.testing.assert_allclose(inertia.box(2.0, a, b, c), sampled_inertia(pts, 2.0), rtol=2e-2, atol=1e-2)
+    np.testing.assert_allclose(
+        inertia.box(2.0, a, b, c), sampled_inertia(pts, 2.0), rtol=2e-2, atol=1e-2
+    )
     # solid sphere by rejection
     p = RNG.uniform(-1, 1, size=(n, 3))
     p = p[np.sum(p * p, axis=1) <= 1]
-    np.testing.assert_allclose(inertia.solid_sphere(3.0, 1.0), sampled_inertia(p, 3.0), rtol=2e-2, atol=2e-2)
+    np.testing.assert_allclose(
+        inertia.solid_sphere(3.0, 1.0), sampled_inertia(p, 3.0), rtol=2e-2, atol=2e-2
+    )
     # hollow sphere: normalised gaussians
     s = RNG.normal(size=(n, 3))
     s /= np.linalg.norm(s, axis=1, keepdims=True)
-    np.testing.assert_allclose(inertia.hollow_sphere(3.0, 1.0), sampled_inertia(s, 3.0), rtol=2e-2, atol=2e-2)
+    np.testing.assert_allclose(
+        inertia.hollow_sphere(3.0, 1.0), sampled_inertia(s, 3.0), rtol=2e-2, atol=2e-2
+    )
     # ring of radius 3 in the y-z plane (normal x), uniform in angle
     t = RNG.uniform(0, 2 * np.pi, n)
     ring = np.stack([0 * t, 3 * np.cos(t), 3 * np.sin(t)], axis=1)
-    np.testing.assert_allclose(inertia.ring(10.0, 3.0, axis="x"), sampled_inertia(ring, 10.0), rtol=2e-2, atol=0.5)
+    np.testing.assert_allclose(
+        inertia.ring(10.0, 3.0, axis="x"), sampled_inertia(ring, 10.0), rtol=2e-2, atol=0.5
+    )
     # disc: radius sqrt(uniform)
     rr = np.sqrt(RNG.uniform(size=n))
     disc = np.stack([rr * np.cos(t), rr * np.sin(t), 0 * t], axis=1)
-    np.testing.assert_allclose(inertia.disc(4.0, 1.0), sampled_inertia(disc, 4.0), rtol=2e-2, atol=2e-2)
+    np.testing.assert_allclose(
+        inertia.disc(4.0, 1.0), sampled_inertia(disc, 4.0), rtol=2e-2, atol=2e-2
+    )
     # cylinder along z, radius 1, height 2
     cyl = np.stack([rr * np.cos(t), rr * np.sin(t), RNG.uniform(-1, 1, n)], axis=1)
-    np.testing.assert_allclose(inertia.cylinder(12.0, 1.0, 2.0), sampled_inertia(cyl, 12.0), rtol=2e-2, atol=5e-2)
+    np.testing.assert_allclose(
+        inertia.cylinder(12.0, 1.0, 2.0), sampled_inertia(cyl, 12.0), rtol=2e-2, atol=5e-2
+    )
     # rod along z, length 2
     rod = np.stack([0 * t, 0 * t, RNG.uniform(-1, 1, n)], axis=1)
-    np.testing.assert_allclose(inertia.rod(3.0, 2.0), sampled_inertia(rod, 3.0), rtol=2e-2, atol=1e-2)
+    np.testing.assert_allclose(
+        inertia.rod(3.0, 2.0), sampled_inertia(rod, 3.0), rtol=2e-2, atol=1e-2
+    )
     np.testing.assert_allclose(inertia.cube(6.0, 2.0), 4.0 * np.eye(3), atol=1e-14)
     np.testing.assert_array_equal(inertia.point_mass(1.0), np.zeros((3, 3)))
 
@@ -60,7 +74,9 @@ def test_ring_about_any_axis():
     w = np.array([1.0, -1.0, 0.0]) / np.sqrt(2)
     assert inertia.moment_about(I, w) == pytest.approx(0.5 * 2.0 * 1.5**2)
     # about a tangent line (parallel-axis theorem): m r²/2 + m r²
-    assert inertia.moment_about(I, [0, 0, 1], mass=2.0, offset=1.5 * w) == pytest.approx(1.5 * 2.0 * 1.5**2)
+    assert inertia.moment_about(I, [0, 0, 1], mass=2.0, offset=1.5 * w) == pytest.approx(
+        1.5 * 2.0 * 1.5**2
+    )
 
 
 def test_spatial_inertia_roundtrip_and_kinetic_energy():
@@ -89,22 +105,30 @@ def test_change_frame_is_eq_8_42_and_composes():
     px = np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
     Ad = np.block([[R, np.zeros((3, 3))], [px @ R, R]])
     np.testing.assert_allclose(inertia.change_frame(G, T1), Ad.T @ G @ Ad, atol=1e-13)
-    np.testing.assert_allclose(inertia.change_frame(inertia.change_frame(G, T1), T2),
-                               inertia.change_frame(G, T1 @ T2), atol=1e-12)
+    np.testing.assert_allclose(
+        inertia.change_frame(inertia.change_frame(G, T1), T2),
+        inertia.change_frame(G, T1 @ T2),
+        atol=1e-12,
+    )
     # same body, so mass and the inertia about the centre of mass (rotated) are unchanged
     Ga = inertia.change_frame(G, T1)
     assert inertia.mass(Ga) == pytest.approx(1.3)
-    np.testing.assert_allclose(inertia.rotational_inertia(Ga), R.T @ inertia.rotational_inertia(G) @ R, atol=1e-13)
+    np.testing.assert_allclose(
+        inertia.rotational_inertia(Ga), R.T @ inertia.rotational_inertia(G) @ R, atol=1e-13
+    )
 
 
-@pytest.mark.parametrize("bad, msg", [
-    (np.diag([1.0, 1.0, 3.0, 1.0, 1.0, 1.0]), "triangle inequality"),
-    (np.diag([-1.0, 1.0, 1.0, 1.0, 1.0, 1.0]), "not positive definite"),
-    (np.diag([1.0, 1.0, 1.0, -1.0, -1.0, -1.0]), "positive mass"),
-    (np.diag([1.0, 1.0, 1.0, 1.0, 2.0, 1.0]), "lower-right 3x3 block"),
-    (np.eye(6) + 0.1 * np.triu(np.ones((6, 6)), 1), "symmetric"),
-    (np.eye(6) + 0.1 * (np.eye(6, k=3) + np.eye(6, k=-3)), "skew-symmetric"),
-])
+@pytest.mark.parametrize(
+    "bad, msg",
+    [
+        (np.diag([1.0, 1.0, 3.0, 1.0, 1.0, 1.0]), "triangle inequality"),
+        (np.diag([-1.0, 1.0, 1.0, 1.0, 1.0, 1.0]), "not positive definite"),
+        (np.diag([1.0, 1.0, 1.0, -1.0, -1.0, -1.0]), "positive mass"),
+        (np.diag([1.0, 1.0, 1.0, 1.0, 2.0, 1.0]), "lower-right 3x3 block"),
+        (np.eye(6) + 0.1 * np.triu(np.ones((6, 6)), 1), "symmetric"),
+        (np.eye(6) + 0.1 * (np.eye(6, k=3) + np.eye(6, k=-3)), "skew-symmetric"),
+    ],
+)
 def test_validate_rejects_impossible_inertias(bad, msg):
     with pytest.raises(ValueError, match=msg):
         inertia.validate(bad)
@@ -112,9 +136,14 @@ def test_validate_rejects_impossible_inertias(bad, msg):
 
 
 def test_validate_accepts_idealised_bodies():
-    for I in (inertia.point_mass(1.0), inertia.rod(1.0, 2.0), inertia.ring(1.0, 1.0), inertia.disc(2.0, 0.3)):
+    for I in (
+        inertia.point_mass(1.0),
+        inertia.rod(1.0, 2.0),
+        inertia.ring(1.0, 1.0),
+        inertia.disc(2.0, 0.3),
+    ):
         inertia.validate(inertia.spatial_inertia(1.0, RNG.normal(size=3), I))
-    inertia.validate(np.zeros((6, 6)))        # a massless link
+    inertia.validate(np.zeros((6, 6)))  # a massless link
     with pytest.raises(ValueError, match="^mass: a rigid body needs a positive mass"):
         inertia.spatial_inertia(0.0)
     with pytest.raises(ValueError, match="^inertia: principal moments"):
@@ -181,20 +210,36 @@ def test_drop_in_computes_with_random_spd_inertias_as_the_reference(seed):
     g, Ftip, tau = np.array([0, 0, -9.8]), rng.normal(size=6), rng.normal(size=n)
     close = dict(rtol=1e-9, atol=1e-9)
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # the drop-in does not warn (docs/modern_robotics_differences.md)
-        np.testing.assert_allclose(mr.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S),
-                                   ref.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S), **close)
-        np.testing.assert_allclose(mr.MassMatrix(th, Ml, Gl, S), ref.MassMatrix(th, Ml, Gl, S),
-                                   **close)
-        np.testing.assert_allclose(mr.VelQuadraticForces(th, dth, Ml, Gl, S),
-                                   ref.VelQuadraticForces(th, dth, Ml, Gl, S), **close)
-        np.testing.assert_allclose(mr.GravityForces(th, g, Ml, Gl, S),
-                                   ref.GravityForces(th, g, Ml, Gl, S), **close)
-        np.testing.assert_allclose(mr.EndEffectorForces(th, Ftip, Ml, Gl, S),
-                                   ref.EndEffectorForces(th, Ftip, Ml, Gl, S), **close)
-        np.testing.assert_allclose(mr.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
-                                   ref.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
-                                   rtol=1e-7, atol=1e-7)
+        warnings.simplefilter(
+            "error"
+        )  # the drop-in does not warn (docs/modern_robotics_differences.md)
+        np.testing.assert_allclose(
+            mr.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S),
+            ref.InverseDynamics(th, dth, ddth, g, Ftip, Ml, Gl, S),
+            **close,
+        )
+        np.testing.assert_allclose(
+            mr.MassMatrix(th, Ml, Gl, S), ref.MassMatrix(th, Ml, Gl, S), **close
+        )
+        np.testing.assert_allclose(
+            mr.VelQuadraticForces(th, dth, Ml, Gl, S),
+            ref.VelQuadraticForces(th, dth, Ml, Gl, S),
+            **close,
+        )
+        np.testing.assert_allclose(
+            mr.GravityForces(th, g, Ml, Gl, S), ref.GravityForces(th, g, Ml, Gl, S), **close
+        )
+        np.testing.assert_allclose(
+            mr.EndEffectorForces(th, Ftip, Ml, Gl, S),
+            ref.EndEffectorForces(th, Ftip, Ml, Gl, S),
+            **close,
+        )
+        np.testing.assert_allclose(
+            mr.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
+            ref.ForwardDynamics(th, dth, tau, g, Ftip, Ml, Gl, S),
+            rtol=1e-7,
+            atol=1e-7,
+        )
         eint = rng.normal(size=n)
         args = (th, dth, eint, g, Ml, Gl, S, th + 0.1, dth, ddth, 2.0, 0.5, 1.0)
         np.testing.assert_allclose(mr.ComputedTorque(*args), ref.ComputedTorque(*args), **close)
@@ -205,10 +250,46 @@ def test_drop_in_computes_with_random_spd_inertias_as_the_reference(seed):
             b = ref.ForwardDynamicsTrajectory(th, dth, taumat, g, Ftipmat, Ml, Gl, S, 1e-3, 2)
             np.testing.assert_allclose(a[0], b[0], rtol=1e-7, atol=1e-9)
             thd = np.tile(th, (k, 1))
-            a = mr.SimulateControl(th, dth, g, Ftipmat, Ml, Gl, S, thd, 0 * thd, 0 * thd, g, Ml,
-                                   Gl, 1.0, 0.1, 1.0, 1e-3, 2)
-            b = ref.SimulateControl(th, dth, g, Ftipmat, Ml, Gl, S, thd, 0 * thd, 0 * thd, g, Ml,
-                                    Gl, 1.0, 0.1, 1.0, 1e-3, 2)
+            a = mr.SimulateControl(
+                th,
+                dth,
+                g,
+                Ftipmat,
+                Ml,
+                Gl,
+                S,
+                thd,
+                0 * thd,
+                0 * thd,
+                g,
+                Ml,
+                Gl,
+                1.0,
+                0.1,
+                1.0,
+                1e-3,
+                2,
+            )
+            b = ref.SimulateControl(
+                th,
+                dth,
+                g,
+                Ftipmat,
+                Ml,
+                Gl,
+                S,
+                thd,
+                0 * thd,
+                0 * thd,
+                g,
+                Ml,
+                Gl,
+                1.0,
+                0.1,
+                1.0,
+                1e-3,
+                2,
+            )
             np.testing.assert_allclose(a[0], b[0], rtol=1e-7, atol=1e-9)
 
 
@@ -231,11 +312,14 @@ def test_idiomatic_api_warns_once_naming_the_links_and_strict_refuses():
         inertia.validate(inertia.spatial_inertia(1.0) + np.diag([1, 1, 3, 0, 0, 0.0]))
 
 
-@pytest.mark.parametrize("G, why", [
-    (np.full((6, 6), np.nan), "NaN|non-finite|finite"),
-    (np.eye(6) + 0.1 * np.triu(np.ones((6, 6)), 1), "symmetric"),
-    (np.diag([1.0, 1, 1, -1, -1, -1]), "positive mass"),
-])
+@pytest.mark.parametrize(
+    "G, why",
+    [
+        (np.full((6, 6), np.nan), "NaN|non-finite|finite"),
+        (np.eye(6) + 0.1 * np.triu(np.ones((6, 6)), 1), "symmetric"),
+        (np.diag([1.0, 1, 1, -1, -1, -1]), "positive mass"),
+    ],
+)
 def test_only_inertias_without_an_answer_raise(G, why):
     S = np.eye(6)[:, [2]]
     with pytest.raises(ValueError, match=why):

@@ -100,7 +100,7 @@ def test_simulation_follows_the_torque(arm):
 
 def test_divergence_raises_with_the_step(arm):
     tau = np.zeros((100, 3))
-    tau[40:] = 1e300          # the state overflows after a few steps of this
+    tau[40:] = 1e300  # the state overflows after a few steps of this
     with pytest.raises(RuntimeError, match=r"simulation diverged at step 4[0-9] of 100"):
         arm.simulate(np.zeros(3), np.zeros(3), tau, 0.01, method="euler")
 

@@ -25,8 +25,12 @@ UR5 = robots.ur5()
 
 def run_isolated(code: str, timeout: float = 60.0) -> str:
     """Run `code` in a fresh interpreter; a crash, a panic or a hang fails the calling test."""
-    p = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
-                       text=True, timeout=timeout)
+    p = subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
     assert p.returncode == 0, f"exit {p.returncode}\n{p.stdout}\n{p.stderr[-3000:]}"
     assert "PanicException" not in p.stdout + p.stderr
     return p.stdout
@@ -55,11 +59,13 @@ def test_dropin_ik_still_solves_ordinary_and_degenerate_problems() -> None:
     np.testing.assert_allclose(mr.FKinSpace(M, S, sol), T, atol=1e-9)
     # No joints: nothing to move, success exactly when the target is the home pose.
     assert mr.IKinBody(np.zeros((6, 0)), np.eye(4), np.eye(4), np.zeros(0), 1e-6, 1e-6)[1]
-    assert not mr.IKinBody(np.zeros((6, 0)), np.eye(4), se3.exp([0, 0, 0, 1, 0, 0]),
-                           np.zeros(0), 1e-6, 1e-6)[1]
+    assert not mr.IKinBody(
+        np.zeros((6, 0)), np.eye(4), se3.exp([0, 0, 0, 1, 0, 0]), np.zeros(0), 1e-6, 1e-6
+    )[1]
     # A zero screw list: J = 0, pinv(J) = 0, the iteration stays put (20 iterations, no error).
-    sol, ok = mr.IKinBody(np.zeros((6, 3)), np.eye(4), se3.exp([0, 0, 0, 1, 0, 0]),
-                          np.ones(3), 1e-6, 1e-6)
+    sol, ok = mr.IKinBody(
+        np.zeros((6, 3)), np.eye(4), se3.exp([0, 0, 0, 1, 0, 0]), np.ones(3), 1e-6, 1e-6
+    )
     assert not ok
     np.testing.assert_array_equal(sol, np.ones(3))
 
@@ -104,9 +110,17 @@ def test_simulation_divergence_is_a_runtime_error_naming_the_step() -> None:
         UR5.simulate(np.zeros(6), np.zeros(6), tau, 0.1)
     # The reference's last torque row is unused: 19 steps.
     with pytest.raises(RuntimeError, match=r"^simulation diverged at step \d+ of 19"):
-        mr.ForwardDynamicsTrajectory(np.zeros(6), np.zeros(6), np.full((20, 6), 1e150),
-                                     [0, 0, -9.81], np.zeros((20, 6)), *UR5.to_mr()[2:],
-                                     UR5.to_mr()[1], 0.5, 2)
+        mr.ForwardDynamicsTrajectory(
+            np.zeros(6),
+            np.zeros(6),
+            np.full((20, 6), 1e150),
+            [0, 0, -9.81],
+            np.zeros((20, 6)),
+            *UR5.to_mr()[2:],
+            UR5.to_mr()[1],
+            0.5,
+            2,
+        )
 
 
 def test_simulation_work_is_bounded_before_it_starts() -> None:
@@ -120,8 +134,10 @@ def test_simulation_work_is_bounded_before_it_starts() -> None:
             except ValueError as e:
                 print(str(e).split(" (")[0])
         """)
-    assert out.splitlines() == ["substeps: 5 steps of 1000000000000000000 sub-steps each",
-                                "substeps: 5 steps of 9223372036854775808 sub-steps each"]
+    assert out.splitlines() == [
+        "substeps: 5 steps of 1000000000000000000 sub-steps each",
+        "substeps: 5 steps of 9223372036854775808 sub-steps each",
+    ]
 
 
 def test_task_mass_matrix_refuses_an_overflowed_mass_matrix() -> None:

@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import mrkit
 from _dyn_models import chain, random_lists, ur5_lists
 
-import mrkit
-
 CASES = [("ur5", ur5_lists())] + [
-    (f"random{k}_n{1 + k % 7}", random_lists(np.random.default_rng(3000 + k), 1 + k % 7)) for k in range(14)
+    (f"random{k}_n{1 + k % 7}", random_lists(np.random.default_rng(3000 + k), 1 + k % 7))
+    for k in range(14)
 ]
 FRAMES = {"space": "jacobian_space", "body": "jacobian_body"}
 
@@ -51,13 +51,16 @@ def test_batched_and_default_frame():
     np.testing.assert_array_equal(H[0, 3], robot.kinematic_hessian(Q[0, 3], frame="body"))
 
 
-@pytest.mark.parametrize("call, name", [
-    (lambda r: r.jacobian_dot(np.zeros(5), np.zeros(6)), "theta"),
-    (lambda r: r.jacobian_dot(np.zeros(6), np.full(6, np.nan)), "dtheta"),
-    (lambda r: r.jacobian_dot(np.zeros(6), np.zeros(6), frame="world"), "frame"),
-    (lambda r: r.kinematic_hessian(np.array([0, 0, np.inf, 0, 0, 0.0])), "theta"),
-    (lambda r: r.kinematic_hessian(np.zeros((2, 7))), "theta"),
-])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda r: r.jacobian_dot(np.zeros(5), np.zeros(6)), "theta"),
+        (lambda r: r.jacobian_dot(np.zeros(6), np.full(6, np.nan)), "dtheta"),
+        (lambda r: r.jacobian_dot(np.zeros(6), np.zeros(6), frame="world"), "frame"),
+        (lambda r: r.kinematic_hessian(np.array([0, 0, np.inf, 0, 0, 0.0])), "theta"),
+        (lambda r: r.kinematic_hessian(np.zeros((2, 7))), "theta"),
+    ],
+)
 def test_bad_input(call, name):
     with pytest.raises(ValueError, match=name):
         call(mrkit.robots.ur5())

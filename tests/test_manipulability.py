@@ -28,7 +28,7 @@ def test_ellipsoid_matches_eigendecomposition(frame, part):
     np.testing.assert_allclose(e.eigenvalues, lam, rtol=1e-12)
     np.testing.assert_allclose(e.semi_axes, np.sqrt(lam), rtol=1e-12)
     assert e.mu1 == pytest.approx(np.sqrt(lam[0] / lam[2]), rel=1e-12)
-    assert e.mu2 == pytest.approx(e.mu1 ** 2, rel=1e-12)
+    assert e.mu2 == pytest.approx(e.mu1**2, rel=1e-12)
     assert e.mu3 == pytest.approx(np.sqrt(np.linalg.det(A)), rel=1e-10)
     # each direction is an eigenvector with its semi-axis: A v = lambda v
     for k in range(3):
@@ -71,8 +71,11 @@ def test_singular_values_and_rank():
     c = ur5()
     t = np.random.default_rng(2).uniform(-np.pi, np.pi, 6)
     for frame in ("space", "body"):
-        np.testing.assert_allclose(c.singular_values(t, frame),
-                                   np.linalg.svd(c.jacobian(t, frame), compute_uv=False), rtol=1e-12)
+        np.testing.assert_allclose(
+            c.singular_values(t, frame),
+            np.linalg.svd(c.jacobian(t, frame), compute_uv=False),
+            rtol=1e-12,
+        )
     assert c.rank(t) == 6 and not c.is_singular(t)
     # UR5 singularities: wrist (theta5 = 0, joints 4 and 6 parallel), elbow (theta3 = 0)
     for s in ([0.3, -0.5, 1.0, 0.2, 0.0, 0.4], [0.3, -0.5, 0.0, 0.2, 0.7, 0.4]):

@@ -17,32 +17,62 @@ import mrkit
 from mrkit import se3
 from mrkit.urdf import load_urdf
 
-LINK = ('<link name="{n}"><inertial><origin xyz="0.1 0.02 0"/><mass value="{m}"/>'
-        '<inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.02" iyz="0" izz="0.015"/></inertial>'
-        '</link>')
+LINK = (
+    '<link name="{n}"><inertial><origin xyz="0.1 0.02 0"/><mass value="{m}"/>'
+    '<inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.02" iyz="0" izz="0.015"/></inertial>'
+    "</link>"
+)
 
 
 def joint(name, kind, parent, child, xyz, axis, extra=""):
     lim = '<limit lower="-3" upper="3" effort="10" velocity="2"/>'
-    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-            f'<origin xyz="{xyz}" rpy="0.1 -0.2 0.3"/><axis xyz="{axis}"/>{lim}{extra}</joint>')
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz}" rpy="0.1 -0.2 0.3"/><axis xyz="{axis}"/>{lim}{extra}</joint>'
+    )
 
 
 def hand(mult2=-1.5, off2=0.2, mult3=0.5, off3=-0.1) -> str:
     """palm - j1 - l1 - j2 (mimics j1) - l2 - j3 (mimics j2: a mimic of a mimic) - l3 - jp - tip,
     and an off-chain finger f (joint jf) whose joint drives jp (prismatic)."""
-    links = "".join(LINK.format(n=n, m=m) for n, m in
-                    [("l1", 1.0), ("l2", 0.7), ("l3", 0.5), ("tip", 0.3), ("f", 0.2)])
-    return ('<robot name="hand"><link name="palm"/>' + links
-            + joint("j1", "revolute", "palm", "l1", "0 0 0.1", "0 0 1")
-            + joint("j2", "revolute", "l1", "l2", "0.3 0 0", "0 1 0",
-                    f'<mimic joint="j1" multiplier="{mult2}" offset="{off2}"/>')
-            + joint("j3", "revolute", "l2", "l3", "0.25 0 0", "1 0 1",
-                    f'<mimic joint="j2" multiplier="{mult3}" offset="{off3}"/>')
-            + joint("jp", "prismatic", "l3", "tip", "0.1 0 0", "0 1 0",
-                    '<mimic joint="jf" multiplier="2" offset="0.01"/>')
-            + joint("jf", "revolute", "palm", "f", "0 0.1 0", "1 0 0")
-            + "</robot>")
+    links = "".join(
+        LINK.format(n=n, m=m)
+        for n, m in [("l1", 1.0), ("l2", 0.7), ("l3", 0.5), ("tip", 0.3), ("f", 0.2)]
+    )
+    return (
+        '<robot name="hand"><link name="palm"/>'
+        + links
+        + joint("j1", "revolute", "palm", "l1", "0 0 0.1", "0 0 1")
+        + joint(
+            "j2",
+            "revolute",
+            "l1",
+            "l2",
+            "0.3 0 0",
+            "0 1 0",
+            f'<mimic joint="j1" multiplier="{mult2}" offset="{off2}"/>',
+        )
+        + joint(
+            "j3",
+            "revolute",
+            "l2",
+            "l3",
+            "0.25 0 0",
+            "1 0 1",
+            f'<mimic joint="j2" multiplier="{mult3}" offset="{off3}"/>',
+        )
+        + joint(
+            "jp",
+            "prismatic",
+            "l3",
+            "tip",
+            "0.1 0 0",
+            "0 1 0",
+            '<mimic joint="jf" multiplier="2" offset="0.01"/>',
+        )
+        + joint("jf", "revolute", "palm", "f", "0 0.1 0", "1 0 0")
+        + "</robot>"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +82,7 @@ def chain():
 
 def test_coordinates_and_coupling(chain):
     assert chain.full.joint_names == ["j1", "j2", "j3", "jp"]
-    assert chain.joint_names == ["j1", "jf"]           # jf is off the chain
+    assert chain.joint_names == ["j1", "jf"]  # jf is off the chain
     want_G = np.array([[1, 0], [-1.5, 0], [-0.75, 0], [0, 2.0]])
     np.testing.assert_allclose(chain.G, want_G)
     np.testing.assert_allclose(chain.b, [0, 0.2, 0.5 * 0.2 - 0.1, 0.01])
@@ -76,7 +106,7 @@ def test_jacobians_are_derivatives_of_fk(chain):
         dq = np.zeros(2)
         dq[c] = h
         dT = (chain.fk(q + dq) - chain.fk(q - dq)) / (2 * h)
-        Vs = dT @ se3.inverse(T)        # [V_s] = dT T^-1
+        Vs = dT @ se3.inverse(T)  # [V_s] = dT T^-1
         Vb = se3.inverse(T) @ dT
         np.testing.assert_allclose(Js[:, c], [Vs[2, 1], Vs[0, 2], Vs[1, 0], *Vs[:3, 3]], atol=1e-8)
         np.testing.assert_allclose(Jb[:, c], [Vb[2, 1], Vb[0, 2], Vb[1, 0], *Vb[:3, 3]], atol=1e-8)
@@ -96,8 +126,9 @@ def test_dynamics_by_virtual_work_and_energy(chain):
     Mq = chain.mass_matrix(q)
     assert 0.5 * dq @ Mq @ dq == pytest.approx(chain.full.kinetic_energy(th, dth), rel=1e-12)
     np.testing.assert_allclose(Mq, Mq.T, atol=1e-15)
-    np.testing.assert_allclose(chain.gravity_forces(q, g) + chain.velocity_forces(q, dq)
-                               + Mq @ ddq, tau, atol=1e-10)
+    np.testing.assert_allclose(
+        chain.gravity_forces(q, g) + chain.velocity_forces(q, dq) + Mq @ ddq, tau, atol=1e-10
+    )
     # forward dynamics inverts inverse dynamics
     np.testing.assert_allclose(chain.forward_dynamics(q, dq, tau, g=g), ddq, atol=1e-9)
     # batches

@@ -42,7 +42,9 @@ def test_rows_eq_13_5_random_geometry() -> None:
         for i in range(m):
             a = beta[i] + gamma[i]
             # wheel speed as (driving direction of the rollers' free axis) . (wheel-centre velocity) / r
-            row = np.array([x[i] * np.sin(a) - y[i] * np.cos(a), np.cos(a), np.sin(a)]) / (r[i] * np.cos(gamma[i]))
+            row = np.array([x[i] * np.sin(a) - y[i] * np.cos(a), np.cos(a), np.sin(a)]) / (
+                r[i] * np.cos(gamma[i])
+            )
             np.testing.assert_allclose(b.H0[i], row, atol=1e-12)
             np.testing.assert_allclose(b.H(phi)[i], row @ rot, atol=1e-12)
         np.testing.assert_allclose(b.F, np.linalg.pinv(b.H0), atol=1e-10)
@@ -68,17 +70,22 @@ def test_h0_is_wheel_centre_velocity_along_free_direction() -> None:
 def test_diff_drive_F() -> None:
     r, d = 0.1, 0.3
     b = mob.diff_drive(r, d)
-    np.testing.assert_allclose(b.F, r * np.array([[-1 / (2 * d), 1 / (2 * d)], [0.5, 0.5], [0, 0]]), atol=1e-14)
+    np.testing.assert_allclose(
+        b.F, r * np.array([[-1 / (2 * d), 1 / (2 * d)], [0.5, 0.5], [0, 0]]), atol=1e-14
+    )
     assert b.kind == "diff_drive" and mob.youbot_base().kind == "omnidirectional"
     v, w = mob.diff_drive_to_canonical(r, d, 2.0, 3.0)
     np.testing.assert_allclose(b.body_twist([2.0, 3.0]), [w, v, 0.0], atol=1e-14)
 
 
-@pytest.mark.parametrize("speeds, expected", [
-    ((10, 10, 10, 10), (0.0, 10 * R, 0.0)),
-    ((-10, 10, -10, 10), (0.0, 0.0, 10 * R)),
-    ((-10, 10, 10, -10), (10 * R / (L + W), 0.0, 0.0)),
-])
+@pytest.mark.parametrize(
+    "speeds, expected",
+    [
+        ((10, 10, 10, 10), (0.0, 10 * R, 0.0)),
+        ((-10, 10, -10, 10), (0.0, 0.0, 10 * R)),
+        ((-10, 10, 10, -10), (10 * R / (L + W), 0.0, 0.0)),
+    ],
+)
 def test_youbot_known_motions(speeds: tuple[float, ...], expected: tuple[float, ...]) -> None:
     yb = mob.youbot()
     q = np.zeros(12)

@@ -12,8 +12,15 @@ import mrkit.se3 as se3
 
 T_B0 = np.array([[1, 0, 0, 0.1662], [0, 1, 0, 0], [0, 0, 1, 0.0026], [0, 0, 0, 1.0]])
 M_0E = np.array([[1, 0, 0, 0.033], [0, 1, 0, 0], [0, 0, 1, 0.6546], [0, 0, 0, 1.0]])
-BLIST = np.array([[0, 0, 1, 0, 0.033, 0], [0, -1, 0, -0.5076, 0, 0], [0, -1, 0, -0.3526, 0, 0],
-                  [0, -1, 0, -0.2176, 0, 0], [0, 0, 1, 0, 0, 0]]).T
+BLIST = np.array(
+    [
+        [0, 0, 1, 0, 0.033, 0],
+        [0, -1, 0, -0.5076, 0, 0],
+        [0, -1, 0, -0.3526, 0, 0],
+        [0, -1, 0, -0.2176, 0, 0],
+        [0, 0, 1, 0, 0, 0],
+    ]
+).T
 
 
 def _tsb(q: np.ndarray) -> np.ndarray:
@@ -42,7 +49,9 @@ def test_jacobian_e_blocks_and_finite_differences() -> None:
         J = yb.jacobian_e(cfg)
         T0e = mr.FKinBody(M_0E, BLIST, cfg[3:8])
         np.testing.assert_allclose(J[:, 4:], mr.JacobianBody(BLIST, cfg[3:8]), atol=1e-12)
-        np.testing.assert_allclose(J[:, :4], mr.Adjoint(mr.TransInv(T0e) @ mr.TransInv(T_B0)) @ F6, atol=1e-12)
+        np.testing.assert_allclose(
+            J[:, :4], mr.Adjoint(mr.TransInv(T0e) @ mr.TransInv(T_B0)) @ F6, atol=1e-12
+        )
         # the twist produced by each control, by central differences of next_state
         X = yb.T_se(cfg)
         h = 1e-6
@@ -63,7 +72,9 @@ def test_next_state_clipping_and_euler() -> None:
     uc = np.clip(u, -10, 10)
     np.testing.assert_allclose(nxt[3:8], cfg[3:8] + uc[4:] * 0.01, atol=1e-15)
     np.testing.assert_allclose(nxt[8:], cfg[8:] + uc[:4] * 0.01, atol=1e-15)
-    np.testing.assert_allclose(nxt[:3], mob.youbot_base().odometry(cfg[:3], uc[:4] * 0.01), atol=1e-15)
+    np.testing.assert_allclose(
+        nxt[:3], mob.youbot_base().odometry(cfg[:3], uc[:4] * 0.01), atol=1e-15
+    )
 
 
 def test_feedforward_only_when_gains_zero() -> None:
@@ -78,9 +89,12 @@ def test_feedforward_only_when_gains_zero() -> None:
         np.testing.assert_allclose(r.V, mr.Adjoint(np.linalg.inv(X) @ Xd) @ Vd, atol=1e-9)
         np.testing.assert_allclose(r.X_err, se3.log(np.linalg.inv(X) @ Xd), atol=1e-12)
         np.testing.assert_allclose(r.integral, r.X_err * 0.01, atol=1e-15)
-        r2 = mob.feedback_control(X, Xd, Xd_next, np.arange(6.0), 2 * np.eye(6), 0.01, integral=np.ones(6))
+        r2 = mob.feedback_control(
+            X, Xd, Xd_next, np.arange(6.0), 2 * np.eye(6), 0.01, integral=np.ones(6)
+        )
         np.testing.assert_allclose(
-            r2.V, r.V + np.arange(6.0) * r.X_err + 2 * (np.ones(6) + r.X_err * 0.01), atol=1e-9)
+            r2.V, r.V + np.arange(6.0) * r.X_err + 2 * (np.ones(6) + r.X_err * 0.01), atol=1e-9
+        )
 
 
 def _reference(t: np.ndarray) -> np.ndarray:
@@ -89,7 +103,9 @@ def _reference(t: np.ndarray) -> np.ndarray:
     cfg[:, 0] = 0.3 * np.sin(0.5 * t)
     cfg[:, 1] = 0.2 * t
     cfg[:, 2] = 0.1 * np.sin(t)
-    cfg[:, 3:8] = np.array([0.0, -0.3, -0.6, -0.9, 0.0]) + 0.2 * np.sin(np.outer(t, [0.7, 0.5, 0.9, 0.3, 1.1]))
+    cfg[:, 3:8] = np.array([0.0, -0.3, -0.6, -0.9, 0.0]) + 0.2 * np.sin(
+        np.outer(t, [0.7, 0.5, 0.9, 0.3, 1.1])
+    )
     return cfg
 
 
@@ -99,16 +115,17 @@ def test_closed_loop_converges_from_30_degrees_and_20_cm() -> None:
     t = np.arange(0, 6 + dt / 2, dt)
     Xd = yb.T_se(_reference(t))
     cfg = _reference(t[:1])[0].copy()
-    cfg[0] += np.pi / 6   # 30 deg of chassis heading
-    cfg[1] += 0.2         # and 20 cm
+    cfg[0] += np.pi / 6  # 30 deg of chassis heading
+    cfg[1] += 0.2  # and 20 cm
     X0 = yb.T_se(cfg)
     err0 = se3.log(np.linalg.inv(X0) @ Xd[0])
     assert np.linalg.norm(err0[:3]) == pytest.approx(np.pi / 6, abs=1e-9)
     integral = np.zeros(6)
     errs = []
     for k in range(t.size - 1):
-        r = mob.feedback_control(yb.T_se(cfg), Xd[k], Xd[k + 1], 6.0, 9.0, dt, integral,
-                                 robot=yb, config=cfg)
+        r = mob.feedback_control(
+            yb.T_se(cfg), Xd[k], Xd[k + 1], 6.0, 9.0, dt, integral, robot=yb, config=cfg
+        )
         integral = r.integral
         errs.append(np.linalg.norm(r.X_err))
         cfg = yb.next_state(cfg, r.controls, dt)
@@ -139,7 +156,9 @@ def test_joint_limit_avoidance_drops_columns() -> None:
     # the dropped solve is the pseudo-inverse of J_e with those columns zeroed
     J = yb.jacobian_e(cfg)
     J[:, 6:8] = 0
-    np.testing.assert_allclose(u, np.linalg.pinv(J, rcond=1e-3 / np.linalg.norm(J, 2)) @ V, atol=1e-9)
+    np.testing.assert_allclose(
+        u, np.linalg.pinv(J, rcond=1e-3 / np.linalg.norm(J, 2)) @ V, atol=1e-9
+    )
     del X
 
 

@@ -81,13 +81,17 @@ def test_integrate_planar_twist_is_the_odometry_integral() -> None:
     base = mob.youbot_base()
     q = np.array([0.4, 1.0, -1.0])
     du = np.array([1.0, -2.0, 3.0, 0.5])
-    np.testing.assert_allclose(_core.integrate_planar_twist(q, base.body_twist(du)), base.odometry(q, du), atol=1e-15)
+    np.testing.assert_allclose(
+        _core.integrate_planar_twist(q, base.body_twist(du)), base.odometry(q, du), atol=1e-15
+    )
     with pytest.raises(ValueError, match="Vb"):
         _core.integrate_planar_twist(q, [1.0, 2.0])
 
 
 def test_tracking_zero_error_gives_feedforward() -> None:
-    assert tk.tracking_control([0.3, 1, 2], [0.3, 1, 2], 0.7, -0.2, 3, 4, 5) == pytest.approx((0.7, -0.2))
+    assert tk.tracking_control([0.3, 1, 2], [0.3, 1, 2], 0.7, -0.2, 3, 4, 5) == pytest.approx(
+        (0.7, -0.2)
+    )
 
 
 def test_tracking_converges_on_a_circle_and_a_line() -> None:
@@ -98,7 +102,9 @@ def test_tracking_converges_on_a_circle_and_a_line() -> None:
     assert np.abs(log.error[-200:]).max() < 1e-3
     # a straight line, reversing (v_d < 0): |v_d| keeps the controller stable
     qd = np.column_stack([np.zeros_like(t), -0.5 * t, np.zeros_like(t)])
-    log = tk.simulate_tracking([0.3, 0.0, 0.4], t, qd, np.full(t.size, -0.5), np.zeros(t.size), 1.0, 2.0, 2.0)
+    log = tk.simulate_tracking(
+        [0.3, 0.0, 0.4], t, qd, np.full(t.size, -0.5), np.zeros(t.size), 1.0, 2.0, 2.0
+    )
     assert np.abs(log.error[-200:]).max() < 1e-3
 
 
@@ -113,7 +119,9 @@ def test_tracking_bad_input() -> None:
 
 def test_drawings() -> None:
     fig, axs = plt.subplots(1, 3)
-    for ax, base in zip(axs, (mob.youbot_base(), mob.three_omni_base(0.05, 0.2), mob.diff_drive(0.1, 0.25))):
+    for ax, base in zip(
+        axs, (mob.youbot_base(), mob.three_omni_base(0.05, 0.2), mob.diff_drive(0.1, 0.25))
+    ):
         plot_base(base, (0.1, 0.2, 0.3), ax)
         assert len(ax.patches) == 1 + base.n_wheels
     p = mob.dubins([0, 0, 0], [1.0, 2, 1], 0.5)

@@ -9,7 +9,10 @@ from ompl import base as ob
 
 import mrkit.mobile as mob
 
-SPACES = {"dubins": (mob.dubins, ob.DubinsStateSpace), "reeds_shepp": (mob.reeds_shepp, ob.ReedsSheppStateSpace)}
+SPACES = {
+    "dubins": (mob.dubins, ob.DubinsStateSpace),
+    "reeds_shepp": (mob.reeds_shepp, ob.ReedsSheppStateSpace),
+}
 
 
 def _ompl_distance(space: type, q0: np.ndarray, q1: np.ndarray, radius: float) -> float:
@@ -103,7 +106,9 @@ def test_batched_lengths(name: str) -> None:
     assert lengths.shape == (40, 50)
     for i, j in [(0, 0), (3, 7), (39, 49)]:
         assert lengths[i, j] == fn(q0[i, j], q1[i, j], 0.7).length
-        assert lengths[i, j] == pytest.approx(_ompl_distance(space, q0[i, j], q1[i, j], 0.7), abs=1e-9)
+        assert lengths[i, j] == pytest.approx(
+            _ompl_distance(space, q0[i, j], q1[i, j], 0.7), abs=1e-9
+        )
     with pytest.raises(ValueError, match="q1"):
         batch(q0, q1[:, :10], 0.7)
     with pytest.raises(ValueError, match="radius"):

@@ -30,7 +30,9 @@ def test_reference_segments(method: str) -> None:
     assert ref.gripper[st[6] :].max() == 0
     assert (st[3] - st[2]) * ref.dt >= 0.625 and (st[7] - st[6]) * ref.dt >= 0.625
     # the gripper holds still while closing; quintic scaling: samples move smoothly (no jumps)
-    np.testing.assert_allclose(ref.poses[st[2] : st[3]], np.broadcast_to(Ti @ g, (st[3] - st[2], 4, 4)), atol=1e-12)
+    np.testing.assert_allclose(
+        ref.poses[st[2] : st[3]], np.broadcast_to(Ti @ g, (st[3] - st[2], 4, 4)), atol=1e-12
+    )
     steps = np.linalg.norm(np.diff(ref.poses[:, :3, 3], axis=0), axis=1)
     # peak quintic speed is 15/8 of the mean (v_max = 0.25 m/s on a straight Cartesian segment;
     # a screw segment's position curve is longer than the chord)
@@ -45,7 +47,10 @@ def test_closed_loop_grasps_and_places_within_1mm() -> None:
     yb = mob.youbot()
     X0 = yb.T_se(pp.DEFAULT_CONFIG0)
     err0 = se3.log(np.linalg.inv(X0) @ pp.T_SE_INITIAL)
-    assert np.linalg.norm(err0[:3]) > np.pi / 6 and np.linalg.norm(X0[:3, 3] - pp.T_SE_INITIAL[:3, 3]) > 0.2
+    assert (
+        np.linalg.norm(err0[:3]) > np.pi / 6
+        and np.linalg.norm(X0[:3, 3] - pp.T_SE_INITIAL[:3, 3]) > 0.2
+    )
     r = pp.run(CUBE_I, CUBE_F)
     assert r.configs.shape == (r.reference.poses.shape[0], 13)
     np.testing.assert_array_equal(r.configs[:, 12], r.reference.gripper)
@@ -64,8 +69,21 @@ def test_closed_loop_grasps_and_places_within_1mm() -> None:
 
 def test_cli_writes_csvs_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "run"
-    rc = main(["youbot", "--cube-initial", "1,0.2,0.3", "--cube-final", "0.2,-1,-1.2",
-               "--kp", "6", "--ki", "9", "--out", str(out)])
+    rc = main(
+        [
+            "youbot",
+            "--cube-initial",
+            "1,0.2,0.3",
+            "--cube-final",
+            "0.2,-1,-1.2",
+            "--kp",
+            "6",
+            "--ki",
+            "9",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     robot = np.loadtxt(out / "robot.csv", delimiter=",")
     assert robot.shape[1] == 13

@@ -48,8 +48,10 @@ def test_other_plots_without_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None
 
 def test_transfer_function_without_python_control(monkeypatch: pytest.MonkeyPatch) -> None:
     hide(monkeypatch, "control")
-    with pytest.raises(ModuleNotFoundError, match='^ErrorDynamics.transfer_function needs control: '
-                                                  'pip install "mrkit\\[control\\]"'):
+    with pytest.raises(
+        ModuleNotFoundError,
+        match='^ErrorDynamics.transfer_function needs control: pip install "mrkit\\[control\\]"',
+    ):
         ErrorDynamics([1.0, 2.0, 1.0]).transfer_function()
 
 

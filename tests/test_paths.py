@@ -36,8 +36,12 @@ def test_twists_match_finite_differences(fn, scaling) -> None:
         Xi = np.linalg.inv(r.poses[k])
         np.testing.assert_allclose(vee(Xi @ Xd), r.twists_body[k], atol=1e-7)
         np.testing.assert_allclose(vee(Xd @ Xi), r.twists_space[k], atol=1e-7)
-        np.testing.assert_allclose((rp.twists_body[k] - rm.twists_body[k]) / (2 * h), r.accels_body[k], atol=1e-6)
-        np.testing.assert_allclose((rp.twists_space[k] - rm.twists_space[k]) / (2 * h), r.accels_space[k], atol=1e-6)
+        np.testing.assert_allclose(
+            (rp.twists_body[k] - rm.twists_body[k]) / (2 * h), r.accels_body[k], atol=1e-6
+        )
+        np.testing.assert_allclose(
+            (rp.twists_space[k] - rm.twists_space[k]) / (2 * h), r.accels_space[k], atol=1e-6
+        )
 
 
 def test_end_poses_exact_and_screw_closed_form() -> None:
@@ -55,7 +59,9 @@ def test_end_poses_exact_and_screw_closed_form() -> None:
         np.testing.assert_allclose(r.poses[0], Xs @ expm(L * s), atol=1e-10)
         # decoupled: the origin moves on the straight line
         r = tr.cartesian_trajectory(Xs, Xe, tr.cubic(1.0), [0.3])
-        np.testing.assert_allclose(r.poses[0][:3, 3], Xs[:3, 3] + s * (Xe[:3, 3] - Xs[:3, 3]), atol=1e-14)
+        np.testing.assert_allclose(
+            r.poses[0][:3, 3], Xs[:3, 3] + s * (Xe[:3, 3] - Xs[:3, 3]), atol=1e-14
+        )
 
 
 def test_screw_body_twist_is_constant_direction() -> None:
@@ -137,7 +143,9 @@ def test_book_cubic_via_coefficients() -> None:
     T, dq, v0, v1 = 2.0, 3.0, 0.5, -1.0
     c = v.polynomial.coefficients[0, 0]
     np.testing.assert_allclose(
-        c, [1.0, v0, (3 * dq - (2 * v0 + v1) * T) / T**2, (-2 * dq + (v0 + v1) * T) / T**3], atol=1e-14
+        c,
+        [1.0, v0, (3 * dq - (2 * v0 + v1) * T) / T**2, (-2 * dq + (v0 + v1) * T) / T**3],
+        atol=1e-14,
     )
 
 

@@ -41,23 +41,29 @@ def pinocchio_model(lists):
         w, v = S[:3, i], S[3:, i]
         J = np.eye(4)
         if np.linalg.norm(w) > 0:
-            J[:3, 3] = np.cross(w, v)           # the point on the axis closest to the origin
+            J[:3, 3] = np.cross(w, v)  # the point on the axis closest to the origin
             jm = pin.JointModelRevoluteUnaligned(w)
         else:
             jm = pin.JointModelPrismaticUnaligned(v)
         placement = pin.SE3(np.linalg.inv(J_prev) @ J)
         jid = model.addJoint(parent, jm, placement, f"j{i}")
-        m, c, Ic = mrkit.inertia.mass(Glist[i]), mrkit.inertia.center_of_mass(Glist[i]), mrkit.inertia.rotational_inertia(Glist[i])
-        T_Ji = np.linalg.inv(J) @ home[i + 1]        # {i} in J_i
+        m, c, Ic = (
+            mrkit.inertia.mass(Glist[i]),
+            mrkit.inertia.center_of_mass(Glist[i]),
+            mrkit.inertia.rotational_inertia(Glist[i]),
+        )
+        T_Ji = np.linalg.inv(J) @ home[i + 1]  # {i} in J_i
         R, p = T_Ji[:3, :3], T_Ji[:3, 3]
         model.appendBodyToJoint(jid, pin.Inertia(m, R @ c + p, R @ Ic @ R.T), pin.SE3.Identity())
         parent, J_prev = jid, J
         joints.append(J)
-    T_tip = np.linalg.inv(home[n + 1]) @ joints[-1]   # J_n seen from {n+1}
+    T_tip = np.linalg.inv(home[n + 1]) @ joints[-1]  # J_n seen from {n+1}
     return model, T_tip
 
 
-CASES = [("ur5", ur5_lists())] + [(f"random{n}", random_lists(np.random.default_rng(40 + n), n)) for n in (1, 2, 3, 6, 9)]
+CASES = [("ur5", ur5_lists())] + [
+    (f"random{n}", random_lists(np.random.default_rng(40 + n), n)) for n in (1, 2, 3, 6, 9)
+]
 
 
 @pytest.fixture(params=[c[1] for c in CASES], ids=[c[0] for c in CASES])
@@ -81,7 +87,7 @@ def test_rnea_crba_aba_agree(pair):
         q, v, a, tau = rng.uniform(-2, 2, (4, n))
         close(robot.rnea(q, v, a, g=g), pin.rnea(model, data, q, v, a))
         M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T             # Pinocchio fills the upper triangle
+        M = np.triu(M) + np.triu(M, 1).T  # Pinocchio fills the upper triangle
         close(robot.mass_matrix(q), M)
         close(robot.forward_dynamics(q, v, tau, g=g), pin.aba(model, data, q, v, tau))
         close(robot.gravity_forces(q, g=g), pin.computeGeneralizedGravity(model, data, q))

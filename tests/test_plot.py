@@ -25,8 +25,15 @@ def sawyer() -> mrkit.OpenChain:
     M = np.array([[0, 0, 1, 1003.9], [1, 0, 0, 160.3], [0, 1, 0, 317.0], [0, 0, 0, 1]])
     x, y, z = np.eye(3)
     h = 317.0
-    pts = [[0, 0, 0], [83.87, 0, h], [0, 192.5, h], [483.87, 0, h], [0, 24, h], [883.87, 0, h],
-           [0, 160.3, h]]
+    pts = [
+        [0, 0, 0],
+        [83.87, 0, h],
+        [0, 192.5, h],
+        [483.87, 0, h],
+        [0, 24, h],
+        [883.87, 0, h],
+        [0, 160.3, h],
+    ]
     return mrkit.OpenChain.from_axes(M, [z, y, x, -y, x, y, x], pts)
 
 
@@ -80,8 +87,15 @@ def test_sawyer_home_placement_by_hand():
     # joint 1 (whose axis passes through {s}'s origin) halfway up to joint 2's height.
     g = chain_geometry(sawyer())
     h = 317.0
-    expect = [[0, 0, h / 2], [83.87, 0, h], [83.87, 192.5, h], [483.87, 192.5, h], [483.87, 24, h],
-              [883.87, 24, h], [883.87, 160.3, h]]
+    expect = [
+        [0, 0, h / 2],
+        [83.87, 0, h],
+        [83.87, 192.5, h],
+        [483.87, 192.5, h],
+        [483.87, 24, h],
+        [883.87, 24, h],
+        [883.87, 160.3, h],
+    ]
     np.testing.assert_allclose(g.joint_points, expect, atol=1e-9)
     x, y, z = np.eye(3)
     np.testing.assert_allclose(g.joint_axes, [z, y, x, -y, x, y, x], atol=1e-12)
@@ -222,8 +236,7 @@ def test_plot_never_shows(monkeypatch):
 def test_gif_has_one_frame_per_configuration(tmp_path):
     c = ur5()
     traj = np.linspace(0.0, 1.0, 6)[:, None] * np.array([1.0, -0.8, 1.2, 0.5, 0.9, 1.5])
-    path = animate(c, traj, tmp_path / "ur5.gif", fps=10, dpi=50, figsize=(4.0, 3.0),
-                   labels=True)
+    path = animate(c, traj, tmp_path / "ur5.gif", fps=10, dpi=50, figsize=(4.0, 3.0), labels=True)
     assert path == tmp_path / "ur5.gif"
     with Image.open(path) as im:
         assert im.n_frames == 6
@@ -236,8 +249,14 @@ def test_gif_has_one_frame_per_configuration(tmp_path):
 
 def test_animate_prismatic_chain_and_trace(tmp_path):
     c = rpr()
-    traj = np.column_stack([np.linspace(0, 1, 4), np.linspace(0, 0.5, 4),
-                            np.linspace(0, -1, 4), np.linspace(0, 0.3, 4)])
+    traj = np.column_stack(
+        [
+            np.linspace(0, 1, 4),
+            np.linspace(0, 0.5, 4),
+            np.linspace(0, -1, 4),
+            np.linspace(0, 0.3, 4),
+        ]
+    )
     path = animate(c, traj, str(tmp_path / "rprp.gif"), fps=5, dpi=40, figsize=(3.0, 3.0))
     with Image.open(path) as im:
         assert im.n_frames == 4 and im.size == (120, 120)

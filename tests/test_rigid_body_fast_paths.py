@@ -123,12 +123,27 @@ def fixed_shape_calls():
     w, V = RNG.normal(size=3), RNG.normal(size=6)
     near = T + 1e-4
     return [
-        ("RotInv", R), ("VecToso3", w), ("so3ToVec", mr.VecToso3(w)), ("AxisAng3", w),
-        ("MatrixExp3", mr.VecToso3(w)), ("MatrixLog3", R), ("TransToRp", T), ("TransInv", T),
-        ("VecTose3", V), ("se3ToVec", mr.VecTose3(V)), ("Adjoint", T), ("AxisAng6", V),
-        ("MatrixExp6", mr.VecTose3(V)), ("MatrixLog6", T), ("ProjectToSO3", near[:3, :3]),
-        ("ProjectToSE3", near), ("DistanceToSO3", near[:3, :3]), ("DistanceToSE3", near),
-        ("TestIfSO3", near[:3, :3]), ("TestIfSE3", near), ("ad", V),
+        ("RotInv", R),
+        ("VecToso3", w),
+        ("so3ToVec", mr.VecToso3(w)),
+        ("AxisAng3", w),
+        ("MatrixExp3", mr.VecToso3(w)),
+        ("MatrixLog3", R),
+        ("TransToRp", T),
+        ("TransInv", T),
+        ("VecTose3", V),
+        ("se3ToVec", mr.VecTose3(V)),
+        ("Adjoint", T),
+        ("AxisAng6", V),
+        ("MatrixExp6", mr.VecTose3(V)),
+        ("MatrixLog6", T),
+        ("ProjectToSO3", near[:3, :3]),
+        ("ProjectToSE3", near),
+        ("DistanceToSO3", near[:3, :3]),
+        ("DistanceToSE3", near),
+        ("TestIfSO3", near[:3, :3]),
+        ("TestIfSE3", near),
+        ("ad", V),
     ]
 
 
@@ -136,7 +151,9 @@ def as_list(x):
     return [np.asarray(y).tolist() for y in x] if isinstance(x, tuple) else np.asarray(x).tolist()
 
 
-@pytest.mark.parametrize("name,arg", fixed_shape_calls(), ids=lambda v: v if isinstance(v, str) else "")
+@pytest.mark.parametrize(
+    "name,arg", fixed_shape_calls(), ids=lambda v: v if isinstance(v, str) else ""
+)
 def test_every_memory_layout_gives_the_same_result(name, arg):
     f = getattr(mr, name)
     want = as_list(f(np.array(arg).tolist()))
@@ -144,7 +161,9 @@ def test_every_memory_layout_gives_the_same_result(name, arg):
         assert as_list(f(a)) == want, label
 
 
-@pytest.mark.parametrize("name,arg", fixed_shape_calls(), ids=lambda v: v if isinstance(v, str) else "")
+@pytest.mark.parametrize(
+    "name,arg", fixed_shape_calls(), ids=lambda v: v if isinstance(v, str) else ""
+)
 def test_views_raise_the_same_errors_as_lists(name, arg):
     f = getattr(mr, name)
     a = np.array(arg, dtype=float)
@@ -176,7 +195,18 @@ def test_view_of_a_non_rotation_is_rejected_like_its_copy():
 
 
 @pytest.mark.parametrize(
-    "h", [0.2, -3, 0, True, np.float64(0.2), np.int64(-3), np.array(0.5), np.float32(0.25), 10**400 // 10**399]
+    "h",
+    [
+        0.2,
+        -3,
+        0,
+        True,
+        np.float64(0.2),
+        np.int64(-3),
+        np.array(0.5),
+        np.float32(0.25),
+        10**400 // 10**399,
+    ],
 )
 def test_screw_to_axis_pitch_types(h):
     q, s = np.array([3.0, 0.0, 1.0]), np.array([0.0, 0.6, 0.8])

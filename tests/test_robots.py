@@ -37,7 +37,9 @@ def test_ur5_example_4_5():
 def test_ur5_dynamics_matches_the_mr_model():
     """With the real arm's dimensions substituted, the mass model is the one distributed with the
     Modern Robotics software (its InverseDynamics docstring example's torques)."""
-    r = robots.description("ur5", W1=0.10915, W2=0.0823, L1=0.425, L2=0.39225, H1=0.089159, H2=0.09465)
+    r = robots.description(
+        "ur5", W1=0.10915, W2=0.0823, L1=0.425, L2=0.39225, H1=0.089159, H2=0.09465
+    )
     M, S, Ml, Gl = r.to_mr()
     theta = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]
     # independent: the reference library's own UR5 lists
@@ -49,8 +51,16 @@ def test_ur5_dynamics_matches_the_mr_model():
     M56 = np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0.09465], [0, 0, 0, 1]])
     M67 = np.array([[1, 0, 0, 0], [0, 0, 1, 0.0823], [0, -1, 0, 0], [0, 0, 0, 1]])
     np.testing.assert_allclose(Ml, [M01, M12, M23, M34, M45, M56, M67], atol=1e-12)
-    tau = mr.InverseDynamics(theta, [0.1, 0.2, 0.3, 0.4, 0.5, 0.6], [2, 1.5, 1, 0.5, 0.2, 0.1],
-                             [0, 0, -9.8], [0.1] * 6, Ml, Gl, S)
+    tau = mr.InverseDynamics(
+        theta,
+        [0.1, 0.2, 0.3, 0.4, 0.5, 0.6],
+        [2, 1.5, 1, 0.5, 0.2, 0.1],
+        [0, 0, -9.8],
+        [0.1] * 6,
+        Ml,
+        Gl,
+        S,
+    )
     assert tau.shape == (6,) and np.all(np.isfinite(tau))
     np.testing.assert_allclose(np.linalg.multi_dot(list(Ml)), M, atol=1e-12)
 
@@ -62,8 +72,9 @@ def test_wam_example_4_6():
     # at theta = (0, pi/4, 0, -pi/4, 0, -pi/2, 0) the book's figure: compute from first
     # principles - joint 2 tilts the arm about y, joint 4 back, joint 6 the wrist
     T = fk(r, [0, PI / 4, 0, -PI / 4, 0, -PI / 2, 0])
-    np.testing.assert_allclose(T, mr.FKinBody(r.M, B, [0, PI / 4, 0, -PI / 4, 0, -PI / 2, 0]),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        T, mr.FKinBody(r.M, B, [0, PI / 4, 0, -PI / 4, 0, -PI / 2, 0]), atol=1e-12
+    )
 
 
 def test_iiwa_exercises_4_1_and_5_1():
@@ -94,8 +105,16 @@ def test_iiwa_exercises_4_1_and_5_1():
 
 def test_kinova_exercise_4_2():
     r = robots.description("kinova4")
-    S_mm = np.array([[0, 0, 0, 0], [1, 0, 0, 1], [0, 1, 1, 0], [0, 275.5, 685.5, 9.8],
-                     [0, 0, 0, 0], [0, 0, 0, 0]])
+    S_mm = np.array(
+        [
+            [0, 0, 0, 0],
+            [1, 0, 0, 1],
+            [0, 1, 1, 0],
+            [0, 275.5, 685.5, 9.8],
+            [0, 0, 0, 0],
+            [0, 0, 0, 0],
+        ]
+    )
     np.testing.assert_allclose(r.Slist[:3], S_mm[:3], atol=1e-15)
     np.testing.assert_allclose(r.Slist[3:] * 1000, S_mm[3:], atol=1e-9)
     np.testing.assert_allclose(r.M[:3, 3] * 1000, [0, 992.8, -9.8], atol=1e-9)
@@ -103,23 +122,30 @@ def test_kinova_exercise_4_2():
 
 def test_sawyer_exercise_4_3():
     r = robots.description("sawyer")
-    S_printed = np.array([
-        [0, 0, 1, 0, 1, 0, 1], [0, 1, 0, -1, 0, 1, 0], [1, 0, 0, 0, 0, 0, 0],
-        [0, -317, 0, 317, 0, -317, 0], [0, 0, 317, 0, 317, 0, 317],
-        [0, 83.87, -192.5, -483.87, -24, 883.87, -160.3]])
+    S_printed = np.array(
+        [
+            [0, 0, 1, 0, 1, 0, 1],
+            [0, 1, 0, -1, 0, 1, 0],
+            [1, 0, 0, 0, 0, 0, 0],
+            [0, -317, 0, 317, 0, -317, 0],
+            [0, 0, 317, 0, 317, 0, 317],
+            [0, 83.87, -192.5, -483.87, -24, 883.87, -160.3],
+        ]
+    )
     np.testing.assert_allclose(r.Slist[:3], S_printed[:3], atol=1e-15)
     np.testing.assert_allclose(r.Slist[3:] * 1000, S_printed[3:], atol=1e-9)
     # The printed B_list has column 3 as (0, 0, 1, -32.2, 0, 0): the -32.2 belongs in the v_y
     # row, B_3 = (0, 0, 1, 0, -32.2, 0) = [Ad_M^-1] S_3 (the printed S_list and M are right:
     # every joint of the arm lies at the height 317 mm of joint 2 in this top view).
     B = body(r)
-    np.testing.assert_allclose(B[:, 2] * [1, 1, 1, 1000, 1000, 1000], [0, 0, 1, 0, -32.2, 0],
-                               atol=1e-9)
-    np.testing.assert_allclose(B[4] * 1000, [0, -920.03, -32.2, 520.03, 136.3, -120.03, 0],
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        B[:, 2] * [1, 1, 1, 1000, 1000, 1000], [0, 0, 1, 0, -32.2, 0], atol=1e-9
+    )
+    np.testing.assert_allclose(
+        B[4] * 1000, [0, -920.03, -32.2, 520.03, 136.3, -120.03, 0], atol=1e-9
+    )
     T = fk(r, [0, PI / 2, 0, PI / 2, 0, PI / 2, 0])
-    expected = np.array([[0, 1, 0, 0.48387], [1, 0, 0, 0.1603], [0, 0, -1, -0.203],
-                         [0, 0, 0, 1]])
+    expected = np.array([[0, 1, 0, 0.48387], [1, 0, 0, 0.1603], [0, 0, -1, -0.203], [0, 0, 0, 1]])
     np.testing.assert_allclose(T, expected, atol=5e-5)  # printed to 0.1 mm (-203.03 mm)
 
 
@@ -143,19 +169,34 @@ def test_rpr_exercise_5_3():
 
 def test_pick_and_place_exercise_5_4():
     r = robots.description("pick_and_place")
-    S_printed = np.array([
-        [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 1, 1, 0, 0, 1], [0, 0, 0, 1, 0, 0],
-        [0, 0, -0.15, 0, 0, -0.40], [1, 0, 0, 0, -1, 0]])
+    S_printed = np.array(
+        [
+            [0, 0, 0, 0, 0, 0],
+            [0, 0, 0, 0, 0, 0],
+            [0, 1, 1, 0, 0, 1],
+            [0, 0, 0, 1, 0, 0],
+            [0, 0, -0.15, 0, 0, -0.40],
+            [1, 0, 0, 0, -1, 0],
+        ]
+    )
     np.testing.assert_allclose(r.Slist, S_printed, atol=1e-15)
     Jb0 = mr.JacobianBody(body(r), np.zeros(6))
     np.testing.assert_allclose(Jb0[4], [0, 0.4, 0.25, 0, 0, 0], atol=1e-15)
     Fs = np.array([0, 0, 0, 5, 10, 0])
-    np.testing.assert_allclose(-mr.JacobianSpace(r.Slist, np.zeros(6)).T @ Fs,
-                               [0, 0, 1.5, -5, 0, 4], atol=1e-12)
+    np.testing.assert_allclose(
+        -mr.JacobianSpace(r.Slist, np.zeros(6)).T @ Fs, [0, 0, 1.5, -5, 0, 4], atol=1e-12
+    )
     Js = mr.JacobianSpace(r.Slist, [10, PI / 4, -PI / 4, 2, 2, 0])
-    printed = np.array([
-        [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 1, 1, 0, 0, 1], [0, 0, 0.11, 1, 0, 0.11],
-        [0, 0, -0.11, 0, 0, -2.36], [1, 0, 0, 0, -1, 0]])
+    printed = np.array(
+        [
+            [0, 0, 0, 0, 0, 0],
+            [0, 0, 0, 0, 0, 0],
+            [0, 1, 1, 0, 0, 1],
+            [0, 0, 0.11, 1, 0, 0.11],
+            [0, 0, -0.11, 0, 0, -2.36],
+            [1, 0, 0, 0, -1, 0],
+        ]
+    )
     np.testing.assert_allclose(Js, printed, atol=0.006)
     # the printed M has 0 as its (3, 3) entry, which is not a rotation; {b} is aligned with {s}
     np.testing.assert_array_equal(r.M[:3, :3], np.eye(3))
@@ -163,8 +204,9 @@ def test_pick_and_place_exercise_5_4():
 
 def test_wam_dressing_exercise_6_3():
     right = robots.description("wam_dressing", "right")
-    np.testing.assert_allclose(right.M, [[-1, 0, 0, -0.3], [0, -1, 0, 0], [0, 0, 1, 1.21],
-                                         [0, 0, 0, 1]], atol=1e-15)
+    np.testing.assert_allclose(
+        right.M, [[-1, 0, 0, -0.3], [0, -1, 0, 0], [0, 0, 1, 1.21], [0, 0, 0, 1]], atol=1e-15
+    )
     Jb = mr.JacobianBody(body(right), np.zeros(7))
     np.testing.assert_allclose(Jb[3], [0, 0.91, 0, 0.36, 0, 0.06, 0], atol=1e-12)
     np.testing.assert_allclose(Jb[5], [0, 0, 0, 0.045, 0, 0, 0], atol=1e-12)
@@ -184,11 +226,18 @@ def test_wam_dressing_exercise_6_3():
 
 def _planar_2r_closed_form(theta, dtheta, ddtheta, L1, L2, m1, m2, g):
     c2, s2 = math.cos(theta[1]), math.sin(theta[1])
-    M = np.array([[m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2),
-                   m2 * (L1 * L2 * c2 + L2**2)],
-                  [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2]])
-    c = np.array([-m2 * L1 * L2 * s2 * (2 * dtheta[0] * dtheta[1] + dtheta[1] ** 2),
-                  m2 * L1 * L2 * dtheta[0] ** 2 * s2])
+    M = np.array(
+        [
+            [m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2), m2 * (L1 * L2 * c2 + L2**2)],
+            [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2],
+        ]
+    )
+    c = np.array(
+        [
+            -m2 * L1 * L2 * s2 * (2 * dtheta[0] * dtheta[1] + dtheta[1] ** 2),
+            m2 * L1 * L2 * dtheta[0] ** 2 * s2,
+        ]
+    )
     c1, c12 = math.cos(theta[0]), math.cos(theta[0] + theta[1])
     gv = np.array([(m1 + m2) * L1 * g * c1 + m2 * g * L2 * c12, m2 * g * L2 * c12])
     return M, M @ ddtheta + c + gv
@@ -204,8 +253,10 @@ def test_planar_2r_exercises_8_2_and_8_11():
         Mc, tau = _planar_2r_closed_form(th, dth, ddth, L1, L2, m1, m2, 9.81)
         np.testing.assert_allclose(mr.MassMatrix(th, Ml, Gl, S), Mc, atol=1e-12)
         np.testing.assert_allclose(
-            mr.InverseDynamics(th, dth, ddth, [0, -9.81, 0], np.zeros(6), Ml, Gl, S), tau,
-            atol=1e-12)
+            mr.InverseDynamics(th, dth, ddth, [0, -9.81, 0], np.zeros(6), Ml, Gl, S),
+            tau,
+            atol=1e-12,
+        )
     # exercise 8.11's A_i = Ad_{M_i^-1} S_i = (0, 0, 1, 0, L_i, 0)
     M1 = Ml[0]
     np.testing.assert_allclose(mr.Adjoint(mr.TransInv(M1)) @ S[:, 0], [0, 0, 1, 0, L1, 0])
@@ -226,7 +277,9 @@ def test_rp_robot_exercise_8_1():
         np.testing.assert_allclose(mr.MassMatrix(th, Ml, Gl, S), Mc, atol=1e-12)
         np.testing.assert_allclose(
             mr.InverseDynamics(th, dth, ddth, [0, -g, 0], np.zeros(6), Ml, Gl, S),
-            Mc @ ddth + c + gv, atol=1e-12)
+            Mc @ ddth + c + gv,
+            atol=1e-12,
+        )
     # Solution 8.1(e) prints tau_2 = -m2 theta_2 ddtheta_1 for the Lagrangian term
     # (1/2) m2 theta_2^2 dtheta_1^2; the Euler-Lagrange equation gives -m2 theta_2 dtheta_1^2
     # (a centripetal term, as the solution says), which is the c_2 checked above.
@@ -246,7 +299,9 @@ def test_every_robot_builds_a_chain(name):
         np.testing.assert_allclose(fk(back, theta), fk(r, theta), atol=1e-12)
         np.testing.assert_allclose(
             mr.MassMatrix(theta, *back.to_mr()[2:], back.Slist),
-            mr.MassMatrix(theta, Ml, Gl, S), atol=1e-12)
+            mr.MassMatrix(theta, Ml, Gl, S),
+            atol=1e-12,
+        )
     else:
         with pytest.raises(ValueError, match="no mass properties"):
             r.to_mr()

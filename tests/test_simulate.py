@@ -101,15 +101,33 @@ def test_fast_path_equals_callback_path(ur5, method):
     ref = quintic(np.zeros(6), TH1, 0.2, 1e-3)
     ft = rng.normal(size=(len(ref), 6))
     c = ComputedTorque(wrong_model(0.9), 80, 30, 15, g=[0.1, 0, -9.7])
-    fast = simulate(ur5, c, ref, 1e-3, f_tip=ft, method=method, substeps=2,
-                    dtheta0=rng.normal(size=6), tau_limit=[80, 80, 40, 10, 10, 10])
+    fast = simulate(
+        ur5,
+        c,
+        ref,
+        1e-3,
+        f_tip=ft,
+        method=method,
+        substeps=2,
+        dtheta0=rng.normal(size=6),
+        tau_limit=[80, 80, 40, 10, 10, 10],
+    )
 
     def wrapped(t, state, r):  # a plain callable: forces the Python path
         return c(t, state, r)
 
     c.reset()
-    slow = simulate(ur5, wrapped, ref, 1e-3, f_tip=ft, method=method, substeps=2,
-                    dtheta0=fast.dtheta[0], tau_limit=[80, 80, 40, 10, 10, 10])
+    slow = simulate(
+        ur5,
+        wrapped,
+        ref,
+        1e-3,
+        f_tip=ft,
+        method=method,
+        substeps=2,
+        dtheta0=fast.dtheta[0],
+        tau_limit=[80, 80, 40, 10, 10, 10],
+    )
     np.testing.assert_allclose(fast.theta, slow.theta, atol=1e-11)
     np.testing.assert_allclose(fast.tau, slow.tau, atol=1e-9)
     np.testing.assert_allclose(fast.error, slow.error, atol=1e-11)
@@ -135,16 +153,19 @@ def test_progress_and_plot(ur5):
     assert len(fig.axes) == 2 and len(fig.axes[0].lines) == 6 + 1
 
 
-@pytest.mark.parametrize("kw, name", [
-    (dict(dt=0.0), "dt"),
-    (dict(dt=-1.0), "dt"),
-    (dict(substeps=0), "substeps"),
-    (dict(tau_limit=-1.0), "tau_limit"),
-    (dict(tau_limit=[1.0, 2.0]), "tau_limit"),
-    (dict(f_tip=np.zeros((3, 6))), "f_tip"),
-    (dict(theta0=np.zeros(5)), "theta0"),
-    (dict(method="midpoint"), "method"),
-])
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        (dict(dt=0.0), "dt"),
+        (dict(dt=-1.0), "dt"),
+        (dict(substeps=0), "substeps"),
+        (dict(tau_limit=-1.0), "tau_limit"),
+        (dict(tau_limit=[1.0, 2.0]), "tau_limit"),
+        (dict(f_tip=np.zeros((3, 6))), "f_tip"),
+        (dict(theta0=np.zeros(5)), "theta0"),
+        (dict(method="midpoint"), "method"),
+    ],
+)
 def test_simulate_bad_input(ur5, kw, name):
     args = dict(dt=1e-3)
     args.update(kw)

@@ -123,7 +123,9 @@ def test_projection_matches_an_independent_procrustes():
 def test_validation():
     with pytest.raises(ValueError, match=r"^R: not a rotation: determinant -1 \(a reflection"):
         so3.log(np.diag([1.0, 1.0, -1.0]))
-    with pytest.raises(ValueError, match=r"R: expected \(\.\.\., 3, 3\) rotation matrices, got \(3,\)"):
+    with pytest.raises(
+        ValueError, match=r"R: expected \(\.\.\., 3, 3\) rotation matrices, got \(3,\)"
+    ):
         so3.log(np.ones(3))
     with pytest.raises(ValueError, match="omega_hat: expected a skew-symmetric"):
         so3.vee(np.eye(3))

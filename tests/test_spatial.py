@@ -87,4 +87,6 @@ def test_classes():
     T = se3.exp([0.3, -0.2, 0.1, 1, 2, 3])
     assert V.change_frame(T).power(F.change_frame(T)) == pytest.approx(V.power(F))
     assert V.power(F) == 5.0
-    np.testing.assert_array_equal(spatial.wrench_from_force([0, 0, 1.0], [1.0, 0, 0]), [0, -1, 0, 0, 0, 1])
+    np.testing.assert_array_equal(
+        spatial.wrench_from_force([0, 0, 1.0], [1.0, 0, 0]), [0, -1, 0, 0, 0, 1]
+    )

@@ -44,17 +44,24 @@ def run_isolated(code: str, timeout: float = 120.0) -> str:
     A crash (abort, segfault), a Rust panic or a hang fails the calling test."""
     prog = "import resource\nresource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))\n"
     prog += textwrap.dedent(code)
-    p = subprocess.run([sys.executable, "-c", prog], capture_output=True, text=True,
-                       timeout=timeout, env={"RUST_BACKTRACE": "0", "OPENBLAS_NUM_THREADS": "1",
-                                             "PATH": "/usr/bin:/bin"})
-    assert p.returncode == 0, f"exit {p.returncode}\nstdout:\n{p.stdout}\nstderr:\n{p.stderr[-3000:]}"
+    p = subprocess.run(
+        [sys.executable, "-c", prog],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={"RUST_BACKTRACE": "0", "OPENBLAS_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"},
+    )
+    assert p.returncode == 0, (
+        f"exit {p.returncode}\nstdout:\n{p.stdout}\nstderr:\n{p.stderr[-3000:]}"
+    )
     assert "PanicException" not in p.stdout + p.stderr
     return p.stdout
 
 
 def zero_joint_chain() -> mrkit.OpenChain:
-    return mrkit.OpenChain.from_mr(np.eye(4), np.zeros((6, 0)), np.eye(4)[None],
-                                   np.zeros((0, 6, 6)))
+    return mrkit.OpenChain.from_mr(
+        np.eye(4), np.zeros((6, 0)), np.eye(4)[None], np.zeros((0, 6, 6))
+    )
 
 
 # ------------------------------------------------------------------ the strided fixed reader
@@ -79,7 +86,9 @@ def variants(a: np.ndarray):
     ro.flags.writeable = False
     big = np.zeros(a.shape + (3,))
     big[..., 1] = a
-    rev = np.ascontiguousarray(a[(slice(None, None, -1),) * a.ndim])[(slice(None, None, -1),) * a.ndim]
+    rev = np.ascontiguousarray(a[(slice(None, None, -1),) * a.ndim])[
+        (slice(None, None, -1),) * a.ndim
+    ]
     assert all(s < 0 for s in rev.strides)
 
     def freed_base():
@@ -101,16 +110,19 @@ def variants(a: np.ndarray):
     yield "list", a.tolist()
 
 
-@pytest.mark.parametrize("f, arg", [
-    (mr.VecToso3, np.array([1.0, -2.0, 0.5])),
-    (mr.RotInv, R0),
-    (mr.TransInv, T0),
-    (mr.VecTose3, V6),
-    (mr.Adjoint, T0),
-    (mr.ad, V6),
-    (mr.ProjectToSO3, R0 + 0.01),
-    (mr.MatrixLog6, T0),
-])
+@pytest.mark.parametrize(
+    "f, arg",
+    [
+        (mr.VecToso3, np.array([1.0, -2.0, 0.5])),
+        (mr.RotInv, R0),
+        (mr.TransInv, T0),
+        (mr.VecTose3, V6),
+        (mr.Adjoint, T0),
+        (mr.ad, V6),
+        (mr.ProjectToSO3, R0 + 0.01),
+        (mr.MatrixLog6, T0),
+    ],
+)
 def test_fixed_reader_layouts_agree_with_a_contiguous_copy(f, arg):
     arg = np.asarray(arg, dtype=np.float32).astype(float) if f is mr.VecToso3 else arg
     want = f(np.ascontiguousarray(arg, dtype=float))
@@ -126,37 +138,44 @@ def test_fixed_reader_overlapping_and_broadcast_strides():
     base = np.array([1.0, 2.0, 3.0, 4.0])
     # as_strided with overlapping rows: [[1, 2, 3], [2, 3, 4], [3, 4, 5?]] stays inside base
     m = as_strided(base, shape=(2, 2), strides=(8, 8))
-    np.testing.assert_array_equal(mr.ProjectToSO3(np.pad(m, ((0, 1), (0, 1))) + np.diag([0, 0, 1])),
-                                  mr.ProjectToSO3(np.ascontiguousarray(
-                                      np.pad(m, ((0, 1), (0, 1))) + np.diag([0, 0, 1]))))
+    np.testing.assert_array_equal(
+        mr.ProjectToSO3(np.pad(m, ((0, 1), (0, 1))) + np.diag([0, 0, 1])),
+        mr.ProjectToSO3(np.ascontiguousarray(np.pad(m, ((0, 1), (0, 1))) + np.diag([0, 0, 1]))),
+    )
     rows = as_strided(base, shape=(3, 3), strides=(8, 8))[::-1]  # overlapping, negative
     np.testing.assert_array_equal(mr.ProjectToSO3(rows), mr.ProjectToSO3(rows.copy()))
     zero = np.broadcast_to(np.array([0.5, -1.0, 2.0]), (3, 3))  # stride 0 on axis 0
     np.testing.assert_array_equal(mr.ProjectToSO3(zero), mr.ProjectToSO3(zero.copy()))
-    np.testing.assert_array_equal(mr.VecToso3(as_strided(base, (3,), (0,))),
-                                  mr.VecToso3([1.0, 1.0, 1.0]))
+    np.testing.assert_array_equal(
+        mr.VecToso3(as_strided(base, (3,), (0,))), mr.VecToso3([1.0, 1.0, 1.0])
+    )
 
 
-@pytest.mark.parametrize("bad, exc, match", [
-    (np.array(1.0), ValueError, r"omg: expected a 3-vector \(3,\), got a scalar"),
-    (np.zeros(0), ValueError, r"got \(0,\)"),
-    (np.zeros((0, 3)), ValueError, r"got \(0, 3\)"),
-    (np.zeros((1, 3)), ValueError, r"got \(1, 3\)"),
-    (np.ones(3, dtype=complex), TypeError, "omg"),
-    (np.array([1.0, np.nan, 0.0]).astype(">f8"), ValueError, "omg: contains NaN"),
-    (unaligned(np.array([1.0, np.inf, 0.0])), ValueError, "omg: contains NaN"),
-    (np.array([1.0, 2.0, 3.0])[::-1].astype(np.float16)[None][:, ::1], ValueError, r"\(1, 3\)"),
-])
+@pytest.mark.parametrize(
+    "bad, exc, match",
+    [
+        (np.array(1.0), ValueError, r"omg: expected a 3-vector \(3,\), got a scalar"),
+        (np.zeros(0), ValueError, r"got \(0,\)"),
+        (np.zeros((0, 3)), ValueError, r"got \(0, 3\)"),
+        (np.zeros((1, 3)), ValueError, r"got \(1, 3\)"),
+        (np.ones(3, dtype=complex), TypeError, "omg"),
+        (np.array([1.0, np.nan, 0.0]).astype(">f8"), ValueError, "omg: contains NaN"),
+        (unaligned(np.array([1.0, np.inf, 0.0])), ValueError, "omg: contains NaN"),
+        (np.array([1.0, 2.0, 3.0])[::-1].astype(np.float16)[None][:, ::1], ValueError, r"\(1, 3\)"),
+    ],
+)
 def test_fixed_reader_bad_input_is_a_clear_error(bad, exc, match):
     with pytest.raises(exc, match=match):
         mr.VecToso3(bad)
 
 
 def test_fixed_reader_bool_and_int_are_converted():
-    np.testing.assert_array_equal(mr.VecToso3(np.array([True, False, True])),
-                                  mr.VecToso3([1.0, 0.0, 1.0]))
-    np.testing.assert_array_equal(mr.VecToso3(np.array([1, -2, 3], dtype=">i2")),
-                                  mr.VecToso3([1.0, -2.0, 3.0]))
+    np.testing.assert_array_equal(
+        mr.VecToso3(np.array([True, False, True])), mr.VecToso3([1.0, 0.0, 1.0])
+    )
+    np.testing.assert_array_equal(
+        mr.VecToso3(np.array([1, -2, 3], dtype=">i2")), mr.VecToso3([1.0, -2.0, 3.0])
+    )
 
 
 # ------------------------------------------------------------------ capsule-backed pose lists
@@ -166,8 +185,11 @@ X1 = se3.from_rp(so3.exp([0.0, 0.0, 1.2]), [1.0, 2.0, 3.0])
 
 @pytest.mark.parametrize("traj", [mr.ScrewTrajectory, mr.CartesianTrajectory])
 def test_pose_lists_are_independent_writeable_views_that_outlive_the_pool(traj):
-    want = ref.ScrewTrajectory(np.eye(4), X1, 2.0, 7, 5) if traj is mr.ScrewTrajectory \
+    want = (
+        ref.ScrewTrajectory(np.eye(4), X1, 2.0, 7, 5)
+        if traj is mr.ScrewTrajectory
         else ref.CartesianTrajectory(np.eye(4), X1, 2.0, 7, 5)
+    )
     poses = traj(np.eye(4), X1, 2.0, 7, 5)
     assert isinstance(poses, list) and len(poses) == 7
     for p, w in zip(poses, want):
@@ -307,7 +329,8 @@ def test_huge_views_raise_memory_error_not_abort_or_panic():
 def test_zero_joint_batches_run_once_not_count_times():
     # n = 0: an empty output and a theta of shape (10**9, 10**9, 0) (no numbers at all): before,
     # the loop ran 10**18 empty calls with the GIL released and never returned.
-    out = run_isolated("""
+    out = run_isolated(
+        """
         import numpy as np, mrkit, mrkit.modern_robotics as mr
         c = mrkit.OpenChain.from_mr(np.eye(4), np.zeros((6, 0)), np.eye(4)[None],
                                     np.zeros((0, 6, 6)))
@@ -318,12 +341,16 @@ def test_zero_joint_batches_run_once_not_count_times():
         print(mr.MassMatrix(th, np.eye(4)[None], np.zeros((0, 6, 6)), np.zeros((6, 0))).shape)
         # a batched argument that holds numbers still gives every element its own call
         print(c.rnea(np.zeros((3, 0)), np.zeros(0), np.zeros(0), f_tip=np.ones((3, 6))).shape)
-    """, timeout=60)
-    assert out.split("\n")[:5] == ["(1000000000, 1000000000, 0, 0)",
-                                   "(1000000000, 1000000000, 0)",
-                                   "(1000000000, 1000000000, 0)",
-                                   "(1000000000, 1000000000, 0, 0)",
-                                   "(3, 0)"], out
+    """,
+        timeout=60,
+    )
+    assert out.split("\n")[:5] == [
+        "(1000000000, 1000000000, 0, 0)",
+        "(1000000000, 1000000000, 0)",
+        "(1000000000, 1000000000, 0)",
+        "(1000000000, 1000000000, 0, 0)",
+        "(3, 0)",
+    ], out
 
 
 def test_zero_joint_task_mass_matrix_is_zero():
@@ -360,18 +387,26 @@ def random_chain(rng, kinds: str, massless=()):
     return np.array(m_list), np.array(g_list), np.array(s).T
 
 
-@pytest.mark.parametrize("kinds, massless", [
-    ("R", ()), ("P", ()), ("PP", (0, 1)), ("RPR", (1,)), ("RRPRRPR", (0, 6)),
-    ("RRRRRRRRR", ()),
-])
+@pytest.mark.parametrize(
+    "kinds, massless",
+    [
+        ("R", ()),
+        ("P", ()),
+        ("PP", (0, 1)),
+        ("RPR", (1,)),
+        ("RRPRRPR", (0, 6)),
+        ("RRRRRRRRR", ()),
+    ],
+)
 def test_crba_matches_reference_on_prismatic_massless_and_long_chains(kinds, massless):
     rng = np.random.default_rng(len(kinds) * 7 + len(massless))
     ml, gl, sl = random_chain(rng, kinds, massless)
     th = rng.normal(size=len(kinds))
     want = ref.MassMatrix(th, ml, gl, sl)
     np.testing.assert_allclose(mr.MassMatrix(th, ml, gl, sl), want, rtol=0, atol=1e-11)
-    chain = mrkit.OpenChain.from_mr(np.linalg.multi_dot(list(ml)) if len(ml) > 2 else ml[0] @ ml[1],
-                                    sl, ml, gl)
+    chain = mrkit.OpenChain.from_mr(
+        np.linalg.multi_dot(list(ml)) if len(ml) > 2 else ml[0] @ ml[1], sl, ml, gl
+    )
     got = chain.mass_matrix(np.stack([th, th]))
     np.testing.assert_allclose(got[1], want, rtol=0, atol=1e-11)
     np.testing.assert_array_equal(got[0], got[0].T)  # mirrored exactly
@@ -380,12 +415,16 @@ def test_crba_matches_reference_on_prismatic_massless_and_long_chains(kinds, mas
 def test_crba_general_path_for_inertias_off_the_rigid_structure():
     rng = np.random.default_rng(5)
     ml, gl, sl = random_chain(rng, "RRR")
-    gl[1] = se3.adjoint(se3.from_rp(so3.exp([0.7, -0.5, 0.2]), [0, 0, 0])).T @ gl[1] \
-        @ se3.adjoint(se3.from_rp(so3.exp([0.7, -0.5, 0.2]), [0, 0, 0]))  # rotated in floating point
+    gl[1] = (
+        se3.adjoint(se3.from_rp(so3.exp([0.7, -0.5, 0.2]), [0, 0, 0])).T
+        @ gl[1]
+        @ se3.adjoint(se3.from_rp(so3.exp([0.7, -0.5, 0.2]), [0, 0, 0]))
+    )  # rotated in floating point
     gl[2][3, 4] = gl[2][4, 3] = 1e-10  # off-structure within the validation's tolerance
     th = rng.normal(size=3)
-    np.testing.assert_allclose(mr.MassMatrix(th, ml, gl, sl), ref.MassMatrix(th, ml, gl, sl),
-                               rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        mr.MassMatrix(th, ml, gl, sl), ref.MassMatrix(th, ml, gl, sl), rtol=0, atol=1e-12
+    )
 
 
 def test_singular_mass_matrix_of_massless_chain_is_returned_not_garbage():
@@ -397,12 +436,16 @@ def test_singular_mass_matrix_of_massless_chain_is_returned_not_garbage():
 # ------------------------------------------------------------------ task-space controllers
 
 
-@pytest.mark.parametrize("make", [
-    lambda c: TaskVelocityPI(c, 1.0),
-    lambda c: TaskComputedTorque(c, 1.0, 1.0, 1.0),
-    lambda c: Impedance(c, 1.0, 1.0),
-    lambda c: ForceControl(c, 1.0),
-], ids=["velocity", "computed_torque", "impedance", "force"])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda c: TaskVelocityPI(c, 1.0),
+        lambda c: TaskComputedTorque(c, 1.0, 1.0, 1.0),
+        lambda c: Impedance(c, 1.0, 1.0),
+        lambda c: ForceControl(c, 1.0),
+    ],
+    ids=["velocity", "computed_torque", "impedance", "force"],
+)
 def test_task_space_fast_path_with_zero_joints(make):
     # Before: the torque laws indexed past the end of a default-sized workspace (a Rust panic).
     c = zero_joint_chain()
@@ -432,8 +475,9 @@ def test_task_space_singular_pose_and_massless_model_match_callback(ur5):
         # (LU / SVD switch here, LAPACK there) part ways by rounding after ~20 steps: compare 10
         for start, steps in ((th0, 10), (th0 + 0.2, 40)):
             fast = simulate(ur5, c, Reference(X=X[:steps]), 1e-3, theta0=start)
-            slow = simulate(ur5, c, Reference(X=X[:steps]), 1e-3, theta0=start,
-                            _force_callback=True)
+            slow = simulate(
+                ur5, c, Reference(X=X[:steps]), 1e-3, theta0=start, _force_callback=True
+            )
             assert np.all(np.isfinite(fast.tau))
             scale = 1.0 + np.abs(slow.tau).max()
             np.testing.assert_allclose(fast.tau, slow.tau, rtol=0, atol=1e-10 * scale)

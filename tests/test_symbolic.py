@@ -19,7 +19,9 @@ L1, L2, m1, m2 = sp.symbols("L1 L2 m1 m2", positive=True)
 
 def test_import_mrkit_does_not_import_sympy() -> None:
     code = "import sys, mrkit; print('sympy' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "False"
 
 
@@ -33,15 +35,21 @@ def test_planar_2r_closed_form(arm: ms.SymbolicChain) -> None:
     t1, t2 = arm.q
     d1, d2 = arm.dq
     c2 = sp.cos(t2)
-    M_book = sp.Matrix([
-        [m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2), m2 * (L1 * L2 * c2 + L2**2)],
-        [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2],
-    ])
-    c_book = sp.Matrix([-m2 * L1 * L2 * sp.sin(t2) * (2 * d1 * d2 + d2**2), m2 * L1 * L2 * d1**2 * sp.sin(t2)])
-    g_book = sp.Matrix([
-        (m1 + m2) * L1 * g_ * sp.cos(t1) + m2 * g_ * L2 * sp.cos(t1 + t2),
-        m2 * g_ * L2 * sp.cos(t1 + t2),
-    ])
+    M_book = sp.Matrix(
+        [
+            [m1 * L1**2 + m2 * (L1**2 + 2 * L1 * L2 * c2 + L2**2), m2 * (L1 * L2 * c2 + L2**2)],
+            [m2 * (L1 * L2 * c2 + L2**2), m2 * L2**2],
+        ]
+    )
+    c_book = sp.Matrix(
+        [-m2 * L1 * L2 * sp.sin(t2) * (2 * d1 * d2 + d2**2), m2 * L1 * L2 * d1**2 * sp.sin(t2)]
+    )
+    g_book = sp.Matrix(
+        [
+            (m1 + m2) * L1 * g_ * sp.cos(t1) + m2 * g_ * L2 * sp.cos(t1 + t2),
+            m2 * g_ * L2 * sp.cos(t1 + t2),
+        ]
+    )
     gv = (0, -g_, 0)
     assert sp.simplify(arm.mass_matrix() - M_book) == sp.zeros(2, 2)
     assert sp.simplify(arm.velocity_forces() - c_book) == sp.zeros(2, 1)
@@ -55,7 +63,9 @@ def test_2r_three_derivations_agree(arm: ms.SymbolicChain) -> None:
     gv = (0, -g_, 0)
     eom = arm.equations_of_motion(gv)  # Euler-Lagrange on K - P
     tau_rnea = arm.rnea(gv)  # Newton-Euler on symbols
-    tau_poe = arm.mass_matrix() * sp.Matrix(arm.ddq) + arm.velocity_forces() + arm.gravity_forces(gv)
+    tau_poe = (
+        arm.mass_matrix() * sp.Matrix(arm.ddq) + arm.velocity_forces() + arm.gravity_forces(gv)
+    )
     assert sp.simplify(eom.tau - tau_rnea) == sp.zeros(2, 1)
     assert sp.simplify(eom.tau - tau_poe) == sp.zeros(2, 1)
     assert sp.simplify(eom.M - arm.mass_matrix()) == sp.zeros(2, 2)
@@ -87,7 +97,7 @@ def test_2r_against_reference_at_numeric_parameters(arm: ms.SymbolicChain) -> No
     rng = np.random.default_rng(0)
     vals = {L1: 0.7, L2: 1.3, m1: 2.1, m2: 0.6, g_: 9.81}
     Mlist, Glist, Slist = arm.mr_lists()
-    num = lambda X: np.array(X.subs(vals), dtype=float)  # noqa: E731
+    num = lambda X: np.array(X.subs(vals), dtype=float)
     Ml, Gl, Sl = [num(X) for X in Mlist], [num(X) for X in Glist], num(Slist)
     fM = arm.lambdify(arm.mass_matrix(), vals)
     fc = arm.lambdify(arm.velocity_forces(), vals)
@@ -96,8 +106,12 @@ def test_2r_against_reference_at_numeric_parameters(arm: ms.SymbolicChain) -> No
         th, dth = rng.uniform(-np.pi, np.pi, 2), rng.uniform(-2, 2, 2)
         z = np.zeros(2)
         np.testing.assert_allclose(fM(th, dth, z), mr.MassMatrix(th, Ml, Gl, Sl), atol=1e-12)
-        np.testing.assert_allclose(np.ravel(fc(th, dth, z)), mr.VelQuadraticForces(th, dth, Ml, Gl, Sl), atol=1e-12)
-        np.testing.assert_allclose(np.ravel(fg(th, dth, z)), mr.GravityForces(th, [0, -9.81, 0], Ml, Gl, Sl), atol=1e-12)
+        np.testing.assert_allclose(
+            np.ravel(fc(th, dth, z)), mr.VelQuadraticForces(th, dth, Ml, Gl, Sl), atol=1e-12
+        )
+        np.testing.assert_allclose(
+            np.ravel(fg(th, dth, z)), mr.GravityForces(th, [0, -9.81, 0], Ml, Gl, Sl), atol=1e-12
+        )
 
 
 def _cayley(a: list[sp.Rational]) -> sp.Matrix:
@@ -107,7 +121,7 @@ def _cayley(a: list[sp.Rational]) -> sp.Matrix:
 
 
 def _random_chain(rng: np.random.Generator, n: int) -> ms.SymbolicChain:
-    R = lambda: sp.Rational(int(rng.integers(-9, 10)), int(rng.integers(1, 6)))  # noqa: E731
+    R = lambda: sp.Rational(int(rng.integers(-9, 10)), int(rng.integers(1, 6)))
     screws, frames, inertias = [], [], []
     for i in range(n):
         if i == 1:  # one prismatic joint
@@ -124,7 +138,9 @@ def _random_chain(rng: np.random.Generator, n: int) -> ms.SymbolicChain:
         Rb = _cayley([R(), R(), R()])
         Ib = Rb * sp.diag(*[sp.Rational(int(x), 7) for x in rng.integers(2, 9, 3)]) * Rb.T
         # rotational inertia must satisfy the triangle inequality; diag entries 2..8 over 7, sorted check
-        inertias.append(ms.spatial_inertia(sp.Rational(int(rng.integers(1, 9)), 3), Ib, [R(), R(), R()]))
+        inertias.append(
+            ms.spatial_inertia(sp.Rational(int(rng.integers(1, 9)), 3), Ib, [R(), R(), R()])
+        )
     ee = sp.eye(4)
     ee[:3, 3] = sp.Matrix([R(), R(), R()])
     return ms.SymbolicChain(sp.Matrix(screws).T, frames, inertias, ee_frame=ee)
@@ -148,13 +164,25 @@ def test_random_spatial_chain_against_reference() -> None:
     for _ in range(4):
         th, dth, ddth = rng.uniform(-np.pi, np.pi, 3), rng.uniform(-2, 2, 3), rng.uniform(-2, 2, 3)
         z = np.zeros(3)
-        np.testing.assert_allclose(fM(th, dth, z), mr.MassMatrix(th, Ml, Gl, Sl), rtol=1e-11, atol=1e-11)
-        np.testing.assert_allclose(np.ravel(fc(th, dth, z)), mr.VelQuadraticForces(th, dth, Ml, Gl, Sl), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(np.ravel(fg(th, dth, z)), mr.GravityForces(th, gnum, Ml, Gl, Sl), rtol=1e-11, atol=1e-11)
+        np.testing.assert_allclose(
+            fM(th, dth, z), mr.MassMatrix(th, Ml, Gl, Sl), rtol=1e-11, atol=1e-11
+        )
+        np.testing.assert_allclose(
+            np.ravel(fc(th, dth, z)),
+            mr.VelQuadraticForces(th, dth, Ml, Gl, Sl),
+            rtol=1e-10,
+            atol=1e-10,
+        )
+        np.testing.assert_allclose(
+            np.ravel(fg(th, dth, z)), mr.GravityForces(th, gnum, Ml, Gl, Sl), rtol=1e-11, atol=1e-11
+        )
         np.testing.assert_allclose(
             np.ravel(ftau(th, dth, ddth)),
-            mr.InverseDynamics(th, dth, ddth, gnum, np.array(Ftip, dtype=float).ravel(), Ml, Gl, Sl),
-            rtol=1e-10, atol=1e-10,
+            mr.InverseDynamics(
+                th, dth, ddth, gnum, np.array(Ftip, dtype=float).ravel(), Ml, Gl, Sl
+            ),
+            rtol=1e-10,
+            atol=1e-10,
         )
 
 
@@ -187,11 +215,21 @@ def test_lagrangian_with_velocity_linear_terms_is_labelled() -> None:
     "call,match",
     [
         (lambda: ms.SymbolicChain(sp.zeros(5, 2), [sp.eye(4)] * 2, [sp.eye(6)] * 2), "screws"),
-        (lambda: ms.SymbolicChain(sp.Matrix([[0, 0, 1, 0, 0, 0]]).T, [sp.eye(4)] * 2, [sp.eye(6)]), "link_frames"),
+        (
+            lambda: ms.SymbolicChain(
+                sp.Matrix([[0, 0, 1, 0, 0, 0]]).T, [sp.eye(4)] * 2, [sp.eye(6)]
+            ),
+            "link_frames",
+        ),
         (lambda: ms.SymbolicChain(sp.Matrix([[0, 0, 1, 0, 0, 0]]).T, [sp.eye(4)], []), "inertias"),
         (lambda: ms.screw_exp([0, 0, 2, 0, 0, 0], sp.Symbol("t")), "unit"),
         (lambda: ms.spatial_inertia(1, [1, 2]), "I"),
-        (lambda: ms.lagrangian_dynamics(sp.Symbol("ddx"), [sp.Symbol("x")], [sp.Symbol("dx")], [sp.Symbol("ddx")]), "accelerations"),
+        (
+            lambda: ms.lagrangian_dynamics(
+                sp.Symbol("ddx"), [sp.Symbol("x")], [sp.Symbol("dx")], [sp.Symbol("ddx")]
+            ),
+            "accelerations",
+        ),
         (lambda: ms.lagrangian_dynamics(0, [sp.Symbol("x")], []), "dq"),
     ],
 )

@@ -77,8 +77,14 @@ def test_pendulum_against_topp_ra_and_dense_limits() -> None:
     # the closed-form model agrees with the chain's RNEA
     np.testing.assert_allclose(chain.rnea([0.3], [0.0], [0.7]), inv_dyn(0.3, 0.0, 0.7), atol=1e-12)
     tp = toppra.SplineInterpolator([0.0, 1.0], [[-1.0], [1.2]])
-    cons = [tc.JointTorqueConstraint(inv_dyn, np.array([[-tau, tau]]), np.zeros(1),
-                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+    cons = [
+        tc.JointTorqueConstraint(
+            inv_dyn,
+            np.array([[-tau, tau]]),
+            np.zeros(1),
+            discretization_scheme=tc.DiscretizationType.Interpolation,
+        )
+    ]
     ref = ta.TOPPRA(cons, tp, gridpoints=np.linspace(0, 1, 1001)).compute_trajectory(0, 0)
     assert r.total_time <= ref.duration * 1.005
     assert r.total_time == pytest.approx(ref.duration, rel=5e-3)
@@ -104,18 +110,28 @@ def topp_ra_time(ss, way, tau, vel=None, N=1000) -> float:
     import toppra.algorithm as ta
     import toppra.constraint as tc
 
-    cons = [tc.JointTorqueConstraint(tl.inverse_dynamics, np.stack([-tau, tau], 1), np.zeros(2),
-                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+    cons = [
+        tc.JointTorqueConstraint(
+            tl.inverse_dynamics,
+            np.stack([-tau, tau], 1),
+            np.zeros(2),
+            discretization_scheme=tc.DiscretizationType.Interpolation,
+        )
+    ]
     if vel is not None:
         cons.append(tc.JointVelocityConstraint(np.stack([-vel, vel], 1)))
-    traj = ta.TOPPRA(cons, toppra.SplineInterpolator(ss, way), gridpoints=np.linspace(0, 1, N + 1)).compute_trajectory(0, 0)
+    traj = ta.TOPPRA(
+        cons, toppra.SplineInterpolator(ss, way), gridpoints=np.linspace(0, 1, N + 1)
+    ).compute_trajectory(0, 0)
     return float(traj.duration)
 
 
 def dense_violation(r: tr.TimeOptimalResult, tau: np.ndarray, vel=None) -> tuple[float, float]:
     t = np.linspace(0, r.total_time, 30001)
     js = r.joint_trajectory(t)
-    torque = np.array([tl.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(js.theta, js.dtheta, js.ddtheta)])
+    torque = np.array(
+        [tl.inverse_dynamics(q, qd, qdd) for q, qd, qdd in zip(js.theta, js.dtheta, js.ddtheta)]
+    )
     tv = float(np.max(np.abs(torque) / tau - 1))
     vv = -1.0 if vel is None else float(np.max(np.abs(js.dtheta) / vel - 1))
     return tv, vv
@@ -173,7 +189,9 @@ def test_chain_coefficients_match_closed_form() -> None:
 
 def test_velocity_limit_curve_is_where_the_cone_closes() -> None:
     spl, _, _ = spline_path(0)
-    prob = tr.TimeOptimalProblem.for_chain(tl.chain(), tr.JointPath.from_scipy(spl), [40.0, 15.0], g=tl.GRAVITY)
+    prob = tr.TimeOptimalProblem.for_chain(
+        tl.chain(), tr.JointPath.from_scipy(spl), [40.0, 15.0], g=tl.GRAVITY
+    )
     s = np.linspace(0.02, 0.98, 41)
     v = prob.velocity_limit(s)
     L, U = prob.motion_cone(s, v * (1 - 1e-6))
@@ -186,7 +204,9 @@ def test_callable_problem_matches_chain_problem() -> None:
     spl, _, _ = spline_path(4)
     path = tr.JointPath.from_scipy(spl)
     a = tr.TimeOptimalProblem.for_chain(tl.chain(), path, [40.0, 15.0], g=tl.GRAVITY).solve()
-    b = tr.TimeOptimalProblem.from_callable(tl.path_dynamics(path), 2, [40.0, 15.0], path=path).solve()
+    b = tr.TimeOptimalProblem.from_callable(
+        tl.path_dynamics(path), 2, [40.0, 15.0], path=path
+    ).solve()
     assert a.total_time == pytest.approx(b.total_time, rel=1e-8)
 
 
@@ -394,10 +414,21 @@ def test_ur5_path_with_tiny_tangent(kind: str, eps: float) -> None:
             return chain.rnea(q, qd, qdd, g=g)
 
         ss = np.linspace(0, 1, 41)
-        cons = [tc.JointTorqueConstraint(inv_dyn, np.stack([-tau, tau], 1), np.zeros(6),
-                                         discretization_scheme=tc.DiscretizationType.Interpolation)]
-        ref = ta.TOPPRA(cons, toppra.SplineInterpolator(ss, pp(ss)),
-                        gridpoints=np.linspace(0, 1, 2001)).compute_trajectory(0, 0).duration
+        cons = [
+            tc.JointTorqueConstraint(
+                inv_dyn,
+                np.stack([-tau, tau], 1),
+                np.zeros(6),
+                discretization_scheme=tc.DiscretizationType.Interpolation,
+            )
+        ]
+        ref = (
+            ta.TOPPRA(
+                cons, toppra.SplineInterpolator(ss, pp(ss)), gridpoints=np.linspace(0, 1, 2001)
+            )
+            .compute_trajectory(0, 0)
+            .duration
+        )
         assert ref * 0.99 <= r.total_time <= ref * 1.005, (r.total_time, ref)
 
 
@@ -428,8 +459,10 @@ def _concat(a: PPoly, b: PPoly) -> PPoly:
     """``a`` on [0, 1/2] and ``b`` on [1/2, 1] (both given on [0, 1]) as one PPoly."""
     k = a.c.shape[0]
     scale = (2.0 ** np.arange(k - 1, -1, -1))[:, None, None]  # s -> 2 s: power p gets 2^p
-    return PPoly(np.concatenate([a.c * scale, b.c * scale], axis=1),
-                 np.concatenate([0.5 * a.x, 0.5 + 0.5 * b.x[1:]]))
+    return PPoly(
+        np.concatenate([a.c * scale, b.c * scale], axis=1),
+        np.concatenate([0.5 * a.x, 0.5 + 0.5 * b.x[1:]]),
+    )
 
 
 def rest_to_rest_case(seed: int):  # type: ignore[no-untyped-def]
@@ -448,7 +481,10 @@ def rest_to_rest_case(seed: int):  # type: ignore[no-untyped-def]
         chain, g, q0, tau = tl.chain(), tl.GRAVITY, np.array([0.3, 0.5]), np.array([40.0, 15.0])
     else:
         chain, g = robots.ur5(), (0.0, 0.0, -9.81)
-        q0, tau = np.array([0.1, -1.0, 1.2, -0.5, 1.0, 0.2]), np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0])
+        q0, tau = (
+            np.array([0.1, -1.0, 1.2, -0.5, 1.0, 0.2]),
+            np.array([150.0, 150.0, 150.0, 28.0, 28.0, 28.0]),
+        )
     n = len(q0)
     K = int(rng.integers(2, 7))
     way = q0 + np.cumsum(rng.normal(scale=0.5, size=(K, n)), axis=0)
@@ -457,12 +493,16 @@ def rest_to_rest_case(seed: int):  # type: ignore[no-untyped-def]
         pp = CubicSpline(ss, way, bc_type="clamped")
     elif kind == "reverse":
         A, B = way[0], way[0] + rng.normal(scale=0.8, size=n)
-        pp = _concat(CubicSpline([0, 1], [A, B], bc_type="clamped"),
-                     CubicSpline([0, 1], [B, A + rng.normal(scale=0.3, size=n)], bc_type="clamped"))
+        pp = _concat(
+            CubicSpline([0, 1], [A, B], bc_type="clamped"),
+            CubicSpline([0, 1], [B, A + rng.normal(scale=0.3, size=n)], bc_type="clamped"),
+        )
     else:
         w2 = way[-1] + np.cumsum(rng.normal(scale=0.5, size=(3, n)), axis=0)
-        pp = _concat(CubicSpline(ss, way, bc_type="clamped"),
-                     CubicSpline(np.linspace(0, 1, 4), np.vstack([way[-1], w2]), bc_type="clamped"))
+        pp = _concat(
+            CubicSpline(ss, way, bc_type="clamped"),
+            CubicSpline(np.linspace(0, 1, 4), np.vstack([way[-1], w2]), bc_type="clamped"),
+        )
     path = tr.JointPath.through(way) if kind == "through" else tr.JointPath.from_scipy(pp)
     vel = rng.uniform(0.5, 2.0, n) if "vel" in lims else None
     acc = rng.uniform(2.0, 8.0, n) if "acc" in lims else None
@@ -492,15 +532,26 @@ def topp_ra_on_ppoly(chain, g, tau, vel, acc, pp, inv=None, N=2000) -> float:  #
 
     n = len(tau)
     if inv is None:
+
         def inv(q, qd, qdd):  # type: ignore[no-untyped-def]
             return chain.rnea(q, qd, qdd, g=g)
-    cons = [tc.JointTorqueConstraint(inv, np.stack([-tau, tau], 1), np.zeros(n),
-                                     discretization_scheme=tc.DiscretizationType.Interpolation)]
+
+    cons = [
+        tc.JointTorqueConstraint(
+            inv,
+            np.stack([-tau, tau], 1),
+            np.zeros(n),
+            discretization_scheme=tc.DiscretizationType.Interpolation,
+        )
+    ]
     if vel is not None:
         cons.append(tc.JointVelocityConstraint(np.stack([-vel, vel], 1)))
     if acc is not None:
-        cons.append(tc.JointAccelerationConstraint(np.stack([-acc, acc], 1),
-                                                   discretization_scheme=tc.DiscretizationType.Interpolation))
+        cons.append(
+            tc.JointAccelerationConstraint(
+                np.stack([-acc, acc], 1), discretization_scheme=tc.DiscretizationType.Interpolation
+            )
+        )
     traj = ta.TOPPRA(cons, Path(), gridpoints=np.linspace(0, 1, N + 1)).compute_trajectory(0, 0)
     assert traj is not None, "TOPP-RA found no solution"
     return float(traj.duration)
@@ -545,7 +596,13 @@ def test_joint_path_through_is_the_clamped_spline_and_solves() -> None:
     at both ends, solved on the UR5 within 0.5 % of TOPP-RA on scipy's clamped spline."""
     from mrkit import robots
 
-    way = np.array([[0.0, -1.2, 1.0, 0.0, 1.2, 0.0], [0.8, -0.6, 0.4, 0.5, 1.0, 0.3], [1.2, -1.0, 0.9, 0.2, 0.6, 0.0]])
+    way = np.array(
+        [
+            [0.0, -1.2, 1.0, 0.0, 1.2, 0.0],
+            [0.8, -0.6, 0.4, 0.5, 1.0, 0.3],
+            [1.2, -1.0, 0.9, 0.2, 0.6, 0.0],
+        ]
+    )
     path = tr.JointPath.through(way)
     spl = CubicSpline(np.linspace(0, 1, 3), way, bc_type="clamped")
     s = np.linspace(0, 1, 57)
@@ -589,12 +646,18 @@ def test_a_path_that_does_not_move_is_a_value_error() -> None:
     still = PPoly(np.zeros((4, 1, 2)), [0.0, 1.0])
     still.c[-1, 0] = [1.0, -0.5]
     with pytest.raises(ValueError, match="stands still"):
-        tr.time_optimal(tl.chain(), tr.JointPath.from_scipy(_concat(a, still)), tau_max=[40.0, 15.0], g=tl.GRAVITY)
+        tr.time_optimal(
+            tl.chain(),
+            tr.JointPath.from_scipy(_concat(a, still)),
+            tau_max=[40.0, 15.0],
+            g=tl.GRAVITY,
+        )
 
 
 def test_non_finite_dynamics_are_reported() -> None:
     prob = tr.TimeOptimalProblem.from_callable(
-        lambda s: ([2.0], [np.nan if s > 0.5 else 0.0], [0.0]), 1, tau_max=[3.0])
+        lambda s: ([2.0], [np.nan if s > 0.5 else 0.0], [0.0]), 1, tau_max=[3.0]
+    )
     with pytest.raises(ValueError, match="dynamics.*(NaN|non-finite)"):
         prob.solve()
 

@@ -54,7 +54,13 @@ def test_cubic_and_quintic_closed_forms(T: float) -> None:
 
 
 @pytest.mark.parametrize(
-    "kw", [dict(v_max=0.5, a_max=1.0), dict(v_max=1.2, T=1.5), dict(a_max=5.0, T=1.0), dict(v_max=1.0, a_max=1.0)]
+    "kw",
+    [
+        dict(v_max=0.5, a_max=1.0),
+        dict(v_max=1.2, T=1.5),
+        dict(a_max=5.0, T=1.0),
+        dict(v_max=1.0, a_max=1.0),
+    ],
 )
 def test_trapezoid(kw: dict) -> None:
     sc = tr.trapezoidal(**kw)
@@ -94,9 +100,7 @@ def test_trapezoid_feasibility_condition() -> None:
         tr.trapezoidal(v_max=-1.0, a_max=2.0)
 
 
-@given(
-    v=st.floats(0.05, 20), a=st.floats(0.05, 50), j=st.floats(0.05, 500)
-)
+@given(v=st.floats(0.05, 20), a=st.floats(0.05, 50), j=st.floats(0.05, 500))
 @settings(max_examples=60, deadline=None)
 def test_s_curve_limits_and_ends(v: float, a: float, j: float) -> None:
     sc = tr.s_curve(v, a, j)

@@ -43,8 +43,9 @@ def read(name: str) -> str:
 def pruned(xml: str, base: str, tip: str, body_links: list[list[str]]) -> str:
     """The URDF reduced to the base-to-tip path and the links merged into the moving bodies."""
     root = ET.fromstring(xml)
-    parent_of = {j.find("child").get("link"): j.find("parent").get("link")
-                 for j in root.findall("joint")}
+    parent_of = {
+        j.find("child").get("link"): j.find("parent").get("link") for j in root.findall("joint")
+    }
     keep = {base}
     cur = tip
     while cur != base:
@@ -55,8 +56,9 @@ def pruned(xml: str, base: str, tip: str, body_links: list[list[str]]) -> str:
     for el in list(root):
         if el.tag == "link" and el.get("name") not in keep:
             root.remove(el)
-        elif el.tag == "joint" and (el.find("child").get("link") not in keep
-                                    or el.find("parent").get("link") not in keep):
+        elif el.tag == "joint" and (
+            el.find("child").get("link") not in keep or el.find("parent").get("link") not in keep
+        ):
             root.remove(el)
     return ET.tostring(root, encoding="unicode")
 
@@ -65,8 +67,9 @@ class PinChain:
     """Pinocchio's model of the pruned URDF, driven with mrkit's joint vector."""
 
     def __init__(self, xml: str, d: dict):
-        self.model = pin.buildModelFromXML(pruned(xml, d["base_link"], d["tip_link"],
-                                                  d["body_links"]))
+        self.model = pin.buildModelFromXML(
+            pruned(xml, d["base_link"], d["tip_link"], d["body_links"])
+        )
         self.data = self.model.createData()
         self.idx_q, self.idx_v, self.nq2 = [], [], []
         for name in d["joint_names"]:
@@ -106,7 +109,7 @@ class PinChain:
         jw = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.WORLD)
         jl = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.LOCAL)
         # (6, nv); Pinocchio returns a one-column Jacobian as a (6,) vector
-        sw = lambda J: np.vstack([J[3:], J[:3]]).reshape(6, -1)[:, self.idx_v]  # noqa: E731
+        sw = lambda J: np.vstack([J[3:], J[:3]]).reshape(6, -1)[:, self.idx_v]
         return sw(jw), sw(jl)
 
     def rnea(self, theta, dtheta, ddtheta):
@@ -139,8 +142,9 @@ def check_against_pinocchio(xml: str, base=None, tip=None, tol=TOL):
         np.testing.assert_allclose(ref.JacobianBody(B, theta), jb, atol=tol, rtol=0)
         tau = ref.InverseDynamics(theta, dtheta, ddtheta, G, np.zeros(6), Ml, Gl, S)
         np.testing.assert_allclose(tau, p.rnea(theta, dtheta, ddtheta), atol=tol, rtol=0)
-        np.testing.assert_allclose(ref.MassMatrix(theta, Ml, Gl, S), p.crba(theta),
-                                   atol=tol, rtol=0)
+        np.testing.assert_allclose(
+            ref.MassMatrix(theta, Ml, Gl, S), p.crba(theta), atol=tol, rtol=0
+        )
     return d
 
 
@@ -151,15 +155,21 @@ def dynamics_agree(a, b, tol=1e-12, seed=1):
     n = Sa.shape[1]
     assert Sb.shape[1] == n
     for theta, dtheta, ddtheta in random_states(n, 5, seed):
-        np.testing.assert_allclose(ref.FKinSpace(Ma, Sa, theta), ref.FKinSpace(Mb, Sb, theta),
-                                   atol=tol, rtol=0)
-        np.testing.assert_allclose(ref.JacobianSpace(Sa, theta), ref.JacobianSpace(Sb, theta),
-                                   atol=tol, rtol=0)
+        np.testing.assert_allclose(
+            ref.FKinSpace(Ma, Sa, theta), ref.FKinSpace(Mb, Sb, theta), atol=tol, rtol=0
+        )
+        np.testing.assert_allclose(
+            ref.JacobianSpace(Sa, theta), ref.JacobianSpace(Sb, theta), atol=tol, rtol=0
+        )
         ta = ref.InverseDynamics(theta, dtheta, ddtheta, G, np.zeros(6), Mla, Gla, Sa)
         tb = ref.InverseDynamics(theta, dtheta, ddtheta, G, np.zeros(6), Mlb, Glb, Sb)
         np.testing.assert_allclose(ta, tb, atol=tol, rtol=0)
-        np.testing.assert_allclose(ref.MassMatrix(theta, Mla, Gla, Sa),
-                                   ref.MassMatrix(theta, Mlb, Glb, Sb), atol=tol, rtol=0)
+        np.testing.assert_allclose(
+            ref.MassMatrix(theta, Mla, Gla, Sa),
+            ref.MassMatrix(theta, Mlb, Glb, Sb),
+            atol=tol,
+            rtol=0,
+        )
 
 
 # ---------------------------------------------------------------- import vs Pinocchio
@@ -172,8 +182,14 @@ def test_mixed_joint_types_against_pinocchio():
     # the fixed link on the chain, the gripper branch and the payload below the tip are merged;
     # the sensor arm behind a movable joint off the chain is not
     assert set(d["body_links"][2]) == {"link3", "link3b"}
-    assert set(d["body_links"][3]) == {"link4", "gripper", "finger_left", "finger_right",
-                                       "tool0", "payload"}
+    assert set(d["body_links"][3]) == {
+        "link4",
+        "gripper",
+        "finger_left",
+        "finger_right",
+        "tool0",
+        "payload",
+    }
     assert not any("sensor_arm" in b for b in d["body_links"])
     assert d["body_links"][3][0] == "link4"
 
@@ -181,8 +197,9 @@ def test_mixed_joint_types_against_pinocchio():
 def test_mixed_merged_masses():
     d = _core.urdf_to_mr(read("mixed.urdf"), None, "tool0")
     masses = [g[3, 3] for g in d["Glist"]]
-    np.testing.assert_allclose(masses, [3.2, 1.5, 2.0 + 0.7, 1.1 + 0.5 + 0.1 + 0.1 + 0.3],
-                               rtol=0, atol=1e-14)
+    np.testing.assert_allclose(
+        masses, [3.2, 1.5, 2.0 + 0.7, 1.1 + 0.5 + 0.1 + 0.1 + 0.3], rtol=0, atol=1e-14
+    )
     for g in d["Glist"]:
         # frame {i} at the centre of mass: block diagonal, symmetric positive definite
         np.testing.assert_array_equal(g[:3, 3:], 0.0)
@@ -233,8 +250,9 @@ def test_default_tip_is_the_deepest_leaf():
 
 def _erd_file(rel: str) -> str | None:
     for base in [sys.prefix, *sys.path]:
-        hits = glob.glob(os.path.join(base, "**", "example-robot-data", "robots", rel),
-                         recursive=True)
+        hits = glob.glob(
+            os.path.join(base, "**", "example-robot-data", "robots", rel), recursive=True
+        )
         if hits:
             return hits[0]
     return None
@@ -348,45 +366,95 @@ MIXED = read("mixed.urdf")
         (MIXED[: len(MIXED) // 2], None, None, "malformed URDF"),
         ("not xml at all <", None, None, "malformed URDF"),
         ("<robot name='x'></robot>", None, None, "no <link>"),
-        (MIXED.replace('<child link="link2"/>', '<child link="ghost"/>'), None, "tool0",
-         "joint 'j2'.*'ghost' does not exist"),
-        (MIXED.replace('<parent link="link3b"/>', '<parent link="nowhere"/>'), None, "tool0",
-         "joint 'j4'.*'nowhere' does not exist"),
-        (MIXED.replace('type="prismatic"', 'type="floating"'), None, "tool0",
-         "joint 'j2'.*floating"),
+        (
+            MIXED.replace('<child link="link2"/>', '<child link="ghost"/>'),
+            None,
+            "tool0",
+            "joint 'j2'.*'ghost' does not exist",
+        ),
+        (
+            MIXED.replace('<parent link="link3b"/>', '<parent link="nowhere"/>'),
+            None,
+            "tool0",
+            "joint 'j4'.*'nowhere' does not exist",
+        ),
+        (
+            MIXED.replace('type="prismatic"', 'type="floating"'),
+            None,
+            "tool0",
+            "joint 'j2'.*floating",
+        ),
         (MIXED.replace('type="prismatic"', 'type="planar"'), None, "tool0", "joint 'j2'.*planar"),
         (MIXED.replace('type="prismatic"', 'type="telescopic"'), None, "tool0", "malformed"),
-        (MIXED.replace('xyz="0.1 0 0.4"', 'xyz="0.1 NaN 0.4"'), None, "tool0",
-         "joint 'j2'.*NaN"),
-        (MIXED.replace('<mass value="1.5"/>', '<mass value="nan"/>'), None, "tool0",
-         "link 'link2'.*NaN"),
+        (MIXED.replace('xyz="0.1 0 0.4"', 'xyz="0.1 NaN 0.4"'), None, "tool0", "joint 'j2'.*NaN"),
+        (
+            MIXED.replace('<mass value="1.5"/>', '<mass value="nan"/>'),
+            None,
+            "tool0",
+            "link 'link2'.*NaN",
+        ),
         (MIXED.replace('ixy="-0.001"', 'ixy="NaN"'), None, "tool0", "link 'link2'.*NaN"),
-        (MIXED.replace('<mass value="1.5"/>', '<mass value="-1.5"/>'), None, "tool0",
-         "link 'link2'.*negative mass"),
-        (MIXED.replace('<axis xyz="0 0.6 0.8"/>', '<axis xyz="0 0 0"/>'), None, "tool0",
-         "joint 'j2'.*zero"),
-        (MIXED.replace('lower="-0.2" upper="0.3"', 'lower="NaN" upper="0.3"'), None, "tool0",
-         "joint 'j2'.*NaN"),
+        (
+            MIXED.replace('<mass value="1.5"/>', '<mass value="-1.5"/>'),
+            None,
+            "tool0",
+            "link 'link2'.*negative mass",
+        ),
+        (
+            MIXED.replace('<axis xyz="0 0.6 0.8"/>', '<axis xyz="0 0 0"/>'),
+            None,
+            "tool0",
+            "joint 'j2'.*zero",
+        ),
+        (
+            MIXED.replace('lower="-0.2" upper="0.3"', 'lower="NaN" upper="0.3"'),
+            None,
+            "tool0",
+            "joint 'j2'.*NaN",
+        ),
         (MIXED, "link4", "link1", "'link1' is not below base_link 'link4'"),
         (MIXED, "gripper", "tool0", "'tool0' is not below base_link 'gripper'"),
         (MIXED, "nope", None, "base_link: no link named 'nope'"),
         (MIXED, None, "nope", "tip_link: no link named 'nope'"),
         (MIXED, None, None, "ambiguous"),
         (read("tree.urdf"), None, None, "ambiguous.*left_hand, right_hand"),
-        (MIXED.replace('<link name="link4">', '<link name="link3">'), None, "tool0",
-         "link 'link3'.*duplicate"),
+        (
+            MIXED.replace('<link name="link4">', '<link name="link3">'),
+            None,
+            "tool0",
+            "link 'link3'.*duplicate",
+        ),
         (MIXED.replace('name="j3"', 'name="j2"'), None, "tool0", "joint 'j2'.*duplicate"),
         # a second parent for a link (a closed loop)
-        (MIXED.replace("</robot>", '<joint name="loop" type="fixed"><parent link="link4"/>'
-                       '<child link="link1"/></joint></robot>'), None, "tool0",
-         "joint '(loop|j1)'.*parent joint"),
+        (
+            MIXED.replace(
+                "</robot>",
+                '<joint name="loop" type="fixed"><parent link="link4"/>'
+                '<child link="link1"/></joint></robot>',
+            ),
+            None,
+            "tool0",
+            "joint '(loop|j1)'.*parent joint",
+        ),
         # a cycle detached from the root
-        (MIXED.replace("</robot>", '<link name="a"/><link name="b"/>'
-                       '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
-                       '<joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>'
-                       "</robot>"), None, "tool0", "closed loop"),
-        (MIXED.replace("</robot>", '<link name="island"/></robot>'), None, "tool0",
-         "several root links.*island"),
+        (
+            MIXED.replace(
+                "</robot>",
+                '<link name="a"/><link name="b"/>'
+                '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
+                '<joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>'
+                "</robot>",
+            ),
+            None,
+            "tool0",
+            "closed loop",
+        ),
+        (
+            MIXED.replace("</robot>", '<link name="island"/></robot>'),
+            None,
+            "tool0",
+            "several root links.*island",
+        ),
     ],
 )
 def test_hostile_urdf_raises(xml, base, tip, match):
@@ -434,23 +502,38 @@ ARM = """<?xml version="1.0"?>
 </robot>"""
 
 
-@pytest.mark.parametrize("top, inlink, injoint", [
-    # an empty <texture/> (icub.urdf, romeo_laas_small.urdf): urdf-rs refused it
-    ('<material name="skin"><texture/></material>', "", ""),
-    ("", '<visual><geometry><mesh filename="x.stl"/></geometry>'
-         '<material name="m"><texture/></material></visual>', ""),
-    # a material without colour, visuals without geometry, several visuals and collisions
-    ('<material name="grey"/>', "<visual/><visual><origin/></visual><collision/>", ""),
-    # simulator and transmission extensions, xacro leftovers, comments, processing instructions
-    ('<gazebo reference="upper"><material>Gazebo/Grey</material><plugin><a><b/></a></plugin>'
-     '</gazebo><transmission name="t"><type>x</type></transmission><xacro:property name="p"/>'
-     "<!-- a comment --><?pi data?>", "", ""),
-    # joint extras urdfdom reads and a kinematic import ignores
-    ("", "", '<dynamics damping="0.1" friction="0"/><safety_controller k_velocity="1"/>'
-             "<calibration rising=\"0.0\"/>"),
-    # a document type declaration (never expanded)
-    ("", "", ""),
-])
+@pytest.mark.parametrize(
+    "top, inlink, injoint",
+    [
+        # an empty <texture/> (icub.urdf, romeo_laas_small.urdf): urdf-rs refused it
+        ('<material name="skin"><texture/></material>', "", ""),
+        (
+            "",
+            '<visual><geometry><mesh filename="x.stl"/></geometry>'
+            '<material name="m"><texture/></material></visual>',
+            "",
+        ),
+        # a material without colour, visuals without geometry, several visuals and collisions
+        ('<material name="grey"/>', "<visual/><visual><origin/></visual><collision/>", ""),
+        # simulator and transmission extensions, xacro leftovers, comments, processing instructions
+        (
+            '<gazebo reference="upper"><material>Gazebo/Grey</material><plugin><a><b/></a></plugin>'
+            '</gazebo><transmission name="t"><type>x</type></transmission><xacro:property name="p"/>'
+            "<!-- a comment --><?pi data?>",
+            "",
+            "",
+        ),
+        # joint extras urdfdom reads and a kinematic import ignores
+        (
+            "",
+            "",
+            '<dynamics damping="0.1" friction="0"/><safety_controller k_velocity="1"/>'
+            '<calibration rising="0.0"/>',
+        ),
+        # a document type declaration (never expanded)
+        ("", "", ""),
+    ],
+)
 def test_tolerated_forms_import(top, inlink, injoint):
     xml = ARM.format(top=top, inlink=inlink, injoint=injoint)
     if not (top or inlink or injoint):
@@ -479,16 +562,20 @@ def test_long_chains_import():
     n = 20000
     parts = ['<robot name="long"><link name="l0"/>']
     for i in range(1, n + 1):
-        parts.append(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" '
-                     f'ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>')
+        parts.append(
+            f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" '
+            f'ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>'
+        )
         kind = "revolute" if i % 1000 == 0 else "fixed"
-        parts.append(f'<joint name="j{i}" type="{kind}"><parent link="l{i - 1}"/>'
-                     f'<child link="l{i}"/><origin xyz="0 0 0.001"/><axis xyz="0 1 0"/></joint>')
+        parts.append(
+            f'<joint name="j{i}" type="{kind}"><parent link="l{i - 1}"/>'
+            f'<child link="l{i}"/><origin xyz="0 0 0.001"/><axis xyz="0 1 0"/></joint>'
+        )
     parts.append("</robot>")
     d = _core.urdf_to_mr("".join(parts))
     assert d["Slist"].shape == (6, 20)
     np.testing.assert_allclose(d["M"][:3, 3], [0, 0, n * 0.001], rtol=1e-12)
-    assert float(d["Glist"][0][3, 3]) == 1000.0   # links 1000..1999 make body 1
+    assert float(d["Glist"][0][3, 3]) == 1000.0  # links 1000..1999 make body 1
 
 
 def test_export_refuses_names_xml_cannot_hold():
@@ -512,8 +599,9 @@ def test_warning_and_strict_name_the_urdf_link():
 def test_massless_link_keeps_its_rotational_inertia():
     """URDF allows a zero mass with rotational inertia (a flywheel idealised); Pinocchio keeps
     it, and so does the import: the joint turning it needs torque."""
-    xml = ARM.format(top="", inlink="", injoint="").replace('<mass value="2"/>',
-                                                            '<mass value="0"/>')
+    xml = ARM.format(top="", inlink="", injoint="").replace(
+        '<mass value="2"/>', '<mass value="0"/>'
+    )
     d = check_against_pinocchio(xml)
     np.testing.assert_allclose(d["Glist"][0], np.diag([0.01, 0.1, 0.1, 0, 0, 0]), atol=1e-15)
     chain = mrkit.OpenChain.from_urdf(xml)

@@ -68,8 +68,9 @@ def leaves(root: ET.Element) -> list[str]:
 def pinocchio_xml(root: ET.Element, d: dict) -> str:
     """The URDF pruned to mrkit's chain, with off-chain mimic leaders kept massless."""
     joints = {j.get("name"): j for j in root.findall("joint")}
-    parent_of = {j.find("child").get("link"): j.find("parent").get("link")
-                 for j in root.findall("joint")}
+    parent_of = {
+        j.find("child").get("link"): j.find("parent").get("link") for j in root.findall("joint")
+    }
     keep = {d["base_link"]}
     cur = d["tip_link"]
     while cur != d["base_link"]:
@@ -91,8 +92,9 @@ def pinocchio_xml(root: ET.Element, d: dict) -> str:
         elif el.tag == "link" and el.get("name") in massless:
             for inertial in el.findall("inertial"):
                 el.remove(inertial)
-        elif el.tag == "joint" and (el.find("child").get("link") not in keep
-                                    or el.find("parent").get("link") not in keep):
+        elif el.tag == "joint" and (
+            el.find("child").get("link") not in keep or el.find("parent").get("link") not in keep
+        ):
             root.remove(el)
         elif el.tag == "joint":
             m = el.find("mimic")
@@ -165,7 +167,7 @@ class PinModel:
             Jw = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.WORLD)
             Jl = pin.getFrameJacobian(self.model, self.data, self.tip, pin.ReferenceFrame.LOCAL)
             # (6, nv); a one-column Jacobian comes back as a (6,) vector
-            sw = lambda J: np.vstack([J[3:], J[:3]]).reshape(6, -1)[:, self.iv]  # noqa: E731
+            sw = lambda J: np.vstack([J[3:], J[:3]]).reshape(6, -1)[:, self.iv]
             # mrkit's {s} is the base link; Pinocchio's world is the root: the same frame for
             # root-to-leaf chains
             np.testing.assert_allclose(chain.jacobian_space(th), sw(Jw) @ Gm, atol=TOL, rtol=0)
@@ -173,8 +175,9 @@ class PinModel:
             if not chain.full.has_dynamics:
                 continue
             tau = pin.rnea(self.model, self.data, q, self.v(up(dth)), self.v(up(ddth)))[self.iv]
-            np.testing.assert_allclose(chain.inverse_dynamics(th, dth, ddth, g=G), Gm.T @ tau,
-                                       atol=TOL, rtol=0)
+            np.testing.assert_allclose(
+                chain.inverse_dynamics(th, dth, ddth, g=G), Gm.T @ tau, atol=TOL, rtol=0
+            )
             Mp = pin.crba(self.model, self.data, q)
             Mp = (np.triu(Mp) + np.triu(Mp, 1).T)[np.ix_(self.iv, self.iv)]
             np.testing.assert_allclose(chain.mass_matrix(th), Gm.T @ Mp @ Gm, atol=TOL, rtol=0)

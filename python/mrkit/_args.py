@@ -93,8 +93,9 @@ def real(name: str, x: Any, *, finite: bool = True) -> float:
         try:
             out = float(int(x))
         except OverflowError:
-            raise ValueError(f"{name}: expected a finite real number, got an integer too large "
-                             "for float64") from None
+            raise ValueError(
+                f"{name}: expected a finite real number, got an integer too large for float64"
+            ) from None
     elif isinstance(x, (numbers.Real, np.floating)):
         out = float(x)
     elif isinstance(x, (str, bytes, bytearray)) or not hasattr(x, "__float__"):
@@ -175,13 +176,16 @@ def callable_(name: str, x: Any) -> Callable[..., Any]:
 def _check_objects(name: str, a: np.ndarray) -> None:
     """Every entry of an object array is a real number (not None, str, complex, ...)."""
     for idx, v in np.ndenumerate(a):
-        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (numbers.Real, np.floating, np.integer)):
+        if isinstance(v, (bool, np.bool_)) or not isinstance(
+            v, (numbers.Real, np.floating, np.integer)
+        ):
             what = "None" if v is None else f"{type(v).__name__} {v!r:.30}"
             raise TypeError(f"{name}: expected real numbers, got {what} at index {idx}")
 
 
-def array(name: str, x: Any, shape: Sequence[int | None] | None = None, *,
-          finite: bool = True) -> _F:
+def array(
+    name: str, x: Any, shape: Sequence[int | None] | None = None, *, finite: bool = True
+) -> _F:
     """A float64 array (C-contiguous). ``shape`` (optional) gives the expected shape with
     ``None`` for any length. ``finite=False`` lets +-inf through (NaN never passes)."""
     if x is None:
@@ -194,8 +198,10 @@ def array(name: str, x: Any, shape: Sequence[int | None] | None = None, *,
         raise ValueError(f"{name}: expected a rectangular array of real numbers ({e})") from None
     kind = a.dtype.kind
     if kind == "c":
-        raise TypeError(f"{name}: expected real numbers, got complex values (pass x.real "
-                        "explicitly to drop the imaginary part)")
+        raise TypeError(
+            f"{name}: expected real numbers, got complex values (pass x.real "
+            "explicitly to drop the imaginary part)"
+        )
     if kind == "O":
         _check_objects(name, a)
     elif kind not in "biuf":
@@ -204,13 +210,22 @@ def array(name: str, x: Any, shape: Sequence[int | None] | None = None, *,
         out = np.asarray(a, dtype=np.float64, order="C")
     except OverflowError:  # object arrays of huge Python ints
         raise ValueError(f"{name}: an entry is too large for float64") from None
-    if shape is not None and (out.ndim != len(shape) or any(
-            s is not None and s != k for s, k in zip(shape, out.shape))):
-        want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
+    if shape is not None and (
+        out.ndim != len(shape) or any(s is not None and s != k for s, k in zip(shape, out.shape))
+    ):
+        want = (
+            "("
+            + ", ".join("n" if s is None else str(s) for s in shape)
+            + ("," if len(shape) == 1 else "")
+            + ")"
+        )
         raise ValueError(f"{name}: expected shape {want}, got {out.shape}")
     if out.size and not (np.isfinite(out).all() if finite else not np.isnan(out).any()):
-        raise ValueError(f"{name}: contains NaN or infinite entries" if finite
-                         else f"{name}: contains NaN entries")
+        raise ValueError(
+            f"{name}: contains NaN or infinite entries"
+            if finite
+            else f"{name}: contains NaN entries"
+        )
     return out
 
 

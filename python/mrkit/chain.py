@@ -81,13 +81,24 @@ class Ellipsoid:
     mu3: Any
 
 
-def _ik_result(theta: _Array, converged: bool, iterations: int, restarts: int,
-               orientation_error: float, position_error: float) -> IKResult:
+def _ik_result(
+    theta: _Array,
+    converged: bool,
+    iterations: int,
+    restarts: int,
+    orientation_error: float,
+    position_error: float,
+) -> IKResult:
     """An IKResult for one target without the frozen dataclass's per-field ``__setattr__``."""
     r = object.__new__(IKResult)
-    r.__dict__.update(theta=theta, converged=converged, iterations=iterations,
-                      restarts=restarts, orientation_error=orientation_error,
-                      position_error=position_error)
+    r.__dict__.update(
+        theta=theta,
+        converged=converged,
+        iterations=iterations,
+        restarts=restarts,
+        orientation_error=orientation_error,
+        position_error=position_error,
+    )
     return r
 
 
@@ -207,8 +218,7 @@ class OpenChain(_core.OpenChain):
         array([0., 0., 1., 0., 0., 0.])
         """
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
-        return cls(M, Blist, Mlist, Glist, body=True, allow_pitch=allow_pitch, strict=strict,
-                   **kw)
+        return cls(M, Blist, Mlist, Glist, body=True, allow_pitch=allow_pitch, strict=strict, **kw)
 
     @classmethod
     def from_axes(
@@ -262,8 +272,10 @@ class OpenChain(_core.OpenChain):
         elif isinstance(joint_types, str) or hasattr(joint_types, "__iter__"):
             kinds = [str(k)[:1].upper() for k in joint_types]
         else:
-            raise TypeError(f"joint_types: expected a string or a sequence of joint types, got "
-                            f"{type(joint_types).__name__}")
+            raise TypeError(
+                f"joint_types: expected a string or a sequence of joint types, got "
+                f"{type(joint_types).__name__}"
+            )
         if len(kinds) != n or any(k not in ("R", "P") for k in kinds):
             raise ValueError(
                 f"joint_types: expected {n} entries 'R'/'P' (or 'revolute'/'prismatic'), "
@@ -322,7 +334,10 @@ class OpenChain(_core.OpenChain):
 
         d = _uncoupled_dict(path_or_xml, base_link, tip_link)
         return cls(
-            d["M"], d["Slist"], d["Mlist"], d["Glist"],
+            d["M"],
+            d["Slist"],
+            d["Mlist"],
+            d["Glist"],
             joint_limits=np.column_stack([d["lower"], d["upper"]]),
             joint_names=list(d["joint_names"]),
             link_names=[d["base_link"], *d["link_names"]],
@@ -359,13 +374,10 @@ class OpenChain(_core.OpenChain):
             return NotImplemented
         a, b = self.__reduce__()[1], OpenChain.__reduce__(other)[1]  # type: ignore[arg-type]
         same = all(
-            (x is None and y is None)
-            or (x is not None and y is not None and np.array_equal(x, y))
+            (x is None and y is None) or (x is not None and y is not None and np.array_equal(x, y))
             for x, y in zip(a[1:5], b[1:5])
         )
-        return same and all(
-            np.array_equal(np.asarray(a[5][k]), np.asarray(b[5][k])) for k in a[5]
-        )
+        return same and all(np.array_equal(np.asarray(a[5][k]), np.asarray(b[5][k])) for k in a[5])
 
     __hash__ = None  # type: ignore[assignment]
 
@@ -504,11 +516,21 @@ class OpenChain(_core.OpenChain):
         if not position_only and isinstance(T_target, np.ndarray) and T_target.shape == (4, 4):
             # One target: the fast path (positional call, result built without dataclass
             # __init__ overhead).
-            return _ik_result(*self._ik1(
-                T_target, theta0, tol_orientation, tol_position, position_only,
-                respect_limits, max_iterations_per_start, max_iterations, max_restarts, seed,
-                timeout,
-            ))
+            return _ik_result(
+                *self._ik1(
+                    T_target,
+                    theta0,
+                    tol_orientation,
+                    tol_position,
+                    position_only,
+                    respect_limits,
+                    max_iterations_per_start,
+                    max_iterations,
+                    max_restarts,
+                    seed,
+                    timeout,
+                )
+            )
         T = _args.array("T_target", T_target)
         if position_only and T.shape[-1:] == (3,) and T.shape[-2:] != (4, 3):
             full = np.broadcast_to(np.eye(4), T.shape[:-1] + (4, 4)).copy()

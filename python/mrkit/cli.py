@@ -53,7 +53,9 @@ def _select(parts: dict[str, Any], chapter: int | None, ids: Sequence[str] | Non
     for pid, p in parts.items():
         if chapter is not None and p.chapter != chapter:
             continue
-        if ids and not any(pid == i or (pid.startswith(i) and not pid[len(i) :].isdigit()) for i in ids):
+        if ids and not any(
+            pid == i or (pid.startswith(i) and not pid[len(i) :].isdigit()) for i in ids
+        ):
             continue
         chosen.append(p)
     return sorted(chosen, key=lambda p: _sort_key(p.id))
@@ -90,8 +92,13 @@ def _report(results: list[Any], omitted: list[Any], out: Any) -> None:
     except ImportError:  # plain text
         for r in results:
             print(f"[{r.part.id}] {r.part.title}  ({r.status})", file=out)
-            print("  computed: " + _format_answer(r.answer).replace("\n", "\n            "), file=out)
-            print("  book:     " + _format_answer(r.part.book).replace("\n", "\n            "), file=out)
+            print(
+                "  computed: " + _format_answer(r.answer).replace("\n", "\n            "), file=out
+            )
+            print(
+                "  book:     " + _format_answer(r.part.book).replace("\n", "\n            "),
+                file=out,
+            )
             if r.part.note:
                 print(f"  note: {r.part.note}", file=out)
         for o in omitted:
@@ -138,7 +145,9 @@ def _exercises(args: argparse.Namespace) -> int:
 
     parts = exercises.load()
     chosen = _select(parts, args.chapter, args.id)
-    omitted = sorted(_select(exercises.OMITTED, args.chapter, args.id), key=lambda o: _sort_key(o.id))
+    omitted = sorted(
+        _select(exercises.OMITTED, args.chapter, args.id), key=lambda o: _sort_key(o.id)
+    )
     if not chosen and not omitted:
         print("no exercise part matches the selection", file=sys.stderr)
         return 2
@@ -184,7 +193,9 @@ def _main(argv: Sequence[str] | None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     ex = sub.add_parser("exercises", help="solve the book's practice exercises")
     ex.add_argument("--chapter", type=int, help="only this chapter (2, 3, 4, 5, 6, 8, 9, 11)")
-    ex.add_argument("--id", action="append", help="only this part or exercise (e.g. 3.4d or 3.4); repeatable")
+    ex.add_argument(
+        "--id", action="append", help="only this part or exercise (e.g. 3.4d or 3.4); repeatable"
+    )
     ex.add_argument("--json", action="store_true", help="write one JSON object to stdout")
     ex.add_argument("--plots", metavar="DIR", help="also write the exercises' figures as PNG files")
     from .mobile import cli as mobile_cli

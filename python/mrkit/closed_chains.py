@@ -180,8 +180,9 @@ class Singularity:
     @property
     def any(self) -> Any:
         """True where the configuration is singular of some kind."""
-        return np.logical_or(np.logical_or(self.configuration_space, self.actuator),
-                             self.end_effector)
+        return np.logical_or(
+            np.logical_or(self.configuration_space, self.actuator), self.end_effector
+        )
 
 
 def _singularity(d: _Array) -> Singularity:
@@ -227,17 +228,24 @@ class StewartGough:
         self._core = _core.StewartGough(base_anchors, platform_anchors)
 
     @classmethod
-    def symmetric(cls, base_radius: float, platform_radius: float,
-                  base_half_angle: float = 0.2, platform_half_angle: float = 0.25,
-                  ) -> StewartGough:
+    def symmetric(
+        cls,
+        base_radius: float,
+        platform_radius: float,
+        base_half_angle: float = 0.2,
+        platform_half_angle: float = 0.25,
+    ) -> StewartGough:
         """The common symmetric 6-6 design: base anchor pairs at ``0, 120, 240`` degrees
         ``± base_half_angle`` (rad) on a circle of radius ``base_radius`` in the plane z = 0,
         platform pairs at ``60, 180, 300`` degrees ``± platform_half_angle``, each leg going to
         the nearer anchor of the neighbouring platform pair."""
         obj = cls.__new__(cls)
-        obj._core = _core.StewartGough.symmetric(float(base_radius), float(platform_radius),
-                                                 float(base_half_angle),
-                                                 float(platform_half_angle))
+        obj._core = _core.StewartGough.symmetric(
+            float(base_radius),
+            float(platform_radius),
+            float(base_half_angle),
+            float(platform_half_angle),
+        )
         return obj
 
     @property
@@ -260,8 +268,13 @@ class StewartGough:
         T[2, 3] += float(height)
         return T
 
-    def fk(self, lengths: ArrayLike, guess: ArrayLike | None = None, tol: float = 1e-12,
-           max_iterations: int = 100) -> ForwardResult:
+    def fk(
+        self,
+        lengths: ArrayLike,
+        guess: ArrayLike | None = None,
+        tol: float = 1e-12,
+        max_iterations: int = 100,
+    ) -> ForwardResult:
         """Forward kinematics by Newton's method on SE(3).
 
         Each iteration solves ``J^-1_b(T) delta = -(l(T) - L)`` for a body twist ``delta``
@@ -299,10 +312,11 @@ class StewartGough:
         else:
             g = guess
         d = self._core.fk(lengths, g, float(tol), int(max_iterations))
-        if d.ndim == 1:                                   # one pose: plain Python scalars
+        if d.ndim == 1:  # one pose: plain Python scalars
             v = d.tolist()
-            return ForwardResult(T=d[:16].reshape(4, 4), converged=v[16] > 0.5,
-                                 iterations=int(v[17]), residual=v[18])
+            return ForwardResult(
+                T=d[:16].reshape(4, 4), converged=v[16] > 0.5, iterations=int(v[17]), residual=v[18]
+            )
         T = d[..., :16].reshape(d.shape[:-1] + (4, 4))
         return ForwardResult(
             T=T,
@@ -337,8 +351,9 @@ class StewartGough:
         if not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed: expected a non-negative int, got {seed!r}")
         poses, conv = self._core.fk_solutions(lengths, int(starts), int(seed))
-        return SolutionSet(poses=poses, count=len(poses), starts=int(starts),
-                           converged_starts=int(conv))
+        return SolutionSet(
+            poses=poses, count=len(poses), starts=int(starts), converged_starts=int(conv)
+        )
 
     def inverse_jacobian(self, T: ArrayLike, frame: str = "space") -> _Array:
         """``J^-1`` with ``ldot = J^-1 V`` (book section 7.3.2): row i is the unit line of leg
@@ -428,8 +443,11 @@ class FourBar:
         never NaN). Closed form: B is an intersection of the circle of radius ``coupler``
         about the crank tip and the circle of radius ``output`` about O4."""
         d = self._core.fk(theta)
-        return FourBarAssembly(theta_coupler=d[..., [0, 2]], theta_output=d[..., [1, 3]],
-                               reachable=_scalar_or_array(d[..., 4] > 0.5))
+        return FourBarAssembly(
+            theta_coupler=d[..., [0, 2]],
+            theta_output=d[..., [1, 3]],
+            reachable=_scalar_or_array(d[..., 4] > 0.5),
+        )
 
     def fk_all(self, theta: float) -> _Array:
         """The distinct assemblies ``(k, 2)`` of (theta_coupler, theta_output) for one input
@@ -446,8 +464,11 @@ class FourBar:
         ``reachable`` flags (the crank tip is an intersection of the circle of radius
         ``input`` about O2 and the circle of radius ``coupler`` about the output tip)."""
         d = self._core.ik(theta_output)
-        return FourBarInverse(theta_input=d[..., [0, 2]], theta_coupler=d[..., [1, 3]],
-                              reachable=_scalar_or_array(d[..., 4] > 0.5))
+        return FourBarInverse(
+            theta_input=d[..., [0, 2]],
+            theta_coupler=d[..., [1, 3]],
+            reachable=_scalar_or_array(d[..., 4] > 0.5),
+        )
 
     def closure(self, theta: ArrayLike) -> _Array:
         """Loop-closure residual ``(..., 2)`` of joint angles ``(..., 3)`` = (th2, th3, th4)."""
@@ -575,8 +596,9 @@ class ThreeRPR:
         poses = np.stack([np.full_like(X, float(phi)), X, Y], axis=-1)
         return np.asarray(np.linalg.det(self.inverse_jacobian(poses)))
 
-    def plot_singularities(self, phi: float, x: ArrayLike, y: ArrayLike, ax: Any = None,
-                           **kw: Any) -> Any:
+    def plot_singularities(
+        self, phi: float, x: ArrayLike, y: ArrayLike, ax: Any = None, **kw: Any
+    ) -> Any:
         """Draw the actuator-singularity curves at platform angle ``phi`` over the grid (the
         zero contour of :meth:`singularity_map`) with the base points."""
         from .plot_closed_chains import draw_singularity_curves
@@ -609,8 +631,13 @@ class ThreeRRR:
     True
     """
 
-    def __init__(self, base_points: ArrayLike, platform_points: ArrayLike, proximal: ArrayLike,
-                 distal: ArrayLike) -> None:
+    def __init__(
+        self,
+        base_points: ArrayLike,
+        platform_points: ArrayLike,
+        proximal: ArrayLike,
+        distal: ArrayLike,
+    ) -> None:
         self._core = _core.ThreeRRR(base_points, platform_points, proximal, distal)
 
     @property
@@ -633,8 +660,10 @@ class ThreeRRR:
         d = self._core.ik(pose, [int(b) for b in branches])
         ok = d[..., 3] > 0.5
         if not np.all(ok):
-            raise ValueError(f"pose: {int(np.size(ok) - np.count_nonzero(ok))} pose(s) out of "
-                             "reach (use ThreeRRR.reachable to mask them)")
+            raise ValueError(
+                f"pose: {int(np.size(ok) - np.count_nonzero(ok))} pose(s) out of "
+                "reach (use ThreeRRR.reachable to mask them)"
+            )
         return d[..., :3]
 
     def fk_all(self, theta: ArrayLike) -> _Array:
@@ -683,10 +712,12 @@ class Delta:
     True
     """
 
-    def __init__(self, base_radius: float, platform_radius: float, upper_arm: float,
-                 forearm: float) -> None:
-        self._core = _core.Delta(float(base_radius), float(platform_radius), float(upper_arm),
-                                 float(forearm))
+    def __init__(
+        self, base_radius: float, platform_radius: float, upper_arm: float, forearm: float
+    ) -> None:
+        self._core = _core.Delta(
+            float(base_radius), float(platform_radius), float(upper_arm), float(forearm)
+        )
 
     @property
     def dimensions(self) -> tuple[float, float, float, float]:
@@ -706,8 +737,10 @@ class Delta:
         d = self._core.ik(p, elbow)
         ok = d[..., 3] > 0.5
         if not np.all(ok):
-            raise ValueError(f"p: {int(np.size(ok) - np.count_nonzero(ok))} position(s) out of "
-                             "the workspace (use Delta.reachable to mask them)")
+            raise ValueError(
+                f"p: {int(np.size(ok) - np.count_nonzero(ok))} position(s) out of "
+                "the workspace (use Delta.reachable to mask them)"
+            )
         return d[..., :3]
 
     def fk(self, theta: ArrayLike) -> _Array:
@@ -730,8 +763,9 @@ class Delta:
         defaults to the lower FK solution. ValueError at an actuator singularity."""
         return self._core.jacobian(theta, self._position(theta, p))
 
-    def motor_torques(self, theta: ArrayLike, force: ArrayLike,
-                      p: ArrayLike | None = None) -> _Array:
+    def motor_torques(
+        self, theta: ArrayLike, force: ArrayLike, p: ArrayLike | None = None
+    ) -> _Array:
         """Motor torques that apply the force ``force`` to the platform: ``tau = J^T F``."""
         j = self.jacobian(theta, p)
         return np.einsum("...ji,...j->...i", j, np.asarray(force, dtype=np.float64))
@@ -740,8 +774,9 @@ class Delta:
         """Elbow positions ``(..., 3, 3)`` (one row per arm), for drawings."""
         return self._core.elbows(theta)
 
-    def singularity(self, theta: ArrayLike, p: ArrayLike | None = None,
-                    tol: float = RANK_TOL) -> Singularity:
+    def singularity(
+        self, theta: ArrayLike, p: ArrayLike | None = None, tol: float = RANK_TOL
+    ) -> Singularity:
         """Classify (theta, p): actuator singular where A is (the forearms parallel to one
         plane), end-effector singular where some ``B_ii = 0`` (an upper arm in line with its
         forearm)."""
@@ -821,12 +856,23 @@ class LoopChain:
     (True, True)
     """
 
-    def __init__(self, screw_axes: ArrayLike, loops: Any, actuated: Any,
-                 end_effector: tuple[Any, ArrayLike] | None = None, planar: bool = False) -> None:
+    def __init__(
+        self,
+        screw_axes: ArrayLike,
+        loops: Any,
+        actuated: Any,
+        end_effector: tuple[Any, ArrayLike] | None = None,
+        planar: bool = False,
+    ) -> None:
         path, home = ([], np.eye(4)) if end_effector is None else end_effector
-        self._core = _core.LoopChain(screw_axes, [_steps(l, "loops") for l in loops],
-                                     [int(a) for a in actuated], _steps(path, "end_effector"),
-                                     home, bool(planar))
+        self._core = _core.LoopChain(
+            screw_axes,
+            [_steps(l, "loops") for l in loops],
+            [int(a) for a in actuated],
+            _steps(path, "end_effector"),
+            home,
+            bool(planar),
+        )
 
     @property
     def dof(self) -> int:
@@ -861,8 +907,9 @@ class LoopChain:
         """The end-effector pose (4, 4) along its joint path."""
         return self._core.end_effector(theta)
 
-    def solve_passive(self, theta: ArrayLike, tol: float = 1e-12,
-                      max_iterations: int = 100) -> LoopClosure:
+    def solve_passive(
+        self, theta: ArrayLike, tol: float = 1e-12, max_iterations: int = 100
+    ) -> LoopClosure:
         """Forward kinematics: hold the actuated joints of ``theta`` and solve the closures for
         the passive ones, starting from their values in ``theta``, by Gauss-Newton
         ``theta_p <- theta_p - H_p^+ h(theta)``."""

@@ -29,8 +29,12 @@ def grubler(links: int, joint_freedoms: Sequence[int], m: int = 6) -> int:
     if links < 1:
         raise ValueError(f"links: expected at least 1 (the ground), got {links}")
     if isinstance(joint_freedoms, (str, bytes)) or not hasattr(joint_freedoms, "__iter__"):
-        raise TypeError(f"joint_freedoms: expected a sequence of integers, got {type(joint_freedoms).__name__}")
+        raise TypeError(
+            f"joint_freedoms: expected a sequence of integers, got {type(joint_freedoms).__name__}"
+        )
     freedoms = [_args.count(f"joint_freedoms[{i}]", f) for i, f in enumerate(joint_freedoms)]
     if any(f < 1 or f > m for f in freedoms):
-        raise ValueError(f"joint_freedoms: each joint has between 1 and {m} freedoms, got {freedoms}")
+        raise ValueError(
+            f"joint_freedoms: each joint has between 1 and {m} freedoms, got {freedoms}"
+        )
     return m * (links - 1 - len(freedoms)) + sum(freedoms)

@@ -86,11 +86,13 @@ class RobotDescription:
             Ml = _args.array("Mlist", self.Mlist, finite=False).copy()
             Gl = _args.array("Glist", self.Glist, finite=False).copy()
             if Ml.shape != (n + 1, 4, 4):
-                raise ValueError(f"Mlist: expected ({n + 1}, 4, 4) for the {n} joints of Slist, "
-                                 f"got {Ml.shape}")
+                raise ValueError(
+                    f"Mlist: expected ({n + 1}, 4, 4) for the {n} joints of Slist, got {Ml.shape}"
+                )
             if Gl.shape != (n, 6, 6):
-                raise ValueError(f"Glist: expected ({n}, 6, 6) for the {n} joints of Slist, "
-                                 f"got {Gl.shape}")
+                raise ValueError(
+                    f"Glist: expected ({n}, 6, 6) for the {n} joints of Slist, got {Gl.shape}"
+                )
             set_(self, "Mlist", Ml)
             set_(self, "Glist", Gl)
         kinds = []
@@ -102,10 +104,12 @@ class RobotDescription:
         set_(self, "joint_names", names)
         set_(self, "lower", _vec(self.lower if len(self.lower) else None, n, -math.inf, "lower"))
         set_(self, "upper", _vec(self.upper if len(self.upper) else None, n, math.inf, "upper"))
-        set_(self, "velocity",
-             _vec(self.velocity if len(self.velocity) else None, n, math.inf, "velocity"))
-        set_(self, "effort",
-             _vec(self.effort if len(self.effort) else None, n, math.inf, "effort"))
+        set_(
+            self,
+            "velocity",
+            _vec(self.velocity if len(self.velocity) else None, n, math.inf, "velocity"),
+        )
+        set_(self, "effort", _vec(self.effort if len(self.effort) else None, n, math.inf, "effort"))
         types = tuple(self.joint_types)
         if not types:
             types = tuple(
@@ -118,9 +122,13 @@ class RobotDescription:
             raise ValueError(f"joint_types: expected {n} types, got {len(types)}")
         for i, (t, k) in enumerate(zip(types, kinds)):
             if (t == "prismatic") != (k == "prismatic") or t not in (
-                "revolute", "continuous", "prismatic"):
+                "revolute",
+                "continuous",
+                "prismatic",
+            ):
                 raise ValueError(
-                    f"joint_types[{i}]: {t!r} does not match the screw axis (a {k} joint)")
+                    f"joint_types[{i}]: {t!r} does not match the screw axis (a {k} joint)"
+                )
         set_(self, "joint_types", types)
         links = tuple(self.link_names) or tuple(f"link{i + 1}" for i in range(n))
         if len(links) != n:
@@ -144,7 +152,8 @@ class RobotDescription:
         if self.Mlist is None or self.Glist is None:
             raise ValueError(
                 f"{self.name}: this robot has no mass properties (Mlist and Glist); only its "
-                "kinematics (M, Slist) is known")
+                "kinematics (M, Slist) is known"
+            )
         return self.M.copy(), self.Slist.copy(), self.Mlist.copy(), self.Glist.copy()
 
     def chain(self) -> Any:
@@ -153,19 +162,34 @@ class RobotDescription:
         from .chain import OpenChain
 
         return OpenChain(
-            self.M, self.Slist, self.Mlist, self.Glist,
+            self.M,
+            self.Slist,
+            self.Mlist,
+            self.Glist,
             joint_limits=np.column_stack([self.lower, self.upper]),
             joint_names=list(self.joint_names),
             velocity_limits=self.velocity,
             effort_limits=self.effort,
         )
 
-    def to_urdf(self, robot_name: str | None = None, base_link: str = "base_link",
-                tip_link: str = "tip") -> str:
+    def to_urdf(
+        self, robot_name: str | None = None, base_link: str = "base_link", tip_link: str = "tip"
+    ) -> str:
         """A URDF document of the robot (needs ``Mlist`` and ``Glist``; see
         :func:`mrkit.urdf.to_urdf`)."""
         M, S, Ml, Gl = self.to_mr()
         return _core.mr_to_urdf(
-            M, S, Ml, Gl, list(self.joint_names), self.lower.tolist(), self.upper.tolist(),
-            self.velocity.tolist(), self.effort.tolist(), list(self.link_names),
-            robot_name or self.name or "mrkit_robot", base_link, tip_link)
+            M,
+            S,
+            Ml,
+            Gl,
+            list(self.joint_names),
+            self.lower.tolist(),
+            self.upper.tolist(),
+            self.velocity.tolist(),
+            self.effort.tolist(),
+            list(self.link_names),
+            robot_name or self.name or "mrkit_robot",
+            base_link,
+            tip_link,
+        )

@@ -52,8 +52,9 @@ _F = NDArray[np.float64]
 _Z = (0.0, 0.0, 1.0)
 
 
-def spatial_inertia(mass: float, com: ArrayLike = (0.0, 0.0, 0.0),
-                    inertia: ArrayLike | None = None) -> _F:
+def spatial_inertia(
+    mass: float, com: ArrayLike = (0.0, 0.0, 0.0), inertia: ArrayLike | None = None
+) -> _F:
     """The 6x6 spatial inertia of a body of ``mass`` whose centre of mass is at ``com`` and whose
     rotational inertia about the centre of mass is ``inertia`` (3x3, default zero: a point mass).
 
@@ -150,7 +151,9 @@ def validate(G: ArrayLike, name: str = "G") -> None:
     ValueError: G: principal moments about the centre of mass 1.000000e0, 1.000000e0, 3.000000e0 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
     """
     if not isinstance(name, str):
-        raise TypeError(f"name: expected the argument name to report, a str, got {type(name).__name__}")
+        raise TypeError(
+            f"name: expected the argument name to report, a str, got {type(name).__name__}"
+        )
     _core.inertia_validate(G, name)
 
 
@@ -221,8 +224,9 @@ def principal_axes(inertia: ArrayLike) -> tuple[_F, _F]:
     return _core.inertia_principal_axes(inertia)
 
 
-def moment_about(inertia: ArrayLike, axis: ArrayLike, mass: float = 0.0,
-                 offset: ArrayLike = (0.0, 0.0, 0.0)) -> float:
+def moment_about(
+    inertia: ArrayLike, axis: ArrayLike, mass: float = 0.0, offset: ArrayLike = (0.0, 0.0, 0.0)
+) -> float:
     """The scalar moment of inertia ``u^T I u`` about the unit axis u through the centre of
     mass, or, given the ``mass`` and the ``offset`` of a parallel axis from the centre of mass,
     about that axis (parallel-axis theorem: ``+ m d^2`` with d the distance between the axes).
@@ -277,7 +281,9 @@ def rod(mass: float, length: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.rod(12.0, 1.0).diagonal()
     array([1., 1., 0.])
     """
-    return _core.inertia_solid("rod", _args.real("mass", mass), [_args.nonnegative("length", length)], _axis(axis))
+    return _core.inertia_solid(
+        "rod", _args.real("mass", mass), [_args.nonnegative("length", length)], _axis(axis)
+    )
 
 
 def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -289,7 +295,9 @@ def ring(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.ring(10.0, 3.0, axis="x").diagonal()
     array([90., 45., 45.])
     """
-    return _core.inertia_solid("ring", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis))
+    return _core.inertia_solid(
+        "ring", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis)
+    )
 
 
 def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
@@ -302,7 +310,9 @@ def disc(mass: float, radius: float, axis: ArrayLike | str = "z") -> _F:
     >>> mrkit.inertia.disc(4.0, 1.0).diagonal()
     array([1., 1., 2.])
     """
-    return _core.inertia_solid("disc", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis))
+    return _core.inertia_solid(
+        "disc", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _axis(axis)
+    )
 
 
 def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = "z") -> _F:
@@ -315,7 +325,12 @@ def cylinder(mass: float, radius: float, height: float, axis: ArrayLike | str = 
     >>> mrkit.inertia.cylinder(12.0, 1.0, 2.0).diagonal()
     array([7., 7., 6.])
     """
-    return _core.inertia_solid("cylinder", _args.real("mass", mass), [_args.nonnegative("radius", radius), _args.nonnegative("height", height)], _axis(axis))
+    return _core.inertia_solid(
+        "cylinder",
+        _args.real("mass", mass),
+        [_args.nonnegative("radius", radius), _args.nonnegative("height", height)],
+        _axis(axis),
+    )
 
 
 def box(mass: float, a: float, b: float, c: float) -> _F:
@@ -327,7 +342,12 @@ def box(mass: float, a: float, b: float, c: float) -> _F:
     >>> mrkit.inertia.box(12.0, 1.0, 2.0, 3.0).diagonal()
     array([13., 10.,  5.])
     """
-    return _core.inertia_solid("box", _args.real("mass", mass), [_args.nonnegative("a", a), _args.nonnegative("b", b), _args.nonnegative("c", c)], _Z)
+    return _core.inertia_solid(
+        "box",
+        _args.real("mass", mass),
+        [_args.nonnegative("a", a), _args.nonnegative("b", b), _args.nonnegative("c", c)],
+        _Z,
+    )
 
 
 def cube(mass: float, side: float) -> _F:
@@ -352,7 +372,9 @@ def solid_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.solid_sphere(5.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("solid_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z)
+    return _core.inertia_solid(
+        "solid_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z
+    )
 
 
 def hollow_sphere(mass: float, radius: float) -> _F:
@@ -364,4 +386,6 @@ def hollow_sphere(mass: float, radius: float) -> _F:
     >>> mrkit.inertia.hollow_sphere(3.0, 1.0).diagonal()
     array([2., 2., 2.])
     """
-    return _core.inertia_solid("hollow_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z)
+    return _core.inertia_solid(
+        "hollow_sphere", _args.real("mass", mass), [_args.nonnegative("radius", radius)], _Z
+    )

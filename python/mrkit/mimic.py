@@ -84,10 +84,18 @@ class MimicChain:
         drives).
     """
 
-    def __init__(self, full: OpenChain, G: ArrayLike, b: ArrayLike | None = None, *,
-                 coordinate_names: list[str] | None = None, joint_limits: ArrayLike | None = None,
-                 velocity_limits: ArrayLike | None = None, effort_limits: ArrayLike | None = None,
-                 joint_types: list[str] | None = None) -> None:
+    def __init__(
+        self,
+        full: OpenChain,
+        G: ArrayLike,
+        b: ArrayLike | None = None,
+        *,
+        coordinate_names: list[str] | None = None,
+        joint_limits: ArrayLike | None = None,
+        velocity_limits: ArrayLike | None = None,
+        effort_limits: ArrayLike | None = None,
+        joint_types: list[str] | None = None,
+    ) -> None:
         if not isinstance(full, OpenChain):
             raise TypeError(f"full: expected an OpenChain, got {type(full).__name__}")
         n = full.dof
@@ -103,8 +111,11 @@ class MimicChain:
         self.full, self.G, self.b = full, Gm, bv
         self.G.flags.writeable = False
         self.b.flags.writeable = False
-        self.joint_names = (list(coordinate_names) if coordinate_names is not None
-                            else [f"q{i + 1}" for i in range(k)])
+        self.joint_names = (
+            list(coordinate_names)
+            if coordinate_names is not None
+            else [f"q{i + 1}" for i in range(k)]
+        )
         if len(self.joint_names) != k:
             raise ValueError(f"coordinate_names: expected {k} names, got {len(self.joint_names)}")
         if joint_types is None:
@@ -120,16 +131,23 @@ class MimicChain:
             return a
 
         unlimited = np.column_stack([np.full(k, -np.inf), np.full(k, np.inf)])
-        self.joint_limits = per(unlimited if joint_limits is None else joint_limits,
-                                "joint_limits", (k, 2), np.inf)
+        self.joint_limits = per(
+            unlimited if joint_limits is None else joint_limits, "joint_limits", (k, 2), np.inf
+        )
         if np.any(self.joint_limits[:, 0] > self.joint_limits[:, 1]):
             raise ValueError("joint_limits: lower > upper")
         self.velocity_limits = per(velocity_limits, "velocity_limits", (k,), np.inf)
         self.effort_limits = per(effort_limits, "effort_limits", (k,), np.inf)
 
     @classmethod
-    def from_urdf(cls, path_or_xml: str | os.PathLike[str], base_link: str | None = None,
-                  tip_link: str | None = None, *, strict: bool = False) -> MimicChain:
+    def from_urdf(
+        cls,
+        path_or_xml: str | os.PathLike[str],
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        *,
+        strict: bool = False,
+    ) -> MimicChain:
         """The chain from ``base_link`` to ``tip_link`` of a URDF with its mimic joints (see
         :func:`mrkit.urdf.load_urdf` for the conventions). Works for chains without mimic joints
         too (then ``G`` is the identity)."""
@@ -137,23 +155,37 @@ class MimicChain:
 
         d = _chain_dict(path_or_xml, base_link, tip_link)
         full = OpenChain(
-            d["M"], d["Slist"], d["Mlist"], d["Glist"],
+            d["M"],
+            d["Slist"],
+            d["Mlist"],
+            d["Glist"],
             joint_limits=np.column_stack([d["lower"], d["upper"]]),
-            joint_names=list(d["joint_names"]), link_names=[d["base_link"], *d["link_names"]],
-            velocity_limits=d["velocity"], effort_limits=d["effort"], strict=strict,
+            joint_names=list(d["joint_names"]),
+            link_names=[d["base_link"], *d["link_names"]],
+            velocity_limits=d["velocity"],
+            effort_limits=d["effort"],
+            strict=strict,
         )
         n, k = len(d["joint_names"]), len(d["coordinate_names"])
         G = np.zeros((n, k))
         G[np.arange(n), np.asarray(d["mimic_coordinate"], dtype=int)] = d["mimic_multiplier"]
         types = ["prismatic" if t == "prismatic" else "revolute" for t in d["coordinate_types"]]
-        return cls(full, G, d["mimic_offset"], coordinate_names=list(d["coordinate_names"]),
-                   joint_limits=np.column_stack([d["coordinate_lower"], d["coordinate_upper"]]),
-                   velocity_limits=d["coordinate_velocity"], effort_limits=d["coordinate_effort"],
-                   joint_types=types)
+        return cls(
+            full,
+            G,
+            d["mimic_offset"],
+            coordinate_names=list(d["coordinate_names"]),
+            joint_limits=np.column_stack([d["coordinate_lower"], d["coordinate_upper"]]),
+            velocity_limits=d["coordinate_velocity"],
+            effort_limits=d["coordinate_effort"],
+            joint_types=types,
+        )
 
     def __repr__(self) -> str:
-        return (f"MimicChain({self.dof} coordinates {self.joint_names} driving "
-                f"{self.full.dof} joints {self.full.joint_names})")
+        return (
+            f"MimicChain({self.dof} coordinates {self.joint_names} driving "
+            f"{self.full.dof} joints {self.full.joint_names})"
+        )
 
     # ---- the map ----
 
@@ -215,9 +247,17 @@ class MimicChain:
             return self.jacobian_body(q)
         raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
 
-    def ik(self, T_target: ArrayLike, q0: ArrayLike | None = None, *,
-           tol_orientation: float = 1e-9, tol_position: float = 1e-9,
-           max_iterations: int = 500, max_restarts: int = 20, seed: int = 0) -> IKResult:
+    def ik(
+        self,
+        T_target: ArrayLike,
+        q0: ArrayLike | None = None,
+        *,
+        tol_orientation: float = 1e-9,
+        tol_position: float = 1e-9,
+        max_iterations: int = 500,
+        max_restarts: int = 20,
+        seed: int = 0,
+    ) -> IKResult:
         """Inverse kinematics in the coordinates: damped least squares on the body twist error
         ``log(T(q)^-1 T_target)`` with :meth:`jacobian_body`, coordinates clipped to their
         limits, seeded random restarts. Returns an :class:`mrkit.chain.IKResult`; an unreachable
@@ -242,7 +282,10 @@ class MimicChain:
             for _ in range(max_iterations):
                 used += 1
                 V = se3.log(se3.inverse(self.fk(q)) @ Td)
-                ew, ev = float(np.linalg.norm(V[:3])), float(np.linalg.norm(self.fk(q)[:3, 3] - Td[:3, 3]))
+                ew, ev = (
+                    float(np.linalg.norm(V[:3])),
+                    float(np.linalg.norm(self.fk(q)[:3, 3] - Td[:3, 3])),
+                )
                 if ew + ev < best[0]:
                     best = (ew + ev, q.copy(), ew, ev)
                 if ew <= tol_orientation and ev <= tol_position:
@@ -263,11 +306,18 @@ class MimicChain:
 
     # ---- dynamics: tau_q = G^T tau_full, M_q = G^T M G ----
 
-    def inverse_dynamics(self, q: ArrayLike, dq: ArrayLike, ddq: ArrayLike,
-                         g: ArrayLike | None = None, f_tip: ArrayLike | None = None) -> _Array:
+    def inverse_dynamics(
+        self,
+        q: ArrayLike,
+        dq: ArrayLike,
+        ddq: ArrayLike,
+        g: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> _Array:
         """Generalised forces ``G^T tau_full(theta, G dq, G ddq)`` (..., k)."""
-        tau = self.full.inverse_dynamics(self.expand(q), self._rates(dq, "dq"),
-                                         self._rates(ddq, "ddq"), g, f_tip)
+        tau = self.full.inverse_dynamics(
+            self.expand(q), self._rates(dq, "dq"), self._rates(ddq, "ddq"), g, f_tip
+        )
         return self._project(tau)
 
     rnea = inverse_dynamics
@@ -290,8 +340,14 @@ class MimicChain:
         :meth:`mrkit.OpenChain.end_effector_forces`)."""
         return self._project(self.full.end_effector_forces(self.expand(q), f_tip))
 
-    def forward_dynamics(self, q: ArrayLike, dq: ArrayLike, tau: ArrayLike,
-                         g: ArrayLike | None = None, f_tip: ArrayLike | None = None) -> _Array:
+    def forward_dynamics(
+        self,
+        q: ArrayLike,
+        dq: ArrayLike,
+        tau: ArrayLike,
+        g: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> _Array:
         """Coordinate accelerations: ``G^T M G ddq = tau - G^T h(theta, G dq)``; a singular
         ``G^T M G`` raises :class:`numpy.linalg.LinAlgError` (a ValueError)."""
         th, dth = self.expand(q), self._rates(dq, "dq")

@@ -230,9 +230,7 @@ def _cylinder_faces(c: _Array, a: _Array, length: float, radius: float, m: int =
     ring = np.cos(ang)[:, None] * u + np.sin(ang)[:, None] * w  # (m, 3) radial directions
     bottom = c - 0.5 * length * a + radius * ring
     top = c + 0.5 * length * a + radius * ring
-    faces = [
-        [bottom[k], bottom[(k + 1) % m], top[(k + 1) % m], top[k]] for k in range(m)
-    ]
+    faces = [[bottom[k], bottom[(k + 1) % m], top[(k + 1) % m], top[k]] for k in range(m)]
     mid = 0.5 * (ang + np.roll(ang, -1) + np.where(np.arange(m) == m - 1, 2 * np.pi, 0.0))
     normals = [np.cos(t) * u + np.sin(t) * w for t in mid]
     # caps as fans of quads (centre and three consecutive ring points), so that every face has
@@ -295,8 +293,15 @@ def _draw_frame(ax: Any, T: _Array, length: float, name: str, lw: float) -> None
     for k, (axis, color) in enumerate(zip("xyz", ("#d62728", "#2ca02c", "#1f4fd6"))):
         e = o + length * T[:3, k]
         ax.plot(*zip(o, e), color=color, lw=lw, solid_capstyle="round", gid=f"frame {name} {axis}")
-    ax.text(*(o - 0.18 * length * (T[:3, 0] + T[:3, 1] + T[:3, 2])), f"{{{name}}}",
-            fontsize=10, ha="center", va="center", gid=f"frame {name} label", zorder=1e4)
+    ax.text(
+        *(o - 0.18 * length * (T[:3, 0] + T[:3, 1] + T[:3, 2])),
+        f"{{{name}}}",
+        fontsize=10,
+        ha="center",
+        va="center",
+        gid=f"frame {name} label",
+        zorder=1e4,
+    )
 
 
 def _draw_geometry(
@@ -321,8 +326,13 @@ def _draw_geometry(
     length, radius = _CYL_LENGTH * L * joint_size, _CYL_RADIUS * L * joint_size
     lp = g.link_points
     for k in range(len(lp) - 1):
-        ax.plot(*zip(lp[k], lp[k + 1]), color=link_color, lw=link_width,
-                solid_capstyle="round", gid=f"link {k}")
+        ax.plot(
+            *zip(lp[k], lp[k + 1]),
+            color=link_color,
+            lw=link_width,
+            solid_capstyle="round",
+            gid=f"link {k}",
+        )
     jc, pc = np.array(to_rgb(joint_color)), np.array(to_rgb(prismatic_color))
     for i, (c, a, kind) in enumerate(zip(g.joint_points, g.joint_axes, g.joint_types)):
         if kind == "prismatic":
@@ -336,21 +346,33 @@ def _draw_geometry(
         ax.add_collection3d(poly, autolim=False)  # the limits are set below
         if axis_lines:
             h = 0.9 * length if kind != "prismatic" else 1.1 * length
-            ax.plot(*zip(c - h * a, c + h * a), color="0.35", lw=0.8, ls=(0, (4, 3)),
-                    gid=f"axis {i + 1}")
+            ax.plot(
+                *zip(c - h * a, c + h * a),
+                color="0.35",
+                lw=0.8,
+                ls=(0, (4, 3)),
+                gid=f"axis {i + 1}",
+            )
         if labels is not None:
             off = c + 2.2 * radius * _perp_basis(a)[1] + 0.7 * length * a
-            ax.text(*off, labels[i], fontsize=8, color="0.05", gid=f"label {i + 1}", zorder=1e4,
-                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="0.6", lw=0.5,
-                              alpha=0.8))
+            ax.text(
+                *off,
+                labels[i],
+                fontsize=8,
+                color="0.05",
+                gid=f"label {i + 1}",
+                zorder=1e4,
+                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="0.6", lw=0.5, alpha=0.8),
+            )
     if show_frames:
         fl = _FRAME_LENGTH * L if frame_length is None else float(frame_length)
         _draw_frame(ax, np.eye(4), fl, "s", 2.2)
         _draw_frame(ax, g.T_sb, fl, ee_name, 2.2)
 
 
-def _setup_axes(ax: Any, limits: Any, elev: float, azim: float, title: str | None,
-                show_grid: bool, zoom: float) -> None:
+def _setup_axes(
+    ax: Any, limits: Any, elev: float, azim: float, title: str | None, show_grid: bool, zoom: float
+) -> None:
     ax.set_xlim(*limits[0])
     ax.set_ylim(*limits[1])
     ax.set_zlim(*limits[2])
@@ -460,10 +482,20 @@ def draw_chain(
     if limits is None:
         pad = max(_CYL_LENGTH * joint_size, _FRAME_LENGTH if show_frames else 0.0) * g.scale
         limits = _box_limits(_extent_points(g), pad)
-    _draw_geometry(ax, g, joint_size=joint_size, joint_color=joint_color,
-                   prismatic_color=prismatic_color, link_color=link_color,
-                   link_width=link_width, frame_length=frame_length, show_frames=show_frames,
-                   axis_lines=axis_lines, labels=names, ee_name=ee_name)
+    _draw_geometry(
+        ax,
+        g,
+        joint_size=joint_size,
+        joint_color=joint_color,
+        prismatic_color=prismatic_color,
+        link_color=link_color,
+        link_width=link_width,
+        frame_length=frame_length,
+        show_frames=show_frames,
+        axis_lines=axis_lines,
+        labels=names,
+        ee_name=ee_name,
+    )
     _setup_axes(ax, limits, elev, azim, title, show_grid, zoom)
     return ax.figure
 
@@ -515,8 +547,9 @@ def animate(
     n = chain.dof
     traj = np.asarray(theta_traj, dtype=float)
     if traj.ndim != 2 or traj.shape[1] != n or traj.shape[0] == 0:
-        raise ValueError(f"theta_traj: expected (N, {n}) configurations, one per frame, "
-                         f"got {traj.shape}")
+        raise ValueError(
+            f"theta_traj: expected (N, {n}) configurations, one per frame, got {traj.shape}"
+        )
     if not np.all(np.isfinite(traj)):
         raise ValueError("theta_traj: expected finite joint values")
     if not (np.isfinite(fps) and fps > 0):

@@ -24,8 +24,13 @@ import numpy as np
 if TYPE_CHECKING:
     from .closed_chains import Delta, FourBar, StewartGough, ThreeRPR
 
-__all__ = ["draw_four_bar", "draw_three_rpr", "draw_singularity_curves", "draw_stewart_gough",
-           "draw_delta"]
+__all__ = [
+    "draw_four_bar",
+    "draw_three_rpr",
+    "draw_singularity_curves",
+    "draw_stewart_gough",
+    "draw_delta",
+]
 
 
 def _axes(ax: Any, three_d: bool, figsize: tuple[float, float]) -> Any:
@@ -54,8 +59,13 @@ def _equal_3d(ax: Any, pts: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
-def draw_four_bar(fb: FourBar, theta: float, branch: int = 0, ax: Any = None,
-                  figsize: tuple[float, float] = (5, 4)) -> Any:
+def draw_four_bar(
+    fb: FourBar,
+    theta: float,
+    branch: int = 0,
+    ax: Any = None,
+    figsize: tuple[float, float] = (5, 4),
+) -> Any:
     """The four-bar at input angle ``theta`` on ``branch``: ground, input, coupler, output."""
     s = fb.fk(float(theta))
     if not s.reachable:
@@ -72,8 +82,9 @@ def draw_four_bar(fb: FourBar, theta: float, branch: int = 0, ax: Any = None,
     return ax.figure
 
 
-def draw_three_rpr(m: ThreeRPR, pose: Any, ax: Any = None,
-                   figsize: tuple[float, float] = (5, 4)) -> Any:
+def draw_three_rpr(
+    m: ThreeRPR, pose: Any, ax: Any = None, figsize: tuple[float, float] = (5, 4)
+) -> Any:
     """The 3xRPR at ``pose`` = (phi, x, y): the three legs and the platform triangle."""
     phi, x, y = np.asarray(pose, dtype=np.float64)
     R = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
@@ -87,8 +98,9 @@ def draw_three_rpr(m: ThreeRPR, pose: Any, ax: Any = None,
     return ax.figure
 
 
-def draw_singularity_curves(m: ThreeRPR, phi: float, x: Any, y: Any, ax: Any = None,
-                            figsize: tuple[float, float] = (5, 4)) -> Any:
+def draw_singularity_curves(
+    m: ThreeRPR, phi: float, x: Any, y: Any, ax: Any = None, figsize: tuple[float, float] = (5, 4)
+) -> Any:
     """The actuator-singularity curves of a 3xRPR at platform angle ``phi``: the zero contour
     of ``det J^-1`` over the grid ``x`` by ``y`` (gid ``'singular'``), with the base points."""
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
@@ -102,8 +114,9 @@ def draw_singularity_curves(m: ThreeRPR, phi: float, x: Any, y: Any, ax: Any = N
     return ax.figure
 
 
-def draw_stewart_gough(sg: StewartGough, T: Any, ax: Any = None,
-                       figsize: tuple[float, float] = (6, 6)) -> Any:
+def draw_stewart_gough(
+    sg: StewartGough, T: Any, ax: Any = None, figsize: tuple[float, float] = (6, 6)
+) -> Any:
     """The Stewart-Gough platform at pose ``T``: base and platform polygons and six legs."""
     T = np.asarray(T, dtype=np.float64)
     a = sg.base_anchors
@@ -117,8 +130,7 @@ def draw_stewart_gough(sg: StewartGough, T: Any, ax: Any = None,
     return ax.figure
 
 
-def draw_delta(d: Delta, theta: Any, ax: Any = None,
-               figsize: tuple[float, float] = (6, 6)) -> Any:
+def draw_delta(d: Delta, theta: Any, ax: Any = None, figsize: tuple[float, float] = (6, 6)) -> Any:
     """The Delta at motor angles ``theta`` (the lower FK solution): upper arms, forearms and the
     platform triangle."""
     th = np.asarray(theta, dtype=np.float64)

@@ -23,7 +23,9 @@ def _plt() -> Any:
     return require("matplotlib.pyplot", "mrkit's trajectory plots")
 
 
-def plot_pose_trajectory(t: ArrayLike, poses: ArrayLike, axes: Sequence[Any] | None = None, label: str = "") -> Any:
+def plot_pose_trajectory(
+    t: ArrayLike, poses: ArrayLike, axes: Sequence[Any] | None = None, label: str = ""
+) -> Any:
     """Position (x, y, z) and exponential coordinates of rotation ``log(R)`` of poses
     ``(N, 4, 4)`` against time (exercise 9.1): two panels.
 
@@ -59,7 +61,9 @@ def plot_pose_trajectory(t: ArrayLike, poses: ArrayLike, axes: Sequence[Any] | N
     return fig
 
 
-def plot_time_scaling(scaling: Any, n: int = 400, axes: Sequence[Any] | None = None, derivatives: int = 2) -> Any:
+def plot_time_scaling(
+    scaling: Any, n: int = 400, axes: Sequence[Any] | None = None, derivatives: int = 2
+) -> Any:
     """``s(t)``, ``sdot(t)`` (and ``sddot(t)`` with ``derivatives=2``) of a
     :class:`mrkit.trajectory.TimeScaling` or a :class:`mrkit.trajectory.TimeOptimalResult`.
 
@@ -141,8 +145,18 @@ def plot_phase_plane(
             # directions in plot units, normalized to a fixed length
             nx, ny = dx / 1.0, dy / top
             norm = np.hypot(nx, ny) + 1e-300
-            ax.quiver(S[ok], V[ok], (nx / norm)[ok] * scale, (ny / norm)[ok] * scale * top,
-                      angles="xy", scale_units="xy", scale=1, color=color, width=0.002, alpha=0.7)
+            ax.quiver(
+                S[ok],
+                V[ok],
+                (nx / norm)[ok] * scale,
+                (ny / norm)[ok] * scale * top,
+                angles="xy",
+                scale_units="xy",
+                scale=1,
+                color=color,
+                width=0.002,
+                alpha=0.7,
+            )
     if result is not None:
         smp = result.samples
         ax.plot(smp[:, 1], smp[:, 2], "g-", lw=2, label="time-optimal ṡ(s)")

@@ -110,14 +110,16 @@ def _ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDes
     """
     W1, W2, L1, L2, H1, H2 = _lengths(W1=W1, W2=W2, L1=L1, L2=L2, H1=H1, H2=H2)
     M = _T([[-1, 0, 0], [0, 0, 1], [0, 1, 0]], [L1 + L2, W1 + W2, H1 - H2])
-    S = np.array([
-        _rev([0, 0, 1], [0, 0, 0]),
-        _rev([0, 1, 0], [0, 0, H1]),
-        _rev([0, 1, 0], [L1, 0, H1]),
-        _rev([0, 1, 0], [L1 + L2, 0, H1]),
-        _rev([0, 0, -1], [L1 + L2, W1, 0]),
-        _rev([0, 1, 0], [L1 + L2, 0, H1 - H2]),
-    ]).T
+    S = np.array(
+        [
+            _rev([0, 0, 1], [0, 0, 0]),
+            _rev([0, 1, 0], [0, 0, H1]),
+            _rev([0, 1, 0], [L1, 0, H1]),
+            _rev([0, 1, 0], [L1 + L2, 0, H1]),
+            _rev([0, 0, -1], [L1 + L2, W1, 0]),
+            _rev([0, 1, 0], [L1 + L2, 0, H1 - H2]),
+        ]
+    ).T
     Ry = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0.0]])
     Rf = np.diag([-1.0, 1.0, -1.0])
     shoulder, elbow = 0.13585, 0.1197
@@ -140,8 +142,14 @@ def _ur5(W1=0.109, W2=0.082, L1=0.425, L2=0.392, H1=0.089, H2=0.095) -> RobotDes
     Glist = np.array([np.diag([a, b, c, m, m, m]) for a, b, c, m in G])
     names = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3")
     return RobotDescription(
-        "ur5", M, S, _mlist(frames, M), Glist, joint_names=names,
-        source="Lynch & Park, Example 4.5 (kinematics); Modern Robotics UR5 mass model")
+        "ur5",
+        M,
+        S,
+        _mlist(frames, M),
+        Glist,
+        joint_names=names,
+        source="Lynch & Park, Example 4.5 (kinematics); Modern Robotics UR5 mass model",
+    )
 
 
 def _wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
@@ -153,17 +161,21 @@ def _wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
     """
     L1, L2, L3, W1 = _lengths(L1=L1, L2=L2, L3=L3, W1=W1)
     M = _T(None, [0, 0, L1 + L2 + L3])
-    B = np.array([
-        [0, 0, 1, 0, 0, 0],
-        [0, 1, 0, L1 + L2 + L3, 0, 0],
-        [0, 0, 1, 0, 0, 0],
-        [0, 1, 0, L2 + L3, 0, W1],
-        [0, 0, 1, 0, 0, 0],
-        [0, 1, 0, L3, 0, 0],
-        [0, 0, 1, 0, 0, 0],
-    ], dtype=float).T
-    return RobotDescription("wam7", M, _adjoint(M) @ B,
-                            source="Lynch & Park, Example 4.6 (kinematics only)")
+    B = np.array(
+        [
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L1 + L2 + L3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L2 + L3, 0, W1],
+            [0, 0, 1, 0, 0, 0],
+            [0, 1, 0, L3, 0, 0],
+            [0, 0, 1, 0, 0, 0],
+        ],
+        dtype=float,
+    ).T
+    return RobotDescription(
+        "wam7", M, _adjoint(M) @ B, source="Lynch & Park, Example 4.6 (kinematics only)"
+    )
 
 
 def _iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
@@ -176,13 +188,18 @@ def _iiwa(L1=0.34, L2=0.4, L3=0.4, L4=0.15) -> RobotDescription:
     L1, L2, L3, L4 = _lengths(L1=L1, L2=L2, L3=L3, L4=L4)
     M = _T(None, [0, 0, L1 + L2 + L3 + L4])
     z, x = [0, 0, 1], [1, 0, 0]
-    S = np.array([
-        _rev(z, [0, 0, 0]), _rev(x, [0, 0, L1]), _rev(z, [0, 0, 0]),
-        _rev(x, [0, 0, L1 + L2]), _rev(z, [0, 0, 0]), _rev(x, [0, 0, L1 + L2 + L3]),
-        _rev(z, [0, 0, 0]),
-    ]).T
-    return RobotDescription("iiwa", M, S,
-                            source="Practice exercises 4.1 and 5.1 (kinematics only)")
+    S = np.array(
+        [
+            _rev(z, [0, 0, 0]),
+            _rev(x, [0, 0, L1]),
+            _rev(z, [0, 0, 0]),
+            _rev(x, [0, 0, L1 + L2]),
+            _rev(z, [0, 0, 0]),
+            _rev(x, [0, 0, L1 + L2 + L3]),
+            _rev(z, [0, 0, 0]),
+        ]
+    ).T
+    return RobotDescription("iiwa", M, S, source="Practice exercises 4.1 and 5.1 (kinematics only)")
 
 
 def _kinova4() -> RobotDescription:
@@ -193,10 +210,15 @@ def _kinova4() -> RobotDescription:
     """
     M = _T(None, [0, 0.9928, -0.0098])
     y, z = [0, 1, 0], [0, 0, 1]
-    S = np.array([_rev(y, [0, 0, 0]), _rev(z, [0, 0.2755, 0]), _rev(z, [0, 0.6855, 0]),
-                  _rev(y, [0, 0.9928, -0.0098])]).T
-    return RobotDescription("kinova4", M, S,
-                            source="Practice exercise 4.2 (kinematics only)")
+    S = np.array(
+        [
+            _rev(y, [0, 0, 0]),
+            _rev(z, [0, 0.2755, 0]),
+            _rev(z, [0, 0.6855, 0]),
+            _rev(y, [0, 0.9928, -0.0098]),
+        ]
+    ).T
+    return RobotDescription("kinova4", M, S, source="Practice exercise 4.2 (kinematics only)")
 
 
 def _sawyer() -> RobotDescription:
@@ -211,17 +233,18 @@ def _sawyer() -> RobotDescription:
     h = 0.317
     M = _T([[0, 0, 1], [1, 0, 0], [0, 1, 0]], [1.0039, 0.1603, h])
     x, y = [1, 0, 0], [0, 1, 0]
-    S = np.array([
-        _rev([0, 0, 1], [0, 0, 0]),
-        _rev(y, [0.08387, 0, h]),
-        _rev(x, [0, 0.1925, h]),
-        _rev([0, -1, 0], [0.48387, 0, h]),
-        _rev(x, [0, 0.024, h]),
-        _rev(y, [0.88387, 0, h]),
-        _rev(x, [0, 0.1603, h]),
-    ]).T
-    return RobotDescription("sawyer", M, S,
-                            source="Practice exercise 4.3 (kinematics only)")
+    S = np.array(
+        [
+            _rev([0, 0, 1], [0, 0, 0]),
+            _rev(y, [0.08387, 0, h]),
+            _rev(x, [0, 0.1925, h]),
+            _rev([0, -1, 0], [0.48387, 0, h]),
+            _rev(x, [0, 0.024, h]),
+            _rev(y, [0.88387, 0, h]),
+            _rev(x, [0, 0.1603, h]),
+        ]
+    ).T
+    return RobotDescription("sawyer", M, S, source="Practice exercise 4.3 (kinematics only)")
 
 
 def _da_vinci_arm() -> RobotDescription:
@@ -230,16 +253,17 @@ def _da_vinci_arm() -> RobotDescription:
     aligned with {s} at (0.10, 0, 0.90); axes 1, 2, 6 along z through x = 0, 0.12, 0.10 (m),
     axis 3 along x at height 0.45, axes 4, 5 along -x at heights 0.75, 0.50."""
     M = _T(None, [0.10, 0, 0.90])
-    S = np.array([
-        _rev([0, 0, 1], [0, 0, 0]),
-        _rev([0, 0, 1], [0.12, 0, 0]),
-        _rev([1, 0, 0], [0, 0, 0.45]),
-        _rev([-1, 0, 0], [0, 0, 0.75]),
-        _rev([-1, 0, 0], [0, 0, 0.50]),
-        _rev([0, 0, 1], [0.10, 0, 0]),
-    ]).T
-    return RobotDescription("da_vinci_arm", M, S,
-                            source="Practice exercise 4.4 (kinematics only)")
+    S = np.array(
+        [
+            _rev([0, 0, 1], [0, 0, 0]),
+            _rev([0, 0, 1], [0.12, 0, 0]),
+            _rev([1, 0, 0], [0, 0, 0.45]),
+            _rev([-1, 0, 0], [0, 0, 0.75]),
+            _rev([-1, 0, 0], [0, 0, 0.50]),
+            _rev([0, 0, 1], [0.10, 0, 0]),
+        ]
+    ).T
+    return RobotDescription("da_vinci_arm", M, S, source="Practice exercise 4.4 (kinematics only)")
 
 
 def _rpr_planar() -> RobotDescription:
@@ -250,8 +274,9 @@ def _rpr_planar() -> RobotDescription:
     q1, q3 = np.array([0, -5.0, -7.0]), np.array([0, -1.0, -3.0])
     d = (q3 - q1) / np.linalg.norm(q3 - q1)
     S = np.array([_rev([1, 0, 0], q1), _pri(d), _rev([1, 0, 0], q3)]).T
-    return RobotDescription("rpr_planar", np.eye(4), S,
-                            source="Practice exercise 5.3 (kinematics only)")
+    return RobotDescription(
+        "rpr_planar", np.eye(4), S, source="Practice exercise 5.3 (kinematics only)"
+    )
 
 
 def _pick_and_place() -> RobotDescription:
@@ -264,10 +289,19 @@ def _pick_and_place() -> RobotDescription:
     """
     M = _T(None, [0.40, 0, 0.07])
     z = [0, 0, 1]
-    S = np.array([_pri(z), _rev(z, [0, 0, 0]), _rev(z, [0.15, 0, 0]), _pri([1, 0, 0]),
-                  _pri([0, 0, -1]), _rev(z, [0.40, 0, 0])]).T
-    return RobotDescription("pick_and_place", M, S,
-                            source="Practice exercise 5.4 (kinematics only)")
+    S = np.array(
+        [
+            _pri(z),
+            _rev(z, [0, 0, 0]),
+            _rev(z, [0.15, 0, 0]),
+            _pri([1, 0, 0]),
+            _pri([0, 0, -1]),
+            _rev(z, [0.40, 0, 0]),
+        ]
+    ).T
+    return RobotDescription(
+        "pick_and_place", M, S, source="Practice exercise 5.4 (kinematics only)"
+    )
 
 
 def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
@@ -284,8 +318,12 @@ def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
         base = _T(None, [Dx, 0, Dz])
     else:
         raise ValueError(f"arm: expected 'left' or 'right', got {arm!r}")
-    return RobotDescription(f"wam_dressing_{arm}", base @ w.M, _adjoint(base) @ w.Slist,
-                            source="Practice exercise 6.3 (kinematics only)")
+    return RobotDescription(
+        f"wam_dressing_{arm}",
+        base @ w.M,
+        _adjoint(base) @ w.Slist,
+        source="Practice exercise 6.3 (kinematics only)",
+    )
 
 
 def _planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
@@ -302,8 +340,14 @@ def _planar_2r_point_masses(L1=1.0, L2=1.0, m1=1.0, m2=1.0) -> RobotDescription:
     S = np.array([_rev([0, 0, 1], [0, 0, 0]), _rev([0, 0, 1], [L1, 0, 0])]).T
     frames = [_T(None, [L1, 0, 0]), _T(None, [L1 + L2, 0, 0])]
     Glist = np.array([np.diag([0, 0, 0, m, m, m]) for m in (m1, m2)], dtype=float)
-    return RobotDescription("planar_2r", M, S, _mlist(frames, M), Glist,
-                            source="Lynch & Park section 8.1; practice exercises 8.2, 8.11")
+    return RobotDescription(
+        "planar_2r",
+        M,
+        S,
+        _mlist(frames, M),
+        Glist,
+        source="Lynch & Park section 8.1; practice exercises 8.2, 8.11",
+    )
 
 
 def _rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
@@ -322,8 +366,9 @@ def _rp_robot(m1=1.0, L1=1.0, I1=0.1, m2=1.0, I2=0.1) -> RobotDescription:
     S = np.array([_rev([0, 0, 1], [0, 0, 0]), _pri([1, 0, 0])]).T
     frames = [_T(None, [L1, 0, 0]), np.eye(4)]
     Glist = np.array([np.diag([I / 2, I / 2, I, m, m, m]) for m, I in ((m1, I1), (m2, I2))])
-    return RobotDescription("rp_robot", M, S, _mlist(frames, M), Glist,
-                            source="Practice exercise 8.1")
+    return RobotDescription(
+        "rp_robot", M, S, _mlist(frames, M), Glist, source="Practice exercise 8.1"
+    )
 
 
 #: The description of every built-in robot by name (each callable with its defaults).
@@ -357,7 +402,9 @@ def description(name: str, *args: Any, **params: Any) -> RobotDescription:
     try:
         describe = DESCRIPTIONS[name]
     except KeyError:
-        raise ValueError(f"name: no built-in robot {name!r}; known: {sorted(DESCRIPTIONS)}") from None
+        raise ValueError(
+            f"name: no built-in robot {name!r}; known: {sorted(DESCRIPTIONS)}"
+        ) from None
     return describe(*args, **params)
 
 

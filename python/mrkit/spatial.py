@@ -138,7 +138,9 @@ def wrench_from_force(f: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
     try:
         fa, ra = np.broadcast_arrays(fa, ra)
     except ValueError:
-        raise ValueError(f"f, r: batch shapes {fa.shape[:-1]} and {ra.shape[:-1]} do not broadcast") from None
+        raise ValueError(
+            f"f, r: batch shapes {fa.shape[:-1]} and {ra.shape[:-1]} do not broadcast"
+        ) from None
     return np.concatenate([np.cross(ra, fa), fa], axis=-1)
 
 

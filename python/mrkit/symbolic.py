@@ -55,11 +55,15 @@ MASS = "mass matrix"
 CORIOLIS = "Coriolis"
 CENTRIPETAL = "centripetal"
 GRAVITY = "gravity"
-VELOCITY = "velocity"  # terms linear in the velocities (gyroscopic/damping-like); not c's quadratic part
+VELOCITY = (
+    "velocity"  # terms linear in the velocities (gyroscopic/damping-like); not c's quadratic part
+)
 MIXED = "other"
 
 
-def joint_symbols(n: int, name: str = "theta") -> tuple[list[sp.Symbol], list[sp.Symbol], list[sp.Symbol]]:
+def joint_symbols(
+    n: int, name: str = "theta"
+) -> tuple[list[sp.Symbol], list[sp.Symbol], list[sp.Symbol]]:
     """Real symbols ``q_1..q_n``, their rates and accelerations.
 
     Examples
@@ -152,8 +156,17 @@ class EquationsOfMotion:
             return m.applyfunc(lambda e: sp.trigsimp(sp.simplify(e)))
 
         return EquationsOfMotion(
-            self.q, self.dq, self.ddq, s(self.tau), s(self.M), s(self.c), s(self.g),
-            s(self.coriolis), s(self.centripetal), s(self.velocity), list(self._terms),
+            self.q,
+            self.dq,
+            self.ddq,
+            s(self.tau),
+            s(self.M),
+            s(self.c),
+            s(self.g),
+            s(self.coriolis),
+            s(self.centripetal),
+            s(self.velocity),
+            list(self._terms),
         )
 
     def report(self) -> str:
@@ -166,15 +179,18 @@ class EquationsOfMotion:
         return "\n".join(lines)
 
 
-def _time_derivative(expr: sp.Expr, q: Sequence[sp.Symbol], dq: Sequence[sp.Symbol],
-                     ddq: Sequence[sp.Symbol]) -> sp.Expr:
+def _time_derivative(
+    expr: sp.Expr, q: Sequence[sp.Symbol], dq: Sequence[sp.Symbol], ddq: Sequence[sp.Symbol]
+) -> sp.Expr:
     """d/dt of ``expr(q, dq)`` by the chain rule."""
     return sp.Add(*[sp.diff(expr, qi) * dqi for qi, dqi in zip(q, dq)]) + sp.Add(
         *[sp.diff(expr, dqi) * ddqi for dqi, ddqi in zip(dq, ddq)]
     )
 
 
-def _classify(expr: sp.Expr, i: int, dq: Sequence[sp.Symbol], ddq: Sequence[sp.Symbol]) -> list[Term]:
+def _classify(
+    expr: sp.Expr, i: int, dq: Sequence[sp.Symbol], ddq: Sequence[sp.Symbol]
+) -> list[Term]:
     """Split an expanded generalized force into labelled terms (grouped by velocity monomial)."""
     expr = sp.expand(expr)
     gens = list(ddq) + list(dq)
@@ -201,8 +217,14 @@ def _classify(expr: sp.Expr, i: int, dq: Sequence[sp.Symbol], ddq: Sequence[sp.S
     return out
 
 
-def lagrangian_dynamics(L: sp.Expr, q: Sequence[sp.Symbol], dq: Sequence[sp.Symbol],
-                        ddq: Sequence[sp.Symbol] | None = None, *, simplify: bool = True) -> EquationsOfMotion:
+def lagrangian_dynamics(
+    L: sp.Expr,
+    q: Sequence[sp.Symbol],
+    dq: Sequence[sp.Symbol],
+    ddq: Sequence[sp.Symbol] | None = None,
+    *,
+    simplify: bool = True,
+) -> EquationsOfMotion:
     """Equations of motion of a Lagrangian by Euler-Lagrange, split and labelled.
 
     ``tau_i = d/dt (dL/d dq_i) - dL/dq_i`` (book section 8.1.1), then
@@ -239,11 +261,16 @@ def lagrangian_dynamics(L: sp.Expr, q: Sequence[sp.Symbol], dq: Sequence[sp.Symb
     L = sp.sympify(L)
     bad = L.free_symbols & set(ddq)
     if bad:
-        raise ValueError(f"L: the Lagrangian may not depend on accelerations, found {sorted(map(str, bad))}")
+        raise ValueError(
+            f"L: the Lagrangian may not depend on accelerations, found {sorted(map(str, bad))}"
+        )
     n = len(q)
-    tau = sp.Matrix([
-        sp.expand(_time_derivative(sp.diff(L, dq[i]), q, dq, ddq) - sp.diff(L, q[i])) for i in range(n)
-    ])
+    tau = sp.Matrix(
+        [
+            sp.expand(_time_derivative(sp.diff(L, dq[i]), q, dq, ddq) - sp.diff(L, q[i]))
+            for i in range(n)
+        ]
+    )
     zero_v = {v: 0 for v in dq + ddq}
     M = tau.jacobian(ddq)
     g = tau.subs(zero_v)
@@ -391,8 +418,9 @@ def ad(V: Sequence[sp.Expr]) -> sp.Matrix:
     return A
 
 
-def spatial_inertia(m: sp.Expr, I: sp.Matrix | Sequence[sp.Expr] | None = None,
-                    com: Sequence[sp.Expr] | None = None) -> sp.Matrix:
+def spatial_inertia(
+    m: sp.Expr, I: sp.Matrix | Sequence[sp.Expr] | None = None, com: Sequence[sp.Expr] | None = None
+) -> sp.Matrix:
     """Spatial inertia of a body of mass ``m`` (book section 8.2.1).
 
     ``I`` is the rotational inertia about the centre of mass (3x3, or the 3 principal moments;
@@ -416,7 +444,9 @@ def spatial_inertia(m: sp.Expr, I: sp.Matrix | Sequence[sp.Expr] | None = None,
         if Ic.shape in ((3, 1), (1, 3)):
             Ic = sp.diag(*list(Ic))
         if Ic.shape != (3, 3):
-            raise ValueError(f"I: expected a 3x3 rotational inertia or 3 principal moments, got {Ic.shape}")
+            raise ValueError(
+                f"I: expected a 3x3 rotational inertia or 3 principal moments, got {Ic.shape}"
+            )
     c = sp.Matrix(com) if com is not None else sp.zeros(3, 1)
     C = skew(c)
     G = sp.zeros(6, 6)
@@ -459,8 +489,12 @@ def _reduce_pythagoras(e: sp.Expr) -> sp.Expr:
         # odd powers keep one sin: s**3 -> s (1 - c**2)
         while any(isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1 for t in ep.atoms(sp.Pow)):
             # replace() calls both lambdas before the loop moves on: S_ and C_ are current.
-            ep = sp.expand(ep.replace(lambda t: isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1,  # noqa: B023
-                                      lambda t: S_ ** (t.exp - 2) * (1 - C_**2)))  # noqa: B023
+            ep = sp.expand(
+                ep.replace(
+                    lambda t: isinstance(t, sp.Pow) and t.base == S_ and t.exp > 1,  # noqa: B023
+                    lambda t: S_ ** (t.exp - 2) * (1 - C_**2),  # noqa: B023
+                )
+            )
     return ep.xreplace(back)
 
 
@@ -497,11 +531,20 @@ class SymbolicChain:
     L1*L2*dtheta1**2*m2*sin(theta2)
     """
 
-    def __init__(self, screws: sp.Matrix | Sequence[Sequence[sp.Expr]], link_frames: Sequence[sp.Matrix],
-                 inertias: Sequence[sp.Matrix], q: Sequence[sp.Symbol] | None = None,
-                 ee_frame: sp.Matrix | None = None, name: str = "theta") -> None:
-        S = sp.Matrix(screws) if isinstance(screws, sp.MatrixBase) else sp.Matrix.hstack(
-            *[sp.Matrix(s) for s in screws])
+    def __init__(
+        self,
+        screws: sp.Matrix | Sequence[Sequence[sp.Expr]],
+        link_frames: Sequence[sp.Matrix],
+        inertias: Sequence[sp.Matrix],
+        q: Sequence[sp.Symbol] | None = None,
+        ee_frame: sp.Matrix | None = None,
+        name: str = "theta",
+    ) -> None:
+        S = (
+            sp.Matrix(screws)
+            if isinstance(screws, sp.MatrixBase)
+            else sp.Matrix.hstack(*[sp.Matrix(s) for s in screws])
+        )
         if S.rows != 6:
             raise ValueError(f"screws: expected (6, n) with screw axes as columns, got {S.shape}")
         n = S.cols
@@ -560,7 +603,7 @@ class SymbolicChain:
         Js = self.space_jacobian()
         Ti_inv = trans_inv(self.link_transform(i))
         J = adjoint(Ti_inv) * Js
-        J[:, i + 1:] = sp.zeros(6, self.n - i - 1)
+        J[:, i + 1 :] = sp.zeros(6, self.n - i - 1)
         return J.applyfunc(_expand)
 
     # -- dynamics by the Lagrangian -----------------------------------------------------------------
@@ -610,7 +653,11 @@ class SymbolicChain:
     def potential_energy(self, g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g"))) -> sp.Expr:
         """``P(theta) = - sum_i m_i g^T p_i(theta)`` with ``p_i`` the centre of mass of link ``i``."""
         gv = sp.Matrix(g)
-        return _simp(-sp.Add(*[G[3, 3] * (gv.T * p)[0, 0] for G, p in zip(self.inertias, self.centres_of_mass())]))
+        return _simp(
+            -sp.Add(
+                *[G[3, 3] * (gv.T * p)[0, 0] for G, p in zip(self.inertias, self.centres_of_mass())]
+            )
+        )
 
     def gravity_forces(self, g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g"))) -> sp.Matrix:
         """``g(theta) = dP/dtheta``."""
@@ -621,14 +668,21 @@ class SymbolicChain:
         """``L = K - P``."""
         return self.kinetic_energy() - self.potential_energy(g)
 
-    def equations_of_motion(self, g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g"))) -> EquationsOfMotion:
+    def equations_of_motion(
+        self, g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g"))
+    ) -> EquationsOfMotion:
         """``tau = M ddtheta + c + g`` from the chain's Lagrangian, split and labelled."""
         return lagrangian_dynamics(self.lagrangian(g), self.q, self.dq, self.ddq)
 
     # -- dynamics by Newton-Euler (a second, independent derivation) --------------------------------
-    def rnea(self, g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g")), f_tip: Sequence[sp.Expr] | None = None,
-             dq: Sequence[sp.Expr] | None = None, ddq: Sequence[sp.Expr] | None = None,
-             simplify: bool = True) -> sp.Matrix:
+    def rnea(
+        self,
+        g: Sequence[sp.Expr] = (0, 0, -sp.Symbol("g")),
+        f_tip: Sequence[sp.Expr] | None = None,
+        dq: Sequence[sp.Expr] | None = None,
+        ddq: Sequence[sp.Expr] | None = None,
+        simplify: bool = True,
+    ) -> sp.Matrix:
         """Inverse dynamics by the recursive Newton-Euler algorithm on symbols (book section 8.3.2).
 
         Forward: ``T_{i,i-1} = e^{-[A_i]theta_i} M_{i,i-1}``,
@@ -673,13 +727,20 @@ class SymbolicChain:
         return Mlist, list(self.inertias), self.S
 
     @classmethod
-    def from_mr_lists(cls, Mlist: Sequence[sp.Matrix], Glist: Sequence[sp.Matrix], Slist: sp.Matrix,
-                      q: Sequence[sp.Symbol] | None = None) -> SymbolicChain:
+    def from_mr_lists(
+        cls,
+        Mlist: Sequence[sp.Matrix],
+        Glist: Sequence[sp.Matrix],
+        Slist: sp.Matrix,
+        q: Sequence[sp.Symbol] | None = None,
+    ) -> SymbolicChain:
         """From the reference package's ``Mlist`` (``M_{i-1,i}``, n + 1 frames), ``Glist``, ``Slist``."""
         S = sp.Matrix(Slist)
         n = S.cols
         if len(Mlist) != n + 1:
-            raise ValueError(f"Mlist: expected {n + 1} frames M_(i-1,i) (links and end-effector), got {len(Mlist)}")
+            raise ValueError(
+                f"Mlist: expected {n + 1} frames M_(i-1,i) (links and end-effector), got {len(Mlist)}"
+            )
         frames, T = [], sp.eye(4)
         for Mi in Mlist:
             T = T * sp.Matrix(Mi)
@@ -723,5 +784,6 @@ def rp_robot() -> SymbolicChain:
     S = sp.Matrix([[0, 0, 1, 0, 0, 0], [0, 0, 0, 1, 0, 0]]).T
     M1 = sp.eye(4)
     M1[0, 3] = L1
-    return SymbolicChain(S, [M1, sp.eye(4)],
-                         [spatial_inertia(m1, [0, 0, I1]), spatial_inertia(m2, [0, 0, I2])])
+    return SymbolicChain(
+        S, [M1, sp.eye(4)], [spatial_inertia(m1, [0, 0, I1]), spatial_inertia(m2, [0, 0, I2])]
+    )

@@ -106,8 +106,9 @@ class TimeScaling:
 
     def evaluate(self, t: ArrayLike, order: int = 2) -> Array:
         """Derivatives ``0..order`` at t, shape ``(*t.shape, order + 1)``."""
-        return np.asarray(self._pp.evaluate(_args.array("t", t, finite=False),
-                                            _args.count("order", order)))[..., 0]
+        return np.asarray(
+            self._pp.evaluate(_args.array("t", t, finite=False), _args.count("order", order))
+        )[..., 0]
 
     def __call__(self, t: ArrayLike) -> Array:
         return self.evaluate(t, 0)[..., 0]
@@ -172,8 +173,11 @@ def trapezoidal(
     ...
     ValueError: v_max, a_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
     """
-    args = (_args.optional(_args.positive, "v_max", v_max), _args.optional(_args.positive, "a_max", a_max),
-            _args.optional(_args.positive, "T", T))
+    args = (
+        _args.optional(_args.positive, "v_max", v_max),
+        _args.optional(_args.positive, "a_max", a_max),
+        _args.optional(_args.positive, "T", T),
+    )
     try:
         return _built("v_max, a_max, T", _core.scaling_trapezoidal, *args)
     except ValueError as e:  # the core names one limit; the condition involves the pair given
@@ -197,8 +201,13 @@ def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
     >>> len(s.breaks) - 1, round(float(s(s.duration)), 12)
     (7, 1.0)
     """
-    return _built("v_max, a_max, j_max", _core.scaling_s_curve, _args.positive("v_max", v_max),
-                  _args.positive("a_max", a_max), _args.positive("j_max", j_max))
+    return _built(
+        "v_max, a_max, j_max",
+        _core.scaling_s_curve,
+        _args.positive("v_max", v_max),
+        _args.positive("a_max", a_max),
+        _args.positive("j_max", j_max),
+    )
 
 
 def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeScaling:
@@ -215,12 +224,24 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     a = _args.array("start", start).reshape(-1, 1)
     b = _args.array("end", end).reshape(-1, 1)
     if a.shape[0] == 0 or b.shape[0] == 0:
-        raise ValueError(f"start, end: expected at least one value each, got {a.shape[0]} and {b.shape[0]}")
+        raise ValueError(
+            f"start, end: expected at least one value each, got {a.shape[0]} and {b.shape[0]}"
+        )
     t0, t1 = _args.real("t0", t0), _args.real("t1", t1)
     if not t1 > t0:
         raise ValueError(f"t0, t1: expected t0 < t1, got t0 = {t0}, t1 = {t1}")
-    return TimeScaling(_renamed({"boundary conditions": "start, end"}, _polynomial_from,
-                                "t0, t1, start, end", _core.hermite_polynomial, t0, t1, a, b))
+    return TimeScaling(
+        _renamed(
+            {"boundary conditions": "start, end"},
+            _polynomial_from,
+            "t0, t1, start, end",
+            _core.hermite_polynomial,
+            t0,
+            t1,
+            a,
+            b,
+        )
+    )
 
 
 def _polynomial_from(names: str, make: Callable[..., Any], *args: Any) -> Any:
@@ -232,8 +253,9 @@ def _polynomial_from(names: str, make: Callable[..., Any], *args: Any) -> Any:
     except ValueError as e:
         msg = str(e)
         if msg.startswith(("breaks:", "coefs:", "coefficients:")):
-            raise ValueError(f"{names}: these values give polynomials that float64 cannot "
-                             f"represent ({msg})") from None
+            raise ValueError(
+                f"{names}: these values give polynomials that float64 cannot represent ({msg})"
+            ) from None
         raise
 
 
@@ -264,8 +286,10 @@ def piecewise(*scalings: TimeScaling) -> TimeScaling:
 
 def _scaling(name: str, s: Any) -> TimeScaling:
     if not isinstance(s, TimeScaling):
-        raise TypeError(f"{name}: expected a mrkit.trajectory.TimeScaling (e.g. cubic(T)), "
-                        f"got {type(s).__name__}")
+        raise TypeError(
+            f"{name}: expected a mrkit.trajectory.TimeScaling (e.g. cubic(T)), "
+            f"got {type(s).__name__}"
+        )
     return s
 
 
@@ -317,9 +341,7 @@ def joint_trajectory(
     a, b = _endpoints(theta_start, theta_end)
     tt, sv = _scaling_samples(scaling, t)
     d = b - a
-    return JointSamples(
-        tt, a + sv[:, :1] * d, sv[:, 1:2] * d, sv[:, 2:3] * d
-    )
+    return JointSamples(tt, a + sv[:, :1] * d, sv[:, 1:2] * d, sv[:, 2:3] * d)
 
 
 def _endpoints(theta_start: ArrayLike, theta_end: ArrayLike) -> tuple[Array, Array]:
@@ -339,11 +361,13 @@ def _renamed(names: dict[str, str], fn: Callable[..., Any], *args: Any) -> Any:
         msg = str(e)
         for core, user in names.items():
             if msg.startswith(core + ":"):
-                raise type(e)(user + msg[len(core):]) from None
+                raise type(e)(user + msg[len(core) :]) from None
         raise
 
 
-def _pose_samples(fn: Any, X_start: ArrayLike, X_end: ArrayLike, scaling: TimeScaling, t: ArrayLike) -> PoseSamples:
+def _pose_samples(
+    fn: Any, X_start: ArrayLike, X_end: ArrayLike, scaling: TimeScaling, t: ArrayLike
+) -> PoseSamples:
     tt, sv = _scaling_samples(scaling, t)
     Xs = _args.matrix("X_start", X_start, (4, 4))
     Xe = _args.matrix("X_end", X_end, (4, 4))
@@ -421,8 +445,9 @@ class ViaPointTrajectory:
 
     def evaluate(self, t: ArrayLike, order: int = 2) -> Array:
         """Shape ``(*t.shape, order + 1, n)``: position, velocity, acceleration, ..."""
-        return np.asarray(self._pp.evaluate(_args.array("t", t, finite=False),
-                                            _args.count("order", order)))
+        return np.asarray(
+            self._pp.evaluate(_args.array("t", t, finite=False), _args.count("order", order))
+        )
 
     def __call__(self, t: ArrayLike) -> Array:
         return self.evaluate(t, 0)[..., 0, :]
@@ -461,7 +486,9 @@ def via_points(
     n = p.shape[-1]
     ts = _args.vector("times", times)
     if ts.shape[0] != p.shape[0]:
-        raise ValueError(f"times: expected one time per via point of points ({p.shape[0]}), got {ts.shape[0]}")
+        raise ValueError(
+            f"times: expected one time per via point of points ({p.shape[0]}), got {ts.shape[0]}"
+        )
     vs = np.zeros(n) if v_start is None else _broadcast("v_start", v_start, (n,))
     ve = np.zeros(n) if v_end is None else _broadcast("v_end", v_end, (n,))
     order = _args.count("order", order)
@@ -472,8 +499,18 @@ def via_points(
     else:
         method, vel = "given", _broadcast("velocities", velocities, p.shape)
     acc = None if accelerations is None else _broadcast("accelerations", accelerations, p.shape)
-    pp = _polynomial_from("times, points, velocities, v_start, v_end, accelerations",
-                          _core.via_trajectory, ts, p, method, vel, vs, ve, order == 5, acc)
+    pp = _polynomial_from(
+        "times, points, velocities, v_start, v_end, accelerations",
+        _core.via_trajectory,
+        ts,
+        p,
+        method,
+        vel,
+        vs,
+        ve,
+        order == 5,
+        acc,
+    )
     return ViaPointTrajectory(pp)
 
 
@@ -511,22 +548,36 @@ class JointPath:
         with zero path velocity at both ends."""
         w = _args.array("waypoints", waypoints)
         if w.ndim not in (1, 2) or w.shape[0] < 2:
-            raise ValueError(f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}")
+            raise ValueError(
+                f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}"
+            )
         k = np.linspace(0.0, 1.0, len(w)) if knots is None else _args.vector("knots", knots)
         if k.shape[0] != w.shape[0]:
-            raise ValueError(f"knots: expected one knot per row of waypoints ({w.shape[0]}), got {k.shape[0]}")
+            raise ValueError(
+                f"knots: expected one knot per row of waypoints ({w.shape[0]}), got {k.shape[0]}"
+            )
         if k[0] != 0.0 or k[-1] != 1.0:
-            raise ValueError(f"knots: expected knots from 0 to 1 (the path's domain), got [{k[0]}, {k[-1]}]")
-        return cls(_renamed({"times": "knots", "points": "waypoints"}, via_points, k, w, "spline").polynomial)
+            raise ValueError(
+                f"knots: expected knots from 0 to 1 (the path's domain), got [{k[0]}, {k[-1]}]"
+            )
+        return cls(
+            _renamed(
+                {"times": "knots", "points": "waypoints"}, via_points, k, w, "spline"
+            ).polynomial
+        )
 
     @classmethod
     def from_scipy(cls, spline: Any) -> JointPath:
         """From a ``scipy.interpolate.PPoly`` / ``CubicSpline`` on [0, 1] with vector values."""
         if not hasattr(spline, "c") or not hasattr(spline, "x"):
-            raise TypeError(f"spline: expected a scipy.interpolate.PPoly, got {type(spline).__name__}")
+            raise TypeError(
+                f"spline: expected a scipy.interpolate.PPoly, got {type(spline).__name__}"
+            )
         c = _args.array("spline.c", spline.c)  # (k+1, m, n), highest power first
         if c.ndim not in (2, 3):
-            raise ValueError(f"spline.c: expected (k+1, m) or (k+1, m, n) coefficients, got shape {c.shape}")
+            raise ValueError(
+                f"spline.c: expected (k+1, m) or (k+1, m, n) coefficients, got shape {c.shape}"
+            )
         if c.ndim == 2:
             c = c[..., None]
         coef = np.ascontiguousarray(np.transpose(c[::-1], (1, 2, 0)))
@@ -542,8 +593,9 @@ class JointPath:
 
     def evaluate(self, s: ArrayLike, order: int = 2) -> Array:
         """``(*s.shape, order + 1, n)``: theta, theta', theta'' (derivatives in s)."""
-        return np.asarray(self._pp.evaluate(_args.array("s", s, finite=False),
-                                            _args.count("order", order)))
+        return np.asarray(
+            self._pp.evaluate(_args.array("s", s, finite=False), _args.count("order", order))
+        )
 
 
 @dataclass(frozen=True)
@@ -588,7 +640,9 @@ def motion_cone(
         arrs = np.broadcast_arrays(*vals)
     except ValueError:
         shapes = ", ".join(f"{name} {v.shape}" for name, v in zip(names, vals))
-        raise ValueError(f"m, c, g, tau_min, tau_max: expected shapes that broadcast together, got {shapes}") from None
+        raise ValueError(
+            f"m, c, g, tau_min, tau_max: expected shapes that broadcast together, got {shapes}"
+        ) from None
     rows = np.stack([a.reshape(-1) for a in arrs], axis=-1)
     out = np.asarray(_core.motion_cone_rows(rows, _args.real("sdot", sdot)))
     return MotionCone(out[:-1, 0], out[:-1, 1], float(out[-1, 0]), float(out[-1, 1]))
@@ -705,7 +759,12 @@ class TimeOptimalProblem:
         hi = _limit(tau_max, n, "tau_max")
         lo = -hi if tau_min is None else _limit(tau_min, n, "tau_min")
         core = _core.TimeOptimalProblem.from_chain(
-            chain, path.polynomial, lo, hi, _opt(vel_max, n, "vel_max"), _opt(acc_max, n, "acc_max"),
+            chain,
+            path.polynomial,
+            lo,
+            hi,
+            _opt(vel_max, n, "vel_max"),
+            _opt(acc_max, n, "acc_max"),
             np.asarray(g, dtype=float),
         )
         return cls(core, path)
@@ -744,7 +803,8 @@ class TimeOptimalProblem:
             self._core.solve(
                 _args.count("grid", grid, minimum=10, maximum=100_000),
                 _args.count("bisections", bisections, minimum=1, maximum=200),
-            ), self
+            ),
+            self,
         )
 
 
@@ -756,8 +816,10 @@ def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
     except ValueError:
         if a.size == int(np.prod(shape)):  # e.g. (K,) values for (K, 1) via points
             return a.reshape(shape).copy()
-        raise ValueError(f"{name}: expected shape {shape} (one value per joint of the points, or one "
-                         f"that broadcasts to it), got {a.shape}") from None
+        raise ValueError(
+            f"{name}: expected shape {shape} (one value per joint of the points, or one "
+            f"that broadcasts to it), got {a.shape}"
+        ) from None
 
 
 def _limit(v: ArrayLike, n: int, name: str) -> Array:
@@ -766,7 +828,9 @@ def _limit(v: ArrayLike, n: int, name: str) -> Array:
     if a.size == 1 and a.ndim <= 1:
         return np.full(n, float(a.reshape(-1)[0]))
     if a.shape != (n,):
-        raise ValueError(f"{name}: expected a number or shape ({n},) (one per joint), got shape {a.shape}")
+        raise ValueError(
+            f"{name}: expected a number or shape ({n},) (one per joint), got shape {a.shape}"
+        )
     return a.copy()
 
 
@@ -800,4 +864,6 @@ def time_optimal(
     >>> r.evaluate([0.0, r.total_time])[:, 0].tolist()   # s runs from 0 to 1
     [0.0, 1.0]
     """
-    return TimeOptimalProblem.for_chain(chain, path, tau_max, tau_min, vel_max, acc_max, g).solve(grid)
+    return TimeOptimalProblem.for_chain(chain, path, tau_max, tau_min, vel_max, acc_max, g).solve(
+        grid
+    )

@@ -47,12 +47,15 @@ def read_urdf_text(path_or_xml: PathOrXml) -> str:
     if isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<"):
         return path_or_xml
     if not isinstance(path_or_xml, (str, os.PathLike)):
-        raise TypeError("path_or_xml: expected URDF text or the path of a URDF file, got "
-                        f"{type(path_or_xml).__name__}")
+        raise TypeError(
+            "path_or_xml: expected URDF text or the path of a URDF file, got "
+            f"{type(path_or_xml).__name__}"
+        )
     p = Path(path_or_xml)
     if not p.is_file():
-        raise ValueError(f"path_or_xml: {str(path_or_xml)!r} is neither URDF text nor an "
-                         "existing file")
+        raise ValueError(
+            f"path_or_xml: {str(path_or_xml)!r} is neither URDF text nor an existing file"
+        )
     return p.read_text(encoding="utf-8")
 
 
@@ -62,28 +65,35 @@ def _link_name(name: str, x: Any) -> None:
         raise TypeError(f"{name}: expected a link name (str) or None, got {type(x).__name__}")
 
 
-def _chain_dict(path_or_xml: PathOrXml, base_link: str | None,
-                tip_link: str | None) -> dict[str, Any]:
+def _chain_dict(
+    path_or_xml: PathOrXml, base_link: str | None, tip_link: str | None
+) -> dict[str, Any]:
     """The chain as the core's dict (with the mimic coupling)."""
     _link_name("base_link", base_link)
     _link_name("tip_link", tip_link)
     return dict(_core.urdf_to_mr(read_urdf_text(path_or_xml), base_link, tip_link))
 
 
-def _uncoupled_dict(path_or_xml: PathOrXml, base_link: str | None,
-                    tip_link: str | None) -> dict[str, Any]:
+def _uncoupled_dict(
+    path_or_xml: PathOrXml, base_link: str | None, tip_link: str | None
+) -> dict[str, Any]:
     """:func:`_chain_dict`, refusing a chain with mimic joints (its joints are not its
     coordinates, so ``M, Slist`` cannot describe it)."""
     d = _chain_dict(path_or_xml, base_link, tip_link)
     if d["coupled"]:
         names, coords = d["joint_names"], d["coordinate_names"]
-        i = next(i for i, c in enumerate(d["mimic_coordinate"])
-                 if names[i] != coords[c] or d["mimic_multiplier"][i] != 1.0
-                 or d["mimic_offset"][i] != 0.0)
+        i = next(
+            i
+            for i, c in enumerate(d["mimic_coordinate"])
+            if names[i] != coords[c]
+            or d["mimic_multiplier"][i] != 1.0
+            or d["mimic_offset"][i] != 0.0
+        )
         raise ValueError(
             f"joint '{names[i]}': a mimic joint is on the chain (it follows "
             f"'{coords[d['mimic_coordinate'][i]]}'), so its joints are not independent "
-            "coordinates; load it with mrkit.MimicChain.from_urdf")
+            "coordinates; load it with mrkit.MimicChain.from_urdf"
+        )
     return d
 
 
@@ -177,7 +187,8 @@ def to_urdf(
     else:
         raise TypeError(
             "robot: expected a RobotDescription, an OpenChain or (M, Slist, Mlist, Glist), "
-            f"got {type(robot).__name__}")
+            f"got {type(robot).__name__}"
+        )
     if path is not None:
         Path(path).write_text(xml, encoding="utf-8")
     return xml

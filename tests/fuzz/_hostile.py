@@ -16,7 +16,9 @@ SKIP = object()
 
 
 def _is_num(x: Any) -> bool:
-    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_))
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(
+        x, (bool, np.bool_)
+    )
 
 
 def _is_arr(x: Any) -> bool:
@@ -115,10 +117,12 @@ _ANY = {
     "object": lambda x: object(),
     "number": lambda x: 1.5,
     "vector": lambda x: np.ones(3),
-    "callable": lambda x: (lambda *a, **k: None),
+    "callable": lambda x: lambda *a, **k: None,
 }
 
-EQUIVALENT = frozenset({"list", "fortran", "strided", "bigendian", "readonly", "unaligned", "0d", "numpy"})
+EQUIVALENT = frozenset(
+    {"list", "fortran", "strided", "bigendian", "readonly", "unaligned", "0d", "numpy"}
+)
 
 KINDS: tuple[str, ...] = tuple(dict.fromkeys([*_ANY, *_ARRAY, *_SCALAR]))
 

@@ -81,7 +81,11 @@ def _same(a: Any, b: Any) -> bool:
 
     if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
         try:
-            return bool(np.array_equal(np.asarray(a), np.asarray(b), equal_nan=np.asarray(a).dtype.kind in "fc"))
+            return bool(
+                np.array_equal(
+                    np.asarray(a), np.asarray(b), equal_nan=np.asarray(a).dtype.kind in "fc"
+                )
+            )
         except TypeError:
             return bool(np.array_equal(np.asarray(a), np.asarray(b)))
     if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
@@ -89,7 +93,9 @@ def _same(a: Any, b: Any) -> bool:
     if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
         return True
     try:
-        return bool(a == b) if isinstance(a, (int, float, str, bytes, type(None), complex)) else True
+        return (
+            bool(a == b) if isinstance(a, (int, float, str, bytes, type(None), complex)) else True
+        )
     except Exception:
         return True
 
@@ -135,13 +141,21 @@ def _run(label: str, arg: str | None, kind: str, value: Any) -> dict[str, Any]:
     except BaseException as e:
         if isinstance(e, (KeyboardInterrupt, SystemExit)):
             raise
-        return {"status": "error", "type": type(e).__name__, "module": type(e).__module__,
-                "mro": [c.__name__ for c in type(e).__mro__], "message": str(e)[:500],
-                "seconds": time.perf_counter() - t0}
-    r: dict[str, Any] = {"status": "ok", "seconds": time.perf_counter() - t0,
-                         "nonfinite": _nonfinite(result),
-                         "input_max": _hostile.max_abs(args[arg]) if arg is not None else 0.0,
-                         "modified": [k for k in args if not _same(args[k], before[k])]}
+        return {
+            "status": "error",
+            "type": type(e).__name__,
+            "module": type(e).__module__,
+            "mro": [c.__name__ for c in type(e).__mro__],
+            "message": str(e)[:500],
+            "seconds": time.perf_counter() - t0,
+        }
+    r: dict[str, Any] = {
+        "status": "ok",
+        "seconds": time.perf_counter() - t0,
+        "nonfinite": _nonfinite(result),
+        "input_max": _hostile.max_abs(args[arg]) if arg is not None else 0.0,
+        "modified": [k for k in args if not _same(args[k], before[k])],
+    }
     if arg is not None and kind in _hostile.EQUIVALENT:
         try:
             base = case.call(_snapshot(case.args))
@@ -194,9 +208,14 @@ class Worker:
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(path))
         # in a scratch directory: callables given a hostile path (to_urdf(path="abc")) write there
         self._tmp = tempfile.TemporaryDirectory(prefix="mrkit-fuzz-")
-        self.proc = subprocess.Popen([sys.executable, str(Path(__file__)), "--worker"],
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     stderr=subprocess.DEVNULL, cwd=self._tmp.name, env=env)
+        self.proc = subprocess.Popen(
+            [sys.executable, str(Path(__file__)), "--worker"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            cwd=self._tmp.name,
+            env=env,
+        )
         ready = self._read(60.0)
         if ready is None or ready.get("status") != "ready":
             raise RuntimeError(f"fuzz worker did not start: {ready}")

@@ -74,8 +74,7 @@ DOCUMENTED_INFINITE = {
 #: Known defects not fixed yet, skipped with the reason (empty today; keep it empty):
 #: (callable, argument, hostile kind, class) patterns -> the fix that will remove them.
 #: Known hangs are not run (each would cost the whole timeout).
-KNOWN_ELSEWHERE: dict[tuple[str, str, str, str], str] = {
-}
+KNOWN_ELSEWHERE: dict[tuple[str, str, str, str], str] = {}
 
 
 def classify(label: str, arg: str | None, kind: str, res: dict[str, Any]) -> str:
@@ -94,8 +93,12 @@ def classify(label: str, arg: str | None, kind: str, res: dict[str, Any]) -> str
         return "modified"
     if res.get("equivalent_ok") is False:
         return "wrong"
-    if (res["nonfinite"] and label not in DOCUMENTED_INFINITE
-            and res["input_max"] < 1e150 and kind not in ("nan", "inf", "-inf")):
+    if (
+        res["nonfinite"]
+        and label not in DOCUMENTED_INFINITE
+        and res["input_max"] < 1e150
+        and kind not in ("nan", "inf", "-inf")
+    ):
         return "nonfinite"
     return "ok"
 
@@ -104,20 +107,29 @@ def known(label: str, arg: str | None, kind: str, cls: str) -> str | None:
     if os.environ.get("MRKIT_FUZZ_NO_SKIP"):  # raw counts, every call run
         return None
     for (pl, pa, pk, pc), why in KNOWN_ELSEWHERE.items():
-        if (fnmatch.fnmatchcase(label, pl) and fnmatch.fnmatchcase(arg or "", pa)
-                and fnmatch.fnmatchcase(kind, pk) and pc == cls):
+        if (
+            fnmatch.fnmatchcase(label, pl)
+            and fnmatch.fnmatchcase(arg or "", pa)
+            and fnmatch.fnmatchcase(kind, pk)
+            and pc == cls
+        ):
             return why
     return None
 
 
 def _drawn(base: Any) -> st.SearchStrategy[Any]:
     """Random replacements for an argument whose valid value is ``base``."""
-    junk = st.one_of(st.none(), st.text(max_size=3), st.binary(max_size=3), st.booleans(),
-                     st.complex_numbers())
+    junk = st.one_of(
+        st.none(), st.text(max_size=3), st.binary(max_size=3), st.booleans(), st.complex_numbers()
+    )
     if isinstance(base, np.ndarray):
-        shapes = st.one_of(st.just(base.shape), hnp.array_shapes(min_dims=0, max_dims=3, max_side=7))
+        shapes = st.one_of(
+            st.just(base.shape), hnp.array_shapes(min_dims=0, max_dims=3, max_side=7)
+        )
         dtypes = st.sampled_from([np.float64, np.float64, np.float32, np.int64, np.complex128])
-        return st.one_of(hnp.arrays(dtypes, shapes), hnp.arrays(np.float64, st.just(base.shape)), junk)
+        return st.one_of(
+            hnp.arrays(dtypes, shapes), hnp.arrays(np.float64, st.just(base.shape)), junk
+        )
     if isinstance(base, (int, float, np.number)) and not isinstance(base, bool):
         return st.one_of(st.floats(), st.integers(-(2**70), 2**70), junk)
     return junk
@@ -154,11 +166,15 @@ class Tally:
 
     def report(self) -> str:
         lines = [f"base calls failing: {b}" for b in self.base_failures]
-        lines += [f"fuzz: {len(self.covered)} callables, {self.calls} calls, "
-                 f"{self.restarts} worker restarts"]
+        lines += [
+            f"fuzz: {len(self.covered)} callables, {self.calls} calls, "
+            f"{self.restarts} worker restarts"
+        ]
         lines += [f"  {k:16s} {v}" for k, v in sorted(self.counts.items())]
-        lines.append(f"  unclear fraction {self.counts['unclear'] / max(self.calls, 1):.2%} "
-                     f"(limit {UNCLEAR_LIMIT:.0%})")
+        lines.append(
+            f"  unclear fraction {self.counts['unclear'] / max(self.calls, 1):.2%} "
+            f"(limit {UNCLEAR_LIMIT:.0%})"
+        )
         slow = ", ".join(f"{k} {v:.1f}s" for k, v in self.seconds.most_common(8))
         lines.append(f"  slowest: {slow}")
         lines += [f"  known elsewhere: {v} ({w})" for w, v in self.known.items()]
@@ -200,8 +216,12 @@ def run_fuzz(examples: int = EXAMPLES) -> Tally:
 
         if examples > 0:
             # no example database even when run as a script (without tests/conftest.py)
-            settings(max_examples=examples, suppress_health_check=list(HealthCheck), deadline=None,
-                     database=None)(given(st.data())(draw))()
+            settings(
+                max_examples=examples,
+                suppress_health_check=list(HealthCheck),
+                deadline=None,
+                database=None,
+            )(given(st.data())(draw))()
     finally:
         worker.close()
     tally.restarts = worker.restarts
@@ -213,14 +233,18 @@ def test_fuzz_public_api() -> None:
     tally = run_fuzz()
     report = tally.report() + f"\n  ({time.perf_counter() - t0:.0f} s)"
     print(report)
-    assert not tally.base_failures, "base calls of the fuzz table fail:\n" + "\n".join(tally.base_failures)
+    assert not tally.base_failures, "base calls of the fuzz table fail:\n" + "\n".join(
+        tally.base_failures
+    )
     bad = {k: tally.counts[k] for k in FAILING if tally.counts[k]}
     assert not bad, report
     unclear = tally.counts["unclear"] / max(tally.calls, 1)
     assert unclear <= UNCLEAR_LIMIT, f"unclear errors: {unclear:.2%} of calls\n{report}"
 
 
-if __name__ == "__main__":  # a long run: MRKIT_FUZZ_EXAMPLES=20000 python tests/fuzz/test_fuzz_public_api.py
+if (
+    __name__ == "__main__"
+):  # a long run: MRKIT_FUZZ_EXAMPLES=20000 python tests/fuzz/test_fuzz_public_api.py
     settings.register_profile("script", derandomize=not os.environ.get("MRKIT_FUZZ_RANDOM"))
     settings.load_profile("script")
     print(run_fuzz().report())

@@ -42,8 +42,9 @@ def test_fk_and_jacobians_agree(seed):
 def test_accepts_lists_and_ints():
     M = [[1, 0, 0, 1], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
     S = [[0], [0], [1], [0], [0], [0]]
-    np.testing.assert_allclose(mr.FKinSpace(M, S, [1]), ref.FKinSpace(np.array(M), np.array(S), [1]),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        mr.FKinSpace(M, S, [1]), ref.FKinSpace(np.array(M), np.array(S), [1]), atol=1e-12
+    )
     out = mr.JacobianSpace(S, [0])
     assert out.dtype == np.float64 and out.shape == (6, 1)
 
@@ -79,15 +80,19 @@ def test_ik_reference_docstring_example_and_cap():
     Blist = np.array([[0, 0, -1, 2, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, 1, 0, 0, 0.1]]).T
     M = np.array([[-1, 0, 0, 0], [0, 1, 0, 6], [0, 0, -1, 2], [0, 0, 0, 1]])
     T = np.array([[0, 1, 0, -5], [1, 0, 0, 4], [0, 0, -1, 1.6858], [0, 0, 0, 1]])
-    for args in ((Blist, M, T, np.array([1.5, 2.5, 3]), 0.01, 0.001),
-                 # an impossible tolerance: both run the full 20 iterations and report failure
-                 (Blist, M, T, np.array([1.5, 2.5, 3]), 0.0, 0.0)):
+    for args in (
+        (Blist, M, T, np.array([1.5, 2.5, 3]), 0.01, 0.001),
+        # an impossible tolerance: both run the full 20 iterations and report failure
+        (Blist, M, T, np.array([1.5, 2.5, 3]), 0.0, 0.0),
+    ):
         th_ref, ok_ref = ref.IKinBody(*args)
         th, ok = mr.IKinBody(*args)
         assert ok == ok_ref
         np.testing.assert_allclose(th, th_ref, rtol=0, atol=1e-9)
     # zero iterations when the guess already satisfies the tolerances: the guess comes back
-    th, ok = mr.IKinBody(Blist, M, ref.FKinBody(M, Blist, [0.1, 0.2, 0.3]), [0.1, 0.2, 0.3], 1e-3, 1e-3)
+    th, ok = mr.IKinBody(
+        Blist, M, ref.FKinBody(M, Blist, [0.1, 0.2, 0.3]), [0.1, 0.2, 0.3], 1e-3, 1e-3
+    )
     assert ok and np.array_equal(th, [0.1, 0.2, 0.3])
 
 
@@ -95,7 +100,9 @@ def test_bad_input_names_argument_and_shape():
     M = np.eye(4)
     S = np.zeros((6, 3))
     S[2] = 1
-    with pytest.raises(ValueError, match=r"Slist: expected \(6, n\) with screw axes as columns, got \(7, 6\)"):
+    with pytest.raises(
+        ValueError, match=r"Slist: expected \(6, n\) with screw axes as columns, got \(7, 6\)"
+    ):
         mr.FKinSpace(M, np.zeros((7, 6)), np.zeros(6))
     with pytest.raises(ValueError, match=r"Blist: .*got \(3, 6\).*rows"):
         mr.JacobianBody(S.T, np.zeros(3))

@@ -83,8 +83,12 @@ CASES = {
     "MatrixLog6": lambda: (transform(),),
     "ProjectToSO3": lambda: (rotation() + RNG.normal(scale=0.05, size=(3, 3)),),
     "ProjectToSE3": lambda: (transform() + RNG.normal(scale=0.05, size=(4, 4)),),
-    "DistanceToSO3": lambda: (rotation() + RNG.normal(scale=10 ** RNG.uniform(-5, 0), size=(3, 3)),),
-    "DistanceToSE3": lambda: (transform() + RNG.normal(scale=10 ** RNG.uniform(-5, 0), size=(4, 4)),),
+    "DistanceToSO3": lambda: (
+        rotation() + RNG.normal(scale=10 ** RNG.uniform(-5, 0), size=(3, 3)),
+    ),
+    "DistanceToSE3": lambda: (
+        transform() + RNG.normal(scale=10 ** RNG.uniform(-5, 0), size=(4, 4)),
+    ),
     "TestIfSO3": lambda: (rotation() + RNG.normal(scale=10 ** RNG.uniform(-6, -2), size=(3, 3)),),
     "TestIfSE3": lambda: (transform() + RNG.normal(scale=10 ** RNG.uniform(-6, -2), size=(4, 4)),),
     "ad": lambda: (RNG.normal(size=6),),
@@ -113,8 +117,10 @@ def test_agrees_with_reference_on_random_inputs(name):
 
 def test_lists_and_int_arrays_are_accepted_like_the_reference():
     assert mr.VecToso3([1, 2, 3]).dtype == np.float64
-    same(mr.RpToTrans([[1, 0, 0], [0, 0, -1], [0, 1, 0]], [1, 2, 5]),
-         ref.RpToTrans(np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]]), [1, 2, 5]).astype(float))
+    same(
+        mr.RpToTrans([[1, 0, 0], [0, 0, -1], [0, 1, 0]], [1, 2, 5]),
+        ref.RpToTrans(np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]]), [1, 2, 5]).astype(float),
+    )
     same(mr.MatrixLog6(np.eye(4, dtype=int)), np.zeros((4, 4)))
 
 
@@ -231,7 +237,10 @@ def test_screw_to_axis_infinite_pitch_is_a_translation():
     same(mr.ScrewToAxis([1, 2, 3], [0, 0, 1], np.inf), np.array([0, 0, 0, 0, 0, 1.0]))
     same(mr.ScrewToAxis([1, 2, 3], [0, 0, 1], -np.inf), np.array([0, 0, 0, 0, 0, -1.0]))
     # A non-unit s is used as given, as in the reference (ScrewToAxis is linear in s).
-    same(mr.ScrewToAxis([1, 2, 3], [0, 0, 2], 0.5), ref.ScrewToAxis([1, 2, 3], [0, 0, 2], 0.5).astype(float))
+    same(
+        mr.ScrewToAxis([1, 2, 3], [0, 0, 2], 0.5),
+        ref.ScrewToAxis([1, 2, 3], [0, 0, 2], 0.5).astype(float),
+    )
 
 
 def test_matrices_off_the_group_are_rejected():

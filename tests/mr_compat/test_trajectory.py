@@ -62,7 +62,9 @@ def test_reference_docstring_examples() -> None:
             np.testing.assert_allclose(g, w, atol=1e-12)
     np.testing.assert_allclose(
         mr.JointTrajectory([1, 0, 0, 1, 1, 0.2, 0, 1], [1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1], 4, 6, 3),
-        ref.JointTrajectory([1, 0, 0, 1, 1, 0.2, 0, 1], [1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1], 4, 6, 3),
+        ref.JointTrajectory(
+            [1, 0, 0, 1, 1, 0.2, 0, 1], [1.2, 0.5, 0.6, 1.1, 2, 2, 0.9, 1], 4, 6, 3
+        ),
         atol=1e-12,
     )
 

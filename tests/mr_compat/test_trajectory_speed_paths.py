@@ -51,8 +51,15 @@ def test_pose_trajectories_on_every_sampler_branch(fn: str, angle: float, method
         indep = [Xs @ expm(L * s) for s in svals]
     else:
         L = np.real(logm(Xs[:3, :3].T @ Xe[:3, :3]))
-        indep = [np.block([[Xs[:3, :3] @ expm(L * s), (Xs[:3, 3] + s * (Xe[:3, 3] - Xs[:3, 3]))[:, None]],
-                           [np.zeros((1, 3)), np.ones((1, 1))]]) for s in svals]
+        indep = [
+            np.block(
+                [
+                    [Xs[:3, :3] @ expm(L * s), (Xs[:3, 3] + s * (Xe[:3, 3] - Xs[:3, 3]))[:, None]],
+                    [np.zeros((1, 3)), np.ones((1, 1))],
+                ]
+            )
+            for s in svals
+        ]
     for g, w in zip(got, indep):
         np.testing.assert_allclose(g, w, atol=1e-9, rtol=0)
     # The reference's exponentials treat rotations below its NearZero threshold (1e-6 rad) as
@@ -89,8 +96,13 @@ def test_joint_trajectory_sizes(method: int) -> None:
 def test_array_like_inputs_agree_with_float_arrays() -> None:
     a, b = [1, 0, 2], (0.5, 1.5, -1)
     want = mr.JointTrajectory(np.array(a, float), np.array(b, float), 2.0, 5, 3)
-    for x, y in [(a, b), (np.array(a), np.array(b)), (np.array([a, b], float).T[:, 0], b),
-                 (np.array(a, np.float32), list(b)), ([True, 0, 2], b)]:
+    for x, y in [
+        (a, b),
+        (np.array(a), np.array(b)),
+        (np.array([a, b], float).T[:, 0], b),
+        (np.array(a, np.float32), list(b)),
+        ([True, 0, 2], b),
+    ]:
         np.testing.assert_array_equal(mr.JointTrajectory(x, y, 2.0, 5, 3), want)
     Xs, Xe = pose([0.1, 0.2, 0.3], [1, 2, 3]), pose([0.4, -0.2, 0.1], [0, 1, 0])
     for fn in POSE_FNS:
@@ -155,7 +167,10 @@ def test_joint_trajectory_is_a_fresh_array() -> None:
 
 
 def test_time_scaling_return_types_and_clamping() -> None:
-    for f, g in [(mr.CubicTimeScaling, ref.CubicTimeScaling), (mr.QuinticTimeScaling, ref.QuinticTimeScaling)]:
+    for f, g in [
+        (mr.CubicTimeScaling, ref.CubicTimeScaling),
+        (mr.QuinticTimeScaling, ref.QuinticTimeScaling),
+    ]:
         for t in (0, 0.3, 1, 1.9, np.float64(1.2), np.array(0.7)):
             v = f(2, t)
             assert type(v) is float
@@ -174,12 +189,18 @@ def test_time_scaling_return_types_and_clamping() -> None:
 
 @pytest.mark.parametrize("fn", ["JointTrajectory", *POSE_FNS])
 def test_N_method_and_Tf_checks(fn: str) -> None:
-    args = ([0.0, 1.0], [1.0, 2.0]) if fn == "JointTrajectory" else (np.eye(4), pose([0, 0, 1], [1, 2, 3]))
+    args = (
+        ([0.0, 1.0], [1.0, 2.0])
+        if fn == "JointTrajectory"
+        else (np.eye(4), pose([0, 0, 1], [1, 2, 3]))
+    )
     f = getattr(mr, fn)
     for N in (4, 4.0, np.int64(4), np.float64(4.0)):
         assert len(f(*args, 1.0, N, 3)) == 4
     for N in (1, 0, -3, 4.5, True, "4"):
-        with pytest.raises(ValueError, match=r"^N: expected an integer number of points >= 2, got "):
+        with pytest.raises(
+            ValueError, match=r"^N: expected an integer number of points >= 2, got "
+        ):
             f(*args, 1.0, N, 3)
     with pytest.raises(ValueError, match=r"^N: .* points exceed the maximum array size"):
         f(*args, 1.0, 2**70, 3)
@@ -191,7 +212,9 @@ def test_N_method_and_Tf_checks(fn: str) -> None:
         for g, w in zip(f(*args, 1.0, 5, m), want):
             np.testing.assert_array_equal(g, w)
     for m in (0, 4, 7, "3", 3.5, True, None):
-        with pytest.raises(ValueError, match=r"^method: expected 3 \(cubic\) or 5 \(quintic\) time scaling, got "):
+        with pytest.raises(
+            ValueError, match=r"^method: expected 3 \(cubic\) or 5 \(quintic\) time scaling, got "
+        ):
             f(*args, 1.0, 5, m)
     for Tf in (0, -1.0):
         with pytest.raises(ValueError, match="duration must be positive"):
@@ -208,9 +231,13 @@ def test_N_method_and_Tf_checks(fn: str) -> None:
 
 
 def test_joint_vector_checks() -> None:
-    with pytest.raises(ValueError, match=r"^thetaend: expected the shape of thetastart \(2,\), got \(1,\)$"):
+    with pytest.raises(
+        ValueError, match=r"^thetaend: expected the shape of thetastart \(2,\), got \(1,\)$"
+    ):
         mr.JointTrajectory([0.0, 1.0], [1.0], 1.0, 3, 3)
-    with pytest.raises(ValueError, match=r"^thetaend: expected the shape of thetastart \(\), got \(\)$"):
+    with pytest.raises(
+        ValueError, match=r"^thetaend: expected the shape of thetastart \(\), got \(\)$"
+    ):
         mr.JointTrajectory(0.0, 1.0, 1.0, 3, 3)
     with pytest.raises(ValueError, match=r"\(1, 1\), got \(1, 1\)$"):
         mr.JointTrajectory([[0.0]], [[1.0]], 1.0, 3, 3)
@@ -229,7 +256,9 @@ def test_transform_checks(fn: str) -> None:
     bad = np.eye(4)
     bad[3, 0] = 0.5
     for a, b, name in [(bad, X, "Xstart"), (X, bad, "Xend")]:
-        with pytest.raises(ValueError, match=f"^{name}: not a rigid transform: DistanceToSE3 = 0.500"):
+        with pytest.raises(
+            ValueError, match=f"^{name}: not a rigid transform: DistanceToSE3 = 0.500"
+        ):
             f(a, b, 1.0, 3, 3)
     nan = np.eye(4)
     nan[0, 3] = np.nan

@@ -29,9 +29,16 @@ XD_NEXT = np.array([[0, 0, 1, 0.6], [0, 1, 0, 0], [-1, 0, 0, 0.3], [0, 0, 0, 1.0
 # The UR5 of book example 4.5 (body screw axes).
 W1, W2, L1, L2, H1, H2 = 0.109, 0.082, 0.425, 0.392, 0.089, 0.095
 UR5_M = np.array([[-1, 0, 0, L1 + L2], [0, 0, 1, W1 + W2], [0, 1, 0, H1 - H2], [0, 0, 0, 1]])
-UR5_B = np.array([[0, 1, 0, W1 + W2, 0, L1 + L2], [0, 0, 1, H2, -L1 - L2, 0],
-                  [0, 0, 1, H2, -L2, 0], [0, 0, 1, H2, 0, 0], [0, -1, 0, -W2, 0, 0],
-                  [0, 0, 1, 0, 0, 0]]).T
+UR5_B = np.array(
+    [
+        [0, 1, 0, W1 + W2, 0, L1 + L2],
+        [0, 0, 1, H2, -L1 - L2, 0],
+        [0, 0, 1, H2, -L2, 0],
+        [0, 0, 1, H2, 0, 0],
+        [0, -1, 0, -W2, 0, 0],
+        [0, 0, 1, 0, 0, 0],
+    ]
+).T
 UR5_S = np.asarray(ref.Adjoint(UR5_M)) @ UR5_B
 
 # The 3-joint chain of the reference's IKinBody/IKinSpace docstrings (book example 4.?).
@@ -66,6 +73,7 @@ def rounded_rotation(decimals, cos_min=-0.999, rng=RNG):
 
 # ---- poses typed with 3 decimals --------------------------------------------------------------
 
+
 def test_capstone_feedforward_terms_match_the_reference():
     def feedforward(m):
         vd = m.se3ToVec(m.MatrixLog6(m.TransInv(XD) @ XD_NEXT)) / 0.01
@@ -99,8 +107,9 @@ def test_three_decimal_poses_in_kinematics_and_trajectories():
     close(mr.FKinBody(m3, UR5_B, th), ref.FKinBody(m3, UR5_B, th))
     # The trajectories take the reference's log of Xstart^-1 Xend (the exact log differs by
     # up to 3e-5 on these not-quite-rotations).
-    poses = [X, XD] + [np.asarray(ref.RpToTrans(rounded_rotation(3, cos_min=-1.0), [1, 2, 3]))
-                       for _ in range(100)]
+    poses = [X, XD] + [
+        np.asarray(ref.RpToTrans(rounded_rotation(3, cos_min=-1.0), [1, 2, 3])) for _ in range(100)
+    ]
     for f in ("ScrewTrajectory", "CartesianTrajectory"):
         for a_pose, b_pose in itertools.pairwise(poses):
             got = getattr(mr, f)(a_pose, b_pose, 2.0, 5, 5)
@@ -114,10 +123,15 @@ def test_three_decimal_poses_in_kinematics_and_trajectories():
 def test_clearly_not_a_pose_is_refused_with_a_clear_message():
     with pytest.raises(ValueError, match=r"^R: not a rotation: determinant -1 \(a reflection"):
         mr.RotInv(np.diag([1.0, 1, -1]))
-    with pytest.raises(ValueError, match=r"^T: rotation block: not a rotation: determinant 0 "
-                                         r"\(the matrix is singular"):
+    with pytest.raises(
+        ValueError,
+        match=r"^T: rotation block: not a rotation: determinant 0 "
+        r"\(the matrix is singular",
+    ):
         mr.TransInv(np.diag([1.0, 0, 1, 1]))
-    with pytest.raises(ValueError, match=r"^R: not a rotation: DistanceToSO3 = 0\.070 exceeds 0\.05"):
+    with pytest.raises(
+        ValueError, match=r"^R: not a rotation: DistanceToSO3 = 0\.070 exceeds 0\.05"
+    ):
         mr.MatrixLog3(1.02 * np.eye(3))
     bad_last_row = X.copy()
     bad_last_row[3] = [0, 0, 0.1, 1]
@@ -149,6 +163,7 @@ def test_the_strict_api_still_refuses_three_decimal_rotations():
 
 
 # ---- vectors as columns -----------------------------------------------------------------------
+
 
 def _dyn_model():
     Mlist = [np.eye(4) for _ in range(4)]
@@ -208,13 +223,15 @@ def test_column_vectors_where_the_reference_takes_them(name, args, idx, layout):
     which = idx if layout == "all columns" else idx[:1]
     for i in which if layout != "all columns" else [None]:
         call = list(args)
-        for j in (which if i is None else [i]):
+        for j in which if i is None else [i]:
             call[j] = col(args[j])
         try:
             want = quiet(getattr(ref, name), *call)
         except Exception:
             continue
-        _same(getattr(mr, name)(*call), tuple(want) if isinstance(want, tuple) else np.asarray(want))
+        _same(
+            getattr(mr, name)(*call), tuple(want) if isinstance(want, tuple) else np.asarray(want)
+        )
         if name in {"FKinBody", "FKinSpace", "JacobianBody", "JacobianSpace"}:
             break
 
@@ -223,8 +240,10 @@ def test_column_and_row_layouts_of_euler_step_and_joint_trajectory():
     for shape in [(3, 1), (1, 3)]:
         args = [v.reshape(shape) for v in (T3, D3, DD3)]
         _same(mr.EulerStep(*args, 0.1), ref.EulerStep(*args, 0.1))
-    close(mr.JointTrajectory(T3, D3.reshape(1, 3), 2.0, 4, 3),
-          ref.JointTrajectory(T3, D3.reshape(1, 3), 2.0, 4, 3))
+    close(
+        mr.JointTrajectory(T3, D3.reshape(1, 3), 2.0, 4, 3),
+        ref.JointTrajectory(T3, D3.reshape(1, 3), 2.0, 4, 3),
+    )
     with pytest.raises(ValueError, match=r"dthetalist: expected the shape of thetalist \(3, 1\)"):
         mr.EulerStep(T3.reshape(3, 1), D3, DD3, 0.1)
 
@@ -238,13 +257,16 @@ def test_ik_takes_a_column_initial_guess():
 
 
 def test_wrong_vector_shapes_still_name_the_argument():
-    with pytest.raises(ValueError, match=r"^p: expected a 3-vector \(3,\) or a \(3, 1\) column, got \(1, 3\)"):
+    with pytest.raises(
+        ValueError, match=r"^p: expected a 3-vector \(3,\) or a \(3, 1\) column, got \(1, 3\)"
+    ):
         mr.RpToTrans(np.eye(3), [[1, 2, 3]])
     with pytest.raises(ValueError, match="^thetalist: expected"):
         mr.FKinBody(RRP_M, RRP_B, np.zeros((4, 1)))
 
 
 # ---- matrix logarithms of rounded rotations ---------------------------------------------------
+
 
 @pytest.mark.parametrize("decimals", [2, 3, 4])
 def test_matrix_logs_of_rounded_rotations_are_the_reference_formula(decimals):
@@ -284,6 +306,7 @@ def test_matrix_logs_stay_exact_at_the_hard_points():
 
 # ---- Newton-Raphson on rounded targets --------------------------------------------------------
 
+
 def ik_body_iterates(m, Blist, M, T, th0, eomg, ev):
     """A course-style IKinBody loop (what students write), counting its iterations."""
     th = np.array(th0, dtype=float)
@@ -306,7 +329,8 @@ def test_course_ik_loop_and_ikin_match_the_reference_on_rounded_targets(decimals
     rng = np.random.default_rng(100 + decimals)
     compared = 0
     cases = [(RRP_B, RRP_S, RRP_M, TH)] + [
-        (UR5_B, UR5_S, UR5_M, rng.uniform(-np.pi, np.pi, 6)) for _ in range(60)]
+        (UR5_B, UR5_S, UR5_M, rng.uniform(-np.pi, np.pi, 6)) for _ in range(60)
+    ]
     for B, S, M, thd in cases:
         T = np.round(np.asarray(ref.FKinBody(M, B, thd)), decimals)
         th0 = thd + rng.normal(scale=0.2, size=thd.size)
@@ -344,14 +368,17 @@ def _ur5_lists():
     return d.Mlist, d.Glist, d.Slist
 
 
-@pytest.mark.parametrize("name, call", [
-    ("eomg", lambda x: mr.IKinSpace(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], x, 1e-3)),
-    ("ev", lambda x: mr.IKinBody(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], 1e-3, x)),
-    ("dt", lambda x: mr.EulerStep([0.1], [0.2], [0.3], x)),
-    ("Tf", lambda x: mr.JointTrajectory([0.0], [1.0], x, 3, 3)),
-    ("Tf", lambda x: mr.ScrewTrajectory(np.eye(4), np.eye(4), x, 3, 5)),
-    ("Tf", lambda x: mr.QuinticTimeScaling(x, 0.5)),
-])
+@pytest.mark.parametrize(
+    "name, call",
+    [
+        ("eomg", lambda x: mr.IKinSpace(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], x, 1e-3)),
+        ("ev", lambda x: mr.IKinBody(np.eye(6)[:, :1], np.eye(4), np.eye(4), [0.0], 1e-3, x)),
+        ("dt", lambda x: mr.EulerStep([0.1], [0.2], [0.3], x)),
+        ("Tf", lambda x: mr.JointTrajectory([0.0], [1.0], x, 3, 3)),
+        ("Tf", lambda x: mr.ScrewTrajectory(np.eye(4), np.eye(4), x, 3, 5)),
+        ("Tf", lambda x: mr.QuinticTimeScaling(x, 0.5)),
+    ],
+)
 @pytest.mark.parametrize("bad", [None, "abc", {"a": 1}, 1 + 1j, np.ones(2), 10**400])
 def test_real_parameters_name_the_argument(name, call, bad):
     with pytest.raises((TypeError, ValueError), match=f"^{name}: expected a"):
@@ -369,7 +396,9 @@ def test_dropin_scalings_name_tf_and_n():
         mr.JointTrajectory([0.0], [1.0], 2.0, 3, np.array([3, 3]))
     # a huge N is refused before anything is allocated
     for N in (2**62, 10**9):
-        with pytest.raises(MemoryError, match=f"^N: {N} samples of 6 joint values exceed the limit"):
+        with pytest.raises(
+            MemoryError, match=f"^N: {N} samples of 6 joint values exceed the limit"
+        ):
             mr.JointTrajectory(np.zeros(6), np.ones(6), 2.0, N, 3)
 
 
@@ -403,15 +432,29 @@ def test_dropin_forward_dynamics_singular_or_overflowing_mass_matrix_names_the_l
 def test_inverse_dynamics_trajectory_names_the_users_matrices():
     Ml, Gl, Sl = _ur5_lists()
     z = np.zeros((4, 6))
-    call = lambda **kw: mr.InverseDynamicsTrajectory(  # noqa: E731
-        kw.get("th", z), kw.get("dth", z), kw.get("ddth", z), [0, 0, -9.8], kw.get("F", z), Ml, Gl, Sl)
-    np.testing.assert_allclose(call(), ref.InverseDynamicsTrajectory(z, z, z, [0, 0, -9.8], z, Ml, Gl, Sl),
-                               rtol=1e-12, atol=1e-12)
+    call = lambda **kw: mr.InverseDynamicsTrajectory(
+        kw.get("th", z),
+        kw.get("dth", z),
+        kw.get("ddth", z),
+        [0, 0, -9.8],
+        kw.get("F", z),
+        Ml,
+        Gl,
+        Sl,
+    )
+    np.testing.assert_allclose(
+        call(),
+        ref.InverseDynamicsTrajectory(z, z, z, [0, 0, -9.8], z, Ml, Gl, Sl),
+        rtol=1e-12,
+        atol=1e-12,
+    )
     with pytest.raises(TypeError, match="^thetamat: "):
         call(th="abc")
     with pytest.raises(ValueError, match=r"^thetamat: expected \(N, 6\) rows for the 6 screw axes"):
         call(th=np.zeros((4, 5)))
-    with pytest.raises(ValueError, match=r"^dthetamat: expected \(4, 6\), one row per row of thetamat"):
+    with pytest.raises(
+        ValueError, match=r"^dthetamat: expected \(4, 6\), one row per row of thetamat"
+    ):
         call(dth=np.zeros((3, 6)))
     with pytest.raises(ValueError, match="^ddthetamat: contains NaN"):
         call(ddth=np.full((4, 6), np.nan))

@@ -111,7 +111,9 @@ pub fn svd(
 ) -> Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
     ensure_finite(what, m.iter())?;
     if m.is_empty() {
-        return Err(MrError::numerical(format!("{what}: SVD of an empty matrix")));
+        return Err(MrError::numerical(format!(
+            "{what}: SVD of an empty matrix"
+        )));
     }
     m.try_svd(compute_u, compute_v, f64::EPSILON, SVD_MAX_ITERATIONS)
         .ok_or_else(|| MrError::numerical(format!("{what}: SVD did not converge")))

@@ -190,8 +190,7 @@ fn size_and_value_errors() {
         .is_err()
     );
     assert!(
-        jacobian_derivatives::jacobian_dot(&chain, false, &z, &[0.0; 4], &mut [0.0; 18])
-            .is_err()
+        jacobian_derivatives::jacobian_dot(&chain, false, &z, &[0.0; 4], &mut [0.0; 18]).is_err()
     );
     assert!(jacobian_derivatives::kinematic_hessian(&chain, true, &z, &mut [0.0; 17]).is_err());
 }

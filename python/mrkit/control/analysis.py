@@ -176,18 +176,24 @@ def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
             free = sorted(coeffs.free_symbols, key=str)
             cand = [x for x in free if x.name == "s"]
             if len(cand) != 1:
-                raise ValueError("s: give the polynomial variable when the expression has no symbol named 's'")
+                raise ValueError(
+                    "s: give the polynomial variable when the expression has no symbol named 's'"
+                )
             s = cand[0]
         return list(sp.Poly(sp.expand(coeffs), s).all_coeffs())
     if coeffs is None or isinstance(coeffs, (str, bytes)):
-        raise TypeError(f"coeffs: expected a sequence of coefficients or a SymPy polynomial, "
-                        f"got {type(coeffs).__name__}")
+        raise TypeError(
+            f"coeffs: expected a sequence of coefficients or a SymPy polynomial, "
+            f"got {type(coeffs).__name__}"
+        )
     try:
         flat = np.atleast_1d(np.asarray(coeffs, dtype=object))
     except ValueError:
         raise ValueError("coeffs: expected a flat sequence of coefficients") from None
     if flat.ndim != 1:
-        raise ValueError(f"coeffs: expected a flat sequence of coefficients, got shape {flat.shape}")
+        raise ValueError(
+            f"coeffs: expected a flat sequence of coefficients, got shape {flat.shape}"
+        )
     c = [_exact(x) for x in flat]
     if len(c) == 0:
         raise ValueError("coeffs: expected at least one coefficient")
@@ -236,7 +242,10 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
     width = n // 2 + 1
     row0 = [c[i] for i in range(0, n + 1, 2)]
     row1 = [c[i] for i in range(1, n + 1, 2)]
-    rows = [row0 + [sp.Integer(0)] * (width - len(row0)), row1 + [sp.Integer(0)] * (width - len(row1))]
+    rows = [
+        row0 + [sp.Integer(0)] * (width - len(row0)),
+        row1 + [sp.Integer(0)] * (width - len(row1)),
+    ]
     aux_polys: list[Any] = []
     x = sp.Symbol("s")
     if n == 0:
@@ -254,7 +263,9 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
             dA = sp.Poly(sp.diff(A, x), x).all_coeffs()
             new = [dA[i] for i in range(0, len(dA), 2)]
             rows[-1] = new + [sp.Integer(0)] * (width - len(new))
-            notes.append(f"row s^{power} was all zeros: replaced by the derivative of the auxiliary polynomial {A}")
+            notes.append(
+                f"row s^{power} was all zeros: replaced by the derivative of the auxiliary polynomial {A}"
+            )
             continue
         if not symbolic and sp.simplify(prev[0]) == 0:
             prev = [eps] + prev[1:]
@@ -276,12 +287,16 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
         # Sign as epsilon -> 0+: that of the leading term c epsilon**k (epsilon > 0).
         v = sp.simplify(e).as_leading_term(eps).subs(eps, 1) if e.has(eps) else e
         if v == 0:
-            raise RuntimeError("Routh-Hurwitz: first-column entry vanishes in the limit; cannot decide")
+            raise RuntimeError(
+                "Routh-Hurwitz: first-column entry vanishes in the limit; cannot decide"
+            )
         signs.append(1 if v > 0 else -1)
     changes = sum(1 for a, b in itertools.pairwise(signs) if a != b)
     # Roots on the imaginary axis: the real omega with p(j omega) = 0 (every symmetric pair the
     # auxiliary polynomials reveal is among them), plus the roots at the origin factored out above.
-    imag = zero_roots + _imaginary_axis_root_count(sp.Poly(sp.Add(*[a * x ** (n - i) for i, a in enumerate(c)]), x))
+    imag = zero_roots + _imaginary_axis_root_count(
+        sp.Poly(sp.Add(*[a * x ** (n - i) for i, a in enumerate(c)]), x)
+    )
     return RouthHurwitz(c, rows, first, changes, imag, aux_polys, notes)
 
 
@@ -317,13 +332,17 @@ def stable_gain_range(char_poly: Any, gain: Any, s: Any = None) -> Any:
     sp = _sympy()
     gain = _symbol("gain", gain)
     if not isinstance(char_poly, sp.Basic):
-        raise TypeError(f"char_poly: expected a SymPy polynomial in s, got {type(char_poly).__name__}")
+        raise TypeError(
+            f"char_poly: expected a SymPy polynomial in s, got {type(char_poly).__name__}"
+        )
     r = routh_hurwitz(char_poly, s)
     out = sp.Reals
     for e in r.first_column:
         e = sp.simplify(e)
         if e.free_symbols - {gain}:
-            raise ValueError(f"char_poly: only {gain} may be symbolic, found {e.free_symbols - {gain}}")
+            raise ValueError(
+                f"char_poly: only {gain} may be symbolic, found {e.free_symbols - {gain}}"
+            )
         if not e.free_symbols:
             if not e > 0:
                 return sp.S.EmptySet
@@ -365,13 +384,17 @@ class ErrorDynamics:
         try:
             vals = np.array([complex(x) for x in exact])
         except OverflowError:
-            raise ValueError(f"coeffs: a coefficient is too large for float64: {list(coeffs)!r:.80}") from None
+            raise ValueError(
+                f"coeffs: a coefficient is too large for float64: {list(coeffs)!r:.80}"
+            ) from None
         if np.any(vals.imag != 0) or not np.all(np.isfinite(vals.real)):
             raise ValueError(f"coeffs: expected finite real numbers, got {list(coeffs)}")
         if len(exact) < 2:
             raise ValueError("coeffs: error dynamics need order >= 1 (at least two coefficients)")
         if vals[0] == 0:
-            raise ValueError("coeffs: the leading coefficient (highest derivative) must be non-zero")
+            raise ValueError(
+                "coeffs: the leading coefficient (highest derivative) must be non-zero"
+            )
         f = _args.real("forcing", forcing)
         self._exact = exact
         self.coeffs = vals.real.astype(float)
@@ -379,15 +402,25 @@ class ErrorDynamics:
 
     # -- constructors -------------------------------------------------------------------------------
     @classmethod
-    def from_mass_spring_damper(cls, m: float, b: float, k: float, forcing: float = 0.0) -> ErrorDynamics:
+    def from_mass_spring_damper(
+        cls, m: float, b: float, k: float, forcing: float = 0.0
+    ) -> ErrorDynamics:
         """``m e'' + b e' + k e = forcing`` (book section 11.2.2.2, the mass-spring-damper analogy)."""
         m = _coef("m", m)
         _positive("m", m)
         return cls([m, _coef("b", b), _coef("k", k)], _args.real("forcing", forcing))
 
     @classmethod
-    def from_pid(cls, kp: float, ki: float = 0.0, kd: float = 0.0, *, mass: float = 1.0,
-                 damping: float = 0.0, disturbance: float = 0.0) -> ErrorDynamics:
+    def from_pid(
+        cls,
+        kp: float,
+        ki: float = 0.0,
+        kd: float = 0.0,
+        *,
+        mass: float = 1.0,
+        damping: float = 0.0,
+        disturbance: float = 0.0,
+    ) -> ErrorDynamics:
         """PID control of a joint ``m th'' + b th' = tau + d`` about a constant (or fed-forward) reference.
 
         The error dynamics are ``m e'' + (b + kd) e' + kp e + ki int(e) = -d``. With ``ki = 0``
@@ -405,7 +438,9 @@ class ErrorDynamics:
         return cls([mass, damping + kd, kp], -d)
 
     @classmethod
-    def from_velocity_control(cls, kp: float, ki: float = 0.0, reference_velocity: float = 0.0) -> ErrorDynamics:
+    def from_velocity_control(
+        cls, kp: float, ki: float = 0.0, reference_velocity: float = 0.0
+    ) -> ErrorDynamics:
         """Velocity-commanded joint ``th' = th_d' + kp e + ki int(e)`` or P control ``th' = kp e``.
 
         P control (``ki = 0``, no feedforward) of a reference moving at constant speed ``c``:
@@ -448,8 +483,11 @@ class ErrorDynamics:
         """Roots as exact SymPy numbers (radicals or ``CRootOf``), with multiplicity."""
         sp = _sympy()
         s = sp.Symbol("s")
-        return sp.Poly(self.polynomial(s), s).all_roots() if all(
-            x.is_rational for x in self._exact) else list(sp.Poly(self.polynomial(s), s).nroots())
+        return (
+            sp.Poly(self.polynomial(s), s).all_roots()
+            if all(x.is_rational for x in self._exact)
+            else list(sp.Poly(self.polynomial(s), s).nroots())
+        )
 
     def routh(self) -> RouthHurwitz:
         """The Routh-Hurwitz test on the characteristic polynomial (:func:`routh_hurwitz`)."""
@@ -463,7 +501,9 @@ class ErrorDynamics:
     # -- second-order quantities --------------------------------------------------------------------
     def _second_order(self, what: str) -> tuple[float, float, float]:
         if self.order != 2:
-            raise ValueError(f"{what} is defined for second-order error dynamics; this one has order {self.order}")
+            raise ValueError(
+                f"{what} is defined for second-order error dynamics; this one has order {self.order}"
+            )
         a2, a1, a0 = self.coeffs
         if a0 / a2 <= 0:
             raise ValueError(f"{what}: needs k/m > 0 (a restoring spring), got a0/a2 = {a0 / a2}")
@@ -506,7 +546,9 @@ class ErrorDynamics:
         """
         z = self.damping_ratio
         if z <= 0:
-            raise ValueError("overshoot: the error dynamics are not asymptotically stable (zeta <= 0)")
+            raise ValueError(
+                "overshoot: the error dynamics are not asymptotically stable (zeta <= 0)"
+            )
         return math.exp(-math.pi * z / math.sqrt(1.0 - z * z)) if z < 1 else 0.0
 
     @property
@@ -528,7 +570,9 @@ class ErrorDynamics:
     def steady_state_error(self) -> float:
         """``forcing / a_0`` for stable dynamics (the constant particular solution): 0 when homogeneous."""
         if not self.is_stable:
-            raise ValueError("steady_state_error: the error dynamics are not asymptotically stable, no steady state")
+            raise ValueError(
+                "steady_state_error: the error dynamics are not asymptotically stable, no steady state"
+            )
         return float(self.forcing / self.coeffs[-1])
 
     # -- responses ----------------------------------------------------------------------------------
@@ -542,7 +586,9 @@ class ErrorDynamics:
         B[-1] = self.forcing / self.coeffs[0]
         return A, B
 
-    def response(self, t: Any, initial: Sequence[float] | None = None, derivatives: int = 0) -> np.ndarray:
+    def response(
+        self, t: Any, initial: Sequence[float] | None = None, derivatives: int = 0
+    ) -> np.ndarray:
         """The error ``e(t)`` from initial conditions ``(e, e', ..., e^(n-1))`` (default ``(1, 0, ...)``).
 
         Exact up to rounding: ``x(t) = exp(A_aug t) x_aug(0)`` with the forcing folded into an
@@ -559,7 +605,9 @@ class ErrorDynamics:
         else:
             init = _args.array("initial", initial).ravel()
             if init.size != n:
-                raise ValueError(f"initial: expected {n} initial conditions (e, ..., e^({n - 1})), got {init.size}")
+                raise ValueError(
+                    f"initial: expected {n} initial conditions (e, ..., e^({n - 1})), got {init.size}"
+                )
             x0[:] = init
         derivatives = _args.count("derivatives", derivatives)
         if not 0 <= derivatives < n:
@@ -576,7 +624,9 @@ class ErrorDynamics:
         else:
             Z = expm(flat.reshape(-1, 1, 1) * Aug) @ z0
         if not np.all(np.isfinite(Z)):
-            raise ValueError(f"t: the response overflows float64 at times up to {np.abs(flat).max():g}")
+            raise ValueError(
+                f"t: the response overflows float64 at times up to {np.abs(flat).max():g}"
+            )
         X = Z[:, :n].reshape(t.shape + (n,))
         return X[..., 0] if derivatives == 0 else X[..., : derivatives + 1]
 
@@ -584,7 +634,9 @@ class ErrorDynamics:
         """The error response from ``e(0) = 1`` with the other initial derivatives zero."""
         return self.response(t)
 
-    def exact_settling_time(self, fraction: float = SETTLING_FRACTION, initial: Sequence[float] | None = None) -> float:
+    def exact_settling_time(
+        self, fraction: float = SETTLING_FRACTION, initial: Sequence[float] | None = None
+    ) -> float:
         """The last time ``|e(t) - e_ss|`` equals ``fraction * |e(0) - e_ss|`` (the true 2% settling time).
 
         Found by bracketing on a fine grid up to well past the envelope estimate and refining with
@@ -612,8 +664,10 @@ class ErrorDynamics:
             return 0.0
         i = int(outside[-1])
         if i == grid.size - 1:
-            raise RuntimeError(f"exact_settling_time: the response has not settled within the search "
-                               f"window (fraction = {fraction:g})")
+            raise RuntimeError(
+                f"exact_settling_time: the response has not settled within the search "
+                f"window (fraction = {fraction:g})"
+            )
         return float(brentq(f, grid[i], grid[i + 1], xtol=1e-14, rtol=1e-12))
 
     def transfer_function(self):  # type: ignore[no-untyped-def]
@@ -632,10 +686,15 @@ class ErrorDynamics:
             "stable": self.is_stable,
         }
         if self.is_stable:
-            out.update(settling_time=self.settling_time, steady_state_error=self.steady_state_error())
+            out.update(
+                settling_time=self.settling_time, steady_state_error=self.steady_state_error()
+            )
         if self.order == 2 and self.coeffs[2] / self.coeffs[0] > 0:
-            out.update(natural_frequency=self.natural_frequency, damping_ratio=self.damping_ratio,
-                       damped_natural_frequency=self.damped_natural_frequency)
+            out.update(
+                natural_frequency=self.natural_frequency,
+                damping_ratio=self.damping_ratio,
+                damped_natural_frequency=self.damped_natural_frequency,
+            )
             if self.is_stable:
                 out.update(overshoot=self.overshoot, damping=self.damping_kind)
         return out
@@ -663,7 +722,9 @@ def step_metrics(t: Any, e: Any, fraction: float = SETTLING_FRACTION) -> dict[st
     t = _args.array("t", t)
     e = _args.array("e", e)
     if t.shape != e.shape or t.ndim != 1 or t.size < 2:
-        raise ValueError(f"t, e: expected two 1-D arrays of equal length >= 2, got {t.shape} and {e.shape}")
+        raise ValueError(
+            f"t, e: expected two 1-D arrays of equal length >= 2, got {t.shape} and {e.shape}"
+        )
     ess = float(e[-1])
     d0 = float(e[0]) - ess
     if d0 == 0:
@@ -671,7 +732,11 @@ def step_metrics(t: Any, e: Any, fraction: float = SETTLING_FRACTION) -> dict[st
     past = -(e - ess) * np.sign(d0)
     overshoot = max(0.0, float(np.max(past))) / abs(d0)
     outside = np.nonzero(np.abs(e - ess) > fraction * abs(d0))[0]
-    ts = float(t[outside[-1] + 1]) if outside.size and outside[-1] + 1 < t.size else (0.0 if not outside.size else math.inf)
+    ts = (
+        float(t[outside[-1] + 1])
+        if outside.size and outside[-1] + 1 < t.size
+        else (0.0 if not outside.size else math.inf)
+    )
     return {"steady_state_error": ess, "overshoot": overshoot, "settling_time": ts}
 
 
@@ -709,9 +774,15 @@ def damping_ratio_from_overshoot(overshoot: float) -> float:
     return -lm / math.sqrt(math.pi**2 + lm * lm)
 
 
-def second_order_gains(*, settling_time: float | None = None, damping_ratio: float | None = None,
-                       natural_frequency: float | None = None, overshoot: float | None = None,
-                       mass: float = 1.0, damping: float = 0.0) -> PDGains:
+def second_order_gains(
+    *,
+    settling_time: float | None = None,
+    damping_ratio: float | None = None,
+    natural_frequency: float | None = None,
+    overshoot: float | None = None,
+    mass: float = 1.0,
+    damping: float = 0.0,
+) -> PDGains:
     """PD gains giving ``mass e'' + (damping + kd) e' + kp e = 0`` a chosen ``zeta`` and ``omega_n``.
 
     Give the damping ratio directly or through ``overshoot``, and the speed through
@@ -727,33 +798,48 @@ def second_order_gains(*, settling_time: float | None = None, damping_ratio: flo
     damping = _args.real("damping", damping)
     if (damping_ratio is None) == (overshoot is None):
         raise ValueError("damping_ratio, overshoot: give exactly one of them")
-    z = _positive("damping_ratio", damping_ratio) if damping_ratio is not None else damping_ratio_from_overshoot(overshoot)  # type: ignore[arg-type]
+    z = (
+        _positive("damping_ratio", damping_ratio)
+        if damping_ratio is not None
+        else damping_ratio_from_overshoot(overshoot)  # type: ignore[arg-type]
+    )
     if (natural_frequency is None) == (settling_time is None):
         raise ValueError("natural_frequency, settling_time: give exactly one of them")
-    wn = (_positive("natural_frequency", natural_frequency) if natural_frequency is not None
-          else _ratio(BOOK_SETTLING_FACTOR, z * _positive("settling_time", settling_time)))  # type: ignore[arg-type]
+    wn = (
+        _positive("natural_frequency", natural_frequency)
+        if natural_frequency is not None
+        else _ratio(BOOK_SETTLING_FACTOR, z * _positive("settling_time", settling_time))
+    )  # type: ignore[arg-type]
     kp, kd = mass * wn * wn, 2.0 * z * wn * mass - damping
     if not (math.isfinite(kp) and math.isfinite(kd)):
-        raise ValueError(f"settling_time, natural_frequency, damping_ratio, mass: the gains overflow "
-                         f"float64 (omega_n = {wn:g}, mass = {mass:g})")
+        raise ValueError(
+            f"settling_time, natural_frequency, damping_ratio, mass: the gains overflow "
+            f"float64 (omega_n = {wn:g}, mass = {mass:g})"
+        )
     return PDGains(kp=kp, kd=kd)
 
 
 def _ratio(a: float, b: float) -> float:
     """a / b for the gain formulas; an underflowed denominator is a ValueError naming the inputs."""
     if b == 0.0 or not math.isfinite(a / b):
-        raise ValueError(f"settling_time, damping_ratio: zeta t_s = {b:g} is too small "
-                         "(the natural frequency overflows)")
+        raise ValueError(
+            f"settling_time, damping_ratio: zeta t_s = {b:g} is too small "
+            "(the natural frequency overflows)"
+        )
     return a / b
 
 
-def critically_damped_gains(settling_time: float, mass: float = 1.0, damping: float = 0.0) -> PDGains:
+def critically_damped_gains(
+    settling_time: float, mass: float = 1.0, damping: float = 0.0
+) -> PDGains:
     """``kp``, ``kd`` for critically damped error dynamics with the book's 2% settling time.
 
     Both roots at ``s = -4 / t_s``: ``kp = mass (4/t_s)^2``, ``kd = 2 mass (4/t_s) - damping``
     (exercise 11.5(c): ``t_s = 0.1 s`` gives ``kp = 1600``, ``kd = 80``).
     """
-    return second_order_gains(settling_time=settling_time, damping_ratio=1.0, mass=mass, damping=damping)
+    return second_order_gains(
+        settling_time=settling_time, damping_ratio=1.0, mass=mass, damping=damping
+    )
 
 
 def pi_velocity_gains(settling_time: float, damping_ratio: float = 1.0) -> PDGains:
@@ -767,7 +853,9 @@ def pi_velocity_gains(settling_time: float, damping_ratio: float = 1.0) -> PDGai
     return second_order_gains(settling_time=settling_time, damping_ratio=damping_ratio)
 
 
-def pid_gains_from_poles(poles: Sequence[complex], mass: float = 1.0, damping: float = 0.0) -> PIDGains:
+def pid_gains_from_poles(
+    poles: Sequence[complex], mass: float = 1.0, damping: float = 0.0
+) -> PIDGains:
     """PID gains placing the three roots of ``mass s^3 + (damping + kd) s^2 + kp s + ki`` at ``poles``.
 
     Examples
@@ -832,11 +920,15 @@ def _all_roots(P: Any) -> list[Any]:
     except (NotImplementedError, sp.PolynomialError):
         r = sp.roots(P, multiple=True)
         if len(r) != P.degree():
-            raise RuntimeError(f"root_locus_events: cannot find the roots of {P.as_expr()} exactly") from None
+            raise RuntimeError(
+                f"root_locus_events: cannot find the roots of {P.as_expr()} exactly"
+            ) from None
         return [sp.simplify(x) for x in r]
 
 
-def root_locus_events(char_poly: Any, gain: Any, s: Any, gain_range: tuple[Any, Any] = (0, None)) -> RootLocusEvents:
+def root_locus_events(
+    char_poly: Any, gain: Any, s: Any, gain_range: tuple[Any, Any] = (0, None)
+) -> RootLocusEvents:
     """Exact special points of the root locus of ``char_poly(s, gain)`` as ``gain`` varies.
 
     * Double roots (roots meeting, e.g. leaving or joining the real axis): the discriminant of the
@@ -884,8 +976,14 @@ def root_locus_events(char_poly: Any, gain: Any, s: Any, gain_range: tuple[Any, 
             continue
         pk = _poly_in(p.subs(K, k), s)
         g = sp.gcd(pk, pk.diff(s))
-        for r in sorted(set(_all_roots(sp.Poly(g, s))), key=sp.default_sort_key) if g.degree() > 0 else []:
-            doubles.append(LocusPoint("double root", k, sp.simplify(r), roots_at(k), bool(sp.im(r) == 0)))
+        for r in (
+            sorted(set(_all_roots(sp.Poly(g, s))), key=sp.default_sort_key)
+            if g.degree() > 0
+            else []
+        ):
+            doubles.append(
+                LocusPoint("double root", k, sp.simplify(r), roots_at(k), bool(sp.im(r) == 0))
+            )
     # Remove repeated points (a triple root shows up in gcd as a double root of g).
     seen: set[tuple[Any, Any]] = set()
     uniq = []
@@ -909,7 +1007,9 @@ def root_locus_events(char_poly: Any, gain: Any, s: Any, gain_range: tuple[Any, 
             continue
         if not (ww.is_real and ww >= 0 and in_range(kk)):
             continue
-        crossings.append(LocusPoint("imaginary-axis crossing", kk, sp.I * ww, roots_at(kk), ww == 0))
+        crossings.append(
+            LocusPoint("imaginary-axis crossing", kk, sp.I * ww, roots_at(kk), ww == 0)
+        )
     crossings.sort(key=lambda c: float(c.gain))
     try:
         stable = stable_gain_range(p, K, s).intersect(sp.Interval.open(lo, hi))
@@ -967,7 +1067,9 @@ def _poles(poles: Any) -> np.ndarray:
     if a.dtype.kind == "O":
         for v in a.ravel():
             if isinstance(v, (bool, np.bool_)) or not isinstance(v, (Number, np.number)):
-                raise TypeError(f"poles: expected numbers, got {'None' if v is None else type(v).__name__}")
+                raise TypeError(
+                    f"poles: expected numbers, got {'None' if v is None else type(v).__name__}"
+                )
     elif a.dtype.kind not in "iufc":
         raise TypeError(f"poles: expected numbers, got an array of dtype {a.dtype}")
     p = a.astype(complex).ravel()
@@ -987,8 +1089,13 @@ def _axes(ax: Any):  # type: ignore[no-untyped-def]
     return fig, fig.add_subplot(1, 1, 1)
 
 
-def plot_step_response(systems: ErrorDynamics | Sequence[ErrorDynamics], t: Any = None,
-                       labels: Sequence[str] | None = None, ax: Any = None, band: bool = True):  # type: ignore[no-untyped-def]
+def plot_step_response(
+    systems: ErrorDynamics | Sequence[ErrorDynamics],
+    t: Any = None,
+    labels: Sequence[str] | None = None,
+    ax: Any = None,
+    band: bool = True,
+):  # type: ignore[no-untyped-def]
     """Plot the error step responses of one or more error dynamics; returns the matplotlib Figure.
 
     ``band`` draws the 2% settling band around each steady state.
@@ -1014,8 +1121,9 @@ def plot_step_response(systems: ErrorDynamics | Sequence[ErrorDynamics], t: Any 
     return fig
 
 
-def plot_root_locus(char_poly: Any, gain: Any, s: Any, gains: Any, ax: Any = None,
-                    events: bool = True):  # type: ignore[no-untyped-def]
+def plot_root_locus(
+    char_poly: Any, gain: Any, s: Any, gains: Any, ax: Any = None, events: bool = True
+):  # type: ignore[no-untyped-def]
     """Plot the root locus of ``char_poly`` over ``gains``, marking meeting points and axis crossings."""
     g, loci = root_locus(char_poly, gain, s, gains)
     fig, ax = _axes(ax)
@@ -1025,10 +1133,19 @@ def plot_root_locus(char_poly: Any, gain: Any, s: Any, gains: Any, ax: Any = Non
     if events:
         ev = root_locus_events(char_poly, gain, s, (float(g.min()), float(g.max())))
         for p in ev.double_roots:
-            ax.plot(p.point_value.real, p.point_value.imag, "o", label=f"roots meet, {gain} = {p.gain_value:.6g}")
+            ax.plot(
+                p.point_value.real,
+                p.point_value.imag,
+                "o",
+                label=f"roots meet, {gain} = {p.gain_value:.6g}",
+            )
         for p in ev.crossings:
-            ax.plot([p.point_value.real] * 2, [p.point_value.imag, -p.point_value.imag], "s",
-                    label=f"imaginary axis, {gain} = {p.gain_value:.6g}")
+            ax.plot(
+                [p.point_value.real] * 2,
+                [p.point_value.imag, -p.point_value.imag],
+                "s",
+                label=f"imaginary axis, {gain} = {p.gain_value:.6g}",
+            )
     ax.axvline(0.0, color="k", lw=0.5)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("Re(s)")

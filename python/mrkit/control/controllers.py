@@ -113,7 +113,9 @@ def _apply(k: _F, x: _F) -> _F:
 
 def _model(model: Any, name: str = "model") -> Any:
     if not isinstance(model, _core.OpenChain):
-        raise TypeError(f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}")
+        raise TypeError(
+            f"{name}: expected an OpenChain with mass properties, got {type(model).__name__}"
+        )
     try:
         model.mass_matrix(np.zeros(model.dof))
     except ValueError as e:
@@ -252,8 +254,20 @@ class _JointTorque(Controller):
         dtd = ref.dtheta if ref.dtheta is not None else np.zeros(n)
         ddtd = ref.ddtheta if ref.ddtheta is not None else np.zeros(n)
         eint = self._integral(t, td - state.theta)
-        return _core.control_joint(self.model, self.kind, state.theta, state.dtheta, eint, td, dtd,
-                                   ddtd, self.kp, self.ki, self.kd, self.g)
+        return _core.control_joint(
+            self.model,
+            self.kind,
+            state.theta,
+            state.dtheta,
+            eint,
+            td,
+            dtd,
+            ddtd,
+            self.kp,
+            self.ki,
+            self.kd,
+            self.g,
+        )
 
 
 class JointPID(_JointTorque):
@@ -382,8 +396,9 @@ class _TaskTorque(Controller):
         h = self.model.rnea(th, dth, np.zeros_like(th), g=self.g)
         return J, Lam, h, _dj_dtheta(J, dth)
 
-    def _motion(self, t: float, state: State, ref: ReferenceSample, kp: _F, ki: _F, kd: _F,
-                who: str) -> tuple[_F, _F, _F, _F]:
+    def _motion(
+        self, t: float, state: State, ref: ReferenceSample, kp: _F, ki: _F, kd: _F, who: str
+    ) -> tuple[_F, _F, _F, _F]:
         """(a, X_err, V_err, X^-1 X_d): the commanded body acceleration of eq. 11.37."""
         X = self.model.fk(state.theta)
         xe, Xbd = _x_err(X, _need(ref, "X", who))
@@ -427,7 +442,9 @@ class ForceControl(Controller):
     measured wrench the end-effector applies to the environment (``state.wrench``), in {b}.
     Add ``kv`` (velocity damping, ``- J_b^T Kv V_b``) to damp motion when not in contact."""
 
-    def __init__(self, model: Any, kfp: Any, kfi: Any = 0.0, kv: Any = 0.0, g: ArrayLike = _G) -> None:
+    def __init__(
+        self, model: Any, kfp: Any, kfi: Any = 0.0, kv: Any = 0.0, g: ArrayLike = _G
+    ) -> None:
         super().__init__()
         self.model = _model(model)
         self.kfp = check_gain("Kfp", kfp, 6, matrix=True)
@@ -458,8 +475,17 @@ class HybridMotionForce(_TaskTorque):
     control eq. 11.50 does, makes the commanded force the applied one at rest).
     """
 
-    def __init__(self, model: Any, constraints: Any, kp: Any, ki: Any, kd: Any, kfp: Any,
-                 kfi: Any = 0.0, g: ArrayLike = _G) -> None:
+    def __init__(
+        self,
+        model: Any,
+        constraints: Any,
+        kp: Any,
+        ki: Any,
+        kd: Any,
+        kfp: Any,
+        kfi: Any = 0.0,
+        g: ArrayLike = _G,
+    ) -> None:
         super().__init__(model, g)
         A = _args.array("constraints", constraints)
         raw = np.asarray(constraints)
@@ -531,4 +557,3 @@ class Impedance(_TaskTorque):
         a, xe, ve, _ = self._motion(t, state, ref, z, z, z, "Impedance")
         f = Lam @ (a - djdq) + _apply(self.K, xe) + _apply(self.B, ve)
         return np.asarray(J.T @ f + h, dtype=float)
-

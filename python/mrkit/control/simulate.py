@@ -63,15 +63,19 @@ __all__ = ["Reference", "SimulationLog", "simulate"]
 def _rows(name: str, a: Any, width: int | None, N: int | None) -> _F:
     x = _args.array(name, a)
     if x.ndim == 1 and width is not None and width != 1 and x.shape[0] == width:
-        raise ValueError(f"{name}: expected (N, {width}) rows, one per time step, got shape {x.shape}")
+        raise ValueError(
+            f"{name}: expected (N, {width}) rows, one per time step, got shape {x.shape}"
+        )
     if x.ndim == 1:
         x = x[:, None]
     if x.ndim != 2 or (width is not None and x.shape[1] != width):
         w = width if width is not None else "n"
         raise ValueError(f"{name}: expected (N, {w}) rows, one per time step, got shape {x.shape}")
     if N is not None and x.shape[0] != N:
-        raise ValueError(f"{name}: has {x.shape[0]} rows but the reference has {N} samples "
-                         "(the trajectories must have the same length)")
+        raise ValueError(
+            f"{name}: has {x.shape[0]} rows but the reference has {N} samples "
+            "(the trajectories must have the same length)"
+        )
     return x
 
 
@@ -103,10 +107,12 @@ class Reference:
         if self.theta is not None:
             self.theta = _rows("theta", self.theta, None, None)
             N, n = self.theta.shape
-            self.dtheta = (np.zeros((N, n)) if self.dtheta is None
-                           else _rows("dtheta", self.dtheta, n, N))
-            self.ddtheta = (np.zeros((N, n)) if self.ddtheta is None
-                            else _rows("ddtheta", self.ddtheta, n, N))
+            self.dtheta = (
+                np.zeros((N, n)) if self.dtheta is None else _rows("dtheta", self.dtheta, n, N)
+            )
+            self.ddtheta = (
+                np.zeros((N, n)) if self.ddtheta is None else _rows("ddtheta", self.ddtheta, n, N)
+            )
         if self.X is not None:
             X = _args.array("X", self.X)
             if X.ndim != 3 or X.shape[1:] != (4, 4):
@@ -129,8 +135,13 @@ class Reference:
         return self._N
 
     @classmethod
-    def joint(cls, theta: ArrayLike, dt: float | None = None, dtheta: ArrayLike | None = None,
-              ddtheta: ArrayLike | None = None) -> Reference:
+    def joint(
+        cls,
+        theta: ArrayLike,
+        dt: float | None = None,
+        dtheta: ArrayLike | None = None,
+        ddtheta: ArrayLike | None = None,
+    ) -> Reference:
         """A joint reference; with ``dt`` and no derivatives they are taken by central
         differences (``numpy.gradient``)."""
         th = _rows("theta", theta, None, None)
@@ -160,8 +171,16 @@ class Reference:
 
         def at(a: _F | None) -> _F | None:
             return None if a is None else a[k]
-        return ReferenceSample(at(self.theta), at(self.dtheta), at(self.ddtheta), at(self.X),
-                               at(self.V), at(self.dV), at(self.F))
+
+        return ReferenceSample(
+            at(self.theta),
+            at(self.dtheta),
+            at(self.ddtheta),
+            at(self.X),
+            at(self.V),
+            at(self.dV),
+            at(self.F),
+        )
 
 
 @dataclass
@@ -189,6 +208,7 @@ class SimulationLog:
     def plot(self, **kw: Any) -> Any:
         """:func:`mrkit.control.plot_tracking` of this log."""
         from .plot import plot_tracking
+
         return plot_tracking(self, **kw)
 
 
@@ -208,12 +228,23 @@ def _progress_bar(enabled: bool | None, N: int) -> Any:
     return tqdm(total=N, desc="simulate", unit="step", disable=not enabled)
 
 
-def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
-             theta0: ArrayLike | None = None, dtheta0: ArrayLike | None = None,
-             g: ArrayLike = (0.0, 0.0, -9.81), f_tip: ArrayLike | None = None,
-             environment: Callable[[float, _F, _F], ArrayLike] | None = None,
-             tau_limit: ArrayLike | float | None = None, method: str = "rk4", substeps: int = 1,
-             progress: bool | None = None, _force_callback: bool = False) -> SimulationLog:
+def simulate(
+    chain: Any,
+    controller: Any,
+    reference: Reference,
+    dt: float,
+    *,
+    theta0: ArrayLike | None = None,
+    dtheta0: ArrayLike | None = None,
+    g: ArrayLike = (0.0, 0.0, -9.81),
+    f_tip: ArrayLike | None = None,
+    environment: Callable[[float, _F, _F], ArrayLike] | None = None,
+    tau_limit: ArrayLike | float | None = None,
+    method: str = "rk4",
+    substeps: int = 1,
+    progress: bool | None = None,
+    _force_callback: bool = False,
+) -> SimulationLog:
     """Simulate ``chain`` (the true robot) under ``controller`` along ``reference``.
 
     Parameters
@@ -250,10 +281,14 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     ((301, 1), True)
     """
     if not isinstance(chain, _core.OpenChain):
-        raise TypeError(f"chain: expected an OpenChain with mass properties, got {type(chain).__name__}")
+        raise TypeError(
+            f"chain: expected an OpenChain with mass properties, got {type(chain).__name__}"
+        )
     _args.callable_("controller", controller)
     if not isinstance(reference, Reference):
-        raise TypeError(f"reference: expected a mrkit.control.Reference, got {type(reference).__name__}")
+        raise TypeError(
+            f"reference: expected a mrkit.control.Reference, got {type(reference).__name__}"
+        )
     dt = _check_dt(dt)
     substeps = _args.count("substeps", substeps, minimum=1, maximum=10**6)
     method = _args.choice("method", method, ("rk4", "euler", "semi_implicit_euler"))
@@ -263,8 +298,10 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
     N = len(reference)
     gv = _args.vector("g", g, 3)
     if reference.theta is not None and reference.theta.shape[1] != n:
-        raise ValueError(f"reference: its theta has {reference.theta.shape[1]} joint values per "
-                         f"sample but the chain has {n} joints")
+        raise ValueError(
+            f"reference: its theta has {reference.theta.shape[1]} joint values per "
+            f"sample but the chain has {n} joints"
+        )
     if theta0 is None:
         if reference.theta is None:
             raise ValueError("theta0: required when the reference has no joint part")
@@ -278,7 +315,9 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
         lim = _args.array("tau_limit", tau_limit, finite=False)
         lim = np.full(n, float(lim)) if lim.ndim == 0 else lim
         if lim.shape != (n,):
-            raise ValueError(f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}")
+            raise ValueError(
+                f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}"
+            )
         if np.any(~(lim > 0)):
             raise ValueError(f"tau_limit: limits must be positive (inf for none), got {lim}")
     t = np.arange(N + 1, dtype=np.float64) * dt
@@ -287,16 +326,59 @@ def simulate(chain: Any, controller: Any, reference: Reference, dt: float, *,
         joint = reference.theta is not None and not _force_callback
         # Exact classes only: a subclass may override __call__, which the Rust loop would ignore.
         if joint and type(controller) in (ComputedTorque, JointPID, PDGravity):
-            return _simulate_fast(chain, controller, reference, dt, th0, dth0, gv, ft,
-                                  environment, lim, method, int(substeps), bar, t)
+            return _simulate_fast(
+                chain,
+                controller,
+                reference,
+                dt,
+                th0,
+                dth0,
+                gv,
+                ft,
+                environment,
+                lim,
+                method,
+                int(substeps),
+                bar,
+                t,
+            )
         if joint and type(controller) is JointVelocityPI and controller.n == n:
-            return _simulate_joint_velocity(controller, reference, dt, th0, dth0, ft,
-                                            environment, bar, t)
+            return _simulate_joint_velocity(
+                controller, reference, dt, th0, dth0, ft, environment, bar, t
+            )
         if type(controller) in _TASK_LAWS and not _force_callback:
-            return _simulate_task(chain, controller, reference, dt, th0, dth0, gv, ft,
-                                  environment, lim, method, int(substeps), bar, t)
-        return _simulate_callback(chain, controller, reference, dt, th0, dth0, gv, ft,
-                                  environment, lim, method, int(substeps), bar, t)
+            return _simulate_task(
+                chain,
+                controller,
+                reference,
+                dt,
+                th0,
+                dth0,
+                gv,
+                ft,
+                environment,
+                lim,
+                method,
+                int(substeps),
+                bar,
+                t,
+            )
+        return _simulate_callback(
+            chain,
+            controller,
+            reference,
+            dt,
+            th0,
+            dth0,
+            gv,
+            ft,
+            environment,
+            lim,
+            method,
+            int(substeps),
+            bar,
+            t,
+        )
     finally:
         if bar is not None:
             bar.close()
@@ -309,29 +391,85 @@ def _joint_rows(ref: Reference) -> tuple[_F, _F, _F]:
     return ref.theta, ref.dtheta, ref.ddtheta
 
 
-def _simulate_fast(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
-                   ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
-                   bar: Any, t: _F) -> SimulationLog:
+def _simulate_fast(
+    chain: Any,
+    c: Any,
+    ref: Reference,
+    dt: float,
+    th0: _F,
+    dth0: _F,
+    g: _F,
+    ft: _F | None,
+    env: Any,
+    lim: _F | None,
+    method: str,
+    substeps: int,
+    bar: Any,
+    t: _F,
+) -> SimulationLog:
     """The joint torque controllers in one Rust call (``_core.simulate_joint_control``)."""
     th_d, dth_d, ddth_d = _joint_rows(ref)
     d = _core.simulate_joint_control(
-        chain, c.model, c.kind, c.kp, c.ki, c.kd, th0, dth0, th_d, dth_d, ddth_d,
-        dt, g, c.g, f_tip=ft, tau_limit=lim, method=method, substeps=substeps,
-        progress=_reporter(bar), environment=env)
-    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
-                         error=d["error"], derror=d["derror"], wrench=d.get("wrench"))
+        chain,
+        c.model,
+        c.kind,
+        c.kp,
+        c.ki,
+        c.kd,
+        th0,
+        dth0,
+        th_d,
+        dth_d,
+        ddth_d,
+        dt,
+        g,
+        c.g,
+        f_tip=ft,
+        tau_limit=lim,
+        method=method,
+        substeps=substeps,
+        progress=_reporter(bar),
+        environment=env,
+    )
+    return SimulationLog(
+        t=t,
+        theta=d["theta"],
+        dtheta=d["dtheta"],
+        tau=d["tau"],
+        error=d["error"],
+        derror=d["derror"],
+        wrench=d.get("wrench"),
+    )
 
 
-def _simulate_joint_velocity(c: Any, ref: Reference, dt: float, th0: _F, dth0: _F,
-                             ft: _F | None, env: Any, bar: Any, t: _F) -> SimulationLog:
+def _simulate_joint_velocity(
+    c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, ft: _F | None, env: Any, bar: Any, t: _F
+) -> SimulationLog:
     """:class:`~mrkit.control.JointVelocityPI` in one Rust call
     (``_core.simulate_joint_velocity``)."""
     th_d, dth_d, _ = _joint_rows(ref)
     d = _core.simulate_joint_velocity(
-        c.kp, c.ki, th0, dth0, th_d, dth_d, dt, feedforward=bool(c.feedforward),
-        f_tip=ft, progress=_reporter(bar), environment=env)
-    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
-                         error=d["error"], derror=d["derror"], wrench=d.get("wrench"))
+        c.kp,
+        c.ki,
+        th0,
+        dth0,
+        th_d,
+        dth_d,
+        dt,
+        feedforward=bool(c.feedforward),
+        f_tip=ft,
+        progress=_reporter(bar),
+        environment=env,
+    )
+    return SimulationLog(
+        t=t,
+        theta=d["theta"],
+        dtheta=d["dtheta"],
+        tau=d["tau"],
+        error=d["error"],
+        derror=d["derror"],
+        wrench=d.get("wrench"),
+    )
 
 
 _TASK_LAWS: dict[type, tuple[str, tuple[tuple[str, str], ...]]] = {
@@ -339,8 +477,10 @@ _TASK_LAWS: dict[type, tuple[str, tuple[tuple[str, str], ...]]] = {
     TaskVelocityPI: ("velocity_pi", (("kp", "kp"), ("ki", "ki"))),
     TaskComputedTorque: ("computed_torque", (("kp", "kp"), ("ki", "ki"), ("kd", "kd"))),
     ForceControl: ("force", (("kfp", "kfp"), ("kfi", "kfi"), ("kv", "kv"))),
-    HybridMotionForce: ("hybrid", (("kp", "kp"), ("ki", "ki"), ("kd", "kd"), ("kfp", "kfp"),
-                                   ("kfi", "kfi"))),
+    HybridMotionForce: (
+        "hybrid",
+        (("kp", "kp"), ("ki", "ki"), ("kd", "kd"), ("kfp", "kfp"), ("kfi", "kfi")),
+    ),
     Impedance: ("impedance", (("stiffness", "K"), ("damping", "B"))),
 }
 
@@ -357,9 +497,22 @@ def _reporter(bar: Any) -> Callable[[int], None] | None:
     return report
 
 
-def _simulate_task(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
-                   ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
-                   bar: Any, t: _F) -> SimulationLog:
+def _simulate_task(
+    chain: Any,
+    c: Any,
+    ref: Reference,
+    dt: float,
+    th0: _F,
+    dth0: _F,
+    g: _F,
+    ft: _F | None,
+    env: Any,
+    lim: _F | None,
+    method: str,
+    substeps: int,
+    bar: Any,
+    t: _F,
+) -> SimulationLog:
     """The task-space laws in one Rust call (``_core.simulate_task_control``)."""
     law, names = _TASK_LAWS[type(c)]
     if hasattr(c, "reset"):
@@ -368,19 +521,58 @@ def _simulate_task(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0:
     model = c.chain if isinstance(c, TaskVelocityPI) else c.model
     g_model = getattr(c, "g", g)
     d = _core.simulate_task_control(
-        chain, model, law, gains, th0, dth0, dt, g, g_model, X=ref.X, V=ref.V, dV=ref.dV,
-        F=ref.F, theta_d=ref.theta, dtheta_d=ref.dtheta,
-        constraints=getattr(c, "A", None), f_tip=ft, environment=env, tau_limit=lim,
-        method=method, substeps=substeps, progress=_reporter(bar))
+        chain,
+        model,
+        law,
+        gains,
+        th0,
+        dth0,
+        dt,
+        g,
+        g_model,
+        X=ref.X,
+        V=ref.V,
+        dV=ref.dV,
+        F=ref.F,
+        theta_d=ref.theta,
+        dtheta_d=ref.dtheta,
+        constraints=getattr(c, "A", None),
+        f_tip=ft,
+        environment=env,
+        tau_limit=lim,
+        method=method,
+        substeps=substeps,
+        progress=_reporter(bar),
+    )
     if hasattr(c, "last_error"):
         c.last_error = d["last_error"]
-    return SimulationLog(t=t, theta=d["theta"], dtheta=d["dtheta"], tau=d["tau"],
-                         error=d["error"], derror=d.get("derror"), wrench=d.get("wrench"))
+    return SimulationLog(
+        t=t,
+        theta=d["theta"],
+        dtheta=d["dtheta"],
+        tau=d["tau"],
+        error=d["error"],
+        derror=d.get("derror"),
+        wrench=d.get("wrench"),
+    )
 
 
-def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, g: _F,
-                       ft: _F | None, env: Any, lim: _F | None, method: str, substeps: int,
-                       bar: Any, t: _F) -> SimulationLog:
+def _simulate_callback(
+    chain: Any,
+    c: Any,
+    ref: Reference,
+    dt: float,
+    th0: _F,
+    dth0: _F,
+    g: _F,
+    ft: _F | None,
+    env: Any,
+    lim: _F | None,
+    method: str,
+    substeps: int,
+    bar: Any,
+    t: _F,
+) -> SimulationLog:
     n = th0.shape[0]
     N = len(ref)
     if hasattr(c, "reset"):
@@ -407,7 +599,9 @@ def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, d
         state = State(th.copy(), dth.copy(), w.copy() if wrench is not None else None)
         u = np.asarray(c(tk, state, rk), dtype=float)
         if u.shape != (n,) or not np.all(np.isfinite(u)):
-            raise ValueError(f"controller: returned {u!r} at t = {tk}; expected ({n},) finite values")
+            raise ValueError(
+                f"controller: returned {u!r} at t = {tk}; expected ({n},) finite values"
+            )
         if ref.theta is not None:
             err[k] = rk.theta - th  # type: ignore[operator]
             derr[k] = rk.dtheta - dth  # type: ignore[index, operator]
@@ -419,27 +613,32 @@ def _simulate_callback(chain: Any, c: Any, ref: Reference, dt: float, th0: _F, d
                 th = th + dt * u
             dth = u
             if not np.all(np.isfinite(th)):
-                raise RuntimeError(f"closed-loop simulation diverged at step {k + 1} of {N} "
-                                   f"(t = {tk + dt:.6f} s): the joint values became non-finite")
+                raise RuntimeError(
+                    f"closed-loop simulation diverged at step {k + 1} of {N} "
+                    f"(t = {tk + dt:.6f} s): the joint values became non-finite"
+                )
         else:
             if lim is not None:
                 u = np.clip(u, -lim, lim)
             tau[k] = u
             if env is None:
                 fk = None if ft is None else ft[k][None]
-                ths, dths = chain.simulate(th, dth, u[None], dt, method=method, substeps=substeps,
-                                           g=g, f_tip=fk)
+                ths, dths = chain.simulate(
+                    th, dth, u[None], dt, method=method, substeps=substeps, g=g, f_tip=fk
+                )
                 th, dth = ths[-1], dths[-1]
             else:
                 for s in range(substeps):
                     ws = np.asarray(env(tk + s * h, th, dth), dtype=float)
-                    ths, dths = chain.simulate(th, dth, u[None], h, method=method, g=g,
-                                               f_tip=ws[None])
+                    ths, dths = chain.simulate(
+                        th, dth, u[None], h, method=method, g=g, f_tip=ws[None]
+                    )
                     th, dth = ths[-1], dths[-1]
         if wrench is not None:
             wrench[k] = w
         theta[k + 1], dtheta[k + 1] = th, dth
         if bar is not None:
             bar.update(1)
-    return SimulationLog(t=t, theta=theta, dtheta=dtheta, tau=tau, error=err, derror=derr,
-                         wrench=wrench)
+    return SimulationLog(
+        t=t, theta=theta, dtheta=dtheta, tau=tau, error=err, derror=derr, wrench=wrench
+    )

@@ -15,7 +15,17 @@ from ._registry import OMITTED, PARTS, Omitted, Part, Result, evaluate, to_json_
 
 CHAPTERS = (2, 3, 4, 5, 6, 8, 9, 11)
 
-__all__ = ["CHAPTERS", "OMITTED", "PARTS", "Omitted", "Part", "Result", "evaluate", "load", "to_json_value"]
+__all__ = [
+    "CHAPTERS",
+    "OMITTED",
+    "PARTS",
+    "Omitted",
+    "Part",
+    "Result",
+    "evaluate",
+    "load",
+    "to_json_value",
+]
 
 
 def load() -> dict[str, Part]:

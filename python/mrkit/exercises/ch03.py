@@ -73,7 +73,13 @@ def ex_3_4a() -> Answer:
     return {"S_c": S_c, "S_c_se3": se3.hat(S_c)}
 
 
-@part("3.4b", "Twist V_c for theta_dot = sqrt(2)", book={"V_c": [0, 1, 1, 3, 10, 10]}, rtol=0, atol=1e-9)
+@part(
+    "3.4b",
+    "Twist V_c for theta_dot = sqrt(2)",
+    book={"V_c": [0, 1, 1, 3, 10, 10]},
+    rtol=0,
+    atol=1e-9,
+)
 def ex_3_4b() -> Answer:
     return {"V_c": spatial.screw_axis(**_S34) * np.sqrt(2.0)}
 
@@ -93,7 +99,12 @@ def ex_3_4c() -> Answer:
     "3.4d",
     "T_cc' = exp([S_c] pi/2)",
     book={
-        "T_cc": [[0, -0.71, 0.71, 2.12], [0.71, 0.5, 0.5, 12.61], [-0.71, 0.5, 0.5, 9.61], [0, 0, 0, 1]]
+        "T_cc": [
+            [0, -0.71, 0.71, 2.12],
+            [0.71, 0.5, 0.5, 12.61],
+            [-0.71, 0.5, 0.5, 9.61],
+            [0, 0, 0, 1],
+        ]
     },
     rtol=0,
     atol=5e-3,  # printed to two decimals
@@ -154,7 +165,13 @@ def ex_3_10a() -> Answer:
     return {"S_a": spatial.screw_axis(q=[0, 0, 0], s=[0, 0, 1], h=5.0)}
 
 
-@part("3.10b", "Machine screw: S_b = [Ad_T_ba] S_a", book={"S_b": [0, 1, 0, 0, 5, -3]}, rtol=0, atol=1e-12)
+@part(
+    "3.10b",
+    "Machine screw: S_b = [Ad_T_ba] S_a",
+    book={"S_b": [0, 1, 0, 0, 5, -3]},
+    rtol=0,
+    atol=1e-12,
+)
 def ex_3_10b() -> Answer:
     S_a = spatial.screw_axis(q=[0, 0, 0], s=[0, 0, 1], h=5.0)
     return {"S_b": spatial.twist_change_frame(se3.inverse(_T_ab_310), S_a)}
@@ -281,7 +298,9 @@ def ex_3_13a() -> Answer:
     return {"T_tq": _T_tq, "T_tc": _T_tc, "T_tm": _T_tc @ T_cm}
 
 
-@part("3.13b", "Park: the quadcopter's position in {c}", book={"p_cq": [-3, 1, 3]}, rtol=0, atol=1e-12)
+@part(
+    "3.13b", "Park: the quadcopter's position in {c}", book={"p_cq": [-3, 1, 3]}, rtol=0, atol=1e-12
+)
 def ex_3_13b() -> Answer:
     return {"p_cq": (se3.inverse(_T_tc) @ _T_tq)[:3, 3]}  # T_cq = T_tc^-1 T_tq
 
@@ -318,7 +337,13 @@ def ex_3_14a() -> Answer:
     return {"V_q": V_q, "V_t": spatial.twist_change_frame(_T_tq_314, V_q)}
 
 
-@part("3.14b", "Quadcopter twist in the house frame", book={"V_h": [0, 0, 1, -5, -10, 1]}, rtol=0, atol=1e-12)
+@part(
+    "3.14b",
+    "Quadcopter twist in the house frame",
+    book={"V_h": [0, 0, 1, -5, -10, 1]},
+    rtol=0,
+    atol=1e-12,
+)
 def ex_3_14b() -> Answer:
     V_t = ex_3_14a()["V_t"]
     return {"V_h": spatial.twist_change_frame(se3.inverse(_T_th_314), V_t)}  # [Ad_T_ht] V_t

@@ -41,7 +41,10 @@ def ex_6_3a() -> Answer:
     # A 7R arm positioning a frame in SE(3) (6 dof) is redundant by 7 - 6 = 1: a reachable
     # target generically has a one-parameter family of solutions.
     redundancy = wam("right").dof - 6
-    return {"redundancy": redundancy, "solutions": "infinitely many" if redundancy > 0 else "finitely many"}
+    return {
+        "redundancy": redundancy,
+        "solutions": "infinitely many" if redundancy > 0 else "finitely many",
+    }
 
 
 @part(
@@ -63,7 +66,10 @@ def ex_6_3b() -> Answer:
         "reachable": bool(r.converged),
         "closest_position_error": r.position_error,
         "shoulder_to_wrist": np.linalg.norm(wrist - LEFT_SHOULDER),
-        "shoulder_to_wrist_range": [np.linalg.norm(u) - np.linalg.norm(f), np.linalg.norm(u) + np.linalg.norm(f)],
+        "shoulder_to_wrist_range": [
+            np.linalg.norm(u) - np.linalg.norm(f),
+            np.linalg.norm(u) + np.linalg.norm(f),
+        ],
     }
 
 

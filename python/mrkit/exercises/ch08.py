@@ -60,7 +60,10 @@ def _S(expr: str) -> Any:
     """A printed expression in the symbols of exercise 8.1."""
     sp, _ = _sym()
     s = _rp()
-    names = {str(v): v for v in (*s["q"], *s["dq"], *s["ddq"], s["L1"], s["m1"], s["m2"], s["I1"], s["I2"], s["g"])}
+    names = {
+        str(v): v
+        for v in (*s["q"], *s["dq"], *s["ddq"], s["L1"], s["m1"], s["m2"], s["I1"], s["I2"], s["g"])
+    }
     return sp.sympify(expr, locals=names)
 
 
@@ -106,7 +109,9 @@ def ex_8_1b() -> Answer:
 @part(
     "8.1c",
     "RP robot: kinetic energies",
-    book=_printed(K1="(I1 + m1*L1**2)*dtheta1**2/2", K2="((I2 + m2*theta2**2)*dtheta1**2 + m2*dtheta2**2)/2"),
+    book=_printed(
+        K1="(I1 + m1*L1**2)*dtheta1**2/2", K2="((I2 + m2*theta2**2)*dtheta1**2 + m2*dtheta2**2)/2"
+    ),
 )
 def ex_8_1c() -> Answer:
     s = _rp()
@@ -143,7 +148,12 @@ def ex_8_1e() -> Answer:
     s = _rp()
     (_, t2), (d1, _) = s["q"], s["dq"]
     eom = ms.lagrangian_dynamics(s["m2"] * t2**2 * d1**2 / 2, s["q"], s["dq"], s["ddq"])
-    return {"tau1": eom.tau[0], "tau2": eom.tau[1], "tau1_terms": _labelled(eom, 0), "tau2_terms": _labelled(eom, 1)}
+    return {
+        "tau1": eom.tau[0],
+        "tau2": eom.tau[1],
+        "tau1_terms": _labelled(eom, 0),
+        "tau2_terms": _labelled(eom, 1),
+    }
 
 
 @cache
@@ -164,7 +174,13 @@ def _rp_eom() -> Any:
 )
 def ex_8_1f() -> Answer:
     eom = _rp_eom()
-    return {"M": eom.M, "c": eom.c, "g": eom.g, "coriolis": eom.coriolis, "centripetal": eom.centripetal}
+    return {
+        "M": eom.M,
+        "c": eom.c,
+        "g": eom.g,
+        "coriolis": eom.coriolis,
+        "centripetal": eom.centripetal,
+    }
 
 
 def _rp_numeric(expr: Any, **values: float) -> Any:
@@ -186,7 +202,10 @@ def ex_8_1g() -> Answer:
     # M is diagonal: the ellipse's semi-axes are M11 = I1 + I2 + m1 L1^2 + m2 theta2^2 (along tau1)
     # and M22 = m2 (along tau2). It widens along tau1 as theta2 grows.
     M = _rp_numeric(_rp_eom().M)
-    return {"theta2": list(_THETA2_G), "semi_axes": [np.diag(np.asarray(M(0.0, t2), float)) for t2 in _THETA2_G]}
+    return {
+        "theta2": list(_THETA2_G),
+        "semi_axes": [np.diag(np.asarray(M(0.0, t2), float)) for t2 in _THETA2_G],
+    }
 
 
 def _lambda_rp() -> Any:
@@ -228,7 +247,11 @@ def plot_8_1g() -> Any:
     ax = fig.add_subplot()
     for t2 in _THETA2_G:
         _ellipse_axes(ax, np.asarray(M(0.0, t2), float), f"theta2 = {t2}")
-    ax.set(xlabel="tau1", ylabel="tau2", title="8.1(g): M(theta) ddtheta for |ddtheta| = 1\n(all parameters 1; axes not to scale)")
+    ax.set(
+        xlabel="tau1",
+        ylabel="tau2",
+        title="8.1(g): M(theta) ddtheta for |ddtheta| = 1\n(all parameters 1; axes not to scale)",
+    )
     return _finish(fig, ax)
 
 
@@ -241,7 +264,11 @@ def plot_8_1h() -> Any:
     ax = fig.add_subplot()
     for t2 in (0.75, 1.0, 2.0, 4.0):
         _ellipse_axes(ax, np.asarray(Lam(0.0, t2), float), f"theta2 = {t2}")
-    ax.set(xlabel="f_x", ylabel="f_y", title="8.1(h): Lambda(theta) (ddx2, ddy2) for unit accelerations, theta1 = 0\n(all parameters 1; axes not to scale)")
+    ax.set(
+        xlabel="f_x",
+        ylabel="f_y",
+        title="8.1(h): Lambda(theta) (ddx2, ddy2) for unit accelerations, theta1 = 0\n(all parameters 1; axes not to scale)",
+    )
     return _finish(fig, ax)
 
 
@@ -279,7 +306,11 @@ _L83 = "m*dtheta1*dtheta2*cos(theta2)"
 @part(
     "8.3a",
     "Torques of the Lagrangian component L1 = m dtheta1 dtheta2 cos(theta2)",
-    book=_printed(_S83, tau1="m*ddtheta2*cos(theta2) - m*dtheta2**2*sin(theta2)", tau2="m*ddtheta1*cos(theta2)"),
+    book=_printed(
+        _S83,
+        tau1="m*ddtheta2*cos(theta2) - m*dtheta2**2*sin(theta2)",
+        tau2="m*ddtheta1*cos(theta2)",
+    ),
 )
 def ex_8_3a() -> Answer:
     eom = _eom_of(_L83, True)
@@ -289,7 +320,8 @@ def ex_8_3a() -> Answer:
 @part(
     "8.3b",
     "M1, c1, g1 of the component L1",
-    book=_printed(_S83,
+    book=_printed(
+        _S83,
         M=[["0", "m*cos(theta2)"], ["m*cos(theta2)", "0"]],
         c=[["-m*dtheta2**2*sin(theta2)"], ["0"]],
         g=[["0"], ["0"]],
@@ -363,7 +395,8 @@ _K89 = (
 @part(
     "8.9",
     "Quadcopter with a pendulum: kinetic and potential energy, Lagrangian",
-    book=_printed(_S89,
+    book=_printed(
+        _S89,
         K=_K89,
         P="m_q*y_q/2 + m_r*(y_q + l*sin(theta_r))/2",
         L=_K89 + " - m_q*y_q/2 + m_r*(y_q + l*sin(theta_r))/2",
@@ -382,7 +415,12 @@ def ex_8_9() -> Answer:
     xr, yr = xq + l * sp.cos(thr), yq + l * sp.sin(thr)
     dxr = sp.diff(xr, xq) * dxq + sp.diff(xr, thr) * dthr
     dyr = sp.diff(yr, yq) * dyq + sp.diff(yr, thr) * dthr
-    K = mq * (dxq**2 + dyq**2) / 2 + Iq * dthq**2 / 2 + mr * (dxr**2 + dyr**2) / 2 + Ir * dthr**2 / 2
+    K = (
+        mq * (dxq**2 + dyq**2) / 2
+        + Iq * dthq**2 / 2
+        + mr * (dxr**2 + dyr**2) / 2
+        + Ir * dthr**2 / 2
+    )
     P = mq * g * yq + mr * g * yr
     return {"K": K, "P": P, "L": K - P}
 

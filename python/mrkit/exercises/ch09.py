@@ -103,7 +103,9 @@ def _plot_poses(kind: str) -> Any:
 
     tr = _trajectories()
     t = np.linspace(0.0, T_TOTAL, 201)
-    fine = getattr(trajectory, f"{kind}_trajectory")(X_START, X_END, trajectory.cubic(T_TOTAL), t).poses
+    fine = getattr(trajectory, f"{kind}_trajectory")(
+        X_START, X_END, trajectory.cubic(T_TOTAL), t
+    ).poses
     coarse = tr[kind].poses
     fig = Figure(figsize=(10, 4))
     ax1, ax2 = fig.subplots(1, 2)
@@ -115,7 +117,9 @@ def _plot_poses(kind: str) -> Any:
         ax2.plot(t, w_fine[:, k], color=f"C{k}", label=f"omega_hat theta {k + 1}")
         ax2.plot(tr["t"], w_coarse[:, k], "o", color=f"C{k}", ms=4)
     ax1.set(xlabel="t (s)", ylabel="position (m)", title=f"9.1: {kind} trajectory, (x, y, z)")
-    ax2.set(xlabel="t (s)", ylabel="rad", title=f"9.1: {kind} trajectory, exponential coordinates of R")
+    ax2.set(
+        xlabel="t (s)", ylabel="rad", title=f"9.1: {kind} trajectory, exponential coordinates of R"
+    )
     for ax in (ax1, ax2):
         ax.grid(True, alpha=0.3)
         ax.legend()
@@ -145,9 +149,13 @@ def ex_9_2() -> Answer:
     # The cubic 3 (t/2)^2 - 2 (t/2)^3 (T = 2) gives s(1) = 1/2, sdot(1) = 3/4, sddot(1) = 0.
     cubic = trajectory.cubic(2.0)
     start = cubic.evaluate(1.0)  # (s, sdot, sddot) at t = 1
+
     # Rows d^k/dt^k (a0 + a1 t + ... + a5 t^5) at t = 1 and t = 2, k = 0, 1, 2, as the exercise asks.
     def row(t: float, k: int) -> list[float]:
-        return [float(np.prod(np.arange(j - k + 1, j + 1))) * t ** (j - k) if j >= k else 0.0 for j in range(6)]
+        return [
+            float(np.prod(np.arange(j - k + 1, j + 1))) * t ** (j - k) if j >= k else 0.0
+            for j in range(6)
+        ]
 
     A = np.array([row(1, 0), row(2, 0), row(1, 1), row(2, 1), row(1, 2), row(2, 2)])
     b = np.array([start[0], 1.0, start[1], 0.0, start[2], 0.0])  # at rest at s = 1 at t = 2
@@ -158,14 +166,24 @@ def ex_9_2() -> Answer:
         trajectory.polynomial(1.0, 2.0, start, [1.0, 0.0, 0.0]),
     )
     t = np.array([1.0, 1.25, 1.5, 1.75, 2.0])
-    return {"coefficients": a, "start_at_1": start, "t": t, "s": s(t), "s_from_coefficients": np.polyval(a[::-1], t)}
+    return {
+        "coefficients": a,
+        "start_at_1": start,
+        "t": t,
+        "s": s(t),
+        "s_from_coefficients": np.polyval(a[::-1], t),
+    }
 
 
 omit("9.3", "the four time scalings are given only by a figure (Figure 9.1)")
 omit("9.4", "a sketch of a bounded-jerk time scaling")
 
 
-@part("9.5", "The first trapezoidal segment s = a t^2 / 2 as sdot(s)", book=lambda: _sym95("sqrt(2*a*s)"))
+@part(
+    "9.5",
+    "The first trapezoidal segment s = a t^2 / 2 as sdot(s)",
+    book=lambda: _sym95("sqrt(2*a*s)"),
+)
 def ex_9_5() -> Answer:
     import sympy as sp
 
@@ -227,11 +245,16 @@ def plot_9_6b() -> Any:
     # In the (s, sdot) plane the state moves along (sdot, sddot): the cone spans sddot in [L, U].
     h = 0.05
     for sdd, lab in ((mc.L, f"L = {mc.L:g}"), (mc.U, f"U = {mc.U:g}")):
-        ax.annotate("", (s0 + h * sd0, sd0 + h * sdd), (s0, sd0), arrowprops=dict(arrowstyle="->", lw=1.5))
+        ax.annotate(
+            "", (s0 + h * sd0, sd0 + h * sdd), (s0, sd0), arrowprops=dict(arrowstyle="->", lw=1.5)
+        )
         ax.text(s0 + 1.05 * h * sd0, sd0 + 1.05 * h * sdd, lab)
     fan = np.linspace(mc.L, mc.U, 30)
     ax.fill(
-        np.r_[s0, s0 + h * sd0 * np.ones_like(fan)], np.r_[sd0, sd0 + h * fan], alpha=0.3, label="motion cone"
+        np.r_[s0, s0 + h * sd0 * np.ones_like(fan)],
+        np.r_[sd0, sd0 + h * fan],
+        alpha=0.3,
+        label="motion cone",
     )
     ax.plot(s0, sd0, "ko")
     ax.set(xlim=(0.4, 0.7), ylim=(0.9, 2.4), xlabel="s", ylabel="sdot",

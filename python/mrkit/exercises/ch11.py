@@ -31,8 +31,11 @@ def ex_11_1a() -> Answer:
     return {"omega_n": sol[wn], "zeta": sp.simplify(sol[zeta])}
 
 
-omit("11.1b", "the roots of A-E are given only by a figure (Figure 11.1); orderings are checked "
-     "with roots placed as the text describes in tests/test_exercises_ch11_analysis.py")
+omit(
+    "11.1b",
+    "the roots of A-E are given only by a figure (Figure 11.1); orderings are checked "
+    "with roots placed as the text describes in tests/test_exercises_ch11_analysis.py",
+)
 omit("11.2b", "a drawing of a better error response")
 
 
@@ -59,7 +62,13 @@ def ex_11_2a() -> Answer:
     "e^(5) + 2 e^(4) + e^(3) + 2 e'' + 4 e' + 2 e = 0: homogeneous? stable?",
     book={
         "homogeneous": True,
-        "roots": [-np.sqrt(2), -1, -1, complex(0.63, 1.09), complex(0.63, -1.09)],  # sorted as computed
+        "roots": [
+            -np.sqrt(2),
+            -1,
+            -1,
+            complex(0.63, 1.09),
+            complex(0.63, -1.09),
+        ],  # sorted as computed
         "stable": False,
     },
     rtol=0,
@@ -92,7 +101,9 @@ def _ex_11_4_runs() -> dict[str, Any]:
     import mrkit
 
     # One revolute joint (a unit inertia; a velocity-controlled joint follows its command).
-    joint = mrkit.OpenChain.from_mr(np.eye(4), [[0], [0], [1], [0], [0], [0]], [np.eye(4)] * 2, [np.eye(6)])
+    joint = mrkit.OpenChain.from_mr(
+        np.eye(4), [[0], [0], [1], [0], [0], [0]], [np.eye(4)] * 2, [np.eye(6)]
+    )
     t = np.arange(int(round(T_END / DT)), dtype=np.float64) * DT
     ref = control.Reference(theta=t[:, None], dtheta=np.ones((t.size, 1)))  # theta_d(t) = t
     runs: dict[str, Any] = {}
@@ -216,7 +227,9 @@ def ex_11_5e() -> Answer:
         "double_root": meet.point_value.real,
         "third_root": third.real,
         "ki_marginal": cross.gain_value,
-        "marginal_roots": sorted((complex(r) for r in cross.roots), key=lambda r: (r.real, -r.imag)),
+        "marginal_roots": sorted(
+            (complex(r) for r in cross.roots), key=lambda r: (r.real, -r.imag)
+        ),
         "stable_ki": [float(ev.stable_range.start), float(ev.stable_range.end)],
     }
 

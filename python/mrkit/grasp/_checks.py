@@ -44,7 +44,9 @@ def contacts(
     lengths = np.linalg.norm(n, axis=1)
     zero = np.flatnonzero(lengths <= ZERO_NORMAL)
     if zero.size:
-        raise ValueError(f"{nname}: row {int(zero[0])} is zero (a contact normal needs a direction)")
+        raise ValueError(
+            f"{nname}: row {int(zero[0])} is zero (a contact normal needs a direction)"
+        )
     return p, n / lengths[:, None]
 
 
@@ -53,7 +55,9 @@ def one_contact(point: ArrayLike, normal: ArrayLike) -> tuple[_Array, _Array]:
     p = as_float(point, "point")
     n = as_float(normal, "normal")
     if p.shape not in ((2,), (3,)):
-        raise ValueError(f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}")
+        raise ValueError(
+            f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}"
+        )
     if n.shape != p.shape:
         raise ValueError(f"normal: expected shape {p.shape} like point, got {n.shape}")
     length = float(np.linalg.norm(n))
@@ -68,7 +72,9 @@ def friction(mu: ArrayLike, k: int, name: str = "mu") -> _Array:
     if m.ndim == 0:
         m = np.full(k, float(m))
     elif m.shape != (k,):
-        raise ValueError(f"{name}: expected a number or one per contact, shape ({k},), got {m.shape}")
+        raise ValueError(
+            f"{name}: expected a number or one per contact, shape ({k},), got {m.shape}"
+        )
     if np.any(m < 0):
         raise ValueError(f"{name}: friction coefficients must be >= 0, got {float(m[m < 0][0])}")
     return m

@@ -92,8 +92,14 @@ def _normalised_span(W: _Array) -> _Array | None:
     b_eq = np.zeros(n + 1)
     b_eq[n] = 1.0
     A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])
-    lp = linprog(c=c, A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=b_eq,
-                 bounds=[(0.0, None)] * m + [(None, None)])
+    lp = linprog(
+        c=c,
+        A_ub=A_ub,
+        b_ub=np.zeros(m),
+        A_eq=A_eq,
+        b_eq=b_eq,
+        bounds=[(0.0, None)] * m + [(None, None)],
+    )
     if lp.status != 0 or -lp.fun <= NORMALISED_TOL:
         return None
     return np.asarray(lp.x[:m] / -lp.fun, dtype=np.float64)
@@ -113,7 +119,9 @@ def strict_feasible(A_strict: _Array, null: _Array) -> _Array | None:
     c = np.zeros(d + 1)
     c[-1] = -1.0
     A_ub = np.hstack([-A, np.ones((A.shape[0], 1))])
-    lp = linprog(c=c, A_ub=A_ub, b_ub=np.zeros(A.shape[0]), bounds=[(-1.0, 1.0)] * d + [(None, 1.0)])
+    lp = linprog(
+        c=c, A_ub=A_ub, b_ub=np.zeros(A.shape[0]), bounds=[(-1.0, 1.0)] * d + [(None, 1.0)]
+    )
     if lp.status != 0 or -lp.fun <= STRICT_TOL:
         return None
     return np.asarray(null @ lp.x[:d], dtype=np.float64)

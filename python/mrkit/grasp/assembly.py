@@ -135,7 +135,9 @@ class Assembly:
         self.bodies = tuple(bodies)
         self.contacts = tuple(contacts)
         b, c = len(bodies), len(contacts)
-        self._mass = np.array([_checks.as_float(x.mass, f"bodies[{i}].mass") for i, x in enumerate(bodies)])
+        self._mass = np.array(
+            [_checks.as_float(x.mass, f"bodies[{i}].mass") for i, x in enumerate(bodies)]
+        )
         if np.any(self._mass < 0):
             raise ValueError(f"bodies[{int(np.argmax(self._mass < 0))}].mass: expected >= 0")
         self._com = np.array([_vec2(x.com, f"bodies[{i}].com") for i, x in enumerate(bodies)])
@@ -145,24 +147,31 @@ class Assembly:
         self._mu = np.zeros(c)
         for i, ct in enumerate(contacts):
             if not (0 <= ct.body < b) or (ct.other is not None and not (0 <= ct.other < b)):
-                raise ValueError(f"contacts[{i}]: body and other must be indices below {b} (other may be None)")
+                raise ValueError(
+                    f"contacts[{i}]: body and other must be indices below {b} (other may be None)"
+                )
             if ct.other == ct.body:
                 raise ValueError(f"contacts[{i}]: a body cannot touch itself")
             self._p[i] = _vec2(ct.point, f"contacts[{i}].point")
             n = _vec2(ct.normal, f"contacts[{i}].normal")
             if np.linalg.norm(n) <= _checks.ZERO_NORMAL:
-                raise ValueError(f"contacts[{i}].normal: is zero (a contact normal needs a direction)")
+                raise ValueError(
+                    f"contacts[{i}].normal: is zero (a contact normal needs a direction)"
+                )
             self._n[i] = n / np.linalg.norm(n)
             self._mu[i] = _checks.friction(ct.mu, 1, f"contacts[{i}].mu")[0]
         # wrench of each body's weight plus external wrenches: (b, 3)
-        self._load = np.array([point_velocity_matrix(self._com[i]).T @ (self._mass[i] * g)
-                               for i in range(b)])
+        self._load = np.array(
+            [point_velocity_matrix(self._com[i]).T @ (self._mass[i] * g) for i in range(b)]
+        )
         for key, w in (external or {}).items():
             if not (0 <= int(key) < b):
                 raise ValueError(f"external: body index {key} out of range (0..{b - 1})")
             wv = _checks.as_float(w, f"external[{key}]")
             if wv.shape != (3,):
-                raise ValueError(f"external[{key}]: expected a planar wrench (m_z, f_x, f_y), got {wv.shape}")
+                raise ValueError(
+                    f"external[{key}]: expected a planar wrench (m_z, f_x, f_y), got {wv.shape}"
+                )
             self._load[int(key)] += wv
 
     # -- the two LPs -------------------------------------------------------------------------
@@ -260,7 +269,9 @@ class Assembly:
         """Every consistent contact mode (tries the ``3^k`` label strings, ``k <= 7``)."""
         k = len(self.contacts)
         if k > MAX_CONTACTS:
-            raise ValueError(f"contacts: consistent_modes tries 3^k label strings; k = {k} > {MAX_CONTACTS}")
+            raise ValueError(
+                f"contacts: consistent_modes tries 3^k label strings; k = {k} > {MAX_CONTACTS}"
+            )
         found = []
         for labels in product("RSB", repeat=k):
             m = self.mode("".join(labels))

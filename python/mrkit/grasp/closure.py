@@ -99,12 +99,16 @@ def _decide(W: _Array, owner: NDArray[np.intp], edges: _Array | None, what: str)
         return ClosureResult(True, k, forces, None, W, owner, rank, "")
     assert V is not None  # positive_span returns a direction whenever k is None
     if rank < n:
-        reason = (f"the {what} span only a {rank}-dimensional subspace of the {n}-dimensional "
-                  f"wrench space (rank {rank} < {n})")
+        reason = (
+            f"the {what} span only a {rank}-dimensional subspace of the {n}-dimensional "
+            f"wrench space (rank {rank} < {n})"
+        )
     else:
-        reason = (f"the {what} do not positively span R^{n}: the direction V = "
-                  f"{np.array2string(V, precision=4, suppress_small=True)} has F_i . V >= 0 "
-                  f"for every wrench")
+        reason = (
+            f"the {what} do not positively span R^{n}: the direction V = "
+            f"{np.array2string(V, precision=4, suppress_small=True)} has F_i . V >= 0 "
+            f"for every wrench"
+        )
     if m <= n:
         reason += f"; {m} wrenches cannot positively span R^{n}: at least {n + 1} are needed"
     return ClosureResult(False, None, None, V, W, owner, rank, reason)

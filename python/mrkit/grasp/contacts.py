@@ -202,7 +202,9 @@ class TwistCone:
         """Whether ``A V >= -tol |V|`` (the twist penetrates no contact)."""
         V = _checks.as_float(twist, "twist")
         if V.shape != (self.inequalities.shape[1],):
-            raise ValueError(f"twist: expected shape ({self.inequalities.shape[1]},), got {V.shape}")
+            raise ValueError(
+                f"twist: expected shape ({self.inequalities.shape[1]},), got {V.shape}"
+            )
         return bool(np.all(self.inequalities @ V >= -tol * max(1.0, float(np.linalg.norm(V)))))
 
 

@@ -62,7 +62,9 @@ def _edges_count(edges: int) -> int:
     if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)):
         raise TypeError(f"cone_edges: expected an integer, got {type(edges).__name__}")
     if edges < 3:
-        raise ValueError(f"cone_edges: a spatial friction pyramid needs at least 3 edges, got {edges}")
+        raise ValueError(
+            f"cone_edges: a spatial friction pyramid needs at least 3 edges, got {edges}"
+        )
     return int(edges)
 
 

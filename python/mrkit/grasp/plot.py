@@ -110,7 +110,9 @@ def plot_grasp(
         for lab, color in (("+", "tab:blue"), ("-", "tab:red")):
             poly = regions[lab]
             if poly.shape[0]:
-                ax.add_patch(Polygon(poly, closed=True, alpha=0.25, color=color, gid=f"region {lab}"))
+                ax.add_patch(
+                    Polygon(poly, closed=True, alpha=0.25, color=color, gid=f"region {lab}")
+                )
                 c = poly.mean(axis=0)
                 ax.text(c[0], c[1], lab, ha="center", va="center", fontsize=16, color=color)
     if outline is not None:
@@ -121,8 +123,9 @@ def plot_grasp(
         from matplotlib.collections import LineCollection
 
         ax.add_collection(LineCollection(segs, colors="tab:green", gid=f"cone {i}"))
-        ax.annotate("", xy=p[i] + n[i] * length, xytext=p[i],
-                    arrowprops={"arrowstyle": "->", "color": "k"})
+        ax.annotate(
+            "", xy=p[i] + n[i] * length, xytext=p[i], arrowprops={"arrowstyle": "->", "color": "k"}
+        )
     ax.scatter(p[:, 0], p[:, 1], color="k", zorder=3, gid="contacts")
     ax.set_xlim(box[0], box[2])
     ax.set_ylim(box[1], box[3])

@@ -127,7 +127,7 @@ def push(
         return PushResult("sticking", s * mc.twists[0], mc.forces[0].copy())
     # sliding: the slider follows the edge on v's side, at the pusher's normal velocity
     t = np.array([-n[1], n[0]])
-    ratio = lambda w: float(t @ w) / float(n @ w)  # noqa: E731 - tangential slope of a velocity
+    ratio = lambda w: float(t @ w) / float(n @ w)
     j = 0 if ratio(v) > ratio(U[0]) else 1
     un = float(n @ U[j])
     if un <= 0.0:  # pragma: no cover - the limit-surface model keeps it positive for mu c ok

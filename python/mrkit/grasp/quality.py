@@ -42,7 +42,9 @@ def epsilon_metric_wrenches(wrenches: ArrayLike) -> float:
 
     W = _checks.as_float(wrenches, "wrenches")
     if W.ndim != 2 or W.shape[0] < 1 or W.shape[1] < 2:
-        raise ValueError(f"wrenches: expected (m, n) with n >= 2, one wrench per row, got {W.shape}")
+        raise ValueError(
+            f"wrenches: expected (m, n) with n >= 2, one wrench per row, got {W.shape}"
+        )
     if W.shape[0] <= W.shape[1] or rank_and_null(W)[0] < W.shape[1]:
         return 0.0
     try:

@@ -15,10 +15,19 @@ from .. import _core
 
 WheeledBase = _core.WheeledBase
 
-__all__ = ["WheeledBase", "diff_drive", "mecanum_base", "omni_base", "three_omni_base", "youbot_base"]
+__all__ = [
+    "WheeledBase",
+    "diff_drive",
+    "mecanum_base",
+    "omni_base",
+    "three_omni_base",
+    "youbot_base",
+]
 
 
-def omni_base(x: ArrayLike, y: ArrayLike, beta: ArrayLike, gamma: ArrayLike, radius: ArrayLike) -> WheeledBase:
+def omni_base(
+    x: ArrayLike, y: ArrayLike, beta: ArrayLike, gamma: ArrayLike, radius: ArrayLike
+) -> WheeledBase:
     """An omnidirectional base from per-wheel arrays: position ``(x_i, y_i)`` in {b}, driving
     direction ``beta_i``, free-sliding angle ``gamma_i`` (0 omniwheel, +-pi/4 mecanum), radius
     ``r_i``. Row i of ``H(0)`` is eq. 13.5:

@@ -84,7 +84,9 @@ def gain_matrix(K: Any, name: str) -> Array:
     elif a.shape == (6,):
         a = np.diag(a)
     if a.shape != (6, 6):
-        raise ValueError(f"{name}: expected a scalar, (6,) diagonal or (6, 6) gain, got shape {a.shape}")
+        raise ValueError(
+            f"{name}: expected a scalar, (6,) diagonal or (6, 6) gain, got shape {a.shape}"
+        )
     return a
 
 

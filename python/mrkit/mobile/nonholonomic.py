@@ -49,7 +49,9 @@ def canonical_velocity(q: ArrayLike, u: ArrayLike) -> Array:
     return np.stack(np.broadcast_arrays(w, v * np.cos(phi), v * np.sin(phi)), axis=-1)
 
 
-def diff_drive_to_canonical(radius: float, d: float, u_l: ArrayLike, u_r: ArrayLike) -> tuple[Array, Array]:
+def diff_drive_to_canonical(
+    radius: float, d: float, u_l: ArrayLike, u_r: ArrayLike
+) -> tuple[Array, Array]:
     """``(v, omega) = (r (u_L + u_R) / 2, r (u_R - u_L) / (2 d))`` for wheel speeds u_L, u_R.
 
     Examples

@@ -119,7 +119,17 @@ def reference_trajectory(
     X0 = np.asarray(T_se_initial, float)
     Tsc_i, Tsc_f = np.asarray(T_sc_initial, float), np.asarray(T_sc_final, float)
     G, S = np.asarray(T_ce_grasp, float), np.asarray(T_ce_standoff, float)
-    waypoints = [X0, Tsc_i @ S, Tsc_i @ G, Tsc_i @ G, Tsc_i @ S, Tsc_f @ S, Tsc_f @ G, Tsc_f @ G, Tsc_f @ S]
+    waypoints = [
+        X0,
+        Tsc_i @ S,
+        Tsc_i @ G,
+        Tsc_i @ G,
+        Tsc_i @ S,
+        Tsc_f @ S,
+        Tsc_f @ G,
+        Tsc_f @ G,
+        Tsc_f @ S,
+    ]
     grip = [0, 0, 1, 1, 1, 1, 0, 0]
     poses: list[Array] = []
     gripper: list[float] = []
@@ -216,8 +226,18 @@ def run(
         configs[k, :-1], configs[k, -1], poses[k] = cfg, ref.gripper[k], X
         if k == N - 1:
             break
-        r = feedback_control(X, ref.poses[k], ref.poses[k + 1], Kp, Ki, dt, integral,
-                             robot=yb, config=cfg, pinv_tol=pinv_tol)
+        r = feedback_control(
+            X,
+            ref.poses[k],
+            ref.poses[k + 1],
+            Kp,
+            Ki,
+            dt,
+            integral,
+            robot=yb,
+            config=cfg,
+            pinv_tol=pinv_tol,
+        )
         integral, X_err[k] = r.integral, r.X_err
         assert r.controls is not None
         cfg = yb.next_state(cfg, r.controls, dt, max_speed)

@@ -59,8 +59,9 @@ def plot_base(base: _core.WheeledBase, q: ArrayLike = (0.0, 0.0, 0.0), ax: Any =
         d = np.array([np.cos(beta), np.sin(beta)])
         n = np.array([-d[1], d[0]])
         half_w = 0.35 * r
-        corners = np.array([[wx, wy]]) + np.array([r * d + half_w * n, -r * d + half_w * n,
-                                                    -r * d - half_w * n, r * d - half_w * n])
+        corners = np.array([[wx, wy]]) + np.array(
+            [r * d + half_w * n, -r * d + half_w * n, -r * d - half_w * n, r * d - half_w * n]
+        )
         ax.add_patch(Polygon(world(corners), closed=True, facecolor="0.75", edgecolor="k", lw=1))
         f = np.array([np.cos(beta + gamma + np.pi / 2), np.sin(beta + gamma + np.pi / 2)])
         for a in np.linspace(-0.6, 0.6, 4):
@@ -103,22 +104,33 @@ def plot_car_path(path: _core.CarPath, step: float | None = None, ax: Any = None
         total += abs(length)
     for q, colour in ((q0, "g"), (np.asarray(path.q1, float), "r")):
         a = 0.3 * max(path.radius, 0.2 * max(total, 1e-9))
-        ax.arrow(q[1], q[2], a * np.cos(q[0]), a * np.sin(q[0]), color=colour, width=0.02 * a,
-                 length_includes_head=True)
+        ax.arrow(
+            q[1],
+            q[2],
+            a * np.cos(q[0]),
+            a * np.sin(q[0]),
+            color=colour,
+            width=0.02 * a,
+            length_includes_head=True,
+        )
     ax.set_title(f"{path.word} path, length {path.length:.3f} m (dashed: reverse)")
     ax.set_aspect("equal")
     ax.autoscale_view()
     return ax
 
 
-def _segment_samples(q: np.ndarray, turn: str, length: float, rho: float, step: float) -> np.ndarray:
+def _segment_samples(
+    q: np.ndarray, turn: str, length: float, rho: float, step: float
+) -> np.ndarray:
     s = np.append(np.arange(0.0, abs(length), step), abs(length)) * np.sign(length)
     phi, x, y = q
     if turn == "S":
         return np.column_stack([np.full(s.shape, phi), x + s * np.cos(phi), y + s * np.sin(phi)])
     side = 1.0 if turn == "L" else -1.0
     a = phi + side * s / rho
-    return np.column_stack([a, x + side * rho * (np.sin(a) - np.sin(phi)), y - side * rho * (np.cos(a) - np.cos(phi))])
+    return np.column_stack(
+        [a, x + side * rho * (np.sin(a) - np.sin(phi)), y - side * rho * (np.cos(a) - np.cos(phi))]
+    )
 
 
 def animate_base(
@@ -148,7 +160,9 @@ def animate_base(
 
     traj = np.asarray(q_traj, dtype=float)
     if traj.ndim != 2 or traj.shape[1] != 3 or traj.shape[0] == 0 or not np.isfinite(traj).all():
-        raise ValueError(f"q_traj: expected (N, 3) finite configurations (phi, x, y), got {traj.shape}")
+        raise ValueError(
+            f"q_traj: expected (N, 3) finite configurations (phi, x, y), got {traj.shape}"
+        )
     if not (np.isfinite(fps) and fps > 0):
         raise ValueError(f"fps: expected a positive number, got {fps}")
     out = Path(path)

@@ -32,7 +32,13 @@ def _wrap(a: Array) -> Array:
 
 
 def tracking_control(
-    q: ArrayLike, q_d: ArrayLike, v_d: float, omega_d: float, k1: float = 1.0, k2: float = 1.0, k3: float = 1.0
+    q: ArrayLike,
+    q_d: ArrayLike,
+    v_d: float,
+    omega_d: float,
+    k1: float = 1.0,
+    k2: float = 1.0,
+    k3: float = 1.0,
 ) -> tuple[float, float]:
     """``(v, omega)`` of eq. 13.31 for the configuration ``q`` and the reference ``q_d``.
 
@@ -44,7 +50,9 @@ def tracking_control(
     """
     q, q_d = np.asarray(q, float), np.asarray(q_d, float)
     if q.shape != (3,) or q_d.shape != (3,):
-        raise ValueError(f"q, q_d: expected (3,) configurations (phi, x, y), got {q.shape} and {q_d.shape}")
+        raise ValueError(
+            f"q, q_d: expected (3,) configurations (phi, x, y), got {q.shape} and {q_d.shape}"
+        )
     if not (np.isfinite(q).all() and np.isfinite(q_d).all() and np.isfinite([v_d, omega_d]).all()):
         raise ValueError("q, q_d, v_d, omega_d: contain NaN or infinite entries")
     if not (k1 > 0 and k2 > 0 and k3 > 0):
@@ -53,7 +61,9 @@ def tracking_control(
     d = q - q_d
     phi_e = float(_wrap(d[0]))
     if abs(phi_e) >= np.pi / 2:
-        raise ValueError(f"q: heading error {phi_e:.3f} rad is outside (-pi/2, pi/2), where the controller is defined")
+        raise ValueError(
+            f"q: heading error {phi_e:.3f} rad is outside (-pi/2, pi/2), where the controller is defined"
+        )
     x_e, y_e = c * d[1] + s * d[2], -s * d[1] + c * d[2]
     t, ce = np.tan(phi_e), np.cos(phi_e)
     v = (v_d - k1 * abs(v_d) * (x_e + y_e * t)) / ce
@@ -119,7 +129,9 @@ def simulate_tracking(
     if t.ndim != 1 or N < 2 or not np.all(np.diff(t) > 0):
         raise ValueError("t: expected increasing times, at least two")
     if q_d.shape != (N, 3) or v_d.shape != (N,) or w_d.shape != (N,):
-        raise ValueError(f"q_d, v_d, omega_d: expected ({N}, 3), ({N},), ({N},), got {q_d.shape}, {v_d.shape}, {w_d.shape}")
+        raise ValueError(
+            f"q_d, v_d, omega_d: expected ({N}, 3), ({N},), ({N},), got {q_d.shape}, {v_d.shape}, {w_d.shape}"
+        )
     q = np.empty((N, 3))
     q[0] = np.asarray(q0, float)
     u = np.empty((N - 1, 2))

@@ -24,15 +24,26 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _core
 from ._layout import joint_vector
 
-__all__ = ['ComputedTorque', 'SimulateControl']
+__all__ = ["ComputedTorque", "SimulateControl"]
 
 _F = NDArray[np.float64]
 
 
-def ComputedTorque(thetalist: ArrayLike, dthetalist: ArrayLike, eint: ArrayLike, g: ArrayLike,
-                   Mlist: Any, Glist: Any, Slist: ArrayLike, thetalistd: ArrayLike,
-                   dthetalistd: ArrayLike, ddthetalistd: ArrayLike, Kp: Any, Ki: Any,
-                   Kd: Any) -> _F:
+def ComputedTorque(
+    thetalist: ArrayLike,
+    dthetalist: ArrayLike,
+    eint: ArrayLike,
+    g: ArrayLike,
+    Mlist: Any,
+    Glist: Any,
+    Slist: ArrayLike,
+    thetalistd: ArrayLike,
+    dthetalistd: ArrayLike,
+    ddthetalistd: ArrayLike,
+    Kp: Any,
+    Ki: Any,
+    Kd: Any,
+) -> _F:
     """Computed-torque control (eq. 11.35) at one instant, as the reference computes it:
     ``tau = M(theta) (Kp e + Ki (eint + e) + Kd de) + InverseDynamics(theta, dtheta, ddthetad, g)``
     with ``e = thetad - theta``, ``de = dthetad - dtheta``.
@@ -48,17 +59,36 @@ def ComputedTorque(thetalist: ArrayLike, dthetalist: ArrayLike, eint: ArrayLike,
     ...                   [0.5], [0.0], [1.0], 10, 0, 0)
     array([12.])
     """
-    th, dth, e, thd, dthd, ddthd = (joint_vector(x, Slist) for x in (
-        thetalist, dthetalist, eint, thetalistd, dthetalistd, ddthetalistd))
-    return _core._mr_computed_torque(th, dth, e, g, Mlist, Glist, Slist, thd, dthd, ddthd,
-                                     Kp, Ki, Kd)
+    th, dth, e, thd, dthd, ddthd = (
+        joint_vector(x, Slist)
+        for x in (thetalist, dthetalist, eint, thetalistd, dthetalistd, ddthetalistd)
+    )
+    return _core._mr_computed_torque(
+        th, dth, e, g, Mlist, Glist, Slist, thd, dthd, ddthd, Kp, Ki, Kd
+    )
 
 
-def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, Ftipmat: ArrayLike,
-                    Mlist: Any, Glist: Any, Slist: ArrayLike, thetamatd: ArrayLike,
-                    dthetamatd: ArrayLike, ddthetamatd: ArrayLike, gtilde: ArrayLike,
-                    Mtildelist: Any, Gtildelist: Any, Kp: Any, Ki: Any, Kd: Any, dt: float,
-                    intRes: int, plot: bool = False) -> Any:
+def SimulateControl(
+    thetalist: ArrayLike,
+    dthetalist: ArrayLike,
+    g: ArrayLike,
+    Ftipmat: ArrayLike,
+    Mlist: Any,
+    Glist: Any,
+    Slist: ArrayLike,
+    thetamatd: ArrayLike,
+    dthetamatd: ArrayLike,
+    ddthetamatd: ArrayLike,
+    gtilde: ArrayLike,
+    Mtildelist: Any,
+    Gtildelist: Any,
+    Kp: Any,
+    Ki: Any,
+    Kd: Any,
+    dt: float,
+    intRes: int,
+    plot: bool = False,
+) -> Any:
     """Simulate computed-torque control of the true robot (``Mlist``, ``Glist``, ``g``) with a
     controller that uses the model (``Mtildelist``, ``Gtildelist``, ``gtilde``) along the desired
     trajectory (N rows each); returns ``(taumat, thetamat)``, each (N, n): the torque commanded
@@ -80,9 +110,25 @@ def SimulateControl(thetalist: ArrayLike, dthetalist: ArrayLike, g: ArrayLike, F
     ((200, 1), (200, 1), True)
     """
     taumat, thetamat = _core._mr_simulate_control(
-        joint_vector(thetalist, Slist), joint_vector(dthetalist, Slist), g, Ftipmat, Mlist, Glist,
-        Slist, thetamatd, dthetamatd, ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt,
-        intRes)
+        joint_vector(thetalist, Slist),
+        joint_vector(dthetalist, Slist),
+        g,
+        Ftipmat,
+        Mlist,
+        Glist,
+        Slist,
+        thetamatd,
+        dthetamatd,
+        ddthetamatd,
+        gtilde,
+        Mtildelist,
+        Gtildelist,
+        Kp,
+        Ki,
+        Kd,
+        dt,
+        intRes,
+    )
     try:
         plot = bool(plot)
     except (TypeError, ValueError):  # an array of several flags

@@ -25,7 +25,7 @@ import numpy as np
 from .. import _args, _core
 from ._layout import joint_vector
 
-__all__ = ['FKinBody', 'FKinSpace', 'JacobianBody', 'JacobianSpace', 'IKinBody', 'IKinSpace']
+__all__ = ["FKinBody", "FKinSpace", "JacobianBody", "JacobianSpace", "IKinBody", "IKinSpace"]
 
 
 def _tol(x: Any, name: str) -> float:
@@ -100,7 +100,9 @@ def JacobianSpace(Slist: Any, thetalist: Any) -> np.ndarray:
     return _core.mr_jacobian_space(Slist, joint_vector(thetalist, Slist))
 
 
-def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -> tuple[np.ndarray, bool]:
+def IKinBody(
+    Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any
+) -> tuple[np.ndarray, bool]:
     """Newton-Raphson inverse kinematics in the body frame (section 6.2.2): at most 20
     iterations ``theta += pinv(J_b) V_b``; returns ``(thetalist, success)``.
 
@@ -117,11 +119,14 @@ def IKinBody(Blist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) ->
     >>> np.round(theta, 6), ok
     (array([1.570738, 2.999667, 3.141539]), True)
     """
-    return _core.mr_ikin_body(Blist, M, T, joint_vector(thetalist0, Blist), _tol(eomg, 'eomg'),
-                              _tol(ev, 'ev'))
+    return _core.mr_ikin_body(
+        Blist, M, T, joint_vector(thetalist0, Blist), _tol(eomg, "eomg"), _tol(ev, "ev")
+    )
 
 
-def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -> tuple[np.ndarray, bool]:
+def IKinSpace(
+    Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any
+) -> tuple[np.ndarray, bool]:
     """Newton-Raphson inverse kinematics in the space frame: at most 20 iterations
     ``theta += pinv(J_s) V_s`` with ``V_s = [Ad_Tsb] log(T_sb^-1 T)``; returns
     ``(thetalist, success)``.
@@ -137,5 +142,6 @@ def IKinSpace(Slist: Any, M: Any, T: Any, thetalist0: Any, eomg: Any, ev: Any) -
     >>> np.round(theta, 6), ok
     (array([1.570738, 2.999664, 3.141534]), True)
     """
-    return _core.mr_ikin_space(Slist, M, T, joint_vector(thetalist0, Slist), _tol(eomg, 'eomg'),
-                               _tol(ev, 'ev'))
+    return _core.mr_ikin_space(
+        Slist, M, T, joint_vector(thetalist0, Slist), _tol(eomg, "eomg"), _tol(ev, "ev")
+    )

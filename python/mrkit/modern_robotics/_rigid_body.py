@@ -94,10 +94,36 @@ from .._core import (
     so3ToVec as so3ToVec,
 )
 
-__all__ = ['NearZero', 'Normalize', 'RotInv', 'VecToso3', 'so3ToVec', 'AxisAng3', 'MatrixExp3', 'MatrixLog3', 'RpToTrans', 'TransToRp', 'TransInv', 'VecTose3', 'se3ToVec', 'Adjoint', 'ScrewToAxis', 'AxisAng6', 'MatrixExp6', 'MatrixLog6', 'ProjectToSO3', 'ProjectToSE3', 'DistanceToSO3', 'DistanceToSE3', 'TestIfSO3', 'TestIfSE3', 'ad']
+__all__ = [
+    "NearZero",
+    "Normalize",
+    "RotInv",
+    "VecToso3",
+    "so3ToVec",
+    "AxisAng3",
+    "MatrixExp3",
+    "MatrixLog3",
+    "RpToTrans",
+    "TransToRp",
+    "TransInv",
+    "VecTose3",
+    "se3ToVec",
+    "Adjoint",
+    "ScrewToAxis",
+    "AxisAng6",
+    "MatrixExp6",
+    "MatrixLog6",
+    "ProjectToSO3",
+    "ProjectToSE3",
+    "DistanceToSO3",
+    "DistanceToSE3",
+    "TestIfSO3",
+    "TestIfSE3",
+    "ad",
+]
 
 for _name in __all__:
-    if _name != 'NearZero':
+    if _name != "NearZero":
         globals()[_name].__module__ = __name__
 del _name
 
@@ -114,4 +140,6 @@ def NearZero(z: Any) -> Any:
     try:
         return abs(z) < 1e-6
     except TypeError:
-        raise TypeError(f"z: expected a number or an array of numbers, got {type(z).__name__}") from None
+        raise TypeError(
+            f"z: expected a number or an array of numbers, got {type(z).__name__}"
+        ) from None

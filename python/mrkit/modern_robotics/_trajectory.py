@@ -20,7 +20,13 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ['CubicTimeScaling', 'QuinticTimeScaling', 'JointTrajectory', 'ScrewTrajectory', 'CartesianTrajectory']
+__all__ = [
+    "CubicTimeScaling",
+    "QuinticTimeScaling",
+    "JointTrajectory",
+    "ScrewTrajectory",
+    "CartesianTrajectory",
+]
 
 # The time scalings are the bindings themselves (docstrings and doctests live with them in
 # crates/mrkit-py/src/trajectory.rs; a Python frame would add half again to a call this short).
