@@ -324,3 +324,12 @@ def test_boundary_conditions_and_knots_name_the_users_arguments():
         )
     with pytest.raises(ValueError, match="^knots: "):
         traj.JointPath.through([[0.0], [1.0], [2.0]], [0.0, 0.5, 2.0])
+
+
+def test_joint_velocity_pi_refuses_a_joint_count_beyond_any_robot() -> None:
+    """n = 2**33 used to allocate gain vectors of 64 GB (a hang while the memory filled)."""
+    from mrkit.control import JointVelocityPI
+
+    with pytest.raises(ValueError, match="^n: expected a count of at most 100000"):
+        JointVelocityPI(1.0, n=2**33)
+    assert JointVelocityPI(1.0, n=7).kp.shape == (7,)

@@ -221,7 +221,8 @@ class JointVelocityPI(Controller):
 
     def __init__(self, kp: Any, ki: Any = 0.0, *, n: int, feedforward: bool = True) -> None:
         super().__init__()
-        self.n = n = _args.count("n", n, minimum=1)
+        # A joint count beyond any robot (the gain vectors would fill the memory) is refused.
+        self.n = n = _args.count("n", n, minimum=1, maximum=100_000)
         self.kp = check_gain("Kp", kp, n)
         self.ki = check_gain("Ki", ki, n)
         self.feedforward = _args.boolean("feedforward", feedforward)
