@@ -110,7 +110,7 @@ def test_bad_arguments(arm):
         arm.simulate(np.zeros(3), np.zeros(3), np.zeros((2, 3)), 0.01, method="verlet")
     with pytest.raises(ValueError, match="^dt: expected a positive time step"):
         arm.simulate(np.zeros(3), np.zeros(3), np.zeros((2, 3)), -0.01)
-    with pytest.raises(ValueError, match="^taumat: expected \\(N, 3\\)"):
+    with pytest.raises(ValueError, match="^tau: expected \\(N, 3\\)"):
         arm.simulate(np.zeros(3), np.zeros(3), np.zeros((2, 4)), 0.01)
     with pytest.raises(ValueError, match="NaN"):
         arm.simulate([np.nan, 0, 0], np.zeros(3), np.zeros((2, 3)), 0.01)
