@@ -71,7 +71,9 @@ def test_dropin_ik_still_solves_ordinary_and_degenerate_problems() -> None:
 
 
 def test_dropin_ik_nan_tolerance_never_counts_as_converged() -> None:
-    with pytest.raises(ValueError, match=r"eomg: expected a (tolerance( >= 0)?|finite real number), got (NaN|nan)"):
+    with pytest.raises(
+        ValueError, match=r"eomg: expected a (tolerance( >= 0)?|finite real number), got (NaN|nan)"
+    ):
         mr.IKinBody(np.eye(6)[:, :2], np.eye(4), np.eye(4), np.zeros(2), np.nan, 1e-6)
 
 
