@@ -5,26 +5,15 @@
 
 use mrkit::dynamics;
 use mrkit::kinematics::jacobian_derivatives;
-use mrkit::model::LinkInertias;
-use nalgebra::{Vector3, Vector6};
+use nalgebra::Vector6;
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 
-use crate::batch::{Arg, Arr, batch_call, theta_map};
+use crate::batch::{Arr, batch_call, theta_map};
 use crate::chain::PyOpenChain;
-use crate::convert::{array, text_or};
-use crate::errors::{arg_error, py_result};
-
-fn gravity(g: Option<&Bound<'_, PyAny>>) -> PyResult<Vector3<f64>> {
-    match g {
-        None => Ok(dynamics::GRAVITY),
-        Some(obj) => {
-            let d = array(obj, "g")?;
-            let d = d.exact(&[3], "a (3,) gravity vector")?;
-            Ok(Vector3::new(d[0], d[1], d[2]))
-        }
-    }
-}
+use crate::convert::text_or;
+use crate::dynamics::{Args, gravity};
+use crate::errors::arg_error;
 
 /// The k `(..., n, n)` slices `out[..., i, :, :]` of a `(..., k, n, n)` array, as a tuple.
 fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, PyTuple>> {
@@ -34,12 +23,6 @@ fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, P
         parts.push(out.get_item(key)?);
     }
     PyTuple::new(py, parts)
-}
-
-fn inertias(chain: &PyOpenChain) -> PyResult<(&LinkInertias, [usize; 1], String)> {
-    let li = py_result(chain.inner.require_inertias())?;
-    let n = li.g_list.len();
-    Ok((li, [n], format!("(..., {n}) joint values")))
 }
 
 #[pymethods]
@@ -59,15 +42,15 @@ impl PyOpenChain {
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let (li, nn, what) = inertias(self)?;
-        let n = nn[0];
-        let gv = gravity(g)?;
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        let gv = gravity(g, "g")?;
         let args = [
-            Arg::new(theta, "theta", &nn, &what),
-            Arg::new(dtheta, "dtheta", &nn, &what),
-            Arg::new(ddtheta, "ddtheta", &nn, &what),
+            a.joints(theta, "theta"),
+            a.joints(dtheta, "dtheta"),
+            a.joints(ddtheta, "ddtheta"),
         ];
-        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
         let out = batch_call(py, args, ft, &[2, n, n], |ws, [t, d, dd], f, o| {
             let f = f.map(Vector6::from_column_slice);
             let (a, b) = o.split_at_mut(n * n);
@@ -90,15 +73,15 @@ impl PyOpenChain {
         g: Option<&Bound<'py, PyAny>>,
         f_tip: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let (li, nn, what) = inertias(self)?;
-        let n = nn[0];
-        let gv = gravity(g)?;
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        let gv = gravity(g, "g")?;
         let args = [
-            Arg::new(theta, "theta", &nn, &what),
-            Arg::new(dtheta, "dtheta", &nn, &what),
-            Arg::new(tau, "tau", &nn, &what),
+            a.joints(theta, "theta"),
+            a.joints(dtheta, "dtheta"),
+            a.joints(tau, "tau"),
         ];
-        let ft = f_tip.map(|x| Arg::new(x, "f_tip", &[6], "(..., 6) wrenches"));
+        let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
         let out = batch_call(py, args, ft, &[3, n, n], |ws, [t, d, tq], f, o| {
             let f = f.map(Vector6::from_column_slice);
             let (a, rest) = o.split_at_mut(n * n);
@@ -136,13 +119,9 @@ impl PyOpenChain {
     ) -> PyResult<Arr<'py>> {
         let body = frame_is_body(frame)?;
         let n = self.inner.dof();
-        let nn = [n];
-        let what = format!("(..., {n}) joint values");
+        let a = Args::new(n);
         let c = &self.inner;
-        let args = [
-            Arg::new(theta, "theta", &nn, &what),
-            Arg::new(dtheta, "dtheta", &nn, &what),
-        ];
+        let args = [a.joints(theta, "theta"), a.joints(dtheta, "dtheta")];
         batch_call(py, args, None, &[6, n], |_, [t, d], _, o| {
             jacobian_derivatives::jacobian_dot(c, body, t, d, o)
         })
@@ -161,8 +140,7 @@ impl PyOpenChain {
         let body = frame_is_body(frame)?;
         let n = self.inner.dof();
         let c = &self.inner;
-        let what = format!("(..., {n}) joint values");
-        theta_map(py, theta, n, &what, &[n, 6, n], |t, o| {
+        theta_map(py, theta, n, &Args::new(n).what, &[n, 6, n], |t, o| {
             jacobian_derivatives::kinematic_hessian(c, body, t, o)
         })
     }

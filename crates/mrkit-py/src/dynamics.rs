@@ -27,7 +27,7 @@ use crate::convert::{
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
 
-fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
+pub(crate) fn gravity(g: Option<&Bound<'_, PyAny>>, name: &'static str) -> PyResult<Vector3<f64>> {
     match g {
         None => Ok(dynamics::GRAVITY),
         Some(obj) => {
@@ -63,31 +63,39 @@ fn energy_out<'py>(py: Python<'py>, arr: Arr<'py>) -> PyResult<Py<PyAny>> {
 }
 
 /// The arguments of a dynamics method: `(..., n)` joint arrays and `(..., 6)` wrenches.
-struct Args {
-    n: [usize; 1],
-    what: Cow<'static, str>,
+pub(crate) struct Args {
+    pub(crate) n: [usize; 1],
+    pub(crate) what: Cow<'static, str>,
 }
 
 impl Args {
-    fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Args {
             n: [n],
             what: joint_what(n),
         }
     }
     /// A `(..., n)` joint array.
-    fn joints<'a, 'py>(&'a self, obj: &'a Bound<'py, PyAny>, name: &'static str) -> Arg<'a, 'py> {
+    pub(crate) fn joints<'a, 'py>(
+        &'a self,
+        obj: &'a Bound<'py, PyAny>,
+        name: &'static str,
+    ) -> Arg<'a, 'py> {
         Arg::new(obj, name, &self.n, &self.what)
     }
     /// A `(..., 6)` wrench array.
-    fn wrench<'a, 'py>(&'a self, obj: &'a Bound<'py, PyAny>, name: &'static str) -> Arg<'a, 'py> {
+    pub(crate) fn wrench<'a, 'py>(
+        &'a self,
+        obj: &'a Bound<'py, PyAny>,
+        name: &'static str,
+    ) -> Arg<'a, 'py> {
         Arg::new(obj, name, &[6], WRENCHES)
     }
 }
 
 impl PyOpenChain {
     /// The chain's mass properties and the argument helper for its joint count.
-    fn li(&self) -> PyResult<(&LinkInertias, Args)> {
+    pub(crate) fn li(&self) -> PyResult<(&LinkInertias, Args)> {
         let li = py_result(self.inner.require_inertias())?;
         Ok((li, Args::new(li.g_list.len())))
     }
