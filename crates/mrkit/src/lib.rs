@@ -12,6 +12,7 @@
 //! | [`closed_chains`] | ch. 7 | parallel mechanisms: assembly modes, Jacobians, singularities |
 //! | [`dynamics`] | ch. 8 | RNEA, CRBA, ABA, dynamics terms, integrators |
 //! | [`trajectory`] | ch. 9 | time scalings, paths, time-optimal scaling |
+//! | [`planning`] | ch. 10 | collision checking, grid and sampling planners, smoothing |
 //! | [`control`] | ch. 11 | controllers and closed-loop simulation |
 //! | [`mobile`] | ch. 13 | wheeled bases, odometry, Dubins/Reeds-Shepp, mobile manipulation |
 //! | [`compat`] | | reference-compatible behaviour behind the drop-in `mrkit.modern_robotics` |
@@ -30,6 +31,7 @@ pub mod lie;
 pub mod linalg;
 pub mod mobile;
 pub mod model;
+pub mod planning;
 pub mod spatial;
 pub mod tol;
 pub mod trajectory;

@@ -1,0 +1,79 @@
+//! The one interface between the planners and collision checking.
+
+/// A configuration space with obstacles, as the planners see it.
+///
+/// `Sync` so that batched queries and planners may check states from several threads.
+pub trait StateValidity: Sync {
+    /// The number of coordinates of a configuration.
+    fn dim(&self) -> usize;
+
+    /// Whether configuration `q` (length [`dim`](Self::dim)) is free of collisions.
+    fn is_valid(&self, q: &[f64]) -> bool;
+
+    /// The number of equal steps the straight segment `a → b` (joint coordinates, `b` already
+    /// the representative nearest `a` for wrapped joints) must be cut into so that no point of
+    /// the robot moves more than the checker's resolution between two checked states (the
+    /// bound of section 10.3 from the joint displacement and the links' radii). At least 1.
+    fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize;
+
+    /// Whether every checked state of the segment `a → b` is free, `a` excluded and `b`
+    /// included. States are checked in bisection order (midpoint first), which finds a
+    /// collision in the middle of a long segment early.
+    fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        let n = self.segment_steps(a, b).max(1);
+        let mut q = vec![0.0; a.len()];
+        let mut at = |k: usize, q: &mut [f64]| {
+            let t = k as f64 / n as f64;
+            for ((qi, ai), bi) in q.iter_mut().zip(a).zip(b) {
+                *qi = ai + t * (bi - ai);
+            }
+        };
+        at(n, &mut q);
+        if !self.is_valid(&q) {
+            return false;
+        }
+        // breadth-first bisection of the open index range (0, n)
+        let mut spans = std::collections::VecDeque::from([(0usize, n)]);
+        while let Some((lo, hi)) = spans.pop_front() {
+            if hi - lo < 2 {
+                continue;
+            }
+            let mid = (lo + hi) / 2;
+            at(mid, &mut q);
+            if !self.is_valid(&q) {
+                return false;
+            }
+            spans.push_back((lo, mid));
+            spans.push_back((mid, hi));
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plane with the open disc of radius 1 at the origin blocked; steps of at most 0.01.
+    struct Disc;
+    impl StateValidity for Disc {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn is_valid(&self, q: &[f64]) -> bool {
+            q[0] * q[0] + q[1] * q[1] >= 1.0
+        }
+        fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize {
+            let d = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            (d / 0.01).ceil() as usize
+        }
+    }
+
+    #[test]
+    fn motion_valid_finds_a_crossing_and_passes_a_miss() {
+        assert!(!Disc.motion_valid(&[-2.0, 0.0], &[2.0, 0.0]));
+        assert!(Disc.motion_valid(&[-2.0, 1.5], &[2.0, 1.5]));
+        // the end state is checked
+        assert!(!Disc.motion_valid(&[-2.0, 0.0], &[0.0, 0.0]));
+    }
+}
