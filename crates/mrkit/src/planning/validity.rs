@@ -22,7 +22,7 @@ pub trait StateValidity: Sync {
     fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         let n = self.segment_steps(a, b).max(1);
         let mut q = vec![0.0; a.len()];
-        let mut at = |k: usize, q: &mut [f64]| {
+        let at = |k: usize, q: &mut [f64]| {
             let t = k as f64 / n as f64;
             for ((qi, ai), bi) in q.iter_mut().zip(a).zip(b) {
                 *qi = ai + t * (bi - ai);
