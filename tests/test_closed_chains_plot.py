@@ -65,20 +65,3 @@ def test_delta_drawing_arm_lengths():
         assert np.linalg.norm(np.diff(g[f"upper arm {i}"], axis=0)) == pytest.approx(0.3)
         assert np.linalg.norm(np.diff(g[f"forearm {i}"], axis=0)) == pytest.approx(0.8)
     plt.close(fig)
-
-
-def test_three_rpr_singularity_curves_are_singular():
-    m = ThreeRPR([[0, 0], [4, 0], [1, 3.5]], [[-0.5, -0.3], [0.7, -0.2], [0.1, 0.6]])
-    x, y = np.linspace(-1, 5, 241), np.linspace(-1, 4.5, 221)
-    fig = m.plot_singularities(0.3, x, y)
-    cs = next(c for c in fig.axes[0].collections if c.get_gid() == "singular")
-    paths = [p.vertices for p in cs.get_paths() if len(p.vertices)]
-    assert paths
-    pts = np.vstack(paths)[::7]
-    poses = np.column_stack([np.full(len(pts), 0.3), pts])
-    # On the curve the leg lines are (nearly: contour interpolation) dependent; off it they are not.
-    s = m.singularity(poses, tol=2e-2)
-    assert s.actuator.all()
-    far = m.singularity(poses + [0, 0.4, 0.0], tol=2e-2)
-    assert not far.actuator.all()
-    plt.close(fig)

@@ -1,7 +1,11 @@
 //! Bindings of `mrkit::closed_chains` (book chapter 7): the Stewart-Gough platform, the
-//! four-bar linkage, the 3×RPR platform and the Delta robot as frozen classes of `mrkit._core`,
-//! wrapped by `mrkit.closed_chains`. Batched methods loop in Rust over leading axes; results
-//! that are several arrays come packed in one trailing axis and are split in Python.
+//! four-bar linkage, the 3×RPR and 3×RRR platforms, the Delta robot and general loops as frozen
+//! classes of `mrkit._core`, wrapped by `mrkit.closed_chains`. Every configuration-taking
+//! method is batched over leading axes through [`each`] (the shared [`batch_call`]: arguments
+//! with equal batch shapes, or none, which is then shared). Results that are several arrays come
+//! packed in one trailing axis and are split in Python; forward kinematics with a variable
+//! number k of assembly modes comes padded: `(..., 1 + K·d)` = k, then K slots of d numbers,
+//! the first k filled, the rest zero.
 
 #![allow(non_snake_case)]
 
@@ -14,17 +18,45 @@ use mrkit::closed_chains::three_rpr::ThreeRpr;
 use mrkit::closed_chains::three_rrr::ThreeRrr;
 use mrkit::lie::se3;
 use nalgebra::{DMatrix, DVector, Matrix4, Vector2, Vector3, Vector6};
-use numpy::PyArrayDyn;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::{array, map_batch, mat, new_array, put};
-use crate::errors::py_result;
-use crate::lie::map_broadcast;
-
-type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
+use crate::batch::{Arg, Arr, batch_call};
+use crate::convert::{array, fmt_shape, mat, new_array, put};
+use crate::errors::{arg_error, py_result, shape_error};
 
 const TRANS4: &str = "(..., 4, 4) platform poses T_sb";
+const POSE3: &str = "(..., 3) poses (phi, x, y)";
+const ANGLES3: &str = "(..., 3) actuated angles";
+const MOTORS3: &str = "(..., 3) motor angles";
+const POS3: &str = "(..., 3) platform positions";
+
+/// Most assembly modes of the 3×RPR (and so of the 3×RRR): the real roots of a sextic.
+const RPR_MODES: usize = 6;
+/// Most assembly modes of the Delta: two sphere intersections.
+const DELTA_MODES: usize = 2;
+
+/// Map `f` over the common batch of `args`: one element of each argument in, one output
+/// element of shape `out` filled (zero-initialised).
+fn each<'py, const K: usize>(
+    py: Python<'py>,
+    args: [Arg<'_, 'py>; K],
+    out: &[usize],
+    f: impl Fn([&[f64]; K], &mut [f64]) -> mrkit::Result<()> + Sync,
+) -> PyResult<Arr<'py>> {
+    batch_call(py, args, None, out, |_, a, _, o| {
+        o.fill(0.0);
+        f(a, o)
+    })
+}
+
+/// Write up to `cap` solutions of `D` numbers into `o` as `[k, s_0, s_1, ...]`.
+fn padded<const D: usize>(sols: &[nalgebra::SVector<f64, D>], cap: usize, o: &mut [f64]) {
+    let k = sols.len().min(cap);
+    o[0] = k as f64;
+    for (s, slot) in sols.iter().take(k).zip(o[1..].chunks_mut(D)) {
+        slot.copy_from_slice(s.as_slice());
+    }
+}
 
 fn singularity_row(s: &Singularity, o: &mut [f64]) {
     o[0] = s.configuration_space as u8 as f64;
@@ -37,9 +69,10 @@ fn singularity_row(s: &Singularity, o: &mut [f64]) {
 
 fn check_tol(tol: f64) -> PyResult<()> {
     if !(tol > 0.0 && tol < 1.0) {
-        return Err(PyValueError::new_err(format!(
-            "tol: expected a relative tolerance in (0, 1), got {tol}"
-        )));
+        return Err(arg_error(
+            "tol",
+            format!("expected a relative tolerance in (0, 1), got {tol}"),
+        ));
     }
     Ok(())
 }
@@ -48,6 +81,10 @@ fn pose(ti: &[f64]) -> mrkit::Result<Matrix4<f64>> {
     let t = mat::<4, 4>(ti);
     se3::check(&t, "T")?;
     Ok(t)
+}
+
+fn v3(x: &[f64]) -> Vector3<f64> {
+    mat::<3, 1>(x)
 }
 
 // ---------------------------------------------------------------- Stewart-Gough
@@ -120,10 +157,9 @@ impl PyStewartGough {
 
     /// Leg lengths (..., 6) for platform poses (..., 4, 4).
     fn ik<'py>(&self, py: Python<'py>, T: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(T, "T")?;
         let sg = &self.inner;
-        map_batch(py, &x, &[4, 4], TRANS4, &[6], |i, o| {
-            put(&sg.ik(&pose(i)?), o);
+        each(py, [Arg::new(T, "T", &[4, 4], TRANS4)], &[6], |[t], o| {
+            put(&sg.ik(&pose(t)?), o);
             Ok(())
         })
     }
@@ -139,21 +175,20 @@ impl PyStewartGough {
         max_iterations: usize,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let l = array(lengths, "lengths")?;
-        let g = array(guess, "guess")?;
         let sg = &self.inner;
         let opts = NewtonOptions {
             tol,
             max_iterations,
         };
-        map_broadcast(
+        each(
             py,
-            [&l, &g],
-            [&[6], &[4, 4]],
-            ["(..., 6) leg lengths", "(..., 4, 4) initial poses"],
+            [
+                Arg::new(lengths, "lengths", &[6], "(..., 6) leg lengths"),
+                Arg::new(guess, "guess", &[4, 4], "(..., 4, 4) initial poses"),
+            ],
             &[19],
-            |[li, gi], o| {
-                let r = sg.fk(&mat::<6, 1>(li), &mat::<4, 4>(gi), &opts)?;
+            |[l, g], o| {
+                let r = sg.fk(&mat::<6, 1>(l), &mat::<4, 4>(g), &opts)?;
                 put(&r.t, &mut o[..16]);
                 o[16] = r.converged as u8 as f64;
                 o[17] = r.iterations as f64;
@@ -175,8 +210,7 @@ impl PyStewartGough {
         let l = array(lengths, "lengths")?;
         let l = mat::<6, 1>(&l.exact(&[6], "(6,) leg lengths")?);
         let sg = &self.inner;
-        let set = py.detach(|| sg.fk_solutions(&l, starts, seed));
-        let set = py_result(set)?;
+        let set = py_result(py.detach(|| sg.fk_solutions(&l, starts, seed)))?;
         let k = set.poses.len();
         let mut data = vec![0.0; 16 * k];
         for (t, o) in set.poses.iter().zip(data.chunks_mut(16)) {
@@ -192,18 +226,22 @@ impl PyStewartGough {
         T: &Bound<'py, PyAny>,
         body: bool,
     ) -> PyResult<Arr<'py>> {
-        let x = array(T, "T")?;
         let sg = &self.inner;
-        map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
-            let t = pose(i)?;
-            let j = if body {
-                sg.inverse_jacobian_body(&t)
-            } else {
-                sg.inverse_jacobian_space(&t)
-            };
-            put(&j, o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(T, "T", &[4, 4], TRANS4)],
+            &[6, 6],
+            |[t], o| {
+                let t = pose(t)?;
+                let j = if body {
+                    sg.inverse_jacobian_body(&t)
+                } else {
+                    sg.inverse_jacobian_space(&t)
+                };
+                put(&j, o);
+                Ok(())
+            },
+        )
     }
 
     /// The forward Jacobian `J` (..., 6, 6): V = J l̇.
@@ -213,12 +251,16 @@ impl PyStewartGough {
         T: &Bound<'py, PyAny>,
         body: bool,
     ) -> PyResult<Arr<'py>> {
-        let x = array(T, "T")?;
         let sg = &self.inner;
-        map_batch(py, &x, &[4, 4], TRANS4, &[6, 6], |i, o| {
-            put(&sg.jacobian(&pose(i)?, body)?, o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(T, "T", &[4, 4], TRANS4)],
+            &[6, 6],
+            |[t], o| {
+                put(&sg.jacobian(&pose(t)?, body)?, o);
+                Ok(())
+            },
+        )
     }
 
     /// The platform wrench (..., 6) produced by leg forces (..., 6).
@@ -229,17 +271,16 @@ impl PyStewartGough {
         forces: &Bound<'py, PyAny>,
         body: bool,
     ) -> PyResult<Arr<'py>> {
-        let t = array(T, "T")?;
-        let f = array(forces, "forces")?;
         let sg = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&t, &f],
-            [&[4, 4], &[6]],
-            [TRANS4, "(..., 6) leg forces"],
+            [
+                Arg::new(T, "T", &[4, 4], TRANS4),
+                Arg::new(forces, "forces", &[6], "(..., 6) leg forces"),
+            ],
             &[6],
-            |[ti, fi], o| {
-                put(&sg.wrench(&pose(ti)?, &mat::<6, 1>(fi), body), o);
+            |[t, f], o| {
+                put(&sg.wrench(&pose(t)?, &mat::<6, 1>(f), body), o);
                 Ok(())
             },
         )
@@ -253,17 +294,16 @@ impl PyStewartGough {
         wrench: &Bound<'py, PyAny>,
         body: bool,
     ) -> PyResult<Arr<'py>> {
-        let t = array(T, "T")?;
-        let f = array(wrench, "wrench")?;
         let sg = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&t, &f],
-            [&[4, 4], &[6]],
-            [TRANS4, "(..., 6) wrenches (m, f)"],
+            [
+                Arg::new(T, "T", &[4, 4], TRANS4),
+                Arg::new(wrench, "wrench", &[6], "(..., 6) wrenches (m, f)"),
+            ],
             &[6],
-            |[ti, fi], o| {
-                put(&sg.leg_forces(&pose(ti)?, &mat::<6, 1>(fi), body)?, o);
+            |[t, f], o| {
+                put(&sg.leg_forces(&pose(t)?, &mat::<6, 1>(f), body)?, o);
                 Ok(())
             },
         )
@@ -278,10 +318,9 @@ impl PyStewartGough {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let x = array(T, "T")?;
         let sg = &self.inner;
-        map_batch(py, &x, &[4, 4], TRANS4, &[6], |i, o| {
-            singularity_row(&sg.singularity(&pose(i)?, tol)?, o);
+        each(py, [Arg::new(T, "T", &[4, 4], TRANS4)], &[6], |[t], o| {
+            singularity_row(&sg.singularity(&pose(t)?, tol)?, o);
             Ok(())
         })
     }
@@ -294,14 +333,10 @@ pub struct PyFourBar {
     inner: FourBar,
 }
 
-fn assemblies(r: Option<[Assembly; 2]>, o: &mut [f64]) {
-    if let Some(s) = r {
-        o[0] = s[0].theta_coupler;
-        o[1] = s[0].theta_output;
-        o[2] = s[1].theta_coupler;
-        o[3] = s[1].theta_output;
-        o[4] = 1.0;
-    }
+const JOINTS3: &str = "(..., 3) joint angles (theta2, theta3, theta4)";
+
+fn four(t: &[f64]) -> [f64; 3] {
+    [t[0], t[1], t[2]]
 }
 
 #[pymethods]
@@ -329,23 +364,33 @@ impl PyFourBar {
 
     /// (..., 5): branch 0 (θ₃, θ₄), branch 1 (θ₃, θ₄), reachable (zeros when not).
     fn fk<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let fb = &self.inner;
-        map_batch(py, &x, &[], "input angles", &[5], |i, o| {
-            assemblies(fb.fk(i[0])?, o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[], "input angles")],
+            &[5],
+            |[t], o| {
+                if let Some(s) = fb.fk(t[0])? {
+                    o[..5].copy_from_slice(&[
+                        s[0].theta_coupler,
+                        s[0].theta_output,
+                        s[1].theta_coupler,
+                        s[1].theta_output,
+                        1.0,
+                    ]);
+                }
+                Ok(())
+            },
+        )
     }
 
     /// (..., 5): branch 0 (θ₂, θ₃), branch 1 (θ₂, θ₃), reachable, for output angles θ₄.
     fn ik<'py>(&self, py: Python<'py>, theta_output: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta_output, "theta_output")?;
         let fb = &self.inner;
-        map_batch(py, &x, &[], "output angles", &[5], |i, o| {
-            if let Some(s) = fb.ik(i[0])? {
-                o[..2].copy_from_slice(&[s[0].0, s[0].1]);
-                o[2..4].copy_from_slice(&[s[1].0, s[1].1]);
-                o[4] = 1.0;
+        let arg = Arg::new(theta_output, "theta_output", &[], "output angles");
+        each(py, [arg], &[5], |[t], o| {
+            if let Some(s) = fb.ik(t[0])? {
+                o[..5].copy_from_slice(&[s[0].0, s[0].1, s[1].0, s[1].1, 1.0]);
             }
             Ok(())
         })
@@ -353,28 +398,54 @@ impl PyFourBar {
 
     /// (..., 3) joint angles (θ₂, θ₃, θ₄) → (..., 2) loop-closure residuals.
     fn closure<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let fb = &self.inner;
-        map_batch(py, &x, &[3], "(..., 3) joint angles", &[2], |i, o| {
-            put(&fb.closure(&[i[0], i[1], i[2]]), o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], JOINTS3)],
+            &[2],
+            |[t], o| {
+                put(&fb.closure(&four(t)), o);
+                Ok(())
+            },
+        )
+    }
+
+    /// (..., 3) joint angles → (..., 2, 3) constraint Jacobian ∂h/∂(θ₂, θ₃, θ₄).
+    fn constraint_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        let fb = &self.inner;
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], JOINTS3)],
+            &[2, 3],
+            |[t], o| {
+                put(&fb.constraint_jacobian(&four(t)), o);
+                Ok(())
+            },
+        )
     }
 
     /// (..., 3) joint angles → (..., 2) (dθ₃/dθ₂, dθ₄/dθ₂).
     fn jacobian<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(theta, "theta")?;
         let fb = &self.inner;
-        map_batch(py, &x, &[3], "(..., 3) joint angles", &[2], |i, o| {
-            let asm = Assembly {
-                theta_coupler: i[1],
-                theta_output: i[2],
-            };
-            let (d3, d4) = fb.jacobian(i[0], &asm)?;
-            o[0] = d3;
-            o[1] = d4;
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], JOINTS3)],
+            &[2],
+            |[t], o| {
+                let asm = Assembly {
+                    theta_coupler: t[1],
+                    theta_output: t[2],
+                };
+                let (d3, d4) = fb.jacobian(t[0], &asm)?;
+                o[0] = d3;
+                o[1] = d4;
+                Ok(())
+            },
+        )
     }
 
     fn singularity<'py>(
@@ -384,12 +455,16 @@ impl PyFourBar {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let x = array(theta, "theta")?;
         let fb = &self.inner;
-        map_batch(py, &x, &[3], "(..., 3) joint angles", &[6], |i, o| {
-            singularity_row(&fb.singularity(&[i[0], i[1], i[2]], tol)?, o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], JOINTS3)],
+            &[6],
+            |[t], o| {
+                singularity_row(&fb.singularity(&four(t), tol)?, o);
+                Ok(())
+            },
+        )
     }
 }
 
@@ -399,8 +474,6 @@ impl PyFourBar {
 pub struct PyThreeRpr {
     inner: ThreeRpr,
 }
-
-const POSE3: &str = "(..., 3) poses (phi, x, y)";
 
 #[pymethods]
 impl PyThreeRpr {
@@ -427,25 +500,21 @@ impl PyThreeRpr {
     }
 
     fn ik<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(pose, "pose")?;
         let m = &self.inner;
-        map_batch(py, &x, &[3], POSE3, &[3], |i, o| {
-            put(&m.ik(&mat::<3, 1>(i)), o);
+        each(py, [Arg::new(pose, "pose", &[3], POSE3)], &[3], |[x], o| {
+            put(&m.ik(&v3(x)), o);
             Ok(())
         })
     }
 
-    /// Every real assembly mode (k, 3).
-    fn fk_all<'py>(&self, py: Python<'py>, lengths: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let l = array(lengths, "lengths")?;
-        let l = mat::<3, 1>(&l.exact(&[3], "(3,) leg lengths")?);
-        let sols = py_result(self.inner.fk_all(&l))?;
-        let k = sols.len();
-        new_array(
-            py,
-            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
-            &[k, 3],
-        )
+    /// Every real assembly mode, padded: (..., 19) = k, then 6 poses (φ, x, y).
+    fn fk_modes<'py>(&self, py: Python<'py>, lengths: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let m = &self.inner;
+        let arg = Arg::new(lengths, "lengths", &[3], "(..., 3) leg lengths");
+        each(py, [arg], &[1 + 3 * RPR_MODES], |[l], o| {
+            padded(&m.fk_all(&v3(l))?, RPR_MODES, o);
+            Ok(())
+        })
     }
 
     /// The eliminant f(φ) (...,) for fixed leg lengths (3,).
@@ -456,11 +525,10 @@ impl PyThreeRpr {
         lengths: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
         let l = array(lengths, "lengths")?;
-        let l = mat::<3, 1>(&l.exact(&[3], "(3,) leg lengths")?);
-        let x = array(phi, "phi")?;
+        let l = v3(&l.exact(&[3], "(3,) leg lengths")?);
         let m = &self.inner;
-        map_batch(py, &x, &[], "angles", &[], |i, o| {
-            o[0] = m.eliminant(i[0], &l);
+        each(py, [Arg::new(phi, "phi", &[], "angles")], &[], |[x], o| {
+            o[0] = m.eliminant(x[0], &l);
             Ok(())
         })
     }
@@ -470,21 +538,29 @@ impl PyThreeRpr {
         py: Python<'py>,
         pose: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let x = array(pose, "pose")?;
         let m = &self.inner;
-        map_batch(py, &x, &[3], POSE3, &[3, 3], |i, o| {
-            put(&m.inverse_jacobian(&mat::<3, 1>(i)), o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(pose, "pose", &[3], POSE3)],
+            &[3, 3],
+            |[x], o| {
+                put(&m.inverse_jacobian(&v3(x)), o);
+                Ok(())
+            },
+        )
     }
 
     fn jacobian<'py>(&self, py: Python<'py>, pose: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let x = array(pose, "pose")?;
         let m = &self.inner;
-        map_batch(py, &x, &[3], POSE3, &[3, 3], |i, o| {
-            put(&m.jacobian(&mat::<3, 1>(i))?, o);
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(pose, "pose", &[3], POSE3)],
+            &[3, 3],
+            |[x], o| {
+                put(&m.jacobian(&v3(x))?, o);
+                Ok(())
+            },
+        )
     }
 
     fn singularity<'py>(
@@ -494,10 +570,9 @@ impl PyThreeRpr {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let x = array(pose, "pose")?;
         let m = &self.inner;
-        map_batch(py, &x, &[3], POSE3, &[6], |i, o| {
-            singularity_row(&m.singularity(&mat::<3, 1>(i), tol)?, o);
+        each(py, [Arg::new(pose, "pose", &[3], POSE3)], &[6], |[x], o| {
+            singularity_row(&m.singularity(&v3(x), tol)?, o);
             Ok(())
         })
     }
@@ -560,14 +635,14 @@ impl PyThreeRrr {
         branches: [usize; 3],
     ) -> PyResult<Arr<'py>> {
         if branches.iter().any(|&b| b > 1) {
-            return Err(PyValueError::new_err(format!(
-                "branches: expected three 0/1 values, got {branches:?}"
-            )));
+            return Err(arg_error(
+                "branches",
+                format!("expected three 0/1 values, got {branches:?}"),
+            ));
         }
-        let x = array(pose, "pose")?;
         let m = &self.inner;
-        map_batch(py, &x, &[3], POSE3, &[4], |i, o| {
-            if let Some(th) = m.ik(&mat::<3, 1>(i), branches)? {
+        each(py, [Arg::new(pose, "pose", &[3], POSE3)], &[4], |[x], o| {
+            if let Some(th) = m.ik(&v3(x), branches)? {
                 put(&th, &mut o[..3]);
                 o[3] = 1.0;
             }
@@ -575,27 +650,53 @@ impl PyThreeRrr {
         })
     }
 
-    fn fk_all<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let t = array(theta, "theta")?;
-        let t = mat::<3, 1>(&t.exact(&[3], "(3,) actuated angles")?);
-        let sols = py_result(self.inner.fk_all(&t))?;
-        let k = sols.len();
-        new_array(
-            py,
-            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
-            &[k, 3],
-        )
+    /// Every real assembly mode, padded: (..., 19) = k, then 6 poses (φ, x, y).
+    fn fk_modes<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let m = &self.inner;
+        let arg = Arg::new(theta, "theta", &[3], ANGLES3);
+        each(py, [arg], &[1 + 3 * RPR_MODES], |[t], o| {
+            padded(&m.fk_all(&v3(t))?, RPR_MODES, o);
+            Ok(())
+        })
     }
 
     fn elbows<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let t = array(theta, "theta")?;
         let m = &self.inner;
-        map_batch(py, &t, &[3], "(..., 3) actuated angles", &[3, 2], |i, o| {
-            for (k, e) in m.elbows(&mat::<3, 1>(i)).iter().enumerate() {
-                o[2 * k..2 * k + 2].copy_from_slice(e.as_slice());
-            }
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], ANGLES3)],
+            &[3, 2],
+            |[t], o| {
+                for (e, slot) in m.elbows(&v3(t)).iter().zip(o.chunks_mut(2)) {
+                    slot.copy_from_slice(e.as_slice());
+                }
+                Ok(())
+            },
+        )
+    }
+
+    /// (..., 2, 3, 3): A and B of the differentiated closures `A ẋ = B θ̇`.
+    fn closure_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Arr<'py>> {
+        let m = &self.inner;
+        each(
+            py,
+            [
+                Arg::new(pose, "pose", &[3], POSE3),
+                Arg::new(theta, "theta", &[3], ANGLES3),
+            ],
+            &[2, 3, 3],
+            |[x, t], o| {
+                let (a, b) = m.closure_jacobians(&v3(x), &v3(t));
+                put(&a, &mut o[..9]);
+                put(&b, &mut o[9..]);
+                Ok(())
+            },
+        )
     }
 
     fn jacobian<'py>(
@@ -604,17 +705,16 @@ impl PyThreeRrr {
         pose: &Bound<'py, PyAny>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let x = array(pose, "pose")?;
-        let t = array(theta, "theta")?;
         let m = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&x, &t],
-            [&[3], &[3]],
-            [POSE3, "(..., 3) actuated angles"],
+            [
+                Arg::new(pose, "pose", &[3], POSE3),
+                Arg::new(theta, "theta", &[3], ANGLES3),
+            ],
             &[3, 3],
-            |[xi, ti], o| {
-                put(&m.jacobian(&mat::<3, 1>(xi), &mat::<3, 1>(ti))?, o);
+            |[x, t], o| {
+                put(&m.jacobian(&v3(x), &v3(t))?, o);
                 Ok(())
             },
         )
@@ -628,17 +728,16 @@ impl PyThreeRrr {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let x = array(pose, "pose")?;
-        let t = array(theta, "theta")?;
         let m = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&x, &t],
-            [&[3], &[3]],
-            [POSE3, "(..., 3) actuated angles"],
+            [
+                Arg::new(pose, "pose", &[3], POSE3),
+                Arg::new(theta, "theta", &[3], ANGLES3),
+            ],
             &[6],
-            |[xi, ti], o| {
-                singularity_row(&m.singularity(&mat::<3, 1>(xi), &mat::<3, 1>(ti), tol)?, o);
+            |[x, t], o| {
+                singularity_row(&m.singularity(&v3(x), &v3(t), tol)?, o);
                 Ok(())
             },
         )
@@ -656,9 +755,10 @@ fn elbow(s: &str) -> PyResult<Elbow> {
     match s {
         "out" => Ok(Elbow::Out),
         "in" => Ok(Elbow::In),
-        _ => Err(PyValueError::new_err(format!(
-            "elbow: expected 'out' or 'in', got {s:?}"
-        ))),
+        _ => Err(arg_error(
+            "elbow",
+            format!("expected 'out' or 'in', got {s:?}"),
+        )),
     }
 }
 
@@ -690,10 +790,9 @@ impl PyDelta {
         elbow_branch: &str,
     ) -> PyResult<Arr<'py>> {
         let e = elbow(elbow_branch)?;
-        let x = array(p, "p")?;
         let d = &self.inner;
-        map_batch(py, &x, &[3], "(..., 3) platform positions", &[4], |i, o| {
-            if let Some(th) = d.ik(&mat::<3, 1>(i), e)? {
+        each(py, [Arg::new(p, "p", &[3], POS3)], &[4], |[x], o| {
+            if let Some(th) = d.ik(&v3(x), e)? {
                 put(&th, &mut o[..3]);
                 o[3] = 1.0;
             }
@@ -701,17 +800,14 @@ impl PyDelta {
         })
     }
 
-    /// (k, 3) platform positions for the motor angles (3,), the lower first.
-    fn fk<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let t = array(theta, "theta")?;
-        let t = mat::<3, 1>(&t.exact(&[3], "(3,) motor angles")?);
-        let sols = py_result(self.inner.fk(&t))?;
-        let k = sols.len();
-        new_array(
-            py,
-            sols.iter().flat_map(|s| s.iter().cloned()).collect(),
-            &[k, 3],
-        )
+    /// Both assemblies, padded: (..., 7) = k, then 2 platform positions, the lower first.
+    fn fk_modes<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
+        let d = &self.inner;
+        let arg = Arg::new(theta, "theta", &[3], MOTORS3);
+        each(py, [arg], &[1 + 3 * DELTA_MODES], |[t], o| {
+            padded(&d.fk(&v3(t))?, DELTA_MODES, o);
+            Ok(())
+        })
     }
 
     /// (..., 3, 3): ṗ = J θ̇ at configurations (θ, p).
@@ -721,32 +817,34 @@ impl PyDelta {
         theta: &Bound<'py, PyAny>,
         p: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        let t = array(theta, "theta")?;
-        let x = array(p, "p")?;
         let d = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&t, &x],
-            [&[3], &[3]],
-            ["(..., 3) motor angles", "(..., 3) platform positions"],
+            [
+                Arg::new(theta, "theta", &[3], MOTORS3),
+                Arg::new(p, "p", &[3], POS3),
+            ],
             &[3, 3],
-            |[ti, pi], o| {
-                put(&d.jacobian(&mat::<3, 1>(ti), &mat::<3, 1>(pi))?, o);
+            |[t, x], o| {
+                put(&d.jacobian(&v3(t), &v3(x))?, o);
                 Ok(())
             },
         )
     }
 
     fn elbows<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let t = array(theta, "theta")?;
         let d = &self.inner;
-        map_batch(py, &t, &[3], "(..., 3) motor angles", &[3, 3], |i, o| {
-            for k in 0..3 {
-                let e: Vector3<f64> = d.elbow(k, i[k]);
-                o[3 * k..3 * k + 3].copy_from_slice(e.as_slice());
-            }
-            Ok(())
-        })
+        each(
+            py,
+            [Arg::new(theta, "theta", &[3], MOTORS3)],
+            &[3, 3],
+            |[t], o| {
+                for (k, slot) in o.chunks_mut(3).enumerate() {
+                    slot.copy_from_slice(d.elbow(k, t[k]).as_slice());
+                }
+                Ok(())
+            },
+        )
     }
 
     fn singularity<'py>(
@@ -757,17 +855,16 @@ impl PyDelta {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let t = array(theta, "theta")?;
-        let x = array(p, "p")?;
         let d = &self.inner;
-        map_broadcast(
+        each(
             py,
-            [&t, &x],
-            [&[3], &[3]],
-            ["(..., 3) motor angles", "(..., 3) platform positions"],
+            [
+                Arg::new(theta, "theta", &[3], MOTORS3),
+                Arg::new(p, "p", &[3], POS3),
+            ],
             &[6],
-            |[ti, pi], o| {
-                singularity_row(&d.singularity(&mat::<3, 1>(ti), &mat::<3, 1>(pi), tol)?, o);
+            |[t, x], o| {
+                singularity_row(&d.singularity(&v3(t), &v3(x), tol)?, o);
                 Ok(())
             },
         )
@@ -779,22 +876,34 @@ impl PyDelta {
 #[pyclass(name = "LoopChain", module = "mrkit._core", frozen, subclass)]
 pub struct PyLoopChain {
     inner: LoopChain,
+    /// "(..., n) joint values", the shape label of every joint argument.
+    what: String,
 }
 
-fn dmatrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Arr<'py>> {
-    let data: Vec<f64> = (0..m.nrows())
-        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-        .collect();
-    new_array(py, data, &[m.nrows(), m.ncols()])
+/// Copy a column-major `DMatrix` row by row into `o`.
+fn put_dmatrix(m: &DMatrix<f64>, o: &mut [f64]) {
+    let c = m.ncols();
+    for (r, row) in o.chunks_mut(c.max(1)).take(m.nrows()).enumerate() {
+        for (k, v) in row.iter_mut().enumerate() {
+            *v = m[(r, k)];
+        }
+    }
 }
 
 impl PyLoopChain {
-    fn theta(&self, theta: &Bound<'_, PyAny>) -> PyResult<DVector<f64>> {
+    /// Map `f` over a `(..., n)` joint array to outputs `(..., *out)`.
+    fn map<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        out: &[usize],
+        f: impl Fn(&DVector<f64>, &mut [f64]) -> mrkit::Result<()> + Sync,
+    ) -> PyResult<Arr<'py>> {
         let n = self.inner.dof();
-        let t = array(theta, "theta")?;
-        Ok(DVector::from_column_slice(
-            &t.exact(&[n], &format!("({n},) joint values"))?,
-        ))
+        let arg = Arg::new(theta, "theta", std::slice::from_ref(&n), &self.what);
+        each(py, [arg], out, |[t], o| {
+            f(&DVector::from_column_slice(t), o)
+        })
     }
 }
 
@@ -813,18 +922,19 @@ impl PyLoopChain {
         let s = array(screw_axes, "screw_axes")?;
         let dims = s.shape();
         if dims.len() != 2 || dims[1] != 6 {
-            return Err(PyValueError::new_err(format!(
-                "screw_axes: expected (n, 6) with one screw axis (omega, v) per row, got {}",
-                crate::convert::fmt_shape(&dims)
-            )));
+            return Err(shape_error(
+                "screw_axes",
+                "(n, 6) with one screw axis (omega, v) per row",
+                fmt_shape(&dims),
+            ));
         }
         let d = s.data()?;
         let screws = d.chunks(6).map(Vector6::from_column_slice).collect();
         let m = array(ee_home, "end_effector")?;
         let m = mat::<4, 4>(&m.exact(&[4, 4], "(4, 4) home pose")?);
-        Ok(PyLoopChain {
-            inner: py_result(LoopChain::new(screws, loops, actuated, ee_path, m, planar))?,
-        })
+        let inner = py_result(LoopChain::new(screws, loops, actuated, ee_path, m, planar))?;
+        let what = format!("(..., {}) joint values", inner.dof());
+        Ok(PyLoopChain { inner, what })
     }
 
     #[getter]
@@ -840,72 +950,83 @@ impl PyLoopChain {
         self.inner.passive.clone()
     }
 
+    /// (..., m) stacked closure residuals.
     fn closure<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let h = py_result(self.inner.closure(&self.theta(theta)?))?;
-        let n = h.len();
-        new_array(py, h.as_slice().to_vec(), &[n])
+        let lc = &self.inner;
+        self.map(py, theta, &[lc.constraint_rows()], |t, o| {
+            o.copy_from_slice(lc.closure(t)?.as_slice());
+            Ok(())
+        })
     }
 
+    /// (..., m, n): H.
     fn constraint_jacobian<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        dmatrix(
-            py,
-            &py_result(self.inner.constraint_jacobian(&self.theta(theta)?))?,
-        )
+        let lc = &self.inner;
+        self.map(py, theta, &[lc.constraint_rows(), lc.dof()], |t, o| {
+            put_dmatrix(&lc.constraint_jacobian(t)?, o);
+            Ok(())
+        })
     }
 
+    /// (..., n_p, n_a): dθ_p/dθ_a.
     fn passive_jacobian<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        dmatrix(
-            py,
-            &py_result(self.inner.passive_jacobian(&self.theta(theta)?))?,
-        )
+        let lc = &self.inner;
+        let shape = [lc.passive.len(), lc.actuated.len()];
+        self.map(py, theta, &shape, |t, o| {
+            put_dmatrix(&lc.passive_jacobian(t)?, o);
+            Ok(())
+        })
     }
 
+    /// (..., 6, n_a): J_a.
     fn forward_jacobian<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
     ) -> PyResult<Arr<'py>> {
-        dmatrix(
-            py,
-            &py_result(self.inner.forward_jacobian(&self.theta(theta)?))?,
-        )
+        let lc = &self.inner;
+        self.map(py, theta, &[6, lc.actuated.len()], |t, o| {
+            put_dmatrix(&lc.forward_jacobian(t)?, o);
+            Ok(())
+        })
     }
 
+    /// (..., 4, 4) end-effector poses.
     fn end_effector<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Arr<'py>> {
-        let t = py_result(self.inner.end_effector(&self.theta(theta)?))?;
-        let mut data = vec![0.0; 16];
-        put(&t, &mut data);
-        new_array(py, data, &[4, 4])
+        let lc = &self.inner;
+        self.map(py, theta, &[4, 4], |t, o| {
+            put(&lc.end_effector(t)?, o);
+            Ok(())
+        })
     }
 
-    /// (theta, converged, iterations, residual).
+    /// (..., n + 3): theta, converged, iterations, residual.
     fn solve_passive<'py>(
         &self,
         py: Python<'py>,
         theta: &Bound<'py, PyAny>,
         tol: f64,
         max_iterations: usize,
-    ) -> PyResult<(Arr<'py>, bool, usize, f64)> {
+    ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let r = py_result(
-            self.inner
-                .solve_passive(&self.theta(theta)?, tol, max_iterations),
-        )?;
-        let n = r.theta.len();
-        Ok((
-            new_array(py, r.theta.as_slice().to_vec(), &[n])?,
-            r.converged,
-            r.iterations,
-            r.residual,
-        ))
+        let lc = &self.inner;
+        let n = lc.dof();
+        self.map(py, theta, &[n + 3], |t, o| {
+            let r = lc.solve_passive(t, tol, max_iterations)?;
+            o[..n].copy_from_slice(r.theta.as_slice());
+            o[n] = r.converged as u8 as f64;
+            o[n + 1] = r.iterations as f64;
+            o[n + 2] = r.residual;
+            Ok(())
+        })
     }
 
     fn singularity<'py>(
@@ -915,10 +1036,11 @@ impl PyLoopChain {
         tol: f64,
     ) -> PyResult<Arr<'py>> {
         check_tol(tol)?;
-        let s = py_result(self.inner.singularity(&self.theta(theta)?, tol))?;
-        let mut o = vec![0.0; 6];
-        singularity_row(&s, &mut o);
-        new_array(py, o, &[6])
+        let lc = &self.inner;
+        self.map(py, theta, &[6], |t, o| {
+            singularity_row(&lc.singularity(t, tol)?, o);
+            Ok(())
+        })
     }
 }
 

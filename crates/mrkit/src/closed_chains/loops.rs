@@ -145,6 +145,11 @@ impl LoopChain {
         self.screws.len()
     }
 
+    /// Rows of the stacked closure h and of H: 6 per loop, or 3 when planar.
+    pub fn constraint_rows(&self) -> usize {
+        self.rows() * self.loops.len()
+    }
+
     fn rows(&self) -> usize {
         if self.planar { 3 } else { 6 }
     }
