@@ -69,6 +69,27 @@ def test_three_rpr_as_loops_matches_the_dedicated_mechanism():
         np.testing.assert_allclose(H[:, lc.actuated] + H[:, lc.passive] @ dp, 0, atol=1e-12)
 
 
+def test_statics_by_virtual_work_against_differences_of_fk():
+    # tau = J_a^T F must do the work F . V_s, with the twist V_s taken from central
+    # differences of the end-effector pose as each actuated joint moves (FK by solve_passive).
+    lc = rpr_loops()
+    th = lc.solve_passive(np.r_[0, 0.05, 0, 0, -0.04, 0, 0, 0.03, 0]).theta
+    F = np.random.default_rng(2).normal(size=6)
+    tau = lc.actuator_forces(th, F)
+    h = 1e-6
+    for k, j in enumerate(lc.actuated):
+        T = []
+        for s in (h, -h):
+            q = th.copy()
+            q[j] += s
+            r = lc.solve_passive(q)
+            assert r.converged
+            T.append(lc.end_effector(r.theta))
+        V = se3.log(T[0] @ np.linalg.inv(T[1])) / (2 * h)
+        assert tau[k] == pytest.approx(F @ V, abs=1e-7)
+    np.testing.assert_allclose(lc.actuator_forces(np.stack([th, th]), F), [tau, tau], atol=1e-14)
+
+
 def test_singularity_agrees_with_the_dedicated_mechanism():
     m = ThreeRPR(BASE, PLAT)
     f = lambda phi: np.linalg.det(m.inverse_jacobian([phi, 1.5, 1.2]))

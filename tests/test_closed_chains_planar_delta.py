@@ -48,6 +48,41 @@ def test_four_bar_fk_both_branches_batched_and_closing():
     assert np.abs(wrap(s.theta_output[..., 0] - s.theta_output[..., 1])).min() > 1e-6
 
 
+def test_four_bar_assembly_count_matches_dense_sampling_on_random_geometries():
+    # Independent count: for a fixed input angle, the output angles that close the loop are
+    # the zeros of r(th4) = |B(th4) - A| - coupler over the circle; sample 20,000 angles,
+    # bisect every sign change and compare with fk_all (count and angles).
+    rng = np.random.default_rng(7)
+    grid = np.linspace(-np.pi, np.pi, 20_001)
+    n_two = n_none = 0
+    for _ in range(60):
+        g, a, b, c = rng.uniform(0.5, 4.0, 4)
+        try:
+            fb = FourBar(g, a, b, c)
+        except ValueError:
+            continue  # links that can never close
+        t2 = rng.uniform(-np.pi, np.pi)
+        A = a * np.array([np.cos(t2), np.sin(t2)])
+        r = lambda t4: np.hypot(g + c * np.cos(t4) - A[0], c * np.sin(t4) - A[1]) - b
+        v = r(grid)
+        roots = []
+        for k in np.flatnonzero(np.sign(v[:-1]) != np.sign(v[1:])):
+            lo, hi = grid[k], grid[k + 1]
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (lo, mid) if np.sign(r(lo)) != np.sign(r(mid)) else (mid, hi)
+            roots.append(0.5 * (lo + hi))
+        sols = fb.fk_all(t2)
+        assert len(sols) == len(roots), (g, a, b, c, t2)
+        for t4 in roots:
+            assert np.abs(wrap(sols[:, 1] - t4)).min() < 1e-9
+        for t3, t4 in sols:
+            assert np.abs(fb.closure([t2, t3, t4])).max() < 1e-10 * max(g, a, b, c)
+        n_two += len(sols) == 2
+        n_none += len(sols) == 0
+    assert n_two > 10 and n_none > 5  # both cases were exercised
+
+
 def test_four_bar_ik_round_trip():
     fb = FourBar(4.0, 1.0, 3.5, 3.0)
     th = np.random.default_rng(1).uniform(-np.pi, np.pi, 300)

@@ -129,6 +129,14 @@ class LoopChain:
         rate."""
         return self._core.forward_jacobian(theta)
 
+    def actuator_forces(self, theta: ArrayLike, wrench: ArrayLike) -> _Array:
+        """Statics (book section 7.3): the actuator forces or torques ``tau = J_a^T F``
+        ``(..., n_a)`` that apply the end-effector wrench ``F = (m, f)`` (fixed frame, the
+        partner of the space twist), so that ``tau . thetadot_a = F . V_s`` (virtual work). To
+        hold a load ``F_ext``, pass ``-F_ext``. ValueError at an actuator singularity."""
+        J = self.forward_jacobian(theta)
+        return np.einsum("...ji,...j->...i", J, np.asarray(wrench, dtype=np.float64))
+
     def end_effector(self, theta: ArrayLike) -> _Array:
         """The end-effector poses ``(..., 4, 4)`` along its joint path."""
         return self._core.end_effector(theta)
