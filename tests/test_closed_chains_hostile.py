@@ -50,3 +50,22 @@ def test_unreachable_and_empty_batches():
     lc = LoopChain([[0, 0, 1, 0, 0, 0], [0, 0, 1, 1, 0, 0]], [[0, 1]], [0])
     r = lc.solve_passive([1e300, 0.0])
     assert np.all(np.isfinite(r.theta))
+
+
+def test_curves_workspaces_and_animations_reject_bad_arguments():
+    import re
+
+    m = ThreeRPR(BASE, PLAT)
+    g = np.linspace(0, 1, 5)
+    for call, msg in [
+        (lambda: m.singularity_curves(np.nan, g, g), "phi: expected a finite value"),
+        (lambda: m.singularity_curves("a", g, g), "phi: expected a real number"),
+        (lambda: m.singularity_curves(0.0, [[0, 1]], g), "x: expected a 1-D grid"),
+        (lambda: m.singularity_curves(0.0, g, [0.0, np.inf]), "y: grid values must be finite"),
+        (lambda: m.workspace(0.0, g, g, leg_range=(-1.0, 2.0)), "leg_range"),
+        (lambda: Delta(0.2, 0.05, 0.3, 0.8).workspace(np.inf, g, g), "z: expected a finite"),
+        (lambda: Delta(0.2, 0.05, 0.3, 0.8).workspace(-0.6, g, g, elbow="up"), "elbow"),
+        (lambda: FourBar(4.0, 1.0, 3.5, 3.0).singularity_curves(n=2), "n: expected an int"),
+    ]:
+        with pytest.raises(ValueError, match=re.escape(msg)):
+            call()

@@ -33,7 +33,18 @@ from numpy.typing import ArrayLike, NDArray
 
 _Array = NDArray[np.float64]
 
-__all__ = ["zero_set", "SingularityCurves", "Workspace", "grid_axis"]
+__all__ = ["zero_set", "SingularityCurves", "Workspace", "grid_axis", "finite_scalar"]
+
+
+def finite_scalar(v: Any, name: str) -> float:
+    """``float(v)``, or ValueError naming ``name`` when it is not a finite real number."""
+    try:
+        f = float(v)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{name}: expected a real number, got {v!r}") from e
+    if not np.isfinite(f):
+        raise ValueError(f"{name}: expected a finite value, got {f}")
+    return f
 
 
 def grid_axis(v: ArrayLike, name: str) -> _Array:

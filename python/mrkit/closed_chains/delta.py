@@ -18,7 +18,7 @@ from ._common import (
     _single,
     _singularity,
 )
-from .curves import Workspace, grid_axis
+from .curves import Workspace, finite_scalar, grid_axis
 
 
 class Delta:
@@ -156,16 +156,17 @@ class Delta:
         >>> bool(w.reachable[40, 40]), bool(w.reachable[0, 0])     # centre in, corner out
         (True, False)
         """
+        z = finite_scalar(z, "z")
         xs, ys = grid_axis(x, "x"), grid_axis(y, "y")
         X, Y = np.meshgrid(xs, ys)
-        d = self._core.ik(np.stack([X, Y, np.full_like(X, float(z))], axis=-1), elbow)
+        d = self._core.ik(np.stack([X, Y, np.full_like(X, z)], axis=-1), elbow)
         ok = d[..., 3] > 0.5
         if theta_range is not None:
             lo, hi = (float(v) for v in theta_range)
             if not lo < hi:
                 raise ValueError(f"theta_range: expected lo < hi, got {theta_range!r}")
             ok &= np.all((d[..., :3] >= lo) & (d[..., :3] <= hi), axis=-1)
-        return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=ok, fixed={"z": float(z)})
+        return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=ok, fixed={"z": z})
 
     def animate(self, theta: ArrayLike, **kw: Any) -> Any:
         """A matplotlib ``FuncAnimation`` along the motor angles ``(frames, 3)``; see

@@ -9,7 +9,7 @@ from numpy.typing import ArrayLike
 
 from .. import _core
 from ._common import RANK_TOL, AssemblyModes, Singularity, _Array, _modes, _single, _singularity
-from .curves import SingularityCurves, Workspace, grid_axis, zero_set
+from .curves import SingularityCurves, Workspace, finite_scalar, grid_axis, zero_set
 
 
 class ThreeRPR:
@@ -136,7 +136,7 @@ class ThreeRPR:
         >>> bool(np.all(m.singularity(poses).actuator))
         True
         """
-        phi = float(phi)
+        phi = finite_scalar(phi, "phi")
 
         def f(X: Any, Y: Any) -> Any:
             X, Y = np.broadcast_arrays(np.asarray(X, np.float64), np.asarray(Y, np.float64))
@@ -173,11 +173,12 @@ class ThreeRPR:
         lo, hi = (float(v) for v in leg_range)
         if not (0.0 <= lo < hi and np.isfinite(hi)):
             raise ValueError(f"leg_range: expected 0 <= shortest < longest, got {leg_range!r}")
+        phi = finite_scalar(phi, "phi")
         xs, ys = grid_axis(x, "x"), grid_axis(y, "y")
         X, Y = np.meshgrid(xs, ys)
-        L = self.ik(np.stack([np.full_like(X, float(phi)), X, Y], axis=-1))
+        L = self.ik(np.stack([np.full_like(X, phi), X, Y], axis=-1))
         ok = np.all((L >= lo) & (L <= hi), axis=-1)
-        return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=ok, fixed={"phi": float(phi)})
+        return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=ok, fixed={"phi": phi})
 
     def plot_singularities(
         self, phi: float, x: ArrayLike, y: ArrayLike, ax: Any = None, **kw: Any

@@ -18,7 +18,7 @@ from ._common import (
     _single,
     _singularity,
 )
-from .curves import SingularityCurves, Workspace, grid_axis, zero_set
+from .curves import SingularityCurves, Workspace, finite_scalar, grid_axis, zero_set
 
 
 class ThreeRRR:
@@ -156,7 +156,7 @@ class ThreeRRR:
         >>> bool(len(q) > 0 and np.all(m.singularity(poses, m.ik(poses)).actuator))
         True
         """
-        phi = float(phi)
+        phi = finite_scalar(phi, "phi")
         br = [int(b) for b in branches]
         l1, l2 = self.link_lengths
 
@@ -212,12 +212,11 @@ class ThreeRRR:
         >>> bool(w.reachable.any() and not w.reachable.all())
         True
         """
+        phi = finite_scalar(phi, "phi")
         xs, ys = grid_axis(x, "x"), grid_axis(y, "y")
         X, Y = np.meshgrid(xs, ys)
-        ok = self.reachable(np.stack([np.full_like(X, float(phi)), X, Y], axis=-1))
-        return Workspace(
-            x=xs, y=ys, axes=("x", "y"), reachable=np.asarray(ok), fixed={"phi": float(phi)}
-        )
+        ok = self.reachable(np.stack([np.full_like(X, phi), X, Y], axis=-1))
+        return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=np.asarray(ok), fixed={"phi": phi})
 
     def plot(self, pose: ArrayLike, branches: Any = (0, 0, 0), ax: Any = None, **kw: Any) -> Any:
         """Draw the mechanism at ``pose`` = (phi, x, y) with the elbows on ``branches``."""
