@@ -167,7 +167,7 @@ def test_four_bar_curves_hold_the_closed_form_singular_configurations():
     for kind in ("configuration", "actuator", "end_effector"):
         q = s.points(kind)
         assert len(q) > 20
-        f = fb._torus(kind)
+        f = fb.torus_function(kind)
         assert np.abs(f(q[:, 0], q[:, 1])).max() < 1e-9 * np.nanmax(np.abs(s.values[kind]))
     # Rank drop by SVD of the passive (theta3, theta4) or (theta2, theta3) columns of H, theta3
     # being the direction from the crank tip to the output tip.
@@ -176,7 +176,7 @@ def test_four_bar_curves_hold_the_closed_form_singular_configurations():
         A = a * np.column_stack([np.cos(q[:, 0]), np.sin(q[:, 0])])
         B = np.array([g, 0]) + c_ * np.column_stack([np.cos(q[:, 1]), np.sin(q[:, 1])])
         t3 = np.arctan2(*(B - A).T[::-1])
-        H = fb._core.constraint_jacobian(np.column_stack([q[:, 0], t3, q[:, 1]]))
+        H = fb.constraint_jacobian(np.column_stack([q[:, 0], t3, q[:, 1]]))
         assert relative_sigma_min(H[..., cols]).max() < 1e-8
     # The rocker's limits: crank and coupler aligned, |O2 B| = b + a (stretched) or b - a
     # (folded); closed form for theta4, theta2 = direction of B.
@@ -197,7 +197,7 @@ def test_four_bar_curves_hold_the_closed_form_singular_configurations():
                 assert distance_to_curves(pt, fine.curves["configuration"]) < d0 / 4
     # The crank turns fully: the actuator curve never meets the configuration curve.
     q = s.points("actuator")
-    assert np.abs(fb._torus("configuration")(q[:, 0], q[:, 1])).min() > 0.1
+    assert np.abs(fb.torus_function("configuration")(q[:, 0], q[:, 1])).min() > 0.1
 
 
 def test_four_bar_input_limit_is_on_the_actuator_curve():

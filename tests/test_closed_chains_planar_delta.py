@@ -83,6 +83,19 @@ def test_four_bar_assembly_count_matches_dense_sampling_on_random_geometries():
     assert n_two > 10 and n_none > 5  # both cases were exercised
 
 
+def test_four_bar_constraint_jacobian_against_differences():
+    fb = FourBar(4.0, 1.0, 3.5, 3.0)
+    q = np.random.default_rng(8).uniform(-np.pi, np.pi, (5, 3))
+    H = fb.constraint_jacobian(q)
+    h = 1e-6
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = h
+        np.testing.assert_allclose(
+            H[..., k], (fb.closure(q + e) - fb.closure(q - e)) / (2 * h), atol=1e-8
+        )
+
+
 def test_four_bar_ik_round_trip():
     fb = FourBar(4.0, 1.0, 3.5, 3.0)
     th = np.random.default_rng(1).uniform(-np.pi, np.pi, 300)

@@ -135,9 +135,20 @@ class FourBar:
 
         return draw_four_bar(self, theta, branch=branch, ax=ax, **kw)
 
-    def _torus(self, kind: str) -> Any:
-        """``f(theta2, theta4)`` of :meth:`singularity_curves` for one ``kind``."""
+    def constraint_jacobian(self, theta: ArrayLike) -> _Array:
+        """``H = dh/d(theta2, theta3, theta4)`` ``(..., 2, 3)`` of the loop closure
+        :meth:`closure` at joint angles ``(..., 3)``."""
+        return self._core.constraint_jacobian(theta)
+
+    def torus_function(self, kind: str) -> Any:
+        """The function ``f(theta2, theta4)`` (arrays) whose zero set is the ``kind`` curve of
+        :meth:`singularity_curves`: ``'configuration'``, ``'actuator'`` or
+        ``'end_effector'``."""
         g, a, b, c = self.lengths
+        if kind not in ("configuration", "actuator", "end_effector"):
+            raise ValueError(
+                f"kind: expected 'configuration', 'actuator' or 'end_effector', got {kind!r}"
+            )
         cols = {"actuator": [1, 2], "end_effector": [0, 1]}.get(kind)
 
         def f(t2: Any, t4: Any) -> Any:
@@ -146,7 +157,7 @@ class FourBar:
             dy = c * np.sin(t4) - a * np.sin(t2)
             if cols is None:
                 return np.hypot(dx, dy) - b
-            H = self._core.constraint_jacobian(np.stack([t2, np.arctan2(dy, dx), t4], axis=-1))
+            H = self.constraint_jacobian(np.stack([t2, np.arctan2(dy, dx), t4], axis=-1))
             return np.linalg.det(H[..., :, cols])
 
         return f
@@ -177,7 +188,7 @@ class FourBar:
         >>> sorted(s.curves), s.axes
         (['actuator', 'configuration', 'end_effector'], ('theta2', 'theta4'))
         >>> q = s.points("end_effector")
-        >>> bool(np.abs(fb._torus("end_effector")(q[:, 0], q[:, 1])).max() < 1e-9 * 3.5)
+        >>> bool(np.abs(fb.torus_function("end_effector")(q[:, 0], q[:, 1])).max() < 1e-9 * 3.5)
         True
         """
         if not isinstance(n, (int, np.integer)) or n < 3:
@@ -185,7 +196,7 @@ class FourBar:
         t = np.linspace(-np.pi, np.pi, int(n))
         T2, T4 = np.meshgrid(t, t)
         kinds = ("configuration", "actuator", "end_effector")
-        fs = {k: self._torus(k) for k in kinds}
+        fs = {k: self.torus_function(k) for k in kinds}
         return SingularityCurves(
             x=t,
             y=t,
