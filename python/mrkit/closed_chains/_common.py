@@ -186,11 +186,12 @@ def _modes(d: _Array, dim: int = 3) -> AssemblyModes:
     return AssemblyModes(poses=poses, count=_scalar_or_array(count))
 
 
-def _single(modes: AssemblyModes, arg: str, what: str) -> _Array:
-    """The ``(k, d)`` solutions of an unbatched call; ValueError naming ``arg`` for a batch."""
-    if modes.poses.ndim != 2:
+def _single(d: _Array, arg: str, what: str, dim: int = 3) -> _Array:
+    """The ``(k, d)`` solutions of an unbatched call from the bindings' padded row;
+    ValueError naming ``arg`` for a batch."""
+    if d.ndim != 1:
         raise ValueError(
-            f"{arg}: expected {what}, got shape {modes.poses.shape[:-2] + (3,)}"
-            " (use fk_modes for batches)"
+            f"{arg}: expected {what}, got shape {d.shape[:-1] + (3,)} (use fk_modes for batches)"
         )
-    return modes.solutions()
+    k = int(d[0])
+    return d[1 : 1 + dim * k].reshape(k, dim)

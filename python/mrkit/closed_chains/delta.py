@@ -75,7 +75,7 @@ class Delta:
         """Platform positions ``(k, 3)`` for motor angles ``(3,)``: the intersections of the
         three spheres of radius ``forearm`` about the ``C_i``, the lower one (the working
         assembly) first; k = 0 when the arms cannot close the loops."""
-        return _single(self.fk_modes(theta), "theta", "(3,) motor angles")
+        return _single(self._core.fk_modes(theta), "theta", "(3,) motor angles")
 
     def fk_modes(self, theta: ArrayLike) -> AssemblyModes:
         """Both assemblies of a batch of motor angles ``(..., 3)``: positions ``(..., 2, 3)``

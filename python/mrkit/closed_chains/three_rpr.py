@@ -59,7 +59,7 @@ class ThreeRPR:
         >>> m.fk_all([0.01, 0.01, 0.01]).shape        # far too short: no assembly
         (0, 3)
         """
-        return _single(self.fk_modes(lengths), "lengths", "(3,) leg lengths")
+        return _single(self._core.fk_modes(lengths), "lengths", "(3,) leg lengths")
 
     def fk_modes(self, lengths: ArrayLike) -> AssemblyModes:
         """Every real assembly mode of a batch of leg lengths ``(..., 3)``: poses

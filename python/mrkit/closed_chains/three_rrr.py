@@ -79,7 +79,7 @@ class ThreeRRR:
         """Every real assembly mode ``(k, 3)`` for actuated angles ``(3,)``: with the elbows
         fixed, the platform hangs on three links of fixed length, a 3xRPR with base points at
         the elbows (:meth:`ThreeRPR.fk_all`, k <= 6)."""
-        return _single(self.fk_modes(theta), "theta", "(3,) actuated angles")
+        return _single(self._core.fk_modes(theta), "theta", "(3,) actuated angles")
 
     def fk_modes(self, theta: ArrayLike) -> AssemblyModes:
         """Every real assembly mode of a batch of actuated angles ``(..., 3)``: poses
