@@ -128,7 +128,8 @@ def render(anim, tmp_path, name):
 def test_planar_animations(tmp_path):
     fb = FourBar(4.0, 1.0, 3.5, 3.0)
     th = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-    anim = fb.animate(th, branch=1)
+    ax = plt.figure().add_subplot()
+    anim = fb.animate(th, branch=1, ax=ax)
     f = frames_of(anim)
     assert len(f) == 8
     for t, g in zip(th, f):
@@ -136,7 +137,7 @@ def test_planar_animations(tmp_path):
         np.testing.assert_allclose(g["input"][1], [np.cos(t), np.sin(t)], atol=1e-12)
     assert render(anim, tmp_path, "four_bar") == 8
     # After rendering, the lines hold the last frame.
-    last = {ln.get_gid(): np.column_stack(ln.get_data()) for ln in anim._fig.axes[0].lines}
+    last = {ln.get_gid(): np.column_stack(ln.get_data()) for ln in ax.lines}
     np.testing.assert_allclose(last["coupler"], f[-1]["coupler"])
     m = ThreeRPR(BASE, PLAT)
     poses = np.column_stack([np.linspace(0, 0.4, 5), np.linspace(1.4, 1.8, 5), np.full(5, 1.2)])
@@ -159,13 +160,14 @@ def test_planar_animations(tmp_path):
 def test_spatial_animations(tmp_path):
     sg = StewartGough.symmetric(1.0, 0.6)
     T = np.array([se3.exp([0.0, 0.0, 0.1 * k, 0.02 * k, 0.0, 1.0]) for k in range(4)])
-    anim = sg.animate(T)
+    ax = plt.figure().add_subplot(projection="3d")
+    anim = sg.animate(T, ax=ax)
     for t, g in zip(T, frames_of(anim)):
         np.testing.assert_allclose(
             [np.linalg.norm(np.diff(g[f"leg {i}"], axis=0)) for i in range(6)], sg.ik(t)
         )
     assert render(anim, tmp_path, "stewart_gough") == 4
-    last = {ln.get_gid(): np.column_stack(ln.get_data_3d()) for ln in anim._fig.axes[0].lines}
+    last = {ln.get_gid(): np.column_stack(ln.get_data_3d()) for ln in ax.lines}
     np.testing.assert_allclose(last["leg 0"], frames_of(anim)[-1]["leg 0"])
     d = Delta(0.2, 0.05, 0.3, 0.8)
     p = np.column_stack([np.linspace(-0.1, 0.1, 5), np.zeros(5), np.full(5, -0.6)])
