@@ -66,6 +66,8 @@ def JointTrajectory(thetastart, thetaend, Tf, N, method):  # type: ignore[no-unt
 def ScrewTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def]
     """Constant-screw trajectory: a list of N transforms ``Xstart exp(log(Xstart^-1 Xend) s_i)``.
 
+    Examples
+    --------
     >>> import numpy as np, mrkit.modern_robotics as mr
     >>> Xe = np.eye(4); Xe[:3, 3] = [1, 2, 3]
     >>> [float(X[0, 3]) for X in mr.ScrewTrajectory(np.eye(4), Xe, 2, 3, 5)]
@@ -77,6 +79,8 @@ def ScrewTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def
 def CartesianTrajectory(Xstart, Xend, Tf, N, method):  # type: ignore[no-untyped-def]
     """Decoupled trajectory: straight-line origin, constant-axis rotation; a list of N transforms.
 
+    Examples
+    --------
     >>> import numpy as np, mrkit.modern_robotics as mr
     >>> Xe = np.eye(4); Xe[:3, 3] = [1, 2, 3]
     >>> [float(X[1, 3]) for X in mr.CartesianTrajectory(np.eye(4), Xe, 2, 3, 3)]
