@@ -1,7 +1,9 @@
 # mrkit: the two commands of the README are `make demo` and `make test`.
 # Both create .venv, install the package (release build of the Rust core) and its dependencies.
 # `make lint` is the contributor's gate (formatting, clippy, ruff, mypy, stubtest); CI runs it
-# before `make test`.
+# before `make test`. `make docs` builds the documentation site into site/; `make dist` builds the
+# release (abi3 wheel and sdist in dist/) and `make dist-check` installs that wheel in a fresh
+# virtual environment with no Rust toolchain on PATH and runs it.
 
 PYTHON ?= python3
 VENV   := .venv
@@ -14,10 +16,10 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 
-.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean
+.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean docs dist dist-check
 
-# The runtime, test and lint dependencies listed in pyproject.toml, one per line. tomllib is in the
-# standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.
+# The runtime, test, lint and docs dependencies listed in pyproject.toml, one per line. tomllib is
+# in the standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.
 define READ_DEPS
 import sys
 if sys.version_info >= (3, 11):
@@ -27,7 +29,7 @@ else:
 with open("pyproject.toml", "rb") as f:
     project = tomllib.load(f)["project"]
 extras = project["optional-dependencies"]
-print("\n".join(project["dependencies"] + extras["test"] + extras["lint"]))
+print("\n".join(project["dependencies"] + extras["test"] + extras["lint"] + extras["docs"]))
 endef
 export READ_DEPS
 
@@ -38,7 +40,7 @@ $(STAMP): pyproject.toml
 	rm -f $(STAMP)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet "maturin>=1.7,<2" "tomli>=2; python_version < '3.11'"
+	$(BIN)/python -m pip install --quiet "maturin>=1.9,<2" "tomli>=2; python_version < '3.11'"
 	$(BIN)/python -c "$$READ_DEPS" > $(VENV)/requirements.txt
 	$(BIN)/python -m pip install --quiet -r $(VENV)/requirements.txt
 	touch $(STAMP)
@@ -87,5 +89,22 @@ bench: install
 fmt:
 	cargo fmt --all
 
+# The documentation site (mkdocs.yml): strict, so a warning (a broken link, a docstring griffe
+# cannot parse) fails the build. The API reference reads the installed package's docstrings.
+docs: install
+	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict
+
+# The release: one abi3 wheel (every CPython >= 3.10 on this platform) and the sdist, checked by
+# twine. The version is the Cargo workspace's (Cargo.toml); maturin writes it into the metadata.
+dist: $(STAMP)
+	rm -rf dist
+	$(BIN)/maturin build --release --out dist
+	$(BIN)/maturin sdist --out dist
+	$(BIN)/python -m twine check --strict dist/*
+
+# The wheel as a user gets it: .ci/check_wheel.sh (a fresh venv, no Rust toolchain on PATH).
+dist-check:
+	PYTHON=$(PYTHON) bash .ci/check_wheel.sh
+
 clean:
-	rm -rf $(VENV) target python/mrkit/_core*.so
+	rm -rf $(VENV) target python/mrkit/_core*.so site dist
