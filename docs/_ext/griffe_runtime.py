@@ -11,6 +11,8 @@ Two places where reading the source is not what ``import mrkit`` gives:
   ``simulate`` to the function, but griffe lets the submodule shadow it. Where the runtime
   attribute is not a module but griffe holds the submodule, the member becomes an alias of the
   object the runtime holds.
+- ``CarPath = _core.CarPath`` is an attribute to griffe; it becomes an alias of the compiled
+  class, so the page shows the class with its methods.
 
 Used by ``mkdocs.yml`` (``extensions: - docs/_ext/griffe_runtime.py:Runtime``).
 """
@@ -37,10 +39,36 @@ class Runtime(griffe.Extension):
         self._options = loader.docstring_options
         for path in self.compiled:
             package, _, rest = path.partition(".")
-            if package == pkg.path:
-                stub = pkg.get_member(rest) if rest else pkg
+            if package == pkg.path and rest:
+                stub = self._stub_module(pkg.get_member(rest), loader)
                 self._fill_docstrings(stub, importlib.import_module(path))
         self._unshadow(pkg)
+
+    def _stub_module(self, module: griffe.Module, loader: griffe.GriffeLoader) -> griffe.Module:
+        """The module as read from its stubs alone.
+
+        Griffe finds both ``_core.abi3.so`` and ``_core.pyi``; depending on the order it lists
+        them it keeps the stubs, or the inspected module with the stubs merged in (labelled
+        "method descriptor"). The stubs alone give the same pages whatever that order.
+        """
+        if module.filepath.suffix == ".pyi":
+            return module
+        stub_path = module.filepath.parent / f"{module.name}.pyi"
+        stub = griffe.visit(
+            module.name,
+            filepath=stub_path,
+            code=stub_path.read_text(encoding="utf-8"),
+            parent=module.parent,
+            docstring_parser=loader.docstring_parser,
+            docstring_options=loader.docstring_options,
+            lines_collection=loader.lines_collection,
+            modules_collection=loader.modules_collection,
+        )
+        # Not set_member: it would merge the two again.
+        module.parent.members[module.name] = stub
+        for alias in module.aliases.values():
+            alias.target = stub
+        return stub
 
     def _fill_docstrings(self, obj: griffe.Object, runtime: Any) -> None:
         for name, member in obj.members.items():
@@ -63,19 +91,46 @@ class Runtime(griffe.Extension):
                 self._fill_docstrings(member, value)
 
     def _unshadow(self, module: griffe.Module) -> None:
-        if module.name.startswith("_"):  # private modules; __main__ would run the CLI
+        if module.name == "__main__":  # importing it would run the command line
             return
         try:
             runtime = importlib.import_module(module.path)
         except ImportError:  # an optional dependency missing: nothing to compare with
             return
         for name, member in list(module.members.items()):
-            if member.is_alias or not member.is_module:
+            if member.is_alias:
                 continue
-            if not isinstance(getattr(runtime, name, None), ModuleType) and name in member.members:
-                module.set_member(name, griffe.Alias(name, member.members[name], parent=module))
-            else:
-                self._unshadow(member)
+            value = getattr(runtime, name, None)
+            if member.is_module:
+                if not isinstance(value, ModuleType) and name in member.members:
+                    module.set_member(name, griffe.Alias(name, member.members[name], parent=module))
+                else:
+                    self._unshadow(member)
+            elif member.is_attribute and getattr(value, "__module__", None) in self.compiled:
+                # ``CarPath = _core.CarPath``: document the compiled class, not an attribute.
+                target = f"{value.__module__}.{value.__qualname__}"
+                module.set_member(name, griffe.Alias(name, target, parent=module))
+            elif member.is_attribute and inspect.isfunction(getattr(value, "__wrapped__", None)):
+                # ``ur5 = _ready(_ur5)``: a functools.wraps factory is the function it wraps,
+                # with the wrapper's return annotation.
+                wrapped = module.members.get(value.__wrapped__.__name__)
+                if wrapped is not None and wrapped.is_function and not wrapped.is_alias:
+                    module.set_member(name, _renamed_function(wrapped, name, value))
+
+
+def _renamed_function(source: griffe.Function, name: str, runtime: Any) -> griffe.Function:
+    """A copy of ``source`` named ``name``, returning what ``runtime`` is annotated with."""
+    returns = runtime.__annotations__.get("return", source.returns)
+    func = griffe.Function(
+        name,
+        lineno=source.lineno,
+        endlineno=source.endlineno,
+        parameters=source.parameters,
+        returns=returns.__name__ if isinstance(returns, type) else returns,
+        docstring=source.docstring,
+        parent=source.parent,
+    )
+    return func
 
 
 def _is_generic_doc(value: Any, doc: str) -> bool:

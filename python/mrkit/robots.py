@@ -417,6 +417,8 @@ def _ready(describe: Callable[..., RobotDescription]) -> Callable[..., OpenChain
         chain: OpenChain = d.chain()
         return chain
 
+    # wraps() copied the description's annotations; the factory returns the chain.
+    make.__annotations__ = {**describe.__annotations__, "return": "OpenChain"}
     return make
 
 
