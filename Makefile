@@ -65,7 +65,7 @@ test-python: install
 
 # Check builds only for clippy (dev-opt: the profile `make dev` uses, no LTO). Ruff's rules and
 # mypy's settings are in pyproject.toml.
-PY_SOURCES := python tests benchmarks
+PY_SOURCES := python tests benchmarks docs/_ext
 lint: $(STAMP)
 	cargo fmt --all -- --check
 	cargo clippy --profile dev-opt --all-targets -p mrkit -p mrkit-py -- -D warnings

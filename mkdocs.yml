@@ -15,6 +15,8 @@ exclude_docs: |
 
 theme:
   name: material
+  # System fonts: the pages load nothing from other hosts (read offline from site/ too).
+  font: false
   features:
     - navigation.sections
     - navigation.indexes

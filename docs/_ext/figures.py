@@ -19,10 +19,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import numpy as np  # noqa: E402
-from mkdocs.structure.files import File, Files  # noqa: E402
+import numpy as np
+from mkdocs.structure.files import File, Files
 
-import mrkit  # noqa: E402
+import mrkit
 
 
 def _figure(obj: Any) -> Any:

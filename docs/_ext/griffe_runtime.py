@@ -12,7 +12,12 @@ Two places where reading the source is not what ``import mrkit`` gives:
   attribute is not a module but griffe holds the submodule, the member becomes an alias of the
   object the runtime holds.
 - ``CarPath = _core.CarPath`` is an attribute to griffe; it becomes an alias of the compiled
-  class, so the page shows the class with its methods.
+  class, so the page shows the class with its methods; ``ur5 = _ready(_ur5)`` (a
+  ``functools.wraps`` factory) becomes the function it wraps.
+
+And the docstrings' Sphinx roles (``:func:`hat```, ``:class:`~mrkit.OpenChain```), which Markdown
+would print as written, become code that links to the object's entry when the reference lists it
+(optional cross-references: an object not on the pages is plain code, not a broken link).
 
 Used by ``mkdocs.yml`` (``extensions: - docs/_ext/griffe_runtime.py:Runtime``).
 """
@@ -21,6 +26,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+import re
 from types import ModuleType
 from typing import Any
 
@@ -42,6 +48,7 @@ class Runtime(griffe.Extension):
             if package == pkg.path and rest:
                 stub = self._stub_module(pkg.get_member(rest), loader)
                 self._fill_docstrings(stub, importlib.import_module(path))
+        self._link_roles(pkg)  # first: unshadowing detaches modules from the tree
         self._unshadow(pkg)
 
     def _stub_module(self, module: griffe.Module, loader: griffe.GriffeLoader) -> griffe.Module:
@@ -116,6 +123,49 @@ class Runtime(griffe.Extension):
                 wrapped = module.members.get(value.__wrapped__.__name__)
                 if wrapped is not None and wrapped.is_function and not wrapped.is_alias:
                     module.set_member(name, _renamed_function(wrapped, name, value))
+
+
+    def _link_roles(self, obj: griffe.Object) -> None:
+        if obj.docstring is not None and ":" in obj.docstring.value:
+            lines = obj.docstring.value.split("\n")
+            for i, line in enumerate(lines):
+                if head := _PARAMETER.match(line):
+                    # ``name : type``: the type is shown as code, so the role becomes its name.
+                    kind = _ROLE.sub(lambda m: m.group(2).rsplit(".", 1)[-1], head.group(2))
+                    lines[i] = head.group(1) + kind
+                else:
+                    lines[i] = _ROLE.sub(lambda m: _role_link(obj, m), line)
+            obj.docstring.value = "\n".join(lines)
+        for member in obj.members.values():
+            if not member.is_alias:
+                self._link_roles(member)
+
+
+#: ``:func:`name```, ``:py:meth:`~a.b```: the role, an optional ``~`` and the target.
+_ROLE = re.compile(r":(?:py:)?(?:func|meth|class|mod|attr|data|exc|obj):`(~?)\.?([\w.]+)(?:\(\))?`")
+
+
+#: A NumPy-style ``name : type`` line (parameters, attributes, returns).
+_PARAMETER = re.compile(r"^(\s*[\w*][\w*, ]* : )(.*)$")
+
+
+def _role_link(obj: griffe.Object, match: re.Match[str]) -> str:
+    tilde, target = match.group(1), match.group(2)
+    shown = target.rsplit(".", 1)[-1] if tilde else target
+    scopes = []
+    scope: Any = obj
+    while scope is not None:
+        scopes.append(scope.path)
+        scope = scope.parent
+    candidates = [target] if target.startswith("mrkit.") else []
+    candidates += [f"{path}.{target}" for path in scopes]
+    for path in candidates:
+        try:
+            obj.modules_collection.get_member(path)
+        except (KeyError, griffe.AliasResolutionError, griffe.CyclicAliasError):
+            continue
+        return f'<autoref identifier="{path}" optional><code>{shown}</code></autoref>'
+    return f"`{shown}`"
 
 
 def _renamed_function(source: griffe.Function, name: str, runtime: Any) -> griffe.Function:
