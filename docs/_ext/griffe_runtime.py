@@ -124,7 +124,6 @@ class Runtime(griffe.Extension):
                 if wrapped is not None and wrapped.is_function and not wrapped.is_alias:
                     module.set_member(name, _renamed_function(wrapped, name, value))
 
-
     def _link_roles(self, obj: griffe.Object) -> None:
         if obj.docstring is not None and ":" in obj.docstring.value:
             lines = obj.docstring.value.split("\n")
