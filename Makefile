@@ -16,7 +16,8 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 
-.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean docs dist dist-check
+.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean \
+        docs dist dist-check
 
 # The runtime, test, lint and docs dependencies listed in pyproject.toml, one per line. tomllib is
 # in the standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.

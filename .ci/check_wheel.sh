@@ -37,5 +37,6 @@ test "$(mrkit --version)" = "mrkit $version"
 mrkit exercises > exercises.txt
 tail -n 1 exercises.txt
 python -m pip install --quiet "${wheel}[test,plot]"
-python -c "import matplotlib, pytest, hypothesis, modern_robotics, pinocchio, toppra; print('extras: ok')"
+python -c "import matplotlib, pytest, hypothesis, modern_robotics, pinocchio, toppra, ompl"
+echo "check_wheel: the test and plot extras installed and import"
 echo "check_wheel: $(basename "$wheel") installs and runs (mrkit $version)"

@@ -1,6 +1,6 @@
 """Griffe extension for the API reference: make griffe's static view agree with the package.
 
-Two places where reading the source is not what ``import mrkit`` gives:
+Where reading the source is not what ``import mrkit`` gives:
 
 - ``mrkit._core`` is compiled (PyO3). Griffe reads its signatures and types from the
   hand-written stubs ``python/mrkit/_core.pyi``, which carry no docstrings; the docstrings are
@@ -34,7 +34,7 @@ import griffe
 
 
 class Runtime(griffe.Extension):
-    """Runtime docstrings for compiled modules; runtime bindings for shadowed names."""
+    """Stubs with runtime docstrings for compiled modules, runtime bindings, linked roles."""
 
     def __init__(self, compiled: list[str] | None = None) -> None:
         super().__init__()
@@ -156,8 +156,7 @@ def _role_link(obj: griffe.Object, match: re.Match[str]) -> str:
     while scope is not None:
         scopes.append(scope.path)
         scope = scope.parent
-    candidates = [target] if target.startswith("mrkit.") else []
-    candidates += [f"{path}.{target}" for path in scopes]
+    candidates = [target] + [f"{path}.{target}" for path in scopes]
     for path in candidates:
         try:
             obj.modules_collection.get_member(path)
@@ -170,7 +169,7 @@ def _role_link(obj: griffe.Object, match: re.Match[str]) -> str:
 def _renamed_function(source: griffe.Function, name: str, runtime: Any) -> griffe.Function:
     """A copy of ``source`` named ``name``, returning what ``runtime`` is annotated with."""
     returns = runtime.__annotations__.get("return", source.returns)
-    func = griffe.Function(
+    return griffe.Function(
         name,
         lineno=source.lineno,
         endlineno=source.endlineno,
@@ -179,7 +178,6 @@ def _renamed_function(source: griffe.Function, name: str, runtime: Any) -> griff
         docstring=source.docstring,
         parent=source.parent,
     )
-    return func
 
 
 def _is_generic_doc(value: Any, doc: str) -> bool:
