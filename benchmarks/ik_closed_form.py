@@ -34,13 +34,15 @@ def main() -> None:
         t0 = time.perf_counter()
         sols = chain.ik_all(T)
         batched = min(batched, (time.perf_counter() - t0) / len(T))
-    numeric = median(lambda t: chain.ik(t, th[0] * 0.0), list(T), k=300)
+    numeric = median(lambda t: chain.ik(t, th[0] * 0.0, method="numerical"), list(T), k=300)
+    nearest = median(lambda t: chain.ik(t, th[0] * 0.0), list(T), k=2000)
     mean_k = np.mean([len(s) for s in sols])
     print(
         f"UR5 ik_all, single target      : {single * 1e6:8.1f} us ({mean_k:.2f} solutions on average)"
     )
     print(f"UR5 ik_all, batch of {len(T)}     : {batched * 1e6:8.1f} us per target")
     print(f"UR5 numerical ik, single target: {numeric * 1e6:8.1f} us (one solution)")
+    print(f"UR5 ik (closed form, nearest)  : {nearest * 1e6:8.1f} us (one solution)")
 
 
 if __name__ == "__main__":

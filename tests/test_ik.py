@@ -41,9 +41,9 @@ def test_round_trip_single_and_batch_equal():
     th = rng.uniform(-np.pi, np.pi, (100, 6))  # >= 64 targets: the parallel path
     T = c.fk(th)
     g = th + rng.normal(0, 0.1, th.shape)
-    rb = c.ik(T, g)
+    rb = c.ik(T, g, method="numerical")  # the UR5 has a closed form: test the solver itself
     for k in (0, 17, 99):
-        rs = c.ik(T[k], g[k], seed=k)  # target k of a batch uses seed + k
+        rs = c.ik(T[k], g[k], seed=k, method="numerical")  # target k of a batch uses seed + k
         np.testing.assert_array_equal(rb.theta[k], rs.theta)
         assert rb.converged[k] == rs.converged and rb.iterations[k] == rs.iterations
     np.testing.assert_allclose(c.fk(rb.theta), T, atol=1e-8)

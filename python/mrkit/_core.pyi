@@ -277,7 +277,26 @@ class OpenChain:
     # ---- ik_closed_form.rs methods ----
     @property
     def ik_closed_form(self) -> str | None: ...
-    def ik_all(self, T: ArrayLike) -> Any: ...
+    @property
+    def ik_redundant_joint(self) -> int | None: ...
+    def ik_all(
+        self, T: ArrayLike, redundancy: float | None = None, redundant_joint: int | None = None
+    ) -> Any: ...
+    def _ik_closed_form(
+        self,
+        T_target: ArrayLike,
+        theta0: ArrayLike | None = None,
+        method: str | None = None,
+        tol_orientation: float | None = None,
+        tol_position: float | None = None,
+        position_only: bool | None = None,
+        respect_limits: bool | None = None,
+        max_iterations_per_start: int | None = None,
+        max_iterations: int | None = None,
+        max_restarts: int | None = None,
+        seed: int | None = None,
+        timeout: float | None = None,
+    ) -> NDArray[np.float64]: ...
 
 # ---- kinematics.rs free functions (drop-in backends, chapters 4 to 6) ----
 def mr_fkin_space(M: ArrayLike, Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...

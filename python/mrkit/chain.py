@@ -45,6 +45,9 @@ class IKResult:
         Rotation angle between the reached and the target orientation (rad).
     position_error : float or ndarray
         Distance between the reached and the target end-effector origin (m).
+    method : str or ndarray of str
+        ``"closed_form"`` when the closed form gave the result (``iterations`` 0, or the
+        numerical steps that refined it to tolerances below 1e-10), else ``"numerical"``.
     """
 
     theta: _Array
@@ -53,6 +56,7 @@ class IKResult:
     restarts: Any
     orientation_error: Any
     position_error: Any
+    method: Any = "numerical"
 
 
 @dataclass(frozen=True)
@@ -98,6 +102,7 @@ def _ik_result(
         restarts=restarts,
         orientation_error=orientation_error,
         position_error=position_error,
+        method="numerical",
     )
     return r
 
@@ -470,8 +475,21 @@ class OpenChain(_core.OpenChain):
         max_restarts: int = 100,
         seed: int = 0,
         timeout: float | None = None,
+        method: str = "auto",
     ) -> IKResult:
         """Inverse kinematics: joint values that put {b} at ``T_target`` (book chapter 6).
+
+        With ``method="auto"`` (default), a chain that admits a closed form
+        (:attr:`ik_closed_form`) and a full-pose target are solved in closed form: of the
+        solutions of :meth:`ik_all` within the joint limits, each revolute angle shifted by the
+        multiple of 2π within its limits nearest to the guess (unlimited joints stay in
+        (-pi, pi]), the one nearest to ``theta0`` (Euclidean distance; θ = 0 projected into the
+        limits when no guess is given) is the result, with ``iterations`` 0 and
+        ``method="closed_form"``. A 7R arm takes its redundant joint (:attr:`ik_redundant_joint`)
+        at the guess's value. When no solution lies within the limits, the numerical solver
+        runs. ``method="numerical"`` always runs it; ``method="closed_form"`` never does (a
+        chain without a closed form raises ValueError; no solution gives ``converged=False``
+        and the guess).
 
         Levenberg-Marquardt (damped least squares) with adaptive damping on the orientation
         error ``log(R_d R^T)`` (rad) and the position error ``p_d - p`` (m), joint limits
@@ -498,6 +516,8 @@ class OpenChain(_core.OpenChain):
             Seed of the restart generator (target k of a batch uses ``seed + k``).
         timeout : float, optional
             Wall-time budget per target (s).
+        method : {"auto", "closed_form", "numerical"}
+            Which solver (above).
 
         Examples
         --------
@@ -512,7 +532,31 @@ class OpenChain(_core.OpenChain):
         >>> r = c.ik(far)                      # out of reach: not an error
         >>> r.converged, round(r.position_error, 9)
         (False, 1.0)
+        >>> ur5 = mrkit.robots.ur5()
+        >>> r = ur5.ik(ur5.fk([0.1, -0.5, 0.9, 0.3, 1.2, -0.4]), theta0=np.zeros(6))
+        >>> r.method, r.iterations, np.round(r.theta, 9)
+        ('closed_form', 0, array([ 0.1, -0.5,  0.9,  0.3,  1.2, -0.4]))
         """
+        method = _args.choice("method", method, ("auto", "closed_form", "numerical"))
+        if method == "closed_form" and position_only:
+            raise ValueError("position_only: method='closed_form' solves full poses")
+        if method == "closed_form" or (
+            method == "auto" and not position_only and self._has_closed_form()
+        ):
+            return self._ik_closed(
+                T_target,
+                theta0,
+                method,
+                tol_orientation=tol_orientation,
+                tol_position=tol_position,
+                position_only=position_only,
+                respect_limits=respect_limits,
+                max_iterations_per_start=max_iterations_per_start,
+                max_iterations=max_iterations,
+                max_restarts=max_restarts,
+                seed=seed,
+                timeout=timeout,
+            )
         if not position_only and isinstance(T_target, np.ndarray) and T_target.shape == (4, 4):
             # One target: the fast path (positional call, result built without dataclass
             # __init__ overhead).
@@ -566,4 +610,40 @@ class OpenChain(_core.OpenChain):
             restarts=d[..., n + 2].astype(np.int64),
             orientation_error=d[..., n + 3].copy(),
             position_error=d[..., n + 4].copy(),
+        )
+
+    def _has_closed_form(self) -> bool:
+        """Whether :attr:`ik_closed_form` is set, detected once per chain (chains are immutable)."""
+        has = self.__dict__.get("_closed_form")
+        if has is None:
+            has = self.__dict__["_closed_form"] = self.ik_closed_form is not None
+        return bool(has)
+
+    def _ik_closed(
+        self, T_target: ArrayLike, theta0: ArrayLike | None, method: str, **kw: Any
+    ) -> IKResult:
+        """:meth:`ik` with ``method`` "auto" or "closed_form" (the core chooses per target)."""
+        d = self._ik_closed_form(T_target, theta0, method, **kw)
+        n = self.dof
+        if d.ndim == 1:
+            r = _ik_result(
+                d[:n].copy(),
+                bool(d[n]),
+                int(d[n + 1]),
+                int(d[n + 2]),
+                float(d[n + 3]),
+                float(d[n + 4]),
+            )
+            if d[n + 5] > 0.5:
+                r.__dict__["method"] = "closed_form"
+            return r
+        how = np.where(d[..., n + 5] > 0.5, "closed_form", "numerical")
+        return IKResult(
+            theta=d[..., :n].copy(),
+            converged=d[..., n] > 0.5,
+            iterations=d[..., n + 1].astype(np.int64),
+            restarts=d[..., n + 2].astype(np.int64),
+            orientation_error=d[..., n + 3].copy(),
+            position_error=d[..., n + 4].copy(),
+            method=how,
         )

@@ -25,7 +25,7 @@ thread_local! {
 /// [`ik::IkOptions`]): the counts through [`count_usize`], the flags through [`flag`], the
 /// timeout through [`timeout_arg`].
 #[allow(clippy::too_many_arguments)]
-fn ik_options(
+pub(crate) fn ik_options(
     tol_orientation: Option<&Bound<'_, PyAny>>,
     tol_position: Option<&Bound<'_, PyAny>>,
     position_only: Option<&Bound<'_, PyAny>>,

@@ -8,6 +8,10 @@
 pub mod fk;
 pub mod ik;
 pub mod ik_closed_form;
+mod ik_closed_form_6r;
+mod ik_closed_form_parallel;
+mod ik_closed_form_redundant;
+mod ik_closed_form_wrist;
 pub mod jacobian;
 pub mod jacobian_derivatives;
 pub mod manipulability;

@@ -1,0 +1,165 @@
+//! The 6R closed-form solver of [`super::ik_closed_form`]: detection of the structure from the
+//! six space screw axes and the steps shared by both structures. The structures themselves are
+//! solved in [`super::ik_closed_form_wrist`] (spherical wrist, Pieper's condition) and
+//! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
+use nalgebra::{Matrix4, Vector3, Vector6};
+
+use super::fk::screw_exp;
+use super::ik_closed_form_wrist::Shoulder;
+use super::subproblems::{Axis, sp1, sp3, sp4};
+use crate::lie::se3;
+
+/// Tolerance of the structure tests on the screw axes (parallel directions, intersecting lines),
+/// and of the subproblems.
+pub const GEOMETRY_TOL: f64 = 1e-9;
+
+/// The structure a 6R chain admits.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Kind {
+    SphericalWrist {
+        w: Vector3<f64>,
+        shoulder: Shoulder,
+    },
+    /// Axes 2, 3, 4 parallel; `c`: where axes 5 and 6 meet.
+    ThreeParallel {
+        c: Vector3<f64>,
+    },
+}
+
+/// A closed-form solver of a 6R chain `T = e^{[S1]θ1} ⋯ e^{[S6]θ6} M`.
+#[derive(Clone, Debug)]
+pub(super) struct Solver6 {
+    pub(super) kind: Kind,
+    pub(super) axes: [Axis; 6],
+    pub(super) screws: [Vector6<f64>; 6],
+    pub(super) m_inv: Matrix4<f64>,
+}
+
+pub(super) fn parallel(a: &Axis, b: &Axis) -> bool {
+    a.w.cross(&b.w).norm() < GEOMETRY_TOL
+}
+
+/// Distance of the point `p` from the line of `a`.
+pub(super) fn line_distance(a: &Axis, p: &Vector3<f64>) -> f64 {
+    let d = p - a.r;
+    (d - a.w * a.w.dot(&d)).norm()
+}
+
+/// The point where two non-parallel axes meet, `None` when they are parallel or skew.
+pub(super) fn meet(a: &Axis, b: &Axis) -> Option<Vector3<f64>> {
+    let n = a.w.cross(&b.w);
+    let n2 = n.norm_squared();
+    if n2.sqrt() < GEOMETRY_TOL {
+        return None;
+    }
+    let d = b.r - a.r;
+    if d.dot(&n).abs() / n2.sqrt() > GEOMETRY_TOL * d.norm().max(1.0) {
+        return None;
+    }
+    let s = d.cross(&b.w).dot(&n) / n2;
+    Some(a.r + a.w * s)
+}
+
+/// Apply a rigid transform to a point.
+pub(super) fn tp(t: &Matrix4<f64>, p: &Vector3<f64>) -> Vector3<f64> {
+    t.fixed_view::<3, 3>(0, 0) * p + t.fixed_view::<3, 1>(0, 3)
+}
+
+impl Solver6 {
+    /// Detect the structure of the chain with space screw axes `screws` (six) and home `home`;
+    /// `Err(reason)` when it admits none.
+    pub(super) fn detect(
+        screws: &[Vector6<f64>],
+        home: &Matrix4<f64>,
+    ) -> std::result::Result<Self, String> {
+        if screws.len() != 6 {
+            return Err(format!(
+                "closed-form IK needs 6 joints (or 7 with one fixed), the chain has {}",
+                screws.len()
+            ));
+        }
+        let mut axes = [Axis {
+            w: Vector3::zeros(),
+            r: Vector3::zeros(),
+        }; 6];
+        let mut sc = [Vector6::zeros(); 6];
+        for (i, s) in screws.iter().enumerate() {
+            let w = Vector3::new(s[0], s[1], s[2]);
+            let v = Vector3::new(s[3], s[4], s[5]);
+            if (w.norm() - 1.0).abs() > 1e-6 || w.dot(&v).abs() > 1e-6 {
+                return Err(format!(
+                    "closed-form IK needs revolute joints of pitch 0, joint {} is not",
+                    i + 1
+                ));
+            }
+            axes[i] = Axis { w, r: w.cross(&v) };
+            sc[i] = *s;
+        }
+        let kind = Self::spherical_wrist(&axes)
+            .or_else(|| Self::three_parallel(&axes))
+            .ok_or_else(|| {
+                "the chain has neither a spherical wrist (axes 4, 5, 6 meeting in a point, with \
+                 two of axes 1 to 3 meeting or parallel) nor three parallel axes (2, 3, 4, with \
+                 axes 5 and 6 meeting)"
+                    .to_string()
+            })?;
+        Ok(Solver6 {
+            kind,
+            axes,
+            screws: sc,
+            m_inv: se3::inverse(home),
+        })
+    }
+
+    /// "spherical wrist" or "three parallel axes".
+    pub(super) fn describe(&self) -> &'static str {
+        match self.kind {
+            Kind::SphericalWrist { .. } => "spherical wrist",
+            Kind::ThreeParallel { .. } => "three parallel axes",
+        }
+    }
+
+    pub(super) fn e(&self, i: usize, th: f64) -> Matrix4<f64> {
+        screw_exp(&self.screws[i], th)
+    }
+
+    /// The candidate solutions (unchecked) for the target `t`.
+    pub(super) fn candidates(&self, t: &Matrix4<f64>) -> Vec<[f64; 6]> {
+        let g0 = t * self.m_inv;
+        match self.kind {
+            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder),
+            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c),
+        }
+    }
+
+    /// The angles θi of axis `i` with `ω_jᵀ(e_i⁻¹ p) = ω_jᵀ x` (axes j.. parallel, preserving
+    /// the component along `ω_j`): subproblem 4 about `−ω_i`.
+    pub(super) fn plane_angle(
+        &self,
+        i: usize,
+        j: usize,
+        p: &Vector3<f64>,
+        x: &Vector3<f64>,
+    ) -> Vec<f64> {
+        let (ai, wj) = (&self.axes[i], self.axes[j].w);
+        sp4(&-ai.w, &wj, &(p - ai.r), wj.dot(&(x - ai.r)), GEOMETRY_TOL)
+    }
+
+    /// Planar 2R with parallel axes `i`, `i2`: every `(θi, θi2)` with `e_i e_i2 x = q`.
+    /// `a`, the point of axis `i` in the plane of `x`, is fixed by `e_i`, so
+    /// `|e_i2 x − a| = |q − a|` (subproblem 3), then θi by subproblem 1.
+    pub(super) fn planar_2r(
+        &self,
+        i: usize,
+        i2: usize,
+        x: &Vector3<f64>,
+        q: &Vector3<f64>,
+    ) -> Vec<(f64, f64)> {
+        let (ai, aj) = (&self.axes[i], &self.axes[i2]);
+        let a = ai.r + ai.w * ai.w.dot(&(x - ai.r));
+        sp3(aj, x, &a, (q - a).norm(), GEOMETRY_TOL)
+            .into_iter()
+            .map(|t2| (sp1(ai, &aj.rotate(t2, x), q), t2))
+            .collect()
+    }
+}
