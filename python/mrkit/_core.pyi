@@ -265,6 +265,17 @@ class OpenChain:
         g: ArrayLike | None = None,
         f_tip: ArrayLike | None = None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+    def step_derivatives(
+        self,
+        theta: ArrayLike,
+        dtheta: ArrayLike,
+        tau: ArrayLike,
+        dt: float,
+        method: str = "rk4",
+        substeps: int = 1,
+        g: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def jacobian_dot(
         self, theta: ArrayLike, dtheta: ArrayLike, frame: str | None = None
     ) -> NDArray[np.float64]: ...

@@ -4,16 +4,18 @@
 //! computed into one `(..., k, n, n)` array, returned as its k `(..., n, n)` slices.
 
 use mrkit::dynamics;
+use mrkit::dynamics::Integrator;
 use mrkit::kinematics::jacobian_derivatives;
 use nalgebra::Vector6;
+use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PySlice, PyTuple};
 
 use crate::batch::{Arr, batch_call, theta_map};
 use crate::chain::PyOpenChain;
-use crate::convert::text_or;
+use crate::convert::{count_usize, real, text_or};
 use crate::dynamics::{Args, gravity};
-use crate::errors::arg_error;
+use crate::errors::{arg_error, py_result};
 
 /// The k `(..., n, n)` slices `out[..., i, :, :]` of a `(..., k, n, n)` array, as a tuple.
 fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, PyTuple>> {
@@ -90,6 +92,99 @@ impl PyOpenChain {
                 .map_err(|e| self.inner.name_joint(e))
         })?;
         split(py, out, 3)
+    }
+}
+
+/// The parts `out[..., a:b]` of a `(..., L)` array, each reshaped to `(..., *dims)`.
+fn parts<'py>(out: Arr<'py>, dims: &[&[usize]]) -> PyResult<Bound<'py, PyTuple>> {
+    let py = out.py();
+    let shape = out.shape().to_vec();
+    let batch = &shape[..shape.len() - 1];
+    let mut start = 0;
+    let mut items = Vec::with_capacity(dims.len());
+    for d in dims {
+        let len: usize = d.iter().product();
+        let key = (
+            py.Ellipsis(),
+            PySlice::new(py, start as isize, (start + len) as isize, 1),
+        );
+        let full: Vec<usize> = batch.iter().chain(d.iter()).copied().collect();
+        items.push(out.get_item(key)?.call_method1("reshape", (full,))?);
+        start += len;
+    }
+    PyTuple::new(py, items)
+}
+
+#[pymethods]
+impl PyOpenChain {
+    /// One integration step of the forward dynamics and its derivatives (issue 20): with the
+    /// state ``x = (θ, θ̇)`` (2n) and τ held over ``dt`` (split into ``substeps`` steps, as
+    /// ``simulate``), returns ``(x_next, dx_dx, dx_dtau)``: (..., 2n), (..., 2n, 2n) and
+    /// (..., 2n, n), entry (i, j) = ∂x_next_i/∂x_j. ``method``: "rk4" (default),
+    /// "semi_implicit_euler" or "euler". Chain rule through the stages on
+    /// ``aba_derivatives``; see docs/derivatives.md.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> from mrkit import robots
+    /// >>> ur5 = robots.ur5()
+    /// >>> q, dq, tau = np.full(6, 0.3), np.zeros(6), np.ones(6)
+    /// >>> x1, A, B = ur5.step_derivatives(q, dq, tau, 0.01)
+    /// >>> th, dth = ur5.simulate(q, dq, tau[None], 0.01)
+    /// >>> bool(np.allclose(x1, np.r_[th[1], dth[1]], rtol=0, atol=1e-15)), A.shape, B.shape
+    /// (True, (12, 12), (12, 6))
+    #[pyo3(signature = (theta, dtheta, tau, dt, method=None, substeps=None, g=None, f_tip=None),
+        text_signature = "($self, theta, dtheta, tau, dt, method=\"rk4\", substeps=1, g=None, \
+        f_tip=None)")]
+    #[allow(clippy::too_many_arguments)]
+    fn step_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        dtheta: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        dt: &Bound<'py, PyAny>,
+        method: Option<&Bound<'py, PyAny>>,
+        substeps: Option<&Bound<'py, PyAny>>,
+        g: Option<&Bound<'py, PyAny>>,
+        f_tip: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let dt = real(dt, "dt")?;
+        let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
+        let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
+        let (li, a) = self.li()?;
+        let n = a.n[0];
+        let gv = gravity(g, "g")?;
+        let args = [
+            a.joints(theta, "theta"),
+            a.joints(dtheta, "dtheta"),
+            a.joints(tau, "tau"),
+        ];
+        let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
+        let width = 2 * n + 6 * n * n;
+        let out = batch_call(py, args, ft, &[width], |ws, [t, d, tq], f, o| {
+            let f = f.map(Vector6::from_column_slice);
+            let (x, rest) = o.split_at_mut(2 * n);
+            let (ax, au) = rest.split_at_mut(4 * n * n);
+            dynamics::step_derivatives::step_derivatives(
+                li,
+                ws,
+                m,
+                t,
+                d,
+                tq,
+                &gv,
+                f.as_ref(),
+                dt,
+                substeps,
+                x,
+                ax,
+                au,
+            )
+            .map_err(|e| self.inner.name_joint(e))
+        })?;
+        parts(out, &[&[2 * n], &[2 * n, 2 * n], &[2 * n, n]])
     }
 }
 

@@ -180,17 +180,54 @@ pub fn aba_derivatives(
     dacc_ddtheta: &mut [f64],
     minv: &mut [f64],
 ) -> Result<()> {
+    let mut acc = vec![0.0; theta.len()];
+    aba_derivatives_acc(
+        li,
+        ws,
+        theta,
+        dtheta,
+        tau,
+        g,
+        f_tip,
+        &mut acc,
+        dacc_dtheta,
+        dacc_ddtheta,
+        minv,
+    )
+}
+
+/// [`aba_derivatives`] that also writes θ̈ = FD(θ, θ̇, τ) into `acc` (n entries).
+#[allow(clippy::too_many_arguments)]
+pub fn aba_derivatives_acc(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    theta: &[f64],
+    dtheta: &[f64],
+    tau: &[f64],
+    g: &Vector3<f64>,
+    f_tip: Option<&Vector6<f64>>,
+    acc: &mut [f64],
+    dacc_dtheta: &mut [f64],
+    dacc_ddtheta: &mut [f64],
+    minv: &mut [f64],
+) -> Result<()> {
     check_call(
         li,
         ws,
         &[("theta", theta), ("dtheta", dtheta), ("tau", tau)],
     )?;
     let n = ws.dof();
+    if acc.len() != n {
+        return Err(MrError::shape(
+            "acc",
+            format!("({n},) joint accelerations"),
+            format!("({},)", acc.len()),
+        ));
+    }
     check_out("dacc_dtheta", dacc_dtheta, n)?;
     check_out("dacc_ddtheta", dacc_ddtheta, n)?;
     check_out("minv", minv, n)?;
-    let mut acc = vec![0.0; n];
-    aba(li, ws, theta, dtheta, tau, g, f_tip, &mut acc)?;
+    aba(li, ws, theta, dtheta, tau, g, f_tip, acc)?;
     let mut m = vec![0.0; n * n];
     crba(li, ws, theta, &mut m)?;
     rnea_derivatives(
@@ -198,7 +235,7 @@ pub fn aba_derivatives(
         ws,
         theta,
         dtheta,
-        &acc,
+        acc,
         g,
         f_tip,
         dacc_dtheta,

@@ -8,6 +8,7 @@
 //! | [`derivatives`] | ∂τ/∂θ, ∂τ/∂θ̇ (RNEA), ∂θ̈/∂(θ, θ̇, τ) (FD), O(n²) | Carpentier & Mansard 2018 |
 //! | [`terms`] | g(θ), c(θ, θ̇), Jᵀ F_tip, C(θ, θ̇), Γ(θ), energies, Λ(θ) | sections 8.1-8.6 |
 //! | [`integrate`] | explicit / semi-implicit Euler, RK4, `simulate` | section 8.5 |
+//! | [`step_derivatives`] | ∂x⁺/∂x, ∂x⁺/∂τ of one integration step | chain rule on [`derivatives`] |
 //!
 //! All algorithms work on the link frames of [`crate::model::LinkInertias`]: link i's frame {i}
 //! (at its centre of mass in the reference's data), joint axis `A_i` in {i}, spatial inertia
@@ -23,6 +24,7 @@ pub mod crba;
 pub mod derivatives;
 pub mod integrate;
 pub mod rnea;
+pub mod step_derivatives;
 pub mod terms;
 
 pub use aba::aba;
