@@ -124,3 +124,26 @@ def test_bad_arguments():
         c.step_derivatives(z, np.full(6, np.inf), z, 0.01)
     with pytest.raises(ValueError, match="f_tip"):
         c.step_derivatives(z, z, z, 0.01, f_tip=np.zeros(5))
+
+
+def test_trajectory_optimisation_example():
+    """Issue 20 section 3 (benchmarks/trajopt.py): the UR5 point-to-point motion of least
+    integral tau^T tau under torque limits, by SLSQP with the analytical step derivatives and
+    with finite differences: both reach the goal at rest and the same optimum; the analytical
+    Jacobian needs far fewer rollouts."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import trajopt
+
+    a = trajopt.solve(N=6, dt=1 / 6, analytic=True)
+    f = trajopt.solve(N=6, dt=1 / 6, analytic=False)
+    for o in (a, f):
+        assert o.success and o.final_error < 1e-8
+        assert np.all(np.abs(o.u) <= o.tau_max + 1e-12)
+    assert abs(a.cost - f.cost) <= 1e-6 * a.cost
+    np.testing.assert_allclose(a.u, f.u, atol=1e-4 * a.tau_max.max())
+    # the limits matter: some torque sits on its bound
+    assert np.any(np.isclose(np.abs(a.u), a.tau_max, rtol=1e-9))
+    assert a.evaluations * 5 < f.evaluations
