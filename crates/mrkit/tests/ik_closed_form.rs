@@ -4,8 +4,9 @@
 use std::f64::consts::{PI, TAU};
 
 use mrkit::kinematics::fk;
-use mrkit::kinematics::ik_closed_form::{ClosedFormIk, ik_all};
+use mrkit::kinematics::ik_closed_form::{ClosedFormIk, IkMethod, ik_all, ik_all_with, ik_select};
 use mrkit::kinematics::subproblems::{Axis, sp1, sp2, sp3, sp4};
+use mrkit::kinematics::{IkOptions, IkWorkspace};
 use mrkit::model::{JointType, OpenChain};
 use nalgebra::{Matrix4, Vector3};
 
@@ -191,4 +192,72 @@ fn unreachable_and_no_closed_form() {
     let mut nan = far;
     nan[(1, 1)] = f64::NAN;
     assert!(ik_all(&ur5(), &nan).is_err());
+}
+
+/// The iiwa of practice exercise 4.1: axes 1, 3, 5, 7 along z, 2, 4, 6 along x at heights
+/// 0.34, 0.74, 1.14; joint 3 (index 2) is the redundancy parameter.
+fn iiwa() -> OpenChain {
+    let (z, x) = (Vector3::z(), Vector3::x());
+    chain(
+        &[
+            (z, Vector3::zeros()),
+            (x, Vector3::new(0.0, 0.0, 0.34)),
+            (z, Vector3::zeros()),
+            (x, Vector3::new(0.0, 0.0, 0.74)),
+            (z, Vector3::zeros()),
+            (x, Vector3::new(0.0, 0.0, 1.14)),
+            (z, Vector3::zeros()),
+        ],
+        Vector3::new(0.0, 0.0, 1.29),
+    )
+}
+
+#[test]
+fn iiwa_all_solutions_with_joint_3_fixed() {
+    let c = iiwa();
+    let solver = ClosedFormIk::detect(&c).unwrap();
+    assert_eq!(solver.redundant_joint(), Some(2));
+    assert!(ik_all(&c, &Matrix4::identity()).is_err()); // needs the redundancy
+    for k in 0..50 {
+        let th = pseudo(k, 7, PI);
+        let t = fk::fk_space(&c, &th).unwrap();
+        let sols = ik_all_with(&solver, &c, &t, Some(th[2])).unwrap();
+        assert!(!sols.is_empty() && sols.len() <= 8);
+        for s in &sols {
+            assert_eq!(s[2], th[2]);
+            assert!((fk::fk_space(&c, s).unwrap() - t).amax() <= 1e-10);
+        }
+        assert!(
+            sols.iter()
+                .any(|s| s.iter().zip(&th).all(|(a, b)| ang(*a, *b) < 1e-7))
+        );
+    }
+}
+
+#[test]
+fn ik_select_takes_the_nearest_solution() {
+    let c = ur5();
+    let solver = ClosedFormIk::detect(&c).unwrap();
+    let mut ws = IkWorkspace::new(6);
+    let opts = IkOptions::default();
+    for k in 0..20 {
+        let th = pseudo(k, 6, 3.0);
+        let t = fk::fk_space(&c, &th).unwrap();
+        let guess: Vec<f64> = th.iter().map(|x| x + 1e-3).collect();
+        let (r, closed) = ik_select(
+            &c,
+            Some(&solver),
+            &t,
+            Some(&guess),
+            &opts,
+            IkMethod::Auto,
+            &mut ws,
+        )
+        .unwrap();
+        assert!(closed && r.converged && r.iterations == 0);
+        assert!(r.theta.iter().zip(&th).all(|(a, b)| (a - b).abs() < 1e-9));
+        let (n, closed) =
+            ik_select(&c, None, &t, Some(&guess), &opts, IkMethod::Auto, &mut ws).unwrap();
+        assert!(!closed && n.converged && n.iterations > 0);
+    }
 }

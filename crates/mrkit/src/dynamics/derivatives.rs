@@ -23,11 +23,54 @@
 //! `∂FD/∂x = −M⁻¹ ∂ID/∂x` at θ̈ = FD (x = θ, θ̇) and `∂FD/∂τ = M⁻¹` (Carpentier & Mansard,
 //! section IV), with M⁻¹ from a Cholesky factorisation of the CRBA mass matrix.
 
-use nalgebra::{DMatrix, Vector3, Vector6};
+use std::cell::RefCell;
 
-use super::{Workspace, aba, ad_mul, ad_t_neg, check_call, crba, join};
+use nalgebra::{Vector3, Vector6};
+
+use super::crba::crba_unchecked;
+use super::rnea::rnea_unchecked;
+use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
+
+/// Per-thread scratch of the derivatives (sized on first use for n joints, reused after), so
+/// that a call allocates nothing once warm.
+#[derive(Default)]
+struct Scratch {
+    /// Partials of V_i, V̇_i along θ_j and θ̇_j (n × n each, index i * n + j).
+    dvq: Vec<Vector6<f64>>,
+    dvv: Vec<Vector6<f64>>,
+    daq: Vec<Vector6<f64>>,
+    dav: Vec<Vector6<f64>>,
+    /// Partials of F_{i+1} along θ_j, θ̇_j (n each).
+    dfq: Vec<Vector6<f64>>,
+    dfv: Vec<Vector6<f64>>,
+    /// Mass matrix, then its Cholesky factor (n × n); bias torques and zeros (n each).
+    m: Vec<f64>,
+    bias: Vec<f64>,
+    zeros: Vec<f64>,
+}
+
+impl Scratch {
+    fn resize(&mut self, n: usize) {
+        if self.dfq.len() == n {
+            return;
+        }
+        let z = Vector6::zeros();
+        for v in [&mut self.dvq, &mut self.dvv, &mut self.daq, &mut self.dav] {
+            *v = vec![z; n * n];
+        }
+        self.dfq = vec![z; n];
+        self.dfv = vec![z; n];
+        self.m = vec![0.0; n * n];
+        self.bias = vec![0.0; n];
+        self.zeros = vec![0.0; n];
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
 
 fn check_out(name: &str, out: &[f64], n: usize) -> Result<()> {
     if out.len() != n * n {
@@ -42,7 +85,7 @@ fn check_out(name: &str, out: &[f64], n: usize) -> Result<()> {
 
 /// ∂τ/∂θ and ∂τ/∂θ̇ of τ = RNEA(θ, θ̇, θ̈, g, F_tip), written row-major into `dtau_dtheta` and
 /// `dtau_ddtheta` (n × n each, entry (i, j) = ∂τ_i/∂x_j). ∂τ/∂θ̈ is the mass matrix
-/// ([`crba`]).
+/// ([`super::crba`]).
 #[allow(clippy::too_many_arguments)]
 pub fn rnea_derivatives(
     li: &LinkInertias,
@@ -69,7 +112,20 @@ pub fn rnea_derivatives(
         }
     }
     ws.link_transforms(li, theta);
-    rnea_derivatives_unchecked(li, ws, dtheta, ddtheta, g, f_tip, dtau_dtheta, dtau_ddtheta);
+    SCRATCH.with_borrow_mut(|sc| {
+        sc.resize(n);
+        rnea_derivatives_unchecked(
+            li,
+            ws,
+            sc,
+            dtheta,
+            ddtheta,
+            g,
+            f_tip,
+            dtau_dtheta,
+            dtau_ddtheta,
+        );
+    });
     Ok(())
 }
 
@@ -78,6 +134,7 @@ pub fn rnea_derivatives(
 fn rnea_derivatives_unchecked(
     li: &LinkInertias,
     ws: &mut Workspace,
+    sc: &mut Scratch,
     dtheta: &[f64],
     ddtheta: &[f64],
     g: &Vector3<f64>,
@@ -88,10 +145,15 @@ fn rnea_derivatives_unchecked(
     let n = ws.dof();
     let z = Vector6::zeros();
     // Partials of V_i and V̇_i (link i = 0..n-1) along θ_j and θ̇_j, index i * n + j, j ≤ i.
-    let mut dvq = vec![z; n * n];
-    let mut dvv = vec![z; n * n];
-    let mut daq = vec![z; n * n];
-    let mut dav = vec![z; n * n];
+    let Scratch {
+        dvq,
+        dvv,
+        daq,
+        dav,
+        dfq,
+        dfv,
+        ..
+    } = sc;
     ws.v[0] = z;
     ws.a[0] = join(&Vector3::zeros(), &(-g));
     for i in 0..n {
@@ -132,8 +194,8 @@ fn rnea_derivatives_unchecked(
         }
     }
     // Backward pass: dfq[j], dfv[j] hold ∂F_{i+1}/∂θ_j, ∂F_{i+1}/∂θ̇_j.
-    let mut dfq = vec![z; n];
-    let mut dfv = vec![z; n];
+    dfq.fill(z);
+    dfv.fill(z);
     let mut f_next = f_tip.copied().unwrap_or(z);
     for i in (0..n).rev() {
         let xn = ws.xf[i + 1];
@@ -227,38 +289,87 @@ pub fn aba_derivatives_acc(
     check_out("dacc_dtheta", dacc_dtheta, n)?;
     check_out("dacc_ddtheta", dacc_ddtheta, n)?;
     check_out("minv", minv, n)?;
-    aba(li, ws, theta, dtheta, tau, g, f_tip, acc)?;
-    let mut m = vec![0.0; n * n];
-    crba(li, ws, theta, &mut m)?;
-    rnea_derivatives(
-        li,
-        ws,
-        theta,
-        dtheta,
-        acc,
-        g,
-        f_tip,
-        dacc_dtheta,
-        dacc_ddtheta,
-    )?;
-    let mm = DMatrix::from_row_slice(n, n, &m);
-    let chol = mm.cholesky().ok_or_else(|| {
-        MrError::numerical("mass matrix is not positive definite (cannot factor M)")
-    })?;
-    let inv = chol.inverse();
-    for dst in [&mut *dacc_dtheta, &mut *dacc_ddtheta] {
-        let d = DMatrix::from_row_slice(n, n, dst);
-        let r = -(&chol.solve(&d));
+    if let Some(ft) = f_tip {
+        if ft.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::non_finite("f_tip"));
+        }
+    }
+    SCRATCH.with_borrow_mut(|sc| {
+        sc.resize(n);
+        // One pass of link transforms for everything: M by CRBA, the bias b = ID(θ, θ̇, 0) by
+        // RNEA, θ̈ = M⁻¹(τ − b) by Cholesky (in place of a separate ABA pass), then ∂ID at θ̈.
+        ws.link_transforms(li, theta);
+        crba_unchecked(li, ws, &mut sc.m);
+        rnea_unchecked(li, ws, dtheta, &sc.zeros, g, f_tip, &mut sc.bias);
+        if !cholesky(&mut sc.m, n) {
+            return Err(MrError::numerical(
+                "mass matrix is not positive definite (cannot factor M)",
+            ));
+        }
         for i in 0..n {
-            for j in 0..n {
-                dst[i * n + j] = r[(i, j)];
+            acc[i] = tau[i] - sc.bias[i];
+        }
+        cholesky_solve(&sc.m, n, acc, 1);
+        rnea_derivatives_unchecked(li, ws, sc, dtheta, acc, g, f_tip, dacc_dtheta, dacc_ddtheta);
+        // M⁻¹ column by column (row-major, symmetric), then ∂FD/∂x = −M⁻¹ ∂ID/∂x.
+        minv.fill(0.0);
+        for i in 0..n {
+            minv[i * n + i] = 1.0;
+        }
+        cholesky_solve(&sc.m, n, minv, n);
+        for d in [&mut *dacc_dtheta, &mut *dacc_ddtheta] {
+            cholesky_solve(&sc.m, n, d, n);
+            d.iter_mut().for_each(|x| *x = -*x);
+        }
+        if acc.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::numerical(
+                "forward dynamics: the accelerations are not finite",
+            ));
+        }
+        Ok(())
+    })
+}
+
+/// In-place Cholesky factorisation `M = L Lᵀ` of the row-major n × n matrix `a` (L in the lower
+/// triangle); false when M is not positive definite.
+fn cholesky(a: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut s = a[i * n + j];
+            for k in 0..j {
+                s -= a[i * n + k] * a[j * n + k];
             }
+            a[i * n + j] = s / d;
         }
     }
-    for i in 0..n {
-        for j in 0..n {
-            minv[i * n + j] = inv[(i, j)];
+    true
+}
+
+/// Solve `L Lᵀ X = B` in place for the row-major n × m right-hand side `b`.
+fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64], m: usize) {
+    for c in 0..m {
+        for i in 0..n {
+            let mut s = b[i * m + c];
+            for k in 0..i {
+                s -= l[i * n + k] * b[k * m + c];
+            }
+            b[i * m + c] = s / l[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i * m + c];
+            for k in i + 1..n {
+                s -= l[k * n + i] * b[k * m + c];
+            }
+            b[i * m + c] = s / l[i * n + i];
         }
     }
-    Ok(())
 }

@@ -135,8 +135,9 @@ fn polish(
 }
 
 /// Wrap `θ` into `[lower, upper]`: the 2π shift of `θ` in `(−π, π]` if it fits, else the
-/// smallest shift that fits; `None` when none does.
-fn wrap_into(theta: f64, lower: f64, upper: f64) -> Option<f64> {
+/// smallest shift that fits; `None` when none does. The flag says whether the shifted value had
+/// to be clamped onto a bound (by at most 1e-12), which changes the pose.
+fn wrap_into(theta: f64, lower: f64, upper: f64) -> Option<(f64, bool)> {
     let base = theta - TAU * ((theta + PI) / TAU).floor();
     let base = if base <= -PI { base + TAU } else { base };
     let eps = 1e-12;
@@ -144,7 +145,10 @@ fn wrap_into(theta: f64, lower: f64, upper: f64) -> Option<f64> {
         .flat_map(|k| [k, -k])
         .map(|k| base + TAU * k as f64)
         .find(|&x| x >= lower - eps && x <= upper + eps)
-        .map(|x| x.clamp(lower, upper))
+        .map(|x| {
+            let c = x.clamp(lower, upper);
+            (c, c != x)
+        })
 }
 
 /// Difference of two angles modulo 2π, in [0, π].
@@ -210,7 +214,7 @@ fn solutions(
             }
             let (lo, hi) = bounds(chain, j, respect_limits);
             match wrap_into(q, lo, hi) {
-                Some(q) => q,
+                Some((q, _)) => q,
                 None => return Ok(Vec::new()),
             }
         }
@@ -221,14 +225,20 @@ fn solutions(
         if th.iter().any(|x| !x.is_finite()) || !polish(chain, &mut th, t, tol, fixed) {
             continue;
         }
+        // 2π shifts leave the pose unchanged (revolute joints of pitch 0): FK again only when
+        // a joint was clamped onto a limit.
+        let mut clamped = false;
         for (i, x) in th.iter_mut().enumerate() {
             let (lo, hi) = bounds(chain, i, respect_limits);
             match wrap_into(*x, lo, hi) {
-                Some(v) => *x = v,
+                Some((v, c)) => {
+                    *x = v;
+                    clamped |= c;
+                }
                 None => continue 'cand,
             }
         }
-        if reach_error(chain, &th, t) > tol {
+        if clamped && reach_error(chain, &th, t) > tol {
             continue;
         }
         if out.iter().all(|o| angle_gap(o, &th) > SAME_TOL) {
