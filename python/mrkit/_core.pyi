@@ -296,17 +296,17 @@ class OpenChain:
     def _ik_closed_form(
         self,
         T_target: ArrayLike,
-        theta0: ArrayLike | None = None,
-        method: str | None = None,
-        tol_orientation: float | None = None,
-        tol_position: float | None = None,
-        position_only: bool | None = None,
-        respect_limits: bool | None = None,
-        max_iterations_per_start: int | None = None,
-        max_iterations: int | None = None,
-        max_restarts: int | None = None,
-        seed: int | None = None,
-        timeout: float | None = None,
+        theta0: ArrayLike | None,
+        method: str,
+        tol_orientation: float,
+        tol_position: float,
+        position_only: bool,
+        respect_limits: bool,
+        max_iterations_per_start: int,
+        max_iterations: int,
+        max_restarts: int,
+        seed: int,
+        timeout: float | None,
     ) -> NDArray[np.float64]: ...
 
 # ---- kinematics.rs free functions (drop-in backends, chapters 4 to 6) ----

@@ -547,15 +547,15 @@ class OpenChain(_core.OpenChain):
                 T_target,
                 theta0,
                 method,
-                tol_orientation=tol_orientation,
-                tol_position=tol_position,
-                position_only=position_only,
-                respect_limits=respect_limits,
-                max_iterations_per_start=max_iterations_per_start,
-                max_iterations=max_iterations,
-                max_restarts=max_restarts,
-                seed=seed,
-                timeout=timeout,
+                tol_orientation,
+                tol_position,
+                position_only,
+                respect_limits,
+                max_iterations_per_start,
+                max_iterations,
+                max_restarts,
+                seed,
+                timeout,
             )
         if not position_only and isinstance(T_target, np.ndarray) and T_target.shape == (4, 4):
             # One target: the fast path (positional call, result built without dataclass
@@ -619,11 +619,11 @@ class OpenChain(_core.OpenChain):
             has = self.__dict__["_closed_form"] = self.ik_closed_form is not None
         return bool(has)
 
-    def _ik_closed(
-        self, T_target: ArrayLike, theta0: ArrayLike | None, method: str, **kw: Any
-    ) -> IKResult:
-        """:meth:`ik` with ``method`` "auto" or "closed_form" (the core chooses per target)."""
-        d = self._ik_closed_form(T_target, theta0, method, **kw)
+    def _ik_closed(self, T_target: ArrayLike, *args: Any) -> IKResult:
+        """:meth:`ik` with ``method`` "auto" or "closed_form" (the core chooses per target);
+        ``args``: theta0, method and the options of :meth:`ik`, in :meth:`_ik_closed_form`'s
+        order."""
+        d = self._ik_closed_form(T_target, *args)
         n = self.dof
         if d.ndim == 1:
             r = _ik_result(

@@ -134,39 +134,36 @@ impl PyOpenChain {
 
     /// `OpenChain.ik` with `method` "auto" or "closed_form": targets (..., 4, 4) → (..., n + 6):
     /// θ (n), converged, iterations, restarts, orientation error, position error, and 1 when
-    /// the closed form gave the result (0: the numerical solver).
-    #[pyo3(signature = (T_target, theta0=None, method=None, tol_orientation=None,
-        tol_position=None, position_only=None, respect_limits=None,
-        max_iterations_per_start=None, max_iterations=None, max_restarts=None, seed=None,
-        timeout=None))]
+    /// the closed form gave the result (0: the numerical solver). The options are positional
+    /// and required, as `_ik1`'s (None is refused where `ik` refuses it).
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _ik_closed_form<'py>(
         &self,
         py: Python<'py>,
         T_target: &Bound<'py, PyAny>,
         theta0: Option<&Bound<'py, PyAny>>,
-        method: Option<&Bound<'py, PyAny>>,
-        tol_orientation: Option<&Bound<'py, PyAny>>,
-        tol_position: Option<&Bound<'py, PyAny>>,
-        position_only: Option<&Bound<'py, PyAny>>,
-        respect_limits: Option<&Bound<'py, PyAny>>,
-        max_iterations_per_start: Option<&Bound<'py, PyAny>>,
-        max_iterations: Option<&Bound<'py, PyAny>>,
-        max_restarts: Option<&Bound<'py, PyAny>>,
-        seed: Option<&Bound<'py, PyAny>>,
+        method: &Bound<'py, PyAny>,
+        tol_orientation: &Bound<'py, PyAny>,
+        tol_position: &Bound<'py, PyAny>,
+        position_only: &Bound<'py, PyAny>,
+        respect_limits: &Bound<'py, PyAny>,
+        max_iterations_per_start: &Bound<'py, PyAny>,
+        max_iterations: &Bound<'py, PyAny>,
+        max_restarts: &Bound<'py, PyAny>,
+        seed: &Bound<'py, PyAny>,
         timeout: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
         let n = self.inner.dof();
-        let method = py_result(IkMethod::parse(&text_or(method, "method", "auto")?))?;
+        let method = py_result(IkMethod::parse(&text_or(Some(method), "method", "auto")?))?;
         let opts = ik_options(
-            tol_orientation,
-            tol_position,
-            position_only,
-            respect_limits,
-            max_iterations_per_start,
-            max_iterations,
-            max_restarts,
-            seed,
+            Some(tol_orientation),
+            Some(tol_position),
+            Some(position_only),
+            Some(respect_limits),
+            Some(max_iterations_per_start),
+            Some(max_iterations),
+            Some(max_restarts),
+            Some(seed),
             timeout,
         )?;
         let t = array(T_target, "T_target")?;
