@@ -25,12 +25,13 @@
 
 use std::cell::RefCell;
 
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::crba::crba_unchecked;
 use super::rnea::rnea_unchecked;
-use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
+use super::{Workspace, ad_mul, ad_t_neg, check_call, is_rigid, join};
 use crate::error::{MrError, Result};
+use crate::lie::so3;
 use crate::model::LinkInertias;
 
 /// Per-thread scratch of the derivatives (sized on first use for n joints, reused after), so
@@ -65,6 +66,46 @@ impl Scratch {
         self.m = vec![0.0; n * n];
         self.bias = vec![0.0; n];
         self.zeros = vec![0.0; n];
+    }
+}
+
+/// `G x` for a link inertia: by the blocks `[[I, [h]], [[h]ᵀ, m 1]]` when it has the rigid-body
+/// structure (`G (ω, v) = (I ω + h × v, m v − h × ω)`, 15 multiplications instead of 36), else
+/// the dense product.
+enum InertiaMul<'a> {
+    Rigid {
+        m: f64,
+        h: Vector3<f64>,
+        i: Matrix3<f64>,
+    },
+    Dense(&'a Matrix6<f64>),
+}
+
+impl<'a> InertiaMul<'a> {
+    fn new(g: &'a Matrix6<f64>) -> Self {
+        if is_rigid(g) {
+            InertiaMul::Rigid {
+                m: g[(3, 3)],
+                h: so3::vee(&g.fixed_view::<3, 3>(0, 3).into_owned()),
+                i: g.fixed_view::<3, 3>(0, 0).into_owned(),
+            }
+        } else {
+            InertiaMul::Dense(g)
+        }
+    }
+
+    #[inline]
+    fn mul(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        match self {
+            InertiaMul::Rigid { m, h, i } => {
+                let (w, v) = (
+                    Vector3::new(x[0], x[1], x[2]),
+                    Vector3::new(x[3], x[4], x[5]),
+                );
+                join(&(i * w + h.cross(&v)), &(v * *m - h.cross(&w)))
+            }
+            InertiaMul::Dense(g) => *g * x,
+        }
     }
 }
 
@@ -199,11 +240,11 @@ fn rnea_derivatives_unchecked(
     let mut f_next = f_tip.copied().unwrap_or(z);
     for i in (0..n).rev() {
         let xn = ws.xf[i + 1];
-        let gi = &li.g_list[i];
+        let gi = InertiaMul::new(&li.g_list[i]);
         let ai = &li.a_list[i];
         let vi = ws.v[i + 1];
-        let gv = gi * vi;
-        let f = xn.act_t(&f_next) + gi * ws.a[i + 1] + ad_t_neg(&vi, &gv);
+        let gv = gi.mul(&vi);
+        let f = xn.act_t(&f_next) + gi.mul(&ws.a[i + 1]) + ad_t_neg(&vi, &gv);
         let jump = (i + 1 < n).then(|| xn.act_t(&ad_t_neg(&li.a_list[i + 1], &f_next)));
         for j in 0..n {
             let mut q = xn.act_t(&dfq[j]);
@@ -215,8 +256,8 @@ fn rnea_derivatives_unchecked(
             }
             if j <= i {
                 let k = i * n + j;
-                q += gi * daq[k] + ad_t_neg(&dvq[k], &gv) + ad_t_neg(&vi, &(gi * dvq[k]));
-                v += gi * dav[k] + ad_t_neg(&dvv[k], &gv) + ad_t_neg(&vi, &(gi * dvv[k]));
+                q += gi.mul(&daq[k]) + ad_t_neg(&dvq[k], &gv) + ad_t_neg(&vi, &gi.mul(&dvq[k]));
+                v += gi.mul(&dav[k]) + ad_t_neg(&dvv[k], &gv) + ad_t_neg(&vi, &gi.mul(&dvv[k]));
             }
             dfq[j] = q;
             dfv[j] = v;
