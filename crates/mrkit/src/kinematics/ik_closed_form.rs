@@ -157,11 +157,13 @@ fn angle_diff(x: f64, y: f64) -> f64 {
     d.min(TAU - d).min(PI)
 }
 
-/// Angular distance of two joint vectors modulo 2π (largest joint).
-fn angle_gap(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .fold(0.0, |m: f64, (x, y)| m.max(angle_diff(*x, *y)))
+/// Whether two joint vectors agree to [`SAME_TOL`] modulo 2π in every joint (stops at the
+/// first joint that differs; the plain difference is tried before the modulo).
+fn same_solution(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| {
+        let d = (x - y).abs();
+        d <= SAME_TOL || (d > PI && angle_diff(*x, *y) <= SAME_TOL)
+    })
 }
 
 /// The joint limits of joint `i`, or none when `respect_limits` is false.
@@ -241,7 +243,7 @@ fn solutions(
         if clamped && reach_error(chain, &th, t) > tol {
             continue;
         }
-        if out.iter().all(|o| angle_gap(o, &th) > SAME_TOL) {
+        if !out.iter().any(|o| same_solution(o, &th)) {
             out.push(th);
         }
     }
