@@ -265,6 +265,17 @@ class OpenChain:
         g: ArrayLike | None = None,
         f_tip: ArrayLike | None = None,
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
+    def step_derivatives(
+        self,
+        theta: ArrayLike,
+        dtheta: ArrayLike,
+        tau: ArrayLike,
+        dt: float,
+        method: str = "rk4",
+        substeps: int = 1,
+        g: ArrayLike | None = None,
+        f_tip: ArrayLike | None = None,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]: ...
     def jacobian_dot(
         self, theta: ArrayLike, dtheta: ArrayLike, frame: str | None = None
     ) -> NDArray[np.float64]: ...
@@ -277,7 +288,26 @@ class OpenChain:
     # ---- ik_closed_form.rs methods ----
     @property
     def ik_closed_form(self) -> str | None: ...
-    def ik_all(self, T: ArrayLike) -> Any: ...
+    @property
+    def ik_redundant_joint(self) -> int | None: ...
+    def ik_all(
+        self, T: ArrayLike, redundancy: float | None = None, redundant_joint: int | None = None
+    ) -> Any: ...
+    def _ik_closed_form(
+        self,
+        T_target: ArrayLike,
+        theta0: ArrayLike | None,
+        method: str,
+        tol_orientation: float,
+        tol_position: float,
+        position_only: bool,
+        respect_limits: bool,
+        max_iterations_per_start: int,
+        max_iterations: int,
+        max_restarts: int,
+        seed: int,
+        timeout: float | None,
+    ) -> NDArray[np.float64]: ...
 
 # ---- kinematics.rs free functions (drop-in backends, chapters 4 to 6) ----
 def mr_fkin_space(M: ArrayLike, Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
