@@ -4,6 +4,8 @@
   ``plot_*`` function, ``SimulateControl(..., plot=True)``, ``mrkit exercises --plots``.
 - python-control, ``pip install "mrkit[control]"``: ``ErrorDynamics.transfer_function``,
   ``root_locus``.
+- trimesh, ``pip install "mrkit[mesh]"``: reading URDF meshes (``mrkit.urdf_geometry``,
+  ``CollisionChecker.from_urdf``, ``Scene.add_mesh`` from a file).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from types import ModuleType
 
 __all__ = ["available", "require"]
 
-EXTRAS = {"matplotlib": "plot", "control": "control"}
+EXTRAS = {"matplotlib": "plot", "control": "control", "trimesh": "mesh"}
 
 
 def available(module: str) -> bool:
