@@ -3,4 +3,28 @@ planners, potential fields and path smoothing."""
 
 from __future__ import annotations
 
-__all__: list[str] = []
+from .collision import (
+    Box,
+    Capsule,
+    CollisionChecker,
+    ConvexHull,
+    Cylinder,
+    Distance,
+    Mesh,
+    Scene,
+    Sphere,
+    allowed_from_srdf,
+)
+
+__all__: list[str] = [
+    "Box",
+    "Capsule",
+    "CollisionChecker",
+    "ConvexHull",
+    "Cylinder",
+    "Distance",
+    "Mesh",
+    "Scene",
+    "Sphere",
+    "allowed_from_srdf",
+]

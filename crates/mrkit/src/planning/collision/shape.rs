@@ -1,0 +1,363 @@
+//! Collision shapes: spheres, boxes, capsules, cylinders, convex hulls and triangle meshes, each
+//! a parry shape with a bounding sphere in its own frame for the broad phase.
+
+use std::sync::Arc;
+
+use nalgebra::{Matrix3, Vector3};
+use parry3d_f64::glamx::{DQuat, DVec3};
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape, TriMesh};
+
+use super::pose::{point, vec};
+use crate::error::{MrError, Result};
+
+/// What kind of shape a [`Shape`] is (for introspection and messages).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShapeKind {
+    Sphere,
+    Box,
+    Capsule,
+    Cylinder,
+    ConvexHull,
+    TriMesh,
+}
+
+/// A collision shape in its own frame, with a bounding sphere (`center`, `radius`) that holds
+/// every point of it. Cheap to clone (the geometry is shared).
+#[derive(Clone)]
+pub struct Shape {
+    kind: ShapeKind,
+    geom: SharedShape,
+    /// The pose of parry's geometry in the shape's frame (a quarter turn for cylinders, which
+    /// parry lays along y; identity otherwise).
+    offset: Option<Pose>,
+    center: Vector3<f64>,
+    radius: f64,
+}
+
+impl std::fmt::Debug for Shape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Shape")
+            .field("kind", &self.kind)
+            .field("center", &self.center)
+            .field("radius", &self.radius)
+            .finish()
+    }
+}
+
+fn positive(arg: &str, x: f64) -> Result<f64> {
+    if !x.is_finite() {
+        return Err(MrError::non_finite(arg));
+    }
+    if !(x > 0.0) {
+        return Err(MrError::invalid(
+            arg,
+            format!("expected a positive length, got {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+fn finite_points(arg: &str, points: &[[f64; 3]]) -> Result<()> {
+    if points.iter().flatten().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(MrError::non_finite(arg))
+    }
+}
+
+/// The centre of the axis-aligned box of `points` and the largest distance from it: a bounding
+/// sphere within a factor √3 of the smallest (enough for a broad phase).
+fn bounding_sphere(points: &[[f64; 3]]) -> (Vector3<f64>, f64) {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for p in points {
+        let p = Vector3::from(*p);
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
+    }
+    let c = (lo + hi) / 2.0;
+    let r = points
+        .iter()
+        .map(|p| (Vector3::from(*p) - c).norm())
+        .fold(0.0, f64::max);
+    (c, r)
+}
+
+/// The spread of `points` in their least-spread direction (the smallest singular value of the
+/// centred points, over √m): zero for coplanar points, which have no volume to hull.
+fn thickness(points: &[[f64; 3]]) -> f64 {
+    let m = points.len() as f64;
+    let mean = points
+        .iter()
+        .map(|p| Vector3::from(*p))
+        .sum::<Vector3<f64>>()
+        / m;
+    let mut cov = Matrix3::zeros();
+    for p in points {
+        let d = Vector3::from(*p) - mean;
+        cov += d * d.transpose();
+    }
+    (cov / m).symmetric_eigenvalues().min().max(0.0).sqrt()
+}
+
+impl Shape {
+    fn new(kind: ShapeKind, geom: SharedShape, center: Vector3<f64>, radius: f64) -> Self {
+        Shape {
+            kind,
+            geom,
+            offset: None,
+            center,
+            radius,
+        }
+    }
+
+    /// A sphere of `radius` centred at the origin.
+    pub fn sphere(radius: f64) -> Result<Self> {
+        let r = positive("radius", radius)?;
+        Ok(Self::new(
+            ShapeKind::Sphere,
+            SharedShape::new(Ball::new(r)),
+            Vector3::zeros(),
+            r,
+        ))
+    }
+
+    /// A box with edge lengths `size`, centred at the origin and aligned with the axes.
+    pub fn cuboid(size: [f64; 3]) -> Result<Self> {
+        let h = Vector3::new(
+            positive("size", size[0])?,
+            positive("size", size[1])?,
+            positive("size", size[2])?,
+        ) / 2.0;
+        Ok(Self::new(
+            ShapeKind::Box,
+            SharedShape::new(Cuboid::new(vec(&h))),
+            Vector3::zeros(),
+            h.norm(),
+        ))
+    }
+
+    /// A capsule: the points within `radius` of the segment `a`–`b`.
+    pub fn capsule(a: [f64; 3], b: [f64; 3], radius: f64) -> Result<Self> {
+        let r = positive("radius", radius)?;
+        finite_points("a", &[a])?;
+        finite_points("b", &[b])?;
+        let (a, b) = (Vector3::from(a), Vector3::from(b));
+        let c = (a + b) / 2.0;
+        Ok(Self::new(
+            ShapeKind::Capsule,
+            SharedShape::new(Capsule::new(vec(&a), vec(&b), r)),
+            c,
+            (b - a).norm() / 2.0 + r,
+        ))
+    }
+
+    /// A solid cylinder of `radius` and `length` along its z axis, centred at the origin (the
+    /// URDF convention; parry's cylinders lie along y, so the geometry is turned once here).
+    pub fn cylinder(radius: f64, length: f64) -> Result<Self> {
+        let r = positive("radius", radius)?;
+        let h = positive("length", length)? / 2.0;
+        let mut s = Self::new(
+            ShapeKind::Cylinder,
+            SharedShape::new(Cylinder::new(h, r)),
+            Vector3::zeros(),
+            (h * h + r * r).sqrt(),
+        );
+        // parry's y axis to the shape's z axis: a quarter turn about x
+        s.offset = Some(Pose::from_parts(
+            DVec3::ZERO,
+            DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+        ));
+        Ok(s)
+    }
+
+    /// The convex hull of `points` (at least 4, not all in one plane).
+    pub fn convex_hull(points: &[[f64; 3]]) -> Result<Self> {
+        finite_points("points", points)?;
+        let (c, r) = bounding_sphere(points);
+        if points.len() < 4 || thickness(points) <= 1e-9 * r.max(f64::MIN_POSITIVE) {
+            return Err(MrError::invalid(
+                "points",
+                format!(
+                    "a convex hull needs at least 4 points not all in one plane, got {} points{}",
+                    points.len(),
+                    if points.len() >= 4 { " in a plane" } else { "" }
+                ),
+            ));
+        }
+        let pts: Vec<DVec3> = points.iter().map(|p| vec(&Vector3::from(*p))).collect();
+        // parry's quickhull returns None on degenerate input; guard against a panic too
+        let hull = std::panic::catch_unwind(|| ConvexPolyhedron::from_convex_hull(&pts))
+            .ok()
+            .flatten()
+            .ok_or_else(|| MrError::invalid("points", "the convex hull could not be computed"))?;
+        Ok(Self::new(
+            ShapeKind::ConvexHull,
+            SharedShape(Arc::new(hull)),
+            c,
+            r,
+        ))
+    }
+
+    /// A triangle mesh: `faces` index `vertices` (0-based). A mesh is a surface: an obstacle
+    /// wholly inside a closed mesh does not touch it (use [`Shape::convex_hull`] for a solid).
+    pub fn trimesh(vertices: &[[f64; 3]], faces: &[[u32; 3]]) -> Result<Self> {
+        finite_points("vertices", vertices)?;
+        if vertices.is_empty() || faces.is_empty() {
+            return Err(MrError::invalid(
+                "faces",
+                format!(
+                    "a triangle mesh needs vertices and faces, got {} vertices and {} faces",
+                    vertices.len(),
+                    faces.len()
+                ),
+            ));
+        }
+        if let Some(f) = faces
+            .iter()
+            .find(|f| f.iter().any(|&i| i as usize >= vertices.len()))
+        {
+            return Err(MrError::invalid(
+                "faces",
+                format!(
+                    "face {f:?} indexes a vertex beyond the {} given (0-based)",
+                    vertices.len()
+                ),
+            ));
+        }
+        let (c, r) = bounding_sphere(vertices);
+        let pts: Vec<DVec3> = vertices.iter().map(|p| vec(&Vector3::from(*p))).collect();
+        let mesh = TriMesh::new(pts, faces.to_vec())
+            .map_err(|e| MrError::invalid("faces", format!("not a valid triangle mesh: {e}")))?;
+        Ok(Self::new(
+            ShapeKind::TriMesh,
+            SharedShape(Arc::new(mesh)),
+            c,
+            r,
+        ))
+    }
+
+    pub fn kind(&self) -> ShapeKind {
+        self.kind
+    }
+
+    /// The parry geometry.
+    pub fn geometry(&self) -> &dyn parry3d_f64::shape::Shape {
+        &*self.geom.0
+    }
+
+    /// The pose of parry's geometry when the shape's frame is at `pose`.
+    #[inline]
+    pub fn geometry_pose(&self, pose: &Pose) -> Pose {
+        match &self.offset {
+            Some(o) => *pose * *o,
+            None => *pose,
+        }
+    }
+
+    /// The centre of the bounding sphere, in the shape's frame.
+    pub fn bounding_center(&self) -> Vector3<f64> {
+        self.center
+    }
+
+    /// The radius of the bounding sphere.
+    pub fn bounding_radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// The largest distance from the line through `q` along the unit vector `w` (both in the
+    /// shape's frame; `w = 0` for the distance from the point `q`) of any point of the shape: exact for spheres, from the bounding sphere for
+    /// capsules, and over the vertices for boxes, hulls and meshes.
+    pub fn max_distance_from_line(&self, q: &Vector3<f64>, w: &Vector3<f64>) -> f64 {
+        let from_line = |p: Vector3<f64>| {
+            let d = p - q;
+            (d - w * w.dot(&d)).norm()
+        };
+        let g = self.geometry();
+        if let Some(b) = g.as_cuboid() {
+            let h = point(b.half_extents);
+            let mut m: f64 = 0.0;
+            for sx in [-1.0, 1.0] {
+                for sy in [-1.0, 1.0] {
+                    for sz in [-1.0, 1.0] {
+                        m = m.max(from_line(Vector3::new(sx * h.x, sy * h.y, sz * h.z)));
+                    }
+                }
+            }
+            return m;
+        }
+        if let Some(c) = g.as_convex_polyhedron() {
+            return c
+                .points()
+                .iter()
+                .map(|p| from_line(point(*p)))
+                .fold(0.0, f64::max);
+        }
+        if let Some(t) = g.as_trimesh() {
+            return t
+                .vertices()
+                .iter()
+                .map(|p| from_line(point(*p)))
+                .fold(0.0, f64::max);
+        }
+        if let Some(c) = g.as_capsule() {
+            let r = c.radius;
+            return from_line(point(c.segment.a)).max(from_line(point(c.segment.b))) + r;
+        }
+        if let Some(c) = g.as_cylinder() {
+            // the two rims' extreme points bound the distance (in the shape's frame, axis z)
+            let (h, r) = (c.half_height, c.radius);
+            let mut m: f64 = 0.0;
+            for z in [-h, h] {
+                let centre = Vector3::new(0.0, 0.0, z);
+                m = m.max(from_line(centre) + r);
+            }
+            return m;
+        }
+        from_line(self.center) + self.radius
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_sizes_are_refused_with_the_argument_named() {
+        assert!(
+            matches!(Shape::sphere(-1.0), Err(MrError::Invalid { arg, .. }) if arg == "radius")
+        );
+        assert!(matches!(
+            Shape::sphere(f64::NAN),
+            Err(MrError::NonFinite { .. })
+        ));
+        assert!(Shape::cuboid([1.0, 0.0, 1.0]).is_err());
+        assert!(Shape::cylinder(0.1, -2.0).is_err());
+        assert!(
+            Shape::convex_hull(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]])
+                .is_err()
+        );
+        assert!(Shape::trimesh(&[[0.0; 3]], &[[0, 1, 2]]).is_err());
+    }
+
+    #[test]
+    fn the_bounding_sphere_holds_the_hull() {
+        let pts: Vec<[f64; 3]> = (0..40)
+            .map(|k| {
+                let t = k as f64;
+                [
+                    t.sin() * 0.3 + 1.0,
+                    (1.7 * t).cos() * 0.2,
+                    (0.3 * t).sin() * 0.5 - 2.0,
+                ]
+            })
+            .collect();
+        let s = Shape::convex_hull(&pts).unwrap();
+        for p in &pts {
+            assert!(
+                (Vector3::from(*p) - s.bounding_center()).norm() <= s.bounding_radius() + 1e-12
+            );
+        }
+    }
+}
