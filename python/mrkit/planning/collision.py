@@ -100,6 +100,8 @@ class Sphere:
         c = np.asarray(self.center, dtype=float)
         if c.shape != (3,):
             raise ValueError(f"center: expected (3,), got {c.shape}")
+        if not np.all(np.isfinite(c)):
+            raise ValueError("center: contains NaN or infinite entries")
         return _core.CollisionShape.sphere(self.radius), _translation(c)
 
 

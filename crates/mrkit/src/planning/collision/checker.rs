@@ -66,6 +66,24 @@ fn apart(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> bool {
     (a - b).norm_squared() > r * r
 }
 
+/// The broad phase of a pair: bounding spheres apart, or either sphere clear of the other
+/// shape's oriented box.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_misses(
+    a: &super::Shape,
+    pa: &Pose,
+    ca: &Vector3<f64>,
+    b: &super::Shape,
+    pb: &Pose,
+    cb: &Vector3<f64>,
+) -> bool {
+    let (ra, rb) = (a.bounding_radius(), b.bounding_radius());
+    apart(ca, cb, ra + rb)
+        || a.box_misses_ball(pa, pose::vec(cb), rb)
+        || b.box_misses_ball(pb, pose::vec(ca), ra)
+}
+
 /// parry's boolean test; a pair of shapes it cannot test counts as colliding (never reached with
 /// the shapes of [`Shape`](super::Shape), all of which parry pairs).
 #[inline]
@@ -154,9 +172,15 @@ impl RobotChecker {
             m.place(theta, &mut ws.bodies, &mut ws.iso, &mut ws.centers);
             let shapes = m.shapes();
             for ob in scene.obstacles() {
-                let (oc, or) = (&ob.center, ob.shape.bounding_radius());
                 for (k, s) in shapes.iter().enumerate() {
-                    if apart(&ws.centers[k], oc, s.shape.bounding_radius() + or) {
+                    if pair_misses(
+                        &s.shape,
+                        &ws.iso[k],
+                        &ws.centers[k],
+                        &ob.shape,
+                        ob.iso(),
+                        &ob.center,
+                    ) {
                         continue;
                     }
                     if intersects(

@@ -33,6 +33,10 @@ pub struct Shape {
     offset: Option<Pose>,
     center: Vector3<f64>,
     radius: f64,
+    /// The centre and half extents of the geometry's axis-aligned box in its own frame (the
+    /// second test of the broad phase: an oriented box).
+    box_center: DVec3,
+    box_half: DVec3,
 }
 
 impl std::fmt::Debug for Shape {
@@ -103,13 +107,25 @@ fn thickness(points: &[[f64; 3]]) -> f64 {
 
 impl Shape {
     fn new(kind: ShapeKind, geom: SharedShape, center: Vector3<f64>, radius: f64) -> Self {
+        let aabb = geom.compute_local_aabb();
         Shape {
             kind,
             geom,
             offset: None,
             center,
             radius,
+            box_center: (aabb.mins + aabb.maxs) / 2.0,
+            box_half: (aabb.maxs - aabb.mins) / 2.0,
         }
+    }
+
+    /// Whether the ball of radius `r` about `c` (in {s}) misses the shape's oriented box when
+    /// its geometry is at `iso` (a broad-phase test: `false` may still be a miss).
+    #[inline]
+    pub(crate) fn box_misses_ball(&self, iso: &Pose, c: DVec3, r: f64) -> bool {
+        let p = iso.inverse_transform_point(c) - self.box_center;
+        let d = (p.abs() - self.box_half).max(DVec3::ZERO);
+        d.length_squared() > r * r
     }
 
     /// A sphere of `radius` centred at the origin.
