@@ -20,8 +20,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-import pinocchio as pin  # noqa: E402
-from test_planning_collision_pinocchio import (  # noqa: E402
+import pinocchio as pin
+
+from test_planning_collision_pinocchio import (
     LOWER,
     UPPER,
     coal_panda,

@@ -124,6 +124,11 @@ def test_cylinder_along_z_and_meshes_and_hulls():
     scene.add_cylinder(0.2, 1.0, np.eye(4))  # along z: its top at z = 0.5
     assert probe(Sphere([0, 0, 0.7], 0.1), scene).distance([0.0]).distance == pytest.approx(0.1)
     assert probe(Sphere([0.5, 0, 0], 0.1), scene).distance([0.0]).distance == pytest.approx(0.2)
+    # a robot cylinder along x (turned from z) beside the obstacle: gap 1.0 - 0.2 - 0.1
+    along_x = se3.exp([0, np.pi / 2, 0, 0, 0, 0]) @ np.diag([1.0, 1, 1, 1])
+    along_x[:3, 3] = [0, 1.0, 0]
+    d = probe(Cylinder(0.1, 3.0, along_x), scene).distance([0.0])
+    assert d.distance == pytest.approx(0.7) and abs(d.point[1] - 0.9) < 1e-9
     # a unit cube as a convex hull and as a closed triangle surface
     v = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
     hull = ConvexHull(v)

@@ -32,11 +32,11 @@ fn point3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<[f64; 3]> {
     Ok([v[0], v[1], v[2]])
 }
 
-fn pose(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64>> {
+fn read_pose(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix4<f64>> {
     fixed::<4, 4>(obj, name, "(4, 4) transform")
 }
 
-fn points(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<[f64; 3]>> {
+fn read_points(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<[f64; 3]>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != 3 {
@@ -48,7 +48,7 @@ fn points(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<[f64; 3]>>
         .collect())
 }
 
-fn faces(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<[u32; 3]>> {
+fn read_faces(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<[u32; 3]>> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != 3 {
@@ -131,16 +131,16 @@ impl PyCollisionShape {
     }
 
     #[staticmethod]
-    fn convex_hull(points_: &Bound<'_, PyAny>) -> PyResult<Self> {
+    fn convex_hull(points: &Bound<'_, PyAny>) -> PyResult<Self> {
         Ok(Self {
-            inner: py_result(Shape::convex_hull(&points(points_, "points")?))?,
+            inner: py_result(Shape::convex_hull(&read_points(points, "points")?))?,
         })
     }
 
     #[staticmethod]
-    fn trimesh(vertices: &Bound<'_, PyAny>, faces_: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let v = points(vertices, "vertices")?;
-        let f = faces(faces_, "faces")?;
+    fn trimesh(vertices: &Bound<'_, PyAny>, faces: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let v = read_points(vertices, "vertices")?;
+        let f = read_faces(faces, "faces")?;
         Ok(Self {
             inner: py_result(Shape::trimesh(&v, &f))?,
         })
@@ -186,8 +186,8 @@ impl PyCollisionScene {
     }
 
     /// Add `shape` at `pose` ((4, 4)); returns the obstacle's index.
-    fn add(&self, shape: &PyCollisionShape, pose_: &Bound<'_, PyAny>) -> PyResult<usize> {
-        let t = pose(pose_, "pose")?;
+    fn add(&self, shape: &PyCollisionShape, pose: &Bound<'_, PyAny>) -> PyResult<usize> {
+        let t = read_pose(pose, "pose")?;
         let mut s = self.inner.write().unwrap_or_else(|e| e.into_inner());
         py_result(s.add(shape.inner.clone(), t))
     }
@@ -241,7 +241,7 @@ impl PyRobotChecker {
         let res = real(resolution, "resolution")?;
         let mut sh = Vec::with_capacity(shapes.len());
         for (link, s, home) in shapes {
-            sh.push((link, s.inner.clone(), pose(&home, "shapes")?));
+            sh.push((link, s.inner.clone(), read_pose(&home, "shapes")?));
         }
         let model = py_result(RobotCollisionModel::new(&chain.inner, links, sh, &allowed))?;
         Ok(Self {

@@ -328,3 +328,116 @@ impl StateValidity for RobotChecker {
         self.steps(a, b)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use super::super::Shape;
+    use crate::model::OpenChain;
+    use nalgebra::{Matrix4, Vector6};
+
+    fn cube() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let v: Vec<[f64; 3]> = (0..8)
+            .map(|k| [(k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64])
+            .collect();
+        #[rustfmt::skip]
+        let f = vec![[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                     [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]];
+        (v, f)
+    }
+
+    fn every_kind() -> Vec<Shape> {
+        let (v, f) = cube();
+        vec![
+            Shape::sphere(0.3).unwrap(),
+            Shape::cuboid([0.2, 0.3, 0.4]).unwrap(),
+            Shape::capsule([0.0; 3], [0.0, 0.0, 0.5], 0.1).unwrap(),
+            Shape::cylinder(0.2, 0.6).unwrap(),
+            Shape::convex_hull(&v).unwrap(),
+            Shape::trimesh(&v, &f).unwrap(),
+        ]
+    }
+
+    /// Every pair of shape kinds is answered by parry (an unsupported pair would count as a
+    /// collision in `collides` and be skipped in `distance`).
+    #[test]
+    fn parry_answers_every_pair_of_kinds() {
+        let far = pose::from_matrix(&crate::lie::se3::exp(&Vector6::new(
+            0.3, 0.2, 0.1, 3.0, 0.5, 0.2,
+        )));
+        for a in every_kind() {
+            for b in every_kind() {
+                let (ga, gb) = (a.geometry(), b.geometry());
+                let pa = a.geometry_pose(&Pose::IDENTITY);
+                let pb = b.geometry_pose(&far);
+                let hit = query::intersection_test(&pa, ga, &pb, gb);
+                assert!(
+                    matches!(hit, Ok(r) if !r.intersecting),
+                    "{:?} {:?}",
+                    a.kind(),
+                    b.kind()
+                );
+                let c = query::contact(&pa, ga, &pb, gb, FAR);
+                assert!(
+                    matches!(c, Ok(Some(c)) if c.dist > 1.0),
+                    "{:?} {:?}",
+                    a.kind(),
+                    b.kind()
+                );
+            }
+        }
+    }
+
+    /// A planar 2R arm of capsules (links of 1 m along x) and a sphere: the closed-form distance,
+    /// and segment steps from the radii (joint 1 reaches 2.05 m, joint 2 reaches 1.05 m).
+    #[test]
+    fn planar_arm_against_a_sphere() {
+        let mut m = Matrix4::identity();
+        m[(0, 3)] = 2.0;
+        let s1 = Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        let s2 = Vector6::new(0.0, 0.0, 1.0, 0.0, -1.0, 0.0);
+        let chain = OpenChain::from_space(m, vec![s1, s2], false).unwrap();
+        let links = vec![
+            ("base".to_string(), 0),
+            ("l1".to_string(), 1),
+            ("l2".to_string(), 2),
+        ];
+        let shapes = vec![
+            (
+                1,
+                Shape::capsule([0.0; 3], [1.0, 0.0, 0.0], 0.05).unwrap(),
+                Matrix4::identity(),
+            ),
+            (
+                2,
+                Shape::capsule([1.0, 0.0, 0.0], [2.0, 0.0, 0.0], 0.05).unwrap(),
+                Matrix4::identity(),
+            ),
+        ];
+        let model = RobotCollisionModel::new(&chain, links, shapes, &[]).unwrap();
+        assert!(model.self_pairs().is_empty()); // adjacent bodies
+        assert!((model.radii()[0] - 2.05).abs() < 1e-12 && (model.radii()[1] - 1.05).abs() < 1e-12);
+        let mut scene = Scene::new();
+        let mut t = Matrix4::identity();
+        t[(0, 3)] = 1.5;
+        t[(1, 3)] = 1.0;
+        scene.add(Shape::sphere(0.3).unwrap(), t).unwrap();
+        let c =
+            RobotChecker::new(Arc::new(model), Arc::new(RwLock::new(scene)), 0.01, true).unwrap();
+        let d = c.distance(&[0.0, 0.0]).unwrap().unwrap();
+        assert!((d.distance - 0.65).abs() < 1e-9);
+        assert_eq!(
+            d.pair,
+            PairKind::Obstacle {
+                shape: 1,
+                obstacle: 0
+            }
+        );
+        assert!(!c.in_collision(&[0.0, 0.0]).unwrap());
+        // link 2 turned by 1.2 rad: its tip (1.36, 0.93) is 0.15 m from the centre
+        assert!(c.in_collision(&[0.0, 1.2]).unwrap());
+        assert_eq!(c.segment_steps(&[0.0, 0.0], &[0.1, 0.0]), 21); // 2.05 * 0.1 / 0.01 = 20.5
+        assert!(c.in_collision(&[0.0]).is_err());
+        assert!(RobotChecker::new(c.model.clone(), c.scene.clone(), 0.0, true).is_err());
+    }
+}
