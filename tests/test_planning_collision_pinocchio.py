@@ -7,6 +7,9 @@ equals its hull's), so mrkit's convex hulls are coal's ``Convex`` of the same ve
 fingers' URDF boxes are boxes on both sides. The finger joints (off the chain
 ``panda_link0 → panda_hand``) are held at zero on both sides (Pinocchio's reduced model).
 
+With ``convex=False`` both sides use the STL triangles as surfaces (coal's BVH, parry's
+``TriMesh``).
+
 Tolerances: both libraries compute distances between convex solids by GJK/EPA to about 1e-6 m
 (coal's default GJK tolerance is 1e-6); distances are compared to 1e-5 m, and verdicts are
 compared only away from contact (|minimum distance| > 1e-4 m on coal's side), where rounding
@@ -60,9 +63,10 @@ def panda_checker(scene: Scene, **kw) -> CollisionChecker:
     )
 
 
-def coal_panda(checker: CollisionChecker, scene: Scene):
-    """Pinocchio's reduced 7-joint Panda with convex collision geometry, the scene's obstacles
-    attached to the universe, and exactly mrkit's pairs (robot-obstacle and self)."""
+def coal_panda(checker: CollisionChecker, scene: Scene, convex: bool = True):
+    """Pinocchio's reduced 7-joint Panda with convex collision geometry (or, with ``convex``
+    false, its triangle meshes as coal BVHs), the scene's obstacles attached to the universe,
+    and exactly mrkit's pairs (robot-obstacle and self)."""
     model = pin.buildModelFromUrdf(str(URDF))
     geom = pin.buildGeomFromUrdf(
         model, str(URDF), pin.COLLISION, package_dirs=[str(ROBOTS.parent.parent)]
@@ -70,7 +74,7 @@ def coal_panda(checker: CollisionChecker, scene: Scene):
     fingers = [model.getJointId(j) for j in ("panda_finger_joint1", "panda_finger_joint2")]
     model, geom = pin.buildReducedModel(model, geom, fingers, pin.neutral(model))
     for go in geom.geometryObjects:
-        if isinstance(go.geometry, coal.BVHModelBase):
+        if convex and isinstance(go.geometry, coal.BVHModelBase):
             go.geometry.buildConvexRepresentation(False)
             go.geometry = go.geometry.convex
     link_of = [model.frames[go.parentFrame].name for go in geom.geometryObjects]
@@ -117,12 +121,14 @@ def test_same_shapes_and_poses_as_pinocchio():
             assert min(np.abs(c - M.homogeneous).max() for c in cands) < 1e-10
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_verdicts_and_distances_agree_with_coal(seed):
+@pytest.mark.parametrize(("seed", "convex"), [(0, True), (1, True), (2, True), (3, False)])
+def test_verdicts_and_distances_agree_with_coal(seed, convex):
+    """``convex=False``: mrkit's triangle meshes against coal's BVHs of the same STL files
+    (surfaces on both sides)."""
     rng = np.random.default_rng(seed)
     scene = random_obstacles(rng)
-    checker = panda_checker(scene)
-    model, geom, _ = coal_panda(checker, scene)
+    checker = panda_checker(scene, convex=convex)
+    model, geom, _ = coal_panda(checker, scene, convex)
     data, gdata = model.createData(), geom.createData()
     qs = rng.uniform(LOWER, UPPER, (200, 7))
     batch = checker.in_collision(qs)
@@ -138,8 +144,9 @@ def test_verdicts_and_distances_agree_with_coal(seed):
             compared += 1
             hits += coal_hit
             assert checker.in_collision(q) == coal_hit, (q, d_coal)
-            assert (d.distance < 0) == coal_hit
-        if d_coal > 0:
+            if convex:  # (a surface's penetration depth is per triangle in both libraries)
+                assert (d.distance < 0) == coal_hit
+        if d_coal > 1e-4 and (convex or d.distance > 0):
             # separated: both give the true minimum distance of convex solids
             assert d.distance == pytest.approx(d_coal, abs=1e-5), q
     assert compared > 190 and 0 < hits < compared  # both verdicts occur
