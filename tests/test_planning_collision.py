@@ -334,3 +334,28 @@ def test_cylinder_shapes_in_a_urdf(tmp_path):
         xml.replace('<sphere radius="0.1"/>', '<mesh filename="gone.stl"/>'), skip_missing=True
     )
     assert skipped.missing == ("gone.stl",) and skipped.shape_links == ["base", "arm"]
+
+
+@pytest.mark.parametrize(
+    "add",
+    [
+        lambda s: s.add_box([1e300, 1e300, 1e300]),
+        lambda s: s.add_sphere([1e300, 0, 0], 1.0),
+        lambda s: s.add_sphere([0, 0, 0], 1e300),
+        lambda s: s.add_mesh(np.zeros((3, 3)), faces=[[0, 1, 2]]),  # a degenerate triangle
+    ],
+)
+def test_extreme_values_give_an_answer_or_an_error_never_a_panic(add):
+    """Shapes and positions near the float64 range: a bool and a distance, or a RuntimeError
+    (parry fails there), never a PanicException (a BaseException) or a silent None."""
+    scene = Scene()
+    add(scene)
+    checker = probe(Capsule([0, 0, 0], [1, 0, 0], 0.1), scene)
+    for theta in ([0.0], [1e300], [-3.0]):
+        assert isinstance(checker.in_collision(theta), bool)
+        try:
+            d = checker.distance(theta)
+        except RuntimeError as e:
+            assert "narrow phase" in str(e)
+        else:
+            assert d is not None and not np.isnan(d.distance)

@@ -33,9 +33,12 @@ pub struct Closest {
     pub point_b: Vector3<f64>,
 }
 
-/// The prediction distance (m) of the first pair measured by [`RobotChecker::distance`]: farther
-/// than any two shapes of a scene are apart.
-const FAR: f64 = 1e9;
+/// parry's query `f`, with a panic inside parry (its EPA indexes out of bounds on some
+/// degenerate simplices, as at coordinates near 1e300) turned into `None`.
+#[inline]
+fn guarded<T>(f: impl FnOnce() -> T) -> Option<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).ok()
+}
 
 /// Per-thread scratch space of the queries: body poses, shape poses, bounding-sphere centres.
 #[derive(Default)]
@@ -85,7 +88,8 @@ fn pair_misses(
 }
 
 /// parry's boolean test; a pair of shapes it cannot test counts as colliding (never reached with
-/// the shapes of [`Shape`](super::Shape), all of which parry pairs).
+/// the shapes of [`Shape`](super::Shape), all of which parry pairs), and so does a pair on which
+/// parry fails.
 #[inline]
 fn intersects(
     p1: &Pose,
@@ -93,7 +97,9 @@ fn intersects(
     p2: &Pose,
     g2: &dyn parry3d_f64::shape::Shape,
 ) -> bool {
-    query::intersection_test(p1, g1, p2, g2).map_or(true, |r| r.intersecting)
+    guarded(|| query::intersection_test(p1, g1, p2, g2))
+        .and_then(|r| r.ok())
+        .is_none_or(|r| r.intersecting)
 }
 
 impl RobotChecker {
@@ -225,11 +231,13 @@ impl RobotChecker {
     /// The nearest pair of shapes at `theta` (robot–obstacle, and robot–robot over the self
     /// pairs when self-collision is on), or `None` when there is no pair to measure (an empty
     /// scene and no self pairs). Pairs whose bounding spheres are farther apart than the best
-    /// distance so far are skipped.
+    /// distance so far are skipped. A pair parry fails on is a `Numerical` error.
     pub fn distance(&self, theta: &[f64]) -> Result<Option<Closest>> {
         self.check_theta(theta)?;
         let scene = self.read_scene();
-        Ok(WORKSPACE.with(|ws| {
+        let mut failed: Option<PairKind> = None;
+        let mut measured = false;
+        let best = WORKSPACE.with(|ws| {
             let ws = &mut *ws.borrow_mut();
             let m = &*self.model;
             m.place(theta, &mut ws.bodies, &mut ws.iso, &mut ws.centers);
@@ -244,16 +252,23 @@ impl RobotChecker {
                                 pair: PairKind| {
                 let lower = (ca - cb).norm() - ga.bounding_radius() - gb.bounding_radius();
                 let cap = best.map_or(f64::INFINITY, |b| b.distance);
-                if lower >= cap {
+                if lower >= cap && cap.is_finite() {
                     return;
                 }
+                measured = true;
                 // parry's contact with a prediction distance: the signed distance and the
-                // points, for separated pairs within the prediction and overlapping ones
-                // (the first pair measured gets a prediction beyond any robot's workspace)
-                let prediction = if cap.is_finite() { cap.max(0.0) } else { FAR };
-                if let Ok(Some(c)) =
-                    query::contact(pa, ga.geometry(), pb, gb.geometry(), prediction)
-                {
+                // points, for separated pairs within the prediction and overlapping ones. The
+                // pair is at most `|ca − cb| + ra + rb` apart (two points of the spheres), so
+                // that prediction always finds it.
+                let upper = (ca - cb).norm() + ga.bounding_radius() + gb.bounding_radius();
+                let prediction = cap.min(upper * (1.0 + 1e-9)).max(0.0);
+                let found =
+                    guarded(|| query::contact(pa, ga.geometry(), pb, gb.geometry(), prediction));
+                let Some(found) = found else {
+                    failed.get_or_insert(pair);
+                    return;
+                };
+                if let Ok(Some(c)) = found {
                     if c.dist < cap {
                         best = Some(Closest {
                             distance: c.dist,
@@ -295,7 +310,20 @@ impl RobotChecker {
                 }
             }
             best
-        }))
+        });
+        if best.is_none() && measured && failed.is_none() {
+            return Err(MrError::numerical(
+                "the narrow phase found no distance: the shapes are beyond the collision \
+                 library's range",
+            ));
+        }
+        if let Some(pair) = failed {
+            return Err(MrError::numerical(format!(
+                "the narrow phase failed on the pair {pair:?} (coordinates beyond the collision \
+                 library's range?)"
+            )));
+        }
+        Ok(best)
     }
 
     /// The number of equal steps for the segment `a → b` (section 10.3): no point of the robot
@@ -331,8 +359,8 @@ impl StateValidity for RobotChecker {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::Shape;
+    use super::*;
     use crate::model::OpenChain;
     use nalgebra::{Matrix4, Vector6};
 
@@ -377,7 +405,7 @@ mod tests {
                     a.kind(),
                     b.kind()
                 );
-                let c = query::contact(&pa, ga, &pb, gb, FAR);
+                let c = query::contact(&pa, ga, &pb, gb, 1e9);
                 assert!(
                     matches!(c, Ok(Some(c)) if c.dist > 1.0),
                     "{:?} {:?}",
