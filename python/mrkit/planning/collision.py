@@ -462,6 +462,12 @@ class CollisionChecker:
     # properties --------------------------------------------------------------------------
 
     @property
+    def state_validity(self) -> Any:
+        """The compiled checker (``mrkit._core.RobotCollisionChecker``), which the planners'
+        bindings run in Rust without the GIL."""
+        return self._checker
+
+    @property
     def dof(self) -> int:
         return int(self._checker.dof)
 
