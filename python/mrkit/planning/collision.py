@@ -242,6 +242,7 @@ class Scene:
         """A mesh from a file (STL, OBJ, PLY, DAE: read with trimesh, scaled by ``scale``) or
         from ``vertices`` (m, 3) and ``faces`` (f, 3); as its convex hull with ``convex``
         (a solid; ``faces`` are then not needed), else as a triangle surface."""
+        f: NDArray[Any] | None
         if isinstance(path_or_vertices, (str, os.PathLike)):
             v, f = _read_mesh_file(path_or_vertices, scale)
         else:
@@ -432,19 +433,20 @@ class CollisionChecker:
         for k, l in enumerate(cl.links):
             for g in geo.links[l.name].collisions if l.name in geo.links else ():
                 home = l.home @ g.origin
+                shape: Any  # the URDF reader filled the fields of each kind
                 if g.kind == "box":
-                    core = _core.CollisionShape.box(g.size)
+                    shape = _core.CollisionShape.box(g.size)  # type: ignore[arg-type]
                 elif g.kind == "sphere":
-                    core = _core.CollisionShape.sphere(g.radius)
+                    shape = _core.CollisionShape.sphere(g.radius)  # type: ignore[arg-type]
                 elif g.kind == "cylinder":
-                    core = _core.CollisionShape.cylinder(g.radius, g.length)
+                    shape = _core.CollisionShape.cylinder(g.radius, g.length)  # type: ignore[arg-type]
                 elif g.vertices is None:
                     continue  # a missing mesh, with skip_missing
                 elif convex:
-                    core = _core.CollisionShape.convex_hull(g.vertices)
+                    shape = _core.CollisionShape.convex_hull(g.vertices)
                 else:
-                    core = _core.CollisionShape.trimesh(g.vertices, g.faces)
-                shapes.append((k, core, home))
+                    shape = _core.CollisionShape.trimesh(g.vertices, g.faces)  # type: ignore[arg-type]
+                shapes.append((k, shape, home))
         pairs = _pairs(allowed)
         if srdf is not None:
             pairs += [p for p in allowed_from_srdf(srdf) if p[0] in names and p[1] in names]
