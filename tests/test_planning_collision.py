@@ -359,3 +359,26 @@ def test_extreme_values_give_an_answer_or_an_error_never_a_panic(add):
             assert "narrow phase" in str(e)
         else:
             assert d is not None and not np.isnan(d.distance)
+
+
+def test_margin_counts_near_shapes_as_colliding():
+    """Spheres 0.1 m apart: free without a margin and with 0.09, colliding with 0.11, for
+    obstacles and for self pairs."""
+    scene = Scene()
+    scene.add_sphere([1.0, 0.0, 0.0], 0.4)  # the probe's sphere of 0.5 at the origin: gap 0.1
+    chain = mrkit.OpenChain.from_axes(np.eye(4), axes=[[1, 0, 0]], joint_types="P")
+    for margin, hit in ((0.0, False), (0.09, False), (0.11, True)):
+        c = CollisionChecker.from_chain(
+            chain, {1: Sphere([0, 0, 0], 0.5)}, scene=scene, margin=margin
+        )
+        assert c.in_collision([0.0]) == hit and c.margin == margin
+    arm = two_link_arm(margin=0.0)
+    q = [0.0, 0.0, 2.9]  # forearm folded close to the base sphere and link 1
+    d = arm.distance(q).distance
+    assert arm.distance(q).kind == "self" and d > 0
+    assert not arm.in_collision(q)
+    assert two_link_arm(margin=d * 1.01).in_collision(q)
+    assert not two_link_arm(margin=d * 0.99).in_collision(q)
+    for bad in (-0.1, np.nan):
+        with pytest.raises(ValueError, match="margin"):
+            two_link_arm(margin=bad)

@@ -16,7 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::chain::PyOpenChain;
-use crate::convert::{array, fixed, fmt_shape, new_array, put, real};
+use crate::convert::{array, fixed, fmt_shape, new_array, put, real, real_opt};
 use crate::errors::{py_result, shape_error};
 
 /// Configurations per rayon task in a batched check, and the batch size from which it splits.
@@ -228,7 +228,8 @@ impl PyRobotChecker {
     /// `links`: `(name, body)` for each link (body 0..=n); `shapes`: `(link index, shape, home
     /// pose in {s} at θ = 0)`; `allowed`: link-name pairs left out of self-collision.
     #[new]
-    #[pyo3(signature = (chain, links, shapes, allowed, scene, resolution, self_collision=true))]
+    #[pyo3(signature = (chain, links, shapes, allowed, scene, resolution, self_collision=true, margin=None))]
+    #[allow(clippy::too_many_arguments)]
     fn py_new(
         chain: &PyOpenChain,
         links: Vec<(String, usize)>,
@@ -237,20 +238,20 @@ impl PyRobotChecker {
         scene: &PyCollisionScene,
         resolution: &Bound<'_, PyAny>,
         self_collision: bool,
+        margin: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let res = real(resolution, "resolution")?;
+        let margin = real_opt(margin, "margin")?.unwrap_or(0.0);
         let mut sh = Vec::with_capacity(shapes.len());
         for (link, s, home) in shapes {
             sh.push((link, s.inner.clone(), read_pose(&home, "shapes")?));
         }
         let model = py_result(RobotCollisionModel::new(&chain.inner, links, sh, &allowed))?;
         Ok(Self {
-            inner: py_result(RobotChecker::new(
-                Arc::new(model),
-                scene.inner.clone(),
-                res,
-                self_collision,
-            ))?,
+            inner: py_result(
+                RobotChecker::new(Arc::new(model), scene.inner.clone(), res, self_collision)
+                    .and_then(|c| c.with_margin(margin)),
+            )?,
         })
     }
 
@@ -262,6 +263,11 @@ impl PyRobotChecker {
     #[getter]
     fn resolution(&self) -> f64 {
         self.inner.resolution()
+    }
+
+    #[getter]
+    fn margin(&self) -> f64 {
+        self.inner.margin()
     }
 
     #[getter]

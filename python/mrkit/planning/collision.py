@@ -10,6 +10,7 @@ against itself, on parry (dimforge's collision library) in the Rust core.
   is checked between links on different bodies, except adjacent bodies (no shape on any body
   between them: they touch at their joint) and the ``allowed`` link pairs (MoveIt's allowed
   collision matrix; :func:`allowed_from_srdf` reads an SRDF's ``<disable_collisions>``).
+  ``margin`` (m, MoveIt's padding) counts shapes closer than it as colliding.
 - Queries: :meth:`~CollisionChecker.in_collision` (one configuration, or a batch (N, n) on
   several threads), :meth:`~CollisionChecker.distance` (signed minimum distance and the closest
   pair), :meth:`~CollisionChecker.segment_valid` (a straight C-space segment checked at
@@ -343,6 +344,7 @@ class CollisionChecker:
         allowed: Iterable[Sequence[str]] = (),
         resolution: float = 0.01,
         self_collision: bool = True,
+        margin: float = 0.0,
     ) -> CollisionChecker:
         """Shapes given per link: ``link_shapes`` maps a body index (0 = base, i = the link
         moved by joints 1..i) or a link name of ``chain.link_names`` to a shape or a list of
@@ -374,7 +376,7 @@ class CollisionChecker:
                 shapes.append((body, core, pose))
         scene = Scene() if scene is None else scene
         core = _core.RobotCollisionChecker(
-            chain, links, shapes, _pairs(allowed), scene._core, resolution, self_collision
+            chain, links, shapes, _pairs(allowed), scene._core, resolution, self_collision, margin
         )
         return cls(core, chain, scene)
 
@@ -391,6 +393,7 @@ class CollisionChecker:
         srdf: str | os.PathLike[str] | None = None,
         resolution: float = 0.01,
         self_collision: bool = True,
+        margin: float = 0.0,
         convex: bool = True,
         skip_missing: bool = False,
     ) -> CollisionChecker:
@@ -452,7 +455,7 @@ class CollisionChecker:
             pairs += [p for p in allowed_from_srdf(srdf) if p[0] in names and p[1] in names]
         scene = Scene() if scene is None else scene
         core = _core.RobotCollisionChecker(
-            oc, links, shapes, pairs, scene._core, resolution, self_collision
+            oc, links, shapes, pairs, scene._core, resolution, self_collision, margin
         )
         out = cls(core, oc, scene)
         out.missing = geo.missing
@@ -478,6 +481,11 @@ class CollisionChecker:
         """The largest distance (m) any point of the robot moves between two checked states of
         a segment."""
         return float(self._checker.resolution)
+
+    @property
+    def margin(self) -> float:
+        """Shapes closer than this (m) count as colliding."""
+        return float(self._checker.margin)
 
     @property
     def link_names(self) -> list[str]:

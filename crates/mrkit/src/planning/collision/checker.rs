@@ -61,6 +61,8 @@ pub struct RobotChecker {
     scene: Arc<RwLock<Scene>>,
     resolution: f64,
     self_collision: bool,
+    /// Shapes closer than this (m) count as colliding (MoveIt's padding); 0 by default.
+    margin: f64,
 }
 
 /// `|a − b| > r`, i.e. two bounding spheres of radii summing to `r` are apart.
@@ -69,8 +71,8 @@ fn apart(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> bool {
     (a - b).norm_squared() > r * r
 }
 
-/// The broad phase of a pair: bounding spheres apart, or either sphere clear of the other
-/// shape's oriented box.
+/// The broad phase of a pair: bounding spheres more than `margin` apart, or either sphere
+/// (grown by `margin`) clear of the other shape's oriented box.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn pair_misses(
@@ -80,23 +82,30 @@ fn pair_misses(
     b: &super::Shape,
     pb: &Pose,
     cb: &Vector3<f64>,
+    margin: f64,
 ) -> bool {
-    let (ra, rb) = (a.bounding_radius(), b.bounding_radius());
-    apart(ca, cb, ra + rb)
+    let (ra, rb) = (a.bounding_radius() + margin, b.bounding_radius() + margin);
+    apart(ca, cb, ra + rb - margin)
         || a.box_misses_ball(pa, pose::vec(cb), rb)
         || b.box_misses_ball(pb, pose::vec(ca), ra)
 }
 
 /// parry's boolean test; a pair of shapes it cannot test counts as colliding (never reached with
 /// the shapes of [`Shape`](super::Shape), all of which parry pairs), and so does a pair on which
-/// parry fails.
+/// parry fails. With a `margin` > 0, "closer than the margin" (parry's contact within that prediction).
 #[inline]
 fn intersects(
     p1: &Pose,
     g1: &dyn parry3d_f64::shape::Shape,
     p2: &Pose,
     g2: &dyn parry3d_f64::shape::Shape,
+    margin: f64,
 ) -> bool {
+    if margin > 0.0 {
+        return guarded(|| query::contact(p1, g1, p2, g2, margin))
+            .and_then(|r| r.ok())
+            .is_none_or(|c| c.is_some_and(|c| c.dist < margin));
+    }
     guarded(|| query::intersection_test(p1, g1, p2, g2))
         .and_then(|r| r.ok())
         .is_none_or(|r| r.intersecting)
@@ -123,7 +132,24 @@ impl RobotChecker {
             scene,
             resolution,
             self_collision,
+            margin: 0.0,
         })
+    }
+
+    /// The checker with shapes closer than `margin` (m, ≥ 0) counted as colliding.
+    pub fn with_margin(mut self, margin: f64) -> Result<Self> {
+        if !margin.is_finite() || !(margin >= 0.0) {
+            return Err(MrError::invalid(
+                "margin",
+                format!("expected a non-negative distance in metres, got {margin}"),
+            ));
+        }
+        self.margin = margin;
+        Ok(self)
+    }
+
+    pub fn margin(&self) -> f64 {
+        self.margin
     }
 
     pub fn model(&self) -> &RobotCollisionModel {
@@ -186,6 +212,7 @@ impl RobotChecker {
                         &ob.shape,
                         ob.iso(),
                         &ob.center,
+                        self.margin,
                     ) {
                         continue;
                     }
@@ -194,6 +221,7 @@ impl RobotChecker {
                         s.shape.geometry(),
                         ob.iso(),
                         ob.shape.geometry(),
+                        self.margin,
                     ) {
                         return true;
                     }
@@ -203,14 +231,12 @@ impl RobotChecker {
                 for &(i, j) in m.self_pairs() {
                     let (i, j) = (i as usize, j as usize);
                     let (a, b) = (&shapes[i].shape, &shapes[j].shape);
-                    if apart(
-                        &ws.centers[i],
-                        &ws.centers[j],
-                        a.bounding_radius() + b.bounding_radius(),
-                    ) {
+                    let (pi, pj) = (&ws.iso[i], &ws.iso[j]);
+                    let (ci, cj) = (&ws.centers[i], &ws.centers[j]);
+                    if pair_misses(a, pi, ci, b, pj, cj, self.margin) {
                         continue;
                     }
-                    if intersects(&ws.iso[i], a.geometry(), &ws.iso[j], b.geometry()) {
+                    if intersects(pi, a.geometry(), pj, b.geometry(), self.margin) {
                         return true;
                     }
                 }
