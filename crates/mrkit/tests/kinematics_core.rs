@@ -166,3 +166,49 @@ fn rank_and_ellipsoid_measures() {
     assert!((e.mu1 - 4.0).abs() < 1e-12 && (e.mu2 - 16.0).abs() < 1e-12);
     assert!((e.mu3 - 8.0).abs() < 1e-12);
 }
+
+/// A joint whose limits coincide is held: the other joints do the work. The iiwa of practice
+/// exercise 4.1 with joint 3 held at the target's value is a 6-joint problem, solved from a
+/// nearby guess without restarts.
+#[test]
+fn ik_with_a_held_joint_converges() {
+    let (r, z, x) = (JointType::Revolute, Vector3::z(), Vector3::x());
+    let mut m = Matrix4::identity();
+    m[(2, 3)] = 1.29;
+    let joints = [
+        (r, z, Vector3::zeros()),
+        (r, x, Vector3::new(0.0, 0.0, 0.34)),
+        (r, z, Vector3::zeros()),
+        (r, x, Vector3::new(0.0, 0.0, 0.74)),
+        (r, z, Vector3::zeros()),
+        (r, x, Vector3::new(0.0, 0.0, 1.14)),
+        (r, z, Vector3::zeros()),
+    ];
+    let free = OpenChain::from_axes(m, &joints).unwrap();
+    let mut ws = ik::IkWorkspace::new(7);
+    let opts = ik::IkOptions::default();
+    let mut ok = 0;
+    let (mut its, mut rs) = (0, 0);
+    for k in 0..100 {
+        let mut truth = pseudo(k, 2.5);
+        truth.push(0.3 * truth[0]);
+        let t = fk::fk_space(&free, &truth).unwrap();
+        let (mut lo, mut hi) = (vec![-PI; 7], vec![PI; 7]);
+        (lo[2], hi[2]) = (truth[2], truth[2]);
+        let c = free.clone().with_position_limits(&lo, &hi).unwrap();
+        let guess: Vec<f64> = truth.iter().map(|v| v + 0.4).collect();
+        let r = ik::ik(&c, &t, Some(&guess), &opts, &mut ws).unwrap();
+        its += r.iterations;
+        rs += r.restarts;
+        if r.converged {
+            ok += 1;
+            assert_eq!(r.theta[2], truth[2]);
+            assert!((fk::fk_space(&c, &r.theta).unwrap() - t).abs().max() < 1e-8);
+        }
+    }
+    // Before held joints left the step, the same targets took 24 times the iterations and 164
+    // restarts, and 2 of them failed.
+    assert_eq!(ok, 100);
+    assert_eq!(rs, 0, "restarts");
+    assert!(its <= 1500, "{its} iterations");
+}

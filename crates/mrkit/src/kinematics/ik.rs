@@ -246,6 +246,8 @@ pub struct IkWorkspace {
     cand: Vec<f64>,
     step: Vec<f64>,
     best: Vec<f64>,
+    /// Whether each joint takes part in the current step (false: held at a limit).
+    free: Vec<bool>,
     /// How each joint is projected: revolute joints wrap by 2π, prismatic and helical
     /// (revolute with pitch, where θ + 2π is a different pose) only clamp.
     kinds: Vec<JointType>,
@@ -260,6 +262,7 @@ impl IkWorkspace {
             cand: vec![0.0; n],
             step: vec![0.0; n],
             best: vec![0.0; n],
+            free: vec![true; n],
             kinds: vec![JointType::Prismatic; n],
         }
     }
@@ -528,29 +531,60 @@ pub fn ik(
             }
             iters += 1;
             let mu = lambda * 2.0 * cost + MU_FLOOR;
-            let mut a = Matrix6::zeros();
-            for c in ws.jac.iter() {
-                a += c * c.transpose();
+            // Joints held at a limit (an active set of one pass): a joint whose limits coincide
+            // never moves, and a joint whose step the projection onto the limits undoes is held
+            // for this step and the step solved again without it, so the other joints do the
+            // work (otherwise a held joint's share of the step is lost at every iteration and
+            // the solver stalls).
+            for i in 0..n {
+                let (lo, hi) = bounds(i);
+                ws.free[i] = !(hi <= lo);
             }
-            for k in 0..6 {
-                a[(k, k)] += mu;
+            let mut solved = true;
+            for pass in 0..2 {
+                let mut a = Matrix6::zeros();
+                for (c, _) in ws.jac.iter().zip(&ws.free).filter(|(_, f)| **f) {
+                    a += c * c.transpose();
+                }
+                for k in 0..6 {
+                    a[(k, k)] += mu;
+                }
+                let Some(ch) = a.cholesky() else {
+                    solved = false;
+                    break;
+                };
+                let y = ch.solve(&e);
+                let mut held = false;
+                for i in 0..n {
+                    let d = if ws.free[i] { ws.jac[i].dot(&y) } else { 0.0 };
+                    ws.step[i] = d;
+                    let (lo, hi) = bounds(i);
+                    ws.cand[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i] + d);
+                    if pass == 0
+                        && ws.free[i]
+                        && d != 0.0
+                        && (ws.cand[i] - ws.theta[i]).abs() <= 1e-3 * d.abs()
+                    {
+                        ws.free[i] = false;
+                        held = true;
+                    }
+                }
+                if !held {
+                    break;
+                }
             }
-            let Some(ch) = a.cholesky() else {
+            if !solved {
                 lambda *= nu;
                 nu *= 2.0;
                 continue;
-            };
-            let y = ch.solve(&e);
-            // Δ = Jᵀ y; predicted reduction ½ Δᵀ(μΔ + Jᵀe).
+            }
+            // Δ = Jᵀ y over the free joints; predicted reduction ½ Δᵀ(μΔ + Jᵀe).
             let mut pred = 0.0;
             let mut step_norm2 = 0.0;
             for i in 0..n {
-                let d = ws.jac[i].dot(&y);
-                ws.step[i] = d;
+                let d = ws.step[i];
                 pred += d * (mu * d + ws.jac[i].dot(&e));
                 step_norm2 += d * d;
-                let (lo, hi) = bounds(i);
-                ws.cand[i] = project_joint(ws.kinds[i], lo, hi, ws.theta[i] + d);
             }
             pred *= 0.5;
             let (e2, we2, pe2) = prob.eval(&ws.cand, &mut ws.jac_cand)?;
