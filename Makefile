@@ -14,7 +14,7 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 
-.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean
+.PHONY: demo test test-rust test-python install dev bench lint stubtest fmt clean browser docs-img
 
 # The runtime, test and lint dependencies listed in pyproject.toml, one per line. tomllib is in the
 # standard library from Python 3.11; on 3.10 the same parser is the `tomli` package.
@@ -58,8 +58,27 @@ test: install test-rust test-python stubtest
 test-rust:
 	cargo test --profile dev-opt -p mrkit
 
-test-python: install
+test-python: install browser
 	$(BIN)/python -m pytest -q
+
+# Headless Chromium for the viewer's browser tests (Debian's package), installed where missing
+# and where apt-get can (root); otherwise those tests are skipped and say why. A machine that
+# has it already is left as it is.
+browser:
+	@if command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 \
+	    || [ -n "$$MRKIT_CHROMIUM" ]; then \
+	  exit 0; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	  echo "installing chromium (Debian) for the browser tests"; \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
+	    || echo "chromium could not be installed: the viewer's browser tests will be skipped"; \
+	else \
+	  echo "no chromium and no root apt-get: the viewer's browser tests will be skipped"; \
+	fi
+
+# The viewer's screenshots in docs/img, made by the code the browser tests use.
+docs-img: install browser
+	$(BIN)/python -m mrkit.viewer.screenshots docs/img
 
 # Check builds only for clippy (dev-opt: the profile `make dev` uses, no LTO). Ruff's rules and
 # mypy's settings are in pyproject.toml.

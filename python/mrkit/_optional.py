@@ -6,6 +6,8 @@
   ``root_locus``.
 - trimesh, ``pip install "mrkit[mesh]"``: reading URDF meshes (``mrkit.urdf_geometry``,
   ``CollisionChecker.from_urdf``, ``Scene.add_mesh`` from a file).
+- viser, ``pip install "mrkit[viewer]"``: the 3D viewer in the browser (``mrkit.viewer``,
+  ``OpenChain.show``, ``mrkit exercises --view``).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from types import ModuleType
 
 __all__ = ["available", "require"]
 
-EXTRAS = {"matplotlib": "plot", "control": "control", "trimesh": "mesh"}
+EXTRAS = {"matplotlib": "plot", "control": "control", "trimesh": "mesh", "viser": "viewer"}
 
 
 def available(module: str) -> bool:

@@ -388,6 +388,13 @@ class OpenChain(_core.OpenChain):
 
         return draw_chain(self, theta, ax, **options)
 
+    def show(self, theta: ArrayLike | None = None, *, block: bool = False, **options: Any) -> Any:
+        """Open the chain at ``theta`` in the 3D viewer in the browser and return the
+        :class:`mrkit.viewer.Viewer` (its URL is printed); see :func:`mrkit.viewer.show`."""
+        from .viewer import show  # viser is imported only when viewing
+
+        return show(self, theta, block=block, **options)
+
     # ---- kinematics conveniences (the heavy lifting is in Rust) ----
 
     def jacobian(self, theta: ArrayLike, frame: str = "space") -> _Array:

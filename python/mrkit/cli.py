@@ -1,6 +1,6 @@
 """The ``mrkit`` command line.
 
-``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR]`` runs the exercise book: every
+``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR] [--view]`` runs the exercise book: every
 computational practice exercise solved by the library, each answer next to the printed solution.
 ``mrkit --version`` prints the package version (``mrkit.__version__``).
 
@@ -138,6 +138,9 @@ def _exercises(args: argparse.Namespace) -> int:
     from . import exercises
     from ._optional import available, missing_message
 
+    if args.view and not available("viser"):
+        print(f"mrkit: {missing_message('viser', 'exercises --view')}", file=sys.stderr)
+        return 2
     if args.plots and not available("matplotlib"):
         # Checked before the exercises are computed, not after.
         print(f"mrkit: {missing_message('matplotlib', 'exercises --plots')}", file=sys.stderr)
@@ -169,6 +172,11 @@ def _exercises(args: argparse.Namespace) -> int:
         sys.stdout.write("\n")
     else:
         _report(results, omitted, sys.stdout)
+    if args.view:
+        from .viewer.exercises import view_parts
+
+        if not view_parts(chosen):
+            print("the selected exercise parts build no open chain to view", file=sys.stderr)
     return 0
 
 
@@ -198,6 +206,9 @@ def _main(argv: Sequence[str] | None) -> int:
     )
     ex.add_argument("--json", action="store_true", help="write one JSON object to stdout")
     ex.add_argument("--plots", metavar="DIR", help="also write the exercises' figures as PNG files")
+    ex.add_argument(
+        "--view", action="store_true", help="open the parts' robots in the 3D viewer (browser)"
+    )
     from .mobile import cli as mobile_cli
 
     mobile_cli.add_parser(sub)

@@ -237,6 +237,7 @@ class Viewer:
         cam.position = tuple(c + np.array([1.0, -1.25, 0.75]) * L)
         cam.look_at = tuple(c)
         cam.fov = np.deg2rad(50.0)
+        cam.near, cam.far = 1e-3 * L, 100.0 * L  # robots in millimetres too
         cam.up = (0.0, 0.0, 1.0)
 
     # ---- the page's controls ----
@@ -339,7 +340,7 @@ class Viewer:
         segs = np.stack([g.joint_points - half * g.joint_axes, g.joint_points + half * g.joint_axes], 1)
         if len(segs):
             self._screws.points = segs
-        anchors = spread_labels(g.joint_points + 0.06 * self._L, 0.08 * self._L)
+        anchors = spread_labels(g.joint_points + 0.06 * self._L, 0.1 * self._L)
         for h, p in zip(self._joint_labels, anchors):
             h.position = p
         for kind, (node, part, frame, scale) in list(self._ellipsoid.items()):
