@@ -84,7 +84,7 @@ def test_quaternion_matches_scipy() -> None:
 
 
 def test_z_to_and_segments() -> None:
-    for a in RNG.normal(size=(50, 3)):
+    for a in [*RNG.normal(size=(50, 3)), [0, 0, -1.0], [1e-9, 0, -1.0], [0, 0, 1.0], [1, 0, 0.0]]:
         R = z_to(a)
         assert np.allclose(R @ [0, 0, 1], a / np.linalg.norm(a))
         assert np.allclose(R.T @ R, np.eye(3)) and np.isclose(np.linalg.det(R), 1.0)

@@ -68,8 +68,11 @@ def quaternion(R: ArrayLike) -> _Array:
 
 
 def z_to(a: ArrayLike) -> _Array:
-    """A rotation matrix taking the z axis to the unit vector ``a`` (cylinders, boxes and rods
-    are modelled along their local z).
+    """The smallest rotation taking the z axis to the direction ``a`` (cylinders, boxes and rods
+    are modelled along their local z): about ``z x a`` by the angle between them (Rodrigues,
+    eq. 3.51: ``R = I + [k] + [k]^2 / (1 + c)`` with ``k = z x a``, ``c = z . a``). For ``a``
+    in the lower half-space (``c < 0``, where ``1 + c`` gets small) a half turn about x first
+    takes z to -z, and the rest is computed from there.
 
     Examples
     --------
@@ -78,13 +81,20 @@ def z_to(a: ArrayLike) -> _Array:
     >>> R = z_to([1.0, 0.0, 0.0])
     >>> np.round(R @ [0, 0, 1], 12) + 0.0, bool(np.allclose(R.T @ R, np.eye(3)))
     (array([1., 0., 0.]), True)
+    >>> z_to([0, 0, 2.0])
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
     """
-    z = np.asarray(a, dtype=float)
-    z = z / np.linalg.norm(z)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(z, x), z])
+    u = np.asarray(a, dtype=float)
+    u = u / np.linalg.norm(u)
+    c = float(u[2])
+    if c < 0.0:
+        flip = np.diag([1.0, -1.0, -1.0])  # a half turn about x: z to -z
+        return flip @ z_to(flip @ u)
+    k = np.array([-u[1], u[0], 0.0])  # z x u
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + K + K @ K / (1.0 + c)
 
 
 def segment_pose(p: ArrayLike, q: ArrayLike) -> tuple[_Array, _Array, float]:
