@@ -149,8 +149,11 @@ def test_stick_model_follows_the_chain(ur5_viewer: Viewer) -> None:
             half = rot(h.wxyz) @ [0, 0, h.scale[2] / 2]
             ends.append((h.position - half, h.position + half))
     pts = g.link_points
-    chain_ends = [(pts[k], pts[k + 1]) for k in range(len(pts) - 1)
-                  if np.linalg.norm(pts[k + 1] - pts[k]) > 1e-9]
+    chain_ends = [
+        (pts[k], pts[k + 1])
+        for k in range(len(pts) - 1)
+        if np.linalg.norm(pts[k + 1] - pts[k]) > 1e-9
+    ]
     assert np.allclose(np.array(ends), np.array(chain_ends), atol=1e-9)
     assert np.allclose(v.T_sb, v.chain.fk(th))
     assert np.allclose(v._frame_b.position, v.chain.fk(th)[:3, 3])
@@ -265,8 +268,13 @@ def test_the_server_stops_at_interpreter_exit() -> None:
         "v.play([[0.0] * 6, [1.0] * 6], [0.0, 1.0])\n"
     )
     t0 = time.monotonic()
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                       env=os.environ | {"PYTHONWARNINGS": "error"})
+    r = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=os.environ | {"PYTHONWARNINGS": "error"},
+    )
     assert r.returncode == 0, r.stderr
     m = re.search(r"http://127\.0\.0\.1:(\d+)/", r.stdout)
     assert m, r.stdout
@@ -323,8 +331,9 @@ def test_playback_advances_and_scrubs() -> None:
         v.pause()
         assert v.time > t_before
         assert np.allclose(v.theta, 0.5 * v.time)
-        v.clock.loop = False
-        v.clock.speed = 50.0
+        v._playback_gui["loop"].value = False  # the page's controls
+        v._playback_gui["speed"].value = 50.0
+        assert v.clock.speed == 50.0 and not v.clock.loop
         v.resume()
         deadline = time.monotonic() + 10
         while v.clock.playing and time.monotonic() < deadline:
@@ -340,8 +349,11 @@ def test_simulation_log_and_base_path() -> None:
     thetas = np.zeros((4, 6))
     thetas[:, 0] = [0, 0.1, 0.2, 0.3]
     log = control.SimulationLog(
-        t=np.array([0.0, 0.1, 0.2, 0.3]), theta=thetas, dtheta=np.zeros((4, 6)),
-        tau=np.zeros((3, 6)), error=np.zeros((3, 6)),
+        t=np.array([0.0, 0.1, 0.2, 0.3]),
+        theta=thetas,
+        dtheta=np.zeros((4, 6)),
+        tau=np.zeros((3, 6)),
+        error=np.zeros((3, 6)),
     )
     with Viewer(chain, verbose=False) as v:
         v.play_log(log, start=False)
@@ -353,6 +365,26 @@ def test_simulation_log_and_base_path() -> None:
         assert np.allclose(v.robot.position, [0.5, 0.0, 0.0])
         assert np.allclose(rot(v.robot.wxyz), Rotation.from_euler("z", np.pi / 4).as_matrix())
         assert v.clock.end == pytest.approx(0.3)
+
+
+def test_paths_trees_and_obstacles() -> None:
+    with Viewer(robots.ur5(), verbose=False) as v:
+        P = RNG.normal(size=(5, 3))
+        h = v.add_path("ee", P)
+        assert np.allclose(h.points, np.stack([P[:-1], P[1:]], 1))
+        edges = RNG.normal(size=(7, 2, 3))
+        assert np.allclose(v.add_segments("tree", edges).points, edges)
+        T = mrkit.se3.exp(RNG.normal(size=6))
+        box = v.add_box("wall", [0.1, 0.2, 0.3], T)
+        assert np.allclose(box.position, T[:3, 3]) and np.allclose(rot(box.wxyz), T[:3, :3])
+        ball = v.add_sphere("ball", 0.1, [0.3, 0.0, 0.2])
+        assert np.allclose(ball.position, [0.3, 0.0, 0.2]) and ball.radius == 0.1
+        label = v.add_label("goal", "goal", [0.3, 0.0, 0.5])
+        assert label.text == "goal"
+        with pytest.raises(ValueError, match="points"):
+            v.add_path("bad", np.zeros((1, 3)))
+        with pytest.raises(ValueError, match="segments"):
+            v.add_segments("bad", np.zeros((3, 3)))
 
 
 # ---- export ------------------------------------------------------------------------------------
@@ -405,8 +437,13 @@ def test_a_missing_mesh_is_named_and_the_rest_drawn(tmp_path: Path) -> None:
     (desc / "urdf" / "panda.urdf").write_text(text)
     share = src.parents[3]
     with pytest.warns(UserWarning, match=r"no_such_link3\.dae"):
-        v = Viewer.from_urdf(desc / "urdf" / "panda.urdf", "panda_link0", "panda_hand",
-                             package_dirs=[share], verbose=False)
+        v = Viewer.from_urdf(
+            desc / "urdf" / "panda.urdf",
+            "panda_link0",
+            "panda_hand",
+            package_dirs=[share],
+            verbose=False,
+        )
     with v:
         assert len(v.missing_meshes) == 1 and "no_such_link3.dae" in v.missing_meshes[0]
         names = {n.name.rsplit("/", 1)[-1] for n, _, _ in v.model._links}
@@ -433,7 +470,9 @@ def test_cli_view_serves_the_exercise_robot_until_interrupted() -> None:
     url = None
     with subprocess.Popen(
         [sys.executable, "-m", "mrkit", "exercises", "--id", "4.2", "--view"],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
     ) as p:
         assert p.stdout is not None
         out = p.stdout
@@ -442,8 +481,10 @@ def test_cli_view_serves_the_exercise_robot_until_interrupted() -> None:
         try:
             deadline = time.monotonic() + 120
             while url is None and time.monotonic() < deadline and p.poll() is None:
-                m = re.search(r"exercise 4\.2a, 4\.2b: mrkit viewer: (http://127\.0\.0\.1:\d+/)",
-                              "".join(lines))
+                m = re.search(
+                    r"exercise 4\.2a, 4\.2b: mrkit viewer: (http://127\.0\.0\.1:\d+/)",
+                    "".join(lines),
+                )
                 url = m.group(1) if m else None
                 time.sleep(0.1)
             assert url, "no viewer URL printed: " + "".join(lines)[-2000:]

@@ -16,7 +16,14 @@ import numpy as np
 import pytest
 
 from mrkit.viewer.browser import Browser, changed_fraction, drawn_fraction, find_chromium
-from mrkit.viewer.screenshots import PANDA_POSE, UR5_POSE, capture, panda_urdf, panda_viewer, ur5_viewer
+from mrkit.viewer.screenshots import (
+    PANDA_POSE,
+    UR5_POSE,
+    capture,
+    panda_urdf,
+    panda_viewer,
+    ur5_viewer,
+)
 
 pytestmark = pytest.mark.skipif(
     find_chromium() is None,

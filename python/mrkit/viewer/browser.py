@@ -50,8 +50,13 @@ class Browser:
     ...     png = b.screenshot()
     """
 
-    def __init__(self, width: int = 960, height: int = 720, executable: str | None = None,
-                 timeout: float = 60.0) -> None:
+    def __init__(
+        self,
+        width: int = 960,
+        height: int = 720,
+        executable: str | None = None,
+        timeout: float = 60.0,
+    ) -> None:
         from websockets.sync.client import connect
 
         exe = executable or find_chromium()
@@ -88,10 +93,17 @@ class Browser:
             with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as r:
                 targets = json.load(r)
             page = next(t for t in targets if t.get("type") == "page")
-            self._ws = connect(page["webSocketDebuggerUrl"], max_size=None, open_timeout=timeout)
+            self._ws: Any = connect(
+                page["webSocketDebuggerUrl"], max_size=None, open_timeout=timeout
+            )
             self.call("Page.enable")
-            self.call("Emulation.setDeviceMetricsOverride", width=width, height=height,
-                      deviceScaleFactor=1, mobile=False)
+            self.call(
+                "Emulation.setDeviceMetricsOverride",
+                width=width,
+                height=height,
+                deviceScaleFactor=1,
+                mobile=False,
+            )
         except BaseException:
             self.close()
             raise

@@ -30,7 +30,9 @@ __all__ = ["MeshModel"]
 DEFAULT_COLOR = (180, 180, 190)
 
 
-def _rgb(rgba: tuple[float, float, float, float] | None) -> tuple[tuple[int, int, int], float | None]:
+def _rgb(
+    rgba: tuple[float, float, float, float] | None,
+) -> tuple[tuple[int, int, int], float | None]:
     if rgba is None:
         return DEFAULT_COLOR, None
     rgb = tuple(int(round(255 * min(max(c, 0.0), 1.0))) for c in rgba[:3])
@@ -88,10 +90,11 @@ class MeshModel:
         color, opacity = _rgb(g.rgba)
         pose = _pose(g.origin)
         if g.kind == "box":
-            scene.add_box(name, color=color, dimensions=tuple(g.size), opacity=opacity, **pose)
+            scene.add_box(name, color=color, dimensions=np.asarray(g.size), opacity=opacity, **pose)
         elif g.kind == "cylinder":
-            scene.add_cylinder(name, radius=g.radius, height=g.length, color=color,
-                               opacity=opacity, **pose)
+            scene.add_cylinder(
+                name, radius=g.radius, height=g.length, color=color, opacity=opacity, **pose
+            )
         else:
             scene.add_icosphere(name, radius=g.radius, color=color, opacity=opacity, **pose)
 
@@ -115,8 +118,14 @@ class MeshModel:
         for j, m in enumerate(parts):
             node_name = f"{name}/part_{j}"
             if g.rgba is not None:  # the URDF's colour replaces the file's materials
-                scene.add_mesh_simple(node_name, np.asarray(m.vertices), np.asarray(m.faces),
-                                      color=color, opacity=opacity, **_pose(g.origin))
+                scene.add_mesh_simple(
+                    node_name,
+                    np.asarray(m.vertices),
+                    np.asarray(m.faces),
+                    color=color,
+                    opacity=opacity,
+                    **_pose(g.origin),
+                )
             else:
                 scene.add_mesh_trimesh(node_name, m, **_pose(g.origin))
 

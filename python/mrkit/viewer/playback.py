@@ -53,7 +53,9 @@ class Track:
                 raise ValueError("times, dt: give one of them, not both")
             t = _args.array("times", times)
             if t.shape != (k,):
-                raise ValueError(f"times: expected ({k},) times, one per sample of {name}, got {t.shape}")
+                raise ValueError(
+                    f"times: expected ({k},) times, one per sample of {name}, got {t.shape}"
+                )
             if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
                 raise ValueError("times: expected finite, strictly increasing times")
         self.name, self.values, self.times = name, v, t
@@ -111,7 +113,9 @@ class Clock:
     def play(self) -> None:
         self.playing = True
         if self._thread is None:
-            self._thread = threading.Thread(target=self._run, name="mrkit-viewer-clock", daemon=True)
+            self._thread = threading.Thread(
+                target=self._run, name="mrkit-viewer-clock", daemon=True
+            )
             self._thread.start()
 
     def pause(self) -> None:

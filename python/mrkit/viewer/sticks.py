@@ -47,7 +47,9 @@ class StickModel:
             else:
                 half = 1.2 * _CYL_RADIUS * L
                 h = scene.add_box(
-                    name, color=PRISMATIC_COLOR, dimensions=(2 * half, 2 * half, 1.4 * _CYL_LENGTH * L)
+                    name,
+                    color=PRISMATIC_COLOR,
+                    dimensions=(2 * half, 2 * half, 1.4 * _CYL_LENGTH * L),
                 )
             self._joints.append(h)
         self._rods = [

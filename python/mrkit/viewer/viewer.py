@@ -26,7 +26,6 @@ from .. import _args
 from .._optional import require
 from .playback import Clock, Track
 from .scene_math import (
-    motion_transforms,
     quaternion,
     spread_labels,
     twist_arrows,
@@ -141,9 +140,16 @@ class Viewer:
         if title:
             self._server.gui.set_panel_label(title)
         self._camera_home()
-        self._lights(_args.boolean("environment_map", environment_map), _args.boolean("shadows", shadows))
-        scene.add_grid("/world/grid", width=4 * self._L, height=4 * self._L, cell_size=self._L / 10,
-                       section_size=self._L / 2)
+        self._lights(
+            _args.boolean("environment_map", environment_map), _args.boolean("shadows", shadows)
+        )
+        scene.add_grid(
+            "/world/grid",
+            width=4 * self._L,
+            height=4 * self._L,
+            cell_size=self._L / 10,
+            section_size=self._L / 2,
+        )
         self.robot = scene.add_frame("/robot", show_axes=False)
         self.model = meshes(self) if meshes is not None else StickModel(scene, chain, "/robot")
         self.missing_meshes: tuple[str, ...] = getattr(self.model, "missing", ())
@@ -160,8 +166,11 @@ class Viewer:
             for i in range(n)
         ]
         self._screws = scene.add_line_segments(
-            "/robot/screws", points=np.zeros((max(n, 1), 2, 3)), colors=(20, 20, 220),
-            thickness=2.0, thickness_units="screen",
+            "/robot/screws",
+            points=np.zeros((max(n, 1), 2, 3)),
+            colors=(20, 20, 220),
+            thickness=2.0,
+            thickness_units="screen",
         )
         self._joint_labels = [
             scene.add_label(f"/robot/labels/joint_{i + 1}", name, anchor="bottom-left")
@@ -224,8 +233,9 @@ class Viewer:
             # Image-based lighting costs tens of seconds of set-up in a browser without a GPU
             # (software WebGL); a sky/ground hemisphere light shades nearly as well.
             scene.configure_environment_map(None)
-            scene.add_light_hemisphere("/world/sky", sky_color=(255, 255, 255),
-                                       ground_color=(110, 110, 120), intensity=2.2)
+            scene.add_light_hemisphere(
+                "/world/sky", sky_color=(255, 255, 255), ground_color=(110, 110, 120), intensity=2.2
+            )
 
     def _camera_home(self) -> None:
         L = self._L
@@ -254,8 +264,13 @@ class Viewer:
                 lo = float(lo) if np.isfinite(lo) else -span
                 hi = float(hi) if np.isfinite(hi) else span
                 unit = "rad" if kind == "revolute" else "m"
-                s = gui.add_slider(f"{name} ({unit})", min=lo, max=hi, step=(hi - lo) / 1000,
-                                   initial_value=min(max(0.0, lo), hi))
+                s = gui.add_slider(
+                    f"{name} ({unit})",
+                    min=lo,
+                    max=hi,
+                    step=(hi - lo) / 1000,
+                    initial_value=min(max(0.0, lo), hi),
+                )
                 s.on_update(lambda _e, i=i, s=s: self._slider_moved(i, s.value))
                 self._sliders.append(s)
             self._pose_text = gui.add_markdown("")
@@ -264,8 +279,12 @@ class Viewer:
             cb_links = gui.add_checkbox("link frames", initial_value=False)
             cb_screws = gui.add_checkbox("screw axes", initial_value=screws)
             cb_labels = gui.add_checkbox("joint labels", initial_value=labels)
-            ell = gui.add_dropdown("ellipsoid", ("none", "manipulability", "force"), initial_value="none")
-            part = gui.add_dropdown("ellipsoid of", ("position", "linear", "angular"), initial_value="position")
+            ell = gui.add_dropdown(
+                "ellipsoid", ("none", "manipulability", "force"), initial_value="none"
+            )
+            part = gui.add_dropdown(
+                "ellipsoid of", ("position", "linear", "angular"), initial_value="position"
+            )
         cb_frames.on_update(lambda _e: self.set_frames(space=cb_frames.value, body=cb_frames.value))
         cb_links.on_update(lambda _e: self.set_frames(links=cb_links.value))
         cb_screws.on_update(lambda _e: self.set_screw_axes(cb_screws.value))
@@ -337,7 +356,9 @@ class Viewer:
 
         g = chain_geometry(chain, th)
         half = 0.35 * self._L
-        segs = np.stack([g.joint_points - half * g.joint_axes, g.joint_points + half * g.joint_axes], 1)
+        segs = np.stack(
+            [g.joint_points - half * g.joint_axes, g.joint_points + half * g.joint_axes], 1
+        )
         if len(segs):
             self._screws.points = segs
         anchors = spread_labels(g.joint_points + 0.06 * self._L, 0.1 * self._L)
@@ -397,7 +418,10 @@ class Viewer:
             scale = 0.3 * self._L / big if big > 0 else 1.0
         scale = _args.positive("scale", scale)
         node = self._scene.add_icosphere(
-            f"/robot/ellipsoid/{kind}", radius=1.0, color=ELLIPSOID_COLORS[kind], opacity=0.45,
+            f"/robot/ellipsoid/{kind}",
+            radius=1.0,
+            color=ELLIPSOID_COLORS[kind],
+            opacity=0.45,
             subdivisions=3,
         )
         self._ellipsoid[kind] = (node, part, frame, scale)
@@ -426,13 +450,17 @@ class Viewer:
             node.remove()
         self._ellipsoid.clear()
 
-    def show_twist(self, V: ArrayLike, frame: str = "space", scale: float = 1.0, name: str = "twist") -> None:
+    def show_twist(
+        self, V: ArrayLike, frame: str = "space", scale: float = 1.0, name: str = "twist"
+    ) -> None:
         """Draw the twist ``V = (omega, v)`` (given in {s} or {b}) at the end effector: the
         angular velocity (magenta) and the velocity of {b}'s origin (orange), times ``scale``
         (scene units per unit of the twist). It follows the end effector as the pose changes."""
         self._set_arrow(name, "twist", V, frame, scale)
 
-    def show_wrench(self, F: ArrayLike, frame: str = "space", scale: float = 1.0, name: str = "wrench") -> None:
+    def show_wrench(
+        self, F: ArrayLike, frame: str = "space", scale: float = 1.0, name: str = "wrench"
+    ) -> None:
         """Draw the wrench ``F = (m, f)`` (given in {s} or {b}) at the end effector: the moment
         about {b}'s origin (magenta) and the force (orange), times ``scale``."""
         self._set_arrow(name, "wrench", F, frame, scale)
@@ -458,8 +486,12 @@ class Viewer:
             colors = np.array([ANGULAR_COLOR, LINEAR_COLOR], dtype=np.uint8)[keep]
             r = 0.008 * self._L
             self._arrow_nodes[name] = self._scene.add_arrows(
-                f"/robot/arrows/{name}", points=pts[keep], colors=colors,
-                shaft_radius=r, head_radius=2.5 * r, head_length=6 * r,
+                f"/robot/arrows/{name}",
+                points=pts[keep],
+                colors=colors,
+                shaft_radius=r,
+                head_radius=2.5 * r,
+                head_length=6 * r,
             )
 
     def remove_arrow(self, name: str) -> None:
@@ -471,8 +503,9 @@ class Viewer:
     def add_label(self, name: str, text: str, position: ArrayLike) -> Any:
         """A text label at ``position`` in {s} (the robot's base frame)."""
         p = _args.vector("position", position, 3)
-        return self._scene.add_label(f"/robot/user_labels/{name}", str(text), position=p,
-                                     anchor="bottom-left")
+        return self._scene.add_label(
+            f"/robot/user_labels/{name}", str(text), position=p, anchor="bottom-left"
+        )
 
     def add_path(self, name: str, points: ArrayLike, color: Sequence[int] = (220, 40, 40)) -> Any:
         """A polyline through ``points`` (k, 3) in {s}: a planned end-effector path, a tree's
@@ -490,26 +523,47 @@ class Viewer:
         if S.ndim != 3 or S.shape[1:] != (2, 3):
             raise ValueError(f"segments: expected (k, 2, 3), got {S.shape}")
         return self._scene.add_line_segments(
-            f"/robot/paths/{name}", points=S, colors=tuple(int(c) for c in color), thickness=2.0,
+            f"/robot/paths/{name}",
+            points=S,
+            colors=tuple(int(c) for c in color),
+            thickness=2.0,
             thickness_units="screen",
         )
 
-    def add_box(self, name: str, size: ArrayLike, T: ArrayLike | None = None,
-                color: Sequence[int] = (180, 60, 60), opacity: float = 0.6) -> Any:
+    def add_box(
+        self,
+        name: str,
+        size: ArrayLike,
+        T: ArrayLike | None = None,
+        color: Sequence[int] = (180, 60, 60),
+        opacity: float = 0.6,
+    ) -> Any:
         """An obstacle: a box of side lengths ``size`` (3,) posed by ``T`` (4, 4) in {s}."""
         d = _args.vector("size", size, 3)
         P = np.eye(4) if T is None else _args.matrix("T", T, (4, 4))
         return self._scene.add_box(
-            f"/robot/obstacles/{name}", color=tuple(int(c) for c in color), dimensions=d,
-            position=P[:3, 3], wxyz=quaternion(P[:3, :3]), opacity=opacity,
+            f"/robot/obstacles/{name}",
+            color=tuple(int(c) for c in color),
+            dimensions=d,
+            position=P[:3, 3],
+            wxyz=quaternion(P[:3, :3]),
+            opacity=opacity,
         )
 
-    def add_sphere(self, name: str, radius: float, center: ArrayLike,
-                   color: Sequence[int] = (180, 60, 60), opacity: float = 0.6) -> Any:
+    def add_sphere(
+        self,
+        name: str,
+        radius: float,
+        center: ArrayLike,
+        color: Sequence[int] = (180, 60, 60),
+        opacity: float = 0.6,
+    ) -> Any:
         """An obstacle: a sphere in {s}."""
         return self._scene.add_icosphere(
-            f"/robot/obstacles/{name}", radius=_args.positive("radius", radius),
-            color=tuple(int(c) for c in color), position=_args.vector("center", center, 3),
+            f"/robot/obstacles/{name}",
+            radius=_args.positive("radius", radius),
+            color=tuple(int(c) for c in color),
+            position=_args.vector("center", center, 3),
             opacity=opacity,
         )
 
@@ -533,14 +587,18 @@ class Viewer:
         simulation log, :meth:`play_log`."""
         tr = Track("theta", theta, times, dt)
         if tr.values.ndim != 2 or tr.values.shape[1] != self.chain.dof:
-            raise ValueError(f"theta: expected (k, {self.chain.dof}) joint samples, got {tr.values.shape}")
+            raise ValueError(
+                f"theta: expected (k, {self.chain.dof}) joint samples, got {tr.values.shape}"
+            )
         self._add_track(tr, speed, loop, start)
 
     def play_log(self, log: Any, **options: Any) -> None:
         """Play a simulation log (``mrkit.control.SimulationLog``, or anything with ``t`` and
         ``theta``; chapter 11)."""
         if not (hasattr(log, "t") and hasattr(log, "theta")):
-            raise TypeError(f"log: expected a simulation log with t and theta, got {type(log).__name__}")
+            raise TypeError(
+                f"log: expected a simulation log with t and theta, got {type(log).__name__}"
+            )
         self.play(log.theta, log.t, **options)
 
     def play_base(
@@ -559,15 +617,20 @@ class Viewer:
         chassis configuration of chapter 13) on the timeline, and draw the path on the floor."""
         tr = Track("q", q, times, dt)
         if tr.values.ndim != 2 or tr.values.shape[1] != 3:
-            raise ValueError(f"q: expected (k, 3) chassis configurations (phi, x, y), got {tr.values.shape}")
+            raise ValueError(
+                f"q: expected (k, 3) chassis configurations (phi, x, y), got {tr.values.shape}"
+            )
         self._base_height = _args.real("height", height)
         if path:
             xy = tr.values[:, 1:]
             P = np.column_stack([xy, np.zeros(len(xy))])
             if len(P) >= 2:
                 self._scene.add_line_segments(
-                    "/world/base_path", points=np.stack([P[:-1], P[1:]], 1), colors=(40, 120, 220),
-                    thickness=3.0, thickness_units="screen",
+                    "/world/base_path",
+                    points=np.stack([P[:-1], P[1:]], 1),
+                    colors=(40, 120, 220),
+                    thickness=3.0,
+                    thickness_units="screen",
                 )
         self._add_track(Track("base", tr.values, tr.times), speed, loop, start)
 
@@ -579,6 +642,8 @@ class Viewer:
         self.clock.speed = _args.positive("speed", speed)
         self.clock.loop = _args.boolean("loop", loop)
         self._playback_controls(t0, t1)
+        self._playback_gui["speed"].value = self.clock.speed
+        self._playback_gui["loop"].value = self.clock.loop
         self.clock.seek(t0)
         if start:
             self.clock.play()
@@ -592,9 +657,16 @@ class Viewer:
         gui = self._server.gui
         with gui.add_folder("Playback"):
             button = gui.add_button("Pause")
-            s = gui.add_slider("time (s)", min=t0, max=max(t1, t0 + 1e-9),
-                               step=(t1 - t0) / 1000 if t1 > t0 else 1.0, initial_value=t0)
-            speed = gui.add_dropdown("speed", ("0.1", "0.25", "0.5", "1", "2", "4"), initial_value="1")
+            s = gui.add_slider(
+                "time (s)",
+                min=t0,
+                max=max(t1, t0 + 1e-9),
+                step=(t1 - t0) / 1000 if t1 > t0 else 1.0,
+                initial_value=t0,
+            )
+            speed = gui.add_number(
+                "speed", initial_value=self.clock.speed, min=0.01, max=100.0, step=0.01
+            )
             loop = gui.add_checkbox("loop", initial_value=self.clock.loop)
         self._play_button = button
 
@@ -652,7 +724,9 @@ class Viewer:
 
     # ---- export, notebooks, lifetime ----
 
-    def export_html(self, path: str | os.PathLike[str], *, animation: bool = True, fps: float = 20.0) -> Path:
+    def export_html(
+        self, path: str | os.PathLike[str], *, animation: bool = True, fps: float = 20.0
+    ) -> Path:
         """Write a self-contained HTML file of the scene (viser's embedded player: no server
         needed to open it). With a timeline and ``animation=True`` the whole timeline is
         recorded at ``fps`` frames per second and plays in the file."""
@@ -710,7 +784,9 @@ class Viewer:
         return f"<mrkit.viewer.Viewer {self.chain.dof}-dof, {state}>"
 
 
-def show(chain: OpenChain, theta: ArrayLike | None = None, *, block: bool = False, **options: Any) -> Viewer:
+def show(
+    chain: OpenChain, theta: ArrayLike | None = None, *, block: bool = False, **options: Any
+) -> Viewer:
     """Open ``chain`` in a :class:`Viewer` at ``theta`` and return it (``block=True``: wait
     until Ctrl-C, for scripts that have nothing else to do)."""
     v = Viewer(chain, theta, **options)
