@@ -159,7 +159,7 @@ def test_stick_model_follows_the_chain(ur5_viewer: Viewer) -> None:
     assert np.allclose(v._frame_b.position, v.chain.fk(th)[:3, 3])
     assert np.allclose(rot(v._frame_b.wxyz), v.chain.fk(th)[:3, :3], atol=1e-9)
     assert "T_sb" in v._pose_text.content
-    assert f"{v.chain.fk(th)[0, 3]:8.4f}" in v._pose_text.content
+    assert f"{np.round(v.chain.fk(th)[0, 3], 4) + 0.0:8.4f}" in v._pose_text.content
 
 
 def test_sliders_span_the_joint_limits_and_move_the_robot() -> None:
@@ -199,7 +199,20 @@ def test_ellipsoids_are_the_chains(ur5_viewer: Viewer) -> None:
     Jp = v.chain.jacobian_position(th + 0.2)
     assert np.allclose(np.sort(np.square(node.scale)), 4.0 * np.linalg.eigvalsh(Jp @ Jp.T))
     v.hide_ellipsoids()
+    assert v._ellipsoid == {} and v._controls["ellipsoid"].value == "none"
+    v.show_ellipsoid("manipulability", part="angular")  # the page's controls show it
+    assert (v._controls["ellipsoid"].value, v._controls["part"].value) == (
+        "manipulability",
+        "angular",
+    )
+    v._controls["ellipsoid"].value = "force"  # as chosen in the page
+    assert list(v._ellipsoid) == ["force"] and v._ellipsoid["force"][1] == "angular"
+    v._controls["ellipsoid"].value = "none"
     assert v._ellipsoid == {}
+    v.set_labels(True)
+    assert v._controls["labels"].value is True
+    v._controls["labels"].value = False
+    assert not any(h.visible for h in v._joint_labels)
     with pytest.raises(ValueError, match="kind"):
         v.show_ellipsoid("inertia")
 

@@ -112,3 +112,14 @@ def test_a_missing_mesh_draws_the_rest(browser: Browser, tmp_path: Path) -> None
         ref = capture(browser, full)
     assert drawn_fraction(img) > 0.03  # the other links are there
     assert drawn_fraction(img) < drawn_fraction(ref)  # and link 5 is not
+
+
+def test_the_exported_html_file_draws_the_robot_without_a_server(
+    browser: Browser, tmp_path: Path
+) -> None:
+    with ur5_viewer(shadows=False) as v:
+        live = capture(browser, v)
+        page = v.export_html(tmp_path / "ur5.html", animation=False)
+    browser.open(page.as_uri(), settle=0.5)  # the server is gone
+    img = capture(browser)
+    assert drawn_fraction(img) > 0.5 * drawn_fraction(live)

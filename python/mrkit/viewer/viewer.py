@@ -285,19 +285,43 @@ class Viewer:
             part = gui.add_dropdown(
                 "ellipsoid of", ("position", "linear", "angular"), initial_value="position"
             )
-        cb_frames.on_update(lambda _e: self.set_frames(space=cb_frames.value, body=cb_frames.value))
-        cb_links.on_update(lambda _e: self.set_frames(links=cb_links.value))
-        cb_screws.on_update(lambda _e: self.set_screw_axes(cb_screws.value))
-        cb_labels.on_update(lambda _e: self.set_labels(cb_labels.value))
+        self._controls = dict(
+            frames=cb_frames,
+            links=cb_links,
+            screws=cb_screws,
+            labels=cb_labels,
+            ellipsoid=ell,
+            part=part,
+        )
+        cb_frames.on_update(
+            lambda _e: self._syncing or self.set_frames(space=cb_frames.value, body=cb_frames.value)
+        )
+        cb_links.on_update(lambda _e: self._syncing or self.set_frames(links=cb_links.value))
+        cb_screws.on_update(lambda _e: self._syncing or self.set_screw_axes(cb_screws.value))
+        cb_labels.on_update(lambda _e: self._syncing or self.set_labels(cb_labels.value))
 
         def ellipsoid_changed(_e: Any) -> None:
+            if self._syncing:
+                return
+            kind, of = ell.value, part.value  # hide_ellipsoids() shows "none" in the page
             self.hide_ellipsoids()
-            if ell.value != "none":
-                self.show_ellipsoid(ell.value, part=part.value)
+            if kind != "none":
+                self.show_ellipsoid(kind, part=of)
 
         ell.on_update(ellipsoid_changed)
         part.on_update(ellipsoid_changed)
         self._playback_gui: dict[str, Any] = {}
+
+    def _reflect(self, control: str, value: Any) -> None:
+        """Show a change made from Python in the page's control (without acting on it again)."""
+        h = getattr(self, "_controls", {}).get(control)
+        if h is None:
+            return
+        self._syncing = True
+        try:
+            h.value = value
+        finally:
+            self._syncing = False
 
     def _slider_moved(self, i: int, value: float) -> None:
         if self._syncing:
@@ -339,7 +363,8 @@ class Viewer:
             finally:
                 self._syncing = False
             T = self.T_sb
-            rows = "\n".join(" ".join(f"{x:8.4f}" for x in r) for r in T[:3])
+            shown = np.round(T[:3], 4) + 0.0  # no "-0.0000"
+            rows = "\n".join(" ".join(f"{x:8.4f}" for x in r) for r in shown)
             self._pose_text.content = f"**T_sb** (end effector in {{s}}):\n```\n{rows}\n```"
 
     def _update_overlays(self) -> None:
@@ -382,16 +407,20 @@ class Viewer:
         if links is not None:
             for h in self._link_frames:
                 h.visible = bool(links)
+            self._reflect("links", bool(links))
+        self._reflect("frames", bool(self._frame_s.visible or self._frame_b.visible))
 
     def set_screw_axes(self, visible: bool = True) -> None:
         """Show the joints' current screw axes ``S_i(theta)`` (columns of the space Jacobian)
         as lines through the joints."""
         self._screws.visible = bool(visible) and self.chain.dof > 0
+        self._reflect("screws", bool(visible))
 
     def set_labels(self, visible: bool = True) -> None:
         """Show the joint names next to the joints (moved apart where they would overlap)."""
         for h in self._joint_labels:
             h.visible = bool(visible)
+        self._reflect("labels", bool(visible))
 
     def show_ellipsoid(
         self,
@@ -426,6 +455,8 @@ class Viewer:
         )
         self._ellipsoid[kind] = (node, part, frame, scale)
         self._place_ellipsoid(kind, node, part, frame, scale)
+        self._reflect("ellipsoid", kind)
+        self._reflect("part", part)
 
     def _ellipsoid_of(self, kind: str, part: str, frame: str) -> Any:
         f = self.chain.force_ellipsoid if kind == "force" else self.chain.manipulability_ellipsoid
@@ -449,6 +480,7 @@ class Viewer:
         for node, *_ in self._ellipsoid.values():
             node.remove()
         self._ellipsoid.clear()
+        self._reflect("ellipsoid", "none")
 
     def show_twist(
         self, V: ArrayLike, frame: str = "space", scale: float = 1.0, name: str = "twist"
