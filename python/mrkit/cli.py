@@ -1,7 +1,8 @@
 """The ``mrkit`` command line.
 
-``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR] [--view]`` runs the exercise book: every
-computational practice exercise solved by the library, each answer next to the printed solution.
+``mrkit exercises [--chapter N] [--id ID] [--json] [--plots DIR] [--view]`` runs the exercise
+book: every computational practice exercise solved by the library, each answer next to the
+printed solution; ``--view`` then opens the parts' robots in the 3D viewer (until Ctrl-C).
 ``mrkit --version`` prints the package version (``mrkit.__version__``).
 
 Output may be piped into a program that stops reading early (``mrkit exercises --json | head``):
