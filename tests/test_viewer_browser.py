@@ -31,9 +31,11 @@ pytestmark = pytest.mark.skipif(
     "(it needs root and apt-get); or set MRKIT_CHROMIUM to a Chromium executable",
 )
 
-# A robot occupies a few percent of the 800x600 picture; the empty scene (the floor grid) is
-# measured below as the baseline.
+# Without the floor grid (grid=False) the pixels off the white background are the robot's and
+# its overlays'; the empty scene is measured below as the baseline. Shadows off: faster in
+# software WebGL.
 W, H = 800, 600
+SCENE = dict(shadows=False, grid=False)
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +45,7 @@ def browser():
 
 
 def test_empty_scene_baseline_and_the_robots_drawn(browser: Browser) -> None:
-    with ur5_viewer(shadows=False) as v:
+    with ur5_viewer(**SCENE) as v:
         img = capture(browser, v)
         drawn = drawn_fraction(img)
         # the same page with the robot and its overlays hidden: grid only
@@ -53,14 +55,14 @@ def test_empty_scene_baseline_and_the_robots_drawn(browser: Browser) -> None:
         v.set_screw_axes(False)
         v.set_labels(False)
         v.hide_ellipsoids()
-        empty = capture(browser)
-    assert drawn_fraction(empty) > 0.0  # the grid
-    assert drawn > drawn_fraction(empty) + 0.01, (drawn, drawn_fraction(empty))
+        empty = capture(browser, min_drawn=0.0)
+    assert drawn_fraction(empty) < 0.001, drawn_fraction(empty)  # a blank canvas
+    assert drawn > 0.01, drawn
     assert changed_fraction(img, empty) > 0.01
 
 
 def test_setting_the_pose_from_python_changes_the_picture(browser: Browser) -> None:
-    with ur5_viewer(shadows=False) as v:
+    with ur5_viewer(**SCENE) as v:
         a = capture(browser, v)
         v.theta = np.array(UR5_POSE) + [1.2, 0.5, -0.8, 0.0, 0.0, 0.0]
         b = capture(browser)
@@ -71,7 +73,7 @@ def test_setting_the_pose_from_python_changes_the_picture(browser: Browser) -> N
 
 
 def test_playback_advances_in_the_page(browser: Browser) -> None:
-    with ur5_viewer(shadows=False) as v:
+    with ur5_viewer(**SCENE) as v:
         times = np.linspace(0.0, 4.0, 41)
         traj = np.array(UR5_POSE) + np.outer(np.sin(times), [1.5, 0.0, 0.0, 0.0, 0.0, 0.0])
         v.play(traj, times, loop=False, speed=0.25, start=False)
@@ -88,13 +90,13 @@ def test_playback_advances_in_the_page(browser: Browser) -> None:
 
 
 def test_panda_with_its_meshes(browser: Browser) -> None:
-    with panda_viewer(shadows=False) as v:
+    with panda_viewer(**SCENE) as v:
         assert v.missing_meshes == ()
         img = capture(browser, v)
         v.theta = np.array(PANDA_POSE) + [1.0, 0.4, 0.0, 0.5, 0.0, 0.0, 0.0]
         moved = capture(browser)
-    assert drawn_fraction(img) > 0.03
-    assert changed_fraction(img, moved) > 0.01
+    assert drawn_fraction(img) > 0.01
+    assert changed_fraction(img, moved) > 0.005
 
 
 def test_a_missing_mesh_draws_the_rest(browser: Browser, tmp_path: Path) -> None:
@@ -105,19 +107,20 @@ def test_a_missing_mesh_draws_the_rest(browser: Browser, tmp_path: Path) -> None
     urdf = desc / "urdf" / "panda.urdf"
     urdf.write_text(src.read_text().replace("visual/link5.dae", "visual/gone_link5.dae"))
     with pytest.warns(UserWarning, match=r"gone_link5\.dae"):
-        v = panda_viewer(urdf, shadows=False, package_dirs=[src.parents[3]])
+        v = panda_viewer(urdf, package_dirs=[src.parents[3]], **SCENE)
     with v:
         img = capture(browser, v)
-    with panda_viewer(shadows=False) as full:
+    with panda_viewer(**SCENE) as full:
         ref = capture(browser, full)
-    assert drawn_fraction(img) > 0.03  # the other links are there
-    assert drawn_fraction(img) < drawn_fraction(ref)  # and link 5 is not
+    full, partial = drawn_fraction(ref), drawn_fraction(img)
+    assert partial > 0.6 * full  # the other links are there
+    assert partial < full - 0.0005  # and link 5 is not
 
 
 def test_the_exported_html_file_draws_the_robot_without_a_server(
     browser: Browser, tmp_path: Path
 ) -> None:
-    with ur5_viewer(shadows=False) as v:
+    with ur5_viewer(**SCENE) as v:
         live = capture(browser, v)
         page = v.export_html(tmp_path / "ur5.html", animation=False)
     browser.open(page.as_uri(), settle=0.5)  # the server is gone

@@ -75,7 +75,7 @@ def capture(
         png = browser.screenshot()
         img = image_array(png)
         steady = previous is not None and changed_fraction(previous, img) < 0.002
-        if drawn_fraction(img) > min_drawn and steady:
+        if drawn_fraction(img) >= min_drawn and steady:
             break
         if time.monotonic() > deadline:
             raise TimeoutError(

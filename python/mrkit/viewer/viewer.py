@@ -79,6 +79,8 @@ class Viewer:
         seconds to set up in a browser without a GPU); default a hemisphere light.
     shadows : bool
         The default lights cast shadows.
+    grid : bool
+        The floor grid (4 L wide, L the robot's size; cells of L / 10).
     verbose : bool
         Print the URL.
 
@@ -112,6 +114,7 @@ class Viewer:
         title: str | None = None,
         environment_map: bool = False,
         shadows: bool = True,
+        grid: bool = True,
         verbose: bool = True,
     ) -> None:
         from ..chain import OpenChain
@@ -143,12 +146,13 @@ class Viewer:
         self._lights(
             _args.boolean("environment_map", environment_map), _args.boolean("shadows", shadows)
         )
-        scene.add_grid(
+        self.grid = scene.add_grid(
             "/world/grid",
             width=4 * self._L,
             height=4 * self._L,
             cell_size=self._L / 10,
             section_size=self._L / 2,
+            visible=_args.boolean("grid", grid),
         )
         self.robot = scene.add_frame("/robot", show_axes=False)
         self.model = meshes(self) if meshes is not None else StickModel(scene, chain, "/robot")
