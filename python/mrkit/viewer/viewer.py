@@ -15,7 +15,7 @@ import sys
 import threading
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -297,12 +297,20 @@ class Viewer:
             ellipsoid=ell,
             part=part,
         )
+
+        def by_user(action: Callable[[], object]) -> Callable[[Any], None]:
+            def handler(_e: Any) -> None:
+                if not self._syncing:  # not a change from Python being shown
+                    action()
+
+            return handler
+
         cb_frames.on_update(
-            lambda _e: self._syncing or self.set_frames(space=cb_frames.value, body=cb_frames.value)
+            by_user(lambda: self.set_frames(space=cb_frames.value, body=cb_frames.value))
         )
-        cb_links.on_update(lambda _e: self._syncing or self.set_frames(links=cb_links.value))
-        cb_screws.on_update(lambda _e: self._syncing or self.set_screw_axes(cb_screws.value))
-        cb_labels.on_update(lambda _e: self._syncing or self.set_labels(cb_labels.value))
+        cb_links.on_update(by_user(lambda: self.set_frames(links=cb_links.value)))
+        cb_screws.on_update(by_user(lambda: self.set_screw_axes(cb_screws.value)))
+        cb_labels.on_update(by_user(lambda: self.set_labels(cb_labels.value)))
 
         def ellipsoid_changed(_e: Any) -> None:
             if self._syncing:
