@@ -295,9 +295,24 @@ def test_the_server_stops_at_interpreter_exit() -> None:
     assert time.monotonic() - t0 < 100  # exit does not hang on the server or the clock thread
 
 
-def test_bad_arguments() -> None:
+def test_bad_arguments(monkeypatch: pytest.MonkeyPatch) -> None:
+    import viser
+
     with pytest.raises(TypeError, match="chain"):
         Viewer("ur5")  # type: ignore[arg-type]
+    started = []
+
+    class Recorded(viser.ViserServer):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            started.append(self)
+
+    monkeypatch.setattr(viser, "ViserServer", Recorded)
+    with pytest.raises(ValueError, match="theta"):
+        Viewer(robots.ur5(), [0.0, 1.0], verbose=False)
+    (server,) = started
+    assert not listening(server.get_port())  # the server it had started is stopped
+    monkeypatch.undo()
     with Viewer(robots.ur5(), verbose=False) as v:
         with pytest.raises(ValueError, match="theta"):
             v.theta = [0.0, 1.0]

@@ -136,61 +136,66 @@ class Viewer:
         self.port = int(self._server.get_port())
         self.url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '') else host}:{self.port}/"
         atexit.register(self.close)
-        scene = self._server.scene
-        self._scene = scene
-        scene.world_axes.visible = False
-        self._server.gui.configure_theme(show_share_button=False, show_logo=False)
-        if title:
-            self._server.gui.set_panel_label(title)
-        self._camera_home()
-        self._lights(
-            _args.boolean("environment_map", environment_map), _args.boolean("shadows", shadows)
-        )
-        self.grid = scene.add_grid(
-            "/world/grid",
-            width=4 * self._L,
-            height=4 * self._L,
-            cell_size=self._L / 10,
-            section_size=self._L / 2,
-            visible=_args.boolean("grid", grid),
-        )
-        self.robot = scene.add_frame("/robot", show_axes=False)
-        self.model = meshes(self) if meshes is not None else StickModel(scene, chain, "/robot")
-        self.missing_meshes: tuple[str, ...] = getattr(self.model, "missing", ())
-        fl = _FRAME_LENGTH * self._L
-        fr = 0.06 * fl
-        self._frame_s = scene.add_frame("/robot/frames/s", axes_length=fl, axes_radius=fr)
-        self._frame_b = scene.add_frame("/robot/frames/b", axes_length=fl, axes_radius=fr)
-        self._frame_labels = [
-            scene.add_label("/robot/frames/s_label", SPACE_FRAME, anchor="bottom-left"),
-            scene.add_label("/robot/frames/b_label", BODY_FRAME, anchor="bottom-left"),
-        ]
-        self._link_frames = [
-            scene.add_frame(f"/robot/frames/link_{i}", axes_length=0.6 * fl, axes_radius=0.6 * fr)
-            for i in range(n)
-        ]
-        self._screws = scene.add_line_segments(
-            "/robot/screws",
-            points=np.zeros((max(n, 1), 2, 3)),
-            colors=(20, 20, 220),
-            thickness=2.0,
-            thickness_units="screen",
-        )
-        self._joint_labels = [
-            scene.add_label(f"/robot/labels/joint_{i + 1}", name, anchor="bottom-left")
-            for i, name in enumerate(chain.joint_names)
-        ]
-        self._ellipsoid: dict[str, Any] = {}
-        self._arrows: dict[str, tuple[str, _Array, str, float]] = {}
-        self._arrow_nodes: dict[str, Any] = {}
-        self._tracks: dict[str, Track] = {}
-        self._base = np.eye(4)
         self.clock = Clock(self._on_time)
-        self._build_gui(frames, screw_axes, labels)
-        self.set_frames(space=frames, body=frames, links=False)
-        self.set_screw_axes(screw_axes)
-        self.set_labels(labels)
-        self.theta = np.zeros(n) if theta is None else theta
+        try:
+            scene = self._server.scene
+            self._scene = scene
+            scene.world_axes.visible = False
+            self._server.gui.configure_theme(show_share_button=False, show_logo=False)
+            if title:
+                self._server.gui.set_panel_label(title)
+            self._camera_home()
+            self._lights(
+                _args.boolean("environment_map", environment_map), _args.boolean("shadows", shadows)
+            )
+            self.grid = scene.add_grid(
+                "/world/grid",
+                width=4 * self._L,
+                height=4 * self._L,
+                cell_size=self._L / 10,
+                section_size=self._L / 2,
+                visible=_args.boolean("grid", grid),
+            )
+            self.robot = scene.add_frame("/robot", show_axes=False)
+            self.model = meshes(self) if meshes is not None else StickModel(scene, chain, "/robot")
+            self.missing_meshes: tuple[str, ...] = getattr(self.model, "missing", ())
+            fl = _FRAME_LENGTH * self._L
+            fr = 0.06 * fl
+            self._frame_s = scene.add_frame("/robot/frames/s", axes_length=fl, axes_radius=fr)
+            self._frame_b = scene.add_frame("/robot/frames/b", axes_length=fl, axes_radius=fr)
+            self._frame_labels = [
+                scene.add_label("/robot/frames/s_label", SPACE_FRAME, anchor="bottom-left"),
+                scene.add_label("/robot/frames/b_label", BODY_FRAME, anchor="bottom-left"),
+            ]
+            self._link_frames = [
+                scene.add_frame(
+                    f"/robot/frames/link_{i}", axes_length=0.6 * fl, axes_radius=0.6 * fr
+                )
+                for i in range(n)
+            ]
+            self._screws = scene.add_line_segments(
+                "/robot/screws",
+                points=np.zeros((max(n, 1), 2, 3)),
+                colors=(20, 20, 220),
+                thickness=2.0,
+                thickness_units="screen",
+            )
+            self._joint_labels = [
+                scene.add_label(f"/robot/labels/joint_{i + 1}", name, anchor="bottom-left")
+                for i, name in enumerate(chain.joint_names)
+            ]
+            self._ellipsoid: dict[str, Any] = {}
+            self._arrows: dict[str, tuple[str, _Array, str, float]] = {}
+            self._arrow_nodes: dict[str, Any] = {}
+            self._tracks: dict[str, Track] = {}
+            self._build_gui(frames, screw_axes, labels)
+            self.set_frames(space=frames, body=frames, links=False)
+            self.set_screw_axes(screw_axes)
+            self.set_labels(labels)
+            self.theta = np.zeros(n) if theta is None else theta
+        except BaseException:
+            self.close()  # a bad argument or a bad URDF mesh leaves no server behind
+            raise
         if verbose:
             print(f"mrkit viewer: {self.url}", flush=True)
         if self.missing_meshes:
