@@ -176,7 +176,7 @@ def _exercises(args: argparse.Namespace) -> int:
     if args.view:
         from .viewer.exercises import view_parts
 
-        if not view_parts(chosen):
+        if not view_parts(chosen, out=sys.stderr if args.json else sys.stdout):
             print("the selected exercise parts build no open chain to view", file=sys.stderr)
     return 0
 

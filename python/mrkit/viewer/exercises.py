@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, TextIO
 
 from ..chain import OpenChain
 
@@ -56,9 +56,12 @@ def robots_of(part: Any) -> list[OpenChain]:
     return distinct
 
 
-def view_parts(parts: Iterable[Any], *, block: bool = True, **options: Any) -> list[Any]:
-    """Open one viewer per distinct robot of ``parts`` (the URL of each is printed, titled with
-    the parts that use it); with ``block``, wait for Ctrl-C and close them."""
+def view_parts(
+    parts: Iterable[Any], *, block: bool = True, out: TextIO | None = None, **options: Any
+) -> list[Any]:
+    """Open one viewer per distinct robot of ``parts`` and print to ``out`` (default stdout)
+    the URL of each, titled with the parts that use it; with ``block``, wait for Ctrl-C and
+    close them."""
     from .viewer import Viewer
 
     robots: list[tuple[OpenChain, list[str]]] = []
@@ -73,9 +76,10 @@ def view_parts(parts: Iterable[Any], *, block: bool = True, **options: Any) -> l
     viewers = []
     for chain, ids in robots:
         title = "exercise " + ", ".join(ids)
+        v = Viewer(chain, title=title, **(options | {"verbose": False}))
+        viewers.append(v)
         if options.get("verbose", True):
-            print(f"{title}:", end=" ")
-        viewers.append(Viewer(chain, title=title, **options))
+            print(f"{title}: mrkit viewer: {v.url}", file=out or sys.stdout, flush=True)
     if block and viewers:
         try:
             viewers[0].wait()
