@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _args
 from .._optional import require
+from ..plot import _extent_points, chain_geometry
 from .playback import Clock, Track
 from .scene_math import (
     quaternion,
@@ -45,12 +46,6 @@ BODY_FRAME = "{b}"
 ELLIPSOID_COLORS = {"manipulability": (90, 170, 90), "force": (200, 110, 60)}
 ANGULAR_COLOR, LINEAR_COLOR = (200, 60, 200), (230, 150, 20)
 _FRAME_LENGTH = 0.16  # times the robot's extent L, as in mrkit.plot
-
-
-def _lengths(chain: OpenChain) -> float:
-    from ..plot import chain_geometry
-
-    return float(chain_geometry(chain).scale)
 
 
 class Viewer:
@@ -125,7 +120,7 @@ class Viewer:
         self.chain = chain
         n = chain.dof
         self._theta = np.zeros(n)
-        self._L = _lengths(chain)
+        self._L = float(chain_geometry(chain).scale)  # the robot's size L (as mrkit.plot)
         self._lock = threading.RLock()
         self._syncing = False
         self._closed = False
@@ -249,8 +244,6 @@ class Viewer:
     def _camera_home(self) -> None:
         L = self._L
         cam = self._server.initial_camera
-        from ..plot import _extent_points, chain_geometry
-
         P = _extent_points(chain_geometry(self.chain))
         c = 0.5 * (P.min(0) + P.max(0))
         cam.position = tuple(c + np.array([1.0, -1.25, 0.75]) * L)
@@ -394,8 +387,6 @@ class Viewer:
         self._frame_labels[0].position = np.array([0.0, 0.0, -0.15 * fl])
         for h, F in zip(self._link_frames, frames[:-1]):
             h.position, h.wxyz = F[:3, 3], quaternion(F[:3, :3])
-        from ..plot import chain_geometry
-
         g = chain_geometry(chain, th)
         half = 0.35 * self._L
         segs = np.stack(
