@@ -127,10 +127,16 @@ def test_twist_and_wrench_arrows_agree_in_both_frames() -> None:
 
 
 def test_labels_are_spread_apart() -> None:
-    P = np.zeros((5, 3))
-    Q = spread_labels(P, 0.1)
-    d = np.linalg.norm(Q[:, None] - Q[None], axis=-1)[np.triu_indices(5, 1)]
-    assert d.min() >= 0.1 - 1e-12
+    P = np.vstack([np.zeros((4, 3)), RNG.uniform(-0.2, 0.2, size=(20, 3))])
+    h = 0.05
+    Q = spread_labels(P, h)
+    assert np.allclose(Q[:, :2], P[:, :2])  # only lifted
+    assert np.all(Q[:, 2] >= P[:, 2] - 1e-12)
+    for i in range(len(Q)):
+        for j in range(i):
+            dz = abs(Q[i, 2] - Q[j, 2])
+            dxy = np.linalg.norm(Q[i, :2] - Q[j, :2])
+            assert dz >= h - 1e-9 or dxy >= 3 * h - 1e-9  # the boxes do not overlap
     far = np.eye(3)
     assert np.array_equal(spread_labels(far, 0.1), far)
 

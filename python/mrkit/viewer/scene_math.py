@@ -192,27 +192,35 @@ def wrench_arrows(F: ArrayLike, T_sb: ArrayLike, frame: str = "space") -> tuple[
     return R @ F[:3], R @ F[3:]
 
 
-def spread_labels(points: ArrayLike, min_distance: float, up: ArrayLike = (0, 0, 1)) -> _Array:
-    """Label anchors moved so that no two are closer than ``min_distance``.
+def spread_labels(
+    points: ArrayLike, height: float, width: float | None = None, up: ArrayLike = (0, 0, 1)
+) -> _Array:
+    """Label anchors moved so that no two labels' boxes overlap.
 
-    Greedy, in order: a label closer than ``min_distance`` to one already placed is lifted along
-    ``up`` until it is clear. Labels that were apart are not moved.
+    A label is a box ``height`` tall along ``up`` and ``width`` (default ``3 height``) across
+    (text is written horizontally, so labels side by side need less room than labels above each
+    other). Greedy, in order: a label whose box meets one already placed is lifted along ``up``
+    just above it, until it is clear. Labels that were clear are not moved.
 
     Examples
     --------
     >>> from mrkit.viewer.scene_math import spread_labels
-    >>> spread_labels([[0, 0, 0], [0, 0, 0], [1, 0, 0]], 0.1)
-    array([[0. , 0. , 0. ],
-           [0. , 0. , 0.1],
-           [1. , 0. , 0. ]])
+    >>> spread_labels([[0, 0, 0], [0.05, 0, 0], [1, 0, 0]], 0.1)
+    array([[0.  , 0.  , 0.  ],
+           [0.05, 0.  , 0.1 ],
+           [1.  , 0.  , 0.  ]])
     """
     P = np.array(points, dtype=float).reshape(-1, 3)
     u = np.asarray(up, dtype=float)
     u = u / np.linalg.norm(u)
+    w = 3.0 * height if width is None else width
+    tol = 1e-9 * height
     for i in range(1, len(P)):
-        for _ in range(4 * len(P)):
-            d = np.linalg.norm(P[:i] - P[i], axis=1)
-            if d.size == 0 or d.min() >= min_distance * (1 - 1e-9):
+        for _ in range(len(P)):
+            along = (P[:i] - P[i]) @ u  # how far above label i each placed label is
+            across = np.linalg.norm((P[:i] - P[i]) - along[:, None] * u, axis=1)
+            hit = (np.abs(along) < height - tol) & (across < w - tol)
+            if not hit.any():
                 break
-            P[i] += u * min_distance
+            P[i] += u * (along[hit].max() + height)  # just above the highest one it meets
     return P

@@ -394,7 +394,7 @@ class Viewer:
         )
         if len(segs):
             self._screws.points = segs
-        anchors = spread_labels(g.joint_points + 0.06 * self._L, 0.1 * self._L)
+        anchors = spread_labels(g.joint_points + 0.06 * self._L, 0.07 * self._L)
         for h, p in zip(self._joint_labels, anchors):
             h.position = p
         for kind, (node, part, frame, scale) in list(self._ellipsoid.items()):
