@@ -22,7 +22,7 @@ pub trait StateValidity: Sync {
     fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
         let n = self.segment_steps(a, b).max(1);
         let mut q = vec![0.0; a.len()];
-        let mut at = |k: usize, q: &mut [f64]| {
+        let at = |k: usize, q: &mut [f64]| {
             let t = k as f64 / n as f64;
             for ((qi, ai), bi) in q.iter_mut().zip(a).zip(b) {
                 *qi = ai + t * (bi - ai);
@@ -47,6 +47,12 @@ pub trait StateValidity: Sync {
             spans.push_back((mid, hi));
         }
         true
+    }
+
+    /// Whether the planners should stop now (a user callback raised an error, an interrupt
+    /// arrived). Checked once per planner iteration; never by default.
+    fn aborted(&self) -> bool {
+        false
     }
 }
 
