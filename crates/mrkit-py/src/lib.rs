@@ -21,6 +21,7 @@ mod ik_closed_form;
 mod kinematics;
 mod lie;
 mod mobile;
+mod planning;
 mod spatial;
 mod trajectory;
 mod urdf;
@@ -40,5 +41,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     closed_chains::register(m)?;
     mobile::register(m)?;
     ik_closed_form::register(m)?;
+    planning::register(m)?;
     Ok(())
 }
