@@ -9,8 +9,8 @@ budget, and returns a :class:`PlanResult`.
   (continuous joints, ``[-pi, pi]``); distances and edges go the short way round on them.
 - **Goal.** A configuration ``(n,)``, a set of configurations ``(m, n)`` (any one will do), or
   an end-effector pose ``(4, 4)`` together with ``chain=``: the goal configurations are then
-  the chain's IK solutions within the bounds (``chain.ik_all`` when the chain has it, else
-  ``chain.ik`` from ``ik_starts`` seeded random starts).
+  the chain's IK solutions within the bounds (``chain.ik_all`` where the chain has a closed
+  form, else ``chain.ik`` from ``ik_starts`` seeded random starts).
 - **Invalid input.** A start outside the bounds or in collision is a ``ValueError`` naming
   ``start``; goal configurations outside the bounds or in collision are dropped, and a
   ``ValueError`` names ``goal`` when none is left. A goal that simply cannot be reached is not
@@ -106,9 +106,11 @@ def goal_configurations(
         if chain is None:
             raise ValueError("goal: a (4, 4) pose needs chain= to find goal configurations")
         sols: list[_F] = []
-        if hasattr(chain, "ik_all"):
+        try:  # closed-form IK: every solution at once
             sols = [np.asarray(s, dtype=float) for s in np.atleast_2d(chain.ik_all(g))]
-        else:
+        except (AttributeError, ValueError):  # none for this chain: seeded numerical IK
+            sols = []
+        if not sols:
             rng = np.random.default_rng(seed)
             for _ in range(_args.count("ik_starts", ik_starts, minimum=1)):
                 r = chain.ik(g, rng.uniform(bounds[:, 0], bounds[:, 1]), seed=seed)

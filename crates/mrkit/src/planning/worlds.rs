@@ -296,6 +296,31 @@ impl PlanarArm {
         p
     }
 
+    /// Whether the arm is farther than `margin` from every polygon; polygons whose bounding
+    /// circle is farther than that from a link are skipped.
+    fn clear_of(&self, q: &[f64], margin: f64) -> bool {
+        let pts = self.points(q);
+        for poly in &self.polygons {
+            let n = poly.len() as f64;
+            let c = [poly.iter().map(|v| v[0]).sum::<f64>() / n, poly.iter().map(|v| v[1]).sum::<f64>() / n];
+            let r = poly.iter().map(|v| (v[0] - c[0]).hypot(v[1] - c[1])).fold(0.0, f64::max);
+            for w in pts.windows(2) {
+                if point_segment(c, (w[0], w[1])) - r > margin {
+                    continue;
+                }
+                if inside(w[0], poly) || inside(w[1], poly) {
+                    return false;
+                }
+                for i in 0..poly.len() {
+                    if segment_segment((w[0], w[1]), (poly[i], poly[(i + 1) % poly.len()])) <= margin {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
     /// The smallest distance between the arm and the obstacles (0 in contact or inside).
     pub fn distance(&self, q: &[f64]) -> f64 {
         let pts = self.points(q);
@@ -323,7 +348,7 @@ impl StateValidity for PlanarArm {
     }
     fn is_valid(&self, q: &[f64]) -> bool {
         if self.margin > 0.0 {
-            return self.distance(q) > self.margin;
+            return self.clear_of(q, self.margin);
         }
         let pts = self.points(q);
         !self.polygons.iter().any(|poly| {
