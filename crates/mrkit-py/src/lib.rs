@@ -22,6 +22,7 @@ mod kinematics;
 mod lie;
 mod mobile;
 mod planning;
+mod planning_collision;
 mod spatial;
 mod trajectory;
 mod urdf;
@@ -42,5 +43,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     mobile::register(m)?;
     ik_closed_form::register(m)?;
     planning::register(m)?;
+    planning_collision::register(m)?;
     Ok(())
 }

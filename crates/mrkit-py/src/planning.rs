@@ -27,7 +27,11 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, n: Option<usize>) -> PyResul
         return Err(shape_error(name, want, fmt_shape(&s)));
     }
     let d = a.data()?;
-    Ok(if s[1] == 0 { vec![vec![]; s[0]] } else { d.chunks(s[1]).map(<[f64]>::to_vec).collect() })
+    Ok(if s[1] == 0 {
+        vec![vec![]; s[0]]
+    } else {
+        d.chunks(s[1]).map(<[f64]>::to_vec).collect()
+    })
 }
 
 fn matrix<'py>(py: Python<'py>, v: &[Vec<f64>], n: usize) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
@@ -35,23 +39,35 @@ fn matrix<'py>(py: Python<'py>, v: &[Vec<f64>], n: usize) -> PyResult<Bound<'py,
 }
 
 /// `(N,)` bools for `(N, n)` configurations, a bool for `(n,)`; large batches on the pool.
-fn batch_valid<'py>(py: Python<'py>, c: &dyn StateValidity, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+fn batch_valid<'py>(
+    py: Python<'py>,
+    c: &dyn StateValidity,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
     let n = c.dim();
     let a = array(q, "theta")?;
     let s = a.shape();
     if s.last() != Some(&n) {
-        return Err(shape_error("theta", format!("(n,) or (..., n) with n = {n}"), fmt_shape(&s)));
+        return Err(shape_error(
+            "theta",
+            format!("(n,) or (..., n) with n = {n}"),
+            fmt_shape(&s),
+        ));
     }
     let d = a.data()?;
     if s.len() == 1 {
-        return Ok(pyo3::types::PyBool::new(py, !c.is_valid(&d)).to_owned().into_any());
+        return Ok(pyo3::types::PyBool::new(py, !c.is_valid(&d))
+            .to_owned()
+            .into_any());
     }
     let hits: Vec<bool> = if d.len() / n.max(1) >= 1024 {
         py.detach(|| d.par_chunks(n).map(|q| !c.is_valid(q)).collect())
     } else {
         d.chunks(n).map(|q| !c.is_valid(q)).collect()
     };
-    Ok(PyArray1::from_vec(py, hits).reshape(&s[..s.len() - 1])?.into_any())
+    Ok(PyArray1::from_vec(py, hits)
+        .reshape(&s[..s.len() - 1])?
+        .into_any())
 }
 
 macro_rules! world_methods {
@@ -59,14 +75,21 @@ macro_rules! world_methods {
         #[pymethods]
         impl $t {
             /// Whether `theta` (n,) is in collision, or `(N,)` bools for `(N, n)`.
-            fn in_collision<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+            fn in_collision<'py>(
+                &self,
+                py: Python<'py>,
+                theta: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
                 batch_valid(py, &self.inner, theta)
             }
             /// Whether the straight segment `a → b` is free at every checked state.
             fn motion_valid(&self, a: Vec<f64>, b: Vec<f64>) -> PyResult<bool> {
                 let n = self.inner.dim();
                 if a.len() != n || b.len() != n {
-                    return Err(arg_error("a, b", format!("expected two configurations of length {n}")));
+                    return Err(arg_error(
+                        "a, b",
+                        format!("expected two configurations of length {n}"),
+                    ));
                 }
                 Ok(self.inner.motion_valid(&a, &b))
             }
@@ -74,7 +97,10 @@ macro_rules! world_methods {
             fn segment_steps(&self, a: Vec<f64>, b: Vec<f64>) -> PyResult<usize> {
                 let n = self.inner.dim();
                 if a.len() != n || b.len() != n {
-                    return Err(arg_error("a, b", format!("expected two configurations of length {n}")));
+                    return Err(arg_error(
+                        "a, b",
+                        format!("expected two configurations of length {n}"),
+                    ));
                 }
                 Ok(self.inner.segment_steps(&a, &b))
             }
@@ -110,20 +136,44 @@ impl PyPointWorld {
     ) -> PyResult<Self> {
         let c = rows(centers, "centers", Some(dim))?;
         if c.len() != radii.len() {
-            return Err(arg_error("radii", format!("expected one radius per centre ({}), got {}", c.len(), radii.len())));
+            return Err(arg_error(
+                "radii",
+                format!(
+                    "expected one radius per centre ({}), got {}",
+                    c.len(),
+                    radii.len()
+                ),
+            ));
         }
         let lo = rows(box_lower, "box_lower", Some(dim))?;
         let hi = rows(box_upper, "box_upper", Some(dim))?;
         if lo.len() != hi.len() {
-            return Err(arg_error("box_upper", "expected one upper corner per lower corner"));
+            return Err(arg_error(
+                "box_upper",
+                "expected one upper corner per lower corner",
+            ));
         }
-        let inner = py_result(PointWorld::new(dim, c.into_iter().zip(radii).collect(), lo.into_iter().zip(hi).collect(), resolution, margin))?;
+        let inner = py_result(PointWorld::new(
+            dim,
+            c.into_iter().zip(radii).collect(),
+            lo.into_iter().zip(hi).collect(),
+            resolution,
+            margin,
+        ))?;
         Ok(PyPointWorld { inner })
     }
     /// Signed distance from each point to the nearest obstacle.
-    fn distance<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn distance<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let q = rows(theta, "theta", Some(self.inner.dim))?;
-        new_array(py, q.iter().map(|q| self.inner.distance(q)).collect(), &[q.len()])
+        new_array(
+            py,
+            q.iter().map(|q| self.inner.distance(q)).collect(),
+            &[q.len()],
+        )
     }
 }
 world_methods!(PyPointWorld);
@@ -137,10 +187,16 @@ pub struct PyGridWorld {
 #[pymethods]
 impl PyGridWorld {
     #[new]
-    fn py_new(occupancy: PyReadonlyArrayDyn<'_, bool>, cell: f64, resolution: f64) -> PyResult<Self> {
+    fn py_new(
+        occupancy: PyReadonlyArrayDyn<'_, bool>,
+        cell: f64,
+        resolution: f64,
+    ) -> PyResult<Self> {
         let shape = occupancy.shape().to_vec();
         let blocked = occupancy.as_array().iter().copied().collect();
-        Ok(PyGridWorld { inner: py_result(GridWorld::new(shape, blocked, cell, resolution))? })
+        Ok(PyGridWorld {
+            inner: py_result(GridWorld::new(shape, blocked, cell, resolution))?,
+        })
     }
 }
 world_methods!(PyGridWorld);
@@ -154,23 +210,47 @@ pub struct PyPlanarArm {
 #[pymethods]
 impl PyPlanarArm {
     #[new]
-    fn py_new(lengths: Vec<f64>, polygons: Vec<Bound<'_, PyAny>>, resolution: f64, margin: f64) -> PyResult<Self> {
+    fn py_new(
+        lengths: Vec<f64>,
+        polygons: Vec<Bound<'_, PyAny>>,
+        resolution: f64,
+        margin: f64,
+    ) -> PyResult<Self> {
         let mut polys = vec![];
         for p in &polygons {
-            polys.push(rows(p, "polygons", Some(2))?.into_iter().map(|v| [v[0], v[1]]).collect());
+            polys.push(
+                rows(p, "polygons", Some(2))?
+                    .into_iter()
+                    .map(|v| [v[0], v[1]])
+                    .collect(),
+            );
         }
-        Ok(PyPlanarArm { inner: py_result(PlanarArm::new(lengths, polys, resolution, margin))? })
+        Ok(PyPlanarArm {
+            inner: py_result(PlanarArm::new(lengths, polys, resolution, margin))?,
+        })
     }
     /// The joint positions and the tip, `(n + 1, 2)`.
-    fn points<'py>(&self, py: Python<'py>, theta: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn points<'py>(
+        &self,
+        py: Python<'py>,
+        theta: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         if theta.len() != self.inner.lengths.len() {
-            return Err(shape_error("theta", format!("({},)", self.inner.lengths.len()), format!("({},)", theta.len())));
+            return Err(shape_error(
+                "theta",
+                format!("({},)", self.inner.lengths.len()),
+                format!("({},)", theta.len()),
+            ));
         }
         let p = self.inner.points(&theta);
         new_array(py, p.iter().flatten().copied().collect(), &[p.len(), 2])
     }
     /// Distance from the arm to the obstacles at each configuration `(N, n)`.
-    fn distance<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn distance<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let q = rows(theta, "theta", Some(self.inner.lengths.len()))?;
         let d: Vec<f64> = py.detach(|| q.par_iter().map(|q| self.inner.distance(q)).collect());
         new_array(py, d, &[q.len()])
@@ -197,7 +277,11 @@ impl StateValidity for PyChecker {
             return false;
         }
         Python::attach(|py| {
-            let r = self.call.bind(py).call1((PyArray1::from_slice(py, q),)).and_then(|v| v.is_truthy());
+            let r = self
+                .call
+                .bind(py)
+                .call1((PyArray1::from_slice(py, q),))
+                .and_then(|v| v.is_truthy());
             match r {
                 Ok(hit) => !hit,
                 Err(e) => {
@@ -208,7 +292,12 @@ impl StateValidity for PyChecker {
         })
     }
     fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize {
-        let d = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+        let d = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt();
         (d / self.resolution).ceil().max(1.0) as usize
     }
     fn aborted(&self) -> bool {
@@ -227,6 +316,9 @@ fn native<'a>(obj: &'a Bound<'_, PyAny>) -> Option<&'a dyn StateValidity> {
     if let Ok(w) = obj.cast::<PyPlanarArm>() {
         return Some(&w.get().inner);
     }
+    if let Ok(c) = obj.cast::<crate::planning_collision::PyRobotChecker>() {
+        return Some(c.get().validity());
+    }
     None
 }
 
@@ -240,7 +332,10 @@ fn with_checker<R: Send>(
 ) -> PyResult<R> {
     if let Some(c) = native(checker) {
         if c.dim() != dim {
-            return Err(arg_error("checker", format!("has {} coordinates, the problem {dim}", c.dim())));
+            return Err(arg_error(
+                "checker",
+                format!("has {} coordinates, the problem {dim}", c.dim()),
+            ));
         }
         return Ok(py.detach(|| f(c)));
     }
@@ -249,13 +344,29 @@ fn with_checker<R: Send>(
     } else if checker.is_callable() {
         checker.clone()
     } else {
-        return Err(arg_type_error("checker", "expected an object with in_collision(q) -> bool, or a callable"));
+        return Err(arg_type_error(
+            "checker",
+            "expected an object with in_collision(q) -> bool, or a callable",
+        ));
     };
-    let resolution = resolution.ok_or_else(|| arg_error("resolution", "a Python checker needs the step length of its segment checks"))?;
+    let resolution = resolution.ok_or_else(|| {
+        arg_error(
+            "resolution",
+            "a Python checker needs the step length of its segment checks",
+        )
+    })?;
     if !(resolution > 0.0) || !resolution.is_finite() {
-        return Err(arg_error("resolution", format!("expected a positive length, got {resolution}")));
+        return Err(arg_error(
+            "resolution",
+            format!("expected a positive length, got {resolution}"),
+        ));
     }
-    let c = PyChecker { call: call.unbind(), dim, resolution, error: Mutex::new(None) };
+    let c = PyChecker {
+        call: call.unbind(),
+        dim,
+        resolution,
+        error: Mutex::new(None),
+    };
     let r = f(&c);
     if let Some(e) = c.error.into_inner().ok().flatten() {
         return Err(e);
@@ -273,11 +384,22 @@ fn plan_dict<'py>(py: Python<'py>, p: Plan, n: usize) -> PyResult<Bound<'py, PyD
     d.set_item("iterations", p.iterations)?;
     d.set_item("time", p.time)?;
     d.set_item("first_solution_time", p.first_solution_time)?;
-    let h: Vec<Vec<f64>> = p.cost_history.iter().map(|&(i, t, c)| vec![i as f64, t, c]).collect();
+    let h: Vec<Vec<f64>> = p
+        .cost_history
+        .iter()
+        .map(|&(i, t, c)| vec![i as f64, t, c])
+        .collect();
     d.set_item("cost_history", matrix(py, &h, 3)?)?;
     d.set_item("vertices", matrix(py, &p.vertices, n)?)?;
-    let e: Vec<i64> = p.edges.iter().flat_map(|&(a, b)| [a as i64, b as i64]).collect();
-    d.set_item("edges", PyArray1::from_vec(py, e).reshape([p.edges.len(), 2])?)?;
+    let e: Vec<i64> = p
+        .edges
+        .iter()
+        .flat_map(|&(a, b)| [a as i64, b as i64])
+        .collect();
+    d.set_item(
+        "edges",
+        PyArray1::from_vec(py, e).reshape([p.edges.len(), 2])?,
+    )?;
     Ok(d)
 }
 
@@ -312,9 +434,19 @@ fn plan<'py>(
         ("radius", _, r) => Connect::Radius(r),
         ("k*", ..) => Connect::KStar,
         ("radius*", ..) => Connect::RadiusStar,
-        _ => return Err(arg_error("connect", format!("expected 'k', 'radius', 'k*' or 'radius*', got {connect:?}"))),
+        _ => {
+            return Err(arg_error(
+                "connect",
+                format!("expected 'k', 'radius', 'k*' or 'radius*', got {connect:?}"),
+            ));
+        }
     };
-    let o = Options { budget: Budget { time, iterations }, seed, range, goal_bias };
+    let o = Options {
+        budget: Budget { time, iterations },
+        seed,
+        range,
+        goal_bias,
+    };
     let planner = planner.to_string();
     let r = with_checker(py, checker, n, resolution, |c| -> mrkit::Result<Plan> {
         let p = Problem::new(c, &space, &start, &goals)?;
@@ -324,7 +456,10 @@ fn plan<'py>(
             "rrt_star" => sampling::rrt_star(&p, &o, conn),
             "prm" => sampling::prm(&p, &o, conn, true),
             "prm_star" => sampling::prm(&p, &o, conn, false),
-            _ => Err(mrkit::MrError::invalid("planner", format!("unknown planner {planner:?}"))),
+            _ => Err(mrkit::MrError::invalid(
+                "planner",
+                format!("unknown planner {planner:?}"),
+            )),
         }
     })?;
     plan_dict(py, py_result(r)?, n)
@@ -343,7 +478,9 @@ fn shortcut<'py>(
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let p = rows(path, "path", None)?;
     let n = p.first().map_or(0, Vec::len);
-    let out = with_checker(py, checker, n, resolution, |c| smoothing::shortcut(&p, c, attempts, seed))?;
+    let out = with_checker(py, checker, n, resolution, |c| {
+        smoothing::shortcut(&p, c, attempts, seed)
+    })?;
     matrix(py, &out, n)
 }
 
@@ -351,13 +488,18 @@ fn connectivity(c: &str) -> PyResult<Connectivity> {
     match c {
         "faces" => Ok(Connectivity::Faces),
         "full" => Ok(Connectivity::Full),
-        _ => Err(arg_error("connectivity", format!("expected 'faces' or 'full', got {c:?}"))),
+        _ => Err(arg_error(
+            "connectivity",
+            format!("expected 'faces' or 'full', got {c:?}"),
+        )),
     }
 }
 
 fn cells<'py>(py: Python<'py>, v: &[Vec<usize>], d: usize) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<i64> = v.iter().flatten().map(|&x| x as i64).collect();
-    Ok(PyArray1::from_vec(py, flat).reshape([v.len(), d])?.into_any())
+    Ok(PyArray1::from_vec(py, flat)
+        .reshape([v.len(), d])?
+        .into_any())
 }
 
 /// A* / Dijkstra on a boolean grid: (cells or None, cost, expanded).
@@ -377,7 +519,12 @@ fn grid_astar<'py>(
         "zero" => Heuristic::Zero,
         "euclidean" => Heuristic::Euclidean,
         "octile" => Heuristic::Octile,
-        _ => return Err(arg_error("heuristic", format!("expected 'zero', 'euclidean' or 'octile', got {heuristic:?}"))),
+        _ => {
+            return Err(arg_error(
+                "heuristic",
+                format!("expected 'zero', 'euclidean' or 'octile', got {heuristic:?}"),
+            ));
+        }
     };
     let g = py_result(Grid::new(&shape, &blocked))?;
     let r = py_result(py.detach(|| grid::astar(&g, &start, &goal, c, h)))?;
@@ -414,7 +561,11 @@ fn grid_descend<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let shape = occupancy.shape().to_vec();
     if field.shape() != shape.as_slice() {
-        return Err(shape_error("field", fmt_shape(&shape), fmt_shape(field.shape())));
+        return Err(shape_error(
+            "field",
+            fmt_shape(&shape),
+            fmt_shape(field.shape()),
+        ));
     }
     let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
     let f: Vec<f64> = field.as_array().iter().copied().collect();
@@ -434,7 +585,13 @@ fn grid_multires<'py>(
     start: Vec<usize>,
     goal: Vec<usize>,
     connectivity_: &str,
-) -> PyResult<(Bound<'py, PyAny>, f64, Bound<'py, PyAny>, Vec<usize>, Vec<bool>)> {
+) -> PyResult<(
+    Bound<'py, PyAny>,
+    f64,
+    Bound<'py, PyAny>,
+    Vec<usize>,
+    Vec<bool>,
+)> {
     let shape = occupancy.shape().to_vec();
     let d = shape.len();
     let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
@@ -446,7 +603,13 @@ fn grid_multires<'py>(
         None => py.None().into_bound(py),
     };
     let lo: Vec<Vec<usize>> = m.leaves.iter().map(|l| l.lo.clone()).collect();
-    Ok((pts, m.cost, cells(py, &lo, d)?, m.leaves.iter().map(|l| l.size).collect(), m.leaves.iter().map(|l| l.free).collect()))
+    Ok((
+        pts,
+        m.cost,
+        cells(py, &lo, d)?,
+        m.leaves.iter().map(|l| l.size).collect(),
+        m.leaves.iter().map(|l| l.free).collect(),
+    ))
 }
 
 /// A potential field among balls (book section 10.6).
@@ -458,27 +621,62 @@ pub struct PyPotentialField {
 #[pymethods]
 impl PyPotentialField {
     #[new]
-    fn py_new(goal: Vec<f64>, centers: &Bound<'_, PyAny>, radii: Vec<f64>, zeta: f64, eta: f64, range: f64) -> PyResult<Self> {
+    fn py_new(
+        goal: Vec<f64>,
+        centers: &Bound<'_, PyAny>,
+        radii: Vec<f64>,
+        zeta: f64,
+        eta: f64,
+        range: f64,
+    ) -> PyResult<Self> {
         let c = rows(centers, "centers", Some(goal.len()))?;
         if c.len() != radii.len() {
             return Err(arg_error("radii", "expected one radius per centre"));
         }
-        Ok(PyPotentialField { inner: py_result(PotentialField::new(goal, c.into_iter().zip(radii).collect(), zeta, eta, range))? })
+        Ok(PyPotentialField {
+            inner: py_result(PotentialField::new(
+                goal,
+                c.into_iter().zip(radii).collect(),
+                zeta,
+                eta,
+                range,
+            ))?,
+        })
     }
     /// P at each row of `q` (N, n).
-    fn value<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn value<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let q = rows(q, "q", Some(self.inner.goal.len()))?;
-        new_array(py, q.iter().map(|q| self.inner.value(q)).collect(), &[q.len()])
+        new_array(
+            py,
+            q.iter().map(|q| self.inner.value(q)).collect(),
+            &[q.len()],
+        )
     }
     /// ∇P at each row of `q` (N, n).
-    fn gradient<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn gradient<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.inner.goal.len();
         let q = rows(q, "q", Some(n))?;
         let g: Vec<Vec<f64>> = q.iter().map(|q| self.inner.gradient(q)).collect();
         matrix(py, &g, n)
     }
     /// Gradient descent: (points, outcome) with outcome 'goal', 'local_minimum' or 'steps'.
-    fn descend<'py>(&self, py: Python<'py>, start: Vec<f64>, step: f64, max_step: f64, tol: f64, max_iter: usize) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, &'static str)> {
+    fn descend<'py>(
+        &self,
+        py: Python<'py>,
+        start: Vec<f64>,
+        step: f64,
+        max_step: f64,
+        tol: f64,
+        max_iter: usize,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, &'static str)> {
         let (p, o) = py_result(self.inner.descend(&start, step, max_step, tol, max_iter))?;
         let o = match o {
             Outcome::Goal => "goal",

@@ -15,6 +15,18 @@ True
 
 from __future__ import annotations
 
+from .collision import (
+    Box,
+    Capsule,
+    CollisionChecker,
+    ConvexHull,
+    Cylinder,
+    Distance,
+    Mesh,
+    Scene,
+    Sphere,
+    allowed_from_srdf,
+)
 from .cspace import (
     GridWorld,
     PlanarArm,
@@ -37,6 +49,16 @@ from .smoothing import (
 )
 
 __all__: list[str] = [
+    "Box",
+    "Capsule",
+    "CollisionChecker",
+    "ConvexHull",
+    "Cylinder",
+    "Distance",
+    "Mesh",
+    "Scene",
+    "Sphere",
+    "allowed_from_srdf",
     "PointWorld",
     "GridWorld",
     "PlanarArm",

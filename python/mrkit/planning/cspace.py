@@ -193,12 +193,16 @@ def _default_resolution(bounds: _F, resolution: float | None) -> float:
 
 def bounds_of(checker: Any, bounds: ArrayLike | None = None) -> _F:
     """The C-space box of a planning problem: ``bounds`` when given, else the checker's
-    ``bounds`` or ``joint_limits`` attribute."""
+    ``bounds`` or ``joint_limits`` attribute, or its chain's joint limits."""
     if bounds is not None:
         return _bounds(bounds)
-    for attr in ("bounds", "joint_limits"):
-        b = getattr(checker, attr, None)
-        if b is not None:
+    chain = getattr(checker, "chain", None)
+    for attr, b in (
+        ("bounds", getattr(checker, "bounds", None)),
+        ("joint_limits", getattr(checker, "joint_limits", None)),
+        ("chain.joint_limits", getattr(chain, "joint_limits", None)),
+    ):
+        if b is not None and not callable(b):
             b = np.asarray(b, dtype=float)
             if not np.all(np.isfinite(b)):
                 raise ValueError(

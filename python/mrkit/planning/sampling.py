@@ -132,7 +132,11 @@ def goal_configurations(
 
 
 def _native(checker: Any) -> Any:
-    return getattr(checker, "_native", checker)
+    """The compiled checker behind a world or a CollisionChecker (planned with in Rust)."""
+    for attr in ("_native", "_checker"):
+        if hasattr(checker, attr):
+            return getattr(checker, attr)
+    return checker
 
 
 def _plan(

@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
 from .. import trajectory as _tr
+from .sampling import _native
 
 __all__ = [
     "shortcut",
@@ -65,7 +66,7 @@ def shortcut(
         resolution = max(path_length(p), 1e-12) / 100
     return np.asarray(
         _core.shortcut(
-            getattr(checker, "_native", checker), p, _args.count("attempts", attempts),
+            _native(checker), p, _args.count("attempts", attempts),
             _args.count("seed", seed), _args.positive("resolution", resolution),
         )
     )

@@ -302,8 +302,14 @@ impl PlanarArm {
         let pts = self.points(q);
         for poly in &self.polygons {
             let n = poly.len() as f64;
-            let c = [poly.iter().map(|v| v[0]).sum::<f64>() / n, poly.iter().map(|v| v[1]).sum::<f64>() / n];
-            let r = poly.iter().map(|v| (v[0] - c[0]).hypot(v[1] - c[1])).fold(0.0, f64::max);
+            let c = [
+                poly.iter().map(|v| v[0]).sum::<f64>() / n,
+                poly.iter().map(|v| v[1]).sum::<f64>() / n,
+            ];
+            let r = poly
+                .iter()
+                .map(|v| (v[0] - c[0]).hypot(v[1] - c[1]))
+                .fold(0.0, f64::max);
             for w in pts.windows(2) {
                 if point_segment(c, (w[0], w[1])) - r > margin {
                     continue;
@@ -312,7 +318,9 @@ impl PlanarArm {
                     return false;
                 }
                 for i in 0..poly.len() {
-                    if segment_segment((w[0], w[1]), (poly[i], poly[(i + 1) % poly.len()])) <= margin {
+                    if segment_segment((w[0], w[1]), (poly[i], poly[(i + 1) % poly.len()]))
+                        <= margin
+                    {
                         return false;
                     }
                 }
