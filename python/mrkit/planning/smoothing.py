@@ -169,6 +169,23 @@ class OptimizedPath:
     message: str
 
 
+def _clearance(checker: Any, pts: _F) -> _F:
+    """Distances at each row: batched when the checker takes (N, n), else one call per row
+    (a result with a ``distance`` attribute, as :class:`CollisionChecker` returns, or None
+    for nothing to measure: infinitely far)."""
+    try:
+        d = np.asarray(checker.distance(pts), dtype=float)
+        if d.shape == (len(pts),):
+            return d
+    except (TypeError, ValueError):
+        pass
+    out = []
+    for q in pts:
+        r = checker.distance(q)
+        out.append(np.inf if r is None else float(getattr(r, "distance", r)))
+    return np.array(out)
+
+
 def optimize_effort(
     checker: Any, path: ArrayLike, duration: float = 1.0, knots: int = 16,
     clearance: float = 0.0, chain: Any = None, g: ArrayLike = (0.0, 0.0, -9.81),
@@ -208,7 +225,7 @@ def optimize_effort(
     def clear(x: _F) -> _F:
         q = full(x)
         pts = np.vstack([q[1:-1], 0.5 * (q[1:] + q[:-1])])
-        return np.asarray(checker.distance(pts), dtype=float) - c
+        return _clearance(checker, pts) - c
 
     x0 = q0[1:-1].ravel()
     e0 = effort(x0)
