@@ -45,9 +45,11 @@ def maze(n: int = 21, seed: int = 0) -> np.ndarray:
     occ[1, 1] = False
     while stack:
         r, c = stack[-1]
-        nbrs = [(r + dr, c + dc, r + dr // 2, c + dc // 2)
-                for dr, dc in ((2, 0), (-2, 0), (0, 2), (0, -2))
-                if 0 < r + dr < n - 1 and 0 < c + dc < n - 1 and occ[r + dr, c + dc]]
+        nbrs = [
+            (r + dr, c + dc, r + dr // 2, c + dc // 2)
+            for dr, dc in ((2, 0), (-2, 0), (0, 2), (0, -2))
+            if 0 < r + dr < n - 1 and 0 < c + dc < n - 1 and occ[r + dr, c + dc]
+        ]
         if not nbrs:
             stack.pop()
             continue
@@ -57,14 +59,21 @@ def maze(n: int = 21, seed: int = 0) -> np.ndarray:
     return occ
 
 
-def problems(panda: bool) -> list[tuple[str, object, np.ndarray, list[tuple[np.ndarray, np.ndarray]]]]:
+def problems(
+    panda: bool,
+) -> list[tuple[str, object, np.ndarray, list[tuple[np.ndarray, np.ndarray]]]]:
     out = []
     occ = maze()
     g = GridWorld(occ, cell=1.0, resolution=0.05)
     out.append(("2-D maze 21x21", g, g.bounds, [(np.array([1.5, 1.5]), np.array([19.5, 19.5]))]))
-    w = PointWorld([[0, 1], [0, 1]], boxes=[([0.48, 0.0], [0.52, 0.495]), ([0.48, 0.505], [0.52, 1.0])],
-                   resolution=0.002)
-    out.append(("narrow passage (gap 1%)", w, w.bounds, [(np.array([0.1, 0.1]), np.array([0.9, 0.9]))]))
+    w = PointWorld(
+        [[0, 1], [0, 1]],
+        boxes=[([0.48, 0.0], [0.52, 0.495]), ([0.48, 0.505], [0.52, 1.0])],
+        resolution=0.002,
+    )
+    out.append(
+        ("narrow passage (gap 1%)", w, w.bounds, [(np.array([0.1, 0.1]), np.array([0.9, 0.9]))])
+    )
     if panda:
         try:
             out.append(panda_problem())
@@ -96,11 +105,19 @@ def panda_problem():
             T[:3, 3] = c
             scene.add_box(rng.uniform(0.04, 0.2, 3), T)
     checker = CollisionChecker.from_urdf(
-        robots / "panda_description/urdf/panda.urdf", "panda_link0", "panda_hand", scene=scene,
+        robots / "panda_description/urdf/panda.urdf",
+        "panda_link0",
+        "panda_hand",
+        scene=scene,
         srdf=robots / "panda_description/srdf/panda.srdf",
     )
     q = sample_free(checker, 20, seed=1)
-    return ("Panda, 20 obstacles", checker, checker.chain.joint_limits, [(q[2 * i], q[2 * i + 1]) for i in range(10)])
+    return (
+        "Panda, 20 obstacles",
+        checker,
+        checker.chain.joint_limits,
+        [(q[2 * i], q[2 * i + 1]) for i in range(10)],
+    )
 
 
 def steps_per_unit(checker, bounds, rng) -> float:
@@ -113,7 +130,11 @@ def steps_per_unit(checker, bounds, rng) -> float:
     d = rng.normal(size=a.shape)
     d *= 0.1 / np.linalg.norm(d, axis=1, keepdims=True)
     b = np.clip(a + d, bounds[:, 0], bounds[:, 1])
-    return float(np.median([nat.segment_steps(list(x), list(y)) / np.linalg.norm(y - x) for x, y in zip(a, b)]))
+    return float(
+        np.median(
+            [nat.segment_steps(list(x), list(y)) / np.linalg.norm(y - x) for x, y in zip(a, b)]
+        )
+    )
 
 
 def mrkit_run(name, checker, start, goal, budget, seed):
@@ -174,7 +195,9 @@ def main() -> None:
     ap.add_argument("--rrtstar-budget", type=float, default=0.5)
     ap.add_argument("--no-panda", action="store_true")
     a = ap.parse_args()
-    print(f"{os.cpu_count()} CPUs; budget {a.budget} s (RRT*: {a.rrtstar_budget} s); {a.trials} trials")
+    print(
+        f"{os.cpu_count()} CPUs; budget {a.budget} s (RRT*: {a.rrtstar_budget} s); {a.trials} trials"
+    )
     if ob is None:
         print("ompl is not installed: mrkit only")
     rng = np.random.default_rng(0)
@@ -184,7 +207,9 @@ def main() -> None:
         spu = steps_per_unit(checker, bounds, rng)
         res = 1.0 / (spu * extent)
         print(f"\n{title}: OMPL resolution {res:.2e} of the extent ({spu:.0f} checks per unit)")
-        print(f"  {'planner':<11}{'library':<7}{'median s':>10}{'p90 s':>10}{'success':>9}{'length':>9}{'OMPL/mrkit':>12}")
+        print(
+            f"  {'planner':<11}{'library':<7}{'median s':>10}{'p90 s':>10}{'success':>9}{'length':>9}{'OMPL/mrkit':>12}"
+        )
         for name in ("RRTConnect", "RRT*", "PRM"):
             budget = a.rrtstar_budget if name == "RRT*" else a.budget
             res_m, res_o = [], []
@@ -197,7 +222,9 @@ def main() -> None:
             print(f"  {name:<11}{'mrkit':<7}{sm[0]:>10.4f}{sm[1]:>10.4f}{sm[2]:>9.0%}{sm[3]:>9.3f}")
             if res_o:
                 so = summary(res_o)
-                print(f"  {'':<11}{'OMPL':<7}{so[0]:>10.4f}{so[1]:>10.4f}{so[2]:>9.0%}{so[3]:>9.3f}{so[0] / sm[0]:>12.1f}")
+                print(
+                    f"  {'':<11}{'OMPL':<7}{so[0]:>10.4f}{so[1]:>10.4f}{so[2]:>9.0%}{so[3]:>9.3f}{so[0] / sm[0]:>12.1f}"
+                )
         sys.stdout.flush()
 
 

@@ -109,8 +109,11 @@ def test_multires_path_stays_free_and_merges_open_ground():
     for a, b in zip(r.path[:-1], r.path[1:]):
         for t in np.linspace(0, 1, 200):
             x = a + t * (b - a)
-            cells = {(int(np.floor(x[0] + dx + 0.5)), int(np.floor(x[1] + dy + 0.5)))
-                     for dx in (-1e-9, 1e-9) for dy in (-1e-9, 1e-9)}
+            cells = {
+                (int(np.floor(x[0] + dx + 0.5)), int(np.floor(x[1] + dy + 0.5)))
+                for dx in (-1e-9, 1e-9)
+                for dy in (-1e-9, 1e-9)
+            }
             assert any(not occ[c] for c in cells if 0 <= c[0] < 64 and 0 <= c[1] < 64)
     # at least the straight-line distance
     assert r.cost >= np.hypot(0, 58) - 1e-9

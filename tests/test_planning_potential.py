@@ -27,7 +27,9 @@ def test_descent_stops_at_the_local_minimum_where_the_forces_cancel():
     d = f.descend([0, 0], step=0.05, max_step=0.02, tol=1e-8)
     assert d.outcome == "local_minimum"
     # on the axis, x < 1: zeta (x - 4) + eta (1/d - 1/d0) / d^2 = 0 with d = 1 - x
-    x_star = brentq(lambda x: zeta * (x - 4) + eta * (1 / (1 - x) - 1 / d0) / (1 - x) ** 2, 0.0, 0.999)
+    x_star = brentq(
+        lambda x: zeta * (x - 4) + eta * (1 / (1 - x) - 1 / d0) / (1 - x) ** 2, 0.0, 0.999
+    )
     assert d.path[-1] == pytest.approx([x_star, 0.0], abs=1e-6)
     assert np.linalg.norm(f.gradient(d.path[-1])) < 1e-7
     # the value decreases along the descent

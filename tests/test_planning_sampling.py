@@ -1,6 +1,7 @@
 """Sampling planners (book section 10.5): paths re-checked densely by an independent NumPy
 test at a finer step than the planners used, seeds, budgets, goal forms and bad input."""
 
+import itertools
 import time
 
 import numpy as np
@@ -29,7 +30,7 @@ def world():
 
 def free_dense(path, step):
     """Independent check: every point every `step` along the path outside every obstacle."""
-    for a, b in zip(path[:-1], path[1:]):
+    for a, b in itertools.pairwise(path):
         k = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         q = a + np.linspace(0, 1, k + 1)[:, None] * (b - a)
         for c, r in BALLS:
@@ -69,11 +70,17 @@ def test_seeds_reproduce(name):
 def test_optimal_planners_improve_with_the_budget(name):
     w = world()
     budgets = [300, 1000, 4000]
-    costs = np.array([
-        [PLANNERS[name](w, [0.05, 0.05], [0.95, 0.95], budget=None, iterations=n, seed=s).cost
-         for n in budgets]
-        for s in range(8)
-    ])
+    costs = np.array(
+        [
+            [
+                PLANNERS[name](
+                    w, [0.05, 0.05], [0.95, 0.95], budget=None, iterations=n, seed=s
+                ).cost
+                for n in budgets
+            ]
+            for s in range(8)
+        ]
+    )
     # same seed, more iterations: the run extends the shorter one, so never worse
     assert np.all(np.diff(costs, axis=1) <= 1e-12), costs
     # and over seeds the median cost falls
@@ -127,8 +134,16 @@ def test_a_python_callback_drives_the_planners():
         return in_box or any(np.linalg.norm(q - c) <= r + m for c, r in BALLS)
 
     for plan in (rrt_connect, rrt_star, prm):
-        r = plan(hit, [0.05, 0.05], [0.95, 0.95], bounds=[[0, 1], [0, 1]], resolution=0.002,
-                 budget=None, iterations=3000, seed=2)
+        r = plan(
+            hit,
+            [0.05, 0.05],
+            [0.95, 0.95],
+            bounds=[[0, 1], [0, 1]],
+            resolution=0.002,
+            budget=None,
+            iterations=3000,
+            seed=2,
+        )
         assert r.success and free_dense(r.path, 0.0005)
     assert len(calls) > 100
 
@@ -153,8 +168,9 @@ def test_planar_arm_with_wrapped_joints():
         assert r.success, name
         assert np.all(np.abs(np.diff(r.path, axis=0)) <= np.pi + 1e-12), name
         # dense check with the arm's distance (a second algorithm from its collision test)
-        q = np.concatenate([a + np.linspace(0, 1, 200)[:, None] * (b - a)
-                            for a, b in zip(r.path[:-1], r.path[1:])])
+        q = np.concatenate(
+            [a + np.linspace(0, 1, 200)[:, None] * (b - a) for a, b in zip(r.path[:-1], r.path[1:])]
+        )
         assert np.all(arm.distance(q) > 0), name
         assert np.allclose(np.angle(np.exp(1j * (r.path[-1] - [1.2, 0.5]))), 0), name
 

@@ -1,6 +1,8 @@
 """Smoothing (book sections 10.7-10.8): shortcutting, the collision-checked spline handed to the
 time-optimal scaling of chapter 9, and the effort-minimising trajectory optimisation."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -27,8 +29,12 @@ def outside(q):
 
 
 def dense(path, step=1e-4):
-    return np.concatenate([a + np.linspace(0, 1, max(2, int(np.linalg.norm(b - a) / step)))[:, None] * (b - a)
-                           for a, b in zip(path[:-1], path[1:])])
+    return np.concatenate(
+        [
+            a + np.linspace(0, 1, max(2, int(np.linalg.norm(b - a) / step)))[:, None] * (b - a)
+            for a, b in itertools.pairwise(path)
+        ]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +52,9 @@ def test_shortcut_never_lengthens_and_stays_free(planned):
         np.testing.assert_array_equal(s[[0, -1]], p[[0, -1]])
         assert outside(dense(s))
     # the same through a Python callback (margin of half the step)
-    hit = lambda q: not outside(q[None]) or any(np.linalg.norm(q - c) <= r + 0.001 for c, r in BALLS)  # noqa: E731
+    hit = lambda q: (
+        not outside(q[None]) or any(np.linalg.norm(q - c) <= r + 0.001 for c, r in BALLS)
+    )
     s = shortcut(hit, p, attempts=300, seed=0, resolution=0.002)
     assert path_length(s) <= path_length(p) and outside(dense(s))
 

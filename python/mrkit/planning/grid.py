@@ -30,7 +30,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
 
-__all__ = ["GridResult", "MultiResResult", "astar", "dijkstra", "wavefront", "descend", "multires_astar"]
+__all__ = [
+    "GridResult",
+    "MultiResResult",
+    "astar",
+    "dijkstra",
+    "wavefront",
+    "descend",
+    "multires_astar",
+]
 
 
 @dataclass
@@ -114,11 +122,15 @@ def dijkstra(
     return astar(occupancy, start, goal, connectivity, "zero")
 
 
-def wavefront(occupancy: ArrayLike, goal: ArrayLike, connectivity: int | str = 8) -> NDArray[np.float64]:
+def wavefront(
+    occupancy: ArrayLike, goal: ArrayLike, connectivity: int | str = 8
+) -> NDArray[np.float64]:
     """The wavefront: every cell's cost to ``goal`` (inf for blocked and unreachable cells),
     a navigation function on the grid (section 10.6): no local minimum but the goal."""
     g = _grid(occupancy)
-    return np.asarray(_core.grid_wavefront(g, _cell("goal", goal, g.shape), _conn(connectivity, g.ndim)))
+    return np.asarray(
+        _core.grid_wavefront(g, _cell("goal", goal, g.shape), _conn(connectivity, g.ndim))
+    )
 
 
 def descend(

@@ -36,15 +36,24 @@ def _ax(ax: Any) -> Any:
 
 
 def cspace(
-    checker: Any, shape: tuple[int, int] = (256, 256), bounds: ArrayLike | None = None,
+    checker: Any,
+    shape: tuple[int, int] = (256, 256),
+    bounds: ArrayLike | None = None,
     ax: Any = None,
 ) -> Any:
     """The C-space obstacle of a 2-D C-space (grey), first coordinate along x."""
     ax = _ax(ax)
     b = bounds_of(checker, bounds)
     img = obstacle_image(checker, shape, b)
-    ax.imshow(img.T, origin="lower", extent=(b[0, 0], b[0, 1], b[1, 0], b[1, 1]),
-              cmap="Greys", vmin=0, vmax=1.5, aspect="auto")
+    ax.imshow(
+        img.T,
+        origin="lower",
+        extent=(b[0, 0], b[0, 1], b[1, 0], b[1, 1]),
+        cmap="Greys",
+        vmin=0,
+        vmax=1.5,
+        aspect="auto",
+    )
     ax.set_xlabel(r"$\theta_1$")
     ax.set_ylabel(r"$\theta_2$")
     return ax

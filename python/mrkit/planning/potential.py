@@ -55,7 +55,11 @@ class PotentialField:
         c = np.array([_args.vector("balls", b[0], n) for b in balls]).reshape(-1, n)
         r = [_args.nonnegative("balls", b[1]) for b in balls]
         self._f = _core.PotentialField(
-            self.goal.tolist(), c, r, _args.positive("zeta", zeta), _args.positive("eta", eta),
+            self.goal.tolist(),
+            c,
+            r,
+            _args.positive("zeta", zeta),
+            _args.positive("eta", eta),
             _args.positive("range", range),
         )
 
@@ -80,8 +84,10 @@ class PotentialField:
         """Gradient descent ``q <- q - step grad P`` (moves capped at ``max_step``) until within
         ``tol`` of the goal, the gradient norm falls below ``tol``, or ``max_iterations``."""
         p, o = self._f.descend(
-            _args.vector("start", start, len(self.goal)).tolist(), _args.positive("step", step),
-            _args.positive("max_step", max_step), _args.positive("tol", tol),
+            _args.vector("start", start, len(self.goal)).tolist(),
+            _args.positive("step", step),
+            _args.positive("max_step", max_step),
+            _args.positive("tol", tol),
             _args.count("max_iterations", max_iterations),
         )
         return Descent(np.asarray(p), o)

@@ -169,18 +169,29 @@ def _plan(
     it = None if iterations is None else _args.count("iterations", iterations, minimum=1)
     if t is None and it is None:
         raise ValueError("budget: give a time budget (seconds), iterations=, or both")
-    extent = math.sqrt(
-        float(np.sum(np.where(w, 0.5, 1.0) ** 2 * (b[:, 1] - b[:, 0]) ** 2))
-    )
+    extent = math.sqrt(float(np.sum(np.where(w, 0.5, 1.0) ** 2 * (b[:, 1] - b[:, 0]) ** 2)))
     res = 0.01 * extent if resolution is None else _args.positive("resolution", resolution)
     step = 0.0 if range is None else _args.positive("range", range)
     rad = 0.0 if radius is None else _args.positive("radius", radius)
     if connect == "radius" and radius is None:
         raise ValueError("radius: connect='radius' needs radius=")
     d = _core.plan(
-        planner, _native(checker), q0.tolist(), goals, b[:, 0].tolist(), b[:, 1].tolist(),
-        w.tolist(), res, t, it, _args.count("seed", seed), step,
-        _args.real("goal_bias", goal_bias), connect, _args.count("k", k, minimum=1), rad,
+        planner,
+        _native(checker),
+        q0.tolist(),
+        goals,
+        b[:, 0].tolist(),
+        b[:, 1].tolist(),
+        w.tolist(),
+        res,
+        t,
+        it,
+        _args.count("seed", seed),
+        step,
+        _args.real("goal_bias", goal_bias),
+        connect,
+        _args.count("k", k, minimum=1),
+        rad,
     )
     return PlanResult(planner=planner, goals=goals, **d)
 
@@ -208,49 +219,133 @@ _DOC = """
 
 
 def rrt(
-    checker: Any, start: ArrayLike, goal: ArrayLike, budget: float | None = 1.0, *,
-    iterations: int | None = None, seed: int = 0, bounds: ArrayLike | None = None,
-    wrapped: ArrayLike | None = None, resolution: float | None = None,
-    range: float | None = None, goal_bias: float = 0.05, chain: Any = None,
+    checker: Any,
+    start: ArrayLike,
+    goal: ArrayLike,
+    budget: float | None = 1.0,
+    *,
+    iterations: int | None = None,
+    seed: int = 0,
+    bounds: ArrayLike | None = None,
+    wrapped: ArrayLike | None = None,
+    resolution: float | None = None,
+    range: float | None = None,
+    goal_bias: float = 0.05,
+    chain: Any = None,
 ) -> PlanResult:
     """RRT (Algorithm 10.3): one tree from the start, goal-biased samples; stops at the first
     solution."""
-    return _plan("rrt", checker, start, goal, budget, iterations, seed, bounds, wrapped,
-                 resolution, range, goal_bias, "k", 1, None, chain)
+    return _plan(
+        "rrt",
+        checker,
+        start,
+        goal,
+        budget,
+        iterations,
+        seed,
+        bounds,
+        wrapped,
+        resolution,
+        range,
+        goal_bias,
+        "k",
+        1,
+        None,
+        chain,
+    )
 
 
 def rrt_connect(
-    checker: Any, start: ArrayLike, goal: ArrayLike, budget: float | None = 1.0, *,
-    iterations: int | None = None, seed: int = 0, bounds: ArrayLike | None = None,
-    wrapped: ArrayLike | None = None, resolution: float | None = None,
-    range: float | None = None, chain: Any = None,
+    checker: Any,
+    start: ArrayLike,
+    goal: ArrayLike,
+    budget: float | None = 1.0,
+    *,
+    iterations: int | None = None,
+    seed: int = 0,
+    bounds: ArrayLike | None = None,
+    wrapped: ArrayLike | None = None,
+    resolution: float | None = None,
+    range: float | None = None,
+    chain: Any = None,
 ) -> PlanResult:
     """Bidirectional RRT-Connect: trees from the start and from the goals, each greedily
     connected to the other's new nodes; stops at the first connection."""
-    return _plan("rrt_connect", checker, start, goal, budget, iterations, seed, bounds,
-                 wrapped, resolution, range, 0.0, "k", 1, None, chain)
+    return _plan(
+        "rrt_connect",
+        checker,
+        start,
+        goal,
+        budget,
+        iterations,
+        seed,
+        bounds,
+        wrapped,
+        resolution,
+        range,
+        0.0,
+        "k",
+        1,
+        None,
+        chain,
+    )
 
 
 def rrt_star(
-    checker: Any, start: ArrayLike, goal: ArrayLike, budget: float | None = 1.0, *,
-    iterations: int | None = None, seed: int = 0, bounds: ArrayLike | None = None,
-    wrapped: ArrayLike | None = None, resolution: float | None = None,
-    range: float | None = None, goal_bias: float = 0.05, connect: str = "k",
+    checker: Any,
+    start: ArrayLike,
+    goal: ArrayLike,
+    budget: float | None = 1.0,
+    *,
+    iterations: int | None = None,
+    seed: int = 0,
+    bounds: ArrayLike | None = None,
+    wrapped: ArrayLike | None = None,
+    resolution: float | None = None,
+    range: float | None = None,
+    goal_bias: float = 0.05,
+    connect: str = "k",
     chain: Any = None,
 ) -> PlanResult:
     """RRT*: cheapest-parent choice and rewiring among ``k(n) = e (1 + 1/d) ln n`` nearest
     (``connect="k"``) or within ``r(n) = gamma (ln n / n)^(1/d)`` (``connect="radius"``);
     anytime, uses the whole budget."""
     c = {"k": "k*", "radius": "radius*"}.get(_args.choice("connect", connect, ["k", "radius"]))
-    return _plan("rrt_star", checker, start, goal, budget, iterations, seed, bounds, wrapped,
-                 resolution, range, goal_bias, str(c), 1, None, chain)
+    return _plan(
+        "rrt_star",
+        checker,
+        start,
+        goal,
+        budget,
+        iterations,
+        seed,
+        bounds,
+        wrapped,
+        resolution,
+        range,
+        goal_bias,
+        str(c),
+        1,
+        None,
+        chain,
+    )
 
 
 def prm(
-    checker: Any, start: ArrayLike, goal: ArrayLike, budget: float | None = 1.0, *,
-    iterations: int | None = None, seed: int = 0, bounds: ArrayLike | None = None,
-    wrapped: ArrayLike | None = None, resolution: float | None = None,
-    connect: str = "k", k: int = 10, radius: float | None = None, star: bool = False,
+    checker: Any,
+    start: ArrayLike,
+    goal: ArrayLike,
+    budget: float | None = 1.0,
+    *,
+    iterations: int | None = None,
+    seed: int = 0,
+    bounds: ArrayLike | None = None,
+    wrapped: ArrayLike | None = None,
+    resolution: float | None = None,
+    connect: str = "k",
+    k: int = 10,
+    radius: float | None = None,
+    star: bool = False,
     chain: Any = None,
 ) -> PlanResult:
     """PRM (Algorithm 10.4): free samples joined to their ``k`` nearest (``connect="k"``) or
@@ -258,10 +353,42 @@ def prm(
     are connected. ``star=True`` is PRM*: ``k(n)`` / ``r(n)`` as for RRT*, the whole budget."""
     c = _args.choice("connect", connect, ["k", "radius"])
     if _args.boolean("star", star):
-        return _plan("prm_star", checker, start, goal, budget, iterations, seed, bounds,
-                     wrapped, resolution, None, 0.0, c + "*", 1, None, chain)
-    return _plan("prm", checker, start, goal, budget, iterations, seed, bounds, wrapped,
-                 resolution, None, 0.0, c, k, radius, chain)
+        return _plan(
+            "prm_star",
+            checker,
+            start,
+            goal,
+            budget,
+            iterations,
+            seed,
+            bounds,
+            wrapped,
+            resolution,
+            None,
+            0.0,
+            c + "*",
+            1,
+            None,
+            chain,
+        )
+    return _plan(
+        "prm",
+        checker,
+        start,
+        goal,
+        budget,
+        iterations,
+        seed,
+        bounds,
+        wrapped,
+        resolution,
+        None,
+        0.0,
+        c,
+        k,
+        radius,
+        chain,
+    )
 
 
 def prm_star(

@@ -16,6 +16,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,7 +55,10 @@ def path_length(path: ArrayLike) -> float:
 
 
 def shortcut(
-    checker: Any, path: ArrayLike, attempts: int = 200, seed: int = 0,
+    checker: Any,
+    path: ArrayLike,
+    attempts: int = 200,
+    seed: int = 0,
     resolution: float | None = None,
 ) -> _F:
     """Random shortcutting: ``attempts`` times, two random points along the path (by arc
@@ -66,8 +70,11 @@ def shortcut(
         resolution = max(path_length(p), 1e-12) / 100
     return np.asarray(
         _core.shortcut(
-            _native(checker), p, _args.count("attempts", attempts),
-            _args.count("seed", seed), _args.positive("resolution", resolution),
+            _native(checker),
+            p,
+            _args.count("attempts", attempts),
+            _args.count("seed", seed),
+            _args.positive("resolution", resolution),
         )
     )
 
@@ -89,7 +96,7 @@ def collision_free(checker: Any, path: ArrayLike, step: float) -> bool:
     p = _path(path)
     step = _args.positive("step", step)
     pts = [p[:1]]
-    for a, b in zip(p[:-1], p[1:]):
+    for a, b in itertools.pairwise(p):
         k = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
         pts.append(a + np.linspace(0, 1, k + 1)[1:, None] * (b - a))
     q = np.concatenate(pts)
@@ -144,9 +151,15 @@ def smooth_path(
 
 
 def time_optimal(
-    chain: Any, checker: Any, path: ArrayLike, tau_max: ArrayLike, *,
-    vel_max: ArrayLike | None = None, acc_max: ArrayLike | None = None,
-    g: ArrayLike = (0.0, 0.0, -9.81), step: float | None = None,
+    chain: Any,
+    checker: Any,
+    path: ArrayLike,
+    tau_max: ArrayLike,
+    *,
+    vel_max: ArrayLike | None = None,
+    acc_max: ArrayLike | None = None,
+    g: ArrayLike = (0.0, 0.0, -9.81),
+    step: float | None = None,
 ) -> tuple[Any, _tr.JointPath]:
     """The time-optimal motion (section 9.4) of ``chain`` along :func:`smooth_path` of a planned
     (preferably shortcut) path: ``(TimeOptimalResult, JointPath)``."""
@@ -187,8 +200,13 @@ def _clearance(checker: Any, pts: _F) -> _F:
 
 
 def optimize_effort(
-    checker: Any, path: ArrayLike, duration: float = 1.0, knots: int = 16,
-    clearance: float = 0.0, chain: Any = None, g: ArrayLike = (0.0, 0.0, -9.81),
+    checker: Any,
+    path: ArrayLike,
+    duration: float = 1.0,
+    knots: int = 16,
+    clearance: float = 0.0,
+    chain: Any = None,
+    g: ArrayLike = (0.0, 0.0, -9.81),
     max_iterations: int = 100,
 ) -> OptimizedPath:
     """Minimise effort along a path from ``path[0]`` to ``path[-1]`` in time ``duration``
@@ -230,7 +248,10 @@ def optimize_effort(
     x0 = q0[1:-1].ravel()
     e0 = effort(x0)
     res = minimize(
-        effort, x0, method="SLSQP", constraints=[{"type": "ineq", "fun": clear}],
+        effort,
+        x0,
+        method="SLSQP",
+        constraints=[{"type": "ineq", "fun": clear}],
         options={"maxiter": _args.count("max_iterations", max_iterations), "ftol": 1e-9},
     )
     x = res.x if np.all(clear(res.x) >= -1e-9) else x0

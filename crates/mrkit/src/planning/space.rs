@@ -106,14 +106,14 @@ impl CSpace {
 
     /// `q` with each wrapped coordinate brought into `[lo, hi)`.
     pub fn normalize(&self, q: &mut [f64]) {
-        for i in 0..self.dim() {
+        for (i, qi) in q.iter_mut().enumerate().take(self.dim()) {
             if self.wrapped[i] {
                 let w = self.upper[i] - self.lower[i];
-                let mut x = (q[i] - self.lower[i]).rem_euclid(w);
+                let mut x = (*qi - self.lower[i]).rem_euclid(w);
                 if x >= w {
                     x = 0.0;
                 }
-                q[i] = self.lower[i] + x;
+                *qi = self.lower[i] + x;
             }
         }
     }

@@ -331,8 +331,8 @@ impl StateValidity for RobotChecker {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::Shape;
+    use super::*;
     use crate::model::OpenChain;
     use nalgebra::{Matrix4, Vector6};
 

@@ -356,8 +356,8 @@ pub(crate) fn sample(p: &Problem<'_>, rng: &mut Rng, goal_bias: f64) -> Vec<f64>
 /// The "unit ball" volume ζ_d of dimension d.
 pub(crate) fn unit_ball(d: usize) -> f64 {
     // ζ_d = π^{d/2} / Γ(d/2 + 1), by the recurrence ζ_d = 2π/d ζ_{d−2}
-    let mut z = if d % 2 == 0 { 1.0 } else { 2.0 };
-    let mut k = if d % 2 == 0 { 2 } else { 3 };
+    let mut z = if d.is_multiple_of(2) { 1.0 } else { 2.0 };
+    let mut k = if d.is_multiple_of(2) { 2 } else { 3 };
     while k <= d {
         z *= 2.0 * std::f64::consts::PI / k as f64;
         k += 2;
