@@ -11,14 +11,22 @@ from scipy.sparse.csgraph import dijkstra as sp_dijkstra
 from mrkit.planning import astar, descend, dijkstra, multires_astar, wavefront
 
 
-def graph(occ, full):
-    """The grid's move graph: free cells, moves to free neighbours, Euclidean step costs."""
+def graph(occ, full, wrap=False):
+    """The grid's move graph: free cells, moves to free neighbours, Euclidean step costs
+    (with `wrap`, every axis wraps around: moves by np.roll)."""
     shape = occ.shape
     idx = np.arange(occ.size).reshape(shape)
     rows, cols, w = [], [], []
     for d in itertools.product((-1, 0, 1), repeat=occ.ndim):
         nz = sum(x != 0 for x in d)
         if nz == 0 or (not full and nz > 1):
+            continue
+        if wrap:
+            dst_idx = np.roll(idx, [-x for x in d], axis=tuple(range(occ.ndim)))
+            ok = ~occ & ~occ.ravel()[dst_idx]
+            rows.append(idx[ok])
+            cols.append(dst_idx[ok])
+            w.append(np.full(ok.sum(), np.sqrt(nz)))
             continue
         src = tuple(slice(max(0, -x), s - max(0, x)) for x, s in zip(d, shape))
         dst = tuple(slice(max(0, x), s - max(0, -x)) for x, s in zip(d, shape))
@@ -117,3 +125,32 @@ def test_multires_path_stays_free_and_merges_open_ground():
             assert any(not occ[c] for c in cells if 0 <= c[0] < 64 and 0 <= c[1] < 64)
     # at least the straight-line distance
     assert r.cost >= np.hypot(0, 58) - 1e-9
+
+
+def test_wrapped_axes_match_scipy_on_a_torus():
+    """A C-space grid of a 2R arm wraps in both joints: A* with wrap= against SciPy on the
+    torus graph, and the obstacle image of the book's figure planned on."""
+    from mrkit.planning import PlanarArm, obstacle_image
+
+    arm = PlanarArm(
+        [1.0, 1.0],
+        [
+            [(1.2, 0.3), (1.8, 0.3), (1.8, 0.9), (1.2, 0.9)],
+            [(-1.5, -1.0), (-0.6, -1.4), (-0.9, -0.4)],
+        ],
+    )
+    occ = obstacle_image(arm, shape=(48, 48))
+    free = np.argwhere(~occ)
+    rng = np.random.default_rng(1)
+    for full, conn in [(False, 4), (True, 8)]:
+        gr = graph(occ, full, wrap=True)
+        for _ in range(5):
+            s, g = free[rng.choice(len(free), 2, replace=False)]
+            d = sp_dijkstra(gr, indices=np.ravel_multi_index(s, occ.shape))
+            want = d[np.ravel_multi_index(g, occ.shape)]
+            r = astar(occ, s, g, connectivity=conn, wrap=True)
+            assert (r.cost == pytest.approx(want)) if np.isfinite(want) else r.path is None
+            flat = astar(occ, s, g, connectivity=conn)
+            assert r.cost <= flat.cost + 1e-12
+    with pytest.raises(ValueError, match="wrap"):
+        astar(occ, (0, 0), (1, 1), wrap=[True, True, True])

@@ -861,14 +861,14 @@ def shortcut(
 ) -> NDArray[np.float64]: ...
 def grid_astar(
     occupancy: NDArray[np.bool_], start: list[int], goal: list[int], connectivity_: str,
-    heuristic: str,
+    heuristic: str, wrap: list[bool],
 ) -> tuple[Any, float, int]: ...
 def grid_wavefront(
-    occupancy: NDArray[np.bool_], goal: list[int], connectivity_: str
+    occupancy: NDArray[np.bool_], goal: list[int], connectivity_: str, wrap: list[bool]
 ) -> NDArray[np.float64]: ...
 def grid_descend(
     occupancy: NDArray[np.bool_], field: NDArray[np.float64], start: list[int],
-    connectivity_: str,
+    connectivity_: str, wrap: list[bool],
 ) -> Any: ...
 def grid_multires(
     occupancy: NDArray[np.bool_], start: list[int], goal: list[int], connectivity_: str

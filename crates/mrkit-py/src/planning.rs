@@ -511,6 +511,7 @@ fn grid_astar<'py>(
     goal: Vec<usize>,
     connectivity_: &str,
     heuristic: &str,
+    wrap: Vec<bool>,
 ) -> PyResult<(Bound<'py, PyAny>, f64, usize)> {
     let shape = occupancy.shape().to_vec();
     let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
@@ -526,7 +527,7 @@ fn grid_astar<'py>(
             ));
         }
     };
-    let g = py_result(Grid::new(&shape, &blocked))?;
+    let g = py_result(Grid::new(&shape, &blocked).and_then(|g| g.wrapping(&wrap)))?;
     let r = py_result(py.detach(|| grid::astar(&g, &start, &goal, c, h)))?;
     Ok(match r {
         Some(p) => (cells(py, &p.cells, shape.len())?, p.cost, p.expanded),
@@ -541,11 +542,12 @@ fn grid_wavefront<'py>(
     occupancy: PyReadonlyArrayDyn<'py, bool>,
     goal: Vec<usize>,
     connectivity_: &str,
+    wrap: Vec<bool>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let shape = occupancy.shape().to_vec();
     let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
     let c = connectivity(connectivity_)?;
-    let g = py_result(Grid::new(&shape, &blocked))?;
+    let g = py_result(Grid::new(&shape, &blocked).and_then(|g| g.wrapping(&wrap)))?;
     let f = py_result(py.detach(|| grid::wavefront(&g, &goal, c)))?;
     new_array(py, f, &shape)
 }
@@ -558,6 +560,7 @@ fn grid_descend<'py>(
     field: PyReadonlyArrayDyn<'py, f64>,
     start: Vec<usize>,
     connectivity_: &str,
+    wrap: Vec<bool>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let shape = occupancy.shape().to_vec();
     if field.shape() != shape.as_slice() {
@@ -569,7 +572,7 @@ fn grid_descend<'py>(
     }
     let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
     let f: Vec<f64> = field.as_array().iter().copied().collect();
-    let g = py_result(Grid::new(&shape, &blocked))?;
+    let g = py_result(Grid::new(&shape, &blocked).and_then(|g| g.wrapping(&wrap)))?;
     match py_result(grid::descend(&g, &f, &start, connectivity(connectivity_)?))? {
         Some(p) => cells(py, &p, shape.len()),
         None => Ok(py.None().into_bound(py)),

@@ -95,52 +95,77 @@ def _cell(name: str, c: ArrayLike, shape: tuple[int, ...]) -> list[int]:
     return [int(x) for x in v]
 
 
+def _wrap(wrap: Any, d: int) -> list[bool]:
+    if wrap is None:
+        return [False] * d
+    w = np.asarray(wrap, dtype=bool).reshape(-1)
+    if w.shape == (1,):
+        w = np.repeat(w, d)
+    if w.shape != (d,):
+        raise ValueError(f"wrap: expected {d} flags (one per axis), got {np.shape(wrap)}")
+    return [bool(x) for x in w]
+
+
 def astar(
     occupancy: ArrayLike,
     start: ArrayLike,
     goal: ArrayLike,
     connectivity: int | str = 8,
     heuristic: str = "octile",
+    wrap: Any = None,
 ) -> GridResult:
     """A* from ``start`` to ``goal``. ``heuristic``: ``"octile"`` (the exact cost on an empty
     grid: Manhattan for face moves, ``sum_k (sqrt k - sqrt(k-1)) delta_(k)`` over the sorted
     coordinate differences for full moves), ``"euclidean"`` or ``"zero"`` (Dijkstra); all
-    admissible, so the cost is optimal."""
+    admissible, so the cost is optimal. ``wrap``: axes that wrap around (a C-space grid of
+    revolute joints, e.g. :func:`mrkit.planning.obstacle_image` of a 2R arm)."""
     g = _grid(occupancy)
     h = _args.choice("heuristic", heuristic, ["octile", "euclidean", "zero"])
     c = _conn(connectivity, g.ndim)
     path, cost, expanded = _core.grid_astar(
-        g, _cell("start", start, g.shape), _cell("goal", goal, g.shape), c, h
+        g, _cell("start", start, g.shape), _cell("goal", goal, g.shape), c, h, _wrap(wrap, g.ndim)
     )
     return GridResult(path, float(cost), int(expanded))
 
 
 def dijkstra(
-    occupancy: ArrayLike, start: ArrayLike, goal: ArrayLike, connectivity: int | str = 8
+    occupancy: ArrayLike,
+    start: ArrayLike,
+    goal: ArrayLike,
+    connectivity: int | str = 8,
+    wrap: Any = None,
 ) -> GridResult:
     """Dijkstra's algorithm: :func:`astar` with the zero heuristic."""
-    return astar(occupancy, start, goal, connectivity, "zero")
+    return astar(occupancy, start, goal, connectivity, "zero", wrap)
 
 
 def wavefront(
-    occupancy: ArrayLike, goal: ArrayLike, connectivity: int | str = 8
+    occupancy: ArrayLike, goal: ArrayLike, connectivity: int | str = 8, wrap: Any = None
 ) -> NDArray[np.float64]:
     """The wavefront: every cell's cost to ``goal`` (inf for blocked and unreachable cells),
     a navigation function on the grid (section 10.6): no local minimum but the goal."""
     g = _grid(occupancy)
     return np.asarray(
-        _core.grid_wavefront(g, _cell("goal", goal, g.shape), _conn(connectivity, g.ndim))
+        _core.grid_wavefront(
+            g, _cell("goal", goal, g.shape), _conn(connectivity, g.ndim), _wrap(wrap, g.ndim)
+        )
     )
 
 
 def descend(
-    occupancy: ArrayLike, field: ArrayLike, start: ArrayLike, connectivity: int | str = 8
+    occupancy: ArrayLike,
+    field: ArrayLike,
+    start: ArrayLike,
+    connectivity: int | str = 8,
+    wrap: Any = None,
 ) -> NDArray[np.int64] | None:
     """Follow a navigation function (e.g. :func:`wavefront`) downhill from ``start`` to its
     zero; None when the start is unreachable or the field has a local minimum."""
     g = _grid(occupancy)
     f = np.ascontiguousarray(_args.array("field", field, finite=False))
-    return _core.grid_descend(g, f, _cell("start", start, g.shape), _conn(connectivity, g.ndim))
+    return _core.grid_descend(
+        g, f, _cell("start", start, g.shape), _conn(connectivity, g.ndim), _wrap(wrap, g.ndim)
+    )
 
 
 def multires_astar(

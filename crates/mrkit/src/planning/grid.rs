@@ -31,11 +31,13 @@ pub enum Heuristic {
     Octile,
 }
 
-/// A grid: its shape and row-major blocked flags.
+/// A grid: its shape, row-major blocked flags, and which axes wrap around (the C-space grid
+/// of a revolute joint: cell `n − 1` neighbours cell 0).
 pub struct Grid<'a> {
     shape: &'a [usize],
     blocked: &'a [bool],
     strides: Vec<usize>,
+    wrap: Vec<bool>,
 }
 
 /// A path of cells with its cost and the number of cells A* expanded.
@@ -91,7 +93,31 @@ impl<'a> Grid<'a> {
             shape,
             blocked,
             strides,
+            wrap: vec![false; shape.len()],
         })
+    }
+
+    /// The same grid with the flagged axes wrapping around (an axis of fewer than 3 cells
+    /// cannot wrap: its neighbours would repeat).
+    pub fn wrapping(mut self, wrap: &[bool]) -> Result<Self> {
+        if wrap.is_empty() {
+            return Ok(self);
+        }
+        if wrap.len() != self.shape.len() {
+            return Err(MrError::shape(
+                "wrap",
+                format!("({},)", self.shape.len()),
+                format!("({},)", wrap.len()),
+            ));
+        }
+        if wrap.iter().zip(self.shape).any(|(&w, &n)| w && n < 3) {
+            return Err(MrError::invalid(
+                "wrap",
+                "a wrapped axis needs at least 3 cells",
+            ));
+        }
+        self.wrap = wrap.to_vec();
+        Ok(self)
     }
 
     pub fn index(&self, arg: &str, cell: &[usize]) -> Result<usize> {
@@ -150,8 +176,11 @@ impl<'a> Grid<'a> {
         moves.iter().filter_map(move |(d, w)| {
             let mut j = 0usize;
             for k in 0..c.len() {
-                let x = c[k] as i64 + d[k];
-                if x < 0 || x >= self.shape[k] as i64 {
+                let n = self.shape[k] as i64;
+                let mut x = c[k] as i64 + d[k];
+                if self.wrap[k] {
+                    x = x.rem_euclid(n);
+                } else if x < 0 || x >= n {
                     return None;
                 }
                 j += x as usize * self.strides[k];
@@ -161,10 +190,16 @@ impl<'a> Grid<'a> {
     }
 
     fn heuristic(&self, h: Heuristic, c: Connectivity, a: &[usize], b: &[usize]) -> f64 {
-        let mut d: Vec<f64> = a
-            .iter()
-            .zip(b)
-            .map(|(x, y)| (*x as f64 - *y as f64).abs())
+        // per-axis differences, the short way round on wrapped axes
+        let mut d: Vec<f64> = (0..a.len())
+            .map(|k| {
+                let d = (a[k] as f64 - b[k] as f64).abs();
+                if self.wrap[k] {
+                    d.min(self.shape[k] as f64 - d)
+                } else {
+                    d
+                }
+            })
             .collect();
         match (h, c) {
             (Heuristic::Zero, _) => 0.0,
@@ -340,6 +375,12 @@ pub fn multires_astar(
                 format!("cell {:?} is blocked", grid.cell(i)),
             ));
         }
+    }
+    if grid.wrap.iter().any(|&w| w) {
+        return Err(MrError::invalid(
+            "wrap",
+            "the multi-resolution planner does not wrap axes",
+        ));
     }
     let n = grid.shape.len();
     let side = grid.shape.iter().max().unwrap().next_power_of_two();
@@ -622,6 +663,27 @@ mod tests {
         .unwrap();
         assert_eq!(m.leaves.len(), 1);
         assert!((m.cost - (49.0f64 + 4.0 + 36.0).sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrapped_axes_go_round() {
+        // a wall across the middle column: the way from column 1 to 8 is round the edge
+        let shape = [6, 10];
+        let mut b = vec![false; 60];
+        for i in 0..6 {
+            b[i * 10 + 5] = true;
+        }
+        let g = Grid::new(&shape, &b)
+            .unwrap()
+            .wrapping(&[false, true])
+            .unwrap();
+        let p = astar(&g, &[2, 1], &[2, 8], Connectivity::Faces, Heuristic::Octile)
+            .unwrap()
+            .unwrap();
+        assert_eq!(p.cost, 3.0); // 1 → 0 → 9 → 8
+        let f = wavefront(&g, &[2, 8], Connectivity::Faces).unwrap();
+        assert_eq!(f[2 * 10 + 1], 3.0);
+        assert!(Grid::new(&shape, &b).unwrap().wrapping(&[true]).is_err());
     }
 
     #[test]
