@@ -12,6 +12,7 @@ Examples
 >>> r = rrt_connect(arm, [0.0, -1.0], [1.2, 0.5], iterations=3000, budget=None, seed=0)
 >>> ax = plot.cspace(arm, shape=(64, 64))
 >>> ax = plot.tree(r, ax=ax)
+>>> ax = plot.arm_path(arm, r.path)                 # the motion in the workspace
 >>> anim = plot.animate_arm(arm, r.path, frames=10)
 """
 
@@ -24,7 +25,7 @@ from numpy.typing import ArrayLike
 
 from .cspace import bounds_of, obstacle_image
 
-__all__ = ["cspace", "tree", "path", "grid", "arm", "animate_arm"]
+__all__ = ["cspace", "tree", "path", "grid", "arm", "arm_path", "animate_arm"]
 
 
 def _ax(ax: Any) -> Any:
@@ -110,6 +111,20 @@ def arm(world: Any, q: ArrayLike, ax: Any = None, color: str = "tab:blue") -> An
     ax.set_xlim(-r, r)
     ax.set_ylim(-r, r)
     ax.set_aspect("equal")
+    return ax
+
+
+def arm_path(world: Any, p: ArrayLike, count: int = 8, ax: Any = None) -> Any:
+    """The path in the workspace: ``count`` poses of the planar arm along it (lighter to
+    darker) and the trace of its tip."""
+    from .smoothing import resample
+
+    ax = _ax(ax)
+    q = resample(p, max(count, 2))
+    tips = np.array([world.points(x)[-1] for x in resample(p, 200)])
+    for i, x in enumerate(q):
+        arm(world, x, ax=ax, color=str(0.8 - 0.8 * i / (len(q) - 1)))
+    ax.plot(tips[:, 0], tips[:, 1], "-", color="tab:red", lw=1)
     return ax
 
 
