@@ -192,8 +192,7 @@ impl PyGridWorld {
         cell: f64,
         resolution: f64,
     ) -> PyResult<Self> {
-        let shape = occupancy.shape().to_vec();
-        let blocked = occupancy.as_array().iter().copied().collect();
+        let (shape, blocked) = occupancy_cells(&occupancy);
         Ok(PyGridWorld {
             inner: py_result(GridWorld::new(shape, blocked, cell, resolution))?,
         })
@@ -495,6 +494,14 @@ fn connectivity(c: &str) -> PyResult<Connectivity> {
     }
 }
 
+/// The shape and the row-major blocked flags of a boolean grid.
+fn occupancy_cells(occupancy: &PyReadonlyArrayDyn<'_, bool>) -> (Vec<usize>, Vec<bool>) {
+    (
+        occupancy.shape().to_vec(),
+        occupancy.as_array().iter().copied().collect(),
+    )
+}
+
 fn cells<'py>(py: Python<'py>, v: &[Vec<usize>], d: usize) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<i64> = v.iter().flatten().map(|&x| x as i64).collect();
     Ok(PyArray1::from_vec(py, flat)
@@ -513,8 +520,7 @@ fn grid_astar<'py>(
     heuristic: &str,
     wrap: Vec<bool>,
 ) -> PyResult<(Bound<'py, PyAny>, f64, usize)> {
-    let shape = occupancy.shape().to_vec();
-    let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
+    let (shape, blocked) = occupancy_cells(&occupancy);
     let c = connectivity(connectivity_)?;
     let h = match heuristic {
         "zero" => Heuristic::Zero,
@@ -544,8 +550,7 @@ fn grid_wavefront<'py>(
     connectivity_: &str,
     wrap: Vec<bool>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let shape = occupancy.shape().to_vec();
-    let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
+    let (shape, blocked) = occupancy_cells(&occupancy);
     let c = connectivity(connectivity_)?;
     let g = py_result(Grid::new(&shape, &blocked).and_then(|g| g.wrapping(&wrap)))?;
     let f = py_result(py.detach(|| grid::wavefront(&g, &goal, c)))?;
@@ -562,7 +567,7 @@ fn grid_descend<'py>(
     connectivity_: &str,
     wrap: Vec<bool>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let shape = occupancy.shape().to_vec();
+    let (shape, blocked) = occupancy_cells(&occupancy);
     if field.shape() != shape.as_slice() {
         return Err(shape_error(
             "field",
@@ -570,7 +575,6 @@ fn grid_descend<'py>(
             fmt_shape(field.shape()),
         ));
     }
-    let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
     let f: Vec<f64> = field.as_array().iter().copied().collect();
     let g = py_result(Grid::new(&shape, &blocked).and_then(|g| g.wrapping(&wrap)))?;
     match py_result(grid::descend(&g, &f, &start, connectivity(connectivity_)?))? {
@@ -595,9 +599,8 @@ fn grid_multires<'py>(
     Vec<usize>,
     Vec<bool>,
 )> {
-    let shape = occupancy.shape().to_vec();
+    let (shape, blocked) = occupancy_cells(&occupancy);
     let d = shape.len();
-    let blocked: Vec<bool> = occupancy.as_array().iter().copied().collect();
     let c = connectivity(connectivity_)?;
     let g = py_result(Grid::new(&shape, &blocked))?;
     let m = py_result(py.detach(|| grid::multires_astar(&g, &start, &goal, c)))?;
