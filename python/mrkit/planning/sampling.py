@@ -72,7 +72,8 @@ class PlanResult:
         The tree(s) or roadmap, for plotting.
     planner : str
     goals : (m, n) array
-        The goal configurations planned to.
+        The goal configurations asked for (IK solutions for a pose goal); members in collision
+        or outside the bounds were left out of planning.
     """
 
     path: _F | None
