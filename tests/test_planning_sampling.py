@@ -189,3 +189,40 @@ def test_pose_goal_through_ik():
     np.testing.assert_allclose(arm.points(r.path[-1])[-1], T[:2, 3], atol=1e-7)
     with pytest.raises(ValueError, match="chain"):
         rrt_connect(arm, [0.0, -1.0], T)
+
+
+def test_panda_among_obstacles_planned_natively():
+    """The Panda's CollisionChecker drives the planners in Rust; every path re-checked at 4x
+    the checker's own step count."""
+    pytest.importorskip("trimesh")
+    import sysconfig
+    from pathlib import Path
+
+    from mrkit.planning import CollisionChecker, Scene, sample_free
+
+    robots = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix/share/example-robot-data/robots"
+    urdf = robots / "panda_description/urdf/panda.urdf"
+    if not urdf.is_file():
+        pytest.skip("example-robot-data is not installed")
+    scene = Scene()
+    scene.add_sphere([0.45, 0.0, 0.5], 0.12)
+    scene.add_box(
+        [0.1, 0.8, 0.6], np.array([[1, 0, 0, -0.5], [0, 1, 0, 0], [0, 0, 1, 0.3], [0, 0, 0, 1.0]])
+    )
+    c = CollisionChecker.from_urdf(
+        urdf,
+        "panda_link0",
+        "panda_hand",
+        scene=scene,
+        srdf=robots / "panda_description/srdf/panda.srdf",
+    )
+    q = sample_free(c, 6, seed=3)
+    for plan in (rrt_connect, rrt_star, prm):
+        for k in range(3):
+            r = plan(c, q[2 * k], q[2 * k + 1], budget=2.0, iterations=3000, seed=k)
+            assert r.success, plan.__name__
+            for a, b in zip(r.path[:-1], r.path[1:]):
+                n = 4 * c.segment_steps(a, b)
+                assert not c.in_collision(a + np.linspace(0, 1, n + 1)[:, None] * (b - a)).any()
+    with pytest.raises(ValueError, match="start"):
+        rrt_connect(c, c.chain.joint_limits[:, 1] + 0.1, q[1])
