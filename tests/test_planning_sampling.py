@@ -156,7 +156,7 @@ def test_a_python_callback_drives_the_planners():
 
 
 def test_planar_arm_with_wrapped_joints():
-    """The 2R arm among polygons (book figure 10.5): every joint wraps, paths are unwrapped."""
+    """The 2R arm among polygons (book section 10.2.1): every joint wraps, paths are unwrapped."""
     square = [(1.2, 0.3), (1.8, 0.3), (1.8, 0.9), (1.2, 0.9)]
     tri = [(-1.5, -1.0), (-0.6, -1.4), (-0.9, -0.4)]
     arm = PlanarArm([1.0, 1.0], [square, tri])

@@ -1,5 +1,5 @@
 """Configuration-space tools (book section 10.2): simple worlds with exact collision tests, the
-C-space obstacle image of a planar arm among polygons (the book's figure 10.5), free and
+C-space obstacle image of a planar arm among polygons (the book's C-space obstacle figure, section 10.2.1), free and
 obstacle sampling, and the distance from a configuration to the obstacles.
 
 Every world has ``in_collision(q)`` (a bool for ``(n,)``, ``(N,)`` bools for ``(N, n)``),

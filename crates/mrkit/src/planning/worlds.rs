@@ -1,6 +1,6 @@
 //! Simple worlds with exact collision tests, for examples, tests and benchmarks of the
 //! planners: a point robot among balls and boxes, a point robot on an occupancy grid, and a
-//! planar n-link arm among polygons (the book's C-space figures 10.4–10.5).
+//! planar n-link arm among polygons (the book's C-space obstacle figures of section 10.2.1).
 
 use crate::error::{MrError, Result};
 
