@@ -171,7 +171,7 @@ def descend(
 def multires_astar(
     occupancy: ArrayLike, start: ArrayLike, goal: ArrayLike, connectivity: int | str = 8
 ) -> MultiResResult:
-    """A* on the 2^n-tree decomposition (quadtree in the plane, section 10.4.3): uniform
+    """A* on the 2^n-tree decomposition (quadtree in the plane, section 10.4): uniform
     cubes of cells are single nodes, joined through the centres of their shared faces."""
     g = _grid(occupancy)
     c = _conn(connectivity, g.ndim)

@@ -354,7 +354,7 @@ pub struct MultiResPath {
     pub leaves: Vec<Leaf>,
 }
 
-/// A* on the 2ⁿ-tree (quadtree in the plane, section 10.4.3) of the grid: cubes of cells
+/// A* on the 2ⁿ-tree (quadtree in the plane, section 10.4) of the grid: cubes of cells
 /// that are all free or all blocked are kept whole and mixed ones split, so large free regions
 /// are single nodes. Adjacent free leaves are joined through the centre of their common face
 /// (or edge, or corner for full connectivity), so the path's straight pieces stay inside free
