@@ -48,6 +48,12 @@ pub trait StateValidity: Sync {
         }
         true
     }
+
+    /// Whether the planners should stop now (a user callback raised an error, an interrupt
+    /// arrived). Checked once per planner iteration; never by default.
+    fn aborted(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]
