@@ -31,6 +31,9 @@ urdf, description
     URDF import and export; ``RobotDescription`` (M, Slist, Mlist, Glist, joints).
 plot
     Stick-and-cylinder drawings and animations (matplotlib, imported when drawing).
+errors
+    mrkit's exception classes: ``InvalidInputError`` and ``InfeasibleError`` (``ValueError``),
+    ``NumericalError`` (``RuntimeError``); also exported as ``mrkit.<Name>``.
 symbolic (imported on demand)
     Lagrangian dynamics with SymPy.
 
@@ -54,12 +57,16 @@ from . import (
     urdf,
 )
 from .chain import OpenChain
+from .errors import InfeasibleError, InvalidInputError, NumericalError
 from .inertia import PhysicallyImpossibleInertiaWarning
 from .mimic import MimicChain
 
 __version__: str = _core.__version__
 
 __all__ = [
+    "InfeasibleError",
+    "InvalidInputError",
+    "NumericalError",
     "MimicChain",
     "OpenChain",
     "closed_chains",

@@ -6,7 +6,7 @@ the library computes with (Python ``float``/``int``, float64 NumPy arrays), or r
 
 - ``TypeError`` for a value of the wrong kind (``None``, strings, bytes, complex numbers, bools
   where a number is meant, an object that is not callable, ...),
-- ``ValueError`` for a value of the right kind that is not allowed (NaN or infinite entries, a
+- ``mrkit.InvalidInputError`` (a ``ValueError``) for a value of the right kind that is not allowed (NaN or infinite entries, a
   negative mass, a wrong shape, a non-integral or negative count, ...).
 
 Everything computes in float64: a ``numpy.float32`` scalar becomes a Python ``float``, so it
@@ -25,7 +25,7 @@ Examples
 >>> _args.positive("mass", -1.0)
 Traceback (most recent call last):
     ...
-ValueError: mass: expected a positive number, got -1.0
+mrkit.InvalidInputError: mass: expected a positive number, got -1.0
 >>> _args.vector("p", [1, 2, None])
 Traceback (most recent call last):
     ...
@@ -33,7 +33,7 @@ TypeError: p: expected real numbers, got None at index (2,)
 >>> _args.count("N", 2**70)
 Traceback (most recent call last):
     ...
-ValueError: N: expected a count of at most 4611686018427387904, got 1180591620717411303424
+mrkit.InvalidInputError: N: expected a count of at most 4611686018427387904, got 1180591620717411303424
 """
 
 from __future__ import annotations
@@ -45,6 +45,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from .errors import InvalidInputError
 
 __all__ = [
     "real",
@@ -75,7 +77,7 @@ def _scalar_of(name: str, x: Any) -> Any:
     """Unwrap a 0-d array (or a NumPy scalar) to the object it holds; reject bigger arrays."""
     if isinstance(x, np.ndarray):
         if x.ndim != 0:
-            raise ValueError(f"{name}: expected a scalar, got an array of shape {x.shape}")
+            raise InvalidInputError(f"{name}: expected a scalar, got an array of shape {x.shape}")
         x = x[()]
     return x
 
@@ -93,7 +95,7 @@ def real(name: str, x: Any, *, finite: bool = True) -> float:
         try:
             out = float(int(x))
         except OverflowError:
-            raise ValueError(
+            raise InvalidInputError(
                 f"{name}: expected a finite real number, got an integer too large for float64"
             ) from None
     elif isinstance(x, (numbers.Real, np.floating)):
@@ -106,7 +108,7 @@ def real(name: str, x: Any, *, finite: bool = True) -> float:
         except (TypeError, ValueError, OverflowError):
             raise TypeError(f"{name}: expected a real number, got {_kind(x)}") from None
     if math.isnan(out) or (finite and math.isinf(out)):
-        raise ValueError(f"{name}: expected a finite real number, got {out}")
+        raise InvalidInputError(f"{name}: expected a finite real number, got {out}")
     return out
 
 
@@ -114,7 +116,7 @@ def positive(name: str, x: Any, *, finite: bool = True) -> float:
     """A real number > 0 (``finite=False`` also accepts +inf)."""
     v = real(name, x, finite=finite)
     if not v > 0:
-        raise ValueError(f"{name}: expected a positive number, got {v}")
+        raise InvalidInputError(f"{name}: expected a positive number, got {v}")
     return v
 
 
@@ -122,7 +124,7 @@ def nonnegative(name: str, x: Any, *, finite: bool = True) -> float:
     """A real number >= 0 (``finite=False`` also accepts +inf)."""
     v = real(name, x, finite=finite)
     if not v >= 0:
-        raise ValueError(f"{name}: expected a non-negative number, got {v}")
+        raise InvalidInputError(f"{name}: expected a non-negative number, got {v}")
     return v
 
 
@@ -138,14 +140,14 @@ def count(name: str, x: Any, *, minimum: int = 0, maximum: int = MAX_COUNT) -> i
     elif isinstance(x, (float, np.floating)):
         f = float(x)
         if not math.isfinite(f) or f != math.floor(f):
-            raise ValueError(f"{name}: expected an integer, got {f}")
+            raise InvalidInputError(f"{name}: expected an integer, got {f}")
         v = int(f)
     else:
         raise TypeError(f"{name}: expected an integer, got {_kind(x)}")
     if v < minimum:
-        raise ValueError(f"{name}: expected an integer >= {minimum}, got {v}")
+        raise InvalidInputError(f"{name}: expected an integer >= {minimum}, got {v}")
     if v > maximum:
-        raise ValueError(f"{name}: expected a count of at most {maximum}, got {v}")
+        raise InvalidInputError(f"{name}: expected a count of at most {maximum}, got {v}")
     return v
 
 
@@ -162,7 +164,7 @@ def choice(name: str, x: Any, options: Sequence[str]) -> str:
     if not isinstance(x, str):
         raise TypeError(f"{name}: expected one of {list(options)}, got {_kind(x)}")
     if x not in options:
-        raise ValueError(f"{name}: expected one of {list(options)}, got {x!r:.40}")
+        raise InvalidInputError(f"{name}: expected one of {list(options)}, got {x!r:.40}")
     return x
 
 
@@ -195,7 +197,9 @@ def array(
     try:
         a = np.asarray(x)
     except (ValueError, TypeError) as e:  # ragged nested lists
-        raise ValueError(f"{name}: expected a rectangular array of real numbers ({e})") from None
+        raise InvalidInputError(
+            f"{name}: expected a rectangular array of real numbers ({e})"
+        ) from None
     kind = a.dtype.kind
     if kind == "c":
         raise TypeError(
@@ -209,7 +213,7 @@ def array(
     try:
         out = np.asarray(a, dtype=np.float64, order="C")
     except OverflowError:  # object arrays of huge Python ints
-        raise ValueError(f"{name}: an entry is too large for float64") from None
+        raise InvalidInputError(f"{name}: an entry is too large for float64") from None
     if shape is not None and (
         out.ndim != len(shape) or any(s is not None and s != k for s, k in zip(shape, out.shape))
     ):
@@ -219,9 +223,9 @@ def array(
             + ("," if len(shape) == 1 else "")
             + ")"
         )
-        raise ValueError(f"{name}: expected shape {want}, got {out.shape}")
+        raise InvalidInputError(f"{name}: expected shape {want}, got {out.shape}")
     if out.size and not (np.isfinite(out).all() if finite else not np.isnan(out).any()):
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: contains NaN or infinite entries"
             if finite
             else f"{name}: contains NaN entries"

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
+from .errors import InvalidInputError
 
 __all__ = ["RobotDescription"]
 
@@ -31,9 +32,9 @@ def _vec(x: ArrayLike | None, n: int, default: float, name: str) -> F64:
         return np.full(n, default)
     a = np.asarray(x, dtype=np.float64).reshape(-1)
     if a.shape != (n,):
-        raise ValueError(f"{name}: expected ({n},) values, one per joint, got {a.shape}")
+        raise InvalidInputError(f"{name}: expected ({n},) values, one per joint, got {a.shape}")
     if np.isnan(a).any():
-        raise ValueError(f"{name}: contains NaN")
+        raise InvalidInputError(f"{name}: contains NaN")
     return a
 
 
@@ -74,23 +75,25 @@ class RobotDescription:
         if S.ndim == 1 and S.size % 6 == 0:
             S = S.reshape(6, -1)
         if M.shape != (4, 4):
-            raise ValueError(f"M: expected (4, 4), got {M.shape}")
+            raise InvalidInputError(f"M: expected (4, 4), got {M.shape}")
         if S.ndim != 2 or S.shape[0] != 6:
-            raise ValueError(f"Slist: expected (6, n) with screw axes as columns, got {S.shape}")
+            raise InvalidInputError(
+                f"Slist: expected (6, n) with screw axes as columns, got {S.shape}"
+            )
         n = S.shape[1]
         set_(self, "M", M)
         set_(self, "Slist", S)
         if (self.Mlist is None) != (self.Glist is None):
-            raise ValueError("Mlist and Glist: give both or neither")
+            raise InvalidInputError("Mlist and Glist: give both or neither")
         if self.Mlist is not None and self.Glist is not None:
             Ml = _args.array("Mlist", self.Mlist, finite=False).copy()
             Gl = _args.array("Glist", self.Glist, finite=False).copy()
             if Ml.shape != (n + 1, 4, 4):
-                raise ValueError(
+                raise InvalidInputError(
                     f"Mlist: expected ({n + 1}, 4, 4) for the {n} joints of Slist, got {Ml.shape}"
                 )
             if Gl.shape != (n, 6, 6):
-                raise ValueError(
+                raise InvalidInputError(
                     f"Glist: expected ({n}, 6, 6) for the {n} joints of Slist, got {Gl.shape}"
                 )
             set_(self, "Mlist", Ml)
@@ -100,7 +103,7 @@ class RobotDescription:
             kinds.append("prismatic" if np.allclose(S[:3, i], 0.0) else "revolute")
         names = tuple(self.joint_names) or tuple(f"joint{i + 1}" for i in range(n))
         if len(names) != n:
-            raise ValueError(f"joint_names: expected {n} names, got {len(names)}")
+            raise InvalidInputError(f"joint_names: expected {n} names, got {len(names)}")
         set_(self, "joint_names", names)
         set_(self, "lower", _vec(self.lower if len(self.lower) else None, n, -math.inf, "lower"))
         set_(self, "upper", _vec(self.upper if len(self.upper) else None, n, math.inf, "upper"))
@@ -119,20 +122,20 @@ class RobotDescription:
                 for k, lo, up in zip(kinds, self.lower, self.upper)
             )
         if len(types) != n:
-            raise ValueError(f"joint_types: expected {n} types, got {len(types)}")
+            raise InvalidInputError(f"joint_types: expected {n} types, got {len(types)}")
         for i, (t, k) in enumerate(zip(types, kinds)):
             if (t == "prismatic") != (k == "prismatic") or t not in (
                 "revolute",
                 "continuous",
                 "prismatic",
             ):
-                raise ValueError(
+                raise InvalidInputError(
                     f"joint_types[{i}]: {t!r} does not match the screw axis (a {k} joint)"
                 )
         set_(self, "joint_types", types)
         links = tuple(self.link_names) or tuple(f"link{i + 1}" for i in range(n))
         if len(links) != n:
-            raise ValueError(f"link_names: expected {n} names, got {len(links)}")
+            raise InvalidInputError(f"link_names: expected {n} names, got {len(links)}")
         set_(self, "link_names", links)
 
     @property
@@ -150,7 +153,7 @@ class RobotDescription:
         ``InverseDynamics``, ``MassMatrix``, ...). Raises ``ValueError`` for a kinematics-only
         robot."""
         if self.Mlist is None or self.Glist is None:
-            raise ValueError(
+            raise InvalidInputError(
                 f"{self.name}: this robot has no mass properties (Mlist and Glist); only its "
                 "kinematics (M, Slist) is known"
             )

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
+from .errors import InvalidInputError
 
 __all__ = [
     "PhysicallyImpossibleInertiaWarning",
@@ -148,7 +149,7 @@ def validate(G: ArrayLike, name: str = "G") -> None:
     >>> mrkit.inertia.validate(np.diag([1.0, 1.0, 3.0, 1.0, 1.0, 1.0]))
     Traceback (most recent call last):
         ...
-    ValueError: G: principal moments about the centre of mass 1.000000e0, 1.000000e0, 3.000000e0 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
+    mrkit.InvalidInputError: G: principal moments about the centre of mass 1.000000e0, 1.000000e0, 3.000000e0 violate the triangle inequality I1 + I2 >= I3 (no mass distribution has them)
     """
     if not isinstance(name, str):
         raise TypeError(
@@ -241,7 +242,7 @@ def moment_about(
     u = _args.vector("axis", axis, 3)
     norm = float(np.linalg.norm(u))
     if not norm > 0 or not np.isfinite(norm):
-        raise ValueError(f"axis: expected a nonzero finite direction, got {u}")
+        raise InvalidInputError(f"axis: expected a nonzero finite direction, got {u}")
     u = u / norm
     m = _args.nonnegative("mass", mass)
     r = _args.vector("offset", offset, 3)
@@ -254,7 +255,9 @@ def _axis(axis: ArrayLike | str) -> _F:
         try:
             return np.eye(3)["xyz".index(axis.lower())]
         except ValueError:
-            raise ValueError(f"axis: expected 'x', 'y', 'z' or a 3-vector, got {axis!r}") from None
+            raise InvalidInputError(
+                f"axis: expected 'x', 'y', 'z' or a 3-vector, got {axis!r}"
+            ) from None
     return _args.vector("axis", axis, 3)
 
 

@@ -56,6 +56,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import se3
 from .chain import IKResult, OpenChain
+from .errors import InvalidInputError
 
 __all__ = ["MimicChain"]
 
@@ -101,13 +102,13 @@ class MimicChain:
         n = full.dof
         Gm = np.array(G, dtype=float)
         if Gm.ndim != 2 or Gm.shape[0] != n:
-            raise ValueError(f"G: expected ({n}, k), one row per joint, got {Gm.shape}")
+            raise InvalidInputError(f"G: expected ({n}, k), one row per joint, got {Gm.shape}")
         if not np.all(np.isfinite(Gm)):
-            raise ValueError("G: contains NaN or infinite entries")
+            raise InvalidInputError("G: contains NaN or infinite entries")
         k = Gm.shape[1]
         bv = np.zeros(n) if b is None else np.array(b, dtype=float)
         if bv.shape != (n,) or not np.all(np.isfinite(bv)):
-            raise ValueError(f"b: expected ({n},) finite joint offsets, got {bv.shape}")
+            raise InvalidInputError(f"b: expected ({n},) finite joint offsets, got {bv.shape}")
         self.full, self.G, self.b = full, Gm, bv
         self.G.flags.writeable = False
         self.b.flags.writeable = False
@@ -117,7 +118,9 @@ class MimicChain:
             else [f"q{i + 1}" for i in range(k)]
         )
         if len(self.joint_names) != k:
-            raise ValueError(f"coordinate_names: expected {k} names, got {len(self.joint_names)}")
+            raise InvalidInputError(
+                f"coordinate_names: expected {k} names, got {len(self.joint_names)}"
+            )
         if joint_types is None:
             first = [int(np.flatnonzero(Gm[:, c])[0]) if Gm[:, c].any() else 0 for c in range(k)]
             joint_types = [full.joint_types[i] if n else "revolute" for i in first]
@@ -126,7 +129,9 @@ class MimicChain:
         def per(x: ArrayLike | None, name: str, shape: tuple[int, ...], fill: Any) -> _Array:
             a = np.full(shape, fill, dtype=float) if x is None else np.array(x, dtype=float)
             if a.shape != shape or np.isnan(a).any():
-                raise ValueError(f"{name}: expected {shape} values without NaN, got {a.shape}")
+                raise InvalidInputError(
+                    f"{name}: expected {shape} values without NaN, got {a.shape}"
+                )
             a.flags.writeable = False
             return a
 
@@ -135,7 +140,7 @@ class MimicChain:
             unlimited if joint_limits is None else joint_limits, "joint_limits", (k, 2), np.inf
         )
         if np.any(self.joint_limits[:, 0] > self.joint_limits[:, 1]):
-            raise ValueError("joint_limits: lower > upper")
+            raise InvalidInputError("joint_limits: lower > upper")
         self.velocity_limits = per(velocity_limits, "velocity_limits", (k,), np.inf)
         self.effort_limits = per(effort_limits, "effort_limits", (k,), np.inf)
 
@@ -202,9 +207,11 @@ class MimicChain:
     def _q(self, q: ArrayLike, name: str) -> _Array:
         a = np.asarray(q, dtype=float)
         if a.shape[-1:] != (self.dof,):
-            raise ValueError(f"{name}: expected (..., {self.dof}) coordinate values, got {a.shape}")
+            raise InvalidInputError(
+                f"{name}: expected (..., {self.dof}) coordinate values, got {a.shape}"
+            )
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name}: contains NaN or infinite values")
+            raise InvalidInputError(f"{name}: contains NaN or infinite values")
         return a
 
     def expand(self, q: ArrayLike) -> _Array:
@@ -245,7 +252,7 @@ class MimicChain:
             return self.jacobian_space(q)
         if frame == "body":
             return self.jacobian_body(q)
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        raise InvalidInputError(f"frame: expected 'space' or 'body', got {frame!r}")
 
     def ik(
         self,
@@ -264,9 +271,9 @@ class MimicChain:
         target gives ``converged=False`` and the closest configuration found."""
         Td = np.asarray(T_target, dtype=float)
         if Td.shape != (4, 4) or not se3.is_transform(Td):
-            raise ValueError(f"T_target: expected a (4, 4) transform, got shape {Td.shape}")
+            raise InvalidInputError(f"T_target: expected a (4, 4) transform, got shape {Td.shape}")
         if not (tol_orientation > 0 and tol_position > 0):
-            raise ValueError("tol_orientation, tol_position: expected positive tolerances")
+            raise InvalidInputError("tol_orientation, tol_position: expected positive tolerances")
         lo, hi = self.joint_limits[:, 0], self.joint_limits[:, 1]
         rng = np.random.default_rng(seed)
 

@@ -32,6 +32,7 @@ import numpy as np
 from . import _args
 from .chain import OpenChain
 from .description import RobotDescription
+from .errors import InvalidInputError
 
 __all__ = [
     "ur5",
@@ -317,7 +318,7 @@ def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
     elif arm == "left":
         base = _T(None, [Dx, 0, Dz])
     else:
-        raise ValueError(f"arm: expected 'left' or 'right', got {arm!r}")
+        raise InvalidInputError(f"arm: expected 'left' or 'right', got {arm!r}")
     return RobotDescription(
         f"wam_dressing_{arm}",
         base @ w.M,
@@ -402,7 +403,7 @@ def description(name: str, *args: Any, **params: Any) -> RobotDescription:
     try:
         describe = DESCRIPTIONS[name]
     except KeyError:
-        raise ValueError(
+        raise InvalidInputError(
             f"name: no built-in robot {name!r}; known: {sorted(DESCRIPTIONS)}"
         ) from None
     return describe(*args, **params)

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
+from .errors import InvalidInputError
 
 __all__ = [
     "Twist",
@@ -138,7 +139,7 @@ def wrench_from_force(f: ArrayLike, r: ArrayLike) -> NDArray[np.float64]:
     try:
         fa, ra = np.broadcast_arrays(fa, ra)
     except ValueError:
-        raise ValueError(
+        raise InvalidInputError(
             f"f, r: batch shapes {fa.shape[:-1]} and {ra.shape[:-1]} do not broadcast"
         ) from None
     return np.concatenate([np.cross(ra, fa), fa], axis=-1)
@@ -148,7 +149,7 @@ def _last_axis(name: str, x: ArrayLike, k: int) -> NDArray[np.float64]:
     """A float64 array of shape ``(..., k)`` (checked by :mod:`mrkit._args`)."""
     a = _args.array(name, x)
     if a.shape[-1:] != (k,):
-        raise ValueError(f"{name}: expected shape (..., {k}), got {a.shape}")
+        raise InvalidInputError(f"{name}: expected shape (..., {k}), got {a.shape}")
     return a
 
 

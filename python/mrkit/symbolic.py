@@ -32,6 +32,7 @@ import numpy as np
 import sympy as sp
 
 from . import _args
+from .errors import InvalidInputError
 
 __all__ = [
     "EquationsOfMotion",
@@ -252,16 +253,16 @@ def lagrangian_dynamics(
     q = list(q)
     dq = list(dq)
     if len(q) != len(dq):
-        raise ValueError(f"dq: expected {len(q)} velocity symbols, got {len(dq)}")
+        raise InvalidInputError(f"dq: expected {len(q)} velocity symbols, got {len(dq)}")
     if ddq is None:
         ddq = [sp.Symbol(f"dd{qi.name}", real=True) for qi in q]
     ddq = list(ddq)
     if len(ddq) != len(q):
-        raise ValueError(f"ddq: expected {len(q)} acceleration symbols, got {len(ddq)}")
+        raise InvalidInputError(f"ddq: expected {len(q)} acceleration symbols, got {len(ddq)}")
     L = sp.sympify(L)
     bad = L.free_symbols & set(ddq)
     if bad:
-        raise ValueError(
+        raise InvalidInputError(
             f"L: the Lagrangian may not depend on accelerations, found {sorted(map(str, bad))}"
         )
     n = len(q)
@@ -374,7 +375,7 @@ def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:
         raise TypeError(f"S: expected a 6-vector screw axis, got {type(S).__name__}")
     Sm = sp.Matrix([_scalar("S", e) for e in (list(S) if not isinstance(S, sp.MatrixBase) else S)])
     if Sm.shape != (6, 1):
-        raise ValueError(f"S: expected a 6-vector screw axis, got shape {Sm.shape}")
+        raise InvalidInputError(f"S: expected a 6-vector screw axis, got shape {Sm.shape}")
     theta = _scalar("theta", theta)
     w, v = Sm[:3, 0], Sm[3:, 0]
     T = sp.eye(4)
@@ -382,7 +383,9 @@ def screw_exp(S: Sequence[sp.Expr], theta: sp.Expr) -> sp.Matrix:
         T[:3, 3] = v * theta
         return T
     if not _is_zero_scalar(w.dot(w) - 1):
-        raise ValueError(f"S: the rotation part must be a unit vector or zero, got {list(w)}")
+        raise InvalidInputError(
+            f"S: the rotation part must be a unit vector or zero, got {list(w)}"
+        )
     W = skew(w)
     T[:3, :3] = sp.eye(3) + sp.sin(theta) * W + (1 - sp.cos(theta)) * W * W
     T[:3, 3] = (sp.eye(3) * theta + (1 - sp.cos(theta)) * W + (theta - sp.sin(theta)) * W * W) * v
@@ -444,7 +447,7 @@ def spatial_inertia(
         if Ic.shape in ((3, 1), (1, 3)):
             Ic = sp.diag(*list(Ic))
         if Ic.shape != (3, 3):
-            raise ValueError(
+            raise InvalidInputError(
                 f"I: expected a 3x3 rotational inertia or 3 principal moments, got {Ic.shape}"
             )
     c = sp.Matrix(com) if com is not None else sp.zeros(3, 1)
@@ -546,29 +549,33 @@ class SymbolicChain:
             else sp.Matrix.hstack(*[sp.Matrix(s) for s in screws])
         )
         if S.rows != 6:
-            raise ValueError(f"screws: expected (6, n) with screw axes as columns, got {S.shape}")
+            raise InvalidInputError(
+                f"screws: expected (6, n) with screw axes as columns, got {S.shape}"
+            )
         n = S.cols
         if len(link_frames) != n:
-            raise ValueError(f"link_frames: expected {n} frames M_(0,i), got {len(link_frames)}")
+            raise InvalidInputError(
+                f"link_frames: expected {n} frames M_(0,i), got {len(link_frames)}"
+            )
         if len(inertias) != n:
-            raise ValueError(f"inertias: expected {n} spatial inertias, got {len(inertias)}")
+            raise InvalidInputError(f"inertias: expected {n} spatial inertias, got {len(inertias)}")
         self.S = S
         self.n = n
         self.link_frames = [sp.Matrix(Mi) for Mi in link_frames]
         self.inertias = [sp.Matrix(Gi) for Gi in inertias]
         for i, (Mi, Gi) in enumerate(zip(self.link_frames, self.inertias)):
             if Mi.shape != (4, 4):
-                raise ValueError(f"link_frames[{i}]: expected 4x4, got {Mi.shape}")
+                raise InvalidInputError(f"link_frames[{i}]: expected 4x4, got {Mi.shape}")
             if Gi.shape != (6, 6):
-                raise ValueError(f"inertias[{i}]: expected 6x6, got {Gi.shape}")
+                raise InvalidInputError(f"inertias[{i}]: expected 6x6, got {Gi.shape}")
             if sp.simplify(Gi - Gi.T) != sp.zeros(6, 6):
-                raise ValueError(f"inertias[{i}]: a spatial inertia must be symmetric")
+                raise InvalidInputError(f"inertias[{i}]: a spatial inertia must be symmetric")
         self.ee_frame = sp.Matrix(ee_frame) if ee_frame is not None else self.link_frames[-1]
         qq, dq, ddq = joint_symbols(n, name)
         if q is not None:
             q = list(q)
             if len(q) != n:
-                raise ValueError(f"q: expected {n} joint symbols, got {len(q)}")
+                raise InvalidInputError(f"q: expected {n} joint symbols, got {len(q)}")
             qq = q
             dq = [sp.Symbol(f"d{s.name}", real=True) for s in q]
             ddq = [sp.Symbol(f"dd{s.name}", real=True) for s in q]
@@ -738,7 +745,7 @@ class SymbolicChain:
         S = sp.Matrix(Slist)
         n = S.cols
         if len(Mlist) != n + 1:
-            raise ValueError(
+            raise InvalidInputError(
                 f"Mlist: expected {n + 1} frames M_(i-1,i) (links and end-effector), got {len(Mlist)}"
             )
         frames, T = [], sp.eye(4)

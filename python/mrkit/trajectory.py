@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
+from .errors import InvalidInputError
 
 __all__ = [
     "PiecewisePolynomial",
@@ -73,7 +74,7 @@ class TimeScaling:
         if not isinstance(pp, _core.PiecewisePolynomial):
             raise TypeError(f"pp: expected a PiecewisePolynomial, got {type(pp).__name__}")
         if pp.dim != 1:
-            raise ValueError(f"a time scaling has one component, got {pp.dim}")
+            raise InvalidInputError(f"a time scaling has one component, got {pp.dim}")
         self._pp = pp
 
     @property
@@ -161,7 +162,7 @@ def trapezoidal(
     - ``v_max, T``: ``a = v^2/(vT - 1)``; requires ``1 < vT <= 2``;
     - ``a_max, T``: ``v = (aT - sqrt(a^2 T^2 - 4a))/2``; requires ``a T^2 >= 4``.
 
-    Raises ``ValueError`` when the combination is infeasible.
+    Raises ``mrkit.InfeasibleError`` (a ``ValueError``) when the combination is infeasible.
 
     Examples
     --------
@@ -171,7 +172,7 @@ def trapezoidal(
     >>> tr.trapezoidal(v_max=2.0, a_max=1.0)
     Traceback (most recent call last):
     ...
-    ValueError: v_max, a_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
+    mrkit.InfeasibleError: v_max, a_max: the cruise velocity cannot be reached: v²/a = 4 > 1 (the book's condition v²/a ≤ 1); the fastest profile with this acceleration is a triangle peaking at √a = 1
     """
     args = (
         _args.optional(_args.positive, "v_max", v_max),
@@ -185,7 +186,7 @@ def trapezoidal(
         msg = str(e)
         if msg.startswith(given):
             raise
-        raise ValueError(f"{given}: {msg.split(': ', 1)[-1]}") from None
+        raise type(e)(f"{given}: {msg.split(': ', 1)[-1]}") from None
 
 
 def s_curve(v_max: float, a_max: float, j_max: float) -> TimeScaling:
@@ -224,12 +225,12 @@ def polynomial(t0: float, t1: float, start: ArrayLike, end: ArrayLike) -> TimeSc
     a = _args.array("start", start).reshape(-1, 1)
     b = _args.array("end", end).reshape(-1, 1)
     if a.shape[0] == 0 or b.shape[0] == 0:
-        raise ValueError(
+        raise InvalidInputError(
             f"start, end: expected at least one value each, got {a.shape[0]} and {b.shape[0]}"
         )
     t0, t1 = _args.real("t0", t0), _args.real("t1", t1)
     if not t1 > t0:
-        raise ValueError(f"t0, t1: expected t0 < t1, got t0 = {t0}, t1 = {t1}")
+        raise InvalidInputError(f"t0, t1: expected t0 < t1, got t0 = {t0}, t1 = {t1}")
     return TimeScaling(
         _renamed(
             {"boundary conditions": "start, end"},
@@ -253,7 +254,7 @@ def _polynomial_from(names: str, make: Callable[..., Any], *args: Any) -> Any:
     except ValueError as e:
         msg = str(e)
         if msg.startswith(("breaks:", "coefs:", "coefficients:")):
-            raise ValueError(
+            raise InvalidInputError(
                 f"{names}: these values give polynomials that float64 cannot represent ({msg})"
             ) from None
         raise
@@ -278,7 +279,7 @@ def piecewise(*scalings: TimeScaling) -> TimeScaling:
     [0.0, 1.0, 2.0]
     """
     if not scalings:
-        raise ValueError("scalings: expected at least one time scaling")
+        raise InvalidInputError("scalings: expected at least one time scaling")
     for k, s in enumerate(scalings):
         _scaling(f"scalings[{k}]", s)
     return TimeScaling(_core.PiecewisePolynomial.concatenate([s._pp for s in scalings]))
@@ -321,7 +322,9 @@ class PoseSamples:
 def _scaling_samples(scaling: TimeScaling, t: ArrayLike) -> tuple[Array, Array]:
     tt = np.atleast_1d(_args.array("t", t, finite=False))
     if tt.ndim != 1:
-        raise ValueError(f"t: expected a scalar or a 1-D array of times, got shape {tt.shape}")
+        raise InvalidInputError(
+            f"t: expected a scalar or a 1-D array of times, got shape {tt.shape}"
+        )
     return tt, _scaling("scaling", scaling).evaluate(tt, 2)
 
 
@@ -348,7 +351,9 @@ def _endpoints(theta_start: ArrayLike, theta_end: ArrayLike) -> tuple[Array, Arr
     a = _args.vector("theta_start", theta_start)
     b = _args.vector("theta_end", theta_end)
     if a.shape != b.shape:
-        raise ValueError(f"theta_end: expected the shape of theta_start {a.shape}, got {b.shape}")
+        raise InvalidInputError(
+            f"theta_end: expected the shape of theta_start {a.shape}, got {b.shape}"
+        )
     return a, b
 
 
@@ -482,18 +487,18 @@ def via_points(
     if p.ndim == 1:
         p = p[:, None]
     if p.ndim != 2:
-        raise ValueError(f"points: expected (K, n) via points, got shape {p.shape}")
+        raise InvalidInputError(f"points: expected (K, n) via points, got shape {p.shape}")
     n = p.shape[-1]
     ts = _args.vector("times", times)
     if ts.shape[0] != p.shape[0]:
-        raise ValueError(
+        raise InvalidInputError(
             f"times: expected one time per via point of points ({p.shape[0]}), got {ts.shape[0]}"
         )
     vs = np.zeros(n) if v_start is None else _broadcast("v_start", v_start, (n,))
     ve = np.zeros(n) if v_end is None else _broadcast("v_end", v_end, (n,))
     order = _args.count("order", order)
     if order not in (3, 5):
-        raise ValueError(f"order: expected 3 (cubic) or 5 (quintic), got {order}")
+        raise InvalidInputError(f"order: expected 3 (cubic) or 5 (quintic), got {order}")
     if isinstance(velocities, str):
         method, vel = _args.choice("velocities", velocities, ("spline", "heuristic")), None
     else:
@@ -532,7 +537,9 @@ class JointPath:
         if not isinstance(pp, _core.PiecewisePolynomial):
             raise TypeError(f"pp: expected a PiecewisePolynomial, got {type(pp).__name__}")
         if abs(pp.start) > 1e-12 or abs(pp.end - 1.0) > 1e-12:
-            raise ValueError(f"path: expected the domain s in [0, 1], got [{pp.start}, {pp.end}]")
+            raise InvalidInputError(
+                f"path: expected the domain s in [0, 1], got [{pp.start}, {pp.end}]"
+            )
         self._pp = pp
 
     @classmethod
@@ -548,16 +555,16 @@ class JointPath:
         with zero path velocity at both ends."""
         w = _args.array("waypoints", waypoints)
         if w.ndim not in (1, 2) or w.shape[0] < 2:
-            raise ValueError(
+            raise InvalidInputError(
                 f"waypoints: expected (K, n) with K >= 2 waypoints, got shape {w.shape}"
             )
         k = np.linspace(0.0, 1.0, len(w)) if knots is None else _args.vector("knots", knots)
         if k.shape[0] != w.shape[0]:
-            raise ValueError(
+            raise InvalidInputError(
                 f"knots: expected one knot per row of waypoints ({w.shape[0]}), got {k.shape[0]}"
             )
         if k[0] != 0.0 or k[-1] != 1.0:
-            raise ValueError(
+            raise InvalidInputError(
                 f"knots: expected knots from 0 to 1 (the path's domain), got [{k[0]}, {k[-1]}]"
             )
         return cls(
@@ -575,7 +582,7 @@ class JointPath:
             )
         c = _args.array("spline.c", spline.c)  # (k+1, m, n), highest power first
         if c.ndim not in (2, 3):
-            raise ValueError(
+            raise InvalidInputError(
                 f"spline.c: expected (k+1, m) or (k+1, m, n) coefficients, got shape {c.shape}"
             )
         if c.ndim == 2:
@@ -640,7 +647,7 @@ def motion_cone(
         arrs = np.broadcast_arrays(*vals)
     except ValueError:
         shapes = ", ".join(f"{name} {v.shape}" for name, v in zip(names, vals))
-        raise ValueError(
+        raise InvalidInputError(
             f"m, c, g, tau_min, tau_max: expected shapes that broadcast together, got {shapes}"
         ) from None
     rows = np.stack([a.reshape(-1) for a in arrs], axis=-1)
@@ -683,7 +690,7 @@ class TimeOptimalResult:
         """Joint positions, velocities, accelerations along the path at times t (needs a path)."""
         path = self.problem.path
         if path is None:
-            raise ValueError("this problem has no joint path (built from a callable)")
+            raise InvalidInputError("this problem has no joint path (built from a callable)")
         tt = np.atleast_1d(np.asarray(t, dtype=float))
         st = self.evaluate(tt)
         q = path.evaluate(st[:, 0])
@@ -816,7 +823,7 @@ def _broadcast(name: str, x: Any, shape: tuple[int, ...]) -> Array:
     except ValueError:
         if a.size == int(np.prod(shape)):  # e.g. (K,) values for (K, 1) via points
             return a.reshape(shape).copy()
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: expected shape {shape} (one value per joint of the points, or one "
             f"that broadcasts to it), got {a.shape}"
         ) from None
@@ -828,7 +835,7 @@ def _limit(v: ArrayLike, n: int, name: str) -> Array:
     if a.size == 1 and a.ndim <= 1:
         return np.full(n, float(a.reshape(-1)[0]))
     if a.shape != (n,):
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: expected a number or shape ({n},) (one per joint), got shape {a.shape}"
         )
     return a.copy()

@@ -35,6 +35,7 @@ from typing import Any, Union
 
 from . import _core
 from .description import RobotDescription
+from .errors import InvalidInputError
 
 __all__ = ["load_urdf", "to_urdf", "read_urdf_text"]
 
@@ -53,7 +54,7 @@ def read_urdf_text(path_or_xml: PathOrXml) -> str:
         )
     p = Path(path_or_xml)
     if not p.is_file():
-        raise ValueError(
+        raise InvalidInputError(
             f"path_or_xml: {str(path_or_xml)!r} is neither URDF text nor an existing file"
         )
     return p.read_text(encoding="utf-8")
@@ -89,7 +90,7 @@ def _uncoupled_dict(
             or d["mimic_multiplier"][i] != 1.0
             or d["mimic_offset"][i] != 0.0
         )
-        raise ValueError(
+        raise InvalidInputError(
             f"joint '{names[i]}': a mimic joint is on the chain (it follows "
             f"'{coords[d['mimic_coordinate'][i]]}'), so its joints are not independent "
             "coordinates; load it with mrkit.MimicChain.from_urdf"

@@ -84,7 +84,7 @@ def classify(label: str, arg: str | None, kind: str, res: dict[str, Any]) -> str
     if status == "error":
         if res["type"] == "PanicException":
             return "panic"
-        if res["type"] == "RuntimeError":
+        if "RuntimeError" in res["mro"]:  # NumericalError included
             return "clear"
         clear_type = bool(CLEAR_TYPES & set(res["mro"])) or res["module"].startswith("mrkit")
         named = arg is None or arg.lower() in res["message"].lower()

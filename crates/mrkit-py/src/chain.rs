@@ -7,11 +7,10 @@
 use mrkit::model::{JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
 use numpy::PyArrayDyn;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{array, fmt_shape, mat, new_array, put};
-use crate::errors::py_result;
+use crate::errors::{py_result, value_error};
 
 #[pyclass(name = "OpenChain", module = "mrkit._core", subclass, frozen)]
 pub struct PyOpenChain {
@@ -28,7 +27,7 @@ pub fn screw_columns(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec
         } else {
             String::new()
         };
-        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "{name}: expected (6, n) with screw axes as columns, got {}{hint}",
             crate::convert::fmt_shape(&s)
         )));
@@ -67,7 +66,7 @@ fn read_allow_inf(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<(Vec<u
     let a = crate::convert::array(obj, name)?;
     let data = a.data_raw()?.into_owned();
     if data.iter().any(|x| x.is_nan()) {
-        return Err(PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "{name}: contains NaN entries"
         )));
     }
@@ -84,7 +83,7 @@ fn per_joint(
     // Limits may be infinite: read without the finiteness check, reject NaN only.
     let (shape, v) = read_allow_inf(o, name)?;
     if shape != [n] {
-        return Err(PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "{name}: expected ({n},) values, one per joint, got {}",
             fmt_shape(&shape)
         )));
@@ -143,7 +142,7 @@ fn build(
         }
         (None, None) => {}
         _ => {
-            return Err(PyValueError::new_err(
+            return Err(value_error(
                 "Mlist and Glist: give both (link frames and spatial inertias) or neither",
             ));
         }
@@ -151,16 +150,16 @@ fn build(
     if let Some(lim) = joint_limits {
         let (shape, d) = read_allow_inf(lim, "joint_limits")?;
         if shape != [n, 2] {
-            return Err(PyValueError::new_err(format!(
+            return Err(value_error(format!(
                 "joint_limits: expected ({n}, 2) rows [lower, upper], one per joint, got {}",
                 fmt_shape(&shape)
             )));
         }
         let lower: Vec<f64> = (0..n).map(|i| d[2 * i]).collect();
         let upper: Vec<f64> = (0..n).map(|i| d[2 * i + 1]).collect();
-        chain = py_result(chain.with_position_limits(&lower, &upper)).map_err(|e| {
-            PyValueError::new_err(e.to_string().replacen("limits", "joint_limits", 1))
-        })?;
+        chain = chain
+            .with_position_limits(&lower, &upper)
+            .map_err(|e| value_error(e.to_string().replacen("limits", "joint_limits", 1)))?;
     }
     let vel = per_joint(velocity_limits, "velocity_limits", n)?;
     let eff = per_joint(effort_limits, "effort_limits", n)?;
@@ -168,7 +167,7 @@ fn build(
         let mut joints = chain.joints().to_vec();
         if let Some(names) = joint_names {
             if names.len() != n {
-                return Err(PyValueError::new_err(format!(
+                return Err(value_error(format!(
                     "joint_names: expected {n} names, one per joint, got {}",
                     names.len()
                 )));
@@ -184,7 +183,7 @@ fn build(
             if let Some(v) = vals {
                 for (j, x) in joints.iter_mut().zip(v) {
                     if !(x > 0.0) {
-                        return Err(PyValueError::new_err(format!(
+                        return Err(value_error(format!(
                             "{name}: expected positive limits, got {x}"
                         )));
                     }
@@ -220,7 +219,7 @@ pub(crate) fn check_inertias(py: Python<'_>, chain: &OpenChain, strict: bool) ->
         format!("Glist[{i}] (link '{link}'): {reason}")
     };
     if strict {
-        return Err(PyValueError::new_err(describe(&li.impossible[0])));
+        return Err(value_error(describe(&li.impossible[0])));
     }
     let all: Vec<String> = li.impossible.iter().map(describe).collect();
     let cls = py

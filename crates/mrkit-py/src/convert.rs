@@ -13,7 +13,6 @@ use numpy::npyffi::{PY_ARRAY_API, npy_intp};
 use numpy::{
     Element, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{
@@ -21,7 +20,7 @@ use pyo3::types::{
 };
 use std::os::raw::c_int;
 
-use crate::errors::{arg_error, arg_type_error, internal, shape_error, to_py};
+use crate::errors::{arg_error, arg_type_error, internal, memory_error, shape_error, to_py};
 
 /// Batches with at least this many elements release the GIL while they run.
 const DETACH_MIN: usize = 16;
@@ -399,7 +398,7 @@ pub(crate) fn copy_strided(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>>
     let strides = a.strides();
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| {
-        PyMemoryError::new_err(format!(
+        memory_error(format!(
             "cannot copy an array of shape {} ({len} float64 values)",
             fmt_shape(shape)
         ))

@@ -28,6 +28,7 @@ mod urdf;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
     lie::register(m)?;
     spatial::register(m)?;
     chain::register(m)?;

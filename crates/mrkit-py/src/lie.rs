@@ -19,7 +19,6 @@ use mrkit::{MrError, tol};
 use nalgebra::{Matrix3, Matrix4, SMatrix, Vector3};
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray};
-use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyInt, PyTuple};
 
@@ -27,7 +26,7 @@ use crate::convert::{
     ArrayArg, VecLayout, array, empty, fixed, fmt_shape, map_batch, mat, new_array, put, type_name,
     vector_or_column,
 };
-use crate::errors::{py_result, to_py};
+use crate::errors::{internal, memory_error, py_result, to_py, type_error, value_error};
 
 const VEC3: &str = "(..., 3) vectors";
 const MAT3: &str = "(..., 3, 3) matrices";
@@ -96,7 +95,7 @@ where
                 let desc: Vec<String> = (0..K)
                     .map(|k| format!("{} {}", args[k].name, fmt_shape(&batches[k])))
                     .collect();
-                return Err(PyValueError::new_err(format!(
+                return Err(value_error(format!(
                     "{}: leading (batch) shapes do not broadcast: {}",
                     args[0].name,
                     desc.join(", ")
@@ -127,7 +126,7 @@ where
     let mut outv: Vec<f64> = Vec::new();
     let total = count.checked_mul(n_out);
     if total.is_none_or(|len| outv.try_reserve_exact(len).is_err()) {
-        return Err(pyo3::exceptions::PyMemoryError::new_err(format!(
+        return Err(memory_error(format!(
             "{}: the broadcast result of shape {} does not fit in memory",
             args[0].name,
             fmt_shape(&shape)
@@ -754,7 +753,7 @@ pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
     }
     if h.is_exact_instance_of::<PyInt>() {
         return h.extract::<f64>().map_err(|_| {
-            PyTypeError::new_err(format!(
+            type_error(format!(
                 "h: expected a real scalar pitch, got {}",
                 type_name(h)
             ))
@@ -764,14 +763,14 @@ pub(crate) fn pitch(h: &Bound<'_, PyAny>) -> PyResult<f64> {
         let a = array(h, "h")?;
         let s = a.shape();
         if !s.is_empty() {
-            return Err(PyValueError::new_err(format!(
+            return Err(value_error(format!(
                 "h: expected a scalar pitch, got shape {}",
                 fmt_shape(&s)
             )));
         }
     }
     let v: f64 = h.extract().map_err(|_| {
-        PyTypeError::new_err(format!(
+        type_error(format!(
             "h: expected a real scalar pitch, got {}",
             type_name(h)
         ))
@@ -973,7 +972,7 @@ fn mr_normalize<'py>(
     let arr = empty(py, a.dims())?;
     // SAFETY: fresh C-contiguous array of the input's shape, not shared yet.
     let o = unsafe { arr.as_slice_mut() }
-        .map_err(|_| PyValueError::new_err("internal error: new array not contiguous"))?;
+        .map_err(|_| internal("new array not contiguous"))?;
     for (o, x) in o.iter_mut().zip(d.iter()) {
         *o = x / n;
     }

@@ -7,12 +7,11 @@ use mrkit::mobile::path::CarPath;
 use mrkit::mobile::{dubins, nonholonomic, odometry, reeds_shepp};
 use nalgebra::{DMatrix, Matrix6, Vector6};
 use numpy::PyArrayDyn;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::chain::{PyOpenChain, transform};
 use crate::convert::{array, fmt_shape, map_batch, mat, new_array, new_filled, put};
-use crate::errors::py_result;
+use crate::errors::{py_result, value_error};
 
 fn vector(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
@@ -23,7 +22,7 @@ fn vector_any(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vec<f64>> 
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 1 {
-        return Err(PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "{name}: expected a 1-d array, got {}",
             fmt_shape(&s)
         )));
@@ -176,7 +175,7 @@ impl PyWheeledBase {
         let s = a.shape();
         let ok = (s.len() == 1 || s.len() == 2) && s.last() == Some(&m);
         if !ok {
-            return Err(PyValueError::new_err(format!(
+            return Err(value_error(format!(
                 "dtheta: expected ({m},) or (N, {m}) wheel increments, got {}",
                 fmt_shape(&s)
             )));
@@ -456,7 +455,7 @@ fn car_path_length<'py>(
     let (a, b) = (array(q0, "q0")?, array(q1, "q1")?);
     let batch = a.batch_shape(&[3], "(..., 3) configurations")?;
     if b.shape() != a.shape() {
-        return Err(PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "q1: expected the shape of q0 {}, got {}",
             fmt_shape(&a.shape()),
             fmt_shape(&b.shape())
@@ -490,7 +489,7 @@ fn integrate_planar_twist<'py>(
     let (a, b) = (array(q, "q")?, array(Vb, "Vb")?);
     let mut shape = a.batch_shape(&[3], "(..., 3) configurations")?;
     if b.shape() != a.shape() {
-        return Err(PyValueError::new_err(format!(
+        return Err(value_error(format!(
             "Vb: expected the shape of q {}, got {}",
             fmt_shape(&a.shape()),
             fmt_shape(&b.shape())

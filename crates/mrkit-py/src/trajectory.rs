@@ -13,7 +13,6 @@ use mrkit::trajectory::{time_scaling, via_points};
 use nalgebra::Matrix4;
 use numpy::npyffi::{self, NPY_TYPES, PY_ARRAY_API, npy_intp};
 use numpy::{PyArrayDyn, PyArrayMethods};
-use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::ffi;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyCapsule, PyFloat, PyInt, PyList};
@@ -21,7 +20,7 @@ use std::os::raw::c_int;
 
 use crate::chain::transform;
 use crate::convert::{array, count_usize, fmt_shape, map_batch, new_array, put, real};
-use crate::errors::{arg_error, py_result, to_py};
+use crate::errors::{arg_error, memory_error, py_result, to_py, value_error};
 
 /// A piecewise polynomial (time scalings, joint paths, via-point trajectories).
 #[pyclass(name = "PiecewisePolynomial", module = "mrkit._core", frozen, subclass)]
@@ -348,7 +347,7 @@ impl PyDynamics {
             let r = self.f.bind(py).call1((s,))?;
             let parts: Vec<Bound<'_, PyAny>> = r.extract()?;
             if parts.len() != 3 && parts.len() != 5 {
-                return Err(PyValueError::new_err(
+                return Err(value_error(
                     "dynamics callback: must return (m, c, g) or (m, c, g, dtheta, ddtheta)",
                 ));
             }
@@ -359,7 +358,7 @@ impl PyDynamics {
                 }
                 let v = vec1(&parts[k], "dynamics callback output")?;
                 if v.len() != self.n {
-                    return Err(PyValueError::new_err(format!(
+                    return Err(value_error(format!(
                         "dynamics callback: output {k} has length {}, expected {}",
                         v.len(),
                         self.n
@@ -487,7 +486,7 @@ impl PyTimeOptimalProblem {
         acc_max: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         if n == 0 {
-            return Err(PyValueError::new_err("n: need at least one joint"));
+            return Err(value_error("n: need at least one joint"));
         }
         Ok(PyTimeOptimalProblem {
             limits: limits_from(n, tau_min, tau_max, vel_max, acc_max)?,
@@ -744,7 +743,7 @@ fn motion_cone_rows<'py>(
     let mut rr = Vec::with_capacity(r.len());
     for row in &r {
         if row.len() != 5 {
-            return Err(PyValueError::new_err(
+            return Err(value_error(
                 "rows: expected (k, 5) rows (a, b, c, lo, hi)",
             ));
         }
@@ -823,7 +822,7 @@ fn new_uninit<'py>(
 }
 
 fn intp(n: usize) -> PyResult<npy_intp> {
-    npy_intp::try_from(n).map_err(|_| PyMemoryError::new_err(format!("{n} elements do not fit")))
+    npy_intp::try_from(n).map_err(|_| memory_error(format!("{n} elements do not fit")))
 }
 
 /// Pose buffers of at most this many numbers (1024 poses) are recycled by [`POSE_POOL`].
@@ -848,7 +847,7 @@ fn take_buffer(len: usize) -> PyResult<Vec<f64>> {
     }
     let mut v = Vec::new();
     v.try_reserve_exact(len)
-        .map_err(|_| PyMemoryError::new_err(format!("{len} pose entries do not fit in memory")))?;
+        .map_err(|_| memory_error(format!("{len} pose entries do not fit in memory")))?;
     v.resize(len, 0.0);
     Ok(v)
 }
@@ -900,10 +899,10 @@ fn pose_list<'py>(
     fill: impl FnOnce(&mut [f64]),
 ) -> PyResult<Bound<'py, PyList>> {
     let len = ffi::Py_ssize_t::try_from(n)
-        .map_err(|_| PyMemoryError::new_err(format!("N = {n} poses do not fit in memory")))?;
+        .map_err(|_| memory_error(format!("N = {n} poses do not fit in memory")))?;
     let mut buf =
         take_buffer(n.checked_mul(16).ok_or_else(|| {
-            PyMemoryError::new_err(format!("N = {n} poses do not fit in memory"))
+            memory_error(format!("N = {n} poses do not fit in memory"))
         })?)?;
     fill(&mut buf);
     // The heap block stays where it is when the Vec moves into the capsule.
@@ -1134,7 +1133,7 @@ fn mr_joint_trajectory<'py>(
     // fill) is refused before NumPy is asked for it.
     const MAX_VALUES: usize = 1_000_000_000;
     if n.checked_mul(dof.max(1)).is_none_or(|k| k > MAX_VALUES) {
-        return Err(PyMemoryError::new_err(format!(
+        return Err(memory_error(format!(
             "N: {n} samples of {dof} joint values exceed the limit of {MAX_VALUES} values"
         )));
     }

@@ -5,13 +5,12 @@
 use mrkit::model::urdf::{UrdfChain, UrdfNames, parse_urdf, write_urdf};
 use mrkit::model::{Joint, JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use crate::chain::{PyOpenChain, check_inertias, matrices6, screw_columns, transform, transforms};
 use crate::convert::{new_array, put, text, text_or, type_name};
-use crate::errors::{arg_type_error, py_result};
+use crate::errors::{arg_type_error, py_result, value_error};
 
 fn mat4_array<'py>(py: Python<'py>, ms: &[Matrix4<f64>]) -> PyResult<Bound<'py, PyAny>> {
     let mut d = vec![0.0; 16 * ms.len()];
@@ -144,13 +143,13 @@ fn limit_vec(v: Option<Vec<f64>>, n: usize, name: &str, default: f64) -> PyResul
         None => Ok(vec![default; n]),
         Some(v) => {
             if v.len() != n {
-                return Err(PyValueError::new_err(format!(
+                return Err(value_error(format!(
                     "{name}: expected ({n},) values, one per joint, got ({},)",
                     v.len()
                 )));
             }
             if v.iter().any(|x| x.is_nan()) {
-                return Err(PyValueError::new_err(format!("{name}: contains NaN")));
+                return Err(value_error(format!("{name}: contains NaN")));
             }
             Ok(v)
         }
@@ -169,7 +168,7 @@ fn joints_from(
     let n = chain.dof();
     let names = match joint_names {
         Some(v) if v.len() != n => {
-            return Err(PyValueError::new_err(format!(
+            return Err(value_error(format!(
                 "joint_names: expected {n} names, got {}",
                 v.len()
             )));
@@ -314,7 +313,7 @@ impl PyOpenChain {
                 false,
             ))?,
             _ => {
-                return Err(PyValueError::new_err(
+                return Err(value_error(
                     "Mlist and Glist: give both (link frames and spatial inertias) or neither",
                 ));
             }

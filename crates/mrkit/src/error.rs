@@ -22,6 +22,9 @@ pub enum MrError {
     },
     /// Any other invalid value (a negative mass, lower > upper limits, an unknown method, ...).
     Invalid { arg: String, msg: String },
+    /// A well-formed problem with no solution: limits that a time scaling cannot respect, a
+    /// target no configuration reaches, contacts that admit no grasp. The message says where.
+    Infeasible { arg: String, msg: String },
     /// A computation cannot proceed (a singular matrix, a diverged simulation, ...).
     Numerical { msg: String },
     /// The model's mass matrix is singular: the bodies beyond `joint` (0-based) carry no
@@ -44,6 +47,12 @@ impl MrError {
     }
     pub fn invalid(arg: &str, msg: impl Into<String>) -> Self {
         MrError::Invalid {
+            arg: arg.to_string(),
+            msg: msg.into(),
+        }
+    }
+    pub fn infeasible(arg: &str, msg: impl Into<String>) -> Self {
+        MrError::Infeasible {
             arg: arg.to_string(),
             msg: msg.into(),
         }
@@ -77,7 +86,9 @@ impl fmt::Display for MrError {
                 f,
                 "{arg}: not an element of {group} (distance {distance:.3e} exceeds the tolerance)"
             ),
-            MrError::Invalid { arg, msg } => write!(f, "{arg}: {msg}"),
+            MrError::Invalid { arg, msg } | MrError::Infeasible { arg, msg } => {
+                write!(f, "{arg}: {msg}")
+            }
             MrError::Numerical { msg } | MrError::SingularMassMatrix { msg, .. } => {
                 write!(f, "{msg}")
             }

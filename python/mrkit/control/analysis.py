@@ -32,6 +32,7 @@ import numpy as np
 
 from .. import _args
 from .._optional import require
+from ..errors import InfeasibleError, InvalidInputError, NumericalError
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
@@ -93,7 +94,7 @@ def _coef(name: str, x: Any) -> Any:
         x = x[()]
     if isinstance(x, sp.Basic):
         if not (x.is_number and x.is_real and x.is_finite):
-            raise ValueError(f"{name}: expected a finite real number, got {x}")
+            raise InvalidInputError(f"{name}: expected a finite real number, got {x}")
         return x
     v = _args.real(name, x)  # the checks (type, finite in float64) for every kind of number
     if isinstance(x, (Fraction, np.integer)) or (isinstance(x, int) and not isinstance(x, bool)):
@@ -176,7 +177,7 @@ def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
             free = sorted(coeffs.free_symbols, key=str)
             cand = [x for x in free if x.name == "s"]
             if len(cand) != 1:
-                raise ValueError(
+                raise InvalidInputError(
                     "s: give the polynomial variable when the expression has no symbol named 's'"
                 )
             s = cand[0]
@@ -189,14 +190,14 @@ def _coeff_list(coeffs: Any, s: Any = None) -> list[Any]:
     try:
         flat = np.atleast_1d(np.asarray(coeffs, dtype=object))
     except ValueError:
-        raise ValueError("coeffs: expected a flat sequence of coefficients") from None
+        raise InvalidInputError("coeffs: expected a flat sequence of coefficients") from None
     if flat.ndim != 1:
-        raise ValueError(
+        raise InvalidInputError(
             f"coeffs: expected a flat sequence of coefficients, got shape {flat.shape}"
         )
     c = [_exact(x) for x in flat]
     if len(c) == 0:
-        raise ValueError("coeffs: expected at least one coefficient")
+        raise InvalidInputError("coeffs: expected at least one coefficient")
     return c
 
 
@@ -225,7 +226,7 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
     while c and c[0] == 0:
         c = c[1:]
     if not c:
-        raise ValueError("coeffs: the polynomial is identically zero")
+        raise InvalidInputError("coeffs: the polynomial is identically zero")
     notes: list[str] = []
     symbolic = any(getattr(x, "free_symbols", set()) for x in c)
     if not symbolic and c[0] < 0:
@@ -287,7 +288,7 @@ def routh_hurwitz(coeffs: Any, s: Any = None) -> RouthHurwitz:
         # Sign as epsilon -> 0+: that of the leading term c epsilon**k (epsilon > 0).
         v = sp.simplify(e).as_leading_term(eps).subs(eps, 1) if e.has(eps) else e
         if v == 0:
-            raise RuntimeError(
+            raise NumericalError(
                 "Routh-Hurwitz: first-column entry vanishes in the limit; cannot decide"
             )
         signs.append(1 if v > 0 else -1)
@@ -340,7 +341,7 @@ def stable_gain_range(char_poly: Any, gain: Any, s: Any = None) -> Any:
     for e in r.first_column:
         e = sp.simplify(e)
         if e.free_symbols - {gain}:
-            raise ValueError(
+            raise InvalidInputError(
                 f"char_poly: only {gain} may be symbolic, found {e.free_symbols - {gain}}"
             )
         if not e.free_symbols:
@@ -380,19 +381,21 @@ class ErrorDynamics:
     def __init__(self, coeffs: Sequence[Any], forcing: float = 0.0) -> None:
         exact = _coeff_list(coeffs)
         if any(getattr(x, "free_symbols", None) for x in exact):
-            raise ValueError(f"coeffs: expected numbers, got symbolic coefficients {exact}")
+            raise InvalidInputError(f"coeffs: expected numbers, got symbolic coefficients {exact}")
         try:
             vals = np.array([complex(x) for x in exact])
         except OverflowError:
-            raise ValueError(
+            raise InvalidInputError(
                 f"coeffs: a coefficient is too large for float64: {list(coeffs)!r:.80}"
             ) from None
         if np.any(vals.imag != 0) or not np.all(np.isfinite(vals.real)):
-            raise ValueError(f"coeffs: expected finite real numbers, got {list(coeffs)}")
+            raise InvalidInputError(f"coeffs: expected finite real numbers, got {list(coeffs)}")
         if len(exact) < 2:
-            raise ValueError("coeffs: error dynamics need order >= 1 (at least two coefficients)")
+            raise InvalidInputError(
+                "coeffs: error dynamics need order >= 1 (at least two coefficients)"
+            )
         if vals[0] == 0:
-            raise ValueError(
+            raise InvalidInputError(
                 "coeffs: the leading coefficient (highest derivative) must be non-zero"
             )
         f = _args.real("forcing", forcing)
@@ -501,12 +504,14 @@ class ErrorDynamics:
     # -- second-order quantities --------------------------------------------------------------------
     def _second_order(self, what: str) -> tuple[float, float, float]:
         if self.order != 2:
-            raise ValueError(
+            raise InvalidInputError(
                 f"{what} is defined for second-order error dynamics; this one has order {self.order}"
             )
         a2, a1, a0 = self.coeffs
         if a0 / a2 <= 0:
-            raise ValueError(f"{what}: needs k/m > 0 (a restoring spring), got a0/a2 = {a0 / a2}")
+            raise InvalidInputError(
+                f"{what}: needs k/m > 0 (a restoring spring), got a0/a2 = {a0 / a2}"
+            )
         return a2, a1, a0
 
     @property
@@ -546,7 +551,7 @@ class ErrorDynamics:
         """
         z = self.damping_ratio
         if z <= 0:
-            raise ValueError(
+            raise InvalidInputError(
                 "overshoot: the error dynamics are not asymptotically stable (zeta <= 0)"
             )
         return math.exp(-math.pi * z / math.sqrt(1.0 - z * z)) if z < 1 else 0.0
@@ -555,7 +560,9 @@ class ErrorDynamics:
     def time_constant(self) -> float:
         """The slowest time constant ``1 / min(-Re(root))`` (``1 / (zeta omega_n)`` when underdamped)."""
         if not self.is_stable:
-            raise ValueError("time_constant: the error dynamics are not asymptotically stable")
+            raise InvalidInputError(
+                "time_constant: the error dynamics are not asymptotically stable"
+            )
         return 1.0 / float(np.min(-self.roots.real))
 
     @property
@@ -570,7 +577,7 @@ class ErrorDynamics:
     def steady_state_error(self) -> float:
         """``forcing / a_0`` for stable dynamics (the constant particular solution): 0 when homogeneous."""
         if not self.is_stable:
-            raise ValueError(
+            raise InfeasibleError(
                 "steady_state_error: the error dynamics are not asymptotically stable, no steady state"
             )
         return float(self.forcing / self.coeffs[-1])
@@ -605,13 +612,13 @@ class ErrorDynamics:
         else:
             init = _args.array("initial", initial).ravel()
             if init.size != n:
-                raise ValueError(
+                raise InvalidInputError(
                     f"initial: expected {n} initial conditions (e, ..., e^({n - 1})), got {init.size}"
                 )
             x0[:] = init
         derivatives = _args.count("derivatives", derivatives)
         if not 0 <= derivatives < n:
-            raise ValueError(f"derivatives: expected 0..{n - 1}, got {derivatives}")
+            raise InvalidInputError(f"derivatives: expected 0..{n - 1}, got {derivatives}")
         A, B = self._companion()
         Aug = np.zeros((n + 1, n + 1))
         Aug[:n, :n] = A
@@ -624,7 +631,7 @@ class ErrorDynamics:
         else:
             Z = expm(flat.reshape(-1, 1, 1) * Aug) @ z0
         if not np.all(np.isfinite(Z)):
-            raise ValueError(
+            raise InvalidInputError(
                 f"t: the response overflows float64 at times up to {np.abs(flat).max():g}"
             )
         X = Z[:, :n].reshape(t.shape + (n,))
@@ -664,7 +671,7 @@ class ErrorDynamics:
             return 0.0
         i = int(outside[-1])
         if i == grid.size - 1:
-            raise RuntimeError(
+            raise NumericalError(
                 f"exact_settling_time: the response has not settled within the search "
                 f"window (fraction = {fraction:g})"
             )
@@ -722,7 +729,7 @@ def step_metrics(t: Any, e: Any, fraction: float = SETTLING_FRACTION) -> dict[st
     t = _args.array("t", t)
     e = _args.array("e", e)
     if t.shape != e.shape or t.ndim != 1 or t.size < 2:
-        raise ValueError(
+        raise InvalidInputError(
             f"t, e: expected two 1-D arrays of equal length >= 2, got {t.shape} and {e.shape}"
         )
     ess = float(e[-1])
@@ -769,7 +776,7 @@ def damping_ratio_from_overshoot(overshoot: float) -> float:
     """
     mp = _args.real("overshoot", overshoot)
     if not 0 < mp < 1:
-        raise ValueError(f"overshoot: expected a fraction in (0, 1), got {overshoot}")
+        raise InvalidInputError(f"overshoot: expected a fraction in (0, 1), got {overshoot}")
     lm = math.log(mp)
     return -lm / math.sqrt(math.pi**2 + lm * lm)
 
@@ -797,14 +804,14 @@ def second_order_gains(
     mass = _positive("mass", mass)
     damping = _args.real("damping", damping)
     if (damping_ratio is None) == (overshoot is None):
-        raise ValueError("damping_ratio, overshoot: give exactly one of them")
+        raise InvalidInputError("damping_ratio, overshoot: give exactly one of them")
     z = (
         _positive("damping_ratio", damping_ratio)
         if damping_ratio is not None
         else damping_ratio_from_overshoot(overshoot)  # type: ignore[arg-type]
     )
     if (natural_frequency is None) == (settling_time is None):
-        raise ValueError("natural_frequency, settling_time: give exactly one of them")
+        raise InvalidInputError("natural_frequency, settling_time: give exactly one of them")
     wn = (
         _positive("natural_frequency", natural_frequency)
         if natural_frequency is not None
@@ -812,7 +819,7 @@ def second_order_gains(
     )  # type: ignore[arg-type]
     kp, kd = mass * wn * wn, 2.0 * z * wn * mass - damping
     if not (math.isfinite(kp) and math.isfinite(kd)):
-        raise ValueError(
+        raise InvalidInputError(
             f"settling_time, natural_frequency, damping_ratio, mass: the gains overflow "
             f"float64 (omega_n = {wn:g}, mass = {mass:g})"
         )
@@ -822,7 +829,7 @@ def second_order_gains(
 def _ratio(a: float, b: float) -> float:
     """a / b for the gain formulas; an underflowed denominator is a ValueError naming the inputs."""
     if b == 0.0 or not math.isfinite(a / b):
-        raise ValueError(
+        raise InvalidInputError(
             f"settling_time, damping_ratio: zeta t_s = {b:g} is too small "
             "(the natural frequency overflows)"
         )
@@ -867,10 +874,10 @@ def pid_gains_from_poles(
     damping = _args.real("damping", damping)
     p = _poles(poles)
     if p.size != 3:
-        raise ValueError(f"poles: expected 3 poles for a PID loop, got {p.size}")
+        raise InvalidInputError(f"poles: expected 3 poles for a PID loop, got {p.size}")
     c = np.poly(p)
     if np.max(np.abs(c.imag)) > 1e-9 * np.max(np.abs(c)):
-        raise ValueError("poles: complex poles must come in conjugate pairs")
+        raise InvalidInputError("poles: complex poles must come in conjugate pairs")
     c = c.real * mass
     return PIDGains(kp=float(c[2]), ki=float(c[3]), kd=float(c[1] - damping))
 
@@ -920,7 +927,7 @@ def _all_roots(P: Any) -> list[Any]:
     except (NotImplementedError, sp.PolynomialError):
         r = sp.roots(P, multiple=True)
         if len(r) != P.degree():
-            raise RuntimeError(
+            raise NumericalError(
                 f"root_locus_events: cannot find the roots of {P.as_expr()} exactly"
             ) from None
         return [sp.simplify(x) for x in r]
@@ -1044,7 +1051,7 @@ def root_locus(char_poly: Any, gain: Any, s: Any, gains: Any) -> tuple[np.ndarra
     _symbol("s", s)
     gains = _args.array("gains", gains).ravel()
     if gains.size == 0:
-        raise ValueError("gains: expected at least one gain value")
+        raise InvalidInputError("gains: expected at least one gain value")
     split = _affine_split(char_poly, gain, s)
     if split is not None:
         control = require("control", "root_locus")
@@ -1074,7 +1081,7 @@ def _poles(poles: Any) -> np.ndarray:
         raise TypeError(f"poles: expected numbers, got an array of dtype {a.dtype}")
     p = a.astype(complex).ravel()
     if not np.all(np.isfinite(p)):
-        raise ValueError("poles: contains NaN or infinite entries")
+        raise InvalidInputError("poles: contains NaN or infinite entries")
     return p
 
 
@@ -1102,7 +1109,7 @@ def plot_step_response(
     """
     syss = [systems] if isinstance(systems, ErrorDynamics) else list(systems)
     if labels is not None and len(labels) != len(syss):
-        raise ValueError(f"labels: expected {len(syss)} labels, got {len(labels)}")
+        raise InvalidInputError(f"labels: expected {len(syss)} labels, got {len(labels)}")
     if t is None:
         tmax = max((s.settling_time * 1.5 if s.is_stable else 10.0) for s in syss)
         t = np.linspace(0.0, tmax, 1000)

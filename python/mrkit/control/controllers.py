@@ -51,6 +51,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core, se3
+from ..errors import InvalidInputError
 
 _F = NDArray[np.float64]
 
@@ -88,23 +89,23 @@ def check_gain(name: str, k: Any, n: int, *, matrix: bool = False) -> _F:
     >>> check_gain("Kp", [1, -1, 1], 3)
     Traceback (most recent call last):
     ...
-    ValueError: Kp: gains must be non-negative, got [ 1. -1.  1.]
+    mrkit.InvalidInputError: Kp: gains must be non-negative, got [ 1. -1.  1.]
     """
     a = _args.array(name, k)
     if a.ndim == 0:
         a = np.full(n, float(a))
     if a.shape == (n,):
         if np.any(a < 0):
-            raise ValueError(f"{name}: gains must be non-negative, got {a}")
+            raise InvalidInputError(f"{name}: gains must be non-negative, got {a}")
         return a
     if matrix and a.shape == (n, n):
         if not np.allclose(a, a.T, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(a).max())):
-            raise ValueError(f"{name}: a gain matrix must be symmetric")
+            raise InvalidInputError(f"{name}: a gain matrix must be symmetric")
         if np.linalg.eigvalsh(a).min() < -1e-12 * max(1.0, np.abs(a).max()):
-            raise ValueError(f"{name}: a gain matrix must be positive semidefinite")
+            raise InvalidInputError(f"{name}: a gain matrix must be positive semidefinite")
         return a
     want = f"a scalar, ({n},)" + (f" or ({n}, {n})" if matrix else "")
-    raise ValueError(f"{name}: expected {want} gains, got shape {a.shape}")
+    raise InvalidInputError(f"{name}: expected {want} gains, got shape {a.shape}")
 
 
 def _apply(k: _F, x: _F) -> _F:
@@ -119,7 +120,9 @@ def _model(model: Any, name: str = "model") -> Any:
     try:
         model.mass_matrix(np.zeros(model.dof))
     except ValueError as e:
-        raise ValueError(f"{name}: the controller model needs mass properties ({e})") from None
+        raise InvalidInputError(
+            f"{name}: the controller model needs mass properties ({e})"
+        ) from None
     return model
 
 
@@ -169,7 +172,7 @@ def _inputs(t: Any, state: Any, ref: Any) -> float:
 def _need(ref: ReferenceSample, name: str, who: str) -> _F:
     v = getattr(ref, name)
     if v is None:
-        raise ValueError(f"reference: {who} needs the reference's {name!r}")
+        raise InvalidInputError(f"reference: {who} needs the reference's {name!r}")
     return np.asarray(v, dtype=float)
 
 
@@ -493,11 +496,13 @@ class HybridMotionForce(_TaskTorque):
         if raw.ndim == 1 and raw.dtype.kind in "iu":
             idx = raw
             if np.any(idx < 0) or np.any(idx > 5):
-                raise ValueError(f"constraints: indices must be in 0..5, got {idx}")
+                raise InvalidInputError(f"constraints: indices must be in 0..5, got {idx}")
             A = np.eye(6)[idx]
         A = np.atleast_2d(A)
         if A.ndim != 2 or A.shape[1] != 6 or not 1 <= A.shape[0] <= 6:
-            raise ValueError(f"constraints: expected (k, 6) rows or indices, got shape {A.shape}")
+            raise InvalidInputError(
+                f"constraints: expected (k, 6) rows or indices, got shape {A.shape}"
+            )
         self.A = A
         self.kp = check_gain("Kp", kp, 6, matrix=True)
         self.ki = check_gain("Ki", ki, 6, matrix=True)

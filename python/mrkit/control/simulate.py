@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
+from ..errors import InvalidInputError, NumericalError
 from .controllers import (
     ComputedTorque,
     ForceControl,
@@ -63,16 +64,18 @@ __all__ = ["Reference", "SimulationLog", "simulate"]
 def _rows(name: str, a: Any, width: int | None, N: int | None) -> _F:
     x = _args.array(name, a)
     if x.ndim == 1 and width is not None and width != 1 and x.shape[0] == width:
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: expected (N, {width}) rows, one per time step, got shape {x.shape}"
         )
     if x.ndim == 1:
         x = x[:, None]
     if x.ndim != 2 or (width is not None and x.shape[1] != width):
         w = width if width is not None else "n"
-        raise ValueError(f"{name}: expected (N, {w}) rows, one per time step, got shape {x.shape}")
+        raise InvalidInputError(
+            f"{name}: expected (N, {w}) rows, one per time step, got shape {x.shape}"
+        )
     if N is not None and x.shape[0] != N:
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: has {x.shape[0]} rows but the reference has {N} samples "
             "(the trajectories must have the same length)"
         )
@@ -116,9 +119,9 @@ class Reference:
         if self.X is not None:
             X = _args.array("X", self.X)
             if X.ndim != 3 or X.shape[1:] != (4, 4):
-                raise ValueError(f"X: expected (N, 4, 4) transforms, got shape {X.shape}")
+                raise InvalidInputError(f"X: expected (N, 4, 4) transforms, got shape {X.shape}")
             if N is not None and X.shape[0] != N:
-                raise ValueError(f"X: has {X.shape[0]} samples but theta has {N}")
+                raise InvalidInputError(f"X: has {X.shape[0]} samples but theta has {N}")
             self.X = X
             N = X.shape[0]
         for name in ("V", "dV", "F"):
@@ -128,7 +131,7 @@ class Reference:
                 setattr(self, name, v)
                 N = v.shape[0]
         if N is None:
-            raise ValueError("reference: give at least one of theta, X or F")
+            raise InvalidInputError("reference: give at least one of theta, X or F")
         self._N = N
 
     def __len__(self) -> int:
@@ -151,7 +154,7 @@ class Reference:
         if dt is not None:
             _check_dt(dt)
             if N < 2:
-                raise ValueError(f"theta: differences need at least 2 samples, got {N}")
+                raise InvalidInputError(f"theta: differences need at least 2 samples, got {N}")
             if dth is None:
                 dth = np.gradient(th, dt, axis=0)
             if ddth is None:
@@ -298,13 +301,13 @@ def simulate(
     N = len(reference)
     gv = _args.vector("g", g, 3)
     if reference.theta is not None and reference.theta.shape[1] != n:
-        raise ValueError(
+        raise InvalidInputError(
             f"reference: its theta has {reference.theta.shape[1]} joint values per "
             f"sample but the chain has {n} joints"
         )
     if theta0 is None:
         if reference.theta is None:
-            raise ValueError("theta0: required when the reference has no joint part")
+            raise InvalidInputError("theta0: required when the reference has no joint part")
         th0 = reference.theta[0]
     else:
         th0 = _args.vector("theta0", theta0, n)
@@ -315,11 +318,11 @@ def simulate(
         lim = _args.array("tau_limit", tau_limit, finite=False)
         lim = np.full(n, float(lim)) if lim.ndim == 0 else lim
         if lim.shape != (n,):
-            raise ValueError(
+            raise InvalidInputError(
                 f"tau_limit: expected a scalar or ({n},) limits, got shape {lim.shape}"
             )
         if np.any(~(lim > 0)):
-            raise ValueError(f"tau_limit: limits must be positive (inf for none), got {lim}")
+            raise InvalidInputError(f"tau_limit: limits must be positive (inf for none), got {lim}")
     t = np.arange(N + 1, dtype=np.float64) * dt
     bar = _progress_bar(progress, N)
     try:
@@ -599,7 +602,7 @@ def _simulate_callback(
         state = State(th.copy(), dth.copy(), w.copy() if wrench is not None else None)
         u = np.asarray(c(tk, state, rk), dtype=float)
         if u.shape != (n,) or not np.all(np.isfinite(u)):
-            raise ValueError(
+            raise InvalidInputError(
                 f"controller: returned {u!r} at t = {tk}; expected ({n},) finite values"
             )
         if ref.theta is not None:
@@ -613,7 +616,7 @@ def _simulate_callback(
                 th = th + dt * u
             dth = u
             if not np.all(np.isfinite(th)):
-                raise RuntimeError(
+                raise NumericalError(
                     f"closed-loop simulation diverged at step {k + 1} of {N} "
                     f"(t = {tk + dt:.6f} s): the joint values became non-finite"
                 )

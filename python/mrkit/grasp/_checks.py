@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
+
 _Array = NDArray[np.float64]
 
 # A normal shorter than this (relative to 1) has no direction: the contact is rejected.
@@ -23,7 +25,7 @@ def as_float(x: ArrayLike, name: str) -> _Array:
         raise TypeError(f"{name}: expected numbers, got {type(x).__name__} ({exc})") from None
     if not np.all(np.isfinite(a)):
         bad = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
-        raise ValueError(f"{name}: entry {bad if len(bad) != 1 else bad[0]} is not finite")
+        raise InvalidInputError(f"{name}: entry {bad if len(bad) != 1 else bad[0]} is not finite")
     return a
 
 
@@ -35,16 +37,16 @@ def contacts(
     p = as_float(points, pname)
     n = as_float(normals, nname)
     if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 1:
-        raise ValueError(
+        raise InvalidInputError(
             f"{pname}: expected (k, 2) planar or (k, 3) spatial contact points with k >= 1, "
             f"got shape {p.shape}"
         )
     if n.shape != p.shape:
-        raise ValueError(f"{nname}: expected shape {p.shape} like {pname}, got {n.shape}")
+        raise InvalidInputError(f"{nname}: expected shape {p.shape} like {pname}, got {n.shape}")
     lengths = np.linalg.norm(n, axis=1)
     zero = np.flatnonzero(lengths <= ZERO_NORMAL)
     if zero.size:
-        raise ValueError(
+        raise InvalidInputError(
             f"{nname}: row {int(zero[0])} is zero (a contact normal needs a direction)"
         )
     return p, n / lengths[:, None]
@@ -55,14 +57,14 @@ def one_contact(point: ArrayLike, normal: ArrayLike) -> tuple[_Array, _Array]:
     p = as_float(point, "point")
     n = as_float(normal, "normal")
     if p.shape not in ((2,), (3,)):
-        raise ValueError(
+        raise InvalidInputError(
             f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}"
         )
     if n.shape != p.shape:
-        raise ValueError(f"normal: expected shape {p.shape} like point, got {n.shape}")
+        raise InvalidInputError(f"normal: expected shape {p.shape} like point, got {n.shape}")
     length = float(np.linalg.norm(n))
     if length <= ZERO_NORMAL:
-        raise ValueError("normal: is zero (a contact normal needs a direction)")
+        raise InvalidInputError("normal: is zero (a contact normal needs a direction)")
     return p, n / length
 
 
@@ -72,11 +74,13 @@ def friction(mu: ArrayLike, k: int, name: str = "mu") -> _Array:
     if m.ndim == 0:
         m = np.full(k, float(m))
     elif m.shape != (k,):
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: expected a number or one per contact, shape ({k},), got {m.shape}"
         )
     if np.any(m < 0):
-        raise ValueError(f"{name}: friction coefficients must be >= 0, got {float(m[m < 0][0])}")
+        raise InvalidInputError(
+            f"{name}: friction coefficients must be >= 0, got {float(m[m < 0][0])}"
+        )
     return m
 
 
@@ -86,7 +90,7 @@ def twist(V: ArrayLike, dim: int, name: str = "twist") -> _Array:
     v = as_float(V, name)
     if v.shape != (n,):
         kind = "planar (omega_z, v_x, v_y)" if dim == 2 else "spatial (omega, v)"
-        raise ValueError(f"{name}: expected a {kind} twist of shape ({n},), got {v.shape}")
+        raise InvalidInputError(f"{name}: expected a {kind} twist of shape ({n},), got {v.shape}")
     return v
 
 
@@ -94,5 +98,5 @@ def positive(x: float, name: str) -> float:
     """A finite number > 0."""
     v = float(as_float(x, name))
     if not v > 0:
-        raise ValueError(f"{name}: expected a number > 0, got {v}")
+        raise InvalidInputError(f"{name}: expected a number > 0, got {v}")
     return v

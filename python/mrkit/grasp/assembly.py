@@ -30,6 +30,7 @@ from itertools import product
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from ._lp import linprog, rank_and_null, strict_feasible
 from .contacts import point_velocity_matrix
@@ -129,9 +130,9 @@ class Assembly:
         external: Mapping[int, ArrayLike] | None = None,
     ) -> None:
         if len(bodies) < 1:
-            raise ValueError("bodies: expected at least one Body")
+            raise InvalidInputError("bodies: expected at least one Body")
         if len(contacts) < 1:
-            raise ValueError("contacts: expected at least one AssemblyContact")
+            raise InvalidInputError("contacts: expected at least one AssemblyContact")
         self.bodies = tuple(bodies)
         self.contacts = tuple(contacts)
         b, c = len(bodies), len(contacts)
@@ -139,7 +140,7 @@ class Assembly:
             [_checks.as_float(x.mass, f"bodies[{i}].mass") for i, x in enumerate(bodies)]
         )
         if np.any(self._mass < 0):
-            raise ValueError(f"bodies[{int(np.argmax(self._mass < 0))}].mass: expected >= 0")
+            raise InvalidInputError(f"bodies[{int(np.argmax(self._mass < 0))}].mass: expected >= 0")
         self._com = np.array([_vec2(x.com, f"bodies[{i}].com") for i, x in enumerate(bodies)])
         g = _vec2(gravity, "gravity")
         self._p = np.zeros((c, 2))
@@ -147,15 +148,15 @@ class Assembly:
         self._mu = np.zeros(c)
         for i, ct in enumerate(contacts):
             if not (0 <= ct.body < b) or (ct.other is not None and not (0 <= ct.other < b)):
-                raise ValueError(
+                raise InvalidInputError(
                     f"contacts[{i}]: body and other must be indices below {b} (other may be None)"
                 )
             if ct.other == ct.body:
-                raise ValueError(f"contacts[{i}]: a body cannot touch itself")
+                raise InvalidInputError(f"contacts[{i}]: a body cannot touch itself")
             self._p[i] = _vec2(ct.point, f"contacts[{i}].point")
             n = _vec2(ct.normal, f"contacts[{i}].normal")
             if np.linalg.norm(n) <= _checks.ZERO_NORMAL:
-                raise ValueError(
+                raise InvalidInputError(
                     f"contacts[{i}].normal: is zero (a contact normal needs a direction)"
                 )
             self._n[i] = n / np.linalg.norm(n)
@@ -166,10 +167,10 @@ class Assembly:
         )
         for key, w in (external or {}).items():
             if not (0 <= int(key) < b):
-                raise ValueError(f"external: body index {key} out of range (0..{b - 1})")
+                raise InvalidInputError(f"external: body index {key} out of range (0..{b - 1})")
             wv = _checks.as_float(w, f"external[{key}]")
             if wv.shape != (3,):
-                raise ValueError(
+                raise InvalidInputError(
                     f"external[{key}]: expected a planar wrench (m_z, f_x, f_y), got {wv.shape}"
                 )
             self._load[int(key)] += wv
@@ -243,7 +244,9 @@ class Assembly:
         An ``S`` label is tried with both sliding senses; the first consistent one is returned.
         """
         if len(labels) != len(self.contacts) or set(labels) - set("RSB"):
-            raise ValueError(f"labels: expected {len(self.contacts)} of R, S, B, got {labels!r}")
+            raise InvalidInputError(
+                f"labels: expected {len(self.contacts)} of R, S, B, got {labels!r}"
+            )
         slide_at = [i for i, c in enumerate(labels) if c == "S"]
         for signs in product((1, -1), repeat=len(slide_at)):
             sliding = [0] * len(labels)
@@ -269,7 +272,7 @@ class Assembly:
         """Every consistent contact mode (tries the ``3^k`` label strings, ``k <= 7``)."""
         k = len(self.contacts)
         if k > MAX_CONTACTS:
-            raise ValueError(
+            raise InvalidInputError(
                 f"contacts: consistent_modes tries 3^k label strings; k = {k} > {MAX_CONTACTS}"
             )
         found = []
@@ -283,5 +286,5 @@ class Assembly:
 def _vec2(x: ArrayLike, name: str) -> _Array:
     v = _checks.as_float(x, name)
     if v.shape != (2,):
-        raise ValueError(f"{name}: expected a planar (2,) vector, got shape {v.shape}")
+        raise InvalidInputError(f"{name}: expected a planar (2,) vector, got shape {v.shape}")
     return v

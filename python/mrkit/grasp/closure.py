@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from ._lp import positive_span
 from .contacts import _wrenches
@@ -84,7 +85,9 @@ def positively_spans(wrenches: ArrayLike) -> ClosureResult:
     """
     W = _checks.as_float(wrenches, "wrenches")
     if W.ndim != 2 or W.shape[0] < 1 or W.shape[1] < 1:
-        raise ValueError(f"wrenches: expected (m, n) with one wrench per row, got shape {W.shape}")
+        raise InvalidInputError(
+            f"wrenches: expected (m, n) with one wrench per row, got shape {W.shape}"
+        )
     return _decide(W, np.arange(W.shape[0]), None, "wrenches")
 
 

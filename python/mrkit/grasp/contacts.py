@@ -26,6 +26,7 @@ from itertools import product
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from ._lp import cone_generators, rank_and_null, strict_feasible
 
@@ -93,7 +94,9 @@ def point_velocity_matrix(point: ArrayLike) -> _Array:
     if p.shape == (3,):
         hat = np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
         return np.hstack([-hat, np.eye(3)])
-    raise ValueError(f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}")
+    raise InvalidInputError(
+        f"point: expected a planar (2,) or spatial (3,) point, got shape {p.shape}"
+    )
 
 
 def point_velocity(point: ArrayLike, twist: ArrayLike) -> _Array:
@@ -202,7 +205,7 @@ class TwistCone:
         """Whether ``A V >= -tol |V|`` (the twist penetrates no contact)."""
         V = _checks.as_float(twist, "twist")
         if V.shape != (self.inequalities.shape[1],):
-            raise ValueError(
+            raise InvalidInputError(
                 f"twist: expected shape ({self.inequalities.shape[1]},), got {V.shape}"
             )
         return bool(np.all(self.inequalities @ V >= -tol * max(1.0, float(np.linalg.norm(V)))))
@@ -254,7 +257,7 @@ def contact_modes(points: ArrayLike, normals: ArrayLike) -> tuple[ContactMode, .
     p, n = _checks.contacts(points, normals)
     k = p.shape[0]
     if k > MAX_MODE_CONTACTS:
-        raise ValueError(
+        raise InvalidInputError(
             f"points: contact_modes tries up to 3^k label strings; k = {k} > {MAX_MODE_CONTACTS}"
         )
     F = _wrenches(p, n)

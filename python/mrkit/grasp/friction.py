@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from .contacts import _wrenches
 
@@ -48,7 +49,7 @@ def tangent_basis(normal: ArrayLike) -> _Array:
     """
     n = _checks.as_float(normal, "normal")
     if n.shape not in ((2,), (3,)) or np.linalg.norm(n) <= _checks.ZERO_NORMAL:
-        raise ValueError(f"normal: expected a nonzero (2,) or (3,) vector, got {n.tolist()}")
+        raise InvalidInputError(f"normal: expected a nonzero (2,) or (3,) vector, got {n.tolist()}")
     n = n / np.linalg.norm(n)
     if n.shape == (2,):
         return np.array([[-n[1], n[0]]])
@@ -62,7 +63,7 @@ def _edges_count(edges: int) -> int:
     if isinstance(edges, bool) or not isinstance(edges, (int, np.integer)):
         raise TypeError(f"cone_edges: expected an integer, got {type(edges).__name__}")
     if edges < 3:
-        raise ValueError(
+        raise InvalidInputError(
             f"cone_edges: a spatial friction pyramid needs at least 3 edges, got {edges}"
         )
     return int(edges)
@@ -85,7 +86,7 @@ def friction_cone(normal: ArrayLike, mu: float, edges: int = 8, kind: str = "inn
     (4, 3)
     """
     if kind not in _KINDS:
-        raise ValueError(f"kind: expected 'inner' or 'outer', got {kind!r}")
+        raise InvalidInputError(f"kind: expected 'inner' or 'outer', got {kind!r}")
     T = tangent_basis(normal)
     n = _checks.as_float(normal, "normal")
     n = n / np.linalg.norm(n)
@@ -152,7 +153,7 @@ def cone_angle_gap(mu: float, edges: int, kind: str = "inner") -> float:
     (0.030909, 0.000482)
     """
     if kind not in _KINDS:
-        raise ValueError(f"kind: expected 'inner' or 'outer', got {kind!r}")
+        raise InvalidInputError(f"kind: expected 'inner' or 'outer', got {kind!r}")
     m = float(_checks.friction(mu, 1)[0])
     c = np.cos(np.pi / _edges_count(edges))
     if kind == "inner":

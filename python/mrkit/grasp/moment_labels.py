@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 
 __all__ = ["labelled_regions", "moment_labels", "moments_about", "rotation_centers"]
@@ -42,7 +43,7 @@ LINE_TOL = 1e-9
 def _planar(points: ArrayLike, directions: ArrayLike) -> tuple[_Array, _Array]:
     p, d = _checks.contacts(points, directions)
     if p.shape[1] != 2:
-        raise ValueError(f"points: moment labels are planar, expected (k, 2), got {p.shape}")
+        raise InvalidInputError(f"points: moment labels are planar, expected (k, 2), got {p.shape}")
     return p, d
 
 
@@ -59,7 +60,7 @@ def moments_about(points: ArrayLike, directions: ArrayLike, query: ArrayLike) ->
     p, d = _planar(points, directions)
     r = _checks.as_float(query, "query")
     if r.ndim != 2 or r.shape[1] != 2:
-        raise ValueError(f"query: expected (q, 2) points, got shape {r.shape}")
+        raise InvalidInputError(f"query: expected (q, 2) points, got shape {r.shape}")
     diff = p[None, :, :] - r[:, None, :]
     return np.asarray(diff[..., 0] * d[None, :, 1] - diff[..., 1] * d[None, :, 0])
 
@@ -130,7 +131,9 @@ def labelled_regions(
     p, d = _planar(points, directions)
     box = _checks.as_float(bounds, "bounds")
     if box.shape != (4,) or not (box[0] < box[2] and box[1] < box[3]):
-        raise ValueError(f"bounds: expected (x_min, y_min, x_max, y_max) with min < max, got {box}")
+        raise InvalidInputError(
+            f"bounds: expected (x_min, y_min, x_max, y_max) with min < max, got {box}"
+        )
     x0, y0, x1, y1 = box
     square = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
     A = np.column_stack([d[:, 1], -d[:, 0]])

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..errors import InvalidInputError
 from . import _checks
 from .friction import friction_cone
 from .moment_labels import labelled_regions
@@ -79,13 +80,17 @@ def plot_grasp(
     """
     p, n = _checks.contacts(points, normals)
     if p.shape[1] != 2:
-        raise ValueError(f"points: plot_grasp draws planar grasps, expected (k, 2), got {p.shape}")
+        raise InvalidInputError(
+            f"points: plot_grasp draws planar grasps, expected (k, 2), got {p.shape}"
+        )
     mus = _checks.friction(mu, p.shape[0])
     outline = None
     if body is not None:
         outline = _checks.as_float(body, "body")
         if outline.ndim != 2 or outline.shape[1] != 2 or outline.shape[0] < 3:
-            raise ValueError(f"body: expected an (m, 2) polygon with m >= 3, got {outline.shape}")
+            raise InvalidInputError(
+                f"body: expected an (m, 2) polygon with m >= 3, got {outline.shape}"
+            )
     if bounds is None:
         pts = p if outline is None else np.vstack([p, outline])
         lo, hi = pts.min(axis=0), pts.max(axis=0)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from .contacts import point_velocity_matrix
 
@@ -81,7 +82,7 @@ def motion_cone(point: ArrayLike, normal: ArrayLike, mu: float, c: float) -> Mot
     """
     p, n = _checks.one_contact(point, normal)
     if p.shape != (2,):
-        raise ValueError(f"point: expected a planar (2,) point, got shape {p.shape}")
+        raise InvalidInputError(f"point: expected a planar (2,) point, got shape {p.shape}")
     m = float(_checks.friction(mu, 1)[0])
     cc = _checks.positive(c, "c")
     t = np.array([-n[1], n[0]])
@@ -110,7 +111,7 @@ def push(
     mc = motion_cone(point, normal, mu, c)
     v = _checks.as_float(pusher_velocity, "pusher_velocity")
     if v.shape != (2,):
-        raise ValueError(f"pusher_velocity: expected (2,), got shape {v.shape}")
+        raise InvalidInputError(f"pusher_velocity: expected (2,), got shape {v.shape}")
     n = mc.forces.mean(axis=0)  # the unit normal (the edges are n +- mu t)
     if float(n @ v) <= 0.0:
         return PushResult("breaking", np.zeros(3), np.zeros(2))
@@ -131,6 +132,8 @@ def push(
     j = 0 if ratio(v) > ratio(U[0]) else 1
     un = float(n @ U[j])
     if un <= 0.0:  # pragma: no cover - the limit-surface model keeps it positive for mu c ok
-        raise ValueError("pusher_velocity: the motion cone edge does not advance along the normal")
+        raise InvalidInputError(
+            "pusher_velocity: the motion cone edge does not advance along the normal"
+        )
     s = float(n @ v) / un
     return PushResult("sliding", s * mc.twists[j], mc.forces[j].copy())

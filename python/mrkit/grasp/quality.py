@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
 from . import _checks
 from ._lp import rank_and_null
 from .friction import primitive_wrenches
@@ -42,7 +43,7 @@ def epsilon_metric_wrenches(wrenches: ArrayLike) -> float:
 
     W = _checks.as_float(wrenches, "wrenches")
     if W.ndim != 2 or W.shape[0] < 1 or W.shape[1] < 2:
-        raise ValueError(
+        raise InvalidInputError(
             f"wrenches: expected (m, n) with n >= 2, one wrench per row, got {W.shape}"
         )
     if W.shape[0] <= W.shape[1] or rank_and_null(W)[0] < W.shape[1]:

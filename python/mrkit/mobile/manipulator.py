@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
 from ..chain import OpenChain
+from ..errors import InvalidInputError
 
 __all__ = ["FeedbackResult", "MobileManipulator", "feedback_control", "gain_matrix", "youbot"]
 
@@ -84,7 +85,7 @@ def gain_matrix(K: Any, name: str) -> Array:
     elif a.shape == (6,):
         a = np.diag(a)
     if a.shape != (6, 6):
-        raise ValueError(
+        raise InvalidInputError(
             f"{name}: expected a scalar, (6,) diagonal or (6, 6) gain, got shape {a.shape}"
         )
     return a
@@ -140,9 +141,9 @@ def feedback_control(
     )
     if robot is None:
         if config is not None:
-            raise ValueError("config: given without robot")
+            raise InvalidInputError("config: given without robot")
         return FeedbackResult(V, X_err, integ, V_d)
     if config is None:
-        raise ValueError("config: required with robot")
+        raise InvalidInputError("config: required with robot")
     u, dropped = robot.speeds(config, V, dt, pinv_tol, avoid_limits)
     return FeedbackResult(V, X_err, integ, V_d, u, tuple(dropped))

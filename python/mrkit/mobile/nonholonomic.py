@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
+from ..errors import InvalidInputError
 
 __all__ = [
     "canonical_lie_bracket",
@@ -42,9 +43,11 @@ def canonical_velocity(q: ArrayLike, u: ArrayLike) -> Array:
     q = np.asarray(q, dtype=float)
     u = np.asarray(u, dtype=float)
     if q.shape[-1:] != (3,) or u.shape[-1:] != (2,):
-        raise ValueError(f"q, u: expected (..., 3) and (..., 2), got {q.shape} and {u.shape}")
+        raise InvalidInputError(
+            f"q, u: expected (..., 3) and (..., 2), got {q.shape} and {u.shape}"
+        )
     if not (np.isfinite(q).all() and np.isfinite(u).all()):
-        raise ValueError("q, u: contain NaN or infinite entries")
+        raise InvalidInputError("q, u: contain NaN or infinite entries")
     phi, v, w = q[..., 0], u[..., 0], u[..., 1]
     return np.stack(np.broadcast_arrays(w, v * np.cos(phi), v * np.sin(phi)), axis=-1)
 
@@ -61,7 +64,7 @@ def diff_drive_to_canonical(
     [0.2, 0.4]
     """
     if not (radius > 0 and d > 0):
-        raise ValueError(f"radius, d: expected > 0, got {radius}, {d}")
+        raise InvalidInputError(f"radius, d: expected > 0, got {radius}, {d}")
     ul, ur = np.asarray(u_l, dtype=float), np.asarray(u_r, dtype=float)
     return 0.5 * radius * (ul + ur), 0.5 * radius * (ur - ul) / d
 
@@ -76,7 +79,7 @@ def car_to_canonical(wheelbase: float, v: ArrayLike, steer: ArrayLike) -> tuple[
     [1.0, 0.5]
     """
     if not wheelbase > 0:
-        raise ValueError(f"wheelbase: expected > 0, got {wheelbase}")
+        raise InvalidInputError(f"wheelbase: expected > 0, got {wheelbase}")
     v = np.asarray(v, dtype=float)
     return v, v * np.tan(np.asarray(steer, dtype=float)) / wheelbase
 
@@ -108,9 +111,9 @@ def lie_bracket(
     """
     q = np.asarray(q, dtype=float)
     if not np.isfinite(q).all():
-        raise ValueError("q: contains NaN or infinite entries")
+        raise InvalidInputError("q: contains NaN or infinite entries")
     if not h > 0:
-        raise ValueError(f"h: expected > 0, got {h}")
+        raise InvalidInputError(f"h: expected > 0, got {h}")
 
     def along(field: Callable[[Array], ArrayLike], w: Array) -> Array:
         diff = np.asarray(field(q + h * w), float) - np.asarray(field(q - h * w), float)

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import trajectory as tr
+from ..errors import InvalidInputError
 from .manipulator import MobileManipulator, feedback_control, youbot
 
 __all__ = [
@@ -110,11 +111,13 @@ def reference_trajectory(
     True
     """
     if not (dt > 0 and np.isfinite(dt)):
-        raise ValueError(f"dt: expected a finite value > 0, got {dt}")
+        raise InvalidInputError(f"dt: expected a finite value > 0, got {dt}")
     if gripper_time < 0.625:
-        raise ValueError(f"gripper_time: the gripper needs at least 0.625 s, got {gripper_time}")
+        raise InvalidInputError(
+            f"gripper_time: the gripper needs at least 0.625 s, got {gripper_time}"
+        )
     if method not in ("screw", "cartesian"):
-        raise ValueError(f"method: expected 'screw' or 'cartesian', got {method!r}")
+        raise InvalidInputError(f"method: expected 'screw' or 'cartesian', got {method!r}")
     fn = tr.screw_trajectory if method == "screw" else tr.cartesian_trajectory
     X0 = np.asarray(T_se_initial, float)
     Tsc_i, Tsc_f = np.asarray(T_sc_initial, float), np.asarray(T_sc_final, float)
@@ -211,7 +214,7 @@ def run(
     yb = robot if robot is not None else youbot()
     cfg = np.array(DEFAULT_CONFIG0 if config0 is None else config0, dtype=float)
     if cfg.shape != (yb.config_size,):
-        raise ValueError(f"config0: expected ({yb.config_size},), got {cfg.shape}")
+        raise InvalidInputError(f"config0: expected ({yb.config_size},), got {cfg.shape}")
     g, s = grasp if grasp is not None else grasp_poses()
     ref = reference_trajectory(
         T_se_initial, cube_pose(*cube_initial), cube_pose(*cube_final), g, s, dt=dt, method=method

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 
 __all__ = ["animate_base", "plot_base", "plot_car_path"]
 
@@ -160,14 +161,14 @@ def animate_base(
 
     traj = np.asarray(q_traj, dtype=float)
     if traj.ndim != 2 or traj.shape[1] != 3 or traj.shape[0] == 0 or not np.isfinite(traj).all():
-        raise ValueError(
+        raise InvalidInputError(
             f"q_traj: expected (N, 3) finite configurations (phi, x, y), got {traj.shape}"
         )
     if not (np.isfinite(fps) and fps > 0):
-        raise ValueError(f"fps: expected a positive number, got {fps}")
+        raise InvalidInputError(f"fps: expected a positive number, got {fps}")
     out = Path(path)
     if out.suffix.lower() != ".gif":
-        raise ValueError(f"path: expected a .gif file name, got {str(path)!r}")
+        raise InvalidInputError(f"path: expected a .gif file name, got {str(path)!r}")
     wheels = base.wheels
     size = float(np.abs(wheels[:, :2]).max() + 2 * wheels[:, 4].max())
     lo, hi = traj[:, 1:].min(axis=0) - 1.5 * size, traj[:, 1:].max(axis=0) + 1.5 * size

@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
+from ..errors import InvalidInputError
 
 __all__ = ["TrackingLog", "circle_reference", "simulate_tracking", "tracking_control"]
 
@@ -50,18 +51,18 @@ def tracking_control(
     """
     q, q_d = np.asarray(q, float), np.asarray(q_d, float)
     if q.shape != (3,) or q_d.shape != (3,):
-        raise ValueError(
+        raise InvalidInputError(
             f"q, q_d: expected (3,) configurations (phi, x, y), got {q.shape} and {q_d.shape}"
         )
     if not (np.isfinite(q).all() and np.isfinite(q_d).all() and np.isfinite([v_d, omega_d]).all()):
-        raise ValueError("q, q_d, v_d, omega_d: contain NaN or infinite entries")
+        raise InvalidInputError("q, q_d, v_d, omega_d: contain NaN or infinite entries")
     if not (k1 > 0 and k2 > 0 and k3 > 0):
-        raise ValueError(f"k1, k2, k3: expected > 0, got {k1}, {k2}, {k3}")
+        raise InvalidInputError(f"k1, k2, k3: expected > 0, got {k1}, {k2}, {k3}")
     c, s = np.cos(q_d[0]), np.sin(q_d[0])
     d = q - q_d
     phi_e = float(_wrap(d[0]))
     if abs(phi_e) >= np.pi / 2:
-        raise ValueError(
+        raise InvalidInputError(
             f"q: heading error {phi_e:.3f} rad is outside (-pi/2, pi/2), where the controller is defined"
         )
     x_e, y_e = c * d[1] + s * d[2], -s * d[1] + c * d[2]
@@ -83,7 +84,7 @@ def circle_reference(radius: float, speed: float, t: ArrayLike) -> tuple[Array, 
     ([[1.570796, 2.0, 0.0]], 0.5)
     """
     if not (radius > 0 and np.isfinite(speed)):
-        raise ValueError(f"radius: expected > 0, got {radius}")
+        raise InvalidInputError(f"radius: expected > 0, got {radius}")
     t = np.atleast_1d(np.asarray(t, float))
     a = speed / radius * t
     q = np.column_stack([a + np.pi / 2, radius * np.cos(a), radius * np.sin(a)])
@@ -127,9 +128,9 @@ def simulate_tracking(
     q_d, v_d, w_d = np.asarray(q_d, float), np.asarray(v_d, float), np.asarray(omega_d, float)
     N = t.size
     if t.ndim != 1 or N < 2 or not np.all(np.diff(t) > 0):
-        raise ValueError("t: expected increasing times, at least two")
+        raise InvalidInputError("t: expected increasing times, at least two")
     if q_d.shape != (N, 3) or v_d.shape != (N,) or w_d.shape != (N,):
-        raise ValueError(
+        raise InvalidInputError(
             f"q_d, v_d, omega_d: expected ({N}, 3), ({N},), ({N},), got {q_d.shape}, {v_d.shape}, {w_d.shape}"
         )
     q = np.empty((N, 3))

@@ -100,7 +100,7 @@ pub fn trapezoid_params(v: Option<f64>, a: Option<f64>, t: Option<f64>) -> Resul
             check_positive("v_max", v)?;
             check_positive("a_max", a)?;
             if v * v / a > 1.0 * (1.0 + 1e-12) {
-                return Err(MrError::invalid(
+                return Err(MrError::infeasible(
                     "v_max",
                     format!(
                         "the cruise velocity cannot be reached: v²/a = {} > 1 (the book's \
@@ -122,7 +122,7 @@ pub fn trapezoid_params(v: Option<f64>, a: Option<f64>, t: Option<f64>) -> Resul
             check_duration("T", t)?;
             let vt = v * t;
             if vt <= 1.0 {
-                return Err(MrError::invalid(
+                return Err(MrError::infeasible(
                     "v_max",
                     format!(
                         "v T = {vt} ≤ 1: even cruising at v the whole time does not reach s = 1"
@@ -130,7 +130,7 @@ pub fn trapezoid_params(v: Option<f64>, a: Option<f64>, t: Option<f64>) -> Resul
                 ));
             }
             if vt > 2.0 * (1.0 + 1e-12) {
-                return Err(MrError::invalid(
+                return Err(MrError::infeasible(
                     "v_max",
                     format!(
                         "v T = {vt} > 2: no trapezoid with cruise velocity v lasts T (the \
@@ -149,7 +149,7 @@ pub fn trapezoid_params(v: Option<f64>, a: Option<f64>, t: Option<f64>) -> Resul
             check_duration("T", t)?;
             let disc = a * a * t * t - 4.0 * a;
             if disc < -1e-12 * a * a * t * t {
-                return Err(MrError::invalid(
+                return Err(MrError::infeasible(
                     "a_max",
                     format!(
                         "a T² = {} < 4: the motion cannot be completed in T",

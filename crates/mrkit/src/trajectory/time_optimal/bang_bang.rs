@@ -266,7 +266,7 @@ pub(super) fn tangent_search<C: PathConstraints>(
         }
     }
     best.ok_or_else(|| {
-        MrError::invalid(
+        MrError::infeasible(
             "limits",
             format!(
                 "infeasible: at s = {s_lim:.4} no deceleration curve below the velocity limit \

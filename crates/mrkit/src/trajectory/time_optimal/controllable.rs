@@ -110,7 +110,7 @@ pub(super) fn greedy<C: PathConstraints>(
         x = if k + 1 == n { 0.0 } else { xn.max(0.0) };
         // One grid point at rest costs finite time; two in a row mean the robot cannot go on.
         if !(x > 0.0 || prev > 0.0) && k + 1 < n {
-            return Err(MrError::invalid(
+            return Err(MrError::infeasible(
                 "limits",
                 format!(
                     "infeasible: the robot cannot get past s = {:.4} (even accelerating as hard \

@@ -70,7 +70,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         let s = k as f64 / opts.grid as f64;
         let (xl, xh, _) = sv.xhi(s);
         if xl > xh || xh < 0.0 {
-            return Err(MrError::invalid(
+            return Err(MrError::infeasible(
                 "limits",
                 format!(
                     "infeasible: at s = {s:.4} no acceleration along the path satisfies the limits at any speed"
@@ -78,7 +78,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
             ));
         }
         if (k == 0 || k == opts.grid) && xl > 0.0 {
-            return Err(MrError::invalid(
+            return Err(MrError::infeasible(
                 "limits",
                 format!(
                     "infeasible: at s = {s} the limits cannot hold the robot at rest (for \
@@ -90,7 +90,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
 
     let (l0, u0) = sv.cone(0.0, 0.0);
     if u0 <= 0.0 || l0 > u0 {
-        return Err(MrError::invalid(
+        return Err(MrError::infeasible(
             "limits",
             format!(
                 "infeasible: the limits cannot hold the robot at rest at s = 0 and start it along \
@@ -103,7 +103,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
     // t = 0 and after t = T the robot stays there.
     for (se, (l, u)) in [(0.0, (l0, u0)), (1.0, sv.cone(1.0, 0.0))] {
         if l > 0.0 || u < 0.0 {
-            return Err(MrError::invalid(
+            return Err(MrError::infeasible(
                 "limits",
                 format!(
                     "infeasible: at s = {se} the limits cannot hold the robot at rest (the \
@@ -115,7 +115,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
     }
     let (l1, u1) = sv.cone(1.0, 0.0);
     if l1 >= 0.0 || l1 > u1 {
-        return Err(MrError::invalid(
+        return Err(MrError::infeasible(
             "limits",
             format!(
                 "infeasible: the limits cannot hold the robot at rest at s = 1 (minimum \
@@ -138,7 +138,7 @@ pub fn time_optimal<C: PathConstraints>(cons: &C, opts: Options) -> Result<TimeO
         let s = k as f64 * sv.h;
         let (xl, _, _) = sv.xhi(s);
         if kcurve.x[k] < xl * (1.0 - 1e-9) {
-            return Err(MrError::invalid(
+            return Err(MrError::infeasible(
                 "limits",
                 format!(
                     "infeasible: from s = {s:.4} on, the robot cannot both respect the limits \
