@@ -1,7 +1,6 @@
 """The Rust fast path of mrkit.control.simulate for the joint-space controllers (ComputedTorque,
 JointPID, PDGravity, JointVelocityPI) with an ``environment`` callable, against the Python
-callback path (``_force_callback=True``: the controllers' own ``__call__`` and one Rust
-integration call per sub-step), on the UR5 pushing on a spring-damper wall: same logs to 1e-9,
+callback path (their twins of ``tests/_control_oracle.py`` called back from the loop), on the UR5 pushing on a spring-damper wall: same logs to 1e-9,
 the environment called at the same instants with the same states, its exceptions unchanged."""
 
 from __future__ import annotations
@@ -12,6 +11,7 @@ import numpy as np
 import pytest
 
 import mrkit
+from _control_oracle import numpy_twin
 from mrkit.control import ComputedTorque, JointPID, JointVelocityPI, PDGravity, Reference, simulate
 
 simulate_module = importlib.import_module("mrkit.control.simulate")
@@ -91,7 +91,7 @@ def run_both(ur5, c, ref, **kw):
     env_f, calls_f = wall(ur5)
     env_s, calls_s = wall(ur5)
     fast = simulate(ur5, c, ref, DT, theta0=TH0, environment=env_f, **kw)
-    slow = simulate(ur5, c, ref, DT, theta0=TH0, environment=env_s, _force_callback=True, **kw)
+    slow = simulate(ur5, numpy_twin(c), ref, DT, theta0=TH0, environment=env_s, **kw)
     assert_same(fast, slow)
     assert_same_calls(calls_f, calls_s)
     return fast, calls_f
@@ -161,10 +161,16 @@ def test_fast_path_is_taken(ur5, wrong, ref, monkeypatch):
         log = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2)
         assert log.wrench is not None and len(calls) >= N
 
-    # a subclass of JointVelocityPI may override __call__: it takes the callback path
-    class Mine(JointVelocityPI):
+    # a subclass keeping the library's __call__ runs its core law in the loop; one overriding
+    # __call__ is called back
+    class Same(JointVelocityPI):
         pass
 
+    class Mine(JointVelocityPI):
+        def __call__(self, t, state, ref):
+            return super().__call__(t, state, ref)
+
+    simulate(ur5, Same(5.0, n=6), ref, DT, theta0=TH0)
     with pytest.raises(AssertionError, match="callback path"):
         simulate(ur5, Mine(5.0, n=6), ref, DT, theta0=TH0)
 
@@ -181,7 +187,7 @@ def test_joint_velocity_pi_matches_callback(ur5, ref, feedforward):
     ft = np.random.default_rng(1).normal(size=(N, 6))
     for kw in ({}, {"f_tip": ft}):
         a = simulate(ur5, c, ref, DT, theta0=TH0, **kw)
-        b = simulate(ur5, c, ref, DT, theta0=TH0, _force_callback=True, **kw)
+        b = simulate(ur5, numpy_twin(c), ref, DT, theta0=TH0, **kw)
         assert_same(a, b)
 
 
@@ -214,8 +220,8 @@ def test_subclass_overriding_call_takes_the_callback_path():
     assert np.all(log.tau == 0.0)
 
 
-@pytest.mark.parametrize("force_callback", [False, True])
-def test_velocity_control_that_overflows_stops_with_an_error(force_callback):
+@pytest.mark.parametrize("twin", [False, True])
+def test_velocity_control_that_overflows_stops_with_an_error(twin):
     # theta += dt u overflowing to inf at the last step is a divergence, not a result.
     ur5 = mrkit.robots.ur5()
     ref = Reference.joint(np.full((3, ur5.dof), 1.75e308), dt=1.0)
@@ -223,9 +229,8 @@ def test_velocity_control_that_overflows_stops_with_an_error(force_callback):
     with pytest.raises(RuntimeError, match="diverged at step 1 "):
         simulate(
             ur5,
-            JointVelocityPI(10.0, n=ur5.dof),
+            (numpy_twin if twin else lambda c: c)(JointVelocityPI(10.0, n=ur5.dof)),
             ref,
             1.0,
             theta0=np.full(ur5.dof, 1.7e308),
-            _force_callback=force_callback,
         )

@@ -1,6 +1,6 @@
-"""The Rust fast path of mrkit.control.simulate for the task-space, force, hybrid motion-force and
-impedance controllers against the Python callback path (the controllers' own ``__call__``, one
-Python call per step), on the UR5 with a 20%-wrong controller model: same commands, same logs,
+"""The core task-space, force, hybrid motion-force and impedance laws in the Rust loop of
+mrkit.control.simulate against their NumPy twins (``tests/_control_oracle.py``) called back from
+the same loop once per step, on the UR5 with a 20%-wrong controller model: same commands, same logs,
 to rounding; the environment callable is called at the same instants with the same states."""
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import mrkit
+from _control_oracle import numpy_twin
 from mrkit import se3
 from mrkit.control import (
     ForceControl,
@@ -77,7 +78,7 @@ def wall(ur5, k_env=1e4, b_env=300.0):
 
 def both(ur5, c, ref, **kw):
     fast = simulate(ur5, c, ref, DT, theta0=TH0, **kw)
-    slow = simulate(ur5, c, ref, DT, theta0=TH0, _force_callback=True, **kw)
+    slow = simulate(ur5, numpy_twin(c), ref, DT, theta0=TH0, **kw)
     return fast, slow
 
 
@@ -104,10 +105,16 @@ def test_fast_path_is_taken(ur5, wrong, monkeypatch):
     ):
         simulate(ur5, c, ref, DT, theta0=TH0)
 
-    # a subclass may override __call__: it takes the callback path
-    class Mine(TaskComputedTorque):
+    # a subclass keeping the library's __call__ runs the core law in the loop; one overriding
+    # __call__ is called back
+    class Same(TaskComputedTorque):
         pass
 
+    class Mine(TaskComputedTorque):
+        def __call__(self, t, state, ref):
+            return super().__call__(t, state, ref)
+
+    simulate(ur5, Same(wrong, 64, 1, 16), ref, DT, theta0=TH0)
     with pytest.raises(AssertionError, match="callback path"):
         simulate(ur5, Mine(wrong, 64, 1, 16), ref, DT, theta0=TH0)
 
@@ -153,7 +160,7 @@ def test_force_control_matches_callback_with_environment(ur5, wrong):
     fast = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2)
     fast_calls = list(calls)
     calls.clear()
-    slow = simulate(ur5, c, ref, DT, theta0=TH0, environment=env, substeps=2, _force_callback=True)
+    slow = simulate(ur5, numpy_twin(c), ref, DT, theta0=TH0, environment=env, substeps=2)
     assert_same(fast, slow)
     # the environment is called at the same instants, in the same order, with the same states
     assert len(fast_calls) == len(calls) == 3 * N
@@ -193,7 +200,7 @@ def test_impedance_matches_callback(ur5, wrong):
     c = Impedance(wrong, K, B)
     fast = simulate(ur5, c, ref, DT, theta0=TH0, f_tip=ft, substeps=3)
     fast_last = c.last_error.copy()
-    slow = simulate(ur5, c, ref, DT, theta0=TH0, f_tip=ft, substeps=3, _force_callback=True)
+    slow = simulate(ur5, numpy_twin(c), ref, DT, theta0=TH0, f_tip=ft, substeps=3)
     assert_same(fast, slow)
     assert np.abs(fast_last).max() > 1e-4
     np.testing.assert_allclose(fast_last, c.last_error, rtol=0, atol=ATOL)

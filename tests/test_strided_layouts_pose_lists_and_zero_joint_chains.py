@@ -24,6 +24,7 @@ from numpy.lib.stride_tricks import as_strided
 
 import mrkit
 import mrkit.modern_robotics as mr
+from _control_oracle import numpy_twin
 from mrkit import se3, so3
 from mrkit.control import (
     ForceControl,
@@ -452,7 +453,7 @@ def test_task_space_fast_path_with_zero_joints(make):
     n_steps = 5
     r = Reference(X=np.repeat(np.eye(4)[None], n_steps, 0), F=np.zeros((n_steps, 6)))
     fast = simulate(c, make(c), r, 1e-3, theta0=np.zeros(0))
-    slow = simulate(c, make(c), r, 1e-3, theta0=np.zeros(0), _force_callback=True)
+    slow = simulate(c, numpy_twin(make(c)), r, 1e-3, theta0=np.zeros(0))
     assert fast.tau.shape == slow.tau.shape == (n_steps, 0)
     assert fast.theta.shape == slow.theta.shape == (n_steps + 1, 0)
 
@@ -468,16 +469,14 @@ def test_task_space_singular_pose_and_massless_model_match_callback(ur5):
     # and the run is ill-conditioned, so only the first step is compared)
     c = TaskVelocityPI(ur5, 5.0)
     fast = simulate(ur5, c, Reference(X=X[:1]), 1e-3, theta0=th0)
-    slow = simulate(ur5, c, Reference(X=X[:1]), 1e-3, theta0=th0, _force_callback=True)
+    slow = simulate(ur5, numpy_twin(c), Reference(X=X[:1]), 1e-3, theta0=th0)
     np.testing.assert_allclose(fast.tau, slow.tau, rtol=0, atol=1e-9)
     for c in (TaskComputedTorque(ur5, 50.0, 1.0, 10.0), TaskComputedTorque(model, 50.0, 1.0, 10.0)):
         # from the singular pose the torques grow to ~1e6 and the two paths' pseudo-inverses
         # (LU / SVD switch here, LAPACK there) part ways by rounding after ~20 steps: compare 10
         for start, steps in ((th0, 10), (th0 + 0.2, 40)):
             fast = simulate(ur5, c, Reference(X=X[:steps]), 1e-3, theta0=start)
-            slow = simulate(
-                ur5, c, Reference(X=X[:steps]), 1e-3, theta0=start, _force_callback=True
-            )
+            slow = simulate(ur5, numpy_twin(c), Reference(X=X[:steps]), 1e-3, theta0=start)
             assert np.all(np.isfinite(fast.tau))
             scale = 1.0 + np.abs(slow.tau).max()
             np.testing.assert_allclose(fast.tau, slow.tau, rtol=0, atol=1e-10 * scale)

@@ -529,29 +529,57 @@ def simulate_joint_velocity(
     progress: Any = None,
     environment: Any = None,
 ) -> dict[str, NDArray[np.float64]]: ...
-def simulate_task_control(
+
+# ---- control_task.rs (the task-space laws and the one closed-loop entry) ----
+@_final
+class TaskControlLaw:
+    def __new__(
+        cls,
+        model: OpenChain,
+        law: str,
+        gains: dict[str, Any],
+        g: ArrayLike,
+        constraints: ArrayLike | None = None,
+        label: str | None = None,
+    ) -> Self: ...
+    def command(
+        self,
+        t: float,
+        theta: ArrayLike,
+        dtheta: ArrayLike,
+        wrench: ArrayLike | None = None,
+        X: ArrayLike | None = None,
+        V: ArrayLike | None = None,
+        dV: ArrayLike | None = None,
+        F: ArrayLike | None = None,
+    ) -> NDArray[np.float64]: ...
+    def reset(self) -> None: ...
+    @property
+    def last_error(self) -> NDArray[np.float64]: ...
+    @property
+    def is_velocity(self) -> bool: ...
+
+def hybrid_projection(Lam: ArrayLike, A: ArrayLike) -> NDArray[np.float64]: ...
+def simulate_control_loop(
     plant: OpenChain,
-    model: OpenChain,
-    controller: str,
-    gains: dict[str, Any],
+    controller: Any,
     theta0: ArrayLike,
     dtheta0: ArrayLike,
     dt: float,
     g: ArrayLike,
-    g_model: ArrayLike,
     X: ArrayLike | None = None,
     V: ArrayLike | None = None,
     dV: ArrayLike | None = None,
     F: ArrayLike | None = None,
     theta_d: ArrayLike | None = None,
     dtheta_d: ArrayLike | None = None,
-    constraints: ArrayLike | None = None,
     f_tip: ArrayLike | None = None,
     environment: Any = None,
     tau_limit: Any = None,
     method: str = "rk4",
     substeps: int = 1,
     progress: Any = None,
+    velocity: bool = False,
 ) -> dict[str, NDArray[np.float64]]: ...
 
 # ---- urdf.rs (URDF import and export) ----

@@ -66,9 +66,7 @@ fn read_allow_inf(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<(Vec<u
     let a = crate::convert::array(obj, name)?;
     let data = a.data_raw()?.into_owned();
     if data.iter().any(|x| x.is_nan()) {
-        return Err(value_error(format!(
-            "{name}: contains NaN entries"
-        )));
+        return Err(value_error(format!("{name}: contains NaN entries")));
     }
     Ok((a.shape(), data))
 }

@@ -6,10 +6,7 @@
 use std::cell::RefCell;
 use std::sync::Mutex;
 
-use mrkit::control::{
-    self, ClosedLoop, Gains, IntegralRule, JointController, TaskController, TaskLaw, TaskLoop,
-    TaskReference,
-};
+use mrkit::control::{self, ClosedLoop, Gains, IntegralRule, JointController};
 use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::model::LinkInertias;
 use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
@@ -25,14 +22,14 @@ thread_local! {
     static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
 }
 
-fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
+pub(crate) fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
     let a = array(obj, name)?;
     let d = a.exact(&[3], "a (3,) gravity vector")?;
     Ok(Vector3::new(d[0], d[1], d[2]))
 }
 
 /// A joint vector of exactly n entries.
-fn jvec(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
+pub(crate) fn jvec(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     Ok(a.exact(&[n], &format!("({n},) joint values"))?.into_owned())
 }
@@ -68,7 +65,11 @@ fn gains(
 }
 
 /// N × width rows, returned with N.
-fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(usize, Vec<f64>)> {
+pub(crate) fn rows(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    width: usize,
+) -> PyResult<(usize, Vec<f64>)> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != width {
@@ -83,7 +84,7 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(u
     Ok((s[0], a.data()?.into_owned()))
 }
 
-fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
+pub(crate) fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
     if got != want {
         return Err(arg_error(
             name,
@@ -117,7 +118,7 @@ fn same_length_rows<const K: usize>(
 }
 
 /// Optional torque limits: a scalar (shared by the n joints) or (n,) (checked by the core).
-fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
+pub(crate) fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
     obj.map(|l| {
         let v = gain(l, "tau_limit", n)?;
         Ok(if v.len() == 1 { vec![v[0]; n] } else { v })
@@ -126,7 +127,7 @@ fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>
 }
 
 /// The logs every simulation returns: θ, θ̇ ((N + 1) × n) and the applied command (N × n).
-fn log_dict<'py>(
+pub(crate) fn log_dict<'py>(
     py: Python<'py>,
     steps: usize,
     n: usize,
@@ -156,15 +157,19 @@ fn joint_log_dict(py: Python<'_>, log: control::SimulationLog) -> PyResult<Bound
 
 /// The Python callables a simulation calls from its Rust loop: a progress callback and the
 /// environment `(t, theta, dtheta) -> (6,)`.
-struct Callbacks {
+pub(crate) struct Callbacks {
     progress: Option<Py<PyAny>>,
     environment: Option<Py<PyAny>>,
-    /// An exception raised by the environment, re-raised as it is after the loop stops.
-    env_err: Mutex<Option<PyErr>>,
+    /// An exception raised by a Python callback (the environment, a controller), re-raised as
+    /// it is after the loop stops.
+    pub(crate) env_err: Mutex<Option<PyErr>>,
 }
 
 impl Callbacks {
-    fn new(progress: Option<Bound<'_, PyAny>>, environment: Option<Bound<'_, PyAny>>) -> Self {
+    pub(crate) fn new(
+        progress: Option<Bound<'_, PyAny>>,
+        environment: Option<Bound<'_, PyAny>>,
+    ) -> Self {
         Callbacks {
             progress: progress.map(Bound::unbind),
             environment: environment.map(Bound::unbind),
@@ -208,8 +213,8 @@ impl Callbacks {
 
     /// `sim(progress, environment)` with the GIL released (re-acquired for each callback); an
     /// exception of the environment propagates unchanged, a core error is mapped by `to_py`.
-    fn run<T: Send>(
-        self,
+    pub(crate) fn run<T: Send>(
+        &self,
         py: Python<'_>,
         sim: impl FnOnce(
             Option<&mut dyn FnMut(usize)>,
@@ -232,7 +237,7 @@ impl Callbacks {
             };
             sim(prog, envf)
         });
-        if let Some(err) = self.env_err.into_inner().ok().flatten() {
+        if let Some(err) = self.env_err.lock().ok().and_then(|mut slot| slot.take()) {
             return Err(err);
         }
         out.map_err(to_py)
@@ -644,34 +649,8 @@ fn simulate_joint_velocity<'py>(
     joint_log_dict(py, log)
 }
 
-/// A task-space gain: a scalar, (6,) (diagonal) or (6, 6), as a 6 × 6 matrix.
-fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
-    let a = array(obj, name)?;
-    let s = a.shape();
-    let d = a.data()?;
-    match s.as_slice() {
-        [] => Ok(Matrix6::from_diagonal_element(d[0])),
-        [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
-        [6, 6] => Ok(Matrix6::from_row_slice(&d)),
-        _ => Err(arg_error(
-            name,
-            format!(
-                "expected a scalar, (6,) or (6, 6) gains, got {}",
-                fmt_shape(&s)
-            ),
-        )),
-    }
-}
-
-fn gain_item(gains: &Bound<'_, PyDict>, key: &'static str) -> PyResult<Matrix6<f64>> {
-    match gains.get_item(key)? {
-        Some(v) => gain6(&v, key),
-        None => Err(arg_error("gains", format!("missing the gain {key:?}"))),
-    }
-}
-
 /// Optional N × width rows (checked against N).
-fn opt_rows(
+pub(crate) fn opt_rows(
     obj: Option<&Bound<'_, PyAny>>,
     name: &'static str,
     width: usize,
@@ -686,185 +665,11 @@ fn opt_rows(
     Ok(Some(d))
 }
 
-/// Closed-loop simulation under a core task-space controller (`controller` one of
-/// "velocity_pi", "computed_torque", "force", "hybrid", "impedance"; `gains` a dict of the
-/// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
-/// the loop (with the GIL) at each control step and before each integration sub-step.
-#[pyfunction]
-// `controller`, `method`, `substeps`: as in `simulate_joint_control`.
-#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=None, substeps=None, progress=None),
-    text_signature = "(plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=\"rk4\", substeps=1, progress=None)")]
-#[allow(non_snake_case, clippy::too_many_arguments)]
-fn simulate_task_control<'py>(
-    py: Python<'py>,
-    plant: PyRef<'py, PyOpenChain>,
-    model: PyRef<'py, PyOpenChain>,
-    controller: &Bound<'py, PyAny>,
-    gains: &Bound<'py, PyDict>,
-    theta0: &Bound<'py, PyAny>,
-    dtheta0: &Bound<'py, PyAny>,
-    dt: f64,
-    g: &Bound<'py, PyAny>,
-    g_model: &Bound<'py, PyAny>,
-    X: Option<&Bound<'py, PyAny>>,
-    V: Option<&Bound<'py, PyAny>>,
-    dV: Option<&Bound<'py, PyAny>>,
-    F: Option<&Bound<'py, PyAny>>,
-    theta_d: Option<&Bound<'py, PyAny>>,
-    dtheta_d: Option<&Bound<'py, PyAny>>,
-    constraints: Option<&Bound<'py, PyAny>>,
-    f_tip: Option<&Bound<'py, PyAny>>,
-    environment: Option<Bound<'py, PyAny>>,
-    tau_limit: Option<&Bound<'py, PyAny>>,
-    method: Option<&Bound<'py, PyAny>>,
-    substeps: Option<&Bound<'py, PyAny>>,
-    progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
-    let controller = text(controller, "controller")?;
-    let law = match controller.as_str() {
-        "velocity_pi" => TaskLaw::VelocityPi {
-            kp: gain_item(gains, "kp")?,
-            ki: gain_item(gains, "ki")?,
-        },
-        "computed_torque" => TaskLaw::ComputedTorque {
-            kp: gain_item(gains, "kp")?,
-            ki: gain_item(gains, "ki")?,
-            kd: gain_item(gains, "kd")?,
-        },
-        "force" => TaskLaw::Force {
-            kfp: gain_item(gains, "kfp")?,
-            kfi: gain_item(gains, "kfi")?,
-            kv: gain_item(gains, "kv")?,
-        },
-        "hybrid" => {
-            let c = constraints.ok_or_else(|| {
-                arg_error("constraints", "hybrid control needs the constraint rows")
-            })?;
-            let a = array(c, "constraints")?;
-            let s = a.shape();
-            if s.len() != 2 || s[1] != 6 {
-                return Err(arg_error(
-                    "constraints",
-                    format!("expected (k, 6) rows, got {}", fmt_shape(&s)),
-                ));
-            }
-            let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
-            TaskLaw::Hybrid {
-                a: am,
-                k,
-                kp: gain_item(gains, "kp")?,
-                ki: gain_item(gains, "ki")?,
-                kd: gain_item(gains, "kd")?,
-                kfp: gain_item(gains, "kfp")?,
-                kfi: gain_item(gains, "kfi")?,
-            }
-        }
-        "impedance" => TaskLaw::Impedance {
-            stiffness: gain_item(gains, "stiffness")?,
-            damping: gain_item(gains, "damping")?,
-        },
-        other => {
-            return Err(arg_error(
-                "controller",
-                format!(
-                    "unknown task-space controller {other:?}; choose 'velocity_pi', \
-                 'computed_torque', 'force', 'hybrid' or 'impedance'"
-                ),
-            ));
-        }
-    };
-    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
-    let n = plant.inner.dof();
-    let th0 = jvec(theta0, "theta0", n)?;
-    let dth0 = jvec(dtheta0, "dtheta0", n)?;
-    let mut steps: Option<usize> = None;
-    let x = match X {
-        Some(o) => {
-            let a = array(o, "X")?;
-            let s = a.shape();
-            if s.len() != 3 || s[1] != 4 || s[2] != 4 {
-                return Err(arg_error(
-                    "X",
-                    format!("expected (N, 4, 4) transforms, got {}", fmt_shape(&s)),
-                ));
-            }
-            steps = Some(s[0]);
-            Some(a.data()?.into_owned())
-        }
-        None => None,
-    };
-    let v = opt_rows(V, "V", 6, &mut steps)?;
-    let dv = opt_rows(dV, "dV", 6, &mut steps)?;
-    let f = opt_rows(F, "F", 6, &mut steps)?;
-    let td = opt_rows(theta_d, "theta_d", n, &mut steps)?;
-    let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
-    let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
-    let Some(steps) = steps else {
-        return Err(arg_error(
-            "reference",
-            "give at least one of X, F or theta_d",
-        ));
-    };
-    let lim = limits(tau_limit, n)?;
-    let reference = TaskReference {
-        steps,
-        x: x.as_deref(),
-        v: v.as_deref(),
-        dv: dv.as_deref(),
-        f: f.as_deref(),
-        theta: td.as_deref(),
-        dtheta: dtd.as_deref(),
-    };
-    let cl = TaskLoop {
-        plant: &plant.inner,
-        g: vec3(g, "g")?,
-        tau_limit: lim.as_deref(),
-        dt,
-        substeps,
-        method: m,
-    };
-    let ctrl = TaskController {
-        law,
-        model: &model.inner,
-        g: vec3(g_model, "g_model")?,
-    };
-    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
-        control::simulate_task_control(
-            &cl,
-            &ctrl,
-            &reference,
-            &th0,
-            &dth0,
-            ft.as_deref(),
-            env,
-            prog,
-        )
-    })?;
-    let d = log_dict(py, steps, n, log.theta, log.dtheta, log.tau)?;
-    d.set_item(
-        "error",
-        new_array(py, log.error, &[steps, log.error_width])?,
-    )?;
-    if let Some(de) = log.derror {
-        d.set_item("derror", new_array(py, de, &[steps, n])?)?;
-    }
-    if let Some(w) = log.wrench {
-        d.set_item("wrench", new_array(py, w, &[steps, 6])?)?;
-    }
-    d.set_item(
-        "last_error",
-        new_array(py, log.last_error.as_slice().to_vec(), &[6])?,
-    )?;
-    Ok(d)
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_mr_computed_torque, m)?)?;
     m.add_function(wrap_pyfunction!(_mr_simulate_control, m)?)?;
     m.add_function(wrap_pyfunction!(control_joint, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_control, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_velocity, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_task_control, m)?)?;
     Ok(())
 }

@@ -13,6 +13,7 @@ mod batch;
 mod chain;
 mod closed_chains;
 mod control;
+mod control_task;
 mod convert;
 mod derivatives;
 mod dynamics;
@@ -37,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     derivatives::register(m)?;
     trajectory::register(m)?;
     control::register(m)?;
+    control_task::register(m)?;
     urdf::register(m)?;
     closed_chains::register(m)?;
     mobile::register(m)?;

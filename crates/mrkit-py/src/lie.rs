@@ -971,8 +971,7 @@ fn mr_normalize<'py>(
     // Written straight into a new NumPy array: no intermediate Rust buffer.
     let arr = empty(py, a.dims())?;
     // SAFETY: fresh C-contiguous array of the input's shape, not shared yet.
-    let o = unsafe { arr.as_slice_mut() }
-        .map_err(|_| internal("new array not contiguous"))?;
+    let o = unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))?;
     for (o, x) in o.iter_mut().zip(d.iter()) {
         *o = x / n;
     }

@@ -743,9 +743,7 @@ fn motion_cone_rows<'py>(
     let mut rr = Vec::with_capacity(r.len());
     for row in &r {
         if row.len() != 5 {
-            return Err(value_error(
-                "rows: expected (k, 5) rows (a, b, c, lo, hi)",
-            ));
+            return Err(value_error("rows: expected (k, 5) rows (a, b, c, lo, hi)"));
         }
         rr.push(Row {
             a: row[0],
@@ -900,10 +898,10 @@ fn pose_list<'py>(
 ) -> PyResult<Bound<'py, PyList>> {
     let len = ffi::Py_ssize_t::try_from(n)
         .map_err(|_| memory_error(format!("N = {n} poses do not fit in memory")))?;
-    let mut buf =
-        take_buffer(n.checked_mul(16).ok_or_else(|| {
-            memory_error(format!("N = {n} poses do not fit in memory"))
-        })?)?;
+    let mut buf = take_buffer(
+        n.checked_mul(16)
+            .ok_or_else(|| memory_error(format!("N = {n} poses do not fit in memory")))?,
+    )?;
     fill(&mut buf);
     // The heap block stays where it is when the Vec moves into the capsule.
     let base = buf.as_mut_ptr();

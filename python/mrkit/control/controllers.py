@@ -13,9 +13,13 @@ Joint space (section 11.3-11.4):
 * :class:`JointPID` -- ``tau = Kp e + Ki int e + Kd de`` (eq. 11.32);
 * :class:`PDGravity` -- ``tau = Kp e + Ki int e + Kd de + g~(theta)`` (eq. 11.38);
 * :class:`ComputedTorque` -- ``tau = M~(theta)(ddtheta_d + Kp e + Ki int e + Kd de) + h~``
-  (eq. 11.35). These four run entirely in Rust inside :func:`mrkit.control.simulate` (also with
-  an ``environment``), as do the task-space, force, hybrid and impedance controllers below
-  (``mrkit::control::task_space`` reproduces their ``__call__`` term by term).
+  (eq. 11.35).
+
+Each law exists once, in the Rust core (``mrkit::control``): these classes check and hold the
+gains and call the core law, one step at a time from ``__call__`` or, inside
+:func:`mrkit.control.simulate`, for the whole run in the Rust plant loop. A subclass that
+overrides ``__call__``, or any callable ``(t, state, ref) -> command``, runs in the same loop as
+a callback, once per control step.
 
 Task space (sections 11.3.2, 11.4.4; end-effector frame {b}, twists (omega, v), body frame):
 
@@ -38,8 +42,8 @@ as ``f_tip`` everywhere in mrkit):
   (section 11.7, stiffness control without a force sensor).
 
 Gains are scalars, one value per coordinate, or (for task-space and force controllers) a
-symmetric positive-semidefinite matrix; a wrong shape or a negative gain raises ``ValueError``
-naming the gain.
+symmetric positive-semidefinite matrix; a wrong shape or a negative gain raises
+:class:`mrkit.InvalidInputError` naming the gain.
 """
 
 from __future__ import annotations
@@ -50,12 +54,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _args, _core, se3
+from .. import _args, _core
 from ..errors import InvalidInputError
 
 _F = NDArray[np.float64]
 
 __all__ = [
+    "LoopSettings",
     "State",
     "ReferenceSample",
     "Controller",
@@ -106,10 +111,6 @@ def check_gain(name: str, k: Any, n: int, *, matrix: bool = False) -> _F:
         return a
     want = f"a scalar, ({n},)" + (f" or ({n}, {n})" if matrix else "")
     raise InvalidInputError(f"{name}: expected {want} gains, got shape {a.shape}")
-
-
-def _apply(k: _F, x: _F) -> _F:
-    return k @ x if k.ndim == 2 else k * x
 
 
 def _model(model: Any, name: str = "model") -> Any:
@@ -176,10 +177,42 @@ def _need(ref: ReferenceSample, name: str, who: str) -> _F:
     return np.asarray(v, dtype=float)
 
 
+def _core_law(call: Any) -> Any:
+    """Mark a ``__call__`` that evaluates a core law: :func:`mrkit.control.simulate` then runs
+    the law in the Rust plant loop (``Controller._simulate``). A subclass overriding
+    ``__call__`` loses the mark, and its own ``__call__`` is called back from the loop."""
+    call._mrkit_core_law = True
+    return call
+
+
+@dataclass
+class LoopSettings:
+    """What :func:`mrkit.control.simulate` hands a controller's ``_simulate``: the plant, the
+    reference, the checked run settings and the progress callback."""
+
+    plant: Any
+    reference: Any
+    dt: float
+    theta0: _F
+    dtheta0: _F
+    g: _F
+    f_tip: _F | None
+    environment: Any
+    tau_limit: _F | None
+    method: str
+    substeps: int
+    progress: Any
+
+
 class Controller:
     """Base class: ``output``, ``reset()``, integrator bookkeeping."""
 
     output = "torque"
+
+    def _simulate(self, run: LoopSettings) -> dict[str, Any] | None:
+        """The whole run in Rust as a dict of logs, or None when this controller and reference
+        need the callback path."""
+        return None
 
     def __init__(self) -> None:
         self._eint: _F | None = None
@@ -230,6 +263,7 @@ class JointVelocityPI(Controller):
         self.ki = check_gain("Ki", ki, n)
         self.feedforward = _args.boolean("feedforward", feedforward)
 
+    @_core_law
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
         t = _inputs(t, state, ref)
         e = _need(ref, "theta", "JointVelocityPI") - state.theta
@@ -237,6 +271,26 @@ class JointVelocityPI(Controller):
         if self.feedforward and ref.dtheta is not None:
             u = u + ref.dtheta
         return np.asarray(u, dtype=float)
+
+    def _simulate(self, run: LoopSettings) -> dict[str, Any] | None:
+        ref = run.reference
+        if ref.theta is None or self.n != run.plant.dof:
+            return None
+        return dict(
+            _core.simulate_joint_velocity(
+                self.kp,
+                self.ki,
+                run.theta0,
+                run.dtheta0,
+                ref.theta,
+                ref.dtheta,
+                run.dt,
+                feedforward=bool(self.feedforward),
+                f_tip=run.f_tip,
+                progress=run.progress,
+                environment=run.environment,
+            )
+        )
 
 
 class _JointTorque(Controller):
@@ -251,6 +305,7 @@ class _JointTorque(Controller):
         self.kd = check_gain("Kd", kd, n)
         self.g = _vec3(g, "g")
 
+    @_core_law
     def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
         t = _inputs(t, state, ref)
         td = _need(ref, "theta", type(self).__name__)
@@ -271,6 +326,35 @@ class _JointTorque(Controller):
             self.ki,
             self.kd,
             self.g,
+        )
+
+    def _simulate(self, run: LoopSettings) -> dict[str, Any] | None:
+        ref = run.reference
+        if ref.theta is None:
+            return None
+        return dict(
+            _core.simulate_joint_control(
+                run.plant,
+                self.model,
+                self.kind,
+                self.kp,
+                self.ki,
+                self.kd,
+                run.theta0,
+                run.dtheta0,
+                ref.theta,
+                ref.dtheta,
+                ref.ddtheta,
+                run.dt,
+                run.g,
+                self.g,
+                f_tip=run.f_tip,
+                tau_limit=run.tau_limit,
+                method=run.method,
+                substeps=run.substeps,
+                progress=run.progress,
+                environment=run.environment,
+            )
         )
 
 
@@ -331,29 +415,79 @@ class ComputedTorque(_JointTorque):
 # task space
 
 
-def _x_err(X: _F, Xd: _F) -> tuple[_F, _F]:
-    """(X_err, X^-1 X_d) with [X_err] = log(X^-1 X_d) (eq. 11.16), a body twist (omega, v)."""
-    Xbd = se3.inverse(X) @ Xd
-    return np.asarray(se3.log(Xbd), dtype=float), Xbd
+class _TaskLaw(Controller):
+    """A holder of a core task-space law (``_core.TaskControlLaw``): the gains, the model, its
+    gravity and the integrators live in the core object."""
+
+    _law: Any
+
+    def _hold(self, model: Any, law: str, gains: dict[str, _F], g: _F, A: Any = None) -> None:
+        self._law = _core.TaskControlLaw(
+            model, law, gains, g, constraints=A, label=type(self).__name__
+        )
+
+    def reset(self) -> None:
+        """Clear the integral terms and the last error."""
+        super().reset()
+        self._law.reset()
+
+    @property
+    def last_error(self) -> _F:
+        """The configuration error X_err (6,) of the last call (of the controller's model)."""
+        return np.asarray(self._law.last_error)
+
+    @_core_law
+    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
+        t = _inputs(t, state, ref)
+        return np.asarray(
+            self._law.command(
+                t, state.theta, state.dtheta, state.wrench, ref.X, ref.V, ref.dV, ref.F
+            )
+        )
+
+    def _simulate(self, run: LoopSettings) -> dict[str, Any] | None:
+        ref = run.reference
+        self.reset()
+        return dict(
+            _core.simulate_control_loop(
+                run.plant,
+                self._law,
+                run.theta0,
+                run.dtheta0,
+                run.dt,
+                run.g,
+                X=ref.X,
+                V=ref.V,
+                dV=ref.dV,
+                F=ref.F,
+                theta_d=ref.theta,
+                dtheta_d=ref.dtheta,
+                f_tip=run.f_tip,
+                environment=run.environment,
+                tau_limit=run.tau_limit,
+                method=run.method,
+                substeps=run.substeps,
+                progress=run.progress,
+            )
+        )
 
 
-def _dj_dtheta(J: _F, dtheta: _F) -> _F:
-    """dJ_b/dt dtheta, exactly: with dJ_bi/dtheta_j = [ad_{J_bi}] J_bj for j > i (and 0 for
-    j <= i), dJ_b/dt dtheta = sum_i [ad_{J_bi dtheta_i}] sum_{j>i} J_bj dtheta_j."""
-    cols = (J * dtheta).T  # (n, 6): J_bi dtheta_i
-    after = np.zeros_like(cols)
-    acc = np.zeros(6)
-    for i in range(cols.shape[0] - 1, -1, -1):
-        after[i] = acc
-        acc = acc + cols[i]
-    return np.asarray(np.sum(se3.bracket(cols, after), axis=0), dtype=float)
-
-
-class TaskVelocityPI(Controller):
+class TaskVelocityPI(_TaskLaw):
     """Task-space velocity control (eq. 11.16; the mobile-manipulation project's feedback):
     ``V_b = [Ad_{X^-1 X_d}] V_d + Kp X_err + Ki int X_err``, commanded as ``dtheta = J_b^+ V_b``.
 
     ``reference.X`` is X_d (4, 4) and ``reference.V`` (optional) the body twist of X_d.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> arm = mrkit.robots.ur5()
+    >>> c = TaskVelocityPI(arm, kp=2.0)
+    >>> th = np.full(6, 0.3)
+    >>> Xd = arm.fk(th) @ mrkit.se3.exp([0, 0, 0, 0.01, 0, 0])     # 1 cm along x of {b}
+    >>> dth = c(0.0, State(th, np.zeros(6)), ReferenceSample(X=Xd))
+    >>> np.round(arm.jacobian_body(th) @ dth, 12) + 0.0           # V_b = Kp X_err
+    array([0.  , 0.  , 0.  , 0.02, 0.  , 0.  ])
     """
 
     output = "velocity"
@@ -365,61 +499,14 @@ class TaskVelocityPI(Controller):
         self.chain = chain
         self.kp = check_gain("Kp", kp, 6, matrix=True)
         self.ki = check_gain("Ki", ki, 6, matrix=True)
-        self.last_error: _F = np.zeros(6)
-
-    def twist(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        """The commanded end-effector body twist V_b."""
-        t = _inputs(t, state, ref)
-        X = self.chain.fk(state.theta)
-        xe, Xbd = _x_err(X, _need(ref, "X", "TaskVelocityPI"))
-        self.last_error = xe
-        v = _apply(self.kp, xe) + _apply(self.ki, self._integral(t, xe))
-        if ref.V is not None:
-            v = v + se3.adjoint(Xbd) @ np.asarray(ref.V, dtype=float)
-        return np.asarray(v, dtype=float)
-
-    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        t = _inputs(t, state, ref)
-        v = self.twist(t, state, ref)
-        return np.asarray(np.linalg.pinv(self.chain.jacobian_body(state.theta)) @ v, dtype=float)
+        self._hold(chain, "velocity_pi", {"kp": self.kp, "ki": self.ki}, np.array(_G))
 
 
-class _TaskTorque(Controller):
+class _TaskTorque(_TaskLaw):
     def __init__(self, model: Any, g: ArrayLike) -> None:
         super().__init__()
         self.model = _model(model)
         self.g = _vec3(g, "g")
-        self.last_error: _F = np.zeros(6)
-
-    def _terms(self, state: State) -> tuple[_F, _F, _F, _F]:
-        """(J_b, Lambda, h = c + g, dJ dtheta) of the model at the state."""
-        th, dth = state.theta, state.dtheta
-        J = self.model.jacobian_body(th)
-        Mm = self.model.mass_matrix(th)
-        Lam = np.linalg.pinv(J @ np.linalg.solve(Mm, J.T))
-        h = self.model.rnea(th, dth, np.zeros_like(th), g=self.g)
-        return J, Lam, h, _dj_dtheta(J, dth)
-
-    def _motion(
-        self, t: float, state: State, ref: ReferenceSample, kp: _F, ki: _F, kd: _F, who: str
-    ) -> tuple[_F, _F, _F, _F]:
-        """(a, X_err, V_err, X^-1 X_d): the commanded body acceleration of eq. 11.37."""
-        X = self.model.fk(state.theta)
-        xe, Xbd = _x_err(X, _need(ref, "X", who))
-        Ad = se3.adjoint(Xbd)
-        Vd = Ad @ np.asarray(ref.V, dtype=float) if ref.V is not None else np.zeros(6)
-        V = self.model.jacobian_body(state.theta) @ state.dtheta
-        ve = Vd - V
-        a = _apply(kp, xe) + _apply(ki, self._integral(t, xe)) + _apply(kd, ve)
-        if ref.dV is not None:
-            # with Y = X^-1 X_d: dY/dt Y^-1 = [Ad_Y V_d] - [V], so
-            # d/dt([Ad_Y] V_d) = [Ad_Y] dV_d + [ad_{Ad_Y V_d - V}] Ad_Y V_d
-            #                  = [Ad_Y] dV_d - [ad_V] [Ad_Y] V_d
-            a = a + Ad @ np.asarray(ref.dV, dtype=float) - se3.ad(V) @ Vd
-        elif ref.V is not None:
-            a = a - se3.ad(V) @ Vd
-        self.last_error = xe
-        return a, xe, ve, Xbd
 
 
 class TaskComputedTorque(_TaskTorque):
@@ -432,15 +519,12 @@ class TaskComputedTorque(_TaskTorque):
         self.kp = check_gain("Kp", kp, 6, matrix=True)
         self.ki = check_gain("Ki", ki, 6, matrix=True)
         self.kd = check_gain("Kd", kd, 6, matrix=True)
-
-    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        t = _inputs(t, state, ref)
-        J, Lam, h, djdq = self._terms(state)
-        a, *_ = self._motion(t, state, ref, self.kp, self.ki, self.kd, "TaskComputedTorque")
-        return np.asarray(J.T @ (Lam @ (a - djdq)) + h, dtype=float)
+        self._hold(
+            self.model, "computed_torque", {"kp": self.kp, "ki": self.ki, "kd": self.kd}, self.g
+        )
 
 
-class ForceControl(Controller):
+class ForceControl(_TaskTorque):
     """Force control with gravity compensation (eq. 11.50):
     ``tau = g~(theta) + J_b^T (F_d + Kfp F_e + Kfi int F_e)``, ``F_e = F_d - F`` with F the
     measured wrench the end-effector applies to the environment (``state.wrench``), in {b}.
@@ -449,22 +533,11 @@ class ForceControl(Controller):
     def __init__(
         self, model: Any, kfp: Any, kfi: Any = 0.0, kv: Any = 0.0, g: ArrayLike = _G
     ) -> None:
-        super().__init__()
-        self.model = _model(model)
+        super().__init__(model, g)
         self.kfp = check_gain("Kfp", kfp, 6, matrix=True)
         self.kfi = check_gain("Kfi", kfi, 6, matrix=True)
         self.kv = check_gain("Kv", kv, 6, matrix=True)
-        self.g = _vec3(g, "g")
-
-    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        t = _inputs(t, state, ref)
-        Fd = _need(ref, "F", "ForceControl")
-        F = state.wrench if state.wrench is not None else np.zeros(6)
-        fe = Fd - F
-        J = self.model.jacobian_body(state.theta)
-        cmd = Fd + _apply(self.kfp, fe) + _apply(self.kfi, self._integral(t, fe))
-        cmd = cmd - _apply(self.kv, J @ state.dtheta)
-        return np.asarray(self.model.gravity_forces(state.theta, g=self.g) + J.T @ cmd, dtype=float)
+        self._hold(self.model, "force", {"kfp": self.kfp, "kfi": self.kfi, "kv": self.kv}, self.g)
 
 
 class HybridMotionForce(_TaskTorque):
@@ -509,38 +582,13 @@ class HybridMotionForce(_TaskTorque):
         self.kd = check_gain("Kd", kd, 6, matrix=True)
         self.kfp = check_gain("Kfp", kfp, 6, matrix=True)
         self.kfi = check_gain("Kfi", kfi, 6, matrix=True)
-        self._fint: _F | None = None
+        gains = {"kp": self.kp, "ki": self.ki, "kd": self.kd, "kfp": self.kfp, "kfi": self.kfi}
+        self._hold(self.model, "hybrid", gains, self.g, A)
 
-    def reset(self) -> None:
-        super().reset()
-        self._fint = None
-
-    def projection(self, Lam: _F) -> _F:
-        """P(theta) = I - A^T (A Lambda^-1 A^T)^-1 A Lambda^-1 (eq. 11.63)."""
-        A = self.A
-        Li = np.linalg.inv(Lam)
-        return np.asarray(np.eye(6) - A.T @ np.linalg.solve(A @ Li @ A.T, A @ Li), dtype=float)
-
-    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        t = _inputs(t, state, ref)
-        J, Lam, h, djdq = self._terms(state)
-        P = self.projection(Lam)
-        if ref.X is not None:
-            a, *_ = self._motion(t, state, ref, self.kp, self.ki, self.kd, "HybridMotionForce")
-        else:
-            a = -_apply(self.kd, J @ state.dtheta)
-        Fd = ref.F if ref.F is not None else np.zeros(6)
-        F = state.wrench if state.wrench is not None else np.zeros(6)
-        fe = Fd - F
-        if self._fint is None:
-            self._fint = np.zeros(6)
-            self._f_last = (t, fe)
-        else:
-            t0, f0 = self._f_last
-            self._fint = self._fint + (t - t0) * f0
-            self._f_last = (t, fe)
-        fcmd = Fd + _apply(self.kfp, fe) + _apply(self.kfi, self._fint)
-        return np.asarray(J.T @ (P @ (Lam @ (a - djdq)) + (np.eye(6) - P) @ fcmd) + h, dtype=float)
+    def projection(self, Lam: ArrayLike) -> _F:
+        """P(theta) = I - A^T (A Lambda^-1 A^T)^-1 A Lambda^-1 (eq. 11.63) for the task-space
+        mass matrix ``Lam`` (6, 6): the core's projection."""
+        return np.asarray(_core.hybrid_projection(Lam, self.A))
 
 
 class Impedance(_TaskTorque):
@@ -555,11 +603,4 @@ class Impedance(_TaskTorque):
         super().__init__(model, g)
         self.K = check_gain("stiffness", stiffness, 6, matrix=True)
         self.B = check_gain("damping", damping, 6, matrix=True)
-
-    def __call__(self, t: float, state: State, ref: ReferenceSample) -> _F:
-        t = _inputs(t, state, ref)
-        J, Lam, h, djdq = self._terms(state)
-        z = np.zeros(6)
-        a, xe, ve, _ = self._motion(t, state, ref, z, z, z, "Impedance")
-        f = Lam @ (a - djdq) + _apply(self.K, xe) + _apply(self.B, ve)
-        return np.asarray(J.T @ f + h, dtype=float)
+        self._hold(self.model, "impedance", {"stiffness": self.K, "damping": self.B}, self.g)

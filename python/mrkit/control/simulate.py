@@ -1,29 +1,23 @@
 """Closed-loop simulation of an :class:`~mrkit.OpenChain` under a controller (chapter 11).
 
 :func:`simulate` runs the true robot (``chain``, gravity ``g``) under a controller whose model
-(``controller.model``) may differ from it. Two paths:
+(``controller.model``) may differ from it. The loop (measured wrench, command, saturation,
+integration, logs) always runs in Rust (``mrkit::control::simulate``), in one Python call:
 
-* **fast (Rust)**: one Python call per simulation (controller, saturation, integral terms and
-  integrator in one Rust loop) for
+* a controller of :mod:`mrkit.control` whose ``__call__`` is the library's (the class itself or
+  a subclass that does not override it) runs its core law in the loop: the joint torque laws
+  and :class:`~mrkit.control.JointVelocityPI` with a joint reference, the task-space, force,
+  hybrid and impedance laws with any reference (their integrators continue from the
+  controller's state: :func:`simulate` resets the controller first);
+* any other controller -- a subclass overriding ``__call__``, or any callable
+  ``controller(t, state, ref) -> command`` -- is called back from the loop once per control step
+  with a :class:`~mrkit.control.State` and a :class:`~mrkit.control.ReferenceSample`, as
+  ``environment`` is (tens of microseconds per step instead of a few).
 
-  - :class:`~mrkit.control.ComputedTorque`, :class:`~mrkit.control.JointPID` and
-    :class:`~mrkit.control.PDGravity` (and subclasses) and :class:`~mrkit.control.JointVelocityPI`
-    (exactly this class) with a joint reference, with or without ``environment``;
-  - :class:`~mrkit.control.TaskVelocityPI`, :class:`~mrkit.control.TaskComputedTorque`,
-    :class:`~mrkit.control.ForceControl`, :class:`~mrkit.control.HybridMotionForce` and
-    :class:`~mrkit.control.Impedance` (exactly these classes, not subclasses, which may override
-    ``__call__``), with or without ``environment``.
-
-  The environment is then called from the Rust loop, with the same arguments and at the same
-  instants as the callback path calls it (once at each control step for the measured wrench,
-  logged in ``SimulationLog.wrench``, and before each integration sub-step of a torque
-  controller); an exception it raises propagates unchanged. The core reproduces the Python
-  control laws term by term (``mrkit::control::task_space``), so both paths agree to rounding;
-  a fast run sets a task controller's ``last_error`` but not the integrators (they stay reset);
-* **callback (Python)**: any other controller -- subclasses, or any callable
-  ``controller(t, state, ref) -> command`` -- is called from Python once per control step and
-  the robot is integrated by one Rust call per step (slower: tens of microseconds per step
-  instead of a few).
+The environment is called from the loop at the same instants on both paths (once at each
+control step for the measured wrench, logged in ``SimulationLog.wrench``, and before each
+integration sub-step of a torque controller); an exception it or a controller raises
+propagates unchanged.
 
 Controllers with ``output == "velocity"`` (joint or task velocity control) command joint rates
 directly (the kinematic model of section 11.3: theta_{k+1} = theta_k + dt u_k).
@@ -40,21 +34,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
-from ..errors import InvalidInputError, NumericalError
-from .controllers import (
-    ComputedTorque,
-    ForceControl,
-    HybridMotionForce,
-    Impedance,
-    JointPID,
-    JointVelocityPI,
-    PDGravity,
-    ReferenceSample,
-    State,
-    TaskComputedTorque,
-    TaskVelocityPI,
-    _x_err,
-)
+from ..errors import InvalidInputError
+from .controllers import Controller, LoopSettings, ReferenceSample, State
 
 _F = NDArray[np.float64]
 
@@ -246,7 +227,6 @@ def simulate(
     method: str = "rk4",
     substeps: int = 1,
     progress: bool | None = None,
-    _force_callback: bool = False,
 ) -> SimulationLog:
     """Simulate ``chain`` (the true robot) under ``controller`` along ``reference``.
 
@@ -269,8 +249,6 @@ def simulate(
     substeps : integration steps per control step.
     progress : show a tqdm bar (default: for runs of 2000 steps or more when stderr is a
         terminal).
-    _force_callback : private: run a library controller through the Python callback path
-        (for tests comparing the two paths).
 
     Examples
     --------
@@ -325,167 +303,29 @@ def simulate(
             raise InvalidInputError(f"tau_limit: limits must be positive (inf for none), got {lim}")
     t = np.arange(N + 1, dtype=np.float64) * dt
     bar = _progress_bar(progress, N)
+    run = LoopSettings(
+        chain, reference, dt, th0, dth0, gv, ft, environment, lim, method, substeps, _reporter(bar)
+    )
     try:
-        joint = reference.theta is not None and not _force_callback
-        # Exact classes only: a subclass may override __call__, which the Rust loop would ignore.
-        if joint and type(controller) in (ComputedTorque, JointPID, PDGravity):
-            return _simulate_fast(
-                chain,
-                controller,
-                reference,
-                dt,
-                th0,
-                dth0,
-                gv,
-                ft,
-                environment,
-                lim,
-                method,
-                int(substeps),
-                bar,
-                t,
-            )
-        if joint and type(controller) is JointVelocityPI and controller.n == n:
-            return _simulate_joint_velocity(
-                controller, reference, dt, th0, dth0, ft, environment, bar, t
-            )
-        if type(controller) in _TASK_LAWS and not _force_callback:
-            return _simulate_task(
-                chain,
-                controller,
-                reference,
-                dt,
-                th0,
-                dth0,
-                gv,
-                ft,
-                environment,
-                lim,
-                method,
-                int(substeps),
-                bar,
-                t,
-            )
-        return _simulate_callback(
-            chain,
-            controller,
-            reference,
-            dt,
-            th0,
-            dth0,
-            gv,
-            ft,
-            environment,
-            lim,
-            method,
-            int(substeps),
-            bar,
-            t,
-        )
+        d = None
+        if isinstance(controller, Controller) and getattr(
+            type(controller).__call__, "_mrkit_core_law", False
+        ):
+            d = controller._simulate(run)
+        if d is None:
+            d = _simulate_callback(controller, run)
     finally:
         if bar is not None:
             bar.close()
-
-
-def _joint_rows(ref: Reference) -> tuple[_F, _F, _F]:
-    """theta_d, dtheta_d, ddtheta_d of a joint reference (``__post_init__`` fills both
-    derivatives whenever theta is given)."""
-    assert ref.theta is not None and ref.dtheta is not None and ref.ddtheta is not None
-    return ref.theta, ref.dtheta, ref.ddtheta
-
-
-def _simulate_fast(
-    chain: Any,
-    c: Any,
-    ref: Reference,
-    dt: float,
-    th0: _F,
-    dth0: _F,
-    g: _F,
-    ft: _F | None,
-    env: Any,
-    lim: _F | None,
-    method: str,
-    substeps: int,
-    bar: Any,
-    t: _F,
-) -> SimulationLog:
-    """The joint torque controllers in one Rust call (``_core.simulate_joint_control``)."""
-    th_d, dth_d, ddth_d = _joint_rows(ref)
-    d = _core.simulate_joint_control(
-        chain,
-        c.model,
-        c.kind,
-        c.kp,
-        c.ki,
-        c.kd,
-        th0,
-        dth0,
-        th_d,
-        dth_d,
-        ddth_d,
-        dt,
-        g,
-        c.g,
-        f_tip=ft,
-        tau_limit=lim,
-        method=method,
-        substeps=substeps,
-        progress=_reporter(bar),
-        environment=env,
-    )
     return SimulationLog(
         t=t,
         theta=d["theta"],
         dtheta=d["dtheta"],
         tau=d["tau"],
         error=d["error"],
-        derror=d["derror"],
+        derror=d.get("derror"),
         wrench=d.get("wrench"),
     )
-
-
-def _simulate_joint_velocity(
-    c: Any, ref: Reference, dt: float, th0: _F, dth0: _F, ft: _F | None, env: Any, bar: Any, t: _F
-) -> SimulationLog:
-    """:class:`~mrkit.control.JointVelocityPI` in one Rust call
-    (``_core.simulate_joint_velocity``)."""
-    th_d, dth_d, _ = _joint_rows(ref)
-    d = _core.simulate_joint_velocity(
-        c.kp,
-        c.ki,
-        th0,
-        dth0,
-        th_d,
-        dth_d,
-        dt,
-        feedforward=bool(c.feedforward),
-        f_tip=ft,
-        progress=_reporter(bar),
-        environment=env,
-    )
-    return SimulationLog(
-        t=t,
-        theta=d["theta"],
-        dtheta=d["dtheta"],
-        tau=d["tau"],
-        error=d["error"],
-        derror=d["derror"],
-        wrench=d.get("wrench"),
-    )
-
-
-_TASK_LAWS: dict[type, tuple[str, tuple[tuple[str, str], ...]]] = {
-    # class: (core law, ((core gain name, attribute), ...))
-    TaskVelocityPI: ("velocity_pi", (("kp", "kp"), ("ki", "ki"))),
-    TaskComputedTorque: ("computed_torque", (("kp", "kp"), ("ki", "ki"), ("kd", "kd"))),
-    ForceControl: ("force", (("kfp", "kfp"), ("kfi", "kfi"), ("kv", "kv"))),
-    HybridMotionForce: (
-        "hybrid",
-        (("kp", "kp"), ("ki", "ki"), ("kd", "kd"), ("kfp", "kfp"), ("kfi", "kfi")),
-    ),
-    Impedance: ("impedance", (("stiffness", "K"), ("damping", "B"))),
-}
 
 
 def _reporter(bar: Any) -> Callable[[int], None] | None:
@@ -500,148 +340,36 @@ def _reporter(bar: Any) -> Callable[[int], None] | None:
     return report
 
 
-def _simulate_task(
-    chain: Any,
-    c: Any,
-    ref: Reference,
-    dt: float,
-    th0: _F,
-    dth0: _F,
-    g: _F,
-    ft: _F | None,
-    env: Any,
-    lim: _F | None,
-    method: str,
-    substeps: int,
-    bar: Any,
-    t: _F,
-) -> SimulationLog:
-    """The task-space laws in one Rust call (``_core.simulate_task_control``)."""
-    law, names = _TASK_LAWS[type(c)]
+def _simulate_callback(c: Any, run: LoopSettings) -> dict[str, Any]:
+    """Any controller, called back from the Rust plant loop once per control step with a
+    :class:`State` and the reference's :class:`ReferenceSample` (``_core.simulate_control_loop``)."""
+    ref = run.reference
     if hasattr(c, "reset"):
         c.reset()
-    gains = {key: getattr(c, attr) for key, attr in names}
-    model = c.chain if isinstance(c, TaskVelocityPI) else c.model
-    g_model = getattr(c, "g", g)
-    d = _core.simulate_task_control(
-        chain,
-        model,
-        law,
-        gains,
-        th0,
-        dth0,
-        dt,
-        g,
-        g_model,
-        X=ref.X,
-        V=ref.V,
-        dV=ref.dV,
-        F=ref.F,
-        theta_d=ref.theta,
-        dtheta_d=ref.dtheta,
-        constraints=getattr(c, "A", None),
-        f_tip=ft,
-        environment=env,
-        tau_limit=lim,
-        method=method,
-        substeps=substeps,
-        progress=_reporter(bar),
-    )
-    if hasattr(c, "last_error"):
-        c.last_error = d["last_error"]
-    return SimulationLog(
-        t=t,
-        theta=d["theta"],
-        dtheta=d["dtheta"],
-        tau=d["tau"],
-        error=d["error"],
-        derror=d.get("derror"),
-        wrench=d.get("wrench"),
-    )
 
+    def command(k: int, t: float, theta: _F, dtheta: _F, wrench: _F | None) -> Any:
+        return c(t, State(theta, dtheta, wrench), ref.sample(k))
 
-def _simulate_callback(
-    chain: Any,
-    c: Any,
-    ref: Reference,
-    dt: float,
-    th0: _F,
-    dth0: _F,
-    g: _F,
-    ft: _F | None,
-    env: Any,
-    lim: _F | None,
-    method: str,
-    substeps: int,
-    bar: Any,
-    t: _F,
-) -> SimulationLog:
-    n = th0.shape[0]
-    N = len(ref)
-    if hasattr(c, "reset"):
-        c.reset()
-    velocity = getattr(c, "output", "torque") == "velocity"
-    theta = np.empty((N + 1, n))
-    dtheta = np.empty((N + 1, n))
-    tau = np.empty((N, n))
-    task = ref.theta is None and ref.X is not None
-    err = np.empty((N, 6 if task else n)) if (task or ref.theta is not None) else np.empty((N, 0))
-    derr = np.empty((N, n)) if ref.theta is not None else None
-    wrench = np.zeros((N, 6)) if (ft is not None or env is not None) else None
-    th, dth = th0.copy(), dth0.copy()
-    theta[0], dtheta[0] = th, dth
-    h = dt / substeps
-    w = np.zeros(6)
-    for k in range(N):
-        tk = k * dt
-        rk = ref.sample(k)
-        if env is not None:
-            w = np.asarray(env(tk, th, dth), dtype=float)
-        elif ft is not None:
-            w = ft[k]
-        state = State(th.copy(), dth.copy(), w.copy() if wrench is not None else None)
-        u = np.asarray(c(tk, state, rk), dtype=float)
-        if u.shape != (n,) or not np.all(np.isfinite(u)):
-            raise InvalidInputError(
-                f"controller: returned {u!r} at t = {tk}; expected ({n},) finite values"
-            )
-        if ref.theta is not None:
-            err[k] = rk.theta - th  # type: ignore[operator]
-            derr[k] = rk.dtheta - dth  # type: ignore[index, operator]
-        elif task:
-            err[k] = _x_err(chain.fk(th), rk.X)[0]  # type: ignore[arg-type]
-        if velocity:
-            tau[k] = u
-            with np.errstate(over="ignore", invalid="ignore"):  # reported just below
-                th = th + dt * u
-            dth = u
-            if not np.all(np.isfinite(th)):
-                raise NumericalError(
-                    f"closed-loop simulation diverged at step {k + 1} of {N} "
-                    f"(t = {tk + dt:.6f} s): the joint values became non-finite"
-                )
-        else:
-            if lim is not None:
-                u = np.clip(u, -lim, lim)
-            tau[k] = u
-            if env is None:
-                fk = None if ft is None else ft[k][None]
-                ths, dths = chain.simulate(
-                    th, dth, u[None], dt, method=method, substeps=substeps, g=g, f_tip=fk
-                )
-                th, dth = ths[-1], dths[-1]
-            else:
-                for s in range(substeps):
-                    ws = np.asarray(env(tk + s * h, th, dth), dtype=float)
-                    ths, dths = chain.simulate(
-                        th, dth, u[None], h, method=method, g=g, f_tip=ws[None]
-                    )
-                    th, dth = ths[-1], dths[-1]
-        if wrench is not None:
-            wrench[k] = w
-        theta[k + 1], dtheta[k + 1] = th, dth
-        if bar is not None:
-            bar.update(1)
-    return SimulationLog(
-        t=t, theta=theta, dtheta=dtheta, tau=tau, error=err, derror=derr, wrench=wrench
+    return dict(
+        _core.simulate_control_loop(
+            run.plant,
+            command,
+            run.theta0,
+            run.dtheta0,
+            run.dt,
+            run.g,
+            X=ref.X,
+            V=ref.V,
+            dV=ref.dV,
+            F=ref.F,
+            theta_d=ref.theta,
+            dtheta_d=ref.dtheta,
+            f_tip=run.f_tip,
+            environment=run.environment,
+            tau_limit=run.tau_limit,
+            method=run.method,
+            substeps=run.substeps,
+            progress=run.progress,
+            velocity=getattr(c, "output", "torque") == "velocity",
+        )
     )

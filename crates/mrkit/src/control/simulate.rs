@@ -10,19 +10,23 @@
 //! table or from an environment callback `(t, θ, θ̇) -> F`.
 //!
 //! The plant side of the loop (measuring the wrench, saturating, integrating, logging) is
-//! [`run_plant_loop`], shared with the task-space simulation of [`super::task_space`].
+//! [`run_plant_loop`], shared by the joint-space loop ([`simulate_control`]), the task-space
+//! laws of [`super::task_space`] and controllers called back from the loop
+//! ([`simulate_task_control`] with a [`LoopController`]).
 //!
 //! The integral of the joint error follows an [`IntegralRule`]: the ordinary left Riemann sum,
 //! or the reference's accumulation reproduced exactly for the drop-in.
 
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix4, Vector3, Vector6};
 
 use super::computed_torque::{Gains, JointController, control_unchecked};
-use super::task_space::Environment;
+use super::task_space::{TaskController, TaskSample, TaskState, TaskWorkspace, x_err};
 use crate::dynamics::integrate::{StepScratch, check_work, log_buffer, step};
 use crate::dynamics::{Integrator, Workspace, check_call};
 use crate::error::{MrError, Result};
-use crate::model::LinkInertias;
+use crate::kinematics::fk::fk_space_unchecked;
+use crate::lie::se3;
+use crate::model::{LinkInertias, OpenChain};
 
 /// How ∫θ_e is accumulated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -568,6 +572,318 @@ pub(crate) fn check_loop_settings(
         }
     }
     Ok(())
+}
+
+// ------------------------------------------------------------------------------------------
+// Task-space laws and callback controllers (sections 11.3, 11.5-11.7)
+
+/// The reference of a task-space run, N samples: X_d (N × 16, each 4 × 4 row-major), V_d,
+/// V̇_d, F_d (N × 6), each optional, and an optional joint part θ_d, θ̇_d (N × n) used only for
+/// the logged error.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TaskReference<'a> {
+    pub steps: usize,
+    pub x: Option<&'a [f64]>,
+    pub v: Option<&'a [f64]>,
+    pub dv: Option<&'a [f64]>,
+    pub f: Option<&'a [f64]>,
+    pub theta: Option<&'a [f64]>,
+    pub dtheta: Option<&'a [f64]>,
+}
+
+impl TaskReference<'_> {
+    /// Sample k.
+    pub fn sample(&self, k: usize) -> TaskSample {
+        let six = |a: Option<&[f64]>| a.map(|d| Vector6::from_column_slice(&d[k * 6..k * 6 + 6]));
+        TaskSample {
+            x: self
+                .x
+                .map(|d| Matrix4::from_row_slice(&d[k * 16..k * 16 + 16])),
+            v: six(self.v),
+            dv: six(self.dv),
+            f: six(self.f),
+        }
+    }
+}
+
+/// The logs of a task-space run with N steps and n joints, row-major.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TaskSimulationLog {
+    pub steps: usize,
+    pub n: usize,
+    /// θ, θ̇ at t_0..t_N: (N + 1) × n.
+    pub theta: Vec<f64>,
+    pub dtheta: Vec<f64>,
+    /// The applied command (saturated torques or joint rates): N × n.
+    pub tau: Vec<f64>,
+    /// The logged error, N × `error_width`: θ_d − θ (width n) with a joint reference, else
+    /// X_e of the plant's pose (width 6) with an X reference, else empty.
+    pub error: Vec<f64>,
+    pub error_width: usize,
+    /// θ̇_d − θ̇ (N × n) with a joint reference.
+    pub derror: Option<Vec<f64>>,
+    /// The measured tip wrench per step (N × 6) when `f_tip` or an environment was given.
+    pub wrench: Option<Vec<f64>>,
+}
+
+/// The settings of a task-space closed loop.
+#[derive(Debug, Clone, Copy)]
+pub struct TaskLoop<'a> {
+    /// The true robot.
+    pub plant: &'a OpenChain,
+    /// The true gravity.
+    pub g: Vector3<f64>,
+    /// The controller's gravity (checked with the plant's).
+    pub g_model: Vector3<f64>,
+    pub tau_limit: Option<&'a [f64]>,
+    pub dt: f64,
+    pub substeps: usize,
+    pub method: Integrator,
+}
+
+/// The environment: `(t, θ, θ̇) -> F`, the wrench the end-effector applies to it (in {b}).
+pub type Environment<'e> = dyn FnMut(f64, &[f64], &[f64]) -> Result<Vector6<f64>> + 'e;
+
+/// [`check_rows`] of an optional reference part.
+fn check_part_rows(name: &str, data: Option<&[f64]>, width: usize, rows: usize) -> Result<()> {
+    match data {
+        Some(d) => check_rows(name, d, width, rows, "values"),
+        None => Ok(()),
+    }
+}
+
+/// The controller of a closed loop run by [`simulate_task_control`]: a core task-space law with
+/// its memory ([`TaskRun`]), or a command computed elsewhere ([`CallbackController`]: a user's
+/// Python controller called back from the loop, as the environment is).
+pub trait LoopController {
+    /// Whether the command is joint rates (the kinematic plant θ_{k+1} = θ_k + dt u_k) rather
+    /// than torques.
+    fn is_velocity(&self) -> bool;
+    /// Check the controller against an n-joint plant before the run.
+    fn check(&self, n: usize) -> Result<()>;
+    /// The command at step k (time t) for the measured state and wrench, into `out`.
+    #[allow(clippy::too_many_arguments)]
+    fn command(
+        &mut self,
+        k: usize,
+        t: f64,
+        theta: &[f64],
+        dtheta: &[f64],
+        wrench: Option<&Vector6<f64>>,
+        r: &TaskSample,
+        out: &mut [f64],
+    ) -> Result<()>;
+}
+
+/// A core task-space law in the loop: the controller, its integrators (carried on from call to
+/// call, so a run continues a controller's memory as its Python holder does) and its buffers.
+pub struct TaskRun<'a> {
+    pub ctrl: &'a TaskController<'a>,
+    pub state: &'a mut TaskState,
+    ws: TaskWorkspace,
+}
+
+impl<'a> TaskRun<'a> {
+    pub fn new(ctrl: &'a TaskController<'a>, state: &'a mut TaskState) -> Self {
+        let ws = TaskWorkspace::new(ctrl.model.dof());
+        TaskRun { ctrl, state, ws }
+    }
+}
+
+impl LoopController for TaskRun<'_> {
+    fn is_velocity(&self) -> bool {
+        self.ctrl.law.is_velocity()
+    }
+    fn check(&self, n: usize) -> Result<()> {
+        if self.ctrl.model.dof() != n {
+            return Err(MrError::invalid(
+                "model",
+                format!("has {} joints but the plant has {n}", self.ctrl.model.dof()),
+            ));
+        }
+        if !self.is_velocity() {
+            self.ctrl.model.require_inertias()?;
+        }
+        Ok(())
+    }
+    fn command(
+        &mut self,
+        _k: usize,
+        t: f64,
+        theta: &[f64],
+        dtheta: &[f64],
+        wrench: Option<&Vector6<f64>>,
+        r: &TaskSample,
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.ctrl
+            .command(self.state, &mut self.ws, t, theta, dtheta, wrench, r, out)
+    }
+}
+
+/// A command computed by a closure `(k, t, θ, θ̇, wrench, out)` (the sample's reference is the
+/// caller's to read).
+pub struct CallbackController<F> {
+    pub velocity: bool,
+    pub command: F,
+}
+
+impl<F> LoopController for CallbackController<F>
+where
+    F: FnMut(usize, f64, &[f64], &[f64], Option<&Vector6<f64>>, &mut [f64]) -> Result<()>,
+{
+    fn is_velocity(&self) -> bool {
+        self.velocity
+    }
+    fn check(&self, _n: usize) -> Result<()> {
+        Ok(())
+    }
+    fn command(
+        &mut self,
+        k: usize,
+        t: f64,
+        theta: &[f64],
+        dtheta: &[f64],
+        wrench: Option<&Vector6<f64>>,
+        _r: &TaskSample,
+        out: &mut [f64],
+    ) -> Result<()> {
+        (self.command)(k, t, theta, dtheta, wrench, out)
+    }
+}
+
+/// Simulate the plant under a controller given by its command at each step (a task-space law,
+/// or any command through [`CallbackController`]): at t_k = k dt the wrench is measured
+/// (`environment(t_k, θ, θ̇)`, else `f_tip` row k, else none), the controller computes u_k, the
+/// logged error is taken at (θ_k, θ̇_k); a velocity command then sets θ ← θ + dt u, θ̇ ← u; a
+/// torque command is clipped to ±`tau_limit` and the plant integrated in `substeps` steps of
+/// h = dt / substeps under the tip wrench `f_tip` row k, or, with an environment, under
+/// `environment(t_k + s h, θ, θ̇)` evaluated before each sub-step s. The plant side is
+/// [`run_plant_loop`], shared with the joint-space loop.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_task_control(
+    cl: &TaskLoop<'_>,
+    ctrl: &mut dyn LoopController,
+    reference: &TaskReference<'_>,
+    theta0: &[f64],
+    dtheta0: &[f64],
+    f_tip: Option<&[f64]>,
+    environment: Option<&mut Environment<'_>>,
+    progress: Option<&mut dyn FnMut(usize)>,
+) -> Result<TaskSimulationLog> {
+    let n = cl.plant.dof();
+    cl.plant.check_joint_vector("theta0", theta0)?;
+    cl.plant.check_joint_vector("dtheta0", dtheta0)?;
+    ctrl.check(n)?;
+    let velocity = ctrl.is_velocity();
+    let mut ws_plant = Workspace::new(n);
+    let plant_li = if velocity {
+        None
+    } else {
+        let li = cl.plant.require_inertias()?;
+        check_call(li, &mut ws_plant, &[("theta0", theta0)])?;
+        Some(li)
+    };
+    check_loop_settings(
+        n,
+        cl.dt,
+        cl.substeps,
+        "substeps",
+        &[cl.g, cl.g_model],
+        cl.tau_limit,
+    )?;
+    let steps = reference.steps;
+    check_part_rows("X", reference.x, 16, steps)?;
+    check_part_rows("V", reference.v, 6, steps)?;
+    check_part_rows("dV", reference.dv, 6, steps)?;
+    check_part_rows("F", reference.f, 6, steps)?;
+    check_part_rows("theta", reference.theta, n, steps)?;
+    check_part_rows("dtheta", reference.dtheta, n, steps)?;
+    check_part_rows("f_tip", f_tip, 6, steps)?;
+    if reference.theta.is_some() != reference.dtheta.is_some() {
+        return Err(MrError::invalid(
+            "reference",
+            "give both theta and dtheta for the joint part",
+        ));
+    }
+    if let Some(x) = reference.x {
+        for k in 0..steps {
+            se3::check(&Matrix4::from_row_slice(&x[k * 16..k * 16 + 16]), "X")?;
+        }
+    }
+    let joint = reference.theta.is_some();
+    let task = !joint && reference.x.is_some();
+    let width = if joint {
+        n
+    } else if task {
+        6
+    } else {
+        0
+    };
+    let mut error = vec![0.0; steps * width];
+    let mut derror = if joint {
+        Some(vec![0.0; steps * n])
+    } else {
+        None
+    };
+    let pl = PlantLoop {
+        plant: plant_li,
+        g: cl.g,
+        tau_limit: cl.tau_limit,
+        dt: cl.dt,
+        substeps: cl.substeps,
+        method: cl.method,
+    };
+    let command = |k: usize,
+                   tk: f64,
+                   th: &[f64],
+                   dth: &[f64],
+                   w: Option<&Vector6<f64>>,
+                   u: &mut [f64]|
+     -> Result<()> {
+        let r = reference.sample(k);
+        ctrl.command(k, tk, th, dth, w, &r, u)?;
+        if u.iter().any(|x| !x.is_finite()) {
+            return Err(MrError::invalid(
+                "controller",
+                format!("returned a non-finite command at t = {tk}"),
+            ));
+        }
+        if let (Some(td), Some(dtd), Some(de)) =
+            (reference.theta, reference.dtheta, derror.as_mut())
+        {
+            for i in 0..n {
+                error[k * n + i] = td[k * n + i] - th[i];
+                de[k * n + i] = dtd[k * n + i] - dth[i];
+            }
+        } else if let (true, Some(xd)) = (task, r.x) {
+            let (xe, _) = x_err(&fk_space_unchecked(cl.plant, th), &xd)?;
+            error[k * 6..k * 6 + 6].copy_from_slice(xe.as_slice());
+        }
+        Ok(())
+    };
+    let run = run_plant_loop(
+        &pl,
+        &mut ws_plant,
+        theta0,
+        dtheta0,
+        steps,
+        f_tip,
+        environment,
+        progress,
+        command,
+    )?;
+    Ok(TaskSimulationLog {
+        steps,
+        n,
+        theta: run.theta,
+        dtheta: run.dtheta,
+        tau: run.tau,
+        error,
+        error_width: width,
+        derror,
+        wrench: run.wrench,
+    })
 }
 
 #[cfg(test)]

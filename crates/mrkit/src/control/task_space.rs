@@ -1,5 +1,5 @@
-//! Task-space, force, hybrid motion-force and impedance control (book sections 11.3, 11.5-11.7)
-//! and their closed-loop simulation.
+//! Task-space, force, hybrid motion-force and impedance control laws (book sections 11.3,
+//! 11.5-11.7); their closed-loop simulation is [`super::simulate::simulate_task_control`].
 //!
 //! Everything is in the end-effector frame {b} of the controller's *kinematic* model (`fk`,
 //! body Jacobian J_b of [`crate::kinematics`]); twists (ω, v), wrenches (m, f); F is the wrench
@@ -20,11 +20,12 @@
 //! ```
 //!
 //! with Λ̃ = (J_b M̃⁻¹ J_bᵀ)⁺, h̃ = c̃ + g̃ from the controller's model (which may differ from
-//! the plant), a_ff the feedforward part of a (no gains) and J̇_b θ̇ by a central difference of
-//! J_b along θ̇ (step 1e-6 / ‖θ̇‖). These are exactly the laws of the Python controllers in
-//! `mrkit.control.controllers`, term by term and in the same order of operations, so the fast
-//! simulation path reproduces the Python callback path to rounding. Integral terms are the left
-//! Riemann sum over the call times (`∫e` at t_k = Σ_{j<k} e_j (t_{j+1} − t_j)).
+//! the plant), a_ff the feedforward part of a (no gains) and J̇_b θ̇ in closed form,
+//! Σ_i [ad_{J_bi θ̇_i}] Σ_{j>i} J_bj θ̇_j (differentiating eq. 5.18; see `dj_dtheta`). These laws
+//! exist once: `mrkit.control`'s Python classes hold them ([`TaskLaw`], with their integrators
+//! in a [`TaskState`]) and call them, one step at a time or inside the Rust plant loop.
+//! Integral terms are the left Riemann sum over the call times
+//! (`∫e` at t_k = Σ_{j<k} e_j (t_{j+1} − t_j)).
 //!
 //! A [`TaskWorkspace`] holds every buffer, so a control step does not allocate (except the
 //! pseudo-inverse of J_b for the velocity law on chains with more than six joints). The
@@ -33,10 +34,9 @@
 
 use nalgebra::{DMatrix, Matrix4, Matrix6, Vector3, Vector6};
 
-use super::simulate::{PlantLoop, check_loop_settings, run_plant_loop};
 use crate::dynamics::crba::crba_unchecked;
 use crate::dynamics::rnea::rnea_unchecked;
-use crate::dynamics::{Integrator, Workspace, ad_mul, check_call};
+use crate::dynamics::{Workspace, ad_mul};
 use crate::error::{MrError, Result};
 use crate::kinematics::fk::fk_space_unchecked;
 use crate::kinematics::jacobian::jacobian_body;
@@ -89,14 +89,15 @@ impl TaskLaw {
         matches!(self, TaskLaw::VelocityPi { .. })
     }
 
-    /// The Python class name, for messages.
+    /// The law's name in the book, for messages (a caller with its own name for the law, such
+    /// as a Python class, renames it in the message).
     pub fn name(&self) -> &'static str {
         match self {
-            TaskLaw::VelocityPi { .. } => "TaskVelocityPI",
-            TaskLaw::ComputedTorque { .. } => "TaskComputedTorque",
-            TaskLaw::Force { .. } => "ForceControl",
-            TaskLaw::Hybrid { .. } => "HybridMotionForce",
-            TaskLaw::Impedance { .. } => "Impedance",
+            TaskLaw::VelocityPi { .. } => "task velocity PI control",
+            TaskLaw::ComputedTorque { .. } => "task-space computed torque",
+            TaskLaw::Force { .. } => "force control",
+            TaskLaw::Hybrid { .. } => "hybrid motion-force control",
+            TaskLaw::Impedance { .. } => "impedance control",
         }
     }
 
@@ -293,7 +294,7 @@ fn cholesky_solve_jt(m: &mut [f64], n: usize, jac: &[Vector6<f64>], out: &mut [f
 }
 
 /// (X_e, X⁻¹ X_d) with [X_e] = log(X⁻¹ X_d) (eq. 11.16).
-fn x_err(x: &Matrix4<f64>, xd: &Matrix4<f64>) -> Result<(Vector6<f64>, Matrix4<f64>)> {
+pub(crate) fn x_err(x: &Matrix4<f64>, xd: &Matrix4<f64>) -> Result<(Vector6<f64>, Matrix4<f64>)> {
     let xbd = se3::inverse(x) * xd;
     se3::check(&xbd, "T")?;
     Ok((se3::log(&xbd), xbd))
@@ -549,224 +550,6 @@ fn pinv_apply(cols: &[Vector6<f64>], v: &Vector6<f64>, out: &mut [f64]) -> Resul
     Ok(())
 }
 
-/// The reference of a task-space run, N samples: X_d (N × 16, each 4 × 4 row-major), V_d,
-/// V̇_d, F_d (N × 6), each optional, and an optional joint part θ_d, θ̇_d (N × n) used only for
-/// the logged error.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct TaskReference<'a> {
-    pub steps: usize,
-    pub x: Option<&'a [f64]>,
-    pub v: Option<&'a [f64]>,
-    pub dv: Option<&'a [f64]>,
-    pub f: Option<&'a [f64]>,
-    pub theta: Option<&'a [f64]>,
-    pub dtheta: Option<&'a [f64]>,
-}
-
-impl TaskReference<'_> {
-    /// Sample k.
-    pub fn sample(&self, k: usize) -> TaskSample {
-        let six = |a: Option<&[f64]>| a.map(|d| Vector6::from_column_slice(&d[k * 6..k * 6 + 6]));
-        TaskSample {
-            x: self
-                .x
-                .map(|d| Matrix4::from_row_slice(&d[k * 16..k * 16 + 16])),
-            v: six(self.v),
-            dv: six(self.dv),
-            f: six(self.f),
-        }
-    }
-}
-
-/// The logs of a task-space run with N steps and n joints, row-major.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct TaskSimulationLog {
-    pub steps: usize,
-    pub n: usize,
-    /// θ, θ̇ at t_0..t_N: (N + 1) × n.
-    pub theta: Vec<f64>,
-    pub dtheta: Vec<f64>,
-    /// The applied command (saturated torques or joint rates): N × n.
-    pub tau: Vec<f64>,
-    /// The logged error, N × `error_width`: θ_d − θ (width n) with a joint reference, else
-    /// X_e of the plant's pose (width 6) with an X reference, else empty.
-    pub error: Vec<f64>,
-    pub error_width: usize,
-    /// θ̇_d − θ̇ (N × n) with a joint reference.
-    pub derror: Option<Vec<f64>>,
-    /// The measured tip wrench per step (N × 6) when `f_tip` or an environment was given.
-    pub wrench: Option<Vec<f64>>,
-    /// The controller's last configuration error X_e (its model's pose; zero if never computed).
-    pub last_error: Vector6<f64>,
-}
-
-/// The settings of a task-space closed loop.
-#[derive(Debug, Clone, Copy)]
-pub struct TaskLoop<'a> {
-    /// The true robot.
-    pub plant: &'a OpenChain,
-    /// The true gravity.
-    pub g: Vector3<f64>,
-    pub tau_limit: Option<&'a [f64]>,
-    pub dt: f64,
-    pub substeps: usize,
-    pub method: Integrator,
-}
-
-/// The environment: `(t, θ, θ̇) -> F`, the wrench the end-effector applies to it (in {b}).
-pub type Environment<'e> = dyn FnMut(f64, &[f64], &[f64]) -> Result<Vector6<f64>> + 'e;
-
-/// [`super::simulate::check_rows`] of an optional reference part.
-fn check_rows(name: &str, data: Option<&[f64]>, width: usize, rows: usize) -> Result<()> {
-    match data {
-        Some(d) => super::simulate::check_rows(name, d, width, rows, "values"),
-        None => Ok(()),
-    }
-}
-
-/// Simulate the plant under a task-space controller, step for step as `mrkit.control.simulate`
-/// does with the Python controller: at t_k = k dt the wrench is measured (`environment(t_k, θ,
-/// θ̇)`, else `f_tip` row k, else none), the controller computes u_k, the logged error is taken
-/// at (θ_k, θ̇_k); a velocity law then sets θ ← θ + dt u, θ̇ ← u; a torque law clips u to
-/// ±`tau_limit` and integrates the plant in `substeps` steps of h = dt / substeps under the tip
-/// wrench `f_tip` row k, or, with an environment, under `environment(t_k + s h, θ, θ̇)` evaluated
-/// before each sub-step s. The plant side is [`super::simulate::run_plant_loop`], shared with
-/// the joint-space loop.
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_task_control(
-    cl: &TaskLoop<'_>,
-    ctrl: &TaskController<'_>,
-    reference: &TaskReference<'_>,
-    theta0: &[f64],
-    dtheta0: &[f64],
-    f_tip: Option<&[f64]>,
-    environment: Option<&mut Environment<'_>>,
-    progress: Option<&mut dyn FnMut(usize)>,
-) -> Result<TaskSimulationLog> {
-    let n = cl.plant.dof();
-    cl.plant.check_joint_vector("theta0", theta0)?;
-    cl.plant.check_joint_vector("dtheta0", dtheta0)?;
-    if ctrl.model.dof() != n {
-        return Err(MrError::invalid(
-            "model",
-            format!("has {} joints but the plant has {n}", ctrl.model.dof()),
-        ));
-    }
-    let velocity = ctrl.law.is_velocity();
-    let mut ws_plant = Workspace::new(n);
-    let plant_li = if velocity {
-        None
-    } else {
-        let li = cl.plant.require_inertias()?;
-        check_call(li, &mut ws_plant, &[("theta0", theta0)])?;
-        ctrl.model.require_inertias()?;
-        Some(li)
-    };
-    check_loop_settings(
-        n,
-        cl.dt,
-        cl.substeps,
-        "substeps",
-        &[cl.g, ctrl.g],
-        cl.tau_limit,
-    )?;
-    let steps = reference.steps;
-    check_rows("X", reference.x, 16, steps)?;
-    check_rows("V", reference.v, 6, steps)?;
-    check_rows("dV", reference.dv, 6, steps)?;
-    check_rows("F", reference.f, 6, steps)?;
-    check_rows("theta", reference.theta, n, steps)?;
-    check_rows("dtheta", reference.dtheta, n, steps)?;
-    check_rows("f_tip", f_tip, 6, steps)?;
-    if reference.theta.is_some() != reference.dtheta.is_some() {
-        return Err(MrError::invalid(
-            "reference",
-            "give both theta and dtheta for the joint part",
-        ));
-    }
-    if let Some(x) = reference.x {
-        for k in 0..steps {
-            se3::check(&Matrix4::from_row_slice(&x[k * 16..k * 16 + 16]), "X")?;
-        }
-    }
-    let joint = reference.theta.is_some();
-    let task = !joint && reference.x.is_some();
-    let width = if joint {
-        n
-    } else if task {
-        6
-    } else {
-        0
-    };
-    let mut error = vec![0.0; steps * width];
-    let mut derror = if joint {
-        Some(vec![0.0; steps * n])
-    } else {
-        None
-    };
-    let mut st = TaskState::new();
-    let mut ws = TaskWorkspace::new(n);
-    let pl = PlantLoop {
-        plant: plant_li,
-        g: cl.g,
-        tau_limit: cl.tau_limit,
-        dt: cl.dt,
-        substeps: cl.substeps,
-        method: cl.method,
-    };
-    let command = |k: usize,
-                   tk: f64,
-                   th: &[f64],
-                   dth: &[f64],
-                   w: Option<&Vector6<f64>>,
-                   u: &mut [f64]|
-     -> Result<()> {
-        let r = reference.sample(k);
-        ctrl.command(&mut st, &mut ws, tk, th, dth, w, &r, u)?;
-        if u.iter().any(|x| !x.is_finite()) {
-            return Err(MrError::invalid(
-                "controller",
-                format!("returned a non-finite command at t = {tk}"),
-            ));
-        }
-        if let (Some(td), Some(dtd), Some(de)) =
-            (reference.theta, reference.dtheta, derror.as_mut())
-        {
-            for i in 0..n {
-                error[k * n + i] = td[k * n + i] - th[i];
-                de[k * n + i] = dtd[k * n + i] - dth[i];
-            }
-        } else if let (true, Some(xd)) = (task, r.x) {
-            let (xe, _) = x_err(&fk_space_unchecked(cl.plant, th), &xd)?;
-            error[k * 6..k * 6 + 6].copy_from_slice(xe.as_slice());
-        }
-        Ok(())
-    };
-    let run = run_plant_loop(
-        &pl,
-        &mut ws_plant,
-        theta0,
-        dtheta0,
-        steps,
-        f_tip,
-        environment,
-        progress,
-        command,
-    )?;
-    Ok(TaskSimulationLog {
-        steps,
-        n,
-        theta: run.theta,
-        dtheta: run.dtheta,
-        tau: run.tau,
-        error,
-        error_width: width,
-        derror,
-        wrench: run.wrench,
-        last_error: st.last_error,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -940,7 +723,7 @@ mod tests {
             .unwrap_err();
         assert!(
             e.to_string()
-                .contains("ForceControl needs the reference's 'F'")
+                .contains("force control needs the reference's 'F'")
         );
     }
 }
