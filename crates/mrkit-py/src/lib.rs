@@ -22,7 +22,11 @@ mod ik_closed_form;
 mod kinematics;
 mod lie;
 mod mobile;
+mod mr_rigid_body;
+mod mr_trajectory;
+mod numpy_alloc;
 mod spatial;
+mod time_optimal;
 mod trajectory;
 mod urdf;
 
@@ -31,12 +35,15 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     lie::register(m)?;
+    mr_rigid_body::register(m)?;
     spatial::register(m)?;
     chain::register(m)?;
     kinematics::register(m)?;
     dynamics::register(m)?;
     derivatives::register(m)?;
     trajectory::register(m)?;
+    time_optimal::register(m)?;
+    mr_trajectory::register(m)?;
     control::register(m)?;
     control_task::register(m)?;
     urdf::register(m)?;
