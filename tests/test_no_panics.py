@@ -310,7 +310,7 @@ def test_every_callable_is_covered() -> None:
         "OpenChain._ik",
         "OpenChain.simulate",
         "simulate_task_control",
-        "_mr_forward_dynamics_trajectory",
+        "mr_forward_dynamics_trajectory",
         "so3_project",
     ):
         assert must in names

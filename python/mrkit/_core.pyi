@@ -285,7 +285,7 @@ class OpenChain:
     def ik_closed_form(self) -> str | None: ...
     def ik_all(self, T: ArrayLike) -> Any: ...
 
-# ---- kinematics.rs free functions (drop-in backends, chapters 4 to 6) ----
+# ---- mr_kinematics.rs (the drop-in backends of chapters 4 to 6) ----
 def mr_fkin_space(M: ArrayLike, Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
 def mr_fkin_body(M: ArrayLike, Blist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
 def mr_jacobian_space(Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
@@ -297,8 +297,8 @@ def mr_ikin_space(
     Slist: ArrayLike, M: ArrayLike, T: ArrayLike, thetalist0: ArrayLike, eomg: float, ev: float
 ) -> tuple[NDArray[np.float64], bool]: ...
 
-# ---- dynamics.rs free functions (chapter 8) ----
-def _mr_inverse_dynamics(
+# ---- mr_dynamics.rs (the drop-in backends of chapter 8) ----
+def mr_inverse_dynamics(
     thetalist: ArrayLike,
     dthetalist: ArrayLike | None,
     ddthetalist: ArrayLike | None,
@@ -308,10 +308,10 @@ def _mr_inverse_dynamics(
     Glist: Any,
     Slist: ArrayLike,
 ) -> NDArray[np.float64]: ...
-def _mr_mass_matrix(
+def mr_mass_matrix(
     thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike
 ) -> NDArray[np.float64]: ...
-def _mr_forward_dynamics(
+def mr_forward_dynamics(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     taulist: ArrayLike,
@@ -321,7 +321,7 @@ def _mr_forward_dynamics(
     Glist: Any,
     Slist: ArrayLike,
 ) -> NDArray[np.float64]: ...
-def _mr_forward_dynamics_trajectory(
+def mr_forward_dynamics_trajectory(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     taumat: ArrayLike,
@@ -333,9 +333,11 @@ def _mr_forward_dynamics_trajectory(
     dt: float,
     intRes: int,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
-def _mr_euler_step(
+def mr_euler_step(
     thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike, dt: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+# ---- dynamics.rs free functions (mrkit.inertia) ----
 def inertia_spatial(mass: float, com: ArrayLike, inertia: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_change_frame(g: ArrayLike, t_ba: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_combine(gs: Any, ts: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
@@ -448,8 +450,8 @@ class TimeOptimalSolution:
     def modes(self) -> NDArray[np.float64]: ...
     def evaluate(self, t: ArrayLike) -> NDArray[np.float64]: ...
 
-# ---- control.rs (chapter 11) ----
-def _mr_computed_torque(
+# ---- mr_control.rs (the drop-in backends of chapter 11) ----
+def mr_computed_torque(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     eint: ArrayLike,
@@ -464,7 +466,7 @@ def _mr_computed_torque(
     Ki: Any,
     Kd: Any,
 ) -> NDArray[np.float64]: ...
-def _mr_simulate_control(
+def mr_simulate_control(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     g: ArrayLike,
@@ -484,6 +486,8 @@ def _mr_simulate_control(
     dt: float,
     intRes: int,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+# ---- control.rs (chapter 11) ----
 def control_joint(
     model: OpenChain,
     controller: str,

@@ -2,6 +2,12 @@
 //! conversion, shape checks and error mapping; all mathematics lives in the `mrkit` crate.
 //!
 //! Each domain file registers its functions in [`_core`]; add a line there for a new domain.
+//! Naming: idiomatic bindings are `<domain>_<operation>` functions and classes named as in
+//! `mrkit`; the drop-in's bindings live in `mr_<chapter>.rs` files (`mr_rigid_body`,
+//! `mr_kinematics`, `mr_dynamics`, `mr_trajectory`, `mr_control`) and are either bound directly
+//! under the reference's name (`MatrixExp3`, `CubicTimeScaling`) or, when
+//! `mrkit.modern_robotics` wraps them, named `mr_<snake_case>` (`mr_fkin_space`,
+//! `mr_inverse_dynamics`).
 
 // `!(x > 0.0)` and friends are deliberate: they reject NaN together with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -22,6 +28,9 @@ mod ik_closed_form;
 mod kinematics;
 mod lie;
 mod mobile;
+mod mr_control;
+mod mr_dynamics;
+mod mr_kinematics;
 mod mr_rigid_body;
 mod mr_trajectory;
 mod numpy_alloc;
@@ -39,12 +48,15 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spatial::register(m)?;
     chain::register(m)?;
     kinematics::register(m)?;
+    mr_kinematics::register(m)?;
     dynamics::register(m)?;
+    mr_dynamics::register(m)?;
     derivatives::register(m)?;
     trajectory::register(m)?;
     time_optimal::register(m)?;
     mr_trajectory::register(m)?;
     control::register(m)?;
+    mr_control::register(m)?;
     control_task::register(m)?;
     urdf::register(m)?;
     closed_chains::register(m)?;

@@ -63,7 +63,7 @@ def ComputedTorque(
         joint_vector(x, Slist)
         for x in (thetalist, dthetalist, eint, thetalistd, dthetalistd, ddthetalistd)
     )
-    return _core._mr_computed_torque(
+    return _core.mr_computed_torque(
         th, dth, e, g, Mlist, Glist, Slist, thd, dthd, ddthd, Kp, Ki, Kd
     )
 
@@ -109,7 +109,7 @@ def SimulateControl(
     >>> tau.shape, th.shape, bool(abs(th[-1, 0] - 0.5) < 1e-3)
     ((200, 1), (200, 1), True)
     """
-    taumat, thetamat = _core._mr_simulate_control(
+    taumat, thetamat = _core.mr_simulate_control(
         joint_vector(thetalist, Slist),
         joint_vector(dthetalist, Slist),
         g,

@@ -57,7 +57,7 @@ def InverseDynamics(
     >>> mr.InverseDynamics([0.0], [0.0], [1.0], [0, 0, 0], [0] * 6, Mlist, Glist, S)
     array([2.])
     """
-    return _core._mr_inverse_dynamics(
+    return _core.mr_inverse_dynamics(
         joint_vector(thetalist, Slist),
         joint_vector(dthetalist, Slist),
         joint_vector(ddthetalist, Slist),
@@ -79,7 +79,7 @@ def MassMatrix(thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike) -
     >>> mr.MassMatrix([0.3], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
     array([[2.]])
     """
-    return _core._mr_mass_matrix(joint_vector(thetalist, Slist), Mlist, Glist, Slist)
+    return _core.mr_mass_matrix(joint_vector(thetalist, Slist), Mlist, Glist, Slist)
 
 
 def VelQuadraticForces(
@@ -94,7 +94,7 @@ def VelQuadraticForces(
     >>> mr.VelQuadraticForces([0.3], [2.0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], np.array([[0, 0, 1.0, 0, 0, 0]]).T)
     array([0.])
     """
-    return _core._mr_inverse_dynamics(
+    return _core.mr_inverse_dynamics(
         joint_vector(thetalist, Slist),
         joint_vector(dthetalist, Slist),
         None,
@@ -119,7 +119,7 @@ def GravityForces(
     >>> mr.GravityForces([0.0], [0, -9.8, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([19.6])
     """
-    return _core._mr_inverse_dynamics(
+    return _core.mr_inverse_dynamics(
         joint_vector(thetalist, Slist), None, None, g, None, Mlist, Glist, Slist
     )
 
@@ -137,7 +137,7 @@ def EndEffectorForces(
     >>> mr.EndEffectorForces([0.0], [0, 0, 0, 0, 1.0, 0], Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([1.])
     """
-    return _core._mr_inverse_dynamics(
+    return _core.mr_inverse_dynamics(
         joint_vector(thetalist, Slist), None, None, None, Ftip, Mlist, Glist, Slist
     )
 
@@ -162,7 +162,7 @@ def ForwardDynamics(
     >>> mr.ForwardDynamics([0.0], [0.0], [4.0], [0, 0, 0], [0] * 6, Mlist, [np.diag([0, 0, 0, 2.0, 2, 2])], S)
     array([2.])
     """
-    return _core._mr_forward_dynamics(
+    return _core.mr_forward_dynamics(
         joint_vector(thetalist, Slist),
         joint_vector(dthetalist, Slist),
         joint_vector(taulist, Slist),
@@ -198,11 +198,11 @@ def EulerStep(
                 raise ValueError(
                     f"{name}: expected the shape of thetalist {tuple(shape)}, got {a.shape}"
                 )
-        th, dth = _core._mr_euler_step(
+        th, dth = _core.mr_euler_step(
             args[0].reshape(-1), args[1].reshape(-1), args[2].reshape(-1), h
         )
         return th.reshape(shape), dth.reshape(shape)
-    return _core._mr_euler_step(thetalist, dthetalist, ddthetalist, h)
+    return _core.mr_euler_step(thetalist, dthetalist, ddthetalist, h)
 
 
 def InverseDynamicsTrajectory(
@@ -251,7 +251,7 @@ def InverseDynamicsTrajectory(
         if a.shape != want:
             raise ValueError(f"{name}: expected {want}, one row per row of thetamat, got {a.shape}")
         rows.append(a)
-    return _core._mr_inverse_dynamics(rows[0], rows[1], rows[2], g, rows[3], Mlist, Glist, Slist)
+    return _core.mr_inverse_dynamics(rows[0], rows[1], rows[2], g, rows[3], Mlist, Glist, Slist)
 
 
 def ForwardDynamicsTrajectory(
@@ -281,6 +281,6 @@ def ForwardDynamicsTrajectory(
     >>> th.ravel(), dth.ravel()
     (array([0.  , 0.  , 0.01]), array([0. , 0.1, 0.2]))
     """
-    return _core._mr_forward_dynamics_trajectory(
+    return _core.mr_forward_dynamics_trajectory(
         thetalist, dthetalist, taumat, g, Ftipmat, Mlist, Glist, Slist, _args.real("dt", dt), intRes
     )
