@@ -1,8 +1,9 @@
 """mrkit.control: robot control (book chapter 11).
 
-:mod:`mrkit.control.analysis` analyses linear error dynamics: roots, stability (Routh-Hurwitz),
-natural frequency, damping ratio, overshoot, settling time, steady-state error, gain design, exact
-root-locus events and step responses. :mod:`mrkit.control.controllers` holds the controllers
+:mod:`mrkit.control.analysis` analyses linear error dynamics: roots, natural frequency, damping
+ratio, overshoot, settling time, steady-state error and step responses; it re-exports
+:mod:`~mrkit.control.routh_hurwitz` (exact stability), :mod:`~mrkit.control.gain_design` and
+:mod:`~mrkit.control.root_locus` (exact root-locus events, branches). :mod:`mrkit.control.controllers` holds the controllers
 (joint P/PI velocity, PID, PD plus gravity, computed torque; task-space velocity and computed
 torque; force, hybrid motion-force and impedance control), :mod:`mrkit.control.simulate` the
 closed-loop simulation and :mod:`mrkit.control.plot` its plots. Their names are re-exported here.
