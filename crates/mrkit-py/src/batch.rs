@@ -10,8 +10,8 @@
 //! * [`label_table!`](crate::label_table): shape labels for error messages, formatted once per
 //!   joint count (a `format!` per call is measurable on sub-microsecond calls).
 //!
-//! Batches of at least [`DETACH_MIN`] elements release the GIL and those of at least
-//! [`PARALLEL_MIN`] run on rayon's threads, each task on its own thread-local workspace.
+//! Batches are run by the one engine, `parallel::fill_chunks` (the [`Cost::Dynamics`] class: the GIL
+//! released from 16 elements, rayon's threads from 256), each task on its thread's workspace.
 
 use std::borrow::Cow;
 use std::cell::RefCell;
@@ -22,6 +22,7 @@ use pyo3::prelude::*;
 
 use crate::convert::{ArrayArg, array, fmt_shape, map_batch, new_filled};
 use crate::errors::{arg_error, internal};
+use crate::parallel::{Cost, detach, fill_chunks};
 
 pub(crate) type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
 
@@ -37,10 +38,6 @@ pub(crate) fn with_ws<R>(f: impl FnOnce(&mut Workspace) -> R) -> R {
 
 /// Most array inputs of one batched call.
 const MAX_INPUTS: usize = 8;
-/// Batches with at least this many elements release the GIL.
-const DETACH_MIN: usize = 16;
-/// Batches with at least this many elements run in parallel.
-const PARALLEL_MIN: usize = 256;
 
 /// `label_table!(fn name(n) => "… {n} …")` defines `fn name(n: usize) -> Cow<'static, str>`
 /// returning that `format!`, formatted once for n = 0..=16 and on demand beyond.
@@ -174,30 +171,18 @@ where
         if n_out == 0 {
             return with_ws(|ws| (0..calls).try_for_each(|k| one(k, &mut [], ws)));
         }
-        if count >= PARALLEL_MIN {
-            use rayon::prelude::*;
-            // Several elements per task, one workspace borrow per task.
-            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 1024);
-            out.par_chunks_mut(n_out * per)
-                .enumerate()
-                .try_for_each(|(c, o)| {
-                    with_ws(|ws| {
-                        o.chunks_mut(n_out)
-                            .enumerate()
-                            .try_for_each(|(j, o)| one(c * per + j, o, ws))
-                    })
-                })
-        } else {
+        // One workspace borrow per chunk.
+        fill_chunks(count, n_out, Cost::Dynamics, out, |k0, o| {
             with_ws(|ws| {
-                out.chunks_mut(n_out)
+                o.chunks_mut(n_out)
                     .enumerate()
-                    .try_for_each(|(k, o)| one(k, o, ws))
+                    .try_for_each(|(j, o)| one(k0 + j, o, ws))
             })
-        }
+        })
     };
     let mut shape = batch;
     shape.extend_from_slice(out_tail);
-    new_filled(py, &shape, count >= DETACH_MIN, run)
+    new_filled(py, &shape, detach(count), run)
 }
 
 /// One array argument of [`batch_call`]: the Python object, its argument name (for

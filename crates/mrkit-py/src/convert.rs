@@ -21,11 +21,7 @@ use pyo3::types::{
 use std::os::raw::c_int;
 
 use crate::errors::{arg_error, arg_type_error, internal, memory_error, shape_error, to_py};
-
-/// Batches with at least this many elements release the GIL while they run.
-const DETACH_MIN: usize = 16;
-/// Batches with at least this many elements are split over threads with rayon.
-const PARALLEL_MIN: usize = 2048;
+use crate::parallel::{Cost, detach, fill_chunks};
 
 /// A float64 array argument, validated: finite entries, trailing shape checked by the caller.
 pub struct ArrayArg<'py> {
@@ -707,7 +703,7 @@ where
 /// Apply `f` to every element of a batch: `x` has shape `(..., *tail_in)`, the result has shape
 /// `(..., *tail_out)`. `f` maps one row-major input block to one output block and may fail with
 /// an `MrError`, which becomes a Python exception. Long batches release the GIL and large ones
-/// run in parallel. The output is written straight into a NumPy-allocated array.
+/// run in parallel (`parallel::fill_chunks`, the [`Cost::Cheap`] class). The output is written straight into a NumPy-allocated array.
 pub fn map_batch<'py, F>(
     py: Python<'py>,
     x: &ArrayArg<'py>,
@@ -728,25 +724,15 @@ where
     shape.extend_from_slice(tail_out);
     let data: &[f64] = &data;
     let f = &f;
-    new_filled(py, &shape, count >= DETACH_MIN, move |out: &mut [f64]| {
-        if count >= PARALLEL_MIN && n_in > 0 && n_out > 0 {
-            use rayon::prelude::*;
-            // Chunks of several elements per task keep rayon's overhead small.
-            let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, 4096);
-            out.par_chunks_mut(n_out * per)
-                .zip(data.par_chunks(n_in * per))
-                .try_for_each(|(o, i)| {
-                    o.chunks_mut(n_out)
-                        .zip(i.chunks(n_in))
-                        .try_for_each(|(o, i)| f(i, o))
-                })
-        } else if n_in == 0 {
-            out.chunks_mut(n_out.max(1)).try_for_each(|o| f(&[], o))
-        } else {
-            out.chunks_mut(n_out.max(1))
-                .zip(data.chunks(n_in))
-                .try_for_each(|(o, i)| f(i, o))
+    new_filled(py, &shape, detach(count), move |out: &mut [f64]| {
+        if n_in == 0 {
+            return out.chunks_mut(n_out.max(1)).try_for_each(|o| f(&[], o));
         }
+        fill_chunks(count, n_out, Cost::Cheap, out, |k0, o| {
+            o.chunks_mut(n_out.max(1))
+                .zip(data[k0 * n_in..].chunks(n_in))
+                .try_for_each(|(o, i)| f(i, o))
+        })
     })
 }
 

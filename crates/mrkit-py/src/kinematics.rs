@@ -15,6 +15,7 @@ use crate::convert::{
 };
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::label_table;
+use crate::parallel::{Cost, fill_chunks};
 
 thread_local! {
     static IK_WS: std::cell::RefCell<ik::IkWorkspace> = std::cell::RefCell::new(ik::IkWorkspace::new(0));
@@ -434,17 +435,12 @@ impl PyOpenChain {
             Ok(())
         };
         let run = |out: &mut [f64]| -> mrkit::Result<()> {
-            use rayon::prelude::*;
-            if count >= 64 {
-                out.par_chunks_mut(width)
-                    .enumerate()
-                    .try_for_each_init(|| ik::IkWorkspace::new(n), |ws, (k, o)| solve(k, o, ws))
-            } else {
+            fill_chunks(count, width, Cost::Iterative, out, |k0, o| {
                 let mut ws = ik::IkWorkspace::new(n);
-                out.chunks_mut(width)
+                o.chunks_mut(width)
                     .enumerate()
-                    .try_for_each(|(k, o)| solve(k, o, &mut ws))
-            }
+                    .try_for_each(|(j, o)| solve(k0 + j, o, &mut ws))
+            })
         };
         let res = if count > 1 {
             py.detach(|| run(&mut out))

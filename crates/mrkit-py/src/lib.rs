@@ -34,6 +34,7 @@ mod mr_kinematics;
 mod mr_rigid_body;
 mod mr_trajectory;
 mod numpy_alloc;
+mod parallel;
 mod spatial;
 mod time_optimal;
 mod trajectory;

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 
 use crate::convert::{ArrayArg, array, fixed, fmt_shape, map_batch, mat, new_array, put};
 use crate::errors::{memory_error, to_py, value_error};
+use crate::parallel::{Cost, detach, fill_chunks};
 
 const VEC3: &str = "(..., 3) vectors";
 const MAT3: &str = "(..., 3, 3) matrices";
@@ -120,10 +121,10 @@ where
     }
     outv.resize(count * n_out, 0.0);
     let slices: Vec<&[f64]> = datas.iter().map(|d| d.as_ref()).collect();
-    let run = |outv: &mut [f64]| -> mrkit::Result<()> {
+    let broadcast_chunk = |k0: usize, outv: &mut [f64]| -> mrkit::Result<()> {
         let mut idx = vec![0usize; nd];
-        for (n, o) in outv.chunks_mut(n_out).enumerate() {
-            let mut rem = n;
+        for (j, o) in outv.chunks_mut(n_out).enumerate() {
+            let mut rem = k0 + j;
             for i in (0..nd).rev() {
                 idx[i] = rem % shape[i];
                 rem /= shape[i];
@@ -136,7 +137,12 @@ where
         }
         Ok(())
     };
-    let res = if count >= 16 {
+    let run = |outv: &mut [f64]| -> mrkit::Result<()> {
+        fill_chunks(count, n_out, Cost::Cheap, outv, |k0, chunk| {
+            broadcast_chunk(k0, chunk)
+        })
+    };
+    let res = if detach(count) {
         py.detach(|| run(&mut outv))
     } else {
         run(&mut outv)
