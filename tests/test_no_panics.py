@@ -309,7 +309,7 @@ def test_every_callable_is_covered() -> None:
         "mr_joint_trajectory",
         "OpenChain._ik",
         "OpenChain.simulate",
-        "simulate_task_control",
+        "simulate_control_loop",
         "mr_forward_dynamics_trajectory",
         "so3_project",
     ):
