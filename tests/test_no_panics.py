@@ -309,8 +309,8 @@ def test_every_callable_is_covered() -> None:
         "mr_joint_trajectory",
         "OpenChain._ik",
         "OpenChain.simulate",
-        "simulate_task_control",
-        "_mr_forward_dynamics_trajectory",
+        "simulate_control_loop",
+        "mr_forward_dynamics_trajectory",
         "so3_project",
     ):
         assert must in names

@@ -11,6 +11,11 @@ from typing_extensions import Self, disjoint_base
 
 __version__: str
 
+# ---- errors.rs (mrkit's exception classes, exported by mrkit.errors) ----
+class InvalidInputError(ValueError): ...
+class InfeasibleError(ValueError): ...
+class NumericalError(RuntimeError): ...
+
 # ---- lie.rs (chapter 3) ----
 def so3_hat(omega: ArrayLike) -> NDArray[np.float64]: ...
 def so3_vee(omega_hat: ArrayLike) -> NDArray[np.float64]: ...
@@ -36,6 +41,7 @@ def se3_distance(M: ArrayLike) -> NDArray[np.float64]: ...
 def se3_defect(M: ArrayLike) -> NDArray[np.float64]: ...
 def se3_axis_angle(V: ArrayLike) -> NDArray[np.float64]: ...
 
+# ---- mr_rigid_body.rs (the drop-in's chapter 3) ----
 # The drop-in functions of chapter 3, bound directly as mrkit.modern_robotics.<name>
 # (their __module__ is mrkit.modern_robotics._rigid_body, where their doctests are collected).
 def RotInv(R: ArrayLike) -> NDArray[np.float64]: ...
@@ -309,7 +315,7 @@ class OpenChain:
         timeout: float | None,
     ) -> NDArray[np.float64]: ...
 
-# ---- kinematics.rs free functions (drop-in backends, chapters 4 to 6) ----
+# ---- mr_kinematics.rs (the drop-in backends of chapters 4 to 6) ----
 def mr_fkin_space(M: ArrayLike, Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
 def mr_fkin_body(M: ArrayLike, Blist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
 def mr_jacobian_space(Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...
@@ -321,8 +327,8 @@ def mr_ikin_space(
     Slist: ArrayLike, M: ArrayLike, T: ArrayLike, thetalist0: ArrayLike, eomg: float, ev: float
 ) -> tuple[NDArray[np.float64], bool]: ...
 
-# ---- dynamics.rs free functions (chapter 8) ----
-def _mr_inverse_dynamics(
+# ---- mr_dynamics.rs (the drop-in backends of chapter 8) ----
+def mr_inverse_dynamics(
     thetalist: ArrayLike,
     dthetalist: ArrayLike | None,
     ddthetalist: ArrayLike | None,
@@ -332,10 +338,10 @@ def _mr_inverse_dynamics(
     Glist: Any,
     Slist: ArrayLike,
 ) -> NDArray[np.float64]: ...
-def _mr_mass_matrix(
+def mr_mass_matrix(
     thetalist: ArrayLike, Mlist: Any, Glist: Any, Slist: ArrayLike
 ) -> NDArray[np.float64]: ...
-def _mr_forward_dynamics(
+def mr_forward_dynamics(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     taulist: ArrayLike,
@@ -345,7 +351,7 @@ def _mr_forward_dynamics(
     Glist: Any,
     Slist: ArrayLike,
 ) -> NDArray[np.float64]: ...
-def _mr_forward_dynamics_trajectory(
+def mr_forward_dynamics_trajectory(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     taumat: ArrayLike,
@@ -357,9 +363,11 @@ def _mr_forward_dynamics_trajectory(
     dt: float,
     intRes: int,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
-def _mr_euler_step(
+def mr_euler_step(
     thetalist: ArrayLike, dthetalist: ArrayLike, ddthetalist: ArrayLike, dt: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+# ---- dynamics.rs free functions (mrkit.inertia) ----
 def inertia_spatial(mass: float, com: ArrayLike, inertia: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_change_frame(g: ArrayLike, t_ba: ArrayLike) -> NDArray[np.float64]: ...
 def inertia_combine(gs: Any, ts: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
@@ -414,7 +422,8 @@ def screw_path(Xstart: ArrayLike, Xend: ArrayLike, samples: ArrayLike) -> NDArra
 def cartesian_path(
     Xstart: ArrayLike, Xend: ArrayLike, samples: ArrayLike
 ) -> NDArray[np.float64]: ...
-def motion_cone_rows(rows: ArrayLike, sdot: float) -> NDArray[np.float64]: ...
+
+# ---- mr_trajectory.rs (the drop-in's chapter 9) ----
 def mr_joint_trajectory(
     thetastart: ArrayLike, thetaend: ArrayLike, Tf: float, N: int, method: int
 ) -> NDArray[np.float64]: ...
@@ -426,6 +435,9 @@ def mr_cartesian_trajectory(
 ) -> list[NDArray[np.float64]]: ...
 def CubicTimeScaling(Tf: float, t: ArrayLike) -> Any: ...
 def QuinticTimeScaling(Tf: float, t: ArrayLike) -> Any: ...
+
+# ---- time_optimal.rs (section 9.4) ----
+def motion_cone_rows(rows: ArrayLike, sdot: float) -> NDArray[np.float64]: ...
 
 @_final
 class TimeOptimalProblem:
@@ -468,8 +480,8 @@ class TimeOptimalSolution:
     def modes(self) -> NDArray[np.float64]: ...
     def evaluate(self, t: ArrayLike) -> NDArray[np.float64]: ...
 
-# ---- control.rs (chapter 11) ----
-def _mr_computed_torque(
+# ---- mr_control.rs (the drop-in backends of chapter 11) ----
+def mr_computed_torque(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     eint: ArrayLike,
@@ -484,7 +496,7 @@ def _mr_computed_torque(
     Ki: Any,
     Kd: Any,
 ) -> NDArray[np.float64]: ...
-def _mr_simulate_control(
+def mr_simulate_control(
     thetalist: ArrayLike,
     dthetalist: ArrayLike,
     g: ArrayLike,
@@ -504,6 +516,8 @@ def _mr_simulate_control(
     dt: float,
     intRes: int,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+
+# ---- control.rs (chapter 11) ----
 def control_joint(
     model: OpenChain,
     controller: str,
@@ -554,29 +568,57 @@ def simulate_joint_velocity(
     progress: Any = None,
     environment: Any = None,
 ) -> dict[str, NDArray[np.float64]]: ...
-def simulate_task_control(
+
+# ---- control_task.rs (the task-space laws and the one closed-loop entry) ----
+@_final
+class TaskControlLaw:
+    def __new__(
+        cls,
+        model: OpenChain,
+        law: str,
+        gains: dict[str, Any],
+        g: ArrayLike,
+        constraints: ArrayLike | None = None,
+        label: str | None = None,
+    ) -> Self: ...
+    def command(
+        self,
+        t: float,
+        theta: ArrayLike,
+        dtheta: ArrayLike,
+        wrench: ArrayLike | None = None,
+        X: ArrayLike | None = None,
+        V: ArrayLike | None = None,
+        dV: ArrayLike | None = None,
+        F: ArrayLike | None = None,
+    ) -> NDArray[np.float64]: ...
+    def reset(self) -> None: ...
+    @property
+    def last_error(self) -> NDArray[np.float64]: ...
+    @property
+    def is_velocity(self) -> bool: ...
+
+def hybrid_projection(Lam: ArrayLike, A: ArrayLike) -> NDArray[np.float64]: ...
+def simulate_control_loop(
     plant: OpenChain,
-    model: OpenChain,
-    controller: str,
-    gains: dict[str, Any],
+    controller: Any,
     theta0: ArrayLike,
     dtheta0: ArrayLike,
     dt: float,
     g: ArrayLike,
-    g_model: ArrayLike,
     X: ArrayLike | None = None,
     V: ArrayLike | None = None,
     dV: ArrayLike | None = None,
     F: ArrayLike | None = None,
     theta_d: ArrayLike | None = None,
     dtheta_d: ArrayLike | None = None,
-    constraints: ArrayLike | None = None,
     f_tip: ArrayLike | None = None,
     environment: Any = None,
     tau_limit: Any = None,
     method: str = "rk4",
     substeps: int = 1,
     progress: Any = None,
+    velocity: bool = False,
 ) -> dict[str, NDArray[np.float64]]: ...
 
 # ---- urdf.rs (URDF import and export) ----

@@ -1,38 +1,35 @@
-//! Bindings of the core's `control` domain (chapter 11): the joint controllers and the
-//! closed-loop simulation behind `mrkit.control`, and the drop-in's `ComputedTorque` and
-//! `SimulateControl` on the reference's raw lists. A whole simulation is one call; the loop runs
-//! in Rust with the GIL released (re-acquired only to report progress).
+//! Bindings of the core's `control` domain (chapter 11): the joint controllers and their
+//! closed-loop simulation behind `mrkit.control` (the task-space laws and the callback loop are
+//! `control_task.rs`, the drop-in's chapter 11 `mr_control.rs`). A whole simulation is one call;
+//! the loop runs in Rust with the GIL released (re-acquired only for Python callbacks).
 
 use std::cell::RefCell;
 use std::sync::Mutex;
 
-use mrkit::control::{
-    self, ClosedLoop, Gains, IntegralRule, JointController, TaskController, TaskLaw, TaskLoop,
-    TaskReference,
-};
-use mrkit::dynamics::{self, Integrator, Workspace};
+use mrkit::control::{self, ClosedLoop, Gains, IntegralRule, JointController};
+use mrkit::dynamics::{Integrator, Workspace};
 use mrkit::model::LinkInertias;
-use nalgebra::{Matrix4, Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::PyDict;
 
-use crate::chain::{PyOpenChain, screw_columns};
-use crate::convert::{array, count_usize, flag, fmt_shape, mat, new_array, real, text, text_or};
-use crate::errors::{arg_error, py_result, shape_error, to_py, value_error};
+use crate::chain::PyOpenChain;
+use crate::convert::{array, count_usize, flag, fmt_shape, new_array, text, text_or};
+use crate::errors::{arg_error, py_result, to_py};
 
 thread_local! {
-    static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
+    pub(crate) static WS: RefCell<(Workspace, Workspace)> = RefCell::new(Default::default());
 }
 
-fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
+pub(crate) fn vec3(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Vector3<f64>> {
     let a = array(obj, name)?;
     let d = a.exact(&[3], "a (3,) gravity vector")?;
     Ok(Vector3::new(d[0], d[1], d[2]))
 }
 
 /// A joint vector of exactly n entries.
-fn jvec(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
+pub(crate) fn jvec(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f64>> {
     let a = array(obj, name)?;
     Ok(a.exact(&[n], &format!("({n},) joint values"))?.into_owned())
 }
@@ -53,7 +50,7 @@ fn gain(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Vec<f6
     Ok(a.data()?.into_owned())
 }
 
-fn gains(
+pub(crate) fn gains(
     kp: &Bound<'_, PyAny>,
     ki: &Bound<'_, PyAny>,
     kd: &Bound<'_, PyAny>,
@@ -68,7 +65,11 @@ fn gains(
 }
 
 /// N × width rows, returned with N.
-fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(usize, Vec<f64>)> {
+pub(crate) fn rows(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    width: usize,
+) -> PyResult<(usize, Vec<f64>)> {
     let a = array(obj, name)?;
     let s = a.shape();
     if s.len() != 2 || s[1] != width {
@@ -83,7 +84,7 @@ fn rows(obj: &Bound<'_, PyAny>, name: &'static str, width: usize) -> PyResult<(u
     Ok((s[0], a.data()?.into_owned()))
 }
 
-fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
+pub(crate) fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
     if got != want {
         return Err(arg_error(
             name,
@@ -98,7 +99,7 @@ fn same_rows(name: &str, got: usize, want: usize, first: &str) -> PyResult<()> {
 
 /// K row tables of the same length N (each N × `width`), returned with N; a table whose length
 /// differs from the first's is named.
-fn same_length_rows<const K: usize>(
+pub(crate) fn same_length_rows<const K: usize>(
     tables: [(&Bound<'_, PyAny>, &'static str); K],
     width: usize,
 ) -> PyResult<(usize, [Vec<f64>; K])> {
@@ -117,7 +118,7 @@ fn same_length_rows<const K: usize>(
 }
 
 /// Optional torque limits: a scalar (shared by the n joints) or (n,) (checked by the core).
-fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
+pub(crate) fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>> {
     obj.map(|l| {
         let v = gain(l, "tau_limit", n)?;
         Ok(if v.len() == 1 { vec![v[0]; n] } else { v })
@@ -126,7 +127,7 @@ fn limits(obj: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Option<Vec<f64>>
 }
 
 /// The logs every simulation returns: θ, θ̇ ((N + 1) × n) and the applied command (N × n).
-fn log_dict<'py>(
+pub(crate) fn log_dict<'py>(
     py: Python<'py>,
     steps: usize,
     n: usize,
@@ -156,15 +157,19 @@ fn joint_log_dict(py: Python<'_>, log: control::SimulationLog) -> PyResult<Bound
 
 /// The Python callables a simulation calls from its Rust loop: a progress callback and the
 /// environment `(t, theta, dtheta) -> (6,)`.
-struct Callbacks {
+pub(crate) struct Callbacks {
     progress: Option<Py<PyAny>>,
     environment: Option<Py<PyAny>>,
-    /// An exception raised by the environment, re-raised as it is after the loop stops.
-    env_err: Mutex<Option<PyErr>>,
+    /// An exception raised by a Python callback (the environment, a controller), re-raised as
+    /// it is after the loop stops.
+    pub(crate) env_err: Mutex<Option<PyErr>>,
 }
 
 impl Callbacks {
-    fn new(progress: Option<Bound<'_, PyAny>>, environment: Option<Bound<'_, PyAny>>) -> Self {
+    pub(crate) fn new(
+        progress: Option<Bound<'_, PyAny>>,
+        environment: Option<Bound<'_, PyAny>>,
+    ) -> Self {
         Callbacks {
             progress: progress.map(Bound::unbind),
             environment: environment.map(Bound::unbind),
@@ -208,8 +213,8 @@ impl Callbacks {
 
     /// `sim(progress, environment)` with the GIL released (re-acquired for each callback); an
     /// exception of the environment propagates unchanged, a core error is mapped by `to_py`.
-    fn run<T: Send>(
-        self,
+    pub(crate) fn run<T: Send>(
+        &self,
         py: Python<'_>,
         sim: impl FnOnce(
             Option<&mut dyn FnMut(usize)>,
@@ -232,199 +237,11 @@ impl Callbacks {
             };
             sim(prog, envf)
         });
-        if let Some(err) = self.env_err.into_inner().ok().flatten() {
+        if let Some(err) = self.env_err.lock().ok().and_then(|mut slot| slot.take()) {
             return Err(err);
         }
         out.map_err(to_py)
     }
-}
-
-fn mat_list<const R: usize, const C: usize>(
-    obj: &Bound<'_, PyAny>,
-    name: &'static str,
-) -> PyResult<Vec<SMatrix<f64, R, C>>> {
-    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
-        let mut out = Vec::with_capacity(obj.len()?);
-        for (i, item) in obj.try_iter()?.enumerate() {
-            let a = array(&item?, name)?;
-            let s = a.shape();
-            if s != [R, C] {
-                return Err(shape_error(
-                    &format!("{name}[{i}]"),
-                    format!("a ({R}, {C}) matrix"),
-                    fmt_shape(&s),
-                ));
-            }
-            out.push(mat::<R, C>(&a.data()?));
-        }
-        return Ok(out);
-    }
-    let a = array(obj, name)?;
-    let s = a.shape();
-    if s.len() != 3 || s[1] != R || s[2] != C {
-        return Err(arg_error(
-            name,
-            format!("expected (k, {R}, {C}) matrices, got {}", fmt_shape(&s)),
-        ));
-    }
-    Ok(a.data()?.chunks(R * C).map(mat::<R, C>).collect())
-}
-
-fn raw_inertias(
-    mlist: &Bound<'_, PyAny>,
-    glist: &Bound<'_, PyAny>,
-    slist: &[nalgebra::Vector6<f64>],
-    mname: &'static str,
-    gname: &'static str,
-) -> PyResult<LinkInertias> {
-    let m: Vec<Matrix4<f64>> = mat_list::<4, 4>(mlist, mname)?;
-    let g: Vec<Matrix6<f64>> = mat_list::<6, 6>(glist, gname)?;
-    dynamics::link_inertias_from_raw(m, g, slist).map_err(|e| {
-        // the core names the lists "Mlist" / "Glist"; name the model's lists when they are wrong
-        let msg = e.to_string();
-        let msg = if mname != "Mlist" {
-            msg.replacen("Mlist", mname, 1).replacen("Glist", gname, 1)
-        } else {
-            msg
-        };
-        value_error(msg)
-    })
-}
-
-/// The drop-in's ComputedTorque: τ = M̃(θ)(Kp e + Ki (eint + e) + Kd ė) + RNEA(θ, θ̇, θ̈_d, g).
-#[pyfunction]
-#[pyo3(signature = (thetalist, dthetalist, eint, g, Mlist, Glist, Slist, thetalistd, dthetalistd, ddthetalistd, Kp, Ki, Kd))]
-#[allow(non_snake_case, clippy::too_many_arguments)]
-fn _mr_computed_torque<'py>(
-    py: Python<'py>,
-    thetalist: &Bound<'py, PyAny>,
-    dthetalist: &Bound<'py, PyAny>,
-    eint: &Bound<'py, PyAny>,
-    g: &Bound<'py, PyAny>,
-    Mlist: &Bound<'py, PyAny>,
-    Glist: &Bound<'py, PyAny>,
-    Slist: &Bound<'py, PyAny>,
-    thetalistd: &Bound<'py, PyAny>,
-    dthetalistd: &Bound<'py, PyAny>,
-    ddthetalistd: &Bound<'py, PyAny>,
-    Kp: &Bound<'py, PyAny>,
-    Ki: &Bound<'py, PyAny>,
-    Kd: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let s = screw_columns(Slist, "Slist")?;
-    let li = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
-    let n = s.len();
-    let th = jvec(thetalist, "thetalist", n)?;
-    let dth = jvec(dthetalist, "dthetalist", n)?;
-    let mut ei = jvec(eint, "eint", n)?;
-    let td = jvec(thetalistd, "thetalistd", n)?;
-    let dtd = jvec(dthetalistd, "dthetalistd", n)?;
-    let ddtd = jvec(ddthetalistd, "ddthetalistd", n)?;
-    let gv = vec3(g, "g")?;
-    let k = gains(Kp, Ki, Kd, n)?;
-    // the reference's integral term is Ki (eint + e)
-    for i in 0..n {
-        ei[i] += td[i] - th[i];
-    }
-    let mut tau = vec![0.0; n];
-    WS.with(|w| {
-        let ws = &mut w.borrow_mut().0;
-        control::computed_torque(&li, ws, &th, &dth, &ei, &gv, &td, &dtd, &ddtd, &k, &mut tau)?;
-        crate::dynamics::finite_dynamics(&tau)
-    })
-    .map_err(to_py)?;
-    Ok(PyArray1::from_vec(py, tau))
-}
-
-/// A Ftipmat argument: N × 6 rows, or the scalar 0 the reference's docstring allows for "no
-/// tip forces".
-fn ftip_rows(obj: &Bound<'_, PyAny>, steps: usize) -> PyResult<Option<Vec<f64>>> {
-    let a = array(obj, "Ftipmat")?;
-    let s = a.shape();
-    if s.is_empty() {
-        let d = a.data()?;
-        if d[0] == 0.0 {
-            return Ok(None);
-        }
-        return Err(arg_error(
-            "Ftipmat",
-            "expected (N, 6) tip wrenches (or 0 for none), got a non-zero scalar",
-        ));
-    }
-    let (r, d) = rows(obj, "Ftipmat", 6)?;
-    same_rows("Ftipmat", r, steps, "thetamatd")?;
-    Ok(Some(d))
-}
-
-/// The drop-in's SimulateControl: returns (taumat, thetamat), each (N, n), without plotting.
-#[pyfunction]
-#[pyo3(signature = (thetalist, dthetalist, g, Ftipmat, Mlist, Glist, Slist, thetamatd, dthetamatd, ddthetamatd, gtilde, Mtildelist, Gtildelist, Kp, Ki, Kd, dt, intRes))]
-#[allow(non_snake_case, clippy::too_many_arguments)]
-fn _mr_simulate_control<'py>(
-    py: Python<'py>,
-    thetalist: &Bound<'py, PyAny>,
-    dthetalist: &Bound<'py, PyAny>,
-    g: &Bound<'py, PyAny>,
-    Ftipmat: &Bound<'py, PyAny>,
-    Mlist: &Bound<'py, PyAny>,
-    Glist: &Bound<'py, PyAny>,
-    Slist: &Bound<'py, PyAny>,
-    thetamatd: &Bound<'py, PyAny>,
-    dthetamatd: &Bound<'py, PyAny>,
-    ddthetamatd: &Bound<'py, PyAny>,
-    gtilde: &Bound<'py, PyAny>,
-    Mtildelist: &Bound<'py, PyAny>,
-    Gtildelist: &Bound<'py, PyAny>,
-    Kp: &Bound<'py, PyAny>,
-    Ki: &Bound<'py, PyAny>,
-    Kd: &Bound<'py, PyAny>,
-    dt: &Bound<'py, PyAny>,
-    intRes: &Bound<'py, PyAny>,
-) -> PyResult<(crate::batch::Arr<'py>, crate::batch::Arr<'py>)> {
-    let dt = real(dt, "dt")?;
-    let int_res = count_usize(intRes, "intRes", 1)?;
-    let s = screw_columns(Slist, "Slist")?;
-    let n = s.len();
-    let plant = raw_inertias(Mlist, Glist, &s, "Mlist", "Glist")?;
-    let model = raw_inertias(Mtildelist, Gtildelist, &s, "Mtildelist", "Gtildelist")?;
-    let th0 = jvec(thetalist, "thetalist", n)?;
-    let dth0 = jvec(dthetalist, "dthetalist", n)?;
-    let (steps, [td, dtd, ddtd]) = same_length_rows(
-        [
-            (thetamatd, "thetamatd"),
-            (dthetamatd, "dthetamatd"),
-            (ddthetamatd, "ddthetamatd"),
-        ],
-        n,
-    )?;
-    let ft = ftip_rows(Ftipmat, steps)?;
-    let k = gains(Kp, Ki, Kd, n)?;
-    let cl = ClosedLoop {
-        plant: &plant,
-        g: vec3(g, "g")?,
-        model: &model,
-        g_model: vec3(gtilde, "gtilde")?,
-        controller: JointController::ComputedTorque,
-        gains: &k,
-        tau_limit: None,
-        dt,
-        substeps: int_res,
-        method: Integrator::Euler,
-        integral: IntegralRule::Reference,
-    };
-    let log = run_joint_loop(
-        py,
-        Callbacks::new(None, None),
-        &cl,
-        [&th0, &dth0],
-        [&td, &dtd, &ddtd],
-        ft.as_deref(),
-    )?;
-    let theta = log.theta[n..].to_vec();
-    Ok((
-        new_array(py, log.tau, &[steps, n])?,
-        new_array(py, theta, &[steps, n])?,
-    ))
 }
 
 fn py_chain_li(c: &PyOpenChain) -> PyResult<&LinkInertias> {
@@ -569,7 +386,7 @@ fn simulate_joint_control<'py>(
 /// [`control::simulate_control`] with the GIL released and the thread's workspaces, from the
 /// initial state (θ_0, θ̇_0) along the reference (θ_d, θ̇_d, θ̈_d); the drop-in's
 /// `SimulateControl` and `simulate_joint_control` both run through here.
-fn run_joint_loop(
+pub(crate) fn run_joint_loop(
     py: Python<'_>,
     callbacks: Callbacks,
     cl: &ClosedLoop<'_>,
@@ -644,34 +461,8 @@ fn simulate_joint_velocity<'py>(
     joint_log_dict(py, log)
 }
 
-/// A task-space gain: a scalar, (6,) (diagonal) or (6, 6), as a 6 × 6 matrix.
-fn gain6(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Matrix6<f64>> {
-    let a = array(obj, name)?;
-    let s = a.shape();
-    let d = a.data()?;
-    match s.as_slice() {
-        [] => Ok(Matrix6::from_diagonal_element(d[0])),
-        [6] => Ok(Matrix6::from_diagonal(&Vector6::from_column_slice(&d))),
-        [6, 6] => Ok(Matrix6::from_row_slice(&d)),
-        _ => Err(arg_error(
-            name,
-            format!(
-                "expected a scalar, (6,) or (6, 6) gains, got {}",
-                fmt_shape(&s)
-            ),
-        )),
-    }
-}
-
-fn gain_item(gains: &Bound<'_, PyDict>, key: &'static str) -> PyResult<Matrix6<f64>> {
-    match gains.get_item(key)? {
-        Some(v) => gain6(&v, key),
-        None => Err(arg_error("gains", format!("missing the gain {key:?}"))),
-    }
-}
-
 /// Optional N × width rows (checked against N).
-fn opt_rows(
+pub(crate) fn opt_rows(
     obj: Option<&Bound<'_, PyAny>>,
     name: &'static str,
     width: usize,
@@ -686,185 +477,9 @@ fn opt_rows(
     Ok(Some(d))
 }
 
-/// Closed-loop simulation under a core task-space controller (`controller` one of
-/// "velocity_pi", "computed_torque", "force", "hybrid", "impedance"; `gains` a dict of the
-/// law's gains); returns a dict of logs. `environment(t, theta, dtheta) -> (6,)` is called from
-/// the loop (with the GIL) at each control step and before each integration sub-step.
-#[pyfunction]
-// `controller`, `method`, `substeps`: as in `simulate_joint_control`.
-#[pyo3(signature = (plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=None, substeps=None, progress=None),
-    text_signature = "(plant, model, controller, gains, theta0, dtheta0, dt, g, g_model, X=None, V=None, dV=None, F=None, theta_d=None, dtheta_d=None, constraints=None, f_tip=None, environment=None, tau_limit=None, method=\"rk4\", substeps=1, progress=None)")]
-#[allow(non_snake_case, clippy::too_many_arguments)]
-fn simulate_task_control<'py>(
-    py: Python<'py>,
-    plant: PyRef<'py, PyOpenChain>,
-    model: PyRef<'py, PyOpenChain>,
-    controller: &Bound<'py, PyAny>,
-    gains: &Bound<'py, PyDict>,
-    theta0: &Bound<'py, PyAny>,
-    dtheta0: &Bound<'py, PyAny>,
-    dt: f64,
-    g: &Bound<'py, PyAny>,
-    g_model: &Bound<'py, PyAny>,
-    X: Option<&Bound<'py, PyAny>>,
-    V: Option<&Bound<'py, PyAny>>,
-    dV: Option<&Bound<'py, PyAny>>,
-    F: Option<&Bound<'py, PyAny>>,
-    theta_d: Option<&Bound<'py, PyAny>>,
-    dtheta_d: Option<&Bound<'py, PyAny>>,
-    constraints: Option<&Bound<'py, PyAny>>,
-    f_tip: Option<&Bound<'py, PyAny>>,
-    environment: Option<Bound<'py, PyAny>>,
-    tau_limit: Option<&Bound<'py, PyAny>>,
-    method: Option<&Bound<'py, PyAny>>,
-    substeps: Option<&Bound<'py, PyAny>>,
-    progress: Option<Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let substeps = substeps.map_or(Ok(1), |o| count_usize(o, "substeps", 1))?;
-    let controller = text(controller, "controller")?;
-    let law = match controller.as_str() {
-        "velocity_pi" => TaskLaw::VelocityPi {
-            kp: gain_item(gains, "kp")?,
-            ki: gain_item(gains, "ki")?,
-        },
-        "computed_torque" => TaskLaw::ComputedTorque {
-            kp: gain_item(gains, "kp")?,
-            ki: gain_item(gains, "ki")?,
-            kd: gain_item(gains, "kd")?,
-        },
-        "force" => TaskLaw::Force {
-            kfp: gain_item(gains, "kfp")?,
-            kfi: gain_item(gains, "kfi")?,
-            kv: gain_item(gains, "kv")?,
-        },
-        "hybrid" => {
-            let c = constraints.ok_or_else(|| {
-                arg_error("constraints", "hybrid control needs the constraint rows")
-            })?;
-            let a = array(c, "constraints")?;
-            let s = a.shape();
-            if s.len() != 2 || s[1] != 6 {
-                return Err(arg_error(
-                    "constraints",
-                    format!("expected (k, 6) rows, got {}", fmt_shape(&s)),
-                ));
-            }
-            let (am, k) = py_result(TaskLaw::constraint_rows(&a.data()?))?;
-            TaskLaw::Hybrid {
-                a: am,
-                k,
-                kp: gain_item(gains, "kp")?,
-                ki: gain_item(gains, "ki")?,
-                kd: gain_item(gains, "kd")?,
-                kfp: gain_item(gains, "kfp")?,
-                kfi: gain_item(gains, "kfi")?,
-            }
-        }
-        "impedance" => TaskLaw::Impedance {
-            stiffness: gain_item(gains, "stiffness")?,
-            damping: gain_item(gains, "damping")?,
-        },
-        other => {
-            return Err(arg_error(
-                "controller",
-                format!(
-                    "unknown task-space controller {other:?}; choose 'velocity_pi', \
-                 'computed_torque', 'force', 'hybrid' or 'impedance'"
-                ),
-            ));
-        }
-    };
-    let m = py_result(Integrator::parse(&text_or(method, "method", "rk4")?))?;
-    let n = plant.inner.dof();
-    let th0 = jvec(theta0, "theta0", n)?;
-    let dth0 = jvec(dtheta0, "dtheta0", n)?;
-    let mut steps: Option<usize> = None;
-    let x = match X {
-        Some(o) => {
-            let a = array(o, "X")?;
-            let s = a.shape();
-            if s.len() != 3 || s[1] != 4 || s[2] != 4 {
-                return Err(arg_error(
-                    "X",
-                    format!("expected (N, 4, 4) transforms, got {}", fmt_shape(&s)),
-                ));
-            }
-            steps = Some(s[0]);
-            Some(a.data()?.into_owned())
-        }
-        None => None,
-    };
-    let v = opt_rows(V, "V", 6, &mut steps)?;
-    let dv = opt_rows(dV, "dV", 6, &mut steps)?;
-    let f = opt_rows(F, "F", 6, &mut steps)?;
-    let td = opt_rows(theta_d, "theta_d", n, &mut steps)?;
-    let dtd = opt_rows(dtheta_d, "dtheta_d", n, &mut steps)?;
-    let ft = opt_rows(f_tip, "f_tip", 6, &mut steps)?;
-    let Some(steps) = steps else {
-        return Err(arg_error(
-            "reference",
-            "give at least one of X, F or theta_d",
-        ));
-    };
-    let lim = limits(tau_limit, n)?;
-    let reference = TaskReference {
-        steps,
-        x: x.as_deref(),
-        v: v.as_deref(),
-        dv: dv.as_deref(),
-        f: f.as_deref(),
-        theta: td.as_deref(),
-        dtheta: dtd.as_deref(),
-    };
-    let cl = TaskLoop {
-        plant: &plant.inner,
-        g: vec3(g, "g")?,
-        tau_limit: lim.as_deref(),
-        dt,
-        substeps,
-        method: m,
-    };
-    let ctrl = TaskController {
-        law,
-        model: &model.inner,
-        g: vec3(g_model, "g_model")?,
-    };
-    let log = Callbacks::new(progress, environment).run(py, |prog, env| {
-        control::simulate_task_control(
-            &cl,
-            &ctrl,
-            &reference,
-            &th0,
-            &dth0,
-            ft.as_deref(),
-            env,
-            prog,
-        )
-    })?;
-    let d = log_dict(py, steps, n, log.theta, log.dtheta, log.tau)?;
-    d.set_item(
-        "error",
-        new_array(py, log.error, &[steps, log.error_width])?,
-    )?;
-    if let Some(de) = log.derror {
-        d.set_item("derror", new_array(py, de, &[steps, n])?)?;
-    }
-    if let Some(w) = log.wrench {
-        d.set_item("wrench", new_array(py, w, &[steps, 6])?)?;
-    }
-    d.set_item(
-        "last_error",
-        new_array(py, log.last_error.as_slice().to_vec(), &[6])?,
-    )?;
-    Ok(d)
-}
-
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(_mr_computed_torque, m)?)?;
-    m.add_function(wrap_pyfunction!(_mr_simulate_control, m)?)?;
     m.add_function(wrap_pyfunction!(control_joint, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_control, m)?)?;
     m.add_function(wrap_pyfunction!(simulate_joint_velocity, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_task_control, m)?)?;
     Ok(())
 }
