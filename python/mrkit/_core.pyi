@@ -903,7 +903,12 @@ class PlanarArm:
 @_final
 class PotentialField:
     def __new__(
-        cls, goal: list[float], centers: ArrayLike, radii: list[float], zeta: float, eta: float,
+        cls,
+        goal: list[float],
+        centers: ArrayLike,
+        radii: list[float],
+        zeta: float,
+        eta: float,
         range: float,
     ) -> Self: ...
     def value(self, q: ArrayLike) -> NDArray[np.float64]: ...
@@ -934,15 +939,22 @@ def shortcut(
     checker: Any, path: ArrayLike, attempts: int, seed: int, resolution: float | None
 ) -> NDArray[np.float64]: ...
 def grid_astar(
-    occupancy: NDArray[np.bool_], start: list[int], goal: list[int], connectivity_: str,
-    heuristic: str, wrap: list[bool],
+    occupancy: NDArray[np.bool_],
+    start: list[int],
+    goal: list[int],
+    connectivity_: str,
+    heuristic: str,
+    wrap: list[bool],
 ) -> tuple[Any, float, int]: ...
 def grid_wavefront(
     occupancy: NDArray[np.bool_], goal: list[int], connectivity_: str, wrap: list[bool]
 ) -> NDArray[np.float64]: ...
 def grid_descend(
-    occupancy: NDArray[np.bool_], field: NDArray[np.float64], start: list[int],
-    connectivity_: str, wrap: list[bool],
+    occupancy: NDArray[np.bool_],
+    field: NDArray[np.float64],
+    start: list[int],
+    connectivity_: str,
+    wrap: list[bool],
 ) -> Any: ...
 def grid_multires(
     occupancy: NDArray[np.bool_], start: list[int], goal: list[int], connectivity_: str
