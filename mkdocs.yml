@@ -98,14 +98,14 @@ nav:
       - "Derivatives": derivatives.md
       - "Closed chains": closed_chains.md
       - "Trajectories": trajectory.md
-      # Motion planning lands in docs/planning.md; its nav entry is added with it:
-      # - "Motion planning": planning.md
+      - "Motion planning": planning.md
       - "Control": control.md
       - "Grasping": grasping.md
       - "Mobile robots": mobile.md
       - "Symbolic dynamics": symbolic.md
       - "Robot models and URDF": robots.md
       - "Drawings": plotting.md
+      - "The 3D viewer": viewer.md
       - "The exercise book": exercises.md
   - API reference:
       - api/index.md
@@ -116,6 +116,7 @@ nav:
       - mrkit.inertia: api/inertia.md
       - mrkit.robots: api/robots.md
       - mrkit.urdf: api/urdf.md
+      - mrkit.urdf_geometry: api/urdf_geometry.md
       - mrkit.closed_chains: api/closed_chains.md
       - mrkit.trajectory: api/trajectory.md
       - mrkit.planning: api/planning.md
@@ -126,6 +127,8 @@ nav:
       - "mrkit.plot and drawings": api/plot.md
       - mrkit.modern_robotics: api/modern_robotics.md
       - mrkit.exercises: api/exercises.md
+      - mrkit.viewer: api/viewer.md
+      - mrkit.errors: api/errors.md
       - Command line: api/cli.md
   - Migrating from modern_robotics:
       - migrating.md

@@ -73,7 +73,7 @@ ONE_ARG = [
     (so3.inverse, (3, 3)),
     (so3.project, (3, 3)),
     (so3.distance, (3, 3)),
-    (so3.is_rotation, (3, 3)),
+    (so3.is_member, (3, 3)),
     (so3.axis_angle, (3,)),
     (se3.hat, (6,)),
     (se3.vee, (4, 4)),
@@ -85,7 +85,7 @@ ONE_ARG = [
     (se3.to_rp, (4, 4)),
     (se3.project, (4, 4)),
     (se3.distance, (4, 4)),
-    (se3.is_transform, (4, 4)),
+    (se3.is_member, (4, 4)),
     (se3.axis_angle, (6,)),
     (spatial.screw_parameters, (6,)),
     (mr.Normalize, (3,)),
@@ -180,7 +180,7 @@ def test_error_messages_name_argument_and_shape():
 
 def test_huge_values_stay_finite():
     R = so3.exp([1e300, -1e300, 1e299])
-    assert np.isfinite(R).all() and so3.is_rotation(R)
+    assert np.isfinite(R).all() and so3.is_member(R)
     T = se3.exp([1e200, 0, 0, 1e300, 1e300, 0])
     assert np.isfinite(T).all()
     assert np.isfinite(mr.MatrixExp3(mr.VecToso3([1e300, 2e300, 0]))).all()

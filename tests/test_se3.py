@@ -23,7 +23,7 @@ def twists(draw):
 @given(twists())
 def test_log_exp_round_trip(V):
     T = se3.exp(V)
-    assert se3.is_transform(T, tol=1e-12)
+    assert se3.is_member(T, tol=1e-12)
     assert np.linalg.norm(se3.log(T) - V) <= 1e-12 * max(1.0, np.linalg.norm(V))
     assert np.linalg.norm(se3.exp(se3.log(T)) - T) <= 1e-12 * max(1.0, np.linalg.norm(V[3:]))
 
@@ -102,9 +102,9 @@ def test_identity_and_near_identity():
 def test_projection_and_distance():
     M = se3.exp([0.1, 0.2, 0.3, 1, 2, 3]) + 1e-4 * np.random.default_rng(4).normal(size=(4, 4))
     P = se3.project(M)
-    assert se3.is_transform(P, tol=1e-12)
+    assert se3.is_member(P, tol=1e-12)
     assert se3.distance(M) == pytest.approx(np.linalg.norm(M - P))
-    assert so3.is_rotation(P[:3, :3], tol=1e-12)
+    assert so3.is_member(P[:3, :3], tol=1e-12)
 
 
 def test_validation():

@@ -74,7 +74,7 @@ def test_nested_batch_and_empty_batch():
     R = so3.exp(W)
     assert R.shape == (2, 3, 3, 3)
     assert so3.log(R).shape == (2, 3, 3)
-    assert so3.is_rotation(R).shape == (2, 3)
+    assert so3.is_member(R).shape == (2, 3)
     assert so3.exp(np.zeros((0, 3))).shape == (0, 3, 3)
     assert so3.log(np.zeros((0, 3, 3))).shape == (0, 3)
 
@@ -103,7 +103,7 @@ def test_noisy_rotation_and_projection():
     R = so3.exp(rng.normal(size=(50, 3)))
     noisy = R + rng.normal(scale=1e-5, size=R.shape)
     P = so3.project(noisy)
-    assert so3.is_rotation(P, tol=1e-13).all()
+    assert so3.is_member(P, tol=1e-13).all()
     assert (np.linalg.norm(P - R, axis=(1, 2)) < 1e-4).all()
     d = so3.distance(noisy)
     assert (d <= np.linalg.norm(noisy - R, axis=(1, 2)) + 1e-15).all()
@@ -129,5 +129,5 @@ def test_validation():
         so3.log(np.ones(3))
     with pytest.raises(ValueError, match="omega_hat: expected a skew-symmetric"):
         so3.vee(np.eye(3))
-    assert so3.is_rotation(np.eye(3)) is True
+    assert so3.is_member(np.eye(3)) is True
     assert so3.distance(2 * np.eye(3)) == pytest.approx(np.sqrt(3))

@@ -270,7 +270,7 @@ class MimicChain:
         limits, seeded random restarts. Returns an :class:`mrkit.chain.IKResult`; an unreachable
         target gives ``converged=False`` and the closest configuration found."""
         Td = np.asarray(T_target, dtype=float)
-        if Td.shape != (4, 4) or not se3.is_transform(Td):
+        if Td.shape != (4, 4) or not se3.is_member(Td):
             raise InvalidInputError(f"T_target: expected a (4, 4) transform, got shape {Td.shape}")
         if not (tol_orientation > 0 and tol_position > 0):
             raise InvalidInputError("tol_orientation, tol_position: expected positive tolerances")

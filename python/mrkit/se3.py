@@ -23,7 +23,7 @@ __all__ = [
     "from_rp",
     "hat",
     "inverse",
-    "is_transform",
+    "is_member",
     "log",
     "project",
     "to_rp",
@@ -220,13 +220,13 @@ def distance(M: ArrayLike) -> NDArray[np.float64] | float:
     return float(d) if d.ndim == 0 else d
 
 
-def is_transform(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
+def is_member(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
     """The reference's ``TestIfSE3``: ``det R > 0`` and ``||[[R^T R, 0], [last row]] - I||_F < tol``.
 
     Examples
     --------
     >>> import numpy as np, mrkit
-    >>> mrkit.se3.is_transform(np.eye(4)), mrkit.se3.is_transform(2 * np.eye(4))
+    >>> mrkit.se3.is_member(np.eye(4)), mrkit.se3.is_member(2 * np.eye(4))
     (True, False)
     """
     d = _core.se3_defect(M) < _args.positive("tol", tol)

@@ -19,7 +19,7 @@ __all__ = [
     "exp",
     "hat",
     "inverse",
-    "is_rotation",
+    "is_member",
     "log",
     "project",
     "vee",
@@ -176,7 +176,7 @@ def distance(M: ArrayLike) -> NDArray[np.float64] | float:
     """The Frobenius distance ``||M - project(M)||_F`` from ``M`` to SO(3).
 
     This is a true distance (finite for every matrix, also when ``det M <= 0``). The reference's
-    ``DistanceToSO3`` measure ``||M^T M - I||_F`` is what :func:`is_rotation` tests.
+    ``DistanceToSO3`` measure ``||M^T M - I||_F`` is what :func:`is_member` tests.
 
     Returns
     -------
@@ -192,7 +192,7 @@ def distance(M: ArrayLike) -> NDArray[np.float64] | float:
     return float(d) if d.ndim == 0 else d
 
 
-def is_rotation(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
+def is_member(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
     """Whether ``det M > 0`` and ``||M^T M - I||_F < tol`` (the reference's ``TestIfSO3``).
 
     This is the test every function that needs a rotation applies to its argument.
@@ -200,7 +200,7 @@ def is_rotation(M: ArrayLike, tol: float = 1e-3) -> NDArray[np.bool_] | bool:
     Examples
     --------
     >>> import numpy as np, mrkit
-    >>> mrkit.so3.is_rotation(np.eye(3)), mrkit.so3.is_rotation(np.diag([1.0, 1.0, -1.0]))
+    >>> mrkit.so3.is_member(np.eye(3)), mrkit.so3.is_member(np.diag([1.0, 1.0, -1.0]))
     (True, False)
     """
     d = _core.so3_defect(M) < _args.positive("tol", tol)

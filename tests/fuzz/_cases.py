@@ -85,7 +85,7 @@ def _cases() -> list[Case]:
             getattr(so3, name),
             (next(iter(inspect.signature(getattr(so3, name)).parameters)), arg),
         )
-    c("so3.is_rotation", so3.is_rotation, ("M", R), ("tol", 1e-3))
+    c("so3.is_member", so3.is_member, ("M", R), ("tol", 1e-3))
     for name, arg in [
         ("ad", V6),
         ("adjoint", T),
@@ -106,7 +106,7 @@ def _cases() -> list[Case]:
         )
     c("se3.bracket", se3.bracket, ("V1", V6), ("V2", V6[::-1].copy()))
     c("se3.from_rp", se3.from_rp, ("R", R), ("p", W3))
-    c("se3.is_transform", se3.is_transform, ("M", T), ("tol", 1e-3))
+    c("se3.is_member", se3.is_member, ("M", T), ("tol", 1e-3))
     c("spatial.Twist", spatial.Twist, ("omega", W3), ("v", W3))
     c("spatial.Twist.from_vector", spatial.Twist.from_vector, ("V", V6))
     c("spatial.Twist.change_frame", spatial.Twist(W3, W3).change_frame, ("T_ab", T))
