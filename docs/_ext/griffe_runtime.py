@@ -109,7 +109,12 @@ class Runtime(griffe.Extension):
                 continue
             value = getattr(runtime, name, None)
             if member.is_module:
-                if not isinstance(value, ModuleType) and name in member.members:
+                # (a submodule not imported by its parent has no runtime attribute: keep it)
+                if (
+                    value is not None
+                    and not isinstance(value, ModuleType)
+                    and name in member.members
+                ):
                     module.set_member(name, griffe.Alias(name, member.members[name], parent=module))
                 else:
                     self._unshadow(member)

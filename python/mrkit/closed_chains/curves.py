@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 _Array = NDArray[np.float64]
 
-__all__ = ["zero_set", "SingularityCurves", "Workspace", "grid_axis", "finite_scalar"]
+__all__ = ["zero_set", "SingularityCurves", "Workspace"]
 
 
 def finite_scalar(v: Any, name: str) -> float:
