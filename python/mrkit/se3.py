@@ -14,10 +14,13 @@ from numpy.typing import ArrayLike, NDArray
 from . import _args, _core
 
 __all__ = [
+    "act",
     "ad",
     "adjoint",
     "axis_angle",
     "bracket",
+    "coact",
+    "compose",
     "distance",
     "exp",
     "from_rp",
@@ -113,6 +116,19 @@ def inverse(T: ArrayLike) -> NDArray[np.float64]:
     return _core.se3_inverse(T)
 
 
+def compose(T1: ArrayLike, T2: ArrayLike) -> NDArray[np.float64]:
+    """The product ``T1 T2`` of transforms (checked to be transforms); batch axes broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> a = mrkit.se3.from_rp(np.eye(3), [1.0, 0.0, 0.0])
+    >>> mrkit.se3.compose(a, a)[:3, 3]
+    array([2., 0., 0.])
+    """
+    return _core.se3_compose(T1, T2)
+
+
 def adjoint(T: ArrayLike) -> NDArray[np.float64]:
     """The 6x6 adjoint ``[Ad_T] = [[R, 0], [[p] R, R]]`` (book definition 3.20).
 
@@ -128,6 +144,35 @@ def adjoint(T: ArrayLike) -> NDArray[np.float64]:
            [ 0.,  0.,  0.]])
     """
     return _core.se3_adjoint(T)
+
+
+def act(T: ArrayLike, V: ArrayLike) -> NDArray[np.float64]:
+    """The adjoint action ``[Ad_T] V = (R w, p x R w + R v)`` without the 6x6 matrix: a twist
+    in {b} re-expressed in {a} for ``T = T_ab`` (book eq. 3.83); batch axes broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> T = mrkit.se3.from_rp(np.eye(3), [0.0, 1.0, 0.0])
+    >>> mrkit.se3.act(T, [0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # spinning about a shifted axis
+    array([0., 0., 1., 1., 0., 0.])
+    """
+    return _core.se3_act(T, V)
+
+
+def coact(T: ArrayLike, F: ArrayLike) -> NDArray[np.float64]:
+    """The transpose action ``[Ad_T]^T F = (R^T (m - p x f), R^T f)``: a wrench in {a}
+    re-expressed in {b} for ``T = T_ab`` (book eq. 3.95); batch axes broadcast. Power is kept:
+    ``act(T, V) . F == V . coact(T, F)``.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> T = mrkit.se3.from_rp(np.eye(3), [1.0, 0.0, 0.0])
+    >>> mrkit.se3.coact(T, [0.0, 0.0, 0.0, 0.0, 1.0, 0.0])  # a force at {a}'s origin, seen from {b}
+    array([ 0.,  0., -1.,  0.,  1.,  0.])
+    """
+    return _core.se3_coact(T, F)
 
 
 def ad(V: ArrayLike) -> NDArray[np.float64]:

@@ -14,7 +14,13 @@ from numpy.typing import ArrayLike, NDArray
 from . import _args, _core
 
 __all__ = [
+    "act",
+    "ad",
+    "adjoint",
     "axis_angle",
+    "bracket",
+    "coact",
+    "compose",
     "distance",
     "exp",
     "hat",
@@ -145,6 +151,93 @@ def inverse(R: ArrayLike) -> NDArray[np.float64]:
     True
     """
     return _core.so3_inverse(R)
+
+
+def compose(R1: ArrayLike, R2: ArrayLike) -> NDArray[np.float64]:
+    """The product ``R1 R2`` of rotations (checked to be rotations); batch axes broadcast.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> a, b = mrkit.so3.exp([0.0, 0.0, 0.3]), mrkit.so3.exp([0.0, 0.0, 0.4])
+    >>> bool(np.allclose(mrkit.so3.compose(a, b), mrkit.so3.exp([0.0, 0.0, 0.7])))
+    True
+    """
+    return _core.so3_compose(R1, R2)
+
+
+def adjoint(R: ArrayLike) -> NDArray[np.float64]:
+    """The adjoint ``[Ad_R] = R`` of a rotation (checked): ``R exp([w]) R^T = exp([R w])``.
+
+    The SO(3) counterpart of :func:`mrkit.se3.adjoint`, so that code written for either group
+    uses the same name.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> R = mrkit.so3.exp([0.1, 0.2, 0.3])
+    >>> bool(np.array_equal(mrkit.so3.adjoint(R), R))
+    True
+    """
+    return _core.so3_adjoint(R)
+
+
+def act(R: ArrayLike, omega: ArrayLike) -> NDArray[np.float64]:
+    """The adjoint action ``[Ad_R] omega = R omega``: an angular velocity (or any vector)
+    expressed in frame {b} re-expressed in {a} for ``R = R_ab`` (book eq. 3.50); batch axes
+    broadcast. The counterpart of :func:`mrkit.se3.act`.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> R = mrkit.so3.exp([0.0, 0.0, np.pi / 2])
+    >>> np.round(mrkit.so3.act(R, [1.0, 0.0, 0.0]), 12)
+    array([0., 1., 0.])
+    """
+    return _core.so3_act(R, omega)
+
+
+def coact(R: ArrayLike, m: ArrayLike) -> NDArray[np.float64]:
+    """The transpose action ``[Ad_R]^T m = R^T m`` on the dual (a moment in {a} expressed in
+    {b} for ``R = R_ab``); batch axes broadcast. The counterpart of :func:`mrkit.se3.coact`.
+
+    Examples
+    --------
+    >>> import numpy as np, mrkit
+    >>> R = mrkit.so3.exp([0.0, 0.0, np.pi / 2])
+    >>> np.round(mrkit.so3.coact(R, [0.0, 1.0, 0.0]), 12)
+    array([1., 0., 0.])
+    """
+    return _core.so3_coact(R, m)
+
+
+def ad(omega: ArrayLike) -> NDArray[np.float64]:
+    """The matrix ``[ad_omega] = [omega]`` of the Lie bracket of so(3): ``[ad_w1] w2 = w1 x w2``.
+
+    The counterpart of :func:`mrkit.se3.ad` (equal to :func:`hat`).
+
+    Examples
+    --------
+    >>> import mrkit
+    >>> mrkit.so3.ad([1.0, 2.0, 3.0])
+    array([[ 0., -3.,  2.],
+           [ 3.,  0., -1.],
+           [-2.,  1.,  0.]])
+    """
+    return _core.so3_ad(omega)
+
+
+def bracket(omega1: ArrayLike, omega2: ArrayLike) -> NDArray[np.float64]:
+    """Lie bracket of so(3), ``[w1, w2] = w1 x w2`` (``vee([w1][w2] - [w2][w1])``); batch axes
+    broadcast. The counterpart of :func:`mrkit.se3.bracket`.
+
+    Examples
+    --------
+    >>> import mrkit
+    >>> mrkit.so3.bracket([1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    array([0., 0., 1.])
+    """
+    return _core.so3_bracket(omega1, omega2)
 
 
 def project(M: ArrayLike) -> NDArray[np.float64]:

@@ -27,6 +27,7 @@ mod errors;
 mod ik_closed_form;
 mod kinematics;
 mod lie;
+mod lie_actions;
 mod mobile;
 mod mr_control;
 mod mr_dynamics;
@@ -47,6 +48,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     lie::register(m)?;
+    lie_actions::register(m)?;
     mr_rigid_body::register(m)?;
     spatial::register(m)?;
     chain::register(m)?;
