@@ -13,7 +13,8 @@ spatial
 inertia
     Spatial inertias: construction, standard solids, combination, validity (chapter 8).
 chain
-    ``OpenChain``: forward and inverse kinematics, Jacobians, dynamics (chapters 4 to 8).
+    ``OpenChain``: forward and inverse kinematics, Jacobians, dynamics (chapters 4 to 8);
+    ``IKResult`` (also ``mrkit.IKResult``), the outcome of ``OpenChain.ik``.
 trajectory
     Time scalings, paths and time-optimal time scaling (chapter 9).
 control
@@ -56,7 +57,7 @@ from . import (
     trajectory,
     urdf,
 )
-from .chain import OpenChain
+from .chain import IKResult, OpenChain
 from .errors import InfeasibleError, InvalidInputError, NumericalError
 from .inertia import PhysicallyImpossibleInertiaWarning
 from .mimic import MimicChain
@@ -64,6 +65,7 @@ from .mimic import MimicChain
 __version__: str = _core.__version__
 
 __all__ = [
+    "IKResult",
     "InfeasibleError",
     "InvalidInputError",
     "NumericalError",

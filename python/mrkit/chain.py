@@ -20,43 +20,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
+from ._core import IKResult
+from .errors import InvalidInputError
 
 __all__ = ["OpenChain", "IKResult", "Ellipsoid"]
 
 _Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class IKResult:
-    """Outcome of :meth:`OpenChain.ik` (arrays with the targets' batch shape when batched).
-
-    Attributes
-    ----------
-    theta : ndarray
-        The solution, or the closest configuration found when not converged; inside the joint
-        limits (revolute angles wrapped into the limits, or into (-pi, pi] when unlimited).
-    converged : bool or ndarray of bool
-        Orientation and position errors are within their tolerances.
-    iterations : int or ndarray
-        Iterations used (each one evaluation of forward kinematics and the Jacobian).
-    restarts : int or ndarray
-        Random restarts used after the first start.
-    orientation_error : float or ndarray
-        Rotation angle between the reached and the target orientation (rad).
-    position_error : float or ndarray
-        Distance between the reached and the target end-effector origin (m).
-    method : str or ndarray of str
-        ``"closed_form"`` when the closed form gave the result (``iterations`` 0, or the
-        numerical steps that refined it to tolerances below 1e-10), else ``"numerical"``.
-    """
-
-    theta: _Array
-    converged: Any
-    iterations: Any
-    restarts: Any
-    orientation_error: Any
-    position_error: Any
-    method: Any = "numerical"
 
 
 @dataclass(frozen=True)
@@ -83,28 +52,6 @@ class Ellipsoid:
     mu1: Any
     mu2: Any
     mu3: Any
-
-
-def _ik_result(
-    theta: _Array,
-    converged: bool,
-    iterations: int,
-    restarts: int,
-    orientation_error: float,
-    position_error: float,
-) -> IKResult:
-    """An IKResult for one target without the frozen dataclass's per-field ``__setattr__``."""
-    r = object.__new__(IKResult)
-    r.__dict__.update(
-        theta=theta,
-        converged=converged,
-        iterations=iterations,
-        restarts=restarts,
-        orientation_error=orientation_error,
-        position_error=position_error,
-        method="numerical",
-    )
-    return r
 
 
 def _rebuild(cls: type, M: Any, Slist: Any, Mlist: Any, Glist: Any, kw: dict[str, Any]) -> Any:
@@ -546,11 +493,11 @@ class OpenChain(_core.OpenChain):
         """
         method = _args.choice("method", method, ("auto", "closed_form", "numerical"))
         if method == "closed_form" and position_only:
-            raise ValueError("position_only: method='closed_form' solves full poses")
+            raise InvalidInputError("position_only: method='closed_form' solves full poses")
         if method == "closed_form" or (
             method == "auto" and not position_only and self._has_closed_form()
         ):
-            return self._ik_closed(
+            return self._ik_closed_form(
                 T_target,
                 theta0,
                 method,
@@ -565,29 +512,26 @@ class OpenChain(_core.OpenChain):
                 timeout,
             )
         if not position_only and isinstance(T_target, np.ndarray) and T_target.shape == (4, 4):
-            # One target: the fast path (positional call, result built without dataclass
-            # __init__ overhead).
-            return _ik_result(
-                *self._ik1(
-                    T_target,
-                    theta0,
-                    tol_orientation,
-                    tol_position,
-                    position_only,
-                    respect_limits,
-                    max_iterations_per_start,
-                    max_iterations,
-                    max_restarts,
-                    seed,
-                    timeout,
-                )
+            # One target: the fast path (positional call, no batch set-up).
+            return self._ik1(
+                T_target,
+                theta0,
+                tol_orientation,
+                tol_position,
+                position_only,
+                respect_limits,
+                max_iterations_per_start,
+                max_iterations,
+                max_restarts,
+                seed,
+                timeout,
             )
         T = _args.array("T_target", T_target)
         if position_only and T.shape[-1:] == (3,) and T.shape[-2:] != (4, 3):
             full = np.broadcast_to(np.eye(4), T.shape[:-1] + (4, 4)).copy()
             full[..., :3, 3] = T
             T = full
-        d = self._ik(
+        return self._ik(
             T,
             theta0,
             tol_orientation=tol_orientation,
@@ -600,24 +544,6 @@ class OpenChain(_core.OpenChain):
             seed=seed,
             timeout=timeout,
         )
-        n = self.dof
-        if d.ndim == 1:
-            return IKResult(
-                theta=d[:n].copy(),
-                converged=bool(d[n]),
-                iterations=int(d[n + 1]),
-                restarts=int(d[n + 2]),
-                orientation_error=float(d[n + 3]),
-                position_error=float(d[n + 4]),
-            )
-        return IKResult(
-            theta=d[..., :n].copy(),
-            converged=d[..., n] > 0.5,
-            iterations=d[..., n + 1].astype(np.int64),
-            restarts=d[..., n + 2].astype(np.int64),
-            orientation_error=d[..., n + 3].copy(),
-            position_error=d[..., n + 4].copy(),
-        )
 
     def _has_closed_form(self) -> bool:
         """Whether :attr:`ik_closed_form` is set, detected once per chain (chains are immutable)."""
@@ -625,32 +551,3 @@ class OpenChain(_core.OpenChain):
         if has is None:
             has = self.__dict__["_closed_form"] = self.ik_closed_form is not None
         return bool(has)
-
-    def _ik_closed(self, T_target: ArrayLike, *args: Any) -> IKResult:
-        """:meth:`ik` with ``method`` "auto" or "closed_form" (the core chooses per target);
-        ``args``: theta0, method and the options of :meth:`ik`, in :meth:`_ik_closed_form`'s
-        order."""
-        d = self._ik_closed_form(T_target, *args)
-        n = self.dof
-        if d.ndim == 1:
-            r = _ik_result(
-                d[:n].copy(),
-                bool(d[n]),
-                int(d[n + 1]),
-                int(d[n + 2]),
-                float(d[n + 3]),
-                float(d[n + 4]),
-            )
-            if d[n + 5] > 0.5:
-                r.__dict__["method"] = "closed_form"
-            return r
-        how = np.where(d[..., n + 5] > 0.5, "closed_form", "numerical")
-        return IKResult(
-            theta=d[..., :n].copy(),
-            converged=d[..., n] > 0.5,
-            iterations=d[..., n + 1].astype(np.int64),
-            restarts=d[..., n + 2].astype(np.int64),
-            orientation_error=d[..., n + 3].copy(),
-            position_error=d[..., n + 4].copy(),
-            method=how,
-        )

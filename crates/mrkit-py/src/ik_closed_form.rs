@@ -11,6 +11,7 @@ use pyo3::types::PyList;
 use crate::chain::PyOpenChain;
 use crate::convert::{array, count_usize, fmt_shape, mat, new_array, real_opt, text_or};
 use crate::errors::{arg_error, py_result, shape_error, to_py};
+use crate::ik_result::{PyIkResult, row_width, write_row};
 use crate::kinematics::ik_options;
 
 /// Nothing to register: the methods are on `OpenChain` (multiple `#[pymethods]`).
@@ -132,10 +133,9 @@ impl PyOpenChain {
         nest(py, arrays, &batch)
     }
 
-    /// `OpenChain.ik` with `method` "auto" or "closed_form": targets (..., 4, 4) → (..., n + 6):
-    /// θ (n), converged, iterations, restarts, orientation error, position error, and 1 when
-    /// the closed form gave the result (0: the numerical solver). The options are positional
-    /// and required, as `_ik1`'s (None is refused where `ik` refuses it).
+    /// `OpenChain.ik` with `method` "auto" or "closed_form": targets (..., 4, 4) → the
+    /// `IKResult` (`method` "closed_form" where the closed form gave the result). The options
+    /// are positional and required, as `_ik1`'s (None is refused where `ik` refuses it).
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _ik_closed_form<'py>(
         &self,
@@ -152,7 +152,7 @@ impl PyOpenChain {
         max_restarts: &Bound<'py, PyAny>,
         seed: &Bound<'py, PyAny>,
         timeout: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+    ) -> PyResult<Bound<'py, PyIkResult>> {
         let n = self.inner.dof();
         let method = py_result(IkMethod::parse(&text_or(Some(method), "method", "auto")?))?;
         let opts = ik_options(
@@ -190,7 +190,7 @@ impl PyOpenChain {
         };
         let solver = ClosedFormIk::detect(&self.inner).ok();
         let c = &self.inner;
-        let width = n + 6;
+        let width = row_width(n);
         let mut out = vec![0.0; count * width];
         let solve = |k: usize, o: &mut [f64], ws: &mut ik::IkWorkspace| -> mrkit::Result<()> {
             let target: Matrix4<f64> = mat::<4, 4>(&tdata[16 * k..16 * (k + 1)]);
@@ -200,13 +200,7 @@ impl PyOpenChain {
             let mut o_k = opts.clone();
             o_k.seed = opts.seed.wrapping_add(k as u64);
             let (r, closed) = ik_select(c, solver.as_ref(), &target, guess, &o_k, method, ws)?;
-            o[..n].copy_from_slice(&r.theta);
-            o[n] = f64::from(u8::from(r.converged));
-            o[n + 1] = r.iterations as f64;
-            o[n + 2] = r.restarts as f64;
-            o[n + 3] = r.orientation_error;
-            o[n + 4] = r.position_error;
-            o[n + 5] = f64::from(u8::from(closed));
+            write_row(o, &r, closed);
             Ok(())
         };
         // In parallel from 64 targets, as the numerical `_ik`.
@@ -229,9 +223,7 @@ impl PyOpenChain {
             run(&mut out)
         }
         .map_err(to_py)?;
-        let mut shape = batch;
-        shape.push(width);
-        new_array(py, out, &shape)
+        PyIkResult::from_rows(py, &out, n, &batch)
     }
 }
 

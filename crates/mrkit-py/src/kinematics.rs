@@ -11,9 +11,10 @@ use pyo3::prelude::*;
 use crate::batch::{Arr, theta_map};
 use crate::chain::{PyOpenChain, transform};
 use crate::convert::{
-    array, count, count_usize, flag, fmt_shape, mat, new_array, put, real, real_opt, text_or,
+    array, count, count_usize, flag, fmt_shape, mat, put, real, real_opt, text_or,
 };
 use crate::errors::{arg_error, py_result, shape_error, to_py};
+use crate::ik_result::{PyIkResult, row_width, write_row};
 use crate::label_table;
 use crate::parallel::{Cost, fill_chunks};
 
@@ -286,8 +287,7 @@ impl PyOpenChain {
     }
 
     /// Robust IK for one (4, 4) target, the fast path of `OpenChain.ik`: the same options as
-    /// `_ik`, positional; returns (theta, converged, iterations, restarts, orientation error,
-    /// position error).
+    /// `_ik`, positional; returns the `IKResult` (Python scalars).
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn _ik1<'py>(
         &self,
@@ -303,7 +303,7 @@ impl PyOpenChain {
         max_restarts: &Bound<'py, PyAny>,
         seed: &Bound<'py, PyAny>,
         timeout: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Arr<'py>, bool, usize, usize, f64, f64)> {
+    ) -> PyResult<Bound<'py, PyIkResult>> {
         let n = self.n();
         let opts = ik_options(
             Some(tol_orientation),
@@ -336,19 +336,11 @@ impl PyOpenChain {
         let r = IK_WS
             .with(|ws| ik::ik(c, &target, guess.as_deref(), &opts, &mut ws.borrow_mut()))
             .map_err(to_py)?;
-        let th = new_array(py, r.theta, &[n])?;
-        Ok((
-            th,
-            r.converged,
-            r.iterations,
-            r.restarts,
-            r.orientation_error,
-            r.position_error,
-        ))
+        PyIkResult::one(py, r, false)
     }
 
-    /// Robust IK, batched over targets (..., 4, 4). Returns (..., n + 5): θ (n), converged,
-    /// iterations, restarts, orientation error, position error.
+    /// Robust IK, batched over targets (..., 4, 4). Returns the `IKResult`: arrays with the
+    /// batch shape (θ (..., n)), Python scalars for one (4, 4) target.
     // The count and flag arguments are taken as Python objects (their converters name the
     // argument in every error), with their defaults filled in here and shown by the text
     // signature.
@@ -374,7 +366,7 @@ impl PyOpenChain {
         max_restarts: Option<&Bound<'py, PyAny>>,
         seed: Option<&Bound<'py, PyAny>>,
         timeout: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Arr<'py>> {
+    ) -> PyResult<Bound<'py, PyIkResult>> {
         let n = self.n();
         let opts = ik_options(
             tol_orientation,
@@ -416,7 +408,7 @@ impl PyOpenChain {
             }
         };
         let c = &self.inner;
-        let width = n + 5;
+        let width = row_width(n);
         let mut out = vec![0.0; count * width];
         let solve = |k: usize, o: &mut [f64], ws: &mut ik::IkWorkspace| -> mrkit::Result<()> {
             let target: Matrix4<f64> = mat::<4, 4>(&tdata[16 * k..16 * (k + 1)]);
@@ -425,13 +417,7 @@ impl PyOpenChain {
                 .map(|(v, per)| if *per { &v[n * k..n * (k + 1)] } else { &v[..] });
             let mut o_k = opts.clone();
             o_k.seed = opts.seed.wrapping_add(k as u64);
-            let r = ik::ik(c, &target, guess, &o_k, ws)?;
-            o[..n].copy_from_slice(&r.theta);
-            o[n] = if r.converged { 1.0 } else { 0.0 };
-            o[n + 1] = r.iterations as f64;
-            o[n + 2] = r.restarts as f64;
-            o[n + 3] = r.orientation_error;
-            o[n + 4] = r.position_error;
+            write_row(o, &ik::ik(c, &target, guess, &o_k, ws)?, false);
             Ok(())
         };
         let run = |out: &mut [f64]| -> mrkit::Result<()> {
@@ -448,9 +434,7 @@ impl PyOpenChain {
             run(&mut out)
         };
         res.map_err(to_py)?;
-        let mut shape = batch;
-        shape.push(width);
-        new_array(py, out, &shape)
+        PyIkResult::from_rows(py, &out, n, &batch)
     }
 }
 

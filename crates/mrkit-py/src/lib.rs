@@ -25,6 +25,7 @@ mod derivatives;
 mod dynamics;
 mod errors;
 mod ik_closed_form;
+mod ik_result;
 mod kinematics;
 mod lie;
 mod mobile;
@@ -51,6 +52,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spatial::register(m)?;
     chain::register(m)?;
     kinematics::register(m)?;
+    ik_result::register(m)?;
     mr_kinematics::register(m)?;
     dynamics::register(m)?;
     mr_dynamics::register(m)?;
