@@ -189,7 +189,7 @@ class OpenChain:
         max_restarts: int = 100,
         seed: int = 0,
         timeout: float | None = None,
-    ) -> NDArray[np.float64]: ...
+    ) -> IKResult: ...
     def _ik1(
         self,
         T_target: ArrayLike,
@@ -203,7 +203,7 @@ class OpenChain:
         max_restarts: int,
         seed: int,
         timeout: float | None,
-    ) -> tuple[NDArray[np.float64], bool, int, int, float, float]: ...
+    ) -> IKResult: ...
 
     # ---- dynamics.rs methods ----
     def rnea(
@@ -313,7 +313,46 @@ class OpenChain:
         max_restarts: int,
         seed: int,
         timeout: float | None,
-    ) -> NDArray[np.float64]: ...
+    ) -> IKResult: ...
+
+# ---- ik_result.rs (the outcome of OpenChain.ik, exported as mrkit.IKResult) ----
+@_final
+class IKResult:
+    __match_args__ = (
+        "theta",
+        "converged",
+        "iterations",
+        "restarts",
+        "orientation_error",
+        "position_error",
+        "method",
+    )
+    def __new__(
+        cls,
+        theta: Any,
+        converged: Any,
+        iterations: Any,
+        restarts: Any,
+        orientation_error: Any,
+        position_error: Any,
+        method: Any = "numerical",
+    ) -> Self: ...
+    @property
+    def theta(self) -> NDArray[np.float64]: ...
+    @property
+    def converged(self) -> Any: ...
+    @property
+    def iterations(self) -> Any: ...
+    @property
+    def restarts(self) -> Any: ...
+    @property
+    def orientation_error(self) -> Any: ...
+    @property
+    def position_error(self) -> Any: ...
+    @property
+    def method(self) -> Any: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[type[IKResult], tuple[Any, ...]]: ...
 
 # ---- mr_kinematics.rs (the drop-in backends of chapters 4 to 6) ----
 def mr_fkin_space(M: ArrayLike, Slist: ArrayLike, thetalist: ArrayLike) -> NDArray[np.float64]: ...

@@ -245,8 +245,8 @@ impl PyIkResult {
 
     /// The field names, for ``match`` statements (as a dataclass's).
     #[classattr]
-    fn __match_args__() -> [&'static str; 7] {
-        FIELDS
+    fn __match_args__(py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+        PyTuple::new(py, FIELDS)
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
