@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import InvalidInputError
+
 _Array = NDArray[np.float64]
 
 
@@ -17,7 +19,7 @@ RANK_TOL = 1e-9
 
 def _frame(frame: str) -> bool:
     if frame not in ("space", "body"):
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        raise InvalidInputError(f"frame: expected 'space' or 'body', got {frame!r}")
     return frame == "body"
 
 
@@ -190,7 +192,7 @@ def _single(d: _Array, arg: str, what: str, dim: int = 3) -> _Array:
     """The ``(k, d)`` solutions of an unbatched call from the bindings' padded row;
     ValueError naming ``arg`` for a batch."""
     if d.ndim != 1:
-        raise ValueError(
+        raise InvalidInputError(
             f"{arg}: expected {what}, got shape {d.shape[:-1] + (3,)} (use fk_modes for batches)"
         )
     k = int(d[0])

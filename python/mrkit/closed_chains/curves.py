@@ -31,6 +31,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
+
 _Array = NDArray[np.float64]
 
 __all__ = ["zero_set", "SingularityCurves", "Workspace"]
@@ -41,9 +43,9 @@ def finite_scalar(v: Any, name: str) -> float:
     try:
         f = float(v)
     except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: expected a real number, got {v!r}") from e
+        raise InvalidInputError(f"{name}: expected a real number, got {v!r}") from e
     if not np.isfinite(f):
-        raise ValueError(f"{name}: expected a finite value, got {f}")
+        raise InvalidInputError(f"{name}: expected a finite value, got {f}")
     return f
 
 
@@ -51,11 +53,13 @@ def grid_axis(v: ArrayLike, name: str) -> _Array:
     """A 1-D, finite, strictly increasing grid axis of at least two samples, or ValueError."""
     a = np.asarray(v, dtype=np.float64)
     if a.ndim != 1 or a.size < 2:
-        raise ValueError(f"{name}: expected a 1-D grid of at least 2 values, got shape {a.shape}")
+        raise InvalidInputError(
+            f"{name}: expected a 1-D grid of at least 2 values, got shape {a.shape}"
+        )
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: grid values must be finite")
+        raise InvalidInputError(f"{name}: grid values must be finite")
     if not np.all(np.diff(a) > 0):
-        raise ValueError(f"{name}: grid values must be strictly increasing")
+        raise InvalidInputError(f"{name}: grid values must be strictly increasing")
     return a
 
 

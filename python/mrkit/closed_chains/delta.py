@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import (
     RANK_TOL,
     AssemblyModes,
@@ -65,7 +66,7 @@ class Delta:
         d = self._core.ik(p, elbow)
         ok = d[..., 3] > 0.5
         if not np.all(ok):
-            raise ValueError(
+            raise InvalidInputError(
                 f"p: {int(np.size(ok) - np.count_nonzero(ok))} position(s) out of "
                 "the workspace (use Delta.reachable to mask them)"
             )
@@ -99,7 +100,9 @@ class Delta:
             return p
         r = self.fk_modes(theta)
         if np.any(np.asarray(r.count) == 0):
-            raise ValueError("theta: the loops cannot be closed at (some of) these motor angles")
+            raise InvalidInputError(
+                "theta: the loops cannot be closed at (some of) these motor angles"
+            )
         return r.poses[..., 0, :]
 
     def jacobian(self, theta: ArrayLike, p: ArrayLike | None = None) -> _Array:
@@ -164,7 +167,7 @@ class Delta:
         if theta_range is not None:
             lo, hi = (float(v) for v in theta_range)
             if not lo < hi:
-                raise ValueError(f"theta_range: expected lo < hi, got {theta_range!r}")
+                raise InvalidInputError(f"theta_range: expected lo < hi, got {theta_range!r}")
             ok &= np.all((d[..., :3] >= lo) & (d[..., :3] <= hi), axis=-1)
         return Workspace(x=xs, y=ys, axes=("x", "y"), reachable=ok, fixed={"z": z})
 

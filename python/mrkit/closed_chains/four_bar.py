@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import (
     RANK_TOL,
     FourBarAssembly,
@@ -103,11 +104,13 @@ class FourBar:
 
     def _config(self, theta: ArrayLike, branch: int) -> _Array:
         if branch not in (0, 1):
-            raise ValueError(f"branch: expected 0 or 1, got {branch!r}")
+            raise InvalidInputError(f"branch: expected 0 or 1, got {branch!r}")
         th = np.asarray(theta, dtype=np.float64)
         s = self.fk(th)
         if not np.all(s.reachable):
-            raise ValueError("theta: the loop cannot be closed at (some of) these input angles")
+            raise InvalidInputError(
+                "theta: the loop cannot be closed at (some of) these input angles"
+            )
         return np.stack([th, s.theta_coupler[..., branch], s.theta_output[..., branch]], axis=-1)
 
     def jacobian(self, theta: ArrayLike, branch: int = 0) -> _Array:
@@ -146,7 +149,7 @@ class FourBar:
         ``'end_effector'``."""
         g, a, b, c = self.lengths
         if kind not in ("configuration", "actuator", "end_effector"):
-            raise ValueError(
+            raise InvalidInputError(
                 f"kind: expected 'configuration', 'actuator' or 'end_effector', got {kind!r}"
             )
         cols = {"actuator": [1, 2], "end_effector": [0, 1]}.get(kind)
@@ -192,7 +195,7 @@ class FourBar:
         True
         """
         if not isinstance(n, (int, np.integer)) or n < 3:
-            raise ValueError(f"n: expected an int >= 3, got {n!r}")
+            raise InvalidInputError(f"n: expected an int >= 3, got {n!r}")
         t = np.linspace(-np.pi, np.pi, int(n))
         T2, T4 = np.meshgrid(t, t)
         kinds = ("configuration", "actuator", "end_effector")

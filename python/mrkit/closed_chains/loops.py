@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import RANK_TOL, Singularity, _Array, _scalar_or_array, _singularity
 
 
@@ -149,7 +150,9 @@ class LoopChain:
         ``theta_p <- theta_p - H_p^+ h(theta)``. Batched over ``(..., n)`` (one solve per
         element, each from its own start)."""
         if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
-            raise ValueError(f"max_iterations: expected a non-negative int, got {max_iterations!r}")
+            raise InvalidInputError(
+                f"max_iterations: expected a non-negative int, got {max_iterations!r}"
+            )
         d = self._core.solve_passive(theta, float(tol), int(max_iterations))
         n = self.dof
         return LoopClosure(

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import (
     RANK_TOL,
     ForwardResult,
@@ -132,7 +133,9 @@ class StewartGough:
         (True, True, True)
         """
         if not isinstance(max_iterations, (int, np.integer)) or max_iterations < 0:
-            raise ValueError(f"max_iterations: expected a non-negative int, got {max_iterations!r}")
+            raise InvalidInputError(
+                f"max_iterations: expected a non-negative int, got {max_iterations!r}"
+            )
         if guess is None:
             mean = float(np.mean(np.asarray(lengths, dtype=np.float64)))
             g: ArrayLike = self.home(mean if np.isfinite(mean) else 1.0)
@@ -174,9 +177,9 @@ class StewartGough:
         (True, True)
         """
         if not isinstance(starts, (int, np.integer)) or starts < 1:
-            raise ValueError(f"starts: expected a positive int, got {starts!r}")
+            raise InvalidInputError(f"starts: expected a positive int, got {starts!r}")
         if not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"seed: expected a non-negative int, got {seed!r}")
+            raise InvalidInputError(f"seed: expected a non-negative int, got {seed!r}")
         poses, conv = self._core.fk_solutions(lengths, int(starts), int(seed))
         return SolutionSet(
             poses=poses, count=len(poses), starts=int(starts), converged_starts=int(conv)

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import RANK_TOL, AssemblyModes, Singularity, _Array, _modes, _single, _singularity
 from .curves import SingularityCurves, Workspace, finite_scalar, grid_axis, zero_set
 
@@ -172,7 +173,9 @@ class ThreeRPR:
         """
         lo, hi = (float(v) for v in leg_range)
         if not (0.0 <= lo < hi and np.isfinite(hi)):
-            raise ValueError(f"leg_range: expected 0 <= shortest < longest, got {leg_range!r}")
+            raise InvalidInputError(
+                f"leg_range: expected 0 <= shortest < longest, got {leg_range!r}"
+            )
         phi = finite_scalar(phi, "phi")
         xs, ys = grid_axis(x, "x"), grid_axis(y, "y")
         X, Y = np.meshgrid(xs, ys)

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _core
+from ..errors import InvalidInputError
 from ._common import (
     RANK_TOL,
     AssemblyModes,
@@ -69,7 +70,7 @@ class ThreeRRR:
         d = self._core.ik(pose, [int(b) for b in branches])
         ok = d[..., 3] > 0.5
         if not np.all(ok):
-            raise ValueError(
+            raise InvalidInputError(
                 f"pose: {int(np.size(ok) - np.count_nonzero(ok))} pose(s) out of "
                 "reach (use ThreeRRR.reachable to mask them)"
             )
