@@ -5,8 +5,9 @@
 //! the result's arrays, so no packed row reaches Python.
 
 use mrkit::kinematics::ik;
-use numpy::{Element, PyArrayMethods};
+use numpy::{Element, PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyFloat, PyTuple, PyType};
 use pyo3::{IntoPyObjectExt, intern};
 
@@ -120,9 +121,16 @@ fn typed_array<'py, T: Element + Copy>(
     data: &[T],
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
-    let a = numpy::PyArray1::from_slice(py, data);
-    Ok(a.reshape(shape.to_vec())?.into_any())
+    // SAFETY: the fresh array is filled completely before it is shared.
+    let a = unsafe { PyArrayDyn::<T>::new(py, shape, false) };
+    unsafe { a.as_slice_mut() }
+        .map_err(|_| internal("new array not contiguous"))?
+        .copy_from_slice(data);
+    Ok(a.into_any())
 }
+
+static NUMPY_WHERE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static NUMPY_ARRAY_EQUAL: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 
 impl PyIkResult {
     /// The result of one target (Python scalars), `closed_form` naming the solver that gave it.
@@ -183,10 +191,11 @@ impl PyIkResult {
         let mut theta_shape = batch.to_vec();
         theta_shape.push(n);
         let closed = typed_array(py, &flag(n + 5), batch)?;
-        let method = py
-            .import(intern!(py, "numpy"))?
-            .getattr(intern!(py, "where"))?
-            .call1((closed, intern!(py, "closed_form"), intern!(py, "numerical")))?;
+        let method = NUMPY_WHERE.import(py, "numpy", "where")?.call1((
+            closed,
+            intern!(py, "closed_form"),
+            intern!(py, "numerical"),
+        ))?;
         Bound::new(
             py,
             PyIkResult {
@@ -266,9 +275,7 @@ impl PyIkResult {
     /// Equal when every field is: arrays by shape and values (`numpy.array_equal`), as a
     /// dataclass compares its fields, without the ambiguous truth value of an array.
     fn __eq__(&self, py: Python<'_>, other: &Bound<'_, PyIkResult>) -> PyResult<bool> {
-        let equal = py
-            .import(intern!(py, "numpy"))?
-            .getattr(intern!(py, "array_equal"))?;
+        let equal = NUMPY_ARRAY_EQUAL.import(py, "numpy", "array_equal")?;
         for (a, b) in self.fields().into_iter().zip(other.get().fields()) {
             if !a.is(b) && !equal.call1((a, b))?.is_truthy()? {
                 return Ok(false);
