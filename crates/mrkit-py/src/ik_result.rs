@@ -231,6 +231,7 @@ impl PyIkResult {
         position_error, method=None),
         text_signature = "(theta, converged, iterations, restarts, orientation_error, \
         position_error, method='numerical')")]
+    #[allow(clippy::too_many_arguments)] // the seven fields, as the dataclass it replaces
     fn new(
         py: Python<'_>,
         theta: Py<PyAny>,
