@@ -133,7 +133,7 @@ def test_empty_batch():
 
 def test_one_class_under_both_names():
     assert mrkit.chain.IKResult is mrkit.IKResult is mrkit._core.IKResult
-    assert mrkit.IKResult.__module__ == "mrkit" and "IKResult" in mrkit.__all__
+    assert mrkit.IKResult.__module__ == "mrkit._core" and "IKResult" in mrkit.__all__
     assert "Attributes" in mrkit.IKResult.__doc__ and "position_error" in mrkit.IKResult.__doc__
 
 

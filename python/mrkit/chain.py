@@ -20,12 +20,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _args, _core
-from ._core import IKResult
 from .errors import InvalidInputError
 
 __all__ = ["OpenChain", "IKResult", "Ellipsoid"]
 
 _Array = NDArray[np.float64]
+
+#: The outcome of :meth:`OpenChain.ik`, a compiled class (also ``mrkit.IKResult``).
+IKResult = _core.IKResult
+
+# Let doctest (pytest --doctest-modules) find the compiled class's examples.
+__test__ = {"IKResult": IKResult.__doc__ or ""}
 
 
 @dataclass(frozen=True)

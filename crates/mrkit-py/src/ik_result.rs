@@ -22,6 +22,12 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 
 /// Outcome of :meth:`OpenChain.ik` (arrays with the targets' batch shape when batched).
 ///
+/// An immutable record, built by the compiled bindings. Its fields are read-only; two results
+/// are equal when every field is (arrays by shape and values); results pickle and copy.
+/// ``IKResult(theta, converged, iterations, restarts, orientation_error, position_error,
+/// method="numerical")`` builds one from positional or keyword arguments, storing the values
+/// as given.
+///
 /// Attributes
 /// ----------
 /// theta : ndarray
@@ -41,11 +47,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 ///     ``"closed_form"`` when the closed form gave the result (``iterations`` 0, or the
 ///     numerical steps that refined it to tolerances below 1e-10), else ``"numerical"``.
 ///
-/// An immutable record: fields are read-only, results compare equal when every field does
-/// (arrays by shape and values), they pickle and copy. ``IKResult(theta, converged, iterations,
-/// restarts, orientation_error, position_error, method="numerical")`` builds one (positional or
-/// keyword arguments), storing the values as given.
-///
 /// Examples
 /// --------
 /// >>> import pickle
@@ -59,7 +60,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// True
 /// >>> IKResult(np.zeros(2), False, 3, 0, 0.5, 1.0)
 /// IKResult(theta=array([0., 0.]), converged=False, iterations=3, restarts=0, orientation_error=0.5, position_error=1.0, method='numerical')
-#[pyclass(name = "IKResult", module = "mrkit", frozen)]
+#[pyclass(name = "IKResult", module = "mrkit._core", frozen)]
 pub struct PyIkResult {
     #[pyo3(get)]
     theta: Py<PyAny>,
@@ -285,7 +286,8 @@ impl PyIkResult {
         Ok(true)
     }
 
-    /// Pickling and `copy`: the class and the fields, in the constructor's order.
+    /// Pickling and copying rebuild the result from the class and the fields, in the
+    /// constructor's order.
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>)> {
