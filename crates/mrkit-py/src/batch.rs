@@ -17,12 +17,12 @@ use std::borrow::Cow;
 use std::cell::RefCell;
 
 use mrkit::dynamics::Workspace;
-use numpy::PyArrayDyn;
+use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{ArrayArg, array, fmt_shape, map_batch, new_filled};
-use crate::errors::{arg_error, internal};
-use crate::parallel::{Cost, detach, fill_chunks};
+use crate::convert::{ArrayArg, array, empty, fmt_shape, map_batch, new_filled};
+use crate::errors::{arg_error, internal, to_py};
+use crate::parallel::{Cost, detach, fill_chunks, fill_chunks_multi};
 
 pub(crate) type Arr<'py> = Bound<'py, PyArrayDyn<f64>>;
 
@@ -122,48 +122,13 @@ where
     if ins.len() + usize::from(extra.is_some()) > MAX_INPUTS {
         return Err(internal("too many batched inputs"));
     }
-    let mut batch: Vec<usize> = Vec::new();
-    for i in ins.iter().chain(extra) {
-        if !i.batch.is_empty() {
-            if batch.is_empty() {
-                batch = i.batch.clone();
-            } else if batch != i.batch {
-                return Err(arg_error(
-                    "batch shapes differ",
-                    format!(
-                        "{} and {} (give every batched argument the same leading axes)",
-                        fmt_shape(&batch),
-                        fmt_shape(&i.batch)
-                    ),
-                ));
-            }
-        }
-    }
+    let batch = common_batch(ins, extra)?;
     let count: usize = batch.iter().product();
     let n_out: usize = out_tail.iter().product();
-    // With an empty output (n = 0 joints) the calls only validate. When no batched input holds
-    // any number either (e.g. theta of shape (10**9, 10**9, 0)), every element is the same
-    // call: make it once instead of `count` times (which would never end).
-    let calls = if ins
-        .iter()
-        .chain(extra)
-        .any(|i| !i.batch.is_empty() && i.width > 0)
-    {
-        count
-    } else {
-        count.min(1)
-    };
+    let calls = validation_calls(ins, extra, count);
     let one = |k: usize, o: &mut [f64], ws: &mut Workspace| -> mrkit::Result<()> {
         let mut views: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-        let mut used = 0;
-        for (v, i) in views.iter_mut().zip(ins.iter().chain(extra)) {
-            *v = if i.batch.is_empty() {
-                &i.data[..]
-            } else {
-                &i.data[k * i.width..(k + 1) * i.width]
-            };
-            used += 1;
-        }
+        let used = element(ins, extra, k, &mut views);
         f(ws, &views[..used], o)
     };
     let one = &one;
@@ -183,6 +148,65 @@ where
     let mut shape = batch;
     shape.extend_from_slice(out_tail);
     new_filled(py, &shape, detach(count), run)
+}
+
+/// The common batch shape of `ins` and `extra` (each has it or none).
+fn common_batch(ins: &[Input<'_>], extra: Option<&Input<'_>>) -> PyResult<Vec<usize>> {
+    let mut batch: Vec<usize> = Vec::new();
+    for i in ins.iter().chain(extra) {
+        if !i.batch.is_empty() {
+            if batch.is_empty() {
+                batch = i.batch.clone();
+            } else if batch != i.batch {
+                return Err(arg_error(
+                    "batch shapes differ",
+                    format!(
+                        "{} and {} (give every batched argument the same leading axes)",
+                        fmt_shape(&batch),
+                        fmt_shape(&i.batch)
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(batch)
+}
+
+/// How many calls validate a batch of `count` elements whose output is empty (n = 0 joints):
+/// `count`, or one when no batched input holds any number either (e.g. theta of shape
+/// (10**9, 10**9, 0)): every element is then the same call, made once instead of `count` times
+/// (which would never end).
+fn validation_calls(ins: &[Input<'_>], extra: Option<&Input<'_>>, count: usize) -> usize {
+    if ins
+        .iter()
+        .chain(extra)
+        .any(|i| !i.batch.is_empty() && i.width > 0)
+    {
+        count
+    } else {
+        count.min(1)
+    }
+}
+
+/// The views of batch element `k` of `ins` then `extra` (an unbatched input is shared by every
+/// element) into `views`; returns how many were written.
+#[inline]
+fn element<'a>(
+    ins: &'a [Input<'_>],
+    extra: Option<&'a Input<'_>>,
+    k: usize,
+    views: &mut [&'a [f64]; MAX_INPUTS],
+) -> usize {
+    let mut used = 0;
+    for (v, i) in views.iter_mut().zip(ins.iter().chain(extra)) {
+        *v = if i.batch.is_empty() {
+            &i.data[..]
+        } else {
+            &i.data[k * i.width..(k + 1) * i.width]
+        };
+        used += 1;
+    }
+    used
 }
 
 /// One array argument of [`batch_call`]: the Python object, its argument name (for
@@ -225,6 +249,23 @@ where
     F: Fn(&mut Workspace, [&[f64]; K], Option<&[f64]>, &mut [f64]) -> mrkit::Result<()> + Sync,
 {
     const { assert!(K < MAX_INPUTS, "run_batch takes at most 8 inputs") };
+    with_inputs(args, opt, |ins, extra| {
+        let has_opt = extra.is_some();
+        run_inputs(py, ins, extra, out_tail, |ws, v, o| {
+            let each: [&[f64]; K] = std::array::from_fn(|j| v[j]);
+            let extra = if has_opt { v.get(K).copied() } else { None };
+            f(ws, each, extra, o)
+        })
+    })
+}
+
+/// Convert `args` and then `opt` (in that order, stopping at the first bad argument), check
+/// their element shapes in the same order, and hand the inputs to `run`.
+fn with_inputs<'py, const K: usize, R>(
+    args: [Arg<'_, 'py>; K],
+    opt: Option<Arg<'_, 'py>>,
+    run: impl FnOnce(&[Input<'_>; K], Option<&Input<'_>>) -> PyResult<R>,
+) -> PyResult<R> {
     let mut arrays: [Option<ArrayArg<'py>>; K] = std::array::from_fn(|_| None);
     for (slot, a) in arrays.iter_mut().zip(&args) {
         *slot = Some(array(a.obj, a.name)?);
@@ -243,10 +284,102 @@ where
         (Some(a), Some(x)) => Some(input(x, a.tail, a.what)?),
         _ => None,
     };
-    let has_opt = opt.is_some();
-    run_inputs(py, &ins, extra.as_ref(), out_tail, |ws, v, o| {
-        let each: [&[f64]; K] = std::array::from_fn(|j| v[j]);
-        let extra = if has_opt { v.get(K).copied() } else { None };
-        f(ws, each, extra, o)
+    run(&ins, extra.as_ref())
+}
+
+/// [`batch_call`] with M outputs, each allocated by NumPy and filled in place (no combined
+/// array to slice from Python): output m has shape `batch + tails[m]`, and
+/// `f(ws, [one element of each arg], the element of opt, [that element's block of each output])`.
+/// The same argument checks, error messages, GIL release and threads as [`batch_call`]; a call
+/// without batch axes goes straight to `f` on this thread's workspace.
+pub(crate) fn batch_call_multi<'py, const K: usize, const M: usize, F>(
+    py: Python<'py>,
+    args: [Arg<'_, 'py>; K],
+    opt: Option<Arg<'_, 'py>>,
+    tails: [&[usize]; M],
+    f: F,
+) -> PyResult<[Arr<'py>; M]>
+where
+    F: Fn(&mut Workspace, [&[f64]; K], Option<&[f64]>, [&mut [f64]; M]) -> mrkit::Result<()> + Sync,
+{
+    const { assert!(K < MAX_INPUTS, "run_batch takes at most 8 inputs") };
+    with_inputs(args, opt, |ins, extra| {
+        let batch = common_batch(ins, extra)?;
+        if batch.is_empty() {
+            // One element: no batch bookkeeping, no chunking.
+            let outs = try_array(|m| empty(py, tails[m]))?;
+            let slices = try_array(|m| out_slice(&outs[m]))?;
+            let each: [&[f64]; K] = std::array::from_fn(|j| &ins[j].data[..]);
+            let extra = extra.map(|e| &e.data[..]);
+            with_ws(|ws| f(ws, each, extra, slices)).map_err(to_py)?;
+            return Ok(outs);
+        }
+        let count: usize = batch.iter().product();
+        let n_outs: [usize; M] = std::array::from_fn(|m| tails[m].iter().product());
+        let calls = validation_calls(ins, extra, count);
+        let outs = try_array(|m| {
+            let mut shape = batch.clone();
+            shape.extend_from_slice(tails[m]);
+            empty(py, &shape)
+        })?;
+        let slices = try_array(|m| out_slice(&outs[m]))?;
+        let one = |k: usize, o: [&mut [f64]; M], ws: &mut Workspace| -> mrkit::Result<()> {
+            let mut views: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            element(ins, extra, k, &mut views);
+            let each: [&[f64]; K] = std::array::from_fn(|j| views[j]);
+            let opt = extra.map(|_| views[K]);
+            f(ws, each, opt, o)
+        };
+        let one = &one;
+        let run = move |outs: [&mut [f64]; M]| -> mrkit::Result<()> {
+            if n_outs.iter().all(|&n| n == 0) {
+                return with_ws(|ws| {
+                    (0..calls).try_for_each(|k| one(k, std::array::from_fn(|_| &mut [][..]), ws))
+                });
+            }
+            fill_chunks_multi(count, n_outs, Cost::Dynamics, outs, |k0, o| {
+                with_ws(|ws| {
+                    // The elements of this chunk, from any output that is not empty.
+                    let len = n_outs
+                        .iter()
+                        .zip(&o)
+                        .find(|(n, _)| **n > 0)
+                        .map_or(0, |(n, s)| s.len() / n);
+                    let mut m = 0;
+                    let mut parts = o.map(|s| {
+                        let p = s.chunks_mut(n_outs[m].max(1));
+                        m += 1;
+                        p
+                    });
+                    (0..len).try_for_each(|j| {
+                        let blocks = std::array::from_fn(|m| parts[m].next().unwrap_or_default());
+                        one(k0 + j, blocks, ws)
+                    })
+                })
+            })
+        };
+        let res = if detach(count) {
+            py.detach(|| run(slices))
+        } else {
+            run(slices)
+        };
+        res.map_err(to_py)?;
+        Ok(outs)
     })
+}
+
+/// `[f(0)?, ..., f(M - 1)?]`.
+fn try_array<T, const M: usize>(f: impl FnMut(usize) -> PyResult<T>) -> PyResult<[T; M]> {
+    let items = (0..M).map(f).collect::<PyResult<Vec<T>>>()?;
+    items
+        .try_into()
+        .map_err(|_| internal("output count mismatch"))
+}
+
+/// The buffer of an output array made by [`empty`].
+fn out_slice<'a>(arr: &'a Arr<'_>) -> PyResult<&'a mut [f64]> {
+    // SAFETY: a fresh C-contiguous array owned by this call and not visible to Python until it
+    // is returned; with the GIL released no Python code can reach it either. Each output is a
+    // distinct array, so the M slices do not alias.
+    unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))
 }

@@ -1,31 +1,21 @@
 //! Bindings of the analytical derivatives of dynamics (`mrkit::dynamics::derivatives`, issue 20):
 //! `OpenChain.rnea_derivatives` and `OpenChain.aba_derivatives`, batched over leading axes like
-//! the other dynamics methods (the plumbing is in `batch.rs`). Each batch element's matrices are
-//! computed into one `(..., k, n, n)` array, returned as its k `(..., n, n)` slices.
+//! the other dynamics methods (the plumbing is in `batch.rs`). Each of the k results is its own
+//! NumPy array, allocated once and filled in place (`batch::batch_call_multi`; a call without
+//! batch axes goes straight to the core).
 
 use mrkit::dynamics;
 use mrkit::dynamics::Integrator;
 use mrkit::kinematics::jacobian_derivatives;
 use nalgebra::Vector6;
-use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
-use pyo3::types::{PySlice, PyTuple};
+use pyo3::types::PyTuple;
 
-use crate::batch::{Arr, batch_call, theta_map};
+use crate::batch::{Arr, batch_call, batch_call_multi, theta_map};
 use crate::chain::PyOpenChain;
 use crate::convert::{count_usize, real, text_or};
 use crate::dynamics::{Args, gravity};
 use crate::errors::{arg_error, py_result};
-
-/// The k `(..., n, n)` slices `out[..., i, :, :]` of a `(..., k, n, n)` array, as a tuple.
-fn split<'py>(py: Python<'py>, out: Arr<'py>, k: usize) -> PyResult<Bound<'py, PyTuple>> {
-    let mut parts = Vec::with_capacity(k);
-    for i in 0..k {
-        let key = (py.Ellipsis(), i, PySlice::full(py), PySlice::full(py));
-        parts.push(out.get_item(key)?);
-    }
-    PyTuple::new(py, parts)
-}
 
 #[pymethods]
 impl PyOpenChain {
@@ -53,12 +43,12 @@ impl PyOpenChain {
             a.joints(ddtheta, "ddtheta"),
         ];
         let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
-        let out = batch_call(py, args, ft, &[2, n, n], |ws, [t, d, dd], f, o| {
+        let nn: &[usize] = &[n, n];
+        let out = batch_call_multi(py, args, ft, [nn; 2], |ws, [t, d, dd], f, [a, b]| {
             let f = f.map(Vector6::from_column_slice);
-            let (a, b) = o.split_at_mut(n * n);
             dynamics::rnea_derivatives(li, ws, t, d, dd, &gv, f.as_ref(), a, b)
         })?;
-        split(py, out, 2)
+        PyTuple::new(py, out)
     }
 
     /// Partial derivatives of forward dynamics θ̈ = FD(θ, θ̇, τ, g, F_tip): returns
@@ -84,35 +74,14 @@ impl PyOpenChain {
             a.joints(tau, "tau"),
         ];
         let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
-        let out = batch_call(py, args, ft, &[3, n, n], |ws, [t, d, tq], f, o| {
+        let nn: &[usize] = &[n, n];
+        let out = batch_call_multi(py, args, ft, [nn; 3], |ws, [t, d, tq], f, [a, b, c]| {
             let f = f.map(Vector6::from_column_slice);
-            let (a, rest) = o.split_at_mut(n * n);
-            let (b, c) = rest.split_at_mut(n * n);
             dynamics::aba_derivatives(li, ws, t, d, tq, &gv, f.as_ref(), a, b, c)
                 .map_err(|e| self.inner.name_joint(e))
         })?;
-        split(py, out, 3)
+        PyTuple::new(py, out)
     }
-}
-
-/// The parts `out[..., a:b]` of a `(..., L)` array, each reshaped to `(..., *dims)`.
-fn parts<'py>(out: Arr<'py>, dims: &[&[usize]]) -> PyResult<Bound<'py, PyTuple>> {
-    let py = out.py();
-    let shape = out.shape().to_vec();
-    let batch = &shape[..shape.len() - 1];
-    let mut start = 0;
-    let mut items = Vec::with_capacity(dims.len());
-    for d in dims {
-        let len: usize = d.iter().product();
-        let key = (
-            py.Ellipsis(),
-            PySlice::new(py, start as isize, (start + len) as isize, 1),
-        );
-        let full: Vec<usize> = batch.iter().chain(d.iter()).copied().collect();
-        items.push(out.get_item(key)?.call_method1("reshape", (full,))?);
-        start += len;
-    }
-    PyTuple::new(py, items)
 }
 
 #[pymethods]
@@ -162,11 +131,9 @@ impl PyOpenChain {
             a.joints(tau, "tau"),
         ];
         let ft = f_tip.map(|x| a.wrench(x, "f_tip"));
-        let width = 2 * n + 6 * n * n;
-        let out = batch_call(py, args, ft, &[width], |ws, [t, d, tq], f, o| {
+        let tails: [&[usize]; 3] = [&[2 * n], &[2 * n, 2 * n], &[2 * n, n]];
+        let out = batch_call_multi(py, args, ft, tails, |ws, [t, d, tq], f, [x, ax, au]| {
             let f = f.map(Vector6::from_column_slice);
-            let (x, rest) = o.split_at_mut(2 * n);
-            let (ax, au) = rest.split_at_mut(4 * n * n);
             dynamics::step_derivatives::step_derivatives(
                 li,
                 ws,
@@ -184,7 +151,7 @@ impl PyOpenChain {
             )
             .map_err(|e| self.inner.name_joint(e))
         })?;
-        parts(out, &[&[2 * n], &[2 * n, 2 * n], &[2 * n, n]])
+        PyTuple::new(py, out)
     }
 }
 

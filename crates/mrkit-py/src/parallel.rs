@@ -75,3 +75,38 @@ where
         .enumerate()
         .try_for_each(|(c, o)| chunk(c * per, o))
 }
+
+/// [`fill_chunks`] for M outputs at once: `outs[m]` holds `count` blocks of `n_outs[m]` numbers
+/// and `chunk(k0, blocks)` receives, for every output, the blocks of elements `k0, k0 + 1, ...`
+/// (the same elements in each), with the same policy.
+pub(crate) fn fill_chunks_multi<const M: usize, F>(
+    count: usize,
+    n_outs: [usize; M],
+    cost: Cost,
+    outs: [&mut [f64]; M],
+    chunk: F,
+) -> mrkit::Result<()>
+where
+    F: Fn(usize, [&mut [f64]; M]) -> mrkit::Result<()> + Sync,
+{
+    if n_outs.iter().all(|&n| n == 0) || count < cost.parallel_min() {
+        return chunk(0, outs);
+    }
+    use rayon::prelude::*;
+    let per = (count / (4 * rayon::current_num_threads().max(1))).clamp(1, cost.max_chunk());
+    let mut rest = outs;
+    let tasks: Vec<[&mut [f64]; M]> = (0..count.div_ceil(per))
+        .map(|c| {
+            let len = per.min(count - c * per);
+            std::array::from_fn(|m| {
+                let (head, tail) = std::mem::take(&mut rest[m]).split_at_mut(len * n_outs[m]);
+                rest[m] = tail;
+                head
+            })
+        })
+        .collect();
+    tasks
+        .into_par_iter()
+        .enumerate()
+        .try_for_each(|(c, o)| chunk(c * per, o))
+}

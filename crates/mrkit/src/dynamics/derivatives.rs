@@ -21,7 +21,7 @@
 //!
 //! Forward dynamics θ̈ = FD(θ, θ̇, τ) satisfies ID(θ, θ̇, FD(θ, θ̇, τ)) = τ, so
 //! `∂FD/∂x = −M⁻¹ ∂ID/∂x` at θ̈ = FD (x = θ, θ̇) and `∂FD/∂τ = M⁻¹` (Carpentier & Mansard,
-//! section IV), with M⁻¹ from a Cholesky factorisation of the CRBA mass matrix.
+//! section IV), with M⁻¹ from a Cholesky factorisation of the CRBA mass matrix (one triangular inverse).
 
 use std::cell::RefCell;
 
@@ -50,6 +50,9 @@ struct Scratch {
     m: Vec<f64>,
     bias: Vec<f64>,
     zeros: Vec<f64>,
+    /// 1 / L_ii of the Cholesky factor; θ̈ of [`aba_derivatives`] (n each).
+    inv_diag: Vec<f64>,
+    acc: Vec<f64>,
 }
 
 impl Scratch {
@@ -66,6 +69,8 @@ impl Scratch {
         self.m = vec![0.0; n * n];
         self.bias = vec![0.0; n];
         self.zeros = vec![0.0; n];
+        self.inv_diag = vec![0.0; n];
+        self.acc = vec![0.0; n];
     }
 }
 
@@ -283,20 +288,38 @@ pub fn aba_derivatives(
     dacc_ddtheta: &mut [f64],
     minv: &mut [f64],
 ) -> Result<()> {
-    let mut acc = vec![0.0; theta.len()];
-    aba_derivatives_acc(
+    check_aba_call(
         li,
         ws,
         theta,
         dtheta,
         tau,
-        g,
         f_tip,
-        &mut acc,
         dacc_dtheta,
         dacc_ddtheta,
         minv,
-    )
+    )?;
+    SCRATCH.with_borrow_mut(|sc| {
+        sc.resize(ws.dof());
+        // θ̈ goes to the scratch's own buffer (no allocation per call).
+        let mut acc = std::mem::take(&mut sc.acc);
+        let res = aba_derivatives_unchecked(
+            li,
+            ws,
+            sc,
+            theta,
+            dtheta,
+            tau,
+            g,
+            f_tip,
+            &mut acc,
+            dacc_dtheta,
+            dacc_ddtheta,
+            minv,
+        );
+        sc.acc = acc;
+        res
+    })
 }
 
 /// [`aba_derivatives`] that also writes θ̈ = FD(θ, θ̇, τ) into `acc` (n entries).
@@ -314,10 +337,16 @@ pub fn aba_derivatives_acc(
     dacc_ddtheta: &mut [f64],
     minv: &mut [f64],
 ) -> Result<()> {
-    check_call(
+    check_aba_call(
         li,
         ws,
-        &[("theta", theta), ("dtheta", dtheta), ("tau", tau)],
+        theta,
+        dtheta,
+        tau,
+        f_tip,
+        dacc_dtheta,
+        dacc_ddtheta,
+        minv,
     )?;
     let n = ws.dof();
     if acc.len() != n {
@@ -327,6 +356,44 @@ pub fn aba_derivatives_acc(
             format!("({},)", acc.len()),
         ));
     }
+    SCRATCH.with_borrow_mut(|sc| {
+        sc.resize(n);
+        aba_derivatives_unchecked(
+            li,
+            ws,
+            sc,
+            theta,
+            dtheta,
+            tau,
+            g,
+            f_tip,
+            acc,
+            dacc_dtheta,
+            dacc_ddtheta,
+            minv,
+        )
+    })
+}
+
+/// The argument checks of [`aba_derivatives`], in its order (inputs, outputs, F_tip).
+#[allow(clippy::too_many_arguments)]
+fn check_aba_call(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    theta: &[f64],
+    dtheta: &[f64],
+    tau: &[f64],
+    f_tip: Option<&Vector6<f64>>,
+    dacc_dtheta: &[f64],
+    dacc_ddtheta: &[f64],
+    minv: &[f64],
+) -> Result<()> {
+    check_call(
+        li,
+        ws,
+        &[("theta", theta), ("dtheta", dtheta), ("tau", tau)],
+    )?;
+    let n = ws.dof();
     check_out("dacc_dtheta", dacc_dtheta, n)?;
     check_out("dacc_ddtheta", dacc_ddtheta, n)?;
     check_out("minv", minv, n)?;
@@ -335,45 +402,61 @@ pub fn aba_derivatives_acc(
             return Err(MrError::non_finite("f_tip"));
         }
     }
-    SCRATCH.with_borrow_mut(|sc| {
-        sc.resize(n);
-        // One pass of link transforms for everything: M by CRBA, the bias b = ID(θ, θ̇, 0) by
-        // RNEA, θ̈ = M⁻¹(τ − b) by Cholesky (in place of a separate ABA pass), then ∂ID at θ̈.
-        ws.link_transforms(li, theta);
-        crba_unchecked(li, ws, &mut sc.m);
-        rnea_unchecked(li, ws, dtheta, &sc.zeros, g, f_tip, &mut sc.bias);
-        if !cholesky(&mut sc.m, n) {
-            return Err(MrError::numerical(
-                "mass matrix is not positive definite (cannot factor M)",
-            ));
-        }
-        for i in 0..n {
-            acc[i] = tau[i] - sc.bias[i];
-        }
-        cholesky_solve(&sc.m, n, acc, 1);
-        rnea_derivatives_unchecked(li, ws, sc, dtheta, acc, g, f_tip, dacc_dtheta, dacc_ddtheta);
-        // M⁻¹ column by column (row-major, symmetric), then ∂FD/∂x = −M⁻¹ ∂ID/∂x.
-        minv.fill(0.0);
-        for i in 0..n {
-            minv[i * n + i] = 1.0;
-        }
-        cholesky_solve(&sc.m, n, minv, n);
-        for d in [&mut *dacc_dtheta, &mut *dacc_ddtheta] {
-            cholesky_solve(&sc.m, n, d, n);
-            d.iter_mut().for_each(|x| *x = -*x);
-        }
-        if acc.iter().any(|x| !x.is_finite()) {
-            return Err(MrError::numerical(
-                "forward dynamics: the accelerations are not finite",
-            ));
-        }
-        Ok(())
-    })
+    Ok(())
+}
+
+/// The forward-dynamics derivatives once the sizes are checked (`acc`: n entries).
+///
+/// One pass of link transforms serves everything: M by CRBA, the bias b = ID(θ, θ̇, 0) by RNEA,
+/// `M = L Lᵀ` (Cholesky), θ̈ = M⁻¹ (τ − b), then ∂ID/∂θ, ∂ID/∂θ̇ at θ̈ (Carpentier & Mansard's
+/// order: FD, then the RNEA derivatives at FD's θ̈). M⁻¹ comes from the one triangular inverse
+/// L⁻¹ (`M⁻¹ = L⁻ᵀ L⁻¹`, lower triangle then mirrored), and `−M⁻¹ ∂ID/∂x` by two triangular
+/// solves in place, both done by whole rows so that the inner loops run over contiguous memory.
+#[allow(clippy::too_many_arguments)]
+fn aba_derivatives_unchecked(
+    li: &LinkInertias,
+    ws: &mut Workspace,
+    sc: &mut Scratch,
+    theta: &[f64],
+    dtheta: &[f64],
+    tau: &[f64],
+    g: &Vector3<f64>,
+    f_tip: Option<&Vector6<f64>>,
+    acc: &mut [f64],
+    dacc_dtheta: &mut [f64],
+    dacc_ddtheta: &mut [f64],
+    minv: &mut [f64],
+) -> Result<()> {
+    let n = ws.dof();
+    ws.link_transforms(li, theta);
+    crba_unchecked(li, ws, &mut sc.m);
+    rnea_unchecked(li, ws, dtheta, &sc.zeros, g, f_tip, &mut sc.bias);
+    if !cholesky(&mut sc.m, &mut sc.inv_diag, n) {
+        return Err(MrError::numerical(
+            "mass matrix is not positive definite (cannot factor M)",
+        ));
+    }
+    for i in 0..n {
+        acc[i] = tau[i] - sc.bias[i];
+    }
+    let (l, inv_d) = (&sc.m[..], &sc.inv_diag[..]);
+    solve_rows(l, inv_d, n, acc, 1, 1.0);
+    if acc.iter().any(|x| !x.is_finite()) {
+        return Err(MrError::numerical(
+            "forward dynamics: the accelerations are not finite",
+        ));
+    }
+    rnea_derivatives_unchecked(li, ws, sc, dtheta, acc, g, f_tip, dacc_dtheta, dacc_ddtheta);
+    let (l, inv_d) = (&sc.m[..], &sc.inv_diag[..]);
+    cholesky_inverse(l, inv_d, n, minv);
+    solve_rows(l, inv_d, n, dacc_dtheta, n, -1.0);
+    solve_rows(l, inv_d, n, dacc_ddtheta, n, -1.0);
+    Ok(())
 }
 
 /// In-place Cholesky factorisation `M = L Lᵀ` of the row-major n × n matrix `a` (L in the lower
-/// triangle); false when M is not positive definite.
-fn cholesky(a: &mut [f64], n: usize) -> bool {
+/// triangle, `inv_diag` = 1 / L_ii); false when M is not positive definite.
+fn cholesky(a: &mut [f64], inv_diag: &mut [f64], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {
@@ -384,33 +467,83 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         }
         let d = d.sqrt();
         a[j * n + j] = d;
+        let inv = 1.0 / d;
+        inv_diag[j] = inv;
         for i in j + 1..n {
             let mut s = a[i * n + j];
             for k in 0..j {
                 s -= a[i * n + k] * a[j * n + k];
             }
-            a[i * n + j] = s / d;
+            a[i * n + j] = s * inv;
         }
     }
     true
 }
 
-/// Solve `L Lᵀ X = B` in place for the row-major n × m right-hand side `b`.
-fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64], m: usize) {
-    for c in 0..m {
-        for i in 0..n {
-            let mut s = b[i * m + c];
-            for k in 0..i {
-                s -= l[i * n + k] * b[k * m + c];
-            }
-            b[i * m + c] = s / l[i * n + i];
+/// `row -= c · src` over the common length.
+#[inline(always)]
+fn axpy_neg(row: &mut [f64], c: f64, src: &[f64]) {
+    for (x, y) in row.iter_mut().zip(src) {
+        *x -= c * y;
+    }
+}
+
+/// Solve `L Lᵀ X = sign · B` in place for the row-major n × m right-hand side `b`, by whole
+/// rows: forward `Y_i = (B_i − Σ_{k<i} L_ik Y_k) / L_ii`, backward
+/// `X_i = (Y_i − Σ_{k>i} L_ki X_k) / L_ii` (each step an update of m contiguous numbers).
+fn solve_rows(l: &[f64], inv_diag: &[f64], n: usize, b: &mut [f64], m: usize, sign: f64) {
+    for i in 0..n {
+        let (done, rest) = b.split_at_mut(i * m);
+        let row = &mut rest[..m];
+        if sign != 1.0 {
+            row.iter_mut().for_each(|x| *x *= sign);
         }
-        for i in (0..n).rev() {
-            let mut s = b[i * m + c];
-            for k in i + 1..n {
-                s -= l[k * n + i] * b[k * m + c];
-            }
-            b[i * m + c] = s / l[i * n + i];
+        for k in 0..i {
+            axpy_neg(row, l[i * n + k], &done[k * m..(k + 1) * m]);
+        }
+        let s = inv_diag[i];
+        row.iter_mut().for_each(|x| *x *= s);
+    }
+    for i in (0..n).rev() {
+        let (head, tail) = b.split_at_mut((i + 1) * m);
+        let row = &mut head[i * m..];
+        for k in i + 1..n {
+            axpy_neg(row, l[k * n + i], &tail[(k - i - 1) * m..(k - i) * m]);
+        }
+        let s = inv_diag[i];
+        row.iter_mut().for_each(|x| *x *= s);
+    }
+}
+
+/// `M⁻¹ = L⁻ᵀ L⁻¹` into the row-major n × n `out`: the rows of the lower-triangular `Y = L⁻¹`
+/// by forward substitution on the identity (row i has entries in columns ≤ i only), then the
+/// lower triangle of `X = L⁻ᵀ Y`, `X_i[..=i] = (Y_i − Σ_{k>i} L_ki X_k)[..=i] / L_ii` (row k > i
+/// of X is needed in columns ≤ i < k only: its lower triangle), mirrored into the upper one.
+fn cholesky_inverse(l: &[f64], inv_diag: &[f64], n: usize, out: &mut [f64]) {
+    out.fill(0.0);
+    for i in 0..n {
+        let (done, rest) = out.split_at_mut(i * n);
+        let row = &mut rest[..n];
+        row[i] = 1.0;
+        for k in 0..i {
+            axpy_neg(&mut row[..=k], l[i * n + k], &done[k * n..=k * n + k]);
+        }
+        let s = inv_diag[i];
+        row[..=i].iter_mut().for_each(|x| *x *= s);
+    }
+    for i in (0..n).rev() {
+        let (head, tail) = out.split_at_mut((i + 1) * n);
+        let row = &mut head[i * n..i * n + i + 1];
+        for k in i + 1..n {
+            let off = (k - i - 1) * n;
+            axpy_neg(row, l[k * n + i], &tail[off..off + i + 1]);
+        }
+        let s = inv_diag[i];
+        row.iter_mut().for_each(|x| *x *= s);
+    }
+    for i in 0..n {
+        for j in 0..i {
+            out[j * n + i] = out[i * n + j];
         }
     }
 }
