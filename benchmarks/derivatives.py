@@ -6,15 +6,17 @@
 For the UR5 and the 7-joint iiwa of ``benchmarks/robots.py`` (built identically in both), checks
 that ``OpenChain.rnea_derivatives`` / ``aba_derivatives`` agree with Pinocchio's
 ``computeRNEADerivatives`` / ``computeABADerivatives`` (and stops if not), then prints the
-per-call time of each (median of repeats of a calibrated timeit loop) and the ratio
-mrkit / Pinocchio, plus a batched mrkit call (per element). No timing is asserted.
+per-call time of each and the ratio mrkit / Pinocchio, plus a batched mrkit call (per element).
+The two sides of a row are timed in alternation (a calibrated timeit loop of one, then of the
+other, repeated), and each time is the fastest of its repeats: on a shared machine another
+process's burst then slows both sides alike or neither, where medians of separate runs drift
+apart. No timing is asserted.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import statistics
 import sys
 import timeit
 from pathlib import Path
@@ -31,18 +33,23 @@ import robots
 G = np.array([0.0, 0.0, -9.81])
 
 
-def per_call(fn, budget: float, repeats: int) -> float:
-    t = timeit.Timer(fn)
-    number, _ = t.autorange()
-    number = max(1, int(number * budget / 0.2))
-    return statistics.median(t.repeat(repeats, number)) / number
+def per_call(fns, budget: float, repeats: int) -> list[float]:
+    """Seconds per call of each of ``fns``: calibrated timeit loops run in turn, ``repeats``
+    rounds, the fastest round of each."""
+    timers = [timeit.Timer(f) for f in fns]
+    numbers = [max(1, int(t.autorange()[0] * budget / (0.2 * repeats))) for t in timers]
+    best = [float("inf")] * len(fns)
+    for _ in range(repeats):
+        for k, (t, number) in enumerate(zip(timers, numbers)):
+            best[k] = min(best[k], t.timeit(number) / number)
+    return best
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
-    budget, repeats = (0.05, 3) if args.quick else (0.3, 7)
+    budget, repeats = (0.05, 5) if args.quick else (0.5, 25)
     rng = np.random.default_rng(0)
     print(
         f"{'robot':6} {'operation':18} {'mrkit us':>10} {'pinocchio us':>13} {'ratio':>7}  max |diff|"
@@ -76,11 +83,11 @@ def main() -> None:
             ),
         ]
         for op, f_mr, f_pin, err in rows:
-            t_mr = per_call(f_mr, budget, repeats) * 1e6
-            t_pin = per_call(f_pin, budget, repeats) * 1e6
+            t_mr, t_pin = (t * 1e6 for t in per_call([f_mr, f_pin], budget, repeats))
             print(f"{name:6} {op:18} {t_mr:10.2f} {t_pin:13.2f} {t_mr / t_pin:7.2f}  {err:.1e}")
         Q, V, A = rng.uniform(-2, 2, (3, 1000, n))
-        t_b = per_call(lambda: chain.rnea_derivatives(Q, V, A, g=G), budget, repeats) * 1e3
+        (t_b,) = per_call([lambda: chain.rnea_derivatives(Q, V, A, g=G)], budget, repeats)
+        t_b *= 1e3
         print(
             f"{name:6} {'rnea_deriv. x1000':18} {t_b:10.2f} {'':>13} {'':>7}  (us per element, batched)"
         )

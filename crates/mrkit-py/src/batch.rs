@@ -7,6 +7,8 @@
 //!   and an optional one, broadcast over a common batch shape, run on the thread's dynamics
 //!   [`Workspace`] (dynamics). [`run_batch`] underneath is also what the drop-in's irregular
 //!   signatures use directly.
+//! * [`batch_call_multi`]: the same with several outputs (the derivatives' matrices), each its
+//!   own NumPy array filled in place; a call without batch axes goes straight to the core.
 //! * [`label_table!`](crate::label_table): shape labels for error messages, formatted once per
 //!   joint count (a `format!` per call is measurable on sub-microsecond calls).
 //!
@@ -308,7 +310,10 @@ where
         if batch.is_empty() {
             // One element: no batch bookkeeping, no chunking.
             let outs = try_array(|m| empty(py, tails[m]))?;
-            let slices = try_array(|m| out_slice(&outs[m]))?;
+            // SAFETY: fresh C-contiguous arrays owned by this call and not visible to Python until
+            // they are returned (with the GIL released no Python code can reach them either);
+            // each output is a distinct array, so the M slices do not alias.
+            let slices = try_array(|m| unsafe { outs[m].as_slice_mut() }.map_err(not_contiguous))?;
             let each: [&[f64]; K] = std::array::from_fn(|j| &ins[j].data[..]);
             let extra = extra.map(|e| &e.data[..]);
             with_ws(|ws| f(ws, each, extra, slices)).map_err(to_py)?;
@@ -322,7 +327,8 @@ where
             shape.extend_from_slice(tails[m]);
             empty(py, &shape)
         })?;
-        let slices = try_array(|m| out_slice(&outs[m]))?;
+        // SAFETY: as for the single element above.
+        let slices = try_array(|m| unsafe { outs[m].as_slice_mut() }.map_err(not_contiguous))?;
         let one = |k: usize, o: [&mut [f64]; M], ws: &mut Workspace| -> mrkit::Result<()> {
             let mut views: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
             element(ins, extra, k, &mut views);
@@ -376,10 +382,6 @@ fn try_array<T, const M: usize>(f: impl FnMut(usize) -> PyResult<T>) -> PyResult
         .map_err(|_| internal("output count mismatch"))
 }
 
-/// The buffer of an output array made by [`empty`].
-fn out_slice<'a>(arr: &'a Arr<'_>) -> PyResult<&'a mut [f64]> {
-    // SAFETY: a fresh C-contiguous array owned by this call and not visible to Python until it
-    // is returned; with the GIL released no Python code can reach it either. Each output is a
-    // distinct array, so the M slices do not alias.
-    unsafe { arr.as_slice_mut() }.map_err(|_| internal("new array not contiguous"))
+fn not_contiguous<E>(_: E) -> PyErr {
+    internal("new array not contiguous")
 }
