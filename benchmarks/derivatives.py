@@ -8,9 +8,10 @@ that ``OpenChain.rnea_derivatives`` / ``aba_derivatives`` agree with Pinocchio's
 ``computeRNEADerivatives`` / ``computeABADerivatives`` (and stops if not), then prints the
 per-call time of each and the ratio mrkit / Pinocchio, plus a batched mrkit call (per element).
 The two sides of a row are timed in alternation (a calibrated timeit loop of one, then of the
-other, repeated), and each time is the fastest of its repeats: on a shared machine another
-process's burst then slows both sides alike or neither, where medians of separate runs drift
-apart. No timing is asserted.
+other, repeated), each time the fastest of its rounds, and single calls are timed in the calling
+thread's CPU time (``time.thread_time``: neither side releases the GIL or starts threads), so
+that on a shared machine time spent descheduled counts for neither side; the batched call runs
+on rayon's threads and is timed by the wall clock. No timing is asserted.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import timeit
 from pathlib import Path
 
@@ -33,10 +35,10 @@ import robots
 G = np.array([0.0, 0.0, -9.81])
 
 
-def per_call(fns, budget: float, repeats: int) -> list[float]:
-    """Seconds per call of each of ``fns``: calibrated timeit loops run in turn, ``repeats``
-    rounds, the fastest round of each."""
-    timers = [timeit.Timer(f) for f in fns]
+def per_call(fns, budget: float, repeats: int, timer=time.thread_time) -> list[float]:
+    """Seconds per call of each of ``fns`` by ``timer``: calibrated timeit loops run in turn,
+    ``repeats`` rounds, the fastest round of each."""
+    timers = [timeit.Timer(f, timer=timer) for f in fns]
     numbers = [max(1, int(t.autorange()[0] * budget / (0.2 * repeats))) for t in timers]
     best = [float("inf")] * len(fns)
     for _ in range(repeats):
@@ -49,7 +51,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
-    budget, repeats = (0.05, 5) if args.quick else (0.5, 25)
+    budget, repeats = (0.05, 5) if args.quick else (0.5, 50)
     rng = np.random.default_rng(0)
     print(
         f"{'robot':6} {'operation':18} {'mrkit us':>10} {'pinocchio us':>13} {'ratio':>7}  max |diff|"
@@ -86,7 +88,9 @@ def main() -> None:
             t_mr, t_pin = (t * 1e6 for t in per_call([f_mr, f_pin], budget, repeats))
             print(f"{name:6} {op:18} {t_mr:10.2f} {t_pin:13.2f} {t_mr / t_pin:7.2f}  {err:.1e}")
         Q, V, A = rng.uniform(-2, 2, (3, 1000, n))
-        (t_b,) = per_call([lambda: chain.rnea_derivatives(Q, V, A, g=G)], budget, repeats)
+        (t_b,) = per_call(
+            [lambda: chain.rnea_derivatives(Q, V, A, g=G)], budget, repeats, time.perf_counter
+        )
         t_b *= 1e3
         print(
             f"{name:6} {'rnea_deriv. x1000':18} {t_b:10.2f} {'':>13} {'':>7}  (us per element, batched)"
