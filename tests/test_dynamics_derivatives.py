@@ -91,6 +91,25 @@ def test_batched_matches_single():
         np.testing.assert_array_equal(minv[idx], s[2])
 
 
+def test_large_batch_on_threads_matches_single():
+    """600 elements run on rayon's threads (from 256), each result its own C-contiguous array;
+    a shared (unbatched) torque and a batched f_tip, every element equal to its single call."""
+    robot = chain(ur5_lists())
+    rng = np.random.default_rng(5)
+    q, v = rng.uniform(-2, 2, (2, 600, 6))
+    tau, F = rng.uniform(-2, 2, 6), rng.normal(size=(600, 6))
+    out = robot.aba_derivatives(q, v, tau, g=G, f_tip=F)
+    for m in out:
+        assert m.shape == (600, 6, 6) and m.flags.c_contiguous and m.flags.owndata
+    dq, dv = robot.rnea_derivatives(q, v, q, g=G, f_tip=F)
+    for k in [0, 255, 256, 599]:
+        for a, b in zip(out, robot.aba_derivatives(q[k], v[k], tau, g=G, f_tip=F[k])):
+            np.testing.assert_array_equal(a[k], b)
+        s = robot.rnea_derivatives(q[k], v[k], q[k], g=G, f_tip=F[k])
+        np.testing.assert_array_equal(dq[k], s[0])
+        np.testing.assert_array_equal(dv[k], s[1])
+
+
 def test_public_ur5():
     robot = mrkit.robots.ur5()
     q = np.linspace(-1, 1, 6)
