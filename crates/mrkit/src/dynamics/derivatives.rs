@@ -21,7 +21,8 @@
 //!
 //! Forward dynamics θ̈ = FD(θ, θ̇, τ) satisfies ID(θ, θ̇, FD(θ, θ̇, τ)) = τ, so
 //! `∂FD/∂x = −M⁻¹ ∂ID/∂x` at θ̈ = FD (x = θ, θ̇) and `∂FD/∂τ = M⁻¹` (Carpentier & Mansard,
-//! section IV), with M⁻¹ from a Cholesky factorisation of the CRBA mass matrix (one triangular inverse).
+//! section IV), with M⁻¹ from a Cholesky factorisation of the CRBA mass matrix (one triangular
+//! inverse, see [`aba_derivatives`]).
 
 use std::cell::RefCell;
 
