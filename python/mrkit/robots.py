@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _args
+from . import _args, se3
 from .chain import OpenChain
 from .description import RobotDescription
 from .errors import InvalidInputError
@@ -78,16 +78,6 @@ def _rev(w, q) -> np.ndarray:
 
 def _pri(v) -> np.ndarray:
     return np.concatenate([np.zeros(3), np.asarray(v, dtype=float)])
-
-
-def _adjoint(T: np.ndarray) -> np.ndarray:
-    R, p = T[:3, :3], T[:3, 3]
-    px = np.array([[0, -p[2], p[1]], [p[2], 0, -p[0]], [-p[1], p[0], 0]])
-    A = np.zeros((6, 6))
-    A[:3, :3] = R
-    A[3:, :3] = px @ R
-    A[3:, 3:] = R
-    return A
 
 
 def _mlist(frames: list[np.ndarray], M: np.ndarray) -> np.ndarray:
@@ -175,7 +165,7 @@ def _wam7(L1=0.55, L2=0.3, L3=0.06, W1=0.045) -> RobotDescription:
         dtype=float,
     ).T
     return RobotDescription(
-        "wam7", M, _adjoint(M) @ B, source="Lynch & Park, Example 4.6 (kinematics only)"
+        "wam7", M, se3.adjoint(M) @ B, source="Lynch & Park, Example 4.6 (kinematics only)"
     )
 
 
@@ -322,7 +312,7 @@ def _wam_dressing(arm: str = "right", Dx=0.3, Dz=0.3) -> RobotDescription:
     return RobotDescription(
         f"wam_dressing_{arm}",
         base @ w.M,
-        _adjoint(base) @ w.Slist,
+        se3.adjoint(base) @ w.Slist,
         source="Practice exercise 6.3 (kinematics only)",
     )
 
