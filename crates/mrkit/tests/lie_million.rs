@@ -1,13 +1,14 @@
-//! The accuracy target of issue 2 over >= 10^6 random and edge-case samples (release build):
-//! ‖exp(log R) − R‖ ≤ 1e-12, ‖log(exp ω) − ω‖ ≤ 1e-12·max(1, ‖ω‖) for ‖ω‖ < π, and the SE(3)
-//! analogues ‖exp(log T) − T‖ ≤ 1e-12·max(1, ‖p‖), ‖log(exp V) − V‖ ≤ 1e-12·max(1, ‖V‖).
-//! Debug builds run a smaller sample so `cargo test` stays quick.
+//! The accuracy target of issue 2 over >= 10^6 random and edge-case samples per group (release
+//! and dev-opt builds), written once for every [`LieGroup`]: ‖exp(log X) − X‖ ≤ 1e-12·max(1, ‖p‖)
+//! and, below π, ‖log(exp ξ) − ξ‖ ≤ 1e-12·max(1, ‖ξ‖) (for SO(3): ‖exp(log R) − R‖ ≤ 1e-12,
+//! ‖log(exp ω) − ω‖ ≤ 1e-12·max(1, ‖ω‖)). Debug builds run a smaller sample so `cargo test`
+//! stays quick.
 
 mod lie_common;
 
-use lie_common::{Rng, curated_angles, curated_axes, half_turns};
-use mrkit::lie::{se3, so3};
-use nalgebra::Vector3;
+use lie_common::{GroupSample, Rng, curated_angles, curated_axes, half_turns};
+use mrkit::lie::{Se3, So3, so3};
+use nalgebra::{Normed, Vector3};
 use std::f64::consts::PI;
 
 const N: usize = if cfg!(debug_assertions) {
@@ -28,36 +29,47 @@ fn sample(rng: &mut Rng, i: usize) -> Vector3<f64> {
     axis * th
 }
 
-#[test]
-fn so3_million_samples() {
-    let mut rng = Rng(0x5eed);
-    let (mut worst_r, mut worst_w, mut count) = (0.0f64, 0.0f64, 0usize);
-    let mut check = |w: &Vector3<f64>| {
-        let r = so3::exp(w);
-        let back = so3::log(&r);
-        let er = (so3::exp(&back) - r).norm();
-        worst_r = worst_r.max(er);
-        assert!(er <= 1e-12, "exp(log R) error {er:e} at {w:?}");
-        let th = w.norm();
-        // Below π by more than the rounding of R, log must return ω itself.
-        if th < PI * (1.0 - 1e-13) {
-            let ew = (back - w).norm() / th.max(1.0);
-            worst_w = worst_w.max(ew);
-            assert!(ew <= 1e-12, "log(exp w) error {ew:e} at {w:?} -> {back:?}");
+/// N random samples (linear parts over six magnitudes) and the curated list through exp and
+/// log of group G; returns the worst errors (relative ‖exp(log X) − X‖, relative
+/// ‖log(exp ξ) − ξ‖) and the number of samples.
+fn million<G: GroupSample>(seed: u64) -> (f64, f64, usize) {
+    let mut rng = Rng(seed);
+    let (mut worst_x, mut worst_xi, mut count) = (0.0f64, 0.0f64, 0usize);
+    let mut check = |xi: &G::Tangent| {
+        let x = G::exp(xi);
+        let back = x.log();
+        let ex = (G::exp(&back).to_matrix() - x.to_matrix()).norm() / G::scale(&x);
+        worst_x = worst_x.max(ex);
+        assert!(ex <= 1e-12, "{}: exp(log X) error {ex:e} at {xi:?}", G::NAME);
+        // Below π by more than the rounding of R, log must return ξ itself.
+        if G::angle(xi) < PI * (1.0 - 1e-13) {
+            let e = (back - *xi).norm() / xi.norm().max(1.0);
+            worst_xi = worst_xi.max(e);
+            assert!(e <= 1e-12, "{}: log(exp ξ) error {e:e} at {xi:?} -> {back:?}", G::NAME);
         }
         count += 1;
     };
     for i in 0..N {
         let w = sample(&mut rng, i);
-        check(&w);
+        let scale = 10f64.powf(rng.range(-3.0, 3.0));
+        let lin = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * scale;
+        check(&G::tangent(&w, &lin));
     }
     for th in curated_angles() {
         for a in curated_axes() {
-            check(&(a * th));
+            for lin in [Vector3::zeros(), Vector3::new(1.0, -2.0, 3.0)] {
+                check(&G::tangent(&(a * th), &lin));
+            }
         }
     }
-    let mut rng2 = Rng(11);
-    for r in half_turns(&mut rng2, 1000) {
+    (worst_x, worst_xi, count)
+}
+
+#[test]
+fn so3_million_samples() {
+    let (worst_r, worst_w, mut count) = million::<So3>(0x5eed);
+    let mut rng = Rng(11);
+    for r in half_turns(&mut rng, 1000) {
         let back = so3::log(&r);
         assert!((so3::exp(&back) - r).norm() <= 1e-12);
         assert!((back.norm() - PI).abs() <= 1e-12);
@@ -71,27 +83,9 @@ fn so3_million_samples() {
 
 #[test]
 fn se3_million_samples() {
-    let mut rng = Rng(0xfeed);
-    let (mut worst_t, mut worst_v) = (0.0f64, 0.0f64);
-    for i in 0..N {
-        let w = sample(&mut rng, i);
-        // Linear parts over several magnitudes.
-        let scale = 10f64.powf(rng.range(-3.0, 3.0));
-        let lin = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * scale;
-        let v = se3::join(&w, &lin);
-        let t = se3::exp(&v);
-        let back = se3::log(&t);
-        let p = t.fixed_view::<3, 1>(0, 3).norm();
-        let et = (se3::exp(&back) - t).norm() / p.max(1.0);
-        worst_t = worst_t.max(et);
-        assert!(et <= 1e-12, "exp(log T) error {et:e} at {v:?}");
-        if w.norm() < PI * (1.0 - 1e-13) {
-            let ev = (back - v).norm() / v.norm().max(1.0);
-            worst_v = worst_v.max(ev);
-            assert!(ev <= 1e-12, "log(exp V) error {ev:e} at {v:?} -> {back:?}");
-        }
-    }
+    let (worst_t, worst_v, count) = million::<Se3>(0xfeed);
+    assert!(count >= N);
     eprintln!(
-        "SE(3): {N} samples, worst relative ‖exp(log T) − T‖ = {worst_t:e}, worst relative ‖log(exp V) − V‖ = {worst_v:e}"
+        "SE(3): {count} samples, worst relative ‖exp(log T) − T‖ = {worst_t:e}, worst relative ‖log(exp V) − V‖ = {worst_v:e}"
     );
 }

@@ -1,13 +1,17 @@
-//! Property tests (proptest) of SO(3), SE(3), twists, wrenches and screws: the identities of
-//! the Lie groups (docs/rigid_body.md) at identity, near identity, on random elements and on the
-//! curated singular inputs.
+//! Property tests (proptest) of the Lie groups SO(3) and SE(3), of twists, wrenches and screws.
+//!
+//! The group identities (docs/rigid_body.md) are written once, generic over
+//! [`mrkit::lie::LieGroup`], and run for every group by [`group_suite!`] (the pattern of
+//! manif's `MANIF_TEST` and jaxlie's `general_group_test`): random elements, near identity and
+//! near π, and the curated singular inputs of `lie_common`. Group-specific properties
+//! (projection, hat/vee, the bracket, screw parameters, frame changes) follow.
 
 mod lie_common;
 
-use lie_common::{Rng, curated_angles, curated_axes, half_turns};
-use mrkit::lie::{se3, so3};
+use lie_common::{GroupSample, Rng, curated_angles, curated_axes, half_turns};
+use mrkit::lie::{Se3, So3, se3, so3};
 use mrkit::spatial::{Twist, Wrench, screw_axis, screw_parameters};
-use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Normed, Vector3, Vector6};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -29,8 +33,13 @@ fn omega() -> impl Strategy<Value = Vector3<f64>> {
     ]
 }
 
+/// A tangent vector of group G: rotation from [`omega`], linear part (SE(3)) up to 10.
+fn tangent<G: GroupSample>() -> impl Strategy<Value = G::Tangent> {
+    (omega(), vec3(10.0)).prop_map(|(w, v)| G::tangent(&w, &v))
+}
+
 fn twist() -> impl Strategy<Value = Vector6<f64>> {
-    (omega(), vec3(10.0)).prop_map(|(w, v)| se3::join(&w, &v))
+    tangent::<Se3>()
 }
 
 fn transform() -> impl Strategy<Value = Matrix4<f64>> {
@@ -41,37 +50,182 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol
 }
 
+/// `‖a − b‖ ≤ tol`, or a failure naming the identity.
+fn near<T: Copy + std::ops::Sub<Output = T> + Normed<Norm = f64> + std::fmt::Debug>(
+    what: &str,
+    a: T,
+    b: T,
+    tol: f64,
+) -> Result<(), String> {
+    let e = (a - b).norm();
+    if e <= tol {
+        Ok(())
+    } else {
+        Err(format!("{what}: error {e:e} > {tol:e} ({a:?} vs {b:?})"))
+    }
+}
+
+// ---- The group identities, once for every group. ----
+
+/// exp lands in the group; exp(−ξ) = exp(ξ)⁻¹; exp(0) is the identity and log(identity) = 0.
+fn exp_is_member<G: GroupSample>(a: &G::Tangent) -> Result<(), String> {
+    let x = G::exp(a);
+    let s = G::scale(&x);
+    if !(x.orthogonality_defect() < 1e-13 * s) {
+        return Err(format!("{}: exp({a:?}) off the group", G::NAME));
+    }
+    near("exp(-a) = exp(a)^-1", G::exp(&(-*a)).to_matrix(), x.inverse().to_matrix(), 1e-14 * s)?;
+    let zero = *a * 0.0;
+    near("exp(0) = e", G::exp(&zero).to_matrix(), G::identity().to_matrix(), 0.0)?;
+    near("log(e) = 0", G::identity().log(), zero, 0.0)
+}
+
+/// log(exp ξ) = ξ inside the injectivity radius, and exp(log X) = X.
+fn exp_log_round_trip<G: GroupSample>(a: &G::Tangent) -> Result<(), String> {
+    let x = G::exp(a);
+    let back = x.log();
+    near("log(exp a) = a", back, *a, 1e-12 * a.norm().max(1.0))?;
+    near("exp(log X) = X", G::exp(&back).to_matrix(), x.to_matrix(), 1e-12 * G::scale(&x))
+}
+
+/// X ∘ X⁻¹ = X⁻¹ ∘ X = e, (X⁻¹)⁻¹ = X, X ∘ e = e ∘ X = X, and results stay in the group.
+fn inverse_and_identity<G: GroupSample>(a: &G::Tangent, b: &G::Tangent) -> Result<(), String> {
+    let (x, y) = (G::exp(a), G::exp(b));
+    let e = G::identity().to_matrix();
+    let s = G::scale(&x);
+    near("X X^-1 = e", x.compose(&x.inverse()).to_matrix(), e, 1e-13 * s)?;
+    near("X^-1 X = e", x.inverse().compose(&x).to_matrix(), e, 1e-13 * s)?;
+    near("(X^-1)^-1 = X", x.inverse().inverse().to_matrix(), x.to_matrix(), 1e-14 * s)?;
+    near("X e = X", x.compose(&G::identity()).to_matrix(), x.to_matrix(), 0.0)?;
+    near("e X = X", G::identity().compose(&x).to_matrix(), x.to_matrix(), 0.0)?;
+    near("to/from matrix", G::from_matrix(&x.to_matrix()).to_matrix(), x.to_matrix(), 0.0)?;
+    near("compose = matrix product", x.compose(&y).to_matrix(), x.to_matrix() * y.to_matrix(), 1e-13 * s * G::scale(&y))?;
+    for (what, z) in [("X Y", x.compose(&y)), ("X^-1", x.inverse())] {
+        if !(z.orthogonality_defect() < 1e-13 * G::scale(&z)) {
+            return Err(format!("{}: {what} off the group", G::NAME));
+        }
+    }
+    Ok(())
+}
+
+/// (X ∘ Y) ∘ Z = X ∘ (Y ∘ Z).
+fn associativity<G: GroupSample>(a: &G::Tangent, b: &G::Tangent, c: &G::Tangent) -> Result<(), String> {
+    let (x, y, z) = (G::exp(a), G::exp(b), G::exp(c));
+    let s = G::scale(&x) * G::scale(&y) * G::scale(&z);
+    near("(XY)Z = X(YZ)", x.compose(&y).compose(&z).to_matrix(), x.compose(&y.compose(&z)).to_matrix(), 1e-13 * s)
+}
+
+/// `X exp(ξ) X⁻¹ = exp(Ad_X ξ)`, `X hat(ξ) X⁻¹ = hat(Ad_X ξ)`, `act = [Ad] ·`,
+/// `Ad_{XY} = Ad_X Ad_Y` and `Ad_{X⁻¹} Ad_X = I`.
+fn adjoint_identities<G: GroupSample>(a: &G::Tangent, b: &G::Tangent) -> Result<(), String> {
+    let (x, y) = (G::exp(a), G::exp(b));
+    let (sx, sy) = (G::scale(&x), G::scale(&y));
+    let s = sx * sx * b.norm().max(1.0);
+    let ad_b = x.act(b);
+    near("act = [Ad] xi", ad_b, x.adjoint() * *b, 1e-13 * s)?;
+    let conj = x.compose(&G::exp(b)).compose(&x.inverse());
+    near("X exp(b) X^-1 = exp(Ad_X b)", conj.to_matrix(), G::exp(&ad_b).to_matrix(), 1e-11 * s * sy)?;
+    let hat = x.to_matrix() * G::hat(b) * x.inverse().to_matrix();
+    near("X hat(b) X^-1 = hat(Ad_X b)", hat, G::hat(&ad_b), 1e-12 * s)?;
+    near("Ad_XY = Ad_X Ad_Y", x.compose(&y).adjoint(), x.adjoint() * y.adjoint(), 1e-12 * sx * sy)?;
+    near("Ad_X^-1 Ad_X = I", x.inverse().adjoint() * x.adjoint(), G::identity().adjoint(), 1e-12 * sx * sx)
+}
+
+/// One-parameter subgroup: `exp(tξ) exp((1 − t)ξ) = exp(ξ)`; exp agrees with the matrix series.
+fn one_parameter_subgroup<G: GroupSample>(a: &G::Tangent, t: f64) -> Result<(), String> {
+    let prod = G::exp(&(*a * t)).compose(&G::exp(&(*a * (1.0 - t))));
+    near("exp(ta) exp((1-t)a) = exp(a)", prod.to_matrix(), G::exp(a).to_matrix(), 1e-12 * a.norm().max(1.0))?;
+    // Truncated series of exp(hat(0.1 a)).
+    let m = G::hat(&(*a * 0.1));
+    let mut term = G::identity().to_matrix();
+    let mut sum = term;
+    for k in 1..30 {
+        term = term * m * (1.0 / k as f64);
+        sum = sum + term;
+    }
+    near("exp = series", sum, G::exp(&(*a * 0.1)).to_matrix(), 1e-13)
+}
+
+/// The curated hard inputs (tiny angles, near π, on awkward axes) for group G: exp(log X) = X
+/// to `tol_exp`, and below π log(exp ξ) = ξ to `tol_log` relative to max(1, ‖ξ‖); at and
+/// near identity to `tol_tiny` (relative to ‖ξ‖ for SO(3), where ω itself is tiny).
+fn curated<G: GroupSample>(lin: &Vector3<f64>, tol_exp: f64, tol_log: f64, tol_tiny: f64) {
+    for th in curated_angles() {
+        for axis in curated_axes() {
+            let w = axis * th;
+            let xi = G::tangent(&w, lin);
+            let x = G::exp(&xi);
+            let back = x.log();
+            let e = (G::exp(&back).to_matrix() - x.to_matrix()).norm();
+            assert!(e <= tol_exp * G::scale(&x), "{}: exp(log) at {xi:?}: {e:e}", G::NAME);
+            if th < PI - 1e-13 {
+                let e = (back - xi).norm();
+                let tol = if th <= 1e-8 {
+                    tol_tiny * G::tiny_scale(&xi)
+                } else {
+                    tol_log * xi.norm().max(1.0)
+                };
+                assert!(e <= tol, "{}: log(exp) at {xi:?}: {back:?} ({e:e})", G::NAME);
+            } else {
+                assert!((G::angle(&back) - th).abs() < 1e-14, "{}: angle at {xi:?}", G::NAME);
+            }
+        }
+    }
+}
+
+macro_rules! group_suite {
+    ($suite:ident, $G:ty) => {
+        mod $suite {
+            use super::*;
+            type G = $G;
+            fn ok(r: Result<(), String>) -> Result<(), TestCaseError> {
+                r.map_err(TestCaseError::fail)
+            }
+            proptest! {
+                #![proptest_config(ProptestConfig::with_cases(512))]
+                #[test]
+                fn exp_is_member(a in tangent::<G>()) { ok(super::exp_is_member::<G>(&a))?; }
+                #[test]
+                fn exp_log_round_trip(a in tangent::<G>()) { ok(super::exp_log_round_trip::<G>(&a))?; }
+                #[test]
+                fn inverse_and_identity(a in tangent::<G>(), b in tangent::<G>()) {
+                    ok(super::inverse_and_identity::<G>(&a, &b))?;
+                }
+                #[test]
+                fn associativity(a in tangent::<G>(), b in tangent::<G>(), c in tangent::<G>()) {
+                    ok(super::associativity::<G>(&a, &b, &c))?;
+                }
+                #[test]
+                fn adjoint_identities(a in tangent::<G>(), b in tangent::<G>()) {
+                    ok(super::adjoint_identities::<G>(&a, &b))?;
+                }
+                #[test]
+                fn one_parameter_subgroup(a in tangent::<G>(), t in 0.0..1.0f64) {
+                    ok(super::one_parameter_subgroup::<G>(&a, t))?;
+                }
+            }
+        }
+    };
+}
+
+group_suite!(so3_group, So3);
+group_suite!(se3_group, Se3);
+
+#[test]
+fn curated_singular_inputs_every_group() {
+    curated::<So3>(&Vector3::zeros(), 1e-14, 4e-15, 1e-15);
+    curated::<Se3>(&Vector3::new(1.0, -2.0, 3.0), 1e-14, 4e-15, 1e-15);
+}
+
+// ---- Group-specific properties. ----
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(512))]
-
-    #[test]
-    fn so3_exp_is_a_rotation(w in omega()) {
-        let r = so3::exp(&w);
-        prop_assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14);
-        prop_assert!(close(r.determinant(), 1.0, 1e-14));
-        prop_assert!((so3::exp(&-w) - r.transpose()).norm() < 1e-15);
-    }
-
-    #[test]
-    fn so3_log_exp_round_trip(w in omega()) {
-        let r = so3::exp(&w);
-        let back = so3::log(&r);
-        prop_assert!((back - w).norm() <= 1e-12 * w.norm().max(1.0), "{w:?} -> {back:?}");
-        prop_assert!((so3::exp(&back) - r).norm() <= 1e-12);
-    }
 
     #[test]
     fn so3_hat_vee(w in vec3(5.0), x in vec3(5.0)) {
         prop_assert_eq!(so3::vee(&so3::hat(&w)), w);
         prop_assert!((so3::hat(&w) * x - w.cross(&x)).norm() < 1e-13);
-    }
-
-    #[test]
-    fn so3_adjoint_identity(w in omega(), u in omega()) {
-        // R exp([u]) Rᵀ = exp([R u])
-        let r = so3::exp(&w);
-        let lhs = r * so3::exp(&u) * r.transpose();
-        prop_assert!((lhs - so3::exp(&(r * u))).norm() < 1e-13);
     }
 
     #[test]
@@ -103,54 +257,15 @@ proptest! {
     }
 
     #[test]
-    fn se3_exp_log_round_trip(v in twist()) {
-        let t = se3::exp(&v);
-        prop_assert!(se3::orthogonality_defect(&t) < 1e-13);
-        let back = se3::log(&t);
-        prop_assert!((back - v).norm() <= 1e-12 * v.norm().max(1.0), "{v:?} -> {back:?}");
-        let (_, p) = se3::to_rp(&t);
-        prop_assert!((se3::exp(&back) - t).norm() <= 1e-12 * p.norm().max(1.0));
-    }
-
-    #[test]
-    fn se3_exp_is_one_parameter_subgroup(v in twist(), a in 0.0..1.0f64) {
-        // exp(aV) exp((1 - a)V) = exp(V)
-        let prod = se3::exp(&(v * a)) * se3::exp(&(v * (1.0 - a)));
-        prop_assert!((prod - se3::exp(&v)).norm() < 1e-12 * v.norm().max(1.0));
-    }
-
-    #[test]
-    fn se3_exp_matches_series(v in twist()) {
-        // Compare with the truncated matrix series of exp([V]) for moderately sized V.
-        let m = se3::hat(&(v * 0.1));
-        let mut term = Matrix4::identity();
-        let mut sum = Matrix4::identity();
-        for k in 1..30 {
-            term = term * m / k as f64;
-            sum += term;
-        }
-        prop_assert!((sum - se3::exp(&(v * 0.1))).norm() < 1e-13);
-    }
-
-    #[test]
-    fn adjoint_of_product(a in transform(), b in transform()) {
-        let lhs = se3::adjoint(&(a * b));
-        let rhs = se3::adjoint(&a) * se3::adjoint(&b);
-        prop_assert!((lhs - rhs).norm() < 1e-11);
-        let inv = se3::adjoint(&se3::inverse(&a)) * se3::adjoint(&a);
-        prop_assert!((inv - Matrix6::identity()).norm() < 1e-11);
-        prop_assert!((a * se3::inverse(&a) - Matrix4::identity()).norm() < 1e-12);
-    }
-
-    #[test]
-    fn adjoint_conjugates_hat(t in transform(), v in twist()) {
-        // [Ad_T V] = T [V] T⁻¹
-        let lhs = se3::hat(&(se3::adjoint(&t) * v));
-        let rhs = t * se3::hat(&v) * se3::inverse(&t);
-        prop_assert!((lhs - rhs).norm() < 1e-11);
-        // T exp([V]) T⁻¹ = exp([Ad_T V])
-        let e = t * se3::exp(&v) * se3::inverse(&t);
-        prop_assert!((e - se3::exp(&se3::adjoint_apply(&t, &v))).norm() < 1e-10);
+    fn se3_matrix_functions_are_the_type(t in transform(), v in twist(), f in twist()) {
+        // The 4×4 API and the (R, p) type are one implementation seen two ways.
+        let x = Se3::from_matrix(&t);
+        prop_assert_eq!(se3::inverse(&t), x.inverse().to_matrix());
+        prop_assert_eq!(se3::adjoint(&t), x.adjoint());
+        prop_assert_eq!(se3::adjoint_apply(&t, &v), x.act(&v));
+        prop_assert_eq!(se3::log(&t), x.log());
+        prop_assert!((x.coact(&f) - se3::adjoint(&t).transpose() * f).norm() < 1e-12 * (1.0 + f.norm() * 10.0));
+        prop_assert!((x.compose_inverse(&x).to_matrix() - Matrix4::identity()).norm() < 1e-13);
     }
 
     #[test]
@@ -158,6 +273,8 @@ proptest! {
         let comm = se3::hat(&a) * se3::hat(&b) - se3::hat(&b) * se3::hat(&a);
         prop_assert!((se3::hat(&se3::bracket(&a, &b)) - comm).norm() < 1e-11);
         prop_assert!((se3::ad(&a) * b - se3::bracket(&a, &b)).norm() < 1e-12);
+        // −[ad_a]ᵀ f, the velocity-product wrench of the dynamics.
+        prop_assert!((se3::dual_bracket(&a, &c) + se3::ad(&a).transpose() * c).norm() < 1e-12);
         let j = se3::bracket(&a, &se3::bracket(&b, &c))
             + se3::bracket(&b, &se3::bracket(&c, &a))
             + se3::bracket(&c, &se3::bracket(&a, &b));
@@ -192,9 +309,11 @@ proptest! {
         // q2 lies on the same line as q: (q2 - q) ∥ s.
         prop_assert!((q2 - q).cross(&s2).norm() < 1e-12);
         // Rotating about the screw by θ moves q along the axis by hθ.
-        let t = se3::exp(&(ax * 0.7));
-        let moved = t.fixed_view::<3, 3>(0, 0) * q + t.fixed_view::<3, 1>(0, 3);
-        prop_assert!((moved - q - s2 * (h * 0.7)).norm() < 1e-12);
+        let t = Se3::exp(&(ax * 0.7));
+        prop_assert!((t.transform_point(&q) - q - s2 * (h * 0.7)).norm() < 1e-12);
+        // The unit-screw exponential of the chain algorithms is the same motion.
+        let u = Se3::unit_screw_exp(&ax, 0.7);
+        prop_assert!((u.to_matrix() - t.to_matrix()).norm() < 1e-12 * (1.0 + q.norm()));
     }
 
     #[test]
@@ -207,41 +326,7 @@ proptest! {
 }
 
 #[test]
-fn at_identity_and_near_identity() {
-    assert_eq!(so3::exp(&Vector3::zeros()), Matrix3::identity());
-    assert_eq!(so3::log(&Matrix3::identity()), Vector3::zeros());
-    assert_eq!(se3::exp(&Vector6::zeros()), Matrix4::identity());
-    assert_eq!(se3::log(&Matrix4::identity()), Vector6::zeros());
-    for axis in curated_axes() {
-        for scale in [1e-8, 1e-12, 1e-16] {
-            let w = axis * scale;
-            let back = so3::log(&so3::exp(&w));
-            assert!((back - w).norm() <= 1e-15 * scale, "{w:?}");
-            let v = se3::join(&w, &Vector3::new(1.0, -2.0, 3.0));
-            let back = se3::log(&se3::exp(&v));
-            assert!((back - v).norm() <= 1e-15, "{v:?}");
-        }
-    }
-}
-
-#[test]
-fn curated_singular_inputs() {
-    for th in curated_angles() {
-        for axis in curated_axes() {
-            let w = axis * th;
-            let r = so3::exp(&w);
-            let back = so3::log(&r);
-            assert!((so3::exp(&back) - r).norm() <= 1e-14, "exp(log) at {w:?}");
-            if th < PI - 1e-13 {
-                assert!(
-                    (back - w).norm() <= 4e-15 * th.max(1.0),
-                    "log(exp) at {w:?}: {back:?}"
-                );
-            } else {
-                assert!((back.norm() - th).abs() < 1e-14);
-            }
-        }
-    }
+fn exact_half_turns() {
     let mut rng = Rng(7);
     for r in half_turns(&mut rng, 200) {
         let w = so3::log(&r);

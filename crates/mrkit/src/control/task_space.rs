@@ -36,11 +36,12 @@ use nalgebra::{DMatrix, Matrix4, Matrix6, Vector3, Vector6};
 
 use crate::dynamics::crba::crba_unchecked;
 use crate::dynamics::rnea::rnea_unchecked;
-use crate::dynamics::{Workspace, ad_mul};
+use crate::dynamics::Workspace;
 use crate::error::{MrError, Result};
 use crate::kinematics::fk::fk_space_unchecked;
 use crate::kinematics::jacobian::jacobian_body;
 use crate::lie::se3;
+use crate::lie::se3::bracket;
 use crate::model::{LinkInertias, OpenChain};
 
 /// A task-space control law with its gains (6 × 6 matrices; a diagonal gain is a diagonal
@@ -363,7 +364,7 @@ impl TaskController<'_> {
         let mut d = Vector6::zeros();
         for i in (0..ws.n).rev() {
             let ci = ws.jac[i] * dtheta[i];
-            d += ad_mul(&ci, &acc);
+            d += bracket(&ci, &acc);
             acc += ci;
         }
         d

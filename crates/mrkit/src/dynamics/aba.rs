@@ -12,7 +12,9 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{Workspace, ad_mul, ad_t_neg, check_call, is_rigid, join};
+use super::{Workspace, check_call};
+use crate::lie::se3::{bracket, dual_bracket, join};
+use crate::lie::transform::is_rigid;
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 
@@ -64,15 +66,15 @@ pub(crate) fn aba_unchecked(
     for i in 0..n {
         let ai = &li.a_list[i];
         let vi = ws.xf[i].act(&v) + ai * dtheta[i];
-        ws.c[i] = ad_mul(&vi, ai) * dtheta[i];
+        ws.c[i] = bracket(&vi, ai) * dtheta[i];
         let gi = &li.g_list[i];
-        ws.f[i] = ad_t_neg(&vi, &(gi * vi));
+        ws.f[i] = dual_bracket(&vi, &(gi * vi));
         ws.inertia[i] = *gi;
         ws.v[i + 1] = vi;
         v = vi;
     }
     if let (Some(ft), true) = (f_tip, n > 0) {
-        let add = ws.xf[n].act_t(ft);
+        let add = ws.xf[n].coact(ft);
         ws.f[n - 1] += add;
     }
     for i in (0..n).rev() {
@@ -116,13 +118,13 @@ pub(crate) fn aba_unchecked(
                 // A lone rigid link (the last one): [Ad]ᵀ (I^A − U Uᵀ/D) [Ad] =
                 // [Ad]ᵀ I^A [Ad] − (U' U'ᵀ)/D with U' = [Ad]ᵀ U, and the first term takes the
                 // rigid-body congruence, a third of the general one.
-                let xu = x.act_t(&u);
+                let xu = x.coact(&u);
                 *parent += x.congruence_rigid(ii) - xu * (xu.transpose() * (1.0 / d));
             } else {
                 let ia = ii - ud * u.transpose();
                 x.congruence_add_general(&ia, parent);
             }
-            ws.f[i - 1] += x.act_t(&pa);
+            ws.f[i - 1] += x.coact(&pa);
         }
     }
     let mut a = join(&Vector3::zeros(), &(-g));

@@ -18,7 +18,8 @@
 //! the chain by `F ← [Ad_{T_{j+1,j}}]ᵀ F`, so that M is exactly that of the matrices given (and
 //! agrees with RNEA's columns to rounding either way).
 
-use super::{Workspace, Xf, check_call, screw_exp};
+use super::{Workspace, check_call};
+use crate::lie::Se3;
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 use crate::spatial::inertia::RigidInertia;
@@ -58,25 +59,17 @@ fn crba_base_frame(
     out: &mut [f64],
 ) -> bool {
     let n = ws.dof();
-    let mut pose = Xf::default();
+    let mut pose = Se3::identity();
     for i in 0..n {
         let Some(g) = RigidInertia::from_matrix(&li.g_list[i]) else {
             return false;
         };
         pose = match theta {
             Some(th) => pose
-                .compose(&Xf::from_matrix(&li.m_list[i]))
-                .compose(&screw_exp(&li.a_list[i], th[i])),
-            // T_{0,i} = T_{0,i-1} T_{i,i-1}⁻¹ with T_{i,i-1} = (R, p) = ws.xf[i],
-            // T⁻¹ = (Rᵀ, −Rᵀ p).
-            None => {
-                let x = &ws.xf[i];
-                let r = pose.r * x.r.transpose();
-                Xf {
-                    r,
-                    p: pose.p - r * x.p,
-                }
-            }
+                .compose(&Se3::from_matrix(&li.m_list[i]))
+                .compose(&Se3::screw_exp(&li.a_list[i], th[i])),
+            // T_{0,i} = T_{0,i-1} T_{i,i-1}⁻¹ with T_{i,i-1} = ws.xf[i].
+            None => pose.compose_inverse(&ws.xf[i]),
         };
         ws.axes[i] = pose.act(&li.a_list[i]);
         ws.composite[i] = g.transform(&pose.r, &pose.p);
@@ -111,7 +104,7 @@ fn crba_link_frames(li: &LinkInertias, ws: &mut Workspace, out: &mut [f64]) {
         out[i * n + i] = f.dot(&li.a_list[i]);
         let mut j = i;
         while j > 0 {
-            f = ws.xf[j].act_t(&f);
+            f = ws.xf[j].coact(&f);
             j -= 1;
             let mij = f.dot(&li.a_list[j]);
             out[i * n + j] = mij;

@@ -29,7 +29,9 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::crba::crba_unchecked;
 use super::rnea::rnea_unchecked;
-use super::{Workspace, ad_mul, ad_t_neg, check_call, is_rigid, join};
+use super::{Workspace, check_call};
+use crate::lie::se3::{bracket, dual_bracket, join};
+use crate::lie::transform::is_rigid;
 use crate::error::{MrError, Result};
 use crate::lie::so3;
 use crate::model::LinkInertias;
@@ -204,7 +206,7 @@ fn rnea_derivatives_unchecked(
         let xv = x.act(&ws.v[i]);
         let xa = x.act(&ws.a[i]);
         let vi = xv + ai * qd;
-        let acc = xa + ad_mul(&vi, &ai) * qd + ai * ddtheta[i];
+        let acc = xa + bracket(&vi, &ai) * qd + ai * ddtheta[i];
         ws.v[i + 1] = vi;
         ws.a[i + 1] = acc;
         for j in 0..=i {
@@ -221,13 +223,13 @@ fn rnea_derivatives_unchecked(
                 (z, z, z, z)
             };
             if j == i {
-                q += ad_mul(&xv, &ai);
+                q += bracket(&xv, &ai);
                 v += ai;
-                aq += ad_mul(&xa, &ai);
-                av += ad_mul(&vi, &ai);
+                aq += bracket(&xa, &ai);
+                av += bracket(&vi, &ai);
             }
-            aq += ad_mul(&q, &ai) * qd;
-            av += ad_mul(&v, &ai) * qd;
+            aq += bracket(&q, &ai) * qd;
+            av += bracket(&v, &ai) * qd;
             dvq[k] = q;
             dvv[k] = v;
             daq[k] = aq;
@@ -244,11 +246,11 @@ fn rnea_derivatives_unchecked(
         let ai = &li.a_list[i];
         let vi = ws.v[i + 1];
         let gv = gi.mul(&vi);
-        let f = xn.act_t(&f_next) + gi.mul(&ws.a[i + 1]) + ad_t_neg(&vi, &gv);
-        let jump = (i + 1 < n).then(|| xn.act_t(&ad_t_neg(&li.a_list[i + 1], &f_next)));
+        let f = xn.coact(&f_next) + gi.mul(&ws.a[i + 1]) + dual_bracket(&vi, &gv);
+        let jump = (i + 1 < n).then(|| xn.coact(&dual_bracket(&li.a_list[i + 1], &f_next)));
         for j in 0..n {
-            let mut q = xn.act_t(&dfq[j]);
-            let mut v = xn.act_t(&dfv[j]);
+            let mut q = xn.coact(&dfq[j]);
+            let mut v = xn.coact(&dfv[j]);
             if j == i + 1 {
                 if let Some(d) = jump {
                     q += d;
@@ -256,8 +258,8 @@ fn rnea_derivatives_unchecked(
             }
             if j <= i {
                 let k = i * n + j;
-                q += gi.mul(&daq[k]) + ad_t_neg(&dvq[k], &gv) + ad_t_neg(&vi, &gi.mul(&dvq[k]));
-                v += gi.mul(&dav[k]) + ad_t_neg(&dvv[k], &gv) + ad_t_neg(&vi, &gi.mul(&dvv[k]));
+                q += gi.mul(&daq[k]) + dual_bracket(&dvq[k], &gv) + dual_bracket(&vi, &gi.mul(&dvq[k]));
+                v += gi.mul(&dav[k]) + dual_bracket(&dvv[k], &gv) + dual_bracket(&vi, &gi.mul(&dvv[k]));
             }
             dfq[j] = q;
             dfv[j] = v;

@@ -16,7 +16,8 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{Workspace, ad_mul, ad_t_neg, check_call, join};
+use super::{Workspace, check_call};
+use crate::lie::se3::{bracket, dual_bracket, join};
 use crate::error::Result;
 use crate::model::LinkInertias;
 
@@ -66,7 +67,7 @@ pub(crate) fn rnea_unchecked(
         let x = &ws.xf[i];
         let ai = &li.a_list[i];
         let vi = x.act(&ws.v[i]) + ai * dtheta[i];
-        let acc = x.act(&ws.a[i]) + ad_mul(&vi, ai) * dtheta[i] + ai * ddtheta[i];
+        let acc = x.act(&ws.a[i]) + bracket(&vi, ai) * dtheta[i] + ai * ddtheta[i];
         ws.v[i + 1] = vi;
         ws.a[i + 1] = acc;
     }
@@ -77,7 +78,7 @@ pub(crate) fn rnea_unchecked(
     for i in (0..n).rev() {
         let gi = &li.g_list[i];
         let vi = &ws.v[i + 1];
-        f = ws.xf[i + 1].act_t(&f) + gi * ws.a[i + 1] + ad_t_neg(vi, &(gi * vi));
+        f = ws.xf[i + 1].coact(&f) + gi * ws.a[i + 1] + dual_bracket(vi, &(gi * vi));
         tau[i] = f.dot(&li.a_list[i]);
     }
 }

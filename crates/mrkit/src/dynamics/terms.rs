@@ -9,7 +9,9 @@ use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 
 use super::crba::crba_unchecked;
 use super::rnea::rnea_unchecked;
-use super::{Workspace, Xf, ad_mul, check_call};
+use super::{Workspace, check_call};
+use crate::lie::Se3;
+use crate::lie::se3::bracket;
 use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 use crate::spatial::inertia;
@@ -95,10 +97,10 @@ pub fn tip_jacobian(li: &LinkInertias, ws: &mut Workspace, theta: &[f64]) -> Res
 
 /// Link frames T_{0,i}(θ) (the mass-property frames {i} in the base frame), after
 /// `link_transforms`.
-fn link_poses(ws: &Workspace, out: &mut Vec<Xf>) {
+fn link_poses(ws: &Workspace, out: &mut Vec<Se3>) {
     let n = ws.dof();
     out.clear();
-    let mut acc = Xf::default();
+    let mut acc = Se3::identity();
     for i in 0..n {
         acc = acc.compose(&ws.xf[i].inverse());
         out.push(acc);
@@ -165,7 +167,7 @@ fn mass_matrix_derivatives(li: &LinkInertias, ws: &mut Workspace, theta: &[f64])
     let mut dm = vec![0.0; n * n * n];
     for l in 0..n {
         // ad_{S_l} S_j for every j
-        let ads: Vec<Vector6<f64>> = (0..n).map(|j| ad_mul(&s[l], &s[j])).collect();
+        let ads: Vec<Vector6<f64>> = (0..n).map(|j| bracket(&s[l], &s[j])).collect();
         for j in 0..n {
             for k in j..n {
                 let m = j.max(k);

@@ -7,7 +7,7 @@
 //! `S'_k = [Ad_{e_j}] S_k` (k > j) and `M' = e_j M`: the 6R chain of the other joints.
 use nalgebra::{Matrix4, Vector6};
 
-use super::fk::screw_exp;
+use crate::lie::se3::screw_exp;
 use super::ik_closed_form_6r::Solver6;
 use crate::lie::se3;
 

@@ -5,11 +5,10 @@
 //! They are related by `J_s = [Ad_{T_sb}] J_b` (eq. 5.22). Each is one pass over the joints with
 //! no allocation: the caller provides the n output columns.
 
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
+use nalgebra::{Matrix4, Vector3, Vector6};
 
-use super::fk::{adjoint_apply, adjoint_apply_rp, compose_rp, rp_times, screw_exp_rp};
 use crate::error::{MrError, Result};
-use crate::lie::se3;
+use crate::lie::{Se3, se3};
 use crate::model::OpenChain;
 
 fn check_out(n: usize, len: usize) -> Result<()> {
@@ -26,19 +25,19 @@ fn check_out(n: usize, len: usize) -> Result<()> {
 /// Space Jacobian on raw screw axes (general `se3::exp`, any pitch or norm), eq. 5.11.
 /// `out[i]` receives column i; all three slices have length n (the caller checks).
 pub fn jacobian_space_raw(screws: &[Vector6<f64>], theta: &[f64], out: &mut [Vector6<f64>]) {
-    let mut t = Matrix4::identity();
+    let mut t = Se3::identity();
     for i in 0..screws.len() {
-        out[i] = adjoint_apply(&t, &screws[i]);
-        t *= se3::exp(&(screws[i] * theta[i]));
+        out[i] = t.act(&screws[i]);
+        t = t.compose(&Se3::exp(&(screws[i] * theta[i])));
     }
 }
 
 /// Body Jacobian on raw screw axes, eq. 5.18.
 pub fn jacobian_body_raw(screws: &[Vector6<f64>], theta: &[f64], out: &mut [Vector6<f64>]) {
-    let mut t = Matrix4::identity();
+    let mut t = Se3::identity();
     for i in (0..screws.len()).rev() {
-        out[i] = adjoint_apply(&t, &screws[i]);
-        t *= se3::exp(&(screws[i] * (-theta[i])));
+        out[i] = t.act(&screws[i]);
+        t = t.compose(&Se3::exp(&(screws[i] * (-theta[i]))));
     }
 }
 
@@ -49,18 +48,12 @@ pub fn jacobian_space_fk(
     theta: &[f64],
     out: &mut [Vector6<f64>],
 ) -> Matrix4<f64> {
-    let mut r = Matrix3::identity();
-    let mut p = Vector3::zeros();
+    let mut t = Se3::identity();
     for (i, s) in chain.screws_space().iter().enumerate() {
-        out[i] = if i == 0 {
-            *s
-        } else {
-            adjoint_apply_rp(&r, &p, s)
-        };
-        let (re, pe) = screw_exp_rp(s, theta[i]);
-        compose_rp(&mut r, &mut p, &re, &pe);
+        out[i] = if i == 0 { *s } else { t.act(s) };
+        t = t.compose(&Se3::unit_screw_exp(s, theta[i]));
     }
-    rp_times(&r, &p, chain.home())
+    t.compose(&Se3::from_matrix(chain.home())).to_matrix()
 }
 
 /// Space Jacobian `J_s(θ)` (6 × n, columns in `out`), eq. 5.11.
@@ -75,18 +68,12 @@ pub fn jacobian_space(chain: &OpenChain, theta: &[f64], out: &mut [Vector6<f64>]
 pub fn jacobian_body(chain: &OpenChain, theta: &[f64], out: &mut [Vector6<f64>]) -> Result<()> {
     chain.check_joint_vector("theta", theta)?;
     check_out(chain.dof(), out.len())?;
-    let mut r = Matrix3::identity();
-    let mut p = Vector3::zeros();
+    let mut t = Se3::identity();
     let n = chain.dof();
     for i in (0..n).rev() {
         let b = &chain.screws_body()[i];
-        out[i] = if i + 1 == n {
-            *b
-        } else {
-            adjoint_apply_rp(&r, &p, b)
-        };
-        let (re, pe) = screw_exp_rp(b, -theta[i]);
-        compose_rp(&mut r, &mut p, &re, &pe);
+        out[i] = if i + 1 == n { *b } else { t.act(b) };
+        t = t.compose(&Se3::unit_screw_exp(b, -theta[i]));
     }
     Ok(())
 }

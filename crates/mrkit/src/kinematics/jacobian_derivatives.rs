@@ -13,7 +13,7 @@
 use nalgebra::Vector6;
 
 use super::jacobian::{jacobian_body, jacobian_space};
-use crate::dynamics::ad_mul;
+use crate::lie::se3::bracket;
 use crate::error::{MrError, Result};
 use crate::model::OpenChain;
 
@@ -59,12 +59,12 @@ pub fn jacobian_dot(
     };
     if body {
         for i in (0..n).rev() {
-            put(i, ad_mul(&cols[i], &sum));
+            put(i, bracket(&cols[i], &sum));
             sum += cols[i] * dtheta[i];
         }
     } else {
         for i in 0..n {
-            put(i, ad_mul(&sum, &cols[i]));
+            put(i, bracket(&sum, &cols[i]));
             sum += cols[i] * dtheta[i];
         }
     }
@@ -86,9 +86,9 @@ pub fn kinematic_hessian(
     for j in 0..n {
         for i in 0..n {
             let d = if body && j > i {
-                ad_mul(&cols[i], &cols[j])
+                bracket(&cols[i], &cols[j])
             } else if !body && j < i {
-                ad_mul(&cols[j], &cols[i])
+                bracket(&cols[j], &cols[i])
             } else {
                 continue;
             };

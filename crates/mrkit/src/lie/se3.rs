@@ -1,13 +1,19 @@
 //! SE(3): homogeneous transforms and their Lie algebra se(3) (book sections 3.3.1 to 3.3.3).
 //!
-//! Twists and screw axes are 6-vectors (ω, v), as in the book. `exp` is book eq. 3.88
-//! generalised to any (ω, v); `log` is the algorithm of section 3.3.3.2, exact near θ = 0 and π.
+//! The 4×4-matrix API of SE(3) (what the bindings and the drop-in take and return) and the
+//! algebra se(3) on 6-vectors. Twists and screw axes are 6-vectors (ω, v), wrenches (m, f), as in
+//! the book. `exp` is book eq. 3.88 generalised to any (ω, v); `log` is the algorithm of section
+//! 3.3.3.2, exact near θ = 0 and π. The group operations are those of the rotation–translation
+//! type [`Se3`] (`lie/transform.rs`), where each formula is written once; this module holds the
+//! conversions, the algebra (`hat`, `vee`, `split`, `join`, `ad`, [`bracket`],
+//! [`dual_bracket`]), membership checks and the projection.
 
 use nalgebra::{Matrix3, Matrix4, Matrix6, RowVector4, Vector3, Vector6};
 
 use super::so3;
+pub use super::transform::Se3;
 use crate::error::{MrError, Result};
-use crate::tol::{GROUP_MEMBERSHIP, TAYLOR_ANGLE, TAYLOR_ANGLE_CUBIC};
+use crate::tol::GROUP_MEMBERSHIP;
 
 /// Split a twist into its angular and linear parts (ω, v).
 #[inline]
@@ -81,31 +87,20 @@ pub fn check_algebra(m: &Matrix4<f64>, arg: &str) -> Result<()> {
 /// `T⁻¹ = [[Rᵀ, −Rᵀp], [0, 1]]` (book eq. 3.64, `TransInv`).
 #[inline]
 pub fn inverse(t: &Matrix4<f64>) -> Matrix4<f64> {
-    let (r, p) = to_rp(t);
-    let rt = r.transpose();
-    from_rp(&rt, &(-(rt * p)))
+    Se3::from_matrix(t).inverse().to_matrix()
 }
 
 /// `[Ad_T] = [[R, 0], [[p]R, R]]`, the 6×6 adjoint of T (book definition 3.20, `Adjoint`), so that
 /// `V_a = [Ad_{T_ab}] V_b`.
 #[inline]
 pub fn adjoint(t: &Matrix4<f64>) -> Matrix6<f64> {
-    let (r, p) = to_rp(t);
-    let mut a = Matrix6::zeros();
-    a.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    a.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
-    a.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(so3::hat(&p) * r));
-    a
+    Se3::from_matrix(t).adjoint()
 }
 
-/// `Ad_T V` without forming the 6×6 matrix: `(R ω, p × (R ω) + R v)`.
+/// `Ad_T V` without forming the 6×6 matrix: `(R ω, p × (R ω) + R v)` ([`Se3::act`]).
 #[inline]
 pub fn adjoint_apply(t: &Matrix4<f64>, v: &Vector6<f64>) -> Vector6<f64> {
-    let (r, p) = to_rp(t);
-    let (w, lin) = split(v);
-    let rw = r * w;
-    join(&rw, &(p.cross(&rw) + r * lin))
+    Se3::from_matrix(t).act(v)
 }
 
 /// `[ad_V] = [[ [ω], 0 ], [ [v], [ω] ]]` (book eq. 8.38, `ad`), so that `[ad_V1] V2` is the Lie
@@ -130,58 +125,32 @@ pub fn bracket(v1: &Vector6<f64>, v2: &Vector6<f64>) -> Vector6<f64> {
     join(&w1.cross(&w2), &(w1.cross(&l2) + l1.cross(&w2)))
 }
 
-/// `(1 − sin θ/θ)`, accurate for all θ ≥ 0 (series below [`TAYLOR_ANGLE_CUBIC`]).
+/// `−[ad_V]ᵀ F = (ω × m + v × f, ω × f)` for a twist V = (ω, v) and a wrench F = (m, f):
+/// the velocity-product wrench `−[ad_V]ᵀ G V` of book eq. 8.41 (Featherstone's `V ×* F`).
 #[inline]
-fn one_minus_sinc(theta: f64) -> f64 {
-    if theta < TAYLOR_ANGLE_CUBIC {
-        let t2 = theta * theta;
-        t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))
-    } else {
-        1.0 - theta.sin() / theta
-    }
+pub fn dual_bracket(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    let (w, lin) = split(v);
+    let (m, fl) = split(f);
+    join(&(w.cross(&m) + lin.cross(&fl)), &w.cross(&fl))
 }
 
-/// `exp([V])` for a twist V = (ω, v) (book eq. 3.88, `MatrixExp6`):
-/// `R = exp([ω])`, `p = (Iθ + (1 − cos θ)[ω̂] + (θ − sin θ)[ω̂]²) v/θ` with θ = ‖ω‖, ω̂ = ω/θ.
+/// `exp([V])` for a twist V = (ω, v) (book eq. 3.88, `MatrixExp6`; [`Se3::exp`]).
 /// For ω = 0 this is the pure translation by v; tiny ω is kept (series, no threshold).
 pub fn exp(v: &Vector6<f64>) -> Matrix4<f64> {
-    let (w, lin) = split(v);
-    let theta = so3::norm3(&w);
-    let r = so3::exp(&w);
-    let p = if theta < TAYLOR_ANGLE {
-        // p = v + [ω]v/2 + [ω]²v/6 + O(θ³)
-        let k = so3::hat(&w);
-        let kv = k * lin;
-        lin + kv * 0.5 + k * kv / 6.0
-    } else {
-        let k = so3::hat(&(w / theta));
-        let kv = k * lin;
-        let sh = (0.5 * theta).sin();
-        // (1 − cos θ)/θ = 2 sin²(θ/2)/θ
-        lin + kv * (2.0 * sh * sh / theta) + k * kv * one_minus_sinc(theta)
-    };
-    from_rp(&r, &p)
+    Se3::exp(v).to_matrix()
+}
+
+/// `e^{[S]θ}` as a 4×4 matrix for a screw axis S (any ‖ω‖; [`Se3::screw_exp`], the
+/// unit-axis expansion of the chain algorithms).
+#[inline]
+pub fn screw_exp(s: &Vector6<f64>, theta: f64) -> Matrix4<f64> {
+    Se3::screw_exp(s, theta).to_matrix()
 }
 
 /// `log(T)`: the twist V = (ω̂θ, vθ) with θ ∈ [0, π] and exp([V]) = T (book section 3.3.3.2,
-/// `MatrixLog6`). With ω = ω̂θ from [`so3::log`], `vθ = (I − [ω]/2 + d [ω]²) p`,
-/// `d = (1 − (θ/2) cot(θ/2))/θ²` (series 1/12 + θ²/720 + θ⁴/30240 for small θ), which is
-/// `G⁻¹(θ) p θ` of book eq. 3.92 without the 1/θ singularity.
+/// `MatrixLog6`; [`Se3::log`]).
 pub fn log(t: &Matrix4<f64>) -> Vector6<f64> {
-    let (r, p) = to_rp(t);
-    let w = so3::log(&r);
-    let theta = so3::norm3(&w);
-    let d = if theta < TAYLOR_ANGLE_CUBIC {
-        let t2 = theta * theta;
-        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
-    } else {
-        let half = 0.5 * theta;
-        (1.0 - half * half.cos() / half.sin()) / (theta * theta)
-    };
-    let k = so3::hat(&w);
-    let kp = k * p;
-    let lin = p - kp * 0.5 + k * kp * d;
-    join(&w, &lin)
+    Se3::from_matrix(t).log()
 }
 
 /// Split exponential coordinates Sθ into a normalized screw axis S and θ (`AxisAng6`):

@@ -368,6 +368,63 @@ pub fn distance(m: &Matrix3<f64>) -> f64 {
     scaled_norm((m - project(m)).iter())
 }
 
+/// A rotation R ∈ SO(3) as a type: the [`LieGroup`](super::LieGroup) vocabulary on the
+/// functions of this module (tangent vectors ω, `Ad_R ω = R ω`, `[Ad_R] = R`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct So3 {
+    /// The rotation matrix.
+    pub r: Matrix3<f64>,
+}
+
+impl Default for So3 {
+    fn default() -> Self {
+        So3 {
+            r: Matrix3::identity(),
+        }
+    }
+}
+
+impl super::LieGroup for So3 {
+    type Tangent = Vector3<f64>;
+    type Matrix = Matrix3<f64>;
+    type Adjoint = Matrix3<f64>;
+    const NAME: &'static str = "SO(3)";
+
+    fn identity() -> Self {
+        So3::default()
+    }
+    fn exp(xi: &Vector3<f64>) -> Self {
+        So3 { r: exp(xi) }
+    }
+    fn log(&self) -> Vector3<f64> {
+        log(&self.r)
+    }
+    fn inverse(&self) -> Self {
+        So3 { r: inverse(&self.r) }
+    }
+    fn compose(&self, other: &Self) -> Self {
+        So3 { r: self.r * other.r }
+    }
+    fn act(&self, xi: &Vector3<f64>) -> Vector3<f64> {
+        self.r * xi
+    }
+    fn adjoint(&self) -> Matrix3<f64> {
+        self.r
+    }
+    fn to_matrix(&self) -> Matrix3<f64> {
+        self.r
+    }
+    fn from_matrix(m: &Matrix3<f64>) -> Self {
+        So3 { r: *m }
+    }
+    fn hat(xi: &Vector3<f64>) -> Matrix3<f64> {
+        hat(xi)
+    }
+    fn orthogonality_defect(&self) -> f64 {
+        orthogonality_defect(&self.r)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,8 +2,8 @@
 //! the curated hard inputs (near π, tiny angles, huge scales; docs/rigid_body.md, Numerics).
 #![allow(dead_code)]
 
-use mrkit::lie::so3;
-use nalgebra::{Matrix3, Vector3};
+use mrkit::lie::{LieGroup, Se3, So3, se3, so3};
+use nalgebra::{Matrix3, Vector3, Vector6};
 use std::f64::consts::PI;
 
 /// SplitMix64: deterministic, fast, good enough for test sampling.
@@ -89,4 +89,48 @@ pub fn half_turns(rng: &mut Rng, n: usize) -> Vec<Matrix3<f64>> {
         v.push(q * d * q.transpose());
     }
     v
+}
+
+/// What the group-generic tests need of a group besides [`LieGroup`]: tangent vectors from a
+/// rotation ω and a linear part v (SO(3) ignores v), and the scales of the tolerances.
+pub trait GroupSample: LieGroup {
+    /// The tangent vector with rotation part ω and (SE(3)) linear part v.
+    fn tangent(w: &Vector3<f64>, v: &Vector3<f64>) -> Self::Tangent;
+    /// The rotation angle ‖ω‖ of a tangent vector.
+    fn angle(xi: &Self::Tangent) -> f64;
+    /// `max(1, ‖p‖)`: the size of an element's matrix entries, to which errors are relative.
+    fn scale(x: &Self) -> f64;
+    /// What the error of `log(exp ξ)` is relative to for tiny rotations: ‖ω‖ for SO(3) (ω
+    /// itself is returned to its last bits), 1 for SE(3) (the linear part is not tiny).
+    fn tiny_scale(xi: &Self::Tangent) -> f64;
+}
+
+impl GroupSample for So3 {
+    fn tangent(w: &Vector3<f64>, _v: &Vector3<f64>) -> Vector3<f64> {
+        *w
+    }
+    fn angle(xi: &Vector3<f64>) -> f64 {
+        xi.norm()
+    }
+    fn scale(_x: &Self) -> f64 {
+        1.0
+    }
+    fn tiny_scale(xi: &Vector3<f64>) -> f64 {
+        xi.norm()
+    }
+}
+
+impl GroupSample for Se3 {
+    fn tangent(w: &Vector3<f64>, v: &Vector3<f64>) -> Vector6<f64> {
+        se3::join(w, v)
+    }
+    fn angle(xi: &Vector6<f64>) -> f64 {
+        se3::split(xi).0.norm()
+    }
+    fn scale(x: &Self) -> f64 {
+        x.p.norm().max(1.0)
+    }
+    fn tiny_scale(_xi: &Vector6<f64>) -> f64 {
+        1.0
+    }
 }

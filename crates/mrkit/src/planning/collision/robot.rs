@@ -2,14 +2,13 @@
 //! of exponentials (eq. 4.14), the pairs checked for self-collision, and the per-joint radii of
 //! the segment bound of section 10.3.
 
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
+use nalgebra::{Matrix4, Vector3, Vector6};
 use parry3d_f64::math::Pose;
 
 use super::pose;
 use super::shape::Shape;
 use crate::error::{MrError, Result};
-use crate::kinematics::fk::screw_exp_rp;
-use crate::lie::se3;
+use crate::lie::{Se3, se3};
 use crate::model::{JointType, OpenChain};
 
 /// One shape of the robot: on link `link` (an index into the model's link names), which rides
@@ -310,13 +309,10 @@ impl RobotCollisionModel {
     pub fn body_poses(&self, theta: &[f64]) -> Vec<Matrix4<f64>> {
         let mut out = Vec::with_capacity(self.screws.len() + 1);
         out.push(Matrix4::identity());
-        let mut r = Matrix3::identity();
-        let mut p = Vector3::zeros();
+        let mut x = Se3::identity();
         for (s, t) in self.screws.iter().zip(theta) {
-            let (re, pe) = screw_exp_rp(s, *t);
-            p += r * pe;
-            r *= re;
-            out.push(se3::from_rp(&r, &p));
+            x = x.compose(&Se3::unit_screw_exp(s, *t));
+            out.push(x.to_matrix());
         }
         out
     }
@@ -333,13 +329,10 @@ impl RobotCollisionModel {
         let n = self.screws.len();
         bodies.clear();
         bodies.push(Pose::IDENTITY);
-        let mut r = Matrix3::identity();
-        let mut p = Vector3::zeros();
+        let mut x = Se3::identity();
         for (s, t) in self.screws.iter().zip(theta).take(n) {
-            let (re, pe) = screw_exp_rp(s, *t);
-            p += r * pe;
-            r *= re;
-            bodies.push(pose::from_rp(&r, &p));
+            x = x.compose(&Se3::unit_screw_exp(s, *t));
+            bodies.push(pose::from_rp(&x.r, &x.p));
         }
         iso.clear();
         centers.clear();
