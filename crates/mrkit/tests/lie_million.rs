@@ -40,12 +40,20 @@ fn million<G: GroupSample>(seed: u64) -> (f64, f64, usize) {
         let back = x.log();
         let ex = (G::exp(&back).to_matrix() - x.to_matrix()).norm() / G::scale(&x);
         worst_x = worst_x.max(ex);
-        assert!(ex <= 1e-12, "{}: exp(log X) error {ex:e} at {xi:?}", G::NAME);
+        assert!(
+            ex <= 1e-12,
+            "{}: exp(log X) error {ex:e} at {xi:?}",
+            G::NAME
+        );
         // Below π by more than the rounding of R, log must return ξ itself.
         if G::angle(xi) < PI * (1.0 - 1e-13) {
             let e = (back - *xi).norm() / xi.norm().max(1.0);
             worst_xi = worst_xi.max(e);
-            assert!(e <= 1e-12, "{}: log(exp ξ) error {e:e} at {xi:?} -> {back:?}", G::NAME);
+            assert!(
+                e <= 1e-12,
+                "{}: log(exp ξ) error {e:e} at {xi:?} -> {back:?}",
+                G::NAME
+            );
         }
         count += 1;
     };

@@ -67,16 +67,34 @@ fn near<T: Copy + std::ops::Sub<Output = T> + Normed<Norm = f64> + std::fmt::Deb
 
 // ---- The group identities, once for every group. ----
 
+/// The element is in its group: orthogonality defect below 1e-13 relative to its size (NaN fails).
+fn member<G: GroupSample>(x: &G, what: &str) -> Result<(), String> {
+    let d = x.orthogonality_defect();
+    if d < 1e-13 * G::scale(x) {
+        Ok(())
+    } else {
+        Err(format!("{}: {what} off the group (defect {d:e})", G::NAME))
+    }
+}
+
 /// exp lands in the group; exp(−ξ) = exp(ξ)⁻¹; exp(0) is the identity and log(identity) = 0.
 fn exp_is_member<G: GroupSample>(a: &G::Tangent) -> Result<(), String> {
     let x = G::exp(a);
     let s = G::scale(&x);
-    if !(x.orthogonality_defect() < 1e-13 * s) {
-        return Err(format!("{}: exp({a:?}) off the group", G::NAME));
-    }
-    near("exp(-a) = exp(a)^-1", G::exp(&(-*a)).to_matrix(), x.inverse().to_matrix(), 1e-14 * s)?;
+    member(&x, "exp(a)")?;
+    near(
+        "exp(-a) = exp(a)^-1",
+        G::exp(&(-*a)).to_matrix(),
+        x.inverse().to_matrix(),
+        1e-14 * s,
+    )?;
     let zero = *a * 0.0;
-    near("exp(0) = e", G::exp(&zero).to_matrix(), G::identity().to_matrix(), 0.0)?;
+    near(
+        "exp(0) = e",
+        G::exp(&zero).to_matrix(),
+        G::identity().to_matrix(),
+        0.0,
+    )?;
     near("log(e) = 0", G::identity().log(), zero, 0.0)
 }
 
@@ -85,7 +103,12 @@ fn exp_log_round_trip<G: GroupSample>(a: &G::Tangent) -> Result<(), String> {
     let x = G::exp(a);
     let back = x.log();
     near("log(exp a) = a", back, *a, 1e-12 * a.norm().max(1.0))?;
-    near("exp(log X) = X", G::exp(&back).to_matrix(), x.to_matrix(), 1e-12 * G::scale(&x))
+    near(
+        "exp(log X) = X",
+        G::exp(&back).to_matrix(),
+        x.to_matrix(),
+        1e-12 * G::scale(&x),
+    )
 }
 
 /// X ∘ X⁻¹ = X⁻¹ ∘ X = e, (X⁻¹)⁻¹ = X, X ∘ e = e ∘ X = X, and results stay in the group.
@@ -93,26 +116,66 @@ fn inverse_and_identity<G: GroupSample>(a: &G::Tangent, b: &G::Tangent) -> Resul
     let (x, y) = (G::exp(a), G::exp(b));
     let e = G::identity().to_matrix();
     let s = G::scale(&x);
-    near("X X^-1 = e", x.compose(&x.inverse()).to_matrix(), e, 1e-13 * s)?;
-    near("X^-1 X = e", x.inverse().compose(&x).to_matrix(), e, 1e-13 * s)?;
-    near("(X^-1)^-1 = X", x.inverse().inverse().to_matrix(), x.to_matrix(), 1e-14 * s)?;
-    near("X e = X", x.compose(&G::identity()).to_matrix(), x.to_matrix(), 0.0)?;
-    near("e X = X", G::identity().compose(&x).to_matrix(), x.to_matrix(), 0.0)?;
-    near("to/from matrix", G::from_matrix(&x.to_matrix()).to_matrix(), x.to_matrix(), 0.0)?;
-    near("compose = matrix product", x.compose(&y).to_matrix(), x.to_matrix() * y.to_matrix(), 1e-13 * s * G::scale(&y))?;
-    for (what, z) in [("X Y", x.compose(&y)), ("X^-1", x.inverse())] {
-        if !(z.orthogonality_defect() < 1e-13 * G::scale(&z)) {
-            return Err(format!("{}: {what} off the group", G::NAME));
-        }
-    }
-    Ok(())
+    near(
+        "X X^-1 = e",
+        x.compose(&x.inverse()).to_matrix(),
+        e,
+        1e-13 * s,
+    )?;
+    near(
+        "X^-1 X = e",
+        x.inverse().compose(&x).to_matrix(),
+        e,
+        1e-13 * s,
+    )?;
+    near(
+        "(X^-1)^-1 = X",
+        x.inverse().inverse().to_matrix(),
+        x.to_matrix(),
+        1e-14 * s,
+    )?;
+    near(
+        "X e = X",
+        x.compose(&G::identity()).to_matrix(),
+        x.to_matrix(),
+        0.0,
+    )?;
+    near(
+        "e X = X",
+        G::identity().compose(&x).to_matrix(),
+        x.to_matrix(),
+        0.0,
+    )?;
+    near(
+        "to/from matrix",
+        G::from_matrix(&x.to_matrix()).to_matrix(),
+        x.to_matrix(),
+        0.0,
+    )?;
+    near(
+        "compose = matrix product",
+        x.compose(&y).to_matrix(),
+        x.to_matrix() * y.to_matrix(),
+        1e-13 * s * G::scale(&y),
+    )?;
+    member(&x.compose(&y), "X Y")?;
+    member(&x.inverse(), "X^-1")
 }
 
 /// (X ∘ Y) ∘ Z = X ∘ (Y ∘ Z).
-fn associativity<G: GroupSample>(a: &G::Tangent, b: &G::Tangent, c: &G::Tangent) -> Result<(), String> {
+fn associativity<G: GroupSample>(
+    a: &G::Tangent,
+    b: &G::Tangent,
+    c: &G::Tangent,
+) -> Result<(), String> {
     let (x, y, z) = (G::exp(a), G::exp(b), G::exp(c));
     let s = G::scale(&x) * G::scale(&y) * G::scale(&z);
-    near("(XY)Z = X(YZ)", x.compose(&y).compose(&z).to_matrix(), x.compose(&y.compose(&z)).to_matrix(), 1e-13 * s)
+    near(
+        "(XY)Z = X(YZ)",
+        x.compose(&y).compose(&z).to_matrix(),
+        x.compose(&y.compose(&z)).to_matrix(),
+        1e-13 * s,
+    )
 }
 
 /// `X exp(ξ) X⁻¹ = exp(Ad_X ξ)`, `X hat(ξ) X⁻¹ = hat(Ad_X ξ)`, `act = [Ad] ·`,
@@ -124,17 +187,37 @@ fn adjoint_identities<G: GroupSample>(a: &G::Tangent, b: &G::Tangent) -> Result<
     let ad_b = x.act(b);
     near("act = [Ad] xi", ad_b, x.adjoint() * *b, 1e-13 * s)?;
     let conj = x.compose(&G::exp(b)).compose(&x.inverse());
-    near("X exp(b) X^-1 = exp(Ad_X b)", conj.to_matrix(), G::exp(&ad_b).to_matrix(), 1e-11 * s * sy)?;
+    near(
+        "X exp(b) X^-1 = exp(Ad_X b)",
+        conj.to_matrix(),
+        G::exp(&ad_b).to_matrix(),
+        1e-11 * s * sy,
+    )?;
     let hat = x.to_matrix() * G::hat(b) * x.inverse().to_matrix();
     near("X hat(b) X^-1 = hat(Ad_X b)", hat, G::hat(&ad_b), 1e-12 * s)?;
-    near("Ad_XY = Ad_X Ad_Y", x.compose(&y).adjoint(), x.adjoint() * y.adjoint(), 1e-12 * sx * sy)?;
-    near("Ad_X^-1 Ad_X = I", x.inverse().adjoint() * x.adjoint(), G::identity().adjoint(), 1e-12 * sx * sx)
+    near(
+        "Ad_XY = Ad_X Ad_Y",
+        x.compose(&y).adjoint(),
+        x.adjoint() * y.adjoint(),
+        1e-12 * sx * sy,
+    )?;
+    near(
+        "Ad_X^-1 Ad_X = I",
+        x.inverse().adjoint() * x.adjoint(),
+        G::identity().adjoint(),
+        1e-12 * sx * sx,
+    )
 }
 
 /// One-parameter subgroup: `exp(tξ) exp((1 − t)ξ) = exp(ξ)`; exp agrees with the matrix series.
 fn one_parameter_subgroup<G: GroupSample>(a: &G::Tangent, t: f64) -> Result<(), String> {
     let prod = G::exp(&(*a * t)).compose(&G::exp(&(*a * (1.0 - t))));
-    near("exp(ta) exp((1-t)a) = exp(a)", prod.to_matrix(), G::exp(a).to_matrix(), 1e-12 * a.norm().max(1.0))?;
+    near(
+        "exp(ta) exp((1-t)a) = exp(a)",
+        prod.to_matrix(),
+        G::exp(a).to_matrix(),
+        1e-12 * a.norm().max(1.0),
+    )?;
     // Truncated series of exp(hat(0.1 a)).
     let m = G::hat(&(*a * 0.1));
     let mut term = G::identity().to_matrix();
@@ -157,7 +240,11 @@ fn curated<G: GroupSample>(lin: &Vector3<f64>, tol_exp: f64, tol_log: f64, tol_t
             let x = G::exp(&xi);
             let back = x.log();
             let e = (G::exp(&back).to_matrix() - x.to_matrix()).norm();
-            assert!(e <= tol_exp * G::scale(&x), "{}: exp(log) at {xi:?}: {e:e}", G::NAME);
+            assert!(
+                e <= tol_exp * G::scale(&x),
+                "{}: exp(log) at {xi:?}: {e:e}",
+                G::NAME
+            );
             if th < PI - 1e-13 {
                 let e = (back - xi).norm();
                 let tol = if th <= 1e-8 {
@@ -165,9 +252,17 @@ fn curated<G: GroupSample>(lin: &Vector3<f64>, tol_exp: f64, tol_log: f64, tol_t
                 } else {
                     tol_log * xi.norm().max(1.0)
                 };
-                assert!(e <= tol, "{}: log(exp) at {xi:?}: {back:?} ({e:e})", G::NAME);
+                assert!(
+                    e <= tol,
+                    "{}: log(exp) at {xi:?}: {back:?} ({e:e})",
+                    G::NAME
+                );
             } else {
-                assert!((G::angle(&back) - th).abs() < 1e-14, "{}: angle at {xi:?}", G::NAME);
+                assert!(
+                    (G::angle(&back) - th).abs() < 1e-14,
+                    "{}: angle at {xi:?}",
+                    G::NAME
+                );
             }
         }
     }

@@ -34,9 +34,9 @@
 
 use nalgebra::{DMatrix, Matrix4, Matrix6, Vector3, Vector6};
 
+use crate::dynamics::Workspace;
 use crate::dynamics::crba::crba_unchecked;
 use crate::dynamics::rnea::rnea_unchecked;
-use crate::dynamics::Workspace;
 use crate::error::{MrError, Result};
 use crate::kinematics::fk::fk_space_unchecked;
 use crate::kinematics::jacobian::jacobian_body;

@@ -13,9 +13,9 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::{Workspace, check_call};
+use crate::error::{MrError, Result};
 use crate::lie::se3::{bracket, dual_bracket, join};
 use crate::lie::transform::is_rigid;
-use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 
 /// θ̈ = M(θ)⁻¹ (τ − c(θ, θ̇) − g(θ) − Jᵀ F_tip) by ABA, written into `ddtheta`.

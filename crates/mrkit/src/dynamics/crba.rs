@@ -19,8 +19,8 @@
 //! agrees with RNEA's columns to rounding either way).
 
 use super::{Workspace, check_call};
-use crate::lie::Se3;
 use crate::error::{MrError, Result};
+use crate::lie::Se3;
 use crate::model::LinkInertias;
 use crate::spatial::inertia::RigidInertia;
 

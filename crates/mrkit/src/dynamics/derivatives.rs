@@ -30,10 +30,10 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use super::crba::crba_unchecked;
 use super::rnea::rnea_unchecked;
 use super::{Workspace, check_call};
-use crate::lie::se3::{bracket, dual_bracket, join};
-use crate::lie::transform::is_rigid;
 use crate::error::{MrError, Result};
+use crate::lie::se3::{bracket, dual_bracket, join};
 use crate::lie::so3;
+use crate::lie::transform::is_rigid;
 use crate::model::LinkInertias;
 
 /// Per-thread scratch of the derivatives (sized on first use for n joints, reused after), so
@@ -258,8 +258,12 @@ fn rnea_derivatives_unchecked(
             }
             if j <= i {
                 let k = i * n + j;
-                q += gi.mul(&daq[k]) + dual_bracket(&dvq[k], &gv) + dual_bracket(&vi, &gi.mul(&dvq[k]));
-                v += gi.mul(&dav[k]) + dual_bracket(&dvv[k], &gv) + dual_bracket(&vi, &gi.mul(&dvv[k]));
+                q += gi.mul(&daq[k])
+                    + dual_bracket(&dvq[k], &gv)
+                    + dual_bracket(&vi, &gi.mul(&dvq[k]));
+                v += gi.mul(&dav[k])
+                    + dual_bracket(&dvv[k], &gv)
+                    + dual_bracket(&vi, &gi.mul(&dvv[k]));
             }
             dfq[j] = q;
             dfv[j] = v;

@@ -9,6 +9,7 @@
 //! | [`terms`] | g(θ), c(θ, θ̇), Jᵀ F_tip, C(θ, θ̇), Γ(θ), energies, Λ(θ) | sections 8.1-8.6 |
 //! | [`integrate`] | explicit / semi-implicit Euler, RK4, `simulate` | section 8.5 |
 //! | [`step_derivatives`] | ∂x⁺/∂x, ∂x⁺/∂τ of one integration step | chain rule on [`derivatives`] |
+//! | [`crate::lie::Se3`], [`crate::lie::se3`] (not here) | link transforms: act, coact, congruence, screw exp; brackets | sections 3.3, 8.2 |
 //!
 //! All algorithms work on the link frames of [`crate::model::LinkInertias`]: link i's frame {i}
 //! (at its centre of mass in the reference's data), joint axis `A_i` in {i}, spatial inertia

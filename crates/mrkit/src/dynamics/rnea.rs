@@ -17,8 +17,8 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::{Workspace, check_call};
-use crate::lie::se3::{bracket, dual_bracket, join};
 use crate::error::Result;
+use crate::lie::se3::{bracket, dual_bracket, join};
 use crate::model::LinkInertias;
 
 /// τ = M(θ) θ̈ + c(θ, θ̇) + g(θ) + Jᵀ(θ) F_tip by RNEA; writes n torques into `tau`.

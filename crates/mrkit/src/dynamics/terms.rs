@@ -10,9 +10,9 @@ use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
 use super::crba::crba_unchecked;
 use super::rnea::rnea_unchecked;
 use super::{Workspace, check_call};
+use crate::error::{MrError, Result};
 use crate::lie::Se3;
 use crate::lie::se3::bracket;
-use crate::error::{MrError, Result};
 use crate::model::LinkInertias;
 use crate::spatial::inertia;
 

@@ -4,10 +4,10 @@
 //! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
 use nalgebra::{Matrix4, Vector3, Vector6};
 
-use crate::lie::se3::screw_exp;
 use super::ik_closed_form_wrist::Shoulder;
 use super::subproblems::{Axis, sp1, sp3, sp4};
 use crate::lie::se3;
+use crate::lie::se3::screw_exp;
 
 /// Tolerance of the structure tests on the screw axes (parallel directions, intersecting lines),
 /// and of the subproblems.

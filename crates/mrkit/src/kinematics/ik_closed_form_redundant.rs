@@ -7,9 +7,9 @@
 //! `S'_k = [Ad_{e_j}] S_k` (k > j) and `M' = e_j M`: the 6R chain of the other joints.
 use nalgebra::{Matrix4, Vector6};
 
-use crate::lie::se3::screw_exp;
 use super::ik_closed_form_6r::Solver6;
 use crate::lie::se3;
+use crate::lie::se3::screw_exp;
 
 /// Which joint is tried first when the redundant joint is detected: joint 3 (index 2), the
 /// usual redundancy parameter of iiwa- and WAM-type arms (its axis passes through the

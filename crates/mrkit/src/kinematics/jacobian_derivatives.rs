@@ -13,8 +13,8 @@
 use nalgebra::Vector6;
 
 use super::jacobian::{jacobian_body, jacobian_space};
-use crate::lie::se3::bracket;
 use crate::error::{MrError, Result};
+use crate::lie::se3::bracket;
 use crate::model::OpenChain;
 
 fn columns(chain: &OpenChain, body: bool, theta: &[f64]) -> Result<Vec<Vector6<f64>>> {

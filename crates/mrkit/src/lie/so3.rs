@@ -400,10 +400,14 @@ impl super::LieGroup for So3 {
         log(&self.r)
     }
     fn inverse(&self) -> Self {
-        So3 { r: inverse(&self.r) }
+        So3 {
+            r: inverse(&self.r),
+        }
     }
     fn compose(&self, other: &Self) -> Self {
-        So3 { r: self.r * other.r }
+        So3 {
+            r: self.r * other.r,
+        }
     }
     fn act(&self, xi: &Vector3<f64>) -> Vector3<f64> {
         self.r * xi

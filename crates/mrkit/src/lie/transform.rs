@@ -455,11 +455,20 @@ mod tests {
             Vector6::new(1e-3, 0.0, 0.0, 0.0, 1.0, 0.0),
         ];
         for a in axes {
+            let wn = a.fixed_rows::<3>(0).norm();
+            // A short axis rescales to a long linear part ‖v‖/‖ω‖, by which the rounding of
+            // `1 − cos θ` in the expansion is multiplied.
+            let ratio: f64 = if wn > 0.0 {
+                a.fixed_rows::<3>(3).norm() / wn
+            } else {
+                1.0
+            };
+            let tol = 2e-14 * ratio.max(1.0);
             for th in [-2.5, -1e-9, 0.0, 0.3, 3.0] {
                 let want = Se3::exp(&(a * th)).to_matrix();
                 let got = Se3::screw_exp(&a, th).to_matrix();
-                assert!((got - want).amax() < 1e-14, "{a:?} {th}");
-                let wn = a.fixed_rows::<3>(0).norm();
+                let e = (got - want).amax();
+                assert!(e < tol, "{a:?} {th}: {e:e}");
                 if wn == 0.0 || wn == 1.0 {
                     let unit = Se3::unit_screw_exp(&a, th).to_matrix();
                     assert!((unit - want).amax() < 1e-14, "{a:?} {th}");
