@@ -6,7 +6,8 @@
 //! congruence ([`Se3::congruence`], `[Ad_T]ᵀ I [Ad_T]`, eq. 8.42), all through 3×3 blocks,
 //! never forming the 6×6 adjoint (except [`Se3::adjoint`], when it is wanted). The chain
 //! algorithms compose joint transforms from [`Se3::unit_screw_exp`], the product of
-//! exponentials expanded for a unit screw axis (one sine, one cosine, no 3×3 product).
+//! exponentials expanded for a unit screw axis (one sine, one cosine, no 3×3 product). The
+//! operations of the chain recursions are always inlined (as the helpers they replace were).
 //!
 //! The 4×4-matrix functions of [`super::se3`] (`exp`, `log`, `inverse`, `adjoint`,
 //! `adjoint_apply`, `screw_exp`) are this type's methods seen through
@@ -62,14 +63,14 @@ impl Se3 {
     }
 
     /// From a 4×4 homogeneous transform (not checked: see [`super::se3::check`]).
-    #[inline]
+    #[inline(always)]
     pub fn from_matrix(t: &Matrix4<f64>) -> Self {
         let (r, p) = to_rp(t);
         Se3 { r, p }
     }
 
     /// The 4×4 matrix `[[R, p], [0, 1]]` (book eq. 3.62).
-    #[inline]
+    #[inline(always)]
     pub fn to_matrix(&self) -> Matrix4<f64> {
         from_rp(&self.r, &self.p)
     }
@@ -176,7 +177,7 @@ impl Se3 {
     }
 
     /// `T₁ T₂ = (R₁R₂, R₁p₂ + p₁)`.
-    #[inline]
+    #[inline(always)]
     pub fn compose(&self, other: &Se3) -> Self {
         Se3 {
             r: self.r * other.r,
@@ -185,7 +186,7 @@ impl Se3 {
     }
 
     /// `T₁ T₂⁻¹ = (R₁R₂ᵀ, p₁ − R₁R₂ᵀ p₂)`, without forming T₂⁻¹.
-    #[inline]
+    #[inline(always)]
     pub fn compose_inverse(&self, other: &Se3) -> Self {
         let r = self.r * other.r.transpose();
         Se3 {
@@ -202,7 +203,7 @@ impl Se3 {
 
     /// `[Ad_T] V = (R ω, p × R ω + R v)` (book eq. 3.83, definition 3.20): a twist in the
     /// moving frame expressed in the fixed one.
-    #[inline]
+    #[inline(always)]
     pub fn act(&self, v: &Vector6<f64>) -> Vector6<f64> {
         let (w, lin) = split(v);
         let w = self.r * w;
@@ -212,7 +213,7 @@ impl Se3 {
 
     /// `[Ad_T]ᵀ F = (Rᵀ (m − p × f), Rᵀ f)`: a wrench expressed in the frame T maps into, moved
     /// back to the frame it came from (book eq. 3.95, the coadjoint action of T⁻¹).
-    #[inline]
+    #[inline(always)]
     pub fn coact(&self, f: &Vector6<f64>) -> Vector6<f64> {
         let (m, fl) = split(f);
         let m = m - self.p.cross(&fl);
