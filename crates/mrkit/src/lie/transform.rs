@@ -79,6 +79,7 @@ impl Se3 {
     /// `R = exp([ω])`, `p = (Iθ + (1 − cos θ)[ω̂] + (θ − sin θ)[ω̂]²) v/θ` with θ = ‖ω‖,
     /// ω̂ = ω/θ. For ω = 0 this is the pure translation by v; tiny ω is kept (series, no
     /// threshold).
+    #[inline]
     pub fn exp(v: &Vector6<f64>) -> Self {
         let (w, lin) = split(v);
         let theta = so3::norm3(&w);
@@ -102,6 +103,7 @@ impl Se3 {
     /// 3.3.3.2, `MatrixLog6`). With ω = ω̂θ from [`so3::log`], `vθ = (I − [ω]/2 + d [ω]²) p`,
     /// `d = (1 − (θ/2) cot(θ/2))/θ²` (series 1/12 + θ²/720 + θ⁴/30240 for small θ), which is
     /// `G⁻¹(θ) p θ` of book eq. 3.92 without the 1/θ singularity.
+    #[inline]
     pub fn log(&self) -> Vector6<f64> {
         let w = so3::log(&self.r);
         let theta = so3::norm3(&w);
