@@ -6,7 +6,7 @@
 //! against the reference's membership test (`so3::check` / `se3::check`, 1e-3).
 #![allow(non_snake_case)]
 
-use mrkit::lie::{se3, so3};
+use mrkit::lie::{se3, so3, Se3};
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 
@@ -164,7 +164,7 @@ fn se3_coact<'py>(py: Python<'py>, T: &Bound<'py, PyAny>, F: &Bound<'py, PyAny>)
         |[x, y], o| {
             let t = mat::<4, 4>(x);
             se3::check(&t, "T")?;
-            put(&se3::adjoint(&t).tr_mul(&mat::<6, 1>(y)), o);
+            put(&Se3::from_matrix(&t).coact(&mat::<6, 1>(y)), o);
             Ok(())
         },
     )
