@@ -11,7 +11,7 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use mrkit::dynamics::{self, Integrator, Workspace};
 use mrkit::kinematics::fk;
-use mrkit::kinematics::ik_closed_form::{ClosedFormIk, ik_all_with};
+use mrkit::kinematics::ik_closed_form::{ClosedFormIk, IkSolutions, ik_all_into, ik_all_with};
 use nalgebra::Matrix4;
 
 mod robots;
@@ -33,7 +33,16 @@ fn bench(c: &mut Criterion) {
         let solver = ClosedFormIk::detect(&chain).expect("closed form");
         let ts = targets(&chain, 1000);
         let mut k = 0;
+        // Into a caller-provided buffer (no allocation), and as vectors (`ik_all_with`).
+        let mut out = IkSolutions::new();
         grp.bench_function(format!("{name}_ik_all_per_target"), |b| {
+            b.iter(|| {
+                k = (k + 1) % ts.len();
+                ik_all_into(&solver, &chain, black_box(&ts[k]), q, &mut out).expect("solutions");
+                out.len()
+            })
+        });
+        grp.bench_function(format!("{name}_ik_all_vecs_per_target"), |b| {
             b.iter(|| {
                 k = (k + 1) % ts.len();
                 ik_all_with(&solver, &chain, black_box(&ts[k]), q).expect("solutions")

@@ -22,7 +22,7 @@ use nalgebra::{Matrix4, Matrix6, Vector6};
 use super::fk::fk_space_unchecked;
 use super::ik::{IkOptions, IkResult, IkWorkspace, project_joint};
 pub use super::ik_closed_form_6r::GEOMETRY_TOL;
-use super::ik_closed_form_6r::Solver6;
+use super::ik_closed_form_6r::{Candidates, Solver6};
 use super::ik_closed_form_redundant::Redundant;
 use super::jacobian::jacobian_body;
 use crate::error::{MrError, Result};
@@ -86,14 +86,72 @@ impl ClosedFormIk {
         }
     }
 
-    /// The candidate solutions (unchecked) for `t`, the redundant joint at `q`.
-    fn candidates(&self, t: &Matrix4<f64>, q: f64) -> Result<Vec<Vec<f64>>> {
+    /// The 6R solver of `t`: the chain's own, or for a 7R chain the one of the 6R chain left
+    /// when the redundant joint is fixed at `q`.
+    fn solver6(&self, q: f64) -> Result<std::borrow::Cow<'_, Solver6>> {
         match &self.solver {
-            Solver::Six(s) => Ok(s.candidates(t).iter().map(|c| c.to_vec()).collect()),
+            Solver::Six(s) => Ok(std::borrow::Cow::Borrowed(s)),
             Solver::Seven(r) => r
-                .candidates(t, q)
+                .reduce(q)
+                .map(std::borrow::Cow::Owned)
                 .map_err(|m| MrError::invalid("redundancy", m)),
         }
+    }
+}
+
+/// Up to 8 closed-form solutions of a chain of at most 7 joints, stored without allocation:
+/// the caller-provided buffer of [`ik_all_into`].
+#[derive(Clone, Debug)]
+pub struct IkSolutions {
+    n: usize,
+    len: usize,
+    theta: [[f64; 7]; 8],
+}
+
+impl Default for IkSolutions {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl IkSolutions {
+    /// An empty buffer.
+    pub fn new() -> Self {
+        IkSolutions {
+            n: 0,
+            len: 0,
+            theta: [[0.0; 7]; 8],
+        }
+    }
+
+    /// The number of solutions.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there is no solution.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The number of joints of each solution.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Solution `i` (n joint values).
+    pub fn get(&self, i: usize) -> &[f64] {
+        &self.theta[i][..self.n]
+    }
+
+    /// The solutions in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        self.theta[..self.len].iter().map(|t| &t[..self.n])
+    }
+
+    /// The solutions as vectors.
+    pub fn to_vecs(&self) -> Vec<Vec<f64>> {
+        self.iter().map(<[f64]>::to_vec).collect()
     }
 }
 
@@ -138,6 +196,9 @@ fn polish(
 /// smallest shift that fits; `None` when none does. The flag says whether the shifted value had
 /// to be clamped onto a bound (by at most 1e-12), which changes the pose.
 fn wrap_into(theta: f64, lower: f64, upper: f64) -> Option<(f64, bool)> {
+    if theta > -PI && theta <= PI && theta >= lower && theta <= upper {
+        return Some((theta, false));
+    }
     let base = theta - TAU * ((theta + PI) / TAU).floor();
     let base = if base <= -PI { base + TAU } else { base };
     let eps = 1e-12;
@@ -184,14 +245,18 @@ fn check_target(t: &Matrix4<f64>, name: &str) -> Result<()> {
     se3::check(t, name)
 }
 
-/// The checked, wrapped, de-duplicated solutions (module documentation); `t` already checked.
+/// The checked, wrapped, de-duplicated solutions (module documentation) into `out`; `t`
+/// already checked.
 fn solutions(
     solver: &ClosedFormIk,
     chain: &OpenChain,
     t: &Matrix4<f64>,
     redundancy: Option<f64>,
     respect_limits: bool,
-) -> Result<Vec<Vec<f64>>> {
+    out: &mut IkSolutions,
+) -> Result<()> {
+    out.len = 0;
+    out.n = chain.dof();
     let fixed = solver.redundant_joint();
     let q = match (fixed, redundancy) {
         (None, None) => 0.0,
@@ -217,14 +282,35 @@ fn solutions(
             let (lo, hi) = bounds(chain, j, respect_limits);
             match wrap_into(q, lo, hi) {
                 Some((q, _)) => q,
-                None => return Ok(Vec::new()),
+                None => return Ok(()),
             }
         }
     };
     let tol = REACH_TOL * t.fixed_view::<3, 1>(0, 3).amax().max(1.0);
-    let mut out: Vec<Vec<f64>> = Vec::new();
-    'cand: for mut th in solver.candidates(t, q)? {
-        if th.iter().any(|x| !x.is_finite()) || !polish(chain, &mut th, t, tol, fixed) {
+    let s6 = solver.solver6(q)?;
+    let mut cands = Candidates::new();
+    s6.candidates(t, &mut cands);
+    let errors = s6.reach_errors(&cands, t);
+    let n = chain.dof();
+    out.n = n;
+    'cand: for (c, &error) in cands.as_slice().iter().zip(&errors) {
+        let mut th = [0.0; 7];
+        let mut k = c.iter().map(|a| a.theta);
+        for (i, x) in th[..n].iter_mut().enumerate() {
+            *x = if Some(i) == fixed {
+                q
+            } else {
+                k.next().unwrap_or(f64::NAN)
+            };
+        }
+        let th = &mut th[..n];
+        if th.iter().any(|x| !x.is_finite()) {
+            continue;
+        }
+        // The check by FK from the angles' cosines and sines (the 6R chain of a 7R arm with
+        // its redundant joint fixed has the same FK, eq. 3.85); Newton steps when it misses.
+        let reached = error <= tol;
+        if !reached && !polish(chain, th, t, tol, fixed) {
             continue;
         }
         // 2π shifts leave the pose unchanged (revolute joints of pitch 0): FK again only when
@@ -240,14 +326,15 @@ fn solutions(
                 None => continue 'cand,
             }
         }
-        if clamped && reach_error(chain, &th, t) > tol {
+        if clamped && reach_error(chain, th, t) > tol {
             continue;
         }
-        if !out.iter().any(|o| same_solution(o, &th)) {
-            out.push(th);
+        if !out.iter().any(|o| same_solution(o, th)) {
+            out.theta[out.len][..n].copy_from_slice(th);
+            out.len += 1;
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Every distinct solution of `FK(θ) = t` (book section 6.1), each reaching `t` to
@@ -269,8 +356,21 @@ pub fn ik_all_with(
     t: &Matrix4<f64>,
     redundancy: Option<f64>,
 ) -> Result<Vec<Vec<f64>>> {
+    let mut out = IkSolutions::new();
+    ik_all_into(solver, chain, t, redundancy, &mut out)?;
+    Ok(out.to_vecs())
+}
+
+/// [`ik_all_with`] into a caller-provided buffer (no allocation for a 6R chain).
+pub fn ik_all_into(
+    solver: &ClosedFormIk,
+    chain: &OpenChain,
+    t: &Matrix4<f64>,
+    redundancy: Option<f64>,
+    out: &mut IkSolutions,
+) -> Result<()> {
     check_target(t, "T")?;
-    solutions(solver, chain, t, redundancy, true)
+    solutions(solver, chain, t, redundancy, true, out)
 }
 
 /// Which solver `OpenChain.ik` uses.
@@ -394,11 +494,15 @@ pub fn ik_select(
         *g = project_joint(JointType::Revolute, lo, hi, *g);
     }
     let q = solver.redundant_joint().map(|j| guess[j]);
-    let mut best: Option<(f64, Vec<f64>)> = None;
-    for mut s in solutions(solver, chain, t, q, opts.respect_limits)? {
-        let d = shift_nearest(chain, &mut s, &guess, opts.respect_limits);
+    let mut sols = IkSolutions::new();
+    solutions(solver, chain, t, q, opts.respect_limits, &mut sols)?;
+    let mut best: Option<(f64, [f64; 7])> = None;
+    for s in sols.iter() {
+        let mut x = [0.0; 7];
+        x[..n].copy_from_slice(s);
+        let d = shift_nearest(chain, &mut x[..n], &guess, opts.respect_limits);
         if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
-            best = Some((d, s));
+            best = Some((d, x));
         }
     }
     let Some((_, theta)) = best else {
@@ -416,6 +520,7 @@ pub fn ik_select(
         };
         return Ok((r, true));
     };
+    let theta = theta[..n].to_vec();
     let (we, pe) = pose_errors(chain, &theta, t);
     if we <= opts.tol_orientation && pe <= opts.tol_position {
         let r = IkResult {

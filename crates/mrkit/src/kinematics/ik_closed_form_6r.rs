@@ -2,11 +2,11 @@
 //! six space screw axes and the steps shared by both structures. The structures themselves are
 //! solved in [`super::ik_closed_form_wrist`] (spherical wrist, Pieper's condition) and
 //! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
-use nalgebra::{Matrix4, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 
 use super::fk::screw_exp;
 use super::ik_closed_form_wrist::Shoulder;
-use super::subproblems::{Axis, sp1, sp3, sp4};
+use super::subproblems::{Angle, Axis, sp1, sp3, sp4};
 use crate::lie::se3;
 
 /// Tolerance of the structure tests on the screw axes (parallel directions, intersecting lines),
@@ -26,6 +26,36 @@ pub(super) enum Kind {
     },
 }
 
+/// Up to 8 candidate solutions of a 6R solver (each angle with its cosine and sine), without
+/// allocation.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Candidates {
+    items: [[Angle; 6]; 8],
+    len: usize,
+}
+
+impl Candidates {
+    pub(super) fn new() -> Self {
+        Candidates {
+            items: [[Angle::of(0.0); 6]; 8],
+            len: 0,
+        }
+    }
+
+    /// Add a candidate (the solvers find at most 2 × 2 × 2 = 8).
+    pub(super) fn push(&mut self, a: [Angle; 6]) {
+        debug_assert!(self.len < 8, "at most 8 closed-form candidates");
+        if self.len < 8 {
+            self.items[self.len] = a;
+            self.len += 1;
+        }
+    }
+
+    pub(super) fn as_slice(&self) -> &[[Angle; 6]] {
+        &self.items[..self.len]
+    }
+}
+
 /// A closed-form solver of a 6R chain `T = e^{[S1]θ1} ⋯ e^{[S6]θ6} M`.
 #[derive(Clone, Debug)]
 pub(super) struct Solver6 {
@@ -33,6 +63,7 @@ pub(super) struct Solver6 {
     pub(super) axes: [Axis; 6],
     pub(super) screws: [Vector6<f64>; 6],
     pub(super) m_inv: Matrix4<f64>,
+    home: Matrix4<f64>,
 }
 
 pub(super) fn parallel(a: &Axis, b: &Axis) -> bool {
@@ -108,6 +139,7 @@ impl Solver6 {
             axes,
             screws: sc,
             m_inv: se3::inverse(home),
+            home: *home,
         })
     }
 
@@ -123,13 +155,62 @@ impl Solver6 {
         screw_exp(&self.screws[i], th)
     }
 
-    /// The candidate solutions (unchecked) for the target `t`.
-    pub(super) fn candidates(&self, t: &Matrix4<f64>) -> Vec<[f64; 6]> {
+    /// The candidate solutions (unchecked) for the target `t`, into `out` (emptied first).
+    pub(super) fn candidates(&self, t: &Matrix4<f64>, out: &mut Candidates) {
+        out.len = 0;
         let g0 = t * self.m_inv;
         match self.kind {
-            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder),
-            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c),
+            Kind::SphericalWrist { w, shoulder } => {
+                for th in self.solve_wrist(&g0, &w, shoulder) {
+                    out.push(th.map(Angle::of));
+                }
+            }
+            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c, out),
         }
+    }
+
+    /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, with
+    /// `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) composed as rotation–position pairs from the angles'
+    /// cosines and sines: `e_i = (R_i, r_i − R_i r_i)` for the axis through `r_i`. Consecutive
+    /// candidates that share θ1 share the factor `e1`, those that share θ5, θ6 the factor
+    /// `e5 e6 M` (both solvers list their candidates so).
+    pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>) -> [f64; 8] {
+        let mut err = [f64::INFINITY; 8];
+        let m = &self.home;
+        let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
+        let mut head: Option<(f64, Matrix3<f64>, Vector3<f64>)> = None;
+        let mut tail: Option<([f64; 2], Matrix3<f64>, Vector3<f64>)> = None;
+        for (e, a) in err.iter_mut().zip(cands.as_slice()) {
+            let (mut r, mut p) = match head {
+                Some((k, r, p)) if k == a[0].theta => (r, p),
+                _ => {
+                    let (r, p) = self.axes[0].motion(a[0]);
+                    head = Some((a[0].theta, r, p));
+                    (r, p)
+                }
+            };
+            let (rb, pb) = match tail {
+                Some((k, r, p)) if k == [a[4].theta, a[5].theta] => (r, p),
+                _ => {
+                    let (r5, p5) = self.axes[4].motion(a[4]);
+                    let (r6, p6) = self.axes[5].motion(a[5]);
+                    let r56 = r5 * r6;
+                    let rb = r56 * m.fixed_view::<3, 3>(0, 0);
+                    let pb = r56 * m.fixed_view::<3, 1>(0, 3) + r5 * p6 + p5;
+                    tail = Some(([a[4].theta, a[5].theta], rb, pb));
+                    (rb, pb)
+                }
+            };
+            for (axis, &ang) in self.axes[1..4].iter().zip(&a[1..4]) {
+                let (ri, pi) = axis.motion(ang);
+                p += r * pi;
+                r *= ri;
+            }
+            let dr = r * rb - rt;
+            let dp = r * pb + p - pt;
+            *e = dr.amax().max(dp.amax());
+        }
+        err
     }
 
     /// The angles θi of axis `i` with `ω_jᵀ(e_i⁻¹ p) = ω_jᵀ x` (axes j.. parallel, preserving

@@ -95,21 +95,4 @@ impl Redundant {
         }
         Solver6::detect(&s6, &(ej * self.home))
     }
-
-    /// The candidate 7-joint solutions (unchecked) with the redundant joint at `q`.
-    pub(super) fn candidates(
-        &self,
-        t: &Matrix4<f64>,
-        q: f64,
-    ) -> std::result::Result<Vec<Vec<f64>>, String> {
-        let s = self.reduce(q)?;
-        Ok(s.candidates(t)
-            .into_iter()
-            .map(|c| {
-                let mut v = c.to_vec();
-                v.insert(self.joint, q);
-                v
-            })
-            .collect())
-    }
 }

@@ -7,7 +7,7 @@
 //! solution (0, 1 or 2 angles); a problem that has no exact solution within `tol` returns none,
 //! one that is slightly inconsistent within `tol` returns the least-squares angle (the caller
 //! checks the final answer by forward kinematics).
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::lie::so3;
 
@@ -30,14 +30,162 @@ fn perp(w: &Vector3<f64>, u: &Vector3<f64>) -> Vector3<f64> {
     u - w * w.dot(u)
 }
 
+/// An angle with its cosine and sine, all three from the same formula (an `atan2` argument
+/// pair, an `acos` argument, or the angle-sum identities), so that the closed-form solvers and
+/// their forward-kinematics check need no `sin`/`cos` call. `cos`, `sin` equal `cos θ`,
+/// `sin θ` to rounding.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Angle {
+    pub theta: f64,
+    pub cos: f64,
+    pub sin: f64,
+}
+
+impl Angle {
+    /// The angle of `θ` (one `sin_cos` call).
+    pub fn of(theta: f64) -> Self {
+        let (sin, cos) = theta.sin_cos();
+        Angle { theta, cos, sin }
+    }
+
+    /// `θ = atan2(y, x)` with `cos θ = x/ρ`, `sin θ = y/ρ`, `ρ = √(x² + y²)`; θ = 0 when
+    /// `x = y = 0`. (`ρ` without `hypot`'s overflow guard: the arguments are products of
+    /// lengths and unit vectors of a robot model.)
+    pub fn atan2(y: f64, x: f64) -> Self {
+        let rho = (x * x + y * y).sqrt();
+        if rho == 0.0 {
+            return Angle::of(0.0);
+        }
+        Angle {
+            theta: y.atan2(x),
+            cos: x / rho,
+            sin: y / rho,
+        }
+    }
+
+    /// `θ ± φ`: `cos(θ ± φ) = cos θ cos φ ∓ sin θ sin φ`, `sin(θ ± φ) = sin θ cos φ ± cos θ sin φ`.
+    fn add(self, b: Angle, sign: f64) -> Self {
+        Angle {
+            theta: self.theta + sign * b.theta,
+            cos: self.cos * b.cos - sign * self.sin * b.sin,
+            sin: self.sin * b.cos + sign * self.cos * b.sin,
+        }
+    }
+
+    /// `σθ` for a sign `σ = ±1`.
+    pub fn signed(self, sigma: f64) -> Self {
+        Angle {
+            theta: sigma * self.theta,
+            cos: self.cos,
+            sin: sigma * self.sin,
+        }
+    }
+
+    /// `θ + φ` (angle-sum identities).
+    pub fn plus(self, b: Angle) -> Self {
+        self.add(b, 1.0)
+    }
+
+    /// `θ − φ` (angle-sum identities).
+    pub fn minus(self, b: Angle) -> Self {
+        self.add(b, -1.0)
+    }
+}
+
+/// The 0, 1 or 2 angles of a subproblem, without allocation.
+#[derive(Clone, Copy, Debug)]
+pub struct Angles {
+    items: [Angle; 2],
+    len: usize,
+}
+
+impl Angles {
+    const NONE: Angles = Angles {
+        items: [Angle {
+            theta: 0.0,
+            cos: 1.0,
+            sin: 0.0,
+        }; 2],
+        len: 0,
+    };
+
+    /// The angles found.
+    pub fn as_slice(&self) -> &[Angle] {
+        &self.items[..self.len]
+    }
+}
+
+impl Axis {
+    /// The rotation `exp([ω]θ) = cos θ I + sin θ [ω] + (1 − cos θ) ω ωᵀ` (eq. 3.51 with
+    /// `[ω]² = ω ωᵀ − I`) from the angle's cosine and sine.
+    pub fn rotation(&self, a: Angle) -> Matrix3<f64> {
+        let w = self.w;
+        let c1 = 1.0 - a.cos;
+        let (s, c) = (a.sin, a.cos);
+        #[rustfmt::skip]
+        let r = Matrix3::new(
+            c + c1 * w.x * w.x,       c1 * w.x * w.y - s * w.z, c1 * w.x * w.z + s * w.y,
+            c1 * w.x * w.y + s * w.z, c + c1 * w.y * w.y,       c1 * w.y * w.z - s * w.x,
+            c1 * w.x * w.z - s * w.y, c1 * w.y * w.z + s * w.x, c + c1 * w.z * w.z,
+        );
+        r
+    }
+
+    /// The rigid motion `(R, r − R r)` of the rotation about the axis by `a`.
+    pub fn motion(&self, a: Angle) -> (Matrix3<f64>, Vector3<f64>) {
+        let r = self.rotation(a);
+        let p = self.r - r * self.r;
+        (r, p)
+    }
+}
+
+/// [`sp1`] with the angle's cosine and sine (no `sin`/`cos` call).
+pub fn sp1_angle(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Angle {
+    let u = perp(&axis.w, &(p - axis.r));
+    let v = perp(&axis.w, &(q - axis.r));
+    Angle::atan2(axis.w.dot(&u.cross(&v)), u.dot(&v))
+}
+
+/// [`sp3`] with the angles' cosines and sines.
+pub fn sp3_angles(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, delta: f64, tol: f64) -> Angles {
+    let u = perp(&axis.w, &(p - axis.r));
+    let v = perp(&axis.w, &(q - axis.r));
+    let dp = axis.w.dot(&(p - q));
+    let d2 = delta * delta - dp * dp;
+    let (nu, nv) = (u.norm(), v.norm());
+    if nu < tol || nv < tol {
+        return Angles::NONE;
+    }
+    let theta0 = Angle::atan2(axis.w.dot(&u.cross(&v)), u.dot(&v));
+    let c = (nu * nu + nv * nv - d2) / (2.0 * nu * nv);
+    arc_pair(theta0, c, tol)
+}
+
+/// [`sp4`] with the angles' cosines and sines.
+pub fn sp4_angles(
+    w: &Vector3<f64>,
+    h: &Vector3<f64>,
+    p: &Vector3<f64>,
+    d: f64,
+    tol: f64,
+) -> Angles {
+    let pp = perp(w, p);
+    let a = h.dot(&pp);
+    let b = h.dot(&w.cross(&pp));
+    let rho = (a * a + b * b).sqrt();
+    if rho < tol {
+        return Angles::NONE;
+    }
+    let c = (d - w.dot(p) * h.dot(w)) / rho;
+    arc_pair(Angle::atan2(b, a), c, tol)
+}
+
 /// Subproblem 1, rotation about one axis: the `θ` with `exp([ω]θ)(p − r) = q − r`,
 /// `θ = atan2(ωᵀ(u′ × v′), u′ᵀv′)` with `u′`, `v′` the components of `p − r`, `q − r`
 /// perpendicular to `ω`. Least squares when `p` and `q` are not at the same distance from the
 /// axis; `θ = 0` when `p` lies on the axis (every angle solves it).
 pub fn sp1(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> f64 {
-    let u = perp(&axis.w, &(p - axis.r));
-    let v = perp(&axis.w, &(q - axis.r));
-    axis.w.dot(&u.cross(&v)).atan2(u.dot(&v))
+    sp1_angle(axis, p, q).theta
 }
 
 /// Subproblem 2, rotation about two intersecting axes: every `(θ1, θ2)` with
@@ -84,17 +232,7 @@ pub fn sp2(a1: &Axis, a2: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -
 /// perpendicular to `ω`, `δ′² = δ² − (ωᵀ(p − q))²` and `θ0 = atan2(ωᵀ(u′ × v′), u′ᵀv′)`:
 /// `θ = θ0 ± acos((|u′|² + |v′|² − δ′²) / (2|u′||v′|))`.
 pub fn sp3(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, delta: f64, tol: f64) -> Vec<f64> {
-    let u = perp(&axis.w, &(p - axis.r));
-    let v = perp(&axis.w, &(q - axis.r));
-    let dp = axis.w.dot(&(p - q));
-    let d2 = delta * delta - dp * dp;
-    let (nu, nv) = (u.norm(), v.norm());
-    if nu < tol || nv < tol {
-        return Vec::new();
-    }
-    let theta0 = axis.w.dot(&u.cross(&v)).atan2(u.dot(&v));
-    let c = (nu * nu + nv * nv - d2) / (2.0 * nu * nv);
-    arc_pair(theta0, c, tol)
+    thetas(sp3_angles(axis, p, q, delta, tol))
 }
 
 /// Subproblem 4 (Elias and Wen's numbering), rotation to a plane: every `θ` with
@@ -102,25 +240,34 @@ pub fn sp3(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, delta: f64, tol: f64
 /// `hᵀ exp([ω]θ) p = A cos θ + B sin θ + (ωᵀp)(hᵀω)`, `A = hᵀp′`, `B = hᵀ(ω × p′)` (eq. 3.51),
 /// so `θ = φ ± acos(c/ρ)` with `ρ = √(A² + B²)`, `φ = atan2(B, A)`, `c = d − (ωᵀp)(hᵀω)`.
 pub fn sp4(w: &Vector3<f64>, h: &Vector3<f64>, p: &Vector3<f64>, d: f64, tol: f64) -> Vec<f64> {
-    let pp = perp(w, p);
-    let a = h.dot(&pp);
-    let b = h.dot(&w.cross(&pp));
-    let rho = a.hypot(b);
-    if rho < tol {
-        return Vec::new();
-    }
-    let c = (d - w.dot(p) * h.dot(w)) / rho;
-    arc_pair(b.atan2(a), c, tol)
+    thetas(sp4_angles(w, h, p, d, tol))
+}
+
+fn thetas(a: Angles) -> Vec<f64> {
+    a.as_slice().iter().map(|a| a.theta).collect()
 }
 
 /// The angles `θ0 ± acos(c)`: none when `|c| > 1 + tol`, one when `|c|` is within `tol` of 1.
-fn arc_pair(theta0: f64, c: f64, tol: f64) -> Vec<f64> {
+/// With `b = acos(c)`, `sin b = √((1 − c)(1 + c))` (accurate near `|c| = 1`) and the
+/// angle-sum identities give the cosines and sines.
+fn arc_pair(theta0: Angle, c: f64, tol: f64) -> Angles {
     if c.abs() > 1.0 + tol {
-        return Vec::new();
+        return Angles::NONE;
     }
-    let b = c.clamp(-1.0, 1.0).acos();
-    if b == 0.0 {
-        return vec![theta0];
+    let c = c.clamp(-1.0, 1.0);
+    let b = Angle {
+        theta: c.acos(),
+        cos: c,
+        sin: ((1.0 - c) * (1.0 + c)).sqrt(),
+    };
+    if b.theta == 0.0 {
+        return Angles {
+            items: [theta0; 2],
+            len: 1,
+        };
     }
-    vec![theta0 + b, theta0 - b]
+    Angles {
+        items: [theta0.plus(b), theta0.minus(b)],
+        len: 2,
+    }
 }
