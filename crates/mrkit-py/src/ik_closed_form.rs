@@ -3,8 +3,13 @@
 //! closed-form path of `OpenChain.ik`. The solvers live in `mrkit::kinematics::ik_closed_form`.
 
 use mrkit::kinematics::ik;
-use mrkit::kinematics::ik_closed_form::{ClosedFormIk, IkMethod, ik_all_with, ik_select};
-use nalgebra::Matrix4;
+use mrkit::kinematics::ik_closed_form::{
+    ClosedFormIk, IkMethod, IkSolutions, ik_all_into, ik_select,
+};
+use std::cell::RefCell;
+
+use mrkit::model::OpenChain;
+use nalgebra::{Matrix4, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
@@ -12,6 +17,42 @@ use crate::chain::PyOpenChain;
 use crate::convert::{array, count_usize, fmt_shape, mat, new_array, real_opt, text_or};
 use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::kinematics::ik_options;
+
+/// The closed form detected on `chain` (with the redundant joint `joint`), remembered per
+/// thread for the last chain model seen, compared by value on its space screw axes and home
+/// configuration (all that detection reads): `ik` and `ik_all` are called in loops on one
+/// chain, and detecting the structure of a 7R chain costs more than solving it.
+fn detect_cached(
+    chain: &OpenChain,
+    joint: Option<usize>,
+) -> std::result::Result<ClosedFormIk, String> {
+    type Entry = (
+        Vec<Vector6<f64>>,
+        Matrix4<f64>,
+        Option<usize>,
+        std::result::Result<ClosedFormIk, String>,
+    );
+    thread_local! {
+        static LAST: RefCell<Option<Entry>> = const { RefCell::new(None) };
+    }
+    LAST.with_borrow_mut(|last| {
+        if let Some((s, m, j, r)) = last.as_ref()
+            && s.as_slice() == chain.screws_space()
+            && m == chain.home()
+            && *j == joint
+        {
+            return r.clone();
+        }
+        let r = ClosedFormIk::detect_with(chain, joint);
+        *last = Some((
+            chain.screws_space().to_vec(),
+            *chain.home(),
+            joint,
+            r.clone(),
+        ));
+        r
+    })
+}
 
 /// Nothing to register: the methods are on `OpenChain` (multiple `#[pymethods]`).
 pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -37,7 +78,7 @@ impl PyOpenChain {
     /// True
     #[getter]
     fn ik_closed_form(&self) -> Option<&'static str> {
-        ClosedFormIk::detect(&self.inner).ok().map(|s| s.describe())
+        detect_cached(&self.inner, None).ok().map(|s| s.describe())
     }
 
     /// The redundant joint (0-based index) of a 7R chain with a closed form: the joint that,
@@ -46,7 +87,7 @@ impl PyOpenChain {
     /// closed form.
     #[getter]
     fn ik_redundant_joint(&self) -> Option<usize> {
-        ClosedFormIk::detect(&self.inner)
+        detect_cached(&self.inner, None)
             .ok()
             .and_then(|s| s.redundant_joint())
     }
@@ -111,7 +152,7 @@ impl PyOpenChain {
         let joint = redundant_joint
             .map(|o| count_usize(o, "redundant_joint", 0))
             .transpose()?;
-        let solver = ClosedFormIk::detect_with(&self.inner, joint).map_err(|m| {
+        let solver = detect_cached(&self.inner, joint).map_err(|m| {
             let arg = if joint.is_some() {
                 "redundant_joint"
             } else {
@@ -121,8 +162,10 @@ impl PyOpenChain {
         })?;
         let n = self.inner.dof();
         let mut arrays = Vec::with_capacity(data.len() / 16);
+        let mut sols = IkSolutions::new();
         for chunk in data.chunks(16) {
-            let sols = py_result(ik_all_with(&solver, &self.inner, &mat::<4, 4>(chunk), q))?;
+            let t = mat::<4, 4>(chunk);
+            py_result(ik_all_into(&solver, &self.inner, &t, q, &mut sols))?;
             let flat: Vec<f64> = sols.iter().flatten().copied().collect();
             arrays.push(new_array(py, flat, &[sols.len(), n])?.into_any().unbind());
         }
@@ -188,7 +231,7 @@ impl PyOpenChain {
                 }
             }
         };
-        let solver = ClosedFormIk::detect(&self.inner).ok();
+        let solver = detect_cached(&self.inner, None).ok();
         let c = &self.inner;
         let width = n + 6;
         let mut out = vec![0.0; count * width];

@@ -7,6 +7,8 @@
 //! solution (0, 1 or 2 angles); a problem that has no exact solution within `tol` returns none,
 //! one that is slightly inconsistent within `tol` returns the least-squares angle (the caller
 //! checks the final answer by forward kinematics).
+use std::f64::consts::{PI, TAU};
+
 use nalgebra::{Matrix3, Vector3};
 
 use crate::lie::so3;
@@ -63,10 +65,18 @@ impl Angle {
         }
     }
 
-    /// `θ ± φ`: `cos(θ ± φ) = cos θ cos φ ∓ sin θ sin φ`, `sin(θ ± φ) = sin θ cos φ ± cos θ sin φ`.
+    /// `θ ± φ`: `cos(θ ± φ) = cos θ cos φ ∓ sin θ sin φ`, `sin(θ ± φ) = sin θ cos φ ± cos θ sin φ`;
+    /// the angle shifted by 2π into (−π, π] when both are in it (the joint range callers
+    /// wrap into anyway).
     fn add(self, b: Angle, sign: f64) -> Self {
+        let mut theta = self.theta + sign * b.theta;
+        if theta > PI && theta <= 3.0 * PI {
+            theta -= TAU;
+        } else if theta <= -PI && theta > -3.0 * PI {
+            theta += TAU;
+        }
         Angle {
-            theta: self.theta + sign * b.theta,
+            theta,
             cos: self.cos * b.cos - sign * self.sin * b.sin,
             sin: self.sin * b.cos + sign * self.cos * b.sin,
         }
