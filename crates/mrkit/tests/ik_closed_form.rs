@@ -261,3 +261,57 @@ fn ik_select_takes_the_nearest_solution() {
         assert!(!closed && n.converged && n.iterations > 0);
     }
 }
+
+#[test]
+fn subproblem_angles_carry_their_cosine_and_sine() {
+    use mrkit::kinematics::subproblems::{Angle, sp1_angle, sp3_angles, sp4_angles};
+    let close =
+        |a: &Angle| (a.cos - a.theta.cos()).abs() < 1e-14 && (a.sin - a.theta.sin()).abs() < 1e-14;
+    for k in 0..200 {
+        let (a, th) = (axis(k), pseudo(k + 7, 1, PI)[0]);
+        let p = v3(&pseudo(k + 200, 3, 1.5));
+        let q = v3(&pseudo(k + 500, 3, 1.5));
+        let s1 = sp1_angle(&a, &p, &a.rotate(th, &p));
+        assert!(close(&s1) && ang(s1.theta, th) < 1e-12);
+        // The rotation built from the carried cosine and sine is the rotation by θ.
+        assert!((a.rotation(s1) - mrkit::lie::so3::exp(&(a.w * s1.theta))).amax() < 1e-14);
+        let delta = (q - a.rotate(th, &p)).norm();
+        let s3 = sp3_angles(&a, &p, &q, delta, 1e-9);
+        assert!(!s3.as_slice().is_empty() && s3.as_slice().iter().all(close));
+        let h = axis(k + 60).w;
+        let d = h.dot(&(mrkit::lie::so3::exp(&(a.w * th)) * p));
+        let s4 = sp4_angles(&a.w, &h, &p, d, 1e-9);
+        assert!(!s4.as_slice().is_empty() && s4.as_slice().iter().all(close));
+        // Angle sums stay in (−π, π] and keep cos/sin consistent.
+        let (x, y) = (s3.as_slice()[0], s4.as_slice()[0]);
+        for z in [x.plus(y), x.minus(y), x.minus(y).signed(-1.0)] {
+            assert!(close(&z) && z.theta > -PI && z.theta <= PI);
+        }
+    }
+}
+
+#[test]
+fn ik_all_into_matches_ik_all_and_reaches_by_general_fk() {
+    use mrkit::kinematics::ik_closed_form::{IkSolutions, ik_all_into};
+    let c = ur5();
+    let solver = ClosedFormIk::detect(&c).unwrap();
+    let mut out = IkSolutions::new();
+    for k in 0..300 {
+        let th = pseudo(k + 3, 6, PI);
+        let t = fk::fk_space_unchecked(&c, &th);
+        ik_all_into(&solver, &c, &t, None, &mut out).unwrap();
+        assert_eq!(out.to_vecs(), ik_all(&c, &t).unwrap());
+        assert!(!out.is_empty() && out.dof() == 6);
+        for s in out.iter() {
+            let e = (fk::fk_space_unchecked(&c, s) - t).amax();
+            assert!(
+                e <= 1e-10 * t.fixed_view::<3, 1>(0, 3).amax().max(1.0),
+                "{k} {e}"
+            );
+        }
+        assert!(
+            out.iter()
+                .any(|s| s.iter().zip(&th).all(|(x, y)| ang(*x, *y) < 1e-8))
+        );
+    }
+}
