@@ -9,9 +9,11 @@
 //! - 7R arms whose one redundant joint, fixed at a given value, leaves one of those
 //!   ([`super::ik_closed_form_redundant`]): the iiwa of practice exercise 4.1, the WAM.
 //!
-//! Every candidate is checked by forward kinematics, polished by Newton steps (the fixed joint
-//! of a 7R arm held) when it misses T by more than [`REACH_TOL`], dropped if it still misses,
-//! wrapped into the joint limits (dropped when no 2π shift fits) and de-duplicated.
+//! Every candidate is checked by forward kinematics (composed from the angles' cosines and
+//! sines as rotation–position pairs, `Solver6::reach_errors`), polished by Newton steps (the
+//! fixed joint of a 7R arm held) when it misses T by more than [`REACH_TOL`], dropped if it
+//! still misses, wrapped into the joint limits (dropped when no 2π shift fits) and
+//! de-duplicated.
 //!
 //! [`ik_select`] is `OpenChain.ik`'s use of the closed form: the solution nearest to the
 //! initial guess, with the numerical solver [`super::ik::ik`] as the fallback.
@@ -361,7 +363,8 @@ pub fn ik_all_with(
     Ok(out.to_vecs())
 }
 
-/// [`ik_all_with`] into a caller-provided buffer (no allocation for a 6R chain).
+/// [`ik_all_with`] into a caller-provided buffer (no allocation for a 6R chain; a 7R chain
+/// builds the 6R solver of its reduced chain per call).
 pub fn ik_all_into(
     solver: &ClosedFormIk,
     chain: &OpenChain,
