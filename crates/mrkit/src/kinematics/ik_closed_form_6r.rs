@@ -4,7 +4,6 @@
 //! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 
-use super::fk::screw_exp;
 use super::ik_closed_form_wrist::Shoulder;
 use super::subproblems::{Angle, Axis, sp1, sp3, sp4};
 use crate::lie::se3;
@@ -61,7 +60,6 @@ impl Candidates {
 pub(super) struct Solver6 {
     pub(super) kind: Kind,
     pub(super) axes: [Axis; 6],
-    pub(super) screws: [Vector6<f64>; 6],
     pub(super) m_inv: Matrix4<f64>,
     home: Matrix4<f64>,
 }
@@ -113,7 +111,6 @@ impl Solver6 {
             w: Vector3::zeros(),
             r: Vector3::zeros(),
         }; 6];
-        let mut sc = [Vector6::zeros(); 6];
         for (i, s) in screws.iter().enumerate() {
             let w = Vector3::new(s[0], s[1], s[2]);
             let v = Vector3::new(s[3], s[4], s[5]);
@@ -124,7 +121,6 @@ impl Solver6 {
                 ));
             }
             axes[i] = Axis { w, r: w.cross(&v) };
-            sc[i] = *s;
         }
         let kind = Self::spherical_wrist(&axes)
             .or_else(|| Self::three_parallel(&axes))
@@ -137,7 +133,6 @@ impl Solver6 {
         Ok(Solver6 {
             kind,
             axes,
-            screws: sc,
             m_inv: se3::inverse(home),
             home: *home,
         })
@@ -151,8 +146,10 @@ impl Solver6 {
         }
     }
 
-    pub(super) fn e(&self, i: usize, th: f64) -> Matrix4<f64> {
-        screw_exp(&self.screws[i], th)
+    /// `e^{[S_i]θ}` from the angle's cosine and sine: `(R, r_i − R r_i)` about axis `i`.
+    pub(super) fn e_angle(&self, i: usize, a: Angle) -> Matrix4<f64> {
+        let (r, p) = self.axes[i].motion(a);
+        se3::from_rp(&r, &p)
     }
 
     /// The candidate solutions (unchecked) for the target `t`, into `out` (emptied first).
@@ -160,11 +157,7 @@ impl Solver6 {
         out.len = 0;
         let g0 = t * self.m_inv;
         match self.kind {
-            Kind::SphericalWrist { w, shoulder } => {
-                for th in self.solve_wrist(&g0, &w, shoulder) {
-                    out.push(th.map(Angle::of));
-                }
-            }
+            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder, out),
             Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c, out),
         }
     }

@@ -7,8 +7,10 @@
 //! (subproblem 2) and θ6 (subproblem 1). Up to 4 × 2 = 8 solutions.
 use nalgebra::{Matrix4, Vector3};
 
-use super::ik_closed_form_6r::{GEOMETRY_TOL, Kind, Solver6, line_distance, meet, parallel, tp};
-use super::subproblems::{Axis, sp1, sp2, sp3, sp4};
+use super::ik_closed_form_6r::{
+    Candidates, GEOMETRY_TOL, Kind, Solver6, line_distance, meet, parallel, tp,
+};
+use super::subproblems::{Angle, Axis, sp1_angle, sp2, sp3, sp4};
 use crate::lie::se3;
 
 /// How the first three joints are solved for the wrist centre.
@@ -51,13 +53,15 @@ impl Solver6 {
         Some(Kind::SphericalWrist { w, shoulder })
     }
 
-    /// θ1..θ3 with `e1 e2 e3 w = p`, then the wrist angles from `Q = (e1 e2 e3)⁻¹ g0`.
+    /// θ1..θ3 with `e1 e2 e3 w = p`, then the wrist angles from `Q = (e1 e2 e3)⁻¹ g0`, into
+    /// `out`.
     pub(super) fn solve_wrist(
         &self,
         g0: &Matrix4<f64>,
         w: &Vector3<f64>,
         sh: Shoulder,
-    ) -> Vec<[f64; 6]> {
+        out: &mut Candidates,
+    ) {
         let a = &self.axes;
         let tol = GEOMETRY_TOL;
         let p = tp(g0, w);
@@ -100,19 +104,20 @@ impl Solver6 {
                 }
             }
         }
-        let mut out = Vec::new();
         let (a4, a5) = (Axis { w: a[3].w, r: *w }, Axis { w: a[4].w, r: *w });
         let p6 = w + a[5].w;
         let x6 = w + a[4].w.cross(&a[5].w).normalize();
+        // One sine and cosine per distinct angle, shared by the products and the FK check.
         for [t1, t2, t3] in arm {
-            let e123 = self.e(0, t1) * self.e(1, t2) * self.e(2, t3);
+            let (c1, c2, c3) = (Angle::of(t1), Angle::of(t2), Angle::of(t3));
+            let e123 = self.e_angle(0, c1) * self.e_angle(1, c2) * self.e_angle(2, c3);
             let q = se3::inverse(&e123) * g0;
             for (t4, t5) in sp2(&a4, &a5, &p6, &tp(&q, &p6), tol) {
-                let r45 = se3::inverse(&(self.e(3, t4) * self.e(4, t5))) * q;
-                let t6 = sp1(&a[5], &x6, &tp(&r45, &x6));
-                out.push([t1, t2, t3, t4, t5, t6]);
+                let (c4, c5) = (Angle::of(t4), Angle::of(t5));
+                let r45 = se3::inverse(&(self.e_angle(3, c4) * self.e_angle(4, c5))) * q;
+                let c6 = sp1_angle(&a[5], &x6, &tp(&r45, &x6));
+                out.push([c1, c2, c3, c4, c5, c6]);
             }
         }
-        out
     }
 }
