@@ -165,32 +165,35 @@ impl Solver6 {
     /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, with
     /// `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) composed as rotation–position pairs from the angles'
     /// cosines and sines: `e_i = (R_i, r_i − R_i r_i)` for the axis through `r_i`. Consecutive
-    /// candidates that share θ1 share the factor `e1`, those that share θ5, θ6 the factor
-    /// `e5 e6 M` (both solvers list their candidates so).
+    /// candidates with the same θ1 (cosine and sine) reuse the factor `e1`, those with the same
+    /// θ5, θ6 the factor `e5 e6 M` (the three-parallel-axes solver lists its candidates so).
     pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>) -> [f64; 8] {
         let mut err = [f64::INFINITY; 8];
         let m = &self.home;
         let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
-        let mut head: Option<(f64, Matrix3<f64>, Vector3<f64>)> = None;
-        let mut tail: Option<([f64; 2], Matrix3<f64>, Vector3<f64>)> = None;
+        // A factor (R, p) remembered with the cosines and sines it was built from.
+        type Factor<K> = Option<(K, Matrix3<f64>, Vector3<f64>)>;
+        let key = |a: &Angle| [a.cos, a.sin];
+        let mut head: Factor<[f64; 2]> = None;
+        let mut tail: Factor<[[f64; 2]; 2]> = None;
         for (e, a) in err.iter_mut().zip(cands.as_slice()) {
             let (mut r, mut p) = match head {
-                Some((k, r, p)) if k == a[0].theta => (r, p),
+                Some((k, r, p)) if k == key(&a[0]) => (r, p),
                 _ => {
                     let (r, p) = self.axes[0].motion(a[0]);
-                    head = Some((a[0].theta, r, p));
+                    head = Some((key(&a[0]), r, p));
                     (r, p)
                 }
             };
             let (rb, pb) = match tail {
-                Some((k, r, p)) if k == [a[4].theta, a[5].theta] => (r, p),
+                Some((k, r, p)) if k == [key(&a[4]), key(&a[5])] => (r, p),
                 _ => {
                     let (r5, p5) = self.axes[4].motion(a[4]);
                     let (r6, p6) = self.axes[5].motion(a[5]);
                     let r56 = r5 * r6;
                     let rb = r56 * m.fixed_view::<3, 3>(0, 0);
                     let pb = r56 * m.fixed_view::<3, 1>(0, 3) + r5 * p6 + p5;
-                    tail = Some(([a[4].theta, a[5].theta], rb, pb));
+                    tail = Some(([key(&a[4]), key(&a[5])], rb, pb));
                     (rb, pb)
                 }
             };
