@@ -78,9 +78,10 @@ impl Solver6 {
                 let pg = pa - rg * (r5 * p6 + p5);
                 // e2 e3 e4 is the rotation about ω2 by φ = θ2 + σ3 θ3 + σ4 θ4, σi = ω2ᵀωi = ±1
                 // (subproblem 1 on u).
-                let phi = Angle::atan2(w2.dot(&u.cross(&(rg * u))), u.dot(&(rg * u)));
+                let gu = rg * u;
+                let phi = Angle::atan2(w2.dot(&u.cross(&gu)), u.dot(&gu));
                 // e2 e3 c4 = g c4 =: q, a planar 2R problem: |e3 c4 − a2| = |q − a2| gives θ3
-                // (subproblem 3), then θ2 by subproblem 1 and θ4 = φ − θ2 − θ3.
+                // (subproblem 3), then θ2 by subproblem 1 and θ4 = σ4 (φ − θ2 − σ3 θ3).
                 let q = rg * c4 + pg;
                 for &t3 in sp3_angles(&a[2], &c4, &a2, (q - a2).norm(), tol).as_slice() {
                     let x3 = a[2].r + a[2].rotation(t3) * (c4 - a[2].r);
