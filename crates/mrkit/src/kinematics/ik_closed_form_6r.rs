@@ -2,10 +2,10 @@
 //! six space screw axes and the steps shared by both structures. The structures themselves are
 //! solved in [`super::ik_closed_form_wrist`] (spherical wrist, Pieper's condition) and
 //! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
-use nalgebra::{Matrix4, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 
 use super::ik_closed_form_wrist::Shoulder;
-use super::subproblems::{Axis, sp1, sp3, sp4};
+use super::subproblems::{Angle, Axis, sp1, sp3, sp4};
 use crate::lie::se3;
 use crate::lie::se3::screw_exp;
 
@@ -26,13 +26,43 @@ pub(super) enum Kind {
     },
 }
 
+/// Up to 8 candidate solutions of a 6R solver (each angle with its cosine and sine), without
+/// allocation.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Candidates {
+    items: [[Angle; 6]; 8],
+    len: usize,
+}
+
+impl Candidates {
+    pub(super) fn new() -> Self {
+        Candidates {
+            items: [[Angle::of(0.0); 6]; 8],
+            len: 0,
+        }
+    }
+
+    /// Add a candidate (the solvers find at most 2 × 2 × 2 = 8).
+    pub(super) fn push(&mut self, a: [Angle; 6]) {
+        debug_assert!(self.len < 8, "at most 8 closed-form candidates");
+        if self.len < 8 {
+            self.items[self.len] = a;
+            self.len += 1;
+        }
+    }
+
+    pub(super) fn as_slice(&self) -> &[[Angle; 6]] {
+        &self.items[..self.len]
+    }
+}
+
 /// A closed-form solver of a 6R chain `T = e^{[S1]θ1} ⋯ e^{[S6]θ6} M`.
 #[derive(Clone, Debug)]
 pub(super) struct Solver6 {
     pub(super) kind: Kind,
     pub(super) axes: [Axis; 6],
-    pub(super) screws: [Vector6<f64>; 6],
     pub(super) m_inv: Matrix4<f64>,
+    home: Matrix4<f64>,
 }
 
 pub(super) fn parallel(a: &Axis, b: &Axis) -> bool {
@@ -82,7 +112,6 @@ impl Solver6 {
             w: Vector3::zeros(),
             r: Vector3::zeros(),
         }; 6];
-        let mut sc = [Vector6::zeros(); 6];
         for (i, s) in screws.iter().enumerate() {
             let w = Vector3::new(s[0], s[1], s[2]);
             let v = Vector3::new(s[3], s[4], s[5]);
@@ -93,7 +122,6 @@ impl Solver6 {
                 ));
             }
             axes[i] = Axis { w, r: w.cross(&v) };
-            sc[i] = *s;
         }
         let kind = Self::spherical_wrist(&axes)
             .or_else(|| Self::three_parallel(&axes))
@@ -106,8 +134,8 @@ impl Solver6 {
         Ok(Solver6 {
             kind,
             axes,
-            screws: sc,
             m_inv: se3::inverse(home),
+            home: *home,
         })
     }
 
@@ -119,17 +147,67 @@ impl Solver6 {
         }
     }
 
-    pub(super) fn e(&self, i: usize, th: f64) -> Matrix4<f64> {
-        screw_exp(&self.screws[i], th)
+    /// `e^{[S_i]θ}` from the angle's cosine and sine: `(R, r_i − R r_i)` about axis `i`.
+    pub(super) fn e_angle(&self, i: usize, a: Angle) -> Matrix4<f64> {
+        let (r, p) = self.axes[i].motion(a);
+        se3::from_rp(&r, &p)
     }
 
-    /// The candidate solutions (unchecked) for the target `t`.
-    pub(super) fn candidates(&self, t: &Matrix4<f64>) -> Vec<[f64; 6]> {
+    /// The candidate solutions (unchecked) for the target `t`, into `out` (emptied first).
+    pub(super) fn candidates(&self, t: &Matrix4<f64>, out: &mut Candidates) {
+        out.len = 0;
         let g0 = t * self.m_inv;
         match self.kind {
-            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder),
-            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c),
+            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder, out),
+            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c, out),
         }
+    }
+
+    /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, with
+    /// `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) composed as rotation–position pairs from the angles'
+    /// cosines and sines: `e_i = (R_i, r_i − R_i r_i)` for the axis through `r_i`. Consecutive
+    /// candidates with the same θ1 (cosine and sine) reuse the factor `e1`, those with the same
+    /// θ5, θ6 the factor `e5 e6 M` (the three-parallel-axes solver lists its candidates so).
+    pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>) -> [f64; 8] {
+        let mut err = [f64::INFINITY; 8];
+        let m = &self.home;
+        let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
+        // A factor (R, p) remembered with the cosines and sines it was built from.
+        type Factor<K> = Option<(K, Matrix3<f64>, Vector3<f64>)>;
+        let key = |a: &Angle| [a.cos, a.sin];
+        let mut head: Factor<[f64; 2]> = None;
+        let mut tail: Factor<[[f64; 2]; 2]> = None;
+        for (e, a) in err.iter_mut().zip(cands.as_slice()) {
+            let (mut r, mut p) = match head {
+                Some((k, r, p)) if k == key(&a[0]) => (r, p),
+                _ => {
+                    let (r, p) = self.axes[0].motion(a[0]);
+                    head = Some((key(&a[0]), r, p));
+                    (r, p)
+                }
+            };
+            let (rb, pb) = match tail {
+                Some((k, r, p)) if k == [key(&a[4]), key(&a[5])] => (r, p),
+                _ => {
+                    let (r5, p5) = self.axes[4].motion(a[4]);
+                    let (r6, p6) = self.axes[5].motion(a[5]);
+                    let r56 = r5 * r6;
+                    let rb = r56 * m.fixed_view::<3, 3>(0, 0);
+                    let pb = r56 * m.fixed_view::<3, 1>(0, 3) + r5 * p6 + p5;
+                    tail = Some(([key(&a[4]), key(&a[5])], rb, pb));
+                    (rb, pb)
+                }
+            };
+            for (axis, &ang) in self.axes[1..4].iter().zip(&a[1..4]) {
+                let (ri, pi) = axis.motion(ang);
+                p += r * pi;
+                r *= ri;
+            }
+            let dr = r * rb - rt;
+            let dp = r * pb + p - pt;
+            *e = dr.amax().max(dp.amax());
+        }
+        err
     }
 
     /// The angles θi of axis `i` with `ω_jᵀ(e_i⁻¹ p) = ω_jᵀ x` (axes j.. parallel, preserving
