@@ -142,9 +142,10 @@ def mrkit_run(name, checker, start, goal, budget, seed):
     t0 = time.perf_counter()
     r = plan(checker, start, goal, budget=budget, seed=seed)
     t = time.perf_counter() - t0
+    counts = (getattr(r, "state_checks", np.nan), getattr(r, "motion_checks", np.nan))
     if not r.success:
-        return t, False, np.nan
-    return t, True, path_length(shortcut(checker, r.path, 200, seed=seed))
+        return t, False, np.nan, *counts
+    return t, True, path_length(shortcut(checker, r.path, 200, seed=seed)), *counts
 
 
 def ompl_run(name, checker, bounds, start, goal, budget, seed, resolution):
@@ -157,8 +158,10 @@ def ompl_run(name, checker, bounds, start, goal, budget, seed, resolution):
     space.setBounds(b)
     ss = og.SimpleSetup(space)
     buf = np.empty(n)
+    calls = [0]
 
     def valid(s) -> bool:
+        calls[0] += 1
         for i in range(n):
             buf[i] = s[i]
         return not checker.in_collision(buf)
@@ -175,17 +178,34 @@ def ompl_run(name, checker, bounds, start, goal, budget, seed, resolution):
     t0 = time.perf_counter()
     ss.solve(budget)
     t = time.perf_counter() - t0
+    counts = (calls[0], si.getMotionValidator().getCheckedMotionCount())
     if not ss.haveExactSolutionPath():
-        return t, False, np.nan
+        return t, False, np.nan, *counts
     ss.simplifySolution()
-    return t, True, ss.getSolutionPath().length()
+    return t, True, ss.getSolutionPath().length(), *counts
 
 
 def summary(rows):
     t = np.array([r[0] for r in rows])
     ok = np.array([r[1] for r in rows])
     ln = np.array([r[2] for r in rows])
-    return np.median(t), np.percentile(t, 90), ok.mean(), np.nanmedian(ln) if ok.any() else np.nan
+    states = np.median([r[3] for r in rows])
+    motions = np.median([r[4] for r in rows])
+    return (
+        np.median(t),
+        np.percentile(t, 90),
+        ok.mean(),
+        np.nanmedian(ln) if ok.any() else np.nan,
+        states,
+        motions,
+    )
+
+
+def row(s) -> str:
+    """median, p90, success, length, median state checks and motion checks per plan."""
+    return (
+        f"{s[0]:>10.4f}{s[1]:>10.4f}{s[2]:>9.0%}{s[3]:>9.3f}{s[4]:>9.0f}{s[5]:>9.0f}"
+    )
 
 
 def main() -> None:
@@ -194,7 +214,14 @@ def main() -> None:
     ap.add_argument("--budget", type=float, default=1.0)
     ap.add_argument("--rrtstar-budget", type=float, default=0.5)
     ap.add_argument("--no-panda", action="store_true")
+    ap.add_argument(
+        "--problems", default="", help="comma-separated substrings of problem titles (default: all)"
+    )
+    ap.add_argument(
+        "--planners", default="RRTConnect,RRT*,PRM", help="comma-separated planner names"
+    )
     a = ap.parse_args()
+    wanted = [w.strip().lower() for w in a.problems.split(",") if w.strip()]
     print(
         f"{os.cpu_count()} CPUs; budget {a.budget} s (RRT*: {a.rrtstar_budget} s); {a.trials} trials"
     )
@@ -202,15 +229,18 @@ def main() -> None:
         print("ompl is not installed: mrkit only")
     rng = np.random.default_rng(0)
     for title, checker, bounds, queries in problems(not a.no_panda):
+        if wanted and not any(w in title.lower() for w in wanted):
+            continue
         bounds = np.asarray(bounds, float)
         extent = float(np.linalg.norm(bounds[:, 1] - bounds[:, 0]))
         spu = steps_per_unit(checker, bounds, rng)
         res = 1.0 / (spu * extent)
         print(f"\n{title}: OMPL resolution {res:.2e} of the extent ({spu:.0f} checks per unit)")
         print(
-            f"  {'planner':<11}{'library':<7}{'median s':>10}{'p90 s':>10}{'success':>9}{'length':>9}{'OMPL/mrkit':>12}"
+            f"  {'planner':<11}{'library':<7}{'median s':>10}{'p90 s':>10}{'success':>9}"
+            f"{'length':>9}{'states':>9}{'motions':>9}{'OMPL/mrkit':>12}"
         )
-        for name in ("RRTConnect", "RRT*", "PRM"):
+        for name in a.planners.split(","):
             budget = a.rrtstar_budget if name == "RRT*" else a.budget
             res_m, res_o = [], []
             for k in range(a.trials):
@@ -219,12 +249,10 @@ def main() -> None:
                 if ob is not None:
                     res_o.append(ompl_run(name, checker, bounds, s, g, budget, k, res))
             sm = summary(res_m)
-            print(f"  {name:<11}{'mrkit':<7}{sm[0]:>10.4f}{sm[1]:>10.4f}{sm[2]:>9.0%}{sm[3]:>9.3f}")
+            print(f"  {name:<11}{'mrkit':<7}{row(sm)}")
             if res_o:
                 so = summary(res_o)
-                print(
-                    f"  {'':<11}{'OMPL':<7}{so[0]:>10.4f}{so[1]:>10.4f}{so[2]:>9.0%}{so[3]:>9.3f}{so[0] / sm[0]:>12.1f}"
-                )
+                print(f"  {'':<11}{'OMPL':<7}{row(so)}{so[0] / sm[0]:>12.1f}")
         sys.stdout.flush()
 
 

@@ -383,6 +383,8 @@ fn plan_dict<'py>(py: Python<'py>, p: Plan, n: usize) -> PyResult<Bound<'py, PyD
     d.set_item("iterations", p.iterations)?;
     d.set_item("time", p.time)?;
     d.set_item("first_solution_time", p.first_solution_time)?;
+    d.set_item("state_checks", p.state_checks)?;
+    d.set_item("motion_checks", p.motion_checks)?;
     let h: Vec<Vec<f64>> = p
         .cost_history
         .iter()

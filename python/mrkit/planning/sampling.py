@@ -66,6 +66,9 @@ class PlanResult:
         The path's length in the C-space metric (``inf`` without a path).
     iterations, time, first_solution_time :
         Iterations run, seconds spent, seconds to the first solution (NaN without one).
+    state_checks, motion_checks : int
+        Configurations the checker evaluated (the start, the goals and the states inside
+        segment checks included) and straight segments checked.
     cost_history : (h, 3) array
         ``(iteration, seconds, best cost)`` rows, one per improvement.
     vertices, edges : (V, n) and (E, 2) arrays
@@ -81,6 +84,8 @@ class PlanResult:
     iterations: int
     time: float
     first_solution_time: float
+    state_checks: int
+    motion_checks: int
     cost_history: _F
     vertices: _F
     edges: NDArray[np.int64]

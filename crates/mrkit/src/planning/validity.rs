@@ -17,19 +17,28 @@ pub trait StateValidity: Sync {
     fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize;
 
     /// Whether every checked state of the segment `a → b` is free, `a` excluded and `b`
-    /// included. States are checked in bisection order (midpoint first), which finds a
-    /// collision in the middle of a long segment early.
+    /// included (see [`check_motion`](Self::check_motion)).
     fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.check_motion(a, b, &mut 0)
+    }
+
+    /// [`motion_valid`](Self::motion_valid), adding the number of states it evaluated to
+    /// `states`.
+    ///
+    /// The default checks the `segment_steps(a, b)` equally spaced states of the segment in
+    /// bisection order (the end state first, then the midpoint, then the quarter points, ...),
+    /// which finds a collision in the middle of a long segment early. A checker may certify
+    /// some of those states free without evaluating them (the robot checker's clearance
+    /// bubbles), but never checks a coarser set.
+    fn check_motion(&self, a: &[f64], b: &[f64], states: &mut usize) -> bool {
         let n = self.segment_steps(a, b).max(1);
         let mut q = vec![0.0; a.len()];
-        let at = |k: usize, q: &mut [f64]| {
-            let t = k as f64 / n as f64;
-            for ((qi, ai), bi) in q.iter_mut().zip(a).zip(b) {
-                *qi = ai + t * (bi - ai);
-            }
+        let mut valid = |k: usize| {
+            lerp(a, b, k as f64 / n as f64, &mut q);
+            *states += 1;
+            self.is_valid(&q)
         };
-        at(n, &mut q);
-        if !self.is_valid(&q) {
+        if !valid(n) {
             return false;
         }
         // breadth-first bisection of the open index range (0, n)
@@ -39,8 +48,7 @@ pub trait StateValidity: Sync {
                 continue;
             }
             let mid = (lo + hi) / 2;
-            at(mid, &mut q);
-            if !self.is_valid(&q) {
+            if !valid(mid) {
                 return false;
             }
             spans.push_back((lo, mid));
@@ -53,6 +61,14 @@ pub trait StateValidity: Sync {
     /// arrived). Checked once per planner iteration; never by default.
     fn aborted(&self) -> bool {
         false
+    }
+}
+
+/// `a + t (b − a)` into `q`.
+#[inline]
+pub(crate) fn lerp(a: &[f64], b: &[f64], t: f64, q: &mut [f64]) {
+    for ((qi, ai), bi) in q.iter_mut().zip(a).zip(b) {
+        *qi = ai + t * (bi - ai);
     }
 }
 
@@ -81,5 +97,12 @@ mod tests {
         assert!(Disc.motion_valid(&[-2.0, 1.5], &[2.0, 1.5]));
         // the end state is checked
         assert!(!Disc.motion_valid(&[-2.0, 0.0], &[0.0, 0.0]));
+        // a free segment evaluates every one of its 400 states, the end state first
+        let mut states = 0;
+        assert!(Disc.check_motion(&[-2.0, 1.5], &[2.0, 1.5], &mut states));
+        assert_eq!(states, 400);
+        let mut states = 0;
+        assert!(!Disc.check_motion(&[-2.0, 0.0], &[0.0, 0.0], &mut states));
+        assert_eq!(states, 1);
     }
 }

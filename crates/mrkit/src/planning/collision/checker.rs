@@ -13,6 +13,7 @@ use super::robot::RobotCollisionModel;
 use super::scene::Scene;
 use crate::error::{MrError, Result};
 use crate::planning::StateValidity;
+use crate::planning::validity::lerp;
 
 /// Which two shapes a distance is between.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -109,6 +110,38 @@ fn intersects(
     guarded(|| query::intersection_test(p1, g1, p2, g2))
         .and_then(|r| r.ok())
         .is_none_or(|r| r.intersecting)
+}
+
+/// Whether the shapes are certainly more than `t` apart: GJK (parry's, stopped as soon as a
+/// separating direction proves the distance above `t`), with the proof re-checked from that
+/// direction (the support of the Minkowski difference A − B along a unit u bounds the distance
+/// below by `−u·s(u)`). `false` when unsure, when the shapes are nearer, and for shapes without
+/// a support map (triangle meshes).
+fn farther_than(pa: &Pose, a: &super::Shape, pb: &Pose, b: &super::Shape, t: f64) -> bool {
+    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    let (Some(ga), Some(gb)) = (a.geometry().as_support_map(), b.geometry().as_support_map())
+    else {
+        return false;
+    };
+    let pos12 = pa.inv_mul(pb);
+    let proof = guarded(|| {
+        let d = -pos12.translation;
+        let d = if d.length_squared() > 1e-24 {
+            d.normalize()
+        } else {
+            parry3d_f64::glamx::DVec3::X
+        };
+        let mut simplex = VoronoiSimplex::new();
+        simplex.reset(CsoPoint::from_shapes(&pos12, ga, gb, d));
+        match gjk::closest_points(&pos12, ga, gb, t, false, &mut simplex) {
+            GJKResult::NoIntersection(dir) => {
+                let u = dir.normalize();
+                -u.dot(CsoPoint::from_shapes(&pos12, ga, gb, u).point) > t
+            }
+            _ => false,
+        }
+    });
+    proof == Some(true)
 }
 
 impl RobotChecker {
@@ -242,6 +275,101 @@ impl RobotChecker {
                 }
             }
             false
+        })
+    }
+
+    /// How far along a segment the robot at `theta` is certainly free, as a fraction of the
+    /// segment, or `None` when it collides at `theta` ([`collides`](Self::collides)'s verdict).
+    ///
+    /// `inv_rate[k (n + 1) + j]` (bodies j ≤ k) is the reciprocal of how far the points of body
+    /// k can move relative to body j over the whole segment ([`segment_rates`]; j = 0: in {s}).
+    /// A pair at distance `d` at `theta` stays apart while `|Δt| < d / rate`; the result is
+    /// the minimum over the pairs of lower bounds on that. A pair whose bounding volumes are
+    /// apart by `g` (the larger of the bounding spheres' gap and each sphere's gap to the
+    /// other's oriented box) gives `g / rate`; a pair that could lower the minimum below
+    /// `wanted` is tested, as long as the minimum is above `useful`, for being farther apart
+    /// than would matter (`min(minimum, wanted) · rate`, then a quarter of that) by GJK with a
+    /// proof ([`farther_than`]). A pair that passes neither test is decided by the same boolean
+    /// test as `collides` and contributes its bounding-volume gap, or 0.
+    pub fn free_fraction(
+        &self,
+        scene: &Scene,
+        theta: &[f64],
+        inv_rate: &[f64],
+        useful: f64,
+        wanted: f64,
+    ) -> Option<f64> {
+        WORKSPACE.with(|ws| {
+            let ws = &mut *ws.borrow_mut();
+            let m = &*self.model;
+            m.place(theta, &mut ws.bodies, &mut ws.iso, &mut ws.centers);
+            let shapes = m.shapes();
+            let margin = self.margin;
+            let mut lb = f64::INFINITY;
+            // whether the pair collides; lowers `lb` to a bound on its free fraction otherwise
+            let mut collide = |a: &super::Shape,
+                               pa: &Pose,
+                               ca: &Vector3<f64>,
+                               b: &super::Shape,
+                               pb: &Pose,
+                               cb: &Vector3<f64>,
+                               w: f64| {
+                let (ra, rb) = (a.bounding_radius(), b.bounding_radius());
+                let spheres = (ca - cb).norm() - ra - rb - margin;
+                if spheres > 0.0 && spheres * w >= lb {
+                    return false; // apart, and no nearer than a pair already seen
+                }
+                let gap = spheres
+                    .max(a.box_ball_gap(pa, pose::vec(cb), rb) - margin)
+                    .max(b.box_ball_gap(pb, pose::vec(ca), ra) - margin);
+                if gap * w >= lb.min(wanted) || (gap > 0.0 && lb <= useful) {
+                    lb = lb.min(gap * w);
+                    return false;
+                }
+                if lb > useful {
+                    // the largest bound this pair could still matter up to, then a quarter of it
+                    let target = lb.min(wanted) / w;
+                    for t in [target, 0.5 * target, 0.2 * target] {
+                        if t * w > useful && farther_than(pa, a, pb, b, t + margin) {
+                            lb = lb.min(t * w);
+                            return false;
+                        }
+                    }
+                    if gap > 0.0 {
+                        lb = lb.min(gap * w);
+                        return false;
+                    }
+                }
+                if intersects(pa, a.geometry(), pb, b.geometry(), margin) {
+                    return true;
+                }
+                lb = 0.0;
+                false
+            };
+            let nb = m.dof() + 1;
+            for ob in scene.obstacles() {
+                for (k, s) in shapes.iter().enumerate() {
+                    let (a, pa, ca) = (&s.shape, &ws.iso[k], &ws.centers[k]);
+                    let w = inv_rate[s.body * nb];
+                    if collide(a, pa, ca, &ob.shape, ob.iso(), &ob.center, w) {
+                        return None;
+                    }
+                }
+            }
+            if self.self_collision {
+                for &(i, j) in m.self_pairs() {
+                    let (i, j) = (i as usize, j as usize);
+                    let (pi, pj) = (&ws.iso[i], &ws.iso[j]);
+                    let (ci, cj) = (&ws.centers[i], &ws.centers[j]);
+                    let (bi, bj) = (shapes[i].body, shapes[j].body);
+                    let w = inv_rate[bi.max(bj) * nb + bi.min(bj)];
+                    if collide(&shapes[i].shape, pi, ci, &shapes[j].shape, pj, cj, w) {
+                        return None;
+                    }
+                }
+            }
+            // a relative safety factor against the rounding of the bounds above
+            Some((lb * (1.0 - 1e-9)).max(0.0))
         })
     }
 
@@ -381,6 +509,79 @@ impl StateValidity for RobotChecker {
     fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize {
         self.steps(a, b)
     }
+
+    /// The states of the default bisection, with clearance bubbles (section 10.3).
+    ///
+    /// Along the segment, joint i moves the points of body k at most `r_ki |b_i − a_i|`
+    /// ([`RobotCollisionModel::body_radii`]), so body k moves at most `D_k0 = Σ_{i<k} r_ki
+    /// |b_i − a_i|` in {s}, and relative to body j < k at most `D_kj = Σ_{j≤i<k} r_ki |b_i −
+    /// a_i|` (joints before j move both bodies rigidly, which changes no distance between
+    /// them). A pair at distance d at some state therefore stays apart over a fraction `d / D`
+    /// of the segment either way ([`free_fraction`](RobotChecker::free_fraction) takes the
+    /// minimum over the pairs). A span of the bisection whose ends' free fractions overlap
+    /// (`(hi − lo) / n < f_lo + f_hi`) is free without checking its inner states. The
+    /// evaluated states are a subset of the default's, and each of the default's states is
+    /// either evaluated free or inside a free span, so the guarantee is never coarser.
+    ///
+    /// The start `a` is not checked (a segment's start is a free tree node), but its free
+    /// fraction is evaluated when the segment has inner states.
+    fn check_motion(&self, a: &[f64], b: &[f64], states: &mut usize) -> bool {
+        let n = self.model.dof();
+        if a.len() != n || b.len() != n || a.iter().chain(b).any(|x| !x.is_finite()) {
+            return false;
+        }
+        let steps = self.steps(a, b);
+        let inv_rate: Vec<f64> = segment_rates(&self.model, a, b)
+            .into_iter()
+            .map(|r| 1.0 / r)
+            .collect();
+        let scene = self.read_scene();
+        let useful = 1.0 / steps as f64;
+        let mut q = vec![0.0; n];
+        let mut free = |k: usize, wanted: f64| {
+            lerp(a, b, k as f64 / steps as f64, &mut q);
+            *states += 1;
+            self.free_fraction(&scene, &q, &inv_rate, useful, wanted)
+        };
+        let Some(f_end) = free(steps, 1.0) else {
+            return false;
+        };
+        if steps < 2 {
+            return true;
+        }
+        let f_start = free(0, 1.0).unwrap_or(0.0);
+        // breadth-first bisection of the index range (0, steps) with each end's free fraction
+        let mut spans = std::collections::VecDeque::from([(0usize, steps, f_start, f_end)]);
+        while let Some((lo, hi, f_lo, f_hi)) = spans.pop_front() {
+            let span = (hi - lo) as f64 * useful;
+            if hi - lo < 2 || span < f_lo + f_hi {
+                continue;
+            }
+            let mid = (lo + hi) / 2;
+            let Some(f_mid) = free(mid, 0.5 * span) else {
+                return false;
+            };
+            spans.push_back((lo, mid, f_lo, f_mid));
+            spans.push_back((mid, hi, f_mid, f_hi));
+        }
+        true
+    }
+}
+
+/// `D_kj` of [`RobotChecker::check_motion`] for the segment `a → b`, at `[k (n + 1) + j]`
+/// (bodies 0 ≤ j ≤ k ≤ n; 0 where j ≥ k).
+pub fn segment_rates(model: &RobotCollisionModel, a: &[f64], b: &[f64]) -> Vec<f64> {
+    let nb = model.dof() + 1;
+    let mut out = vec![0.0; nb * nb];
+    for (k, r) in model.body_radii().iter().enumerate() {
+        // D_kj = Σ_{j≤i<k} r_ki |Δθ_i|, summed from i = k − 1 down
+        let mut sum = 0.0;
+        for j in (0..k).rev() {
+            sum += r[j] * (b[j] - a[j]).abs();
+            out[k * nb + j] = sum;
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -493,5 +694,76 @@ mod tests {
         assert_eq!(c.segment_steps(&[0.0, 0.0], &[0.1, 0.0]), 21); // 2.05 * 0.1 / 0.01 = 20.5
         assert!(c.in_collision(&[0.0]).is_err());
         assert!(RobotChecker::new(c.model.clone(), c.scene.clone(), 0.0, true).is_err());
+    }
+
+    /// The checker's own segment checks answer exactly as the plain bisection over the same
+    /// grid of states does (the plain one evaluates every state), with no more states: a
+    /// planar 3R arm folding onto itself among spheres and boxes, on random segments.
+    #[test]
+    fn clearance_bubbles_agree_with_the_plain_bisection() {
+        struct Plain<'a>(&'a RobotChecker);
+        impl StateValidity for Plain<'_> {
+            fn dim(&self) -> usize {
+                self.0.dim()
+            }
+            fn is_valid(&self, q: &[f64]) -> bool {
+                self.0.is_valid(q)
+            }
+            fn segment_steps(&self, a: &[f64], b: &[f64]) -> usize {
+                self.0.segment_steps(a, b)
+            }
+        }
+        let mut m = Matrix4::identity();
+        m[(0, 3)] = 2.4;
+        let z = |x: f64| Vector6::new(0.0, 0.0, 1.0, 0.0, -x, 0.0);
+        let chain = OpenChain::from_space(m, vec![z(0.0), z(1.0), z(1.8)], false).unwrap();
+        let links = (0..4).map(|k| (format!("l{k}"), k)).collect();
+        let capsule = |a: f64, b: f64| Shape::capsule([a, 0.0, 0.0], [b, 0.0, 0.0], 0.05).unwrap();
+        let shapes = vec![
+            (1, capsule(0.0, 1.0), Matrix4::identity()),
+            (2, capsule(1.0, 1.8), Matrix4::identity()),
+            (3, capsule(1.8, 2.4), Matrix4::identity()),
+        ];
+        let model = RobotCollisionModel::new(&chain, links, shapes, &[]).unwrap();
+        assert_eq!(model.self_pairs(), &[(0, 2)]);
+        // body 3 (x from 1.8 to 2.45) about joint 1's axis, joint 2's (x = 1) and its own
+        let r3 = &model.body_radii()[3];
+        assert!((r3[0] - 2.45).abs() < 1e-12 && (r3[1] - 1.45).abs() < 1e-12);
+        assert!((r3[2] - 0.65).abs() < 1e-12 && model.body_radii()[1][1] == 0.0);
+        let mut scene = Scene::new();
+        let mut rng = crate::planning::rng::Rng::new(3);
+        for k in 0..6 {
+            let mut t = Matrix4::identity();
+            t[(0, 3)] = rng.range(-2.5, 2.5);
+            t[(1, 3)] = rng.range(-2.5, 2.5);
+            let s = if k % 2 == 0 {
+                Shape::sphere(rng.range(0.05, 0.3)).unwrap()
+            } else {
+                Shape::cuboid([rng.range(0.1, 0.5), rng.range(0.1, 0.5), 0.2]).unwrap()
+            };
+            scene.add(s, t).unwrap();
+        }
+        let c =
+            RobotChecker::new(Arc::new(model), Arc::new(RwLock::new(scene)), 0.01, true).unwrap();
+        let (mut fewer, mut free, mut blocked) = (0, 0, 0);
+        for _ in 0..400 {
+            let a: Vec<f64> = (0..3).map(|_| rng.range(-3.0, 3.0)).collect();
+            if !c.is_valid(&a) {
+                continue;
+            }
+            let b: Vec<f64> = a.iter().map(|x| x + rng.range(-1.0, 1.0)).collect();
+            let (mut mine, mut plain) = (0, 0);
+            let ok = c.check_motion(&a, &b, &mut mine);
+            assert_eq!(ok, Plain(&c).check_motion(&a, &b, &mut plain), "{a:?} -> {b:?}");
+            assert!(mine <= plain + 1, "{mine} > {plain} + the start");
+            if ok {
+                free += 1;
+                fewer += usize::from(mine < plain);
+            } else {
+                blocked += 1;
+            }
+        }
+        assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
+        assert!(fewer > free / 2, "bubbles saved states on only {fewer} of {free}");
     }
 }

@@ -36,6 +36,9 @@ pub struct RobotCollisionModel {
     /// Joint i moves no point of the robot farther than `radii[i] |Δθ_i|` (revolute) or
     /// `|Δθ_i|` (prismatic, `radii[i] = 1`).
     radii: Vec<f64>,
+    /// `body_radii[k][i]`: the same bound for the points of body k alone (0 for i ≥ k: joint
+    /// i does not move body k); `radii[i]` is the largest over k.
+    body_radii: Vec<Vec<f64>>,
 }
 
 /// The point of line `(q1, w1)` nearest line `(q2, w2)` (unit directions); for parallel lines,
@@ -154,8 +157,12 @@ impl RobotCollisionModel {
             home_center,
             pairs,
             radii: Vec::new(),
+            body_radii: Vec::new(),
         };
-        model.radii = model.joint_radii(chain)?;
+        model.body_radii = model.joint_radii(chain)?;
+        model.radii = (0..n)
+            .map(|i| model.body_radii.iter().map(|r| r[i]).fold(0.0, f64::max))
+            .collect();
         Ok(model)
     }
 
@@ -166,8 +173,9 @@ impl RobotCollisionModel {
     /// for points a_k on the joint axes: a_{k+1} and a_k are both fixed in body k, so each term
     /// is its value at θ = 0 (plus the travel `max(|lower|, |upper|)` of a prismatic joint
     /// k + 1, whose two sides slide apart). Body i itself turns about axis i, so its distances
-    /// from the axis are taken exactly. A helical joint adds its pitch `|ω·v|`.
-    fn joint_radii(&self, chain: &OpenChain) -> Result<Vec<f64>> {
+    /// from the axis are taken exactly. A helical joint adds its pitch `|ω·v|`. Returns the
+    /// bound per body and joint (`[k][i]`, bodies 0..=n).
+    fn joint_radii(&self, chain: &OpenChain) -> Result<Vec<Vec<f64>>> {
         let n = self.screws.len();
         let joints = chain.joints();
         // a point on each axis at θ = 0, and the unit direction
@@ -224,10 +232,12 @@ impl RobotCollisionModel {
             let r = s.shape.max_distance_from_line(&ql, &Vector3::zeros());
             reach[s.body] = reach[s.body].max(r);
         }
-        let mut radii = vec![0.0; n];
+        let mut radii = vec![vec![0.0; n]; n + 1];
         for i in 0..n {
             if joints[i].kind == JointType::Prismatic {
-                radii[i] = 1.0;
+                for r in &mut radii[i + 1..] {
+                    r[i] = 1.0;
+                }
                 continue;
             }
             // body i + 1 (0-based joint i moves bodies i+1..=n): distance from the axis, exactly
@@ -239,6 +249,8 @@ impl RobotCollisionModel {
                 let wl = rt * w[i];
                 r = r.max(s.shape.max_distance_from_line(&ql, &wl));
             }
+            let mut per_body = vec![0.0; n + 1];
+            per_body[i + 1] = r;
             let mut along = 0.0;
             for j in i + 2..=n {
                 // from a on joint j−2 (body j−1's near axis) to a on joint j−1
@@ -248,7 +260,8 @@ impl RobotCollisionModel {
                     along += t;
                 }
                 if reach[j] > 0.0 {
-                    r = r.max(along + reach[j]);
+                    per_body[j] = along + reach[j];
+                    r = r.max(per_body[j]);
                 }
             }
             if !r.is_finite() {
@@ -268,7 +281,10 @@ impl RobotCollisionModel {
                 ));
             }
             let (ww, v) = se3::split(&self.screws[i]);
-            radii[i] = r + ww.dot(&v).abs();
+            let pitch = ww.dot(&v).abs();
+            for (k, rk) in per_body.iter().enumerate().skip(i + 1) {
+                radii[k][i] = rk + pitch;
+            }
         }
         Ok(radii)
     }
@@ -293,6 +309,11 @@ impl RobotCollisionModel {
     /// The per-joint coefficients of the segment bound (see [`joint_radii`](Self::joint_radii)).
     pub fn radii(&self) -> &[f64] {
         &self.radii
+    }
+
+    /// `body_radii()[k][i]`: joint i moves no point of body k farther than that times `|Δθ_i|`.
+    pub fn body_radii(&self) -> &[Vec<f64>] {
+        &self.body_radii
     }
 
     /// The largest distance any point of the robot can move along the straight C-space segment

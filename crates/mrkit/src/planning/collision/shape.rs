@@ -128,6 +128,15 @@ impl Shape {
         d.length_squared() > r * r
     }
 
+    /// The distance from the ball of radius `r` about `c` (in {s}) to the shape's oriented
+    /// box when its geometry is at `iso`, negative when they overlap: a lower bound on the
+    /// distance from the ball to the shape.
+    #[inline]
+    pub(crate) fn box_ball_gap(&self, iso: &Pose, c: DVec3, r: f64) -> f64 {
+        let p = iso.inverse_transform_point(c) - self.box_center;
+        (p.abs() - self.box_half).max(DVec3::ZERO).length() - r
+    }
+
     /// A sphere of `radius` centred at the origin.
     pub fn sphere(radius: f64) -> Result<Self> {
         let r = positive("radius", radius)?;

@@ -27,6 +27,7 @@ pub use rrt::rrt;
 pub use rrt_connect::rrt_connect;
 pub use rrt_star::rrt_star;
 
+use std::cell::Cell;
 use std::time::Instant;
 
 use super::nn::KdTree;
@@ -119,6 +120,10 @@ pub struct Plan {
     /// The tree(s) or roadmap: its configurations and edges (index pairs).
     pub vertices: Vec<Vec<f64>>,
     pub edges: Vec<(usize, usize)>,
+    /// Configurations the checker evaluated (inside segment checks too, the start and goals
+    /// included) and segments checked.
+    pub state_checks: usize,
+    pub motion_checks: usize,
 }
 
 /// A validated planning problem.
@@ -127,6 +132,9 @@ pub struct Problem<'a> {
     pub space: &'a CSpace,
     pub start: Vec<f64>,
     pub goals: Vec<Vec<f64>>,
+    /// States evaluated and segments checked so far.
+    states: Cell<usize>,
+    motions: Cell<usize>,
 }
 
 impl<'a> Problem<'a> {
@@ -171,6 +179,7 @@ impl<'a> Problem<'a> {
         }
         let mut kept = vec![];
         let mut why = String::new();
+        let mut checked = 1; // the start
         for g in goals {
             if g.len() != n {
                 return Err(MrError::shape(
@@ -181,10 +190,13 @@ impl<'a> Problem<'a> {
             }
             if !space.contains(g) {
                 why = format!("{g:?} is outside the joint limits");
-            } else if !validity.is_valid(g) {
-                why = format!("{g:?} is in collision");
-            } else {
+                continue;
+            }
+            checked += 1;
+            if validity.is_valid(g) {
                 kept.push(g.clone());
+            } else {
+                why = format!("{g:?} is in collision");
             }
         }
         if kept.is_empty() {
@@ -202,14 +214,33 @@ impl<'a> Problem<'a> {
             validity,
             space,
             start: start.to_vec(),
+            states: Cell::new(checked),
             goals: kept,
+            motions: Cell::new(0),
         })
     }
 
     /// Whether the straight segment `a → b` (short way round) is free.
     pub(crate) fn motion(&self, a: &[f64], b: &[f64]) -> bool {
-        self.validity
-            .motion_valid(a, &self.space.unwrap_toward(a, b))
+        let mut states = self.states.get();
+        let ok = self
+            .validity
+            .check_motion(a, &self.space.unwrap_toward(a, b), &mut states);
+        self.states.set(states);
+        self.motions.set(self.motions.get() + 1);
+        ok
+    }
+
+    /// Whether configuration `q` is free.
+    pub(crate) fn valid(&self, q: &[f64]) -> bool {
+        self.states.set(self.states.get() + 1);
+        self.validity.is_valid(q)
+    }
+
+    /// The plan's check counters, from this problem's.
+    pub(crate) fn count_checks(&self, plan: &mut Plan) {
+        plan.state_checks = self.states.get();
+        plan.motion_checks = self.motions.get();
     }
 
     /// The point at most `range` from `a` toward `b`.

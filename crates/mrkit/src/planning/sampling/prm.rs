@@ -170,7 +170,7 @@ pub fn prm(p: &Problem<'_>, o: &Options, connect: Connect, until_solved: bool) -
     }
     while !(until_solved && connected) && clock.tick(p.validity) {
         let q = p.space.sample(&mut rng);
-        if !p.validity.is_valid(&q) {
+        if !p.valid(&q) {
             continue;
         }
         r.add(p, &q, connect);
@@ -189,6 +189,7 @@ pub fn prm(p: &Problem<'_>, o: &Options, connect: Connect, until_solved: bool) -
     }
     plan.iterations = clock.iterations;
     plan.time = clock.elapsed();
+    p.count_checks(&mut plan);
     for i in 0..r.kd.len() {
         plan.vertices.push(r.kd.point(i).to_vec());
         plan.edges

@@ -50,6 +50,7 @@ pub fn rrt(p: &Problem<'_>, o: &Options) -> Result<Plan> {
     }
     plan.iterations = clock.iterations;
     plan.time = clock.elapsed();
+    p.count_checks(&mut plan);
     t.export(&mut plan);
     Ok(plan)
 }

@@ -77,6 +77,7 @@ pub fn rrt_connect(p: &Problem<'_>, o: &Options) -> Result<Plan> {
     }
     plan.iterations = clock.iterations;
     plan.time = clock.elapsed();
+    p.count_checks(&mut plan);
     let (ts, tg) = if a_is_start { (&ta, &tb) } else { (&tb, &ta) };
     ts.export(&mut plan);
     tg.export(&mut plan);

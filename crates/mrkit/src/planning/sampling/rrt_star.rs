@@ -131,6 +131,7 @@ pub fn rrt_star(p: &Problem<'_>, o: &Options, connect: Connect) -> Result<Plan> 
     }
     plan.iterations = clock.iterations;
     plan.time = clock.elapsed();
+    p.count_checks(&mut plan);
     t.export(&mut plan);
     Ok(plan)
 }
