@@ -203,9 +203,7 @@ def summary(rows):
 
 def row(s) -> str:
     """median, p90, success, length, median state checks and motion checks per plan."""
-    return (
-        f"{s[0]:>10.4f}{s[1]:>10.4f}{s[2]:>9.0%}{s[3]:>9.3f}{s[4]:>9.0f}{s[5]:>9.0f}"
-    )
+    return f"{s[0]:>10.4f}{s[1]:>10.4f}{s[2]:>9.0%}{s[3]:>9.3f}{s[4]:>9.0f}{s[5]:>9.0f}"
 
 
 def main() -> None:

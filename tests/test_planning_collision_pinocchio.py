@@ -160,3 +160,25 @@ def test_distance_points_are_on_the_named_shapes():
         d = checker.distance(q)
         if d.distance > 0:
             assert np.linalg.norm(d.point - d.other_point) == pytest.approx(d.distance, abs=1e-9)
+
+
+@pytest.mark.parametrize("convex, margin", [(True, 0.0), (False, 0.0), (True, 0.02)])
+def test_segment_checks_equal_checking_every_state(convex, margin):
+    """``segment_valid`` (clearance bubbles skip states) answers exactly as checking all
+    ``segment_steps`` equally spaced states in one batch, on random Panda segments among
+    random obstacles, with self-collision, as meshes too, and with a margin."""
+    rng = np.random.default_rng(7)
+    scene = random_obstacles(rng)
+    checker = panda_checker(scene, convex=convex, margin=margin)
+    answers = []
+    for _ in range(60 if convex else 20):
+        a = rng.uniform(LOWER, UPPER)
+        while checker.in_collision(a):
+            a = rng.uniform(LOWER, UPPER)
+        b = np.clip(a + rng.normal(scale=0.6, size=7), LOWER, UPPER)
+        n = checker.segment_steps(a, b)
+        grid = a + np.arange(1, n + 1)[:, None] / n * (b - a)
+        want = not np.any(checker.in_collision(grid))
+        assert checker.segment_valid(a, b) == want, (a, b)
+        answers.append(want)
+    assert 0 < sum(answers) < len(answers)  # both free and blocked segments were tried

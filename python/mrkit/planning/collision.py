@@ -539,7 +539,13 @@ class CollisionChecker:
 
     def segment_valid(self, a: ArrayLike, b: ArrayLike) -> bool:
         """Whether the straight segment ``a → b`` is free at every checked state (``a``
-        excluded, ``b`` included; midpoints first)."""
+        excluded, ``b`` included; midpoints first).
+
+        The answer is that of checking all :meth:`segment_steps` equally spaced states, but
+        states within a clearance "bubble" are certified without a check: from a state where
+        the robot is ``d`` from every obstacle (and its self pairs ``d`` apart), a body that can
+        move at most ``D`` along the whole segment stays free for a fraction ``d / D`` of it
+        either way (section 10.3's bound per body)."""
         return bool(self._checker.motion_valid(a, b))
 
     def __repr__(self) -> str:

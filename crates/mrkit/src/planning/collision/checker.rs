@@ -754,7 +754,11 @@ mod tests {
             let b: Vec<f64> = a.iter().map(|x| x + rng.range(-1.0, 1.0)).collect();
             let (mut mine, mut plain) = (0, 0);
             let ok = c.check_motion(&a, &b, &mut mine);
-            assert_eq!(ok, Plain(&c).check_motion(&a, &b, &mut plain), "{a:?} -> {b:?}");
+            assert_eq!(
+                ok,
+                Plain(&c).check_motion(&a, &b, &mut plain),
+                "{a:?} -> {b:?}"
+            );
             assert!(mine <= plain + 1, "{mine} > {plain} + the start");
             if ok {
                 free += 1;
@@ -764,6 +768,9 @@ mod tests {
             }
         }
         assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
-        assert!(fewer > free / 2, "bubbles saved states on only {fewer} of {free}");
+        assert!(
+            fewer > free / 2,
+            "bubbles saved states on only {fewer} of {free}"
+        );
     }
 }
