@@ -1,14 +1,27 @@
 """Sampling planners: mrkit (planning in Rust, collision checks in Rust) against OMPL from Python
 (its RRTConnect, RRT*, PRM, with mrkit's checker as the state-validity callback, the way a
 Python user combines them) on the same problems. Not a test; run with
-`python benchmarks/bench_planning.py [--trials N] [--budget S] [--no-panda]`.
+`python benchmarks/bench_planning.py [--trials N] [--budget S] [--no-panda]
+[--problems panda,maze] [--planners RRTConnect,PRM]`.
 
 Problems: a 2-D maze (a 21 x 21 perfect maze on an occupancy grid), a 2-D narrow passage (a
 wall with a gap 1 % of the width), and the Panda (example-robot-data, its collision meshes as
 convex hulls, needs `trimesh`) among 20 random spheres and boxes, start and goal random free
-configurations. Both libraries get the same start, goal, bounds and segment-check step
-(OMPL's resolution is set to the fraction of its maximum extent matching the mrkit checker's
-typical steps per unit of C-space distance).
+configurations. Both libraries get the same start, goal, bounds and collision model (OMPL
+calls the very checker mrkit plans with, through `in_collision`).
+
+Segment checks. mrkit checks a segment on the grid of `segment_steps(a, b)` equally spaced
+states (section 10.3: no point of the robot moves more than the checker's resolution between
+two of them). On the Panda its answer is exactly that of checking every one of those states,
+but it evaluates fewer: from a state where a body is d from an obstacle (or from the body it
+could hit) and can move at most D along the whole segment, the states within a fraction
+d / D either way are certified free without a check (clearance bubbles; the tests compare the
+answer with checking every state). OMPL checks its own grid, `validSegmentCount` states spaced
+`resolution x maximum extent` apart in C-space; the resolution is set so that OMPL checks as
+many states per unit of C-space distance as mrkit's grid has (the median over random short
+segments), i.e. mrkit's guarantee is no coarser than OMPL's. The "states" and "motions"
+columns are the median numbers of configurations evaluated (OMPL: calls of the callback) and
+of segments checked per query.
 
 Printed per problem and planner: median and 90th-percentile wall time to the first solution
 (RRT* runs its whole budget: its time is the budget), the success rate within the budget, the
