@@ -226,3 +226,30 @@ def test_panda_among_obstacles_planned_natively():
                 assert not c.in_collision(a + np.linspace(0, 1, n + 1)[:, None] * (b - a)).any()
     with pytest.raises(ValueError, match="start"):
         rrt_connect(c, c.chain.joint_limits[:, 1] + 0.1, q[1])
+
+
+def test_plans_count_their_checks():
+    """``state_checks`` and ``motion_checks``: at least one state per segment plus the start
+    and goal, equal for equal seeds, and a plain-function checker's callback calls."""
+    world = PointWorld([[0, 1], [0, 1]], boxes=[([0.45, 0.0], [0.55, 0.8])])
+    a = rrt_connect(world, [0.1, 0.1], [0.9, 0.1], iterations=3000, budget=None, seed=4)
+    b = rrt_connect(world, [0.1, 0.1], [0.9, 0.1], iterations=3000, budget=None, seed=4)
+    assert (a.state_checks, a.motion_checks) == (b.state_checks, b.motion_checks)
+    assert a.state_checks >= a.motion_checks + 2 > 2
+    calls = []
+
+    def blocked(q):
+        calls.append(1)
+        return world.in_collision(q)
+
+    c = rrt_connect(
+        blocked,
+        [0.1, 0.1],
+        [0.9, 0.1],
+        iterations=3000,
+        budget=None,
+        seed=4,
+        bounds=[[0, 1], [0, 1]],
+        resolution=0.01,
+    )
+    assert c.state_checks == len(calls) and c.motion_checks > 0

@@ -132,7 +132,9 @@ pub struct Problem<'a> {
     pub space: &'a CSpace,
     pub start: Vec<f64>,
     pub goals: Vec<Vec<f64>>,
-    /// States evaluated and segments checked so far.
+    /// States evaluated (the start's and goals' checks: `checked`) and segments checked in
+    /// the current run.
+    checked: usize,
     states: Cell<usize>,
     motions: Cell<usize>,
 }
@@ -214,6 +216,7 @@ impl<'a> Problem<'a> {
             validity,
             space,
             start: start.to_vec(),
+            checked,
             states: Cell::new(checked),
             goals: kept,
             motions: Cell::new(0),
@@ -350,8 +353,11 @@ impl Tree {
     }
 }
 
-/// Resolved settings: range, and the seeded generator.
+/// Resolved settings: range, and the seeded generator; the check counters restarted (a problem
+/// may be planned several times).
 pub(crate) fn setup(p: &Problem<'_>, o: &Options) -> Result<(f64, Rng)> {
+    p.states.set(p.checked);
+    p.motions.set(0);
     if !(o.range >= 0.0) || !o.range.is_finite() {
         return Err(MrError::invalid(
             "range",
@@ -498,6 +504,12 @@ pub(crate) mod tests {
             );
             let b = run(&p, &o).unwrap();
             assert_eq!(b.path, a.path, "{name}: not reproduced");
+            // the counters restart with each run: 2 states (start, goal) before planning
+            assert_eq!(
+                (b.state_checks, b.motion_checks),
+                (a.state_checks, a.motion_checks)
+            );
+            assert!(a.state_checks > 2 + a.motion_checks, "{name}");
             let c = run(&p, &Options { seed: 6, ..o }).unwrap();
             assert_ne!(c.path, a.path, "{name}: the seed is ignored");
         }
