@@ -4,6 +4,9 @@
 //! `#[pymethods]` blocks (PyO3's `multiple-pymethods`), one per domain file: construction and
 //! kinematics here and in `kinematics.rs`, dynamics in `dynamics.rs`, and so on.
 
+use std::sync::OnceLock;
+
+use mrkit::kinematics::ik_closed_form::ClosedFormIk;
 use mrkit::model::{JointType, OpenChain};
 use nalgebra::{Matrix4, Matrix6, Vector6};
 use numpy::PyArrayDyn;
@@ -15,6 +18,25 @@ use crate::errors::{py_result, value_error};
 #[pyclass(name = "OpenChain", module = "mrkit._core", subclass, frozen)]
 pub struct PyOpenChain {
     pub inner: OpenChain,
+    /// The closed-form IK solver detected from the screw axes (`ik_closed_form.rs`), found on
+    /// first use: the class is frozen, so the chain never changes under it.
+    closed_form: OnceLock<Result<ClosedFormIk, String>>,
+}
+
+impl PyOpenChain {
+    pub fn new(inner: OpenChain) -> Self {
+        PyOpenChain {
+            inner,
+            closed_form: OnceLock::new(),
+        }
+    }
+
+    /// The closed form the chain admits (its redundant joint chosen by the detection), or why
+    /// it admits none.
+    pub fn closed_form(&self) -> &Result<ClosedFormIk, String> {
+        self.closed_form
+            .get_or_init(|| ClosedFormIk::detect(&self.inner))
+    }
 }
 
 /// Read a (6, n) screw list with the axes as columns.
@@ -293,7 +315,7 @@ impl PyOpenChain {
             allow_pitch,
         )?;
         check_inertias(py, &inner, strict)?;
-        Ok(PyOpenChain { inner })
+        Ok(PyOpenChain::new(inner))
     }
 
     /// Build from the reference's lists: M (4, 4), Slist (6, n) space screw axes as columns,
@@ -312,7 +334,7 @@ impl PyOpenChain {
             M, Slist, Mlist, Glist, false, None, None, None, None, None, false,
         )?;
         check_inertias(py, &inner, false)?;
-        Ok(PyOpenChain { inner })
+        Ok(PyOpenChain::new(inner))
     }
 
     /// Number of joints.

@@ -6,10 +6,8 @@ use mrkit::kinematics::ik;
 use mrkit::kinematics::ik_closed_form::{
     ClosedFormIk, IkMethod, IkSolutions, ik_all_into, ik_select,
 };
-use std::cell::RefCell;
 
-use mrkit::model::OpenChain;
-use nalgebra::{Matrix4, Vector6};
+use nalgebra::Matrix4;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
@@ -19,40 +17,18 @@ use crate::errors::{arg_error, py_result, shape_error, to_py};
 use crate::ik_result::{PyIkResult, row_width, write_row};
 use crate::kinematics::ik_options;
 
-/// The closed form detected on `chain` (with the redundant joint `joint`), remembered per
-/// thread for the last chain model seen, compared by value on its space screw axes and home
-/// configuration (all that detection reads): `ik` and `ik_all` are called in loops on one
-/// chain, and detecting the structure of a 7R chain costs more than solving it.
-fn detect_cached(
-    chain: &OpenChain,
+/// The closed form of `chain`: the one found at its first use when the redundant joint is the
+/// detected one (or not given), else detected for the given joint (a 7R chain's choice).
+fn solver_for(
+    chain: &PyOpenChain,
     joint: Option<usize>,
 ) -> std::result::Result<ClosedFormIk, String> {
-    type Entry = (
-        Vec<Vector6<f64>>,
-        Matrix4<f64>,
-        Option<usize>,
-        std::result::Result<ClosedFormIk, String>,
-    );
-    thread_local! {
-        static LAST: RefCell<Option<Entry>> = const { RefCell::new(None) };
+    let found = chain.closed_form();
+    match (joint, found) {
+        (None, r) => r.clone(),
+        (Some(j), Ok(s)) if s.redundant_joint() == Some(j) => Ok(s.clone()),
+        (Some(j), _) => ClosedFormIk::detect_with(&chain.inner, Some(j)),
     }
-    LAST.with_borrow_mut(|last| {
-        if let Some((s, m, j, r)) = last.as_ref()
-            && s.as_slice() == chain.screws_space()
-            && m == chain.home()
-            && *j == joint
-        {
-            return r.clone();
-        }
-        let r = ClosedFormIk::detect_with(chain, joint);
-        *last = Some((
-            chain.screws_space().to_vec(),
-            *chain.home(),
-            joint,
-            r.clone(),
-        ));
-        r
-    })
 }
 
 /// Nothing to register: the methods are on `OpenChain` (multiple `#[pymethods]`).
@@ -79,7 +55,7 @@ impl PyOpenChain {
     /// True
     #[getter]
     fn ik_closed_form(&self) -> Option<&'static str> {
-        detect_cached(&self.inner, None).ok().map(|s| s.describe())
+        self.closed_form().as_ref().ok().map(|s| s.describe())
     }
 
     /// The redundant joint (0-based index) of a 7R chain with a closed form: the joint that,
@@ -88,7 +64,8 @@ impl PyOpenChain {
     /// closed form.
     #[getter]
     fn ik_redundant_joint(&self) -> Option<usize> {
-        detect_cached(&self.inner, None)
+        self.closed_form()
+            .as_ref()
             .ok()
             .and_then(|s| s.redundant_joint())
     }
@@ -153,7 +130,7 @@ impl PyOpenChain {
         let joint = redundant_joint
             .map(|o| count_usize(o, "redundant_joint", 0))
             .transpose()?;
-        let solver = detect_cached(&self.inner, joint).map_err(|m| {
+        let solver = solver_for(self, joint).map_err(|m| {
             let arg = if joint.is_some() {
                 "redundant_joint"
             } else {
@@ -231,7 +208,7 @@ impl PyOpenChain {
                 }
             }
         };
-        let solver = detect_cached(&self.inner, None).ok();
+        let solver = self.closed_form().as_ref().ok();
         let c = &self.inner;
         let width = row_width(n);
         let mut out = vec![0.0; count * width];
@@ -242,7 +219,7 @@ impl PyOpenChain {
                 .map(|(v, per)| if *per { &v[n * k..n * (k + 1)] } else { &v[..] });
             let mut o_k = opts.clone();
             o_k.seed = opts.seed.wrapping_add(k as u64);
-            let (r, closed) = ik_select(c, solver.as_ref(), &target, guess, &o_k, method, ws)?;
+            let (r, closed) = ik_select(c, solver, &target, guess, &o_k, method, ws)?;
             write_row(o, &r, closed);
             Ok(())
         };

@@ -6,7 +6,7 @@
 //! against the reference's membership test (`so3::check` / `se3::check`, 1e-3).
 #![allow(non_snake_case)]
 
-use mrkit::lie::{se3, so3, Se3};
+use mrkit::lie::{Se3, se3, so3};
 use numpy::PyArrayDyn;
 use pyo3::prelude::*;
 

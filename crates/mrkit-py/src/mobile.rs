@@ -232,9 +232,7 @@ impl PyMobileManipulator {
 
     #[getter]
     fn arm(&self) -> PyOpenChain {
-        PyOpenChain {
-            inner: self.inner.arm.clone(),
-        }
+        PyOpenChain::new(self.inner.arm.clone())
     }
 
     #[getter]

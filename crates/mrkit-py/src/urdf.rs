@@ -283,9 +283,7 @@ impl PyOpenChain {
     #[pyo3(signature = (xml, base_link=None, tip_link=None))]
     fn _from_urdf(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) -> PyResult<Self> {
         let c = py_result(parse_urdf(xml, base_link, tip_link))?;
-        Ok(PyOpenChain {
-            inner: py_result(c.to_chain())?,
-        })
+        Ok(PyOpenChain::new(py_result(c.to_chain())?))
     }
 
     /// From the reference's lists with joint names and limits (the robots' factories use it).
@@ -321,7 +319,7 @@ impl PyOpenChain {
         let joints = joints_from(&chain, joint_names, lower, upper, velocity, effort)?;
         let inner = py_result(chain.with_joints(joints))?;
         check_inertias(py, &inner, false)?;
-        Ok(PyOpenChain { inner })
+        Ok(PyOpenChain::new(inner))
     }
 
     /// This chain as a URDF document (needs inertias; see `mrkit.urdf.to_urdf`). Link names

@@ -7,7 +7,6 @@ use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 use super::ik_closed_form_wrist::Shoulder;
 use super::subproblems::{Angle, Axis, sp1, sp3, sp4};
 use crate::lie::se3;
-use crate::lie::se3::screw_exp;
 
 /// Tolerance of the structure tests on the screw axes (parallel directions, intersecting lines),
 /// and of the subproblems.
