@@ -18,7 +18,9 @@ import numpy as np
 from mrkit import robots
 
 
-def per_call(f: Callable[[Any], object], args: Sequence[Any], block: int = 200, reps: int = 15) -> float:
+def per_call(
+    f: Callable[[Any], object], args: Sequence[Any], block: int = 200, reps: int = 15
+) -> float:
     """Median over `reps` blocks of the CPU time per call of `f` (seconds)."""
     ts = []
     for r in range(reps):
@@ -48,7 +50,9 @@ def main() -> None:
     single = per_call(ur5.ik_all, list(T))
     batched = min(per_call(ur5.ik_all, [T], block=1, reps=5) for _ in range(3)) / len(T)
     mean_k = np.mean([len(s) for s in ur5.ik_all(T)])
-    print(f"UR5 ik_all, single target      : {single * 1e6:8.2f} us ({mean_k:.2f} solutions on average)")
+    print(
+        f"UR5 ik_all, single target      : {single * 1e6:8.2f} us ({mean_k:.2f} solutions on average)"
+    )
     print(f"UR5 ik_all, batch of {len(T)}     : {batched * 1e6:8.2f} us per target")
     for name, chain in [("UR5 ", ur5), ("iiwa", robots.iiwa())]:
         n = chain.dof
