@@ -219,11 +219,15 @@ class OpenChain(_core.OpenChain):
         """
         w = _args.array("axes", axes)
         if w.ndim != 2 or w.shape[1] != 3:
-            raise ValueError(f"axes: expected (n, 3) joint axes, one row per joint, got {w.shape}")
+            raise InvalidInputError(
+                f"axes: expected (n, 3) joint axes, one row per joint, got {w.shape}"
+            )
         n = w.shape[0]
         q = np.zeros((n, 3)) if points is None else _args.array("points", points)
         if q.shape != (n, 3):
-            raise ValueError(f"points: expected ({n}, 3) points on the joint axes, got {q.shape}")
+            raise InvalidInputError(
+                f"points: expected ({n}, 3) points on the joint axes, got {q.shape}"
+            )
         if joint_types is None:
             kinds = ["R"] * n
         elif isinstance(joint_types, str) or hasattr(joint_types, "__iter__"):
@@ -234,17 +238,17 @@ class OpenChain(_core.OpenChain):
                 f"{type(joint_types).__name__}"
             )
         if len(kinds) != n or any(k not in ("R", "P") for k in kinds):
-            raise ValueError(
+            raise InvalidInputError(
                 f"joint_types: expected {n} entries 'R'/'P' (or 'revolute'/'prismatic'), "
                 f"got {joint_types!r}"
             )
         if not (np.all(np.isfinite(w)) and np.all(np.isfinite(q))):
-            raise ValueError("axes, points: contain NaN or infinite entries")
+            raise InvalidInputError("axes, points: contain NaN or infinite entries")
         norms = np.linalg.norm(w, axis=1)
         bad = np.flatnonzero(np.abs(norms - 1.0) > 1e-6)
         if bad.size:
             i = int(bad[0])
-            raise ValueError(f"axes[{i}]: expected a unit vector, got norm {norms[i]:.6g}")
+            raise InvalidInputError(f"axes[{i}]: expected a unit vector, got norm {norms[i]:.6g}")
         S = np.zeros((6, n))
         for i, k in enumerate(kinds):
             if k == "R":
@@ -254,7 +258,7 @@ class OpenChain(_core.OpenChain):
                 S[3:, i] = w[i]
         S += 0.0  # no negative zeros
         if frame not in ("space", "body"):
-            raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+            raise InvalidInputError(f"frame: expected 'space' or 'body', got {frame!r}")
         kw = _limit_kwargs(joint_limits, joint_names, link_names, velocity_limits, effort_limits)
         return cls(M, S, Mlist, Glist, body=frame == "body", strict=strict, **kw)
 
@@ -378,7 +382,7 @@ class OpenChain(_core.OpenChain):
         J = self.jacobian(theta, frame)
         F = _args.array("wrench", wrench)
         if F.shape[-1:] != (6,):
-            raise ValueError(f"wrench: expected (..., 6) wrenches (m, f), got {F.shape}")
+            raise InvalidInputError(f"wrench: expected (..., 6) wrenches (m, f), got {F.shape}")
         return np.einsum("...ji,...j->...i", J, F)
 
     def _ell(self, theta: ArrayLike, frame: str, part: str, force: bool) -> Ellipsoid:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from . import _args
+from .errors import InvalidInputError
 
 __all__ = ["grubler"]
 
@@ -24,17 +25,17 @@ def grubler(links: int, joint_freedoms: Sequence[int], m: int = 6) -> int:
     """
     m = _args.count("m", m)
     if m not in (3, 6):
-        raise ValueError(f"m: expected 3 (planar) or 6 (spatial), got {m}")
+        raise InvalidInputError(f"m: expected 3 (planar) or 6 (spatial), got {m}")
     links = _args.count("links", links)
     if links < 1:
-        raise ValueError(f"links: expected at least 1 (the ground), got {links}")
+        raise InvalidInputError(f"links: expected at least 1 (the ground), got {links}")
     if isinstance(joint_freedoms, (str, bytes)) or not hasattr(joint_freedoms, "__iter__"):
         raise TypeError(
             f"joint_freedoms: expected a sequence of integers, got {type(joint_freedoms).__name__}"
         )
     freedoms = [_args.count(f"joint_freedoms[{i}]", f) for i, f in enumerate(joint_freedoms)]
     if any(f < 1 or f > m for f in freedoms):
-        raise ValueError(
+        raise InvalidInputError(
             f"joint_freedoms: each joint has between 1 and {m} freedoms, got {freedoms}"
         )
     return m * (links - 1 - len(freedoms)) + sum(freedoms)

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._optional import require
+from .errors import InvalidInputError
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -133,9 +134,9 @@ def _theta_array(chain: OpenChain, theta: ArrayLike | None) -> _Array:
         return np.zeros(n)
     th = np.asarray(theta, dtype=float)
     if th.shape != (n,):
-        raise ValueError(f"theta: expected ({n},) joint values, got {th.shape}")
+        raise InvalidInputError(f"theta: expected ({n},) joint values, got {th.shape}")
     if not np.all(np.isfinite(th)):
-        raise ValueError("theta: expected finite joint values")
+        raise InvalidInputError("theta: expected finite joint values")
     return th
 
 
@@ -284,7 +285,7 @@ def _labels_for(chain: OpenChain, labels: Any) -> list[str] | None:
         ]
     out = [str(s) for s in labels]
     if len(out) != n:
-        raise ValueError(f"labels: expected {n} joint labels, got {len(out)}")
+        raise InvalidInputError(f"labels: expected {n} joint labels, got {len(out)}")
     return out
 
 
@@ -478,7 +479,7 @@ def draw_chain(
         fig = plt.figure(figsize=figsize)
         ax = fig.add_subplot(projection="3d")
     elif getattr(ax, "name", None) != "3d":
-        raise ValueError("ax: expected 3D axes (fig.add_subplot(projection='3d'))")
+        raise InvalidInputError("ax: expected 3D axes (fig.add_subplot(projection='3d'))")
     if limits is None:
         pad = max(_CYL_LENGTH * joint_size, _FRAME_LENGTH if show_frames else 0.0) * g.scale
         limits = _box_limits(_extent_points(g), pad)
@@ -547,13 +548,13 @@ def animate(
     n = chain.dof
     traj = np.asarray(theta_traj, dtype=float)
     if traj.ndim != 2 or traj.shape[1] != n or traj.shape[0] == 0:
-        raise ValueError(
+        raise InvalidInputError(
             f"theta_traj: expected (N, {n}) configurations, one per frame, got {traj.shape}"
         )
     if not np.all(np.isfinite(traj)):
-        raise ValueError("theta_traj: expected finite joint values")
+        raise InvalidInputError("theta_traj: expected finite joint values")
     if not (np.isfinite(fps) and fps > 0):
-        raise ValueError(f"fps: expected a positive number, got {fps}")
+        raise InvalidInputError(f"fps: expected a positive number, got {fps}")
     out = Path(path)
     suffix = out.suffix.lower()
     writer: Any
@@ -569,7 +570,7 @@ def animate(
             )
         writer = animation.FFMpegWriter(fps=fps)  # type: ignore[arg-type]
     else:
-        raise ValueError(f"path: expected a .gif or .mp4 file name, got {str(path)!r}")
+        raise InvalidInputError(f"path: expected a .gif or .mp4 file name, got {str(path)!r}")
 
     geoms = _geometry_batch(chain, traj)
     show_frames = options.get("show_frames", True)

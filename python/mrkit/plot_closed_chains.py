@@ -35,6 +35,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .errors import InfeasibleError, InvalidInputError
+
 if TYPE_CHECKING:
     from .closed_chains import (
         Delta,
@@ -94,7 +96,7 @@ def _style(gid: str) -> dict[str, Any]:
 def _axes(ax: Any, three_d: bool, figsize: tuple[float, float]) -> Any:
     if ax is not None:
         if three_d and getattr(ax, "name", None) != "3d":
-            raise ValueError("ax: expected 3D axes (fig.add_subplot(projection='3d'))")
+            raise InvalidInputError("ax: expected 3D axes (fig.add_subplot(projection='3d'))")
         return ax
     import matplotlib.pyplot as plt
 
@@ -117,11 +119,11 @@ def _closed(p: np.ndarray) -> np.ndarray:
 def four_bar_geometry(fb: FourBar, theta: float, branch: int = 0) -> Geometry:
     """Ground, input, coupler and output polylines at input angle ``theta`` on ``branch``."""
     if branch not in (0, 1):
-        raise ValueError(f"branch: expected 0 or 1, got {branch!r}")
+        raise InvalidInputError(f"branch: expected 0 or 1, got {branch!r}")
     theta = float(theta)
     s = fb.fk(theta)
     if not s.reachable:
-        raise ValueError(f"theta: the loop cannot be closed at theta = {theta}")
+        raise InfeasibleError(f"theta: the loop cannot be closed at theta = {theta}")
     g, a, b, _ = fb.lengths
     A = a * np.array([np.cos(theta), np.sin(theta)])
     t3 = s.theta_coupler[branch]
@@ -176,7 +178,7 @@ def delta_geometry(d: Delta, theta: Any) -> Geometry:
     th = np.asarray(theta, dtype=np.float64)
     sols = d.fk(th)
     if len(sols) == 0:
-        raise ValueError("theta: the loops cannot be closed at these motor angles")
+        raise InfeasibleError("theta: the loops cannot be closed at these motor angles")
     R, r, _, _ = d.dimensions
     e = np.array([[np.cos(t), np.sin(t), 0.0] for t in 2 * np.pi / 3 * np.arange(3)])
     E = d.elbows(th)
@@ -330,7 +332,7 @@ def _animate(
     from matplotlib.animation import FuncAnimation
 
     if not frames:
-        raise ValueError("path: expected at least one configuration")
+        raise InvalidInputError("path: expected at least one configuration")
     ax = _axes(ax, three_d, figsize)
     lines = _plot(ax, frames[0])
     _limits(ax, np.vstack([p for g in frames for p in g.values()]), three_d)
@@ -351,7 +353,9 @@ def _animate(
 def _rows(path: Any, width: tuple[int, ...], name: str) -> np.ndarray:
     p = np.asarray(path, dtype=np.float64)
     if p.ndim != 1 + len(width) or p.shape[1:] != width:
-        raise ValueError(f"{name}: expected (frames, {', '.join(map(str, width))}), got {p.shape}")
+        raise InvalidInputError(
+            f"{name}: expected (frames, {', '.join(map(str, width))}), got {p.shape}"
+        )
     return p
 
 
@@ -369,7 +373,7 @@ def animate_four_bar(
     ValueError when some input angle cannot close the loop."""
     th = np.asarray(theta, dtype=np.float64)
     if th.ndim != 1:
-        raise ValueError(f"theta: expected (frames,) input angles, got {th.shape}")
+        raise InvalidInputError(f"theta: expected (frames,) input angles, got {th.shape}")
     return _animate([four_bar_geometry(fb, t, branch) for t in th], False, ax, figsize, interval)
 
 

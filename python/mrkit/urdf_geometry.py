@@ -70,6 +70,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._optional import require
+from .errors import InvalidInputError
 from .urdf import PathOrXml, _uncoupled_dict, read_urdf_text
 
 __all__ = [
@@ -188,16 +189,16 @@ def _floats(text: str | None, n: int, what: str) -> _Array:
     try:
         v = np.array([float(t) for t in (text or "").split()], dtype=float)
     except ValueError:
-        raise ValueError(f"{what}: expected {n} numbers, got {text!r}") from None
+        raise InvalidInputError(f"{what}: expected {n} numbers, got {text!r}") from None
     if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{what}: expected {n} finite numbers, got {text!r}")
+        raise InvalidInputError(f"{what}: expected {n} finite numbers, got {text!r}")
     return v
 
 
 def _positive(el: ET.Element, attr: str, what: str) -> float:
     v = _floats(el.get(attr), 1, f"{what} {attr}")[0]
     if v <= 0:
-        raise ValueError(f"{what} {attr}: expected a positive length, got {v}")
+        raise InvalidInputError(f"{what} {attr}: expected a positive length, got {v}")
     return float(v)
 
 
@@ -297,11 +298,11 @@ def _read_mesh(path: Path, scale: _Array, what: str) -> tuple[_Array, NDArray[np
     try:
         m = trimesh.load(str(path), force="mesh", process=True)  # merges duplicate vertices
     except Exception as e:  # trimesh raises many types for unreadable files
-        raise ValueError(f"{what}: could not read mesh file {str(path)!r}: {e}") from e
+        raise InvalidInputError(f"{what}: could not read mesh file {str(path)!r}: {e}") from e
     v = np.asarray(m.vertices, dtype=float) * scale
     f = np.asarray(m.faces, dtype=np.int64)
     if v.ndim != 2 or len(v) == 0 or f.ndim != 2 or len(f) == 0:
-        raise ValueError(f"{what}: mesh file {str(path)!r} holds no triangles")
+        raise InvalidInputError(f"{what}: mesh file {str(path)!r} holds no triangles")
     return v, f
 
 
@@ -320,7 +321,7 @@ def _geometry(
     g = el.find("geometry")
     shape = None if g is None else next(iter(g), None)
     if shape is None:
-        raise ValueError(f"{what}: no <geometry> shape")
+        raise InvalidInputError(f"{what}: no <geometry> shape")
     origin = _origin(el, what)
     name = el.get("name")
     mat_name, rgba = None, None
@@ -335,7 +336,7 @@ def _geometry(
     if tag == "box":
         size = _floats(shape.get("size"), 3, f"{what} box size")
         if np.any(size <= 0):
-            raise ValueError(
+            raise InvalidInputError(
                 f"{what} box size: expected positive edge lengths, got {size.tolist()}"
             )
         return Geometry("box", size=size, **common)
@@ -351,7 +352,7 @@ def _geometry(
     if tag == "mesh":
         filename = shape.get("filename")
         if not filename:
-            raise ValueError(f"{what}: <mesh> without a filename")
+            raise InvalidInputError(f"{what}: <mesh> without a filename")
         scale = _floats(shape.get("scale", "1 1 1"), 3, f"{what} mesh scale")
         path = resolve_mesh_path(filename, package_dirs=package_dirs, base_dir=base_dir)
         if path is None:
@@ -367,7 +368,9 @@ def _geometry(
         return Geometry(
             "mesh", filename=filename, path=path, scale=scale, vertices=v, faces=f, **common
         )
-    raise ValueError(f"{what}: unknown geometry <{tag}> (expected box, cylinder, sphere, mesh)")
+    raise InvalidInputError(
+        f"{what}: unknown geometry <{tag}> (expected box, cylinder, sphere, mesh)"
+    )
 
 
 def _parse(path_or_xml: PathOrXml) -> tuple[ET.Element, Path | None]:
@@ -375,9 +378,9 @@ def _parse(path_or_xml: PathOrXml) -> tuple[ET.Element, Path | None]:
     try:
         root = ET.fromstring(text)
     except ET.ParseError as e:
-        raise ValueError(f"path_or_xml: malformed URDF XML: {e}") from None
+        raise InvalidInputError(f"path_or_xml: malformed URDF XML: {e}") from None
     if root.tag != "robot":
-        raise ValueError(f"path_or_xml: the root element is <{root.tag}>, expected <robot>")
+        raise InvalidInputError(f"path_or_xml: the root element is <{root.tag}>, expected <robot>")
     is_text = isinstance(path_or_xml, str) and path_or_xml.lstrip().startswith("<")
     return root, None if is_text else Path(path_or_xml).resolve().parent
 
@@ -415,7 +418,9 @@ def load_geometry(
     ('package://nowhere/a.stl',)
     """
     if meshes not in ("all", "visual", "collision", "none"):
-        raise ValueError(f"meshes: expected 'all', 'visual', 'collision' or 'none', got {meshes!r}")
+        raise InvalidInputError(
+            f"meshes: expected 'all', 'visual', 'collision' or 'none', got {meshes!r}"
+        )
     root, urdf_dir = _parse(path_or_xml)
     bdir = Path(base_dir) if base_dir is not None else urdf_dir
     materials: dict[str, tuple[float, float, float, float] | None] = {}
@@ -427,7 +432,7 @@ def load_geometry(
     for link in root.findall("link"):
         lname = link.get("name")
         if not lname:
-            raise ValueError("path_or_xml: a <link> without a name")
+            raise InvalidInputError("path_or_xml: a <link> without a name")
         shapes: dict[str, list[Geometry]] = {"visual": [], "collision": []}
         for tag, out in shapes.items():
             for k, el in enumerate(link.findall(tag)):

@@ -60,6 +60,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _core
+from ..errors import InvalidInputError
 
 __all__ = [
     "Box",
@@ -100,9 +101,9 @@ class Sphere:
     def _core(self) -> tuple[Any, _Array]:
         c = np.asarray(self.center, dtype=float)
         if c.shape != (3,):
-            raise ValueError(f"center: expected (3,), got {c.shape}")
+            raise InvalidInputError(f"center: expected (3,), got {c.shape}")
         if not np.all(np.isfinite(c)):
-            raise ValueError("center: contains NaN or infinite entries")
+            raise InvalidInputError("center: contains NaN or infinite entries")
         return _core.CollisionShape.sphere(self.radius), _translation(c)
 
 
@@ -252,7 +253,7 @@ class Scene:
         if convex:
             return self.add(ConvexHull(v, _pose(pose)))
         if f is None:
-            raise ValueError("faces: a triangle mesh needs faces (or pass convex=True)")
+            raise InvalidInputError("faces: a triangle mesh needs faces (or pass convex=True)")
         return self.add(Mesh(v, f, _pose(pose)))
 
     @property
@@ -301,7 +302,7 @@ def allowed_from_srdf(path_or_xml: str | os.PathLike[str]) -> list[tuple[str, st
     try:
         root = ET.fromstring(read_urdf_text(path_or_xml))
     except ET.ParseError as e:
-        raise ValueError(f"srdf: malformed XML: {e}") from None
+        raise InvalidInputError(f"srdf: malformed XML: {e}") from None
     return [
         (str(d.get("link1")), str(d.get("link2")))
         for d in root.iter("disable_collisions")
@@ -358,12 +359,14 @@ class CollisionChecker:
         for key, spec in link_shapes.items():
             if isinstance(key, str):
                 if key not in names:
-                    raise ValueError(f"link_shapes: unknown link {key!r} (the links: {names})")
+                    raise InvalidInputError(
+                        f"link_shapes: unknown link {key!r} (the links: {names})"
+                    )
                 body = names.index(key)
             elif isinstance(key, (int, np.integer)) and not isinstance(key, bool) and 0 <= key <= n:
                 body = int(key)
             else:
-                raise ValueError(
+                raise InvalidInputError(
                     f"link_shapes: keys are link names or body indices 0..{n}, got {key!r}"
                 )
             for s in [spec] if isinstance(spec, _SHAPES) else list(spec):

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
+from ..errors import InfeasibleError, InvalidInputError
 
 __all__ = [
     "PointWorld",
@@ -45,7 +46,7 @@ _F = NDArray[np.float64]
 def _bounds(bounds: ArrayLike, n: int | None = None) -> _F:
     b = _args.matrix("bounds", bounds, (n, 2))
     if not np.all(b[:, 0] < b[:, 1]):
-        raise ValueError(f"bounds: expected lower < upper in every row, got {b.tolist()}")
+        raise InvalidInputError(f"bounds: expected lower < upper in every row, got {b.tolist()}")
     return b
 
 
@@ -132,7 +133,7 @@ class GridWorld(_World):
     def __init__(self, occupancy: ArrayLike, cell: float = 1.0, resolution: float | None = None):
         occ = np.ascontiguousarray(np.asarray(occupancy, dtype=bool))
         if occ.ndim < 1 or occ.size == 0:
-            raise ValueError(f"occupancy: expected a non-empty grid, got shape {occ.shape}")
+            raise InvalidInputError(f"occupancy: expected a non-empty grid, got shape {occ.shape}")
         h = _args.positive("cell", cell)
         self.occupancy = occ
         self.bounds = np.array([[0.0, s * h] for s in occ.shape])
@@ -205,11 +206,11 @@ def bounds_of(checker: Any, bounds: ArrayLike | None = None) -> _F:
         if b is not None and not callable(b):
             b = np.asarray(b, dtype=float)
             if not np.all(np.isfinite(b)):
-                raise ValueError(
+                raise InvalidInputError(
                     f"bounds: the checker's {attr} are not all finite; pass finite bounds="
                 )
             return _bounds(b)
-    raise ValueError("bounds: the checker has no bounds or joint_limits; pass bounds=(n, 2)")
+    raise InvalidInputError("bounds: the checker has no bounds or joint_limits; pass bounds=(n, 2)")
 
 
 def obstacle_image(
@@ -220,7 +221,7 @@ def obstacle_image(
     coordinate). Checked in one batched call."""
     b = bounds_of(checker, bounds)
     if len(b) != 2:
-        raise ValueError(f"checker: expected a 2-D C-space, got {len(b)} coordinates")
+        raise InvalidInputError(f"checker: expected a 2-D C-space, got {len(b)} coordinates")
     n0, n1 = (_args.count("shape", s, minimum=1) for s in shape)
     a = b[0, 0] + (np.arange(n0) + 0.5) * (b[0, 1] - b[0, 0]) / n0
     c = b[1, 0] + (np.arange(n1) + 0.5) * (b[1, 1] - b[1, 0]) / n1
@@ -243,7 +244,7 @@ def _samples(checker: Any, count: int, seed: int, bounds: ArrayLike | None, free
         if have >= count:
             return np.concatenate(out)[:count]
     kind = "free" if free else "obstacle"
-    raise ValueError(f"checker: found only {have} {kind} samples in 1000 rounds")
+    raise InfeasibleError(f"checker: found only {have} {kind} samples in 1000 rounds")
 
 
 def sample_free(checker: Any, count: int, seed: int = 0, bounds: ArrayLike | None = None) -> _F:

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
+from ..errors import InvalidInputError
 
 __all__ = [
     "GridResult",
@@ -69,7 +70,7 @@ def _grid(occupancy: ArrayLike) -> NDArray[np.bool_]:
     if a.dtype != bool:
         raise TypeError(f"occupancy: expected a boolean array (True = blocked), got {a.dtype}")
     if a.ndim < 1 or a.size == 0:
-        raise ValueError(f"occupancy: expected a non-empty grid, got shape {a.shape}")
+        raise InvalidInputError(f"occupancy: expected a non-empty grid, got shape {a.shape}")
     return np.ascontiguousarray(a)
 
 
@@ -80,7 +81,7 @@ def _conn(connectivity: Any, d: int) -> str:
             return "faces"
         if connectivity in full:
             return "full"
-    raise ValueError(
+    raise InvalidInputError(
         f"connectivity: expected {2 * d} or 'faces', {3**d - 1} or 'full' on a {d}-D grid, "
         f"got {connectivity!r}"
     )
@@ -89,9 +90,9 @@ def _conn(connectivity: Any, d: int) -> str:
 def _cell(name: str, c: ArrayLike, shape: tuple[int, ...]) -> list[int]:
     v = np.asarray(c)
     if v.shape != (len(shape),) or v.dtype.kind not in "iu":
-        raise ValueError(f"{name}: expected {len(shape)} integer cell indices, got {c!r}")
+        raise InvalidInputError(f"{name}: expected {len(shape)} integer cell indices, got {c!r}")
     if np.any(v < 0) or np.any(v >= shape):
-        raise ValueError(f"{name}: {v.tolist()} is outside the grid of shape {shape}")
+        raise InvalidInputError(f"{name}: {v.tolist()} is outside the grid of shape {shape}")
     return [int(x) for x in v]
 
 
@@ -102,7 +103,7 @@ def _wrap(wrap: Any, d: int) -> list[bool]:
     if w.shape == (1,):
         w = np.repeat(w, d)
     if w.shape != (d,):
-        raise ValueError(f"wrap: expected {d} flags (one per axis), got {np.shape(wrap)}")
+        raise InvalidInputError(f"wrap: expected {d} flags (one per axis), got {np.shape(wrap)}")
     return [bool(x) for x in w]
 
 

@@ -46,6 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
+from ..errors import InfeasibleError, InvalidInputError
 from .cspace import bounds_of
 
 __all__ = ["PlanResult", "rrt", "rrt_connect", "rrt_star", "prm", "prm_star", "goal_configurations"]
@@ -110,7 +111,7 @@ def goal_configurations(
     g = _args.array("goal", goal)
     if g.shape == (4, 4) and (chain is not None or n != 4):
         if chain is None:
-            raise ValueError("goal: a (4, 4) pose needs chain= to find goal configurations")
+            raise InvalidInputError("goal: a (4, 4) pose needs chain= to find goal configurations")
         sols: list[_F] = []
         try:  # closed-form IK: every solution at once
             sols = [np.asarray(s, dtype=float) for s in np.atleast_2d(chain.ik_all(g))]
@@ -128,12 +129,14 @@ def goal_configurations(
             if all(np.linalg.norm(s - u) > 1e-6 for u in uniq):
                 uniq.append(s)
         if not uniq:
-            raise ValueError("goal: the pose has no IK solution within the bounds")
+            raise InfeasibleError("goal: the pose has no IK solution within the bounds")
         return np.array(uniq)
     if g.ndim == 1:
         g = g[None]
     if g.ndim != 2 or g.shape[1] != n:
-        raise ValueError(f"goal: expected ({n},), (m, {n}) or a (4, 4) pose, got shape {g.shape}")
+        raise InvalidInputError(
+            f"goal: expected ({n},), (m, {n}) or a (4, 4) pose, got shape {g.shape}"
+        )
     return g
 
 
@@ -169,18 +172,18 @@ def _plan(
     w = getattr(checker, "wrapped", None) if wrapped is None else wrapped
     w = np.zeros(n, bool) if w is None else np.asarray(w, dtype=bool).reshape(-1)
     if w.shape != (n,):
-        raise ValueError(f"wrapped: expected ({n},) flags, got shape {w.shape}")
+        raise InvalidInputError(f"wrapped: expected ({n},) flags, got shape {w.shape}")
     goals = goal_configurations(goal, n, b, chain, seed=seed)
     t = None if budget is None else _args.positive("budget", budget)
     it = None if iterations is None else _args.count("iterations", iterations, minimum=1)
     if t is None and it is None:
-        raise ValueError("budget: give a time budget (seconds), iterations=, or both")
+        raise InvalidInputError("budget: give a time budget (seconds), iterations=, or both")
     extent = math.sqrt(float(np.sum(np.where(w, 0.5, 1.0) ** 2 * (b[:, 1] - b[:, 0]) ** 2)))
     res = 0.01 * extent if resolution is None else _args.positive("resolution", resolution)
     step = 0.0 if range is None else _args.positive("range", range)
     rad = 0.0 if radius is None else _args.positive("radius", radius)
     if connect == "radius" and radius is None:
-        raise ValueError("radius: connect='radius' needs radius=")
+        raise InvalidInputError("radius: connect='radius' needs radius=")
     d = _core.plan(
         planner,
         _native(checker),

@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _args, _core
 from .. import trajectory as _tr
+from ..errors import InvalidInputError
 from .sampling import _native
 
 __all__ = [
@@ -44,7 +45,7 @@ _F = NDArray[np.float64]
 def _path(path: ArrayLike) -> _F:
     p = _args.array("path", path)
     if p.ndim != 2 or len(p) < 1:
-        raise ValueError(f"path: expected (k, n) waypoints, got shape {p.shape}")
+        raise InvalidInputError(f"path: expected (k, n) waypoints, got shape {p.shape}")
     return p
 
 
@@ -130,11 +131,11 @@ def smooth_path(
     polyline itself at rest at every corner (always free where the polyline is)."""
     p = _path(path)
     if len(p) < 2:
-        raise ValueError("path: expected at least 2 waypoints")
+        raise InvalidInputError("path: expected at least 2 waypoints")
     keep = np.concatenate([[True], np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-12])
     p = p[keep]
     if len(p) < 2:
-        raise ValueError("path: the path does not move")
+        raise InvalidInputError("path: the path does not move")
     step = path_length(p) / 400 if step is None else _args.positive("step", step)
     for _ in range(_args.count("rounds", rounds)):
         jp = _tr.JointPath.through(p, _knots(p))

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._optional import require
+from ..errors import InvalidInputError
 from ..urdf_geometry import Geometry, chain_links, load_geometry
 from .scene_math import motion_transforms, quaternion
 
@@ -104,7 +105,7 @@ class MeshModel:
         try:
             loaded = trimesh.load(str(g.path), force="scene")
         except Exception as e:  # trimesh raises many types for unreadable files
-            raise ValueError(f"could not read mesh file {g.path}: {e}") from e
+            raise InvalidInputError(f"could not read mesh file {g.path}: {e}") from e
         S = np.diag([*np.asarray(g.scale, dtype=float), 1.0])
         parts = []
         for node in loaded.graph.nodes_geometry:
@@ -113,7 +114,7 @@ class MeshModel:
             m.apply_transform(S @ T)
             parts.append(m)
         if not parts:
-            raise ValueError(f"mesh file {g.path} holds no triangles")
+            raise InvalidInputError(f"mesh file {g.path} holds no triangles")
         color, opacity = _rgb(g.rgba)
         for j, m in enumerate(parts):
             node_name = f"{name}/part_{j}"

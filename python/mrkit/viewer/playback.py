@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _args
+from ..errors import InvalidInputError
 
 __all__ = ["Track", "Clock"]
 
@@ -41,23 +42,25 @@ class Track:
     ) -> None:
         v = _args.array(name, values)
         if v.ndim < 1 or v.shape[0] < 1:
-            raise ValueError(f"{name}: expected at least one sample (k, ...), got shape {v.shape}")
+            raise InvalidInputError(
+                f"{name}: expected at least one sample (k, ...), got shape {v.shape}"
+            )
         if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name}: contains NaN or infinite entries")
+            raise InvalidInputError(f"{name}: contains NaN or infinite entries")
         k = v.shape[0]
         if times is None:
             step = 1.0 if dt is None else _args.positive("dt", dt)
             t = np.arange(k) * step
         else:
             if dt is not None:
-                raise ValueError("times, dt: give one of them, not both")
+                raise InvalidInputError("times, dt: give one of them, not both")
             t = _args.array("times", times)
             if t.shape != (k,):
-                raise ValueError(
+                raise InvalidInputError(
                     f"times: expected ({k},) times, one per sample of {name}, got {t.shape}"
                 )
             if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-                raise ValueError("times: expected finite, strictly increasing times")
+                raise InvalidInputError("times: expected finite, strictly increasing times")
         self.name, self.values, self.times = name, v, t
 
     @property

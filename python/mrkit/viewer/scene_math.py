@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..errors import InvalidInputError
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..chain import OpenChain
 
@@ -144,7 +146,7 @@ def motion_transforms(chain: OpenChain, theta: ArrayLike) -> _Array:
 
 def _at(T_sb: _Array, frame: str) -> tuple[_Array, _Array]:
     if frame not in ("space", "body"):
-        raise ValueError(f"frame: expected 'space' or 'body', got {frame!r}")
+        raise InvalidInputError(f"frame: expected 'space' or 'body', got {frame!r}")
     return T_sb[:3, :3], T_sb[:3, 3]
 
 

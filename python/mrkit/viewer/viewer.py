@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _args
 from .._optional import require
+from ..errors import InvalidInputError
 from ..plot import _extent_points, chain_geometry
 from .playback import Clock, Track
 from .scene_math import (
@@ -552,7 +553,7 @@ class Viewer:
         branch, a measured trace."""
         P = _args.array("points", points)
         if P.ndim != 2 or P.shape[1] != 3 or len(P) < 2:
-            raise ValueError(f"points: expected (k, 3) with k >= 2, got {P.shape}")
+            raise InvalidInputError(f"points: expected (k, 3) with k >= 2, got {P.shape}")
         return self.add_segments(name, np.stack([P[:-1], P[1:]], 1), color)
 
     def add_segments(
@@ -561,7 +562,7 @@ class Viewer:
         """Line segments (k, 2, 3) in {s}: the edges of a search tree or a roadmap."""
         S = _args.array("segments", segments)
         if S.ndim != 3 or S.shape[1:] != (2, 3):
-            raise ValueError(f"segments: expected (k, 2, 3), got {S.shape}")
+            raise InvalidInputError(f"segments: expected (k, 2, 3), got {S.shape}")
         return self._scene.add_line_segments(
             f"/robot/paths/{name}",
             points=S,
@@ -627,7 +628,7 @@ class Viewer:
         simulation log, :meth:`play_log`."""
         tr = Track("theta", theta, times, dt)
         if tr.values.ndim != 2 or tr.values.shape[1] != self.chain.dof:
-            raise ValueError(
+            raise InvalidInputError(
                 f"theta: expected (k, {self.chain.dof}) joint samples, got {tr.values.shape}"
             )
         self._add_track(tr, speed, loop, start)
@@ -657,7 +658,7 @@ class Viewer:
         chassis configuration of chapter 13) on the timeline, and draw the path on the floor."""
         tr = Track("q", q, times, dt)
         if tr.values.ndim != 2 or tr.values.shape[1] != 3:
-            raise ValueError(
+            raise InvalidInputError(
                 f"q: expected (k, 3) chassis configurations (phi, x, y), got {tr.values.shape}"
             )
         self._base_height = _args.real("height", height)
