@@ -37,7 +37,7 @@ pub struct Closest {
 /// parry's query `f`, with a panic inside parry (its EPA indexes out of bounds on some
 /// degenerate simplices, as at coordinates near 1e300) turned into `None`.
 #[inline]
-fn guarded<T>(f: impl FnOnce() -> T) -> Option<T> {
+pub(super) fn guarded<T>(f: impl FnOnce() -> T) -> Option<T> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).ok()
 }
 
@@ -76,7 +76,7 @@ fn apart(a: &Vector3<f64>, b: &Vector3<f64>, r: f64) -> bool {
 /// (grown by `margin`) clear of the other shape's oriented box.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_misses(
+pub(super) fn pair_misses(
     a: &super::Shape,
     pa: &Pose,
     ca: &Vector3<f64>,
@@ -95,7 +95,7 @@ fn pair_misses(
 /// the shapes of [`Shape`](super::Shape), all of which parry pairs), and so does a pair on which
 /// parry fails. With a `margin` > 0, "closer than the margin" (parry's contact within that prediction).
 #[inline]
-fn intersects(
+pub(super) fn intersects(
     p1: &Pose,
     g1: &dyn parry3d_f64::shape::Shape,
     p2: &Pose,
@@ -531,6 +531,9 @@ impl StateValidity for RobotChecker {
             return false;
         }
         let steps = self.steps(a, b);
+        if std::env::var_os("MRKIT_OLD_SEGMENTS").is_none() {
+            return self.check_segment(a, b, steps, states);
+        }
         let inv_rate: Vec<f64> = segment_rates(&self.model, a, b)
             .into_iter()
             .map(|r| 1.0 / r)

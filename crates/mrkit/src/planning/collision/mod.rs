@@ -15,6 +15,7 @@ mod checker;
 mod pose;
 mod robot;
 mod scene;
+mod segment;
 mod shape;
 
 pub use checker::{Closest, PairKind, RobotChecker};

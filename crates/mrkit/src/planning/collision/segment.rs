@@ -1,0 +1,423 @@
+//! Segment checks pair by pair: adaptive dynamic collision checking (Schwarzer, Saha and
+//! Latombe, IEEE T-RO 21(3), 2005) on the grid of [`RobotChecker::steps`] states.
+//!
+//! Each pair (a robot shape and an obstacle, or two robot shapes of a self pair) is treated
+//! separately along the segment. Over the whole segment the pair's shapes move relative to
+//! each other by at most `D` (the chained bound `D_kj` of [`segment_rates`]), i.e. by at most
+//! `D / N` per grid step. If the pair is more than `d_lo` apart at grid state `lo` and more
+//! than `d_hi` at `hi`, every grid state strictly between them is free for that pair as soon
+//! as `(hi − lo) D / N < d_lo + d_hi` (each inner state lies within the clearance of one of the
+//! two ends); otherwise the span is bisected and the pair evaluated at the middle state. Far
+//! pairs are certified for the whole segment from two evaluations; only near pairs are refined.
+//!
+//! A pair's clearance at a state is bounded below by the cheap bounding volumes first (the
+//! bounding spheres' gap, each sphere's gap to the other shape's oriented box), and by GJK with
+//! a proof (the support of the Minkowski difference along the separating direction) only when
+//! the cheap bound cannot certify a span and the pair is near enough for a better bound to
+//! matter. A grid state is declared in collision only by the exact test of
+//! [`RobotChecker::collides`] on that pair (the same broad phase, then parry's boolean test),
+//! and every other grid state is proven free for every pair, so the answer equals that of
+//! checking every state of the grid. The spans are processed breadth-first over all pairs
+//! together (the end state first, then the middle, the quarter points, ...), as the default
+//! bisection does, so that a collision in the middle of a long segment is found early; the
+//! forward kinematics of a grid state is computed once and shared by all the pairs evaluated
+//! there.
+
+use std::cell::RefCell;
+
+use nalgebra::Vector3;
+use parry3d_f64::glamx::DVec3;
+use parry3d_f64::math::Pose;
+
+use super::checker::{RobotChecker, guarded, intersects, pair_misses, segment_rates};
+use super::pose;
+use super::robot::RobotShape;
+use super::scene::Scene;
+use super::shape::Shape;
+use crate::planning::validity::lerp;
+
+/// A shape of a pair at a state: the shape, the pose of its geometry, its bounding-sphere
+/// centre (in {s}).
+type Side<'a> = (&'a Shape, &'a Pose, &'a Vector3<f64>);
+
+/// Robot shape `k` in the placements from `at` on.
+#[inline(always)]
+fn robot_side<'a>(
+    shapes: &'a [RobotShape],
+    iso: &'a [Pose],
+    centers: &'a [Vector3<f64>],
+    at: usize,
+    k: u32,
+) -> Side<'a> {
+    let k = k as usize;
+    (&shapes[k].shape, &iso[at + k], &centers[at + k])
+}
+
+/// A pair of the segment check: robot shape `a` and obstacle `b` or robot shape `b`.
+#[derive(Clone, Copy)]
+struct Pair {
+    a: u32,
+    b: u32,
+    obstacle: bool,
+    /// How far the two shapes can move relative to each other per grid step (m).
+    step: f64,
+    /// The last separating direction GJK found for the pair, in {s} (zero: none yet).
+    dir: DVec3,
+}
+
+/// A pair still to be certified on a span, with lower bounds on its clearance (distance less
+/// the margin) at the span's ends, and whether each bound is already the best one available
+/// (from GJK, or from the bounding volumes where GJK cannot help).
+#[derive(Clone, Copy)]
+struct Entry {
+    pair: u32,
+    lo: f64,
+    hi: f64,
+    lo_best: bool,
+    hi_best: bool,
+}
+
+/// A span `(lo, hi)` of grid indices, the slots of its ends' placements and its entries
+/// `first..end` (in the level's entry list).
+#[derive(Clone, Copy)]
+struct Span {
+    lo: usize,
+    hi: usize,
+    slot_lo: usize,
+    slot_hi: usize,
+    first: usize,
+    end: usize,
+}
+
+/// Per-thread scratch space of the segment checks.
+#[derive(Default)]
+struct Work {
+    /// Placements of the evaluated states, `shapes` per slot.
+    iso: Vec<Pose>,
+    centers: Vec<Vector3<f64>>,
+    bodies: Vec<Pose>,
+    tmp_iso: Vec<Pose>,
+    tmp_centers: Vec<Vector3<f64>>,
+    q: Vec<f64>,
+    pairs: Vec<Pair>,
+    entries: Vec<Entry>,
+    next_entries: Vec<Entry>,
+    keep: Vec<Entry>,
+    mid: Vec<(f64, bool)>,
+    spans: Vec<Span>,
+    next_spans: Vec<Span>,
+}
+
+thread_local! {
+    static WORK: RefCell<Work> = RefCell::new(Work::default());
+}
+
+/// The relative safety of the certificates against the rounding of the bounds.
+const SAFETY: f64 = 1e-9;
+
+/// Whether clearances `lo` and `hi` at the ends of a span of `len` steps of `step` metres
+/// cover its inner states.
+#[inline(always)]
+fn covers(len: usize, step: f64, lo: f64, hi: f64) -> bool {
+    len < 2 || (len as f64) * step * (1.0 + SAFETY) + 1e-12 < lo + hi
+}
+
+/// The bounding volumes' lower bound on the distance less `margin` (may be negative).
+#[inline(always)]
+fn cheap_gap(a: Side<'_>, b: Side<'_>, margin: f64) -> f64 {
+    let (ra, rb) = (a.0.bounding_radius(), b.0.bounding_radius());
+    let spheres = (a.2 - b.2).norm() - ra - rb;
+    spheres
+        .max(a.0.box_ball_gap(a.1, pose::vec(b.2), rb))
+        .max(b.0.box_ball_gap(b.1, pose::vec(a.2), ra))
+        - margin
+}
+
+/// A proven lower bound on the distance between the shapes (−∞ for shapes without a support
+/// map, or when parry fails): GJK's separating direction `u`, tried first from `dir` (the
+/// pair's last direction, in {s}; updated), with the bound `−u·s(u)` from the support `s` of
+/// the Minkowski difference A − B, which holds for any unit `u`. GJK runs only when the last
+/// direction proves less than `need`.
+fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> f64 {
+    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    let (Some(ga), Some(gb)) = (
+        a.0.geometry().as_support_map(),
+        b.0.geometry().as_support_map(),
+    ) else {
+        return f64::NEG_INFINITY;
+    };
+    let (pa, pb) = (a.1, b.1);
+    let found = guarded(|| {
+        let pos12 = pa.inv_mul(pb);
+        let bound = |u: DVec3| -u.dot(CsoPoint::from_shapes(&pos12, ga, gb, u).point);
+        let mut best = f64::NEG_INFINITY;
+        let mut start = -pos12.translation;
+        if dir.length_squared() > 0.5 {
+            let u = pa.rotation.inverse() * *dir;
+            best = bound(u);
+            if best >= need {
+                return (best, None);
+            }
+            start = u;
+        }
+        let start = if start.length_squared() > 1e-24 {
+            start.normalize()
+        } else {
+            DVec3::X
+        };
+        let mut simplex = VoronoiSimplex::new();
+        simplex.reset(CsoPoint::from_shapes(&pos12, ga, gb, start));
+        let u = match gjk::closest_points(&pos12, ga, gb, f64::MAX, true, &mut simplex) {
+            GJKResult::ClosestPoints(_, _, u) | GJKResult::NoIntersection(u) => u,
+            GJKResult::Proximity(u) => u,
+            GJKResult::Intersection => return (best, None),
+        };
+        let Some(u) = u.try_normalize() else {
+            return (best, None);
+        };
+        (best.max(bound(u)), Some(pa.rotation * u))
+    });
+    match found {
+        Some((d, new_dir)) => {
+            if let Some(u) = new_dir {
+                *dir = u;
+            }
+            d - SAFETY * d.abs() - 1e-12
+        }
+        None => f64::NEG_INFINITY,
+    }
+}
+
+impl RobotChecker {
+    /// [`check_motion`](crate::planning::StateValidity::check_motion) pair by pair (see the
+    /// module documentation): whether every state `k / N` (k = 1..=N, N = `steps`) of the
+    /// segment `a → b` is free, adding the number of states whose forward kinematics it
+    /// evaluated (the start's included) to `states`. `a`, `b` of length n with finite entries.
+    pub(super) fn check_segment(&self, a: &[f64], b: &[f64], steps: usize, states: &mut usize) -> bool {
+        let scene = self.read_scene();
+        WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()))
+    }
+
+    #[allow(clippy::too_many_lines)]
+    fn adaptive(
+        &self,
+        scene: &Scene,
+        a: &[f64],
+        b: &[f64],
+        steps: usize,
+        states: &mut usize,
+        w: &mut Work,
+    ) -> bool {
+        let m = self.model();
+        let shapes = m.shapes();
+        let ns = shapes.len();
+        let margin = self.margin();
+        let nb = m.dof() + 1;
+        let rates = segment_rates(m, a, b);
+        let per_step = 1.0 / steps as f64;
+        // the pairs, with their relative motion per grid step
+        w.pairs.clear();
+        for (io, _) in scene.obstacles().iter().enumerate() {
+            for (k, s) in shapes.iter().enumerate() {
+                w.pairs.push(Pair {
+                    a: k as u32,
+                    b: io as u32,
+                    obstacle: true,
+                    step: rates[s.body * nb] * per_step,
+                    dir: DVec3::ZERO,
+                });
+            }
+        }
+        if self.self_collision() {
+            for &(i, j) in m.self_pairs() {
+                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
+                w.pairs.push(Pair {
+                    a: i,
+                    b: j,
+                    obstacle: false,
+                    step: rates[bi.max(bj) * nb + bi.min(bj)] * per_step,
+                    dir: DVec3::ZERO,
+                });
+            }
+        }
+        w.iso.clear();
+        w.centers.clear();
+        w.q.resize(a.len(), 0.0);
+        // the placements of grid state k into the next slot
+        let place = |w: &mut Work, k: usize, states: &mut usize| -> usize {
+            lerp(a, b, k as f64 * per_step, &mut w.q);
+            if k == steps {
+                w.q.copy_from_slice(b);
+            }
+            *states += 1;
+            m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
+            w.iso.extend_from_slice(&w.tmp_iso);
+            w.centers.extend_from_slice(&w.tmp_centers);
+            w.iso.len() / ns.max(1) - 1
+        };
+        let obstacles = scene.obstacles();
+        // The clearance of pair p at slot `slot` (a lower bound) and whether it is the best
+        // available, or `None` when the pair collides there (decided as `collides` does). `need`:
+        // the clearance that would certify the spans it ends; `decide`: whether a collision
+        // may be reported (not at the start, which the grid leaves out).
+        let evaluate = |w: &mut Work, p: usize, slot: usize, need: f64, decide: bool| {
+            let pr = w.pairs[p];
+            let sa = robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.a);
+            let sb = if pr.obstacle {
+                let o = &obstacles[pr.b as usize];
+                (&o.shape, o.iso(), &o.center)
+            } else {
+                robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
+            };
+            let gap = cheap_gap(sa, sb, margin);
+            if gap >= need {
+                return Some((gap, false));
+            }
+            // GJK only where a bound up to the centres' distance could certify, or to decide
+            let centres = (sa.2 - sb.2).norm() - margin;
+            if gap > 0.0 && need > centres {
+                return Some((gap, false));
+            }
+            let mut dir = pr.dir;
+            let d = proven_distance(sa, sb, &mut dir, need + margin) - margin;
+            w.pairs[p].dir = dir;
+            let c = gap.max(d);
+            if c > 0.0 {
+                return Some((c, true));
+            }
+            if decide
+                && !pair_misses(sa.0, sa.1, sa.2, sb.0, sb.1, sb.2, margin)
+                && intersects(sa.1, sa.0.geometry(), sb.1, sb.0.geometry(), margin)
+            {
+                return None;
+            }
+            Some((0.0, true))
+        };
+        // the end state, then the start (not checked: a segment starts at a free state)
+        let end = place(w, steps, states);
+        if steps < 2 {
+            for p in 0..w.pairs.len() {
+                if evaluate(w, p, end, 0.0, true).is_none() {
+                    return false;
+                }
+            }
+            return true;
+        }
+        let start = place(w, 0, states);
+        w.entries.clear();
+        w.spans.clear();
+        let full = steps as f64;
+        for p in 0..w.pairs.len() {
+            let need = full * w.pairs[p].step * 0.5;
+            let Some((hi, hi_best)) = evaluate(w, p, end, need, true) else {
+                return false;
+            };
+            w.entries.push(Entry {
+                pair: p as u32,
+                lo: f64::NAN,
+                hi,
+                lo_best: false,
+                hi_best,
+            });
+        }
+        for e in 0..w.entries.len() {
+            let p = w.entries[e].pair as usize;
+            let need = full * w.pairs[p].step - w.entries[e].hi;
+            let (lo, lo_best) = evaluate(w, p, start, need, false).unwrap_or((0.0, true));
+            w.entries[e].lo = lo;
+            w.entries[e].lo_best = lo_best;
+        }
+        w.spans.push(Span {
+            lo: 0,
+            hi: steps,
+            slot_lo: start,
+            slot_hi: end,
+            first: 0,
+            end: w.entries.len(),
+        });
+        // breadth-first over the spans, all pairs together
+        while !w.spans.is_empty() {
+            w.next_spans.clear();
+            w.next_entries.clear();
+            for si in 0..w.spans.len() {
+                let sp = w.spans[si];
+                let len = sp.hi - sp.lo;
+                // the entries the ends cannot certify, improving their bounds first
+                w.keep.clear();
+                for e in sp.first..sp.end {
+                    let mut en = w.entries[e];
+                    let step = w.pairs[en.pair as usize].step;
+                    if covers(len, step, en.lo, en.hi) {
+                        continue;
+                    }
+                    if !en.lo_best {
+                        let need = len as f64 * step - en.hi;
+                        let (lo, _) = evaluate(w, en.pair as usize, sp.slot_lo, need, false)
+                            .unwrap_or((0.0, true));
+                        en.lo = en.lo.max(lo);
+                        en.lo_best = true;
+                    }
+                    if !en.hi_best {
+                        let need = len as f64 * step - en.lo;
+                        let (hi, _) = evaluate(w, en.pair as usize, sp.slot_hi, need, false)
+                            .unwrap_or((0.0, true));
+                        en.hi = en.hi.max(hi);
+                        en.hi_best = true;
+                    }
+                    if !covers(len, step, en.lo, en.hi) {
+                        w.keep.push(en);
+                    }
+                }
+                if w.keep.is_empty() {
+                    continue;
+                }
+                // the middle state, for the entries left: each split into the two halves
+                let mid = sp.lo + len / 2;
+                let slot_mid = place(w, mid, states);
+                let (l_len, r_len) = (mid - sp.lo, sp.hi - mid);
+                w.mid.clear();
+                for e in 0..w.keep.len() {
+                    let en = w.keep[e];
+                    let step = w.pairs[en.pair as usize].step;
+                    let need = (l_len as f64 * step - en.lo).max(r_len as f64 * step - en.hi);
+                    let Some(c) = evaluate(w, en.pair as usize, slot_mid, need, true) else {
+                        return false;
+                    };
+                    w.mid.push(c);
+                }
+                for (half, (from, to, n)) in [(sp.slot_lo, slot_mid, l_len), (slot_mid, sp.slot_hi, r_len)]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let first = w.next_entries.len();
+                    for (en, &(c, best)) in w.keep.iter().zip(&w.mid) {
+                        let step = w.pairs[en.pair as usize].step;
+                        let mut child = *en;
+                        if half == 0 {
+                            (child.hi, child.hi_best) = (c, best);
+                        } else {
+                            (child.lo, child.lo_best) = (c, best);
+                        }
+                        if !covers(n, step, child.lo, child.hi) {
+                            w.next_entries.push(child);
+                        }
+                    }
+                    if w.next_entries.len() > first {
+                        let (lo, hi) = if half == 0 { (sp.lo, mid) } else { (mid, sp.hi) };
+                        w.next_spans.push(Span {
+                            lo,
+                            hi,
+                            slot_lo: from,
+                            slot_hi: to,
+                            first,
+                            end: w.next_entries.len(),
+                        });
+                    }
+                }
+            }
+            std::mem::swap(&mut w.spans, &mut w.next_spans);
+            std::mem::swap(&mut w.entries, &mut w.next_entries);
+        }
+        true
+    }
+}
