@@ -61,8 +61,21 @@ struct Pair {
     obstacle: bool,
     /// How far the two shapes can move relative to each other per grid step (m).
     step: f64,
-    /// The last separating direction GJK found for the pair, in {s} (zero: none yet).
+    /// An upper bound on the pair's distance at grid state `up_at` (∞: none), which bounds it
+    /// at every state (it changes by at most `step` per step): GJK is not tried where it could
+    /// not reach the bound needed.
+    up: f64,
+    up_at: usize,
+}
+
+/// What the segment checks learn about a pair, kept from segment to segment (hints only: no
+/// certificate rests on them): the last separating direction GJK found, in {s} (zero: none
+/// yet), and how much GJK's bound exceeded the bounding volumes' the last time it ran (NaN:
+/// never; GJK is not tried where the bounding volumes' bound plus twice that falls short).
+#[derive(Clone, Copy)]
+struct Memo {
     dir: DVec3,
+    slack: f64,
 }
 
 /// A pair still to be certified on a span, with lower bounds on its clearance (distance less
@@ -100,6 +113,10 @@ struct Work {
     tmp_centers: Vec<Vector3<f64>>,
     q: Vec<f64>,
     pairs: Vec<Pair>,
+    /// The memos of the pairs of the checker identified by `memo_of` (the model's address and
+    /// the number of pairs).
+    memo: Vec<Memo>,
+    memo_of: (usize, usize),
     entries: Vec<Entry>,
     next_entries: Vec<Entry>,
     keep: Vec<Entry>,
@@ -110,6 +127,12 @@ struct Work {
 
 thread_local! {
     static WORK: RefCell<Work> = RefCell::new(Work::default());
+}
+
+pub(crate) static DBG: [std::sync::atomic::AtomicUsize; 10] = [const { std::sync::atomic::AtomicUsize::new(0) }; 10];
+#[inline(always)]
+fn dbg(i: usize) {
+    DBG[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }
 
 /// The relative safety of the certificates against the rounding of the bounds.
@@ -134,17 +157,28 @@ fn cheap_gap(a: Side<'_>, b: Side<'_>, margin: f64) -> f64 {
 }
 
 /// A proven lower bound on the distance between the shapes (−∞ for shapes without a support
-/// map, or when parry fails): GJK's separating direction `u`, tried first from `dir` (the
-/// pair's last direction, in {s}; updated), with the bound `−u·s(u)` from the support `s` of
-/// the Minkowski difference A − B, which holds for any unit `u`. GJK runs only when the last
-/// direction proves less than `need`.
-fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> f64 {
+/// map, or when parry fails), and an upper bound (∞ when none was found): GJK's separating
+/// direction `u`, tried first from `dir` (the pair's last direction, in {s}; updated), with the
+/// bound `−u·s(u)` from the support `s` of the Minkowski difference A − B (exhaustive over the
+/// vertices), which holds for any unit `u`. GJK runs (its iterations on hill-climbing supports,
+/// [`Shape::climber`]) only when the last direction proves less than `need`.
+fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64, f64) {
     use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    use parry3d_f64::shape::SupportMap;
     let (Some(ga), Some(gb)) = (
         a.0.geometry().as_support_map(),
         b.0.geometry().as_support_map(),
     ) else {
-        return f64::NEG_INFINITY;
+        return (f64::NEG_INFINITY, f64::INFINITY);
+    };
+    let (ca, cb) = (a.0.climber(), b.0.climber());
+    let ia: &dyn SupportMap = match &ca {
+        Some(c) => c,
+        None => ga,
+    };
+    let ib: &dyn SupportMap = match &cb {
+        Some(c) => c,
+        None => gb,
     };
     let (pa, pb) = (a.1, b.1);
     let found = guarded(|| {
@@ -156,7 +190,7 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> f64 
             let u = pa.rotation.inverse() * *dir;
             best = bound(u);
             if best >= need {
-                return (best, None);
+                return (best, f64::INFINITY, None);
             }
             start = u;
         }
@@ -165,26 +199,28 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> f64 
         } else {
             DVec3::X
         };
+        dbg(3);
         let mut simplex = VoronoiSimplex::new();
-        simplex.reset(CsoPoint::from_shapes(&pos12, ga, gb, start));
-        let u = match gjk::closest_points(&pos12, ga, gb, f64::MAX, true, &mut simplex) {
-            GJKResult::ClosestPoints(_, _, u) | GJKResult::NoIntersection(u) => u,
-            GJKResult::Proximity(u) => u,
-            GJKResult::Intersection => return (best, None),
+        simplex.reset(CsoPoint::from_shapes(&pos12, ia, ib, start));
+        // stopped as soon as the distance is proven above `need` or below it
+        let (u, up) = match gjk::closest_points(&pos12, ia, ib, f64::MAX, true, &mut simplex) {
+            GJKResult::ClosestPoints(p1, p2, u) => (u, (p1 - p2).length()),
+            GJKResult::NoIntersection(u) | GJKResult::Proximity(u) => (u, f64::INFINITY),
+            GJKResult::Intersection => return (best, 0.0, None),
         };
         let Some(u) = u.try_normalize() else {
-            return (best, None);
+            return (best, up, None);
         };
-        (best.max(bound(u)), Some(pa.rotation * u))
+        (best.max(bound(u)), up, Some(pa.rotation * u))
     });
     match found {
-        Some((d, new_dir)) => {
+        Some((d, up, new_dir)) => {
             if let Some(u) = new_dir {
                 *dir = u;
             }
-            d - SAFETY * d.abs() - 1e-12
+            (d - SAFETY * d.abs() - 1e-12, up)
         }
-        None => f64::NEG_INFINITY,
+        None => (f64::NEG_INFINITY, f64::INFINITY),
     }
 }
 
@@ -195,7 +231,15 @@ impl RobotChecker {
     /// evaluated (the start's included) to `states`. `a`, `b` of length n with finite entries.
     pub(super) fn check_segment(&self, a: &[f64], b: &[f64], steps: usize, states: &mut usize) -> bool {
         let scene = self.read_scene();
-        WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()))
+        let n = DBG[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if n % 200 == 199 && std::env::var_os("MRKIT_SEG_DEBUG").is_some() {
+            let c: Vec<usize> = DBG.iter().map(|x| x.load(std::sync::atomic::Ordering::Relaxed)).collect();
+            eprintln!("segments {} pair evals {} gjk-tries {} gjk-runs {} places {} first {} gap<=0 {} success {} sphere {} us {}", c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9] / 1000);
+        }
+        let t0 = std::time::Instant::now();
+        let r = WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()));
+        DBG[9].fetch_add(t0.elapsed().as_nanos() as usize, std::sync::atomic::Ordering::Relaxed);
+        r
     }
 
     #[allow(clippy::too_many_lines)]
@@ -224,7 +268,8 @@ impl RobotChecker {
                     b: io as u32,
                     obstacle: true,
                     step: rates[s.body * nb] * per_step,
-                    dir: DVec3::ZERO,
+                    up: f64::INFINITY,
+                    up_at: 0,
                 });
             }
         }
@@ -236,9 +281,22 @@ impl RobotChecker {
                     b: j,
                     obstacle: false,
                     step: rates[bi.max(bj) * nb + bi.min(bj)] * per_step,
-                    dir: DVec3::ZERO,
+                    up: f64::INFINITY,
+                    up_at: 0,
                 });
             }
+        }
+        let key = (m as *const _ as usize, w.pairs.len());
+        if w.memo_of != key || w.memo.len() != w.pairs.len() {
+            w.memo_of = key;
+            w.memo.clear();
+            w.memo.resize(
+                w.pairs.len(),
+                Memo {
+                    dir: DVec3::ZERO,
+                    slack: f64::NAN,
+                },
+            );
         }
         w.iso.clear();
         w.centers.clear();
@@ -250,6 +308,7 @@ impl RobotChecker {
                 w.q.copy_from_slice(b);
             }
             *states += 1;
+            dbg(4);
             m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
             w.iso.extend_from_slice(&w.tmp_iso);
             w.centers.extend_from_slice(&w.tmp_centers);
@@ -260,7 +319,7 @@ impl RobotChecker {
         // available, or `None` when the pair collides there (decided as `collides` does). `need`:
         // the clearance that would certify the spans it ends; `decide`: whether a collision
         // may be reported (not at the start, which the grid leaves out).
-        let evaluate = |w: &mut Work, p: usize, slot: usize, need: f64, decide: bool| {
+        let evaluate = |w: &mut Work, p: usize, (k, slot): (usize, usize), need: f64, decide: bool| {
             let pr = w.pairs[p];
             let sa = robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.a);
             let sb = if pr.obstacle {
@@ -269,19 +328,42 @@ impl RobotChecker {
             } else {
                 robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
             };
-            let gap = cheap_gap(sa, sb, margin);
+            dbg(1);
+            let mut gap = cheap_gap(sa, sb, margin);
             if gap >= need {
                 return Some((gap, false));
             }
             // GJK only where a bound up to the centres' distance could certify, or to decide
-            let centres = (sa.2 - sb.2).norm() - margin;
-            if gap > 0.0 && need > centres {
+            if gap > 0.0 {
+                let centres = (sa.2 - sb.2).norm();
+                let reach = pr.up + (k.abs_diff(pr.up_at) as f64) * pr.step;
+                let slack = w.memo[p].slack;
+                let guess = if slack.is_nan() { f64::INFINITY } else { gap + 2.0 * slack };
+                if need + margin > centres.min(reach) || need > guess {
+                    return Some((gap, false));
+                }
+            }
+            gap = gap.max(sa.0.box_box_gap(sa.1, sb.0, sb.1) * (1.0 - SAFETY) - 1e-12 - margin);
+            if gap >= need {
                 return Some((gap, false));
             }
-            let mut dir = pr.dir;
-            let d = proven_distance(sa, sb, &mut dir, need + margin) - margin;
-            w.pairs[p].dir = dir;
+            dbg(2);
+            if gap <= 0.0 { dbg(6); }
+            if w.memo[p].slack.is_nan() { dbg(5) } else if sb.0.kind() == super::ShapeKind::Sphere { dbg(8) }
+            let mut dir = w.memo[p].dir;
+            let (d, up) = proven_distance(sa, sb, &mut dir, need + margin);
+            let d = d - margin;
+            w.memo[p].dir = dir;
+            let pm = &mut w.pairs[p];
+            if up < f64::INFINITY {
+                (pm.up, pm.up_at) = (up, k);
+            }
             let c = gap.max(d);
+            if gap > 0.0 && d > f64::NEG_INFINITY {
+                w.memo[p].slack = d - gap;
+            }
+            if c >= need { dbg(7); }
+
             if c > 0.0 {
                 return Some((c, true));
             }
@@ -297,7 +379,7 @@ impl RobotChecker {
         let end = place(w, steps, states);
         if steps < 2 {
             for p in 0..w.pairs.len() {
-                if evaluate(w, p, end, 0.0, true).is_none() {
+                if evaluate(w, p, (steps, end), 0.0, true).is_none() {
                     return false;
                 }
             }
@@ -309,7 +391,7 @@ impl RobotChecker {
         let full = steps as f64;
         for p in 0..w.pairs.len() {
             let need = full * w.pairs[p].step * 0.5;
-            let Some((hi, hi_best)) = evaluate(w, p, end, need, true) else {
+            let Some((hi, hi_best)) = evaluate(w, p, (steps, end), need, true) else {
                 return false;
             };
             w.entries.push(Entry {
@@ -323,7 +405,7 @@ impl RobotChecker {
         for e in 0..w.entries.len() {
             let p = w.entries[e].pair as usize;
             let need = full * w.pairs[p].step - w.entries[e].hi;
-            let (lo, lo_best) = evaluate(w, p, start, need, false).unwrap_or((0.0, true));
+            let (lo, lo_best) = evaluate(w, p, (0, start), need, false).unwrap_or((0.0, true));
             w.entries[e].lo = lo;
             w.entries[e].lo_best = lo_best;
         }
@@ -352,14 +434,14 @@ impl RobotChecker {
                     }
                     if !en.lo_best {
                         let need = len as f64 * step - en.hi;
-                        let (lo, _) = evaluate(w, en.pair as usize, sp.slot_lo, need, false)
+                        let (lo, _) = evaluate(w, en.pair as usize, (sp.lo, sp.slot_lo), need, false)
                             .unwrap_or((0.0, true));
                         en.lo = en.lo.max(lo);
                         en.lo_best = true;
                     }
                     if !en.hi_best {
                         let need = len as f64 * step - en.lo;
-                        let (hi, _) = evaluate(w, en.pair as usize, sp.slot_hi, need, false)
+                        let (hi, _) = evaluate(w, en.pair as usize, (sp.hi, sp.slot_hi), need, false)
                             .unwrap_or((0.0, true));
                         en.hi = en.hi.max(hi);
                         en.hi_best = true;
@@ -380,7 +462,7 @@ impl RobotChecker {
                     let en = w.keep[e];
                     let step = w.pairs[en.pair as usize].step;
                     let need = (l_len as f64 * step - en.lo).max(r_len as f64 * step - en.hi);
-                    let Some(c) = evaluate(w, en.pair as usize, slot_mid, need, true) else {
+                    let Some(c) = evaluate(w, en.pair as usize, (mid, slot_mid), need, true) else {
                         return false;
                     };
                     w.mid.push(c);

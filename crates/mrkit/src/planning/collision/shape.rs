@@ -37,6 +37,9 @@ pub struct Shape {
     /// second test of the broad phase: an oriented box).
     box_center: DVec3,
     box_half: DVec3,
+    /// A convex hull's vertex graph (the neighbours of vertex v: `adj[start[v]..start[v + 1]]`),
+    /// for supports by hill climbing ([`HullClimb`]).
+    graph: Option<Arc<(Vec<u32>, Vec<u32>)>>,
 }
 
 impl std::fmt::Debug for Shape {
@@ -116,6 +119,7 @@ impl Shape {
             radius,
             box_center: (aabb.mins + aabb.maxs) / 2.0,
             box_half: (aabb.maxs - aabb.mins) / 2.0,
+            graph: None,
         }
     }
 
@@ -135,6 +139,51 @@ impl Shape {
     pub(crate) fn box_ball_gap(&self, iso: &Pose, c: DVec3, r: f64) -> f64 {
         let p = iso.inverse_transform_point(c) - self.box_center;
         (p.abs() - self.box_half).max(DVec3::ZERO).length() - r
+    }
+
+    /// A lower bound on the distance between the shape's oriented box (its geometry at `iso`)
+    /// and `other`'s (at `other_iso`), negative when the boxes overlap: the largest gap along
+    /// the 15 separating axes of two boxes (each box's 3 face normals and the 9 cross products
+    /// of their edges), a gap along a unit axis being a lower bound on the distance.
+    pub(crate) fn box_box_gap(&self, iso: &Pose, other: &Shape, other_iso: &Pose) -> f64 {
+        let rel = iso.inv_mul(other_iso);
+        let r = parry3d_f64::glamx::DMat3::from_quat(rel.rotation);
+        let rm = [r.x_axis.to_array(), r.y_axis.to_array(), r.z_axis.to_array()]; // columns
+        let t = (rel * other.box_center - self.box_center).to_array();
+        let (ha, hb) = (self.box_half.to_array(), other.box_half.to_array());
+        // R[i][j]: component i of the other box's axis j
+        let rr = |i: usize, j: usize| rm[j][i];
+        let mut ar = [[0.0; 3]; 3];
+        for (i, row) in ar.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = rr(i, j).abs() + 1e-12;
+            }
+        }
+        let mut gap = f64::NEG_INFINITY;
+        for i in 0..3 {
+            let rb = hb[0] * ar[i][0] + hb[1] * ar[i][1] + hb[2] * ar[i][2];
+            gap = gap.max(t[i].abs() - ha[i] - rb);
+        }
+        for j in 0..3 {
+            let tj = t[0] * rr(0, j) + t[1] * rr(1, j) + t[2] * rr(2, j);
+            let ra = ha[0] * ar[0][j] + ha[1] * ar[1][j] + ha[2] * ar[2][j];
+            gap = gap.max(tj.abs() - ra - hb[j]);
+        }
+        for i in 0..3 {
+            let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+            for j in 0..3 {
+                let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+                let len2 = 1.0 - rr(i, j) * rr(i, j);
+                if len2 < 1e-6 {
+                    continue;
+                }
+                let ra = ha[i1] * ar[i2][j] + ha[i2] * ar[i1][j];
+                let rb = hb[j1] * ar[i][j2] + hb[j2] * ar[i][j1];
+                let tl = (t[i2] * rr(i1, j) - t[i1] * rr(i2, j)).abs();
+                gap = gap.max((tl - ra - rb) / len2.sqrt());
+            }
+        }
+        gap
     }
 
     /// A sphere of `radius` centred at the origin.
@@ -217,12 +266,21 @@ impl Shape {
             .ok()
             .flatten()
             .ok_or_else(|| MrError::invalid("points", "the convex hull could not be computed"))?;
-        Ok(Self::new(
-            ShapeKind::ConvexHull,
-            SharedShape(Arc::new(hull)),
-            c,
-            r,
-        ))
+        let mut nbrs = vec![Vec::new(); hull.points().len()];
+        for e in hull.edges() {
+            let [a, b] = e.vertices;
+            nbrs[a as usize].push(b);
+            nbrs[b as usize].push(a);
+        }
+        let mut start = vec![0u32];
+        let mut adj = Vec::new();
+        for n in nbrs {
+            adj.extend(n);
+            start.push(adj.len() as u32);
+        }
+        let mut s = Self::new(ShapeKind::ConvexHull, SharedShape(Arc::new(hull)), c, r);
+        s.graph = Some(Arc::new((start, adj)));
+        Ok(s)
     }
 
     /// A triangle mesh: `faces` index `vertices` (0-based). A mesh is a surface: an obstacle
@@ -261,6 +319,19 @@ impl Shape {
             c,
             r,
         ))
+    }
+
+    /// The support map for GJK's iterations: hill climbing on the vertex graph of a convex
+    /// hull (from the vertex of the last support), the geometry's own otherwise.
+    pub(crate) fn climber(&self) -> Option<HullClimb<'_>> {
+        let g = self.graph.as_deref()?;
+        let hull = self.geometry().as_convex_polyhedron()?;
+        Some(HullClimb {
+            points: hull.points(),
+            start: &g.0,
+            adj: &g.1,
+            at: std::cell::Cell::new(0),
+        })
     }
 
     pub fn kind(&self) -> ShapeKind {
@@ -341,6 +412,41 @@ impl Shape {
             return m;
         }
         from_line(self.center) + self.radius
+    }
+}
+
+/// A convex hull's support by hill climbing on its vertex graph: from the last support's
+/// vertex to a neighbour farther along the direction while there is one. On the graph of a
+/// convex polytope a vertex with no neighbour farther along is a support; rounding on nearly
+/// tied vertices may stop a hair short, so proofs take the exhaustive support
+/// ([`Shape::geometry`]'s) along the final direction.
+pub(crate) struct HullClimb<'a> {
+    points: &'a [DVec3],
+    start: &'a [u32],
+    adj: &'a [u32],
+    at: std::cell::Cell<u32>,
+}
+
+impl parry3d_f64::shape::SupportMap for HullClimb<'_> {
+    fn local_support_point(&self, dir: DVec3) -> DVec3 {
+        let mut v = self.at.get() as usize;
+        let mut best = self.points[v].dot(dir);
+        loop {
+            let mut next = v;
+            for &u in &self.adj[self.start[v] as usize..self.start[v + 1] as usize] {
+                let d = self.points[u as usize].dot(dir);
+                if d > best {
+                    best = d;
+                    next = u as usize;
+                }
+            }
+            if next == v {
+                break;
+            }
+            v = next;
+        }
+        self.at.set(v as u32);
+        self.points[v]
     }
 }
 
