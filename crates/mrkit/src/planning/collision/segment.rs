@@ -329,13 +329,23 @@ impl RobotChecker {
                 robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
             };
             dbg(1);
-            let mut gap = cheap_gap(sa, sb, margin);
+            let (ra, rb) = (sa.0.bounding_radius(), sb.0.bounding_radius());
+            let centres = (sa.2 - sb.2).norm();
+            let spheres = centres - ra - rb - margin;
+            // each oriented box's gap to the other sphere is at most the spheres' gap plus the
+            // box's own radius (the sphere's centre is the box's): a span that needs more is
+            // bisected on the spheres' bound
+            if spheres >= need || (spheres > 0.0 && need > spheres + ra.max(rb)) {
+                return Some((spheres, false));
+            }
+            let mut gap = spheres
+                .max(sa.0.box_ball_gap(sa.1, pose::vec(sb.2), rb) - margin)
+                .max(sb.0.box_ball_gap(sb.1, pose::vec(sa.2), ra) - margin);
             if gap >= need {
                 return Some((gap, false));
             }
             // GJK only where a bound up to the centres' distance could certify, or to decide
             if gap > 0.0 {
-                let centres = (sa.2 - sb.2).norm();
                 let reach = pr.up + (k.abs_diff(pr.up_at) as f64) * pr.step;
                 let slack = w.memo[p].slack;
                 let guess = if slack.is_nan() { f64::INFINITY } else { gap + 2.0 * slack };
