@@ -13,7 +13,6 @@ use super::robot::RobotCollisionModel;
 use super::scene::Scene;
 use crate::error::{MrError, Result};
 use crate::planning::StateValidity;
-use crate::planning::validity::lerp;
 
 /// Which two shapes a distance is between.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -110,38 +109,6 @@ pub(super) fn intersects(
     guarded(|| query::intersection_test(p1, g1, p2, g2))
         .and_then(|r| r.ok())
         .is_none_or(|r| r.intersecting)
-}
-
-/// Whether the shapes are certainly more than `t` apart: GJK (parry's, stopped as soon as a
-/// separating direction proves the distance above `t`), with the proof re-checked from that
-/// direction (the support of the Minkowski difference A − B along a unit u bounds the distance
-/// below by `−u·s(u)`). `false` when unsure, when the shapes are nearer, and for shapes without
-/// a support map (triangle meshes).
-fn farther_than(pa: &Pose, a: &super::Shape, pb: &Pose, b: &super::Shape, t: f64) -> bool {
-    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
-    let (Some(ga), Some(gb)) = (a.geometry().as_support_map(), b.geometry().as_support_map())
-    else {
-        return false;
-    };
-    let pos12 = pa.inv_mul(pb);
-    let proof = guarded(|| {
-        let d = -pos12.translation;
-        let d = if d.length_squared() > 1e-24 {
-            d.normalize()
-        } else {
-            parry3d_f64::glamx::DVec3::X
-        };
-        let mut simplex = VoronoiSimplex::new();
-        simplex.reset(CsoPoint::from_shapes(&pos12, ga, gb, d));
-        match gjk::closest_points(&pos12, ga, gb, t, false, &mut simplex) {
-            GJKResult::NoIntersection(dir) => {
-                let u = dir.normalize();
-                -u.dot(CsoPoint::from_shapes(&pos12, ga, gb, u).point) > t
-            }
-            _ => false,
-        }
-    });
-    proof == Some(true)
 }
 
 impl RobotChecker {
@@ -275,101 +242,6 @@ impl RobotChecker {
                 }
             }
             false
-        })
-    }
-
-    /// How far along a segment the robot at `theta` is certainly free, as a fraction of the
-    /// segment, or `None` when it collides at `theta` ([`collides`](Self::collides)'s verdict).
-    ///
-    /// `inv_rate[k (n + 1) + j]` (bodies j ≤ k) is the reciprocal of how far the points of body
-    /// k can move relative to body j over the whole segment ([`segment_rates`]; j = 0: in {s}).
-    /// A pair at distance `d` at `theta` stays apart while `|Δt| < d / rate`; the result is
-    /// the minimum over the pairs of lower bounds on that. A pair whose bounding volumes are
-    /// apart by `g` (the larger of the bounding spheres' gap and each sphere's gap to the
-    /// other's oriented box) gives `g / rate`; a pair that could lower the minimum below
-    /// `wanted` is tested, as long as the minimum is above `useful`, for being farther apart
-    /// than would matter (`min(minimum, wanted) · rate`, then a quarter of that) by GJK with a
-    /// proof ([`farther_than`]). A pair that passes neither test is decided by the same boolean
-    /// test as `collides` and contributes its bounding-volume gap, or 0.
-    pub fn free_fraction(
-        &self,
-        scene: &Scene,
-        theta: &[f64],
-        inv_rate: &[f64],
-        useful: f64,
-        wanted: f64,
-    ) -> Option<f64> {
-        WORKSPACE.with(|ws| {
-            let ws = &mut *ws.borrow_mut();
-            let m = &*self.model;
-            m.place(theta, &mut ws.bodies, &mut ws.iso, &mut ws.centers);
-            let shapes = m.shapes();
-            let margin = self.margin;
-            let mut lb = f64::INFINITY;
-            // whether the pair collides; lowers `lb` to a bound on its free fraction otherwise
-            let mut collide = |a: &super::Shape,
-                               pa: &Pose,
-                               ca: &Vector3<f64>,
-                               b: &super::Shape,
-                               pb: &Pose,
-                               cb: &Vector3<f64>,
-                               w: f64| {
-                let (ra, rb) = (a.bounding_radius(), b.bounding_radius());
-                let spheres = (ca - cb).norm() - ra - rb - margin;
-                if spheres > 0.0 && spheres * w >= lb {
-                    return false; // apart, and no nearer than a pair already seen
-                }
-                let gap = spheres
-                    .max(a.box_ball_gap(pa, pose::vec(cb), rb) - margin)
-                    .max(b.box_ball_gap(pb, pose::vec(ca), ra) - margin);
-                if gap * w >= lb.min(wanted) || (gap > 0.0 && lb <= useful) {
-                    lb = lb.min(gap * w);
-                    return false;
-                }
-                if lb > useful {
-                    // the largest bound this pair could still matter up to, then a quarter of it
-                    let target = lb.min(wanted) / w;
-                    for t in [target, 0.5 * target, 0.2 * target] {
-                        if t * w > useful && farther_than(pa, a, pb, b, t + margin) {
-                            lb = lb.min(t * w);
-                            return false;
-                        }
-                    }
-                    if gap > 0.0 {
-                        lb = lb.min(gap * w);
-                        return false;
-                    }
-                }
-                if intersects(pa, a.geometry(), pb, b.geometry(), margin) {
-                    return true;
-                }
-                lb = 0.0;
-                false
-            };
-            let nb = m.dof() + 1;
-            for ob in scene.obstacles() {
-                for (k, s) in shapes.iter().enumerate() {
-                    let (a, pa, ca) = (&s.shape, &ws.iso[k], &ws.centers[k]);
-                    let w = inv_rate[s.body * nb];
-                    if collide(a, pa, ca, &ob.shape, ob.iso(), &ob.center, w) {
-                        return None;
-                    }
-                }
-            }
-            if self.self_collision {
-                for &(i, j) in m.self_pairs() {
-                    let (i, j) = (i as usize, j as usize);
-                    let (pi, pj) = (&ws.iso[i], &ws.iso[j]);
-                    let (ci, cj) = (&ws.centers[i], &ws.centers[j]);
-                    let (bi, bj) = (shapes[i].body, shapes[j].body);
-                    let w = inv_rate[bi.max(bj) * nb + bi.min(bj)];
-                    if collide(&shapes[i].shape, pi, ci, &shapes[j].shape, pj, cj, w) {
-                        return None;
-                    }
-                }
-            }
-            // a relative safety factor against the rounding of the bounds above
-            Some((lb * (1.0 - 1e-9)).max(0.0))
         })
     }
 
@@ -510,64 +382,28 @@ impl StateValidity for RobotChecker {
         self.steps(a, b)
     }
 
-    /// The states of the default bisection, with clearance bubbles (section 10.3).
+    /// The states of the default bisection, certified pair by pair (section 10.3; adaptive
+    /// dynamic collision checking, see `segment.rs`).
     ///
     /// Along the segment, joint i moves the points of body k at most `r_ki |b_i − a_i|`
     /// ([`RobotCollisionModel::body_radii`]), so body k moves at most `D_k0 = Σ_{i<k} r_ki
     /// |b_i − a_i|` in {s}, and relative to body j < k at most `D_kj = Σ_{j≤i<k} r_ki |b_i −
     /// a_i|` (joints before j move both bodies rigidly, which changes no distance between
-    /// them). A pair at distance d at some state therefore stays apart over a fraction `d / D`
-    /// of the segment either way ([`free_fraction`](RobotChecker::free_fraction) takes the
-    /// minimum over the pairs). A span of the bisection whose ends' free fractions overlap
-    /// (`(hi − lo) / n < f_lo + f_hi`) is free without checking its inner states. The
-    /// evaluated states are a subset of the default's, and each of the default's states is
-    /// either evaluated free or inside a free span, so the guarantee is never coarser.
+    /// them). A pair more than `d_lo` apart at grid state `lo` and `d_hi` at `hi` is therefore
+    /// apart at every grid state between them when `(hi − lo) D / N < d_lo + d_hi` (N: the
+    /// number of steps); spans that are not certified are bisected for that pair alone. Every
+    /// grid state is either proven free for every pair or decided by the same test as
+    /// [`collides`](RobotChecker::collides), so the answer is that of checking every state of
+    /// the grid, and the states whose forward kinematics are evaluated are a subset of it.
     ///
-    /// The start `a` is not checked (a segment's start is a free tree node), but its free
-    /// fraction is evaluated when the segment has inner states.
+    /// The start `a` is not checked (a segment's start is a free tree node), but the pairs'
+    /// clearances there are bounded when the segment has inner states.
     fn check_motion(&self, a: &[f64], b: &[f64], states: &mut usize) -> bool {
         let n = self.model.dof();
         if a.len() != n || b.len() != n || a.iter().chain(b).any(|x| !x.is_finite()) {
             return false;
         }
-        let steps = self.steps(a, b);
-        if std::env::var_os("MRKIT_OLD_SEGMENTS").is_none() {
-            return self.check_segment(a, b, steps, states);
-        }
-        let inv_rate: Vec<f64> = segment_rates(&self.model, a, b)
-            .into_iter()
-            .map(|r| 1.0 / r)
-            .collect();
-        let scene = self.read_scene();
-        let useful = 1.0 / steps as f64;
-        let mut q = vec![0.0; n];
-        let mut free = |k: usize, wanted: f64| {
-            lerp(a, b, k as f64 / steps as f64, &mut q);
-            *states += 1;
-            self.free_fraction(&scene, &q, &inv_rate, useful, wanted)
-        };
-        let Some(f_end) = free(steps, 1.0) else {
-            return false;
-        };
-        if steps < 2 {
-            return true;
-        }
-        let f_start = free(0, 1.0).unwrap_or(0.0);
-        // breadth-first bisection of the index range (0, steps) with each end's free fraction
-        let mut spans = std::collections::VecDeque::from([(0usize, steps, f_start, f_end)]);
-        while let Some((lo, hi, f_lo, f_hi)) = spans.pop_front() {
-            let span = (hi - lo) as f64 * useful;
-            if hi - lo < 2 || span < f_lo + f_hi {
-                continue;
-            }
-            let mid = (lo + hi) / 2;
-            let Some(f_mid) = free(mid, 0.5 * span) else {
-                return false;
-            };
-            spans.push_back((lo, mid, f_lo, f_mid));
-            spans.push_back((mid, hi, f_mid, f_hi));
-        }
-        true
+        self.check_segment(a, b, self.steps(a, b), states)
     }
 }
 

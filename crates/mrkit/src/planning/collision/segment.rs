@@ -129,12 +129,6 @@ thread_local! {
     static WORK: RefCell<Work> = RefCell::new(Work::default());
 }
 
-pub(crate) static DBG: [std::sync::atomic::AtomicUsize; 10] = [const { std::sync::atomic::AtomicUsize::new(0) }; 10];
-#[inline(always)]
-fn dbg(i: usize) {
-    DBG[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-}
-
 /// The relative safety of the certificates against the rounding of the bounds.
 const SAFETY: f64 = 1e-9;
 
@@ -143,17 +137,6 @@ const SAFETY: f64 = 1e-9;
 #[inline(always)]
 fn covers(len: usize, step: f64, lo: f64, hi: f64) -> bool {
     len < 2 || (len as f64) * step * (1.0 + SAFETY) + 1e-12 < lo + hi
-}
-
-/// The bounding volumes' lower bound on the distance less `margin` (may be negative).
-#[inline(always)]
-fn cheap_gap(a: Side<'_>, b: Side<'_>, margin: f64) -> f64 {
-    let (ra, rb) = (a.0.bounding_radius(), b.0.bounding_radius());
-    let spheres = (a.2 - b.2).norm() - ra - rb;
-    spheres
-        .max(a.0.box_ball_gap(a.1, pose::vec(b.2), rb))
-        .max(b.0.box_ball_gap(b.1, pose::vec(a.2), ra))
-        - margin
 }
 
 /// A proven lower bound on the distance between the shapes (−∞ for shapes without a support
@@ -199,7 +182,6 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64
         } else {
             DVec3::X
         };
-        dbg(3);
         let mut simplex = VoronoiSimplex::new();
         simplex.reset(CsoPoint::from_shapes(&pos12, ia, ib, start));
         // stopped as soon as the distance is proven above `need` or below it
@@ -229,17 +211,15 @@ impl RobotChecker {
     /// module documentation): whether every state `k / N` (k = 1..=N, N = `steps`) of the
     /// segment `a → b` is free, adding the number of states whose forward kinematics it
     /// evaluated (the start's included) to `states`. `a`, `b` of length n with finite entries.
-    pub(super) fn check_segment(&self, a: &[f64], b: &[f64], steps: usize, states: &mut usize) -> bool {
+    pub(super) fn check_segment(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        steps: usize,
+        states: &mut usize,
+    ) -> bool {
         let scene = self.read_scene();
-        let n = DBG[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        if n % 200 == 199 && std::env::var_os("MRKIT_SEG_DEBUG").is_some() {
-            let c: Vec<usize> = DBG.iter().map(|x| x.load(std::sync::atomic::Ordering::Relaxed)).collect();
-            eprintln!("segments {} pair evals {} gjk-tries {} gjk-runs {} places {} first {} gap<=0 {} success {} sphere {} us {}", c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9] / 1000);
-        }
-        let t0 = std::time::Instant::now();
-        let r = WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()));
-        DBG[9].fetch_add(t0.elapsed().as_nanos() as usize, std::sync::atomic::Ordering::Relaxed);
-        r
+        WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()))
     }
 
     #[allow(clippy::too_many_lines)]
@@ -308,7 +288,6 @@ impl RobotChecker {
                 w.q.copy_from_slice(b);
             }
             *states += 1;
-            dbg(4);
             m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
             w.iso.extend_from_slice(&w.tmp_iso);
             w.centers.extend_from_slice(&w.tmp_centers);
@@ -319,72 +298,72 @@ impl RobotChecker {
         // available, or `None` when the pair collides there (decided as `collides` does). `need`:
         // the clearance that would certify the spans it ends; `decide`: whether a collision
         // may be reported (not at the start, which the grid leaves out).
-        let evaluate = |w: &mut Work, p: usize, (k, slot): (usize, usize), need: f64, decide: bool| {
-            let pr = w.pairs[p];
-            let sa = robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.a);
-            let sb = if pr.obstacle {
-                let o = &obstacles[pr.b as usize];
-                (&o.shape, o.iso(), &o.center)
-            } else {
-                robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
-            };
-            dbg(1);
-            let (ra, rb) = (sa.0.bounding_radius(), sb.0.bounding_radius());
-            let centres = (sa.2 - sb.2).norm();
-            let spheres = centres - ra - rb - margin;
-            // each oriented box's gap to the other sphere is at most the spheres' gap plus the
-            // box's own radius (the sphere's centre is the box's): a span that needs more is
-            // bisected on the spheres' bound
-            if spheres >= need || (spheres > 0.0 && need > spheres + ra.max(rb)) {
-                return Some((spheres, false));
-            }
-            let mut gap = spheres
-                .max(sa.0.box_ball_gap(sa.1, pose::vec(sb.2), rb) - margin)
-                .max(sb.0.box_ball_gap(sb.1, pose::vec(sa.2), ra) - margin);
-            if gap >= need {
-                return Some((gap, false));
-            }
-            // GJK only where a bound up to the centres' distance could certify, or to decide
-            if gap > 0.0 {
-                let reach = pr.up + (k.abs_diff(pr.up_at) as f64) * pr.step;
-                let slack = w.memo[p].slack;
-                let guess = if slack.is_nan() { f64::INFINITY } else { gap + 2.0 * slack };
-                if need + margin > centres.min(reach) || need > guess {
+        let evaluate =
+            |w: &mut Work, p: usize, (k, slot): (usize, usize), need: f64, decide: bool| {
+                let pr = w.pairs[p];
+                let sa = robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.a);
+                let sb = if pr.obstacle {
+                    let o = &obstacles[pr.b as usize];
+                    (&o.shape, o.iso(), &o.center)
+                } else {
+                    robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
+                };
+                let (ra, rb) = (sa.0.bounding_radius(), sb.0.bounding_radius());
+                let centres = (sa.2 - sb.2).norm();
+                let spheres = centres - ra - rb - margin;
+                // each oriented box's gap to the other sphere is at most the spheres' gap plus the
+                // box's own radius (the sphere's centre is the box's): a span that needs more is
+                // bisected on the spheres' bound
+                if spheres >= need || (spheres > 0.0 && need > spheres + ra.max(rb)) {
+                    return Some((spheres, false));
+                }
+                let mut gap = spheres
+                    .max(sa.0.box_ball_gap(sa.1, pose::vec(sb.2), rb) - margin)
+                    .max(sb.0.box_ball_gap(sb.1, pose::vec(sa.2), ra) - margin);
+                if gap >= need {
                     return Some((gap, false));
                 }
-            }
-            gap = gap.max(sa.0.box_box_gap(sa.1, sb.0, sb.1) * (1.0 - SAFETY) - 1e-12 - margin);
-            if gap >= need {
-                return Some((gap, false));
-            }
-            dbg(2);
-            if gap <= 0.0 { dbg(6); }
-            if w.memo[p].slack.is_nan() { dbg(5) } else if sb.0.kind() == super::ShapeKind::Sphere { dbg(8) }
-            let mut dir = w.memo[p].dir;
-            let (d, up) = proven_distance(sa, sb, &mut dir, need + margin);
-            let d = d - margin;
-            w.memo[p].dir = dir;
-            let pm = &mut w.pairs[p];
-            if up < f64::INFINITY {
-                (pm.up, pm.up_at) = (up, k);
-            }
-            let c = gap.max(d);
-            if gap > 0.0 && d > f64::NEG_INFINITY {
-                w.memo[p].slack = d - gap;
-            }
-            if c >= need { dbg(7); }
+                // GJK only where a bound up to the centres' distance could certify, or to decide
+                if gap > 0.0 {
+                    let reach = pr.up + (k.abs_diff(pr.up_at) as f64) * pr.step;
+                    let slack = w.memo[p].slack;
+                    let guess = if slack.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        gap + 2.0 * slack
+                    };
+                    if need + margin > centres.min(reach) || need > guess {
+                        return Some((gap, false));
+                    }
+                }
+                gap = gap.max(sa.0.box_box_gap(sa.1, sb.0, sb.1) * (1.0 - SAFETY) - 1e-12 - margin);
+                if gap >= need {
+                    return Some((gap, false));
+                }
+                let mut dir = w.memo[p].dir;
+                let (d, up) = proven_distance(sa, sb, &mut dir, need + margin);
+                let d = d - margin;
+                w.memo[p].dir = dir;
+                let pm = &mut w.pairs[p];
+                if up < f64::INFINITY {
+                    (pm.up, pm.up_at) = (up, k);
+                }
+                let c = gap.max(d);
+                if gap > 0.0 && d > f64::NEG_INFINITY {
+                    w.memo[p].slack = d - gap;
+                }
 
-            if c > 0.0 {
-                return Some((c, true));
-            }
-            if decide
-                && !pair_misses(sa.0, sa.1, sa.2, sb.0, sb.1, sb.2, margin)
-                && intersects(sa.1, sa.0.geometry(), sb.1, sb.0.geometry(), margin)
-            {
-                return None;
-            }
-            Some((0.0, true))
-        };
+                if c > 0.0 {
+                    return Some((c, true));
+                }
+                if decide
+                    && !pair_misses(sa.0, sa.1, sa.2, sb.0, sb.1, sb.2, margin)
+                    && intersects(sa.1, sa.0.geometry(), sb.1, sb.0.geometry(), margin)
+                {
+                    return None;
+                }
+                Some((0.0, true))
+            };
         // the end state, then the start (not checked: a segment starts at a free state)
         let end = place(w, steps, states);
         if steps < 2 {
@@ -444,15 +423,17 @@ impl RobotChecker {
                     }
                     if !en.lo_best {
                         let need = len as f64 * step - en.hi;
-                        let (lo, _) = evaluate(w, en.pair as usize, (sp.lo, sp.slot_lo), need, false)
-                            .unwrap_or((0.0, true));
+                        let (lo, _) =
+                            evaluate(w, en.pair as usize, (sp.lo, sp.slot_lo), need, false)
+                                .unwrap_or((0.0, true));
                         en.lo = en.lo.max(lo);
                         en.lo_best = true;
                     }
                     if !en.hi_best {
                         let need = len as f64 * step - en.lo;
-                        let (hi, _) = evaluate(w, en.pair as usize, (sp.hi, sp.slot_hi), need, false)
-                            .unwrap_or((0.0, true));
+                        let (hi, _) =
+                            evaluate(w, en.pair as usize, (sp.hi, sp.slot_hi), need, false)
+                                .unwrap_or((0.0, true));
                         en.hi = en.hi.max(hi);
                         en.hi_best = true;
                     }
@@ -477,9 +458,10 @@ impl RobotChecker {
                     };
                     w.mid.push(c);
                 }
-                for (half, (from, to, n)) in [(sp.slot_lo, slot_mid, l_len), (slot_mid, sp.slot_hi, r_len)]
-                    .into_iter()
-                    .enumerate()
+                for (half, (from, to, n)) in
+                    [(sp.slot_lo, slot_mid, l_len), (slot_mid, sp.slot_hi, r_len)]
+                        .into_iter()
+                        .enumerate()
                 {
                     let first = w.next_entries.len();
                     for (en, &(c, best)) in w.keep.iter().zip(&w.mid) {
@@ -495,7 +477,11 @@ impl RobotChecker {
                         }
                     }
                     if w.next_entries.len() > first {
-                        let (lo, hi) = if half == 0 { (sp.lo, mid) } else { (mid, sp.hi) };
+                        let (lo, hi) = if half == 0 {
+                            (sp.lo, mid)
+                        } else {
+                            (mid, sp.hi)
+                        };
                         w.next_spans.push(Span {
                             lo,
                             hi,

@@ -148,7 +148,11 @@ impl Shape {
     pub(crate) fn box_box_gap(&self, iso: &Pose, other: &Shape, other_iso: &Pose) -> f64 {
         let rel = iso.inv_mul(other_iso);
         let r = parry3d_f64::glamx::DMat3::from_quat(rel.rotation);
-        let rm = [r.x_axis.to_array(), r.y_axis.to_array(), r.z_axis.to_array()]; // columns
+        let rm = [
+            r.x_axis.to_array(),
+            r.y_axis.to_array(),
+            r.z_axis.to_array(),
+        ]; // columns
         let t = (rel * other.box_center - self.box_center).to_array();
         let (ha, hb) = (self.box_half.to_array(), other.box_half.to_array());
         // R[i][j]: component i of the other box's axis j
