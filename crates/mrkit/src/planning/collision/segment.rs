@@ -284,9 +284,6 @@ impl RobotChecker {
         // the placements of grid state k into the next slot
         let place = |w: &mut Work, k: usize, states: &mut usize| -> usize {
             lerp(a, b, k as f64 * per_step, &mut w.q);
-            if k == steps {
-                w.q.copy_from_slice(b);
-            }
             *states += 1;
             m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
             w.iso.extend_from_slice(&w.tmp_iso);
@@ -497,5 +494,183 @@ impl RobotChecker {
             std::mem::swap(&mut w.entries, &mut w.next_entries);
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::{Arc, RwLock};
+
+    use nalgebra::{Matrix4, Vector6};
+    use parry3d_f64::shape::SupportMap;
+
+    use super::super::{RobotCollisionModel, Scene, Shape};
+    use super::*;
+    use crate::lie::se3;
+    use crate::model::OpenChain;
+    use crate::planning::StateValidity;
+    use crate::planning::rng::Rng;
+
+    /// The convex hull of `m` random points in a box of half extents `h` about `c`.
+    fn blob(rng: &mut Rng, c: [f64; 3], h: [f64; 3], m: usize) -> Shape {
+        let pts: Vec<[f64; 3]> = (0..m)
+            .map(|_| std::array::from_fn(|i| c[i] + rng.range(-h[i], h[i])))
+            .collect();
+        Shape::convex_hull(&pts).unwrap()
+    }
+
+    fn pose(rng: &mut Rng, spread: f64) -> Matrix4<f64> {
+        se3::exp(&Vector6::from_fn(|i, _| {
+            if i < 3 {
+                rng.range(-2.0, 2.0)
+            } else {
+                rng.range(-spread, spread)
+            }
+        }))
+    }
+
+    /// A spatial 4R arm of convex hulls (a shoulder, two long links and a hand) with
+    /// self-collision, among `obstacles` spheres, boxes and hulls, with a margin or not.
+    fn arm(rng: &mut Rng, obstacles: usize, margin: f64) -> RobotChecker {
+        let mut m = Matrix4::identity();
+        m[(2, 3)] = 1.6;
+        let z = Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        let y = |h: f64| Vector6::new(0.0, 1.0, 0.0, -h, 0.0, 0.0);
+        let x = |h: f64| Vector6::new(1.0, 0.0, 0.0, 0.0, h, 0.0);
+        let chain = OpenChain::from_space(m, vec![z, y(0.3), y(0.9), x(1.4)], false).unwrap();
+        let links = (0..5).map(|k| (format!("l{k}"), k)).collect();
+        let shapes = vec![
+            (
+                0,
+                blob(rng, [0.0, 0.0, 0.1], [0.15, 0.15, 0.1], 30),
+                Matrix4::identity(),
+            ),
+            (
+                1,
+                blob(rng, [0.0, 0.0, 0.2], [0.08, 0.08, 0.1], 30),
+                Matrix4::identity(),
+            ),
+            (
+                2,
+                blob(rng, [0.0, 0.0, 0.6], [0.05, 0.05, 0.3], 40),
+                Matrix4::identity(),
+            ),
+            (
+                3,
+                blob(rng, [0.0, 0.0, 1.15], [0.05, 0.05, 0.25], 40),
+                Matrix4::identity(),
+            ),
+            (
+                4,
+                blob(rng, [0.0, 0.0, 1.5], [0.1, 0.04, 0.1], 30),
+                Matrix4::identity(),
+            ),
+        ];
+        let model = RobotCollisionModel::new(&chain, links, shapes, &[]).unwrap();
+        assert!(!model.self_pairs().is_empty());
+        let mut scene = Scene::new();
+        for k in 0..obstacles {
+            let t = pose(rng, 1.2);
+            let s = match k % 3 {
+                0 => Shape::sphere(rng.range(0.02, 0.1)).unwrap(),
+                1 => Shape::cuboid([rng.range(0.02, 0.2), rng.range(0.02, 0.2), 0.1]).unwrap(),
+                _ => blob(rng, [0.0; 3], [0.07, 0.05, 0.1], 20),
+            };
+            scene.add(s, t).unwrap();
+        }
+        RobotChecker::new(Arc::new(model), Arc::new(RwLock::new(scene)), 0.01, true)
+            .unwrap()
+            .with_margin(margin)
+            .unwrap()
+    }
+
+    /// The pair-by-pair segment check answers exactly as checking every state of the grid
+    /// `k / N`, k = 1..=N, one by one with `collides`, on random segments of a spatial arm of
+    /// hulls among many small hulls, spheres and boxes (self-collision on, with and without a
+    /// margin), and evaluates at most the grid's states and the start.
+    #[test]
+    fn pair_by_pair_segments_equal_checking_every_grid_state() {
+        let mut rng = Rng::new(11);
+        for margin in [0.0, 0.03] {
+            let c = arm(&mut rng, 60, margin);
+            let scene = c.read_scene().clone();
+            let (mut free, mut blocked, mut saved) = (0, 0, 0usize);
+            for _ in 0..400 {
+                let a: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
+                if c.collides(&scene, &a) {
+                    continue;
+                }
+                let b: Vec<f64> = a.iter().map(|x| x + rng.range(-1.0, 1.0)).collect();
+                let n = c.steps(&a, &b);
+                let mut q = vec![0.0; 4];
+                let want = (1..=n).all(|k| {
+                    lerp(&a, &b, k as f64 / n as f64, &mut q);
+                    !c.collides(&scene, &q)
+                });
+                let mut states = 0;
+                assert_eq!(c.check_motion(&a, &b, &mut states), want, "{a:?} -> {b:?}");
+                assert!(states <= n + 1, "{states} states of a grid of {n}");
+                if want {
+                    free += 1;
+                    saved += n + 1 - states;
+                } else {
+                    blocked += 1;
+                }
+            }
+            assert!(free > 30 && blocked > 30, "{free} free, {blocked} blocked");
+            assert!(saved > 0);
+        }
+    }
+
+    /// Hill climbing on a hull's vertex graph finds the exhaustive support's value.
+    #[test]
+    fn hill_climbing_supports_equal_the_exhaustive_ones() {
+        let mut rng = Rng::new(5);
+        for _ in 0..20 {
+            let s = blob(&mut rng, [0.1, -0.2, 0.3], [0.3, 0.1, 0.5], 80);
+            let climb = s.climber().unwrap();
+            let g = s.geometry().as_support_map().unwrap();
+            for _ in 0..200 {
+                let d = DVec3::new(
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                );
+                let (a, b) = (climb.local_support_point(d), g.local_support_point(d));
+                assert!((a.dot(d) - b.dot(d)).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// The oriented boxes' gap is below the distance between the shapes (parry's), for random
+    /// boxes and hulls, and equals it for boxes apart along a face normal.
+    #[test]
+    fn box_gaps_bound_the_distance() {
+        let mut rng = Rng::new(9);
+        let mut close = 0;
+        for k in 0..400 {
+            let a = if k % 2 == 0 {
+                Shape::cuboid([0.3, 0.2, 0.5]).unwrap()
+            } else {
+                blob(&mut rng, [0.0; 3], [0.2, 0.3, 0.1], 30)
+            };
+            let b = blob(&mut rng, [0.1, 0.0, 0.0], [0.1, 0.2, 0.3], 30);
+            let (pa, pb) = (
+                pose::from_matrix(&pose(&mut rng, 1.0)),
+                pose::from_matrix(&pose(&mut rng, 1.0)),
+            );
+            let d = parry3d_f64::query::distance(&pa, a.geometry(), &pb, b.geometry())
+                .unwrap()
+                .distance;
+            let g = a.box_box_gap(&pa, &b, &pb);
+            assert!(g <= d + 1e-9, "{g} > {d}");
+            close += usize::from(g > 0.5 * d && d > 0.0);
+        }
+        assert!(close > 50, "{close}");
+        let a = Shape::cuboid([0.2, 0.2, 0.2]).unwrap();
+        let mut t = Matrix4::identity();
+        t[(0, 3)] = 0.7;
+        let g = a.box_box_gap(&Pose::IDENTITY, &a, &pose::from_matrix(&t));
+        assert!((g - 0.5).abs() < 1e-9, "{g}");
     }
 }
