@@ -592,10 +592,10 @@ mod tests {
     fn pair_by_pair_segments_equal_checking_every_grid_state() {
         let mut rng = Rng::new(11);
         for margin in [0.0, 0.03] {
-            let c = arm(&mut rng, 60, margin);
+            let c = arm(&mut rng, 30, margin);
             let scene = c.read_scene().clone();
             let (mut free, mut blocked, mut saved) = (0, 0, 0usize);
-            for _ in 0..400 {
+            for _ in 0..600 {
                 let a: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
                 if c.collides(&scene, &a) {
                     continue;
@@ -617,7 +617,7 @@ mod tests {
                     blocked += 1;
                 }
             }
-            assert!(free > 30 && blocked > 30, "{free} free, {blocked} blocked");
+            assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
             assert!(saved > 0);
         }
     }
