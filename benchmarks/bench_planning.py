@@ -13,15 +13,18 @@ calls the very checker mrkit plans with, through `in_collision`).
 Segment checks. mrkit checks a segment on the grid of `segment_steps(a, b)` equally spaced
 states (section 10.3: no point of the robot moves more than the checker's resolution between
 two of them). On the Panda its answer is exactly that of checking every one of those states,
-but it evaluates fewer: from a state where a body is d from an obstacle (or from the body it
-could hit) and can move at most D along the whole segment, the states within a fraction
-d / D either way are certified free without a check (clearance bubbles; the tests compare the
-answer with checking every state). OMPL checks its own grid, `validSegmentCount` states spaced
-`resolution x maximum extent` apart in C-space; the resolution is set so that OMPL checks as
-many states per unit of C-space distance as mrkit's grid has (the median over random short
-segments), i.e. mrkit's guarantee is no coarser than OMPL's. The "states" and "motions"
-columns are the median numbers of configurations evaluated (OMPL: calls of the callback) and
-of segments checked per query.
+but it certifies them pair by pair (adaptive dynamic collision checking, Schwarzer, Saha and
+Latombe 2005): a pair of shapes (a link and an obstacle, or two links) more than d_lo and d_hi
+apart at two grid states, which can move at most D relative to each other along the whole
+segment, is apart at every grid state between them when (hi - lo) D / N < d_lo + d_hi; spans
+that are not certified are bisected for that pair alone, and a state is declared in collision
+only by the exact test (the tests compare the answer with checking every state). OMPL checks
+its own grid, `validSegmentCount` states spaced `resolution x maximum extent` apart in C-space;
+the resolution is set so that OMPL checks as many states per unit of C-space distance as
+mrkit's grid has (the median over random short segments), i.e. mrkit's guarantee is no coarser
+than OMPL's. The "states" and "motions" columns are the median numbers of configurations
+evaluated (mrkit: states whose forward kinematics were computed, start and goals included;
+OMPL: calls of the callback) and of segments checked per query.
 
 Printed per problem and planner: median and 90th-percentile wall time to the first solution
 (RRT* runs its whole budget: its time is the budget), the success rate within the budget, the

@@ -25,6 +25,8 @@ pub struct RobotShape {
 /// The constant collision description of a robot (see the module docs).
 #[derive(Debug, Clone)]
 pub struct RobotCollisionModel {
+    /// Unique to this model's contents (clones share it), for caches of its placements.
+    id: u64,
     screws: Vec<Vector6<f64>>,
     link_names: Vec<String>,
     shapes: Vec<RobotShape>,
@@ -149,6 +151,7 @@ impl RobotCollisionModel {
             })
             .collect();
         let mut model = RobotCollisionModel {
+            id: super::scene::fresh_id(),
             screws: chain.screws_space().to_vec(),
             link_names: links.into_iter().map(|(l, _)| l).collect(),
             shapes: rs,
@@ -290,6 +293,11 @@ impl RobotCollisionModel {
 
     pub fn dof(&self) -> usize {
         self.screws.len()
+    }
+
+    /// Unique to the model's contents (see the field).
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 
     pub fn link_names(&self) -> &[String] {

@@ -39,11 +39,20 @@ impl Obstacle {
     }
 }
 
+/// A number no earlier call returned (from 1; 0 names the empty scene).
+pub(crate) fn fresh_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Obstacles in the world frame {s}, in the order they were added (their indices name them in
 /// distance results).
 #[derive(Debug, Clone, Default)]
 pub struct Scene {
     obstacles: Vec<Obstacle>,
+    /// Unique to the scene's contents: renewed by every change (clones share it until then),
+    /// for caches of bounds computed in it.
+    id: u64,
 }
 
 impl Scene {
@@ -54,6 +63,7 @@ impl Scene {
     /// Add `shape` at `pose`; returns its index.
     pub fn add(&mut self, shape: Shape, pose: Matrix4<f64>) -> Result<usize> {
         self.obstacles.push(Obstacle::new(shape, pose)?);
+        self.id = fresh_id();
         Ok(self.obstacles.len() - 1)
     }
 
@@ -72,5 +82,11 @@ impl Scene {
     /// Remove every obstacle.
     pub fn clear(&mut self) {
         self.obstacles.clear();
+        self.id = 0;
+    }
+
+    /// Unique to the scene's contents (see the field).
+    pub(crate) fn id(&self) -> u64 {
+        self.id
     }
 }

@@ -123,6 +123,26 @@ struct Work {
     mid: Vec<(f64, bool)>,
     spans: Vec<Span>,
     next_spans: Vec<Span>,
+    /// The end states of recent segments (their coordinates' bits) with their placements and
+    /// the pairs' clearance bounds there, for the checker and scene `ends_of` (the model's and
+    /// the scene's ids, the margin's bits, self-collision): a tree's segments start at earlier
+    /// segments' ends.
+    ends: std::collections::HashMap<Vec<u64>, End>,
+    ends_of: (u64, u64, u64, bool),
+}
+
+/// A cached end state: the shapes' placements and the pairs' clearance bounds.
+struct End {
+    iso: Vec<Pose>,
+    centers: Vec<Vector3<f64>>,
+    bounds: Vec<f64>,
+}
+
+/// At most this many end states are kept (all dropped when full).
+const MAX_ENDS: usize = 1024;
+
+fn bits(q: &[f64]) -> Vec<u64> {
+    q.iter().map(|x| x.to_bits()).collect()
 }
 
 thread_local! {
@@ -371,7 +391,20 @@ impl RobotChecker {
             }
             return true;
         }
-        let start = place(w, 0, states);
+        let of = (m.id(), scene.id(), margin.to_bits(), self.self_collision());
+        if w.ends_of != of {
+            w.ends.clear();
+            w.ends_of = of;
+        }
+        let known = w.ends.remove(&bits(a));
+        let start = match &known {
+            Some(e) => {
+                w.iso.extend_from_slice(&e.iso);
+                w.centers.extend_from_slice(&e.centers);
+                w.iso.len() / ns.max(1) - 1
+            }
+            None => place(w, 0, states),
+        };
         w.entries.clear();
         w.spans.clear();
         let full = steps as f64;
@@ -391,9 +424,25 @@ impl RobotChecker {
         for e in 0..w.entries.len() {
             let p = w.entries[e].pair as usize;
             let need = full * w.pairs[p].step - w.entries[e].hi;
-            let (lo, lo_best) = evaluate(w, p, (0, start), need, false).unwrap_or((0.0, true));
+            let (lo, lo_best) = match &known {
+                Some(e) if e.bounds[p] >= need => (e.bounds[p], false),
+                _ => evaluate(w, p, (0, start), need, false).unwrap_or((0.0, true)),
+            };
             w.entries[e].lo = lo;
             w.entries[e].lo_best = lo_best;
+        }
+        // the end, for segments that start there; the start's entry back
+        if w.ends.len() >= MAX_ENDS {
+            w.ends.clear();
+        }
+        let end_state = End {
+            iso: w.iso[end * ns..(end + 1) * ns].to_vec(),
+            centers: w.centers[end * ns..(end + 1) * ns].to_vec(),
+            bounds: w.entries.iter().map(|e| e.hi).collect(),
+        };
+        w.ends.insert(bits(b), end_state);
+        if let Some(e) = known {
+            w.ends.insert(bits(a), e);
         }
         w.spans.push(Span {
             lo: 0,
