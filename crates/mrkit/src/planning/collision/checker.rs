@@ -539,7 +539,7 @@ mod tests {
     /// grid of states does (the plain one evaluates every state), with no more states: a
     /// planar 3R arm folding onto itself among spheres and boxes, on random segments.
     #[test]
-    fn clearance_bubbles_agree_with_the_plain_bisection() {
+    fn segment_checks_agree_with_the_plain_bisection() {
         struct Plain<'a>(&'a RobotChecker);
         impl StateValidity for Plain<'_> {
             fn dim(&self) -> usize {
@@ -609,7 +609,7 @@ mod tests {
         assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
         assert!(
             fewer > free / 2,
-            "bubbles saved states on only {fewer} of {free}"
+            "the segment checks saved states on only {fewer} of {free}"
         );
     }
 }
