@@ -1,0 +1,725 @@
+//! Segment checks pair by pair: adaptive dynamic collision checking (Schwarzer, Saha and
+//! Latombe, IEEE T-RO 21(3), 2005) on the grid of [`RobotChecker::steps`] states.
+//!
+//! Each pair (a robot shape and an obstacle, or two robot shapes of a self pair) is treated
+//! separately along the segment. Over the whole segment the pair's shapes move relative to
+//! each other by at most `D` (the chained bound `D_kj` of [`segment_rates`]), i.e. by at most
+//! `D / N` per grid step. If the pair is more than `d_lo` apart at grid state `lo` and more
+//! than `d_hi` at `hi`, every grid state strictly between them is free for that pair as soon
+//! as `(hi − lo) D / N < d_lo + d_hi` (each inner state lies within the clearance of one of the
+//! two ends); otherwise the span is bisected and the pair evaluated at the middle state. Far
+//! pairs are certified for the whole segment from two evaluations; only near pairs are refined.
+//!
+//! A pair's clearance at a state is bounded below by the cheap bounding volumes first (the
+//! bounding spheres' gap, each sphere's gap to the other shape's oriented box), and by GJK with
+//! a proof (the support of the Minkowski difference along the separating direction) only when
+//! the cheap bound cannot certify a span and the pair is near enough for a better bound to
+//! matter. A grid state is declared in collision only by the exact test of
+//! [`RobotChecker::collides`] on that pair (the same broad phase, then parry's boolean test),
+//! and every other grid state is proven free for every pair, so the answer equals that of
+//! checking every state of the grid. The spans are processed breadth-first over all pairs
+//! together (the end state first, then the middle, the quarter points, ...), as the default
+//! bisection does, so that a collision in the middle of a long segment is found early; the
+//! forward kinematics of a grid state is computed once and shared by all the pairs evaluated
+//! there.
+
+use std::cell::RefCell;
+
+use nalgebra::Vector3;
+use parry3d_f64::glamx::DVec3;
+use parry3d_f64::math::Pose;
+
+use super::checker::{RobotChecker, guarded, intersects, pair_misses, segment_rates};
+use super::pose;
+use super::robot::RobotShape;
+use super::scene::Scene;
+use super::shape::Shape;
+use crate::planning::validity::lerp;
+
+/// A shape of a pair at a state: the shape, the pose of its geometry, its bounding-sphere
+/// centre (in {s}).
+type Side<'a> = (&'a Shape, &'a Pose, &'a Vector3<f64>);
+
+/// Robot shape `k` in the placements from `at` on.
+#[inline(always)]
+fn robot_side<'a>(
+    shapes: &'a [RobotShape],
+    iso: &'a [Pose],
+    centers: &'a [Vector3<f64>],
+    at: usize,
+    k: u32,
+) -> Side<'a> {
+    let k = k as usize;
+    (&shapes[k].shape, &iso[at + k], &centers[at + k])
+}
+
+/// A pair of the segment check: robot shape `a` and obstacle `b` or robot shape `b`.
+#[derive(Clone, Copy)]
+struct Pair {
+    a: u32,
+    b: u32,
+    obstacle: bool,
+    /// How far the two shapes can move relative to each other per grid step (m).
+    step: f64,
+    /// An upper bound on the pair's distance at grid state `up_at` (∞: none), which bounds it
+    /// at every state (it changes by at most `step` per step): GJK is not tried where it could
+    /// not reach the bound needed.
+    up: f64,
+    up_at: usize,
+}
+
+/// What the segment checks learn about a pair, kept from segment to segment (hints only: no
+/// certificate rests on them): the last separating direction GJK found, in {s} (zero: none
+/// yet), and how much GJK's bound exceeded the bounding volumes' the last time it ran (NaN:
+/// never; GJK is not tried where the bounding volumes' bound plus twice that falls short).
+#[derive(Clone, Copy)]
+struct Memo {
+    dir: DVec3,
+    slack: f64,
+}
+
+/// A pair still to be certified on a span, with lower bounds on its clearance (distance less
+/// the margin) at the span's ends, and whether each bound is already the best one available
+/// (from GJK, or from the bounding volumes where GJK cannot help).
+#[derive(Clone, Copy)]
+struct Entry {
+    pair: u32,
+    lo: f64,
+    hi: f64,
+    lo_best: bool,
+    hi_best: bool,
+}
+
+/// A span `(lo, hi)` of grid indices, the slots of its ends' placements and its entries
+/// `first..end` (in the level's entry list).
+#[derive(Clone, Copy)]
+struct Span {
+    lo: usize,
+    hi: usize,
+    slot_lo: usize,
+    slot_hi: usize,
+    first: usize,
+    end: usize,
+}
+
+/// Per-thread scratch space of the segment checks.
+#[derive(Default)]
+struct Work {
+    /// Placements of the evaluated states, `shapes` per slot.
+    iso: Vec<Pose>,
+    centers: Vec<Vector3<f64>>,
+    bodies: Vec<Pose>,
+    tmp_iso: Vec<Pose>,
+    tmp_centers: Vec<Vector3<f64>>,
+    q: Vec<f64>,
+    pairs: Vec<Pair>,
+    /// The memos of the pairs of the checker identified by `memo_of` (the model's address and
+    /// the number of pairs).
+    memo: Vec<Memo>,
+    memo_of: (usize, usize),
+    entries: Vec<Entry>,
+    next_entries: Vec<Entry>,
+    keep: Vec<Entry>,
+    mid: Vec<(f64, bool)>,
+    spans: Vec<Span>,
+    next_spans: Vec<Span>,
+    /// The end states of recent segments (their coordinates' bits) with their placements and
+    /// the pairs' clearance bounds there, for the checker and scene `ends_of` (the model's and
+    /// the scene's ids, the margin's bits, self-collision): a tree's segments start at earlier
+    /// segments' ends.
+    ends: std::collections::HashMap<Vec<u64>, End>,
+    ends_of: (u64, u64, u64, bool),
+}
+
+/// A cached end state: the shapes' placements and the pairs' clearance bounds.
+struct End {
+    iso: Vec<Pose>,
+    centers: Vec<Vector3<f64>>,
+    bounds: Vec<f64>,
+}
+
+/// At most this many end states are kept (all dropped when full).
+const MAX_ENDS: usize = 1024;
+
+fn bits(q: &[f64]) -> Vec<u64> {
+    q.iter().map(|x| x.to_bits()).collect()
+}
+
+thread_local! {
+    static WORK: RefCell<Work> = RefCell::new(Work::default());
+}
+
+/// The relative safety of the certificates against the rounding of the bounds.
+const SAFETY: f64 = 1e-9;
+
+/// Whether clearances `lo` and `hi` at the ends of a span of `len` steps of `step` metres
+/// cover its inner states.
+#[inline(always)]
+fn covers(len: usize, step: f64, lo: f64, hi: f64) -> bool {
+    len < 2 || (len as f64) * step * (1.0 + SAFETY) + 1e-12 < lo + hi
+}
+
+/// A proven lower bound on the distance between the shapes (−∞ for shapes without a support
+/// map, or when parry fails), and an upper bound (∞ when none was found): GJK's separating
+/// direction `u`, tried first from `dir` (the pair's last direction, in {s}; updated), with the
+/// bound `−u·s(u)` from the support `s` of the Minkowski difference A − B (exhaustive over the
+/// vertices), which holds for any unit `u`. GJK runs (its iterations on hill-climbing supports,
+/// [`Shape::climber`]) only when the last direction proves less than `need`.
+fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64, f64) {
+    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    use parry3d_f64::shape::SupportMap;
+    let (Some(ga), Some(gb)) = (
+        a.0.geometry().as_support_map(),
+        b.0.geometry().as_support_map(),
+    ) else {
+        return (f64::NEG_INFINITY, f64::INFINITY);
+    };
+    let (ca, cb) = (a.0.climber(), b.0.climber());
+    let ia: &dyn SupportMap = match &ca {
+        Some(c) => c,
+        None => ga,
+    };
+    let ib: &dyn SupportMap = match &cb {
+        Some(c) => c,
+        None => gb,
+    };
+    let (pa, pb) = (a.1, b.1);
+    let found = guarded(|| {
+        let pos12 = pa.inv_mul(pb);
+        let bound = |u: DVec3| -u.dot(CsoPoint::from_shapes(&pos12, ga, gb, u).point);
+        let mut best = f64::NEG_INFINITY;
+        let mut start = -pos12.translation;
+        if dir.length_squared() > 0.5 {
+            let u = pa.rotation.inverse() * *dir;
+            best = bound(u);
+            if best >= need {
+                return (best, f64::INFINITY, None);
+            }
+            start = u;
+        }
+        let start = if start.length_squared() > 1e-24 {
+            start.normalize()
+        } else {
+            DVec3::X
+        };
+        let mut simplex = VoronoiSimplex::new();
+        simplex.reset(CsoPoint::from_shapes(&pos12, ia, ib, start));
+        // stopped as soon as the distance is proven above `need` or below it
+        let (u, up) = match gjk::closest_points(&pos12, ia, ib, f64::MAX, true, &mut simplex) {
+            GJKResult::ClosestPoints(p1, p2, u) => (u, (p1 - p2).length()),
+            GJKResult::NoIntersection(u) | GJKResult::Proximity(u) => (u, f64::INFINITY),
+            GJKResult::Intersection => return (best, 0.0, None),
+        };
+        let Some(u) = u.try_normalize() else {
+            return (best, up, None);
+        };
+        (best.max(bound(u)), up, Some(pa.rotation * u))
+    });
+    match found {
+        Some((d, up, new_dir)) => {
+            if let Some(u) = new_dir {
+                *dir = u;
+            }
+            (d - SAFETY * d.abs() - 1e-12, up)
+        }
+        None => (f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
+impl RobotChecker {
+    /// [`check_motion`](crate::planning::StateValidity::check_motion) pair by pair (see the
+    /// module documentation): whether every state `k / N` (k = 1..=N, N = `steps`) of the
+    /// segment `a → b` is free, adding the number of states whose forward kinematics it
+    /// evaluated (the start's included) to `states`. `a`, `b` of length n with finite entries.
+    pub(super) fn check_segment(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        steps: usize,
+        states: &mut usize,
+    ) -> bool {
+        let scene = self.read_scene();
+        WORK.with(|w| self.adaptive(&scene, a, b, steps, states, &mut w.borrow_mut()))
+    }
+
+    #[allow(clippy::too_many_lines)]
+    fn adaptive(
+        &self,
+        scene: &Scene,
+        a: &[f64],
+        b: &[f64],
+        steps: usize,
+        states: &mut usize,
+        w: &mut Work,
+    ) -> bool {
+        let m = self.model();
+        let shapes = m.shapes();
+        let ns = shapes.len();
+        let margin = self.margin();
+        let nb = m.dof() + 1;
+        let rates = segment_rates(m, a, b);
+        let per_step = 1.0 / steps as f64;
+        // the pairs, with their relative motion per grid step
+        w.pairs.clear();
+        for (io, _) in scene.obstacles().iter().enumerate() {
+            for (k, s) in shapes.iter().enumerate() {
+                w.pairs.push(Pair {
+                    a: k as u32,
+                    b: io as u32,
+                    obstacle: true,
+                    step: rates[s.body * nb] * per_step,
+                    up: f64::INFINITY,
+                    up_at: 0,
+                });
+            }
+        }
+        if self.self_collision() {
+            for &(i, j) in m.self_pairs() {
+                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
+                w.pairs.push(Pair {
+                    a: i,
+                    b: j,
+                    obstacle: false,
+                    step: rates[bi.max(bj) * nb + bi.min(bj)] * per_step,
+                    up: f64::INFINITY,
+                    up_at: 0,
+                });
+            }
+        }
+        let key = (m as *const _ as usize, w.pairs.len());
+        if w.memo_of != key || w.memo.len() != w.pairs.len() {
+            w.memo_of = key;
+            w.memo.clear();
+            w.memo.resize(
+                w.pairs.len(),
+                Memo {
+                    dir: DVec3::ZERO,
+                    slack: f64::NAN,
+                },
+            );
+        }
+        w.iso.clear();
+        w.centers.clear();
+        w.q.resize(a.len(), 0.0);
+        // the placements of grid state k into the next slot
+        let place = |w: &mut Work, k: usize, states: &mut usize| -> usize {
+            lerp(a, b, k as f64 * per_step, &mut w.q);
+            *states += 1;
+            m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
+            w.iso.extend_from_slice(&w.tmp_iso);
+            w.centers.extend_from_slice(&w.tmp_centers);
+            w.iso.len() / ns.max(1) - 1
+        };
+        let obstacles = scene.obstacles();
+        // The clearance of pair p at slot `slot` (a lower bound) and whether it is the best
+        // available, or `None` when the pair collides there (decided as `collides` does). `need`:
+        // the clearance that would certify the spans it ends; `decide`: whether a collision
+        // may be reported (not at the start, which the grid leaves out).
+        let evaluate =
+            |w: &mut Work, p: usize, (k, slot): (usize, usize), need: f64, decide: bool| {
+                let pr = w.pairs[p];
+                let sa = robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.a);
+                let sb = if pr.obstacle {
+                    let o = &obstacles[pr.b as usize];
+                    (&o.shape, o.iso(), &o.center)
+                } else {
+                    robot_side(shapes, &w.iso, &w.centers, slot * ns, pr.b)
+                };
+                let (ra, rb) = (sa.0.bounding_radius(), sb.0.bounding_radius());
+                let centres = (sa.2 - sb.2).norm();
+                let spheres = centres - ra - rb - margin;
+                // each oriented box's gap to the other sphere is at most the spheres' gap plus the
+                // box's own radius (the sphere's centre is the box's): a span that needs more is
+                // bisected on the spheres' bound
+                if spheres >= need || (spheres > 0.0 && need > spheres + ra.max(rb)) {
+                    return Some((spheres, false));
+                }
+                let mut gap = spheres
+                    .max(sa.0.box_ball_gap(sa.1, pose::vec(sb.2), rb) - margin)
+                    .max(sb.0.box_ball_gap(sb.1, pose::vec(sa.2), ra) - margin);
+                if gap >= need {
+                    return Some((gap, false));
+                }
+                // GJK only where a bound up to the centres' distance could certify, or to decide
+                if gap > 0.0 {
+                    let reach = pr.up + (k.abs_diff(pr.up_at) as f64) * pr.step;
+                    let slack = w.memo[p].slack;
+                    let guess = if slack.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        gap + 2.0 * slack
+                    };
+                    if need + margin > centres.min(reach) || need > guess {
+                        return Some((gap, false));
+                    }
+                }
+                gap = gap.max(sa.0.box_box_gap(sa.1, sb.0, sb.1) * (1.0 - SAFETY) - 1e-12 - margin);
+                if gap >= need {
+                    return Some((gap, false));
+                }
+                let mut dir = w.memo[p].dir;
+                let (d, up) = proven_distance(sa, sb, &mut dir, need + margin);
+                let d = d - margin;
+                w.memo[p].dir = dir;
+                let pm = &mut w.pairs[p];
+                if up < f64::INFINITY {
+                    (pm.up, pm.up_at) = (up, k);
+                }
+                let c = gap.max(d);
+                if gap > 0.0 && d > f64::NEG_INFINITY {
+                    w.memo[p].slack = d - gap;
+                }
+
+                if c > 0.0 {
+                    return Some((c, true));
+                }
+                if decide
+                    && !pair_misses(sa.0, sa.1, sa.2, sb.0, sb.1, sb.2, margin)
+                    && intersects(sa.1, sa.0.geometry(), sb.1, sb.0.geometry(), margin)
+                {
+                    return None;
+                }
+                Some((0.0, true))
+            };
+        // the end state, then the start (not checked: a segment starts at a free state)
+        let end = place(w, steps, states);
+        if steps < 2 {
+            for p in 0..w.pairs.len() {
+                if evaluate(w, p, (steps, end), 0.0, true).is_none() {
+                    return false;
+                }
+            }
+            return true;
+        }
+        let of = (m.id(), scene.id(), margin.to_bits(), self.self_collision());
+        if w.ends_of != of {
+            w.ends.clear();
+            w.ends_of = of;
+        }
+        let known = w.ends.remove(&bits(a));
+        let start = match &known {
+            Some(e) => {
+                w.iso.extend_from_slice(&e.iso);
+                w.centers.extend_from_slice(&e.centers);
+                w.iso.len() / ns.max(1) - 1
+            }
+            None => place(w, 0, states),
+        };
+        w.entries.clear();
+        w.spans.clear();
+        let full = steps as f64;
+        for p in 0..w.pairs.len() {
+            let need = full * w.pairs[p].step * 0.5;
+            let Some((hi, hi_best)) = evaluate(w, p, (steps, end), need, true) else {
+                return false;
+            };
+            w.entries.push(Entry {
+                pair: p as u32,
+                lo: f64::NAN,
+                hi,
+                lo_best: false,
+                hi_best,
+            });
+        }
+        for e in 0..w.entries.len() {
+            let p = w.entries[e].pair as usize;
+            let need = full * w.pairs[p].step - w.entries[e].hi;
+            let (lo, lo_best) = match &known {
+                Some(e) if e.bounds[p] >= need => (e.bounds[p], false),
+                _ => evaluate(w, p, (0, start), need, false).unwrap_or((0.0, true)),
+            };
+            w.entries[e].lo = lo;
+            w.entries[e].lo_best = lo_best;
+        }
+        // the end, for segments that start there; the start's entry back
+        if w.ends.len() >= MAX_ENDS {
+            w.ends.clear();
+        }
+        let end_state = End {
+            iso: w.iso[end * ns..(end + 1) * ns].to_vec(),
+            centers: w.centers[end * ns..(end + 1) * ns].to_vec(),
+            bounds: w.entries.iter().map(|e| e.hi).collect(),
+        };
+        w.ends.insert(bits(b), end_state);
+        if let Some(e) = known {
+            w.ends.insert(bits(a), e);
+        }
+        w.spans.push(Span {
+            lo: 0,
+            hi: steps,
+            slot_lo: start,
+            slot_hi: end,
+            first: 0,
+            end: w.entries.len(),
+        });
+        // breadth-first over the spans, all pairs together
+        while !w.spans.is_empty() {
+            w.next_spans.clear();
+            w.next_entries.clear();
+            for si in 0..w.spans.len() {
+                let sp = w.spans[si];
+                let len = sp.hi - sp.lo;
+                // the entries the ends cannot certify, improving their bounds first
+                w.keep.clear();
+                for e in sp.first..sp.end {
+                    let mut en = w.entries[e];
+                    let step = w.pairs[en.pair as usize].step;
+                    if covers(len, step, en.lo, en.hi) {
+                        continue;
+                    }
+                    if !en.lo_best {
+                        let need = len as f64 * step - en.hi;
+                        let (lo, _) =
+                            evaluate(w, en.pair as usize, (sp.lo, sp.slot_lo), need, false)
+                                .unwrap_or((0.0, true));
+                        en.lo = en.lo.max(lo);
+                        en.lo_best = true;
+                    }
+                    if !en.hi_best {
+                        let need = len as f64 * step - en.lo;
+                        let (hi, _) =
+                            evaluate(w, en.pair as usize, (sp.hi, sp.slot_hi), need, false)
+                                .unwrap_or((0.0, true));
+                        en.hi = en.hi.max(hi);
+                        en.hi_best = true;
+                    }
+                    if !covers(len, step, en.lo, en.hi) {
+                        w.keep.push(en);
+                    }
+                }
+                if w.keep.is_empty() {
+                    continue;
+                }
+                // the middle state, for the entries left: each split into the two halves
+                let mid = sp.lo + len / 2;
+                let slot_mid = place(w, mid, states);
+                let (l_len, r_len) = (mid - sp.lo, sp.hi - mid);
+                w.mid.clear();
+                for e in 0..w.keep.len() {
+                    let en = w.keep[e];
+                    let step = w.pairs[en.pair as usize].step;
+                    let need = (l_len as f64 * step - en.lo).max(r_len as f64 * step - en.hi);
+                    let Some(c) = evaluate(w, en.pair as usize, (mid, slot_mid), need, true) else {
+                        return false;
+                    };
+                    w.mid.push(c);
+                }
+                for (half, (from, to, n)) in
+                    [(sp.slot_lo, slot_mid, l_len), (slot_mid, sp.slot_hi, r_len)]
+                        .into_iter()
+                        .enumerate()
+                {
+                    let first = w.next_entries.len();
+                    for (en, &(c, best)) in w.keep.iter().zip(&w.mid) {
+                        let step = w.pairs[en.pair as usize].step;
+                        let mut child = *en;
+                        if half == 0 {
+                            (child.hi, child.hi_best) = (c, best);
+                        } else {
+                            (child.lo, child.lo_best) = (c, best);
+                        }
+                        if !covers(n, step, child.lo, child.hi) {
+                            w.next_entries.push(child);
+                        }
+                    }
+                    if w.next_entries.len() > first {
+                        let (lo, hi) = if half == 0 {
+                            (sp.lo, mid)
+                        } else {
+                            (mid, sp.hi)
+                        };
+                        w.next_spans.push(Span {
+                            lo,
+                            hi,
+                            slot_lo: from,
+                            slot_hi: to,
+                            first,
+                            end: w.next_entries.len(),
+                        });
+                    }
+                }
+            }
+            std::mem::swap(&mut w.spans, &mut w.next_spans);
+            std::mem::swap(&mut w.entries, &mut w.next_entries);
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::{Arc, RwLock};
+
+    use nalgebra::{Matrix4, Vector6};
+    use parry3d_f64::shape::SupportMap;
+
+    use super::super::{RobotCollisionModel, Scene, Shape};
+    use super::*;
+    use crate::lie::se3;
+    use crate::model::OpenChain;
+    use crate::planning::StateValidity;
+    use crate::planning::rng::Rng;
+
+    /// The convex hull of `m` random points in a box of half extents `h` about `c`.
+    fn blob(rng: &mut Rng, c: [f64; 3], h: [f64; 3], m: usize) -> Shape {
+        let pts: Vec<[f64; 3]> = (0..m)
+            .map(|_| std::array::from_fn(|i| c[i] + rng.range(-h[i], h[i])))
+            .collect();
+        Shape::convex_hull(&pts).unwrap()
+    }
+
+    fn pose(rng: &mut Rng, spread: f64) -> Matrix4<f64> {
+        se3::exp(&Vector6::from_fn(|i, _| {
+            if i < 3 {
+                rng.range(-2.0, 2.0)
+            } else {
+                rng.range(-spread, spread)
+            }
+        }))
+    }
+
+    /// A spatial 4R arm of convex hulls (a shoulder, two long links and a hand) with
+    /// self-collision, among `obstacles` spheres, boxes and hulls, with a margin or not.
+    fn arm(rng: &mut Rng, obstacles: usize, margin: f64) -> RobotChecker {
+        let mut m = Matrix4::identity();
+        m[(2, 3)] = 1.6;
+        let z = Vector6::new(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        let y = |h: f64| Vector6::new(0.0, 1.0, 0.0, -h, 0.0, 0.0);
+        let x = |h: f64| Vector6::new(1.0, 0.0, 0.0, 0.0, h, 0.0);
+        let chain = OpenChain::from_space(m, vec![z, y(0.3), y(0.9), x(1.4)], false).unwrap();
+        let links = (0..5).map(|k| (format!("l{k}"), k)).collect();
+        let shapes = vec![
+            (
+                0,
+                blob(rng, [0.0, 0.0, 0.1], [0.15, 0.15, 0.1], 30),
+                Matrix4::identity(),
+            ),
+            (
+                1,
+                blob(rng, [0.0, 0.0, 0.2], [0.08, 0.08, 0.1], 30),
+                Matrix4::identity(),
+            ),
+            (
+                2,
+                blob(rng, [0.0, 0.0, 0.6], [0.05, 0.05, 0.3], 40),
+                Matrix4::identity(),
+            ),
+            (
+                3,
+                blob(rng, [0.0, 0.0, 1.15], [0.05, 0.05, 0.25], 40),
+                Matrix4::identity(),
+            ),
+            (
+                4,
+                blob(rng, [0.0, 0.0, 1.5], [0.1, 0.04, 0.1], 30),
+                Matrix4::identity(),
+            ),
+        ];
+        let model = RobotCollisionModel::new(&chain, links, shapes, &[]).unwrap();
+        assert!(!model.self_pairs().is_empty());
+        let mut scene = Scene::new();
+        for k in 0..obstacles {
+            let t = pose(rng, 1.2);
+            let s = match k % 3 {
+                0 => Shape::sphere(rng.range(0.02, 0.1)).unwrap(),
+                1 => Shape::cuboid([rng.range(0.02, 0.2), rng.range(0.02, 0.2), 0.1]).unwrap(),
+                _ => blob(rng, [0.0; 3], [0.07, 0.05, 0.1], 20),
+            };
+            scene.add(s, t).unwrap();
+        }
+        RobotChecker::new(Arc::new(model), Arc::new(RwLock::new(scene)), 0.01, true)
+            .unwrap()
+            .with_margin(margin)
+            .unwrap()
+    }
+
+    /// The pair-by-pair segment check answers exactly as checking every state of the grid
+    /// `k / N`, k = 1..=N, one by one with `collides`, on random segments of a spatial arm of
+    /// hulls among many small hulls, spheres and boxes (self-collision on, with and without a
+    /// margin), and evaluates at most the grid's states and the start.
+    #[test]
+    fn pair_by_pair_segments_equal_checking_every_grid_state() {
+        let mut rng = Rng::new(11);
+        for margin in [0.0, 0.03] {
+            let c = arm(&mut rng, 30, margin);
+            let scene = c.read_scene().clone();
+            let (mut free, mut blocked, mut saved) = (0, 0, 0usize);
+            for _ in 0..600 {
+                let a: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
+                if c.collides(&scene, &a) {
+                    continue;
+                }
+                let b: Vec<f64> = a.iter().map(|x| x + rng.range(-1.0, 1.0)).collect();
+                let n = c.steps(&a, &b);
+                let mut q = vec![0.0; 4];
+                let want = (1..=n).all(|k| {
+                    lerp(&a, &b, k as f64 / n as f64, &mut q);
+                    !c.collides(&scene, &q)
+                });
+                let mut states = 0;
+                assert_eq!(c.check_motion(&a, &b, &mut states), want, "{a:?} -> {b:?}");
+                assert!(states <= n + 1, "{states} states of a grid of {n}");
+                if want {
+                    free += 1;
+                    saved += n + 1 - states;
+                } else {
+                    blocked += 1;
+                }
+            }
+            assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
+            assert!(saved > 0);
+        }
+    }
+
+    /// Hill climbing on a hull's vertex graph finds the exhaustive support's value.
+    #[test]
+    fn hill_climbing_supports_equal_the_exhaustive_ones() {
+        let mut rng = Rng::new(5);
+        for _ in 0..20 {
+            let s = blob(&mut rng, [0.1, -0.2, 0.3], [0.3, 0.1, 0.5], 80);
+            let climb = s.climber().unwrap();
+            let g = s.geometry().as_support_map().unwrap();
+            for _ in 0..200 {
+                let d = DVec3::new(
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                );
+                let (a, b) = (climb.local_support_point(d), g.local_support_point(d));
+                assert!((a.dot(d) - b.dot(d)).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// The oriented boxes' gap is below the distance between the shapes (parry's), for random
+    /// boxes and hulls, and equals it for boxes apart along a face normal.
+    #[test]
+    fn box_gaps_bound_the_distance() {
+        let mut rng = Rng::new(9);
+        let mut close = 0;
+        for k in 0..400 {
+            let a = if k % 2 == 0 {
+                Shape::cuboid([0.3, 0.2, 0.5]).unwrap()
+            } else {
+                blob(&mut rng, [0.0; 3], [0.2, 0.3, 0.1], 30)
+            };
+            let b = blob(&mut rng, [0.1, 0.0, 0.0], [0.1, 0.2, 0.3], 30);
+            let (pa, pb) = (
+                pose::from_matrix(&pose(&mut rng, 1.0)),
+                pose::from_matrix(&pose(&mut rng, 1.0)),
+            );
+            let d = parry3d_f64::query::distance(&pa, a.geometry(), &pb, b.geometry())
+                .unwrap()
+                .distance;
+            let g = a.box_box_gap(&pa, &b, &pb);
+            assert!(g <= d + 1e-9, "{g} > {d}");
+            close += usize::from(g > 0.5 * d && d > 0.0);
+        }
+        assert!(close > 50, "{close}");
+        let a = Shape::cuboid([0.2, 0.2, 0.2]).unwrap();
+        let mut t = Matrix4::identity();
+        t[(0, 3)] = 0.7;
+        let g = a.box_box_gap(&Pose::IDENTITY, &a, &pose::from_matrix(&t));
+        assert!((g - 0.5).abs() < 1e-9, "{g}");
+    }
+}
