@@ -504,7 +504,7 @@ class OpenChain(_core.OpenChain):
         if method == "closed_form" and position_only:
             raise InvalidInputError("position_only: method='closed_form' solves full poses")
         if method == "closed_form" or (
-            method == "auto" and not position_only and self._has_closed_form()
+            method == "auto" and not position_only and self.ik_closed_form is not None
         ):
             return self._ik_closed_form(
                 T_target,
@@ -553,10 +553,3 @@ class OpenChain(_core.OpenChain):
             seed=seed,
             timeout=timeout,
         )
-
-    def _has_closed_form(self) -> bool:
-        """Whether :attr:`ik_closed_form` is set, detected once per chain (chains are immutable)."""
-        has = self.__dict__.get("_closed_form")
-        if has is None:
-            has = self.__dict__["_closed_form"] = self.ik_closed_form is not None
-        return bool(has)

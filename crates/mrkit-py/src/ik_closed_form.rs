@@ -2,11 +2,12 @@
 //! `OpenChain.ik_closed_form`, `OpenChain.ik_redundant_joint` and `_ik_closed_form`, the
 //! closed-form path of `OpenChain.ik`. The solvers live in `mrkit::kinematics::ik_closed_form`.
 
+use std::borrow::Cow;
+
 use mrkit::kinematics::ik;
 use mrkit::kinematics::ik_closed_form::{
     ClosedFormIk, IkMethod, IkSolutions, ik_all_into, ik_select,
 };
-
 use nalgebra::Matrix4;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -22,12 +23,12 @@ use crate::kinematics::ik_options;
 fn solver_for(
     chain: &PyOpenChain,
     joint: Option<usize>,
-) -> std::result::Result<ClosedFormIk, String> {
-    let found = chain.closed_form();
-    match (joint, found) {
-        (None, r) => r.clone(),
-        (Some(j), Ok(s)) if s.redundant_joint() == Some(j) => Ok(s.clone()),
-        (Some(j), _) => ClosedFormIk::detect_with(&chain.inner, Some(j)),
+) -> std::result::Result<Cow<'_, ClosedFormIk>, String> {
+    match (joint, chain.closed_form()) {
+        (None, Ok(s)) => Ok(Cow::Borrowed(s)),
+        (None, Err(m)) => Err(m.clone()),
+        (Some(j), Ok(s)) if s.redundant_joint() == Some(j) => Ok(Cow::Borrowed(s)),
+        (Some(j), _) => ClosedFormIk::detect_with(&chain.inner, Some(j)).map(Cow::Owned),
     }
 }
 
