@@ -292,9 +292,13 @@ fn solutions(
     let s6 = solver.solver6(q)?;
     let mut cands = Candidates::new();
     s6.candidates(t, &mut cands);
-    let errors = s6.reach_errors(&cands, t);
+    let errors = s6.reach_errors(&cands, t, tol);
     let n = chain.dof();
     out.n = n;
+    let mut limits = [(0.0, 0.0); 7];
+    for (i, l) in limits[..n].iter_mut().enumerate() {
+        *l = bounds(chain, i, respect_limits);
+    }
     'cand: for (c, &error) in cands.as_slice().iter().zip(&errors) {
         let mut th = [0.0; 7];
         let mut k = c.iter().map(|a| a.theta);
@@ -318,8 +322,10 @@ fn solutions(
         // 2π shifts leave the pose unchanged (revolute joints of pitch 0): FK again only when
         // a joint was clamped onto a limit.
         let mut clamped = false;
-        for (i, x) in th.iter_mut().enumerate() {
-            let (lo, hi) = bounds(chain, i, respect_limits);
+        for (x, &(lo, hi)) in th.iter_mut().zip(&limits) {
+            if *x > -PI && *x <= PI && *x >= lo && *x <= hi {
+                continue;
+            }
             match wrap_into(*x, lo, hi) {
                 Some((v, c)) => {
                     *x = v;

@@ -4,6 +4,7 @@
 //! [`super::ik_closed_form_parallel`] (three parallel axes, the UR family).
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 
+use super::ik_closed_form_parallel::Parallel;
 use super::ik_closed_form_wrist::Shoulder;
 use super::subproblems::{Angle, Axis, sp1, sp3, sp4};
 use crate::lie::se3;
@@ -19,17 +20,17 @@ pub(super) enum Kind {
         w: Vector3<f64>,
         shoulder: Shoulder,
     },
-    /// Axes 2, 3, 4 parallel; `c`: where axes 5 and 6 meet.
-    ThreeParallel {
-        c: Vector3<f64>,
-    },
+    /// Axes 2, 3, 4 parallel (axes 5 and 6 meeting), with the solution's constants.
+    ThreeParallel(Parallel),
 }
 
 /// Up to 8 candidate solutions of a 6R solver (each angle with its cosine and sine), without
-/// allocation.
+/// allocation, each with an upper bound on its forward-kinematics error when the solver
+/// certifies one (`INFINITY` when not).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Candidates {
     items: [[Angle; 6]; 8],
+    bounds: [f64; 8],
     len: usize,
 }
 
@@ -37,15 +38,22 @@ impl Candidates {
     pub(super) fn new() -> Self {
         Candidates {
             items: [[Angle::of(0.0); 6]; 8],
+            bounds: [f64::INFINITY; 8],
             len: 0,
         }
     }
 
     /// Add a candidate (the solvers find at most 2 × 2 × 2 = 8).
     pub(super) fn push(&mut self, a: [Angle; 6]) {
+        self.push_bounded(a, f64::INFINITY);
+    }
+
+    /// Add a candidate whose largest entry of `|FK(θ) − T|` is at most `bound`.
+    pub(super) fn push_bounded(&mut self, a: [Angle; 6], bound: f64) {
         debug_assert!(self.len < 8, "at most 8 closed-form candidates");
         if self.len < 8 {
             self.items[self.len] = a;
+            self.bounds[self.len] = bound;
             self.len += 1;
         }
     }
@@ -61,7 +69,7 @@ pub(super) struct Solver6 {
     pub(super) kind: Kind,
     pub(super) axes: [Axis; 6],
     pub(super) m_inv: Matrix4<f64>,
-    home: Matrix4<f64>,
+    pub(super) home: Matrix4<f64>,
 }
 
 pub(super) fn parallel(a: &Axis, b: &Axis) -> bool {
@@ -155,20 +163,29 @@ impl Solver6 {
     /// The candidate solutions (unchecked) for the target `t`, into `out` (emptied first).
     pub(super) fn candidates(&self, t: &Matrix4<f64>, out: &mut Candidates) {
         out.len = 0;
-        let g0 = t * self.m_inv;
-        match self.kind {
-            Kind::SphericalWrist { w, shoulder } => self.solve_wrist(&g0, &w, shoulder, out),
-            Kind::ThreeParallel { c } => self.solve_parallel(&g0, &c, out),
+        match &self.kind {
+            Kind::SphericalWrist { w, shoulder } => {
+                self.solve_wrist(&(t * self.m_inv), w, *shoulder, out)
+            }
+            Kind::ThreeParallel(k) => {
+                // g0 = T M⁻¹ as a rotation–position pair.
+                let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
+                let (rm, pm) = (
+                    self.m_inv.fixed_view::<3, 3>(0, 0),
+                    self.m_inv.fixed_view::<3, 1>(0, 3),
+                );
+                self.solve_parallel((&(rt * rm), &(rt * pm + pt)), k, out)
+            }
         }
     }
 
-    /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, with
-    /// `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) composed as rotation–position pairs from the angles'
-    /// cosines and sines: `e_i = (R_i, r_i − R_i r_i)` for the axis through `r_i`. Consecutive
-    /// candidates with the same θ1 (cosine and sine) reuse the factor `e1`, those with the same
-    /// θ5, θ6 the factor `e5 e6 M` (the three-parallel-axes solver lists its candidates so).
-    pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>) -> [f64; 8] {
-        let mut err = [f64::INFINITY; 8];
+    /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, or the
+    /// solver's bound on it when that is at most `tol`. `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) is composed as
+    /// rotation–position pairs from the angles' cosines and sines: `e_i = (R_i, r_i − R_i r_i)`
+    /// for the axis through `r_i`. Consecutive candidates with the same θ1 (cosine and sine)
+    /// reuse the factor `e1`, those with the same θ5, θ6 the factor `e5 e6 M`.
+    pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>, tol: f64) -> [f64; 8] {
+        let mut err = cands.bounds;
         let m = &self.home;
         let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
         // A factor (R, p) remembered with the cosines and sines it was built from.
@@ -177,6 +194,9 @@ impl Solver6 {
         let mut head: Factor<[f64; 2]> = None;
         let mut tail: Factor<[[f64; 2]; 2]> = None;
         for (e, a) in err.iter_mut().zip(cands.as_slice()) {
+            if *e <= tol {
+                continue;
+            }
             let (mut r, mut p) = match head {
                 Some((k, r, p)) if k == key(&a[0]) => (r, p),
                 _ => {

@@ -158,17 +158,7 @@ pub fn sp1_angle(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Angle {
 
 /// [`sp3`] with the angles' cosines and sines.
 pub fn sp3_angles(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, delta: f64, tol: f64) -> Angles {
-    let u = perp(&axis.w, &(p - axis.r));
-    let v = perp(&axis.w, &(q - axis.r));
-    let dp = axis.w.dot(&(p - q));
-    let d2 = delta * delta - dp * dp;
-    let (nu, nv) = (u.norm(), v.norm());
-    if nu < tol || nv < tol {
-        return Angles::NONE;
-    }
-    let theta0 = Angle::atan2(axis.w.dot(&u.cross(&v)), u.dot(&v));
-    let c = (nu * nu + nv * nv - d2) / (2.0 * nu * nv);
-    arc_pair(theta0, c, tol)
+    Subproblem3::new(axis, p, q, tol).angles(delta, tol)
 }
 
 /// [`sp4`] with the angles' cosines and sines.
@@ -179,15 +169,81 @@ pub fn sp4_angles(
     d: f64,
     tol: f64,
 ) -> Angles {
-    let pp = perp(w, p);
-    let a = h.dot(&pp);
-    let b = h.dot(&w.cross(&pp));
-    let rho = (a * a + b * b).sqrt();
-    if rho < tol {
-        return Angles::NONE;
+    Subproblem4::new(w, h, p, tol).angles(d, tol)
+}
+
+/// Subproblem 3 ([`sp3`]) for a given axis and points, prepared for any distance `δ`: the parts
+/// of the formula that do not depend on `δ` (`θ0`, `|u′|`, `|v′|`, `ωᵀ(p − q)`), computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct Subproblem3 {
+    theta0: Angle,
+    nu: f64,
+    nv: f64,
+    dp: f64,
+    /// Whether `p` or `q` lies on the axis (then no angle is returned).
+    degenerate: bool,
+}
+
+impl Subproblem3 {
+    /// Prepare subproblem 3 about `axis` for the points `p`, `q`.
+    pub fn new(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>, tol: f64) -> Self {
+        let u = perp(&axis.w, &(p - axis.r));
+        let v = perp(&axis.w, &(q - axis.r));
+        let (nu, nv) = (u.norm(), v.norm());
+        Subproblem3 {
+            theta0: Angle::atan2(axis.w.dot(&u.cross(&v)), u.dot(&v)),
+            nu,
+            nv,
+            dp: axis.w.dot(&(p - q)),
+            degenerate: nu < tol || nv < tol,
+        }
     }
-    let c = (d - w.dot(p) * h.dot(w)) / rho;
-    arc_pair(Angle::atan2(b, a), c, tol)
+
+    /// Every angle that puts the rotated `p` at distance `delta` from `q`.
+    pub fn angles(&self, delta: f64, tol: f64) -> Angles {
+        if self.degenerate {
+            return Angles::NONE;
+        }
+        let d2 = delta * delta - self.dp * self.dp;
+        let (nu, nv) = (self.nu, self.nv);
+        let c = (nu * nu + nv * nv - d2) / (2.0 * nu * nv);
+        arc_pair(self.theta0, c, tol)
+    }
+}
+
+/// Subproblem 4 ([`sp4`]) for given `ω`, `h`, `p`, prepared for any `d`: `φ = atan2(B, A)`,
+/// `ρ` and `(ωᵀp)(hᵀω)`, computed once.
+#[derive(Clone, Copy, Debug)]
+pub struct Subproblem4 {
+    phi: Angle,
+    rho: f64,
+    offset: f64,
+    /// Whether `hᵀ exp([ω]θ) p` does not depend on θ (ρ = 0; then no angle is returned).
+    degenerate: bool,
+}
+
+impl Subproblem4 {
+    /// Prepare subproblem 4 for the rotation axis `w`, the plane normal `h` and the point `p`.
+    pub fn new(w: &Vector3<f64>, h: &Vector3<f64>, p: &Vector3<f64>, tol: f64) -> Self {
+        let pp = perp(w, p);
+        let a = h.dot(&pp);
+        let b = h.dot(&w.cross(&pp));
+        let rho = (a * a + b * b).sqrt();
+        Subproblem4 {
+            phi: Angle::atan2(b, a),
+            rho,
+            offset: w.dot(p) * h.dot(w),
+            degenerate: rho < tol,
+        }
+    }
+
+    /// Every angle with `hᵀ exp([ω]θ) p = d`.
+    pub fn angles(&self, d: f64, tol: f64) -> Angles {
+        if self.degenerate {
+            return Angles::NONE;
+        }
+        arc_pair(self.phi, (d - self.offset) / self.rho, tol)
+    }
 }
 
 /// Subproblem 1, rotation about one axis: the `θ` with `exp([ω]θ)(p − r) = q − r`,
