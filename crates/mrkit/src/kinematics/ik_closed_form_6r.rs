@@ -25,12 +25,12 @@ pub(super) enum Kind {
 }
 
 /// Up to 8 candidate solutions of a 6R solver (each angle with its cosine and sine), without
-/// allocation, each with an upper bound on its forward-kinematics error when the solver
-/// certifies one (`INFINITY` when not).
+/// allocation, each with upper bounds on the rotation and position parts of its
+/// forward-kinematics error when the solver certifies them (`INFINITY` when not).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Candidates {
     items: [[Angle; 6]; 8],
-    bounds: [f64; 8],
+    bounds: [[f64; 2]; 8],
     len: usize,
 }
 
@@ -38,18 +38,19 @@ impl Candidates {
     pub(super) fn new() -> Self {
         Candidates {
             items: [[Angle::of(0.0); 6]; 8],
-            bounds: [f64::INFINITY; 8],
+            bounds: [[f64::INFINITY; 2]; 8],
             len: 0,
         }
     }
 
     /// Add a candidate (the solvers find at most 2 × 2 × 2 = 8).
     pub(super) fn push(&mut self, a: [Angle; 6]) {
-        self.push_bounded(a, f64::INFINITY);
+        self.push_bounded(a, [f64::INFINITY; 2]);
     }
 
-    /// Add a candidate whose largest entry of `|FK(θ) − T|` is at most `bound`.
-    pub(super) fn push_bounded(&mut self, a: [Angle; 6], bound: f64) {
+    /// Add a candidate whose entries of `|FK(θ) − T|` are at most `bound[0]` in the rotation
+    /// part and `bound[1]` in the position part.
+    pub(super) fn push_bounded(&mut self, a: [Angle; 6], bound: [f64; 2]) {
         debug_assert!(self.len < 8, "at most 8 closed-form candidates");
         if self.len < 8 {
             self.items[self.len] = a;
@@ -60,6 +61,12 @@ impl Candidates {
 
     pub(super) fn as_slice(&self) -> &[[Angle; 6]] {
         &self.items[..self.len]
+    }
+
+    /// The solver's bounds on the candidates' forward-kinematics errors.
+    #[cfg(test)]
+    pub(super) fn bounds(&self) -> &[[f64; 2]] {
+        &self.bounds[..self.len]
     }
 }
 
@@ -185,7 +192,7 @@ impl Solver6 {
     /// for the axis through `r_i`. Consecutive candidates with the same θ1 (cosine and sine)
     /// reuse the factor `e1`, those with the same θ5, θ6 the factor `e5 e6 M`.
     pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>, tol: f64) -> [f64; 8] {
-        let mut err = cands.bounds;
+        let mut err = cands.bounds.map(|[r, p]| r.max(p));
         let m = &self.home;
         let (rt, pt) = (t.fixed_view::<3, 3>(0, 0), t.fixed_view::<3, 1>(0, 3));
         // A factor (R, p) remembered with the cosines and sines it was built from.

@@ -44,8 +44,8 @@ struct MiddleCheck {
 }
 
 impl MiddleCheck {
-    /// The largest of `‖ΔR‖_F` and `|ΔR p_B + Δp|` (type documentation) for `θ2`, `θ4` and the
-    /// rotation `r3` of θ3, with `x3 = e3 r4`; `basis = [ω4, n, k]`.
+    /// `[‖ΔR‖_F, |ΔR p_B + Δp|]` (type documentation) for `θ2`, `θ4` and the rotation `r3` of
+    /// θ3, with `x3 = e3 r4`; `basis = [ω4, n, k]`.
     fn error(
         &self,
         a: &[Axis; 6],
@@ -54,7 +54,7 @@ impl MiddleCheck {
         t4: Angle,
         r3: &Matrix3<f64>,
         x3: &Vector3<f64>,
-    ) -> f64 {
+    ) -> [f64; 2] {
         let r2 = a[1].rotation(t2);
         let d = r2 * (x3 - a[1].r) + a[1].r - self.g_r4;
         let [w4, n, k] = basis;
@@ -66,7 +66,7 @@ impl MiddleCheck {
         let [la, lb, lc] = self.lever;
         let pos = d + dw * la + dn * lb + dk * lc;
         let rot2 = dw.norm_squared() + dn.norm_squared() + dk.norm_squared();
-        rot2.max(pos.norm_squared()).sqrt()
+        [rot2.sqrt(), pos.norm()]
     }
 }
 
@@ -179,6 +179,75 @@ impl Solver6 {
                     out.push_bounded([t1, t2, t3, t4, t5, t6], bound);
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix4, Rotation3, Vector3};
+
+    use super::super::fk::fk_space_unchecked;
+    use super::super::ik_closed_form_6r::{Candidates, Solver6};
+    use crate::model::{JointType, OpenChain};
+
+    /// The book's UR5 (example 4.5) with axis 3 tilted by `tilt` rad about x, still three
+    /// parallel axes to the detection's tolerance when `tilt < 1e-9`.
+    fn ur5(tilt: f64) -> OpenChain {
+        let (w1, w2, l1, l2, h1, h2) = (0.109, 0.082, 0.425, 0.392, 0.089, 0.095);
+        let y = Vector3::y();
+        let y3 = Rotation3::from_axis_angle(&Vector3::x_axis(), tilt) * y;
+        let axes = [
+            (Vector3::z(), Vector3::zeros()),
+            (y, Vector3::new(0.0, 0.0, h1)),
+            (y3, Vector3::new(l1, 0.0, h1)),
+            (y, Vector3::new(l1 + l2, 0.0, h1)),
+            (-Vector3::z(), Vector3::new(l1 + l2, w1, 0.0)),
+            (y, Vector3::new(l1 + l2, 0.0, h1 - h2)),
+        ];
+        let joints: Vec<_> = axes.iter().map(|(w, q)| (JointType::Revolute, *w, *q)).collect();
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&Vector3::new(l1 + l2, w1 + w2, h1 - h2));
+        OpenChain::from_axes(m, &joints).unwrap()
+    }
+
+    /// The largest entries of the rotation and position parts of `|FK(θ) − T|`.
+    fn fk_errors(c: &OpenChain, theta: &[f64], t: &Matrix4<f64>) -> [f64; 2] {
+        let d = fk_space_unchecked(c, theta) - t;
+        [d.fixed_view::<3, 3>(0, 0).amax(), d.fixed_view::<3, 1>(0, 3).amax()]
+    }
+
+    /// Each part of the middle-factor check lies between the largest entry of that part of the
+    /// FK error and three times it (a Frobenius norm of a 3×3 matrix, the length of a
+    /// 3-vector), to rounding (1e-14, FK's own rounding with `sin`/`cos` of the angles): on
+    /// exact axes and on axes 3e-10 and 9e-10 rad off parallel, whose candidates miss T by
+    /// about 1e-10.
+    #[test]
+    fn middle_check_brackets_the_fk_error() {
+        for tilt in [0.0, 3e-10, 9e-10] {
+            let c = ur5(tilt);
+            let s = Solver6::detect(c.screws_space(), c.home()).unwrap();
+            assert_eq!(s.describe(), "three parallel axes");
+            let mut cands = Candidates::new();
+            let mut largest = [0.0f64; 2];
+            for k in 0..200 {
+                let th: Vec<f64> =
+                    (0..6).map(|i| ((k * 6 + i) as f64 * 0.7548).sin() * 3.0).collect();
+                let t = fk_space_unchecked(&c, &th);
+                s.candidates(&t, &mut cands);
+                assert!(!cands.as_slice().is_empty());
+                for (a, bound) in cands.as_slice().iter().zip(cands.bounds()) {
+                    let theta: Vec<f64> = a.iter().map(|x| x.theta).collect();
+                    let e = fk_errors(&c, &theta, &t);
+                    for i in 0..2 {
+                        largest[i] = largest[i].max(e[i]);
+                        let ok = bound[i] >= e[i] - 1e-14 && bound[i] <= 3.0 * e[i] + 1e-14;
+                        assert!(ok, "{tilt} {k} part {i}: {bound:?} {e:?}");
+                    }
+                }
+            }
+            // The tilted axes make errors of both parts the check must see.
+            assert!(tilt == 0.0 || largest.iter().all(|&e| e > 1e-11), "{tilt} {largest:?}");
         }
     }
 }
