@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::ik_closed_form_6r::{
     Candidates, GEOMETRY_TOL, Kind, Solver6, line_distance, meet, parallel,
 };
-use super::subproblems::{Angle, Axis, Subproblem3, Subproblem4, sp1_angle};
+use super::subproblems::{Angle, Axis, Subproblem1, Subproblem3, Subproblem4};
 
 /// A unit vector perpendicular to the unit vector `w`.
 fn any_perp(w: &Vector3<f64>) -> Vector3<f64> {
@@ -144,25 +144,26 @@ impl Solver6 {
             let pa = r1.transpose() * (p - a[0].r) + a[0].r;
             // ω2ᵀ R1ᵀ R ω6 = ω2ᵀ R5 ω6: θ5 by subproblem 4.
             let rw6 = ra * a[5].w;
-            let raw2 = ra.transpose() * w2;
+            // R6 (Rᵀ R1 ω2) = R5ᵀ ω2: θ6 by subproblem 1 (directions), prepared on Rᵀ R1 ω2.
+            let theta6 = Subproblem1::from_point(&axis6, &(ra.transpose() * w2));
             for &t5 in k.theta5.angles(w2.dot(&rw6), tol).as_slice() {
-                // R6 (Rᵀ R1 ω2) = R5ᵀ ω2: θ6 by subproblem 1 (directions).
                 let (r5, p5) = a[4].motion(t5);
-                let t6 = sp1_angle(&axis6, &raw2, &(r5.transpose() * w2));
+                let t6 = theta6.angle(&(r5.transpose() * w2));
                 let (r6, p6) = a[5].motion(t6);
-                // e5 e6 = (R5 R6, R5 p6 + p5); g = e1⁻¹ g0 (e5 e6)⁻¹ = e2 e3 e4.
+                // e5 e6 = (R5 R6, R5 p6 + p5); g = e1⁻¹ g0 (e5 e6)⁻¹ = e2 e3 e4
+                // = (R_g, p_a − R_g p56).
                 let r56 = r5 * r6;
                 let p56 = r5 * p6 + p5;
                 let rg = ra * r56.transpose();
-                let pg = pa - rg * p56;
                 // e2 e3 e4 is the rotation about ω2 by φ = θ2 + σ3 θ3 + σ4 θ4, σi = ω2ᵀωi = ±1
                 // (subproblem 1 on n ⟂ ω2).
                 let g_basis = basis.map(|b| rg * b);
                 let (n, gn) = (&basis[1], &g_basis[1]);
                 let phi = Angle::atan2(w2.dot(&n.cross(gn)), n.dot(gn));
                 // e2 e3 c4 = g c4 =: q, a planar 2R problem: |e3 c4 − a2| = |q − a2| gives θ3
-                // (subproblem 3), then θ2 by subproblem 1 and θ4 = σ4 (φ − θ2 − σ3 θ3).
-                let q = rg * c4 + pg;
+                // (subproblem 3), then θ2 by subproblem 1 (prepared on q) and
+                // θ4 = σ4 (φ − θ2 − σ3 θ3).
+                let q = rg * (c4 - p56) + pa;
                 // p_B − r4 with p_B the position of e5 e6 M, for the check.
                 let lever = r56 * pm + p56 - c4;
                 let check = MiddleCheck {
@@ -170,10 +171,11 @@ impl Solver6 {
                     g_basis,
                     lever: basis.map(|b| b.dot(&lever)),
                 };
+                let theta2 = Subproblem1::to_point(&a[1], &q);
                 for &t3 in k.theta3.angles((q - a2).norm(), tol).as_slice() {
                     let r3 = a[2].rotation(t3);
                     let x3 = r3 * (c4 - a[2].r) + a[2].r;
-                    let t2 = sp1_angle(&a[1], &x3, &q);
+                    let t2 = theta2.angle(&x3);
                     let t4 = phi.minus(t2).minus(t3.signed(k.s3)).signed(k.s4);
                     let bound = check.error(a, basis, t2, t4, &r3, &x3);
                     out.push_bounded([t1, t2, t3, t4, t5, t6], bound);

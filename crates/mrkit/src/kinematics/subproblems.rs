@@ -151,9 +151,47 @@ impl Axis {
 
 /// [`sp1`] with the angle's cosine and sine (no `sin`/`cos` call).
 pub fn sp1_angle(axis: &Axis, p: &Vector3<f64>, q: &Vector3<f64>) -> Angle {
-    let u = perp(&axis.w, &(p - axis.r));
-    let v = perp(&axis.w, &(q - axis.r));
-    Angle::atan2(axis.w.dot(&u.cross(&v)), u.dot(&v))
+    Subproblem1::from_point(axis, p).angle(q)
+}
+
+/// Subproblem 1 ([`sp1`]) with one of its points given, prepared for any other: with `u′` the
+/// component of `p − r` perpendicular to `ω` and `d = q − r`, `ωᵀ(u′ × d) = dᵀ(ω × u′)` and
+/// `u′ᵀd` are the `atan2` arguments (the parts of `d` along `ω` drop out), and likewise with
+/// `v′` from `q` for a given end point: `ωᵀ(d × v′) = dᵀ(v′ × ω)`, `d = p − r`.
+#[derive(Clone, Copy, Debug)]
+pub struct Subproblem1 {
+    r: Vector3<f64>,
+    /// The directions whose dot products with `d` are the cosine and sine arguments.
+    x: Vector3<f64>,
+    y: Vector3<f64>,
+}
+
+impl Subproblem1 {
+    /// Prepared on the start point `p`: [`Subproblem1::angle`]`(q)` rotates `p` to `q`.
+    pub fn from_point(axis: &Axis, p: &Vector3<f64>) -> Self {
+        let u = perp(&axis.w, &(p - axis.r));
+        Subproblem1 {
+            r: axis.r,
+            x: u,
+            y: axis.w.cross(&u),
+        }
+    }
+
+    /// Prepared on the end point `q`: [`Subproblem1::angle`]`(p)` rotates `p` to `q`.
+    pub fn to_point(axis: &Axis, q: &Vector3<f64>) -> Self {
+        let v = perp(&axis.w, &(q - axis.r));
+        Subproblem1 {
+            r: axis.r,
+            x: v,
+            y: v.cross(&axis.w),
+        }
+    }
+
+    /// The angle for the other point.
+    pub fn angle(&self, other: &Vector3<f64>) -> Angle {
+        let d = other - self.r;
+        Angle::atan2(self.y.dot(&d), self.x.dot(&d))
+    }
 }
 
 /// [`sp3`] with the angles' cosines and sines.
