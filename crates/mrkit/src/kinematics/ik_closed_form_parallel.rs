@@ -46,6 +46,7 @@ struct MiddleCheck {
 impl MiddleCheck {
     /// `[‖ΔR‖_F, |ΔR p_B + Δp|]` (type documentation) for `θ2`, `θ4` and the rotation `r3` of
     /// θ3, with `x3 = e3 r4`; `basis = [ω4, n, k]`.
+    #[inline(always)]
     fn error(
         &self,
         a: &[Axis; 6],
