@@ -300,15 +300,13 @@ fn solutions(
         *l = bounds(chain, i, respect_limits);
     }
     'cand: for (c, &error) in cands.as_slice().iter().zip(&errors) {
+        // The six angles, with the fixed joint's value inserted for a 7R chain.
         let mut th = [0.0; 7];
-        let mut k = c.iter().map(|a| a.theta);
-        for (i, x) in th[..n].iter_mut().enumerate() {
-            *x = if Some(i) == fixed {
-                q
-            } else {
-                k.next().unwrap_or(f64::NAN)
-            };
+        let j = fixed.unwrap_or(6);
+        for (i, a) in c.iter().enumerate() {
+            th[i + usize::from(i >= j)] = a.theta;
         }
+        th[j] = q;
         let th = &mut th[..n];
         if th.iter().any(|x| !x.is_finite()) {
             continue;
