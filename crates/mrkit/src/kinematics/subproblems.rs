@@ -59,7 +59,7 @@ impl Angle {
             return Angle::of(0.0);
         }
         Angle {
-            theta: y.atan2(x),
+            theta: atan2_by_atan(y, x),
             cos: x / rho,
             sin: y / rho,
         }
@@ -99,6 +99,26 @@ impl Angle {
     /// `θ − φ` (angle-sum identities).
     pub fn minus(self, b: Angle) -> Self {
         self.add(b, -1.0)
+    }
+}
+
+/// `atan2(y, x)` in [−π, π] for finite `(x, y) ≠ 0` from one `atan` of a ratio at most 1 in
+/// magnitude: `atan(y/x)`, shifted by ±π (the sign of `y`, as `atan2`) when `x < 0`, for
+/// `|y| ≤ |x|`, and `±π/2 − atan(x/y)` otherwise. Within 2 ulp of π of [`f64::atan2`] (the ratio's
+/// rounding, `atan`'s and the shift's) at about half its cost.
+fn atan2_by_atan(y: f64, x: f64) -> f64 {
+    use std::f64::consts::FRAC_PI_2;
+    if x.abs() >= y.abs() {
+        let a = (y / x).atan();
+        if x >= 0.0 {
+            a
+        } else if y.is_sign_negative() {
+            a - PI
+        } else {
+            a + PI
+        }
+    } else {
+        FRAC_PI_2.copysign(y) - (x / y).atan()
     }
 }
 
@@ -375,3 +395,51 @@ fn arc_pair(theta0: Angle, c: f64, tol: f64) -> Angles {
         len: 2,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::atan2_by_atan;
+
+    /// Against `f64::atan2` on the axes, the diagonals, signed zeros and 10⁶ pseudo-random
+    /// pairs over twelve decades of ratio: within 2 ulp of π, and the same branch (sign).
+    #[test]
+    fn atan2_by_atan_matches_atan2() {
+        // ulp(π) = 2ε.
+        let tol = 2.0 * (2.0 * f64::EPSILON);
+        let mut pairs = vec![
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (1.0, -0.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (-1.0, 1.0),
+            (1e-300, -1.0),
+            (-1e-300, -1.0),
+            (1.0, 1e-300),
+            (3.0, -4.0),
+        ];
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..1_000_000 {
+            let mag = 10f64.powf(12.0 * next() - 6.0);
+            let (a, b) = (next() * 2.0 - 1.0, next() * 2.0 - 1.0);
+            pairs.push((a * mag, b));
+        }
+        for (y, x) in pairs {
+            let (want, got) = (y.atan2(x), atan2_by_atan(y, x));
+            assert!((want - got).abs() <= tol, "atan2({y}, {x}): {want} vs {got}");
+            assert_eq!(want.is_sign_negative(), got.is_sign_negative(), "atan2({y}, {x})");
+        }
+    }
+}
+
