@@ -214,9 +214,17 @@ fn wrap_into(theta: f64, lower: f64, upper: f64) -> Option<(f64, bool)> {
         })
 }
 
-/// Difference of two angles modulo 2π, in [0, π].
+/// Difference of two angles modulo 2π, in [0, π] (`|d − 2π|` without a remainder for the
+/// differences `d` up to 3π that angles within (−π, π] or limits of ±2π give).
 fn angle_diff(x: f64, y: f64) -> f64 {
-    let d = (x - y).rem_euclid(TAU);
+    let d = (x - y).abs();
+    if d <= PI {
+        return d;
+    }
+    if d <= 3.0 * PI {
+        return (d - TAU).abs();
+    }
+    let d = d.rem_euclid(TAU);
     d.min(TAU - d).min(PI)
 }
 
@@ -541,4 +549,24 @@ pub fn ik_select(
         return Ok((r, true));
     }
     Ok((super::ik::ik(chain, t, Some(&theta), opts, ws)?, true))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::{PI, TAU};
+
+    use super::angle_diff;
+
+    /// Against the remainder formula on differences from 0 to 10π, both signs.
+    #[test]
+    fn angle_diff_is_the_difference_modulo_2pi() {
+        for k in 0..=20_000 {
+            let (x, y) = (k as f64 * 1e-3 * PI - 3.0, -3.0 + (k % 7) as f64 * 1e-9);
+            let r = (x - y).rem_euclid(TAU);
+            let want = r.min(TAU - r).min(PI);
+            for (a, b) in [(x, y), (y, x)] {
+                assert!((angle_diff(a, b) - want).abs() < 1e-12, "{a} {b}");
+            }
+        }
+    }
 }
