@@ -10,7 +10,9 @@
 //!   ([`super::ik_closed_form_redundant`]): the iiwa of practice exercise 4.1, the WAM.
 //!
 //! Every candidate is checked by forward kinematics (composed from the angles' cosines and
-//! sines as rotation–position pairs, `Solver6::reach_errors`), polished by Newton steps (the
+//! sines as rotation–position pairs, `Solver6::reach_errors`; the three-parallel-axes solver
+//! bounds the error itself through the middle factor `e2 e3 e4`, and the full product is
+//! composed only for a candidate whose bound exceeds the tolerance), polished by Newton steps (the
 //! fixed joint of a 7R arm held) when it misses T by more than [`REACH_TOL`], dropped if it
 //! still misses, wrapped into the joint limits (dropped when no 2π shift fits) and
 //! de-duplicated.

@@ -187,10 +187,11 @@ impl Solver6 {
     }
 
     /// The largest entry of `|FK(θ) − T|` over the top three rows for every candidate, or the
-    /// solver's bound on it when that is at most `tol`. `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) is composed as
-    /// rotation–position pairs from the angles' cosines and sines: `e_i = (R_i, r_i − R_i r_i)`
-    /// for the axis through `r_i`. Consecutive candidates with the same θ1 (cosine and sine)
-    /// reuse the factor `e1`, those with the same θ5, θ6 the factor `e5 e6 M`.
+    /// solver's bound on it when that is at most `tol`. `FK(θ) = e1 ⋯ e6 M` (eq. 4.14) is
+    /// composed as rotation–position pairs from the angles' cosines and sines:
+    /// `e_i = (R_i, r_i − R_i r_i)` for the axis through `r_i`. Consecutive candidates with the
+    /// same θ1 (cosine and sine) reuse the factor `e1`, those with the same θ5, θ6 the factor
+    /// `e5 e6 M`.
     pub(super) fn reach_errors(&self, cands: &Candidates, t: &Matrix4<f64>, tol: f64) -> [f64; 8] {
         let mut err = cands.bounds.map(|[r, p]| r.max(p));
         let m = &self.home;

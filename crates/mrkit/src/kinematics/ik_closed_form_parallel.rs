@@ -6,7 +6,9 @@
 //! (subproblem 1), then θ2, θ3 (planar 2R: subproblems 3 and 1) and θ4 = φ − θ2 − θ3, φ the
 //! angle of the rotation `e2 e3 e4` about `ω2`. Up to 2 × 2 × 2 = 8 solutions. Each angle
 //! carries its cosine and sine from the same formula ([`Angle`]): the solver and the
-//! forward-kinematics check of the candidates call no `sin`/`cos`.
+//! forward-kinematics check of the candidates ([`MiddleCheck`]) call no `sin`/`cos`. What
+//! depends on the axes alone (subproblems 3 and 4 for θ3 and θ5, the check's basis) is
+//! prepared once at detection ([`Parallel`]).
 use nalgebra::{Matrix3, Vector3};
 
 use super::ik_closed_form_6r::{
@@ -208,16 +210,23 @@ mod tests {
             (-Vector3::z(), Vector3::new(l1 + l2, w1, 0.0)),
             (y, Vector3::new(l1 + l2, 0.0, h1 - h2)),
         ];
-        let joints: Vec<_> = axes.iter().map(|(w, q)| (JointType::Revolute, *w, *q)).collect();
+        let joints: Vec<_> = axes
+            .iter()
+            .map(|(w, q)| (JointType::Revolute, *w, *q))
+            .collect();
         let mut m = Matrix4::identity();
-        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&Vector3::new(l1 + l2, w1 + w2, h1 - h2));
+        m.fixed_view_mut::<3, 1>(0, 3)
+            .copy_from(&Vector3::new(l1 + l2, w1 + w2, h1 - h2));
         OpenChain::from_axes(m, &joints).unwrap()
     }
 
     /// The largest entries of the rotation and position parts of `|FK(θ) − T|`.
     fn fk_errors(c: &OpenChain, theta: &[f64], t: &Matrix4<f64>) -> [f64; 2] {
         let d = fk_space_unchecked(c, theta) - t;
-        [d.fixed_view::<3, 3>(0, 0).amax(), d.fixed_view::<3, 1>(0, 3).amax()]
+        [
+            d.fixed_view::<3, 3>(0, 0).amax(),
+            d.fixed_view::<3, 1>(0, 3).amax(),
+        ]
     }
 
     /// Each part of the middle-factor check lies between the largest entry of that part of the
@@ -234,8 +243,9 @@ mod tests {
             let mut cands = Candidates::new();
             let mut largest = [0.0f64; 2];
             for k in 0..200 {
-                let th: Vec<f64> =
-                    (0..6).map(|i| ((k * 6 + i) as f64 * 0.7548).sin() * 3.0).collect();
+                let th: Vec<f64> = (0..6)
+                    .map(|i| ((k * 6 + i) as f64 * 0.7548).sin() * 3.0)
+                    .collect();
                 let t = fk_space_unchecked(&c, &th);
                 s.candidates(&t, &mut cands);
                 assert!(!cands.as_slice().is_empty());
@@ -250,7 +260,10 @@ mod tests {
                 }
             }
             // The tilted axes make errors of both parts the check must see.
-            assert!(tilt == 0.0 || largest.iter().all(|&e| e > 1e-11), "{tilt} {largest:?}");
+            assert!(
+                tilt == 0.0 || largest.iter().all(|&e| e > 1e-11),
+                "{tilt} {largest:?}"
+            );
         }
     }
 }

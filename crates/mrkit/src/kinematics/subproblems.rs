@@ -437,9 +437,15 @@ mod tests {
         }
         for (y, x) in pairs {
             let (want, got) = (y.atan2(x), atan2_by_atan(y, x));
-            assert!((want - got).abs() <= tol, "atan2({y}, {x}): {want} vs {got}");
-            assert_eq!(want.is_sign_negative(), got.is_sign_negative(), "atan2({y}, {x})");
+            assert!(
+                (want - got).abs() <= tol,
+                "atan2({y}, {x}): {want} vs {got}"
+            );
+            assert_eq!(
+                want.is_sign_negative(),
+                got.is_sign_negative(),
+                "atan2({y}, {x})"
+            );
         }
     }
 }
-
