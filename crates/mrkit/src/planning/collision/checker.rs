@@ -408,8 +408,10 @@ impl StateValidity for RobotChecker {
 }
 
 /// `D_kj` of [`RobotChecker::check_motion`] for the segment `a → b`, at `[k (n + 1) + j]`
-/// (bodies 0 ≤ j ≤ k ≤ n; 0 where j ≥ k).
-pub fn segment_rates(model: &RobotCollisionModel, a: &[f64], b: &[f64]) -> Vec<f64> {
+/// (bodies 0 ≤ j ≤ k ≤ n; 0 where j ≥ k): section 10.3's worst case, which the per-segment
+/// bound of `motion_bound.rs` never exceeds (its tests compare the two).
+#[cfg(test)]
+pub(super) fn segment_rates(model: &RobotCollisionModel, a: &[f64], b: &[f64]) -> Vec<f64> {
     let nb = model.dof() + 1;
     let mut out = vec![0.0; nb * nb];
     for (k, r) in model.body_radii().iter().enumerate() {

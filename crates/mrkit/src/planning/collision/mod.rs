@@ -12,6 +12,7 @@
 //! calls parry's narrow phase only for pairs whose spheres overlap.
 
 mod checker;
+mod motion_bound;
 mod pose;
 mod robot;
 mod scene;

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix4, Vector3, Vector6};
 use parry3d_f64::math::Pose;
 
+use super::motion_bound::{Axis, axes};
 use super::pose;
 use super::shape::Shape;
 use crate::error::{MrError, Result};
@@ -40,6 +41,8 @@ pub struct RobotCollisionModel {
     /// `body_radii[k][i]`: the same bound for the points of body k alone (0 for i ≥ k: joint
     /// i does not move body k); `radii[i]` is the largest over k.
     body_radii: Vec<Vec<f64>>,
+    /// The joints' axes at θ = 0 (`None`: prismatic), for the per-segment motion bound.
+    axes: Vec<Option<Axis>>,
 }
 
 /// The point of line `(q1, w1)` nearest line `(q2, w2)` (unit directions); for parallel lines,
@@ -160,6 +163,7 @@ impl RobotCollisionModel {
             pairs,
             radii: Vec::new(),
             body_radii: Vec::new(),
+            axes: axes(chain.screws_space()),
         };
         model.body_radii = model.joint_radii(chain)?;
         model.radii = (0..n)
@@ -174,8 +178,10 @@ impl RobotCollisionModel {
     /// A point p of body j ≥ i satisfies `|p − a_i| ≤ Σ_{k=i}^{j−1} |a_{k+1} − a_k| + |p − a_j|`
     /// for points a_k on the joint axes: a_{k+1} and a_k are both fixed in body k, so each term
     /// is its value at θ = 0 (plus the travel `max(|lower|, |upper|)` of a prismatic joint
-    /// k + 1, whose two sides slide apart). Body i itself turns about axis i, so its distances
-    /// from the axis are taken exactly. A helical joint adds its pitch `|ω·v|`. Returns the
+    /// k + 1, whose two sides slide apart, and `|h| max(|lower|, |upper|)` of a helical joint
+    /// k + 1 of pitch `h = ω·v`, whose sides slide along its axis). Body i itself turns about
+    /// axis i, so its distances from the axis are taken exactly. A helical joint i adds its
+    /// pitch `|h|` (its points also move along the axis at `|h| |θ̇_i|`). Returns the
     /// bound per body and joint (`[k][i]`, bodies 0..=n).
     fn joint_radii(&self, chain: &OpenChain) -> Result<Vec<Vec<f64>>> {
         let n = self.screws.len();
@@ -234,6 +240,14 @@ impl RobotCollisionModel {
             let r = s.shape.max_distance_from_line(&ql, &Vector3::zeros());
             reach[s.body] = reach[s.body].max(r);
         }
+        let pitch: Vec<f64> = self
+            .screws
+            .iter()
+            .map(|s| {
+                let (w, v) = se3::split(s);
+                w.dot(&v).abs()
+            })
+            .collect();
         let mut radii = vec![vec![0.0; n]; n + 1];
         for i in 0..n {
             if joints[i].kind == JointType::Prismatic {
@@ -257,9 +271,12 @@ impl RobotCollisionModel {
             for j in i + 2..=n {
                 // from a on joint j−2 (body j−1's near axis) to a on joint j−1
                 along += (a[j - 1] - a[j - 2]).norm();
+                let t = joints[j - 1].lower.abs().max(joints[j - 1].upper.abs());
                 if joints[j - 1].kind == JointType::Prismatic {
-                    let t = joints[j - 1].lower.abs().max(joints[j - 1].upper.abs());
                     along += t;
+                } else if pitch[j - 1] > 0.0 {
+                    // a helical joint slides its two sides apart along its axis too
+                    along += pitch[j - 1] * t;
                 }
                 if reach[j] > 0.0 {
                     per_body[j] = along + reach[j];
@@ -269,7 +286,7 @@ impl RobotCollisionModel {
             if !r.is_finite() {
                 let bad = (i + 1..n)
                     .find(|&k| {
-                        joints[k].kind == JointType::Prismatic
+                        (joints[k].kind == JointType::Prismatic || pitch[k] > 0.0)
                             && !(joints[k].lower.is_finite() && joints[k].upper.is_finite())
                     })
                     .map(|k| joints[k].name.clone())
@@ -277,15 +294,13 @@ impl RobotCollisionModel {
                 return Err(MrError::invalid(
                     "chain",
                     format!(
-                        "prismatic joint '{bad}' has no finite position limits, which the segment \
-                         bound needs for the links beyond it"
+                        "prismatic or helical joint '{bad}' has no finite position limits, which \
+                         the segment bound needs for the links beyond it"
                     ),
                 ));
             }
-            let (ww, v) = se3::split(&self.screws[i]);
-            let pitch = ww.dot(&v).abs();
             for (k, rk) in per_body.iter().enumerate().skip(i + 1) {
-                radii[k][i] = rk + pitch;
+                radii[k][i] = rk + pitch[i];
             }
         }
         Ok(radii)
@@ -321,6 +336,11 @@ impl RobotCollisionModel {
     /// `body_radii()[k][i]`: joint i moves no point of body k farther than that times `|Δθ_i|`.
     pub fn body_radii(&self) -> &[Vec<f64>] {
         &self.body_radii
+    }
+
+    /// The joints' axes at θ = 0 (`None`: prismatic).
+    pub(super) fn axes(&self) -> &[Option<Axis>] {
+        &self.axes
     }
 
     /// The largest distance any point of the robot can move along the straight C-space segment

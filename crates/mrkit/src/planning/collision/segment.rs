@@ -29,9 +29,10 @@ use nalgebra::Vector3;
 use parry3d_f64::glamx::DVec3;
 use parry3d_f64::math::Pose;
 
-use super::checker::{RobotChecker, guarded, intersects, pair_misses, segment_rates};
+use super::checker::{RobotChecker, guarded, intersects, pair_misses};
+use super::motion_bound::{axis_distances, shape_rates};
 use super::pose;
-use super::robot::RobotShape;
+use super::robot::{RobotCollisionModel, RobotShape};
 use super::scene::Scene;
 use super::shape::Shape;
 use crate::planning::validity::lerp;
@@ -112,6 +113,11 @@ struct Work {
     tmp_iso: Vec<Pose>,
     tmp_centers: Vec<Vector3<f64>>,
     q: Vec<f64>,
+    /// The centres' axis distances at the segment's start and end, and the shapes' motion
+    /// bounds along it ([`shape_rates`]).
+    d_start: Vec<f64>,
+    d_end: Vec<f64>,
+    rates: Vec<f64>,
     pairs: Vec<Pair>,
     /// The memos of the pairs of the checker identified by `memo_of` (the model's address and
     /// the number of pairs).
@@ -136,6 +142,8 @@ struct End {
     iso: Vec<Pose>,
     centers: Vec<Vector3<f64>>,
     bounds: Vec<f64>,
+    /// The bounding-sphere centres' distances from the joint axes ([`axis_distances`]).
+    dists: Vec<f64>,
 }
 
 /// At most this many end states are kept (all dropped when full).
@@ -227,6 +235,67 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64
 }
 
 impl RobotChecker {
+    /// The pairs of a segment check into `w.pairs`, with their relative motion per grid step
+    /// (`per_step` times the shapes' bounds `rates` from [`shape_rates`]; 0 without), and the
+    /// pairs' memos reset when the model or the number of pairs changed.
+    fn pairs(
+        &self,
+        m: &RobotCollisionModel,
+        scene: &Scene,
+        rates: Option<&[f64]>,
+        per_step: f64,
+        w: &mut Work,
+    ) {
+        let shapes = m.shapes();
+        let nb = m.dof() + 1;
+        // shape s relative to body j
+        let rate = |s: usize, j: usize| rates.map_or(0.0, |r| r[s * nb + j] * per_step);
+        w.pairs.clear();
+        for (io, _) in scene.obstacles().iter().enumerate() {
+            for k in 0..shapes.len() {
+                w.pairs.push(Pair {
+                    a: k as u32,
+                    b: io as u32,
+                    obstacle: true,
+                    step: rate(k, 0),
+                    up: f64::INFINITY,
+                    up_at: 0,
+                });
+            }
+        }
+        if self.self_collision() {
+            for &(i, j) in m.self_pairs() {
+                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
+                // the shape on the later body, relative to the other's body
+                let step = if bi > bj {
+                    rate(i as usize, bj)
+                } else {
+                    rate(j as usize, bi)
+                };
+                w.pairs.push(Pair {
+                    a: i,
+                    b: j,
+                    obstacle: false,
+                    step,
+                    up: f64::INFINITY,
+                    up_at: 0,
+                });
+            }
+        }
+        let key = (m as *const _ as usize, w.pairs.len());
+        if w.memo_of != key || w.memo.len() != w.pairs.len() {
+            w.memo_of = key;
+            w.memo.clear();
+            w.memo.resize(
+                w.pairs.len(),
+                Memo {
+                    dir: DVec3::ZERO,
+                    slack: f64::NAN,
+                },
+            );
+        }
+    }
+
     /// [`check_motion`](crate::planning::StateValidity::check_motion) pair by pair (see the
     /// module documentation): whether every state `k / N` (k = 1..=N, N = `steps`) of the
     /// segment `a → b` is free, adding the number of states whose forward kinematics it
@@ -256,48 +325,7 @@ impl RobotChecker {
         let shapes = m.shapes();
         let ns = shapes.len();
         let margin = self.margin();
-        let nb = m.dof() + 1;
-        let rates = segment_rates(m, a, b);
         let per_step = 1.0 / steps as f64;
-        // the pairs, with their relative motion per grid step
-        w.pairs.clear();
-        for (io, _) in scene.obstacles().iter().enumerate() {
-            for (k, s) in shapes.iter().enumerate() {
-                w.pairs.push(Pair {
-                    a: k as u32,
-                    b: io as u32,
-                    obstacle: true,
-                    step: rates[s.body * nb] * per_step,
-                    up: f64::INFINITY,
-                    up_at: 0,
-                });
-            }
-        }
-        if self.self_collision() {
-            for &(i, j) in m.self_pairs() {
-                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
-                w.pairs.push(Pair {
-                    a: i,
-                    b: j,
-                    obstacle: false,
-                    step: rates[bi.max(bj) * nb + bi.min(bj)] * per_step,
-                    up: f64::INFINITY,
-                    up_at: 0,
-                });
-            }
-        }
-        let key = (m as *const _ as usize, w.pairs.len());
-        if w.memo_of != key || w.memo.len() != w.pairs.len() {
-            w.memo_of = key;
-            w.memo.clear();
-            w.memo.resize(
-                w.pairs.len(),
-                Memo {
-                    dir: DVec3::ZERO,
-                    slack: f64::NAN,
-                },
-            );
-        }
         w.iso.clear();
         w.centers.clear();
         w.q.resize(a.len(), 0.0);
@@ -384,6 +412,7 @@ impl RobotChecker {
         // the end state, then the start (not checked: a segment starts at a free state)
         let end = place(w, steps, states);
         if steps < 2 {
+            self.pairs(m, scene, None, per_step, w);
             for p in 0..w.pairs.len() {
                 if evaluate(w, p, (steps, end), 0.0, true).is_none() {
                     return false;
@@ -391,6 +420,7 @@ impl RobotChecker {
             }
             return true;
         }
+        axis_distances(m, &w.bodies, &w.tmp_centers, &mut w.d_end);
         let of = (m.id(), scene.id(), margin.to_bits(), self.self_collision());
         if w.ends_of != of {
             w.ends.clear();
@@ -403,8 +433,20 @@ impl RobotChecker {
                 w.centers.extend_from_slice(&e.centers);
                 w.iso.len() / ns.max(1) - 1
             }
-            None => place(w, 0, states),
+            None => {
+                let slot = place(w, 0, states);
+                axis_distances(m, &w.bodies, &w.tmp_centers, &mut w.d_start);
+                slot
+            }
         };
+        // the pairs, with the per-shape motion bound from the axis distances at both ends
+        if let Some(e) = &known {
+            w.d_start.clone_from(&e.dists);
+        }
+        shape_rates(m, a, b, &w.d_start, &w.d_end, &mut w.rates);
+        let rates = std::mem::take(&mut w.rates);
+        self.pairs(m, scene, Some(&rates), per_step, w);
+        w.rates = rates;
         w.entries.clear();
         w.spans.clear();
         let full = steps as f64;
@@ -439,6 +481,7 @@ impl RobotChecker {
             iso: w.iso[end * ns..(end + 1) * ns].to_vec(),
             centers: w.centers[end * ns..(end + 1) * ns].to_vec(),
             bounds: w.entries.iter().map(|e| e.hi).collect(),
+            dists: w.d_end.clone(),
         };
         w.ends.insert(bits(b), end_state);
         if let Some(e) = known {
