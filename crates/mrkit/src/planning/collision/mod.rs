@@ -11,6 +11,7 @@
 //! Every query first compares bounding spheres (centre distance against the sum of radii) and
 //! calls parry's narrow phase only for pairs whose spheres overlap.
 
+mod body_spheres;
 mod checker;
 mod motion_bound;
 mod pose;

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix4, Vector3, Vector6};
 use parry3d_f64::math::Pose;
 
+use super::body_spheres::{BodySphere, body_spheres};
 use super::motion_bound::{Axis, axes};
 use super::pose;
 use super::shape::Shape;
@@ -43,6 +44,8 @@ pub struct RobotCollisionModel {
     body_radii: Vec<Vec<f64>>,
     /// The joints' axes at θ = 0 (`None`: prismatic), for the per-segment motion bound.
     axes: Vec<Option<Axis>>,
+    /// One sphere per body of two shapes or more, holding them all.
+    body_spheres: Vec<BodySphere>,
 }
 
 /// The point of line `(q1, w1)` nearest line `(q2, w2)` (unit directions); for parallel lines,
@@ -146,13 +149,14 @@ impl RobotCollisionModel {
             .iter()
             .map(|s| s.shape.geometry_pose(&pose::from_matrix(&s.home)))
             .collect();
-        let home_center = rs
+        let home_center: Vec<Vector3<f64>> = rs
             .iter()
             .map(|s| {
                 s.home.fixed_view::<3, 3>(0, 0) * s.shape.bounding_center()
                     + s.home.fixed_view::<3, 1>(0, 3)
             })
             .collect();
+        let spheres = body_spheres(&rs, &home_center);
         let mut model = RobotCollisionModel {
             id: super::scene::fresh_id(),
             screws: chain.screws_space().to_vec(),
@@ -164,6 +168,7 @@ impl RobotCollisionModel {
             radii: Vec::new(),
             body_radii: Vec::new(),
             axes: axes(chain.screws_space()),
+            body_spheres: spheres,
         };
         model.body_radii = model.joint_radii(chain)?;
         model.radii = (0..n)
@@ -336,6 +341,11 @@ impl RobotCollisionModel {
     /// `body_radii()[k][i]`: joint i moves no point of body k farther than that times `|Δθ_i|`.
     pub fn body_radii(&self) -> &[Vec<f64>] {
         &self.body_radii
+    }
+
+    /// The spheres of the bodies with two shapes or more ([`BodySphere`]).
+    pub(super) fn body_spheres(&self) -> &[BodySphere] {
+        &self.body_spheres
     }
 
     /// The joints' axes at θ = 0 (`None`: prismatic).

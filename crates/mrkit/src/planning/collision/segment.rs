@@ -29,6 +29,7 @@ use nalgebra::Vector3;
 use parry3d_f64::glamx::DVec3;
 use parry3d_f64::math::Pose;
 
+use super::body_spheres::place_body_spheres;
 use super::checker::{RobotChecker, guarded, intersects, pair_misses};
 use super::motion_bound::{axis_distances, shape_rates};
 use super::pose;
@@ -84,7 +85,9 @@ struct Memo {
 /// (from GJK, or from the bounding volumes where GJK cannot help).
 #[derive(Clone, Copy)]
 struct Entry {
+    /// The pair, or for a body sphere against an obstacle `g · (obstacles) + o`.
     pair: u32,
+    group: bool,
     lo: f64,
     hi: f64,
     lo_best: bool,
@@ -118,6 +121,12 @@ struct Work {
     d_start: Vec<f64>,
     d_end: Vec<f64>,
     rates: Vec<f64>,
+    /// The body spheres' centres per slot and their motion per grid step; the pairs' bounds at
+    /// the end (for the cache of end states) and whether a body sphere holds the pair.
+    g_centers: Vec<Vector3<f64>>,
+    g_step: Vec<f64>,
+    hi_all: Vec<f64>,
+    skip: Vec<bool>,
     pairs: Vec<Pair>,
     /// The memos of the pairs of the checker identified by `memo_of` (the model's address and
     /// the number of pairs).
@@ -126,7 +135,9 @@ struct Work {
     entries: Vec<Entry>,
     next_entries: Vec<Entry>,
     keep: Vec<Entry>,
-    mid: Vec<(f64, bool)>,
+    /// The entries evaluated at a span's middle (a body's shapes in place of the body when
+    /// it came closer than its radius) with their bounds there.
+    mid: Vec<(Entry, f64, bool)>,
     spans: Vec<Span>,
     next_spans: Vec<Span>,
     /// The end states of recent segments (their coordinates' bits) with their placements and
@@ -144,6 +155,8 @@ struct End {
     bounds: Vec<f64>,
     /// The bounding-sphere centres' distances from the joint axes ([`axis_distances`]).
     dists: Vec<f64>,
+    /// The body spheres' centres ([`place_body_spheres`]).
+    spheres: Vec<Vector3<f64>>,
 }
 
 /// At most this many end states are kept (all dropped when full).
@@ -326,16 +339,19 @@ impl RobotChecker {
         let ns = shapes.len();
         let margin = self.margin();
         let per_step = 1.0 / steps as f64;
+        let groups = m.body_spheres();
         w.iso.clear();
         w.centers.clear();
+        w.g_centers.clear();
         w.q.resize(a.len(), 0.0);
-        // the placements of grid state k into the next slot
+        // the placements of grid state k into the next slot (with the body spheres' centres)
         let place = |w: &mut Work, k: usize, states: &mut usize| -> usize {
             lerp(a, b, k as f64 * per_step, &mut w.q);
             *states += 1;
             m.place(&w.q, &mut w.bodies, &mut w.tmp_iso, &mut w.tmp_centers);
             w.iso.extend_from_slice(&w.tmp_iso);
             w.centers.extend_from_slice(&w.tmp_centers);
+            place_body_spheres(groups, &w.bodies, &mut w.g_centers);
             w.iso.len() / ns.max(1) - 1
         };
         let obstacles = scene.obstacles();
@@ -431,6 +447,7 @@ impl RobotChecker {
             Some(e) => {
                 w.iso.extend_from_slice(&e.iso);
                 w.centers.extend_from_slice(&e.centers);
+                w.g_centers.extend_from_slice(&e.spheres);
                 w.iso.len() / ns.max(1) - 1
             }
             None => {
@@ -450,20 +467,78 @@ impl RobotChecker {
         w.entries.clear();
         w.spans.clear();
         let full = steps as f64;
+        // Whole bodies against each obstacle first (`body_spheres.rs`): a body whose sphere is
+        // at least its radius clear of the obstacle at the end gets one entry for all its
+        // shapes (none if it certifies the segment with the start); its shapes' bound at the
+        // end is the body's gap.
+        let no = obstacles.len();
+        let ng = groups.len();
+        w.hi_all.clear();
+        w.hi_all.resize(w.pairs.len(), f64::NAN);
+        w.skip.clear();
+        w.skip.resize(w.pairs.len(), false);
+        w.g_step.clear();
+        for g in groups {
+            // obstacle pairs come obstacle by obstacle, shape by shape
+            let step = g
+                .members
+                .iter()
+                .map(|&s| w.pairs[s as usize].step)
+                .fold(0.0, f64::max);
+            w.g_step.push(step);
+        }
+        // the gap of body sphere g to obstacle o at slot `slot`
+        let gap = |w: &Work, g: usize, o: usize, slot: usize| {
+            let ob = &obstacles[o];
+            (w.g_centers[slot * ng + g] - ob.center).norm()
+                - groups[g].radius
+                - ob.shape.bounding_radius()
+                - margin
+        };
+        for (gi, g) in groups.iter().enumerate() {
+            for io in 0..no {
+                let hi = gap(w, gi, io, end);
+                if hi < g.radius {
+                    continue;
+                }
+                let lo = gap(w, gi, io, start);
+                for &s in &g.members {
+                    let p = io * ns + s as usize;
+                    w.skip[p] = true;
+                    w.hi_all[p] = hi;
+                }
+                if !covers(steps, w.g_step[gi], lo, hi) {
+                    w.entries.push(Entry {
+                        pair: (gi * no + io) as u32,
+                        group: true,
+                        lo,
+                        hi,
+                        lo_best: true,
+                        hi_best: true,
+                    });
+                }
+            }
+        }
+        let groups_end = w.entries.len();
         for p in 0..w.pairs.len() {
+            if w.skip[p] {
+                continue;
+            }
             let need = full * w.pairs[p].step * 0.5;
             let Some((hi, hi_best)) = evaluate(w, p, (steps, end), need, true) else {
                 return false;
             };
+            w.hi_all[p] = hi;
             w.entries.push(Entry {
                 pair: p as u32,
+                group: false,
                 lo: f64::NAN,
                 hi,
                 lo_best: false,
                 hi_best,
             });
         }
-        for e in 0..w.entries.len() {
+        for e in groups_end..w.entries.len() {
             let p = w.entries[e].pair as usize;
             let need = full * w.pairs[p].step - w.entries[e].hi;
             let (lo, lo_best) = match &known {
@@ -480,8 +555,9 @@ impl RobotChecker {
         let end_state = End {
             iso: w.iso[end * ns..(end + 1) * ns].to_vec(),
             centers: w.centers[end * ns..(end + 1) * ns].to_vec(),
-            bounds: w.entries.iter().map(|e| e.hi).collect(),
+            bounds: w.hi_all.clone(),
             dists: w.d_end.clone(),
+            spheres: w.g_centers[end * ng..(end + 1) * ng].to_vec(),
         };
         w.ends.insert(bits(b), end_state);
         if let Some(e) = known {
@@ -506,6 +582,13 @@ impl RobotChecker {
                 w.keep.clear();
                 for e in sp.first..sp.end {
                     let mut en = w.entries[e];
+                    if en.group {
+                        let step = w.g_step[en.pair as usize / no];
+                        if !covers(len, step, en.lo, en.hi) {
+                            w.keep.push(en);
+                        }
+                        continue;
+                    }
                     let step = w.pairs[en.pair as usize].step;
                     if covers(len, step, en.lo, en.hi) {
                         continue;
@@ -540,12 +623,45 @@ impl RobotChecker {
                 w.mid.clear();
                 for e in 0..w.keep.len() {
                     let en = w.keep[e];
+                    if en.group {
+                        // the body sphere at the middle; closer than its radius: its shapes
+                        // one by one there, each bounded at the span's ends by the body's gaps
+                        // (both ends proven free for them: a body sphere that far clear, or
+                        // the segment's start)
+                        let (g, o) = (en.pair as usize / no, en.pair as usize % no);
+                        let c = gap(w, g, o, slot_mid);
+                        if c >= groups[g].radius {
+                            w.mid.push((en, c, true));
+                            continue;
+                        }
+                        for &s in &groups[g].members {
+                            let p = o * ns + s as usize;
+                            let step = w.pairs[p].step;
+                            let need =
+                                (l_len as f64 * step - en.lo).max(r_len as f64 * step - en.hi);
+                            let Some((c, best)) = evaluate(w, p, (mid, slot_mid), need, true)
+                            else {
+                                return false;
+                            };
+                            let member = Entry {
+                                pair: p as u32,
+                                group: false,
+                                lo_best: false,
+                                hi_best: false,
+                                ..en
+                            };
+                            w.mid.push((member, c, best));
+                        }
+                        continue;
+                    }
                     let step = w.pairs[en.pair as usize].step;
                     let need = (l_len as f64 * step - en.lo).max(r_len as f64 * step - en.hi);
-                    let Some(c) = evaluate(w, en.pair as usize, (mid, slot_mid), need, true) else {
+                    let Some((c, best)) =
+                        evaluate(w, en.pair as usize, (mid, slot_mid), need, true)
+                    else {
                         return false;
                     };
-                    w.mid.push(c);
+                    w.mid.push((en, c, best));
                 }
                 for (half, (from, to, n)) in
                     [(sp.slot_lo, slot_mid, l_len), (slot_mid, sp.slot_hi, r_len)]
@@ -553,9 +669,13 @@ impl RobotChecker {
                         .enumerate()
                 {
                     let first = w.next_entries.len();
-                    for (en, &(c, best)) in w.keep.iter().zip(&w.mid) {
-                        let step = w.pairs[en.pair as usize].step;
-                        let mut child = *en;
+                    for &(en, c, best) in &w.mid {
+                        let step = if en.group {
+                            w.g_step[en.pair as usize / no]
+                        } else {
+                            w.pairs[en.pair as usize].step
+                        };
+                        let mut child = en;
                         if half == 0 {
                             (child.hi, child.hi_best) = (c, best);
                         } else {
@@ -593,7 +713,7 @@ impl RobotChecker {
 mod tests {
     use std::sync::{Arc, RwLock};
 
-    use nalgebra::{Matrix4, Vector6};
+    use nalgebra::{Matrix4, Vector3, Vector6};
     use parry3d_f64::shape::SupportMap;
 
     use super::super::{RobotCollisionModel, Scene, Shape};
@@ -621,8 +741,15 @@ mod tests {
         }))
     }
 
-    /// A spatial 4R arm of convex hulls (a shoulder, two long links and a hand) with
-    /// self-collision, among `obstacles` spheres, boxes and hulls, with a margin or not.
+    /// The number of bodies carrying two shapes or more.
+    fn model_groups(shapes: &[(usize, Shape, Matrix4<f64>)]) -> usize {
+        (0..5)
+            .filter(|b| shapes.iter().filter(|s| s.0 == *b).count() > 1)
+            .count()
+    }
+
+    /// A spatial 4R arm of convex hulls (a shoulder, two long links, a hand with two fingers;
+    /// link 2 and the hand of several hulls each) with self-collision, among `obstacles` spheres, boxes and hulls, with a margin or not.
     fn arm(rng: &mut Rng, obstacles: usize, margin: f64) -> RobotChecker {
         let mut m = Matrix4::identity();
         m[(2, 3)] = 1.6;
@@ -657,7 +784,24 @@ mod tests {
                 blob(rng, [0.0, 0.0, 1.5], [0.1, 0.04, 0.1], 30),
                 Matrix4::identity(),
             ),
+            // two fingers on the hand and a second hull on link 2: bodies of several shapes
+            (
+                4,
+                blob(rng, [0.07, 0.0, 1.65], [0.02, 0.03, 0.06], 20),
+                Matrix4::identity(),
+            ),
+            (
+                4,
+                blob(rng, [-0.07, 0.0, 1.65], [0.02, 0.03, 0.06], 20),
+                Matrix4::identity(),
+            ),
+            (
+                2,
+                blob(rng, [0.06, 0.0, 0.45], [0.04, 0.04, 0.1], 20),
+                Matrix4::identity(),
+            ),
         ];
+        assert_eq!(model_groups(&shapes), 2);
         let model = RobotCollisionModel::new(&chain, links, shapes, &[]).unwrap();
         assert!(!model.self_pairs().is_empty());
         let mut scene = Scene::new();
@@ -712,6 +856,57 @@ mod tests {
             assert!(free > 50 && blocked > 50, "{free} free, {blocked} blocked");
             assert!(saved > 0);
         }
+    }
+
+    /// The same equivalence where the body spheres decide most: no self-collision, and small
+    /// obstacles only in the shell the hand (a body of three hulls) sweeps, on short segments.
+    #[test]
+    fn body_sphere_certificates_equal_checking_every_grid_state() {
+        let mut rng = Rng::new(23);
+        let model = Arc::new(arm(&mut rng, 0, 0.0).model().clone());
+        let mut scene = Scene::new();
+        while scene.len() < 80 {
+            let p: Vector3<f64> = Vector3::from_fn(|_, _| rng.range(-1.6, 1.6));
+            let r = (p - Vector3::new(0.0, 0.0, 0.3)).norm();
+            if !(0.8..1.35).contains(&r) {
+                continue;
+            }
+            let mut t = Matrix4::identity();
+            t.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+            let s = if scene.len() % 2 == 0 {
+                Shape::sphere(rng.range(0.01, 0.04)).unwrap()
+            } else {
+                Shape::cuboid([rng.range(0.01, 0.06), rng.range(0.01, 0.06), 0.03]).unwrap()
+            };
+            scene.add(s, t).unwrap();
+        }
+        let c = RobotChecker::new(model, Arc::new(RwLock::new(scene)), 0.01, false).unwrap();
+        let scene = c.read_scene().clone();
+        let (mut free, mut blocked) = (0, 0);
+        for _ in 0..1500 {
+            let a: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
+            if c.collides(&scene, &a) {
+                continue;
+            }
+            let b: Vec<f64> = a.iter().map(|x| x + rng.range(-0.6, 0.6)).collect();
+            let n = c.steps(&a, &b);
+            let mut q = vec![0.0; 4];
+            let want = (1..=n).all(|k| {
+                lerp(&a, &b, k as f64 / n as f64, &mut q);
+                !c.collides(&scene, &q)
+            });
+            let mut states = 0;
+            assert_eq!(c.check_motion(&a, &b, &mut states), want, "{a:?} -> {b:?}");
+            if want {
+                free += 1;
+            } else {
+                blocked += 1;
+            }
+        }
+        assert!(
+            free > 100 && blocked > 100,
+            "{free} free, {blocked} blocked"
+        );
     }
 
     /// Hill climbing on a hull's vertex graph finds the exhaustive support's value.
