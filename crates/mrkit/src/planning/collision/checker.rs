@@ -389,7 +389,9 @@ impl StateValidity for RobotChecker {
     /// ([`RobotCollisionModel::body_radii`]), so body k moves at most `D_k0 = Σ_{i<k} r_ki
     /// |b_i − a_i|` in {s}, and relative to body j < k at most `D_kj = Σ_{j≤i<k} r_ki |b_i −
     /// a_i|` (joints before j move both bodies rigidly, which changes no distance between
-    /// them). A pair more than `d_lo` apart at grid state `lo` and `d_hi` at `hi` is therefore
+    /// them). Each shape uses the smaller per-segment bound of `motion_bound.rs` (its
+    /// bounding-sphere centre's distances from the joint axes at the segment's ends in place of
+    /// the worst case `r_ki`). A pair more than `d_lo` apart at grid state `lo` and `d_hi` at `hi` is therefore
     /// apart at every grid state between them when `(hi − lo) D / N < d_lo + d_hi` (N: the
     /// number of steps); spans that are not certified are bisected for that pair alone. Every
     /// grid state is either proven free for every pair or decided by the same test as

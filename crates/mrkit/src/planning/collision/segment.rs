@@ -3,7 +3,8 @@
 //!
 //! Each pair (a robot shape and an obstacle, or two robot shapes of a self pair) is treated
 //! separately along the segment. Over the whole segment the pair's shapes move relative to
-//! each other by at most `D` (the chained bound `D_kj` of [`segment_rates`]), i.e. by at most
+//! each other by at most `D` (the per-shape, per-segment bound `D_j` of `motion_bound.rs`,
+//! never above section 10.3's worst case `D_kj`), i.e. by at most
 //! `D / N` per grid step. If the pair is more than `d_lo` apart at grid state `lo` and more
 //! than `d_hi` at `hi`, every grid state strictly between them is free for that pair as soon
 //! as `(hi − lo) D / N < d_lo + d_hi` (each inner state lies within the clearance of one of the
@@ -22,6 +23,10 @@
 //! bisection does, so that a collision in the middle of a long segment is found early; the
 //! forward kinematics of a grid state is computed once and shared by all the pairs evaluated
 //! there.
+//!
+//! A body of several shapes first meets each obstacle as one entry, its sphere
+//! (`body_spheres.rs`) bisected as a pair would be while at least its radius clear of the
+//! obstacle's; where it comes closer it is replaced by its shapes' pairs.
 
 use std::cell::RefCell;
 
@@ -873,7 +878,7 @@ mod tests {
             }
             let mut t = Matrix4::identity();
             t.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
-            let s = if scene.len() % 2 == 0 {
+            let s = if scene.len().is_multiple_of(2) {
                 Shape::sphere(rng.range(0.01, 0.04)).unwrap()
             } else {
                 Shape::cuboid([rng.range(0.01, 0.06), rng.range(0.01, 0.06), 0.03]).unwrap()
