@@ -13,6 +13,7 @@
 
 mod body_spheres;
 mod checker;
+mod hull_support;
 mod motion_bound;
 mod pose;
 mod robot;

@@ -188,8 +188,8 @@ fn covers(len: usize, step: f64, lo: f64, hi: f64) -> bool {
 /// A proven lower bound on the distance between the shapes (−∞ for shapes without a support
 /// map, or when parry fails), and an upper bound (∞ when none was found): GJK's separating
 /// direction `u`, tried first from `dir` (the pair's last direction, in {s}; updated), with the
-/// bound `−u·s(u)` from the support `s` of the Minkowski difference A − B (exhaustive over the
-/// vertices), which holds for any unit `u`. GJK runs (its iterations on hill-climbing supports,
+/// bound `−h_{A−B}(u) = −h_A(u) − h_B(−u)` from the support values `h` of the shapes
+/// (exhaustive over a hull's vertices, [`Shape::support_value`]), which holds for any unit `u`. GJK runs (its iterations on hill-climbing supports,
 /// [`Shape::climber`]) only when the last direction proves less than `need`.
 fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64, f64) {
     use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
@@ -212,7 +212,13 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64
     let (pa, pb) = (a.1, b.1);
     let found = guarded(|| {
         let pos12 = pa.inv_mul(pb);
-        let bound = |u: DVec3| -u.dot(CsoPoint::from_shapes(&pos12, ga, gb, u).point);
+        // −h_{A−B}(u) = u·t − h_A(u) − h_B(−Rᵀu) for B at (R, t) in A's frame
+        let rt = pos12.rotation.inverse();
+        let bound = |u: DVec3| {
+            let ha = a.0.support_value(u).unwrap_or(f64::INFINITY);
+            let hb = b.0.support_value(rt * -u).unwrap_or(f64::INFINITY);
+            u.dot(pos12.translation) - ha - hb
+        };
         let mut best = f64::NEG_INFINITY;
         let mut start = -pos12.translation;
         if dir.length_squared() > 0.5 {

@@ -8,6 +8,7 @@ use parry3d_f64::glamx::{DQuat, DVec3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape, TriMesh};
 
+use super::hull_support::HullVertices;
 use super::pose::{point, vec};
 use crate::error::{MrError, Result};
 
@@ -40,6 +41,8 @@ pub struct Shape {
     /// A convex hull's vertex graph (the neighbours of vertex v: `adj[start[v]..start[v + 1]]`),
     /// for supports by hill climbing ([`HullClimb`]).
     graph: Option<Arc<(Vec<u32>, Vec<u32>)>>,
+    /// A convex hull's vertices in a flat layout, for exact support values.
+    vertices: Option<Arc<HullVertices>>,
 }
 
 impl std::fmt::Debug for Shape {
@@ -120,6 +123,7 @@ impl Shape {
             box_center: (aabb.mins + aabb.maxs) / 2.0,
             box_half: (aabb.maxs - aabb.mins) / 2.0,
             graph: None,
+            vertices: None,
         }
     }
 
@@ -282,8 +286,10 @@ impl Shape {
             adj.extend(n);
             start.push(adj.len() as u32);
         }
+        let vertices = HullVertices::new(hull.points());
         let mut s = Self::new(ShapeKind::ConvexHull, SharedShape(Arc::new(hull)), c, r);
         s.graph = Some(Arc::new((start, adj)));
+        s.vertices = Some(Arc::new(vertices));
         Ok(s)
     }
 
@@ -336,6 +342,22 @@ impl Shape {
             adj: &g.1,
             at: std::cell::Cell::new(0),
         })
+    }
+
+    /// The support value `h(d) = max_{p ∈ S} p · d` of the geometry (in its own frame) along
+    /// `d`: over a hull's vertices in their flat layout ([`HullVertices`]), from the geometry's
+    /// support point otherwise; `None` for geometry without a support map (meshes).
+    #[inline]
+    pub(crate) fn support_value(&self, d: DVec3) -> Option<f64> {
+        match &self.vertices {
+            Some(v) => Some(v.support_value(d)),
+            None => Some(
+                self.geometry()
+                    .as_support_map()?
+                    .local_support_point(d)
+                    .dot(d),
+            ),
+        }
     }
 
     pub fn kind(&self) -> ShapeKind {
@@ -474,6 +496,38 @@ mod tests {
                 .is_err()
         );
         assert!(Shape::trimesh(&[[0.0; 3]], &[[0, 1, 2]]).is_err());
+    }
+
+    /// The flat support values equal the dot products of parry's exhaustive support points,
+    /// bit for bit for hulls (of vertex counts that do and do not fill the lanes).
+    #[test]
+    fn support_values_equal_the_exhaustive_supports() {
+        for m in [4, 5, 7, 40, 41] {
+            let pts: Vec<[f64; 3]> = (0..m)
+                .map(|k| {
+                    let t = k as f64 + 0.5;
+                    [
+                        t.sin() * 0.3 + 1.0,
+                        (1.7 * t).cos() * 0.2,
+                        (0.3 * t).cos() - 2.0,
+                    ]
+                })
+                .collect();
+            let shapes = [
+                Shape::convex_hull(&pts).unwrap(),
+                Shape::cuboid([0.2, 0.3, 0.4]).unwrap(),
+                Shape::sphere(0.3).unwrap(),
+            ];
+            for s in &shapes {
+                let g = s.geometry().as_support_map().unwrap();
+                for k in 0..100 {
+                    let t = k as f64;
+                    let d = DVec3::new((2.3 * t).sin(), (0.7 * t).cos(), (1.1 * t + 0.4).sin());
+                    let exact = g.local_support_point(d).dot(d);
+                    assert_eq!(s.support_value(d).unwrap(), exact);
+                }
+            }
+        }
     }
 
     #[test]
