@@ -14,6 +14,7 @@
 mod body_spheres;
 mod checker;
 mod hull_support;
+mod joint_pose;
 mod motion_bound;
 mod pose;
 mod robot;
