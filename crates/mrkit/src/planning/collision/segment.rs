@@ -83,6 +83,9 @@ struct Pair {
 struct Memo {
     dir: DVec3,
     slack: f64,
+    /// The hull vertices of the last supports of the two shapes, where the next hill climbs
+    /// start ([`Shape::climber`]).
+    at: [u32; 2],
 }
 
 /// A pair still to be certified on a span, with lower bounds on its clearance (distance less
@@ -190,8 +193,15 @@ fn covers(len: usize, step: f64, lo: f64, hi: f64) -> bool {
 /// direction `u`, tried first from `dir` (the pair's last direction, in {s}; updated), with the
 /// bound `−h_{A−B}(u) = −h_A(u) − h_B(−u)` from the support values `h` of the shapes
 /// (exhaustive over a hull's vertices, [`Shape::support_value`]), which holds for any unit `u`. GJK runs (its iterations on hill-climbing supports,
-/// [`Shape::climber`]) only when the last direction proves less than `need`.
-fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64, f64) {
+/// [`Shape::climber`], from the vertices `at` of the pair's last supports; updated) only when
+/// the last direction proves less than `need`.
+fn proven_distance(
+    a: Side<'_>,
+    b: Side<'_>,
+    dir: &mut DVec3,
+    at: &mut [u32; 2],
+    need: f64,
+) -> (f64, f64) {
     use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
     use parry3d_f64::shape::SupportMap;
     let (Some(ga), Some(gb)) = (
@@ -200,7 +210,7 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64
     ) else {
         return (f64::NEG_INFINITY, f64::INFINITY);
     };
-    let (ca, cb) = (a.0.climber(), b.0.climber());
+    let (ca, cb) = (a.0.climber(at[0]), b.0.climber(at[1]));
     let ia: &dyn SupportMap = match &ca {
         Some(c) => c,
         None => ga,
@@ -247,6 +257,12 @@ fn proven_distance(a: Side<'_>, b: Side<'_>, dir: &mut DVec3, need: f64) -> (f64
         };
         (best.max(bound(u)), up, Some(pa.rotation * u))
     });
+    if let Some(c) = &ca {
+        at[0] = c.at();
+    }
+    if let Some(c) = &cb {
+        at[1] = c.at();
+    }
     match found {
         Some((d, up, new_dir)) => {
             if let Some(u) = new_dir {
@@ -315,6 +331,7 @@ impl RobotChecker {
                 Memo {
                     dir: DVec3::ZERO,
                     slack: f64::NAN,
+                    at: [0, 0],
                 },
             );
         }
@@ -412,10 +429,10 @@ impl RobotChecker {
                 if gap >= need {
                     return Some((gap, false));
                 }
-                let mut dir = w.memo[p].dir;
-                let (d, up) = proven_distance(sa, sb, &mut dir, need + margin);
+                let (mut dir, mut at) = (w.memo[p].dir, w.memo[p].at);
+                let (d, up) = proven_distance(sa, sb, &mut dir, &mut at, need + margin);
                 let d = d - margin;
-                w.memo[p].dir = dir;
+                (w.memo[p].dir, w.memo[p].at) = (dir, at);
                 let pm = &mut w.pairs[p];
                 if up < f64::INFINITY {
                     (pm.up, pm.up_at) = (up, k);
@@ -946,7 +963,7 @@ mod tests {
         let mut rng = Rng::new(5);
         for _ in 0..20 {
             let s = blob(&mut rng, [0.1, -0.2, 0.3], [0.3, 0.1, 0.5], 80);
-            let climb = s.climber().unwrap();
+            let climb = s.climber(0).unwrap();
             let g = s.geometry().as_support_map().unwrap();
             for _ in 0..200 {
                 let d = DVec3::new(

@@ -332,15 +332,22 @@ impl Shape {
     }
 
     /// The support map for GJK's iterations: hill climbing on the vertex graph of a convex
-    /// hull (from the vertex of the last support), the geometry's own otherwise.
-    pub(crate) fn climber(&self) -> Option<HullClimb<'_>> {
+    /// hull (from the vertex of the last support, vertex `from` first, 0 if out of range), the
+    /// geometry's own otherwise.
+    pub(crate) fn climber(&self, from: u32) -> Option<HullClimb<'_>> {
         let g = self.graph.as_deref()?;
         let hull = self.geometry().as_convex_polyhedron()?;
+        let points = hull.points();
+        let from = if (from as usize) < points.len() {
+            from
+        } else {
+            0
+        };
         Some(HullClimb {
-            points: hull.points(),
+            points,
             start: &g.0,
             adj: &g.1,
-            at: std::cell::Cell::new(0),
+            at: std::cell::Cell::new(from),
         })
     }
 
@@ -451,6 +458,13 @@ pub(crate) struct HullClimb<'a> {
     start: &'a [u32],
     adj: &'a [u32],
     at: std::cell::Cell<u32>,
+}
+
+impl HullClimb<'_> {
+    /// The vertex of the last support (where the next climb starts).
+    pub(crate) fn at(&self) -> u32 {
+        self.at.get()
+    }
 }
 
 impl parry3d_f64::shape::SupportMap for HullClimb<'_> {
