@@ -66,6 +66,9 @@ struct Pair {
     a: u32,
     b: u32,
     obstacle: bool,
+    /// Where the bound on the pair's relative motion is in the shapes' bounds ([`shape_rates`]:
+    /// `s (n + 1) + j` for shape s relative to body j).
+    rate_at: u32,
     /// How far the two shapes can move relative to each other per grid step (m).
     step: f64,
     /// An upper bound on the pair's distance at grid state `up_at` (∞: none), which bounds it
@@ -136,6 +139,9 @@ struct Work {
     hi_all: Vec<f64>,
     skip: Vec<bool>,
     pairs: Vec<Pair>,
+    /// The model's and the scene's ids and self-collision for which `pairs` was built (its
+    /// pairs are refreshed, not rebuilt, while they stay).
+    pairs_of: (u64, u64, bool),
     /// The memos of the pairs of the checker identified by `memo_of` (the model's address and
     /// the number of pairs).
     memo: Vec<Memo>,
@@ -277,7 +283,9 @@ fn proven_distance(
 impl RobotChecker {
     /// The pairs of a segment check into `w.pairs`, with their relative motion per grid step
     /// (`per_step` times the shapes' bounds `rates` from [`shape_rates`]; 0 without), and the
-    /// pairs' memos reset when the model or the number of pairs changed.
+    /// pairs' memos reset when the model or the number of pairs changed. The list is rebuilt
+    /// only when the model, the scene or self-collision changed; otherwise each pair's motion
+    /// and upper bound are refreshed.
     fn pairs(
         &self,
         m: &RobotCollisionModel,
@@ -286,41 +294,15 @@ impl RobotChecker {
         per_step: f64,
         w: &mut Work,
     ) {
-        let shapes = m.shapes();
-        let nb = m.dof() + 1;
-        // shape s relative to body j
-        let rate = |s: usize, j: usize| rates.map_or(0.0, |r| r[s * nb + j] * per_step);
-        w.pairs.clear();
-        for (io, _) in scene.obstacles().iter().enumerate() {
-            for k in 0..shapes.len() {
-                w.pairs.push(Pair {
-                    a: k as u32,
-                    b: io as u32,
-                    obstacle: true,
-                    step: rate(k, 0),
-                    up: f64::INFINITY,
-                    up_at: 0,
-                });
-            }
+        let of = (m.id(), scene.id(), self.self_collision());
+        if w.pairs_of != of || w.pairs.is_empty() {
+            w.pairs_of = of;
+            self.build_pairs(m, scene, w);
         }
-        if self.self_collision() {
-            for &(i, j) in m.self_pairs() {
-                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
-                // the shape on the later body, relative to the other's body
-                let step = if bi > bj {
-                    rate(i as usize, bj)
-                } else {
-                    rate(j as usize, bi)
-                };
-                w.pairs.push(Pair {
-                    a: i,
-                    b: j,
-                    obstacle: false,
-                    step,
-                    up: f64::INFINITY,
-                    up_at: 0,
-                });
-            }
+        for p in &mut w.pairs {
+            p.step = rates.map_or(0.0, |r| r[p.rate_at as usize] * per_step);
+            p.up = f64::INFINITY;
+            p.up_at = 0;
         }
         let key = (m as *const _ as usize, w.pairs.len());
         if w.memo_of != key || w.memo.len() != w.pairs.len() {
@@ -334,6 +316,40 @@ impl RobotChecker {
                     at: [0, 0],
                 },
             );
+        }
+    }
+
+    /// The pairs of the model in the scene into `w.pairs`: every robot shape against every
+    /// obstacle, then the self pairs when self-collision is on (motion and bounds unset).
+    fn build_pairs(&self, m: &RobotCollisionModel, scene: &Scene, w: &mut Work) {
+        let shapes = m.shapes();
+        let nb = m.dof() + 1;
+        let pair = |a: u32, b: u32, obstacle: bool, rate_at: usize| Pair {
+            a,
+            b,
+            obstacle,
+            rate_at: rate_at as u32,
+            step: 0.0,
+            up: f64::INFINITY,
+            up_at: 0,
+        };
+        w.pairs.clear();
+        for io in 0..scene.obstacles().len() {
+            for k in 0..shapes.len() {
+                w.pairs.push(pair(k as u32, io as u32, true, k * nb));
+            }
+        }
+        if self.self_collision() {
+            for &(i, j) in m.self_pairs() {
+                let (bi, bj) = (shapes[i as usize].body, shapes[j as usize].body);
+                // the shape on the later body, relative to the other's body
+                let at = if bi > bj {
+                    i as usize * nb + bj
+                } else {
+                    j as usize * nb + bi
+                };
+                w.pairs.push(pair(i, j, false, at));
+            }
         }
     }
 
