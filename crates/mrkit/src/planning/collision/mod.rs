@@ -14,7 +14,6 @@
 mod body_spheres;
 mod checker;
 mod hull_support;
-mod joint_pose;
 mod motion_bound;
 mod pose;
 mod robot;

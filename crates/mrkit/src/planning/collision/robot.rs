@@ -6,7 +6,6 @@ use nalgebra::{Matrix4, Vector3, Vector6};
 use parry3d_f64::math::Pose;
 
 use super::body_spheres::{BodySphere, body_spheres};
-use super::joint_pose::JointPose;
 use super::motion_bound::{Axis, axes};
 use super::pose;
 use super::shape::Shape;
@@ -31,8 +30,6 @@ pub struct RobotCollisionModel {
     /// Unique to this model's contents (clones share it), for caches of its placements.
     id: u64,
     screws: Vec<Vector6<f64>>,
-    /// The joints' exponentials as poses, for [`RobotCollisionModel::place`].
-    joint_poses: Vec<JointPose>,
     link_names: Vec<String>,
     shapes: Vec<RobotShape>,
     /// `home` as parry poses of the geometry, and the bounding-sphere centres in {s} at θ = 0.
@@ -163,7 +160,6 @@ impl RobotCollisionModel {
         let mut model = RobotCollisionModel {
             id: super::scene::fresh_id(),
             screws: chain.screws_space().to_vec(),
-            joint_poses: chain.screws_space().iter().map(JointPose::new).collect(),
             link_names: links.into_iter().map(|(l, _)| l).collect(),
             shapes: rs,
             home_iso,
@@ -381,8 +377,7 @@ impl RobotCollisionModel {
     }
 
     /// The poses at `theta` of parry's geometry of every shape and the centres of their
-    /// bounding spheres, into `iso` and `centers` (resized; `theta` of length n, unchecked):
-    /// body k at `e^{[S_1]θ_1} ⋯ e^{[S_k]θ_k}`, composed as poses ([`JointPose`]).
+    /// bounding spheres, into `iso` and `centers` (resized; `theta` of length n, unchecked).
     pub fn place(
         &self,
         theta: &[f64],
@@ -390,13 +385,13 @@ impl RobotCollisionModel {
         iso: &mut Vec<Pose>,
         centers: &mut Vec<Vector3<f64>>,
     ) {
-        let n = self.joint_poses.len();
+        let n = self.screws.len();
         bodies.clear();
         bodies.push(Pose::IDENTITY);
-        let mut x = Pose::IDENTITY;
-        for (j, t) in self.joint_poses.iter().zip(theta).take(n) {
-            x *= j.at(*t);
-            bodies.push(x);
+        let mut x = Se3::identity();
+        for (s, t) in self.screws.iter().zip(theta).take(n) {
+            x = x.compose(&Se3::unit_screw_exp(s, *t));
+            bodies.push(pose::from_rp(&x.r, &x.p));
         }
         iso.clear();
         centers.clear();

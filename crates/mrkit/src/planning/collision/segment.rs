@@ -953,26 +953,6 @@ mod tests {
         );
     }
 
-    /// The bodies' poses of [`RobotCollisionModel::place`] (composed as poses) equal the
-    /// product of exponentials' matrices of [`RobotCollisionModel::body_poses`].
-    #[test]
-    fn placements_equal_the_product_of_exponentials() {
-        let mut rng = Rng::new(3);
-        let c = arm(&mut rng, 0, 0.0);
-        let m = c.model();
-        let (mut bodies, mut iso, mut centers) = (Vec::new(), Vec::new(), Vec::new());
-        for _ in 0..50 {
-            let q: Vec<f64> = (0..4).map(|_| rng.range(-3.0, 3.0)).collect();
-            m.place(&q, &mut bodies, &mut iso, &mut centers);
-            for (b, x) in bodies.iter().zip(m.body_poses(&q)) {
-                let t = pose::from_matrix(&x);
-                for e in [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z] {
-                    assert!((b.transform_point(e) - t.transform_point(e)).length() < 1e-13);
-                }
-            }
-        }
-    }
-
     /// Hill climbing on a hull's vertex graph finds the exhaustive support's value.
     #[test]
     fn hill_climbing_supports_equal_the_exhaustive_ones() {
