@@ -389,7 +389,9 @@ impl StateValidity for RobotChecker {
     /// ([`RobotCollisionModel::body_radii`]), so body k moves at most `D_k0 = Σ_{i<k} r_ki
     /// |b_i − a_i|` in {s}, and relative to body j < k at most `D_kj = Σ_{j≤i<k} r_ki |b_i −
     /// a_i|` (joints before j move both bodies rigidly, which changes no distance between
-    /// them). A pair more than `d_lo` apart at grid state `lo` and `d_hi` at `hi` is therefore
+    /// them). Each shape uses the smaller per-segment bound of `motion_bound.rs` (its
+    /// bounding-sphere centre's distances from the joint axes at the segment's ends in place of
+    /// the worst case `r_ki`). A pair more than `d_lo` apart at grid state `lo` and `d_hi` at `hi` is therefore
     /// apart at every grid state between them when `(hi − lo) D / N < d_lo + d_hi` (N: the
     /// number of steps); spans that are not certified are bisected for that pair alone. Every
     /// grid state is either proven free for every pair or decided by the same test as
@@ -408,8 +410,10 @@ impl StateValidity for RobotChecker {
 }
 
 /// `D_kj` of [`RobotChecker::check_motion`] for the segment `a → b`, at `[k (n + 1) + j]`
-/// (bodies 0 ≤ j ≤ k ≤ n; 0 where j ≥ k).
-pub fn segment_rates(model: &RobotCollisionModel, a: &[f64], b: &[f64]) -> Vec<f64> {
+/// (bodies 0 ≤ j ≤ k ≤ n; 0 where j ≥ k): section 10.3's worst case, which the per-segment
+/// bound of `motion_bound.rs` never exceeds (its tests compare the two).
+#[cfg(test)]
+pub(super) fn segment_rates(model: &RobotCollisionModel, a: &[f64], b: &[f64]) -> Vec<f64> {
     let nb = model.dof() + 1;
     let mut out = vec![0.0; nb * nb];
     for (k, r) in model.body_radii().iter().enumerate() {
