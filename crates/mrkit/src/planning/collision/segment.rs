@@ -864,6 +864,18 @@ mod tests {
             .unwrap()
     }
 
+    /// The number N of grid steps of the segment `a → b` and whether every grid state
+    /// `a + (k/N)(b − a)`, k = 1..=N, is free, each checked on its own with `collides`.
+    fn grid_verdict(c: &RobotChecker, scene: &Scene, a: &[f64], b: &[f64]) -> (usize, bool) {
+        let n = c.steps(a, b);
+        let mut q = vec![0.0; a.len()];
+        let free = (1..=n).all(|k| {
+            lerp(a, b, k as f64 / n as f64, &mut q);
+            !c.collides(scene, &q)
+        });
+        (n, free)
+    }
+
     /// The pair-by-pair segment check answers exactly as checking every state of the grid
     /// `k / N`, k = 1..=N, one by one with `collides`, on random segments of a spatial arm of
     /// hulls among many small hulls, spheres and boxes (self-collision on, with and without a
@@ -881,12 +893,7 @@ mod tests {
                     continue;
                 }
                 let b: Vec<f64> = a.iter().map(|x| x + rng.range(-1.0, 1.0)).collect();
-                let n = c.steps(&a, &b);
-                let mut q = vec![0.0; 4];
-                let want = (1..=n).all(|k| {
-                    lerp(&a, &b, k as f64 / n as f64, &mut q);
-                    !c.collides(&scene, &q)
-                });
+                let (n, want) = grid_verdict(&c, &scene, &a, &b);
                 let mut states = 0;
                 assert_eq!(c.check_motion(&a, &b, &mut states), want, "{a:?} -> {b:?}");
                 assert!(states <= n + 1, "{states} states of a grid of {n}");
@@ -933,12 +940,7 @@ mod tests {
                 continue;
             }
             let b: Vec<f64> = a.iter().map(|x| x + rng.range(-0.6, 0.6)).collect();
-            let n = c.steps(&a, &b);
-            let mut q = vec![0.0; 4];
-            let want = (1..=n).all(|k| {
-                lerp(&a, &b, k as f64 / n as f64, &mut q);
-                !c.collides(&scene, &q)
-            });
+            let (_, want) = grid_verdict(&c, &scene, &a, &b);
             let mut states = 0;
             assert_eq!(c.check_motion(&a, &b, &mut states), want, "{a:?} -> {b:?}");
             if want {
